@@ -1,0 +1,24 @@
+cmake_minimum_required(VERSION 3.22)
+project(skein VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(SKEIN_WITH_DDS "Build the distributed system (Fast DDS agent and ground station)" ON)
+
+include(CTest)
+
+add_subdirectory(common)
+add_subdirectory(groundstation)
+if(SKEIN_WITH_DDS)
+  add_subdirectory(idl)
+  add_subdirectory(agent)
+endif()
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

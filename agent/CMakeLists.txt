@@ -1,0 +1,1 @@
+# The DDS agent (issue 3).

@@ -1,0 +1,28 @@
+# The pure core: no DDS, no threads, no global state.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(NLopt REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_library(skein_common STATIC
+  src/types.cpp
+  src/vehicle.cpp
+  src/reference.cpp
+  src/params.cpp
+  src/obstacle.cpp
+  src/priority.cpp
+  src/neighbour.cpp
+  src/nmpc.cpp
+  src/controller.cpp
+  src/uav.cpp
+  src/scenario.cpp
+  src/metrics.cpp
+  src/simulation.cpp
+)
+add_library(skein::common ALIAS skein_common)
+target_include_directories(skein_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(skein_common
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE NLopt::nlopt yaml-cpp)
+target_compile_options(skein_common PRIVATE -Wall -Wextra -Wpedantic)
+set_target_properties(skein_common PROPERTIES POSITION_INDEPENDENT_CODE ON)

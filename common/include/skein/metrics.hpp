@@ -1,0 +1,32 @@
+#pragma once
+// Run metrics: the log.csv rows and the summary.json of a run, from its step records.
+// Produces text; the caller writes the files.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "skein/scenario.hpp"
+#include "skein/uav.hpp"
+
+namespace skein {
+
+struct RunInfo {
+  std::string mode = "inprocess";  // "inprocess" | "dds"
+  std::string clock = "lockstep";  // "lockstep" | "realtime"
+  std::optional<std::string> qos_profile;
+  double wall_s = 0;
+};
+
+std::string logCsvHeader();
+std::string logCsvRow(const StepRecord& r);
+
+// The summary of the schema. Records may come in any order.
+nlohmann::json buildSummary(const Scenario& scenario, const std::vector<StepRecord>& records,
+                            const RunInfo& info);
+
+// A few lines for a terminal: one row per UAV and the run's safety figures.
+std::string formatResultTable(const nlohmann::json& summary);
+
+}  // namespace skein

@@ -1,0 +1,104 @@
+#pragma once
+// The NMPC of (3.9)-(3.10): minimise J_N + L_o + L_p over u(k..k+N-1) with NLopt SLSQP,
+// analytic gradients (adjoint of the RK4 map), box bounds and linear rate-limit constraints.
+// All memory is sized at construction (acados style); solve() never throws.
+#include <array>
+#include <cstdint>
+
+#include "skein/obstacle.hpp"
+#include "skein/params.hpp"
+#include "skein/types.hpp"
+#include "skein/vehicle.hpp"
+
+struct nlopt_opt_s;
+
+namespace skein {
+
+constexpr int kMaxActiveObstacles = 32;
+constexpr int kMaxAvoidedNeighbours = 32;
+
+using InputSequence = std::array<InputVector, kMaxHorizon>;
+using StateSequence = std::array<StateVector, kMaxHorizon + 1>;
+
+struct DesiredState {  // x^d of (2.6): [x^d, y^d, psi_r, v_r]
+  double x_m = 0, y_m = 0, heading_rad = 0, speed_mps = 0;
+};
+
+struct NmpcProblem {
+  StateVector state = StateVector::Zero();         // s(k)
+  InputVector last_command = InputVector::Zero();  // u applied at k-1 (rate limits hold against it)
+  std::array<DesiredState, kMaxHorizon + 1> desired{};  // s = 0..N
+  std::array<InputVector, kMaxHorizon> desired_input{};  // u^d, s = 0..N-1
+  int num_obstacles = 0;  // obstacles whose penalty is active at k (held over the horizon)
+  std::array<Obstacle, kMaxActiveObstacles> obstacles{};
+  int num_avoided = 0;  // higher-priority neighbours inside 2 d_D, aligned to k..k+N
+  std::array<PositionTrajectory, kMaxAvoidedNeighbours> avoided{};
+};
+
+enum class SolverStatus : int {
+  kConverged = 0,       // NLopt success (ftol/xtol/stopval)
+  kMaxIterations = 1,   // evaluation bound hit, feasible point used
+  kMaxTime = 2,         // time bound hit, feasible point used
+  kRoundoffLimited = 3, // NLopt roundoff-limited with a feasible point: used
+  kFailed = 4,          // NLopt failure code: fallback flown
+  kNonFinite = 5,       // non-finite point or cost: fallback flown
+  kInfeasible = 6,      // point violates bounds or rate limits: fallback flown
+  kForcedFallback = 7,  // failure injected by the caller (tests)
+};
+const char* toString(SolverStatus s);
+inline bool isFailure(SolverStatus s) { return static_cast<int>(s) >= 4; }
+
+struct SolveResult {
+  SolverStatus status = SolverStatus::kFailed;
+  int nlopt_result = 0;  // raw nlopt_result code
+  int evaluations = 0;   // objective evaluations (SLSQP's iterations + line-search steps)
+  double cost = 0;
+  double solve_us = 0;
+  InputSequence inputs{};
+};
+
+class NmpcSolver {
+ public:
+  explicit NmpcSolver(const ControllerParams& params);
+  ~NmpcSolver();
+  NmpcSolver(const NmpcSolver&) = delete;
+  NmpcSolver& operator=(const NmpcSolver&) = delete;
+
+  // Solves from `guess` (projected onto the constraints first). Never throws; the status says
+  // whether the returned inputs may be flown.
+  SolveResult solve(const NmpcProblem& problem, const InputSequence& guess);
+
+  // J_N + L_o + L_p at inputs u (SI units); fills grad[2N] when grad != nullptr.
+  double cost(const NmpcProblem& problem, const InputSequence& u, double* grad);
+  // Predicted states s(k..k+N) under inputs u.
+  void predict(const StateVector& s0, const InputSequence& u, StateSequence& states) const;
+  // True when u is finite and satisfies the bounds and rate limits within tol.
+  bool feasible(const InputVector& last_command, const InputSequence& u, double tol) const;
+  // Closest sequence to u (componentwise, forward in s) that satisfies every bound and rate.
+  InputSequence project(const InputVector& last_command, const InputSequence& u) const;
+
+  const ControllerParams& params() const { return params_; }
+  int horizon() const { return params_.horizon; }
+
+ private:
+  static double objective(unsigned n, const double* z, double* grad, void* self);
+  static void rateConstraints(unsigned m, double* result, unsigned n, const double* z,
+                              double* grad, void* self);
+  double scaledCost(const double* z, double* grad);
+
+  ControllerParams params_;
+  VehicleModel model_;
+  nlopt_opt_s* opt_ = nullptr;
+  const NmpcProblem* problem_ = nullptr;  // valid during solve()
+  // Workspaces, sized once.
+  std::array<double, 2 * kMaxHorizon> scale_{};
+  std::array<double, 2 * kMaxHorizon> z_{};
+  std::array<double, 2 * kMaxHorizon> grad_u_{};
+  InputSequence u_{};
+  StateSequence states_{};
+  std::array<StateMatrix, kMaxHorizon> ds_{};
+  std::array<InputMatrix, kMaxHorizon> du_{};
+  std::array<StateVector, kMaxHorizon + 1> dcost_ds_{};
+};
+
+}  // namespace skein

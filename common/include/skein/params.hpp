@@ -1,0 +1,72 @@
+#pragma once
+// Controller parameters. Defaults are the paper's values (Table 1, section 4) where it gives them,
+// and this project's tuned SI weights where it does not (see deploy/scenarios/paper_arrow.yaml).
+#include <string>
+
+#include "skein/types.hpp"
+#include "skein/vehicle.hpp"
+
+namespace skein {
+
+struct InputBounds {  // Table 1, (3.10)
+  double speed_min_mps = 100;
+  double speed_max_mps = 200;
+  double roll_max_rad = degToRad(30);
+  double speed_rate_max_mps2 = 20;
+  double roll_rate_max_radps = degToRad(20);
+};
+
+// Weights of (3.2). Errors are in SI (m, rad, m/s); the cost is dimensionless.
+struct TrackingWeights {
+  double q_position = 1e-4;   // per m^2
+  double q_heading = 0.5;     // per rad^2
+  double q_speed = 1e-3;      // per (m/s)^2
+  double qn_position = 5e-4;  // terminal (s = N)
+  double qn_heading = 2.0;
+  double qn_speed = 1e-3;
+  double p_speed = 1e-4;  // per (m/s)^2 of v^c - v_r
+  double p_roll = 0.05;   // per rad^2 of gamma^c - gamma_r
+};
+
+struct ObstaclePenaltyParams {  // (3.3), (3.4)
+  double danger_distance_m = 2000;  // l_D
+  double min_clearance_m = 100;     // l_M
+  double weight_per_m = 0.02;       // a, cost per metre of clearance per step
+};
+
+struct InterUavPenaltyParams {  // (3.6), (3.7)
+  double protection_radius_m = 200;  // d_D
+  double collision_radius_m = 20;    // d_M
+  double weight_per_m = 0.02;        // b, cost per metre of separation per step
+};
+
+struct SolverOptions {
+  int max_iterations = 100;    // bound on objective evaluations
+  double max_time_s = 0.25;    // wall-clock bound on one solve
+  double ftol_rel = 1e-10;
+  double xtol_rel = 1e-8;
+  int model_substeps = 2;      // RK4 sub-steps of the prediction model
+  int plant_substeps = 8;      // RK4 sub-steps of the simulated vehicle (at least as fine)
+  bool analytic_gradients = true;  // false: central finite differences (benchmark baseline)
+  bool warm_start = true;          // shifted previous plan as the initial guess
+};
+
+struct ControllerParams {
+  int horizon = 5;   // N
+  double dt_s = 0.5; // Ts
+  VehicleParams vehicle;
+  InputBounds bounds;
+  TrackingWeights weights;
+  ObstaclePenaltyParams obstacle;
+  InterUavPenaltyParams inter_uav;
+  SolverOptions solver;
+  int max_plan_age_steps = 5;  // older neighbour plans are stale (the plan topic's lifespan)
+
+  double speedStepMax() const { return bounds.speed_rate_max_mps2 * dt_s; }
+  double rollStepMax() const { return bounds.roll_rate_max_radps * dt_s; }
+};
+
+// Returns an empty string when valid, otherwise "key: value: what was expected".
+std::string validate(const ControllerParams& p);
+
+}  // namespace skein

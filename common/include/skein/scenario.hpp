@@ -1,0 +1,65 @@
+#pragma once
+// Scenario files (YAML): loading with validation that names the file, key and value.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "skein/neighbour.hpp"
+#include "skein/obstacle.hpp"
+#include "skein/params.hpp"
+#include "skein/reference.hpp"
+#include "skein/vehicle.hpp"
+
+namespace skein {
+
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct UavSpec {
+  int id = 0;
+  FormationOffset offset;
+  VehicleState initial;
+};
+
+// Box, relative to the reference start and heading, from which --random-init draws.
+struct RandomInitParams {
+  double behind_m = 3000;   // how far behind the reference start the box reaches
+  double ahead_m = 500;     // how far ahead
+  double half_width_m = 2500;  // to each side
+  double heading_spread_deg = 30;  // around the reference heading
+  double speed_min_mps = 130, speed_max_mps = 170;
+  double min_obstacle_clearance_m = 300;  // start at least this far outside every obstacle
+  int max_attempts = 100000;
+};
+
+struct Scenario {
+  std::string name;
+  std::string source_file;
+  double duration_s = 200;
+  double dt_s = 0.5;
+  int horizon = 5;
+  std::uint64_t seed = 1;
+  ReferenceDefinition reference;
+  std::vector<Obstacle> obstacles;
+  std::vector<UavSpec> uavs;
+  DelayModelParams delay;
+  double formation_tolerance_m = 50;
+  double formation_hold_s = 20;
+  RandomInitParams random_init;
+  ControllerParams controller;  // horizon and dt_s copied in from the top level
+
+  int steps() const;
+};
+
+Scenario loadScenario(const std::string& path);
+// `source` names the text in error messages (a file name).
+Scenario parseScenario(const std::string& yaml_text, const std::string& source);
+
+// Seeded draw of initial states inside the random_init box: at least 2 d_D apart and at least
+// min_obstacle_clearance_m outside every obstacle. Deterministic on every platform.
+std::vector<VehicleState> drawInitialStates(const Scenario& scenario, std::uint64_t seed);
+
+}  // namespace skein

@@ -1,0 +1,34 @@
+#pragma once
+// The in-process simulator: every UAV its own UavAgentCore, plans exchanged only through each
+// receiver's delay model, exactly as the distributed system does it, in lockstep.
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "skein/scenario.hpp"
+#include "skein/uav.hpp"
+
+namespace skein {
+
+class InProcessSimulation {
+ public:
+  InProcessSimulation(const Scenario& scenario, const DelayModelParams& delay);
+  bool done() const { return k_ >= steps_; }
+  std::int64_t currentStep() const { return k_; }
+  int steps() const { return steps_; }
+  // Advances every UAV by one period and delivers their plans to each other.
+  void step();
+  const std::vector<StepRecord>& records() const { return records_; }
+  const std::vector<std::unique_ptr<UavAgentCore>>& uavs() const { return uavs_; }
+
+ private:
+  Scenario scenario_;
+  ReferenceTrajectory reference_;
+  std::vector<std::unique_ptr<UavAgentCore>> uavs_;
+  std::vector<ReferencePoint> window_;
+  std::vector<StepRecord> records_;
+  std::int64_t k_ = 0;
+  int steps_ = 0;
+};
+
+}  // namespace skein

@@ -1,0 +1,78 @@
+#pragma once
+// Everything one UAV runs, shared verbatim by the in-process simulator and the DDS agent:
+// its simulated vehicle, its controller, the plans it holds from neighbours and the delay model
+// that decides which of them it may use. Inputs arrive as arguments; nothing here does IO.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "skein/controller.hpp"
+#include "skein/neighbour.hpp"
+#include "skein/vehicle.hpp"
+
+namespace skein {
+
+// One row of log.csv: what UAV `id` saw and did at step k (state at t_k, command over [t_k, t_k+1)).
+struct StepRecord {
+  std::int64_t step = 0;
+  double t_s = 0;
+  int id = 0;
+  VehicleState state;
+  InputVector command = InputVector::Zero();
+  Position desired_position = Position::Zero();
+  double desired_heading_rad = 0;
+  double distance_error_m = 0;
+  int priority_rank = 1;
+  bool obstacle_active = false;
+  std::vector<int> avoiding_ids;
+  std::vector<int> plan_ages_steps;  // age of every neighbour plan used at this step
+  double solve_us = 0;
+  int iterations = 0;
+  SolverStatus solver_status = SolverStatus::kConverged;
+  bool fallback_used = false;
+  double cost = 0;
+};
+
+enum class PlanReceipt { kAccepted, kOwn, kInvalid, kDropped };
+
+struct UavCounters {
+  int solver_failures = 0;
+  int invalid_plans = 0;  // non-finite or out-of-range samples, dropped
+  int dropped_plans = 0;  // lost by the emulated communication model
+};
+
+class UavAgentCore {
+ public:
+  UavAgentCore(int id, FormationOffset slot, const VehicleState& initial,
+               const ControllerParams& params, const DelayModel& delay);
+
+  // A neighbour's plan arrives. Invalid ones are counted and never used; `why` says what was wrong.
+  PlanReceipt receivePlan(const NeighbourPlan& plan, std::string* why = nullptr);
+
+  // One control period: pick each neighbour's plan by the delay model (stamp <= k-1-d), solve,
+  // and apply the first input to the simulated vehicle for dt_s.
+  const StepRecord& step(std::int64_t k, const std::vector<ReferencePoint>& window,
+                         const std::vector<Obstacle>& obstacles);
+
+  const NeighbourPlan& plan() const { return plan_; }  // published after step()
+  VehicleState state() const { return VehicleState::fromVector(state_); }
+  const UavCounters& counters() const { return counters_; }
+  int id() const { return id_; }
+  FormationController& controller() { return controller_; }
+
+ private:
+  int id_;
+  ControllerParams params_;
+  DelayModel delay_;
+  VehicleModel plant_;
+  StateVector state_;
+  FormationController controller_;
+  NeighbourPlanStore store_;
+  std::vector<NeighbourView> views_;
+  NeighbourPlan plan_;
+  StepRecord record_;
+  UavCounters counters_;
+};
+
+}  // namespace skein

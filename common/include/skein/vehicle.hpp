@@ -1,0 +1,41 @@
+#pragma once
+// Fixed-wing kinematics with first-order autopilot lags, (2.1), and its zero-order-hold
+// discretisation (2.5) by fixed-step RK4.
+#include "skein/types.hpp"
+
+namespace skein {
+
+struct VehicleParams {
+  double speed_lag_s = 3.2;  // alpha_v (Table 1)
+  double roll_lag_s = 0.6;   // alpha_gamma (Table 1 calls it alpha_r)
+  double gravity_mps2 = 9.81;
+};
+
+struct VehicleState {
+  double x_m = 0, y_m = 0, heading_rad = 0, speed_mps = 0, roll_rad = 0;
+  StateVector vector() const;
+  static VehicleState fromVector(const StateVector& s);
+};
+
+class VehicleModel {
+ public:
+  explicit VehicleModel(const VehicleParams& params = {}) : params_(params) {}
+
+  // Continuous dynamics s_dot = f(s, u), (2.1).
+  StateVector derivative(const StateVector& s, const InputVector& u) const;
+  // Jacobians of f with respect to the state and the input.
+  void derivativeJacobians(const StateVector& s, StateMatrix& df_ds, InputMatrix& df_du) const;
+
+  // One control period under zero-order hold: `substeps` RK4 steps of dt_s / substeps.
+  StateVector step(const StateVector& s, const InputVector& u, double dt_s, int substeps) const;
+  // The same, with the sensitivities d s+/d s and d s+/d u of the discrete map (exact for RK4).
+  StateVector step(const StateVector& s, const InputVector& u, double dt_s, int substeps,
+                   StateMatrix& ds_next_ds, InputMatrix& ds_next_du) const;
+
+  const VehicleParams& params() const { return params_; }
+
+ private:
+  VehicleParams params_;
+};
+
+}  // namespace skein

@@ -1,0 +1,117 @@
+#include "skein/controller.hpp"
+
+#include <cmath>
+
+namespace skein {
+
+FormationController::FormationController(int id, FormationOffset slot,
+                                         const ControllerParams& params)
+    : id_(id), slot_(slot), params_(params), solver_(params) {}
+
+void FormationController::reset(const InputVector& initial_command) {
+  last_command_ = initial_command;
+  has_previous_plan_ = false;
+}
+
+InputSequence FormationController::warmStart(const StateVector&) const {
+  InputSequence guess{};
+  const int N = params_.horizon;
+  if (params_.solver.warm_start && has_previous_plan_) {
+    // Shift the previous plan by one period and repeat its last input.
+    for (int s = 0; s + 1 < N; ++s) guess[s] = previous_plan_[s + 1];
+    guess[N - 1] = previous_plan_[N - 1];
+  } else {
+    for (int s = 0; s < N; ++s) guess[s] = last_command_;  // cold: hold the current command
+  }
+  return guess;
+}
+
+void FormationController::buildProblem(const StateVector& state,
+                                       const std::vector<ReferencePoint>& window,
+                                       const std::vector<Obstacle>& obstacles,
+                                       const NeighbourView* neighbours, int num_neighbours) {
+  const int N = params_.horizon;
+  NmpcProblem& pb = problem_;
+  pb.state = state;
+  pb.last_command = last_command_;
+  for (int s = 0; s <= N; ++s) {
+    const ReferencePoint& ref = window[s];
+    const Position slot = slotPosition(ref, slot_);  // (2.4)
+    pb.desired[s] = {slot.x(), slot.y(), ref.heading_rad, ref.speed_mps};
+    if (s < N) {
+      // u^d: the reference point's speed and coordinated-turn roll (SPEC.md).
+      pb.desired_input[s] << ref.speed_mps,
+          std::atan(ref.speed_mps * ref.turn_rate_radps / params_.vehicle.gravity_mps2);
+    }
+  }
+  const Position p(state[kX], state[kY]);
+  out_.desired_position = Position(pb.desired[0].x_m, pb.desired[0].y_m);
+  out_.desired_heading_rad = pb.desired[0].heading_rad;
+  out_.distance_error_m = (p - out_.desired_position).norm();
+
+  // (3.3): activation decided once from the state at k, held over the horizon.
+  pb.num_obstacles = 0;
+  for (const Obstacle& o : obstacles) {
+    if (pb.num_obstacles < kMaxActiveObstacles &&
+        obstaclePenaltyActive(p, state[kHeading], o, params_.obstacle))
+      pb.obstacles[pb.num_obstacles++] = o;
+  }
+  out_.obstacle_active = pb.num_obstacles > 0;
+
+  // (3.6): only the lower-priority UAV of a pair inside 2 d_D carries the penalty.
+  const PriorityKey mine{out_.obstacle_active, out_.distance_error_m, id_};
+  const double two_dd = 2.0 * params_.inter_uav.protection_radius_m;
+  out_.priority_rank = 1;
+  pb.num_avoided = 0;
+  out_.num_avoiding = 0;
+  for (int j = 0; j < num_neighbours; ++j) {
+    const NeighbourView& nb = neighbours[j];
+    if (!outranks(nb.priority, mine)) continue;
+    ++out_.priority_rank;
+    const double d_ij = (p - nb.aligned[0]).norm();  // (3.7) at s = 0
+    if (d_ij < two_dd && pb.num_avoided < kMaxAvoidedNeighbours) {
+      pb.avoided[pb.num_avoided++] = nb.aligned;
+      out_.avoiding_ids[out_.num_avoiding++] = nb.id;
+    }
+  }
+}
+
+const ControlOutput& FormationController::update(std::int64_t, const StateVector& state,
+                                                 const std::vector<ReferencePoint>& window,
+                                                 const std::vector<Obstacle>& obstacles,
+                                                 const NeighbourView* neighbours,
+                                                 int num_neighbours) {
+  const int N = params_.horizon;
+  buildProblem(state, window, obstacles, neighbours, num_neighbours);
+  const InputSequence guess = warmStart(state);
+
+  if (inject_failure_) {
+    inject_failure_ = false;
+    out_.solve = SolveResult{};
+    out_.solve.status = SolverStatus::kForcedFallback;
+  } else {
+    out_.solve = solver_.solve(problem_, guess);
+  }
+
+  InputSequence flown;
+  out_.fallback_used = isFailure(out_.solve.status);
+  if (out_.fallback_used) {
+    // Safe fallback: the shifted previous plan (or the held command) projected onto the bounds
+    // and rate limits, so the applied command is always admissible.
+    InputSequence shifted{};
+    for (int s = 0; s < N; ++s)
+      shifted[s] = has_previous_plan_ ? previous_plan_[std::min(s + 1, N - 1)] : last_command_;
+    flown = solver_.project(last_command_, shifted);
+    out_.solve.cost = solver_.cost(problem_, flown, nullptr);
+  } else {
+    flown = out_.solve.inputs;
+  }
+  out_.command = flown[0];
+  solver_.predict(state, flown, out_.predicted);
+  previous_plan_ = flown;
+  has_previous_plan_ = true;
+  last_command_ = out_.command;
+  return out_;
+}
+
+}  // namespace skein

@@ -1,0 +1,385 @@
+#include "skein/metrics.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+#include <utility>
+
+#include "skein/nmpc.hpp"
+#include "skein/obstacle.hpp"
+
+namespace skein {
+
+namespace {
+
+constexpr double kBoundTol = 1e-9;  // slack on every bound and rate check
+constexpr double kTimeTol = 1e-9;   // slack on time comparisons (t + hold)
+
+// Shortest decimal text that reads back to exactly the same double (std::to_chars).
+void appendRoundTrip(std::string& out, double v) {
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof(buf), v);
+  out.append(buf, res.ptr);
+}
+
+void appendFormat(std::string& out, const char* fmt, double v) {
+  char buf[64];
+  const int n = std::snprintf(buf, sizeof(buf), fmt, v);
+  if (n > 0) out.append(buf, static_cast<std::size_t>(std::min<int>(n, sizeof(buf) - 1)));
+}
+
+void appendJoined(std::string& out, const std::vector<int>& values) {
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i > 0) out += ';';
+    out += std::to_string(values[i]);
+  }
+}
+
+// Nearest-rank percentile: with the n values sorted ascending, the p-th percentile (0 < p <= 100)
+// is the value of rank r = ceil(p/100 * n), 1-based, clamped to [1, n]. So p50 of [1,2,3,4] is 2
+// (r = 2), p99 of [1..100] is 99, p99 of fewer than 100 values is the maximum. Empty: null.
+template <typename T>
+nlohmann::json nearestRank(std::vector<T> values, double p) {
+  if (values.empty()) return nullptr;
+  std::sort(values.begin(), values.end());
+  const double n = static_cast<double>(values.size());
+  // Guard against p/100*n landing a hair above an integer through rounding (e.g. 0.29*100).
+  auto rank = static_cast<long long>(std::ceil(p / 100.0 * n - 1e-9));
+  rank = std::clamp<long long>(rank, 1, static_cast<long long>(values.size()));
+  return values[static_cast<std::size_t>(rank - 1)];
+}
+
+nlohmann::json optionalNumber(bool has, double v) {
+  return has ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+bool commandInBox(const InputVector& u, const InputBounds& b) {
+  const double v = u(kCmdSpeed), g = u(kCmdRoll);
+  if (!std::isfinite(v) || !std::isfinite(g)) return false;
+  return v >= b.speed_min_mps - kBoundTol && v <= b.speed_max_mps + kBoundTol &&
+         std::abs(g) <= b.roll_max_rad + kBoundTol;
+}
+
+bool commandStepOk(double prev_speed, double prev_roll, const InputVector& u, double max_dv,
+                   double max_droll) {
+  const double dv = std::abs(u(kCmdSpeed) - prev_speed);
+  const double dg = std::abs(u(kCmdRoll) - prev_roll);
+  if (!std::isfinite(dv) || !std::isfinite(dg)) return false;
+  return dv <= max_dv + kBoundTol && dg <= max_droll + kBoundTol;
+}
+
+}  // namespace
+
+std::string logCsvHeader() {
+  return "step,t_s,id,x_m,y_m,heading_rad,speed_mps,roll_rad,cmd_speed_mps,cmd_roll_rad,"
+         "x_des_m,y_des_m,heading_des_rad,distance_error_m,priority_rank,obstacle_active,"
+         "avoiding_ids,plan_age_steps,solve_us,iterations,solver_status,cost,fallback\n";
+}
+
+std::string logCsvRow(const StepRecord& r) {
+  std::string s;
+  s.reserve(384);
+  s += std::to_string(r.step);
+  s += ',';
+  appendRoundTrip(s, r.t_s);
+  s += ',';
+  s += std::to_string(r.id);
+  for (double v : {r.state.x_m, r.state.y_m, r.state.heading_rad, r.state.speed_mps,
+                   r.state.roll_rad, r.command(kCmdSpeed), r.command(kCmdRoll),
+                   r.desired_position.x(), r.desired_position.y(), r.desired_heading_rad,
+                   r.distance_error_m}) {
+    s += ',';
+    appendRoundTrip(s, v);
+  }
+  s += ',';
+  s += std::to_string(r.priority_rank);
+  s += ',';
+  s += r.obstacle_active ? '1' : '0';
+  s += ',';
+  appendJoined(s, r.avoiding_ids);
+  s += ',';
+  appendJoined(s, r.plan_ages_steps);
+  s += ',';
+  appendFormat(s, "%.1f", r.solve_us);
+  s += ',';
+  s += std::to_string(r.iterations);
+  s += ',';
+  const char* status = toString(r.solver_status);
+  s += status != nullptr ? status : "";
+  s += ',';
+  appendFormat(s, "%.10g", r.cost);
+  s += ',';
+  s += r.fallback_used ? '1' : '0';
+  s += '\n';
+  return s;
+}
+
+nlohmann::json buildSummary(const Scenario& scenario, const std::vector<StepRecord>& records,
+                            const RunInfo& info) {
+  using nlohmann::json;
+
+  // Group by step and id. A (step, id) that occurs twice counts once: the later record wins.
+  std::map<std::int64_t, std::map<int, const StepRecord*>> by_step;
+  for (const StepRecord& r : records) by_step[r.step][r.id] = &r;
+  std::map<int, std::vector<const StepRecord*>> by_uav;  // each in ascending step
+  for (const auto& [step, rows] : by_step) {
+    for (const auto& [id, rec] : rows) by_uav[id].push_back(rec);
+  }
+  std::set<int> ids;
+  for (const UavSpec& u : scenario.uavs) ids.insert(u.id);
+  for (const auto& [id, rows] : by_uav) ids.insert(id);
+
+  json out;
+  out["scenario"] = scenario.name;
+  out["mode"] = info.mode;
+  out["clock"] = info.clock;
+  out["qos_profile"] = info.qos_profile ? json(*info.qos_profile) : json(nullptr);
+  out["dt_s"] = scenario.dt_s;
+  out["steps"] = by_step.size();
+  out["wall_s"] = info.wall_s;
+  out["formation_tolerance_m"] = scenario.formation_tolerance_m;
+
+  // Separations between every pair present at a step (ids ascending, so the pair is ordered).
+  const double collision_distance = 2.0 * scenario.controller.inter_uav.collision_radius_m;
+  bool has_sep = false;
+  double min_sep = std::numeric_limits<double>::infinity();
+  int min_a = 0, min_b = 0;
+  double min_sep_t = 0;
+  int collisions = 0;
+  for (const auto& [step, rows] : by_step) {
+    bool collided = false;
+    for (auto a = rows.begin(); a != rows.end(); ++a) {
+      for (auto b = std::next(a); b != rows.end(); ++b) {
+        const double dx = a->second->state.x_m - b->second->state.x_m;
+        const double dy = a->second->state.y_m - b->second->state.y_m;
+        const double d = std::hypot(dx, dy);
+        if (d < collision_distance) collided = true;
+        if (!has_sep || d < min_sep) {
+          has_sep = true;
+          min_sep = d;
+          min_a = a->first;
+          min_b = b->first;
+          min_sep_t = a->second->t_s;
+        }
+      }
+    }
+    if (collided) ++collisions;
+  }
+  out["min_separation_m"] = optionalNumber(has_sep, min_sep);
+  out["min_separation_pair"] = has_sep ? json::array({min_a, min_b}) : json(nullptr);
+  out["min_separation_t_s"] = optionalNumber(has_sep, min_sep_t);
+  out["collisions"] = collisions;
+
+  // Obstacle clearance of every row, and the incursions (rows inside some obstacle).
+  bool has_clear = false;
+  double min_clear = std::numeric_limits<double>::infinity();
+  int incursions = 0;
+  for (const auto& [step, rows] : by_step) {
+    for (const auto& [id, rec] : rows) {
+      bool inside = false;
+      const Position p(rec->state.x_m, rec->state.y_m);
+      for (const Obstacle& o : scenario.obstacles) {
+        const double c = obstacleClearance(p, o);
+        if (c < 0) inside = true;
+        if (!has_clear || c < min_clear) {
+          has_clear = true;
+          min_clear = c;
+        }
+      }
+      if (inside) ++incursions;
+    }
+  }
+  out["min_obstacle_clearance_m"] = optionalNumber(has_clear, min_clear);
+  out["obstacle_incursions"] = incursions;
+
+  // Commands outside Table 1's box, or that moved more than one step's rate from the last one.
+  const InputBounds& bounds = scenario.controller.bounds;
+  const double max_dv = bounds.speed_rate_max_mps2 * scenario.dt_s;
+  const double max_droll = bounds.roll_rate_max_radps * scenario.dt_s;
+  int bound_violations = 0;
+  for (const auto& [id, rows] : by_uav) {
+    bool has_prev = false;
+    double prev_v = 0, prev_g = 0;
+    for (const UavSpec& u : scenario.uavs) {
+      if (u.id == id) {
+        has_prev = true;
+        prev_v = u.initial.speed_mps;
+        prev_g = u.initial.roll_rad;
+        break;
+      }
+    }
+    for (const StepRecord* rec : rows) {
+      bool ok = commandInBox(rec->command, bounds);
+      if (has_prev && !commandStepOk(prev_v, prev_g, rec->command, max_dv, max_droll)) ok = false;
+      if (!ok) ++bound_violations;
+      has_prev = true;
+      prev_v = rec->command(kCmdSpeed);
+      prev_g = rec->command(kCmdRoll);
+    }
+  }
+  out["bound_violations"] = bound_violations;
+
+  // Per UAV.
+  const double tol = scenario.formation_tolerance_m;
+  const double hold = scenario.formation_hold_s;
+  json uavs = json::array();
+  for (int id : ids) {
+    static const std::vector<const StepRecord*> kNone;
+    const auto it = by_uav.find(id);
+    const std::vector<const StepRecord*>& rows = it != by_uav.end() ? it->second : kNone;
+    json u;
+    u["id"] = id;
+
+    // Formation time: the start of the first streak of rows with e < tol that reaches t + hold.
+    bool formed = false;
+    double formation_t = 0;
+    bool in_streak = false;
+    double streak_start = 0;
+    for (const StepRecord* rec : rows) {
+      if (rec->distance_error_m < tol) {
+        if (!in_streak) {
+          in_streak = true;
+          streak_start = rec->t_s;
+        }
+        if (rec->t_s >= streak_start + hold - kTimeTol) {
+          formed = true;
+          formation_t = streak_start;
+          break;
+        }
+      } else {
+        in_streak = false;
+      }
+    }
+    u["formation_time_s"] = optionalNumber(formed, formation_t);
+    u["final_distance_error_m"] =
+        rows.empty() ? json(nullptr) : json(rows.back()->distance_error_m);
+
+    double max_after = 0;
+    double max_roll = 0;
+    int obstacle_steps = 0, avoidance_steps = 0, failures = 0;
+    std::vector<int> iterations;
+    std::vector<double> solve_us;
+    std::map<int, int> ages;
+    for (const StepRecord* rec : rows) {
+      if (formed && rec->t_s >= formation_t - kTimeTol)
+        max_after = std::max(max_after, rec->distance_error_m);
+      max_roll = std::max(max_roll, std::abs(rec->command(kCmdRoll)));
+      if (rec->obstacle_active) ++obstacle_steps;
+      if (!rec->avoiding_ids.empty()) ++avoidance_steps;
+      if (rec->fallback_used) ++failures;
+      iterations.push_back(rec->iterations);
+      solve_us.push_back(rec->solve_us);
+      for (int a : rec->plan_ages_steps) ++ages[a];
+    }
+    u["max_distance_error_after_formation_m"] = optionalNumber(formed, max_after);
+    u["max_abs_cmd_roll_deg"] = optionalNumber(!rows.empty(), radToDeg(max_roll));
+    u["obstacle_active_steps"] = obstacle_steps;
+    u["avoidance_steps"] = avoidance_steps;
+    u["solver_failures"] = failures;
+    u["iterations_p50"] = nearestRank(iterations, 50);
+    u["solve_us"] = {{"p50", nearestRank(solve_us, 50)},
+                     {"p99", nearestRank(solve_us, 99)},
+                     {"max", nearestRank(solve_us, 100)}};
+    json hist = json::object();
+    for (const auto& [age, count] : ages) hist[std::to_string(age)] = count;
+    u["plan_age_steps"] = hist;
+    uavs.push_back(std::move(u));
+  }
+  out["uavs"] = std::move(uavs);
+
+  out["uav_count"] = ids.size();
+  out["obstacle_count"] = scenario.obstacles.size();
+  out["source_file"] = scenario.source_file;
+  return out;
+}
+
+namespace {
+
+// A number with `decimals` decimals, or "-" when the value is missing or null.
+std::string num(const nlohmann::json& j, const char* key, int decimals) {
+  if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", decimals, j[key].get<double>());
+  return buf;
+}
+
+std::string integer(const nlohmann::json& j, const char* key) {
+  if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return "-";
+  return std::to_string(j[key].get<long long>());
+}
+
+void cell(std::ostringstream& os, const std::string& text, int width) {
+  const int pad = width - static_cast<int>(text.size());
+  if (pad > 0) os << std::string(static_cast<std::size_t>(pad), ' ');
+  os << text;
+}
+
+}  // namespace
+
+std::string formatResultTable(const nlohmann::json& summary) {
+  std::ostringstream os;
+  const nlohmann::json empty = nlohmann::json::object();
+  os << "scenario " << (summary.contains("scenario") && summary["scenario"].is_string()
+                            ? summary["scenario"].get<std::string>()
+                            : std::string("-"))
+     << "  steps " << integer(summary, "steps") << "  dt " << num(summary, "dt_s", 2) << " s"
+     << "  tolerance " << num(summary, "formation_tolerance_m", 1) << " m\n";
+
+  const int w[] = {4, 10, 10, 10, 9, 8, 8, 6, 10, 10};
+  const char* headers[] = {"id",      "formed_s", "final_m", "worst_m",  "roll_deg",
+                           "obst",    "avoid",    "fail",    "p50_us",   "p99_us"};
+  for (int i = 0; i < 10; ++i) cell(os, headers[i], w[i] + (i > 0 ? 1 : 0));
+  os << '\n';
+  if (summary.contains("uavs") && summary["uavs"].is_array()) {
+    for (const nlohmann::json& u : summary["uavs"]) {
+      const nlohmann::json& su = u.contains("solve_us") ? u["solve_us"] : empty;
+      const std::string cols[] = {integer(u, "id"),
+                                  num(u, "formation_time_s", 1),
+                                  num(u, "final_distance_error_m", 2),
+                                  num(u, "max_distance_error_after_formation_m", 2),
+                                  num(u, "max_abs_cmd_roll_deg", 2),
+                                  integer(u, "obstacle_active_steps"),
+                                  integer(u, "avoidance_steps"),
+                                  integer(u, "solver_failures"),
+                                  num(su, "p50", 1),
+                                  num(su, "p99", 1)};
+      for (int i = 0; i < 10; ++i) cell(os, cols[i], w[i] + (i > 0 ? 1 : 0));
+      os << '\n';
+    }
+  }
+
+  auto label = [&os](const char* text) {
+    const std::string t(text);
+    os << t << std::string(t.size() < 24 ? 24 - t.size() : 1, ' ');
+  };
+  label("min separation");
+  if (summary.contains("min_separation_m") && summary["min_separation_m"].is_number()) {
+    os << num(summary, "min_separation_m", 2) << " m";
+    const auto& pair = summary["min_separation_pair"];
+    if (pair.is_array() && pair.size() == 2 && pair[0].is_number() && pair[1].is_number())
+      os << "  (UAV " << pair[0].get<int>() << " - UAV " << pair[1].get<int>() << ")";
+    os << "  at t = " << num(summary, "min_separation_t_s", 1) << " s";
+  } else {
+    os << "-";
+  }
+  os << '\n';
+  label("collisions");
+  os << integer(summary, "collisions") << " steps\n";
+  label("min obstacle clearance");
+  const std::string clearance = num(summary, "min_obstacle_clearance_m", 2);
+  os << clearance << (clearance == "-" ? "" : " m") << '\n';
+  label("obstacle incursions");
+  os << integer(summary, "obstacle_incursions") << " rows\n";
+  label("bound violations");
+  os << integer(summary, "bound_violations") << " rows\n";
+  label("wall time");
+  os << num(summary, "wall_s", 3) << " s\n";
+  return os.str();
+}
+
+}  // namespace skein

@@ -1,0 +1,117 @@
+#include "skein/neighbour.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace skein {
+
+namespace {
+// splitmix64 finaliser: a stateless, portable hash of (seed, receiver, sender, step).
+std::uint64_t mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+std::uint64_t hash4(std::uint64_t seed, std::uint64_t tag, int a, int b, std::int64_t c) {
+  std::uint64_t h = mix(seed ^ tag);
+  h = mix(h ^ static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)));
+  h = mix(h ^ static_cast<std::uint64_t>(static_cast<std::uint32_t>(b)));
+  return mix(h ^ static_cast<std::uint64_t>(c));
+}
+constexpr double kPositionLimitM = 1e8;  // anything farther is garbage, not a UAV
+}  // namespace
+
+std::string checkPlan(const NeighbourPlan& plan, int expected_horizon) {
+  std::ostringstream os;
+  if (plan.horizon != expected_horizon) {
+    os << "horizon " << plan.horizon << " (expected " << expected_horizon << ")";
+    return os.str();
+  }
+  if (plan.step < 0) {
+    os << "step " << plan.step << " (expected >= 0)";
+    return os.str();
+  }
+  if (!std::isfinite(plan.distance_error_m) || plan.distance_error_m < 0) {
+    os << "distance_error_m " << plan.distance_error_m << " (expected finite, >= 0)";
+    return os.str();
+  }
+  for (int s = 0; s <= plan.horizon; ++s) {
+    const Position& p = plan.positions[s];
+    if (!p.allFinite() || std::abs(p.x()) > kPositionLimitM || std::abs(p.y()) > kPositionLimitM) {
+      os << "positions[" << s << "] (" << p.x() << ", " << p.y() << ") (expected finite, |.| <= 1e8 m)";
+      return os.str();
+    }
+  }
+  return {};
+}
+
+int DelayModel::extraDelaySteps(int receiver, int sender, std::int64_t step) const {
+  const int span = p_.max_steps - p_.min_steps;
+  if (span <= 0) return p_.min_steps;
+  const std::uint64_t h = hash4(p_.seed, 0x64656c6179ULL, receiver, sender, step);
+  return p_.min_steps + static_cast<int>(h % static_cast<std::uint64_t>(span + 1));
+}
+
+bool DelayModel::dropped(int receiver, int sender, std::int64_t plan_step) const {
+  if (p_.drop_probability <= 0) return false;
+  const std::uint64_t h = hash4(p_.seed, 0x64726f70ULL, receiver, sender, plan_step);
+  const double u = static_cast<double>(h >> 11) * 0x1.0p-53;  // [0, 1)
+  return u < p_.drop_probability;
+}
+
+void NeighbourPlanStore::insert(const NeighbourPlan& plan) {
+  auto& ring = plans_[plan.id];
+  auto it = std::lower_bound(ring.begin(), ring.end(), plan.step,
+                             [](const NeighbourPlan& p, std::int64_t s) { return p.step < s; });
+  if (it != ring.end() && it->step == plan.step) {
+    *it = plan;  // a re-send of the same stamp replaces it
+    return;
+  }
+  if (static_cast<int>(ring.size()) >= depth_) {
+    if (it == ring.begin()) return;  // older than everything held: like KEEP_LAST, not kept
+    ring.erase(ring.begin());
+    it = std::lower_bound(ring.begin(), ring.end(), plan.step,
+                          [](const NeighbourPlan& p, std::int64_t s) { return p.step < s; });
+  }
+  ring.insert(it, plan);
+}
+
+const NeighbourPlan* NeighbourPlanStore::newestAtOrBefore(int sender,
+                                                          std::int64_t latest_step) const {
+  const auto found = plans_.find(sender);
+  if (found == plans_.end()) return nullptr;
+  const auto& ring = found->second;
+  for (auto it = ring.rbegin(); it != ring.rend(); ++it)
+    if (it->step <= latest_step) return &*it;
+  return nullptr;
+}
+
+std::vector<int> NeighbourPlanStore::senders() const {
+  std::vector<int> ids;
+  ids.reserve(plans_.size());
+  for (const auto& [id, ring] : plans_) ids.push_back(id);
+  return ids;
+}
+
+PositionTrajectory alignPlan(const NeighbourPlan& plan, std::int64_t k, int horizon) {
+  PositionTrajectory out{};
+  const std::int64_t offset = k - plan.step;  // the plan's index of step k
+  for (int s = 0; s <= horizon; ++s) {
+    const std::int64_t idx = offset + s;
+    if (idx <= plan.horizon) {
+      out[s] = plan.positions[static_cast<std::size_t>(idx)];
+    } else if (s >= 2) {
+      out[s] = 2.0 * out[s - 1] - out[s - 2];  // (3.8)
+    } else {
+      // Step k itself lies beyond the plan: extrapolate from the plan's last two points.
+      const Position& last = plan.positions[plan.horizon];
+      const Position step = last - plan.positions[plan.horizon - 1];
+      out[s] = last + static_cast<double>(idx - plan.horizon) * step;
+    }
+  }
+  return out;
+}
+
+}  // namespace skein

@@ -1,0 +1,281 @@
+#include "skein/nmpc.hpp"
+
+#include <nlopt.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace skein {
+
+const char* toString(SolverStatus s) {
+  switch (s) {
+    case SolverStatus::kConverged: return "converged";
+    case SolverStatus::kMaxIterations: return "max_iterations";
+    case SolverStatus::kMaxTime: return "max_time";
+    case SolverStatus::kRoundoffLimited: return "roundoff_limited";
+    case SolverStatus::kFailed: return "failed";
+    case SolverStatus::kNonFinite: return "non_finite";
+    case SolverStatus::kInfeasible: return "infeasible";
+    case SolverStatus::kForcedFallback: return "forced_fallback";
+  }
+  return "unknown";
+}
+
+namespace {
+constexpr double kFeasibilityTol = 1e-7;  // on rates, in SI units
+}
+
+NmpcSolver::NmpcSolver(const ControllerParams& params) : params_(params), model_(params.vehicle) {
+  const int n = 2 * params_.horizon;
+  // Decision variables are scaled to O(1): z = u / scale (speed by its half range, roll by its
+  // bound), so SLSQP's initial identity Hessian fits both inputs.
+  const double speed_scale = 0.5 * (params_.bounds.speed_max_mps - params_.bounds.speed_min_mps);
+  const double roll_scale = params_.bounds.roll_max_rad;
+  std::array<double, 2 * kMaxHorizon> lb{}, ub{};
+  for (int s = 0; s < params_.horizon; ++s) {
+    scale_[2 * s] = speed_scale;
+    scale_[2 * s + 1] = roll_scale;
+    lb[2 * s] = params_.bounds.speed_min_mps / speed_scale;
+    ub[2 * s] = params_.bounds.speed_max_mps / speed_scale;
+    lb[2 * s + 1] = -1.0;
+    ub[2 * s + 1] = 1.0;
+  }
+  // The C API is used so that every outcome is an explicit nlopt_result code (the C++ wrapper
+  // of NLopt 2.7 throws on some failures and returns on others).
+  opt_ = nlopt_create(NLOPT_LD_SLSQP, static_cast<unsigned>(n));
+  nlopt_set_lower_bounds(opt_, lb.data());
+  nlopt_set_upper_bounds(opt_, ub.data());
+  nlopt_set_min_objective(opt_, &NmpcSolver::objective, this);
+  std::array<double, 4 * kMaxHorizon> tol{};
+  tol.fill(1e-10);
+  nlopt_add_inequality_mconstraint(opt_, static_cast<unsigned>(2 * n), &NmpcSolver::rateConstraints,
+                                   this, tol.data());
+  nlopt_set_maxeval(opt_, params_.solver.max_iterations);
+  nlopt_set_maxtime(opt_, params_.solver.max_time_s);
+  nlopt_set_ftol_rel(opt_, params_.solver.ftol_rel);
+  nlopt_set_xtol_rel(opt_, params_.solver.xtol_rel);
+}
+
+NmpcSolver::~NmpcSolver() { nlopt_destroy(opt_); }
+
+void NmpcSolver::predict(const StateVector& s0, const InputSequence& u,
+                         StateSequence& states) const {
+  states[0] = s0;
+  for (int s = 0; s < params_.horizon; ++s)
+    states[s + 1] = model_.step(states[s], u[s], params_.dt_s, params_.solver.model_substeps);
+}
+
+double NmpcSolver::cost(const NmpcProblem& pb, const InputSequence& u, double* grad) {
+  const int N = params_.horizon;
+  const auto& w = params_.weights;
+  const double a = params_.obstacle.weight_per_m, l_m = params_.obstacle.min_clearance_m;
+  const double b = params_.inter_uav.weight_per_m;
+  const double two_dd = 2.0 * params_.inter_uav.protection_radius_m;
+
+  states_[0] = pb.state;
+  for (int s = 0; s < N; ++s) {
+    if (grad)
+      states_[s + 1] = model_.step(states_[s], u[s], params_.dt_s, params_.solver.model_substeps,
+                                   ds_[s], du_[s]);
+    else
+      states_[s + 1] = model_.step(states_[s], u[s], params_.dt_s, params_.solver.model_substeps);
+  }
+
+  double J = 0;
+  for (int s = 1; s <= N; ++s) {
+    const StateVector& x = states_[s];
+    const DesiredState& d = pb.desired[s];
+    const bool terminal = (s == N);
+    const double qp = terminal ? w.qn_position : w.q_position;
+    const double qh = terminal ? w.qn_heading : w.q_heading;
+    const double qv = terminal ? w.qn_speed : w.q_speed;
+    // x_e of (2.6) over [x, y, psi, v]; gamma carries no error term (SPEC.md).
+    const double ex = x[kX] - d.x_m, ey = x[kY] - d.y_m;
+    const double eh = wrapAngle(x[kHeading] - d.heading_rad), ev = x[kSpeed] - d.speed_mps;
+    J += qp * (ex * ex + ey * ey) + qh * eh * eh + qv * ev * ev;  // (3.2)
+    StateVector& g = dcost_ds_[s];
+    g.setZero();
+    g[kX] = 2 * qp * ex;
+    g[kY] = 2 * qp * ey;
+    g[kHeading] = 2 * qh * eh;
+    g[kSpeed] = 2 * qv * ev;
+
+    const Position p(x[kX], x[kY]);
+    for (int o = 0; o < pb.num_obstacles; ++o) {  // L_o of (3.3), active ones only
+      const Obstacle& ob = pb.obstacles[o];
+      const Position rel = p - ob.centre();
+      const double dist = rel.norm();
+      J += -a * (dist - ob.radius_m - l_m);
+      if (dist > 1e-9) {
+        g[kX] += -a * rel.x() / dist;
+        g[kY] += -a * rel.y() / dist;
+      }
+    }
+    for (int j = 0; j < pb.num_avoided; ++j) {  // L_p of (3.6), lower-priority side only
+      const Position rel = p - pb.avoided[j][s];
+      const double dist = rel.norm();
+      J += -b * (dist - two_dd);
+      if (dist > 1e-9) {
+        g[kX] += -b * rel.x() / dist;
+        g[kY] += -b * rel.y() / dist;
+      }
+    }
+  }
+  for (int s = 0; s < N; ++s) {
+    const InputVector e = u[s] - pb.desired_input[s];
+    J += w.p_speed * e[0] * e[0] + w.p_roll * e[1] * e[1];
+  }
+  if (!grad) return J;
+
+  // Adjoint sweep: mu_s = dJ/ds_s = dl_s/ds_s + A_s^T mu_{s+1}; dJ/du_s = dl/du_s + B_s^T mu_{s+1}.
+  StateVector mu = dcost_ds_[N];
+  for (int s = N - 1; s >= 0; --s) {
+    const InputVector e = u[s] - pb.desired_input[s];
+    const InputVector gu = du_[s].transpose() * mu;
+    grad[2 * s] = 2 * w.p_speed * e[0] + gu[0];
+    grad[2 * s + 1] = 2 * w.p_roll * e[1] + gu[1];
+    if (s > 0) mu = dcost_ds_[s] + ds_[s].transpose() * mu;
+  }
+  return J;
+}
+
+double NmpcSolver::scaledCost(const double* z, double* grad) {
+  const int N = params_.horizon;
+  for (int s = 0; s < N; ++s) {
+    u_[s][0] = z[2 * s] * scale_[2 * s];
+    u_[s][1] = z[2 * s + 1] * scale_[2 * s + 1];
+  }
+  if (!grad) return cost(*problem_, u_, nullptr);
+  if (params_.solver.analytic_gradients) {
+    const double J = cost(*problem_, u_, grad);
+    for (int i = 0; i < 2 * N; ++i) grad[i] *= scale_[i];  // dJ/dz = dJ/du * scale
+    return J;
+  }
+  // Baseline for benchmarks: central finite differences in the scaled variables.
+  const double J = cost(*problem_, u_, nullptr);
+  constexpr double h = 1e-6;
+  for (int i = 0; i < 2 * N; ++i) {
+    InputSequence up = u_, dn = u_;
+    up[i / 2][i % 2] += h * scale_[i];
+    dn[i / 2][i % 2] -= h * scale_[i];
+    grad[i] = (cost(*problem_, up, nullptr) - cost(*problem_, dn, nullptr)) / (2 * h);
+  }
+  return J;
+}
+
+double NmpcSolver::objective(unsigned, const double* z, double* grad, void* self) {
+  return static_cast<NmpcSolver*>(self)->scaledCost(z, grad);
+}
+
+void NmpcSolver::rateConstraints(unsigned m, double* result, unsigned n, const double* z,
+                                 double* grad, void* self_ptr) {
+  // (3.10) rate limits as 4N linear inequalities c(z) <= 0:
+  //   +(z_s - z_{s-1}) - dmax/scale <= 0 and -(z_s - z_{s-1}) - dmax/scale <= 0, z_{-1} = last.
+  auto* self = static_cast<NmpcSolver*>(self_ptr);
+  const ControllerParams& p = self->params_;
+  const double dmax[2] = {p.speedStepMax(), p.rollStepMax()};
+  const InputVector& last = self->problem_->last_command;
+  if (grad) std::fill(grad, grad + m * n, 0.0);
+  unsigned row = 0;
+  for (int s = 0; s < p.horizon; ++s) {
+    for (int i = 0; i < 2; ++i) {
+      const int col = 2 * s + i;
+      const double sc = self->scale_[col];
+      const double prev = s == 0 ? last[i] / sc : z[col - 2];
+      const double diff = z[col] - prev;
+      result[row] = diff - dmax[i] / sc;
+      result[row + 1] = -diff - dmax[i] / sc;
+      if (grad) {
+        grad[row * n + col] = 1.0;
+        grad[(row + 1) * n + col] = -1.0;
+        if (s > 0) {
+          grad[row * n + col - 2] = -1.0;
+          grad[(row + 1) * n + col - 2] = 1.0;
+        }
+      }
+      row += 2;
+    }
+  }
+}
+
+bool NmpcSolver::feasible(const InputVector& last, const InputSequence& u, double tol) const {
+  const auto& b = params_.bounds;
+  InputVector prev = last;
+  for (int s = 0; s < params_.horizon; ++s) {
+    if (!u[s].allFinite()) return false;
+    if (u[s][0] < b.speed_min_mps - tol || u[s][0] > b.speed_max_mps + tol) return false;
+    if (std::abs(u[s][1]) > b.roll_max_rad + tol) return false;
+    if (std::abs(u[s][0] - prev[0]) > params_.speedStepMax() + tol) return false;
+    if (std::abs(u[s][1] - prev[1]) > params_.rollStepMax() + tol) return false;
+    prev = u[s];
+  }
+  return true;
+}
+
+InputSequence NmpcSolver::project(const InputVector& last, const InputSequence& u) const {
+  // Forward clamp: each command into the box and within one rate step of the previous one.
+  // Both sets are intervals and the last command lies in the box, so their intersection is
+  // never empty and the result is feasible by construction.
+  const auto& b = params_.bounds;
+  InputSequence out = u;
+  InputVector prev = last;
+  prev[0] = std::clamp(prev[0], b.speed_min_mps, b.speed_max_mps);
+  prev[1] = std::clamp(prev[1], -b.roll_max_rad, b.roll_max_rad);
+  for (int s = 0; s < params_.horizon; ++s) {
+    InputVector v = out[s].allFinite() ? out[s] : prev;
+    const double lo0 = std::max(b.speed_min_mps, prev[0] - params_.speedStepMax());
+    const double hi0 = std::min(b.speed_max_mps, prev[0] + params_.speedStepMax());
+    const double lo1 = std::max(-b.roll_max_rad, prev[1] - params_.rollStepMax());
+    const double hi1 = std::min(b.roll_max_rad, prev[1] + params_.rollStepMax());
+    v[0] = std::clamp(v[0], lo0, hi0);
+    v[1] = std::clamp(v[1], lo1, hi1);
+    out[s] = v;
+    prev = v;
+  }
+  return out;
+}
+
+SolveResult NmpcSolver::solve(const NmpcProblem& problem, const InputSequence& guess) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int N = params_.horizon;
+  problem_ = &problem;
+  SolveResult r;
+  const InputSequence start = project(problem.last_command, guess);
+  for (int s = 0; s < N; ++s) {
+    z_[2 * s] = start[s][0] / scale_[2 * s];
+    z_[2 * s + 1] = start[s][1] / scale_[2 * s + 1];
+  }
+  double f = 0;
+  const nlopt_result code = nlopt_optimize(opt_, z_.data(), &f);
+  r.nlopt_result = static_cast<int>(code);
+  r.evaluations = nlopt_get_numevals(opt_);
+  for (int s = 0; s < N; ++s) {
+    r.inputs[s][0] = z_[2 * s] * scale_[2 * s];
+    r.inputs[s][1] = z_[2 * s + 1] * scale_[2 * s + 1];
+  }
+  if (code == NLOPT_MAXEVAL_REACHED) r.status = SolverStatus::kMaxIterations;
+  else if (code == NLOPT_MAXTIME_REACHED) r.status = SolverStatus::kMaxTime;
+  else if (code == NLOPT_ROUNDOFF_LIMITED) r.status = SolverStatus::kRoundoffLimited;
+  else if (code > 0) r.status = SolverStatus::kConverged;
+  else r.status = SolverStatus::kFailed;
+
+  if (!isFailure(r.status)) {
+    bool finite = std::isfinite(f);
+    for (int s = 0; s < N; ++s) finite = finite && r.inputs[s].allFinite();
+    if (!finite) {
+      r.status = SolverStatus::kNonFinite;
+    } else if (!feasible(problem.last_command, r.inputs, kFeasibilityTol)) {
+      r.status = SolverStatus::kInfeasible;
+    } else {
+      // Remove round-off at the bounds so that the applied command is strictly inside them.
+      r.inputs = project(problem.last_command, r.inputs);
+      r.cost = cost(problem, r.inputs, nullptr);
+    }
+  }
+  problem_ = nullptr;
+  r.solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace skein

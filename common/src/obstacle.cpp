@@ -1,0 +1,25 @@
+#include "skein/obstacle.hpp"
+
+#include <cmath>
+
+namespace skein {
+
+double obstacleClearance(const Position& p, const Obstacle& o) {
+  return (p - o.centre()).norm() - o.radius_m;  // l^s, (3.4)
+}
+
+double headingLineClearance(const Position& p, double heading_rad, const Obstacle& o) {
+  const Position h(std::sin(heading_rad), std::cos(heading_rad));
+  const Position rel = o.centre() - p;
+  if (h.dot(rel) <= 0) return std::numeric_limits<double>::infinity();  // behind: never hit
+  const double cross = h.x() * rel.y() - h.y() * rel.x();  // |h x (p_o - p)|
+  return std::abs(cross) - o.radius_m;
+}
+
+bool obstaclePenaltyActive(const Position& p, double heading_rad, const Obstacle& o,
+                           const ObstaclePenaltyParams& params) {
+  return obstacleClearance(p, o) < params.danger_distance_m &&
+         headingLineClearance(p, heading_rad, o) < params.min_clearance_m;
+}
+
+}  // namespace skein

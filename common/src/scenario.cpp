@@ -1,0 +1,726 @@
+// Scenario files (YAML): strict loading that names the file, the full key path, the value and
+// what was expected; and the seeded, platform-independent draw of random initial states.
+#include "skein/scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <locale>
+#include <map>
+#include <random>
+#include <sstream>
+#include <system_error>
+#include <utility>
+
+#include "skein/controller.hpp"  // kMaxNeighbours
+
+namespace skein {
+
+namespace {
+
+constexpr int kMaxUavs = kMaxNeighbours;  // every neighbour of every UAV must fit the views
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string fmt(double v) {
+  std::ostringstream os;
+  os.imbue(std::locale::classic());
+  os.precision(10);
+  os << v;
+  return os.str();
+}
+
+std::string lineSuffix(const YAML::Mark& mark) {
+  if (mark.is_null() || mark.line < 0) return "";
+  return " (line " + std::to_string(mark.line + 1) + ")";
+}
+
+// A value as the user wrote it, for messages: scalars verbatim, collections in flow style.
+std::string render(const YAML::Node& node) {
+  if (!node.IsDefined() || node.IsNull()) return "";
+  if (node.IsScalar()) {  // a quoted scalar is shown quoted: it is a string, not a number
+    return node.Tag() == "!" ? "\"" + node.Scalar() + "\"" : node.Scalar();
+  }
+  YAML::Emitter e;
+  e << YAML::Flow << node;
+  std::string s = e.good() ? std::string(e.c_str()) : std::string("?");
+  if (s.size() > 80) s = s.substr(0, 77) + "...";
+  return s;
+}
+
+// One value in the document: the node, where it is, and its full key path.
+struct Field {
+  YAML::Node node;
+  YAML::Mark mark;
+  std::string path;
+};
+
+class Ctx {
+ public:
+  explicit Ctx(std::string source) : source_(std::move(source)) {}
+  const std::string& source() const { return source_; }
+
+  [[noreturn]] void fail(const std::string& msg,
+                         const YAML::Mark& mark = YAML::Mark::null_mark()) const {
+    throw ScenarioError(source_ + ": " + msg + lineSuffix(mark));
+  }
+  [[noreturn]] void bad(const Field& f, const std::string& expected) const {
+    fail("key '" + f.path + "': value '" + render(f.node) + "': " + expected, f.mark);
+  }
+
+ private:
+  std::string source_;
+};
+
+// ---- ranges -----------------------------------------------------------------------------
+
+struct Range {
+  double lo = -kInf, hi = kInf;
+  bool lo_open = false, hi_open = false;
+  std::string lo_name, hi_name;  // when a bound is another key ("speed_min_mps")
+
+  static Range any() { return {}; }
+  static Range positive() { return above(0); }
+  static Range nonNegative() { return atLeast(0); }
+  static Range above(double v) { Range r; r.lo = v; r.lo_open = true; return r; }
+  static Range atLeast(double v) { Range r; r.lo = v; return r; }
+  static Range closed(double a, double b) { Range r; r.lo = a; r.hi = b; return r; }
+  static Range open(double a, double b) {
+    Range r = closed(a, b);
+    r.lo_open = r.hi_open = true;
+    return r;
+  }
+
+  bool contains(double v) const {
+    if (lo_open ? !(v > lo) : !(v >= lo)) return false;
+    if (hi_open ? !(v < hi) : !(v <= hi)) return false;
+    return true;
+  }
+  bool unbounded() const { return lo == -kInf && hi == kInf; }
+
+  std::string bound(double v, const std::string& name) const {
+    return name.empty() ? fmt(v) : name + " (" + fmt(v) + ")";
+  }
+  // "expected a number in [100, 200]", "expected an integer >= 0", ...
+  std::string describe(const char* what) const {
+    std::string s = std::string("expected ") + what;
+    if (unbounded()) return s;
+    if (lo != -kInf && hi != kInf && lo_name.empty() && hi_name.empty()) {
+      return s + " in " + (lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + (hi_open ? ")" : "]");
+    }
+    if (lo != -kInf) s += std::string(lo_open ? " > " : " >= ") + bound(lo, lo_name);
+    if (lo != -kInf && hi != kInf) s += " and";
+    if (hi != kInf) s += std::string(hi_open ? " < " : " <= ") + bound(hi, hi_name);
+    return s;
+  }
+};
+
+// ---- scalars ----------------------------------------------------------------------------
+
+// Quoted scalars and !!str are strings, even when they look like numbers.
+bool isStringTagged(const YAML::Node& n) {
+  const std::string& tag = n.Tag();
+  return tag == "!" || tag == "tag:yaml.org,2002:str";
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+bool looksNonFinite(const std::string& text) {
+  std::string t = lower(text);
+  if (!t.empty() && (t[0] == '+' || t[0] == '-')) t.erase(0, 1);
+  if (!t.empty() && t[0] == '.') t.erase(0, 1);
+  return t == "nan" || t == "inf" || t == "infinity";
+}
+
+double parseNumber(const Ctx& ctx, const Field& f, const Range& r) {
+  const std::string what = "a number";
+  if (!f.node.IsScalar() || isStringTagged(f.node)) ctx.bad(f, r.describe(what.c_str()));
+  std::string text = f.node.Scalar();
+  if (looksNonFinite(text)) ctx.bad(f, "expected a finite number");
+  const char* b = text.data();
+  const char* e = b + text.size();
+  if (b != e && *b == '+') ++b;
+  double v = 0;
+  auto res = std::from_chars(b, e, v);
+  if (res.ec == std::errc::result_out_of_range) ctx.bad(f, "expected a finite number");
+  if (res.ec != std::errc() || res.ptr != e || b == e) ctx.bad(f, r.describe(what.c_str()));
+  if (!std::isfinite(v)) ctx.bad(f, "expected a finite number");
+  if (!r.contains(v)) ctx.bad(f, r.describe(what.c_str()));
+  return v;
+}
+
+template <typename T>
+bool parseIntegerText(const std::string& text, T& out) {
+  const char* b = text.data();
+  const char* e = b + text.size();
+  if (b != e && *b == '+') ++b;
+  auto res = std::from_chars(b, e, out);
+  return res.ec == std::errc() && res.ptr == e && b != e;
+}
+
+int parseInt(const Ctx& ctx, const Field& f, const Range& r) {
+  if (!f.node.IsScalar() || isStringTagged(f.node)) ctx.bad(f, r.describe("an integer"));
+  const std::string& text = f.node.Scalar();
+  if (looksNonFinite(text)) ctx.bad(f, "expected a finite integer");
+  long long v = 0;
+  if (!parseIntegerText(text, v)) ctx.bad(f, r.describe("an integer"));
+  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max() ||
+      !r.contains(static_cast<double>(v))) {
+    ctx.bad(f, r.describe("an integer"));
+  }
+  return static_cast<int>(v);
+}
+
+std::uint64_t parseUint64(const Ctx& ctx, const Field& f) {
+  const char* expected = "expected a non-negative integer (at most 18446744073709551615)";
+  if (!f.node.IsScalar() || isStringTagged(f.node)) ctx.bad(f, expected);
+  std::uint64_t v = 0;
+  if (!parseIntegerText(f.node.Scalar(), v)) ctx.bad(f, expected);
+  return v;
+}
+
+bool parseBool(const Ctx& ctx, const Field& f) {
+  if (f.node.IsScalar() && !isStringTagged(f.node)) {
+    const std::string t = lower(f.node.Scalar());
+    if (t == "true") return true;
+    if (t == "false") return false;
+  }
+  ctx.bad(f, "expected a boolean (true or false)");
+}
+
+std::string parseString(const Ctx& ctx, const Field& f) {
+  if (!f.node.IsScalar() || f.node.Scalar().empty()) ctx.bad(f, "expected a non-empty string");
+  return f.node.Scalar();
+}
+
+std::vector<Field> parseList(const Ctx& ctx, const Field& f, bool null_is_empty) {
+  std::vector<Field> out;
+  if (null_is_empty && f.node.IsNull()) return out;
+  if (!f.node.IsSequence()) ctx.bad(f, "expected a list");
+  out.reserve(f.node.size());
+  for (std::size_t i = 0; i < f.node.size(); ++i) {
+    const YAML::Node el = f.node[i];
+    out.push_back({el, el.Mark(), f.path + "[" + std::to_string(i) + "]"});
+  }
+  return out;
+}
+
+// ---- maps -------------------------------------------------------------------------------
+
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+// A YAML map with a fixed set of allowed keys: unknown and duplicate keys are errors.
+class MapView {
+ public:
+  MapView(const Ctx& ctx, const Field& f, std::initializer_list<const char*> allowed,
+          bool null_is_empty)
+      : ctx_(&ctx), self_(f), allowed_(allowed.begin(), allowed.end()) {
+    if (null_is_empty && f.node.IsNull()) return;
+    if (!f.node.IsMap()) ctx.bad(f, "expected a map");
+    for (auto it = f.node.begin(); it != f.node.end(); ++it) {
+      const YAML::Node key = it->first;
+      if (!key.IsScalar()) {
+        ctx.fail("in '" + (f.path.empty() ? std::string("<top level>") : f.path) +
+                     "': key '" + render(key) + "': expected a plain key name",
+                 key.Mark());
+      }
+      const std::string name = key.Scalar();
+      const std::string path = pathOf(name);
+      if (std::find(allowed_.begin(), allowed_.end(), name) == allowed_.end()) {
+        ctx.fail("unknown key '" + path + "'" + suggestion(name), key.Mark());
+      }
+      if (entries_.count(name) != 0) ctx.fail("duplicate key '" + path + "'", key.Mark());
+      entries_.emplace(name, Field{it->second, key.Mark(), path});
+    }
+  }
+
+  std::string pathOf(const std::string& key) const {
+    return self_.path.empty() ? key : self_.path + "." + key;
+  }
+  const Field& self() const { return self_; }
+  const Ctx& ctx() const { return *ctx_; }
+
+  const Field* find(const char* key) const {
+    auto it = entries_.find(key);
+    return it == entries_.end() ? nullptr : &it->second;
+  }
+  const Field& require(const char* key) const {
+    if (const Field* f = find(key)) return *f;
+    std::string where;
+    if (!self_.path.empty()) where = lineSuffix(self_.mark);
+    ctx_->fail("missing key '" + pathOf(key) + "'" + where);
+  }
+
+  // Required values.
+  double number(const char* key, const Range& r = Range::any()) const {
+    return parseNumber(*ctx_, require(key), r);
+  }
+  double degrees(const char* key, const Range& r_deg = Range::any()) const {
+    return degToRad(number(key, r_deg));
+  }
+  int integer(const char* key, const Range& r) const { return parseInt(*ctx_, require(key), r); }
+  std::string string(const char* key) const { return parseString(*ctx_, require(key)); }
+
+  // Optional values: `out` keeps its default when the key is absent.
+  void number(const char* key, double& out, const Range& r) const {
+    if (const Field* f = find(key)) out = parseNumber(*ctx_, *f, r);
+  }
+  void degrees(const char* key, double& out_rad, const Range& r_deg) const {
+    if (const Field* f = find(key)) out_rad = degToRad(parseNumber(*ctx_, *f, r_deg));
+  }
+  void integer(const char* key, int& out, const Range& r) const {
+    if (const Field* f = find(key)) out = parseInt(*ctx_, *f, r);
+  }
+  void uint64(const char* key, std::uint64_t& out) const {
+    if (const Field* f = find(key)) out = parseUint64(*ctx_, *f);
+  }
+  void boolean(const char* key, bool& out) const {
+    if (const Field* f = find(key)) out = parseBool(*ctx_, *f);
+  }
+
+  MapView map(const char* key, std::initializer_list<const char*> allowed) const {
+    return MapView(*ctx_, require(key), allowed, false);
+  }
+  // An absent or empty (null) optional map reads as a map without keys.
+  MapView optionalMap(const char* key, std::initializer_list<const char*> allowed) const {
+    if (const Field* f = find(key)) return MapView(*ctx_, *f, allowed, true);
+    return MapView(*ctx_, Field{YAML::Node(YAML::NodeType::Null), self_.mark, pathOf(key)},
+                   allowed, true);
+  }
+
+ private:
+  std::string suggestion(const std::string& name) const {
+    std::string best;
+    std::size_t best_d = std::numeric_limits<std::size_t>::max();
+    for (const std::string& a : allowed_) {
+      const std::size_t d = editDistance(lower(name), a);
+      if (d < best_d) {
+        best_d = d;
+        best = a;
+      }
+    }
+    if (!best.empty() && best_d <= std::max<std::size_t>(2, best.size() / 3)) {
+      return " (did you mean '" + best + "'?)";
+    }
+    std::string all;
+    for (const std::string& a : allowed_) all += (all.empty() ? "" : ", ") + a;
+    return " (expected one of: " + all + ")";
+  }
+
+  const Ctx* ctx_;
+  Field self_;
+  std::vector<std::string> allowed_;
+  std::map<std::string, Field> entries_;
+};
+
+// ---- sections ---------------------------------------------------------------------------
+
+// `hi_key` (optional, default `hi`) must be above `lo` (strictly when `strict`), the value of
+// key `lo_name` (already read). A bad explicit `hi_key` is reported there; a default
+// `hi` that the explicit low bound exceeds is reported at the low key.
+void orderedAbove(const MapView& m, const std::string& lo_name, const char* hi_key, double& hi,
+                  double lo, bool strict) {
+  Range r = strict ? Range::above(lo) : Range::atLeast(lo);
+  r.lo_name = lo_name;
+  if (m.find(hi_key) != nullptr) {
+    m.number(hi_key, hi, r);
+    return;
+  }
+  if (r.contains(hi)) return;
+  const Field* low = m.find(lo_name.c_str());
+  if (low == nullptr) return;  // both defaults: nothing the user wrote is wrong
+  m.ctx().bad(*low, std::string("expected a number ") + (strict ? "< " : "<= ") + hi_key +
+                        " (default " + fmt(hi) + ")");
+}
+
+void parseController(const MapView& top, ControllerParams& c) {
+  const Ctx& ctx = top.ctx();
+  const MapView m = top.optionalMap(
+      "controller", {"vehicle", "bounds", "weights", "obstacle_penalty", "inter_uav_penalty",
+                     "solver", "max_plan_age_steps"});
+
+  const MapView veh = m.optionalMap("vehicle", {"speed_lag_s", "roll_lag_s", "gravity_mps2"});
+  veh.number("speed_lag_s", c.vehicle.speed_lag_s, Range::positive());
+  veh.number("roll_lag_s", c.vehicle.roll_lag_s, Range::positive());
+  veh.number("gravity_mps2", c.vehicle.gravity_mps2, Range::positive());
+
+  const MapView bnd = m.optionalMap("bounds", {"speed_min_mps", "speed_max_mps", "roll_max_deg",
+                                               "speed_rate_max_mps2", "roll_rate_max_degps"});
+  bnd.number("speed_min_mps", c.bounds.speed_min_mps, Range::positive());
+  orderedAbove(bnd, "speed_min_mps", "speed_max_mps", c.bounds.speed_max_mps,
+               c.bounds.speed_min_mps, true);
+  bnd.degrees("roll_max_deg", c.bounds.roll_max_rad, Range::open(0, 90));
+  bnd.number("speed_rate_max_mps2", c.bounds.speed_rate_max_mps2, Range::positive());
+  bnd.degrees("roll_rate_max_degps", c.bounds.roll_rate_max_radps, Range::positive());
+
+  const MapView w = m.optionalMap("weights", {"q_position", "q_heading", "q_speed", "qn_position",
+                                              "qn_heading", "qn_speed", "p_speed", "p_roll"});
+  w.number("q_position", c.weights.q_position, Range::nonNegative());
+  w.number("q_heading", c.weights.q_heading, Range::nonNegative());
+  w.number("q_speed", c.weights.q_speed, Range::nonNegative());
+  w.number("qn_position", c.weights.qn_position, Range::nonNegative());
+  w.number("qn_heading", c.weights.qn_heading, Range::nonNegative());
+  w.number("qn_speed", c.weights.qn_speed, Range::nonNegative());
+  w.number("p_speed", c.weights.p_speed, Range::nonNegative());
+  w.number("p_roll", c.weights.p_roll, Range::nonNegative());
+
+  const MapView ob = m.optionalMap("obstacle_penalty",
+                                   {"danger_distance_m", "min_clearance_m", "weight_per_m"});
+  ob.number("danger_distance_m", c.obstacle.danger_distance_m, Range::positive());
+  ob.number("min_clearance_m", c.obstacle.min_clearance_m, Range::nonNegative());
+  ob.number("weight_per_m", c.obstacle.weight_per_m, Range::nonNegative());
+
+  const MapView iu = m.optionalMap("inter_uav_penalty",
+                                   {"protection_radius_m", "collision_radius_m", "weight_per_m"});
+  iu.number("protection_radius_m", c.inter_uav.protection_radius_m, Range::positive());
+  iu.number("collision_radius_m", c.inter_uav.collision_radius_m, Range::positive());
+  iu.number("weight_per_m", c.inter_uav.weight_per_m, Range::nonNegative());
+
+  const MapView so = m.optionalMap(
+      "solver", {"max_iterations", "max_time_s", "ftol_rel", "xtol_rel", "model_substeps",
+                 "plant_substeps", "analytic_gradients", "warm_start"});
+  so.integer("max_iterations", c.solver.max_iterations, Range::atLeast(1));
+  so.number("max_time_s", c.solver.max_time_s, Range::positive());
+  so.number("ftol_rel", c.solver.ftol_rel, Range::nonNegative());
+  so.number("xtol_rel", c.solver.xtol_rel, Range::nonNegative());
+  so.integer("model_substeps", c.solver.model_substeps, Range::closed(1, 1000));
+  so.integer("plant_substeps", c.solver.plant_substeps, Range::closed(1, 1000));
+  if (c.solver.plant_substeps < c.solver.model_substeps) {  // SPEC: the plant at least as finely
+    const Field* f = so.find("plant_substeps") != nullptr ? so.find("plant_substeps")
+                                                          : so.find("model_substeps");
+    ctx.bad(*f, "expected plant_substeps (" + std::to_string(c.solver.plant_substeps) +
+                    ") >= model_substeps (" + std::to_string(c.solver.model_substeps) +
+                    "): the simulated vehicle is integrated at least as finely as the model");
+  }
+  so.boolean("analytic_gradients", c.solver.analytic_gradients);
+  so.boolean("warm_start", c.solver.warm_start);
+
+  m.integer("max_plan_age_steps", c.max_plan_age_steps, Range::atLeast(1));
+}
+
+void parseReference(const MapView& top, const ControllerParams& c, ReferenceDefinition& ref) {
+  const Ctx& ctx = top.ctx();
+  const MapView m = top.map("reference", {"x_m", "y_m", "heading_deg", "speed_mps", "turns"});
+  ref.x_m = m.number("x_m");
+  ref.y_m = m.number("y_m");
+  ref.heading_rad = m.degrees("heading_deg");
+  ref.speed_mps = m.number("speed_mps", Range::positive());
+  if (ref.speed_mps < c.bounds.speed_min_mps || ref.speed_mps > c.bounds.speed_max_mps) {
+    ctx.bad(m.require("speed_mps"),
+            Range::closed(c.bounds.speed_min_mps, c.bounds.speed_max_mps).describe("a number") +
+                " (the controller's speed bounds)");
+  }
+
+  struct Turn {
+    TurnSegment seg;
+    std::string path;
+    Field from;
+  };
+  std::vector<Turn> turns;
+  ref.turns.clear();
+  if (const Field* tf = m.find("turns")) {
+    for (const Field& el : parseList(ctx, *tf, true)) {
+      const MapView t(ctx, el, {"from_s", "to_s", "rate_radps"}, false);
+      TurnSegment s;
+      s.from_s = t.number("from_s", Range::nonNegative());
+      Range to_range = Range::above(s.from_s);
+      to_range.lo_name = "from_s";
+      s.to_s = t.number("to_s", to_range);
+      s.rate_radps = t.number("rate_radps");
+      turns.push_back({s, el.path, t.require("from_s")});
+    }
+  }
+  // Segments are (from, to]; they may touch but not overlap. Stored in time order.
+  std::stable_sort(turns.begin(), turns.end(),
+                   [](const Turn& a, const Turn& b) { return a.seg.from_s < b.seg.from_s; });
+  for (std::size_t i = 1; i < turns.size(); ++i) {
+    const Turn& prev = turns[i - 1];
+    const Turn& cur = turns[i];
+    if (cur.seg.from_s < prev.seg.to_s) {
+      ctx.bad(cur.from, "expected turns that do not overlap: (" + fmt(cur.seg.from_s) + ", " +
+                            fmt(cur.seg.to_s) + "] overlaps " + prev.path + " (" +
+                            fmt(prev.seg.from_s) + ", " + fmt(prev.seg.to_s) + "]");
+    }
+  }
+  for (const Turn& t : turns) ref.turns.push_back(t.seg);
+}
+
+void parseObstacles(const MapView& top, std::vector<Obstacle>& out) {
+  out.clear();
+  const Field* f = top.find("obstacles");
+  if (f == nullptr) return;
+  for (const Field& el : parseList(top.ctx(), *f, true)) {
+    const MapView o(top.ctx(), el, {"x_m", "y_m", "radius_m"}, false);
+    Obstacle ob;
+    ob.x_m = o.number("x_m");
+    ob.y_m = o.number("y_m");
+    ob.radius_m = o.number("radius_m", Range::positive());
+    out.push_back(ob);
+  }
+}
+
+void parseUavs(const MapView& top, const ControllerParams& c,
+               const std::vector<Obstacle>& obstacles, std::vector<UavSpec>& out) {
+  const Ctx& ctx = top.ctx();
+  const Field& lf = top.require("uavs");
+  const std::vector<Field> list = parseList(ctx, lf, false);
+  if (list.empty() || static_cast<int>(list.size()) > kMaxUavs) {
+    ctx.bad(lf, "expected a list of 1 to " + std::to_string(kMaxUavs) + " UAVs");
+  }
+  out.clear();
+  std::map<int, std::string> ids;  // id -> path of the UAV that has it
+  const double roll_max_deg = radToDeg(c.bounds.roll_max_rad);
+  for (const Field& el : list) {
+    const MapView u(ctx, el, {"id", "offset_m", "initial"}, false);
+    UavSpec spec;
+    spec.id = u.integer("id", Range::nonNegative());
+    const auto seen = ids.find(spec.id);
+    if (seen != ids.end()) {
+      ctx.bad(u.require("id"), "expected a unique id: two UAVs with id " +
+                                   std::to_string(spec.id) + " (" + seen->second + " and " +
+                                   el.path + ")");
+    }
+    ids.emplace(spec.id, el.path);
+
+    const Field& of = u.require("offset_m");
+    const std::vector<Field> off = parseList(ctx, of, false);
+    if (off.size() != 2) ctx.bad(of, "expected a list of exactly 2 numbers [right_m, forward_m]");
+    spec.offset.right_m = parseNumber(ctx, off[0], Range::any());
+    spec.offset.forward_m = parseNumber(ctx, off[1], Range::any());
+
+    const MapView in = u.map("initial", {"x_m", "y_m", "heading_deg", "speed_mps", "roll_deg"});
+    VehicleState& s = spec.initial;
+    s.x_m = in.number("x_m");
+    s.y_m = in.number("y_m");
+    s.heading_rad = in.degrees("heading_deg");
+    s.speed_mps = in.number("speed_mps");
+    if (s.speed_mps < c.bounds.speed_min_mps || s.speed_mps > c.bounds.speed_max_mps) {
+      ctx.bad(in.require("speed_mps"),
+              Range::closed(c.bounds.speed_min_mps, c.bounds.speed_max_mps).describe("a number") +
+                  " (the controller's speed bounds)");
+    }
+    const double roll_deg = in.number("roll_deg");
+    s.roll_rad = degToRad(roll_deg);
+    if (std::abs(s.roll_rad) > c.bounds.roll_max_rad * (1 + 1e-12)) {
+      ctx.bad(in.require("roll_deg"),
+              Range::closed(-roll_max_deg, roll_max_deg).describe("a number") +
+                  " (the controller's roll bound)");
+    }
+    for (std::size_t i = 0; i < obstacles.size(); ++i) {
+      const Obstacle& o = obstacles[i];
+      if (std::hypot(s.x_m - o.x_m, s.y_m - o.y_m) <= o.radius_m) {
+        ctx.bad(in.self(), "expected a position outside every obstacle, but (" + fmt(s.x_m) +
+                               ", " + fmt(s.y_m) + ") is inside obstacles[" + std::to_string(i) +
+                               "] (centre (" + fmt(o.x_m) + ", " + fmt(o.y_m) + "), radius " +
+                               fmt(o.radius_m) + ")");
+      }
+    }
+    out.push_back(spec);
+  }
+}
+
+void parseDelay(const MapView& top, std::uint64_t default_seed, DelayModelParams& d) {
+  const MapView m =
+      top.optionalMap("delay", {"min_steps", "max_steps", "drop_probability", "seed"});
+  d = DelayModelParams{};
+  d.seed = default_seed;
+  m.integer("max_steps", d.max_steps, Range::nonNegative());
+  Range min_range = Range::closed(0, d.max_steps);
+  min_range.hi_name = "max_steps";
+  m.integer("min_steps", d.min_steps, min_range);
+  m.number("drop_probability", d.drop_probability, Range::closed(0, 1));
+  m.uint64("seed", d.seed);
+}
+
+void parseRandomInit(const MapView& top, RandomInitParams& r) {
+  const MapView m = top.optionalMap(
+      "random_init", {"behind_m", "ahead_m", "half_width_m", "heading_spread_deg",
+                      "speed_min_mps", "speed_max_mps", "min_obstacle_clearance_m",
+                      "max_attempts"});
+  m.number("behind_m", r.behind_m, Range::any());
+  m.number("ahead_m", r.ahead_m, Range::any());
+  if (!(r.ahead_m >= -r.behind_m)) {  // the box is [-behind_m, ahead_m] along the heading
+    const Field* f = m.find("ahead_m") != nullptr ? m.find("ahead_m") : m.find("behind_m");
+    m.ctx().bad(*f, "expected -behind_m <= ahead_m (the box is [-behind_m, ahead_m] along the "
+                    "reference heading; behind_m " + fmt(r.behind_m) + ", ahead_m " +
+                    fmt(r.ahead_m) + ")");
+  }
+  m.number("half_width_m", r.half_width_m, Range::nonNegative());
+  m.number("heading_spread_deg", r.heading_spread_deg, Range::closed(0, 180));
+  m.number("speed_min_mps", r.speed_min_mps, Range::positive());
+  orderedAbove(m, "speed_min_mps", "speed_max_mps", r.speed_max_mps, r.speed_min_mps, false);
+  m.number("min_obstacle_clearance_m", r.min_obstacle_clearance_m, Range::nonNegative());
+  m.integer("max_attempts", r.max_attempts, Range::atLeast(1));
+}
+
+Scenario parseDocument(const Ctx& ctx, const YAML::Node& root) {
+  if (!root.IsDefined() || root.IsNull()) {
+    ctx.fail("empty scenario: expected a map with at least name, duration_s, dt_s, horizon, "
+             "reference and uavs");
+  }
+  const MapView top(ctx, Field{root, root.Mark(), ""},
+                    {"name", "duration_s", "dt_s", "horizon", "seed", "reference", "uavs",
+                     "obstacles", "delay", "formation_tolerance_m", "formation_hold_s",
+                     "random_init", "controller"},
+                    false);
+  Scenario sc;
+  sc.source_file = ctx.source();
+  sc.name = top.string("name");
+  sc.duration_s = top.number("duration_s", Range::positive());
+  sc.dt_s = top.number("dt_s", Range::positive());
+  const double periods = sc.duration_s / sc.dt_s;
+  if (!(periods <= static_cast<double>(std::numeric_limits<int>::max() / 2))) {
+    ctx.bad(top.require("duration_s"), "expected at most " +
+                                           std::to_string(std::numeric_limits<int>::max() / 2) +
+                                           " periods of dt_s (" + fmt(sc.dt_s) + ")");
+  }
+  const double whole = static_cast<double>(std::llround(periods));
+  if (whole < 1 || std::abs(periods - whole) > 1e-9 * std::max(1.0, periods)) {
+    ctx.bad(top.require("duration_s"),
+            "expected a whole number (>= 1) of periods dt_s (" + fmt(sc.dt_s) + ")");
+  }
+  sc.horizon = top.integer("horizon", Range::closed(1, kMaxHorizon));
+  top.uint64("seed", sc.seed);
+
+  parseController(top, sc.controller);
+  sc.controller.horizon = sc.horizon;
+  sc.controller.dt_s = sc.dt_s;
+  const std::string invalid = validate(sc.controller);
+  if (!invalid.empty()) ctx.fail(invalid);  // "key: value: expected ..." from params.cpp
+
+  parseReference(top, sc.controller, sc.reference);
+  parseObstacles(top, sc.obstacles);
+  parseUavs(top, sc.controller, sc.obstacles, sc.uavs);
+  parseDelay(top, sc.seed, sc.delay);
+  top.number("formation_tolerance_m", sc.formation_tolerance_m, Range::positive());
+  top.number("formation_hold_s", sc.formation_hold_s, Range::positive());
+  parseRandomInit(top, sc.random_init);
+  return sc;
+}
+
+// Uniform in [0, 1) from the top 53 bits: the same numbers on every platform (unlike
+// std::uniform_real_distribution, whose algorithm is implementation-defined).
+double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+double uniform(std::mt19937_64& rng, double a, double b) { return a + (b - a) * uniform01(rng); }
+
+}  // namespace
+
+int Scenario::steps() const { return static_cast<int>(std::llround(duration_s / dt_s)); }
+
+Scenario parseScenario(const std::string& yaml_text, const std::string& source) {
+  const Ctx ctx(source);
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(source + ": YAML syntax error: " + e.msg + lineSuffix(e.mark));
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(source + ": " + e.what());
+  }
+  try {
+    return parseDocument(ctx, root);
+  } catch (const YAML::Exception& e) {  // not expected: every access is checked first
+    throw ScenarioError(source + ": " + e.what());
+  }
+}
+
+Scenario loadScenario(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    const int err = errno;
+    throw ScenarioError(path + ": cannot open scenario file" +
+                        (err != 0 ? std::string(": ") + std::strerror(err) : std::string()));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad() || text.fail()) {
+    // A directory opens on Linux but cannot be read; an empty file reads as "" (caught later).
+    if (in.peek() != std::ifstream::traits_type::eof() || in.bad()) {
+      throw ScenarioError(path + ": cannot read scenario file");
+    }
+  }
+  return parseScenario(text.str(), path);
+}
+
+std::vector<VehicleState> drawInitialStates(const Scenario& scenario, std::uint64_t seed) {
+  const RandomInitParams& ri = scenario.random_init;
+  const InputBounds& b = scenario.controller.bounds;
+  const double min_sep = 2 * scenario.controller.inter_uav.protection_radius_m;
+  const ReferenceDefinition& ref = scenario.reference;
+  const double fx = std::sin(ref.heading_rad), fy = std::cos(ref.heading_rad);  // forward
+  const double rx = std::cos(ref.heading_rad), ry = -std::sin(ref.heading_rad);  // right
+  const double spread = degToRad(ri.heading_spread_deg);
+
+  std::mt19937_64 rng(seed);
+  std::vector<VehicleState> out;
+  out.reserve(scenario.uavs.size());
+  for (std::size_t i = 0; i < scenario.uavs.size(); ++i) {
+    bool placed = false;
+    for (int attempt = 0; attempt < ri.max_attempts && !placed; ++attempt) {
+      // Always four draws per attempt, in this order, so a seed gives one sequence.
+      const double along = uniform(rng, -ri.behind_m, ri.ahead_m);
+      const double across = uniform(rng, -ri.half_width_m, ri.half_width_m);
+      const double dpsi = uniform(rng, -spread, spread);
+      const double v = uniform(rng, ri.speed_min_mps, ri.speed_max_mps);
+      VehicleState s;
+      s.x_m = ref.x_m + along * fx + across * rx;
+      s.y_m = ref.y_m + along * fy + across * ry;
+      s.heading_rad = ref.heading_rad + dpsi;
+      s.speed_mps = std::clamp(v, b.speed_min_mps, b.speed_max_mps);
+      s.roll_rad = 0;
+      bool ok = true;
+      for (const VehicleState& o : out) {
+        if (std::hypot(s.x_m - o.x_m, s.y_m - o.y_m) < min_sep) {
+          ok = false;
+          break;
+        }
+      }
+      for (std::size_t j = 0; ok && j < scenario.obstacles.size(); ++j) {
+        const Obstacle& o = scenario.obstacles[j];
+        if (std::hypot(s.x_m - o.x_m, s.y_m - o.y_m) - o.radius_m < ri.min_obstacle_clearance_m) {
+          ok = false;
+        }
+      }
+      if (ok) {
+        out.push_back(s);
+        placed = true;
+      }
+    }
+    if (!placed) {
+      throw ScenarioError(
+          scenario.source_file + ": random_init: could not place uavs[" + std::to_string(i) +
+          "] (id " + std::to_string(scenario.uavs[i].id) + ") after " +
+          std::to_string(ri.max_attempts) + " attempts (seed " + std::to_string(seed) +
+          "): the box (behind_m " + fmt(ri.behind_m) + ", ahead_m " + fmt(ri.ahead_m) +
+          ", half_width_m " + fmt(ri.half_width_m) + ") is too small for " +
+          std::to_string(scenario.uavs.size()) + " UAVs " + fmt(min_sep) +
+          " m apart and at least " + fmt(ri.min_obstacle_clearance_m) +
+          " m outside every obstacle");
+    }
+  }
+  return out;
+}
+
+}  // namespace skein

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Installs the Debian packages Skein needs (if missing), then configures and builds it in build/.
+# Usage: deploy/setup.sh [--no-build]   Environment: BUILD_DIR (default build), JOBS.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$here"
+
+packages=(build-essential cmake ninja-build pkg-config
+          libeigen3-dev libnlopt-cxx-dev libnlopt-dev libyaml-cpp-dev libspdlog-dev libgtest-dev
+          nlohmann-json3-dev libcli11-dev
+          libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+          gnuplot-nox procps)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  sudo_cmd=()
+  [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -qq
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+[ "${1:-}" = "--no-build" ] && exit 0
+build_dir="${BUILD_DIR:-build}"
+jobs="${JOBS:-$(nproc)}"
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$build_dir" -j "$jobs"

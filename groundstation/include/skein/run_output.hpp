@@ -1,0 +1,33 @@
+#pragma once
+// Writing a run's results (log.csv, summary.json) and printing its table: shared by skein-sim
+// and skein-ground so that both produce the same schema.
+#include <filesystem>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "skein/metrics.hpp"
+
+namespace skein {
+
+// Writes DIR/log.csv and DIR/summary.json (creating DIR) and returns the summary.
+// Throws std::runtime_error naming the path when a file cannot be written.
+nlohmann::json writeRunOutputs(const std::filesystem::path& dir, const Scenario& scenario,
+                               const std::vector<StepRecord>& records, const RunInfo& info);
+
+// Prints a single-line progress bar to stderr at most every ~0.5 s unless quiet.
+class ProgressLine {
+ public:
+  ProgressLine(const char* label, bool quiet);
+  void update(std::int64_t done, std::int64_t total);
+  void finish();
+
+ private:
+  const char* label_;
+  bool quiet_;
+  double last_print_s_ = -1;
+  double start_s_;
+  bool printed_ = false;
+};
+
+}  // namespace skein

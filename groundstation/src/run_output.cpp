@@ -1,0 +1,57 @@
+#include "skein/run_output.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+namespace skein {
+
+namespace {
+double nowSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+void writeText(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+  out << text;
+  if (!out) throw std::runtime_error("failed writing " + path.string());
+}
+}  // namespace
+
+nlohmann::json writeRunOutputs(const std::filesystem::path& dir, const Scenario& scenario,
+                               const std::vector<StepRecord>& records, const RunInfo& info) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create output folder " + dir.string() + ": " + ec.message());
+  std::string csv = logCsvHeader();
+  csv.reserve(records.size() * 256);
+  for (const StepRecord& r : records) csv += logCsvRow(r);
+  writeText(dir / "log.csv", csv);
+  nlohmann::json summary = buildSummary(scenario, records, info);
+  writeText(dir / "summary.json", summary.dump(2) + "\n");
+  return summary;
+}
+
+ProgressLine::ProgressLine(const char* label, bool quiet)
+    : label_(label), quiet_(quiet), start_s_(nowSeconds()) {}
+
+void ProgressLine::update(std::int64_t done, std::int64_t total) {
+  if (quiet_) return;
+  const double now = nowSeconds();
+  // Only runs that last long enough get a progress line (no flicker on fast runs).
+  if (now - start_s_ < 1.0 && done < total) return;
+  if (last_print_s_ >= 0 && now - last_print_s_ < 0.5 && done < total) return;
+  last_print_s_ = now;
+  printed_ = true;
+  const int pct = total > 0 ? static_cast<int>(100 * done / total) : 100;
+  std::fprintf(stderr, "\r%s: step %lld/%lld (%3d%%) %.1f s", label_, static_cast<long long>(done),
+               static_cast<long long>(total), pct, now - start_s_);
+  std::fflush(stderr);
+}
+
+void ProgressLine::finish() {
+  if (printed_ && !quiet_) std::fprintf(stderr, "\n");
+}
+
+}  // namespace skein

@@ -1,0 +1,66 @@
+// skein-sim: runs a scenario in one process, every UAV its own controller, plans exchanged only
+// through the delay model (the reference for the distributed runs).
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdio>
+#include <optional>
+
+#include "skein/run_output.hpp"
+#include "skein/scenario.hpp"
+#include "skein/simulation.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"skein-sim: run a Skein scenario in one process (in-process reference simulator)"};
+  std::string scenario_path, out_dir;
+  std::optional<std::uint64_t> random_init, delay_seed;
+  bool quiet = false;
+  app.add_option("--scenario", scenario_path, "Scenario YAML file")->required()->check(CLI::ExistingFile);
+  app.add_option("--out", out_dir, "Output folder (log.csv, summary.json)")->required();
+  app.add_option("--random-init", random_init,
+                 "Replace the initial states by a seeded random draw (scenario's random_init box)");
+  app.add_option("--delay-seed", delay_seed, "Seed of the delay model (default: the scenario's delay.seed)");
+  app.add_flag("--quiet,-q", quiet, "Only print errors");
+  CLI11_PARSE(app, argc, argv);
+  if (quiet) spdlog::set_level(spdlog::level::warn);
+
+  skein::Scenario scenario;
+  try {
+    scenario = skein::loadScenario(scenario_path);
+    if (random_init) {
+      const auto states = skein::drawInitialStates(scenario, *random_init);
+      for (std::size_t i = 0; i < states.size(); ++i) scenario.uavs[i].initial = states[i];
+      spdlog::info("initial states drawn with seed {}", *random_init);
+    }
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
+  skein::DelayModelParams delay = scenario.delay;
+  if (delay_seed) delay.seed = *delay_seed;
+
+  spdlog::info("scenario '{}' ({}): {} UAVs, {} steps of {} s, delay d in [{}, {}] seed {}",
+               scenario.name, scenario_path, scenario.uavs.size(), scenario.steps(),
+               scenario.dt_s, delay.min_steps, delay.max_steps, delay.seed);
+  const auto t0 = std::chrono::steady_clock::now();
+  skein::InProcessSimulation sim(scenario, delay);
+  skein::ProgressLine progress("skein-sim", quiet);
+  while (!sim.done()) {
+    sim.step();
+    progress.update(sim.currentStep(), sim.steps());
+  }
+  progress.finish();
+  skein::RunInfo info;
+  info.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  try {
+    const auto summary = skein::writeRunOutputs(out_dir, scenario, sim.records(), info);
+    if (!quiet) std::printf("%s", skein::formatResultTable(summary).c_str());
+    spdlog::info("results in {}/ (log.csv, summary.json)", out_dir);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,207 @@
+// The NMPC: analytic gradients, constraints, the fallback, warm start.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "skein/controller.hpp"
+#include "skein/nmpc.hpp"
+#include "skein/uav.hpp"
+
+using namespace skein;
+
+class NmpcTest : public ::testing::Test {
+ protected:
+  ControllerParams params;
+  std::mt19937_64 rng{12345};
+  double uniform(double lo, double hi) {
+    return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
+  }
+
+  // A problem around a UAV flying roughly east, desired slot a few hundred metres off.
+  NmpcProblem randomProblem(bool with_obstacle, bool with_neighbour) {
+    NmpcProblem pb;
+    pb.state << uniform(-500, 500), uniform(-500, 500), uniform(1.0, 2.1), uniform(110, 190),
+        uniform(-0.4, 0.4);
+    pb.last_command << uniform(110, 190), uniform(-0.4, 0.4);
+    for (int s = 0; s <= params.horizon; ++s) {
+      pb.desired[s] = {uniform(-800, 800), uniform(-800, 800), uniform(1.2, 1.9), 150};
+      if (s < params.horizon) pb.desired_input[s] << 150, uniform(-0.2, 0.2);
+    }
+    if (with_obstacle) {
+      pb.num_obstacles = 2;
+      pb.obstacles[0] = {pb.state[kX] + 900, pb.state[kY] + 50, 400};
+      pb.obstacles[1] = {pb.state[kX] + 1500, pb.state[kY] - 300, 1000};
+    }
+    if (with_neighbour) {
+      pb.num_avoided = 1;
+      for (int s = 0; s <= params.horizon; ++s)
+        pb.avoided[0][s] = Position(pb.state[kX] + 60 + 140 * s, pb.state[kY] + 30);
+    }
+    return pb;
+  }
+  InputSequence randomInputs() {
+    InputSequence u{};
+    for (int s = 0; s < params.horizon; ++s) u[s] << uniform(105, 195), uniform(-0.5, 0.5);
+    return u;
+  }
+};
+
+TEST_F(NmpcTest, AnalyticGradientMatchesCentralDifferences) {
+  NmpcSolver solver(params);
+  const int n = 2 * params.horizon;
+  for (int trial = 0; trial < 40; ++trial) {
+    const bool obstacle = trial % 2 == 1, neighbour = (trial / 2) % 2 == 1;
+    const NmpcProblem pb = randomProblem(obstacle, neighbour);
+    const InputSequence u = randomInputs();
+    double grad[2 * kMaxHorizon];
+    solver.cost(pb, u, grad);
+    for (int i = 0; i < n; ++i) {
+      const double h = (i % 2 == 0) ? 1e-3 : 1e-6;  // m/s, rad
+      InputSequence up = u, dn = u;
+      up[i / 2][i % 2] += h;
+      dn[i / 2][i % 2] -= h;
+      const double fd = (solver.cost(pb, up, nullptr) - solver.cost(pb, dn, nullptr)) / (2 * h);
+      const double rel = std::abs(grad[i] - fd) / std::max({std::abs(fd), std::abs(grad[i]), 1e-3});
+      EXPECT_LT(rel, 1e-5) << "trial " << trial << " var " << i << " analytic " << grad[i]
+                           << " fd " << fd << " obstacle " << obstacle << " neighbour " << neighbour;
+    }
+  }
+}
+
+TEST_F(NmpcTest, PenaltiesChangeTheCostOnlyWhenPresent) {
+  NmpcSolver solver(params);
+  const NmpcProblem plain = randomProblem(false, false);
+  NmpcProblem with = plain;
+  with.num_obstacles = 1;
+  with.obstacles[0] = {plain.state[kX] + 800, plain.state[kY], 300};
+  const InputSequence u = randomInputs();
+  EXPECT_NE(solver.cost(plain, u, nullptr), solver.cost(with, u, nullptr));
+}
+
+TEST_F(NmpcTest, SolutionRespectsBoundsAndRateLimits) {
+  NmpcSolver solver(params);
+  for (int trial = 0; trial < 30; ++trial) {
+    const NmpcProblem pb = randomProblem(trial % 3 == 0, trial % 4 == 0);
+    const SolveResult r = solver.solve(pb, randomInputs());
+    ASSERT_FALSE(isFailure(r.status)) << toString(r.status) << " code " << r.nlopt_result;
+    EXPECT_TRUE(solver.feasible(pb.last_command, r.inputs, 1e-12));
+    // The optimum is no worse than simply holding the last command.
+    InputSequence hold{};
+    for (int s = 0; s < params.horizon; ++s) hold[s] = pb.last_command;
+    EXPECT_LE(r.cost, solver.cost(pb, solver.project(pb.last_command, hold), nullptr) + 1e-9);
+  }
+}
+
+TEST_F(NmpcTest, ProjectionIsFeasibleFromAnyInput) {
+  NmpcSolver solver(params);
+  InputVector last(100, params.bounds.roll_max_rad);
+  InputSequence wild{};
+  for (int s = 0; s < params.horizon; ++s) wild[s] << (s % 2 ? 1e6 : -1e6), (s % 2 ? -5.0 : 5.0);
+  wild[2][0] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(solver.feasible(last, solver.project(last, wild), 0.0));
+}
+
+class FormationControllerTest : public ::testing::Test {
+ protected:
+  ControllerParams params;
+  std::vector<Obstacle> obstacles{{5000, 6000, 1000}};
+  ReferenceTrajectory reference{ReferenceDefinition{3000, 4000, degToRad(90), 150, {}}};
+  StateVector initial() const {
+    StateVector s;
+    s << 1500, 3000, degToRad(60), 150, 0;
+    return s;
+  }
+  // Flies a single UAV for `steps` periods and returns the total objective evaluations.
+  int fly(FormationController& c, int steps, bool inject_at_10 = false) {
+    VehicleModel plant(params.vehicle);
+    StateVector s = initial();
+    InputVector prev(s[kSpeed], s[kRoll]);
+    c.reset(prev);
+    int evaluations = 0;
+    for (int k = 0; k < steps; ++k) {
+      if (inject_at_10 && k == 10) c.injectSolverFailure();
+      const auto window = reference.window(k, params.horizon, params.dt_s);
+      const ControlOutput& out = c.update(k, s, window, obstacles, nullptr, 0);
+      EXPECT_GE(out.command[0], params.bounds.speed_min_mps);
+      EXPECT_LE(out.command[0], params.bounds.speed_max_mps);
+      EXPECT_LE(std::abs(out.command[1]), params.bounds.roll_max_rad);
+      EXPECT_LE(std::abs(out.command[0] - prev[0]), params.speedStepMax() + 1e-12);
+      EXPECT_LE(std::abs(out.command[1] - prev[1]), params.rollStepMax() + 1e-12);
+      if (inject_at_10 && k == 10) {
+        EXPECT_TRUE(out.fallback_used);
+        EXPECT_EQ(out.solve.status, SolverStatus::kForcedFallback);
+      }
+      prev = out.command;
+      evaluations += out.solve.evaluations;
+      s = plant.step(s, out.command, params.dt_s, params.solver.plant_substeps);
+    }
+    return evaluations;
+  }
+};
+
+TEST_F(FormationControllerTest, EveryCommandInsideBoundsAlsoAfterForcedFailure) {
+  FormationController c(4, {-500, -288}, params);
+  fly(c, 60, /*inject_at_10=*/true);
+}
+
+TEST_F(FormationControllerTest, WarmStartReducesIterations) {
+  FormationController warm(1, {0, 577}, params);
+  ControllerParams cold_params = params;
+  cold_params.solver.warm_start = false;
+  FormationController cold(1, {0, 577}, cold_params);
+  const int warm_evals = fly(warm, 80);
+  params = cold_params;
+  const int cold_evals = fly(cold, 80);
+  EXPECT_LT(warm_evals, cold_evals) << "warm " << warm_evals << " cold " << cold_evals;
+}
+
+TEST_F(FormationControllerTest, LowerPriorityUavAvoidsAndHigherIgnores) {
+  FormationController c(3, {250, 144}, params);
+  c.reset(InputVector(150, 0));
+  const StateVector s = initial();
+  const auto window = reference.window(0, params.horizon, params.dt_s);
+  NeighbourView nb;
+  nb.id = 7;
+  nb.age_steps = 1;
+  for (int i = 0; i <= params.horizon; ++i) nb.aligned[i] = Position(s[kX] + 150 + 130 * i, s[kY]);
+  nb.priority = {false, 0.0, 7};  // in its slot: outranks us
+  const ControlOutput& low = c.update(0, s, window, {}, &nb, 1);
+  EXPECT_EQ(low.num_avoiding, 1);
+  EXPECT_EQ(low.avoiding_ids[0], 7);
+  EXPECT_EQ(low.priority_rank, 2);
+  nb.priority = {false, 1e6, 7};  // far worse off than us: we ignore it
+  const ControlOutput& high = c.update(1, s, window, {}, &nb, 1);
+  EXPECT_EQ(high.num_avoiding, 0);
+  EXPECT_EQ(high.priority_rank, 1);
+  nb.aligned[0] = Position(s[kX] + 1000, s[kY]);  // outside 2 d_D: no penalty either way
+  nb.priority = {true, 0.0, 7};
+  const ControlOutput& far = c.update(2, s, window, {}, &nb, 1);
+  EXPECT_EQ(far.num_avoiding, 0);
+  EXPECT_EQ(far.priority_rank, 2);
+}
+
+TEST(UavAgentCoreTest, InvalidPlansAreDroppedAndCounted) {
+  ControllerParams params;
+  UavAgentCore uav(1, {0, 0}, {0, 0, 0, 150, 0}, params, DelayModel({0, 0, 0, 1}));
+  NeighbourPlan p;
+  p.id = 2;
+  p.step = 0;
+  p.horizon = params.horizon;
+  for (int s = 0; s <= params.horizon; ++s) p.positions[s] = Position(100.0 * s, 500);
+  EXPECT_EQ(uav.receivePlan(p), PlanReceipt::kAccepted);
+  p.step = 1;
+  p.positions[3].x() = std::numeric_limits<double>::infinity();
+  std::string why;
+  EXPECT_EQ(uav.receivePlan(p, &why), PlanReceipt::kInvalid);
+  EXPECT_NE(why.find("positions[3]"), std::string::npos);
+  EXPECT_EQ(uav.counters().invalid_plans, 1);
+  p.id = 1;
+  EXPECT_EQ(uav.receivePlan(p), PlanReceipt::kOwn);
+  // At step 1 the valid plan stamped 0 is used with age 1.
+  ReferenceTrajectory ref(ReferenceDefinition{0, 0, 0, 150, {}});
+  const auto& rec = uav.step(1, ref.window(1, params.horizon, params.dt_s), {});
+  ASSERT_EQ(rec.plan_ages_steps.size(), 1u);
+  EXPECT_EQ(rec.plan_ages_steps[0], 1);
+}
