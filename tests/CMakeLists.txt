@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
 
 add_executable(skein_unit_tests
@@ -19,3 +20,9 @@ add_executable(skein_scenario_tests test_scenarios.cpp)
 target_link_libraries(skein_scenario_tests PRIVATE skein::common GTest::gtest_main)
 target_compile_definitions(skein_scenario_tests PRIVATE SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(skein_scenario_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+add_executable(skein_cli_tests test_cli.cpp)
+target_link_libraries(skein_cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(skein_cli_tests PRIVATE SKEIN_SIM_BIN="$<TARGET_FILE:skein-sim>")
+add_dependencies(skein_cli_tests skein-sim)
+gtest_discover_tests(skein_cli_tests DISCOVERY_TIMEOUT 60)

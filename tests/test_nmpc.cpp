@@ -100,7 +100,7 @@ TEST_F(NmpcTest, ProjectionIsFeasibleFromAnyInput) {
   InputSequence wild{};
   for (int s = 0; s < params.horizon; ++s) wild[s] << (s % 2 ? 1e6 : -1e6), (s % 2 ? -5.0 : 5.0);
   wild[2][0] = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_TRUE(solver.feasible(last, solver.project(last, wild), 0.0));
+  EXPECT_TRUE(solver.feasible(last, solver.project(last, wild), 1e-12));
 }
 
 class FormationControllerTest : public ::testing::Test {

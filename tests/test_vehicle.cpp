@@ -57,8 +57,8 @@ TEST_F(VehicleModelTest, RollLagMatchesFirstOrderResponse) {
   StateVector s;
   s << 0, 0, 0, 150, 0;
   const double gc = degToRad(25), a = model.params().roll_lag_s;
-  const StateVector end = fly(s, InputVector(150, gc), 2);  // 1 s
-  EXPECT_NEAR(end[kRoll], gc * (1 - std::exp(-1.0 / a)), 1e-7);
+  const StateVector end = fly(s, InputVector(150, gc), 2, 16);  // 1 s
+  EXPECT_NEAR(end[kRoll], gc * (1 - std::exp(-1.0 / a)), 1e-8);
 }
 
 TEST_F(VehicleModelTest, SensitivitiesMatchFiniteDifferences) {

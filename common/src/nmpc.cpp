@@ -146,11 +146,12 @@ double NmpcSolver::scaledCost(const double* z, double* grad) {
     u_[s][0] = z[2 * s] * scale_[2 * s];
     u_[s][1] = z[2 * s + 1] * scale_[2 * s + 1];
   }
-  if (!grad) return cost(*problem_, u_, nullptr);
+  const double fs = objective_scale_;
+  if (!grad) return fs * cost(*problem_, u_, nullptr);
   if (params_.solver.analytic_gradients) {
     const double J = cost(*problem_, u_, grad);
-    for (int i = 0; i < 2 * N; ++i) grad[i] *= scale_[i];  // dJ/dz = dJ/du * scale
-    return J;
+    for (int i = 0; i < 2 * N; ++i) grad[i] *= fs * scale_[i];  // dJ/dz = dJ/du * scale
+    return fs * J;
   }
   // Baseline for benchmarks: central finite differences in the scaled variables.
   const double J = cost(*problem_, u_, nullptr);
@@ -159,9 +160,9 @@ double NmpcSolver::scaledCost(const double* z, double* grad) {
     InputSequence up = u_, dn = u_;
     up[i / 2][i % 2] += h * scale_[i];
     dn[i / 2][i % 2] -= h * scale_[i];
-    grad[i] = (cost(*problem_, up, nullptr) - cost(*problem_, dn, nullptr)) / (2 * h);
+    grad[i] = fs * (cost(*problem_, up, nullptr) - cost(*problem_, dn, nullptr)) / (2 * h);
   }
-  return J;
+  return fs * J;
 }
 
 double NmpcSolver::objective(unsigned, const double* z, double* grad, void* self) {
@@ -245,6 +246,16 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, const InputSequence& g
   for (int s = 0; s < N; ++s) {
     z_[2 * s] = start[s][0] / scale_[2 * s];
     z_[2 * s + 1] = start[s][1] / scale_[2 * s + 1];
+  }
+  // Objective scaling (as IPOPT's gradient-based scaling): SLSQP starts from an identity
+  // Hessian, so the gradient at the start is brought to O(1); the optimum does not change.
+  objective_scale_ = 1.0;
+  {
+    double g0[2 * kMaxHorizon];
+    scaledCost(z_.data(), g0);
+    double gmax = 0;
+    for (int i = 0; i < 2 * N; ++i) gmax = std::max(gmax, std::abs(g0[i]));
+    objective_scale_ = (std::isfinite(gmax) && gmax > 1.0) ? 1.0 / gmax : 1.0;
   }
   double f = 0;
   const nlopt_result code = nlopt_optimize(opt_, z_.data(), &f);

@@ -699,7 +699,11 @@ std::vector<VehicleState> drawInitialStates(const Scenario& scenario, std::uint6
       }
       for (std::size_t j = 0; ok && j < scenario.obstacles.size(); ++j) {
         const Obstacle& o = scenario.obstacles[j];
-        if (std::hypot(s.x_m - o.x_m, s.y_m - o.y_m) - o.radius_m < ri.min_obstacle_clearance_m) {
+        const Position pos(s.x_m, s.y_m);
+        // Not already in avoidance mode either: a start inside l_D heading at an obstacle
+        // may be impossible to fly out of (turn radius ~4 km at 150 m/s and 30 deg of roll).
+        if (obstacleClearance(pos, o) < ri.min_obstacle_clearance_m ||
+            obstaclePenaltyActive(pos, s.heading_rad, o, scenario.controller.obstacle)) {
           ok = false;
         }
       }

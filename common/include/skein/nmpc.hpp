@@ -90,6 +90,7 @@ class NmpcSolver {
   VehicleModel model_;
   nlopt_opt_s* opt_ = nullptr;
   const NmpcProblem* problem_ = nullptr;  // valid during solve()
+  double objective_scale_ = 1.0;          // set per solve()
   // Workspaces, sized once.
   std::array<double, 2 * kMaxHorizon> scale_{};
   std::array<double, 2 * kMaxHorizon> z_{};

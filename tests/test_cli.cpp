@@ -1,0 +1,142 @@
+// The skein-sim executable as a user meets it: --help, a bad scenario, a short run's files.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+struct Result {
+  int exit_code;
+  std::string output;
+};
+Result runCommand(const std::string& cmd) {
+  Result r{-1, {}};
+  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), pipe)) r.output += buf.data();
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+}  // namespace
+
+class SimCliTest : public ::testing::Test {
+ protected:
+  fs::path dir;
+  void SetUp() override {
+    dir = fs::temp_directory_path() /
+          ("skein_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  void TearDown() override { fs::remove_all(dir); }
+  fs::path writeScenario(const std::string& body) {
+    const fs::path p = dir / "scenario.yaml";
+    std::ofstream(p) << body;
+    return p;
+  }
+  static std::string sim() { return SKEIN_SIM_BIN; }
+  static std::string smallScenario() {
+    return "name: small\nduration_s: 10\ndt_s: 0.5\nhorizon: 5\n"
+           "reference: {x_m: 0, y_m: 0, heading_deg: 90, speed_mps: 150}\n"
+           "obstacles: [{x_m: 3000, y_m: 1500, radius_m: 300}]\n"
+           "delay: {max_steps: 2}\n"
+           "uavs:\n"
+           "  - {id: 1, offset_m: [0, 300], initial: {x_m: -200, y_m: 100, heading_deg: 80, speed_mps: 150, roll_deg: 0}}\n"
+           "  - {id: 2, offset_m: [300, 0], initial: {x_m: -600, y_m: -400, heading_deg: 95, speed_mps: 140, roll_deg: 0}}\n";
+  }
+};
+
+TEST_F(SimCliTest, HelpListsEveryOption) {
+  const auto r = runCommand(sim() + " --help");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* opt : {"--scenario", "--out", "--random-init", "--delay-seed", "--quiet"})
+    EXPECT_NE(r.output.find(opt), std::string::npos) << opt;
+}
+
+TEST_F(SimCliTest, InvalidScenarioFailsNamingFileKeyAndValue) {
+  std::string body = smallScenario();
+  body.replace(body.find("radius_m: 300"), 13, "radius_m: -5");
+  const auto path = writeScenario(body);
+  const auto r = runCommand(sim() + " --scenario " + path.string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("scenario.yaml"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("obstacles[0].radius_m"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("-5"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));
+}
+
+TEST_F(SimCliTest, ShortRunWritesLogAndSummary) {
+  const auto path = writeScenario(smallScenario());
+  const fs::path out = dir / "out";
+  const auto r = runCommand(sim() + " --scenario " + path.string() + " --out " + out.string() +
+                            " --delay-seed 5");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("min separation"), std::string::npos) << "the result table is printed";
+
+  std::ifstream log(out / "log.csv");
+  std::string header;
+  std::getline(log, header);
+  EXPECT_EQ(header.rfind("step,t_s,id,x_m,y_m,heading_rad,speed_mps,roll_rad,cmd_speed_mps,cmd_roll_rad,"
+                         "x_des_m,y_des_m,heading_des_rad,distance_error_m,priority_rank,obstacle_active,"
+                         "avoiding_ids,plan_age_steps,solve_us,iterations,solver_status,cost", 0),
+            0u);
+  int rows = 0;
+  for (std::string line; std::getline(log, line);) ++rows;
+  EXPECT_EQ(rows, 20 * 2);  // 20 steps, 2 UAVs
+
+  std::ifstream js(out / "summary.json");
+  const auto s = nlohmann::json::parse(js);
+  EXPECT_EQ(s["scenario"], "small");
+  EXPECT_EQ(s["mode"], "inprocess");
+  EXPECT_EQ(s["clock"], "lockstep");
+  EXPECT_TRUE(s["qos_profile"].is_null());
+  EXPECT_EQ(s["steps"], 20);
+  EXPECT_EQ(s["uavs"].size(), 2u);
+  for (const char* key : {"dt_s", "wall_s", "formation_tolerance_m", "min_separation_m", "min_separation_pair",
+                          "min_separation_t_s", "collisions", "min_obstacle_clearance_m",
+                          "obstacle_incursions", "bound_violations"})
+    EXPECT_TRUE(s.contains(key)) << key;
+  for (const auto& u : s["uavs"])
+    for (const char* key : {"id", "formation_time_s", "final_distance_error_m",
+                            "max_distance_error_after_formation_m", "max_abs_cmd_roll_deg",
+                            "obstacle_active_steps", "avoidance_steps", "solver_failures",
+                            "iterations_p50", "solve_us", "plan_age_steps"})
+      EXPECT_TRUE(u.contains(key)) << key;
+  // d in 0..2: ages 1..3 only, and the first steps have no plan yet.
+  for (const auto& u : s["uavs"])
+    for (const auto& [age, count] : u["plan_age_steps"].items()) {
+      EXPECT_GE(std::stoi(age), 1);
+      EXPECT_LE(std::stoi(age), 3);
+      EXPECT_GT(count.get<int>(), 0);
+    }
+}
+
+TEST_F(SimCliTest, SameSeedsGiveTheSameRun) {
+  const auto path = writeScenario(smallScenario());
+  for (const char* name : {"a", "b"})
+    ASSERT_EQ(runCommand(sim() + " -q --scenario " + path.string() + " --out " + (dir / name).string() +
+                         " --delay-seed 9").exit_code, 0);
+  auto slurp = [](const fs::path& p) { std::ifstream f(p); std::stringstream ss; ss << f.rdbuf(); return ss.str(); };
+  // solve_us differs run to run; compare the columns before it.
+  auto trajectories = [&](const fs::path& p) {
+    std::stringstream in(slurp(p)), out;
+    for (std::string line; std::getline(in, line);) {
+      std::size_t pos = 0;
+      for (int c = 0; c < 18 && pos != std::string::npos; ++c) pos = line.find(',', pos + 1);
+      out << line.substr(0, pos) << "\n";
+    }
+    return out.str();
+  };
+  EXPECT_EQ(trajectories(dir / "a" / "log.csv"), trajectories(dir / "b" / "log.csv"));
+}
