@@ -455,9 +455,11 @@ TEST_F(ScenarioTest, DrawInitialStatesIsPlatformIndependent) {
   const double x = s.reference.x_m + along, y = s.reference.y_m - across;
   const bool clear = std::hypot(x - 5000, y - 6000) - 1000 >= s.random_init.min_obstacle_clearance_m &&
                      std::hypot(x - 3000, y - 2000) - 500 >= s.random_init.min_obstacle_clearance_m;
-  if (clear) {  // the first attempt was accepted
-    EXPECT_NEAR(states[0].x_m, x, 1e-9);
-    EXPECT_NEAR(states[0].y_m, y, 1e-9);
+  if (clear) {  // the first attempt was accepted; slot assignment may give it to any UAV
+    bool found = false;
+    for (const auto& st : states)
+      found = found || (std::abs(st.x_m - x) < 1e-9 && std::abs(st.y_m - y) < 1e-9);
+    EXPECT_TRUE(found) << "first draw (" << x << ", " << y << ") not among the states";
   }
   // The standard pins the 10000th output of mt19937_64 seeded with the default seed.
   std::mt19937_64 ref;

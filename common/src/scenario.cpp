@@ -664,6 +664,31 @@ Scenario loadScenario(const std::string& path) {
   return parseScenario(text.str(), path);
 }
 
+namespace {
+// The UAVs are identical, so which drawn state flies to which slot is a choice: pairwise swaps
+// until no swap lowers the sum of squared distances to the slots at t = 0. For that optimum no
+// two straight ways to the slots cross, so form-up does not start with head-on conflicts that
+// a 400 m protection zone (2 d_D) cannot resolve at 200 m/s.
+void assignToSlots(const Scenario& scenario, std::vector<VehicleState>& states) {
+  ReferenceTrajectory ref(scenario.reference);
+  const ReferencePoint start = ref.at(0.0);
+  std::vector<Position> slots;
+  for (const UavSpec& u : scenario.uavs) slots.push_back(slotPosition(start, u.offset));
+  auto d2 = [&](std::size_t state, std::size_t slot) {
+    return (Position(states[state].x_m, states[state].y_m) - slots[slot]).squaredNorm();
+  };
+  for (bool improved = true; improved;) {
+    improved = false;
+    for (std::size_t i = 0; i < states.size(); ++i)
+      for (std::size_t j = i + 1; j < states.size(); ++j)
+        if (d2(j, i) + d2(i, j) < d2(i, i) + d2(j, j) - 1e-6) {
+          std::swap(states[i], states[j]);
+          improved = true;
+        }
+  }
+}
+}  // namespace
+
 std::vector<VehicleState> drawInitialStates(const Scenario& scenario, std::uint64_t seed) {
   const RandomInitParams& ri = scenario.random_init;
   const InputBounds& b = scenario.controller.bounds;
@@ -724,6 +749,7 @@ std::vector<VehicleState> drawInitialStates(const Scenario& scenario, std::uint6
           " m outside every obstacle");
     }
   }
+  assignToSlots(scenario, out);
   return out;
 }
 

@@ -39,24 +39,24 @@ reference:
 # outside every obstacle. SPEC.md: "random" in the paper, committed here as numbers, all at
 # least 2 d_D = 400 m apart.
 # [drawn] the same numbers as paper_arrow.yaml (see the reasoning there):
-# drawInitialStates(scenario, seed 6) with the random_init box below, rounded to 0.1 m, 0.1 deg
-# and 0.1 m/s; UAV 4 must go around obstacle 0 while forming up. Closest pair: 487 m.
+# drawInitialStates(scenario, seed 17) with the random_init box below, rounded to 0.1 m, 0.1 deg
+# and 0.1 m/s; UAV 4 must go around obstacle 0 while forming up.
 uavs:
   - id: 1
     offset_m: [0, 577]        # [paper] (0, 0.577) km: the tip of the arrow
-    initial: {x_m: 2716.2, y_m: 3699.5, heading_deg: 108.2, speed_mps: 162.3, roll_deg: 0}
+    initial: {x_m: 3227.6, y_m: 4369.3, heading_deg: 113.3, speed_mps: 146.7, roll_deg: 0}
   - id: 2
     offset_m: [-250, 144]     # [paper] (-0.25, 0.144) km
-    initial: {x_m: 1216.2, y_m: 5127.7, heading_deg: 91.7, speed_mps: 151.7, roll_deg: 0}
+    initial: {x_m: 1638.6, y_m: 4073.6, heading_deg: 98.4, speed_mps: 147.7, roll_deg: 0}
   - id: 3
     offset_m: [250, 144]      # [paper] (0.25, 0.144) km
-    initial: {x_m: 237.2, y_m: 3245.2, heading_deg: 61.2, speed_mps: 164.9, roll_deg: 0}
+    initial: {x_m: 1387.7, y_m: 2859.5, heading_deg: 62.1, speed_mps: 139.4, roll_deg: 0}
   - id: 4
     offset_m: [-500, -288]    # [paper] (-0.5, -0.288) km
-    initial: {x_m: 1671.4, y_m: 5302.1, heading_deg: 98.6, speed_mps: 158.3, roll_deg: 0}
+    initial: {x_m: 1364.2, y_m: 5738.0, heading_deg: 81.5, speed_mps: 159.6, roll_deg: 0}
   - id: 5
     offset_m: [500, -288]     # [paper] (0.5, -0.288) km
-    initial: {x_m: 1926.1, y_m: 3824.5, heading_deg: 107.0, speed_mps: 144.1, roll_deg: 0}
+    initial: {x_m: 54.3, y_m: 2186.4, heading_deg: 83.3, speed_mps: 147.0, roll_deg: 0}
 
 # Static circular obstacles (default: none).
 obstacles:
@@ -102,19 +102,27 @@ controller:
     speed_rate_max_mps2: 20     # [paper] |dv^c| <= 20 m/s^2 * dt_s per step
     roll_rate_max_degps: 20     # [paper] |dgamma^c| <= 20 deg/s * dt_s per step
   # Weights of (3.2); the paper gives none. Errors are in SI (m, rad, m/s), the cost is
-  # dimensionless, and every weight is per unit squared and per prediction step.
-  # [default] Read as "what costs 1 per step": q_position 1e-4 -> a 100 m position error;
-  # q_heading 0.5 -> a 1.4 rad (81 deg) heading error; q_speed 1e-3 -> 32 m/s; p_speed 1e-4 ->
-  # 100 m/s of commanded speed off v_r; p_roll 0.05 -> 4.5 rad (never reached: roll is
-  # bounded to 0.52 rad), so p_roll only damps the roll command around the turn's roll.
-  # The terminal weights qn_* (s = N) are larger so that the plan ends heading for the slot.
-  # TODO(lead): the reasoning behind these values (tuning runs) belongs here.
+  # dimensionless, every weight is per unit squared and per prediction step.
+  # Why these values (tuning runs of paper_arrow, paper_sharp_turn and --random-init 1..20):
+  # - With N = 5 the horizon is 2.5 s, while a 30 deg turn at 150 m/s has a 4 km radius: the
+  #   position error alone cannot see an overshoot coming, and UAVs fly +-30 deg roll limit
+  #   cycles of +-400 m around the slot (q_heading 0.5: one UAV never formed). A strong heading
+  #   weight acts as a look-ahead: at equilibrium the UAV steers about e_lat / L towards the
+  #   slot line with L ~ 600 m, which damps the approach (every UAV formed in every run).
+  # - The price is a steady error in turns: the desired heading is psi_r (SPEC.md), but a slot
+  #   577 m ahead of the reference point flies 4.4 deg off psi_r at w_r = 0.02 rad/s, so UAV 1
+  #   holds ~48 m behind its slot in the gentle turn (UAVs 4/5: ~33 m, 2/3: ~16 m). Lower
+  #   heading weights cut that error but brought back overshoots and collisions in the random
+  #   runs; 4x the position weights cut it to 10 m but made the form-up aggressive (13/20 runs
+  #   formed, 8 collisions).
+  # - q_speed and p_speed are small: the speed needed to close an along-track gap must not be
+  #   fought; p_roll only damps the roll command around the turn's roll.
   weights:
     q_position: 1.0e-4          # [default] per m^2
-    q_heading: 0.5              # [default] per rad^2 (heading error wrapped to (-pi, pi])
+    q_heading: 20               # [default] per rad^2 (heading error wrapped to (-pi, pi])
     q_speed: 1.0e-3             # [default] per (m/s)^2
     qn_position: 5.0e-4         # [default] terminal, per m^2
-    qn_heading: 2.0             # [default] terminal, per rad^2
+    qn_heading: 80              # [default] terminal, per rad^2
     qn_speed: 1.0e-3            # [default] terminal, per (m/s)^2
     p_speed: 1.0e-4             # [default] per (m/s)^2 of v^c - v_r
     p_roll: 0.05                # [default] per rad^2 of gamma^c - atan(v_r w_r / g)
@@ -124,13 +132,19 @@ controller:
   obstacle_penalty:
     danger_distance_m: 2000     # [paper] l_D = 2 km
     min_clearance_m: 100        # [paper] l_M = 100 m
-    weight_per_m: 0.02          # [default] a, rescaled to the SI weights above
+    # a = 30 per m per step: it must beat the tracking pull of a UAV up to ~4 km from its slot
+    # (2 (4 q_position + qn_position) e = 7 per m at 4 km). With a <= 10 UAVs still turned into
+    # obstacles that lay between them and their slots (15 incursion rows in 20 random runs).
+    weight_per_m: 30            # [default] a
   # (3.5)-(3.7): pairs closer than 2 * protection_radius_m are considered; a collision is a
   # distance below 2 * collision_radius_m. weight_per_m is b, per metre per step.
   inter_uav_penalty:
     protection_radius_m: 200    # [paper] d_D
     collision_radius_m: 20      # [paper] d_M
-    weight_per_m: 0.02          # [default] b, rescaled like a
+    # b = 0.15 per m per step: a constant push over the whole 400 m zone. Larger b blocks a UAV
+    # that must pass between formed UAVs to reach its slot (b = 1: 6/20 random runs formed by
+    # 150 s); smaller b lets a fast UAV overtake through a formed one (b = 0.1: 1 collision).
+    weight_per_m: 0.15          # [default] b
   solver:                       # NLopt SLSQP
     max_iterations: 100         # [default] bound on objective evaluations per solve
     max_time_s: 0.25            # [default] wall-clock bound per solve (half of dt_s)

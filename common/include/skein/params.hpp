@@ -19,10 +19,10 @@ struct InputBounds {  // Table 1, (3.10)
 // Weights of (3.2). Errors are in SI (m, rad, m/s); the cost is dimensionless.
 struct TrackingWeights {
   double q_position = 1e-4;   // per m^2
-  double q_heading = 0.5;     // per rad^2
+  double q_heading = 20;      // per rad^2 (a look-ahead, see paper_arrow.yaml)
   double q_speed = 1e-3;      // per (m/s)^2
   double qn_position = 5e-4;  // terminal (s = N)
-  double qn_heading = 2.0;
+  double qn_heading = 80;
   double qn_speed = 1e-3;
   double p_speed = 1e-4;  // per (m/s)^2 of v^c - v_r
   double p_roll = 0.05;   // per rad^2 of gamma^c - gamma_r
@@ -31,13 +31,13 @@ struct TrackingWeights {
 struct ObstaclePenaltyParams {  // (3.3), (3.4)
   double danger_distance_m = 2000;  // l_D
   double min_clearance_m = 100;     // l_M
-  double weight_per_m = 0.02;       // a, cost per metre of clearance per step
+  double weight_per_m = 30;         // a, cost per metre of clearance per step
 };
 
 struct InterUavPenaltyParams {  // (3.6), (3.7)
   double protection_radius_m = 200;  // d_D
   double collision_radius_m = 20;    // d_M
-  double weight_per_m = 0.02;        // b, cost per metre of separation per step
+  double weight_per_m = 0.15;        // b, cost per metre of separation per step
 };
 
 struct SolverOptions {

@@ -60,7 +60,8 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source);
 
 // Seeded draw of initial states inside the random_init box: at least 2 d_D apart and at least
 // min_obstacle_clearance_m outside every obstacle, and not already in obstacle-avoidance mode
-// (3.3) at t = 0. Deterministic on every platform.
+// (3.3) at t = 0, then assigned to the slots so that their straight ways do not cross.
+// Deterministic on every platform.
 std::vector<VehicleState> drawInitialStates(const Scenario& scenario, std::uint64_t seed);
 
 }  // namespace skein
