@@ -13,3 +13,6 @@ target_compile_options(skein_groundstation PRIVATE -Wall -Wextra -Wpedantic)
 add_executable(skein-sim src/sim_main.cpp)
 target_link_libraries(skein-sim PRIVATE skein_groundstation)
 target_compile_options(skein-sim PRIVATE -Wall -Wextra -Wpedantic)
+
+# Figures and the run report (issue 4).
+include(${CMAKE_CURRENT_SOURCE_DIR}/plots.cmake OPTIONAL)
