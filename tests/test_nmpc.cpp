@@ -70,6 +70,34 @@ TEST_F(NmpcTest, AnalyticGradientMatchesCentralDifferences) {
   }
 }
 
+TEST_F(NmpcTest, RateConstraintJacobianMatchesCentralDifferences) {
+  NmpcSolver solver(params);
+  const int n = 2 * params.horizon, m = 2 * n;
+  const InputVector last(150, 0.1);
+  for (int trial = 0; trial < 5; ++trial) {
+    const InputSequence u = randomInputs();
+    double z[2 * kMaxHorizon];
+    for (int i = 0; i < n; ++i) z[i] = u[i / 2][i % 2] / solver.scale()[i];
+    std::vector<double> c(m), jac(m * n), cp(m), cm(m);
+    solver.evaluateRateConstraints(last, z, c.data(), jac.data());
+    for (int j = 0; j < n; ++j) {
+      double zp[2 * kMaxHorizon], zm[2 * kMaxHorizon];
+      std::copy(z, z + n, zp);
+      std::copy(z, z + n, zm);
+      zp[j] += 1e-6;
+      zm[j] -= 1e-6;
+      solver.evaluateRateConstraints(last, zp, cp.data(), nullptr);
+      solver.evaluateRateConstraints(last, zm, cm.data(), nullptr);
+      for (int r = 0; r < m; ++r)
+        EXPECT_NEAR(jac[r * n + j], (cp[r] - cm[r]) / 2e-6, 1e-6) << "row " << r << " col " << j;
+    }
+    // c <= 0 exactly when the rates hold.
+    bool all_ok = true;
+    for (double v : c) all_ok = all_ok && v <= 1e-12;
+    EXPECT_EQ(all_ok, solver.feasible(last, u, 1e-9));
+  }
+}
+
 TEST_F(NmpcTest, PenaltiesChangeTheCostOnlyWhenPresent) {
   NmpcSolver solver(params);
   const NmpcProblem plain = randomProblem(false, false);
@@ -92,6 +120,35 @@ TEST_F(NmpcTest, SolutionRespectsBoundsAndRateLimits) {
     for (int s = 0; s < params.horizon; ++s) hold[s] = pb.last_command;
     EXPECT_LE(r.cost, solver.cost(pb, solver.project(pb.last_command, hold), nullptr) + 1e-9);
   }
+}
+
+TEST_F(NmpcTest, ReachesTheSameOptimumFromEveryStart) {
+  // A UAV at 183 m/s rolling right towards a 1 km obstacle 2 km ahead (obstacle mode active):
+  // the penalty's gradient is ~100x the tracking one. Without objective scaling SLSQP stopped
+  // where it started (a vertex of the box); every start must reach the same optimum.
+  NmpcSolver solver(params);
+  NmpcProblem pb;
+  pb.state << 2020, 6229, degToRad(77), 183, degToRad(30);
+  pb.last_command << 200, degToRad(30);
+  for (int s = 0; s <= params.horizon; ++s) {
+    pb.desired[s] = {3612 + 75.0 * s, 4500, degToRad(90), 150};
+    if (s < params.horizon) pb.desired_input[s] << 150, 0;
+  }
+  pb.num_obstacles = 1;
+  pb.obstacles[0] = {5000, 6000, 1000};
+  double best = 0;
+  bool first = true;
+  for (double v0 : {200.0, 170.0, 120.0})
+    for (double g0 : {30.0, 0.0, -20.0}) {
+      InputSequence guess{};
+      for (int s = 0; s < params.horizon; ++s) guess[s] << v0, degToRad(g0);
+      const SolveResult r = solver.solve(pb, guess);
+      ASSERT_FALSE(isFailure(r.status)) << toString(r.status);
+      if (first) best = r.cost;
+      first = false;
+      EXPECT_NEAR(r.cost, best, 1e-6 * std::abs(best)) << "start " << v0 << " " << g0;
+      EXPECT_LT(r.inputs[0][0], 200.0) << "slows down in obstacle mode";
+    }
 }
 
 TEST_F(NmpcTest, ProjectionIsFeasibleFromAnyInput) {

@@ -169,20 +169,25 @@ double NmpcSolver::objective(unsigned, const double* z, double* grad, void* self
   return static_cast<NmpcSolver*>(self)->scaledCost(z, grad);
 }
 
-void NmpcSolver::rateConstraints(unsigned m, double* result, unsigned n, const double* z,
+void NmpcSolver::rateConstraints(unsigned, double* result, unsigned, const double* z,
                                  double* grad, void* self_ptr) {
+  auto* self = static_cast<NmpcSolver*>(self_ptr);
+  self->evaluateRateConstraints(self->problem_->last_command, z, result, grad);
+}
+
+void NmpcSolver::evaluateRateConstraints(const InputVector& last, const double* z, double* result,
+                                         double* grad) const {
   // (3.10) rate limits as 4N linear inequalities c(z) <= 0:
   //   +(z_s - z_{s-1}) - dmax/scale <= 0 and -(z_s - z_{s-1}) - dmax/scale <= 0, z_{-1} = last.
-  auto* self = static_cast<NmpcSolver*>(self_ptr);
-  const ControllerParams& p = self->params_;
+  const ControllerParams& p = params_;
+  const unsigned n = static_cast<unsigned>(2 * p.horizon), m = 2 * n;
   const double dmax[2] = {p.speedStepMax(), p.rollStepMax()};
-  const InputVector& last = self->problem_->last_command;
   if (grad) std::fill(grad, grad + m * n, 0.0);
   unsigned row = 0;
   for (int s = 0; s < p.horizon; ++s) {
     for (int i = 0; i < 2; ++i) {
       const int col = 2 * s + i;
-      const double sc = self->scale_[col];
+      const double sc = scale_[col];
       const double prev = s == 0 ? last[i] / sc : z[col - 2];
       const double diff = z[col] - prev;
       result[row] = diff - dmax[i] / sc;

@@ -77,6 +77,12 @@ class NmpcSolver {
   // Closest sequence to u (componentwise, forward in s) that satisfies every bound and rate.
   InputSequence project(const InputVector& last_command, const InputSequence& u) const;
 
+  // The rate-limit constraints c(z) <= 0 (4N rows) and their Jacobian (row-major, 4N x 2N) in
+  // the solver's scaled variables z = u / scale; scale() gives the 2N factors.
+  void evaluateRateConstraints(const InputVector& last_command, const double* z, double* result,
+                               double* grad) const;
+  const double* scale() const { return scale_.data(); }
+
   const ControllerParams& params() const { return params_; }
   int horizon() const { return params_.horizon; }
 
