@@ -73,14 +73,7 @@ double NmpcSolver::cost(const NmpcProblem& pb, const InputSequence& u, double* g
   const double b = params_.inter_uav.weight_per_m;
   const double two_dd = 2.0 * params_.inter_uav.protection_radius_m;
 
-  states_[0] = pb.state;
-  for (int s = 0; s < N; ++s) {
-    if (grad)
-      states_[s + 1] = model_.step(states_[s], u[s], params_.dt_s, params_.solver.model_substeps,
-                                   ds_[s], du_[s]);
-    else
-      states_[s + 1] = model_.step(states_[s], u[s], params_.dt_s, params_.solver.model_substeps);
-  }
+  predict(pb.state, u, states_);
 
   double J = 0;
   for (int s = 1; s <= N; ++s) {
@@ -128,14 +121,17 @@ double NmpcSolver::cost(const NmpcProblem& pb, const InputSequence& u, double* g
   }
   if (!grad) return J;
 
-  // Adjoint sweep: mu_s = dJ/ds_s = dl_s/ds_s + A_s^T mu_{s+1}; dJ/du_s = dl/du_s + B_s^T mu_{s+1}.
+  // Adjoint sweep: mu_s = dJ/ds_s = dl_s/ds_s + (ds_{s+1}/ds_s)^T mu_{s+1} and
+  // dJ/du_s = dl/du_s + (ds_{s+1}/du_s)^T mu_{s+1}, through the RK4 stages (discrete adjoint).
   StateVector mu = dcost_ds_[N];
   for (int s = N - 1; s >= 0; --s) {
     const InputVector e = u[s] - pb.desired_input[s];
-    const InputVector gu = du_[s].transpose() * mu;
+    StateVector mu_prev = s > 0 ? dcost_ds_[s] : StateVector::Zero();
+    InputVector gu = InputVector::Zero();
+    model_.stepAdjoint(states_[s], u[s], params_.dt_s, params_.solver.model_substeps, mu, mu_prev, gu);
     grad[2 * s] = 2 * w.p_speed * e[0] + gu[0];
     grad[2 * s + 1] = 2 * w.p_roll * e[1] + gu[1];
-    if (s > 0) mu = dcost_ds_[s] + ds_[s].transpose() * mu;
+    mu = mu_prev;
   }
   return J;
 }

@@ -144,8 +144,8 @@ controller:
   solver:                       # NLopt SLSQP
     max_iterations: 100         # [default] bound on objective evaluations per solve
     max_time_s: 0.25            # [default] wall-clock bound per solve (half of dt_s)
-    ftol_rel: 1.0e-10           # [default]
-    xtol_rel: 1.0e-8            # [default]
+    ftol_rel: 1.0e-7            # [default] relative cost change that ends a solve
+    xtol_rel: 1.0e-6            # [default] relative input change that ends a solve
     model_substeps: 2           # [default] RK4 sub-steps per dt_s in the prediction model
     plant_substeps: 8           # [default] RK4 sub-steps of the simulated vehicle (>= model)
     analytic_gradients: true    # [default] false: central finite differences

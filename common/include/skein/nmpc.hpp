@@ -103,8 +103,6 @@ class NmpcSolver {
   std::array<double, 2 * kMaxHorizon> grad_u_{};
   InputSequence u_{};
   StateSequence states_{};
-  std::array<StateMatrix, kMaxHorizon> ds_{};
-  std::array<InputMatrix, kMaxHorizon> du_{};
   std::array<StateVector, kMaxHorizon + 1> dcost_ds_{};
 };
 

@@ -43,8 +43,8 @@ struct InterUavPenaltyParams {  // (3.6), (3.7)
 struct SolverOptions {
   int max_iterations = 100;    // bound on objective evaluations
   double max_time_s = 0.25;    // wall-clock bound on one solve
-  double ftol_rel = 1e-10;
-  double xtol_rel = 1e-8;
+  double ftol_rel = 1e-7;
+  double xtol_rel = 1e-6;
   int model_substeps = 2;      // RK4 sub-steps of the prediction model
   int plant_substeps = 8;      // RK4 sub-steps of the simulated vehicle (at least as fine)
   bool analytic_gradients = true;  // false: central finite differences (benchmark baseline)

@@ -32,9 +32,19 @@ class VehicleModel {
   StateVector step(const StateVector& s, const InputVector& u, double dt_s, int substeps,
                    StateMatrix& ds_next_ds, InputMatrix& ds_next_du) const;
 
+  // Reverse mode (discrete adjoint) of step(): given mu_next = dJ/ds+, adds dJ/ds to mu_s and
+  // dJ/du to mu_u. Exact for the RK4 map like the sensitivities above, at the cost of a few
+  // vector-Jacobian products instead of 5x5 matrix products.
+  void stepAdjoint(const StateVector& s, const InputVector& u, double dt_s, int substeps,
+                   const StateVector& mu_next, StateVector& mu_s, InputVector& mu_u) const;
+
   const VehicleParams& params() const { return params_; }
 
  private:
+  // v^T df/ds and v^T df/du at s, from the sparse structure of (2.1).
+  void vectorJacobian(const StateVector& s, const StateVector& v, StateVector& vt_ds,
+                      InputVector& vt_du) const;
+
   VehicleParams params_;
 };
 
