@@ -16,3 +16,21 @@ target_compile_options(skein-sim PRIVATE -Wall -Wextra -Wpedantic)
 
 # Figures and the run report (issue 4).
 include(${CMAKE_CURRENT_SOURCE_DIR}/plots.cmake OPTIONAL)
+
+if(SKEIN_WITH_DDS)
+  # skein-sim --qos FILE reads the delay model from a QoS profile with the same code as the agent.
+  target_link_libraries(skein-sim PRIVATE skein_dds)
+  target_compile_definitions(skein-sim PRIVATE SKEIN_HAVE_DDS=1)
+
+  # The ground station (and, with --spawn, the local harness) of a distributed run.
+  find_package(yaml-cpp REQUIRED)
+  add_executable(skein-ground
+    src/ground_main.cpp
+    src/ground_station.cpp
+    src/ground_spawn.cpp
+  )
+  target_link_libraries(skein-ground PRIVATE skein_dds skein_groundstation yaml-cpp)
+  target_compile_options(skein-ground PRIVATE -Wall -Wextra -Wpedantic)
+  # skein-ground --spawn starts the agents found next to it.
+  add_dependencies(skein-ground skein-agent)
+endif()

@@ -2,32 +2,44 @@
 <!--
   Skein QoS profiles (Fast DDS 2.9): lossy
 
-  Emulates: Paper delay (uniform 0..2 steps) plus 20 % of the plans
-  dropped at the receiver.
+  Emulates: The paper's delay (d uniform in 0..2) plus 20 % of the plans lost
+  (drawn per receiver, sender and stamp with the seed below).
 
-  The DDS link itself stays RELIABLE; delay and loss are emulated by the
-  agent's receive path from the skein.delay.* properties of "plan_reader"
-  (d_min/d_max in steps, i.i.d. drop probability, RNG seed). Read them with
-    DomainParticipant::get_datareader_qos_from_profile("plan_reader", qos)
-    PropertyPolicyHelper::find_property(qos.properties(), "skein.delay.max_steps")
-  The four files deploy/qos/{ideal,paper_delay,fixed2,lossy}.xml are
-  identical except for these properties; keep them in sync.
+  Swapping this file (the qos FILE option of skein-ground, skein-agent and
+  skein-sim) is the only change needed to change the communication model. The four files
+  deploy/qos/{ideal,paper_delay,fixed2,lossy}.xml are identical except for
+  this comment and the skein.delay.* properties of "plan_reader".
 
-  Load together with a participant profile (deploy/dds/*.xml):
-    DomainParticipantFactory::get_instance()->load_XML_profiles_file(file)
+  Delay: Fast DDS 2.9 does not implement LatencyBudget, so the delay is applied
+  by the receiving agent from the plan's step stamp: at step k it uses the
+  newest plan stamped <= k - 1 - d, d in [min_steps, max_steps] drawn per
+  (receiver, sender, step) from `seed` (skein::DelayModel); a plan is lost with
+  drop_probability per (receiver, sender, stamp). The delay-seed option of
+  skein-ground and skein-sim replaces the seed. Checked when loaded: integers
+  0 <= min_steps <= max_steps <= 20, drop_probability in [0, 1], and the
+  plan_reader history depth >= max_steps + 2.
 
-  Topics / profiles:
+  Topics / profiles (keyed topics allow 72 instances: 64 UAVs + margin; the
+  Fast DDS default max_instances is only 10):
     plan_*       UavPlan: RELIABLE, KEEP_LAST 8 per UAV (>= d_max + 2),
-                 VOLATILE, lifespan 3 s (> horizon 5 x 0.5 s = 2.5 s) so stale
-                 plans are never delivered. Lifespan is wall-clock time.
+                 VOLATILE (agents are matched before step 0), lifespan 3 s of
+                 simulated time (> horizon 5 x 0.5 s = 2.5 s): plans older than
+                 the horizon are never delivered. Lifespan is a wall-clock QoS,
+                 so the agent applies it in the run's time base: divided by
+                 time_scale in realtime runs, and not at all in lockstep runs
+                 (which may run slower than real time), where the controller
+                 discards plans older than max_plan_age_steps by their stamp.
     telemetry_*  UavTelemetry: RELIABLE, KEEP_LAST 32 per UAV, VOLATILE.
-    mission_*    Mission: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 (late joiners
-                 get the mission).
-    obstacles_*  ObstacleMap: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1.
+    status_*     AgentStatus: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 per UAV,
+                 AUTOMATIC liveliness, lease 2 s: the ground station names a
+                 killed agent within the lease.
+    mission_*    Mission: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 (an agent
+                 started before or after the ground station gets it).
+    obstacles_*  ObstacleMap: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 (the
+                 newest revision; an update reaches running agents).
     reference_*  ReferenceWindow: RELIABLE, KEEP_LAST 8, VOLATILE.
-    tick_*       StepTick: RELIABLE, KEEP_LAST 8, VOLATILE.
-  Keyed topics allow 72 instances (64 UAVs + margin); the Fast DDS default
-  max_instances is only 10.
+    tick_*       StepTick: RELIABLE, KEEP_LAST 8, VOLATILE, AUTOMATIC
+                 liveliness, lease 2 s: agents notice a lost ground station.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -84,7 +96,8 @@
           </duration>
         </lifespan>
       </qos>
-      <!-- Emulated network model, applied by the agent on reception. -->
+      <!-- The emulated communication model, read by the agent from this
+           reader's QoS (and by skein-sim from this profile). -->
       <propertiesPolicy>
         <properties>
           <property>
@@ -106,7 +119,6 @@
         </properties>
       </propertiesPolicy>
     </data_reader>
-
     <!-- ======================================================= telemetry -->
     <data_writer profile_name="telemetry_writer">
       <topic>
@@ -151,7 +163,68 @@
         </durability>
       </qos>
     </data_reader>
+    <!-- ========================================================== status -->
+    <data_writer profile_name="status_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>72</max_samples>
+          <max_instances>72</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>
+            <sec>2</sec>
+          </lease_duration>
+          <announcement_period>
+            <nanosec>500000000</nanosec>
+          </announcement_period>
+        </liveliness>
+      </qos>
+    </data_writer>
 
+    <data_reader profile_name="status_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>72</max_samples>
+          <max_instances>72</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>
+            <sec>2</sec>
+          </lease_duration>
+          <announcement_period>
+            <nanosec>500000000</nanosec>
+          </announcement_period>
+        </liveliness>
+      </qos>
+    </data_reader>
     <!-- ========================================================= mission -->
     <data_writer profile_name="mission_writer">
       <topic>
@@ -186,7 +259,6 @@
         </durability>
       </qos>
     </data_reader>
-
     <!-- ======================================================= obstacles -->
     <data_writer profile_name="obstacles_writer">
       <topic>
@@ -221,7 +293,6 @@
         </durability>
       </qos>
     </data_reader>
-
     <!-- ======================================================= reference -->
     <data_writer profile_name="reference_writer">
       <topic>
@@ -256,7 +327,6 @@
         </durability>
       </qos>
     </data_reader>
-
     <!-- ============================================================ tick -->
     <data_writer profile_name="tick_writer">
       <topic>
@@ -272,6 +342,15 @@
         <durability>
           <kind>VOLATILE</kind>
         </durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>
+            <sec>2</sec>
+          </lease_duration>
+          <announcement_period>
+            <nanosec>500000000</nanosec>
+          </announcement_period>
+        </liveliness>
       </qos>
     </data_writer>
 
@@ -289,6 +368,15 @@
         <durability>
           <kind>VOLATILE</kind>
         </durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>
+            <sec>2</sec>
+          </lease_duration>
+          <announcement_period>
+            <nanosec>500000000</nanosec>
+          </announcement_period>
+        </liveliness>
       </qos>
     </data_reader>
   </profiles>

@@ -10,10 +10,13 @@
 #include "skein/run_output.hpp"
 #include "skein/scenario.hpp"
 #include "skein/simulation.hpp"
+#ifdef SKEIN_HAVE_DDS
+#include "skein/dds/context.hpp"
+#endif
 
 int main(int argc, char** argv) {
   CLI::App app{"skein-sim: run a Skein scenario in one process (in-process reference simulator)"};
-  std::string scenario_path, out_dir;
+  std::string scenario_path, out_dir, qos_file;
   std::optional<std::uint64_t> random_init, delay_seed;
   bool quiet = false;
   app.add_option("--scenario", scenario_path, "Scenario YAML file")->required()->check(CLI::ExistingFile);
@@ -21,6 +24,9 @@ int main(int argc, char** argv) {
   app.add_option("--random-init", random_init,
                  "Replace the initial states by a seeded random draw (scenario's random_init box)");
   app.add_option("--delay-seed", delay_seed, "Seed of the delay model (default: the scenario's delay.seed)");
+  app.add_option("--qos", qos_file,
+                 "Fast DDS QoS profile file whose plan_reader properties give the delay model, exactly "
+                 "as skein-agent reads it (default: the scenario's delay)");
   app.add_flag("--quiet,-q", quiet, "Only print errors");
   CLI11_PARSE(app, argc, argv);
   if (quiet) spdlog::set_level(spdlog::level::warn);
@@ -38,6 +44,21 @@ int main(int argc, char** argv) {
     return 2;
   }
   skein::DelayModelParams delay = scenario.delay;
+  std::optional<std::string> qos_profile;
+  if (!qos_file.empty()) {
+#ifdef SKEIN_HAVE_DDS
+    try {
+      delay = skein::dds::delayModelFromQosFile(qos_file);
+      qos_profile = skein::dds::profileName(qos_file);
+    } catch (const std::exception& e) {
+      spdlog::error("{}", e.what());
+      return 2;
+    }
+#else
+    spdlog::error("--qos {}: this skein-sim was built without Fast DDS (SKEIN_WITH_DDS=OFF)", qos_file);
+    return 2;
+#endif
+  }
   if (delay_seed) delay.seed = *delay_seed;
 
   spdlog::info("scenario '{}' ({}): {} UAVs, {} steps of {} s, delay d in [{}, {}] seed {}",
@@ -52,6 +73,7 @@ int main(int argc, char** argv) {
   }
   progress.finish();
   skein::RunInfo info;
+  info.qos_profile = qos_profile;
   info.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   try {

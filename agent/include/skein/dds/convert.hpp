@@ -1,0 +1,83 @@
+#pragma once
+// Conversions between the IDL types (skein::msg, generated from idl/skein.idl) and the common
+// types, with validation of everything received: a sample with a non-finite or out-of-range
+// field, or a sequence longer than the IDL bound, is rejected with a message naming the field.
+// Writers clamp nothing silently: a value that does not fit the IDL's bounds throws.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "skein.h"
+#include "skein/metrics.hpp"
+#include "skein/neighbour.hpp"
+#include "skein/obstacle.hpp"
+#include "skein/reference.hpp"
+#include "skein/scenario.hpp"
+#include "skein/uav.hpp"
+
+namespace skein::dds {
+
+// What the ground station adds to a scenario for one run.
+struct RunSettings {
+  std::uint64_t run_id = 1;       // never 0
+  std::string mission_id;         // for people
+  bool realtime = false;
+  double time_scale = 1;          // realtime: simulated seconds per wall second
+  std::int64_t start_time_ns = 0; // realtime: system_clock time of step 0; 0 = not yet
+  double plan_timeout_s = 2;      // lockstep: longest wait for a neighbour's plan
+  std::uint32_t obstacle_revision = 1;
+  DelayModelParams delay;         // the ground station's profile (with its seed)
+  bool delay_seed_override = false;
+  std::string qos_profile;
+};
+
+// A received mission in common types.
+struct MissionInfo {
+  RunSettings run;
+  std::string scenario;
+  std::int64_t steps = 0;
+  double formation_tolerance_m = 0;
+  ControllerParams controller;
+  ReferenceDefinition reference;
+  std::vector<UavSpec> uavs;
+  const UavSpec* find(int id) const;
+  std::string rosterText() const;  // "1, 2, 3"
+};
+
+// The agent's counters carried in its telemetry.
+struct AgentCounters {
+  std::uint64_t solver_failures = 0;
+  std::uint64_t invalid_samples = 0;
+  std::uint64_t dropped_plans = 0;
+  std::uint64_t missing_plans = 0;
+  std::uint64_t late_steps = 0;
+  std::uint64_t local_references = 0;
+};
+
+// Throws std::invalid_argument when the scenario does not fit the IDL (e.g. more than 64 UAVs).
+msg::Mission toMission(const Scenario& scenario, const RunSettings& run);
+// Each from* returns an empty string when the sample is valid, otherwise what is wrong with it.
+std::string fromMission(const msg::Mission& m, MissionInfo& out);
+
+msg::ReferenceWindow toReferenceWindow(std::uint64_t run_id, std::int64_t step,
+                                       const std::vector<ReferencePoint>& window);
+std::string fromReferenceWindow(const msg::ReferenceWindow& m, int horizon,
+                                std::vector<ReferencePoint>& out);
+
+msg::ObstacleMap toObstacleMap(std::uint64_t run_id, std::uint32_t revision,
+                               const std::vector<Obstacle>& obstacles);
+std::string fromObstacleMap(const msg::ObstacleMap& m, std::vector<Obstacle>& out);
+
+msg::UavPlan toPlan(std::uint64_t run_id, const NeighbourPlan& plan);
+// Checks the structure and, with checkPlan, every value.
+std::string fromPlan(const msg::UavPlan& m, int horizon, NeighbourPlan& out);
+
+msg::UavTelemetry toTelemetry(std::uint64_t run_id, const StepRecord& r, const AgentCounters& c);
+std::string fromTelemetry(const msg::UavTelemetry& m, std::int64_t steps, StepRecord& out,
+                          AgentCounters& counters);
+
+// The mission's ControllerParams and the scenario's must be bitwise equal; empty when they are,
+// otherwise the first key that differs (used by tests and by skein-ground as a self-check).
+std::string compareBitwise(const ControllerParams& a, const ControllerParams& b);
+
+}  // namespace skein::dds

@@ -1,0 +1,31 @@
+#pragma once
+// Topic and QoS-profile names shared by skein-agent and skein-ground (deploy/qos/*.xml).
+namespace skein::dds {
+
+inline constexpr const char* kParticipantProfile = "skein_participant";  // deploy/dds/*.xml
+
+inline constexpr const char* kMissionTopic = "skein_mission";
+inline constexpr const char* kReferenceTopic = "skein_reference";
+inline constexpr const char* kObstaclesTopic = "skein_obstacles";
+inline constexpr const char* kTickTopic = "skein_tick";
+inline constexpr const char* kPlanTopic = "skein_plan";
+inline constexpr const char* kTelemetryTopic = "skein_telemetry";
+inline constexpr const char* kStatusTopic = "skein_status";
+
+// Profile prefixes: "<prefix>_writer" / "<prefix>_reader" in the QoS file.
+inline constexpr const char* kMissionProfile = "mission";
+inline constexpr const char* kReferenceProfile = "reference";
+inline constexpr const char* kObstaclesProfile = "obstacles";
+inline constexpr const char* kTickProfile = "tick";
+inline constexpr const char* kPlanProfile = "plan";
+inline constexpr const char* kTelemetryProfile = "telemetry";
+inline constexpr const char* kStatusProfile = "status";
+
+// Properties of the plan_reader profile that carry the emulated communication model.
+inline constexpr const char* kDelayMinProperty = "skein.delay.min_steps";
+inline constexpr const char* kDelayMaxProperty = "skein.delay.max_steps";
+inline constexpr const char* kDropProperty = "skein.delay.drop_probability";
+inline constexpr const char* kSeedProperty = "skein.delay.seed";
+inline constexpr int kMaxDelaySteps = 20;
+
+}  // namespace skein::dds

@@ -1,0 +1,573 @@
+// skein-agent: one UAV of a distributed run. It needs nothing but its id and the DDS profiles:
+// it waits for the ground station's (durable) mission, then every step reads the reference, the
+// obstacle map and its neighbours' plans, runs the common/ UavAgentCore (controller + simulated
+// vehicle + delay model) and publishes its plan and telemetry.
+//
+// Lockstep equivalence with skein-sim: the core gets bitwise the same inputs as in
+// InProcessSimulation. Before step k it holds every other UAV's plan stamped k-1 (seen, even when
+// the emulated model drops it), and it hands the plans stamped <= k-1 to the core, sorted by
+// (sender, stamp), right before stepping, as InProcessSimulation delivers step k-1's plans after
+// every UAV has stepped k-1.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+
+#include "skein/dds/context.hpp"
+#include "skein/dds/convert.hpp"
+#include "skein/dds/topics.hpp"
+#include "skeinPubSubTypes.h"
+
+namespace {
+
+using namespace skein;
+using namespace skein::dds;
+using Clock = std::chrono::steady_clock;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+constexpr int kExitOk = 0;
+constexpr int kExitFailed = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitAborted = 3;  // the ground station stopped the run before its end
+constexpr int kExitGroundLost = 4;
+
+struct Options {
+  int id = -1;
+  int domain = 0;
+  std::string dds_file;
+  std::string qos_file;
+  bool quiet = false;
+};
+
+class AgentError : public std::runtime_error {
+ public:
+  AgentError(int code, const std::string& what) : std::runtime_error(what), code(code) {}
+  int code;
+};
+
+std::string hostName() {
+  char buf[256] = {};
+  if (gethostname(buf, sizeof buf - 1) != 0) return "?";
+  return buf;
+}
+
+class Agent {
+ public:
+  Agent(const Options& opt, Wakeup& wakeup, SignalWatcher& signals)
+      : opt_(opt),
+        wakeup_(wakeup),
+        signals_(signals),
+        mission_in_(wakeup),
+        obstacles_in_(wakeup),
+        tick_in_(wakeup),
+        reference_in_(wakeup),
+        plan_in_(wakeup),
+        plan_listener_(wakeup),
+        telemetry_listener_(wakeup) {}
+
+  ~Agent() {
+    // A last status (FAILED / DONE) reaches the ground station before the participant goes.
+    if (status_writer_) status_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0.5));
+  }
+  int run();
+
+ private:
+  // Set-up.
+  void createBaseEntities();
+  void startMission();
+  bool ready();
+  // Everything that arrived since the last call.
+  void pump();
+  void handleMission(const msg::Mission& m);
+  void handlePlan(const msg::UavPlan& m);
+  void invalid(const std::string& topic, int sender, const std::string& why);
+  // Waits (pumping) until pred() holds, the deadline passes or the run must end.
+  template <typename Pred>
+  bool waitFor(Pred pred, std::optional<Clock::time_point> deadline);
+  bool mustEnd() const;
+  void checkEnd();
+  // One control period.
+  void step(std::int64_t k);
+  void runLockstep();
+  void runRealtime();
+  void publishStatus(msg::AgentState state, const std::string& reason = {});
+  void flush();
+
+  Options opt_;
+  Wakeup& wakeup_;
+  SignalWatcher& signals_;
+  std::uint64_t wake_seen_ = 0;
+
+  // Listeners outlive the participant (declared before it).
+  Inbox<msg::Mission> mission_in_;
+  Inbox<msg::ObstacleMap> obstacles_in_;
+  Inbox<msg::StepTick> tick_in_;
+  Inbox<msg::ReferenceWindow> reference_in_;
+  Inbox<msg::UavPlan> plan_in_;
+  WriterListener plan_listener_;
+  WriterListener telemetry_listener_;
+  std::unique_ptr<Participant> dds_;
+  fdds::Topic* plan_topic_ = nullptr;
+  fdds::Topic* telemetry_topic_ = nullptr;
+  fdds::DataWriter* status_writer_ = nullptr;
+  fdds::DataWriter* plan_writer_ = nullptr;
+  fdds::DataWriter* telemetry_writer_ = nullptr;
+  fdds::DataReader* mission_reader_ = nullptr;
+  fdds::DataReader* obstacles_reader_ = nullptr;
+  fdds::DataReader* tick_reader_ = nullptr;
+  fdds::DataReader* reference_reader_ = nullptr;
+  fdds::DataReader* plan_reader_ = nullptr;
+
+  bool have_mission_ = false;
+  MissionInfo mission_;
+  const UavSpec* me_ = nullptr;
+  std::unique_ptr<UavAgentCore> core_;
+  std::unique_ptr<ReferenceTrajectory> reference_;
+  std::vector<ReferencePoint> window_;
+
+  std::map<std::uint64_t, msg::ObstacleMap> early_obstacles_;  // before the mission is known
+  std::vector<Obstacle> obstacles_;
+  std::uint32_t obstacle_revision_ = 0;
+  bool have_obstacles_ = false;
+  std::map<std::int64_t, std::uint32_t> ticks_;  // lockstep: step -> obstacle revision
+  std::optional<std::string> stop_reason_;
+  std::map<std::int64_t, std::vector<ReferencePoint>> references_;
+  std::vector<NeighbourPlan> pending_;      // received, not yet handed to the core
+  std::map<int, std::int64_t> seen_;        // highest stamp seen per sender
+  std::set<std::string> logged_;            // "topic:sender" already logged as invalid
+  std::set<std::uint64_t> ignored_missions_;
+  AgentCounters counters_;
+  std::int64_t next_step_ = 0;
+  bool ground_alive_seen_ = false;
+  bool ground_lost_ = false;
+  msg::AgentState state_ = msg::AGENT_WAITING_MISSION;
+};
+
+int Agent::run() {
+  createBaseEntities();
+  publishStatus(msg::AGENT_WAITING_MISSION);
+  spdlog::info("waiting for a mission on domain {} ({}, {})", opt_.domain, opt_.dds_file,
+               opt_.qos_file);
+  waitFor([&] { return have_mission_; }, std::nullopt);
+  checkEnd();
+  startMission();
+  const auto t_ready = Clock::now();
+  waitFor([&] { return ready(); }, std::nullopt);
+  checkEnd();
+  publishStatus(msg::AGENT_READY);
+  spdlog::info("ready: {} peers matched in {:.2f} s", mission_.uavs.size() - 1,
+               std::chrono::duration<double>(Clock::now() - t_ready).count());
+  if (mission_.run.realtime)
+    runRealtime();
+  else
+    runLockstep();
+  flush();
+  publishStatus(msg::AGENT_DONE);
+  spdlog::info("mission {} done: {} steps, {} plans dropped by the model, {} missing, {} invalid samples",
+               mission_.run.mission_id, mission_.steps, counters_.dropped_plans,
+               counters_.missing_plans, counters_.invalid_samples);
+  return kExitOk;
+}
+
+void Agent::createBaseEntities() {
+  dds_ = std::make_unique<Participant>(opt_.domain, opt_.dds_file);
+  auto* mission_t = dds_->topic<msg::MissionPubSubType>(kMissionTopic);
+  auto* obstacles_t = dds_->topic<msg::ObstacleMapPubSubType>(kObstaclesTopic);
+  auto* tick_t = dds_->topic<msg::StepTickPubSubType>(kTickTopic);
+  auto* reference_t = dds_->topic<msg::ReferenceWindowPubSubType>(kReferenceTopic);
+  auto* status_t = dds_->topic<msg::AgentStatusPubSubType>(kStatusTopic);
+  plan_topic_ = dds_->topic<msg::UavPlanPubSubType>(kPlanTopic);
+  telemetry_topic_ = dds_->topic<msg::UavTelemetryPubSubType>(kTelemetryTopic);
+  status_writer_ = dds_->writer(status_t, kStatusProfile);
+  mission_reader_ = dds_->reader(mission_t, kMissionProfile, &mission_in_);
+  obstacles_reader_ = dds_->reader(obstacles_t, kObstaclesProfile, &obstacles_in_);
+  tick_reader_ = dds_->reader(tick_t, kTickProfile, &tick_in_);
+  reference_reader_ = dds_->reader(reference_t, kReferenceProfile, &reference_in_);
+}
+
+void Agent::startMission() {
+  const bool lockstep = !mission_.run.realtime;
+  const double scale = mission_.run.time_scale;
+  // Lifespan is wall-clock time; the profile gives it in simulated seconds (at time_scale 1).
+  // Lockstep runs may be slower than real time: there the controller discards plans by their
+  // step age (max_plan_age_steps) and the lifespan is not applied at all.
+  auto lifespan = [&](eprosima::fastrtps::Duration_t& d) {
+    if (d == eprosima::fastrtps::c_TimeInfinite) return;
+    if (lockstep) {
+      d = eprosima::fastrtps::c_TimeInfinite;
+    } else {
+      const long double s = d.seconds + static_cast<long double>(d.nanosec) * 1e-9L;
+      d = eprosima::fastrtps::Duration_t(s / scale);
+    }
+  };
+  plan_reader_ = dds_->reader(plan_topic_, kPlanProfile, &plan_in_,
+                              [&](fdds::DataReaderQos& q) { lifespan(q.lifespan().duration); });
+  plan_writer_ = dds_->writer(plan_topic_, kPlanProfile, &plan_listener_,
+                              [&](fdds::DataWriterQos& q) { lifespan(q.lifespan().duration); });
+  telemetry_writer_ = dds_->writer(telemetry_topic_, kTelemetryProfile, &telemetry_listener_);
+
+  // The emulated communication model: from this reader's QoS, as the profile file set it.
+  DelayModelParams delay = delayModelFromProperties(plan_reader_->get_qos().properties(), opt_.qos_file);
+  if (mission_.run.delay_seed_override) delay.seed = mission_.run.delay.seed;
+  const DelayModelParams& g = mission_.run.delay;
+  if (delay.min_steps != g.min_steps || delay.max_steps != g.max_steps ||
+      delay.drop_probability != g.drop_probability || delay.seed != g.seed)
+    spdlog::warn("this agent's delay model (--qos {}: d {}..{}, drop {}, seed {}) differs from the "
+                 "ground station's ({}: d {}..{}, drop {}, seed {})",
+                 opt_.qos_file, delay.min_steps, delay.max_steps, delay.drop_probability, delay.seed,
+                 mission_.run.qos_profile, g.min_steps, g.max_steps, g.drop_probability, g.seed);
+  core_ = std::make_unique<UavAgentCore>(me_->id, me_->offset, me_->initial, mission_.controller,
+                                         DelayModel(delay));
+  reference_ = std::make_unique<ReferenceTrajectory>(mission_.reference);
+  spdlog::info("mission {} ({}): {} UAVs, {} steps of {} s, {} clock{}, delay d {}..{} drop {} seed {}",
+               mission_.run.mission_id, mission_.scenario, mission_.uavs.size(), mission_.steps,
+               mission_.controller.dt_s, mission_.run.realtime ? "realtime" : "lockstep",
+               mission_.run.realtime ? fmt::format(" x{}", scale) : std::string(), delay.min_steps,
+               delay.max_steps, delay.drop_probability, delay.seed);
+  publishStatus(msg::AGENT_PREPARING);
+}
+
+bool Agent::ready() {
+  const int peers = static_cast<int>(mission_.uavs.size()) - 1;
+  const bool ok = have_obstacles_ && obstacle_revision_ >= mission_.run.obstacle_revision &&
+                  plan_listener_.remoteReaders(plan_writer_) >= peers &&
+                  plan_in_.remoteWriters(plan_reader_) >= peers &&
+                  tick_in_.remoteWriters(tick_reader_) >= 1 &&
+                  reference_in_.remoteWriters(reference_reader_) >= 1 &&
+                  telemetry_listener_.remoteReaders(telemetry_writer_) >= 1;
+  // Keep the ground station informed of the progress of matching (it names who is missing).
+  static int last_w = -1, last_r = -1;
+  const int w = plan_in_.remoteWriters(plan_reader_), r = plan_listener_.remoteReaders(plan_writer_);
+  if (!ok && (w != last_w || r != last_r)) {
+    last_w = w;
+    last_r = r;
+    publishStatus(msg::AGENT_PREPARING);
+  }
+  return ok;
+}
+
+void Agent::invalid(const std::string& topic, int sender, const std::string& why) {
+  ++counters_.invalid_samples;
+  if (logged_.insert(topic + ":" + std::to_string(sender)).second)
+    spdlog::warn("dropped an invalid {} sample{}: {} (further ones from this sender are counted, "
+                 "not logged)",
+                 topic, sender >= 0 ? fmt::format(" from UAV {}", sender) : std::string(), why);
+}
+
+void Agent::handleMission(const msg::Mission& m) {
+  if (have_mission_) {
+    if (m.run_id() == mission_.run.run_id) {
+      if (mission_.run.start_time_ns == 0 && m.start_time_ns() > 0)
+        mission_.run.start_time_ns = m.start_time_ns();
+    } else if (ignored_missions_.insert(m.run_id()).second) {
+      spdlog::warn("ignoring mission '{}': already flying mission '{}'", m.mission_id().to_string(),
+                   mission_.run.mission_id);
+    }
+    return;
+  }
+  MissionInfo info;
+  const std::string bad = fromMission(m, info);
+  if (!bad.empty()) {
+    invalid("mission", -1, bad);
+    return;
+  }
+  const UavSpec* me = info.find(opt_.id);
+  if (!me) {
+    const std::string why = fmt::format("UAV id {} is not in mission '{}' (its UAV ids: {})", opt_.id,
+                                        info.run.mission_id, info.rosterText());
+    publishStatus(msg::AGENT_FAILED, why);
+    throw AgentError(kExitBadInput, why);
+  }
+  mission_ = std::move(info);
+  me_ = mission_.find(opt_.id);
+  have_mission_ = true;
+}
+
+void Agent::handlePlan(const msg::UavPlan& m) {
+  if (m.run_id() != mission_.run.run_id) return;  // another run's
+  const int sender = m.id();
+  if (sender == opt_.id) return;  // our own, through the participant's own reader
+  if (!mission_.find(sender)) {
+    invalid("plan", sender, fmt::format("UAV {} is not in the mission", sender));
+    return;
+  }
+  NeighbourPlan plan;
+  std::string bad = fromPlan(m, mission_.controller.horizon, plan);
+  if (bad.empty() && plan.step >= mission_.steps)
+    bad = fmt::format("step {} beyond the mission's {} steps", plan.step, mission_.steps);
+  if (!bad.empty()) {
+    invalid("plan", sender, bad);
+    return;
+  }
+  auto [it, inserted] = seen_.emplace(sender, plan.step);
+  if (!inserted) it->second = std::max(it->second, plan.step);
+  pending_.push_back(plan);
+}
+
+void Agent::pump() {
+  for (auto& item : mission_in_.drain()) handleMission(item.sample);
+  for (auto& item : obstacles_in_.drain()) early_obstacles_[item.sample.run_id()] = item.sample;
+  if (have_mission_) {
+    const auto mine = early_obstacles_.find(mission_.run.run_id);
+    if (mine != early_obstacles_.end()) {
+      std::vector<Obstacle> obstacles;
+      const std::string bad = fromObstacleMap(mine->second, obstacles);
+      if (!bad.empty()) {
+        invalid("obstacles", -1, bad);
+      } else if (!have_obstacles_ || mine->second.revision() > obstacle_revision_) {
+        if (have_obstacles_)
+          spdlog::info("obstacle map revision {}: {} obstacles (from step {})", mine->second.revision(),
+                       obstacles.size(), next_step_);
+        obstacles_ = std::move(obstacles);
+        obstacle_revision_ = mine->second.revision();
+        have_obstacles_ = true;
+      }
+    }
+    early_obstacles_.clear();
+    for (auto& item : tick_in_.drain()) {
+      const auto& t = item.sample;
+      if (t.run_id() != mission_.run.run_id) continue;
+      if (t.stop()) {
+        if (!stop_reason_) stop_reason_ = t.reason().to_string();
+      } else if (t.step() >= next_step_) {
+        ticks_[t.step()] = t.obstacle_revision();
+      }
+    }
+    for (auto& item : reference_in_.drain()) {
+      const auto& r = item.sample;
+      if (r.run_id() != mission_.run.run_id || r.step() < next_step_) continue;
+      std::vector<ReferencePoint> window;
+      const std::string bad = fromReferenceWindow(r, mission_.controller.horizon, window);
+      if (!bad.empty()) {
+        invalid("reference", -1, bad);
+        continue;
+      }
+      references_[r.step()] = std::move(window);
+    }
+    if (plan_reader_)
+      for (auto& item : plan_in_.drain()) handlePlan(item.sample);
+  }
+  // The ground station's liveliness, through its tick writer.
+  for (const LivelinessEvent& e : tick_in_.drainLiveliness()) {
+    if (e.alive_count > 0) ground_alive_seen_ = true;
+    if (ground_alive_seen_ && e.alive_count == 0) ground_lost_ = true;
+  }
+}
+
+bool Agent::mustEnd() const {
+  return signals_.stopSignal() != 0 || stop_reason_.has_value() || ground_lost_;
+}
+
+void Agent::checkEnd() {
+  if (signals_.stopSignal() != 0) {
+    const char* name = signals_.stopSignal() == SIGINT ? "SIGINT" : "SIGTERM";
+    spdlog::info("stopped by {} at step {}", name, next_step_);
+    publishStatus(msg::AGENT_FAILED, fmt::format("stopped by {} at step {}", name, next_step_));
+    throw AgentError(kExitOk, "");
+  }
+  if (stop_reason_) {
+    const bool complete = have_mission_ && next_step_ >= mission_.steps;
+    if (!complete)
+      spdlog::warn("the ground station stopped the run at step {}: {}", next_step_, *stop_reason_);
+    throw AgentError(complete ? kExitOk : kExitAborted, "");
+  }
+  if (ground_lost_) {
+    publishStatus(msg::AGENT_FAILED, "ground station lost");
+    throw AgentError(kExitGroundLost,
+                     fmt::format("lost the ground station (its liveliness expired) at step {}", next_step_));
+  }
+}
+
+template <typename Pred>
+bool Agent::waitFor(Pred pred, std::optional<Clock::time_point> deadline) {
+  for (;;) {
+    pump();
+    if (pred()) return true;
+    if (mustEnd()) return false;
+    const auto now = Clock::now();
+    if (deadline && now >= *deadline) return false;
+    auto until = now + std::chrono::milliseconds(200);
+    if (deadline && *deadline < until) until = *deadline;
+    wakeup_.waitUntil(wake_seen_, until);
+  }
+}
+
+void Agent::step(std::int64_t k) {
+  // Plans stamped <= k-1, in a fixed order; the rest wait for a later step.
+  std::vector<NeighbourPlan> now, later;
+  for (NeighbourPlan& p : pending_) (p.step <= k - 1 ? now : later).push_back(std::move(p));
+  pending_ = std::move(later);
+  std::sort(now.begin(), now.end(), [](const NeighbourPlan& a, const NeighbourPlan& b) {
+    return a.id != b.id ? a.id < b.id : a.step < b.step;
+  });
+  for (const NeighbourPlan& p : now) {
+    std::string why;
+    if (core_->receivePlan(p, &why) == PlanReceipt::kInvalid) invalid("plan", p.id, why);
+  }
+  const auto ref = references_.find(k);
+  if (ref != references_.end()) {
+    window_ = ref->second;
+  } else {
+    reference_->window(k, mission_.controller.horizon, mission_.controller.dt_s, window_);
+    ++counters_.local_references;
+  }
+  const StepRecord& rec = core_->step(k, window_, obstacles_);
+  counters_.solver_failures = static_cast<std::uint64_t>(core_->counters().solver_failures);
+  counters_.dropped_plans = static_cast<std::uint64_t>(core_->counters().dropped_plans);
+
+  msg::UavPlan plan = toPlan(mission_.run.run_id, core_->plan());
+  if (plan_writer_->write(&plan) != true) spdlog::warn("step {}: writing the plan failed", k);
+  msg::UavTelemetry tele = toTelemetry(mission_.run.run_id, rec, counters_);
+  if (telemetry_writer_->write(&tele) != true) spdlog::warn("step {}: writing the telemetry failed", k);
+
+  next_step_ = k + 1;
+  references_.erase(references_.begin(), references_.upper_bound(k));
+  ticks_.erase(ticks_.begin(), ticks_.upper_bound(k));
+}
+
+void Agent::runLockstep() {
+  const auto timeout = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(mission_.run.plan_timeout_s));
+  std::int64_t missing_logged = 0;
+  for (std::int64_t k = 0; k < mission_.steps; ++k) {
+    waitFor([&] { return ticks_.count(k) > 0; }, std::nullopt);
+    checkEnd();
+    if (k == 0) publishStatus(msg::AGENT_RUNNING);
+    const std::uint32_t revision = ticks_[k];
+    const auto deadline = Clock::now() + timeout;
+    if (!waitFor([&] { return have_obstacles_ && obstacle_revision_ >= revision; }, deadline)) {
+      checkEnd();
+      spdlog::warn("step {}: obstacle map revision {} not received in time, flying with revision {}", k,
+                   revision, obstacle_revision_);
+    }
+    waitFor([&] { return references_.count(k) > 0; }, deadline);
+    checkEnd();
+    if (k > 0) {
+      auto all_seen = [&] {
+        for (const UavSpec& u : mission_.uavs) {
+          if (u.id == opt_.id) continue;
+          const auto it = seen_.find(u.id);
+          if (it == seen_.end() || it->second < k - 1) return false;
+        }
+        return true;
+      };
+      if (!waitFor(all_seen, deadline)) {
+        checkEnd();
+        std::string who;
+        for (const UavSpec& u : mission_.uavs) {
+          const auto it = seen_.find(u.id);
+          if (u.id == opt_.id || (it != seen_.end() && it->second >= k - 1)) continue;
+          ++counters_.missing_plans;
+          who += (who.empty() ? "" : ", ") + std::to_string(u.id);
+        }
+        if (missing_logged++ < 5)
+          spdlog::warn("step {}: no plan stamped {} from UAV {} within {} s: flying without it "
+                       "(the run is no longer equivalent to skein-sim)",
+                       k, k - 1, who, mission_.run.plan_timeout_s);
+      }
+    }
+    step(k);
+  }
+}
+
+void Agent::runRealtime() {
+  waitFor([&] { return mission_.run.start_time_ns > 0; }, std::nullopt);
+  checkEnd();
+  publishStatus(msg::AGENT_RUNNING);
+  using SysClock = std::chrono::system_clock;
+  const double period_s = mission_.controller.dt_s / mission_.run.time_scale;
+  const auto start = SysClock::time_point(std::chrono::nanoseconds(mission_.run.start_time_ns));
+  const double lead_s = std::chrono::duration<double>(start - SysClock::now()).count();
+  spdlog::info("realtime: step 0 in {:.2f} s, a step every {:.3f} s", lead_s, period_s);
+  for (std::int64_t k = 0; k < mission_.steps; ++k) {
+    const auto t_k = start + std::chrono::duration_cast<SysClock::duration>(
+                                 std::chrono::duration<double>(period_s * static_cast<double>(k)));
+    // Sleep until t_k, taking in whatever arrives meanwhile.
+    for (;;) {
+      pump();
+      checkEnd();
+      const auto now = SysClock::now();
+      if (now >= t_k) break;
+      const auto steady_deadline = Clock::now() + (t_k - now);
+      wakeup_.waitUntil(wake_seen_, std::min(steady_deadline, Clock::now() + std::chrono::milliseconds(200)));
+    }
+    if (SysClock::now() - t_k > std::chrono::duration<double>(period_s / 2)) ++counters_.late_steps;
+    step(k);
+  }
+}
+
+void Agent::flush() {
+  // Everything written reaches every matched reader before the participant goes away.
+  const eprosima::fastrtps::Duration_t wait(5.0);
+  if (plan_writer_ && plan_writer_->wait_for_acknowledgments(wait) != ReturnCode_t::RETCODE_OK)
+    spdlog::warn("not every neighbour acknowledged the last plans");
+  if (telemetry_writer_ && telemetry_writer_->wait_for_acknowledgments(wait) != ReturnCode_t::RETCODE_OK)
+    spdlog::warn("the ground station did not acknowledge the last telemetry");
+}
+
+void Agent::publishStatus(msg::AgentState state, const std::string& reason) {
+  if (!status_writer_) return;
+  state_ = state;
+  static const std::string host = hostName();
+  msg::AgentStatus s;
+  s.id(opt_.id);
+  s.run_id(have_mission_ ? mission_.run.run_id : 0);
+  s.state(state);
+  s.step(next_step_ - 1);
+  s.pid(static_cast<std::int32_t>(getpid()));
+  s.host(host.substr(0, 64).c_str());
+  s.plan_writers_matched(plan_in_.remoteWriters(plan_reader_));
+  s.plan_readers_matched(plan_listener_.remoteReaders(plan_writer_));
+  s.reason(reason.substr(0, 128).c_str());
+  status_writer_->write(&s);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"skein-agent: one UAV of a distributed Skein run (Fast DDS). It waits for the ground "
+               "station's mission, then flies it."};
+  Options opt;
+  app.add_option("--id", opt.id, "This UAV's id (as in the scenario's uavs)")->required()->check(CLI::NonNegativeNumber);
+  app.add_option("--domain", opt.domain, "DDS domain id (default 0)")->check(CLI::Range(0, 231));
+  app.add_option("--dds", opt.dds_file, "Fast DDS participant profile file (default deploy/dds/loopback.xml)");
+  app.add_option("--qos", opt.qos_file, "QoS profile file: the communication model (default deploy/qos/ideal.xml)");
+  app.add_flag("--quiet,-q", opt.quiet, "Only print warnings and errors");
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_pattern(fmt::format("[%H:%M:%S.%e] [%^%l%$] uav {}: %v", opt.id));
+  if (opt.quiet) spdlog::set_level(spdlog::level::warn);
+
+  Wakeup wakeup;
+  SignalWatcher signals(wakeup, false);  // before any other thread
+  try {
+    if (opt.dds_file.empty()) opt.dds_file = findDeployFile("dds/loopback.xml");
+    if (opt.qos_file.empty()) opt.qos_file = findDeployFile("qos/ideal.xml");
+    loadProfileFile(opt.dds_file, "--dds");
+    loadProfileFile(opt.qos_file, "--qos");
+    checkQosProfiles(opt.qos_file);
+    delayModelFromQosFile(opt.qos_file);  // the profile's delay model is valid
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  }
+  try {
+    Agent agent(opt, wakeup, signals);
+    return agent.run();
+  } catch (const AgentError& e) {
+    if (e.what()[0] != '\0') spdlog::error("{}", e.what());
+    return e.code;
+  } catch (const DdsError& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitFailed;
+  }
+}

@@ -1,0 +1,202 @@
+// skein-ground: the ground station of a distributed run (Fast DDS). Publishes the mission, the
+// obstacle map, the reference each step and, in lockstep, the tick; collects every UAV's
+// telemetry; writes DIR/log.csv and DIR/summary.json with skein-sim's schema ("mode": "dds"), and
+// DIR/run_status.json (completed, lost ids, timings). With --spawn it is also the local harness.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <optional>
+
+#include "ground_spawn.hpp"
+#include "ground_station.hpp"
+#include "skein/dds/context.hpp"
+#include "skein/run_output.hpp"
+#include "skein/scenario.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitRunFailed = 1;
+constexpr int kExitBadInput = 2;
+
+// --obstacles-at STEP:FILE. FILE holds `obstacles:` as a scenario does (other keys are ignored,
+// so a scenario file works too).
+skein::ground::ObstacleUpdate parseObstacleUpdate(const std::string& spec, std::int64_t steps) {
+  const auto colon = spec.find(':');
+  auto bad = [&](const std::string& what) {
+    return std::invalid_argument("--obstacles-at '" + spec + "': " + what);
+  };
+  if (colon == std::string::npos || colon == 0) throw bad("expected STEP:FILE");
+  skein::ground::ObstacleUpdate up;
+  try {
+    std::size_t used = 0;
+    up.step = std::stoll(spec.substr(0, colon), &used);
+    if (used != colon) throw std::invalid_argument("");
+  } catch (const std::exception&) {
+    throw bad("step '" + spec.substr(0, colon) + "' is not an integer");
+  }
+  if (up.step < 0 || up.step >= steps)
+    throw bad("step " + std::to_string(up.step) + " outside [0, " + std::to_string(steps) + ")");
+  up.file = spec.substr(colon + 1);
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(up.file);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(up.file + ": cannot read: " + e.what());
+  }
+  const YAML::Node list = root["obstacles"];
+  if (!list || !list.IsSequence()) throw std::invalid_argument(up.file + ": key 'obstacles': expected a list");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    skein::Obstacle o;
+    const std::string at = up.file + ": obstacles[" + std::to_string(i) + "].";
+    auto number = [&](const char* key, bool positive) {
+      const YAML::Node n = list[i][key];
+      double v = 0;
+      try {
+        if (!n) throw std::invalid_argument("");
+        v = n.as<double>();
+      } catch (const std::exception&) {
+        throw std::invalid_argument(at + key + ": value '" + (n ? n.as<std::string>("?") : std::string("missing")) +
+                                    "': expected a number");
+      }
+      if (!std::isfinite(v) || (positive && v <= 0))
+        throw std::invalid_argument(at + key + ": value '" + n.as<std::string>("?") + "': expected " +
+                                    (positive ? "a positive number" : "a finite number"));
+      return v;
+    };
+    o.x_m = number("x_m", false);
+    o.y_m = number("y_m", false);
+    o.radius_m = number("radius_m", true);
+    up.obstacles.push_back(o);
+  }
+  return up;
+}
+
+void writeStatus(const std::string& dir, const skein::ground::GroundResult& r, const std::string& clock) {
+  nlohmann::json j;
+  j["completed"] = r.completed;
+  j["exit_code"] = r.exit_code;
+  j["reason"] = r.reason;
+  j["clock"] = clock;
+  j["lost_ids"] = r.lost_ids;
+  j["missing_ids"] = r.missing_ids;
+  j["startup_s"] = r.startup_s;
+  j["steps_s"] = r.steps_s;
+  j["telemetry_rows"] = r.records.size();
+  j["ground_invalid_samples"] = r.invalid_samples;
+  j["run_id"] = r.run_id;
+  j["mission_id"] = r.mission_id;
+  j["agents"] = r.agents;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  std::ofstream out(std::filesystem::path(dir) / "run_status.json", std::ios::trunc);
+  out << j.dump(2) << "\n";
+  if (!out) throw std::runtime_error("cannot write " + (std::filesystem::path(dir) / "run_status.json").string());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"skein-ground: the ground station of a distributed Skein run (Fast DDS)"};
+  skein::ground::GroundOptions opt;
+  std::string clock = "lockstep";
+  std::vector<std::string> updates;
+  app.add_option("--scenario", opt.scenario_path, "Scenario YAML file")->required()->check(CLI::ExistingFile);
+  app.add_option("--out", opt.out_dir, "Output folder (log.csv, summary.json, run_status.json)")->required();
+  app.add_option("--clock", clock, "lockstep (deterministic, as fast as possible) or realtime")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  app.add_option("--time-scale", opt.time_scale, "realtime: simulated seconds per wall second (default 1)")
+      ->check(CLI::Range(1e-3, 1e4));
+  app.add_option("--qos", opt.qos_file, "QoS profile file: the communication model (default deploy/qos/ideal.xml)");
+  app.add_option("--dds", opt.dds_file, "Fast DDS participant profile file (default deploy/dds/loopback.xml)");
+  app.add_option("--domain", opt.domain, "DDS domain id (default 0)")->check(CLI::Range(0, 231));
+  app.add_flag("--spawn", opt.spawn, "Start the scenario's agents as child processes (local harness)");
+  app.add_option("--timeout-s", opt.timeout_s, "Seconds for every agent to appear and be ready (default 30)")
+      ->check(CLI::Range(0.1, 86400.0));
+  app.add_option("--step-timeout-s", opt.step_timeout_s,
+                 "Seconds without a UAV's telemetry after which it is lost (default 10)")
+      ->check(CLI::Range(0.1, 86400.0));
+  app.add_option("--plan-timeout-s", opt.plan_timeout_s,
+                 "lockstep: longest wait of an agent for a neighbour's plan (default 2)")
+      ->check(CLI::Range(0.01, 3600.0));
+  app.add_option("--delay-seed", opt.delay_seed, "Seed of the delay model (default: the QoS profile's)");
+  app.add_option("--obstacles-at", updates,
+                 "STEP:FILE: from step STEP on, the obstacle map is FILE's `obstacles:` (repeatable)");
+  app.add_flag("--quiet,-q", opt.quiet, "Only print warnings, errors and the result table");
+  CLI11_PARSE(app, argc, argv);
+  opt.realtime = clock == "realtime";
+  if (opt.quiet) spdlog::set_level(spdlog::level::warn);
+  spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] ground: %v");
+
+  // Before any other thread exists: signals (and child exits) go to one watcher thread.
+  skein::dds::Wakeup wakeup;
+  skein::dds::SignalWatcher signals(wakeup, opt.spawn);
+
+  skein::Scenario scenario;
+  try {
+    scenario = skein::loadScenario(opt.scenario_path);
+    for (const std::string& u : updates) opt.obstacle_updates.push_back(parseObstacleUpdate(u, scenario.steps()));
+    std::stable_sort(opt.obstacle_updates.begin(), opt.obstacle_updates.end(),
+                     [](const auto& a, const auto& b) { return a.step < b.step; });
+    if (opt.dds_file.empty()) opt.dds_file = skein::dds::findDeployFile("dds/loopback.xml");
+    if (opt.qos_file.empty()) opt.qos_file = skein::dds::findDeployFile("qos/ideal.xml");
+    // Children get absolute paths: they may not share our working directory's meaning.
+    opt.dds_file = std::filesystem::absolute(opt.dds_file).string();
+    opt.qos_file = std::filesystem::absolute(opt.qos_file).string();
+    skein::dds::loadProfileFile(opt.dds_file, "--dds");
+    skein::dds::loadProfileFile(opt.qos_file, "--qos");
+    skein::dds::checkQosProfiles(opt.qos_file);
+    skein::dds::delayModelFromQosFile(opt.qos_file);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  }
+
+  skein::ground::GroundResult result;
+  {
+    skein::ground::AgentProcesses children;  // stops and reaps the agents on every way out
+    try {
+      skein::ground::GroundStation station(opt, scenario, wakeup, signals, opt.spawn ? &children : nullptr);
+      result = station.run();
+    } catch (const skein::dds::DdsError& e) {
+      spdlog::error("{}", e.what());
+      return kExitBadInput;
+    } catch (const std::invalid_argument& e) {
+      spdlog::error("{}", e.what());
+      return kExitBadInput;
+    } catch (const std::exception& e) {
+      spdlog::error("{}", e.what());
+      return kExitRunFailed;
+    }
+  }
+
+  try {
+    skein::RunInfo info;
+    info.mode = "dds";
+    info.clock = clock;
+    info.qos_profile = skein::dds::profileName(opt.qos_file);
+    info.wall_s = result.steps_s;
+    if (!result.records.empty() || result.completed) {
+      const auto summary = skein::writeRunOutputs(opt.out_dir, scenario, result.records, info);
+      if (result.completed) std::printf("%s", skein::formatResultTable(summary).c_str());
+    }
+    writeStatus(opt.out_dir, result, clock);
+    if (result.completed) {
+      spdlog::info("start-up {:.2f} s, {} steps in {:.2f} s ({:.2f} ms/step); results in {}/", result.startup_s,
+                   scenario.steps(), result.steps_s, 1e3 * result.steps_s / std::max(1, scenario.steps()),
+                   opt.out_dir);
+    } else {
+      spdlog::error("run not completed: {}{}", result.reason,
+                    result.lost_ids.empty() ? std::string()
+                                            : fmt::format(" (lost UAV ids: {})", fmt::join(result.lost_ids, ", ")));
+    }
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitRunFailed;
+  }
+  return result.completed ? kExitOk : kExitRunFailed;
+}

@@ -1,0 +1,76 @@
+#pragma once
+// skein-ground's run: publishes the mission, the obstacle map, the reference every step and (in
+// lockstep) the tick; collects every UAV's telemetry; notices agents that never appear or are
+// lost. The math stays in common/ (ReferenceTrajectory, buildSummary, writeRunOutputs).
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "skein/scenario.hpp"
+#include "skein/uav.hpp"
+
+namespace skein::dds {
+class Wakeup;
+class SignalWatcher;
+}  // namespace skein::dds
+
+namespace skein::ground {
+
+class AgentProcesses;
+
+struct ObstacleUpdate {
+  std::int64_t step = 0;  // the map applies from this step on
+  std::string file;
+  std::vector<Obstacle> obstacles;
+};
+
+struct GroundOptions {
+  std::string scenario_path;
+  std::string out_dir;
+  bool realtime = false;
+  double time_scale = 1;
+  std::string qos_file;
+  std::string dds_file;
+  int domain = 0;
+  bool spawn = false;
+  double timeout_s = 30;       // for the agents to appear and be ready
+  double step_timeout_s = 10;  // for one step's telemetry
+  double plan_timeout_s = 2;   // agents' wait for a neighbour's plan (lockstep)
+  std::optional<std::uint64_t> delay_seed;
+  bool quiet = false;
+  std::vector<ObstacleUpdate> obstacle_updates;
+};
+
+// The outcome, also written to DIR/run_status.json.
+struct GroundResult {
+  bool completed = false;
+  int exit_code = 1;
+  std::string reason;
+  std::vector<int> lost_ids;
+  std::vector<int> missing_ids;
+  double startup_s = 0;  // from start to every agent ready
+  double steps_s = 0;    // from step 0 to the last telemetry
+  std::vector<StepRecord> records;
+  nlohmann::json agents = nlohmann::json::object();  // per UAV id: its counters
+  std::uint64_t invalid_samples = 0;  // received by the ground station, dropped
+  std::string run_id;
+  std::string mission_id;
+};
+
+class GroundStation {
+ public:
+  GroundStation(const GroundOptions& options, const Scenario& scenario, dds::Wakeup& wakeup,
+                dds::SignalWatcher& signals, AgentProcesses* children);
+  ~GroundStation();
+  GroundResult run();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace skein::ground
