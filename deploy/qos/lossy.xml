@@ -69,6 +69,15 @@
           </duration>
         </lifespan>
       </qos>
+      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
+           so a finishing agent knows its last samples arrived (and a lost
+           sample is repaired) within ~0.1 s. -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
 
     <data_reader profile_name="plan_reader">
@@ -140,6 +149,15 @@
           <kind>VOLATILE</kind>
         </durability>
       </qos>
+      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
+           so a finishing agent knows its last samples arrived (and a lost
+           sample is repaired) within ~0.1 s. -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
 
     <data_reader profile_name="telemetry_reader">
@@ -193,6 +211,15 @@
           </announcement_period>
         </liveliness>
       </qos>
+      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
+           so a finishing agent knows its last samples arrived (and a lost
+           sample is repaired) within ~0.1 s. -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
 
     <data_reader profile_name="status_reader">
@@ -241,6 +268,15 @@
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
       </qos>
+      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
+           so a finishing agent knows its last samples arrived (and a lost
+           sample is repaired) within ~0.1 s. -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
 
     <data_reader profile_name="mission_reader">
@@ -275,6 +311,15 @@
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
       </qos>
+      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
+           so a finishing agent knows its last samples arrived (and a lost
+           sample is repaired) within ~0.1 s. -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
 
     <data_reader profile_name="obstacles_reader">
@@ -309,6 +354,15 @@
           <kind>VOLATILE</kind>
         </durability>
       </qos>
+      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
+           so a finishing agent knows its last samples arrived (and a lost
+           sample is repaired) within ~0.1 s. -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
 
     <data_reader profile_name="reference_reader">
@@ -352,6 +406,15 @@
           </announcement_period>
         </liveliness>
       </qos>
+      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
+           so a finishing agent knows its last samples arrived (and a lost
+           sample is repaired) within ~0.1 s. -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
 
     <data_reader profile_name="tick_reader">

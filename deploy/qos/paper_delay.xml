@@ -70,6 +70,15 @@
           </duration>
         </lifespan>
       </qos>
+      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
+           so a finishing agent knows its last samples arrived (and a lost
+           sample is repaired) within ~0.1 s. -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
 
     <data_reader profile_name="plan_reader">
@@ -141,6 +150,15 @@
           <kind>VOLATILE</kind>
         </durability>
       </qos>
+      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
+           so a finishing agent knows its last samples arrived (and a lost
+           sample is repaired) within ~0.1 s. -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
 
     <data_reader profile_name="telemetry_reader">
@@ -194,6 +212,15 @@
           </announcement_period>
         </liveliness>
       </qos>
+      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
+           so a finishing agent knows its last samples arrived (and a lost
+           sample is repaired) within ~0.1 s. -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
 
     <data_reader profile_name="status_reader">
@@ -242,6 +269,15 @@
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
       </qos>
+      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
+           so a finishing agent knows its last samples arrived (and a lost
+           sample is repaired) within ~0.1 s. -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
 
     <data_reader profile_name="mission_reader">
@@ -276,6 +312,15 @@
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
       </qos>
+      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
+           so a finishing agent knows its last samples arrived (and a lost
+           sample is repaired) within ~0.1 s. -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
 
     <data_reader profile_name="obstacles_reader">
@@ -310,6 +355,15 @@
           <kind>VOLATILE</kind>
         </durability>
       </qos>
+      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
+           so a finishing agent knows its last samples arrived (and a lost
+           sample is repaired) within ~0.1 s. -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
 
     <data_reader profile_name="reference_reader">
@@ -353,6 +407,15 @@
           </announcement_period>
         </liveliness>
       </qos>
+      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
+           so a finishing agent knows its last samples arrived (and a lost
+           sample is repaired) within ~0.1 s. -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
     </data_writer>
 
     <data_reader profile_name="tick_reader">

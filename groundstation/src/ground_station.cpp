@@ -435,7 +435,8 @@ struct GroundStation::Impl {
     tick.stop(true);
     tick.reason(reason.substr(0, 128).c_str());
     tick_w->write(&tick);
-    tick_w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2.0));
+    // A lost agent never acknowledges: after a failure, do not wait for it long.
+    tick_w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(failure ? 0.5 : 2.0));
   }
 
   GroundResult runAll() {
