@@ -25,4 +25,18 @@ target_link_libraries(skein_common
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE NLopt::nlopt yaml-cpp)
 target_compile_options(skein_common PRIVATE -Wall -Wextra -Wpedantic)
+
+# Optional IPOPT backend (Debian coinor-libipopt-dev), for solver comparisons.
+find_package(PkgConfig QUIET)
+if(PKG_CONFIG_FOUND)
+  pkg_check_modules(IPOPT QUIET IMPORTED_TARGET ipopt)
+endif()
+if(IPOPT_FOUND)
+  target_sources(skein_common PRIVATE src/nmpc_ipopt.cpp)
+  target_compile_definitions(skein_common PRIVATE SKEIN_WITH_IPOPT)
+  target_link_libraries(skein_common PRIVATE PkgConfig::IPOPT)
+  message(STATUS "skein: IPOPT backend enabled (${IPOPT_VERSION})")
+else()
+  message(STATUS "skein: IPOPT not found, the ipopt backend is disabled")
+endif()
 set_target_properties(skein_common PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -153,6 +153,23 @@ TEST_F(NmpcTest, ReachesTheSameOptimumFromEveryStart) {
     }
 }
 
+TEST_F(NmpcTest, IpoptBackendReachesTheSlsqpOptimum) {
+  if (!ipoptAvailable()) GTEST_SKIP() << "built without IPOPT";
+  NmpcSolver slsqp(params);
+  ControllerParams ip = params;
+  ip.solver.backend = SolverBackend::kIpopt;
+  NmpcSolver ipopt(ip);
+  for (int trial = 0; trial < 4; ++trial) {
+    const NmpcProblem pb = randomProblem(trial % 2 == 0, trial / 2 == 0);
+    const InputSequence guess = randomInputs();
+    const SolveResult a = slsqp.solve(pb, guess), b = ipopt.solve(pb, guess);
+    ASSERT_FALSE(isFailure(a.status));
+    ASSERT_FALSE(isFailure(b.status)) << "ipopt status " << b.nlopt_result;
+    EXPECT_TRUE(ipopt.feasible(pb.last_command, b.inputs, 1e-12));
+    EXPECT_NEAR(a.cost, b.cost, 1e-4 * std::max(1.0, std::abs(a.cost))) << "trial " << trial;
+  }
+}
+
 TEST_F(NmpcTest, ProjectionIsFeasibleFromAnyInput) {
   NmpcSolver solver(params);
   InputVector last(100, params.bounds.roll_max_rad);

@@ -59,6 +59,13 @@ NmpcSolver::NmpcSolver(const ControllerParams& params) : params_(params), model_
 
 NmpcSolver::~NmpcSolver() { nlopt_destroy(opt_); }
 
+#ifndef SKEIN_WITH_IPOPT
+double NmpcSolver::solveIpopt(SolveResult& r) {
+  r.status = SolverStatus::kFailed;  // validate() rejects the backend in such a build
+  return 0.0;
+}
+#endif
+
 void NmpcSolver::predict(const StateVector& s0, const InputSequence& u,
                          StateSequence& states) const {
   states[0] = s0;
@@ -259,18 +266,22 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, const InputSequence& g
     objective_scale_ = (std::isfinite(gmax) && gmax > 1.0) ? 1.0 / gmax : 1.0;
   }
   double f = 0;
-  const nlopt_result code = nlopt_optimize(opt_, z_.data(), &f);
-  r.nlopt_result = static_cast<int>(code);
-  r.evaluations = nlopt_get_numevals(opt_);
+  if (params_.solver.backend == SolverBackend::kIpopt) {
+    f = solveIpopt(r);
+  } else {
+    const nlopt_result code = nlopt_optimize(opt_, z_.data(), &f);
+    r.nlopt_result = static_cast<int>(code);
+    r.evaluations = nlopt_get_numevals(opt_);
+    if (code == NLOPT_MAXEVAL_REACHED) r.status = SolverStatus::kMaxIterations;
+    else if (code == NLOPT_MAXTIME_REACHED) r.status = SolverStatus::kMaxTime;
+    else if (code == NLOPT_ROUNDOFF_LIMITED) r.status = SolverStatus::kRoundoffLimited;
+    else if (code > 0) r.status = SolverStatus::kConverged;
+    else r.status = SolverStatus::kFailed;
+  }
   for (int s = 0; s < N; ++s) {
     r.inputs[s][0] = z_[2 * s] * scale_[2 * s];
     r.inputs[s][1] = z_[2 * s + 1] * scale_[2 * s + 1];
   }
-  if (code == NLOPT_MAXEVAL_REACHED) r.status = SolverStatus::kMaxIterations;
-  else if (code == NLOPT_MAXTIME_REACHED) r.status = SolverStatus::kMaxTime;
-  else if (code == NLOPT_ROUNDOFF_LIMITED) r.status = SolverStatus::kRoundoffLimited;
-  else if (code > 0) r.status = SolverStatus::kConverged;
-  else r.status = SolverStatus::kFailed;
 
   if (!isFailure(r.status)) {
     bool finite = std::isfinite(f);

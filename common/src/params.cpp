@@ -15,7 +15,19 @@ bool finitePositive(double v) { return std::isfinite(v) && v > 0; }
 bool finiteNonNegative(double v) { return std::isfinite(v) && v >= 0; }
 }  // namespace
 
+const char* toString(SolverBackend b) { return b == SolverBackend::kIpopt ? "ipopt" : "slsqp"; }
+
+bool ipoptAvailable() {
+#ifdef SKEIN_WITH_IPOPT
+  return true;
+#else
+  return false;
+#endif
+}
+
 std::string validate(const ControllerParams& p) {
+  if (p.solver.backend == SolverBackend::kIpopt && !ipoptAvailable())
+    return "key 'controller.solver.backend': value 'ipopt': expected 'slsqp' (this build has no IPOPT)";
   if (p.horizon < 1 || p.horizon > kMaxHorizon)
     return bad("horizon", p.horizon, "an integer in [1, 20]");
   if (!finitePositive(p.dt_s)) return bad("dt_s", p.dt_s, "a positive number");

@@ -400,7 +400,13 @@ void parseController(const MapView& top, ControllerParams& c) {
 
   const MapView so = m.optionalMap(
       "solver", {"max_iterations", "max_time_s", "ftol_rel", "xtol_rel", "model_substeps",
-                 "plant_substeps", "analytic_gradients", "warm_start"});
+                 "plant_substeps", "analytic_gradients", "warm_start", "backend"});
+  if (const Field* f = so.find("backend")) {
+    const std::string name = parseString(ctx, *f);
+    if (name == "slsqp") c.solver.backend = SolverBackend::kSlsqp;
+    else if (name == "ipopt") c.solver.backend = SolverBackend::kIpopt;
+    else ctx.bad(*f, "expected 'slsqp' or 'ipopt'");
+  }
   so.integer("max_iterations", c.solver.max_iterations, Range::atLeast(1));
   so.number("max_time_s", c.solver.max_time_s, Range::positive());
   so.number("ftol_rel", c.solver.ftol_rel, Range::nonNegative());

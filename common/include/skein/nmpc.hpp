@@ -50,7 +50,7 @@ inline bool isFailure(SolverStatus s) { return static_cast<int>(s) >= 4; }
 
 struct SolveResult {
   SolverStatus status = SolverStatus::kFailed;
-  int nlopt_result = 0;  // raw nlopt_result code
+  int nlopt_result = 0;  // raw code of the backend (nlopt_result, or IPOPT's ApplicationReturnStatus)
   int evaluations = 0;   // objective evaluations (SLSQP's iterations + line-search steps)
   double cost = 0;
   double solve_us = 0;
@@ -91,6 +91,9 @@ class NmpcSolver {
   static void rateConstraints(unsigned m, double* result, unsigned n, const double* z,
                               double* grad, void* self);
   double scaledCost(const double* z, double* grad);
+  // IPOPT backend (nmpc_ipopt.cpp): solves from z_ in place, fills status and evaluations.
+  double solveIpopt(SolveResult& r);
+  friend class IpoptNmpcProblem;
 
   ControllerParams params_;
   VehicleModel model_;

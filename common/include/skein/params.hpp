@@ -40,7 +40,15 @@ struct InterUavPenaltyParams {  // (3.6), (3.7)
   double weight_per_m = 0.15;        // b, cost per metre of separation per step
 };
 
+enum class SolverBackend {
+  kSlsqp,  // NLopt SLSQP (the default)
+  kIpopt,  // IPOPT, exact first derivatives, limited-memory quasi-Newton Hessian (benchmarks)
+};
+const char* toString(SolverBackend b);
+bool ipoptAvailable();  // whether this build has the IPOPT backend
+
 struct SolverOptions {
+  SolverBackend backend = SolverBackend::kSlsqp;
   int max_iterations = 100;    // bound on objective evaluations
   double max_time_s = 0.25;    // wall-clock bound on one solve
   double ftol_rel = 1e-7;
