@@ -9,7 +9,7 @@ packages=(build-essential cmake ninja-build pkg-config
           libeigen3-dev libnlopt-cxx-dev libnlopt-dev libyaml-cpp-dev libspdlog-dev libgtest-dev
           nlohmann-json3-dev libcli11-dev
           libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
-          gnuplot-nox procps coinor-libipopt-dev)
+          gnuplot-nox procps coinor-libipopt-dev libpng-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

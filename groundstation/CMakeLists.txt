@@ -34,3 +34,4 @@ if(SKEIN_WITH_DDS)
   # skein-ground --spawn starts the agents found next to it.
   add_dependencies(skein-ground skein-agent)
 endif()
+include(${CMAKE_CURRENT_SOURCE_DIR}/bench.cmake)

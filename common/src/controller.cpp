@@ -84,6 +84,7 @@ const ControlOutput& FormationController::update(std::int64_t, const StateVector
   const int N = params_.horizon;
   buildProblem(state, window, obstacles, neighbours, num_neighbours);
   const InputSequence guess = warmStart(state);
+  last_guess_ = guess;
 
   if (inject_failure_) {
     inject_failure_ = false;

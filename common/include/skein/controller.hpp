@@ -58,6 +58,9 @@ class FormationController {
   const ControllerParams& params() const { return params_; }
   const InputVector& lastCommand() const { return last_command_; }
   NmpcSolver& solver() { return solver_; }
+  // The problem and initial guess of the last update (benchmarks record them).
+  const NmpcProblem& lastProblem() const { return problem_; }
+  const InputSequence& lastGuess() const { return last_guess_; }
 
  private:
   void buildProblem(const StateVector& state, const std::vector<ReferencePoint>& window,
@@ -73,6 +76,7 @@ class FormationController {
   ControlOutput out_;
   InputVector last_command_ = InputVector::Zero();
   InputSequence previous_plan_{};
+  InputSequence last_guess_{};
   bool has_previous_plan_ = false;
   bool inject_failure_ = false;
 };

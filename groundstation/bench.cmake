@@ -1,0 +1,13 @@
+# skein-bench: solver comparison on recorded NMPC instances, allocation count, end-to-end runs
+# (issue 5). Not a test: deploy/bench.sh runs it; ctest only checks that it runs on a tiny size.
+add_executable(skein-bench src/bench_main.cpp)
+target_link_libraries(skein-bench PRIVATE skein_groundstation)
+target_compile_options(skein-bench PRIVATE -Wall -Wextra -Wpedantic)
+
+if(BUILD_TESTING)
+  # Only that it runs and writes its JSON: no timing is asserted anywhere.
+  add_test(NAME skein_bench_runs_tiny
+           COMMAND skein-bench --tiny --scenarios ${PROJECT_SOURCE_DIR}/deploy/scenarios
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/bench_tiny.json)
+  set_tests_properties(skein_bench_runs_tiny PROPERTIES TIMEOUT 300)
+endif()
