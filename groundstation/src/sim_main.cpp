@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <optional>
 
+#include "skein/plots.hpp"
 #include "skein/run_output.hpp"
 #include "skein/scenario.hpp"
 #include "skein/simulation.hpp"
@@ -18,7 +19,7 @@ int main(int argc, char** argv) {
   CLI::App app{"skein-sim: run a Skein scenario in one process (in-process reference simulator)"};
   std::string scenario_path, out_dir, qos_file;
   std::optional<std::uint64_t> random_init, delay_seed;
-  bool quiet = false;
+  bool quiet = false, no_plots = false;
   app.add_option("--scenario", scenario_path, "Scenario YAML file")->required()->check(CLI::ExistingFile);
   app.add_option("--out", out_dir, "Output folder (log.csv, summary.json)")->required();
   app.add_option("--random-init", random_init,
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
                  "Fast DDS QoS profile file whose plan_reader properties give the delay model, exactly "
                  "as skein-agent reads it (default: the scenario's delay)");
   app.add_flag("--quiet,-q", quiet, "Only print errors");
+  app.add_flag("--no-plots", no_plots, "Skip the figures and report.md (default: make them)");
   CLI11_PARSE(app, argc, argv);
   if (quiet) spdlog::set_level(spdlog::level::warn);
 
@@ -79,7 +81,14 @@ int main(int argc, char** argv) {
   try {
     const auto summary = skein::writeRunOutputs(out_dir, scenario, sim.records(), info);
     if (!quiet) std::printf("%s", skein::formatResultTable(summary).c_str());
-    spdlog::info("results in {}/ (log.csv, summary.json)", out_dir);
+    if (!no_plots) {
+      skein::PlotOptions popt;
+      popt.quiet = quiet;
+      popt.scenario = &scenario;
+      skein::makeRunArtifacts(out_dir, popt);
+    }
+    spdlog::info("results in {}/ (log.csv, summary.json{})", out_dir,
+                 no_plots ? "" : ", report.md, plots/");
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 1;
