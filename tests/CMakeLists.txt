@@ -26,3 +26,8 @@ target_link_libraries(skein_cli_tests PRIVATE GTest::gtest_main nlohmann_json::n
 target_compile_definitions(skein_cli_tests PRIVATE SKEIN_SIM_BIN="$<TARGET_FILE:skein-sim>")
 add_dependencies(skein_cli_tests skein-sim)
 gtest_discover_tests(skein_cli_tests DISCOVERY_TIMEOUT 60)
+
+# The distributed system (issue 3): DDS conversions and the multi-process integration tests.
+if(SKEIN_WITH_DDS)
+  add_subdirectory(integration)
+endif()

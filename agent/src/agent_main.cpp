@@ -147,7 +147,12 @@ class Agent {
   std::int64_t next_step_ = 0;
   bool ground_alive_seen_ = false;
   bool ground_lost_ = false;
+  bool ground_heartbeats_ = false;
+  std::string lost_why_;
+  Clock::time_point ground_heard_ = Clock::now();
   msg::AgentState state_ = msg::AGENT_WAITING_MISSION;
+  std::string state_reason_;
+  Clock::time_point status_sent_ = Clock::now();
 };
 
 int Agent::run() {
@@ -288,6 +293,7 @@ void Agent::handleMission(const msg::Mission& m) {
   mission_ = std::move(info);
   me_ = mission_.find(opt_.id);
   have_mission_ = true;
+  ground_heard_ = Clock::now();
 }
 
 void Agent::handlePlan(const msg::UavPlan& m) {
@@ -334,6 +340,8 @@ void Agent::pump() {
     for (auto& item : tick_in_.drain()) {
       const auto& t = item.sample;
       if (t.run_id() != mission_.run.run_id) continue;
+      ground_heard_ = Clock::now();  // every tick is a sign of life (step -1: only that)
+      ground_heartbeats_ = true;
       if (t.stop()) {
         if (!stop_reason_) stop_reason_ = t.reason().to_string();
       } else if (t.step() >= next_step_) {
@@ -354,11 +362,24 @@ void Agent::pump() {
     if (plan_reader_)
       for (auto& item : plan_in_.drain()) handlePlan(item.sample);
   }
-  // The ground station's liveliness, through its tick writer.
+  // The ground station's liveliness, through its tick writer, and its heartbeats.
   for (const LivelinessEvent& e : tick_in_.drainLiveliness()) {
     if (e.alive_count > 0) ground_alive_seen_ = true;
-    if (ground_alive_seen_ && e.alive_count == 0) ground_lost_ = true;
+    if (ground_alive_seen_ && e.alive_count == 0 && have_mission_ && !ground_lost_) {
+      ground_lost_ = true;
+      lost_why_ = "its DDS liveliness ended";
+    }
   }
+  const auto now = Clock::now();
+  // Its silence counts once its ticks reach us (before that, matching may still be going on).
+  if (ground_heartbeats_ && !ground_lost_ &&
+      now - ground_heard_ > std::chrono::duration<double>(mission_.run.heartbeat_timeout_s)) {
+    ground_lost_ = true;
+    lost_why_ = fmt::format("not heard from for {} s", mission_.run.heartbeat_timeout_s);
+  }
+  // Our own heartbeat.
+  const double beat_s = have_mission_ ? mission_.run.heartbeat_timeout_s / 6 : 0.5;
+  if (now - status_sent_ > std::chrono::duration<double>(beat_s)) publishStatus(state_, state_reason_);
 }
 
 bool Agent::mustEnd() const {
@@ -381,7 +402,7 @@ void Agent::checkEnd() {
   if (ground_lost_) {
     publishStatus(msg::AGENT_FAILED, "ground station lost");
     throw AgentError(kExitGroundLost,
-                     fmt::format("lost the ground station (its liveliness expired) at step {}", next_step_));
+                     fmt::format("lost the ground station ({}) at step {}", lost_why_, next_step_));
   }
 }
 
@@ -515,6 +536,8 @@ void Agent::flush() {
 void Agent::publishStatus(msg::AgentState state, const std::string& reason) {
   if (!status_writer_) return;
   state_ = state;
+  state_reason_ = reason;
+  status_sent_ = Clock::now();
   static const std::string host = hostName();
   msg::AgentStatus s;
   s.id(opt_.id);

@@ -207,6 +207,7 @@ msg::Mission toMission(const Scenario& sc, const RunSettings& run) {
   m.time_scale(run.time_scale);
   m.start_time_ns(run.start_time_ns);
   m.plan_timeout_s(run.plan_timeout_s);
+  m.heartbeat_timeout_s(run.heartbeat_timeout_s);
   m.formation_tolerance_m(sc.formation_tolerance_m);
   m.controller(toController(sc.controller));
   auto& ref = m.reference();
@@ -250,6 +251,9 @@ std::string fromMission(const msg::Mission& m, MissionInfo& out) {
   c.that(m.start_time_ns() >= 0, "start_time_ns", m.start_time_ns(), ">= 0");
   c.that(std::isfinite(m.plan_timeout_s()) && m.plan_timeout_s() > 0 && m.plan_timeout_s() <= 3600,
          "plan_timeout_s", m.plan_timeout_s(), "in (0, 3600]");
+  c.that(std::isfinite(m.heartbeat_timeout_s()) && m.heartbeat_timeout_s() >= 0.5 &&
+             m.heartbeat_timeout_s() <= 3600,
+         "heartbeat_timeout_s", m.heartbeat_timeout_s(), "in [0.5, 3600]");
   c.positive("formation_tolerance_m", m.formation_tolerance_m());
   const ControllerParams params = fromController(m.controller());
   if (c.ok()) {
@@ -303,6 +307,7 @@ std::string fromMission(const msg::Mission& m, MissionInfo& out) {
   info.run.time_scale = m.time_scale();
   info.run.start_time_ns = m.start_time_ns();
   info.run.plan_timeout_s = m.plan_timeout_s();
+  info.run.heartbeat_timeout_s = m.heartbeat_timeout_s();
   info.run.obstacle_revision = m.obstacle_revision();
   info.run.delay.min_steps = d.min_steps();
   info.run.delay.max_steps = d.max_steps();

@@ -19,6 +19,12 @@
   0 <= min_steps <= max_steps <= 20, drop_probability in [0, 1], and the
   plan_reader history depth >= max_steps + 2.
 
+  Data sharing is OFF on every endpoint (Fast DDS turns it on by default for
+  bounded types): its segments hold inter-process mutexes, and a process
+  SIGKILLed while holding one makes its peers abort ("Interprocess mutex
+  timeout ... owner died"). Samples go through the transports of the
+  participant profile (deploy/dds/*.xml: shared memory and UDP on one host).
+
   Topics / profiles (keyed topics allow 72 instances: 64 UAVs + margin; the
   Fast DDS default max_instances is only 10):
     plan_*       UavPlan: RELIABLE, KEEP_LAST 8 per UAV (>= d_max + 2),
@@ -68,6 +74,9 @@
             <sec>3</sec>
           </duration>
         </lifespan>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
       <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
            so a finishing agent knows its last samples arrived (and a lost
@@ -104,6 +113,9 @@
             <sec>3</sec>
           </duration>
         </lifespan>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
       <!-- The emulated communication model, read by the agent from this
            reader's QoS (and by skein-sim from this profile). -->
@@ -148,6 +160,9 @@
         <durability>
           <kind>VOLATILE</kind>
         </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
       <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
            so a finishing agent knows its last samples arrived (and a lost
@@ -179,6 +194,9 @@
         <durability>
           <kind>VOLATILE</kind>
         </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
     </data_reader>
     <!-- ========================================================== status -->
@@ -210,6 +228,9 @@
             <nanosec>500000000</nanosec>
           </announcement_period>
         </liveliness>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
       <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
            so a finishing agent knows its last samples arrived (and a lost
@@ -250,6 +271,9 @@
             <nanosec>500000000</nanosec>
           </announcement_period>
         </liveliness>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
     </data_reader>
     <!-- ========================================================= mission -->
@@ -267,6 +291,9 @@
         <durability>
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
       <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
            so a finishing agent knows its last samples arrived (and a lost
@@ -293,6 +320,9 @@
         <durability>
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
     </data_reader>
     <!-- ======================================================= obstacles -->
@@ -310,6 +340,9 @@
         <durability>
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
       <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
            so a finishing agent knows its last samples arrived (and a lost
@@ -336,6 +369,9 @@
         <durability>
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
     </data_reader>
     <!-- ======================================================= reference -->
@@ -353,6 +389,9 @@
         <durability>
           <kind>VOLATILE</kind>
         </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
       <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
            so a finishing agent knows its last samples arrived (and a lost
@@ -379,6 +418,9 @@
         <durability>
           <kind>VOLATILE</kind>
         </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
     </data_reader>
     <!-- ============================================================ tick -->
@@ -405,6 +447,9 @@
             <nanosec>500000000</nanosec>
           </announcement_period>
         </liveliness>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
       <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
            so a finishing agent knows its last samples arrived (and a lost
@@ -440,6 +485,9 @@
             <nanosec>500000000</nanosec>
           </announcement_period>
         </liveliness>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
     </data_reader>
   </profiles>

@@ -20,6 +20,12 @@
   0 <= min_steps <= max_steps <= 20, drop_probability in [0, 1], and the
   plan_reader history depth >= max_steps + 2.
 
+  Data sharing is OFF on every endpoint (Fast DDS turns it on by default for
+  bounded types): its segments hold inter-process mutexes, and a process
+  SIGKILLed while holding one makes its peers abort ("Interprocess mutex
+  timeout ... owner died"). Samples go through the transports of the
+  participant profile (deploy/dds/*.xml: shared memory and UDP on one host).
+
   Topics / profiles (keyed topics allow 72 instances: 64 UAVs + margin; the
   Fast DDS default max_instances is only 10):
     plan_*       UavPlan: RELIABLE, KEEP_LAST 8 per UAV (>= d_max + 2),
@@ -69,6 +75,9 @@
             <sec>3</sec>
           </duration>
         </lifespan>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
       <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
            so a finishing agent knows its last samples arrived (and a lost
@@ -105,6 +114,9 @@
             <sec>3</sec>
           </duration>
         </lifespan>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
       <!-- The emulated communication model, read by the agent from this
            reader's QoS (and by skein-sim from this profile). -->
@@ -149,6 +161,9 @@
         <durability>
           <kind>VOLATILE</kind>
         </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
       <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
            so a finishing agent knows its last samples arrived (and a lost
@@ -180,6 +195,9 @@
         <durability>
           <kind>VOLATILE</kind>
         </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
     </data_reader>
     <!-- ========================================================== status -->
@@ -211,6 +229,9 @@
             <nanosec>500000000</nanosec>
           </announcement_period>
         </liveliness>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
       <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
            so a finishing agent knows its last samples arrived (and a lost
@@ -251,6 +272,9 @@
             <nanosec>500000000</nanosec>
           </announcement_period>
         </liveliness>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
     </data_reader>
     <!-- ========================================================= mission -->
@@ -268,6 +292,9 @@
         <durability>
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
       <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
            so a finishing agent knows its last samples arrived (and a lost
@@ -294,6 +321,9 @@
         <durability>
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
     </data_reader>
     <!-- ======================================================= obstacles -->
@@ -311,6 +341,9 @@
         <durability>
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
       <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
            so a finishing agent knows its last samples arrived (and a lost
@@ -337,6 +370,9 @@
         <durability>
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
     </data_reader>
     <!-- ======================================================= reference -->
@@ -354,6 +390,9 @@
         <durability>
           <kind>VOLATILE</kind>
         </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
       <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
            so a finishing agent knows its last samples arrived (and a lost
@@ -380,6 +419,9 @@
         <durability>
           <kind>VOLATILE</kind>
         </durability>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
     </data_reader>
     <!-- ============================================================ tick -->
@@ -406,6 +448,9 @@
             <nanosec>500000000</nanosec>
           </announcement_period>
         </liveliness>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
       <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
            so a finishing agent knows its last samples arrived (and a lost
@@ -441,6 +486,9 @@
             <nanosec>500000000</nanosec>
           </announcement_period>
         </liveliness>
+        <data_sharing>
+          <kind>OFF</kind>
+        </data_sharing>
       </qos>
     </data_reader>
   </profiles>

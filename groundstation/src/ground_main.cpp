@@ -123,6 +123,10 @@ int main(int argc, char** argv) {
   app.add_option("--plan-timeout-s", opt.plan_timeout_s,
                  "lockstep: longest wait of an agent for a neighbour's plan (default 2)")
       ->check(CLI::Range(0.01, 3600.0));
+  app.add_option("--heartbeat-timeout-s", opt.heartbeat_timeout_s,
+                 "Seconds without a sign of life after which an agent (or, for the agents, the ground "
+                 "station) is lost (default 3)")
+      ->check(CLI::Range(0.5, 3600.0));
   app.add_option("--delay-seed", opt.delay_seed, "Seed of the delay model (default: the QoS profile's)");
   app.add_option("--obstacles-at", updates,
                  "STEP:FILE: from step STEP on, the obstacle map is FILE's `obstacles:` (repeatable)");

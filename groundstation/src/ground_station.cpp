@@ -78,6 +78,7 @@ struct GroundStation::Impl {
     std::int64_t received = 0;
     std::vector<char> got;
     AgentCounters counters;
+    Clock::time_point heard;  // last status or telemetry
   };
 
   const GroundOptions& opt;
@@ -114,6 +115,7 @@ struct GroundStation::Impl {
   std::size_t next_update = 0;
   std::optional<std::string> failure;
   GroundResult result;
+  Clock::time_point tick_sent = Clock::now();
 
   Impl(const GroundOptions& o, const Scenario& s, Wakeup& w, SignalWatcher& sig, AgentProcesses* c)
       : opt(o),
@@ -163,6 +165,7 @@ struct GroundStation::Impl {
     run.realtime = opt.realtime;
     run.time_scale = opt.time_scale;
     run.plan_timeout_s = opt.plan_timeout_s;
+    run.heartbeat_timeout_s = opt.heartbeat_timeout_s;
     run.obstacle_revision = obstacle_revision;
     run.delay = delayModelFromQosFile(opt.qos_file);
     if (opt.delay_seed) {
@@ -214,6 +217,7 @@ struct GroundStation::Impl {
       Uav& u = uavs[it->second];
       if (!u.appeared) spdlog::info("UAV {} appeared (pid {} on {})", u.id, s.pid(), s.host().to_string());
       u.appeared = true;
+      u.heard = Clock::now();
       status_writers[item.publication] = u.id;
       u.pid = s.pid();
       u.host = s.host().to_string();
@@ -252,6 +256,7 @@ struct GroundStation::Impl {
         continue;
       }
       Uav& u = uavs[it->second];
+      u.heard = Clock::now();
       char& got = u.got[static_cast<std::size_t>(rec.step)];
       if (got) continue;  // a duplicate
       got = 1;
@@ -270,6 +275,23 @@ struct GroundStation::Impl {
         else if (!e.success)
           spdlog::warn("UAV {} (pid {}) {} after its last step", e.id, e.pid, e.how);
       }
+    }
+    const auto now = Clock::now();
+    const auto silence = std::chrono::duration<double>(opt.heartbeat_timeout_s);
+    for (const Uav& u : uavs)
+      if (u.appeared && owes(u) && now - u.heard > silence)
+        fail(fmt::format("lost UAV {} (pid {} on {}): not heard from for {} s, at step {}", u.id, u.pid, u.host,
+                         opt.heartbeat_timeout_s, u.last_step + 1),
+             u.id);
+    // Our own heartbeat, when no tick went out lately.
+    if (tick_w && now - tick_sent > silence / 6) {
+      msg::StepTick beat;
+      beat.run_id(run.run_id);
+      beat.step(-1);
+      beat.obstacle_revision(obstacle_revision);
+      beat.stop(false);
+      tick_w->write(&beat);
+      tick_sent = now;
     }
     if (signals.stopSignal() != 0)
       fail(fmt::format("interrupted by {}", signals.stopSignal() == SIGINT ? "SIGINT" : "SIGTERM"));
@@ -356,6 +378,7 @@ struct GroundStation::Impl {
       tick.obstacle_revision(obstacle_revision);
       tick.stop(false);
       tick_w->write(&tick);
+      tick_sent = Clock::now();
       const std::size_t ks = static_cast<std::size_t>(k);
       auto all = [&] {
         for (const Uav& u : uavs)

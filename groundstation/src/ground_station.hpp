@@ -40,6 +40,7 @@ struct GroundOptions {
   double timeout_s = 30;       // for the agents to appear and be ready
   double step_timeout_s = 10;  // for one step's telemetry
   double plan_timeout_s = 2;   // agents' wait for a neighbour's plan (lockstep)
+  double heartbeat_timeout_s = 3;  // a process not heard from for this long is lost
   std::optional<std::uint64_t> delay_seed;
   bool quiet = false;
   std::vector<ObstacleUpdate> obstacle_updates;

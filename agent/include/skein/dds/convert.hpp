@@ -25,6 +25,7 @@ struct RunSettings {
   double time_scale = 1;          // realtime: simulated seconds per wall second
   std::int64_t start_time_ns = 0; // realtime: system_clock time of step 0; 0 = not yet
   double plan_timeout_s = 2;      // lockstep: longest wait for a neighbour's plan
+  double heartbeat_timeout_s = 3; // a process not heard from for this long is lost
   std::uint32_t obstacle_revision = 1;
   DelayModelParams delay;         // the ground station's profile (with its seed)
   bool delay_seed_override = false;

@@ -1,0 +1,21 @@
+# Integration tests of the distributed system (issue 3). Built only with SKEIN_WITH_DDS.
+#   skein_dds_tests          conversions, validation and QoS-profile reading (no network)
+#   skein_integration_tests  skein-ground / skein-agent / skein-sim processes over Fast DDS on
+#                            loopback; each test its own DDS domain (11 .. 26)
+find_package(GTest REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+include(GoogleTest)
+
+add_executable(skein_dds_tests test_dds_convert.cpp)
+target_link_libraries(skein_dds_tests PRIVATE skein_dds GTest::gtest_main)
+target_compile_definitions(skein_dds_tests PRIVATE SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(skein_dds_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(skein_integration_tests test_dds_integration.cpp)
+target_link_libraries(skein_integration_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(skein_integration_tests PRIVATE
+  SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SKEIN_BIN_DIR="$<TARGET_FILE_DIR:skein-ground>")
+add_dependencies(skein_integration_tests skein-ground skein-agent skein-sim)
+gtest_discover_tests(skein_integration_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 240 LABELS integration)

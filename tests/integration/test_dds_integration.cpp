@@ -1,0 +1,478 @@
+// The distributed system as users run it: skein-ground and skein-agent processes over Fast DDS on
+// loopback. Every test has its own DDS domain and output folder, checks outcomes from
+// summary.json / log.csv / run_status.json (never from log text, never timings), and kills every
+// process it started, whatever happens (process.hpp).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "process.hpp"
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using skein::test::Process;
+
+namespace {
+
+const std::string kBin = SKEIN_BIN_DIR;
+const std::string kSource = SKEIN_SOURCE_DIR;
+std::string bin(const char* name) { return kBin + "/" + name; }
+std::string source(const std::string& rel) { return kSource + "/" + rel; }
+const std::string kArrow = source("deploy/scenarios/paper_arrow.yaml");
+std::string qos(const char* name) { return source(std::string("deploy/qos/") + name + ".xml"); }
+
+using Row = std::map<std::string, std::string>;
+using Log = std::map<std::pair<long, int>, Row>;  // (step, id) -> columns
+
+Log readLog(const fs::path& path) {
+  std::ifstream in(path);
+  Log out;
+  std::string line;
+  if (!std::getline(in, line)) return out;
+  std::vector<std::string> header;
+  {
+    std::stringstream ss(line);
+    std::string col;
+    while (std::getline(ss, col, ',')) header.push_back(col);
+  }
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    Row row;
+    for (std::size_t i = 0; i < header.size() && i < cells.size(); ++i) row[header[i]] = cells[i];
+    out[{std::stol(row["step"]), std::stoi(row["id"])}] = row;
+  }
+  return out;
+}
+
+nlohmann::json readJson(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) return nullptr;
+  return nlohmann::json::parse(in, nullptr, false);
+}
+
+// Largest |dx|, |dy| between two logs over the same (step, id) rows.
+double maxPositionDifference(const Log& a, const Log& b) {
+  double worst = 0;
+  for (const auto& [key, row] : a) {
+    const auto it = b.find(key);
+    if (it == b.end()) return INFINITY;
+    worst = std::max({worst, std::abs(std::stod(row.at("x_m")) - std::stod(it->second.at("x_m"))),
+                      std::abs(std::stod(row.at("y_m")) - std::stod(it->second.at("y_m")))});
+  }
+  return a.size() == b.size() ? worst : INFINITY;
+}
+
+// Four UAVs that start inside each other's protection zones (2 d_D = 400 m) and spread to
+// their slots: their plans matter (inter-UAV penalty, priorities), and nobody collides.
+std::string interactingScenario() {
+  return "name: interacting\nduration_s: 60\ndt_s: 0.5\nhorizon: 5\nseed: 3\n"
+         "reference: {x_m: 0, y_m: 0, heading_deg: 90, speed_mps: 150}\n"
+         "uavs:\n"
+         "  - {id: 1, offset_m: [-300, 0], initial: {x_m: -1000, y_m: 100, heading_deg: 90, speed_mps: 150, roll_deg: 0}}\n"
+         "  - {id: 2, offset_m: [300, 0], initial: {x_m: -1000, y_m: -150, heading_deg: 90, speed_mps: 150, roll_deg: 0}}\n"
+         "  - {id: 3, offset_m: [-300, -600], initial: {x_m: -1300, y_m: 150, heading_deg: 80, speed_mps: 160, roll_deg: 0}}\n"
+         "  - {id: 4, offset_m: [300, -600], initial: {x_m: -1300, y_m: -120, heading_deg: 100, speed_mps: 160, roll_deg: 0}}\n";
+}
+
+// n UAVs abreast, already in their slots, 500 m apart.
+std::string manyUavScenario(int n, double duration_s) {
+  std::ostringstream os;
+  os << "name: many\nduration_s: " << duration_s << "\ndt_s: 0.5\nhorizon: 5\n"
+     << "reference: {x_m: 0, y_m: 0, heading_deg: 90, speed_mps: 150}\nuavs:\n";
+  for (int i = 0; i < n; ++i) {
+    const double right = 500.0 * (i - (n - 1) / 2.0);
+    os << "  - {id: " << i + 1 << ", offset_m: [" << right << ", 0], initial: {x_m: 0, y_m: " << -right
+       << ", heading_deg: 90, speed_mps: 150, roll_deg: 0}}\n";
+  }
+  return os.str();
+}
+
+class DdsRun : public ::testing::Test {
+ public:
+  // paper_arrow for 4000 s (8000 lockstep steps, several seconds): long enough to act mid-run.
+  std::string longArrow() {
+    std::ifstream in(kArrow);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto pos = text.find("duration_s: 200");
+    EXPECT_NE(pos, std::string::npos);
+    if (pos != std::string::npos) text.replace(pos, 15, "duration_s: 4000");
+    return write("long.yaml", text).string();
+  }
+
+ protected:
+  fs::path dir;
+
+  void SetUp() override {
+    ::prctl(PR_SET_CHILD_SUBREAPER, 1);
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir = fs::temp_directory_path() /
+          ("skein_dds_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  void TearDown() override {
+    // Every process a test started is gone at its end (children are RAII-killed before this).
+    const int left = skein::test::sweepOrphans();
+    EXPECT_EQ(left, 0) << "processes were left behind";
+    if (!HasFailure()) fs::remove_all(dir);
+    else std::fprintf(stderr, "kept %s for inspection\n", dir.c_str());
+  }
+
+  fs::path write(const std::string& name, const std::string& text) {
+    const fs::path p = dir / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+  std::string log(const std::string& name) const { return (dir / (name + ".log")).string(); }
+
+  std::vector<std::string> ground(int domain, const std::string& out, std::vector<std::string> extra,
+                                  const std::string& scenario = kArrow) {
+    std::vector<std::string> a = {bin("skein-ground"), "--scenario", scenario, "--out", (dir / out).string(),
+                                  "--domain", std::to_string(domain)};
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  }
+  std::vector<std::string> agent(int domain, int id, std::vector<std::string> extra = {}) {
+    std::vector<std::string> a = {bin("skein-agent"), "--id", std::to_string(id), "--domain",
+                                  std::to_string(domain), "--quiet"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  }
+  // Runs to completion (the test's time limit applies through ctest's TIMEOUT).
+  int run(const std::vector<std::string>& argv, const std::string& name, std::chrono::seconds limit = 240s) {
+    Process p(argv, log(name));
+    const auto code = p.wait(limit);
+    EXPECT_TRUE(code.has_value()) << name << " did not finish:\n" << p.output();
+    if (code && *code != 0) std::fprintf(stderr, "%s exited %d:\n%s\n", name.c_str(), *code, p.output().c_str());
+    return code.value_or(-1);
+  }
+  std::string output(const std::string& name) const {
+    std::ifstream in(log(name));
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+};
+
+void expectExact(const nlohmann::json& status) {
+  ASSERT_TRUE(status.is_object());
+  for (const auto& [id, a] : status["agents"].items()) {
+    EXPECT_EQ(a["missing_plans"], 0) << "UAV " << id << " flew without a neighbour's plan";
+    EXPECT_EQ(a["local_references"], 0) << "UAV " << id;
+    EXPECT_EQ(a["invalid_samples"], 0) << "UAV " << id;
+  }
+}
+
+}  // namespace
+
+// (a) The demo command (deploy/demo.sh): lockstep, paper_delay, fixed seed, vs skein-sim with the
+// same profile and seed: every UAV's x and y at every step within 1e-6 m.
+TEST_F(DdsRun, LockstepPaperArrowMatchesSkeinSim) {
+  ASSERT_EQ(run({bin("skein-sim"), "--scenario", kArrow, "--qos", qos("paper_delay"), "--delay-seed", "7",
+                 "--out", (dir / "sim").string(), "--quiet"},
+                "sim"),
+            0);
+  ASSERT_EQ(run(ground(11, "dds", {"--spawn", "--clock", "lockstep", "--qos", qos("paper_delay"),
+                                   "--delay-seed", "7"}),
+                "ground"),
+            0);
+  const Log sim = readLog(dir / "sim/log.csv"), dds = readLog(dir / "dds/log.csv");
+  ASSERT_EQ(sim.size(), 2000u);
+  ASSERT_EQ(dds.size(), sim.size());
+  EXPECT_LE(maxPositionDifference(sim, dds), 1e-6);
+  for (const auto& [key, row] : sim)  // the same delay draws: the same plan ages
+    ASSERT_EQ(row.at("plan_age_steps"), dds.at(key).at("plan_age_steps")) << key.first << "/" << key.second;
+  const auto summary = readJson(dir / "dds/summary.json");
+  EXPECT_EQ(summary["mode"], "dds");
+  EXPECT_EQ(summary["clock"], "lockstep");
+  EXPECT_EQ(summary["qos_profile"], "paper_delay");
+  EXPECT_EQ(readJson(dir / "sim/summary.json")["qos_profile"], "paper_delay");
+  EXPECT_EQ(summary["steps"], 400);
+  const auto status = readJson(dir / "dds/run_status.json");
+  EXPECT_EQ(status["completed"], true);
+  expectExact(status);
+  // The harness prints the result table (stdout).
+  EXPECT_NE(output("ground").find("min separation"), std::string::npos);
+}
+
+// (a') Where the neighbours' plans change the trajectories (so that a wrong plan, delay or drop
+// would show): lossy profile (delay and drops), fixed seed.
+TEST_F(DdsRun, LockstepInteractingUavsMatchSkeinSim) {
+  const auto scenario = write("interacting.yaml", interactingScenario()).string();
+  ASSERT_EQ(run({bin("skein-sim"), "--scenario", scenario, "--qos", qos("lossy"), "--delay-seed", "11", "--out",
+                 (dir / "sim").string(), "--quiet"},
+                "sim"),
+            0);
+  ASSERT_EQ(run({bin("skein-sim"), "--scenario", scenario, "--qos", qos("ideal"), "--out",
+                 (dir / "sim_ideal").string(), "--quiet"},
+                "sim_ideal"),
+            0);
+  ASSERT_EQ(run(ground(12, "dds", {"--spawn", "--qos", qos("lossy"), "--delay-seed", "11", "--quiet"}, scenario),
+                "ground"),
+            0);
+  const Log sim = readLog(dir / "sim/log.csv"), dds = readLog(dir / "dds/log.csv");
+  ASSERT_EQ(sim.size(), 4u * 120u);
+  EXPECT_LE(maxPositionDifference(sim, dds), 1e-6);
+  // The test has teeth: the communication model moves these UAVs by more than a metre.
+  EXPECT_GT(maxPositionDifference(sim, readLog(dir / "sim_ideal/log.csv")), 1.0);
+  const auto summary = readJson(dir / "dds/summary.json");
+  int avoiding = 0;
+  for (const auto& u : summary["uavs"]) avoiding += u["avoidance_steps"].get<int>();
+  EXPECT_GT(avoiding, 0);
+  EXPECT_EQ(summary["collisions"], 0);
+  const auto status = readJson(dir / "dds/run_status.json");
+  expectExact(status);
+  long dropped = 0;
+  for (const auto& [id, a] : status["agents"].items()) dropped += a["dropped_plans"].get<long>();
+  EXPECT_GT(dropped, 0) << "lossy.xml drops plans";
+}
+
+// (b) Swapping the QoS file is the only change: fixed2 -> every plan used is 3 steps old.
+TEST_F(DdsRun, Fixed2ProfileUsesPlansExactlyThreeStepsOld) {
+  ASSERT_EQ(run(ground(13, "out", {"--spawn", "--qos", qos("fixed2"), "--quiet"}), "ground"), 0);
+  const auto s = readJson(dir / "out/summary.json");
+  EXPECT_EQ(s["qos_profile"], "fixed2");
+  for (const auto& u : s["uavs"]) {
+    SCOPED_TRACE("UAV " + std::to_string(u["id"].get<int>()));
+    ASSERT_EQ(u["plan_age_steps"].size(), 1u) << u["plan_age_steps"].dump();
+    EXPECT_TRUE(u["plan_age_steps"].contains("3")) << u["plan_age_steps"].dump();
+  }
+}
+
+TEST_F(DdsRun, IdealProfileUsesPlansExactlyOneStepOld) {
+  ASSERT_EQ(run(ground(14, "out", {"--spawn", "--qos", qos("ideal"), "--quiet"}), "ground"), 0);
+  const auto s = readJson(dir / "out/summary.json");
+  EXPECT_EQ(s["qos_profile"], "ideal");
+  for (const auto& u : s["uavs"]) {
+    SCOPED_TRACE("UAV " + std::to_string(u["id"].get<int>()));
+    ASSERT_EQ(u["plan_age_steps"].size(), 1u) << u["plan_age_steps"].dump();
+    EXPECT_TRUE(u["plan_age_steps"].contains("1")) << u["plan_age_steps"].dump();
+  }
+}
+
+TEST_F(DdsRun, LossyProfileHasNoCollisions) {
+  ASSERT_EQ(run(ground(15, "out", {"--spawn", "--qos", qos("lossy"), "--quiet"}), "ground"), 0);
+  const auto s = readJson(dir / "out/summary.json");
+  EXPECT_EQ(s["qos_profile"], "lossy");
+  EXPECT_EQ(s["collisions"], 0);
+  EXPECT_EQ(s["steps"], 400);
+  const auto status = readJson(dir / "out/run_status.json");
+  long dropped = 0;
+  for (const auto& [id, a] : status["agents"].items()) dropped += a["dropped_plans"].get<long>();
+  EXPECT_GT(dropped, 0);
+}
+
+// (c) Realtime: agents on their own clocks, 10x faster than real time (about 20 s).
+TEST_F(DdsRun, RealtimePaperArrowAtTimeScale10) {
+  ASSERT_EQ(run(ground(16, "out", {"--spawn", "--clock", "realtime", "--time-scale", "10",
+                                   "--qos", qos("paper_delay"), "--quiet"}),
+                "ground"),
+            0);
+  const auto s = readJson(dir / "out/summary.json");
+  EXPECT_EQ(s["clock"], "realtime");
+  EXPECT_EQ(s["mode"], "dds");
+  EXPECT_EQ(s["steps"], 400);
+  EXPECT_EQ(s["collisions"], 0);
+  EXPECT_EQ(s["obstacle_incursions"], 0);
+  EXPECT_EQ(s["bound_violations"], 0);
+  for (const auto& u : s["uavs"]) {
+    SCOPED_TRACE("UAV " + std::to_string(u["id"].get<int>()));
+    ASSERT_TRUE(u["formation_time_s"].is_number()) << u.dump();
+    EXPECT_LE(u["formation_time_s"].get<double>(), 110.0);
+  }
+}
+
+// (d) Agents started before the ground station, and after it: both complete.
+TEST_F(DdsRun, AgentsStartedBeforeTheGroundStation) {
+  std::vector<std::unique_ptr<Process>> agents;
+  for (int id = 1; id <= 5; ++id)
+    agents.push_back(std::make_unique<Process>(agent(17, id), log("agent" + std::to_string(id))));
+  std::this_thread::sleep_for(1s);  // not a timing assert: the agents are just up first
+  ASSERT_EQ(run(ground(17, "out", {"--quiet"}), "ground"), 0);
+  for (auto& a : agents) EXPECT_EQ(a->wait(30s), std::optional<int>(0)) << a->output();
+  EXPECT_EQ(readJson(dir / "out/summary.json")["steps"], 400);
+}
+
+TEST_F(DdsRun, GroundStationStartedBeforeTheAgents) {
+  Process g(ground(18, "out", {"--quiet"}), log("ground"));
+  std::this_thread::sleep_for(1s);
+  std::vector<std::unique_ptr<Process>> agents;
+  for (int id = 1; id <= 5; ++id)
+    agents.push_back(std::make_unique<Process>(agent(18, id), log("agent" + std::to_string(id))));
+  EXPECT_EQ(g.wait(120s), std::optional<int>(0)) << g.output();
+  for (auto& a : agents) EXPECT_EQ(a->wait(30s), std::optional<int>(0)) << a->output();
+  EXPECT_EQ(readJson(dir / "out/summary.json")["steps"], 400);
+  EXPECT_EQ(readJson(dir / "out/run_status.json")["completed"], true);
+}
+
+// (e) SIGKILL one spawned agent mid-run: the ground station ends non-zero naming it, and no
+// process is left.
+TEST_F(DdsRun, SpawnedAgentKilledMidRunIsNamedAndNothingIsLeft) {
+  Process g(ground(19, "out", {"--spawn", "--clock", "realtime", "--time-scale", "4"}), log("ground"));
+  std::this_thread::sleep_for(4s);  // the run lasts 50 s; this is somewhere in it
+  pid_t victim = -1;
+  std::vector<pid_t> agents;
+  for (pid_t p : skein::test::childrenOf(g.pid())) {
+    std::ifstream cmd("/proc/" + std::to_string(p) + "/cmdline");
+    std::string args((std::istreambuf_iterator<char>(cmd)), std::istreambuf_iterator<char>());
+    agents.push_back(p);
+    if (args.find(std::string("--id\0" "3\0", 7)) != std::string::npos) victim = p;
+  }
+  ASSERT_EQ(agents.size(), 5u);
+  ASSERT_GT(victim, 0);
+  ::kill(victim, SIGKILL);
+  const auto code = g.wait(60s);
+  ASSERT_TRUE(code.has_value()) << g.output();
+  EXPECT_NE(*code, 0);
+  const auto status = readJson(dir / "out/run_status.json");
+  EXPECT_EQ(status["completed"], false);
+  EXPECT_EQ(status["lost_ids"], nlohmann::json::array({3})) << status.dump();
+  for (pid_t p : agents) EXPECT_TRUE(skein::test::gone(p)) << "agent pid " << p << " left behind";
+}
+
+// (e') The same for agents started elsewhere (no --spawn), in lockstep: found by its silence
+// (heartbeats). A long scenario (8000 steps) so that the kill lands mid-run.
+TEST_F(DdsRun, ExternalAgentKilledMidRunIsFoundByItsSilence) {
+  const auto scenario = longArrow();
+  std::vector<std::unique_ptr<Process>> agents;
+  for (int id = 1; id <= 5; ++id)
+    agents.push_back(std::make_unique<Process>(agent(20, id), log("agent" + std::to_string(id))));
+  Process g(ground(20, "out", {"--quiet"}, scenario), log("ground"));
+  std::this_thread::sleep_for(3s);
+  ASSERT_TRUE(g.running()) << g.output();
+  agents[1]->signal(SIGKILL);  // UAV 2
+  const auto code = g.wait(60s);
+  ASSERT_TRUE(code.has_value()) << g.output();
+  EXPECT_NE(*code, 0);
+  const auto status = readJson(dir / "out/run_status.json");
+  EXPECT_EQ(status["completed"], false);
+  EXPECT_EQ(status["lost_ids"], nlohmann::json::array({2})) << status.dump();
+  // The others end by themselves (the stop tick, or the ground station's liveliness).
+  for (int i : {0, 2, 3, 4}) {
+    const auto c = agents[i]->wait(30s);
+    EXPECT_TRUE(c.has_value()) << "UAV " << i + 1 << " did not exit:\n" << agents[i]->output();
+  }
+}
+
+// The ground station SIGKILLed: its agents notice its silence and exit non-zero by themselves.
+TEST_F(DdsRun, AgentsNoticeALostGroundStation) {
+  const auto scenario = longArrow();
+  std::vector<std::unique_ptr<Process>> agents;
+  for (int id = 1; id <= 5; ++id)
+    agents.push_back(std::make_unique<Process>(agent(27, id), log("agent" + std::to_string(id))));
+  Process g(ground(27, "out", {"--quiet"}, scenario), log("ground"));
+  std::this_thread::sleep_for(3s);
+  ASSERT_TRUE(g.running()) << g.output();
+  g.signal(SIGKILL);
+  for (auto& a : agents) {
+    const auto c = a->wait(30s);
+    ASSERT_TRUE(c.has_value()) << a->output();
+    EXPECT_EQ(*c, 4) << a->output();  // kExitGroundLost
+  }
+}
+
+// The obstacle map is durable and revisioned: an update reaches the agents mid-run, from the
+// step it is meant for (lockstep: exactly that step).
+TEST_F(DdsRun, ObstacleMapUpdateReachesAgentsMidRun) {
+  const auto scenario = write("update.yaml",
+                              "name: update\nduration_s: 10\ndt_s: 0.5\nhorizon: 5\n"
+                              "reference: {x_m: 0, y_m: 0, heading_deg: 90, speed_mps: 150}\n"
+                              "uavs:\n"
+                              "  - {id: 1, offset_m: [0, 0], initial: {x_m: 0, y_m: 0, heading_deg: 90, speed_mps: 150, roll_deg: 0}}\n"
+                              "  - {id: 2, offset_m: [-800, 0], initial: {x_m: 0, y_m: 800, heading_deg: 90, speed_mps: 150, roll_deg: 0}}\n")
+                            .string();
+  const auto obstacles = write("obstacles.yaml", "obstacles:\n  - {x_m: 2200, y_m: 0, radius_m: 200}\n").string();
+  ASSERT_EQ(run(ground(21, "out", {"--spawn", "--quiet", "--obstacles-at", "10:" + obstacles}, scenario), "ground"), 0);
+  const Log rows = readLog(dir / "out/log.csv");
+  ASSERT_EQ(rows.size(), 40u);
+  for (long k = 0; k < 10; ++k) EXPECT_EQ(rows.at({k, 1}).at("obstacle_active"), "0") << k;
+  EXPECT_EQ(rows.at({10, 1}).at("obstacle_active"), "1");
+  EXPECT_EQ(rows.at({10, 2}).at("obstacle_active"), "0");  // 800 m to the side
+}
+
+// Discovery finds every agent of a large run (unicast initial peers on loopback, sized by
+// maxInitialPeersRange): 32 agents.
+TEST_F(DdsRun, LargeRunFindsEveryAgent) {
+  const int n = 32;
+  const auto scenario = write("many.yaml", manyUavScenario(n, 5)).string();
+  ASSERT_EQ(run(ground(22, "out", {"--spawn", "--quiet", "--timeout-s", "120"}, scenario), "ground"), 0);
+  const auto s = readJson(dir / "out/summary.json");
+  EXPECT_EQ(s["uav_count"], n);
+  EXPECT_EQ(readLog(dir / "out/log.csv").size(), static_cast<std::size_t>(n) * 10);
+  expectExact(readJson(dir / "out/run_status.json"));
+}
+
+// SIGINT to the ground station: it stops, its agents are stopped and reaped.
+TEST_F(DdsRun, SigintStopsTheGroundStationAndItsAgents) {
+  Process g(ground(23, "out", {"--spawn", "--clock", "realtime", "--time-scale", "2", "--quiet"}), log("ground"));
+  std::this_thread::sleep_for(3s);
+  const auto agents = skein::test::childrenOf(g.pid());
+  EXPECT_EQ(agents.size(), 5u);
+  g.signal(SIGINT);
+  const auto code = g.wait(30s);
+  ASSERT_TRUE(code.has_value()) << g.output();
+  EXPECT_NE(*code, 0);
+  EXPECT_EQ(readJson(dir / "out/run_status.json")["completed"], false);
+  for (pid_t p : agents) EXPECT_TRUE(skein::test::gone(p)) << "agent pid " << p << " left behind";
+}
+
+TEST_F(DdsRun, AgentExitsCleanlyOnSigterm) {
+  Process a(agent(24, 1), log("agent"));
+  std::this_thread::sleep_for(1s);
+  a.signal(SIGTERM);
+  EXPECT_EQ(a.wait(20s), std::optional<int>(0)) << a.output();
+}
+
+// Bad input: a clear error naming the file / key / value, a non-zero exit, no crash.
+TEST_F(DdsRun, AgentWhoseIdIsNotInTheMissionSaysSo) {
+  Process a(agent(25, 9), log("agent"));
+  const int code = run(ground(25, "out", {"--timeout-s", "3"}), "ground");
+  EXPECT_EQ(code, 1);
+  EXPECT_EQ(readJson(dir / "out/run_status.json")["missing_ids"], nlohmann::json::array({1, 2, 3, 4, 5}));
+  EXPECT_EQ(a.wait(20s), std::optional<int>(2));
+  EXPECT_NE(a.output().find("UAV id 9 is not in mission"), std::string::npos) << a.output();
+}
+
+TEST_F(DdsRun, BadProfileFilesAreRefusedNamingFileKeyAndValue) {
+  std::ifstream in(qos("paper_delay"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string key = "<name>skein.delay.max_steps</name>\n            <value>2</value>";
+  const auto pos = text.find(key);
+  ASSERT_NE(pos, std::string::npos);
+  text.replace(pos, key.size(), "<name>skein.delay.max_steps</name>\n            <value>-3</value>");
+  const auto bad_qos = write("bad_qos.xml", text).string();
+  for (const auto& argv : {ground(26, "out", {"--qos", bad_qos}),
+                           std::vector<std::string>{bin("skein-sim"), "--scenario", kArrow, "--qos", bad_qos,
+                                                    "--out", (dir / "out").string()},
+                           agent(26, 1, {"--qos", bad_qos})}) {
+    Process p(argv, log("bad"));
+    EXPECT_EQ(p.wait(30s), std::optional<int>(2)) << p.output();
+    const std::string out = p.output();
+    EXPECT_NE(out.find("bad_qos.xml"), std::string::npos) << out;
+    EXPECT_NE(out.find("skein.delay.max_steps"), std::string::npos) << out;
+    EXPECT_NE(out.find("-3"), std::string::npos) << out;
+  }
+  EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));
+  Process missing(agent(26, 1, {"--dds", (dir / "nope.xml").string()}), log("missing"));
+  EXPECT_EQ(missing.wait(30s), std::optional<int>(2));
+  EXPECT_NE(missing.output().find("nope.xml"), std::string::npos) << missing.output();
+  // A transport profile that would fall back to Fast DDS's built-in transports is refused.
+  const auto builtin = write("builtin.xml",
+                             "<?xml version=\"1.0\"?>\n<dds xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\">"
+                             "<profiles><participant profile_name=\"skein_participant\"><rtps><name>x</name>"
+                             "</rtps></participant></profiles></dds>\n")
+                           .string();
+  Process b(agent(26, 1, {"--dds", builtin}), log("builtin"));
+  EXPECT_EQ(b.wait(30s), std::optional<int>(2));
+  EXPECT_NE(b.output().find("useBuiltinTransports"), std::string::npos) << b.output();
+}
