@@ -110,6 +110,7 @@ msg::ControllerParams toController(const ControllerParams& p) {
   m.inter_uav().collision_radius_m(p.inter_uav.collision_radius_m);
   m.inter_uav().weight_per_m(p.inter_uav.weight_per_m);
   auto& s = m.solver();
+  s.backend(static_cast<std::int32_t>(p.solver.backend));
   s.max_iterations(p.solver.max_iterations);
   s.max_time_s(p.solver.max_time_s);
   s.ftol_rel(p.solver.ftol_rel);
@@ -150,6 +151,7 @@ ControllerParams fromController(const msg::ControllerParams& m) {
   p.inter_uav.collision_radius_m = m.inter_uav().collision_radius_m();
   p.inter_uav.weight_per_m = m.inter_uav().weight_per_m();
   const auto& s = m.solver();
+  p.solver.backend = static_cast<SolverBackend>(s.backend());
   p.solver.max_iterations = s.max_iterations();
   p.solver.max_time_s = s.max_time_s();
   p.solver.ftol_rel = s.ftol_rel();
@@ -163,6 +165,17 @@ ControllerParams fromController(const msg::ControllerParams& m) {
 }
 
 bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// Every field of ControllerParams must travel in the Mission (lockstep equivalence with
+// skein-sim). A new field changes the size: carry it in idl/skein.idl, toController,
+// fromController and compareBitwise, then update these numbers.
+static_assert(sizeof(VehicleParams) == 3 * sizeof(double) && sizeof(InputBounds) == 5 * sizeof(double) &&
+                  sizeof(TrackingWeights) == 8 * sizeof(double) &&
+                  sizeof(ObstaclePenaltyParams) == 3 * sizeof(double) &&
+                  sizeof(InterUavPenaltyParams) == 3 * sizeof(double),
+              "a controller parameter was added: carry it in the DDS Mission");
+static_assert(sizeof(SolverOptions) == 48 && sizeof(ControllerParams) == 248,
+              "a controller/solver parameter was added: carry it in the DDS Mission");
 
 }  // namespace
 
@@ -255,6 +268,9 @@ std::string fromMission(const msg::Mission& m, MissionInfo& out) {
              m.heartbeat_timeout_s() <= 3600,
          "heartbeat_timeout_s", m.heartbeat_timeout_s(), "in [0.5, 3600]");
   c.positive("formation_tolerance_m", m.formation_tolerance_m());
+  c.that(m.controller().solver().backend() == static_cast<std::int32_t>(SolverBackend::kSlsqp) ||
+             m.controller().solver().backend() == static_cast<std::int32_t>(SolverBackend::kIpopt),
+         "controller.solver.backend", m.controller().solver().backend(), "0 (SLSQP) or 1 (IPOPT)");
   const ControllerParams params = fromController(m.controller());
   if (c.ok()) {
     const std::string bad = validate(params);
@@ -548,6 +564,7 @@ std::string fromTelemetry(const msg::UavTelemetry& m, std::int64_t steps, StepRe
 std::string compareBitwise(const ControllerParams& a, const ControllerParams& b) {
   // Every field of ControllerParams (params.hpp), in its order.
   if (a.horizon != b.horizon) return "horizon";
+  if (a.solver.backend != b.solver.backend) return "solver.backend";
   if (a.max_plan_age_steps != b.max_plan_age_steps) return "max_plan_age_steps";
   if (a.solver.max_iterations != b.solver.max_iterations) return "solver.max_iterations";
   if (a.solver.model_substeps != b.solver.model_substeps) return "solver.model_substeps";

@@ -14,6 +14,7 @@
 #include "ground_spawn.hpp"
 #include "ground_station.hpp"
 #include "skein/dds/context.hpp"
+#include "skein/plots.hpp"
 #include "skein/run_output.hpp"
 #include "skein/scenario.hpp"
 
@@ -105,6 +106,7 @@ int main(int argc, char** argv) {
   skein::ground::GroundOptions opt;
   std::string clock = "lockstep";
   std::vector<std::string> updates;
+  bool no_plots = false;
   app.add_option("--scenario", opt.scenario_path, "Scenario YAML file")->required()->check(CLI::ExistingFile);
   app.add_option("--out", opt.out_dir, "Output folder (log.csv, summary.json, run_status.json)")->required();
   app.add_option("--clock", clock, "lockstep (deterministic, as fast as possible) or realtime")
@@ -130,6 +132,7 @@ int main(int argc, char** argv) {
   app.add_option("--delay-seed", opt.delay_seed, "Seed of the delay model (default: the QoS profile's)");
   app.add_option("--obstacles-at", updates,
                  "STEP:FILE: from step STEP on, the obstacle map is FILE's `obstacles:` (repeatable)");
+  app.add_flag("--no-plots", no_plots, "Skip the figures and report.md (default: make them)");
   app.add_flag("--quiet,-q", opt.quiet, "Only print warnings, errors and the result table");
   CLI11_PARSE(app, argc, argv);
   opt.realtime = clock == "realtime";
@@ -186,13 +189,24 @@ int main(int argc, char** argv) {
     info.wall_s = result.steps_s;
     if (!result.records.empty() || result.completed) {
       const auto summary = skein::writeRunOutputs(opt.out_dir, scenario, result.records, info);
-      if (result.completed) std::printf("%s", skein::formatResultTable(summary).c_str());
+      if (result.completed) {
+        std::printf("%s", skein::formatResultTable(summary).c_str());
+        std::fflush(stdout);
+      }
     }
     writeStatus(opt.out_dir, result, clock);
+    if (result.completed && !no_plots) {
+      skein::PlotOptions popt;
+      popt.quiet = opt.quiet;
+      popt.scenario = &scenario;
+      skein::makeRunArtifacts(opt.out_dir, popt);
+    }
     if (result.completed) {
-      spdlog::info("start-up {:.2f} s, {} steps in {:.2f} s ({:.2f} ms/step); results in {}/", result.startup_s,
-                   scenario.steps(), result.steps_s, 1e3 * result.steps_s / std::max(1, scenario.steps()),
-                   opt.out_dir);
+      spdlog::info("start-up {:.2f} s, {} steps in {:.2f} s ({:.2f} ms/step); results in {}/ (log.csv, "
+                   "summary.json, run_status.json{})",
+                   result.startup_s, scenario.steps(), result.steps_s,
+                   1e3 * result.steps_s / std::max(1, scenario.steps()), opt.out_dir,
+                   no_plots ? "" : ", report.md, plots/");
     } else {
       spdlog::error("run not completed: {}{}", result.reason,
                     result.lost_ids.empty() ? std::string()

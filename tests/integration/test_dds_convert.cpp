@@ -75,6 +75,11 @@ TEST(DdsConvert, MissionCarriesEveryValueBitwise) {
   ASSERT_EQ(info.reference.turns.size(), sc.reference.turns.size());
   EXPECT_TRUE(sameBits(info.reference.turns[0].rate_radps, sc.reference.turns[0].rate_radps));
   EXPECT_TRUE(sameBits(info.reference.heading_rad, sc.reference.heading_rad));
+  if (ipoptAvailable()) {  // the backend travels too
+    sc.controller.solver.backend = SolverBackend::kIpopt;
+    ASSERT_EQ(fromMission(wire<msg::MissionPubSubType>(toMission(sc, settings())), info), "");
+    EXPECT_EQ(info.controller.solver.backend, SolverBackend::kIpopt);
+  }
 }
 
 TEST(DdsConvert, AgentFromMissionFliesBitwiseLikeTheSimulator) {

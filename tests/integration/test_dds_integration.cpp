@@ -4,6 +4,7 @@
 // process it started, whatever happens (process.hpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -139,6 +140,8 @@ class DdsRun : public ::testing::Test {
                                   const std::string& scenario = kArrow) {
     std::vector<std::string> a = {bin("skein-ground"), "--scenario", scenario, "--out", (dir / out).string(),
                                   "--domain", std::to_string(domain)};
+    if (std::find(extra.begin(), extra.end(), "--plots") == extra.end()) a.push_back("--no-plots");
+    extra.erase(std::remove(extra.begin(), extra.end(), "--plots"), extra.end());
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   }
@@ -179,11 +182,11 @@ void expectExact(const nlohmann::json& status) {
 // same profile and seed: every UAV's x and y at every step within 1e-6 m.
 TEST_F(DdsRun, LockstepPaperArrowMatchesSkeinSim) {
   ASSERT_EQ(run({bin("skein-sim"), "--scenario", kArrow, "--qos", qos("paper_delay"), "--delay-seed", "7",
-                 "--out", (dir / "sim").string(), "--quiet"},
+                 "--out", (dir / "sim").string(), "--quiet", "--no-plots"},
                 "sim"),
             0);
   ASSERT_EQ(run(ground(11, "dds", {"--spawn", "--clock", "lockstep", "--qos", qos("paper_delay"),
-                                   "--delay-seed", "7"}),
+                                   "--delay-seed", "7", "--plots"}),
                 "ground"),
             0);
   const Log sim = readLog(dir / "sim/log.csv"), dds = readLog(dir / "dds/log.csv");
@@ -201,8 +204,9 @@ TEST_F(DdsRun, LockstepPaperArrowMatchesSkeinSim) {
   const auto status = readJson(dir / "dds/run_status.json");
   EXPECT_EQ(status["completed"], true);
   expectExact(status);
-  // The harness prints the result table (stdout).
+  // The harness prints the result table (stdout) and makes the run's figures and report.
   EXPECT_NE(output("ground").find("min separation"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "dds/report.md"));
 }
 
 // (a') Where the neighbours' plans change the trajectories (so that a wrong plan, delay or drop
@@ -210,11 +214,11 @@ TEST_F(DdsRun, LockstepPaperArrowMatchesSkeinSim) {
 TEST_F(DdsRun, LockstepInteractingUavsMatchSkeinSim) {
   const auto scenario = write("interacting.yaml", interactingScenario()).string();
   ASSERT_EQ(run({bin("skein-sim"), "--scenario", scenario, "--qos", qos("lossy"), "--delay-seed", "11", "--out",
-                 (dir / "sim").string(), "--quiet"},
+                 (dir / "sim").string(), "--quiet", "--no-plots"},
                 "sim"),
             0);
   ASSERT_EQ(run({bin("skein-sim"), "--scenario", scenario, "--qos", qos("ideal"), "--out",
-                 (dir / "sim_ideal").string(), "--quiet"},
+                 (dir / "sim_ideal").string(), "--quiet", "--no-plots"},
                 "sim_ideal"),
             0);
   ASSERT_EQ(run(ground(12, "dds", {"--spawn", "--qos", qos("lossy"), "--delay-seed", "11", "--quiet"}, scenario),
@@ -453,7 +457,7 @@ TEST_F(DdsRun, BadProfileFilesAreRefusedNamingFileKeyAndValue) {
   const auto bad_qos = write("bad_qos.xml", text).string();
   for (const auto& argv : {ground(26, "out", {"--qos", bad_qos}),
                            std::vector<std::string>{bin("skein-sim"), "--scenario", kArrow, "--qos", bad_qos,
-                                                    "--out", (dir / "out").string()},
+                                                    "--out", (dir / "out").string(), "--no-plots"},
                            agent(26, 1, {"--qos", bad_qos})}) {
     Process p(argv, log("bad"));
     EXPECT_EQ(p.wait(30s), std::optional<int>(2)) << p.output();
