@@ -1,6 +1,7 @@
 // The skein-sim executable as a user meets it: --help, a bad scenario, a short run's files.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -35,7 +36,8 @@ class SimCliTest : public ::testing::Test {
   fs::path dir;
   void SetUp() override {
     dir = fs::temp_directory_path() /
-          ("skein_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+          ("skein_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+           "_" + std::to_string(::getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir);
   }

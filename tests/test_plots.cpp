@@ -1,6 +1,7 @@
 // Figures and report of a run folder (issue 4): a real skein-sim run of a small scenario, then
 // makeRunArtifacts / skein-plot on it; every PNG is decoded with libpng.
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <png.h>
 #include <sys/wait.h>
 
@@ -108,7 +109,9 @@ uavs:
 )";
 
 fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("skein_plots_" + name);
+  // ctest runs every test in its own process, in parallel: the pid keeps their folders apart.
+  const fs::path dir =
+      fs::temp_directory_path() / ("skein_plots_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -1,6 +1,7 @@
 // Scenario files: parsing, validation messages (file, key path, value, expectation), and the
 // seeded draw of random initial states.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -531,7 +532,8 @@ TEST_F(ScenarioTest, LoadScenarioReadsAFileAndNamesItInErrors) {
   }
 
   const std::string path =
-      (std::filesystem::temp_directory_path() / "skein_test_scenario.yaml").string();
+      (std::filesystem::temp_directory_path() /
+       ("skein_test_scenario_" + std::to_string(::getpid()) + ".yaml")).string();
   {
     std::ofstream out(path);
     out << with("radius_m: 500", "radius_m: -500");
