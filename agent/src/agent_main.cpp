@@ -46,6 +46,27 @@ struct Options {
   bool quiet = false;
 };
 
+std::int64_t systemNowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+// Where a lockstep step's wall time goes, per step, in microseconds (logged at the end).
+struct StepTimes {
+  std::vector<double> dds, listener, wake, inputs, compute, publish;
+  static std::string summary(const char* name, std::vector<double> v) {
+    if (v.empty()) return {};
+    std::sort(v.begin(), v.end());
+    return fmt::format(" {} {:.0f}/{:.0f}", name, v[v.size() / 2], v[std::min(v.size() - 1, v.size() * 9 / 10)]);
+  }
+  std::string text() const {
+    return summary("tick transport", dds) + summary("listener", listener) + summary("main-thread wake", wake) +
+           summary("wait for plans/reference", inputs) + summary("solve+plant", compute) +
+           summary("publish", publish);
+  }
+};
+
 class AgentError : public std::runtime_error {
  public:
   AgentError(int code, const std::string& what) : std::runtime_error(what), code(code) {}
@@ -137,6 +158,11 @@ class Agent {
   std::uint32_t obstacle_revision_ = 0;
   bool have_obstacles_ = false;
   std::map<std::int64_t, std::uint32_t> ticks_;  // lockstep: step -> obstacle revision
+  struct TickArrival {
+    std::int64_t source_ns, reception_ns, queued_ns, picked_ns;
+  };
+  std::map<std::int64_t, TickArrival> tick_arrivals_;
+  StepTimes times_;
   std::optional<std::string> stop_reason_;
   std::map<std::int64_t, std::vector<ReferencePoint>> references_;
   std::vector<NeighbourPlan> pending_;      // received, not yet handed to the core
@@ -341,11 +367,12 @@ void Agent::pump() {
       const auto& t = item.sample;
       if (t.run_id() != mission_.run.run_id) continue;
       ground_heard_ = Clock::now();  // every tick is a sign of life (step -1: only that)
-      ground_heartbeats_ = true;
+      if (state_ == msg::AGENT_RUNNING || state_ == msg::AGENT_READY) ground_heartbeats_ = true;
       if (t.stop()) {
         if (!stop_reason_) stop_reason_ = t.reason().to_string();
       } else if (t.step() >= next_step_) {
         ticks_[t.step()] = t.obstacle_revision();
+        tick_arrivals_[t.step()] = {item.source_ns, item.reception_ns, item.queued_ns, systemNowNs()};
       }
     }
     for (auto& item : reference_in_.drain()) {
@@ -439,7 +466,9 @@ void Agent::step(std::int64_t k) {
     reference_->window(k, mission_.controller.horizon, mission_.controller.dt_s, window_);
     ++counters_.local_references;
   }
+  const std::int64_t t0 = systemNowNs();
   const StepRecord& rec = core_->step(k, window_, obstacles_);
+  const std::int64_t t1 = systemNowNs();
   counters_.solver_failures = static_cast<std::uint64_t>(core_->counters().solver_failures);
   counters_.dropped_plans = static_cast<std::uint64_t>(core_->counters().dropped_plans);
 
@@ -447,6 +476,8 @@ void Agent::step(std::int64_t k) {
   if (plan_writer_->write(&plan) != true) spdlog::warn("step {}: writing the plan failed", k);
   msg::UavTelemetry tele = toTelemetry(mission_.run.run_id, rec, counters_);
   if (telemetry_writer_->write(&tele) != true) spdlog::warn("step {}: writing the telemetry failed", k);
+  times_.compute.push_back((t1 - t0) * 1e-3);
+  times_.publish.push_back((systemNowNs() - t1) * 1e-3);
 
   next_step_ = k + 1;
   references_.erase(references_.begin(), references_.upper_bound(k));
@@ -494,8 +525,19 @@ void Agent::runLockstep() {
                        k, k - 1, who, mission_.run.plan_timeout_s);
       }
     }
+    const std::int64_t inputs_ns = systemNowNs();
     step(k);
+    const auto a = tick_arrivals_.find(k);
+    if (a != tick_arrivals_.end()) {
+      const TickArrival& t = a->second;
+      times_.dds.push_back((t.reception_ns - t.source_ns) * 1e-3);
+      times_.listener.push_back((t.queued_ns - t.reception_ns) * 1e-3);
+      times_.wake.push_back((t.picked_ns - t.queued_ns) * 1e-3);
+      times_.inputs.push_back((inputs_ns - t.picked_ns) * 1e-3);
+      tick_arrivals_.erase(tick_arrivals_.begin(), std::next(a));
+    }
   }
+  spdlog::info("lockstep step times, median/p90 in us:{}", times_.text());
 }
 
 void Agent::runRealtime() {
@@ -525,12 +567,12 @@ void Agent::runRealtime() {
 }
 
 void Agent::flush() {
-  // Everything written reaches every matched reader before the participant goes away.
-  const eprosima::fastrtps::Duration_t wait(5.0);
-  if (plan_writer_ && plan_writer_->wait_for_acknowledgments(wait) != ReturnCode_t::RETCODE_OK)
-    spdlog::warn("not every neighbour acknowledged the last plans");
-  if (telemetry_writer_ && telemetry_writer_->wait_for_acknowledgments(wait) != ReturnCode_t::RETCODE_OK)
-    spdlog::warn("the ground station did not acknowledge the last telemetry");
+  // The ground station sends the stop tick once it holds every UAV's last telemetry, which each
+  // UAV sent after using our last plans: then nothing we wrote is still needed.
+  waitFor([&] { return stop_reason_.has_value(); }, Clock::now() + std::chrono::seconds(10));
+  if (!stop_reason_ && telemetry_writer_ &&
+      telemetry_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2.0)) != ReturnCode_t::RETCODE_OK)
+    spdlog::warn("no stop from the ground station, and it did not acknowledge the last telemetry");
 }
 
 void Agent::publishStatus(msg::AgentState state, const std::string& reason) {

@@ -78,13 +78,13 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
-      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
-           so a finishing agent knows its last samples arrived (and a lost
-           sample is repaired) within ~0.1 s. -->
+      <!-- Heartbeat every 1000 ms: every agent writes to every other one (N^2
+           writer-reader pairs: 4032 with 64 agents), so a short period would
+           flood the host with heartbeats and acknowledgements. -->
       <times>
         <heartbeatPeriod>
-          <sec>0</sec>
-          <nanosec>100000000</nanosec>
+          <sec>1</sec>
+          <nanosec>0</nanosec>
         </heartbeatPeriod>
       </times>
     </data_writer>
@@ -164,9 +164,9 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
-      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
-           so a finishing agent knows its last samples arrived (and a lost
-           sample is repaired) within ~0.1 s. -->
+      <!-- Heartbeat every 100 ms (default 3 s): a writer with few readers
+           learns within ~0.1 s that its samples arrived (a lost one is
+           repaired as fast). -->
       <times>
         <heartbeatPeriod>
           <sec>0</sec>
@@ -232,9 +232,9 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
-      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
-           so a finishing agent knows its last samples arrived (and a lost
-           sample is repaired) within ~0.1 s. -->
+      <!-- Heartbeat every 100 ms (default 3 s): a writer with few readers
+           learns within ~0.1 s that its samples arrived (a lost one is
+           repaired as fast). -->
       <times>
         <heartbeatPeriod>
           <sec>0</sec>
@@ -295,9 +295,9 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
-      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
-           so a finishing agent knows its last samples arrived (and a lost
-           sample is repaired) within ~0.1 s. -->
+      <!-- Heartbeat every 100 ms (default 3 s): a writer with few readers
+           learns within ~0.1 s that its samples arrived (a lost one is
+           repaired as fast). -->
       <times>
         <heartbeatPeriod>
           <sec>0</sec>
@@ -344,9 +344,9 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
-      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
-           so a finishing agent knows its last samples arrived (and a lost
-           sample is repaired) within ~0.1 s. -->
+      <!-- Heartbeat every 100 ms (default 3 s): a writer with few readers
+           learns within ~0.1 s that its samples arrived (a lost one is
+           repaired as fast). -->
       <times>
         <heartbeatPeriod>
           <sec>0</sec>
@@ -393,9 +393,9 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
-      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
-           so a finishing agent knows its last samples arrived (and a lost
-           sample is repaired) within ~0.1 s. -->
+      <!-- Heartbeat every 100 ms (default 3 s): a writer with few readers
+           learns within ~0.1 s that its samples arrived (a lost one is
+           repaired as fast). -->
       <times>
         <heartbeatPeriod>
           <sec>0</sec>
@@ -451,9 +451,9 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
-      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
-           so a finishing agent knows its last samples arrived (and a lost
-           sample is repaired) within ~0.1 s. -->
+      <!-- Heartbeat every 100 ms (default 3 s): a writer with few readers
+           learns within ~0.1 s that its samples arrived (a lost one is
+           repaired as fast). -->
       <times>
         <heartbeatPeriod>
           <sec>0</sec>

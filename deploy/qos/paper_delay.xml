@@ -79,13 +79,13 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
-      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
-           so a finishing agent knows its last samples arrived (and a lost
-           sample is repaired) within ~0.1 s. -->
+      <!-- Heartbeat every 1000 ms: every agent writes to every other one (N^2
+           writer-reader pairs: 4032 with 64 agents), so a short period would
+           flood the host with heartbeats and acknowledgements. -->
       <times>
         <heartbeatPeriod>
-          <sec>0</sec>
-          <nanosec>100000000</nanosec>
+          <sec>1</sec>
+          <nanosec>0</nanosec>
         </heartbeatPeriod>
       </times>
     </data_writer>
@@ -165,9 +165,9 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
-      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
-           so a finishing agent knows its last samples arrived (and a lost
-           sample is repaired) within ~0.1 s. -->
+      <!-- Heartbeat every 100 ms (default 3 s): a writer with few readers
+           learns within ~0.1 s that its samples arrived (a lost one is
+           repaired as fast). -->
       <times>
         <heartbeatPeriod>
           <sec>0</sec>
@@ -233,9 +233,9 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
-      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
-           so a finishing agent knows its last samples arrived (and a lost
-           sample is repaired) within ~0.1 s. -->
+      <!-- Heartbeat every 100 ms (default 3 s): a writer with few readers
+           learns within ~0.1 s that its samples arrived (a lost one is
+           repaired as fast). -->
       <times>
         <heartbeatPeriod>
           <sec>0</sec>
@@ -296,9 +296,9 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
-      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
-           so a finishing agent knows its last samples arrived (and a lost
-           sample is repaired) within ~0.1 s. -->
+      <!-- Heartbeat every 100 ms (default 3 s): a writer with few readers
+           learns within ~0.1 s that its samples arrived (a lost one is
+           repaired as fast). -->
       <times>
         <heartbeatPeriod>
           <sec>0</sec>
@@ -345,9 +345,9 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
-      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
-           so a finishing agent knows its last samples arrived (and a lost
-           sample is repaired) within ~0.1 s. -->
+      <!-- Heartbeat every 100 ms (default 3 s): a writer with few readers
+           learns within ~0.1 s that its samples arrived (a lost one is
+           repaired as fast). -->
       <times>
         <heartbeatPeriod>
           <sec>0</sec>
@@ -394,9 +394,9 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
-      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
-           so a finishing agent knows its last samples arrived (and a lost
-           sample is repaired) within ~0.1 s. -->
+      <!-- Heartbeat every 100 ms (default 3 s): a writer with few readers
+           learns within ~0.1 s that its samples arrived (a lost one is
+           repaired as fast). -->
       <times>
         <heartbeatPeriod>
           <sec>0</sec>
@@ -452,9 +452,9 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
-      <!-- Heartbeat every 100 ms (default 3 s): acknowledgements come fast,
-           so a finishing agent knows its last samples arrived (and a lost
-           sample is repaired) within ~0.1 s. -->
+      <!-- Heartbeat every 100 ms (default 3 s): a writer with few readers
+           learns within ~0.1 s that its samples arrived (a lost one is
+           repaired as fast). -->
       <times>
         <heartbeatPeriod>
           <sec>0</sec>

@@ -116,6 +116,7 @@ struct GroundStation::Impl {
   std::optional<std::string> failure;
   GroundResult result;
   Clock::time_point tick_sent = Clock::now();
+  bool running = false;  // every agent was ready; the steps are going on
 
   Impl(const GroundOptions& o, const Scenario& s, Wakeup& w, SignalWatcher& sig, AgentProcesses* c)
       : opt(o),
@@ -278,8 +279,10 @@ struct GroundStation::Impl {
     }
     const auto now = Clock::now();
     const auto silence = std::chrono::duration<double>(opt.heartbeat_timeout_s);
+    // Silence counts from step 0 on (while everybody starts up, a loaded machine may be slow to
+    // deliver; the start-up has its own --timeout-s).
     for (const Uav& u : uavs)
-      if (u.appeared && owes(u) && now - u.heard > silence)
+      if (running && u.appeared && owes(u) && now - u.heard > silence)
         fail(fmt::format("lost UAV {} (pid {} on {}): not heard from for {} s, at step {}", u.id, u.pid, u.host,
                          opt.heartbeat_timeout_s, u.last_step + 1),
              u.id);
@@ -365,6 +368,8 @@ struct GroundStation::Impl {
     reference_w->write(&w);
   }
 
+  std::vector<double> round_trip_us;
+
   void runLockstep(ProgressLine& progress) {
     const auto step_timeout = std::chrono::duration_cast<Clock::duration>(
         std::chrono::duration<double>(opt.step_timeout_s));
@@ -377,6 +382,7 @@ struct GroundStation::Impl {
       tick.step(k);
       tick.obstacle_revision(obstacle_revision);
       tick.stop(false);
+      const auto t_tick = Clock::now();
       tick_w->write(&tick);
       tick_sent = Clock::now();
       const std::size_t ks = static_cast<std::size_t>(k);
@@ -395,7 +401,13 @@ struct GroundStation::Impl {
                          joinIds(late)));
         break;
       }
+      round_trip_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t_tick).count());
       progress.update(k + 1, steps());
+    }
+    if (!round_trip_us.empty()) {
+      std::sort(round_trip_us.begin(), round_trip_us.end());
+      spdlog::info("lockstep: tick to the last UAV's telemetry, median {:.0f} us, p90 {:.0f} us",
+                   round_trip_us[round_trip_us.size() / 2], round_trip_us[round_trip_us.size() * 9 / 10]);
     }
   }
 
@@ -477,6 +489,8 @@ struct GroundStation::Impl {
     ProgressLine progress("skein-ground", opt.quiet);
     if (waitReady()) {
       const auto t_steps = Clock::now();
+      running = true;
+      for (Uav& u : uavs) u.heard = std::max(u.heard, t_steps);
       if (opt.realtime)
         runRealtime(progress);
       else

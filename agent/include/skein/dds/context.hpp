@@ -126,6 +126,9 @@ class Inbox : public fdds::DataReaderListener {
   struct Item {
     T sample;
     fdds::InstanceHandle_t publication;
+    std::int64_t source_ns = 0;     // written (writer's clock: system_clock)
+    std::int64_t reception_ns = 0;  // received by Fast DDS (system_clock)
+    std::int64_t queued_ns = 0;     // handed to the main thread (system_clock)
   };
   explicit Inbox(Wakeup& wakeup) : wakeup_(wakeup) {}
 
@@ -137,6 +140,11 @@ class Inbox : public fdds::DataReaderListener {
       while (reader->take_next_sample(&item.sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
         item.publication = info.publication_handle;
+        item.source_ns = info.source_timestamp.to_ns();
+        item.reception_ns = info.reception_timestamp.to_ns();
+        item.queued_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                             std::chrono::system_clock::now().time_since_epoch())
+                             .count();
         items_.push_back(item);
       }
     }
