@@ -153,7 +153,7 @@ class Agent {
   std::unique_ptr<ReferenceTrajectory> reference_;
   std::vector<ReferencePoint> window_;
 
-  std::map<std::uint64_t, msg::ObstacleMap> early_obstacles_;  // before the mission is known
+  std::vector<msg::ObstacleMap> early_obstacles_;  // received, not yet looked at
   std::vector<Obstacle> obstacles_;
   std::uint32_t obstacle_revision_ = 0;
   bool have_obstacles_ = false;
@@ -345,20 +345,24 @@ void Agent::handlePlan(const msg::UavPlan& m) {
 
 void Agent::pump() {
   for (auto& item : mission_in_.drain()) handleMission(item.sample);
-  for (auto& item : obstacles_in_.drain()) early_obstacles_[item.sample.run_id()] = item.sample;
+  // Obstacle maps: each sample on its own (a bad one must not hide a good one); the newest valid
+  // revision wins. Maps that came before the mission wait for it.
+  for (auto& item : obstacles_in_.drain()) early_obstacles_.push_back(std::move(item.sample));
+  if (early_obstacles_.size() > 64)  // before a mission: only the latest few matter
+    early_obstacles_.erase(early_obstacles_.begin(), early_obstacles_.end() - 64);
   if (have_mission_) {
-    const auto mine = early_obstacles_.find(mission_.run.run_id);
-    if (mine != early_obstacles_.end()) {
+    for (const msg::ObstacleMap& map : early_obstacles_) {
+      if (map.run_id() != mission_.run.run_id) continue;
       std::vector<Obstacle> obstacles;
-      const std::string bad = fromObstacleMap(mine->second, obstacles);
+      const std::string bad = fromObstacleMap(map, obstacles);
       if (!bad.empty()) {
         invalid("obstacles", -1, bad);
-      } else if (!have_obstacles_ || mine->second.revision() > obstacle_revision_) {
+      } else if (!have_obstacles_ || map.revision() > obstacle_revision_) {
         if (have_obstacles_)
-          spdlog::info("obstacle map revision {}: {} obstacles (from step {})", mine->second.revision(),
-                       obstacles.size(), next_step_);
+          spdlog::info("obstacle map revision {}: {} obstacles (from step {})", map.revision(), obstacles.size(),
+                       next_step_);
         obstacles_ = std::move(obstacles);
-        obstacle_revision_ = mine->second.revision();
+        obstacle_revision_ = map.revision();
         have_obstacles_ = true;
       }
     }

@@ -11,11 +11,16 @@ target_link_libraries(skein_dds_tests PRIVATE skein_dds GTest::gtest_main)
 target_compile_definitions(skein_dds_tests PRIVATE SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(skein_dds_tests DISCOVERY_TIMEOUT 60)
 
+# A participant that publishes invalid samples into a run (the robustness test).
+add_executable(skein_rogue_publisher rogue_publisher.cpp)
+target_link_libraries(skein_rogue_publisher PRIVATE skein_dds)
+
 add_executable(skein_integration_tests test_dds_integration.cpp)
 target_link_libraries(skein_integration_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(skein_integration_tests PRIVATE
   SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  SKEIN_BIN_DIR="$<TARGET_FILE_DIR:skein-ground>")
-add_dependencies(skein_integration_tests skein-ground skein-agent skein-sim)
+  SKEIN_BIN_DIR="$<TARGET_FILE_DIR:skein-ground>"
+  SKEIN_ROGUE_BIN="$<TARGET_FILE:skein_rogue_publisher>")
+add_dependencies(skein_integration_tests skein-ground skein-agent skein-sim skein_rogue_publisher)
 gtest_discover_tests(skein_integration_tests DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 240 LABELS integration)

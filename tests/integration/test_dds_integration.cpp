@@ -416,6 +416,46 @@ TEST_F(DdsRun, LargeRunFindsEveryAgent) {
   expectExact(readJson(dir / "out/run_status.json"));
 }
 
+// deploy/dds/discovery-server.xml against a local fast-discovery-server (fastdds-tools), on a
+// port of this test's own (a copy of the profile with that port).
+TEST_F(DdsRun, DiscoveryServerProfileRunsThePaperArrow) {
+  const std::string server = "/usr/bin/fast-discovery-server";
+  if (!fs::exists(server)) GTEST_SKIP() << server << " not installed (Debian fastdds-tools)";
+  std::ifstream in(source("deploy/dds/discovery-server.xml"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto pos = text.find("<port>11811</port>");
+  ASSERT_NE(pos, std::string::npos);
+  text.replace(pos, 18, "<port>11828</port>");
+  const auto profile = write("ds.xml", text).string();
+  Process ds({server, "-i", "0", "-l", "127.0.0.1", "-p", "11828"}, log("server"));
+  ASSERT_EQ(run(ground(28, "out", {"--spawn", "--quiet", "--dds", profile}), "ground"), 0);
+  EXPECT_EQ(readJson(dir / "out/summary.json")["steps"], 400);
+}
+
+// Samples with non-finite or out-of-range fields (from another participant, with the run's id)
+// are dropped and counted, never used: the run is still bitwise the simulator's.
+TEST_F(DdsRun, InvalidSamplesAreDroppedCountedAndNeverUsed) {
+  Process rogue({SKEIN_ROGUE_BIN, "--domain", "29", "--dds", source("deploy/dds/loopback.xml"), "--qos",
+                 qos("paper_delay")},
+                log("rogue"));
+  ASSERT_EQ(run({bin("skein-sim"), "--scenario", kArrow, "--qos", qos("paper_delay"), "--out",
+                 (dir / "sim").string(), "--quiet", "--no-plots"},
+                "sim"),
+            0);
+  ASSERT_EQ(run(ground(29, "dds", {"--spawn", "--quiet", "--qos", qos("paper_delay")}), "ground"), 0);
+  rogue.signal(SIGTERM);
+  EXPECT_TRUE(rogue.wait(30s).has_value()) << rogue.output();
+  EXPECT_LE(maxPositionDifference(readLog(dir / "sim/log.csv"), readLog(dir / "dds/log.csv")), 1e-6);
+  const auto status = readJson(dir / "dds/run_status.json");
+  EXPECT_GT(status["ground_invalid_samples"].get<long>(), 0) << status.dump();
+  long agents_invalid = 0;
+  for (const auto& [id, a] : status["agents"].items()) {
+    agents_invalid += a["invalid_samples"].get<long>();
+    EXPECT_EQ(a["missing_plans"], 0);
+  }
+  EXPECT_GT(agents_invalid, 0) << status.dump();
+}
+
 // SIGINT to the ground station: it stops, its agents are stopped and reaped.
 TEST_F(DdsRun, SigintStopsTheGroundStationAndItsAgents) {
   Process g(ground(23, "out", {"--spawn", "--clock", "realtime", "--time-scale", "2", "--quiet"}), log("ground"));
