@@ -477,11 +477,14 @@ struct GroundStation::Impl {
   GroundResult runAll() {
     setup();
     if (opt.spawn && children) {
+      const std::string exe = (executableDir() / "skein-agent").string();
+      if (access(exe.c_str(), X_OK) != 0)
+        throw DdsError("--spawn: cannot execute " + exe + " (skein-agent is expected next to skein-ground)");
       for (const UavSpec& u : sc.uavs) {
         std::vector<std::string> args = {"--id",  std::to_string(u.id), "--domain", std::to_string(opt.domain),
                                          "--dds", opt.dds_file,          "--qos",    opt.qos_file};
         if (opt.quiet) args.push_back("--quiet");
-        children->spawn(u.id, (executableDir() / "skein-agent").string(), args);
+        children->spawn(u.id, exe, args);
       }
       children->startForwarding();
       spdlog::info("spawned {} agents", sc.uavs.size());

@@ -100,13 +100,14 @@ std::string manyUavScenario(int n, double duration_s) {
 
 class DdsRun : public ::testing::Test {
  public:
-  // paper_arrow for 4000 s (8000 lockstep steps, several seconds): long enough to act mid-run.
-  std::string longArrow() {
+  // paper_arrow for longer (default 4000 s: 8000 lockstep steps, several seconds): long enough
+  // to act mid-run.
+  std::string longArrow(const std::string& duration_s = "4000") {
     std::ifstream in(kArrow);
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     const auto pos = text.find("duration_s: 200");
     EXPECT_NE(pos, std::string::npos);
-    if (pos != std::string::npos) text.replace(pos, 15, "duration_s: 4000");
+    if (pos != std::string::npos) text.replace(pos, 15, "duration_s: " + duration_s);
     return write("long.yaml", text).string();
   }
 
@@ -239,6 +240,32 @@ TEST_F(DdsRun, LockstepInteractingUavsMatchSkeinSim) {
   long dropped = 0;
   for (const auto& [id, a] : status["agents"].items()) dropped += a["dropped_plans"].get<long>();
   EXPECT_GT(dropped, 0) << "lossy.xml drops plans";
+}
+
+// Lockstep slower than real time: one agent is stopped (SIGSTOP) for 4 s mid-run, longer than the
+// plans' 3 s lifespan. Nothing expires silently: the run is still the simulator's, step by step.
+TEST_F(DdsRun, LockstepSurvivesAPauseLongerThanThePlanLifespan) {
+  const auto scenario = longArrow("1000");  // 2000 steps
+  ASSERT_EQ(run({bin("skein-sim"), "--scenario", scenario, "--qos", qos("paper_delay"), "--out",
+                 (dir / "sim").string(), "--quiet", "--no-plots"},
+                "sim"),
+            0);
+  std::vector<std::unique_ptr<Process>> agents;
+  for (int id = 1; id <= 5; ++id)
+    agents.push_back(std::make_unique<Process>(agent(30, id, {"--qos", qos("paper_delay")}),
+                                               log("agent" + std::to_string(id))));
+  Process g(ground(30, "dds", {"--quiet", "--qos", qos("paper_delay"), "--plan-timeout-s", "60",
+                               "--heartbeat-timeout-s", "60", "--step-timeout-s", "60"},
+                   scenario),
+            log("ground"));
+  std::this_thread::sleep_for(2s);
+  agents[2]->signal(SIGSTOP);
+  std::this_thread::sleep_for(4s);
+  agents[2]->signal(SIGCONT);
+  ASSERT_EQ(g.wait(120s), std::optional<int>(0)) << g.output();
+  for (auto& a : agents) EXPECT_EQ(a->wait(30s), std::optional<int>(0)) << a->output();
+  EXPECT_LE(maxPositionDifference(readLog(dir / "sim/log.csv"), readLog(dir / "dds/log.csv")), 1e-6);
+  expectExact(readJson(dir / "dds/run_status.json"));
 }
 
 // (b) Swapping the QoS file is the only change: fixed2 -> every plan used is 3 steps old.
