@@ -170,6 +170,17 @@ TEST_F(NmpcTest, IpoptBackendReachesTheSlsqpOptimum) {
   }
 }
 
+TEST_F(NmpcTest, TimeBoundStopsTheSolveAndIsReported) {
+  ControllerParams p = params;
+  p.solver.max_time_s = 1e-9;  // already over at the first evaluation
+  NmpcSolver solver(p);
+  const NmpcProblem pb = randomProblem(true, false);
+  const SolveResult r = solver.solve(pb, randomInputs());
+  EXPECT_TRUE(r.status == SolverStatus::kMaxTime || isFailure(r.status)) << toString(r.status);
+  EXPECT_LE(r.evaluations, 3);
+  if (!isFailure(r.status)) EXPECT_TRUE(solver.feasible(pb.last_command, r.inputs, 1e-12));
+}
+
 TEST_F(NmpcTest, ProjectionIsFeasibleFromAnyInput) {
   NmpcSolver solver(params);
   InputVector last(100, params.bounds.roll_max_rad);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 
 namespace skein {
@@ -52,7 +53,10 @@ NmpcSolver::NmpcSolver(const ControllerParams& params) : params_(params), model_
   nlopt_add_inequality_mconstraint(opt_, static_cast<unsigned>(2 * n), &NmpcSolver::rateConstraints,
                                    this, tol.data());
   nlopt_set_maxeval(opt_, params_.solver.max_iterations);
-  nlopt_set_maxtime(opt_, params_.solver.max_time_s);
+  // The time bound is checked on this thread's CPU time in the objective (see objective()),
+  // not by NLopt's wall clock: a process that is paused or preempted in the middle of a solve
+  // must reach the same result, or lockstep runs would stop being deterministic.
+  nlopt_set_maxtime(opt_, 0.0);
   nlopt_set_ftol_rel(opt_, params_.solver.ftol_rel);
   nlopt_set_xtol_rel(opt_, params_.solver.xtol_rel);
 }
@@ -168,8 +172,21 @@ double NmpcSolver::scaledCost(const double* z, double* grad) {
   return fs * J;
 }
 
-double NmpcSolver::objective(unsigned, const double* z, double* grad, void* self) {
-  return static_cast<NmpcSolver*>(self)->scaledCost(z, grad);
+namespace {
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+}  // namespace
+
+double NmpcSolver::objective(unsigned, const double* z, double* grad, void* self_ptr) {
+  auto* self = static_cast<NmpcSolver*>(self_ptr);
+  if (threadCpuSeconds() - self->solve_cpu_start_s_ > self->params_.solver.max_time_s) {
+    self->time_bound_hit_ = true;
+    nlopt_force_stop(self->opt_);
+  }
+  return self->scaledCost(z, grad);
 }
 
 void NmpcSolver::rateConstraints(unsigned, double* result, unsigned, const double* z,
@@ -258,6 +275,8 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, const InputSequence& g
   // Objective scaling (as IPOPT's gradient-based scaling): SLSQP starts from an identity
   // Hessian, so the gradient at the start is brought to O(1); the optimum does not change.
   objective_scale_ = 1.0;
+  time_bound_hit_ = false;
+  solve_cpu_start_s_ = threadCpuSeconds();
   {
     double g0[2 * kMaxHorizon];
     scaledCost(z_.data(), g0);
@@ -273,7 +292,8 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, const InputSequence& g
     r.nlopt_result = static_cast<int>(code);
     r.evaluations = nlopt_get_numevals(opt_);
     if (code == NLOPT_MAXEVAL_REACHED) r.status = SolverStatus::kMaxIterations;
-    else if (code == NLOPT_MAXTIME_REACHED) r.status = SolverStatus::kMaxTime;
+    else if (code == NLOPT_MAXTIME_REACHED || (code == NLOPT_FORCED_STOP && time_bound_hit_))
+      r.status = SolverStatus::kMaxTime;  // the point reached so far, if feasible, is flown
     else if (code == NLOPT_ROUNDOFF_LIMITED) r.status = SolverStatus::kRoundoffLimited;
     else if (code > 0) r.status = SolverStatus::kConverged;
     else r.status = SolverStatus::kFailed;

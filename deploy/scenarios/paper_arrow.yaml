@@ -143,7 +143,7 @@ controller:
     weight_per_m: 0.15          # [default] b
   solver:                       # NLopt SLSQP
     max_iterations: 100         # [default] bound on objective evaluations per solve
-    max_time_s: 0.25            # [default] wall-clock bound per solve (half of dt_s)
+    max_time_s: 0.25            # [default] bound per solve in the thread's CPU time (half of dt_s)
     ftol_rel: 1.0e-7            # [default] relative cost change that ends a solve
     xtol_rel: 1.0e-6            # [default] relative input change that ends a solve
     model_substeps: 2           # [default] RK4 sub-steps per dt_s in the prediction model

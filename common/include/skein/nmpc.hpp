@@ -100,6 +100,8 @@ class NmpcSolver {
   nlopt_opt_s* opt_ = nullptr;
   const NmpcProblem* problem_ = nullptr;  // valid during solve()
   double objective_scale_ = 1.0;          // set per solve()
+  double solve_cpu_start_s_ = 0;          // thread CPU time at the start of solve()
+  bool time_bound_hit_ = false;
   // Workspaces, sized once.
   std::array<double, 2 * kMaxHorizon> scale_{};
   std::array<double, 2 * kMaxHorizon> z_{};

@@ -50,7 +50,7 @@ bool ipoptAvailable();  // whether this build has the IPOPT backend
 struct SolverOptions {
   SolverBackend backend = SolverBackend::kSlsqp;
   int max_iterations = 100;    // bound on objective evaluations
-  double max_time_s = 0.25;    // wall-clock bound on one solve
+  double max_time_s = 0.25;    // bound on one solve, in this thread's CPU time (pauses do not count)
   double ftol_rel = 1e-7;
   double xtol_rel = 1e-6;
   int model_substeps = 2;      // RK4 sub-steps of the prediction model
