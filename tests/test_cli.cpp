@@ -1,5 +1,7 @@
 // The skein-sim executable as a user meets it: --help, a bad scenario, a short run's files.
 #include <gtest/gtest.h>
+
+#include "support/run_command.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,22 +16,7 @@
 
 namespace fs = std::filesystem;
 
-namespace {
-struct Result {
-  int exit_code;
-  std::string output;
-};
-Result runCommand(const std::string& cmd) {
-  Result r{-1, {}};
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), pipe)) r.output += buf.data();
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-}  // namespace
+using skein::test::runCommand;
 
 class SimCliTest : public ::testing::Test {
  protected:

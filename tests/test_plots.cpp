@@ -1,6 +1,8 @@
 // Figures and report of a run folder (issue 4): a real skein-sim run of a small scenario, then
 // makeRunArtifacts / skein-plot on it; every PNG is decoded with libpng.
 #include <gtest/gtest.h>
+
+#include "support/run_command.hpp"
 #include <unistd.h>
 #include <png.h>
 #include <sys/wait.h>
@@ -21,21 +23,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int exit_code = -1;
-  std::string output;
-};
-
-Result runCommand(const std::string& cmd) {
-  Result r;
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), pipe)) r.output += buf.data();
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using skein::test::runCommand;
 
 std::string readText(const fs::path& p) {
   std::ifstream in(p);
@@ -122,7 +110,7 @@ fs::path simulate(const fs::path& dir) {
   const fs::path scenario = dir / "scenario.yaml";
   std::ofstream(scenario) << kScenario;
   const fs::path run = dir / "run";
-  const Result r = runCommand(std::string(SKEIN_SIM_BIN) + " --quiet --scenario " +
+  const auto r = runCommand(std::string(SKEIN_SIM_BIN) + " --quiet --scenario " +
                               quote(scenario) + " --out " + quote(run));
   EXPECT_EQ(r.exit_code, 0) << r.output;
   return run;
@@ -244,7 +232,7 @@ class SkeinPlotCliTest : public ::testing::Test {
 };
 
 TEST_F(SkeinPlotCliTest, EmptyFolderFailsNamingTheMissingLog) {
-  const Result r = runCommand(plot() + " " + quote(dir));
+  const auto r = runCommand(plot() + " " + quote(dir));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find((dir / "log.csv").string()), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("missing"), std::string::npos) << r.output;
@@ -252,13 +240,13 @@ TEST_F(SkeinPlotCliTest, EmptyFolderFailsNamingTheMissingLog) {
 }
 
 TEST_F(SkeinPlotCliTest, MissingFolderFails) {
-  const Result r = runCommand(plot() + " " + quote(dir / "nope"));
+  const auto r = runCommand(plot() + " " + quote(dir / "nope"));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("does not exist"), std::string::npos) << r.output;
 }
 
 TEST_F(SkeinPlotCliTest, HelpListsEveryOption) {
-  const Result r = runCommand(plot() + " --help");
+  const auto r = runCommand(plot() + " --help");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   for (const char* opt : {"DIR", "--uav", "--scenario", "--gnuplot", "--width", "--height",
                           "--marks", "--deadline", "--sharp-turn", "--quiet"})
@@ -267,7 +255,7 @@ TEST_F(SkeinPlotCliTest, HelpListsEveryOption) {
 
 TEST_F(SkeinPlotCliTest, DrawsTheChosenUavAndQuietPrintsNothing) {
   const fs::path run = simulate(dir);
-  const Result r = runCommand(plot() + " --quiet --uav 2 " + quote(run));
+  const auto r = runCommand(plot() + " --quiet --uav 2 " + quote(run));
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(r.output.empty()) << r.output;
   const Png img = decodePng(run / "plots" / "uav2_inputs.png");
@@ -277,7 +265,7 @@ TEST_F(SkeinPlotCliTest, DrawsTheChosenUavAndQuietPrintsNothing) {
 
 TEST_F(SkeinPlotCliTest, UnknownUavFailsNamingTheUavs) {
   const fs::path run = simulate(dir);
-  const Result r = runCommand(plot() + " --uav 9 " + quote(run));
+  const auto r = runCommand(plot() + " --uav 9 " + quote(run));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("no rows of UAV 9"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("1, 2, 4"), std::string::npos) << r.output;
