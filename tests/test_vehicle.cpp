@@ -61,14 +61,20 @@ TEST_F(VehicleModelTest, RollLagMatchesFirstOrderResponse) {
   EXPECT_NEAR(end[kRoll], gc * (1 - std::exp(-1.0 / a)), 1e-8);
 }
 
-TEST_F(VehicleModelTest, SensitivitiesMatchFiniteDifferences) {
+TEST_F(VehicleModelTest, AdjointMatchesFiniteDifferences) {
   StateVector s;
   s << 10, 20, 0.7, 140, 0.2;
   const InputVector u(160, -0.3);
+  // Row i of d s+/d s and of d s+/d u is the adjoint of the unit vector e_i.
   StateMatrix Sx;
   InputMatrix Su;
-  const StateVector base = model.step(s, u, kTs, 2, Sx, Su);
-  EXPECT_LT((base - model.step(s, u, kTs, 2)).norm(), 1e-12);
+  for (int i = 0; i < kStateDim; ++i) {
+    StateVector mu_s = StateVector::Zero();
+    InputVector mu_u = InputVector::Zero();
+    model.stepAdjoint(s, u, kTs, 2, StateVector::Unit(i), mu_s, mu_u);
+    Sx.row(i) = mu_s.transpose();
+    Su.row(i) = mu_u.transpose();
+  }
   for (int j = 0; j < kStateDim; ++j) {
     StateVector sp = s, sm = s;
     const double h = 1e-6 * std::max(1.0, std::abs(s[j]));

@@ -13,7 +13,7 @@ void FormationController::reset(const InputVector& initial_command) {
   has_previous_plan_ = false;
 }
 
-InputSequence FormationController::warmStart(const StateVector&) const {
+InputSequence FormationController::warmStart() const {
   InputSequence guess{};
   const int N = params_.horizon;
   if (params_.solver.warm_start && has_previous_plan_) {
@@ -83,7 +83,7 @@ const ControlOutput& FormationController::update(std::int64_t, const StateVector
                                                  int num_neighbours) {
   const int N = params_.horizon;
   buildProblem(state, window, obstacles, neighbours, num_neighbours);
-  const InputSequence guess = warmStart(state);
+  const InputSequence guess = warmStart();
   last_guess_ = guess;
 
   if (inject_failure_) {

@@ -26,25 +26,6 @@ StateVector VehicleModel::derivative(const StateVector& s, const InputVector& u)
   return d;
 }
 
-void VehicleModel::derivativeJacobians(const StateVector& s, StateMatrix& A,
-                                       InputMatrix& B) const {
-  const double psi = s[kHeading], v = s[kSpeed], gam = s[kRoll];
-  const double sp = std::sin(psi), cp = std::cos(psi);
-  const double tg = std::tan(gam), g = params_.gravity_mps2;
-  A.setZero();
-  B.setZero();
-  A(kX, kHeading) = v * cp;
-  A(kX, kSpeed) = sp;
-  A(kY, kHeading) = -v * sp;
-  A(kY, kSpeed) = cp;
-  A(kHeading, kSpeed) = -g * tg / (v * v);
-  A(kHeading, kRoll) = g * (1.0 + tg * tg) / v;
-  A(kSpeed, kSpeed) = -1.0 / params_.speed_lag_s;
-  A(kRoll, kRoll) = -1.0 / params_.roll_lag_s;
-  B(kSpeed, kCmdSpeed) = 1.0 / params_.speed_lag_s;
-  B(kRoll, kCmdRoll) = 1.0 / params_.roll_lag_s;
-}
-
 StateVector VehicleModel::step(const StateVector& s, const InputVector& u, double dt_s,
                                int substeps) const {
   const double h = dt_s / substeps;
@@ -55,47 +36,6 @@ StateVector VehicleModel::step(const StateVector& s, const InputVector& u, doubl
     const StateVector k3 = derivative(x + 0.5 * h * k2, u);
     const StateVector k4 = derivative(x + h * k3, u);
     x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-  }
-  return x;
-}
-
-StateVector VehicleModel::step(const StateVector& s, const InputVector& u, double dt_s,
-                               int substeps, StateMatrix& Sx, InputMatrix& Su) const {
-  // Forward sensitivities of the RK4 map: each stage k_i = f(x_i, u) differentiates to
-  // dk_i = A_i dx_i + B_i du, with dx_i built from the previous stage as in the state update.
-  const double h = dt_s / substeps;
-  StateVector x = s;
-  Sx.setIdentity();
-  Su.setZero();
-  StateMatrix A;
-  InputMatrix B;
-  for (int i = 0; i < substeps; ++i) {
-    const StateVector k1 = derivative(x, u);
-    derivativeJacobians(x, A, B);
-    const StateMatrix K1x = A * Sx;
-    const InputMatrix K1u = A * Su + B;
-
-    const StateVector x2 = x + 0.5 * h * k1;
-    const StateVector k2 = derivative(x2, u);
-    derivativeJacobians(x2, A, B);
-    const StateMatrix K2x = A * (Sx + 0.5 * h * K1x);
-    const InputMatrix K2u = A * (Su + 0.5 * h * K1u) + B;
-
-    const StateVector x3 = x + 0.5 * h * k2;
-    const StateVector k3 = derivative(x3, u);
-    derivativeJacobians(x3, A, B);
-    const StateMatrix K3x = A * (Sx + 0.5 * h * K2x);
-    const InputMatrix K3u = A * (Su + 0.5 * h * K2u) + B;
-
-    const StateVector x4 = x + h * k3;
-    const StateVector k4 = derivative(x4, u);
-    derivativeJacobians(x4, A, B);
-    const StateMatrix K4x = A * (Sx + h * K3x);
-    const InputMatrix K4u = A * (Su + h * K3u) + B;
-
-    x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-    Sx += (h / 6.0) * (K1x + 2.0 * K2x + 2.0 * K3x + K4x);
-    Su += (h / 6.0) * (K1u + 2.0 * K2u + 2.0 * K3u + K4u);
   }
   return x;
 }

@@ -88,10 +88,8 @@ void record(const Scenario& sc, bool sharp, int per_kind, std::vector<Instance>&
         kind = "obstacle";
       } else if (pb.num_avoided > 0) {
         kind = "inter_uav";
-      } else if (ref.turnRateAt(t) == 0 && t > 120 && t < 200) {
-        kind = "straight";  // formed, after the turn
-      } else if (ref.turnRateAt(t) == 0 && t < 100 && t > 60) {
-        kind = "straight";
+      } else if (ref.turnRateAt(t) == 0 && t > 60) {
+        kind = "straight";  // formed or forming, no turn, no penalty
       }
       if (kind.empty() || counts[kind] >= per_kind) continue;
       ++counts[kind];

@@ -66,7 +66,7 @@ class FormationController {
   void buildProblem(const StateVector& state, const std::vector<ReferencePoint>& window,
                     const std::vector<Obstacle>& obstacles, const NeighbourView* neighbours,
                     int num_neighbours);
-  InputSequence warmStart(const StateVector& state) const;
+  InputSequence warmStart() const;
 
   int id_;
   FormationOffset slot_;

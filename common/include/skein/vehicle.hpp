@@ -23,18 +23,12 @@ class VehicleModel {
 
   // Continuous dynamics s_dot = f(s, u), (2.1).
   StateVector derivative(const StateVector& s, const InputVector& u) const;
-  // Jacobians of f with respect to the state and the input.
-  void derivativeJacobians(const StateVector& s, StateMatrix& df_ds, InputMatrix& df_du) const;
 
   // One control period under zero-order hold: `substeps` RK4 steps of dt_s / substeps.
   StateVector step(const StateVector& s, const InputVector& u, double dt_s, int substeps) const;
-  // The same, with the sensitivities d s+/d s and d s+/d u of the discrete map (exact for RK4).
-  StateVector step(const StateVector& s, const InputVector& u, double dt_s, int substeps,
-                   StateMatrix& ds_next_ds, InputMatrix& ds_next_du) const;
 
   // Reverse mode (discrete adjoint) of step(): given mu_next = dJ/ds+, adds dJ/ds to mu_s and
-  // dJ/du to mu_u. Exact for the RK4 map like the sensitivities above, at the cost of a few
-  // vector-Jacobian products instead of 5x5 matrix products.
+  // dJ/du to mu_u. Exact for the RK4 map, at the cost of a few sparse vector-Jacobian products.
   void stepAdjoint(const StateVector& s, const InputVector& u, double dt_s, int substeps,
                    const StateVector& mu_next, StateVector& mu_s, InputVector& mu_u) const;
 
