@@ -394,9 +394,12 @@ void Agent::pump() {
       for (auto& item : plan_in_.drain()) handlePlan(item.sample);
   }
   // The ground station's liveliness, through its tick writer, and its heartbeats.
+  // Once its heartbeats count, only their silence (heartbeat_timeout_s) decides: a lease of 2 s
+  // also "ends" when this agent itself was paused or starved, and that is not a lost ground.
   for (const LivelinessEvent& e : tick_in_.drainLiveliness()) {
     if (e.alive_count > 0) ground_alive_seen_ = true;
-    if (ground_alive_seen_ && e.alive_count == 0 && have_mission_ && !ground_lost_) {
+    if (ground_alive_seen_ && e.alive_count == 0 && have_mission_ && !ground_lost_ &&
+        !ground_heartbeats_) {
       ground_lost_ = true;
       lost_why_ = "its DDS liveliness ended";
     }

@@ -2,8 +2,8 @@
 <!--
   Skein / Fast DDS 2.9: single-host, loopback-only participant profile.
 
-  Everything stays on this machine: UDPv4 restricted to 127.0.0.1 plus
-  shared memory, and NO multicast at all (neither discovery nor user data).
+  Everything stays on this machine: UDPv4 restricted to 127.0.0.1 (no shared
+  memory, see below), and NO multicast at all (neither discovery nor user data).
 
   How multicast is avoided (Fast DDS 2.9 "disabling multicast"):
     * metatrafficUnicastLocatorList is given explicitly, so Fast DDS does not
@@ -37,10 +37,9 @@
         </interfaceWhiteList>
         <maxInitialPeersRange>72</maxInitialPeersRange>
       </transport_descriptor>
-      <transport_descriptor>
-        <transport_id>skein_shm</transport_id>
-        <type>SHM</type>
-      </transport_descriptor>
+      <!-- No SHM here: a process paused for longer than the SHM port health check (1 s),
+           e.g. by SIGSTOP or a starved scheduler, is marked dead by its SHM peers and never
+           hears from them again; reliable UDP on 127.0.0.1 recovers when it resumes. -->
     </transport_descriptors>
 
     <participant profile_name="skein_participant" is_default_profile="true">
@@ -48,7 +47,6 @@
         <name>skein</name>
         <useBuiltinTransports>false</useBuiltinTransports>
         <userTransports>
-          <transport_id>skein_shm</transport_id>
           <transport_id>skein_udp_loopback</transport_id>
         </userTransports>
         <builtin>
