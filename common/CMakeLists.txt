@@ -16,6 +16,7 @@ add_library(skein_common STATIC
   src/controller.cpp
   src/uav.cpp
   src/scenario.cpp
+  src/scenario_generator.cpp
   src/metrics.cpp
   src/simulation.cpp
 )

@@ -14,6 +14,11 @@ add_executable(skein-sim src/sim_main.cpp)
 target_link_libraries(skein-sim PRIVATE skein_groundstation)
 target_compile_options(skein-sim PRIVATE -Wall -Wextra -Wpedantic)
 
+# Scenarios of N UAVs from a base scenario (issue 5, scale runs).
+add_executable(skein-scenario src/scenario_main.cpp)
+target_link_libraries(skein-scenario PRIVATE skein_groundstation)
+target_compile_options(skein-scenario PRIVATE -Wall -Wextra -Wpedantic)
+
 # Figures and the run report (issue 4).
 include(${CMAKE_CURRENT_SOURCE_DIR}/plots.cmake OPTIONAL)
 

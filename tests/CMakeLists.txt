@@ -21,6 +21,12 @@ target_link_libraries(skein_scenario_tests PRIVATE skein::common GTest::gtest_ma
 target_compile_definitions(skein_scenario_tests PRIVATE SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(skein_scenario_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
+# The scenario generator of N UAVs (issue 5, scale).
+add_executable(skein_generator_tests test_scenario_generator.cpp)
+target_link_libraries(skein_generator_tests PRIVATE skein::common GTest::gtest_main)
+target_compile_definitions(skein_generator_tests PRIVATE SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(skein_generator_tests DISCOVERY_TIMEOUT 60)
+
 add_executable(skein_cli_tests test_cli.cpp)
 target_link_libraries(skein_cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(skein_cli_tests PRIVATE SKEIN_SIM_BIN="$<TARGET_FILE:skein-sim>")

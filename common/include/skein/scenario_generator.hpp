@@ -1,0 +1,66 @@
+#pragma once
+// Scenario generator for N UAVs (issue 5, "Scale"): from a base scenario (paper_arrow), a
+// scenario with N UAVs whose slots are a V (the paper's arrow, extended) or a grid, the base's
+// obstacles scaled to the formation's size, a start box scaled so that the density of UAVs stays
+// the base's, and initial states drawn (seeded) by drawInitialStates. Every other key of the base
+// (controller, reference, delay, tolerances...) is kept verbatim. Pure: no IO.
+//
+// Geometry (see scenario_generator.cpp for the reasons):
+// - Slots lie on the triangular lattice of the base's slot spacing (paper_arrow: 500 m = 2.5 d_D,
+//   its smallest slot-to-slot distance), or on a square grid of that spacing.
+// - V: rows r = 0, 1, 2, ... of r + 1 slots behind the tip, each row filled from its two ends
+//   inwards, so N = 5 is the paper's arrow and larger N an arrow head (a wedge) whose last row
+//   is open in the middle. The reference point is the centroid of the full wedge, as it is of the
+//   paper's arrow.
+// - grid: ceil(sqrt N) columns, rows filled front to back, the last one centred; the reference
+//   point at the centre.
+// - Obstacles: each obstacle's offset from its nearest point on the reference path, and its
+//   radius, are multiplied by s = max(1, E_N / E_base), E = the largest distance of a slot from the
+//   reference point (the formation's extent). Where along the path the formation meets an
+//   obstacle stays the base's (the same time into the mission); its side distance and size grow
+//   with the formation, so the gaps between formation and obstacles keep the base's proportions.
+// - Start box (random_init): behind_m, ahead_m and half_width_m times sqrt(N / N_base), so the
+//   box's area per UAV is the base's.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "skein/reference.hpp"
+#include "skein/scenario.hpp"
+
+namespace skein {
+
+enum class FormationLayout { kV, kGrid };
+
+// "v" / "grid"; throws std::invalid_argument otherwise.
+FormationLayout parseFormationLayout(const std::string& name);
+const char* toString(FormationLayout layout);
+
+struct GeneratorOptions {
+  int uavs = 5;                      // 1 .. 64 (kMaxNeighbours)
+  FormationLayout layout = FormationLayout::kV;
+  std::uint64_t seed = 1;            // of drawInitialStates
+  double spacing_m = 0;              // slot spacing; 0: the base's smallest slot distance to 10 m
+  std::string name;                  // scenario name; empty: "<base>_<layout>_n<N>_s<seed>"
+};
+
+struct GeneratedScenario {
+  Scenario scenario;         // as loadScenario reads `yaml` back
+  std::string yaml;          // the scenario file
+  double spacing_m = 0;      // slot spacing used
+  double obstacle_scale = 1; // s applied to obstacle offsets and radii
+  double box_scale = 1;      // factor applied to the random_init box
+  double extent_m = 0;       // E_N
+};
+
+// The slots of `n` UAVs, ids 1..n in this order (right_m, forward_m in the reference frame).
+// Throws std::invalid_argument for n < 1 or spacing_m <= 0.
+std::vector<FormationOffset> formationSlots(int n, FormationLayout layout, double spacing_m);
+
+// Generates from the base scenario's text (`base_source` names it in messages). Throws
+// ScenarioError for a base that does not load and std::invalid_argument for bad options (naming
+// the option, the value and what was expected).
+GeneratedScenario generateScenario(const std::string& base_yaml, const std::string& base_source,
+                                   const GeneratorOptions& options);
+
+}  // namespace skein

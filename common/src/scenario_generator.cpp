@@ -1,0 +1,319 @@
+// Scenario generator for N UAVs: slots (V or grid), obstacles scaled to the formation, a start
+// box of the base's UAV density, seeded initial states. See scenario_generator.hpp.
+//
+// Why this geometry:
+// - Slot spacing. paper_arrow's slots are 500 m apart (2.5 d_D): formed neighbours sit outside
+//   each other's 2 d_D zone, so the inter-UAV penalty is off in formation. The generator keeps
+//   that spacing and refuses one at or below 2 d_D.
+// - Why a wedge and not two ever longer arms. The slots must be flyable in the base's turn: a
+//   slot x metres to the side of the reference point flies at about v_r (1 + x w_r / v_r), and
+//   one y metres ahead or behind adds w_r y across. With paper_arrow's w_r = 0.02 rad/s and
+//   100 <= v <= 200 m/s, |x| must stay well below 2.5 km. A V with N = 50 UAVs on two arms would
+//   be 12 km wide; the wedge of the same 50 UAVs is 4.5 km wide and 3.9 km deep, and its extent
+//   grows like sqrt(N) like the grid's.
+// - Obstacles scaled about the reference path, not about a point: the formation meets each
+//   obstacle at the same time into the mission as in the base (form-up, before the turn), and
+//   the gaps it flies through (paper_arrow: between O1 and O3) widen with it. Scaling about the
+//   reference start instead would move O3 of paper_arrow 16 km down the path for N = 50, into
+//   the turn.
+// - s >= 1: fewer UAVs than the base's fly the base's obstacles (shrinking them would make
+//   toys); ratios within 1 % of 1 are taken as 1, so the base's own formation, rounded to
+//   0.1 m, keeps the base's obstacles exactly.
+// - Start box. Area per UAV as in the base (paper_arrow: 3.5 km x 5 km for 5 UAVs): each side
+//   times sqrt(N / N_base). The draw itself is drawInitialStates: at least 2 d_D apart, at least
+//   min_obstacle_clearance_m outside every obstacle and not in obstacle mode at t = 0, then
+//   assigned to the slots so that the straight ways to them do not cross.
+#include "skein/scenario_generator.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <locale>
+#include <sstream>
+#include <stdexcept>
+
+#include "skein/controller.hpp"  // kMaxNeighbours
+
+namespace skein {
+
+namespace {
+
+constexpr int kMaxGeneratedUavs = kMaxNeighbours;
+
+[[noreturn]] void badOption(const std::string& option, const std::string& value,
+                            const std::string& expected) {
+  throw std::invalid_argument("option " + option + ": value '" + value + "': expected " +
+                              expected);
+}
+
+std::string num(double v, double quantum) {
+  double r = std::round(v / quantum) * quantum;
+  if (r == 0) r = 0;  // no "-0"
+  std::ostringstream os;
+  os.imbue(std::locale::classic());
+  os << std::setprecision(12) << r;
+  return os.str();
+}
+
+YAML::Node scalar(const std::string& text) { return YAML::Node(text); }
+
+double extentOf(const std::vector<FormationOffset>& slots) {
+  double e = 0;
+  for (const FormationOffset& o : slots) e = std::max(e, std::hypot(o.right_m, o.forward_m));
+  return e;
+}
+
+// Smallest distance between two slots of the base, or 0 for a single UAV.
+double smallestSlotDistance(const std::vector<UavSpec>& uavs) {
+  double best = 0;
+  for (std::size_t i = 0; i < uavs.size(); ++i)
+    for (std::size_t j = i + 1; j < uavs.size(); ++j) {
+      const double d = std::hypot(uavs[i].offset.right_m - uavs[j].offset.right_m,
+                                  uavs[i].offset.forward_m - uavs[j].offset.forward_m);
+      if (best == 0 || d < best) best = d;
+    }
+  return best;
+}
+
+// The reference path as a polyline: a long straight run-up behind the start (obstacles behind
+// the start, like paper_arrow's O2, project onto it) and the reference point every second.
+std::vector<Position> referencePolyline(const Scenario& base) {
+  ReferenceTrajectory ref(base.reference);
+  std::vector<Position> pts;
+  const ReferencePoint start = ref.at(0.0);
+  const Position h0(std::sin(start.heading_rad), std::cos(start.heading_rad));
+  pts.push_back(Position(start.x_m, start.y_m) - 1e6 * h0);
+  const int n = std::max(1, static_cast<int>(std::ceil(base.duration_s)));
+  for (int i = 0; i <= n; ++i) {
+    const ReferencePoint p = ref.at(base.duration_s * i / n);
+    pts.emplace_back(p.x_m, p.y_m);
+  }
+  return pts;
+}
+
+Position nearestOnPolyline(const std::vector<Position>& pts, const Position& c) {
+  Position best = pts.front();
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+    const Position a = pts[i], ab = pts[i + 1] - pts[i];
+    const double len2 = ab.squaredNorm();
+    const double t = len2 > 0 ? std::clamp((c - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    const Position q = a + t * ab;
+    const double d2 = (c - q).squaredNorm();
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best = q;
+    }
+  }
+  return best;
+}
+
+double distanceToPolyline(const std::vector<Position>& pts, const Position& c) {
+  return (c - nearestOnPolyline(pts, c)).norm();
+}
+
+}  // namespace
+
+FormationLayout parseFormationLayout(const std::string& name) {
+  if (name == "v") return FormationLayout::kV;
+  if (name == "grid") return FormationLayout::kGrid;
+  badOption("--layout", name, "'v' or 'grid'");
+}
+
+const char* toString(FormationLayout layout) {
+  return layout == FormationLayout::kV ? "v" : "grid";
+}
+
+std::vector<FormationOffset> formationSlots(int n, FormationLayout layout, double spacing_m) {
+  if (n < 1) badOption("--uavs", std::to_string(n), "at least 1");
+  if (!(std::isfinite(spacing_m) && spacing_m > 0))
+    badOption("--spacing-m", num(spacing_m, 1e-9), "a positive number");
+  std::vector<FormationOffset> out;
+  out.reserve(static_cast<std::size_t>(n));
+  if (layout == FormationLayout::kV) {
+    // Triangular lattice: row r holds r + 1 slots, spacing apart, row_step behind row r - 1.
+    const double row_step = spacing_m * std::sqrt(3.0) / 2.0;
+    int last_row = 0;
+    while ((last_row + 1) * (last_row + 2) / 2 < n) ++last_row;
+    // The reference point at the centroid of the full wedge (the paper's arrow: tip 577 m ahead).
+    const double tip = 2.0 / 3.0 * last_row * row_step;
+    for (int r = 0; static_cast<int>(out.size()) < n; ++r) {
+      // Ends first, then inwards: left, right, second from left, second from right, ...
+      for (int lo = 0, hi = r; lo <= hi && static_cast<int>(out.size()) < n; ++lo, --hi) {
+        out.push_back({(lo - r / 2.0) * spacing_m, tip - r * row_step});
+        if (hi != lo && static_cast<int>(out.size()) < n)
+          out.push_back({(hi - r / 2.0) * spacing_m, tip - r * row_step});
+      }
+    }
+  } else {
+    const int cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n)) - 1e-12));
+    const int rows = (n + cols - 1) / cols;
+    for (int q = 0; q < rows; ++q) {
+      const int count = std::min(cols, n - q * cols);
+      const double forward = ((rows - 1) / 2.0 - q) * spacing_m;
+      for (int j = 0; j < count; ++j) out.push_back({(j - (count - 1) / 2.0) * spacing_m, forward});
+    }
+  }
+  // Rounded to 0.1 m, as a scenario file holds them.
+  for (FormationOffset& o : out) {
+    o.right_m = std::round(o.right_m * 10) / 10 + 0.0;
+    o.forward_m = std::round(o.forward_m * 10) / 10 + 0.0;
+  }
+  return out;
+}
+
+GeneratedScenario generateScenario(const std::string& base_yaml, const std::string& base_source,
+                                   const GeneratorOptions& opt) {
+  if (opt.uavs < 1 || opt.uavs > kMaxGeneratedUavs)
+    badOption("--uavs", std::to_string(opt.uavs),
+              "an integer from 1 to " + std::to_string(kMaxGeneratedUavs));
+  if (!(std::isfinite(opt.spacing_m) && opt.spacing_m >= 0))
+    badOption("--spacing-m", num(opt.spacing_m, 1e-9), "a positive number (0: the base's)");
+
+  const Scenario base = parseScenario(base_yaml, base_source);  // validates the base
+  const YAML::Node root = YAML::Load(base_yaml);
+  const double d_d = base.controller.inter_uav.protection_radius_m;
+
+  GeneratedScenario g;
+  // The base's smallest slot distance, to 10 m (paper_arrow's offsets are rounded to 1 m: its
+  // 500 m lattice measures 499.1 m).
+  g.spacing_m = opt.spacing_m > 0 ? opt.spacing_m : std::round(smallestSlotDistance(base.uavs) / 10) * 10;
+  if (g.spacing_m == 0) g.spacing_m = 2.5 * d_d;  // a one-UAV base: the paper's 2.5 d_D
+  if (!(g.spacing_m > 2 * d_d)) {
+    badOption(opt.spacing_m > 0 ? "--spacing-m" : "--base", num(g.spacing_m, 0.1),
+              "a slot spacing above 2 d_D = " + num(2 * d_d, 0.1) +
+                  " m (formed neighbours would sit inside each other's protection zones)");
+  }
+
+  const std::vector<FormationOffset> slots = formationSlots(opt.uavs, opt.layout, g.spacing_m);
+  std::vector<FormationOffset> base_slots;
+  for (const UavSpec& u : base.uavs) base_slots.push_back(u.offset);
+  g.extent_m = extentOf(slots);
+  const double base_extent = extentOf(base_slots);
+  double s = base_extent > 0 ? g.extent_m / base_extent : 1.0;
+  if (s < 1.01) s = 1.0;
+  g.obstacle_scale = s;
+  g.box_scale = std::sqrt(static_cast<double>(opt.uavs) / static_cast<double>(base.uavs.size()));
+
+  // The scenario as drawInitialStates needs it.
+  Scenario sc = base;
+  sc.uavs.clear();
+  for (int i = 0; i < opt.uavs; ++i) {
+    UavSpec u;
+    u.id = i + 1;
+    u.offset = slots[static_cast<std::size_t>(i)];
+    sc.uavs.push_back(u);
+  }
+  const std::vector<Position> path = referencePolyline(base);
+  sc.obstacles.clear();
+  for (std::size_t i = 0; i < base.obstacles.size(); ++i) {
+    const Obstacle& o = base.obstacles[i];
+    const Position c = o.centre();
+    const Position q = nearestOnPolyline(path, c);
+    const Position nc = q + s * (c - q);
+    Obstacle n;
+    n.x_m = std::round(nc.x() * 10) / 10;
+    n.y_m = std::round(nc.y() * 10) / 10;
+    n.radius_m = std::round(s * o.radius_m * 10) / 10;
+    // An obstacle over the reference path itself would make the mission unflyable.
+    if (distanceToPolyline(path, n.centre()) <= n.radius_m &&
+        distanceToPolyline(path, c) > o.radius_m) {
+      throw std::invalid_argument(
+          base_source + ": obstacles[" + std::to_string(i) + "] scaled by " + num(s, 1e-3) +
+          " covers the reference path; use fewer UAVs or a smaller --spacing-m");
+    }
+    sc.obstacles.push_back(n);
+  }
+  RandomInitParams& ri = sc.random_init;
+  ri.behind_m = std::round(base.random_init.behind_m * g.box_scale);
+  ri.ahead_m = std::round(base.random_init.ahead_m * g.box_scale);
+  ri.half_width_m = std::round(base.random_init.half_width_m * g.box_scale);
+  if (ri.ahead_m < -ri.behind_m) ri.ahead_m = -ri.behind_m;
+  const std::vector<VehicleState> init = drawInitialStates(sc, opt.seed);
+
+  // The document: the base's keys in the base's order, verbatim, but for these four.
+  const std::string name = !opt.name.empty()
+                               ? opt.name
+                               : base.name + "_" + toString(opt.layout) + "_n" +
+                                     std::to_string(opt.uavs) + "_s" + std::to_string(opt.seed);
+  YAML::Node uavs(YAML::NodeType::Sequence);
+  for (int i = 0; i < opt.uavs; ++i) {
+    const UavSpec& u = sc.uavs[static_cast<std::size_t>(i)];
+    const VehicleState& st = init[static_cast<std::size_t>(i)];
+    YAML::Node n;
+    n["id"] = u.id;
+    YAML::Node off(YAML::NodeType::Sequence);
+    off.push_back(scalar(num(u.offset.right_m, 0.1)));
+    off.push_back(scalar(num(u.offset.forward_m, 0.1)));
+    off.SetStyle(YAML::EmitterStyle::Flow);
+    n["offset_m"] = off;
+    YAML::Node in;
+    in["x_m"] = scalar(num(st.x_m, 0.1));
+    in["y_m"] = scalar(num(st.y_m, 0.1));
+    in["heading_deg"] = scalar(num(radToDeg(st.heading_rad), 0.1));
+    in["speed_mps"] = scalar(num(st.speed_mps, 0.1));
+    in["roll_deg"] = scalar(num(radToDeg(st.roll_rad), 0.1));
+    in.SetStyle(YAML::EmitterStyle::Flow);
+    n["initial"] = in;
+    uavs.push_back(n);
+  }
+  YAML::Node obstacles(YAML::NodeType::Sequence);
+  for (const Obstacle& o : sc.obstacles) {
+    YAML::Node n;
+    n["x_m"] = scalar(num(o.x_m, 0.1));
+    n["y_m"] = scalar(num(o.y_m, 0.1));
+    n["radius_m"] = scalar(num(o.radius_m, 0.1));
+    n.SetStyle(YAML::EmitterStyle::Flow);
+    obstacles.push_back(n);
+  }
+  YAML::Node box(YAML::NodeType::Map);
+  if (root["random_init"] && root["random_init"].IsMap()) box = YAML::Clone(root["random_init"]);
+  box["behind_m"] = scalar(num(ri.behind_m, 1));
+  box["ahead_m"] = scalar(num(ri.ahead_m, 1));
+  box["half_width_m"] = scalar(num(ri.half_width_m, 1));
+
+  YAML::Node out(YAML::NodeType::Map);
+  bool has_obstacles = false, has_box = false;
+  for (const auto& kv : root) {
+    const std::string key = kv.first.Scalar();
+    if (key == "name") out["name"] = name;
+    else if (key == "uavs") out["uavs"] = uavs;
+    else if (key == "obstacles") { out["obstacles"] = obstacles; has_obstacles = true; }
+    else if (key == "random_init") { out["random_init"] = box; has_box = true; }
+    else out[key] = YAML::Clone(kv.second);
+  }
+  if (!has_obstacles && !sc.obstacles.empty()) out["obstacles"] = obstacles;
+  if (!has_box) out["random_init"] = box;
+
+  YAML::Emitter e;
+  e.SetIndent(2);
+  e << out;
+  if (!e.good()) throw std::runtime_error("scenario generator: YAML emitter: " + e.GetLastError());
+
+  std::ostringstream doc;
+  doc.imbue(std::locale::classic());
+  doc << "# " << name << ": generated by skein-scenario from " << base_source << "\n"
+      << "#   --uavs " << opt.uavs << " --layout " << toString(opt.layout) << " --seed "
+      << opt.seed << " (spacing " << num(g.spacing_m, 0.1) << " m)\n"
+      << "# Slots: " << (opt.layout == FormationLayout::kV
+                             ? "the base's arrow extended row by row (a wedge on the triangular "
+                               "lattice, rows filled from their ends inwards)"
+                             : "a square grid, rows filled front to back, the last one centred")
+      << "; extent " << num(g.extent_m, 0.1) << " m.\n"
+      << "# Obstacles: offsets from the reference path and radii times "
+      << num(g.obstacle_scale, 1e-4) << " (formation extent / the base's, at least 1).\n"
+      << "# random_init box: the base's times " << num(g.box_scale, 1e-4)
+      << " (sqrt(N / N_base): the base's UAV density).\n"
+      << "# Initial states: drawInitialStates(seed " << opt.seed
+      << ") from that box, rounded to 0.1 m, 0.1 deg, 0.1 m/s.\n"
+      << "# Every other key is the base's, verbatim (its comments are not copied).\n"
+      << e.c_str() << "\n";
+  g.yaml = doc.str();
+  g.scenario = parseScenario(g.yaml, opt.name.empty() ? name + ".yaml" : opt.name + ".yaml");
+  return g;
+}
+
+}  // namespace skein

@@ -1,0 +1,101 @@
+// skein-scenario: generates a scenario of N UAVs (V or grid of slots, the base's obstacles scaled
+// to the formation, a start box of the base's UAV density, seeded initial states) from a base
+// scenario such as deploy/scenarios/paper_arrow.yaml. The output loads with loadScenario.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+#include "skein/scenario.hpp"
+#include "skein/scenario_generator.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "skein-scenario: generate a scenario of N UAVs from a base scenario.\n"
+      "Slots: --layout v extends the base's arrow row by row (a wedge on the triangular lattice of "
+      "the base's slot spacing; N = 5 is paper_arrow's arrow), --layout grid a square grid. "
+      "Obstacles: offsets from the reference path and radii times max(1, formation extent / the "
+      "base's). Start box (random_init): the base's times sqrt(N / N_base). Initial states: "
+      "drawInitialStates(--seed), at least 2 d_D apart and clear of every obstacle. Every other "
+      "key of the base is kept. Exit code 0 on success, 2 for bad input."};
+  std::string base_path, out_path, layout_name = "v", name;
+  int uavs = 0;
+  std::uint64_t seed = 1;
+  double spacing_m = 0;
+  bool quiet = false;
+  app.add_option("--base", base_path, "Base scenario YAML (e.g. deploy/scenarios/paper_arrow.yaml)")
+      ->required();
+  app.add_option("--uavs,-n", uavs, "Number of UAVs, 1 to 64")->required();
+  app.add_option("--layout", layout_name, "Slot layout: v or grid (default v)");
+  app.add_option("--seed", seed, "Seed of the initial-state draw (default 1)");
+  app.add_option("--spacing-m", spacing_m,
+                 "Slot spacing in m (default: the base's smallest slot distance; must exceed 2 d_D)");
+  app.add_option("--name", name, "Scenario name (default <base>_<layout>_n<N>_s<seed>)");
+  app.add_option("--out,-o", out_path, "Output YAML file ('-' for standard output)")->required();
+  app.add_flag("--quiet,-q", quiet, "Print only errors");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+
+  skein::GeneratedScenario g;
+  try {
+    skein::GeneratorOptions opt;
+    opt.uavs = uavs;
+    opt.layout = skein::parseFormationLayout(layout_name);
+    opt.seed = seed;
+    opt.spacing_m = spacing_m;
+    opt.name = name;
+    std::ifstream in(base_path, std::ios::binary);
+    if (!in) throw skein::ScenarioError(base_path + ": cannot open scenario file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    g = skein::generateScenario(text.str(), base_path, opt);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "skein-scenario: error: %s\n", e.what());
+    return 2;
+  }
+
+  if (out_path == "-") {
+    std::cout << g.yaml;
+    std::cout.flush();
+    if (!std::cout) {
+      std::fprintf(stderr, "skein-scenario: error: cannot write to standard output\n");
+      return 1;
+    }
+  } else {
+    // Written next to the target and renamed, so a reader never sees half a file.
+    const std::string tmp = out_path + ".tmp";
+    {
+      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+      out << g.yaml;
+      out.close();
+      if (!out) {
+        std::fprintf(stderr, "skein-scenario: error: %s: cannot write\n", tmp.c_str());
+        std::remove(tmp.c_str());
+        return 2;
+      }
+    }
+    if (std::rename(tmp.c_str(), out_path.c_str()) != 0) {
+      std::fprintf(stderr, "skein-scenario: error: %s: cannot write\n", out_path.c_str());
+      std::remove(tmp.c_str());
+      return 2;
+    }
+  }
+  if (!quiet) {
+    std::fprintf(stderr,
+                 "skein-scenario: %s: %d UAVs, layout %s, seed %llu, spacing %.1f m, extent %.1f m, "
+                 "obstacles x%.4f, start box x%.4f\n",
+                 out_path == "-" ? "(stdout)" : out_path.c_str(), uavs, layout_name.c_str(),
+                 static_cast<unsigned long long>(seed), g.spacing_m, g.extent_m, g.obstacle_scale,
+                 g.box_scale);
+  }
+  return 0;
+}

@@ -1,0 +1,192 @@
+// The scenario generator (issue 5, "Scale"): generated scenarios load with the strict loader,
+// keep the base's other keys, start safe, and are deterministic.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <unistd.h>
+
+#include "skein/scenario.hpp"
+#include "skein/scenario_generator.hpp"
+
+using namespace skein;
+
+namespace {
+std::string basePath() { return std::string(SKEIN_SOURCE_DIR) + "/deploy/scenarios/paper_arrow.yaml"; }
+std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+GeneratedScenario gen(int n, FormationLayout layout, std::uint64_t seed = 1) {
+  GeneratorOptions o;
+  o.uavs = n;
+  o.layout = layout;
+  o.seed = seed;
+  return generateScenario(readFile(basePath()), basePath(), o);
+}
+}  // namespace
+
+class ScenarioGeneratorTest : public ::testing::TestWithParam<std::tuple<int, FormationLayout>> {};
+
+TEST_P(ScenarioGeneratorTest, LoadsStrictlyKeepsTheBaseAndStartsSafe) {
+  const auto [n, layout] = GetParam();
+  const Scenario base = loadScenario(basePath());
+  const GeneratedScenario g = gen(n, layout, 3);
+
+  // Through the file loader, as skein-sim and skein-ground read it.
+  const std::string path = ::testing::TempDir() + "gen_" + std::to_string(::getpid()) + "_" +
+                           toString(layout) + std::to_string(n) + ".yaml";
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << g.yaml;
+  }
+  Scenario sc;
+  ASSERT_NO_THROW(sc = loadScenario(path)) << g.yaml;
+  std::remove(path.c_str());
+
+  ASSERT_EQ(static_cast<int>(sc.uavs.size()), n);
+  for (int i = 0; i < n; ++i) EXPECT_EQ(sc.uavs[i].id, i + 1);
+  // The base's other keys.
+  EXPECT_EQ(sc.duration_s, base.duration_s);
+  EXPECT_EQ(sc.dt_s, base.dt_s);
+  EXPECT_EQ(sc.horizon, base.horizon);
+  EXPECT_EQ(sc.seed, base.seed);
+  EXPECT_EQ(sc.reference.x_m, base.reference.x_m);
+  EXPECT_EQ(sc.reference.heading_rad, base.reference.heading_rad);
+  ASSERT_EQ(sc.reference.turns.size(), base.reference.turns.size());
+  EXPECT_EQ(sc.reference.turns[0].rate_radps, base.reference.turns[0].rate_radps);
+  EXPECT_EQ(sc.delay.max_steps, base.delay.max_steps);
+  EXPECT_EQ(sc.delay.seed, base.delay.seed);
+  EXPECT_EQ(sc.controller.weights.q_heading, base.controller.weights.q_heading);
+  EXPECT_EQ(sc.controller.weights.q_position, base.controller.weights.q_position);
+  EXPECT_EQ(sc.controller.inter_uav.weight_per_m, base.controller.inter_uav.weight_per_m);
+  EXPECT_EQ(sc.controller.obstacle.weight_per_m, base.controller.obstacle.weight_per_m);
+  EXPECT_EQ(sc.controller.solver.max_time_s, base.controller.solver.max_time_s);
+  EXPECT_EQ(sc.formation_tolerance_m, base.formation_tolerance_m);
+  ASSERT_EQ(sc.obstacles.size(), base.obstacles.size());
+  EXPECT_GE(g.obstacle_scale, 1.0);
+  for (std::size_t i = 0; i < sc.obstacles.size(); ++i)
+    EXPECT_NEAR(sc.obstacles[i].radius_m, base.obstacles[i].radius_m * g.obstacle_scale, 0.06);
+
+  // Slots: at least the spacing apart (so formed UAVs are outside each other's 2 d_D zone).
+  const double d_d = sc.controller.inter_uav.protection_radius_m;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      const double d = std::hypot(sc.uavs[i].offset.right_m - sc.uavs[j].offset.right_m,
+                                  sc.uavs[i].offset.forward_m - sc.uavs[j].offset.forward_m);
+      EXPECT_GE(d, g.spacing_m - 0.2) << i + 1 << "-" << j + 1;
+      EXPECT_GT(d, 2 * d_d);
+    }
+  // Starts: 2 d_D apart (to the 0.1 m rounding), clear of every obstacle, speeds within bounds.
+  for (int i = 0; i < n; ++i) {
+    const VehicleState& a = sc.uavs[i].initial;
+    for (int j = i + 1; j < n; ++j) {
+      const VehicleState& b = sc.uavs[j].initial;
+      EXPECT_GE(std::hypot(a.x_m - b.x_m, a.y_m - b.y_m), 2 * d_d - 0.2) << i + 1 << "-" << j + 1;
+    }
+    for (const Obstacle& o : sc.obstacles)
+      EXPECT_GE(obstacleClearance(Position(a.x_m, a.y_m), o),
+                sc.random_init.min_obstacle_clearance_m - 0.2);
+    EXPECT_GE(a.speed_mps, sc.controller.bounds.speed_min_mps);
+    EXPECT_LE(a.speed_mps, sc.controller.bounds.speed_max_mps);
+  }
+  // The start box keeps the base's area per UAV.
+  const double base_area = (base.random_init.behind_m + base.random_init.ahead_m) *
+                           2 * base.random_init.half_width_m / base.uavs.size();
+  const double area = (sc.random_init.behind_m + sc.random_init.ahead_m) * 2 *
+                      sc.random_init.half_width_m / n;
+  EXPECT_NEAR(area / base_area, 1.0, 0.02);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Sizes, ScenarioGeneratorTest,
+    ::testing::Combine(::testing::Values(1, 5, 10, 20, 50, 64),
+                       ::testing::Values(FormationLayout::kV, FormationLayout::kGrid)),
+    [](const auto& info) {
+      return std::string(toString(std::get<1>(info.param))) + "_" +
+             std::to_string(std::get<0>(info.param));
+    });
+
+TEST(ScenarioGenerator, FiveInAVIsThePapersArrowWithThePapersObstacles) {
+  const Scenario base = loadScenario(basePath());
+  const GeneratedScenario g = gen(5, FormationLayout::kV);
+  ASSERT_EQ(g.scenario.uavs.size(), 5u);
+  EXPECT_DOUBLE_EQ(g.spacing_m, 500.0);
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_NEAR(g.scenario.uavs[i].offset.right_m, base.uavs[i].offset.right_m, 1.0) << i;
+    EXPECT_NEAR(g.scenario.uavs[i].offset.forward_m, base.uavs[i].offset.forward_m, 1.0) << i;
+  }
+  EXPECT_EQ(g.obstacle_scale, 1.0);
+  for (std::size_t i = 0; i < base.obstacles.size(); ++i) {
+    EXPECT_EQ(g.scenario.obstacles[i].x_m, base.obstacles[i].x_m);
+    EXPECT_EQ(g.scenario.obstacles[i].y_m, base.obstacles[i].y_m);
+    EXPECT_EQ(g.scenario.obstacles[i].radius_m, base.obstacles[i].radius_m);
+  }
+}
+
+TEST(ScenarioGenerator, ObstaclesScaleAboutTheReferencePath) {
+  // paper_arrow flies east along y = 4000 from x = 3000: an obstacle's along-track position is
+  // kept, its side distance and radius are scaled.
+  const Scenario base = loadScenario(basePath());
+  const GeneratedScenario g = gen(50, FormationLayout::kV);
+  const double s = g.obstacle_scale;
+  EXPECT_GT(s, 3.0);
+  for (std::size_t i = 0; i < base.obstacles.size(); ++i) {
+    EXPECT_NEAR(g.scenario.obstacles[i].x_m, base.obstacles[i].x_m, 0.06) << i;
+    EXPECT_NEAR(g.scenario.obstacles[i].y_m - 4000, s * (base.obstacles[i].y_m - 4000), 0.06) << i;
+  }
+}
+
+TEST(ScenarioGenerator, SlotLayouts) {
+  // V: rows of r + 1, filled from the ends; the reference point at the wedge's centroid.
+  const auto v = formationSlots(6, FormationLayout::kV, 500);
+  ASSERT_EQ(v.size(), 6u);
+  EXPECT_EQ(v[0].right_m, 0);
+  EXPECT_LT(v[1].right_m, 0);
+  EXPECT_GT(v[2].right_m, 0);
+  EXPECT_EQ(v[5].right_m, 0);  // the middle of row 2 comes last
+  double mean_fwd = 0;
+  for (const auto& o : v) mean_fwd += o.forward_m / 6;
+  EXPECT_NEAR(mean_fwd, 0, 0.2);
+  // grid: 3 x 3 for 9, centred.
+  const auto g = formationSlots(9, FormationLayout::kGrid, 500);
+  ASSERT_EQ(g.size(), 9u);
+  EXPECT_EQ(g[0].right_m, -500);
+  EXPECT_EQ(g[0].forward_m, 500);
+  EXPECT_EQ(g[4].right_m, 0);
+  EXPECT_EQ(g[4].forward_m, 0);
+  EXPECT_EQ(g[8].forward_m, -500);
+}
+
+TEST(ScenarioGenerator, SeededAndDeterministic) {
+  EXPECT_EQ(gen(20, FormationLayout::kGrid, 7).yaml, gen(20, FormationLayout::kGrid, 7).yaml);
+  EXPECT_NE(gen(20, FormationLayout::kGrid, 7).yaml, gen(20, FormationLayout::kGrid, 8).yaml);
+}
+
+TEST(ScenarioGenerator, BadOptionsAreNamed) {
+  GeneratorOptions o;
+  const std::string text = readFile(basePath());
+  auto message = [&](const GeneratorOptions& opt) {
+    try {
+      generateScenario(text, basePath(), opt);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  o.uavs = 0;
+  EXPECT_NE(message(o).find("--uavs"), std::string::npos) << message(o);
+  o.uavs = 65;
+  EXPECT_NE(message(o).find("1 to 64"), std::string::npos) << message(o);
+  o.uavs = 10;
+  o.spacing_m = 350;  // below 2 d_D = 400 m
+  EXPECT_NE(message(o).find("--spacing-m"), std::string::npos) << message(o);
+  EXPECT_THROW(parseFormationLayout("arrow"), std::invalid_argument);
+  EXPECT_THROW(generateScenario("name: [", "bad.yaml", GeneratorOptions{}), ScenarioError);
+}
