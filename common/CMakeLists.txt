@@ -13,6 +13,7 @@ add_library(skein_common STATIC
   src/priority.cpp
   src/neighbour.cpp
   src/nmpc.cpp
+  src/slsqp.cpp
   src/controller.cpp
   src/uav.cpp
   src/scenario.cpp
@@ -25,7 +26,14 @@ target_include_directories(skein_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_link_libraries(skein_common
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE NLopt::nlopt yaml-cpp)
-target_compile_options(skein_common PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_options(skein_common PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic>)
+
+# Kraft's SLSQP in NLopt 2.7.1's C translation (BSD, see third_party/nlopt_slsqp/README.md):
+# vendored so that its work arrays are sized once instead of malloc'd in every solve.
+add_library(skein_slsqp_core STATIC third_party/nlopt_slsqp/slsqp.c)
+target_include_directories(skein_slsqp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/third_party/nlopt_slsqp)
+set_target_properties(skein_slsqp_core PROPERTIES C_STANDARD 99 POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(skein_common PRIVATE skein_slsqp_core)
 
 # Optional IPOPT backend (Debian coinor-libipopt-dev), for solver comparisons.
 find_package(PkgConfig QUIET)

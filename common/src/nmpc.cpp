@@ -25,9 +25,11 @@ const char* toString(SolverStatus s) {
 
 namespace {
 constexpr double kFeasibilityTol = 1e-7;  // on rates, in SI units
+constexpr double kConstraintTol = 1e-10;  // SLSQP's feasibility test of c(z) <= 0 (scaled)
 }
 
-NmpcSolver::NmpcSolver(const ControllerParams& params) : params_(params), model_(params.vehicle) {
+NmpcSolver::NmpcSolver(const ControllerParams& params)
+    : params_(params), model_(params.vehicle), slsqp_(2 * params.horizon, 4 * params.horizon) {
   const int n = 2 * params_.horizon;
   // Decision variables are scaled to O(1): z = u / scale (speed by its half range, roll by its
   // bound), so SLSQP's initial identity Hessian fits both inputs.
@@ -42,6 +44,8 @@ NmpcSolver::NmpcSolver(const ControllerParams& params) : params_(params), model_
     lb[2 * s + 1] = -1.0;
     ub[2 * s + 1] = 1.0;
   }
+  lb_ = lb;
+  ub_ = ub;
   // The C API is used so that every outcome is an explicit nlopt_result code (the C++ wrapper
   // of NLopt 2.7 throws on some failures and returns on others).
   opt_ = nlopt_create(NLOPT_LD_SLSQP, static_cast<unsigned>(n));
@@ -49,7 +53,7 @@ NmpcSolver::NmpcSolver(const ControllerParams& params) : params_(params), model_
   nlopt_set_upper_bounds(opt_, ub.data());
   nlopt_set_min_objective(opt_, &NmpcSolver::objective, this);
   std::array<double, 4 * kMaxHorizon> tol{};
-  tol.fill(1e-10);
+  tol.fill(kConstraintTol);
   nlopt_add_inequality_mconstraint(opt_, static_cast<unsigned>(2 * n), &NmpcSolver::rateConstraints,
                                    this, tol.data());
   nlopt_set_maxeval(opt_, params_.solver.max_iterations);
@@ -180,13 +184,26 @@ double threadCpuSeconds() {
 }
 }  // namespace
 
+bool NmpcSolver::timeBoundHit() {
+  if (threadCpuSeconds() - solve_cpu_start_s_ > params_.solver.max_time_s) time_bound_hit_ = true;
+  return time_bound_hit_;
+}
+
 double NmpcSolver::objective(unsigned, const double* z, double* grad, void* self_ptr) {
   auto* self = static_cast<NmpcSolver*>(self_ptr);
-  if (threadCpuSeconds() - self->solve_cpu_start_s_ > self->params_.solver.max_time_s) {
-    self->time_bound_hit_ = true;
-    nlopt_force_stop(self->opt_);
-  }
+  if (self->timeBoundHit()) nlopt_force_stop(self->opt_);
   return self->scaledCost(z, grad);
+}
+
+double NmpcSolver::slsqpObjective(const double* z, double* grad, void* self_ptr) {
+  auto* self = static_cast<NmpcSolver*>(self_ptr);
+  if (self->timeBoundHit()) self->slsqp_.forceStop();  // stops after this evaluation
+  return self->scaledCost(z, grad);
+}
+
+void NmpcSolver::slsqpConstraints(const double* z, double* result, double* jac, void* self_ptr) {
+  auto* self = static_cast<NmpcSolver*>(self_ptr);
+  self->evaluateRateConstraints(self->problem_->last_command, z, result, jac);
 }
 
 void NmpcSolver::rateConstraints(unsigned, double* result, unsigned, const double* z,
@@ -287,6 +304,21 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, const InputSequence& g
   double f = 0;
   if (params_.solver.backend == SolverBackend::kIpopt) {
     f = solveIpopt(r);
+  } else if (params_.solver.backend == SolverBackend::kSlsqp) {
+    SlsqpSettings st;
+    st.ftol_rel = params_.solver.ftol_rel;
+    st.xtol_rel = params_.solver.xtol_rel;
+    st.max_evaluations = params_.solver.max_iterations;
+    st.constraint_tol = kConstraintTol;
+    const SlsqpResult code = slsqp_.minimize(&NmpcSolver::slsqpObjective, &NmpcSolver::slsqpConstraints,
+                                             this, lb_.data(), ub_.data(), z_.data(), &f, st);
+    r.nlopt_result = static_cast<int>(code);
+    r.evaluations = slsqp_.evaluations();
+    if (code == SlsqpResult::kMaxEvalReached) r.status = SolverStatus::kMaxIterations;
+    else if (code == SlsqpResult::kForcedStop && time_bound_hit_) r.status = SolverStatus::kMaxTime;
+    else if (code == SlsqpResult::kRoundoffLimited) r.status = SolverStatus::kRoundoffLimited;
+    else if (static_cast<int>(code) > 0) r.status = SolverStatus::kConverged;
+    else r.status = SolverStatus::kFailed;
   } else {
     const nlopt_result code = nlopt_optimize(opt_, z_.data(), &f);
     r.nlopt_result = static_cast<int>(code);

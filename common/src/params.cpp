@@ -15,7 +15,14 @@ bool finitePositive(double v) { return std::isfinite(v) && v > 0; }
 bool finiteNonNegative(double v) { return std::isfinite(v) && v >= 0; }
 }  // namespace
 
-const char* toString(SolverBackend b) { return b == SolverBackend::kIpopt ? "ipopt" : "slsqp"; }
+const char* toString(SolverBackend b) {
+  switch (b) {
+    case SolverBackend::kSlsqp: return "slsqp";
+    case SolverBackend::kIpopt: return "ipopt";
+    case SolverBackend::kNlopt: return "nlopt";
+  }
+  return "unknown";
+}
 
 bool ipoptAvailable() {
 #ifdef SKEIN_WITH_IPOPT

@@ -405,7 +405,8 @@ void parseController(const MapView& top, ControllerParams& c) {
     const std::string name = parseString(ctx, *f);
     if (name == "slsqp") c.solver.backend = SolverBackend::kSlsqp;
     else if (name == "ipopt") c.solver.backend = SolverBackend::kIpopt;
-    else ctx.bad(*f, "expected 'slsqp' or 'ipopt'");
+    else if (name == "nlopt") c.solver.backend = SolverBackend::kNlopt;
+    else ctx.bad(*f, "expected 'slsqp', 'ipopt' or 'nlopt'");
   }
   so.integer("max_iterations", c.solver.max_iterations, Range::atLeast(1));
   so.number("max_time_s", c.solver.max_time_s, Range::positive());

@@ -1,12 +1,14 @@
 #pragma once
-// The NMPC of (3.9)-(3.10): minimise J_N + L_o + L_p over u(k..k+N-1) with NLopt SLSQP,
-// analytic gradients (adjoint of the RK4 map), box bounds and linear rate-limit constraints.
-// All memory is sized at construction (acados style); solve() never throws.
+// The NMPC of (3.9)-(3.10): minimise J_N + L_o + L_p over u(k..k+N-1) with SLSQP (NLopt's
+// algorithm, common/src/slsqp.cpp), analytic gradients (adjoint of the RK4 map), box bounds and
+// linear rate-limit constraints. All memory is sized at construction (acados style): solve()
+// neither allocates (default backend) nor throws.
 #include <array>
 #include <cstdint>
 
 #include "skein/obstacle.hpp"
 #include "skein/params.hpp"
+#include "skein/slsqp.hpp"
 #include "skein/types.hpp"
 #include "skein/vehicle.hpp"
 
@@ -36,7 +38,7 @@ struct NmpcProblem {
 };
 
 enum class SolverStatus : int {
-  kConverged = 0,       // NLopt success (ftol/xtol/stopval)
+  kConverged = 0,       // SLSQP success (ftol/xtol)
   kMaxIterations = 1,   // evaluation bound hit, feasible point used
   kMaxTime = 2,         // time bound hit, feasible point used
   kRoundoffLimited = 3, // NLopt roundoff-limited with a feasible point: used
@@ -90,6 +92,10 @@ class NmpcSolver {
   static double objective(unsigned n, const double* z, double* grad, void* self);
   static void rateConstraints(unsigned m, double* result, unsigned n, const double* z,
                               double* grad, void* self);
+  // The same two callbacks in SlsqpSolver's form.
+  static double slsqpObjective(const double* z, double* grad, void* self);
+  static void slsqpConstraints(const double* z, double* result, double* jac, void* self);
+  bool timeBoundHit();
   double scaledCost(const double* z, double* grad);
   // IPOPT backend (nmpc_ipopt.cpp): solves from z_ in place, fills status and evaluations.
   double solveIpopt(SolveResult& r);
@@ -97,13 +103,15 @@ class NmpcSolver {
 
   ControllerParams params_;
   VehicleModel model_;
-  nlopt_opt_s* opt_ = nullptr;
+  SlsqpSolver slsqp_;               // the default backend
+  nlopt_opt_s* opt_ = nullptr;      // backend kNlopt: Debian's libnlopt, for comparison
   const NmpcProblem* problem_ = nullptr;  // valid during solve()
   double objective_scale_ = 1.0;          // set per solve()
   double solve_cpu_start_s_ = 0;          // thread CPU time at the start of solve()
   bool time_bound_hit_ = false;
   // Workspaces, sized once.
   std::array<double, 2 * kMaxHorizon> scale_{};
+  std::array<double, 2 * kMaxHorizon> lb_{}, ub_{};  // bounds of z
   std::array<double, 2 * kMaxHorizon> z_{};
   std::array<double, 2 * kMaxHorizon> grad_u_{};
   InputSequence u_{};
