@@ -23,8 +23,10 @@ std::string readFile(const std::string& path) {
   os << in.rdbuf();
   return os.str();
 }
-GeneratedScenario gen(int n, FormationLayout layout, std::uint64_t seed = 1) {
+GeneratedScenario gen(int n, FormationLayout layout, std::uint64_t seed = 1,
+                      ObstacleScaling obstacles = ObstacleScaling::kShift) {
   GeneratorOptions o;
+  o.obstacles = obstacles;
   o.uavs = n;
   o.layout = layout;
   o.seed = seed;
@@ -70,9 +72,11 @@ TEST_P(ScenarioGeneratorTest, LoadsStrictlyKeepsTheBaseAndStartsSafe) {
   EXPECT_EQ(sc.controller.solver.max_time_s, base.controller.solver.max_time_s);
   EXPECT_EQ(sc.formation_tolerance_m, base.formation_tolerance_m);
   ASSERT_EQ(sc.obstacles.size(), base.obstacles.size());
-  EXPECT_GE(g.obstacle_scale, 1.0);
+  EXPECT_EQ(g.obstacle_scale, 1.0);
+  EXPECT_GE(g.obstacle_shift_left_m, 0.0);
+  EXPECT_GE(g.obstacle_shift_right_m, 0.0);
   for (std::size_t i = 0; i < sc.obstacles.size(); ++i)
-    EXPECT_NEAR(sc.obstacles[i].radius_m, base.obstacles[i].radius_m * g.obstacle_scale, 0.06);
+    EXPECT_EQ(sc.obstacles[i].radius_m, base.obstacles[i].radius_m);
 
   // Slots: at least the spacing apart (so formed UAVs are outside each other's 2 d_D zone).
   const double d_d = sc.controller.inter_uav.protection_radius_m;
@@ -130,16 +134,32 @@ TEST(ScenarioGenerator, FiveInAVIsThePapersArrowWithThePapersObstacles) {
   }
 }
 
-TEST(ScenarioGenerator, ObstaclesScaleAboutTheReferencePath) {
-  // paper_arrow flies east along y = 4000 from x = 3000: an obstacle's along-track position is
-  // kept, its side distance and radius are scaled.
+TEST(ScenarioGenerator, ObstaclesMoveOutFromTheReferencePathByTheHalfWidthGrowth) {
+  // paper_arrow flies east along y = 4000 from x = 3000; O1 is on the left (north), O2 and O3
+  // on the right. Along-track positions and radii are kept; the side distance grows by the
+  // half-width's growth (N = 50 wedge: 10 rows, the last one's ends at +-2250 m; the base's
+  // half-width is 500 m).
   const Scenario base = loadScenario(basePath());
   const GeneratedScenario g = gen(50, FormationLayout::kV);
+  EXPECT_NEAR(g.obstacle_shift_left_m, 1750, 0.2);
+  EXPECT_NEAR(g.obstacle_shift_right_m, 1750, 0.2);
+  for (std::size_t i = 0; i < base.obstacles.size(); ++i) {
+    const double side = base.obstacles[i].y_m > 4000 ? 1 : -1;  // north = left
+    EXPECT_NEAR(g.scenario.obstacles[i].x_m, base.obstacles[i].x_m, 0.06) << i;
+    EXPECT_NEAR(g.scenario.obstacles[i].y_m, base.obstacles[i].y_m + side * 1750, 0.06) << i;
+    EXPECT_EQ(g.scenario.obstacles[i].radius_m, base.obstacles[i].radius_m) << i;
+  }
+}
+
+TEST(ScenarioGenerator, ObstaclesScaleAboutTheReferencePathOnRequest) {
+  const Scenario base = loadScenario(basePath());
+  const GeneratedScenario g = gen(50, FormationLayout::kV, 1, ObstacleScaling::kScale);
   const double s = g.obstacle_scale;
   EXPECT_GT(s, 3.0);
   for (std::size_t i = 0; i < base.obstacles.size(); ++i) {
     EXPECT_NEAR(g.scenario.obstacles[i].x_m, base.obstacles[i].x_m, 0.06) << i;
     EXPECT_NEAR(g.scenario.obstacles[i].y_m - 4000, s * (base.obstacles[i].y_m - 4000), 0.06) << i;
+    EXPECT_NEAR(g.scenario.obstacles[i].radius_m, s * base.obstacles[i].radius_m, 0.06) << i;
   }
 }
 
@@ -188,5 +208,6 @@ TEST(ScenarioGenerator, BadOptionsAreNamed) {
   o.spacing_m = 350;  // below 2 d_D = 400 m
   EXPECT_NE(message(o).find("--spacing-m"), std::string::npos) << message(o);
   EXPECT_THROW(parseFormationLayout("arrow"), std::invalid_argument);
+  EXPECT_THROW(parseObstacleScaling("grow"), std::invalid_argument);
   EXPECT_THROW(generateScenario("name: [", "bad.yaml", GeneratorOptions{}), ScenarioError);
 }

@@ -11,14 +11,21 @@
 //   100 <= v <= 200 m/s, |x| must stay well below 2.5 km. A V with N = 50 UAVs on two arms would
 //   be 12 km wide; the wedge of the same 50 UAVs is 4.5 km wide and 3.9 km deep, and its extent
 //   grows like sqrt(N) like the grid's.
-// - Obstacles scaled about the reference path, not about a point: the formation meets each
+// - Obstacles moved about the reference path, not about a point: the formation meets each
 //   obstacle at the same time into the mission as in the base (form-up, before the turn), and
-//   the gaps it flies through (paper_arrow: between O1 and O3) widen with it. Scaling about the
+//   the gap it flies through (paper_arrow: between O1 and O3) widens with it. Scaling about the
 //   reference start instead would move O3 of paper_arrow 16 km down the path for N = 50, into
 //   the turn.
-// - s >= 1: fewer UAVs than the base's fly the base's obstacles (shrinking them would make
-//   toys); ratios within 1 % of 1 are taken as 1, so the base's own formation, rounded to
-//   0.1 m, keeps the base's obstacles exactly.
+// - Radii kept by default ("shift"): what decides whether a UAV gets round an obstacle is in
+//   absolute metres (turn radius ~4 km at 150 m/s and 30 deg, l_D = 2 km, l_M = 100 m), not
+//   relative to the formation. With radii scaled ("scale", kept as an option) the generated
+//   N = 10..50 runs had 14..88 incursion rows: a UAV skirting a 1.5..4.5 km obstacle leaves
+//   obstacle mode as soon as its heading line clears the edge by l_M and turns back in. Moving
+//   each obstacle out by the growth of the half-width on its side keeps the base's gaps between
+//   the outer slots' tracks and the obstacles' edges.
+// - Obstacles never move inwards (shift >= 0, scale >= 1): fewer UAVs than the base's fly the
+//   base's obstacles; scale ratios within 1 % of 1 are taken as 1, so the base's own formation,
+//   rounded to 0.1 m, keeps the base's obstacles exactly.
 // - Start box. Area per UAV as in the base (paper_arrow: 3.5 km x 5 km for 5 UAVs): each side
 //   times sqrt(N / N_base). The draw itself is drawInitialStates: at least 2 d_D apart, at least
 //   min_obstacle_clearance_m outside every obstacle and not in obstacle mode at t = 0, then
@@ -94,7 +101,8 @@ std::vector<Position> referencePolyline(const Scenario& base) {
   return pts;
 }
 
-Position nearestOnPolyline(const std::vector<Position>& pts, const Position& c) {
+Position nearestOnPolyline(const std::vector<Position>& pts, const Position& c,
+                           Position* tangent = nullptr) {
   Position best = pts.front();
   double best_d2 = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
@@ -106,6 +114,7 @@ Position nearestOnPolyline(const std::vector<Position>& pts, const Position& c) 
     if (d2 < best_d2) {
       best_d2 = d2;
       best = q;
+      if (tangent && len2 > 0) *tangent = ab / std::sqrt(len2);
     }
   }
   return best;
@@ -125,6 +134,16 @@ FormationLayout parseFormationLayout(const std::string& name) {
 
 const char* toString(FormationLayout layout) {
   return layout == FormationLayout::kV ? "v" : "grid";
+}
+
+ObstacleScaling parseObstacleScaling(const std::string& name) {
+  if (name == "shift") return ObstacleScaling::kShift;
+  if (name == "scale") return ObstacleScaling::kScale;
+  badOption("--obstacles", name, "'shift' or 'scale'");
+}
+
+const char* toString(ObstacleScaling mode) {
+  return mode == ObstacleScaling::kShift ? "shift" : "scale";
 }
 
 std::vector<FormationOffset> formationSlots(int n, FormationLayout layout, double spacing_m) {
@@ -193,9 +212,16 @@ GeneratedScenario generateScenario(const std::string& base_yaml, const std::stri
   for (const UavSpec& u : base.uavs) base_slots.push_back(u.offset);
   g.extent_m = extentOf(slots);
   const double base_extent = extentOf(base_slots);
-  double s = base_extent > 0 ? g.extent_m / base_extent : 1.0;
-  if (s < 1.01) s = 1.0;
-  g.obstacle_scale = s;
+  double scale = base_extent > 0 ? g.extent_m / base_extent : 1.0;
+  if (scale < 1.01) scale = 1.0;
+  // Half-widths of the formation on each side of the reference point, generated and base.
+  auto halfWidth = [](const std::vector<FormationOffset>& v, double side) {
+    double w = 0;
+    for (const FormationOffset& o : v) w = std::max(w, side * o.right_m);
+    return w;
+  };
+  const double shift_right = std::max(0.0, halfWidth(slots, 1) - halfWidth(base_slots, 1));
+  const double shift_left = std::max(0.0, halfWidth(slots, -1) - halfWidth(base_slots, -1));
   g.box_scale = std::sqrt(static_cast<double>(opt.uavs) / static_cast<double>(base.uavs.size()));
 
   // The scenario as drawInitialStates needs it.
@@ -212,21 +238,36 @@ GeneratedScenario generateScenario(const std::string& base_yaml, const std::stri
   for (std::size_t i = 0; i < base.obstacles.size(); ++i) {
     const Obstacle& o = base.obstacles[i];
     const Position c = o.centre();
-    const Position q = nearestOnPolyline(path, c);
-    const Position nc = q + s * (c - q);
+    Position tangent;
+    const Position q = nearestOnPolyline(path, c, &tangent);
+    const Position d = c - q;  // from the path out to the centre
+    Position nc = c;
+    double radius = o.radius_m;
+    if (opt.obstacles == ObstacleScaling::kScale) {
+      nc = q + scale * d;
+      radius = scale * o.radius_m;
+    } else if (d.norm() > 0) {
+      const Position right(tangent.y(), -tangent.x());
+      const double shift = d.dot(right) >= 0 ? shift_right : shift_left;
+      nc = q + d * ((d.norm() + shift) / d.norm());
+    }
     Obstacle n;
     n.x_m = std::round(nc.x() * 10) / 10;
     n.y_m = std::round(nc.y() * 10) / 10;
-    n.radius_m = std::round(s * o.radius_m * 10) / 10;
+    n.radius_m = std::round(radius * 10) / 10;
     // An obstacle over the reference path itself would make the mission unflyable.
     if (distanceToPolyline(path, n.centre()) <= n.radius_m &&
         distanceToPolyline(path, c) > o.radius_m) {
       throw std::invalid_argument(
-          base_source + ": obstacles[" + std::to_string(i) + "] scaled by " + num(s, 1e-3) +
-          " covers the reference path; use fewer UAVs or a smaller --spacing-m");
+          base_source + ": obstacles[" + std::to_string(i) +
+          "] moved for the formation covers the reference path; use fewer UAVs or a smaller "
+          "--spacing-m");
     }
     sc.obstacles.push_back(n);
   }
+  g.obstacle_scale = opt.obstacles == ObstacleScaling::kScale ? scale : 1.0;
+  g.obstacle_shift_left_m = opt.obstacles == ObstacleScaling::kScale ? 0.0 : shift_left;
+  g.obstacle_shift_right_m = opt.obstacles == ObstacleScaling::kScale ? 0.0 : shift_right;
   RandomInitParams& ri = sc.random_init;
   ri.behind_m = std::round(base.random_init.behind_m * g.box_scale);
   ri.ahead_m = std::round(base.random_init.ahead_m * g.box_scale);
@@ -296,15 +337,21 @@ GeneratedScenario generateScenario(const std::string& base_yaml, const std::stri
   std::ostringstream doc;
   doc.imbue(std::locale::classic());
   doc << "# " << name << ": generated by skein-scenario from " << base_source << "\n"
-      << "#   --uavs " << opt.uavs << " --layout " << toString(opt.layout) << " --seed "
-      << opt.seed << " (spacing " << num(g.spacing_m, 0.1) << " m)\n"
+      << "#   --uavs " << opt.uavs << " --layout " << toString(opt.layout) << " --obstacles "
+      << toString(opt.obstacles) << " --seed " << opt.seed << " (spacing " << num(g.spacing_m, 0.1) << " m)\n"
       << "# Slots: " << (opt.layout == FormationLayout::kV
                              ? "the base's arrow extended row by row (a wedge on the triangular "
                                "lattice, rows filled from their ends inwards)"
                              : "a square grid, rows filled front to back, the last one centred")
       << "; extent " << num(g.extent_m, 0.1) << " m.\n"
-      << "# Obstacles: offsets from the reference path and radii times "
-      << num(g.obstacle_scale, 1e-4) << " (formation extent / the base's, at least 1).\n"
+      << (opt.obstacles == ObstacleScaling::kScale
+              ? "# Obstacles: offsets from the reference path and radii times " +
+                    num(g.obstacle_scale, 1e-4) + " (formation extent / the base's, at least 1).\n"
+              : "# Obstacles: the base's radii, moved out from the reference path by the growth of "
+                "the formation's half-width on their side (left " +
+                    num(shift_left, 0.1) + " m, right " + num(shift_right, 0.1) +
+                    " m): the gaps between the formation's outer tracks and the obstacles stay "
+                    "the base's.\n")
       << "# random_init box: the base's times " << num(g.box_scale, 1e-4)
       << " (sqrt(N / N_base): the base's UAV density).\n"
       << "# Initial states: drawInitialStates(seed " << opt.seed

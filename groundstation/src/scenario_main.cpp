@@ -17,11 +17,12 @@ int main(int argc, char** argv) {
       "skein-scenario: generate a scenario of N UAVs from a base scenario.\n"
       "Slots: --layout v extends the base's arrow row by row (a wedge on the triangular lattice of "
       "the base's slot spacing; N = 5 is paper_arrow's arrow), --layout grid a square grid. "
-      "Obstacles: offsets from the reference path and radii times max(1, formation extent / the "
-      "base's). Start box (random_init): the base's times sqrt(N / N_base). Initial states: "
+      "Obstacles (--obstacles shift, default): the base's radii, moved out from the reference path by "
+      "the growth of the formation's half-width on their side; --obstacles scale multiplies their "
+      "offsets from the path and radii by max(1, formation extent / the base's). Start box (random_init): the base's times sqrt(N / N_base). Initial states: "
       "drawInitialStates(--seed), at least 2 d_D apart and clear of every obstacle. Every other "
       "key of the base is kept. Exit code 0 on success, 2 for bad input."};
-  std::string base_path, out_path, layout_name = "v", name;
+  std::string base_path, out_path, layout_name = "v", obstacles_name = "shift", name;
   int uavs = 0;
   std::uint64_t seed = 1;
   double spacing_m = 0;
@@ -30,6 +31,8 @@ int main(int argc, char** argv) {
       ->required();
   app.add_option("--uavs,-n", uavs, "Number of UAVs, 1 to 64")->required();
   app.add_option("--layout", layout_name, "Slot layout: v or grid (default v)");
+  app.add_option("--obstacles", obstacles_name,
+                 "Obstacles for the bigger formation: shift (default) or scale");
   app.add_option("--seed", seed, "Seed of the initial-state draw (default 1)");
   app.add_option("--spacing-m", spacing_m,
                  "Slot spacing in m (default: the base's smallest slot distance; must exceed 2 d_D)");
@@ -50,6 +53,7 @@ int main(int argc, char** argv) {
     skein::GeneratorOptions opt;
     opt.uavs = uavs;
     opt.layout = skein::parseFormationLayout(layout_name);
+    opt.obstacles = skein::parseObstacleScaling(obstacles_name);
     opt.seed = seed;
     opt.spacing_m = spacing_m;
     opt.name = name;
@@ -92,9 +96,10 @@ int main(int argc, char** argv) {
   if (!quiet) {
     std::fprintf(stderr,
                  "skein-scenario: %s: %d UAVs, layout %s, seed %llu, spacing %.1f m, extent %.1f m, "
-                 "obstacles x%.4f, start box x%.4f\n",
+                 "obstacles %s (x%.4f, out left %.1f m, right %.1f m), start box x%.4f\n",
                  out_path == "-" ? "(stdout)" : out_path.c_str(), uavs, layout_name.c_str(),
-                 static_cast<unsigned long long>(seed), g.spacing_m, g.extent_m, g.obstacle_scale,
+                 static_cast<unsigned long long>(seed), g.spacing_m, g.extent_m, obstacles_name.c_str(), g.obstacle_scale,
+                 g.obstacle_shift_left_m, g.obstacle_shift_right_m,
                  g.box_scale);
   }
   return 0;

@@ -14,11 +14,12 @@
 //   paper's arrow.
 // - grid: ceil(sqrt N) columns, rows filled front to back, the last one centred; the reference
 //   point at the centre.
-// - Obstacles: each obstacle's offset from its nearest point on the reference path, and its
-//   radius, are multiplied by s = max(1, E_N / E_base), E = the largest distance of a slot from the
-//   reference point (the formation's extent). Where along the path the formation meets an
-//   obstacle stays the base's (the same time into the mission); its side distance and size grow
-//   with the formation, so the gaps between formation and obstacles keep the base's proportions.
+// - Obstacles (default, "shift"): the base's radii; each centre is moved away from its nearest
+//   point on the reference path by the growth of the formation's half-width on that side, so the
+//   formation meets every obstacle at the same time into the mission and its outer slots pass
+//   it with the base's gap (paper_arrow: the right wing 100 m from O3's edge). "scale" instead
+//   multiplies each centre's offset from the path and its radius by max(1, E_N / E_base),
+//   E = the largest distance of a slot from the reference point.
 // - Start box (random_init): behind_m, ahead_m and half_width_m times sqrt(N / N_base), so the
 //   box's area per UAV is the base's.
 #include <cstdint>
@@ -31,16 +32,21 @@
 namespace skein {
 
 enum class FormationLayout { kV, kGrid };
+enum class ObstacleScaling { kShift, kScale };
 
 // "v" / "grid"; throws std::invalid_argument otherwise.
 FormationLayout parseFormationLayout(const std::string& name);
 const char* toString(FormationLayout layout);
+// "shift" / "scale"; throws std::invalid_argument otherwise.
+ObstacleScaling parseObstacleScaling(const std::string& name);
+const char* toString(ObstacleScaling mode);
 
 struct GeneratorOptions {
   int uavs = 5;                      // 1 .. 64 (kMaxNeighbours)
   FormationLayout layout = FormationLayout::kV;
   std::uint64_t seed = 1;            // of drawInitialStates
   double spacing_m = 0;              // slot spacing; 0: the base's smallest slot distance to 10 m
+  ObstacleScaling obstacles = ObstacleScaling::kShift;
   std::string name;                  // scenario name; empty: "<base>_<layout>_n<N>_s<seed>"
 };
 
@@ -48,7 +54,8 @@ struct GeneratedScenario {
   Scenario scenario;         // as loadScenario reads `yaml` back
   std::string yaml;          // the scenario file
   double spacing_m = 0;      // slot spacing used
-  double obstacle_scale = 1; // s applied to obstacle offsets and radii
+  double obstacle_scale = 1; // kScale: factor of obstacle offsets and radii (1 for kShift)
+  double obstacle_shift_left_m = 0, obstacle_shift_right_m = 0;  // kShift: outward moves
   double box_scale = 1;      // factor applied to the random_init box
   double extent_m = 0;       // E_N
 };
