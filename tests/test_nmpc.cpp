@@ -153,6 +153,27 @@ TEST_F(NmpcTest, ReachesTheSameOptimumFromEveryStart) {
     }
 }
 
+TEST_F(NmpcTest, VendoredSlsqpTakesTheSameIteratesAsDebiansLibnlopt) {
+  // The default backend is NLopt's SLSQP on arrays sized once; through libnlopt the same
+  // algorithm must give the same evaluations, status and point, to the last bit.
+  ControllerParams lib = params;
+  lib.solver.backend = SolverBackend::kNlopt;
+  NmpcSolver vendored(params), nlopt(lib);
+  for (int trial = 0; trial < 40; ++trial) {
+    const NmpcProblem pb = randomProblem(trial % 2 == 0, trial % 4 >= 2);
+    const InputSequence guess = randomInputs();
+    const SolveResult a = vendored.solve(pb, guess), b = nlopt.solve(pb, guess);
+    ASSERT_EQ(a.status, b.status) << "trial " << trial;
+    EXPECT_EQ(a.nlopt_result, b.nlopt_result) << "trial " << trial;
+    EXPECT_EQ(a.evaluations, b.evaluations) << "trial " << trial;
+    EXPECT_EQ(a.cost, b.cost) << "trial " << trial;
+    for (int s = 0; s < params.horizon; ++s) {
+      EXPECT_EQ(a.inputs[s][0], b.inputs[s][0]) << "trial " << trial << " step " << s;
+      EXPECT_EQ(a.inputs[s][1], b.inputs[s][1]) << "trial " << trial << " step " << s;
+    }
+  }
+}
+
 TEST_F(NmpcTest, IpoptBackendReachesTheSlsqpOptimum) {
   if (!ipoptAvailable()) GTEST_SKIP() << "built without IPOPT";
   NmpcSolver slsqp(params);

@@ -3,7 +3,7 @@
 //     obstacle mode, inter-UAV penalty, the sharp turn's saturated steps) and solves each with
 //     the default (SLSQP, analytic gradients, warm start), SLSQP with finite differences, SLSQP
 //     without warm start and IPOPT: solve time p50/p99, evaluations p50, cost against the default.
-//  2. Counts heap allocations across 1000 steady-state solves (malloc is interposed here).
+//  2. Counts heap allocations across 1000 steady-state solves (skein_allocation_counter).
 //  3. End to end (--e2e): wall time of skein-sim, of the lockstep DDS run with 5 agents, and
 //     DDS runs with N agents from a generated scenario.
 // Timings are noisy: this is a benchmark, never a test. Writes bench.json (--out).
@@ -30,30 +30,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "skein/allocation_counter.hpp"
 #include "skein/run_output.hpp"
 #include "skein/scenario.hpp"
 #include "skein/simulation.hpp"
-
-// ---- heap allocation counter (this executable only) ---------------------------------------
-extern "C" void* __libc_malloc(size_t);
-extern "C" void* __libc_calloc(size_t, size_t);
-extern "C" void* __libc_realloc(void*, size_t);
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-extern "C" void* malloc(size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(n);
-}
-extern "C" void* calloc(size_t a, size_t b) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(a, b);
-}
-extern "C" void* realloc(void* p, size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, n);
-}
 
 namespace fs = std::filesystem;
 using namespace skein;
@@ -165,14 +145,12 @@ long countAllocations(const std::vector<Instance>& instances, int solves) {
   // Steady state: one solver per controller, sized once, then `solves` solves.
   NmpcSolver solver(instances.front().params);
   for (int i = 0; i < 50; ++i) solver.solve(instances[i % instances.size()].problem, instances[i % instances.size()].warm);
-  g_allocations = 0;
-  g_counting = true;
+  const AllocationCount allocations;
   for (int i = 0; i < solves; ++i) {
     const Instance& in = instances[i % instances.size()];
     solver.solve(in.problem, in.warm);
   }
-  g_counting = false;
-  return g_allocations.load();
+  return allocations.count();
 }
 
 std::string machineName() {
