@@ -22,6 +22,7 @@
 
 #include "skein/dds/context.hpp"
 #include "skein/dds/convert.hpp"
+#include "skein/dds/latency.hpp"
 #include "skein/dds/topics.hpp"
 #include "skeinPubSubTypes.h"
 
@@ -94,8 +95,11 @@ class Agent {
         telemetry_listener_(wakeup) {}
 
   ~Agent() {
+    // No listener may step this agent any more (the members it uses go first).
+    wakeup_.setInlineHandler(nullptr);
     // A last status (FAILED / DONE) reaches the ground station before the participant goes.
     if (status_writer_) status_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0.5));
+    wakeup_.releaseWork();
   }
   int run();
 
@@ -107,7 +111,7 @@ class Agent {
   // Everything that arrived since the last call.
   void pump();
   void handleMission(const msg::Mission& m);
-  void handlePlan(const msg::UavPlan& m);
+  void handlePlan(const Inbox<msg::UavPlan>::Item& item);
   void invalid(const std::string& topic, int sender, const std::string& why);
   // Waits (pumping) until pred() holds, the deadline passes or the run must end.
   template <typename Pred>
@@ -116,6 +120,13 @@ class Agent {
   void checkEnd();
   // One control period.
   void step(std::int64_t k);
+  // Lockstep: everything step k needs is here (tick, obstacle revision, reference, plans k-1).
+  bool stepReady(std::int64_t k) const;
+  bool allPlansSeen(std::int64_t k) const;
+  void runStep(std::int64_t k);  // step(k) with the lockstep bookkeeping
+  // In a reader listener with the work lock (Wakeup): steps when the step is ready, so the
+  // lockstep hot path has no hop to the main thread. True when the main thread must look.
+  bool inlineWork();
   void runLockstep();
   void runRealtime();
   void publishStatus(msg::AgentState state, const std::string& reason = {});
@@ -170,6 +181,9 @@ class Agent {
   std::set<std::string> logged_;            // "topic:sender" already logged as invalid
   std::set<std::uint64_t> ignored_missions_;
   AgentCounters counters_;
+  LatencyHistogram delivery_{msg::DELIVERY_BUCKETS};  // neighbours' plans: reception - source
+  bool lockstep_running_ = false;  // listeners may step (inlineWork)
+  std::int64_t inline_steps_ = 0;
   std::int64_t next_step_ = 0;
   bool ground_alive_seen_ = false;
   bool ground_lost_ = false;
@@ -182,6 +196,8 @@ class Agent {
 };
 
 int Agent::run() {
+  wakeup_.holdWork();
+  wakeup_.setInlineHandler([this] { return inlineWork(); });
   createBaseEntities();
   publishStatus(msg::AGENT_WAITING_MISSION);
   spdlog::info("waiting for a mission on domain {} ({}, {})", opt_.domain, opt_.dds_file,
@@ -201,9 +217,11 @@ int Agent::run() {
     runLockstep();
   flush();
   publishStatus(msg::AGENT_DONE);
-  spdlog::info("mission {} done: {} steps, {} plans dropped by the model, {} missing, {} invalid samples",
+  spdlog::info("mission {} done: {} steps, {} plans dropped by the model, {} missing, {} invalid samples; "
+               "plan delivery latency p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us over {} plans",
                mission_.run.mission_id, mission_.steps, counters_.dropped_plans,
-               counters_.missing_plans, counters_.invalid_samples);
+               counters_.missing_plans, counters_.invalid_samples, delivery_.percentile(50),
+               delivery_.percentile(99), delivery_.maxUs(), delivery_.count());
   return kExitOk;
 }
 
@@ -322,10 +340,14 @@ void Agent::handleMission(const msg::Mission& m) {
   ground_heard_ = Clock::now();
 }
 
-void Agent::handlePlan(const msg::UavPlan& m) {
+void Agent::handlePlan(const Inbox<msg::UavPlan>::Item& item) {
+  const msg::UavPlan& m = item.sample;
   if (m.run_id() != mission_.run.run_id) return;  // another run's
   const int sender = m.id();
   if (sender == opt_.id) return;  // our own, through the participant's own reader
+  // Both stamps are this host's system clock (writer and reader on one machine).
+  if (item.source_ns > 0 && item.reception_ns >= item.source_ns)
+    delivery_.add(static_cast<double>(item.reception_ns - item.source_ns) * 1e-3);
   if (!mission_.find(sender)) {
     invalid("plan", sender, fmt::format("UAV {} is not in the mission", sender));
     return;
@@ -377,6 +399,18 @@ void Agent::pump() {
       } else if (t.step() >= next_step_) {
         ticks_[t.step()] = t.obstacle_revision();
         tick_arrivals_[t.step()] = {item.source_ns, item.reception_ns, item.queued_ns, systemNowNs()};
+        if (!t.reference().empty()) {  // lockstep: the step's reference rides on its tick
+          msg::ReferenceWindow w;
+          w.run_id(t.run_id());
+          w.step(t.step());
+          w.points(t.reference());
+          std::vector<ReferencePoint> window;
+          const std::string bad = fromReferenceWindow(w, mission_.controller.horizon, window);
+          if (bad.empty())
+            references_[t.step()] = std::move(window);
+          else
+            invalid("tick", -1, bad);
+        }
       }
     }
     for (auto& item : reference_in_.drain()) {
@@ -388,10 +422,10 @@ void Agent::pump() {
         invalid("reference", -1, bad);
         continue;
       }
-      references_[r.step()] = std::move(window);
+      references_.emplace(r.step(), std::move(window));  // never replaces the tick's
     }
     if (plan_reader_)
-      for (auto& item : plan_in_.drain()) handlePlan(item.sample);
+      for (auto& item : plan_in_.drain()) handlePlan(item);
   }
   // The ground station's liveliness, through its tick writer, and its heartbeats.
   // Once its heartbeats count, only their silence (heartbeat_timeout_s) decides: a lease of 2 s
@@ -479,10 +513,12 @@ void Agent::step(std::int64_t k) {
   counters_.solver_failures = static_cast<std::uint64_t>(core_->counters().solver_failures);
   counters_.dropped_plans = static_cast<std::uint64_t>(core_->counters().dropped_plans);
 
-  msg::UavPlan plan = toPlan(mission_.run.run_id, core_->plan());
-  if (plan_writer_->write(&plan) != true) spdlog::warn("step {}: writing the plan failed", k);
+  // Telemetry first: in lockstep it is what the ground station waits for before the next tick
+  // (a neighbour that gets that tick before this plan waits for the plan: nothing changes).
   msg::UavTelemetry tele = toTelemetry(mission_.run.run_id, rec, counters_);
   if (telemetry_writer_->write(&tele) != true) spdlog::warn("step {}: writing the telemetry failed", k);
+  msg::UavPlan plan = toPlan(mission_.run.run_id, core_->plan());
+  if (plan_writer_->write(&plan) != true) spdlog::warn("step {}: writing the plan failed", k);
   times_.compute.push_back((t1 - t0) * 1e-3);
   times_.publish.push_back((systemNowNs() - t1) * 1e-3);
 
@@ -491,60 +527,98 @@ void Agent::step(std::int64_t k) {
   ticks_.erase(ticks_.begin(), ticks_.upper_bound(k));
 }
 
+bool Agent::allPlansSeen(std::int64_t k) const {
+  for (const UavSpec& u : mission_.uavs) {
+    if (u.id == opt_.id) continue;
+    const auto it = seen_.find(u.id);
+    if (it == seen_.end() || it->second < k - 1) return false;
+  }
+  return true;
+}
+
+bool Agent::stepReady(std::int64_t k) const {
+  const auto tick = ticks_.find(k);
+  return tick != ticks_.end() && have_obstacles_ && obstacle_revision_ >= tick->second &&
+         references_.count(k) > 0 && (k == 0 || allPlansSeen(k));
+}
+
+void Agent::runStep(std::int64_t k) {
+  if (k == 0) publishStatus(msg::AGENT_RUNNING);
+  const std::int64_t inputs_ns = systemNowNs();
+  step(k);
+  const auto a = tick_arrivals_.find(k);
+  if (a != tick_arrivals_.end()) {
+    const TickArrival& t = a->second;
+    times_.dds.push_back((t.reception_ns - t.source_ns) * 1e-3);
+    times_.listener.push_back((t.queued_ns - t.reception_ns) * 1e-3);
+    times_.wake.push_back((t.picked_ns - t.queued_ns) * 1e-3);
+    times_.inputs.push_back((inputs_ns - t.picked_ns) * 1e-3);
+    tick_arrivals_.erase(tick_arrivals_.begin(), std::next(a));
+  }
+}
+
+bool Agent::inlineWork() {
+  if (!lockstep_running_) return true;  // start-up and the end: the main thread does it all
+  try {
+    pump();
+    if (mustEnd() || next_step_ >= mission_.steps) return true;
+    if (stepReady(next_step_)) {
+      runStep(next_step_);
+      ++inline_steps_;
+      return next_step_ >= mission_.steps;
+    }
+    // Not ready (a plan or the obstacle map still on its way): the sample that completes it
+    // steps here. The main thread's timeouts start when its next poll (<= 0.2 s) sees the tick.
+    return false;
+  } catch (...) {
+    // The main thread meets the same problem on its own path; stop stepping here.
+    lockstep_running_ = false;
+    return true;
+  }
+}
+
 void Agent::runLockstep() {
   const auto timeout = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(mission_.run.plan_timeout_s));
   std::int64_t missing_logged = 0;
-  for (std::int64_t k = 0; k < mission_.steps; ++k) {
-    waitFor([&] { return ticks_.count(k) > 0; }, std::nullopt);
+  lockstep_running_ = true;  // from now on a listener steps as soon as a step is ready
+  while (next_step_ < mission_.steps) {
+    const std::int64_t k = next_step_;
+    auto moved = [&] { return next_step_ != k; };  // a listener did step k meanwhile
+    waitFor([&] { return moved() || ticks_.count(k) > 0; }, std::nullopt);
     checkEnd();
-    if (k == 0) publishStatus(msg::AGENT_RUNNING);
+    if (moved()) continue;
     const std::uint32_t revision = ticks_[k];
     const auto deadline = Clock::now() + timeout;
-    if (!waitFor([&] { return have_obstacles_ && obstacle_revision_ >= revision; }, deadline)) {
+    if (!waitFor([&] { return moved() || (have_obstacles_ && obstacle_revision_ >= revision); }, deadline)) {
       checkEnd();
       spdlog::warn("step {}: obstacle map revision {} not received in time, flying with revision {}", k,
                    revision, obstacle_revision_);
     }
-    waitFor([&] { return references_.count(k) > 0; }, deadline);
+    if (moved()) continue;
+    waitFor([&] { return moved() || references_.count(k) > 0; }, deadline);
     checkEnd();
-    if (k > 0) {
-      auto all_seen = [&] {
-        for (const UavSpec& u : mission_.uavs) {
-          if (u.id == opt_.id) continue;
-          const auto it = seen_.find(u.id);
-          if (it == seen_.end() || it->second < k - 1) return false;
-        }
-        return true;
-      };
-      if (!waitFor(all_seen, deadline)) {
-        checkEnd();
-        std::string who;
-        for (const UavSpec& u : mission_.uavs) {
-          const auto it = seen_.find(u.id);
-          if (u.id == opt_.id || (it != seen_.end() && it->second >= k - 1)) continue;
-          ++counters_.missing_plans;
-          who += (who.empty() ? "" : ", ") + std::to_string(u.id);
-        }
-        if (missing_logged++ < 5)
-          spdlog::warn("step {}: no plan stamped {} from UAV {} within {} s: flying without it "
-                       "(the run is no longer equivalent to skein-sim)",
-                       k, k - 1, who, mission_.run.plan_timeout_s);
+    if (moved()) continue;
+    if (k > 0 && !waitFor([&] { return moved() || allPlansSeen(k); }, deadline)) {
+      checkEnd();
+      std::string who;
+      for (const UavSpec& u : mission_.uavs) {
+        const auto it = seen_.find(u.id);
+        if (u.id == opt_.id || (it != seen_.end() && it->second >= k - 1)) continue;
+        ++counters_.missing_plans;
+        who += (who.empty() ? "" : ", ") + std::to_string(u.id);
       }
+      if (missing_logged++ < 5)
+        spdlog::warn("step {}: no plan stamped {} from UAV {} within {} s: flying without it "
+                     "(the run is no longer equivalent to skein-sim)",
+                     k, k - 1, who, mission_.run.plan_timeout_s);
     }
-    const std::int64_t inputs_ns = systemNowNs();
-    step(k);
-    const auto a = tick_arrivals_.find(k);
-    if (a != tick_arrivals_.end()) {
-      const TickArrival& t = a->second;
-      times_.dds.push_back((t.reception_ns - t.source_ns) * 1e-3);
-      times_.listener.push_back((t.queued_ns - t.reception_ns) * 1e-3);
-      times_.wake.push_back((t.picked_ns - t.queued_ns) * 1e-3);
-      times_.inputs.push_back((inputs_ns - t.picked_ns) * 1e-3);
-      tick_arrivals_.erase(tick_arrivals_.begin(), std::next(a));
-    }
+    if (moved()) continue;
+    runStep(k);
   }
-  spdlog::info("lockstep step times, median/p90 in us:{}", times_.text());
+  lockstep_running_ = false;
+  spdlog::info("lockstep step times, median/p90 in us:{}; {} of {} steps run in the DDS receive thread",
+               times_.text(), inline_steps_, mission_.steps);
 }
 
 void Agent::runRealtime() {
@@ -598,6 +672,9 @@ void Agent::publishStatus(msg::AgentState state, const std::string& reason) {
   s.plan_writers_matched(plan_in_.remoteWriters(plan_reader_));
   s.plan_readers_matched(plan_listener_.remoteReaders(plan_writer_));
   s.reason(reason.substr(0, 128).c_str());
+  if (delivery_.count() > 0) s.plan_delivery_histogram(delivery_.counts());
+  s.plan_delivery_count(delivery_.count());
+  s.plan_delivery_max_us(delivery_.maxUs());
   status_writer_->write(&s);
 }
 

@@ -77,6 +77,33 @@ skein::ground::ObstacleUpdate parseObstacleUpdate(const std::string& spec, std::
   return up;
 }
 
+// The distributed run's timings (run_status.json and summary.json "dds").
+nlohmann::json timings(const skein::ground::GroundResult& r) {
+  return {{"startup_s", r.startup_s},
+          {"steps_wall_s", r.steps_s},
+          {"step_latency_us", {{"p50", r.step_latency_p50_us}, {"p99", r.step_latency_p99_us},
+                               {"max", r.step_latency_max_us}}},
+          {"delivery_latency_us", {{"p50", r.delivery_p50_us}, {"p99", r.delivery_p99_us},
+                                   {"max", r.delivery_max_us}, {"samples", r.delivery_samples},
+                                   {"agents", r.delivery_agents}}}};
+}
+
+// Adds the timings to the summary.json that writeRunOutputs wrote.
+void addTimingsToSummary(const std::string& dir, const skein::ground::GroundResult& r) {
+  const auto path = std::filesystem::path(dir) / "summary.json";
+  nlohmann::json j;
+  {
+    std::ifstream in(path);
+    if (!in) return;
+    j = nlohmann::json::parse(in, nullptr, false);
+  }
+  if (!j.is_object()) return;
+  j["dds"] = timings(r);
+  std::ofstream out(path, std::ios::trunc);
+  out << j.dump(2) << "\n";
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+}
+
 void writeStatus(const std::string& dir, const skein::ground::GroundResult& r, const std::string& clock) {
   nlohmann::json j;
   j["completed"] = r.completed;
@@ -87,6 +114,7 @@ void writeStatus(const std::string& dir, const skein::ground::GroundResult& r, c
   j["missing_ids"] = r.missing_ids;
   j["startup_s"] = r.startup_s;
   j["steps_s"] = r.steps_s;
+  j["timings"] = timings(r);
   j["telemetry_rows"] = r.records.size();
   j["ground_invalid_samples"] = r.invalid_samples;
   j["run_id"] = r.run_id;
@@ -189,6 +217,7 @@ int main(int argc, char** argv) {
     info.wall_s = result.steps_s;
     if (!result.records.empty() || result.completed) {
       const auto summary = skein::writeRunOutputs(opt.out_dir, scenario, result.records, info);
+      addTimingsToSummary(opt.out_dir, result);
       if (result.completed) {
         std::printf("%s", skein::formatResultTable(summary).c_str());
         std::fflush(stdout);

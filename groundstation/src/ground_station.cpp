@@ -14,6 +14,7 @@
 #include "ground_spawn.hpp"
 #include "skein/dds/context.hpp"
 #include "skein/dds/convert.hpp"
+#include "skein/dds/latency.hpp"
 #include "skein/dds/topics.hpp"
 #include "skein/run_output.hpp"
 #include "skeinPubSubTypes.h"
@@ -79,6 +80,10 @@ struct GroundStation::Impl {
     std::vector<char> got;
     AgentCounters counters;
     Clock::time_point heard;  // last status or telemetry
+    // Its plan delivery latencies (histogram of its latest status; see LatencyHistogram).
+    std::vector<std::uint32_t> delivery_counts;
+    std::uint64_t delivery_count = 0;
+    double delivery_max_us = 0;
   };
 
   const GroundOptions& opt;
@@ -116,7 +121,15 @@ struct GroundStation::Impl {
   std::optional<std::string> failure;
   GroundResult result;
   Clock::time_point tick_sent = Clock::now();
+  Clock::time_point reaped = Clock::now();
   bool running = false;  // every agent was ready; the steps are going on
+  // Lockstep: the step whose tick is out, and when it went out. While lockstep_active, the
+  // telemetry listener (Wakeup's inline handler) publishes the next tick itself as soon as the
+  // last telemetry of the step is in: no hop to the main thread on the hot path.
+  bool lockstep_active = false;
+  std::int64_t cur_step = -1;
+  Clock::time_point t_tick;
+  ProgressLine* progress = nullptr;
 
   Impl(const GroundOptions& o, const Scenario& s, Wakeup& w, SignalWatcher& sig, AgentProcesses* c)
       : opt(o),
@@ -224,6 +237,11 @@ struct GroundStation::Impl {
       u.host = s.host().to_string();
       u.plan_writers = s.plan_writers_matched();
       u.plan_readers = s.plan_readers_matched();
+      if (s.plan_delivery_count() > 0 && s.plan_delivery_count() >= u.delivery_count) {
+        u.delivery_counts = s.plan_delivery_histogram();
+        u.delivery_count = s.plan_delivery_count();
+        u.delivery_max_us = s.plan_delivery_max_us();
+      }
       if (s.run_id() == run.run_id) {
         u.state = s.state();
         u.reason = s.reason().to_string();
@@ -266,7 +284,11 @@ struct GroundStation::Impl {
       u.counters = counters;
       records.push_back(std::move(rec));
     }
-    if (children) {
+    const auto now = Clock::now();
+    // waitpid for every child on every sample would be N syscalls per sample: only on SIGCHLD
+    // (and every 0.5 s, in case one was missed).
+    if (children && (signals.takeChildEvent() || now - reaped > std::chrono::milliseconds(500))) {
+      reaped = now;
       for (const ChildExit& e : children->reap()) {
         const Uav& u = uavs[index[e.id]];
         if (owes(u))
@@ -277,7 +299,6 @@ struct GroundStation::Impl {
           spdlog::warn("UAV {} (pid {}) {} after its last step", e.id, e.pid, e.how);
       }
     }
-    const auto now = Clock::now();
     const auto silence = std::chrono::duration<double>(opt.heartbeat_timeout_s);
     // Silence counts from step 0 on (while everybody starts up, a loaded machine may be slow to
     // deliver; the start-up has its own --timeout-s).
@@ -370,45 +391,115 @@ struct GroundStation::Impl {
 
   std::vector<double> round_trip_us;
 
-  void runLockstep(ProgressLine& progress) {
+  // Lockstep step k: the obstacle updates due, then the tick, which carries the reference.
+  void startStep(std::int64_t k) {
+    while (next_update < opt.obstacle_updates.size() && opt.obstacle_updates[next_update].step <= k)
+      publishObstacleUpdate(opt.obstacle_updates[next_update++]);
+    reference.window(k, sc.horizon, sc.dt_s, window);
+    msg::StepTick tick;
+    tick.run_id(run.run_id);
+    tick.step(k);
+    tick.obstacle_revision(obstacle_revision);
+    tick.stop(false);
+    tick.reference(toReferenceWindow(run.run_id, k, window).points());
+    cur_step = k;
+    t_tick = Clock::now();
+    tick_w->write(&tick);
+    tick_sent = Clock::now();
+  }
+
+  bool stepDone(std::int64_t k) const {
+    const std::size_t ks = static_cast<std::size_t>(k);
+    for (const Uav& u : uavs)
+      if (!u.got[ks]) return false;
+    return true;
+  }
+
+  // Ends every step whose telemetry is all in and ticks the next one.
+  void advance() {
+    while (!failure && cur_step >= 0 && cur_step < steps() && stepDone(cur_step)) {
+      round_trip_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t_tick).count());
+      if (progress) progress->update(cur_step + 1, steps());
+      if (cur_step + 1 < steps())
+        startStep(cur_step + 1);
+      else
+        cur_step = steps();
+    }
+  }
+
+  // In a reader listener, with the work lock. True when the main thread must look.
+  bool inlineWork() {
+    if (!lockstep_active) return true;
+    try {
+      pump();
+      advance();
+    } catch (const std::exception& e) {
+      fail(std::string("lockstep: ") + e.what());
+    }
+    return failure.has_value() || cur_step >= steps();
+  }
+
+  void runLockstep(ProgressLine& line) {
     const auto step_timeout = std::chrono::duration_cast<Clock::duration>(
         std::chrono::duration<double>(opt.step_timeout_s));
-    for (std::int64_t k = 0; k < steps() && !failure; ++k) {
-      while (next_update < opt.obstacle_updates.size() && opt.obstacle_updates[next_update].step <= k)
-        publishObstacleUpdate(opt.obstacle_updates[next_update++]);
-      publishReference(k);
-      msg::StepTick tick;
-      tick.run_id(run.run_id);
-      tick.step(k);
-      tick.obstacle_revision(obstacle_revision);
-      tick.stop(false);
-      const auto t_tick = Clock::now();
-      tick_w->write(&tick);
-      tick_sent = Clock::now();
-      const std::size_t ks = static_cast<std::size_t>(k);
-      auto all = [&] {
-        for (const Uav& u : uavs)
-          if (!u.got[ks]) return false;
-        return true;
+    progress = &line;
+    startStep(0);
+    lockstep_active = true;
+    while (!failure && cur_step < steps()) {
+      const std::int64_t k = cur_step;
+      auto moved = [&] {
+        advance();
+        return cur_step != k;
       };
-      if (!waitFor(all, Clock::now() + step_timeout)) {
-        if (failure) break;
-        std::vector<int> late;
-        for (const Uav& u : uavs)
-          if (!u.got[ks]) late.push_back(u.id);
-        for (int id : late) result.lost_ids.push_back(id);
-        fail(fmt::format("no telemetry for step {} within {} s from UAV {}", k, opt.step_timeout_s,
-                         joinIds(late)));
-        break;
-      }
-      round_trip_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t_tick).count());
-      progress.update(k + 1, steps());
+      if (waitFor(moved, t_tick + step_timeout)) continue;
+      if (failure) break;
+      std::vector<int> late;
+      for (const Uav& u : uavs)
+        if (!u.got[static_cast<std::size_t>(k)]) late.push_back(u.id);
+      for (int id : late) result.lost_ids.push_back(id);
+      fail(fmt::format("no telemetry for step {} within {} s from UAV {}", k, opt.step_timeout_s,
+                       joinIds(late)));
     }
+    lockstep_active = false;
+    progress = nullptr;
     if (!round_trip_us.empty()) {
-      std::sort(round_trip_us.begin(), round_trip_us.end());
-      spdlog::info("lockstep: tick to the last UAV's telemetry, median {:.0f} us, p90 {:.0f} us",
-                   round_trip_us[round_trip_us.size() / 2], round_trip_us[round_trip_us.size() * 9 / 10]);
+      result.step_latency_p50_us = percentileOf(round_trip_us, 50);
+      result.step_latency_p99_us = percentileOf(round_trip_us, 99);
+      result.step_latency_max_us = *std::max_element(round_trip_us.begin(), round_trip_us.end());
+      spdlog::info("lockstep: tick to the last UAV's telemetry p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us",
+                   result.step_latency_p50_us, result.step_latency_p99_us, result.step_latency_max_us);
     }
+  }
+
+  // After the stop tick: the agents' last statuses (DONE) carry their delivery latencies.
+  void collectDeliveryLatencies() {
+    const auto until = Clock::now() + std::chrono::seconds(2);
+    for (;;) {
+      pump();
+      bool all = true;
+      for (const Uav& u : uavs)
+        if (u.appeared && u.state != msg::AGENT_DONE && u.state != msg::AGENT_FAILED &&
+            std::find(result.lost_ids.begin(), result.lost_ids.end(), u.id) == result.lost_ids.end())
+          all = false;
+      const auto now = Clock::now();
+      if (all || now >= until) break;
+      wakeup.waitUntil(wake_seen, std::min(until, now + std::chrono::milliseconds(50)));
+    }
+    LatencyHistogram h(msg::DELIVERY_BUCKETS);
+    for (const Uav& u : uavs) {
+      if (u.delivery_count == 0) continue;
+      h.merge(u.delivery_counts, u.delivery_count, u.delivery_max_us);
+      ++result.delivery_agents;
+    }
+    result.delivery_samples = h.count();
+    result.delivery_p50_us = h.percentile(50);
+    result.delivery_p99_us = h.percentile(99);
+    result.delivery_max_us = h.maxUs();
+    if (h.count() > 0)
+      spdlog::info("plan delivery (DDS source timestamp to reception, measured by {} agents): p50 {:.0f} us, "
+                   "p99 {:.0f} us, max {:.0f} us over {} plans",
+                   result.delivery_agents, result.delivery_p50_us, result.delivery_p99_us,
+                   result.delivery_max_us, result.delivery_samples);
   }
 
   void runRealtime(ProgressLine& progress) {
@@ -504,6 +595,7 @@ struct GroundStation::Impl {
     result.completed = !failure;
     result.reason = failure ? *failure : "mission complete";
     stopAgents(result.reason);
+    if (result.completed) collectDeliveryLatencies();
     if (children) {
       // Agents leave by themselves at the end of the mission or on the stop tick.
       if (!children->waitAll(std::chrono::milliseconds(5000)))
@@ -541,6 +633,18 @@ GroundStation::GroundStation(const GroundOptions& options, const Scenario& scena
 GroundStation::~GroundStation() = default;
 
 GroundResult GroundStation::run() {
+  // The main thread holds the work lock but while it sleeps; the telemetry listener may then
+  // advance the lockstep itself (Wakeup). Given up on every way out, before the Impl goes.
+  Impl& impl = *impl_;
+  impl.wakeup.holdWork();
+  impl.wakeup.setInlineHandler([&impl] { return impl.inlineWork(); });
+  struct Release {
+    Impl& impl;
+    ~Release() {
+      impl.wakeup.setInlineHandler(nullptr);
+      impl.wakeup.releaseWork();
+    }
+  } release{impl};
   GroundResult r = impl_->runAll();
   r.invalid_samples = impl_->invalid_samples;
   r.run_id = std::to_string(impl_->run.run_id);

@@ -55,6 +55,13 @@ struct GroundResult {
   std::vector<int> missing_ids;
   double startup_s = 0;  // from start to every agent ready
   double steps_s = 0;    // from step 0 to the last telemetry
+  // Lockstep: tick published -> the last UAV's telemetry of that step received (microseconds).
+  double step_latency_p50_us = 0, step_latency_p99_us = 0, step_latency_max_us = 0;
+  // DDS delivery latency of the plans, as the agents measured it (their final AgentStatus):
+  // reception minus source timestamp, every neighbour's plan of every step (microseconds).
+  double delivery_p50_us = 0, delivery_p99_us = 0, delivery_max_us = 0;
+  std::uint64_t delivery_samples = 0;
+  int delivery_agents = 0;  // agents whose histogram arrived
   std::vector<StepRecord> records;
   nlohmann::json agents = nlohmann::json::object();  // per UAV id: its counters
   std::uint64_t invalid_samples = 0;  // received by the ground station, dropped
