@@ -100,3 +100,104 @@ TEST_F(NeighbourPlanTest, CheckPlanRejectsNonFiniteAndOutOfRange) {
   EXPECT_NE(checkPlan(bad, kN), "");
   EXPECT_NE(checkPlan(plan(3), 7), "");  // wrong horizon
 }
+
+// The interaction-range filter (issue 5): mayInteract on a clear fixture.
+class InteractionRangeTest : public ::testing::Test {
+ protected:
+  static constexpr int kN = 5;
+  static constexpr double kRange = 400;      // 2 d_D
+  static constexpr double kOwnReach = 500;   // N dt v_max = 5 * 0.5 s * 200 m/s
+  // A neighbour flying east along y = 0 at 75 m per step (150 m/s), stamped `stamp`.
+  static NeighbourPlan straight(std::int64_t stamp) {
+    NeighbourPlan p;
+    p.id = 2;
+    p.step = stamp;
+    p.horizon = kN;
+    for (int s = 0; s <= kN; ++s) p.positions[s] = Position(75.0 * static_cast<double>(stamp + s), 0);
+    return p;
+  }
+};
+
+TEST_F(InteractionRangeTest, MaxPlanStepIsTheLongestSegment) {
+  EXPECT_DOUBLE_EQ(maxPlanStep(straight(3)), 75.0);
+  NeighbourPlan bent = straight(3);
+  bent.positions[4] += Position(0, 40);  // 75 east and 40 north, then back: 85 m
+  EXPECT_DOUBLE_EQ(maxPlanStep(bent), 85.0);
+}
+
+TEST_F(InteractionRangeTest, ThresholdIsRangePlusBothReachesPlusOneMetre) {
+  // k = 10, plan stamped 9 (age 1): the aligned points are the plan's points 1..5 and one
+  // extrapolated, all within 5 * 75 = 375 m of the plan's point 1 at x = 750.
+  const NeighbourPlan p = straight(9);
+  const double threshold = kRange + kOwnReach + 375 + 1;
+  const Position anchor = p.positions[1];
+  EXPECT_TRUE(mayInteract(anchor + Position(0, threshold - 0.01), kOwnReach, p, 75, 10, kN, kRange));
+  EXPECT_FALSE(mayInteract(anchor + Position(0, threshold + 0.01), kOwnReach, p, 75, 10, kN, kRange));
+  EXPECT_FALSE(mayInteract(anchor + Position(-5000, 0), kOwnReach, p, 75, 10, kN, kRange));
+  // Age 3: the anchor is point 3, the reach (3 + 5 - 3) * 75, the same.
+  const NeighbourPlan old = straight(7);
+  EXPECT_TRUE(mayInteract(old.positions[3] + Position(0, threshold - 0.01), kOwnReach, old, 75, 10, kN, kRange));
+  EXPECT_FALSE(mayInteract(old.positions[3] + Position(0, threshold + 0.01), kOwnReach, old, 75, 10, kN, kRange));
+  // Age 7, beyond the plan: anchored at its last point, reach (7 + 5 - 5) * 75 = 525 m.
+  const NeighbourPlan stale = straight(3);
+  const double far = kRange + kOwnReach + 525 + 1;
+  EXPECT_TRUE(mayInteract(stale.positions[5] + Position(0, far - 0.01), kOwnReach, stale, 75, 10, kN, kRange));
+  EXPECT_FALSE(mayInteract(stale.positions[5] + Position(0, far + 0.01), kOwnReach, stale, 75, 10, kN, kRange));
+}
+
+TEST_F(InteractionRangeTest, UnusualInputsAreKept) {
+  const NeighbourPlan p = straight(9);
+  EXPECT_TRUE(mayInteract(Position(1e6, 0), kOwnReach, p, 75, 8, kN, kRange));  // stamped after k
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(mayInteract(Position(nan, 0), kOwnReach, p, 75, 10, kN, kRange));
+}
+
+TEST_F(InteractionRangeTest, ExcludedNeighboursNeverComeWithinRangeOverTheHorizon) {
+  // Random bent plans of every age 1..8 (so also extrapolated beyond the plan): whenever the
+  // test excludes a neighbour, every aligned point is farther than range + own reach from the
+  // UAV, i.e. no point the UAV can reach over the horizon is within range of the neighbour.
+  std::uint64_t state = 12345;
+  auto next = [&state]() {  // [0, 1), splitmix64
+    state += 0x9e3779b97f4a7c15ULL;
+    std::uint64_t z = state;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+  };
+  int excluded = 0, kept = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    NeighbourPlan p;
+    p.id = 3;
+    p.horizon = kN;
+    p.step = 100;
+    Position x(0, 0);
+    for (int s = 0; s <= kN; ++s) {
+      p.positions[s] = x;
+      const double heading = next() * 6.283185307179586;
+      x += (50 + 50 * next()) * Position(std::sin(heading), std::cos(heading));
+    }
+    const int age = 1 + static_cast<int>(next() * 8);
+    const std::int64_t k = p.step + age;
+    const Position own((next() - 0.5) * 6000, (next() - 0.5) * 6000);
+    const bool may = mayInteract(own, kOwnReach, p, maxPlanStep(p), k, kN, kRange);
+    (may ? kept : excluded) += 1;
+    if (may) continue;
+    const PositionTrajectory a = alignPlan(p, k, kN);
+    for (int s = 0; s <= kN; ++s)
+      ASSERT_GT((a[s] - own).norm(), kRange + kOwnReach) << "trial " << trial << " age " << age << " s " << s;
+  }
+  EXPECT_GT(excluded, 5000);  // the fixture exercises both outcomes
+  EXPECT_GT(kept, 1000);
+}
+
+TEST_F(InteractionRangeTest, StoreKeepsEachPlansMaxStep) {
+  NeighbourPlanStore store(4);
+  NeighbourPlan bent = straight(3);
+  bent.positions[4] += Position(0, 40);
+  store.insert(straight(2));
+  store.insert(bent);
+  ASSERT_NE(store.newestStoredAtOrBefore(2, 10), nullptr);
+  EXPECT_DOUBLE_EQ(store.newestStoredAtOrBefore(2, 10)->max_step_m, 85.0);
+  EXPECT_DOUBLE_EQ(store.newestStoredAtOrBefore(2, 2)->max_step_m, 75.0);
+  EXPECT_EQ(store.newestAtOrBefore(2, 10), &store.newestStoredAtOrBefore(2, 10)->plan);
+}

@@ -29,7 +29,8 @@ InputSequence FormationController::warmStart() const {
 void FormationController::buildProblem(const StateVector& state,
                                        const std::vector<ReferencePoint>& window,
                                        const std::vector<Obstacle>& obstacles,
-                                       const NeighbourView* neighbours, int num_neighbours) {
+                                       const NeighbourView* neighbours, int num_neighbours,
+                                       const PriorityKey* out_of_range, int num_out_of_range) {
   const int N = params_.horizon;
   NmpcProblem& pb = problem_;
   pb.state = state;
@@ -74,15 +75,21 @@ void FormationController::buildProblem(const StateVector& state,
       out_.avoiding_ids[out_.num_avoiding++] = nb.id;
     }
   }
+  // Outside interaction range: farther than 2 d_D at s = 0 for certain, so only the rank.
+  for (int j = 0; j < num_out_of_range; ++j)
+    if (outranks(out_of_range[j], mine)) ++out_.priority_rank;
 }
 
 const ControlOutput& FormationController::update(std::int64_t, const StateVector& state,
                                                  const std::vector<ReferencePoint>& window,
                                                  const std::vector<Obstacle>& obstacles,
                                                  const NeighbourView* neighbours,
-                                                 int num_neighbours) {
+                                                 int num_neighbours,
+                                                 const PriorityKey* out_of_range,
+                                                 int num_out_of_range) {
   const int N = params_.horizon;
-  buildProblem(state, window, obstacles, neighbours, num_neighbours);
+  buildProblem(state, window, obstacles, neighbours, num_neighbours, out_of_range,
+               num_out_of_range);
   const InputSequence guess = warmStart();
   last_guess_ = guess;
 

@@ -61,31 +61,54 @@ bool DelayModel::dropped(int receiver, int sender, std::int64_t plan_step) const
   return u < p_.drop_probability;
 }
 
+double maxPlanStep(const NeighbourPlan& plan) {
+  double m = 0;
+  for (int s = 0; s < plan.horizon; ++s)
+    m = std::max(m, (plan.positions[s + 1] - plan.positions[s]).norm());
+  return m;
+}
+
 void NeighbourPlanStore::insert(const NeighbourPlan& plan) {
   auto& ring = plans_[plan.id];
-  auto it = std::lower_bound(ring.begin(), ring.end(), plan.step,
-                             [](const NeighbourPlan& p, std::int64_t s) { return p.step < s; });
-  if (it != ring.end() && it->step == plan.step) {
-    *it = plan;  // a re-send of the same stamp replaces it
+  auto before = [](const StoredPlan& p, std::int64_t s) { return p.plan.step < s; };
+  auto it = std::lower_bound(ring.begin(), ring.end(), plan.step, before);
+  if (it != ring.end() && it->plan.step == plan.step) {
+    *it = {plan, maxPlanStep(plan)};  // a re-send of the same stamp replaces it
     return;
   }
   if (static_cast<int>(ring.size()) >= depth_) {
     if (it == ring.begin()) return;  // older than everything held: like KEEP_LAST, not kept
     ring.erase(ring.begin());
-    it = std::lower_bound(ring.begin(), ring.end(), plan.step,
-                          [](const NeighbourPlan& p, std::int64_t s) { return p.step < s; });
+    it = std::lower_bound(ring.begin(), ring.end(), plan.step, before);
   }
-  ring.insert(it, plan);
+  ring.insert(it, StoredPlan{plan, maxPlanStep(plan)});
 }
 
-const NeighbourPlan* NeighbourPlanStore::newestAtOrBefore(int sender,
-                                                          std::int64_t latest_step) const {
+const StoredPlan* NeighbourPlanStore::newestStoredAtOrBefore(int sender,
+                                                             std::int64_t latest_step) const {
   const auto found = plans_.find(sender);
   if (found == plans_.end()) return nullptr;
   const auto& ring = found->second;
   for (auto it = ring.rbegin(); it != ring.rend(); ++it)
-    if (it->step <= latest_step) return &*it;
+    if (it->plan.step <= latest_step) return &*it;
   return nullptr;
+}
+
+const NeighbourPlan* NeighbourPlanStore::newestAtOrBefore(int sender,
+                                                          std::int64_t latest_step) const {
+  const StoredPlan* held = newestStoredAtOrBefore(sender, latest_step);
+  return held ? &held->plan : nullptr;
+}
+
+bool mayInteract(const Position& own_position, double own_reach_m, const NeighbourPlan& plan,
+                 double plan_max_step_m, std::int64_t k, int horizon, double distance_m) {
+  const std::int64_t age = k - plan.step;
+  if (age < 0 || plan.horizon < 1) return true;  // not a plan alignPlan takes: keep it
+  const std::int64_t m0 = std::min<std::int64_t>(age, plan.horizon);
+  const double reach = static_cast<double>(age + horizon - m0) * plan_max_step_m;
+  const double d = (own_position - plan.positions[static_cast<std::size_t>(m0)]).norm();
+  const double slack = 1.0 + 1e-9 * d;
+  return !(d > distance_m + own_reach_m + reach + slack);  // NaN: kept
 }
 
 std::vector<int> NeighbourPlanStore::senders() const {

@@ -18,6 +18,7 @@ UavAgentCore::UavAgentCore(int id, FormationOffset slot, const VehicleState& ini
   held << initial.speed_mps, initial.roll_rad;
   controller_.reset(held);
   views_.reserve(kMaxNeighbours);
+  out_of_range_.reserve(kMaxNeighbours);
   record_.avoiding_ids.reserve(kMaxAvoidedNeighbours);
   record_.plan_ages_steps.reserve(kMaxNeighbours);
   plan_.id = id;
@@ -45,25 +46,44 @@ const StepRecord& UavAgentCore::step(std::int64_t k, const std::vector<Reference
   const int N = params_.horizon;
   // Neighbour plans: the freshest usable one is stamped k-1; the delay model adds d steps.
   views_.clear();
+  out_of_range_.clear();
   record_.plan_ages_steps.clear();
+  // Interaction range: the pair must be able to come within 2 d_D over the horizon. This UAV
+  // moves at most N dt max(v, v_max) (the speed lags towards commands within the bounds); the
+  // factor covers the RK4 stages' rounding.
+  const Position own(state_[kX], state_[kY]);
+  const double own_reach = N * params_.dt_s *
+                           std::max(state_[kSpeed], params_.bounds.speed_max_mps) * (1 + 1e-6);
+  const double range = 2.0 * params_.inter_uav.protection_radius_m;
   for (int sender : store_.senders()) {  // ascending id: a fixed order of summation
-    if (static_cast<int>(views_.size()) >= kMaxNeighbours) break;
+    if (static_cast<int>(views_.size() + out_of_range_.size()) >= kMaxNeighbours) break;
     const int d = delay_.extraDelaySteps(id_, sender, k);
-    const NeighbourPlan* plan = store_.newestAtOrBefore(sender, k - 1 - d);
-    if (!plan) continue;
+    const StoredPlan* held = store_.newestStoredAtOrBefore(sender, k - 1 - d);
+    if (!held) continue;
+    const NeighbourPlan* plan = &held->plan;
     const int age = static_cast<int>(k - plan->step);
     if (age > params_.max_plan_age_steps) continue;  // expired (the topic's lifespan)
+    record_.plan_ages_steps.push_back(age);
+    const PriorityKey priority{plan->obstacle_active, plan->distance_error_m, sender};
+    if (filter_ && !mayInteract(own, own_reach, *plan, held->max_step_m, k, N, range)) {
+      out_of_range_.push_back(priority);
+      continue;
+    }
     NeighbourView v;
     v.id = sender;
     v.age_steps = age;
     v.aligned = alignPlan(*plan, k, N);
-    v.priority = {plan->obstacle_active, plan->distance_error_m, sender};
+    v.priority = priority;
     views_.push_back(v);
-    record_.plan_ages_steps.push_back(age);
   }
+  record_.neighbours_known = static_cast<int>(record_.plan_ages_steps.size());
+  record_.neighbours_considered = static_cast<int>(views_.size());
+  counters_.neighbours_known += record_.neighbours_known;
+  counters_.neighbours_considered += record_.neighbours_considered;
 
-  const ControlOutput& out = controller_.update(k, state_, window, obstacles, views_.data(),
-                                                static_cast<int>(views_.size()));
+  const ControlOutput& out = controller_.update(
+      k, state_, window, obstacles, views_.data(), static_cast<int>(views_.size()),
+      out_of_range_.data(), static_cast<int>(out_of_range_.size()));
   if (out.fallback_used) ++counters_.solver_failures;
 
   record_.step = k;

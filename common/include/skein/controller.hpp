@@ -44,11 +44,16 @@ class FormationController {
   // Sets the command the autopilot holds before the first step (rate limits start from it).
   void reset(const InputVector& initial_command);
 
-  // One control period at step k. `window` holds the reference at k..k+N.
+  // One control period at step k. `window` holds the reference at k..k+N. `neighbours` are the
+  // neighbours in interaction range (their aligned plans); `out_of_range` the priorities of
+  // those the interaction-range filter left out (mayInteract): they cannot enter the
+  // problem, but they still count in priority_rank, which ranks among all UAVs known.
   const ControlOutput& update(std::int64_t k, const StateVector& state,
                               const std::vector<ReferencePoint>& window,
                               const std::vector<Obstacle>& obstacles,
-                              const NeighbourView* neighbours, int num_neighbours);
+                              const NeighbourView* neighbours, int num_neighbours,
+                              const PriorityKey* out_of_range = nullptr,
+                              int num_out_of_range = 0);
 
   // Tests: make the next update fly the fallback as if the solver had failed.
   void injectSolverFailure() { inject_failure_ = true; }
@@ -65,7 +70,7 @@ class FormationController {
  private:
   void buildProblem(const StateVector& state, const std::vector<ReferencePoint>& window,
                     const std::vector<Obstacle>& obstacles, const NeighbourView* neighbours,
-                    int num_neighbours);
+                    int num_neighbours, const PriorityKey* out_of_range, int num_out_of_range);
   InputSequence warmStart() const;
 
   int id_;

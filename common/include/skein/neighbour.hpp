@@ -44,6 +44,16 @@ class DelayModel {
   DelayModelParams p_;
 };
 
+// Longest step between consecutive points of a plan, max_s |p(s+1) - p(s)|. It bounds how far
+// the plan's points, and the linear extrapolation (3.8) of its last segment, move per step.
+double maxPlanStep(const NeighbourPlan& plan);
+
+// A held plan and what the interaction-range test needs of it, computed once on insertion.
+struct StoredPlan {
+  NeighbourPlan plan;
+  double max_step_m = 0;  // maxPlanStep(plan)
+};
+
 // Holds the last few plans of each sender (ring of `depth`, like a KEEP_LAST history).
 class NeighbourPlanStore {
  public:
@@ -53,13 +63,27 @@ class NeighbourPlanStore {
   void insert(const NeighbourPlan& plan);
   // Newest plan of `sender` stamped at or before `latest_step`, or nullptr.
   const NeighbourPlan* newestAtOrBefore(int sender, std::int64_t latest_step) const;
+  const StoredPlan* newestStoredAtOrBefore(int sender, std::int64_t latest_step) const;
   std::vector<int> senders() const;
   void clear() { plans_.clear(); }
 
  private:
   int depth_;
-  std::map<int, std::vector<NeighbourPlan>> plans_;  // per sender, ascending stamp
+  std::map<int, std::vector<StoredPlan>> plans_;  // per sender, ascending stamp
 };
+
+// Interaction-range test (issue 5): false only when the neighbour's aligned trajectory
+// p_j(k+s | k'), s = 0..horizon (alignPlan of `plan` at step k), cannot come within
+// `distance_m` of this UAV at any s, given that this UAV is at `own_position` at step k and
+// moves at most `own_reach_m` over the horizon. O(1), before any alignment: with a =
+// k - k' and m0 = min(a, N_plan), every aligned point lies within (a + horizon - m0) *
+// max_step_m of the plan's point m0 (its points and the extrapolation advance at most
+// max_step_m per step), so the pair stays farther apart than
+// |own - p_j(m0)| - own_reach_m - (a + horizon - m0) * max_step_m. A 1 m slack covers rounding.
+// With distance_m = 2 d_D an excluded neighbour contributes no inter-UAV penalty term: the
+// penalty (3.6) is taken only for pairs inside 2 d_D at s = 0.
+bool mayInteract(const Position& own_position, double own_reach_m, const NeighbourPlan& plan,
+                 double plan_max_step_m, std::int64_t k, int horizon, double distance_m);
 
 // p_j(k+s), s = 0..N from a plan stamped k' <= k: the plan's points where k+s <= k'+N,
 // extrapolated linearly beyond, (3.8).

@@ -26,7 +26,11 @@ struct StepRecord {
   int priority_rank = 1;
   bool obstacle_active = false;
   std::vector<int> avoiding_ids;
-  std::vector<int> plan_ages_steps;  // age of every neighbour plan used at this step
+  // Age of every usable neighbour plan at this step (stamp <= k-1-d, not expired), in range of
+  // the interaction filter or not, in ascending sender id.
+  std::vector<int> plan_ages_steps;
+  int neighbours_known = 0;       // usable neighbour plans at this step (= plan_ages_steps.size())
+  int neighbours_considered = 0;  // of those, in interaction range: aligned and handed to the NMPC
   double solve_us = 0;
   int iterations = 0;
   SolverStatus solver_status = SolverStatus::kConverged;
@@ -40,6 +44,8 @@ struct UavCounters {
   int solver_failures = 0;
   int invalid_plans = 0;  // non-finite or out-of-range samples, dropped
   int dropped_plans = 0;  // lost by the emulated communication model
+  std::int64_t neighbours_known = 0;       // sums over the steps of StepRecord's counts
+  std::int64_t neighbours_considered = 0;
 };
 
 class UavAgentCore {
@@ -50,8 +56,9 @@ class UavAgentCore {
   // A neighbour's plan arrives. Invalid ones are counted and never used; `why` says what was wrong.
   PlanReceipt receivePlan(const NeighbourPlan& plan, std::string* why = nullptr);
 
-  // One control period: pick each neighbour's plan by the delay model (stamp <= k-1-d), solve,
-  // and apply the first input to the simulated vehicle for dt_s.
+  // One control period: pick each neighbour's plan by the delay model (stamp <= k-1-d), keep
+  // those in interaction range (mayInteract with 2 d_D; O(1) per neighbour, before alignment),
+  // solve, and apply the first input to the simulated vehicle for dt_s.
   const StepRecord& step(std::int64_t k, const std::vector<ReferencePoint>& window,
                          const std::vector<Obstacle>& obstacles);
 
@@ -60,6 +67,12 @@ class UavAgentCore {
   const UavCounters& counters() const { return counters_; }
   int id() const { return id_; }
   FormationController& controller() { return controller_; }
+
+  // The interaction-range filter (default on). It is conservative: a neighbour it leaves out
+  // could not have entered the NMPC problem, so runs are bitwise identical with it off, which
+  // only costs the alignment of every neighbour's plan (tests and benchmarks compare the two).
+  void setInteractionFilter(bool on) { filter_ = on; }
+  bool interactionFilter() const { return filter_; }
 
  private:
   int id_;
@@ -70,6 +83,8 @@ class UavAgentCore {
   FormationController controller_;
   NeighbourPlanStore store_;
   std::vector<NeighbourView> views_;
+  std::vector<PriorityKey> out_of_range_;
+  bool filter_ = true;
   NeighbourPlan plan_;
   StepRecord record_;
   UavCounters counters_;
