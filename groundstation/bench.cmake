@@ -4,7 +4,7 @@
 add_library(skein_allocation_counter OBJECT src/allocation_counter.cpp)
 target_include_directories(skein_allocation_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
-add_executable(skein-bench src/bench_main.cpp)
+add_executable(skein-bench src/bench_main.cpp src/bench_e2e.cpp)
 target_link_libraries(skein-bench PRIVATE skein_groundstation skein_allocation_counter)
 target_compile_options(skein-bench PRIVATE -Wall -Wextra -Wpedantic)
 

@@ -25,6 +25,12 @@
   timeout ... owner died"). Samples go through the transports of the
   participant profile (deploy/dds/*.xml: shared memory and UDP on one host).
 
+  Heartbeats: every writer has heartbeat piggyback OFF. With it, Fast DDS appends a
+  HEARTBEAT to the DATA it sends and every reader answers with an ACKNACK: one more message
+  (and an event-thread wake-up) per sample per reader, which doubled the N^2 plan traffic of a
+  lockstep step. Readers now acknowledge on the periodic heartbeats only (plans every 1 s, the
+  rest every 100 ms), which also repair a lost sample; on loopback losses are rare.
+
   Topics / profiles (keyed topics allow 72 instances: 64 UAVs + margin; the
   Fast DDS default max_instances is only 10):
     plan_*       UavPlan: RELIABLE, KEEP_LAST 8 per UAV (>= d_max + 2),
@@ -63,6 +69,8 @@
         </resourceLimitsQos>
       </topic>
       <qos>
+        <!-- See "Heartbeats" above. -->
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
         <reliability>
           <kind>RELIABLE</kind>
         </reliability>
@@ -154,6 +162,8 @@
         </resourceLimitsQos>
       </topic>
       <qos>
+        <!-- See "Heartbeats" above. -->
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
         <reliability>
           <kind>RELIABLE</kind>
         </reliability>
@@ -213,6 +223,8 @@
         </resourceLimitsQos>
       </topic>
       <qos>
+        <!-- See "Heartbeats" above. -->
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
         <reliability>
           <kind>RELIABLE</kind>
         </reliability>
@@ -285,6 +297,8 @@
         </historyQos>
       </topic>
       <qos>
+        <!-- See "Heartbeats" above. -->
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
         <reliability>
           <kind>RELIABLE</kind>
         </reliability>
@@ -334,6 +348,8 @@
         </historyQos>
       </topic>
       <qos>
+        <!-- See "Heartbeats" above. -->
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
         <reliability>
           <kind>RELIABLE</kind>
         </reliability>
@@ -383,6 +399,8 @@
         </historyQos>
       </topic>
       <qos>
+        <!-- See "Heartbeats" above. -->
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
         <reliability>
           <kind>RELIABLE</kind>
         </reliability>
@@ -432,6 +450,8 @@
         </historyQos>
       </topic>
       <qos>
+        <!-- See "Heartbeats" above. -->
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
         <reliability>
           <kind>RELIABLE</kind>
         </reliability>

@@ -34,6 +34,7 @@
 #include "skein/run_output.hpp"
 #include "skein/scenario.hpp"
 #include "skein/simulation.hpp"
+#include "bench_e2e.hpp"
 
 namespace fs = std::filesystem;
 using namespace skein;
@@ -294,6 +295,14 @@ int main(int argc, char** argv) {
     bench["sim"] = {{"scenario", "paper_arrow"}, {"wall_s", sim.wall_s}, {"exit_code", sim.exit_code}};
     const nlohmann::json sim_summary = readJson(fs::path(work) / "sim" / "summary.json");
     if (!sim_summary.is_null()) bench["sim"]["steps_wall_s"] = sim_summary["wall_s"];
+    // The distributed runs (bench_e2e.cpp): 5 agents, then the scale runs.
+    skein::bench::E2eOptions dds_opt;
+    dds_opt.bin_dir = bin.string();
+    dds_opt.scenarios_dir = scenarios_dir;
+    dds_opt.deploy_dir = fs::absolute(scenarios_dir).parent_path().string();
+    dds_opt.work_dir = fs::absolute(work).string();
+    dds_opt.scale_n = scale_n;
+    skein::bench::runE2e(dds_opt, bench);
   } else {
     bench["sim"] = nullptr;
   }
@@ -326,6 +335,7 @@ int main(int argc, char** argv) {
     std::printf("skein-sim paper_arrow: %.3f s wall (process), %.3f s of steps\n",
                 bench["sim"]["wall_s"].get<double>(),
                 bench["sim"].value("steps_wall_s", 0.0));
+  std::printf("%s", skein::bench::formatE2e(bench).c_str());
 
   std::ofstream f(out);
   if (!f) {

@@ -54,7 +54,10 @@ void AgentProcesses::spawn(int id, const std::string& exe, const std::vector<std
   const pid_t parent = getpid();
   const int devnull = open("/dev/null", O_RDONLY | O_CLOEXEC);
 
-  const pid_t pid = fork();
+  // vfork: no copy of the ground station's page tables (fork of this multi-threaded, DDS-sized
+  // process cost ~50 ms each on a paravirtualised VM: seconds for 50 agents). The child only
+  // makes system calls on prepared data until exec or _exit.
+  const pid_t pid = vfork();
   if (pid < 0) {
     close(out[0]);
     close(out[1]);
@@ -65,13 +68,14 @@ void AgentProcesses::spawn(int id, const std::string& exe, const std::vector<std
     // The child: dies with the ground station, even when that one is SIGKILLed.
     prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (getppid() != parent) _exit(127);
+    // Default dispositions and an empty mask for the agent (exec keeps the mask; the
+    // dispositions of caught signals reset, ignored ones would stay ignored).
+    struct sigaction dfl{};
+    dfl.sa_handler = SIG_DFL;
+    for (int sig : {SIGINT, SIGTERM, SIGCHLD, SIGPIPE}) sigaction(sig, &dfl, nullptr);
     sigset_t none;
     sigemptyset(&none);
     sigprocmask(SIG_SETMASK, &none, nullptr);
-    signal(SIGINT, SIG_DFL);
-    signal(SIGTERM, SIG_DFL);
-    signal(SIGCHLD, SIG_DFL);
-    signal(SIGPIPE, SIG_DFL);
     if (devnull >= 0) dup2(devnull, STDIN_FILENO);
     dup2(out[1], STDOUT_FILENO);
     dup2(out[1], STDERR_FILENO);

@@ -1,0 +1,30 @@
+#pragma once
+// skein-bench --e2e, the distributed part: the 5-agent lockstep DDS run of paper_arrow and the
+// scale runs (N agents from skein-scenario), each `skein-ground --spawn --clock lockstep` on a
+// DDS domain of its own. Fills bench.json's "dds" and "scale". Timings are noisy: a benchmark,
+// never a test.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace skein::bench {
+
+struct E2eOptions {
+  std::string bin_dir;       // skein-ground, skein-agent, skein-scenario
+  std::string scenarios_dir; // paper_arrow.yaml
+  std::string deploy_dir;    // deploy/ (qos/, dds/)
+  std::string work_dir;      // run outputs and logs
+  std::vector<int> scale_n;  // agent counts of the scale runs
+  std::vector<std::string> discovery{"simple", "server"};  // for every scale run
+  int repeats = 3;           // 5-agent runs (the median is reported)
+  int first_domain = 60;     // run i uses domain first_domain + i
+};
+
+// Sets bench["dds"] and bench["scale"].
+void runE2e(const E2eOptions& options, nlohmann::json& bench);
+
+// The rows of the printed table for "dds" and "scale" (empty when they are absent).
+std::string formatE2e(const nlohmann::json& bench);
+
+}  // namespace skein::bench
