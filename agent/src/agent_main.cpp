@@ -164,7 +164,8 @@ class Agent {
   std::unique_ptr<ReferenceTrajectory> reference_;
   std::vector<ReferencePoint> window_;
 
-  std::vector<msg::ObstacleMap> early_obstacles_;  // received, not yet looked at
+  // Received, not yet looked at: in arrival order, with the writer of each.
+  std::vector<std::pair<fdds::InstanceHandle_t, msg::ObstacleMap>> early_obstacles_;
   std::vector<Obstacle> obstacles_;
   std::uint32_t obstacle_revision_ = 0;
   bool have_obstacles_ = false;
@@ -293,11 +294,24 @@ bool Agent::ready() {
                   telemetry_listener_.remoteReaders(telemetry_writer_) >= 1;
   // Keep the ground station informed of the progress of matching (it names who is missing).
   static int last_w = -1, last_r = -1;
+  static std::string last_why;
   const int w = plan_in_.remoteWriters(plan_reader_), r = plan_listener_.remoteReaders(plan_writer_);
-  if (!ok && (w != last_w || r != last_r)) {
+  std::string why;
+  if (!ok) {
+    if (!have_obstacles_ || obstacle_revision_ < mission_.run.obstacle_revision)
+      why += fmt::format(" obstacle map revision {} (holds {})", mission_.run.obstacle_revision,
+                         have_obstacles_ ? std::to_string(obstacle_revision_) : std::string("none"));
+    if (tick_in_.remoteWriters(tick_reader_) < 1) why += " tick writer";
+    if (reference_in_.remoteWriters(reference_reader_) < 1) why += " reference writer";
+    if (telemetry_listener_.remoteReaders(telemetry_writer_) < 1) why += " telemetry reader";
+    if (w < peers || r < peers) why += " plan endpoints";
+    if (!why.empty()) why = "waiting for:" + why;
+  }
+  if (!ok && (w != last_w || r != last_r || why != last_why)) {
     last_w = w;
     last_r = r;
-    publishStatus(msg::AGENT_PREPARING);
+    last_why = why;
+    publishStatus(msg::AGENT_PREPARING, why);
   }
   return ok;
 }
@@ -369,11 +383,18 @@ void Agent::pump() {
   for (auto& item : mission_in_.drain()) handleMission(item.sample);
   // Obstacle maps: each sample on its own (a bad one must not hide a good one); the newest valid
   // revision wins. Maps that came before the mission wait for it.
-  for (auto& item : obstacles_in_.drain()) early_obstacles_.push_back(std::move(item.sample));
-  if (early_obstacles_.size() > 64)  // before a mission: only the latest few matter
-    early_obstacles_.erase(early_obstacles_.begin(), early_obstacles_.end() - 64);
+  for (auto& item : obstacles_in_.drain()) early_obstacles_.emplace_back(item.publication, std::move(item.sample));
+  if (!have_mission_ && early_obstacles_.size() > 64) {
+    // Before a mission only each writer's newest map matters; a writer that floods the topic
+    // must not push the ground station's (durable, sent once) map out.
+    std::vector<std::pair<fdds::InstanceHandle_t, msg::ObstacleMap>> newest;
+    for (auto it = early_obstacles_.rbegin(); it != early_obstacles_.rend(); ++it)
+      if (std::none_of(newest.begin(), newest.end(), [&](const auto& n) { return n.first == it->first; }))
+        newest.push_back(std::move(*it));
+    early_obstacles_.assign(std::make_move_iterator(newest.rbegin()), std::make_move_iterator(newest.rend()));
+  }
   if (have_mission_) {
-    for (const msg::ObstacleMap& map : early_obstacles_) {
+    for (const auto& [writer, map] : early_obstacles_) {
       if (map.run_id() != mission_.run.run_id) continue;
       std::vector<Obstacle> obstacles;
       const std::string bad = fromObstacleMap(map, obstacles);

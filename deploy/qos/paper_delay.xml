@@ -26,11 +26,14 @@
   timeout ... owner died"). Samples go through the transports of the
   participant profile (deploy/dds/*.xml: shared memory and UDP on one host).
 
-  Heartbeats: every writer has heartbeat piggyback OFF. With it, Fast DDS appends a
-  HEARTBEAT to the DATA it sends and every reader answers with an ACKNACK: one more message
-  (and an event-thread wake-up) per sample per reader, which doubled the N^2 plan traffic of a
-  lockstep step. Readers now acknowledge on the periodic heartbeats only (plans every 1 s, the
-  rest every 100 ms), which also repair a lost sample; on loopback losses are rare.
+  Heartbeats: the per-step writers (plan, telemetry, tick, reference, status) have heartbeat
+  piggyback OFF. With it, Fast DDS appends a HEARTBEAT to the DATA it sends and every reader
+  answers with an ACKNACK: one more message (and an event-thread wake-up) per sample per
+  reader, which doubled the N^2 plan traffic of a lockstep step. Their readers acknowledge on
+  the periodic heartbeats only (plans every 1 s, the rest every 100 ms), which also repair a
+  lost sample; on loopback losses are rare. The durable mission and obstacle map keep it: a
+  late reader of those must get the one sample at once (without it, an agent flooded by a
+  rogue obstacles writer was seen never to get the ground station's map).
 
   Topics / profiles (keyed topics allow 72 instances: 64 UAVs + margin; the
   Fast DDS default max_instances is only 10):
@@ -298,8 +301,6 @@
         </historyQos>
       </topic>
       <qos>
-        <!-- See "Heartbeats" above. -->
-        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
         <reliability>
           <kind>RELIABLE</kind>
         </reliability>
@@ -349,8 +350,6 @@
         </historyQos>
       </topic>
       <qos>
-        <!-- See "Heartbeats" above. -->
-        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
         <reliability>
           <kind>RELIABLE</kind>
         </reliability>

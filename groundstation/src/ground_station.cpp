@@ -359,9 +359,10 @@ struct GroundStation::Impl {
       if (!u.appeared) {
         never.push_back(u.id);
       } else if (u.state != msg::AGENT_READY && u.state != msg::AGENT_RUNNING) {
-        not_ready += fmt::format("{}UAV {} {} (plan writers matched {}, readers {} of {})",
+        not_ready += fmt::format("{}UAV {} {} (plan writers matched {}, readers {} of {}{}{})",
                                  not_ready.empty() ? "" : "; ", u.id, stateName(u.state),
-                                 u.plan_writers, u.plan_readers, uavs.size() - 1);
+                                 u.plan_writers, u.plan_readers, uavs.size() - 1,
+                                 u.reason.empty() ? "" : "; ", u.reason);
       }
     }
     result.missing_ids = never;
