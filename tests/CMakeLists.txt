@@ -29,7 +29,9 @@ gtest_discover_tests(skein_scenario_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOU
 # The scenario generator of N UAVs (issue 5, scale).
 add_executable(skein_generator_tests test_scenario_generator.cpp)
 target_link_libraries(skein_generator_tests PRIVATE skein::common GTest::gtest_main)
-target_compile_definitions(skein_generator_tests PRIVATE SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(skein_generator_tests PRIVATE SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SKEIN_SCENARIO_BIN="$<TARGET_FILE:skein-scenario>")
+add_dependencies(skein_generator_tests skein-scenario)
 gtest_discover_tests(skein_generator_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(skein_cli_tests test_cli.cpp)

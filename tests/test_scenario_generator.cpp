@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "skein/scenario.hpp"
@@ -276,4 +277,64 @@ TEST(InteractionFilter, PaperArrowIsBitwiseTheSameWithAndWithoutIt) {
 
 TEST(InteractionFilter, GeneratedTwentyIsBitwiseTheSameWithAndWithoutIt) {
   expectBitwiseEqual(gen(20, FormationLayout::kV, 1).scenario);
+}
+
+// The CLI: --help, a generated file that loads, bad options with a clear message and exit 2.
+namespace {
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+CommandResult runScenarioCli(const std::string& args) {
+  const std::string cmd = std::string(SKEIN_SCENARIO_BIN) + " " + args + " 2>&1";
+  CommandResult r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
+  const int status = ::pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+}  // namespace
+
+TEST(ScenarioCli, HelpGenerateAndBadOptions) {
+  const CommandResult help = runScenarioCli("--help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.output.find("--layout"), std::string::npos) << help.output;
+  EXPECT_NE(help.output.find("--seed"), std::string::npos) << help.output;
+
+  const std::string out = ::testing::TempDir() + "cli_gen_" + std::to_string(::getpid()) + ".yaml";
+  const CommandResult ok = runScenarioCli("--base " + basePath() + " --uavs 12 --layout grid --seed 4 --out " + out);
+  ASSERT_EQ(ok.exit_code, 0) << ok.output;
+  Scenario sc;
+  ASSERT_NO_THROW(sc = loadScenario(out));
+  EXPECT_EQ(sc.uavs.size(), 12u);
+  // The same as the library call, byte for byte (seeded, deterministic).
+  EXPECT_EQ(readFile(out), gen(12, FormationLayout::kGrid, 4).yaml);
+  std::remove(out.c_str());
+
+  const CommandResult stdout_run = runScenarioCli("-q --base " + basePath() + " --uavs 3 --out -");
+  EXPECT_EQ(stdout_run.exit_code, 0);
+  EXPECT_EQ(stdout_run.output, gen(3, FormationLayout::kV, 1).yaml);
+
+  struct Bad {
+    std::string args, expected;
+  } bad[] = {
+      {"--base " + basePath() + " --uavs 0 --out /dev/null", "--uavs"},
+      {"--base " + basePath() + " --uavs 65 --out /dev/null", "1 to 64"},
+      {"--base " + basePath() + " --uavs 5 --layout diamond --out /dev/null", "'v' or 'grid'"},
+      {"--base " + basePath() + " --uavs 5 --obstacles grow --out /dev/null", "'shift' or 'scale'"},
+      {"--base " + basePath() + " --uavs 5 --spacing-m 300 --out /dev/null", "--spacing-m"},
+      {"--base /nonexistent.yaml --uavs 5 --out /dev/null", "cannot open"},
+      {"--base " + basePath() + " --uavs five --out /dev/null", "--uavs"},
+      {"--uavs 5 --out /dev/null", "--base"},
+      {"--base " + basePath() + " --uavs 5 --out /nonexistent-dir/x.yaml", "cannot write"},
+  };
+  for (const Bad& b : bad) {
+    const CommandResult r = runScenarioCli(b.args);
+    EXPECT_EQ(r.exit_code, 2) << b.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(b.expected), std::string::npos) << b.args << "\n" << r.output;
+  }
 }
