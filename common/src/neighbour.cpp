@@ -24,24 +24,23 @@ constexpr double kPositionLimitM = 1e8;  // anything farther is garbage, not a U
 }  // namespace
 
 std::string checkPlan(const NeighbourPlan& plan, int expected_horizon) {
-  std::ostringstream os;
-  if (plan.horizon != expected_horizon) {
-    os << "horizon " << plan.horizon << " (expected " << expected_horizon << ")";
+  // Every receiver checks every plan each step (N^2 per step in skein-sim): the message stream
+  // is built only for a bad plan.
+  auto say = [](auto&&... parts) {
+    std::ostringstream os;
+    (os << ... << parts);
     return os.str();
-  }
-  if (plan.step < 0) {
-    os << "step " << plan.step << " (expected >= 0)";
-    return os.str();
-  }
-  if (!std::isfinite(plan.distance_error_m) || plan.distance_error_m < 0) {
-    os << "distance_error_m " << plan.distance_error_m << " (expected finite, >= 0)";
-    return os.str();
-  }
+  };
+  if (plan.horizon != expected_horizon)
+    return say("horizon ", plan.horizon, " (expected ", expected_horizon, ")");
+  if (plan.step < 0) return say("step ", plan.step, " (expected >= 0)");
+  if (!std::isfinite(plan.distance_error_m) || plan.distance_error_m < 0)
+    return say("distance_error_m ", plan.distance_error_m, " (expected finite, >= 0)");
   for (int s = 0; s <= plan.horizon; ++s) {
     const Position& p = plan.positions[s];
     if (!p.allFinite() || std::abs(p.x()) > kPositionLimitM || std::abs(p.y()) > kPositionLimitM) {
-      os << "positions[" << s << "] (" << p.x() << ", " << p.y() << ") (expected finite, |.| <= 1e8 m)";
-      return os.str();
+      return say("positions[", s, "] (", p.x(), ", ", p.y(),
+                 ") (expected finite, |.| <= 1e8 m)");
     }
   }
   return {};
