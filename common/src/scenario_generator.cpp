@@ -30,6 +30,16 @@
 //   times sqrt(N / N_base). The draw itself is drawInitialStates: at least 2 d_D apart, at least
 //   min_obstacle_clearance_m outside every obstacle and not in obstacle mode at t = 0, then
 //   assigned to the slots so that the straight ways to them do not cross.
+//
+// What skein-sim made of them (paper_arrow base, paper_delay's d_max = 2, seed 1): N = 10 and
+// 20, both layouts, no collision, no incursion, every UAV formed; N = 50: v 0 collisions, 0
+// incursions, 32/50 formed; grid 3 collision steps, 31/50 formed. At N = 50 most seeds have
+// some collision steps (v seeds 1..7: 0, 6, 4, 12, 3, 21, 0; grid: 3, 8, 19, 16, 12, 7, 1): UAVs
+// still kilometres from their slots meet at 200 m/s during form-up, which the penalty with the
+// paper's b cannot always resolve, and most of the far ones do not reach their slots in 200 s.
+// Neither a 5 deg heading spread, a box centred on the reference start, a deeper narrower box
+// of the same area nor 650 m slot spacing removed them (tried on seeds 1..3).
+
 #include "skein/scenario_generator.hpp"
 
 #include <yaml-cpp/yaml.h>
