@@ -193,7 +193,10 @@ DdsRun runOne(const E2eOptions& o, const std::string& scenario, int agents, cons
   try {
     r = runGround({o.bin_dir + "/skein-ground", "--spawn", "--clock", "lockstep", "--scenario", scenario, "--qos",
                    o.deploy_dir + "/qos/paper_delay.xml", "--dds", dds, "--domain", std::to_string(domain), "--out",
-                   out.string(), "--no-plots", "--quiet", "--timeout-s", std::to_string(30 + agents)},
+                   out.string(), "--no-plots", "--quiet", "--timeout-s", std::to_string(30 + agents),
+                   // A loaded 2-core machine may starve one of 50 agents for seconds: the
+                   // benchmark measures speed, the default 3 s loss detection is tested elsewhere.
+                   "--heartbeat-timeout-s", "10", "--step-timeout-s", "30"},
                   fs::path(o.work_dir) / (name + ".log"), limit_s);
   } catch (...) {
     if (server > 0) {
@@ -220,7 +223,8 @@ DdsRun runOne(const E2eOptions& o, const std::string& scenario, int agents, cons
   if (status.is_object() && status.contains("timings")) {
     const json& t = status["timings"];
     const double startup = t.value("startup_s", 0.0), steps_wall = t.value("steps_wall_s", 0.0);
-    const int steps = summary.is_object() ? summary.value("steps", 0) : 0;
+    // Steps done: every agent's rows (a run that failed midway did fewer than the scenario's).
+    const int steps = agents > 0 ? status.value("telemetry_rows", 0) / agents : 0;
     row["startup_s"] = startup;
     row["steps_wall_s"] = steps_wall;
     row["steps"] = steps;

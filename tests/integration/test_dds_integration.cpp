@@ -205,6 +205,20 @@ TEST_F(DdsRun, LockstepPaperArrowMatchesSkeinSim) {
   const auto status = readJson(dir / "dds/run_status.json");
   EXPECT_EQ(status["completed"], true);
   expectExact(status);
+  // The run's timings are recorded (their values are not checked: no timing in tests): a step
+  // latency per step, and the plan delivery latencies the five agents measured (each gets 4
+  // plans a step, at most 8000 in all; an agent's last status may be a heartbeat of before its
+  // last steps).
+  const auto& t = status["timings"];
+  EXPECT_GT(t["startup_s"].get<double>(), 0);
+  EXPECT_GT(t["steps_wall_s"].get<double>(), 0);
+  EXPECT_GT(t["step_latency_us"]["p50"].get<double>(), 0);
+  EXPECT_GE(t["step_latency_us"]["p99"].get<double>(), t["step_latency_us"]["p50"].get<double>());
+  EXPECT_EQ(t["delivery_latency_us"]["agents"], 5);
+  EXPECT_GT(t["delivery_latency_us"]["samples"].get<long>(), 0);
+  EXPECT_LE(t["delivery_latency_us"]["samples"].get<long>(), 5 * 4 * 400);
+  EXPECT_GE(t["delivery_latency_us"]["p99"].get<double>(), t["delivery_latency_us"]["p50"].get<double>());
+  EXPECT_EQ(summary["dds"]["step_latency_us"], t["step_latency_us"]);
   // The harness prints the result table (stdout) and makes the run's figures and report.
   EXPECT_NE(output("ground").find("min separation"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "dds/report.md"));
