@@ -14,6 +14,7 @@ add_library(skein_common STATIC
   src/neighbour.cpp
   src/nmpc.cpp
   src/slsqp.cpp
+  src/slsqp_lsq.cpp
   src/controller.cpp
   src/uav.cpp
   src/scenario.cpp

@@ -16,6 +16,11 @@ target_compile_definitions(skein_unit_tests PRIVATE
   SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(skein_unit_tests DISCOVERY_TIMEOUT 60)
 
+# The LSQ subproblem of SLSQP against NLopt's original (the vendored C core is internal).
+add_executable(skein_slsqp_tests test_slsqp.cpp)
+target_link_libraries(skein_slsqp_tests PRIVATE skein::common skein_slsqp_core GTest::gtest_main)
+gtest_discover_tests(skein_slsqp_tests DISCOVERY_TIMEOUT 60)
+
 # Heap allocations while solving (the allocator is interposed in this executable only).
 add_executable(skein_allocation_tests test_allocations.cpp)
 target_link_libraries(skein_allocation_tests PRIVATE skein::common skein_allocation_counter GTest::gtest_main)

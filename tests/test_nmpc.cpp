@@ -7,6 +7,8 @@
 
 #include "skein/controller.hpp"
 #include "skein/nmpc.hpp"
+#include "skein/scenario.hpp"
+#include "skein/simulation.hpp"
 #include "skein/uav.hpp"
 
 using namespace skein;
@@ -153,25 +155,28 @@ TEST_F(NmpcTest, ReachesTheSameOptimumFromEveryStart) {
     }
 }
 
-TEST_F(NmpcTest, VendoredSlsqpTakesTheSameIteratesAsDebiansLibnlopt) {
-  // The default backend is NLopt's SLSQP on arrays sized once; through libnlopt the same
-  // algorithm must give the same evaluations, status and point, to the last bit.
+TEST_F(NmpcTest, DefaultSlsqpReachesDebiansLibnloptSlsqpResult) {
+  // The default backend is NLopt's SLSQP on arrays sized once, with a faster LSQ subproblem
+  // (same mathematics, different round-off); through libnlopt the same algorithm must reach the
+  // same point and status.
   ControllerParams lib = params;
   lib.solver.backend = SolverBackend::kNlopt;
-  NmpcSolver vendored(params), nlopt(lib);
+  NmpcSolver fast(params), nlopt(lib);
+  int same_evaluations = 0;
   for (int trial = 0; trial < 40; ++trial) {
     const NmpcProblem pb = randomProblem(trial % 2 == 0, trial % 4 >= 2);
     const InputSequence guess = randomInputs();
-    const SolveResult a = vendored.solve(pb, guess), b = nlopt.solve(pb, guess);
-    ASSERT_EQ(a.status, b.status) << "trial " << trial;
-    EXPECT_EQ(a.nlopt_result, b.nlopt_result) << "trial " << trial;
-    EXPECT_EQ(a.evaluations, b.evaluations) << "trial " << trial;
-    EXPECT_EQ(a.cost, b.cost) << "trial " << trial;
-    for (int s = 0; s < params.horizon; ++s) {
-      EXPECT_EQ(a.inputs[s][0], b.inputs[s][0]) << "trial " << trial << " step " << s;
-      EXPECT_EQ(a.inputs[s][1], b.inputs[s][1]) << "trial " << trial << " step " << s;
-    }
+    const SolveResult a = fast.solve(pb, guess), b = nlopt.solve(pb, guess);
+    ASSERT_FALSE(isFailure(a.status)) << "trial " << trial << ": " << toString(a.status);
+    ASSERT_FALSE(isFailure(b.status)) << "trial " << trial << ": " << toString(b.status);
+    EXPECT_NEAR(a.cost, b.cost, 1e-7 * std::max(1.0, std::abs(b.cost))) << "trial " << trial;
+    // The command that is flown; later ones can differ more where the cost is flat (both stop
+    // at ftol 1e-7).
+    EXPECT_NEAR(a.inputs[0][0], b.inputs[0][0], 1e-2) << "trial " << trial;
+    EXPECT_NEAR(a.inputs[0][1], b.inputs[0][1], 1e-4) << "trial " << trial;
+    same_evaluations += a.evaluations == b.evaluations;
   }
+  EXPECT_GE(same_evaluations, 20) << "round-off only: most solves take the same iterations";
 }
 
 TEST_F(NmpcTest, IpoptBackendReachesTheSlsqpOptimum) {
@@ -254,15 +259,22 @@ TEST_F(FormationControllerTest, EveryCommandInsideBoundsAlsoAfterForcedFailure) 
   fly(c, 60, /*inject_at_10=*/true);
 }
 
-TEST_F(FormationControllerTest, WarmStartReducesIterations) {
-  FormationController warm(1, {0, 577}, params);
-  ControllerParams cold_params = params;
-  cold_params.solver.warm_start = false;
-  FormationController cold(1, {0, 577}, cold_params);
-  const int warm_evals = fly(warm, 80);
-  params = cold_params;
-  const int cold_evals = fly(cold, 80);
-  EXPECT_LT(warm_evals, cold_evals) << "warm " << warm_evals << " cold " << cold_evals;
+TEST(WarmStartTest, ReducesEvaluationsOverThePaperMission) {
+  // Over the whole paper_arrow mission (5 UAVs, 400 steps): starting from the shifted previous
+  // plan needs fewer objective evaluations than starting from holding the last command. (Single
+  // saturated steps are chaotic either way: SLSQP at a vertex of the box may take 1 or 25.)
+  const Scenario warm = loadScenario(std::string(SKEIN_SOURCE_DIR) + "/deploy/scenarios/paper_arrow.yaml");
+  Scenario cold = warm;
+  cold.controller.solver.warm_start = false;
+  auto evaluations = [](const Scenario& sc) {
+    InProcessSimulation sim(sc, sc.delay);
+    while (!sim.done()) sim.step();
+    long total = 0;
+    for (const StepRecord& r : sim.records()) total += r.iterations;
+    return total;
+  };
+  const long w = evaluations(warm), c = evaluations(cold);
+  EXPECT_LT(w, c) << "warm " << w << " cold " << c;
 }
 
 TEST_F(FormationControllerTest, LowerPriorityUavAvoidsAndHigherIgnores) {

@@ -92,3 +92,21 @@ TEST_F(VehicleModelTest, AdjointMatchesFiniteDifferences) {
     EXPECT_LT((fd - Su.col(j)).norm(), 1e-6 * std::max(1.0, fd.norm())) << "input " << j;
   }
 }
+
+TEST_F(VehicleModelTest, RecordedStepIsBitwiseTheStep) {
+  // The gradient path predicts with stepRecorded(): it must be the same map as step(), so that
+  // the prediction with and without gradient (and the plant) agree to the last bit.
+  std::array<StageTape, 4 * 8> tape{};
+  for (int trial = 0; trial < 50; ++trial) {
+    StateVector s;
+    s << 37.0 * trial, -11.0 * trial, -3.0 + 0.13 * trial, 100 + 2.0 * trial, -0.5 + 0.02 * trial;
+    const InputVector u(120 + 1.5 * trial, 0.4 - 0.017 * trial);
+    for (int substeps : {1, 2, 8}) {
+      const StateVector a = model.step(s, u, kTs, substeps);
+      const StateVector b = model.stepRecorded(s, u, kTs, substeps, tape.data());
+      for (int i = 0; i < kStateDim; ++i) EXPECT_EQ(a[i], b[i]) << "trial " << trial << " substeps " << substeps;
+      EXPECT_EQ(tape[0].speed_mps, s[kSpeed]);
+      EXPECT_EQ(tape[0].tan_roll, std::tan(s[kRoll]));
+    }
+  }
+}

@@ -46,6 +46,7 @@ NmpcSolver::NmpcSolver(const ControllerParams& params)
   }
   lb_ = lb;
   ub_ = ub;
+  tape_.resize(static_cast<size_t>(4 * params_.horizon * std::max(1, params_.solver.model_substeps)));
   // The C API is used so that every outcome is an explicit nlopt_result code (the C++ wrapper
   // of NLopt 2.7 throws on some failures and returns on others).
   opt_ = nlopt_create(NLOPT_LD_SLSQP, static_cast<unsigned>(n));
@@ -88,7 +89,15 @@ double NmpcSolver::cost(const NmpcProblem& pb, const InputSequence& u, double* g
   const double b = params_.inter_uav.weight_per_m;
   const double two_dd = 2.0 * params_.inter_uav.protection_radius_m;
 
-  predict(pb.state, u, states_);
+  const int substeps = params_.solver.model_substeps;
+  const int stages = 4 * substeps;
+  if (grad) {  // record the RK4 stages for the adjoint sweep below
+    states_[0] = pb.state;
+    for (int s = 0; s < N; ++s)
+      states_[s + 1] = model_.stepRecorded(states_[s], u[s], params_.dt_s, substeps, &tape_[s * stages]);
+  } else {
+    predict(pb.state, u, states_);
+  }
 
   double J = 0;
   for (int s = 1; s <= N; ++s) {
@@ -143,7 +152,7 @@ double NmpcSolver::cost(const NmpcProblem& pb, const InputSequence& u, double* g
     const InputVector e = u[s] - pb.desired_input[s];
     StateVector mu_prev = s > 0 ? dcost_ds_[s] : StateVector::Zero();
     InputVector gu = InputVector::Zero();
-    model_.stepAdjoint(states_[s], u[s], params_.dt_s, params_.solver.model_substeps, mu, mu_prev, gu);
+    model_.stepAdjointRecorded(&tape_[s * stages], params_.dt_s, substeps, mu, mu_prev, gu);
     grad[2 * s] = 2 * w.p_speed * e[0] + gu[0];
     grad[2 * s + 1] = 2 * w.p_roll * e[1] + gu[1];
     mu = mu_prev;
@@ -185,7 +194,11 @@ double threadCpuSeconds() {
 }  // namespace
 
 bool NmpcSolver::timeBoundHit() {
-  if (threadCpuSeconds() - solve_cpu_start_s_ > params_.solver.max_time_s) time_bound_hit_ = true;
+  // The thread's CPU clock is a system call (no vDSO): read it every 4th evaluation, which
+  // bounds a solve to max_time_s plus at most 3 evaluations (tens of microseconds).
+  if ((evaluations_since_clock_++ & 3) == 0 &&
+      threadCpuSeconds() - solve_cpu_start_s_ > params_.solver.max_time_s)
+    time_bound_hit_ = true;
   return time_bound_hit_;
 }
 
@@ -293,6 +306,7 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, const InputSequence& g
   // Hessian, so the gradient at the start is brought to O(1); the optimum does not change.
   objective_scale_ = 1.0;
   time_bound_hit_ = false;
+  evaluations_since_clock_ = 0;
   solve_cpu_start_s_ = threadCpuSeconds();
   {
     double g0[2 * kMaxHorizon];

@@ -40,6 +40,7 @@ SlsqpSolver::SlsqpSolver(int n, int m) : n_(n), m_(m), la_(std::max(m, 1)) {
   cgradtmp_.assign(static_cast<size_t>(std::max(m, 1)) * n, 0.0);
   w_.assign(static_cast<size_t>(len_w_), 0.0);
   jw_.assign(static_cast<size_t>(std::max(len_jw_, 1)), 0);
+  lsq_w_.assign(static_cast<size_t>(skein_lsq_workspace(m, n)), 0.0);
 }
 
 SlsqpResult SlsqpSolver::minimize(Objective f, Constraints cons, void* data, const double* lb,
@@ -49,6 +50,8 @@ SlsqpResult SlsqpSolver::minimize(Objective f, Constraints cons, void* data, con
   int m = m_, meq = 0, la = la_, ni = n, len_w = len_w_, len_jw = len_jw_;
   slsqpb_state state{};
   state.x0 = nullptr;
+  state.lsq_w = lsq_w_.data();
+  state.lsq_len_w = static_cast<int>(lsq_w_.size());
   double* cgrad = cgrad_.data();
   double* c = c_.data();
   double* grad = grad_.data();

@@ -5,6 +5,7 @@
 // neither allocates (default backend) nor throws.
 #include <array>
 #include <cstdint>
+#include <vector>
 
 #include "skein/obstacle.hpp"
 #include "skein/params.hpp"
@@ -109,6 +110,7 @@ class NmpcSolver {
   double objective_scale_ = 1.0;          // set per solve()
   double solve_cpu_start_s_ = 0;          // thread CPU time at the start of solve()
   bool time_bound_hit_ = false;
+  unsigned evaluations_since_clock_ = 0;
   // Workspaces, sized once.
   std::array<double, 2 * kMaxHorizon> scale_{};
   std::array<double, 2 * kMaxHorizon> lb_{}, ub_{};  // bounds of z
@@ -117,6 +119,7 @@ class NmpcSolver {
   InputSequence u_{};
   StateSequence states_{};
   std::array<StateVector, kMaxHorizon + 1> dcost_ds_{};
+  std::vector<StageTape> tape_;  // RK4 stages of the last prediction with gradient (N x 4 x substeps)
 };
 
 }  // namespace skein

@@ -54,6 +54,7 @@ class SlsqpSolver {
   // NLopt's work array, split as nlopt_slsqp() does: cgrad (la x (n+1), column-major), c (m),
   // grad (n+1), xcur, xprev (n), cgradtmp (m x n), w (len_w); jw (len_jw).
   std::vector<double> cgrad_, c_, grad_, xcur_, xprev_, cgradtmp_, w_;
+  std::vector<double> lsq_w_;  // workspace of the LSQ subproblem (slsqp_lsq.cpp)
   std::vector<int> jw_;
 };
 

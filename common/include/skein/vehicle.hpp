@@ -11,6 +11,14 @@ struct VehicleParams {
   double gravity_mps2 = 9.81;
 };
 
+// What the adjoint of one RK4 stage needs from the forward pass: the stage's speed and the
+// trigonometric values of its heading and roll (recorded so that the reverse sweep needs no
+// sin/cos/tan of its own).
+struct StageTape {
+  double speed_mps = 0, sin_heading = 0, cos_heading = 0, tan_roll = 0;
+};
+constexpr int kMaxModelSubsteps = 50;  // validate(): controller.solver.model_substeps <= 50
+
 struct VehicleState {
   double x_m = 0, y_m = 0, heading_rad = 0, speed_mps = 0, roll_rad = 0;
   StateVector vector() const;
@@ -27,16 +35,26 @@ class VehicleModel {
   // One control period under zero-order hold: `substeps` RK4 steps of dt_s / substeps.
   StateVector step(const StateVector& s, const InputVector& u, double dt_s, int substeps) const;
 
+  // step() that also records its 4 * substeps RK4 stages in tape (same result, bit for bit).
+  StateVector stepRecorded(const StateVector& s, const InputVector& u, double dt_s, int substeps,
+                           StageTape* tape) const;
+
   // Reverse mode (discrete adjoint) of step(): given mu_next = dJ/ds+, adds dJ/ds to mu_s and
-  // dJ/du to mu_u. Exact for the RK4 map, at the cost of a few sparse vector-Jacobian products.
+  // dJ/du to mu_u. Exact for the RK4 map; from the stages recorded by stepRecorded() it is a
+  // few sparse vector-Jacobian products, without trigonometry.
+  void stepAdjointRecorded(const StageTape* tape, double dt_s, int substeps,
+                           const StateVector& mu_next, StateVector& mu_s, InputVector& mu_u) const;
+  // The same from s and u (records the stages itself).
   void stepAdjoint(const StateVector& s, const InputVector& u, double dt_s, int substeps,
                    const StateVector& mu_next, StateVector& mu_s, InputVector& mu_u) const;
 
   const VehicleParams& params() const { return params_; }
 
  private:
-  // v^T df/ds and v^T df/du at s, from the sparse structure of (2.1).
-  void vectorJacobian(const StateVector& s, const StateVector& v, StateVector& vt_ds,
+  // f(s, u) that records the stage for the adjoint.
+  StateVector derivative(const StateVector& s, const InputVector& u, StageTape& stage) const;
+  // v^T df/ds and v^T df/du at a recorded stage, from the sparse structure of (2.1).
+  void vectorJacobian(const StageTape& stage, const StateVector& v, StateVector& vt_ds,
                       InputVector& vt_du) const;
 
   VehicleParams params_;
