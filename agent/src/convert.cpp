@@ -269,8 +269,10 @@ std::string fromMission(const msg::Mission& m, MissionInfo& out) {
          "heartbeat_timeout_s", m.heartbeat_timeout_s(), "in [0.5, 3600]");
   c.positive("formation_tolerance_m", m.formation_tolerance_m());
   c.that(m.controller().solver().backend() == static_cast<std::int32_t>(SolverBackend::kSlsqp) ||
-             m.controller().solver().backend() == static_cast<std::int32_t>(SolverBackend::kIpopt),
-         "controller.solver.backend", m.controller().solver().backend(), "0 (SLSQP) or 1 (IPOPT)");
+             m.controller().solver().backend() == static_cast<std::int32_t>(SolverBackend::kIpopt) ||
+             m.controller().solver().backend() == static_cast<std::int32_t>(SolverBackend::kNlopt),
+         "controller.solver.backend", m.controller().solver().backend(),
+         "0 (SLSQP), 1 (IPOPT) or 2 (libnlopt SLSQP)");
   const ControllerParams params = fromController(m.controller());
   if (c.ok()) {
     const std::string bad = validate(params);

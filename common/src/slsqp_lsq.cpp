@@ -58,18 +58,24 @@ struct Householder {
     u[p] = cl;
     return true;
   }
-  static void apply(int p, int l1, int m, const double* u, double up, double* c) {
-    if (p < 0 || p >= l1 || l1 > m) return;
-    if (std::fabs(u[p]) <= 0.0) return;
-    double b = up * u[p];
-    if (b >= 0.0) return;
-    b = 1.0 / b;
+  // 1 / (up u_p), or 0 when the reflection is the identity (h12's early returns).
+  static double scale(int p, int l1, int m, const double* u, double up) {
+    if (p < 0 || p >= l1 || l1 > m) return 0.0;
+    if (std::fabs(u[p]) <= 0.0) return 0.0;
+    const double b = up * u[p];
+    return b >= 0.0 ? 0.0 : 1.0 / b;
+  }
+  static void apply(int p, int l1, int m, const double* u, double up, double binv, double* c) {
+    if (binv == 0.0) return;
     double sm = c[p] * up;
     for (int i = l1; i < m; ++i) sm += c[i] * u[i];
     if (sm == 0.0) return;
-    sm *= b;
+    sm *= binv;
     c[p] += sm * up;
     for (int i = l1; i < m; ++i) c[i] += sm * u[i];
+  }
+  static void apply(int p, int l1, int m, const double* u, double up, double* c) {
+    apply(p, l1, m, u, up, scale(p, l1, m, u, up), c);
   }
 };
 
@@ -154,7 +160,8 @@ int nnls(double* a, int m, int n, double* b, double* x, double& rnorm, double* w
     const int pivot = nsetp;
     nsetp = pivot + 1;
     const double* aj = col(j);
-    for (int jz = iz1; jz < n; ++jz) Householder::apply(pivot, nsetp, m, aj, up, col(indx[jz]));
+    const double binv = Householder::scale(pivot, nsetp, m, aj, up);  // once for every column
+    for (int jz = iz1; jz < n; ++jz) Householder::apply(pivot, nsetp, m, aj, up, binv, col(indx[jz]));
     w[j] = 0.0;
     std::fill(col(j) + nsetp, col(j) + m, 0.0);
 

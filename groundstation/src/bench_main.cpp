@@ -220,7 +220,7 @@ nlohmann::json readJson(const fs::path& p) {
 int main(int argc, char** argv) {
   CLI::App app{"skein-bench: solver comparison, allocation count and end-to-end timings"};
   std::string scenarios_dir = "deploy/scenarios", out = "bench.json", work = "results/bench";
-  int per_kind = 100, repeats = 3, alloc_solves = 1000;
+  int per_kind = 100, repeats = 5, alloc_solves = 1000;
   bool tiny = false, e2e = false;
   std::vector<int> scale_n{5, 10, 20, 50};
   app.add_option("--scenarios", scenarios_dir, "Folder with paper_arrow.yaml and paper_sharp_turn.yaml")
