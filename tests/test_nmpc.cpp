@@ -10,44 +10,19 @@
 #include "skein/scenario.hpp"
 #include "skein/simulation.hpp"
 #include "skein/uav.hpp"
+#include "support/random_problems.hpp"
 
 using namespace skein;
 
 class NmpcTest : public ::testing::Test {
  protected:
   ControllerParams params;
-  std::mt19937_64 rng{12345};
-  double uniform(double lo, double hi) {
-    return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
-  }
-
-  // A problem around a UAV flying roughly east, desired slot a few hundred metres off.
+  testing_support::RandomProblems random{params, 12345};
+  double uniform(double lo, double hi) { return random.uniform(lo, hi); }
   NmpcProblem randomProblem(bool with_obstacle, bool with_neighbour) {
-    NmpcProblem pb;
-    pb.state << uniform(-500, 500), uniform(-500, 500), uniform(1.0, 2.1), uniform(110, 190),
-        uniform(-0.4, 0.4);
-    pb.last_command << uniform(110, 190), uniform(-0.4, 0.4);
-    for (int s = 0; s <= params.horizon; ++s) {
-      pb.desired[s] = {uniform(-800, 800), uniform(-800, 800), uniform(1.2, 1.9), 150};
-      if (s < params.horizon) pb.desired_input[s] << 150, uniform(-0.2, 0.2);
-    }
-    if (with_obstacle) {
-      pb.num_obstacles = 2;
-      pb.obstacles[0] = {pb.state[kX] + 900, pb.state[kY] + 50, 400};
-      pb.obstacles[1] = {pb.state[kX] + 1500, pb.state[kY] - 300, 1000};
-    }
-    if (with_neighbour) {
-      pb.num_avoided = 1;
-      for (int s = 0; s <= params.horizon; ++s)
-        pb.avoided[0][s] = Position(pb.state[kX] + 60 + 140 * s, pb.state[kY] + 30);
-    }
-    return pb;
+    return random.problem(with_obstacle, with_neighbour);
   }
-  InputSequence randomInputs() {
-    InputSequence u{};
-    for (int s = 0; s < params.horizon; ++s) u[s] << uniform(105, 195), uniform(-0.5, 0.5);
-    return u;
-  }
+  InputSequence randomInputs() { return random.inputs(); }
 };
 
 TEST_F(NmpcTest, AnalyticGradientMatchesCentralDifferences) {
