@@ -187,6 +187,7 @@ class Agent {
   std::int64_t inline_steps_ = 0;
   std::int64_t next_step_ = 0;
   bool ground_alive_seen_ = false;
+  std::optional<Clock::time_point> ground_unalive_since_;  // liveliness lost, not regained
   bool ground_lost_ = false;
   bool ground_heartbeats_ = false;
   std::string lost_why_;
@@ -451,15 +452,22 @@ void Agent::pump() {
   // The ground station's liveliness, through its tick writer, and its heartbeats.
   // Once its heartbeats count, only their silence (heartbeat_timeout_s) decides: a lease of 2 s
   // also "ends" when this agent itself was paused or starved, and that is not a lost ground.
+  // Before that, lost liveliness counts only if it is not regained within heartbeat_timeout_s
+  // (50 agents starting on 2 cores starve the ground station's announcements for seconds).
+  const auto now = Clock::now();
   for (const LivelinessEvent& e : tick_in_.drainLiveliness()) {
-    if (e.alive_count > 0) ground_alive_seen_ = true;
-    if (ground_alive_seen_ && e.alive_count == 0 && have_mission_ && !ground_lost_ &&
-        !ground_heartbeats_) {
-      ground_lost_ = true;
-      lost_why_ = "its DDS liveliness ended";
+    if (e.alive_count > 0) {
+      ground_alive_seen_ = true;
+      ground_unalive_since_.reset();
+    } else if (ground_alive_seen_ && !ground_unalive_since_) {
+      ground_unalive_since_ = now;
     }
   }
-  const auto now = Clock::now();
+  if (ground_unalive_since_ && have_mission_ && !ground_lost_ && !ground_heartbeats_ &&
+      now - *ground_unalive_since_ > std::chrono::duration<double>(mission_.run.heartbeat_timeout_s)) {
+    ground_lost_ = true;
+    lost_why_ = "its DDS liveliness ended";
+  }
   // Its silence counts once its ticks reach us (before that, matching may still be going on).
   if (ground_heartbeats_ && !ground_lost_ &&
       now - ground_heard_ > std::chrono::duration<double>(mission_.run.heartbeat_timeout_s)) {

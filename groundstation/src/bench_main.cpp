@@ -344,5 +344,28 @@ int main(int argc, char** argv) {
   }
   f << bench.dump(2) << "\n";
   spdlog::info("wrote {}", out);
+  // The scale curve as a gnuplot table (deploy/bench.sh draws it): n, then steps/s and CPU
+  // seconds per step with simple and with server discovery ("nan" where a run did not complete).
+  if (bench.contains("scale") && bench["scale"].is_array() && !bench["scale"].empty()) {
+    const std::string dat = fs::path(out).replace_extension("").string() + "_scale.dat";
+    std::map<int, std::map<std::string, std::pair<double, double>>> rows;
+    for (const auto& r : bench["scale"]) {
+      const bool ok = r.value("completed", false);
+      const double nan = std::nan("");
+      rows[r.value("n", 0)][r.value("discovery", std::string("simple"))] = {
+          ok ? r.value("steps_per_s", nan) : nan, ok ? r.value("cpu_s_per_step", nan) : nan};
+    }
+    std::ofstream d(dat);
+    d << "# n steps_per_s_simple steps_per_s_server cpu_s_per_step_simple cpu_s_per_step_server\n";
+    for (const auto& [n, by] : rows) {
+      auto get = [&](const char* k, bool cpu) {
+        const auto it = by.find(k);
+        return it == by.end() ? std::nan("") : (cpu ? it->second.second : it->second.first);
+      };
+      d << n << " " << get("simple", false) << " " << get("server", false) << " " << get("simple", true)
+        << " " << get("server", true) << "\n";
+    }
+    spdlog::info("wrote {}", dat);
+  }
   return 0;
 }
