@@ -24,6 +24,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -99,47 +100,60 @@ struct Variant {
   SolverBackend backend = SolverBackend::kSlsqp;
 };
 
-nlohmann::json solveAll(const std::vector<Instance>& instances, const Variant& v,
-                        const std::vector<double>* reference_costs, std::vector<double>* costs_out,
-                        int repeats) {
-  std::vector<double> times, evals, rel;
-  int failures = 0;
+// Solves every instance with every variant, interleaved (instance by instance, repeat by repeat,
+// variant by variant), so that the ratios between variants do not depend on how fast this VM
+// happens to be during one variant's pass. Per instance the fastest of `repeats` counts. Costs
+// are compared with reference_costs (or, when null, returned in costs_out for the first variant).
+std::vector<nlohmann::json> solveAll(const std::vector<Instance>& instances,
+                                     const std::vector<Variant>& variants,
+                                     const std::vector<double>* reference_costs,
+                                     std::vector<double>* costs_out, int repeats) {
+  const std::size_t nv = variants.size();
+  std::vector<std::vector<double>> times(nv), evals(nv), rel(nv);
+  std::vector<int> failures(nv, 0);
   for (std::size_t i = 0; i < instances.size(); ++i) {
     const Instance& in = instances[i];
-    ControllerParams p = in.params;
-    p.solver.analytic_gradients = v.analytic;
-    p.solver.backend = v.backend;
-    if (v.backend == SolverBackend::kIpopt) p.solver.max_time_s = 1.0;
-    NmpcSolver solver(p);
-    SolveResult best;
-    double t_best = 1e300;
-    for (int r = 0; r < repeats; ++r) {  // the fastest of a few: less scheduler noise
-      const SolveResult res = solver.solve(in.problem, v.warm ? in.warm : in.cold);
-      if (res.solve_us < t_best) {
-        t_best = res.solve_us;
-        best = res;
-      }
+    std::vector<std::unique_ptr<NmpcSolver>> solvers;
+    for (const Variant& v : variants) {
+      ControllerParams p = in.params;
+      p.solver.analytic_gradients = v.analytic;
+      p.solver.backend = v.backend;
+      if (v.backend == SolverBackend::kIpopt) p.solver.max_time_s = 1.0;
+      solvers.push_back(std::make_unique<NmpcSolver>(p));
     }
-    failures += isFailure(best.status);
-    times.push_back(best.solve_us);
-    evals.push_back(best.evaluations);
-    const double cost = isFailure(best.status) ? std::nan("") : best.cost;
-    if (costs_out) costs_out->push_back(cost);
-    if (reference_costs) {
-      const double ref = (*reference_costs)[i];
-      rel.push_back(std::abs(cost - ref) / std::max(1.0, std::abs(ref)));
+    std::vector<SolveResult> best(nv);
+    std::vector<double> t_best(nv, 1e300);
+    for (int r = 0; r < repeats; ++r)
+      for (std::size_t k = 0; k < nv; ++k) {
+        const SolveResult res = solvers[k]->solve(in.problem, variants[k].warm ? in.warm : in.cold);
+        if (res.solve_us < t_best[k]) {
+          t_best[k] = res.solve_us;
+          best[k] = res;
+        }
+      }
+    for (std::size_t k = 0; k < nv; ++k) {
+      failures[k] += isFailure(best[k].status);
+      times[k].push_back(best[k].solve_us);
+      evals[k].push_back(best[k].evaluations);
+      const double cost = isFailure(best[k].status) ? std::nan("") : best[k].cost;
+      if (k == 0 && costs_out) costs_out->push_back(cost);
+      const double* ref = reference_costs ? &(*reference_costs)[i] : (costs_out ? &costs_out->back() : nullptr);
+      if (ref) rel[k].push_back(std::abs(cost - *ref) / std::max(1.0, std::abs(*ref)));
     }
   }
-  double worst_rel = 0;
-  for (double r : rel) worst_rel = std::isfinite(r) ? std::max(worst_rel, r) : 1e300;
-  nlohmann::json s = {{"p50_us", percentile(times, 50)},
-                      {"p99_us", percentile(times, 99)},
-                      {"iterations_p50", percentile(evals, 50)},
-                      {"cost_rel_diff", reference_costs ? worst_rel : 0.0},
-                      {"same_optimum", reference_costs ? worst_rel <= 1e-3 : true},
-                      {"failures", failures},
-                      {"instances", static_cast<int>(instances.size())}};
-  return s;
+  std::vector<nlohmann::json> out;
+  for (std::size_t k = 0; k < nv; ++k) {
+    double worst_rel = 0;
+    for (double r : rel[k]) worst_rel = std::isfinite(r) ? std::max(worst_rel, r) : 1e300;
+    out.push_back({{"p50_us", percentile(times[k], 50)},
+                   {"p99_us", percentile(times[k], 99)},
+                   {"iterations_p50", percentile(evals[k], 50)},
+                   {"cost_rel_diff", worst_rel},
+                   {"same_optimum", worst_rel <= 1e-3},
+                   {"failures", failures[k]},
+                   {"instances", static_cast<int>(instances.size())}});
+  }
+  return out;
 }
 
 long countAllocations(const std::vector<Instance>& instances, int solves) {
@@ -261,16 +275,20 @@ int main(int argc, char** argv) {
                counts["saturated"]);
   bench["instances_by_kind"] = counts;
 
+  // The default, finite differences and cold start interleaved; IPOPT (~500x slower) apart.
   std::vector<double> ref_costs;
   const Variant def{"default", true, true, SolverBackend::kSlsqp};
-  bench["solve"]["default"] = solveAll(instances, def, nullptr, &ref_costs, repeats);
-  bench["solve"]["finite_difference"] =
-      solveAll(instances, {"finite_difference", false, true, SolverBackend::kSlsqp}, &ref_costs, nullptr, repeats);
-  bench["solve"]["cold_start"] =
-      solveAll(instances, {"cold_start", true, false, SolverBackend::kSlsqp}, &ref_costs, nullptr, repeats);
+  const std::vector<nlohmann::json> slsqp =
+      solveAll(instances,
+               {def, {"finite_difference", false, true, SolverBackend::kSlsqp},
+                {"cold_start", true, false, SolverBackend::kSlsqp}},
+               nullptr, &ref_costs, repeats);
+  bench["solve"]["default"] = slsqp[0];
+  bench["solve"]["finite_difference"] = slsqp[1];
+  bench["solve"]["cold_start"] = slsqp[2];
   if (ipoptAvailable())
     bench["solve"]["ipopt"] =
-        solveAll(instances, {"ipopt", true, true, SolverBackend::kIpopt}, &ref_costs, nullptr, 1);
+        solveAll(instances, {{"ipopt", true, true, SolverBackend::kIpopt}}, &ref_costs, nullptr, 1)[0];
   else
     bench["solve"]["ipopt"] = nullptr;
   // Per kind, the default only (where the time goes).
@@ -278,7 +296,7 @@ int main(int argc, char** argv) {
     std::vector<Instance> sub;
     for (const auto& in : instances)
       if (in.kind == kind) sub.push_back(in);
-    if (!sub.empty()) bench["solve_by_kind"][kind] = solveAll(sub, def, nullptr, nullptr, repeats);
+    if (!sub.empty()) bench["solve_by_kind"][kind] = solveAll(sub, {def}, nullptr, nullptr, repeats)[0];
   }
 
   const long allocs = countAllocations(instances, alloc_solves);
