@@ -1,7 +1,8 @@
 // The SLSQP driver: NLopt 2.7.1's nlopt_slsqp() (src/algs/slsqp/slsqp.c) for inequality
 // constraints only, with its arrays owned by SlsqpSolver instead of malloc'd per call. The
 // evaluation order, the sign conventions, the best-point rule and the stopping tests (NLopt's
-// stop.c: relative ftol / xtol, maxeval, forced stop) are NLopt's, so the iterates are the same.
+// stop.c: relative ftol / xtol, maxeval, forced stop) are NLopt's, so the iterates are the same
+// up to the round-off of the LSQ subproblem (slsqp_lsq.cpp).
 #include "skein/slsqp.hpp"
 
 #include <algorithm>
@@ -16,7 +17,7 @@ namespace {
 // NLopt's relstop() / nlopt_stop_ftol() with ftol_abs = 0.
 bool ftolReached(double f, double fold, double reltol) {
   if (nlopt_isinf(fold)) return false;
-  return std::fabs(f - fold) < 0.0 || std::fabs(f - fold) < reltol * (std::fabs(f) + std::fabs(fold)) * 0.5 ||
+  return std::fabs(f - fold) < reltol * (std::fabs(f) + std::fabs(fold)) * 0.5 ||
          (reltol > 0 && f == fold);
 }
 // NLopt's nlopt_stop_x() without weights and with xtol_abs = 0 (its loop then never stops).
@@ -49,7 +50,6 @@ SlsqpResult SlsqpSolver::minimize(Objective f, Constraints cons, void* data, con
   const int n = n_, mpi1 = la_;
   int m = m_, meq = 0, la = la_, ni = n, len_w = len_w_, len_jw = len_jw_;
   slsqpb_state state{};
-  state.x0 = nullptr;
   state.lsq_w = lsq_w_.data();
   state.lsq_len_w = static_cast<int>(lsq_w_.size());
   double* cgrad = cgrad_.data();

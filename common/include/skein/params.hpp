@@ -43,7 +43,7 @@ struct InterUavPenaltyParams {  // (3.6), (3.7)
 enum class SolverBackend {
   kSlsqp,   // SLSQP: NLopt's algorithm on workspaces sized once (the default, no allocation)
   kIpopt,   // IPOPT, exact first derivatives, limited-memory quasi-Newton Hessian (benchmarks)
-  kNlopt,   // SLSQP through Debian's libnlopt (NLOPT_LD_SLSQP): same iterates, mallocs per solve
+  kNlopt,   // SLSQP through Debian's libnlopt (NLOPT_LD_SLSQP): same iterates up to round-off, mallocs per solve
 };
 const char* toString(SolverBackend b);
 bool ipoptAvailable();  // whether this build has the IPOPT backend

@@ -1,8 +1,8 @@
 #pragma once
 // SLSQP (Kraft 1988/1994) with every array sized once: NLopt 2.7.1's C translation of the
 // algorithm (common/third_party/nlopt_slsqp) driven by a port of NLopt's nlopt_slsqp() loop,
-// minus its per-call malloc. Same iterates as NLopt's NLOPT_LD_SLSQP (tested bitwise), no heap
-// allocation after construction.
+// minus its per-call malloc, with a faster LSQ subproblem (slsqp_lsq.cpp). Same iterates as
+// NLopt's NLOPT_LD_SLSQP up to round-off (tested), no heap allocation after construction.
 #include <vector>
 
 namespace skein {
