@@ -3,6 +3,11 @@
 // obstacle map and its neighbours' plans, runs the common/ UavAgentCore (controller + simulated
 // vehicle + delay model) and publishes its plan and telemetry.
 //
+// Plans travel as the mission says (msg::PlanExchange): direct, on skein_plan from every agent to
+// every other one; or relayed (lockstep only), inside the telemetry to the ground station, which
+// hands every UAV's plan of step k-1 to every agent in tick k. Either way the agent treats a
+// received plan alike (validated, then the emulated delay model of its --qos profile).
+//
 // Lockstep equivalence with skein-sim: the core gets bitwise the same inputs as in
 // InProcessSimulation. Before step k it holds every other UAV's plan stamped k-1 (seen, even when
 // the emulated model drops it), and it hands the plans stamped <= k-1 to the core, sorted by
@@ -111,7 +116,10 @@ class Agent {
   // Everything that arrived since the last call.
   void pump();
   void handleMission(const msg::Mission& m);
-  void handlePlan(const Inbox<msg::UavPlan>::Item& item);
+  // A neighbour's plan, from skein_plan (direct) or from a tick (relayed); both stamps are this
+  // host's system clock (0: unknown).
+  void handlePlan(const msg::UavPlan& m, std::int64_t source_ns, std::int64_t reception_ns);
+  bool relayed() const { return mission_.run.plan_exchange == PlanExchange::kRelayed; }
   void invalid(const std::string& topic, int sender, const std::string& why);
   // Waits (pumping) until pred() holds, the deadline passes or the run must end.
   template <typename Pred>
@@ -258,14 +266,21 @@ void Agent::startMission() {
       d = eprosima::fastrtps::Duration_t(s / scale);
     }
   };
-  plan_reader_ = dds_->reader(plan_topic_, kPlanProfile, &plan_in_,
-                              [&](fdds::DataReaderQos& q) { lifespan(q.lifespan().duration); });
-  plan_writer_ = dds_->writer(plan_topic_, kPlanProfile, &plan_listener_,
-                              [&](fdds::DataWriterQos& q) { lifespan(q.lifespan().duration); });
+  // Relayed plans come with the ticks: no plan endpoints, so nothing to match between agents
+  // (N (N - 1) fewer endpoint pairs at start-up).
+  if (!relayed()) {
+    plan_reader_ = dds_->reader(plan_topic_, kPlanProfile, &plan_in_,
+                                [&](fdds::DataReaderQos& q) { lifespan(q.lifespan().duration); });
+    plan_writer_ = dds_->writer(plan_topic_, kPlanProfile, &plan_listener_,
+                                [&](fdds::DataWriterQos& q) { lifespan(q.lifespan().duration); });
+  }
   telemetry_writer_ = dds_->writer(telemetry_topic_, kTelemetryProfile, &telemetry_listener_);
 
-  // The emulated communication model: from this reader's QoS, as the profile file set it.
-  DelayModelParams delay = delayModelFromProperties(plan_reader_->get_qos().properties(), opt_.qos_file);
+  // The emulated communication model: from the plan reader's QoS, as the profile file set it
+  // (relayed: the same profile, read from the file).
+  DelayModelParams delay = plan_reader_
+                               ? delayModelFromProperties(plan_reader_->get_qos().properties(), opt_.qos_file)
+                               : delayModelFromQosFile(opt_.qos_file);
   if (mission_.run.delay_seed_override) delay.seed = mission_.run.delay.seed;
   const DelayModelParams& g = mission_.run.delay;
   if (delay.min_steps != g.min_steps || delay.max_steps != g.max_steps ||
@@ -277,16 +292,17 @@ void Agent::startMission() {
   core_ = std::make_unique<UavAgentCore>(me_->id, me_->offset, me_->initial, mission_.controller,
                                          DelayModel(delay));
   reference_ = std::make_unique<ReferenceTrajectory>(mission_.reference);
-  spdlog::info("mission {} ({}): {} UAVs, {} steps of {} s, {} clock{}, delay d {}..{} drop {} seed {}",
+  spdlog::info("mission {} ({}): {} UAVs, {} steps of {} s, {} clock{}, plans {}, delay d {}..{} drop {} seed {}",
                mission_.run.mission_id, mission_.scenario, mission_.uavs.size(), mission_.steps,
                mission_.controller.dt_s, mission_.run.realtime ? "realtime" : "lockstep",
-               mission_.run.realtime ? fmt::format(" x{}", scale) : std::string(), delay.min_steps,
+               mission_.run.realtime ? fmt::format(" x{}", scale) : std::string(),
+               planExchangeName(mission_.run.plan_exchange), delay.min_steps,
                delay.max_steps, delay.drop_probability, delay.seed);
   publishStatus(msg::AGENT_PREPARING);
 }
 
 bool Agent::ready() {
-  const int peers = static_cast<int>(mission_.uavs.size()) - 1;
+  const int peers = relayed() ? 0 : static_cast<int>(mission_.uavs.size()) - 1;
   const bool ok = have_obstacles_ && obstacle_revision_ >= mission_.run.obstacle_revision &&
                   plan_listener_.remoteReaders(plan_writer_) >= peers &&
                   plan_in_.remoteWriters(plan_reader_) >= peers &&
@@ -355,14 +371,13 @@ void Agent::handleMission(const msg::Mission& m) {
   ground_heard_ = Clock::now();
 }
 
-void Agent::handlePlan(const Inbox<msg::UavPlan>::Item& item) {
-  const msg::UavPlan& m = item.sample;
+void Agent::handlePlan(const msg::UavPlan& m, std::int64_t source_ns, std::int64_t reception_ns) {
   if (m.run_id() != mission_.run.run_id) return;  // another run's
   const int sender = m.id();
-  if (sender == opt_.id) return;  // our own, through the participant's own reader
+  if (sender == opt_.id) return;  // our own, through the participant's own reader or a tick
   // Both stamps are this host's system clock (writer and reader on one machine).
-  if (item.source_ns > 0 && item.reception_ns >= item.source_ns)
-    delivery_.add(static_cast<double>(item.reception_ns - item.source_ns) * 1e-3);
+  if (source_ns > 0 && reception_ns >= source_ns)
+    delivery_.add(static_cast<double>(reception_ns - source_ns) * 1e-3);
   if (!mission_.find(sender)) {
     invalid("plan", sender, fmt::format("UAV {} is not in the mission", sender));
     return;
@@ -421,6 +436,8 @@ void Agent::pump() {
       } else if (t.step() >= next_step_) {
         ticks_[t.step()] = t.obstacle_revision();
         tick_arrivals_[t.step()] = {item.source_ns, item.reception_ns, item.queued_ns, systemNowNs()};
+        // Relayed: every UAV's plan of step k-1, from the moment its UAV sent its telemetry.
+        for (const msg::UavPlan& p : t.plans()) handlePlan(p, p.sent_ns(), item.reception_ns);
         if (!t.reference().empty()) {  // lockstep: the step's reference rides on its tick
           msg::ReferenceWindow w;
           w.run_id(t.run_id());
@@ -447,7 +464,7 @@ void Agent::pump() {
       references_.emplace(r.step(), std::move(window));  // never replaces the tick's
     }
     if (plan_reader_)
-      for (auto& item : plan_in_.drain()) handlePlan(item);
+      for (auto& item : plan_in_.drain()) handlePlan(item.sample, item.source_ns, item.reception_ns);
   }
   // The ground station's liveliness, through its tick writer, and its heartbeats.
   // Once its heartbeats count, only their silence (heartbeat_timeout_s) decides: a lease of 2 s
@@ -544,10 +561,13 @@ void Agent::step(std::int64_t k) {
 
   // Telemetry first: in lockstep it is what the ground station waits for before the next tick
   // (a neighbour that gets that tick before this plan waits for the plan: nothing changes).
-  msg::UavTelemetry tele = toTelemetry(mission_.run.run_id, rec, counters_);
+  // It carries the plan too (relayed runs: the only way the plan leaves this agent).
+  msg::UavTelemetry tele = toTelemetry(mission_.run.run_id, rec, counters_, core_->plan());
   if (telemetry_writer_->write(&tele) != true) spdlog::warn("step {}: writing the telemetry failed", k);
-  msg::UavPlan plan = toPlan(mission_.run.run_id, core_->plan());
-  if (plan_writer_->write(&plan) != true) spdlog::warn("step {}: writing the plan failed", k);
+  if (plan_writer_) {
+    msg::UavPlan plan = toPlan(mission_.run.run_id, core_->plan(), systemNowNs());
+    if (plan_writer_->write(&plan) != true) spdlog::warn("step {}: writing the plan failed", k);
+  }
   times_.compute.push_back((t1 - t0) * 1e-3);
   times_.publish.push_back((systemNowNs() - t1) * 1e-3);
 

@@ -250,6 +250,9 @@ msg::Mission toMission(const Scenario& sc, const RunSettings& run) {
   m.delay().seed(run.delay.seed);
   m.delay_seed_override(run.delay_seed_override);
   setString(m.qos_profile(), run.qos_profile);
+  if (run.plan_exchange == PlanExchange::kRelayed && run.realtime)
+    throw std::invalid_argument("plan exchange 'relayed' needs the lockstep clock (the ground station's ticks carry the plans)");
+  m.plan_exchange(run.plan_exchange == PlanExchange::kRelayed ? msg::PLANS_RELAYED : msg::PLANS_DIRECT);
   return m;
 }
 
@@ -259,6 +262,10 @@ std::string fromMission(const msg::Mission& m, MissionInfo& out) {
   c.that(m.steps() >= 1 && m.steps() <= kMaxSteps, "steps", m.steps(), "in [1, 1e8]");
   const auto clock = static_cast<std::uint32_t>(m.clock_mode());
   c.that(clock <= 1, "clock_mode", clock, "LOCKSTEP or REALTIME");
+  const auto exchange = static_cast<std::uint32_t>(m.plan_exchange());
+  c.that(exchange <= 1, "plan_exchange", exchange, "PLANS_DIRECT or PLANS_RELAYED");
+  c.that(m.plan_exchange() != msg::PLANS_RELAYED || m.clock_mode() == msg::LOCKSTEP, "plan_exchange",
+         exchange, "PLANS_DIRECT with the REALTIME clock (relayed plans ride on the lockstep ticks)");
   c.that(std::isfinite(m.time_scale()) && m.time_scale() > 0 && m.time_scale() <= 1e4,
          "time_scale", m.time_scale(), "in (0, 1e4]");
   c.that(m.start_time_ns() >= 0, "start_time_ns", m.start_time_ns(), ">= 0");
@@ -333,6 +340,7 @@ std::string fromMission(const msg::Mission& m, MissionInfo& out) {
   info.run.delay.seed = d.seed();
   info.run.delay_seed_override = m.delay_seed_override();
   info.run.qos_profile = m.qos_profile().to_string();
+  info.run.plan_exchange = m.plan_exchange() == msg::PLANS_RELAYED ? PlanExchange::kRelayed : PlanExchange::kDirect;
   info.scenario = m.scenario().to_string();
   info.steps = m.steps();
   info.formation_tolerance_m = m.formation_tolerance_m();
@@ -434,7 +442,9 @@ std::string fromObstacleMap(const msg::ObstacleMap& m, std::vector<Obstacle>& ou
   return {};
 }
 
-msg::UavPlan toPlan(std::uint64_t run_id, const NeighbourPlan& plan) {
+const char* planExchangeName(PlanExchange e) { return e == PlanExchange::kRelayed ? "relayed" : "direct"; }
+
+msg::UavPlan toPlan(std::uint64_t run_id, const NeighbourPlan& plan, std::int64_t sent_ns) {
   if (plan.horizon < 1 || plan.horizon > kMaxHorizon)
     throw std::invalid_argument("plan horizon " + std::to_string(plan.horizon));
   msg::UavPlan m;
@@ -449,6 +459,7 @@ msg::UavPlan toPlan(std::uint64_t run_id, const NeighbourPlan& plan) {
   }
   m.distance_error_m(plan.distance_error_m);
   m.obstacle_active(plan.obstacle_active);
+  m.sent_ns(sent_ns);
   return m;
 }
 
@@ -471,7 +482,10 @@ std::string fromPlan(const msg::UavPlan& m, int horizon, NeighbourPlan& out) {
   return {};
 }
 
-msg::UavTelemetry toTelemetry(std::uint64_t run_id, const StepRecord& r, const AgentCounters& c) {
+msg::UavTelemetry toTelemetry(std::uint64_t run_id, const StepRecord& r, const AgentCounters& c,
+                              const NeighbourPlan& plan) {
+  if (plan.horizon < 1 || plan.horizon > kMaxHorizon)
+    throw std::invalid_argument("plan horizon " + std::to_string(plan.horizon));
   msg::UavTelemetry m;
   m.id(r.id);
   m.run_id(run_id);
@@ -496,6 +510,11 @@ msg::UavTelemetry toTelemetry(std::uint64_t run_id, const StepRecord& r, const A
   m.solver_status(static_cast<std::int32_t>(r.solver_status));
   m.fallback_used(r.fallback_used);
   m.cost(r.cost);
+  m.plan_positions().resize(static_cast<std::size_t>(plan.horizon) + 1);
+  for (int s = 0; s <= plan.horizon; ++s) {
+    m.plan_positions()[static_cast<std::size_t>(s)].x_m(plan.positions[s].x());
+    m.plan_positions()[static_cast<std::size_t>(s)].y_m(plan.positions[s].y());
+  }
   m.solver_failures(c.solver_failures);
   m.invalid_samples(c.invalid_samples);
   m.dropped_plans(c.dropped_plans);
@@ -560,6 +579,25 @@ std::string fromTelemetry(const msg::UavTelemetry& m, std::int64_t steps, StepRe
   counters.missing_plans = m.missing_plans();
   counters.late_steps = m.late_steps();
   counters.local_references = m.local_references();
+  return {};
+}
+
+std::string planOfTelemetry(const msg::UavTelemetry& m, int horizon, std::int64_t sent_ns, msg::UavPlan& out) {
+  msg::UavPlan p;
+  p.id(m.id());
+  p.run_id(m.run_id());
+  p.step(m.step());
+  if (m.plan_positions().size() > static_cast<std::size_t>(msg::MAX_HORIZON))
+    return "telemetry of UAV " + std::to_string(m.id()) + ": plan_positions length " +
+           std::to_string(m.plan_positions().size()) + " (at most " + std::to_string(msg::MAX_HORIZON) + ")";
+  p.positions(m.plan_positions());
+  p.distance_error_m(m.distance_error_m());
+  p.obstacle_active(m.obstacle_active());
+  p.sent_ns(sent_ns);
+  NeighbourPlan checked;
+  const std::string bad = fromPlan(p, horizon, checked);
+  if (!bad.empty()) return "telemetry of UAV " + std::to_string(m.id()) + ": " + bad;
+  out = std::move(p);
   return {};
 }
 

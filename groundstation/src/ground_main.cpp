@@ -99,6 +99,7 @@ void addTimingsToSummary(const std::string& dir, const skein::ground::GroundResu
   }
   if (!j.is_object()) return;
   j["dds"] = timings(r);
+  j["dds"]["plan_exchange"] = r.plan_exchange;
   std::ofstream out(path, std::ios::trunc);
   out << j.dump(2) << "\n";
   if (!out) throw std::runtime_error("cannot write " + path.string());
@@ -110,6 +111,7 @@ void writeStatus(const std::string& dir, const skein::ground::GroundResult& r, c
   j["exit_code"] = r.exit_code;
   j["reason"] = r.reason;
   j["clock"] = clock;
+  j["plan_exchange"] = r.plan_exchange;
   j["lost_ids"] = r.lost_ids;
   j["missing_ids"] = r.missing_ids;
   j["startup_s"] = r.startup_s;
@@ -157,6 +159,13 @@ int main(int argc, char** argv) {
                  "Seconds without a sign of life after which an agent (or, for the agents, the ground "
                  "station) is lost (default 3)")
       ->check(CLI::Range(0.5, 3600.0));
+  std::string plan_exchange;
+  app.add_option("--plan-exchange", plan_exchange,
+                 "How the UAVs' plans travel: direct (every agent to every other one, skein_plan) or "
+                 "relayed (in the telemetry to the ground station and on in the next tick: 2N instead "
+                 "of N(N-1) deliveries a step; lockstep only). Default: relayed in lockstep, direct in "
+                 "realtime")
+      ->check(CLI::IsMember({"direct", "relayed"}));
   app.add_option("--delay-seed", opt.delay_seed, "Seed of the delay model (default: the QoS profile's)");
   app.add_option("--obstacles-at", updates,
                  "STEP:FILE: from step STEP on, the obstacle map is FILE's `obstacles:` (repeatable)");
@@ -166,6 +175,14 @@ int main(int argc, char** argv) {
   opt.realtime = clock == "realtime";
   if (opt.quiet) spdlog::set_level(spdlog::level::warn);
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] ground: %v");
+  if (plan_exchange.empty()) plan_exchange = opt.realtime ? "direct" : "relayed";
+  if (plan_exchange == "relayed" && opt.realtime) {
+    spdlog::error("--plan-exchange relayed needs --clock lockstep (the ticks carry the plans); "
+                  "realtime runs exchange plans directly");
+    return kExitBadInput;
+  }
+  opt.plan_exchange = plan_exchange == "relayed" ? skein::dds::PlanExchange::kRelayed
+                                                 : skein::dds::PlanExchange::kDirect;
 
   // Before any other thread exists: signals (and child exits) go to one watcher thread.
   skein::dds::Wakeup wakeup;

@@ -114,6 +114,9 @@ struct GroundStation::Impl {
   std::vector<Uav> uavs;
   std::map<fdds::InstanceHandle_t, int> status_writers;  // writer handle -> UAV id
   std::vector<StepRecord> records;
+  // Relayed plans: per roster index, the plan of the UAV's newest telemetry (tick k carries
+  // those of step k - 1).
+  std::vector<msg::UavPlan> relay;
   std::set<std::string> logged;
   std::uint64_t invalid_samples = 0;
   std::uint32_t obstacle_revision = 1;
@@ -151,6 +154,7 @@ struct GroundStation::Impl {
       v.got.assign(static_cast<std::size_t>(sc.steps()), 0);
       uavs.push_back(std::move(v));
     }
+    relay.resize(uavs.size());
   }
 
   std::int64_t steps() const { return sc.steps(); }
@@ -187,6 +191,8 @@ struct GroundStation::Impl {
       run.delay_seed_override = true;
     }
     run.qos_profile = profileName(opt.qos_file);
+    run.plan_exchange = opt.plan_exchange;
+    result.plan_exchange = planExchangeName(run.plan_exchange);
     mission = toMission(sc, run);
     // Self-check: what the agents will decode is bitwise what skein-sim flies.
     MissionInfo back;
@@ -213,11 +219,12 @@ struct GroundStation::Impl {
     msg::ObstacleMap map = toObstacleMap(run.run_id, obstacle_revision, sc.obstacles);
     obstacles_w->write(&map);
     mission_w->write(&mission);
-    spdlog::info("mission {}: {} UAVs, {} steps of {} s, {} clock{}, QoS {} (d {}..{}, drop {}, seed {}), "
+    spdlog::info("mission {}: {} UAVs, {} steps of {} s, {} clock{}, plans {}, QoS {} (d {}..{}, drop {}, seed {}), "
                  "domain {}",
                  run.mission_id, sc.uavs.size(), steps(), sc.dt_s,
                  run.realtime ? "realtime" : "lockstep",
-                 run.realtime ? fmt::format(" x{}", run.time_scale) : std::string(), run.qos_profile,
+                 run.realtime ? fmt::format(" x{}", run.time_scale) : std::string(),
+                 planExchangeName(run.plan_exchange), run.qos_profile,
                  run.delay.min_steps, run.delay.max_steps, run.delay.drop_probability, run.delay.seed,
                  opt.domain);
   }
@@ -269,7 +276,10 @@ struct GroundStation::Impl {
       }
       StepRecord rec;
       AgentCounters counters;
-      const std::string bad = fromTelemetry(t, steps(), rec, counters);
+      std::string bad = fromTelemetry(t, steps(), rec, counters);
+      msg::UavPlan plan;
+      // The plan it carries is checked in every run (a sample with a bad plan is a bad sample).
+      if (bad.empty()) bad = planOfTelemetry(t, sc.horizon, item.source_ns, plan);
       if (!bad.empty()) {
         invalid("telemetry", t.id(), bad);
         continue;
@@ -282,6 +292,9 @@ struct GroundStation::Impl {
       ++u.received;
       u.last_step = std::max(u.last_step, rec.step);
       u.counters = counters;
+      if (run.plan_exchange == PlanExchange::kRelayed &&
+          (relay[it->second].positions().empty() || plan.step() > relay[it->second].step()))
+        relay[it->second] = std::move(plan);
       records.push_back(std::move(rec));
     }
     const auto now = Clock::now();
@@ -403,6 +416,10 @@ struct GroundStation::Impl {
     tick.obstacle_revision(obstacle_revision);
     tick.stop(false);
     tick.reference(toReferenceWindow(run.run_id, k, window).points());
+    // Relayed: every UAV's plan of step k - 1 (step k - 1 is done: they are all here).
+    if (run.plan_exchange == PlanExchange::kRelayed && k > 0)
+      for (const msg::UavPlan& p : relay)
+        if (p.step() == k - 1) tick.plans().push_back(p);
     cur_step = k;
     t_tick = Clock::now();
     tick_w->write(&tick);

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "skein/dds/convert.hpp"
 #include "skein/scenario.hpp"
 #include "skein/uav.hpp"
 
@@ -42,6 +43,8 @@ struct GroundOptions {
   double plan_timeout_s = 2;   // agents' wait for a neighbour's plan (lockstep)
   double heartbeat_timeout_s = 3;  // a process not heard from for this long is lost
   std::optional<std::uint64_t> delay_seed;
+  // How plans travel; kRelayed (the ticks carry them) only with the lockstep clock.
+  dds::PlanExchange plan_exchange = dds::PlanExchange::kRelayed;
   bool quiet = false;
   std::vector<ObstacleUpdate> obstacle_updates;
 };
@@ -67,6 +70,7 @@ struct GroundResult {
   std::uint64_t invalid_samples = 0;  // received by the ground station, dropped
   std::string run_id;
   std::string mission_id;
+  std::string plan_exchange;  // "direct" / "relayed"
 };
 
 class GroundStation {

@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
     r.step = 1 + sent % 50;
     r.state = {0, 0, 0, nan, 0};
     r.command << 150, 0;
-    msg::UavTelemetry t = toTelemetry(run, r, {});
+    msg::UavTelemetry t = toTelemetry(run, r, {}, p);
     tele_w->write(&t);
     std::vector<ReferencePoint> window(static_cast<std::size_t>(N) + 1, ReferencePoint{0, 0, 0, 150, 0});
     window[1].y_m = nan;

@@ -63,6 +63,12 @@ TEST(DdsConvert, MissionCarriesEveryValueBitwise) {
   EXPECT_EQ(info.run.delay.seed, 99u);
   EXPECT_TRUE(info.run.delay_seed_override);
   EXPECT_EQ(info.run.qos_profile, "paper_delay");
+  EXPECT_EQ(info.run.plan_exchange, PlanExchange::kDirect);
+  RunSettings relayed = settings();
+  relayed.plan_exchange = PlanExchange::kRelayed;
+  MissionInfo info_relayed;
+  ASSERT_EQ(fromMission(wire<msg::MissionPubSubType>(toMission(sc, relayed)), info_relayed), "");
+  EXPECT_EQ(info_relayed.run.plan_exchange, PlanExchange::kRelayed);
   ASSERT_EQ(info.uavs.size(), sc.uavs.size());
   for (std::size_t i = 0; i < sc.uavs.size(); ++i) {
     EXPECT_EQ(info.uavs[i].id, sc.uavs[i].id);
@@ -142,9 +148,20 @@ TEST(DdsConvert, PlanAndTelemetryRoundTrip) {
   c.missing_plans = 2;
   StepRecord back;
   AgentCounters cb;
-  ASSERT_EQ(fromTelemetry(wire<msg::UavTelemetryPubSubType>(toTelemetry(9, r, c)), 400, back, cb), "");
+  const msg::UavTelemetry t = wire<msg::UavTelemetryPubSubType>(toTelemetry(9, r, c, p));
+  ASSERT_EQ(fromTelemetry(t, 400, back, cb), "");
   EXPECT_EQ(logCsvRow(back), logCsvRow(r));
   EXPECT_EQ(cb.missing_plans, 2u);
+  // The plan it carries is the UavPlan the ground station relays, bitwise.
+  msg::UavPlan relayed;
+  ASSERT_EQ(planOfTelemetry(t, 5, 12345, relayed), "");
+  EXPECT_EQ(relayed.id(), 2);  // the telemetry's UAV and step
+  EXPECT_EQ(relayed.step(), 3);
+  EXPECT_EQ(relayed.sent_ns(), 12345);
+  ASSERT_EQ(fromPlan(wire<msg::UavPlanPubSubType>(relayed), 5, q), "");
+  for (int s = 0; s <= 5; ++s)
+    EXPECT_TRUE(sameBits(q.positions[s].x(), p.positions[s].x()) && sameBits(q.positions[s].y(), p.positions[s].y()));
+  EXPECT_TRUE(sameBits(relayed.distance_error_m(), r.distance_error_m));
 }
 
 TEST(DdsConvert, InvalidSamplesAreRejectedNamingTheField) {
@@ -168,14 +185,22 @@ TEST(DdsConvert, InvalidSamplesAreRejectedNamingTheField) {
   r.state = {0, 0, 0, 150, 0};
   r.command << 150, 0;
   r.desired_position = Position(0, 0);
-  msg::UavTelemetry t = toTelemetry(1, r, {});
+  msg::UavTelemetry t = toTelemetry(1, r, {}, p);
   t.state().speed_mps(std::nan(""));
   StepRecord rb;
   AgentCounters cb;
   EXPECT_NE(fromTelemetry(t, 10, rb, cb).find("state.speed_mps"), std::string::npos);
-  t = toTelemetry(1, r, {});
+  t = toTelemetry(1, r, {}, p);
   t.step(10);
   EXPECT_NE(fromTelemetry(t, 10, rb, cb).find("step: 10"), std::string::npos);
+  // The plan inside a telemetry sample is checked as a plan is.
+  t = toTelemetry(1, r, {}, p);
+  msg::UavPlan relayed;
+  t.plan_positions()[4].x_m(std::numeric_limits<double>::infinity());
+  EXPECT_NE(planOfTelemetry(t, 5, 0, relayed).find("positions[4]"), std::string::npos)
+      << planOfTelemetry(t, 5, 0, relayed);
+  t = toTelemetry(1, r, {}, p);
+  EXPECT_NE(planOfTelemetry(t, 7, 0, relayed).find("positions length 6"), std::string::npos);
 
   msg::Mission mission = toMission(paperArrow(), settings());
   MissionInfo info;
@@ -190,6 +215,15 @@ TEST(DdsConvert, InvalidSamplesAreRejectedNamingTheField) {
   mission = toMission(paperArrow(), settings());
   mission.controller().horizon(0);
   EXPECT_NE(fromMission(mission, info).find("horizon"), std::string::npos);
+  // Relayed plans ride on the lockstep ticks: not with the realtime clock.
+  mission = toMission(paperArrow(), settings());
+  mission.clock_mode(msg::REALTIME);
+  mission.plan_exchange(msg::PLANS_RELAYED);
+  EXPECT_NE(fromMission(mission, info).find("plan_exchange"), std::string::npos);
+  RunSettings realtime_relayed = settings();
+  realtime_relayed.realtime = true;
+  realtime_relayed.plan_exchange = PlanExchange::kRelayed;
+  EXPECT_THROW(toMission(paperArrow(), realtime_relayed), std::invalid_argument);
 
   msg::ObstacleMap map = toObstacleMap(1, 1, {{0, 0, 100}});
   map.obstacles()[0].radius_m(-1);

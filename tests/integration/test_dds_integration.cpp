@@ -180,7 +180,8 @@ void expectExact(const nlohmann::json& status) {
 }  // namespace
 
 // (a) The demo command (deploy/demo.sh): lockstep, paper_delay, fixed seed, vs skein-sim with the
-// same profile and seed: every UAV's x and y at every step within 1e-6 m.
+// same profile and seed: every UAV's x and y at every step within 1e-6 m. Plans relayed in the
+// ticks (the lockstep default).
 TEST_F(DdsRun, LockstepPaperArrowMatchesSkeinSim) {
   ASSERT_EQ(run({bin("skein-sim"), "--scenario", kArrow, "--qos", qos("paper_delay"), "--delay-seed", "7",
                  "--out", (dir / "sim").string(), "--quiet", "--no-plots"},
@@ -190,6 +191,7 @@ TEST_F(DdsRun, LockstepPaperArrowMatchesSkeinSim) {
                                    "--delay-seed", "7", "--plots"}),
                 "ground"),
             0);
+  EXPECT_EQ(readJson(dir / "dds/run_status.json")["plan_exchange"], "relayed");
   const Log sim = readLog(dir / "sim/log.csv"), dds = readLog(dir / "dds/log.csv");
   ASSERT_EQ(sim.size(), 2000u);
   ASSERT_EQ(dds.size(), sim.size());
@@ -219,13 +221,35 @@ TEST_F(DdsRun, LockstepPaperArrowMatchesSkeinSim) {
   EXPECT_LE(t["delivery_latency_us"]["samples"].get<long>(), 5 * 4 * 400);
   EXPECT_GE(t["delivery_latency_us"]["p99"].get<double>(), t["delivery_latency_us"]["p50"].get<double>());
   EXPECT_EQ(summary["dds"]["step_latency_us"], t["step_latency_us"]);
+  EXPECT_EQ(summary["dds"]["plan_exchange"], "relayed");
   // The harness prints the result table (stdout) and makes the run's figures and report.
   EXPECT_NE(output("ground").find("min separation"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "dds/report.md"));
 }
 
+// The same with every plan sent directly from agent to agent (skein_plan): the same run.
+TEST_F(DdsRun, LockstepDirectPlansMatchSkeinSim) {
+  ASSERT_EQ(run({bin("skein-sim"), "--scenario", kArrow, "--qos", qos("paper_delay"), "--delay-seed", "7",
+                 "--out", (dir / "sim").string(), "--quiet", "--no-plots"},
+                "sim"),
+            0);
+  ASSERT_EQ(run(ground(31, "dds", {"--spawn", "--quiet", "--qos", qos("paper_delay"), "--delay-seed", "7",
+                                   "--plan-exchange", "direct"}),
+                "ground"),
+            0);
+  const Log sim = readLog(dir / "sim/log.csv"), dds = readLog(dir / "dds/log.csv");
+  ASSERT_EQ(dds.size(), sim.size());
+  EXPECT_LE(maxPositionDifference(sim, dds), 1e-6);
+  for (const auto& [key, row] : sim)
+    ASSERT_EQ(row.at("plan_age_steps"), dds.at(key).at("plan_age_steps")) << key.first << "/" << key.second;
+  const auto status = readJson(dir / "dds/run_status.json");
+  EXPECT_EQ(status["plan_exchange"], "direct");
+  expectExact(status);
+  EXPECT_EQ(status["timings"]["delivery_latency_us"]["agents"], 5);
+}
+
 // (a') Where the neighbours' plans change the trajectories (so that a wrong plan, delay or drop
-// would show): lossy profile (delay and drops), fixed seed.
+// would show): lossy profile (delay and drops), fixed seed; plans relayed and direct.
 TEST_F(DdsRun, LockstepInteractingUavsMatchSkeinSim) {
   const auto scenario = write("interacting.yaml", interactingScenario()).string();
   ASSERT_EQ(run({bin("skein-sim"), "--scenario", scenario, "--qos", qos("lossy"), "--delay-seed", "11", "--out",
@@ -236,28 +260,36 @@ TEST_F(DdsRun, LockstepInteractingUavsMatchSkeinSim) {
                  (dir / "sim_ideal").string(), "--quiet", "--no-plots"},
                 "sim_ideal"),
             0);
-  ASSERT_EQ(run(ground(12, "dds", {"--spawn", "--qos", qos("lossy"), "--delay-seed", "11", "--quiet"}, scenario),
-                "ground"),
-            0);
-  const Log sim = readLog(dir / "sim/log.csv"), dds = readLog(dir / "dds/log.csv");
-  ASSERT_EQ(sim.size(), 4u * 120u);
-  EXPECT_LE(maxPositionDifference(sim, dds), 1e-6);
   // The test has teeth: the communication model moves these UAVs by more than a metre.
-  EXPECT_GT(maxPositionDifference(sim, readLog(dir / "sim_ideal/log.csv")), 1.0);
-  const auto summary = readJson(dir / "dds/summary.json");
-  int avoiding = 0;
-  for (const auto& u : summary["uavs"]) avoiding += u["avoidance_steps"].get<int>();
-  EXPECT_GT(avoiding, 0);
-  EXPECT_EQ(summary["collisions"], 0);
-  const auto status = readJson(dir / "dds/run_status.json");
-  expectExact(status);
-  long dropped = 0;
-  for (const auto& [id, a] : status["agents"].items()) dropped += a["dropped_plans"].get<long>();
-  EXPECT_GT(dropped, 0) << "lossy.xml drops plans";
+  EXPECT_GT(maxPositionDifference(readLog(dir / "sim/log.csv"), readLog(dir / "sim_ideal/log.csv")), 1.0);
+  for (const std::string exchange : {"relayed", "direct"}) {
+    SCOPED_TRACE(exchange);
+    const std::string out = "dds_" + exchange;
+    ASSERT_EQ(run(ground(12, out, {"--spawn", "--qos", qos("lossy"), "--delay-seed", "11", "--quiet",
+                                   "--plan-exchange", exchange},
+                         scenario),
+                  "ground_" + exchange),
+              0);
+    const Log sim = readLog(dir / "sim/log.csv"), dds = readLog(dir / out / "log.csv");
+    ASSERT_EQ(sim.size(), 4u * 120u);
+    EXPECT_LE(maxPositionDifference(sim, dds), 1e-6);
+    const auto summary = readJson(dir / out / "summary.json");
+    int avoiding = 0;
+    for (const auto& u : summary["uavs"]) avoiding += u["avoidance_steps"].get<int>();
+    EXPECT_GT(avoiding, 0);
+    EXPECT_EQ(summary["collisions"], 0);
+    const auto status = readJson(dir / out / "run_status.json");
+    EXPECT_EQ(status["plan_exchange"], exchange);
+    expectExact(status);
+    long dropped = 0;
+    for (const auto& [id, a] : status["agents"].items()) dropped += a["dropped_plans"].get<long>();
+    EXPECT_GT(dropped, 0) << "lossy.xml drops plans";
+  }
 }
 
 // Lockstep slower than real time: one agent is stopped (SIGSTOP) for 4 s mid-run, longer than the
-// plans' 3 s lifespan. Nothing expires silently: the run is still the simulator's, step by step.
+// plans' 3 s lifespan (direct plans: those have one). Nothing expires silently: the run is still
+// the simulator's, step by step.
 TEST_F(DdsRun, LockstepSurvivesAPauseLongerThanThePlanLifespan) {
   const auto scenario = longArrow("1000");  // 2000 steps
   ASSERT_EQ(run({bin("skein-sim"), "--scenario", scenario, "--qos", qos("paper_delay"), "--out",
@@ -268,7 +300,7 @@ TEST_F(DdsRun, LockstepSurvivesAPauseLongerThanThePlanLifespan) {
   for (int id = 1; id <= 5; ++id)
     agents.push_back(std::make_unique<Process>(agent(30, id, {"--qos", qos("paper_delay")}),
                                                log("agent" + std::to_string(id))));
-  Process g(ground(30, "dds", {"--quiet", "--qos", qos("paper_delay"), "--plan-timeout-s", "60",
+  Process g(ground(30, "dds", {"--quiet", "--qos", qos("paper_delay"), "--plan-exchange", "direct", "--plan-timeout-s", "60",
                                "--heartbeat-timeout-s", "60", "--step-timeout-s", "60"},
                    scenario),
             log("ground"));
@@ -474,7 +506,8 @@ TEST_F(DdsRun, DiscoveryServerProfileRunsThePaperArrow) {
 }
 
 // Samples with non-finite or out-of-range fields (from another participant, with the run's id)
-// are dropped and counted, never used: the run is still bitwise the simulator's.
+// are dropped and counted, never used: the run is still bitwise the simulator's. Direct plans, so
+// that the agents read skein_plan, where the rogue writes bad plans.
 TEST_F(DdsRun, InvalidSamplesAreDroppedCountedAndNeverUsed) {
   Process rogue({SKEIN_ROGUE_BIN, "--domain", "29", "--dds", source("deploy/dds/loopback.xml"), "--qos",
                  qos("paper_delay")},
@@ -483,7 +516,9 @@ TEST_F(DdsRun, InvalidSamplesAreDroppedCountedAndNeverUsed) {
                  (dir / "sim").string(), "--quiet", "--no-plots"},
                 "sim"),
             0);
-  ASSERT_EQ(run(ground(29, "dds", {"--spawn", "--quiet", "--qos", qos("paper_delay")}), "ground"), 0);
+  ASSERT_EQ(run(ground(29, "dds", {"--spawn", "--quiet", "--qos", qos("paper_delay"), "--plan-exchange", "direct"}),
+                "ground"),
+            0);
   rogue.signal(SIGTERM);
   EXPECT_TRUE(rogue.wait(30s).has_value()) << rogue.output();
   EXPECT_LE(maxPositionDifference(readLog(dir / "sim/log.csv"), readLog(dir / "dds/log.csv")), 1e-6);
@@ -548,6 +583,11 @@ TEST_F(DdsRun, BadProfileFilesAreRefusedNamingFileKeyAndValue) {
     EXPECT_NE(out.find("-3"), std::string::npos) << out;
   }
   EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));
+  // Relayed plans ride on the lockstep ticks: refused with the realtime clock.
+  Process relayed(ground(26, "out", {"--clock", "realtime", "--plan-exchange", "relayed"}), log("relayed"));
+  EXPECT_EQ(relayed.wait(30s), std::optional<int>(2)) << relayed.output();
+  EXPECT_NE(relayed.output().find("--plan-exchange relayed needs --clock lockstep"), std::string::npos)
+      << relayed.output();
   Process missing(agent(26, 1, {"--dds", (dir / "nope.xml").string()}), log("missing"));
   EXPECT_EQ(missing.wait(30s), std::optional<int>(2));
   EXPECT_NE(missing.output().find("nope.xml"), std::string::npos) << missing.output();

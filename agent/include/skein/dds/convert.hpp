@@ -17,6 +17,11 @@
 
 namespace skein::dds {
 
+// How plans travel (msg::PlanExchange): peer to peer, or relayed by the ground station in the
+// lockstep ticks.
+enum class PlanExchange { kDirect = 0, kRelayed = 1 };
+const char* planExchangeName(PlanExchange e);  // "direct" / "relayed"
+
 // What the ground station adds to a scenario for one run.
 struct RunSettings {
   std::uint64_t run_id = 1;       // never 0
@@ -30,6 +35,7 @@ struct RunSettings {
   DelayModelParams delay;         // the ground station's profile (with its seed)
   bool delay_seed_override = false;
   std::string qos_profile;
+  PlanExchange plan_exchange = PlanExchange::kDirect;  // kRelayed needs !realtime
 };
 
 // A received mission in common types.
@@ -69,13 +75,19 @@ msg::ObstacleMap toObstacleMap(std::uint64_t run_id, std::uint32_t revision,
                                const std::vector<Obstacle>& obstacles);
 std::string fromObstacleMap(const msg::ObstacleMap& m, std::vector<Obstacle>& out);
 
-msg::UavPlan toPlan(std::uint64_t run_id, const NeighbourPlan& plan);
+// sent_ns: the system-clock time the plan is published (UavPlan.sent_ns).
+msg::UavPlan toPlan(std::uint64_t run_id, const NeighbourPlan& plan, std::int64_t sent_ns = 0);
 // Checks the structure and, with checkPlan, every value.
 std::string fromPlan(const msg::UavPlan& m, int horizon, NeighbourPlan& out);
 
-msg::UavTelemetry toTelemetry(std::uint64_t run_id, const StepRecord& r, const AgentCounters& c);
+// `plan` is the plan made at the record's step (UavAgentCore::plan()).
+msg::UavTelemetry toTelemetry(std::uint64_t run_id, const StepRecord& r, const AgentCounters& c,
+                              const NeighbourPlan& plan);
 std::string fromTelemetry(const msg::UavTelemetry& m, std::int64_t steps, StepRecord& out,
                           AgentCounters& counters);
+// The plan a telemetry sample carries, as the UavPlan the ground station relays (sent_ns: the
+// telemetry's source timestamp); checked as fromPlan checks a received plan.
+std::string planOfTelemetry(const msg::UavTelemetry& m, int horizon, std::int64_t sent_ns, msg::UavPlan& out);
 
 // The mission's ControllerParams and the scenario's must be bitwise equal; empty when they are,
 // otherwise the first key that differs (used by tests and by skein-ground as a self-check).
