@@ -154,9 +154,10 @@ struct DdsRun {
   bool ok = false;
 };
 
-// One lockstep run of `scenario` with `agents` agents; `discovery` "simple" or "server".
+// One lockstep run of `scenario` with `agents` agents; `discovery` "simple" or "server";
+// `exchange` "relayed" or "direct".
 DdsRun runOne(const E2eOptions& o, const std::string& scenario, int agents, const std::string& discovery,
-              int domain, const std::string& name) {
+              const std::string& exchange, int domain, const std::string& name) {
   DdsRun run;
   const fs::path out = fs::path(o.work_dir) / name;
   fs::remove_all(out);
@@ -194,6 +195,7 @@ DdsRun runOne(const E2eOptions& o, const std::string& scenario, int agents, cons
     r = runGround({o.bin_dir + "/skein-ground", "--spawn", "--clock", "lockstep", "--scenario", scenario, "--qos",
                    o.deploy_dir + "/qos/paper_delay.xml", "--dds", dds, "--domain", std::to_string(domain), "--out",
                    out.string(), "--no-plots", "--quiet", "--timeout-s", std::to_string(30 + agents),
+                   "--plan-exchange", exchange,
                    // A loaded 2-core machine may starve one of 50 agents for seconds: the
                    // benchmark measures speed, the default 3 s loss detection is tested elsewhere.
                    "--heartbeat-timeout-s", "10", "--step-timeout-s", "30"},
@@ -215,7 +217,8 @@ DdsRun runOne(const E2eOptions& o, const std::string& scenario, int agents, cons
   for (const auto& [p, mb] : r.agent_rss_mb) rss.push_back(mb);
   double rss_mean = 0;
   for (double v : rss) rss_mean += v / static_cast<double>(rss.size());
-  json row = {{"n", agents}, {"discovery", discovery}, {"exit_code", r.exit_code}, {"wall_s", r.wall_s},
+  json row = {{"n", agents}, {"discovery", discovery}, {"plan_exchange", exchange},
+              {"exit_code", r.exit_code}, {"wall_s", r.wall_s},
               {"cpu_s_total", r.cpu_total_s}, {"ground_rss_mb", r.ground_rss_mb},
               {"rss_mb_per_agent", rss_mean}, {"rss_mb_max", rss.empty() ? 0.0 : *std::max_element(rss.begin(), rss.end())},
               {"agents_sampled", static_cast<int>(rss.size())}};
@@ -253,40 +256,48 @@ void runE2e(const E2eOptions& o, nlohmann::json& bench) {
   int domain = o.first_domain;
   const std::string arrow = o.scenarios_dir + "/paper_arrow.yaml";
 
-  // 5 agents, paper_arrow, simple discovery: the median of the repeats, each one listed.
-  std::vector<json> runs;
-  for (int i = 0; i < o.repeats; ++i) {
-    spdlog::info("e2e: paper_arrow, 5 agents, run {} of {} (domain {})", i + 1, o.repeats, domain);
-    runs.push_back(runOne(o, arrow, 5, "simple", domain, "dds5_" + std::to_string(i + 1)).row);
-    ++domain;
+  // 5 agents, paper_arrow, simple discovery: per plan exchange, the median of the repeats, each
+  // one listed. The runs of the exchanges alternate (the VM's speed drifts).
+  std::map<std::string, std::vector<json>> runs_by;
+  for (int i = 0; i < o.repeats; ++i)
+    for (const std::string& ex : o.plan_exchange) {
+      spdlog::info("e2e: paper_arrow, 5 agents, plans {}, run {} of {} (domain {})", ex, i + 1, o.repeats, domain);
+      runs_by[ex].push_back(runOne(o, arrow, 5, "simple", ex, domain, "dds5_" + ex + "_" + std::to_string(i + 1)).row);
+      ++domain;
+    }
+  bench["dds_by_plan_exchange"] = json::object();
+  for (const std::string& ex : o.plan_exchange) {
+    const std::vector<json>& runs = runs_by[ex];
+    auto med = [&](const std::function<double(const json&)>& get) {
+      std::vector<double> v;
+      for (const json& r : runs)
+        if (r.value("completed", false)) v.push_back(get(r));
+      return median(v);
+    };
+    auto num = [](const json& r, const char* a, const char* b = nullptr) {
+      const json& x = b ? r.value(a, json::object()).value(b, json(0.0)) : r.value(a, json(0.0));
+      return x.is_number() ? x.get<double>() : 0.0;
+    };
+    bench["dds_by_plan_exchange"][ex] = {
+        {"agents", 5},
+        {"plan_exchange", ex},
+        {"wall_s", med([&](const json& r) { return num(r, "wall_s"); })},
+        {"startup_s", med([&](const json& r) { return num(r, "startup_s"); })},
+        {"steps_wall_s", med([&](const json& r) { return num(r, "steps_wall_s"); })},
+        {"step_latency_us",
+         {{"p50", med([&](const json& r) { return num(r["step_latency_us"], "p50"); })},
+          {"p99", med([&](const json& r) { return num(r["step_latency_us"], "p99"); })}}},
+        {"delivery_latency_us",
+         {{"p50", med([&](const json& r) { return num(r["delivery_latency_us"], "p50"); })},
+          {"p99", med([&](const json& r) { return num(r["delivery_latency_us"], "p99"); })}}},
+        {"cpu_s_per_step", med([&](const json& r) { return num(r, "cpu_s_per_step"); })},
+        {"rss_mb_per_agent", med([&](const json& r) { return num(r, "rss_mb_per_agent"); })},
+        {"completed_runs", static_cast<int>(std::count_if(runs.begin(), runs.end(), [](const json& r) {
+           return r.value("completed", false);
+         }))},
+        {"runs", runs}};
   }
-  auto med = [&](const std::function<double(const json&)>& get) {
-    std::vector<double> v;
-    for (const json& r : runs)
-      if (r.value("completed", false)) v.push_back(get(r));
-    return median(v);
-  };
-  auto num = [](const json& r, const char* a, const char* b = nullptr) {
-    const json& x = b ? r.value(a, json::object()).value(b, json(0.0)) : r.value(a, json(0.0));
-    return x.is_number() ? x.get<double>() : 0.0;
-  };
-  bench["dds"] = {
-      {"agents", 5},
-      {"wall_s", med([&](const json& r) { return num(r, "wall_s"); })},
-      {"startup_s", med([&](const json& r) { return num(r, "startup_s"); })},
-      {"steps_wall_s", med([&](const json& r) { return num(r, "steps_wall_s"); })},
-      {"step_latency_us",
-       {{"p50", med([&](const json& r) { return num(r["step_latency_us"], "p50"); })},
-        {"p99", med([&](const json& r) { return num(r["step_latency_us"], "p99"); })}}},
-      {"delivery_latency_us",
-       {{"p50", med([&](const json& r) { return num(r["delivery_latency_us"], "p50"); })},
-        {"p99", med([&](const json& r) { return num(r["delivery_latency_us"], "p99"); })}}},
-      {"cpu_s_per_step", med([&](const json& r) { return num(r, "cpu_s_per_step"); })},
-      {"rss_mb_per_agent", med([&](const json& r) { return num(r, "rss_mb_per_agent"); })},
-      {"completed_runs", static_cast<int>(std::count_if(runs.begin(), runs.end(), [](const json& r) {
-         return r.value("completed", false);
-       }))},
-      {"runs", runs}};
+  if (!o.plan_exchange.empty()) bench["dds"] = bench["dds_by_plan_exchange"][o.plan_exchange.front()];
 
   // Scale: N agents from skein-scenario (a V of N slots from paper_arrow), each discovery.
   json scale = json::array();
@@ -298,15 +309,16 @@ void runE2e(const E2eOptions& o, nlohmann::json& bench) {
       spdlog::error("e2e: {} failed: no scale run with {} agents", cmd, n);
       continue;
     }
-    for (const std::string& disc : o.discovery) {
-      if (disc == "server" && !fs::exists("/usr/bin/fast-discovery-server")) {
-        spdlog::warn("e2e: /usr/bin/fast-discovery-server not installed (fastdds-tools): no server runs");
-        continue;
+    for (const std::string& ex : o.plan_exchange)
+      for (const std::string& disc : o.discovery) {
+        if (disc == "server" && !fs::exists("/usr/bin/fast-discovery-server")) {
+          spdlog::warn("e2e: /usr/bin/fast-discovery-server not installed (fastdds-tools): no server runs");
+          continue;
+        }
+        spdlog::info("e2e: scale N = {}, plans {}, {} discovery (domain {})", n, ex, disc, domain);
+        DdsRun r = runOne(o, yaml, n, disc, ex, domain++, "scale_n" + std::to_string(n) + "_" + ex + "_" + disc);
+        scale.push_back(r.row);
       }
-      spdlog::info("e2e: scale N = {}, {} discovery (domain {})", n, disc, domain);
-      DdsRun r = runOne(o, yaml, n, disc, domain++, "scale_n" + std::to_string(n) + "_" + disc);
-      scale.push_back(r.row);
-    }
   }
   bench["scale"] = scale;
 }
@@ -317,12 +329,13 @@ std::string formatE2e(const nlohmann::json& bench) {
   auto num = [](const json& j, const char* k) {
     return j.is_object() && j.contains(k) && j[k].is_number() ? j[k].get<double>() : 0.0;
   };
-  if (bench.contains("dds") && bench["dds"].is_object()) {
-    const json& d = bench["dds"];
+  const json by_exchange = bench.value("dds_by_plan_exchange", json::object());  // items() needs an lvalue
+  for (const auto& [ex, d] : by_exchange.items()) {
     std::snprintf(buf, sizeof buf,
-                  "DDS lockstep paper_arrow, 5 agents (median of %d completed runs): %.2f s wall, start-up %.2f s, "
-                  "400 steps %.2f s\n  step latency p50 %.0f us p99 %.0f us; plan delivery p50 %.0f us p99 %.0f us; "
-                  "%.2f ms CPU/step; %.1f MB RSS/agent\n",
+                  "DDS lockstep paper_arrow, 5 agents, plans %s%s (median of %d completed runs): %.2f s wall, "
+                  "start-up %.2f s, 400 steps %.2f s\n  step latency p50 %.0f us p99 %.0f us; plan delivery "
+                  "p50 %.0f us p99 %.0f us; %.2f ms CPU/step; %.1f MB RSS/agent\n",
+                  ex.c_str(), bench.contains("dds") && bench["dds"].value("plan_exchange", "") == ex ? " (\"dds\")" : "",
                   d.value("completed_runs", 0), num(d, "wall_s"), num(d, "startup_s"), num(d, "steps_wall_s"),
                   num(d["step_latency_us"], "p50"), num(d["step_latency_us"], "p99"),
                   num(d["delivery_latency_us"], "p50"), num(d["delivery_latency_us"], "p99"),
@@ -330,12 +343,13 @@ std::string formatE2e(const nlohmann::json& bench) {
     out += buf;
   }
   if (bench.contains("scale") && bench["scale"].is_array() && !bench["scale"].empty()) {
-    std::snprintf(buf, sizeof buf, "%5s %-9s %8s %9s %9s %8s %10s %10s %10s %9s %5s\n", "n", "discovery", "wall_s",
-                  "startup_s", "steps/s", "lat_p50", "cpu_ms/st", "rss_mb/ag", "rss_max", "collide", "ok");
+    std::snprintf(buf, sizeof buf, "%5s %-8s %-9s %8s %9s %9s %8s %10s %10s %10s %9s %5s\n", "n", "plans", "discovery",
+                  "wall_s", "startup_s", "steps/s", "lat_p50", "cpu_ms/st", "rss_mb/ag", "rss_max", "collide", "ok");
     out += buf;
     for (const json& r : bench["scale"]) {
-      std::snprintf(buf, sizeof buf, "%5d %-9s %8.2f %9.2f %9.1f %8.0f %10.2f %10.1f %10.1f %9d %5s\n",
-                    r.value("n", 0), r.value("discovery", std::string("?")).c_str(), num(r, "wall_s"),
+      std::snprintf(buf, sizeof buf, "%5d %-8s %-9s %8.2f %9.2f %9.1f %8.0f %10.2f %10.1f %10.1f %9d %5s\n",
+                    r.value("n", 0), r.value("plan_exchange", std::string("?")).c_str(),
+                    r.value("discovery", std::string("?")).c_str(), num(r, "wall_s"),
                     num(r, "startup_s"), num(r, "steps_per_s"), num(r.value("step_latency_us", json::object()), "p50"),
                     1e3 * num(r, "cpu_s_per_step"), num(r, "rss_mb_per_agent"), num(r, "rss_mb_max"),
                     r.value("collisions", -1), r.value("completed", false) ? "yes" : "NO");

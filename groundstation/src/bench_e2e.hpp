@@ -17,11 +17,13 @@ struct E2eOptions {
   std::string work_dir;      // run outputs and logs
   std::vector<int> scale_n;  // agent counts of the scale runs
   std::vector<std::string> discovery{"simple", "server"};  // for every scale run
+  // skein-ground --plan-exchange of every run; the first one's 5-agent runs are bench.json "dds".
+  std::vector<std::string> plan_exchange{"relayed", "direct"};
   int repeats = 3;           // 5-agent runs (the median is reported)
   int first_domain = 60;     // run i uses domain first_domain + i
 };
 
-// Sets bench["dds"] and bench["scale"].
+// Sets bench["dds"] (the first plan exchange), bench["dds_by_plan_exchange"] and bench["scale"].
 void runE2e(const E2eOptions& options, nlohmann::json& bench);
 
 // The rows of the printed table for "dds" and "scale" (empty when they are absent).

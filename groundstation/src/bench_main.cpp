@@ -237,6 +237,7 @@ int main(int argc, char** argv) {
   int per_kind = 100, repeats = 5, alloc_solves = 1000;
   bool tiny = false, e2e = false;
   std::vector<int> scale_n{5, 10, 20, 50};
+  std::vector<std::string> plan_exchange{"relayed", "direct"};
   app.add_option("--scenarios", scenarios_dir, "Folder with paper_arrow.yaml and paper_sharp_turn.yaml")
       ->capture_default_str();
   app.add_option("--out", out, "Where to write bench.json")->capture_default_str();
@@ -246,6 +247,10 @@ int main(int argc, char** argv) {
   app.add_flag("--tiny", tiny, "A tiny size, to check that the benchmark runs (ctest)");
   app.add_flag("--e2e", e2e, "Also time skein-sim and the DDS runs (needs the executables beside this one)");
   app.add_option("--scale", scale_n, "Agent counts of the DDS scale runs")->capture_default_str();
+  app.add_option("--plan-exchange", plan_exchange,
+                 "skein-ground --plan-exchange of the DDS runs (the first is bench.json's \"dds\")")
+      ->check(CLI::IsMember({"relayed", "direct"}))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   if (tiny) {
     per_kind = 5;
@@ -320,6 +325,7 @@ int main(int argc, char** argv) {
     dds_opt.deploy_dir = fs::absolute(scenarios_dir).parent_path().string();
     dds_opt.work_dir = fs::absolute(work).string();
     dds_opt.scale_n = scale_n;
+    dds_opt.plan_exchange = plan_exchange;
     skein::bench::runE2e(dds_opt, bench);
   } else {
     bench["sim"] = nullptr;
@@ -363,25 +369,34 @@ int main(int argc, char** argv) {
   f << bench.dump(2) << "\n";
   spdlog::info("wrote {}", out);
   // The scale curve as a gnuplot table (deploy/bench.sh draws it): n, then steps/s and CPU
-  // seconds per step with simple and with server discovery ("nan" where a run did not complete).
+  // seconds per step of every (plan exchange, discovery) pair ("nan" where a run did not complete
+  // or was not made).
   if (bench.contains("scale") && bench["scale"].is_array() && !bench["scale"].empty()) {
     const std::string dat = fs::path(out).replace_extension("").string() + "_scale.dat";
     std::map<int, std::map<std::string, std::pair<double, double>>> rows;
     for (const auto& r : bench["scale"]) {
       const bool ok = r.value("completed", false);
       const double nan = std::nan("");
-      rows[r.value("n", 0)][r.value("discovery", std::string("simple"))] = {
-          ok ? r.value("steps_per_s", nan) : nan, ok ? r.value("cpu_s_per_step", nan) : nan};
+      const std::string key = r.value("plan_exchange", std::string("direct")) + "_" +
+                              r.value("discovery", std::string("simple"));
+      rows[r.value("n", 0)][key] = {ok ? r.value("steps_per_s", nan) : nan,
+                                    ok ? r.value("cpu_s_per_step", nan) : nan};
     }
+    const char* keys[] = {"relayed_simple", "relayed_server", "direct_simple", "direct_server"};
     std::ofstream d(dat);
-    d << "# n steps_per_s_simple steps_per_s_server cpu_s_per_step_simple cpu_s_per_step_server\n";
+    d << "# n";
+    for (const char* k : keys) d << " steps_per_s_" << k;
+    for (const char* k : keys) d << " cpu_s_per_step_" << k;
+    d << "\n";
     for (const auto& [n, by] : rows) {
       auto get = [&](const char* k, bool cpu) {
         const auto it = by.find(k);
         return it == by.end() ? std::nan("") : (cpu ? it->second.second : it->second.first);
       };
-      d << n << " " << get("simple", false) << " " << get("server", false) << " " << get("simple", true)
-        << " " << get("server", true) << "\n";
+      d << n;
+      for (const bool cpu : {false, true})
+        for (const char* k : keys) d << " " << get(k, cpu);
+      d << "\n";
     }
     spdlog::info("wrote {}", dat);
   }
