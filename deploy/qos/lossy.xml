@@ -55,6 +55,10 @@
     reference_*  ReferenceWindow: RELIABLE, KEEP_LAST 8, VOLATILE.
     tick_*       StepTick: RELIABLE, KEEP_LAST 8, VOLATILE, AUTOMATIC
                  liveliness, lease 2 s: agents notice a lost ground station.
+  Relayed plans (skein-ground --plan-exchange relayed, the lockstep default): each plan rides in
+  its UAV's telemetry to the ground station and, with every other plan of that step, in the next
+  tick to every agent; agents then create no plan_* endpoints, and only the skein.delay.*
+  properties of plan_reader apply (the delay model is the same either way).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>

@@ -372,10 +372,15 @@ struct GroundStation::Impl {
       if (!u.appeared) {
         never.push_back(u.id);
       } else if (u.state != msg::AGENT_READY && u.state != msg::AGENT_RUNNING) {
-        not_ready += fmt::format("{}UAV {} {} (plan writers matched {}, readers {} of {}{}{})",
-                                 not_ready.empty() ? "" : "; ", u.id, stateName(u.state),
-                                 u.plan_writers, u.plan_readers, uavs.size() - 1,
-                                 u.reason.empty() ? "" : "; ", u.reason);
+        // Relayed plans: agents have no plan endpoints to match.
+        const std::string matched =
+            run.plan_exchange == PlanExchange::kRelayed
+                ? std::string()
+                : fmt::format("plan writers matched {}, readers {} of {}", u.plan_writers, u.plan_readers,
+                              uavs.size() - 1);
+        const std::string detail = matched + (!matched.empty() && !u.reason.empty() ? "; " : "") + u.reason;
+        not_ready += fmt::format("{}UAV {} {}{}", not_ready.empty() ? "" : "; ", u.id, stateName(u.state),
+                                 detail.empty() ? std::string() : " (" + detail + ")");
       }
     }
     result.missing_ids = never;

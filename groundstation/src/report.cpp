@@ -283,6 +283,9 @@ std::string reportMarkdown(const RunData& d, const PlotOptions& o, const FigureR
      << "| mode | " << str(s, "mode") << " |\n"
      << "| clock | " << str(s, "clock") << " |\n"
      << "| QoS profile | " << str(s, "qos_profile", "none") << " |\n"
+     << (s.contains("dds") && s["dds"].is_object() && s["dds"].contains("plan_exchange")
+             ? "| plan exchange | " + str(s["dds"], "plan_exchange") + " |\n"
+             : std::string())
      << "| steps | " << integer(s, "steps") << " × " << num(s, "dt_s", "%g") << " s = "
      << (isNum(s, "steps") ? fmt("%g", s["steps"].get<double>() * d.dt_s) : std::string("-"))
      << " s |\n"
