@@ -219,8 +219,12 @@ int Agent::run() {
   waitFor([&] { return ready(); }, std::nullopt);
   checkEnd();
   publishStatus(msg::AGENT_READY);
-  spdlog::info("ready: {} peers matched in {:.2f} s", mission_.uavs.size() - 1,
-               std::chrono::duration<double>(Clock::now() - t_ready).count());
+  if (relayed())
+    spdlog::info("ready in {:.2f} s (plans relayed by the ground station)",
+                 std::chrono::duration<double>(Clock::now() - t_ready).count());
+  else
+    spdlog::info("ready: {} peers matched in {:.2f} s", mission_.uavs.size() - 1,
+                 std::chrono::duration<double>(Clock::now() - t_ready).count());
   if (mission_.run.realtime)
     runRealtime();
   else
@@ -508,10 +512,12 @@ void Agent::checkEnd() {
     throw AgentError(kExitOk, "");
   }
   if (stop_reason_) {
-    const bool complete = have_mission_ && next_step_ >= mission_.steps;
-    if (!complete)
-      spdlog::warn("the ground station stopped the run at step {}: {}", next_step_, *stop_reason_);
-    throw AgentError(complete ? kExitOk : kExitAborted, "");
+    // The stop that follows the last step is the normal end: the caller goes on to flush() and
+    // the final status (DONE, with the delivery latencies). Throwing here when the stop tick was
+    // pumped together with the last step skipped both.
+    if (have_mission_ && next_step_ >= mission_.steps) return;
+    spdlog::warn("the ground station stopped the run at step {}: {}", next_step_, *stop_reason_);
+    throw AgentError(kExitAborted, "");
   }
   if (ground_lost_) {
     publishStatus(msg::AGENT_FAILED, "ground station lost");
@@ -648,7 +654,8 @@ void Agent::runLockstep() {
     waitFor([&] { return moved() || references_.count(k) > 0; }, deadline);
     checkEnd();
     if (moved()) continue;
-    if (k > 0 && !waitFor([&] { return moved() || allPlansSeen(k); }, deadline)) {
+    // Relayed plans all come with the tick: one missing now never comes, so do not wait for it.
+    if (k > 0 && !waitFor([&] { return moved() || allPlansSeen(k); }, relayed() ? Clock::now() : deadline)) {
       checkEnd();
       std::string who;
       for (const UavSpec& u : mission_.uavs) {

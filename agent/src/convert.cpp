@@ -486,6 +486,13 @@ msg::UavTelemetry toTelemetry(std::uint64_t run_id, const StepRecord& r, const A
                               const NeighbourPlan& plan) {
   if (plan.horizon < 1 || plan.horizon > kMaxHorizon)
     throw std::invalid_argument("plan horizon " + std::to_string(plan.horizon));
+  // The relayed plan takes id, step, distance error and obstacle mode from the record: they must
+  // be the plan's, or a relayed plan would differ from the direct one.
+  if (plan.id != r.id || plan.step != r.step || !sameBits(plan.distance_error_m, r.distance_error_m) ||
+      plan.obstacle_active != r.obstacle_active)
+    throw std::invalid_argument("telemetry of UAV " + std::to_string(r.id) + " step " + std::to_string(r.step) +
+                                ": the plan (UAV " + std::to_string(plan.id) + " step " +
+                                std::to_string(plan.step) + ") is not the one made at this step");
   msg::UavTelemetry m;
   m.id(r.id);
   m.run_id(run_id);
@@ -587,9 +594,6 @@ std::string planOfTelemetry(const msg::UavTelemetry& m, int horizon, std::int64_
   p.id(m.id());
   p.run_id(m.run_id());
   p.step(m.step());
-  if (m.plan_positions().size() > static_cast<std::size_t>(msg::MAX_HORIZON))
-    return "telemetry of UAV " + std::to_string(m.id()) + ": plan_positions length " +
-           std::to_string(m.plan_positions().size()) + " (at most " + std::to_string(msg::MAX_HORIZON) + ")";
   p.positions(m.plan_positions());
   p.distance_error_m(m.distance_error_m());
   p.obstacle_active(m.obstacle_active());

@@ -24,6 +24,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <numeric>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -148,6 +149,9 @@ std::vector<nlohmann::json> solveAll(const std::vector<Instance>& instances,
     out.push_back({{"p50_us", percentile(times[k], 50)},
                    {"p99_us", percentile(times[k], 99)},
                    {"iterations_p50", percentile(evals[k], 50)},
+                   {"iterations_mean", std::accumulate(evals[k].begin(), evals[k].end(), 0.0) /
+                                           std::max<std::size_t>(1, evals[k].size())},
+                   {"iterations_max", evals[k].empty() ? 0.0 : *std::max_element(evals[k].begin(), evals[k].end())},
                    {"cost_rel_diff", worst_rel},
                    {"same_optimum", worst_rel <= 1e-3},
                    {"failures", failures[k]},
@@ -238,6 +242,7 @@ int main(int argc, char** argv) {
   bool tiny = false, e2e = false;
   std::vector<int> scale_n{5, 10, 20, 50};
   std::vector<std::string> plan_exchange{"relayed", "direct"};
+  std::string only_solver;
   app.add_option("--scenarios", scenarios_dir, "Folder with paper_arrow.yaml and paper_sharp_turn.yaml")
       ->capture_default_str();
   app.add_option("--out", out, "Where to write bench.json")->capture_default_str();
@@ -251,6 +256,10 @@ int main(int argc, char** argv) {
                  "skein-ground --plan-exchange of the DDS runs (the first is bench.json's \"dds\")")
       ->check(CLI::IsMember({"relayed", "direct"}))
       ->capture_default_str();
+  app.add_option("--only-solver", only_solver,
+                 "Solve the recorded instances with this one variant only, print its figures and stop "
+                 "(for a profiler: callgrind --toggle-collect='*solveAll*')")
+      ->check(CLI::IsMember({"default", "finite_difference", "cold_start", "ipopt"}));
   CLI11_PARSE(app, argc, argv);
   if (tiny) {
     per_kind = 5;
@@ -279,6 +288,17 @@ int main(int argc, char** argv) {
                instances.size(), counts["straight"], counts["obstacle"], counts["inter_uav"],
                counts["saturated"]);
   bench["instances_by_kind"] = counts;
+
+  if (!only_solver.empty()) {
+    const Variant v{only_solver, only_solver != "finite_difference", only_solver != "cold_start",
+                    only_solver == "ipopt" ? SolverBackend::kIpopt : SolverBackend::kSlsqp};
+    const nlohmann::json r = solveAll(instances, {v}, nullptr, nullptr, repeats)[0];
+    std::printf("%s: p50 %.1f us, p99 %.1f us, evaluations p50 %.0f, mean %.1f, max %.0f over %d instances\n",
+                only_solver.c_str(), r["p50_us"].get<double>(), r["p99_us"].get<double>(),
+                r["iterations_p50"].get<double>(), r["iterations_mean"].get<double>(),
+                r["iterations_max"].get<double>(), r["instances"].get<int>());
+    return 0;
+  }
 
   // The default, finite differences and cold start interleaved; IPOPT (~500x slower) apart.
   std::vector<double> ref_costs;

@@ -114,8 +114,8 @@ struct GroundStation::Impl {
   std::vector<Uav> uavs;
   std::map<fdds::InstanceHandle_t, int> status_writers;  // writer handle -> UAV id
   std::vector<StepRecord> records;
-  // Relayed plans: per roster index, the plan of the UAV's newest telemetry (tick k carries
-  // those of step k - 1).
+  // Relayed plans: per roster index, the plan of the UAV's telemetry of the step in flight (tick
+  // k carries those of step k - 1).
   std::vector<msg::UavPlan> relay;
   std::set<std::string> logged;
   std::uint64_t invalid_samples = 0;
@@ -155,6 +155,7 @@ struct GroundStation::Impl {
       uavs.push_back(std::move(v));
     }
     relay.resize(uavs.size());
+    for (msg::UavPlan& p : relay) p.step(-1);  // none yet
   }
 
   std::int64_t steps() const { return sc.steps(); }
@@ -284,6 +285,13 @@ struct GroundStation::Impl {
         invalid("telemetry", t.id(), bad);
         continue;
       }
+      // Lockstep: the step in flight is the only one an agent can have flown; a sample for a later
+      // step is not any agent's (and taking it would shadow the real one when it comes).
+      if (!run.realtime && rec.step > cur_step) {
+        invalid("telemetry", t.id(),
+                fmt::format("step {} is ahead of the lockstep step {}", rec.step, cur_step));
+        continue;
+      }
       Uav& u = uavs[it->second];
       u.heard = Clock::now();
       char& got = u.got[static_cast<std::size_t>(rec.step)];
@@ -292,9 +300,7 @@ struct GroundStation::Impl {
       ++u.received;
       u.last_step = std::max(u.last_step, rec.step);
       u.counters = counters;
-      if (run.plan_exchange == PlanExchange::kRelayed &&
-          (relay[it->second].positions().empty() || plan.step() > relay[it->second].step()))
-        relay[it->second] = std::move(plan);
+      if (run.plan_exchange == PlanExchange::kRelayed && rec.step == cur_step) relay[it->second] = std::move(plan);
       records.push_back(std::move(rec));
     }
     const auto now = Clock::now();
@@ -519,7 +525,7 @@ struct GroundStation::Impl {
     result.delivery_p99_us = h.percentile(99);
     result.delivery_max_us = h.maxUs();
     if (h.count() > 0)
-      spdlog::info("plan delivery (DDS source timestamp to reception, measured by {} agents): p50 {:.0f} us, "
+      spdlog::info("plan delivery (source timestamp to reception at a neighbour, measured by {} agents; relayed: from the telemetry that carried it): p50 {:.0f} us, "
                    "p99 {:.0f} us, max {:.0f} us over {} plans",
                    result.delivery_agents, result.delivery_p50_us, result.delivery_p99_us,
                    result.delivery_max_us, result.delivery_samples);

@@ -43,8 +43,9 @@ struct GroundOptions {
   double plan_timeout_s = 2;   // agents' wait for a neighbour's plan (lockstep)
   double heartbeat_timeout_s = 3;  // a process not heard from for this long is lost
   std::optional<std::uint64_t> delay_seed;
-  // How plans travel; kRelayed (the ticks carry them) only with the lockstep clock.
-  dds::PlanExchange plan_exchange = dds::PlanExchange::kRelayed;
+  // How plans travel; kRelayed (the ticks carry them) only with the lockstep clock (skein-ground
+  // makes it the lockstep default).
+  dds::PlanExchange plan_exchange = dds::PlanExchange::kDirect;
   bool quiet = false;
   std::vector<ObstacleUpdate> obstacle_updates;
 };
@@ -60,8 +61,10 @@ struct GroundResult {
   double steps_s = 0;    // from step 0 to the last telemetry
   // Lockstep: tick published -> the last UAV's telemetry of that step received (microseconds).
   double step_latency_p50_us = 0, step_latency_p99_us = 0, step_latency_max_us = 0;
-  // DDS delivery latency of the plans, as the agents measured it (their final AgentStatus):
+  // Delivery latency of the plans, as the agents measured it (their final AgentStatus):
   // reception minus source timestamp, every neighbour's plan of every step (microseconds).
+  // Relayed plans: from the source timestamp of the telemetry that carried the plan to the
+  // ground station, so it includes the wait for the step's slowest UAV.
   double delivery_p50_us = 0, delivery_p99_us = 0, delivery_max_us = 0;
   std::uint64_t delivery_samples = 0;
   int delivery_agents = 0;  // agents whose histogram arrived

@@ -1,7 +1,7 @@
 // Test helper: a badly behaved participant. It waits for a mission, then until the run stops
 // publishes, with the run's id, samples that every receiver must drop: plans with a NaN position
-// or the wrong number of points (as UAV <first roster id>), telemetry with a NaN speed, a
-// reference window with a NaN, an obstacle map (newer revision) with a negative radius.
+// or the wrong number of points (as UAV <first roster id>), telemetry with a NaN speed, telemetry
+// of the second roster UAV whose plan has a NaN, a reference window with a NaN, an obstacle map (newer revision) with a negative radius.
 // Usage: skein_rogue_publisher --domain D --dds FILE --qos FILE
 #include <chrono>
 #include <cmath>
@@ -75,6 +75,20 @@ int main(int argc, char** argv) {
     r.command << 150, 0;
     msg::UavTelemetry t = toTelemetry(run, r, {}, p);
     tele_w->write(&t);
+    // A valid record of the second roster UAV that carries a plan with a NaN: the ground station
+    // must check the plan it would relay.
+    if (mission.uavs.size() > 1) {
+      StepRecord r2 = r;
+      r2.id = mission.uavs[1].id;
+      r2.state = {0, 0, 0, 150, 0};
+      r2.desired_position = Position(0, 0);
+      r2.priority_rank = 1;
+      NeighbourPlan p2 = p;
+      p2.id = r2.id;
+      msg::UavTelemetry t2 = toTelemetry(run, r2, {}, p2);
+      t2.plan_positions()[1].y_m(nan);
+      tele_w->write(&t2);
+    }
     std::vector<ReferencePoint> window(static_cast<std::size_t>(N) + 1, ReferencePoint{0, 0, 0, 150, 0});
     window[1].y_m = nan;
     msg::ReferenceWindow w = toReferenceWindow(run, 1 + sent % 50, window);

@@ -148,20 +148,31 @@ TEST(DdsConvert, PlanAndTelemetryRoundTrip) {
   c.missing_plans = 2;
   StepRecord back;
   AgentCounters cb;
-  const msg::UavTelemetry t = wire<msg::UavTelemetryPubSubType>(toTelemetry(9, r, c, p));
+  r.distance_error_m = p.distance_error_m;
+  r.obstacle_active = p.obstacle_active;
+  // The telemetry carries the plan made at its step: another one is a programming error.
+  EXPECT_THROW(toTelemetry(9, r, c, p), std::invalid_argument);  // p is UAV 4's, step 17
+  NeighbourPlan mine = p;
+  mine.id = r.id;
+  mine.step = r.step;
+  const msg::UavTelemetry t = wire<msg::UavTelemetryPubSubType>(toTelemetry(9, r, c, mine));
   ASSERT_EQ(fromTelemetry(t, 400, back, cb), "");
   EXPECT_EQ(logCsvRow(back), logCsvRow(r));
   EXPECT_EQ(cb.missing_plans, 2u);
-  // The plan it carries is the UavPlan the ground station relays, bitwise.
+  // The plan it carries is the UavPlan the ground station relays: bitwise the direct one but for
+  // the send time.
   msg::UavPlan relayed;
   ASSERT_EQ(planOfTelemetry(t, 5, 12345, relayed), "");
-  EXPECT_EQ(relayed.id(), 2);  // the telemetry's UAV and step
-  EXPECT_EQ(relayed.step(), 3);
   EXPECT_EQ(relayed.sent_ns(), 12345);
+  msg::UavPlan direct = toPlan(9, mine, 12345);
+  EXPECT_TRUE(wire<msg::UavPlanPubSubType>(relayed) == wire<msg::UavPlanPubSubType>(direct));
   ASSERT_EQ(fromPlan(wire<msg::UavPlanPubSubType>(relayed), 5, q), "");
+  EXPECT_EQ(q.id, 2);
+  EXPECT_EQ(q.step, 3);
+  EXPECT_TRUE(q.obstacle_active);
+  EXPECT_TRUE(sameBits(q.distance_error_m, 12.5));
   for (int s = 0; s <= 5; ++s)
     EXPECT_TRUE(sameBits(q.positions[s].x(), p.positions[s].x()) && sameBits(q.positions[s].y(), p.positions[s].y()));
-  EXPECT_TRUE(sameBits(relayed.distance_error_m(), r.distance_error_m));
 }
 
 TEST(DdsConvert, InvalidSamplesAreRejectedNamingTheField) {
@@ -182,6 +193,8 @@ TEST(DdsConvert, InvalidSamplesAreRejectedNamingTheField) {
   EXPECT_NE(fromPlan(m, 5, out).find("distance_error_m"), std::string::npos);
 
   StepRecord r;
+  r.id = p.id;  // the record of the step that made p
+  r.step = p.step;
   r.state = {0, 0, 0, 150, 0};
   r.command << 150, 0;
   r.desired_position = Position(0, 0);

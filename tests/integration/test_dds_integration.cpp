@@ -380,8 +380,9 @@ TEST_F(DdsRun, AgentsStartedBeforeTheGroundStation) {
   EXPECT_EQ(readJson(dir / "out/summary.json")["steps"], 400);
 }
 
+// (direct plans: the agents' plan endpoints match each other while the ground station waits)
 TEST_F(DdsRun, GroundStationStartedBeforeTheAgents) {
-  Process g(ground(18, "out", {"--quiet"}), log("ground"));
+  Process g(ground(18, "out", {"--quiet", "--plan-exchange", "direct"}), log("ground"));
   std::this_thread::sleep_for(1s);
   std::vector<std::unique_ptr<Process>> agents;
   for (int id = 1; id <= 5; ++id)
@@ -482,7 +483,10 @@ TEST_F(DdsRun, ObstacleMapUpdateReachesAgentsMidRun) {
 TEST_F(DdsRun, LargeRunFindsEveryAgent) {
   const int n = 32;
   const auto scenario = write("many.yaml", manyUavScenario(n, 5)).string();
-  ASSERT_EQ(run(ground(22, "out", {"--spawn", "--quiet", "--timeout-s", "120"}, scenario), "ground"), 0);
+  // Direct plans: every agent matches every other one's plan endpoints (32 x 31 pairs).
+  ASSERT_EQ(run(ground(22, "out", {"--spawn", "--quiet", "--timeout-s", "120", "--plan-exchange", "direct"}, scenario),
+                "ground"),
+            0);
   const auto s = readJson(dir / "out/summary.json");
   EXPECT_EQ(s["uav_count"], n);
   EXPECT_EQ(readLog(dir / "out/log.csv").size(), static_cast<std::size_t>(n) * 10);
@@ -501,35 +505,45 @@ TEST_F(DdsRun, DiscoveryServerProfileRunsThePaperArrow) {
   text.replace(pos, 18, "<port>11828</port>");
   const auto profile = write("ds.xml", text).string();
   Process ds({server, "-i", "0", "-l", "127.0.0.1", "-p", "11828"}, log("server"));
-  ASSERT_EQ(run(ground(28, "out", {"--spawn", "--quiet", "--dds", profile}), "ground"), 0);
+  // Direct plans: the agents' plan endpoints find each other through the server too.
+  ASSERT_EQ(run(ground(28, "out", {"--spawn", "--quiet", "--dds", profile, "--plan-exchange", "direct"}), "ground"),
+            0);
   EXPECT_EQ(readJson(dir / "out/summary.json")["steps"], 400);
 }
 
 // Samples with non-finite or out-of-range fields (from another participant, with the run's id)
-// are dropped and counted, never used: the run is still bitwise the simulator's. Direct plans, so
-// that the agents read skein_plan, where the rogue writes bad plans.
+// are dropped and counted, never used: the run is still bitwise the simulator's. Direct plans:
+// the agents read skein_plan, where the rogue writes bad plans; relayed: the ground station
+// checks the plan inside every telemetry sample before it relays it.
 TEST_F(DdsRun, InvalidSamplesAreDroppedCountedAndNeverUsed) {
-  Process rogue({SKEIN_ROGUE_BIN, "--domain", "29", "--dds", source("deploy/dds/loopback.xml"), "--qos",
-                 qos("paper_delay")},
-                log("rogue"));
   ASSERT_EQ(run({bin("skein-sim"), "--scenario", kArrow, "--qos", qos("paper_delay"), "--out",
                  (dir / "sim").string(), "--quiet", "--no-plots"},
                 "sim"),
             0);
-  ASSERT_EQ(run(ground(29, "dds", {"--spawn", "--quiet", "--qos", qos("paper_delay"), "--plan-exchange", "direct"}),
-                "ground"),
-            0);
-  rogue.signal(SIGTERM);
-  EXPECT_TRUE(rogue.wait(30s).has_value()) << rogue.output();
-  EXPECT_LE(maxPositionDifference(readLog(dir / "sim/log.csv"), readLog(dir / "dds/log.csv")), 1e-6);
-  const auto status = readJson(dir / "dds/run_status.json");
-  EXPECT_GT(status["ground_invalid_samples"].get<long>(), 0) << status.dump();
-  long agents_invalid = 0;
-  for (const auto& [id, a] : status["agents"].items()) {
-    agents_invalid += a["invalid_samples"].get<long>();
-    EXPECT_EQ(a["missing_plans"], 0);
+  for (const std::string exchange : {"direct", "relayed"}) {
+    SCOPED_TRACE(exchange);
+    Process rogue({SKEIN_ROGUE_BIN, "--domain", "29", "--dds", source("deploy/dds/loopback.xml"), "--qos",
+                   qos("paper_delay")},
+                  log("rogue_" + exchange));
+    const std::string out = "dds_" + exchange;
+    ASSERT_EQ(run(ground(29, out, {"--spawn", "--quiet", "--qos", qos("paper_delay"), "--plan-exchange", exchange}),
+                  "ground_" + exchange),
+              0);
+    rogue.signal(SIGTERM);
+    EXPECT_TRUE(rogue.wait(30s).has_value()) << rogue.output();
+    EXPECT_LE(maxPositionDifference(readLog(dir / "sim/log.csv"), readLog(dir / out / "log.csv")), 1e-6);
+    const auto status = readJson(dir / out / "run_status.json");
+    EXPECT_GT(status["ground_invalid_samples"].get<long>(), 0) << status.dump();
+    // UAV 2's "telemetry" from the rogue was dropped for its plan (logged once per sender).
+    EXPECT_NE(output("ground_" + exchange).find("telemetry of UAV 2: plan of UAV 2"), std::string::npos)
+        << output("ground_" + exchange);
+    long agents_invalid = 0;
+    for (const auto& [id, a] : status["agents"].items()) {
+      agents_invalid += a["invalid_samples"].get<long>();
+      EXPECT_EQ(a["missing_plans"], 0);
+    }
+    if (exchange == "direct") EXPECT_GT(agents_invalid, 0) << status.dump();
   }
-  EXPECT_GT(agents_invalid, 0) << status.dump();
 }
 
 // SIGINT to the ground station: it stops, its agents are stopped and reaped.
