@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <set>
@@ -146,16 +147,44 @@ class DdsRun : public ::testing::Test {
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   }
-  std::vector<std::string> agent(int domain, int id, std::vector<std::string> extra = {}) {
+  std::vector<std::string> agent(int domain, int id, std::vector<std::string> extra = {}, bool quiet = true) {
     std::vector<std::string> a = {bin("skein-agent"), "--id", std::to_string(id), "--domain",
-                                  std::to_string(domain), "--quiet"};
+                                  std::to_string(domain)};
+    if (quiet) a.push_back("--quiet");
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   }
-  // Runs to completion (the test's time limit applies through ctest's TIMEOUT).
-  int run(const std::vector<std::string>& argv, const std::string& name, std::chrono::seconds limit = 240s) {
+  // Waits until every process's log holds `text` (a loaded machine may take seconds to start a
+  // run: no fixed sleep before acting mid-run). False after `limit`.
+  static bool waitForLogs(const std::vector<const Process*>& ps, const std::string& text,
+                          std::chrono::seconds limit = 90s) {
+    const auto deadline = std::chrono::steady_clock::now() + limit;
+    for (const Process* p : ps)
+      while (p->output().find(text) == std::string::npos) {
+        if (std::chrono::steady_clock::now() >= deadline) return false;
+        std::this_thread::sleep_for(50ms);
+      }
+    return true;
+  }
+  // Runs to completion; a run still going after `limit` (below ctest's TIMEOUT, so that this
+  // says why) fails the test with the stacks of the process and its children when gdb is there.
+  int run(const std::vector<std::string>& argv, const std::string& name, std::chrono::seconds limit = 150s) {
     Process p(argv, log(name));
     const auto code = p.wait(limit);
+    if (!code && fs::exists("/usr/bin/gdb")) {
+      std::vector<pid_t> pids = skein::test::childrenOf(p.pid());
+      pids.insert(pids.begin(), p.pid());
+      for (pid_t pid : pids) {
+        const std::string cmd = "/usr/bin/gdb -p " + std::to_string(pid) +
+                                " -batch -ex 'thread apply all bt 20' 2>/dev/null | grep -E '^(#|Thread)' >> " +
+                                log(name + "_stacks");
+        if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "gdb failed on pid %d\n", pid);
+      }
+      std::ifstream in(log(name + "_stacks"));
+      const std::string stacks((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      std::fprintf(stderr, "%s did not finish in %lld s; its stacks:\n%s\n", name.c_str(),
+                   static_cast<long long>(limit.count()), stacks.substr(0, 30000).c_str());
+    }
     EXPECT_TRUE(code.has_value()) << name << " did not finish:\n" << p.output();
     if (code && *code != 0) std::fprintf(stderr, "%s exited %d:\n%s\n", name.c_str(), *code, p.output().c_str());
     return code.value_or(-1);
@@ -397,7 +426,8 @@ TEST_F(DdsRun, GroundStationStartedBeforeTheAgents) {
 // process is left.
 TEST_F(DdsRun, SpawnedAgentKilledMidRunIsNamedAndNothingIsLeft) {
   Process g(ground(19, "out", {"--spawn", "--clock", "realtime", "--time-scale", "4"}), log("ground"));
-  std::this_thread::sleep_for(4s);  // the run lasts 50 s; this is somewhere in it
+  ASSERT_TRUE(waitForLogs({&g}, "UAVs ready in")) << g.output();
+  std::this_thread::sleep_for(2s);  // the run lasts 50 s; this is somewhere in it
   pid_t victim = -1;
   std::vector<pid_t> agents;
   for (pid_t p : skein::test::childrenOf(g.pid())) {
@@ -423,10 +453,14 @@ TEST_F(DdsRun, SpawnedAgentKilledMidRunIsNamedAndNothingIsLeft) {
 TEST_F(DdsRun, ExternalAgentKilledMidRunIsFoundByItsSilence) {
   const auto scenario = longArrow();
   std::vector<std::unique_ptr<Process>> agents;
-  for (int id = 1; id <= 5; ++id)
-    agents.push_back(std::make_unique<Process>(agent(20, id), log("agent" + std::to_string(id))));
+  std::vector<const Process*> logs;
+  for (int id = 1; id <= 5; ++id) {
+    agents.push_back(std::make_unique<Process>(agent(20, id, {}, false), log("agent" + std::to_string(id))));
+    logs.push_back(agents.back().get());
+  }
   Process g(ground(20, "out", {"--quiet"}, scenario), log("ground"));
-  std::this_thread::sleep_for(3s);
+  ASSERT_TRUE(waitForLogs(logs, "ready in")) << g.output();
+  std::this_thread::sleep_for(1s);  // 8000 steps: well inside the run
   ASSERT_TRUE(g.running()) << g.output();
   agents[1]->signal(SIGKILL);  // UAV 2
   const auto code = g.wait(60s);
@@ -446,10 +480,14 @@ TEST_F(DdsRun, ExternalAgentKilledMidRunIsFoundByItsSilence) {
 TEST_F(DdsRun, AgentsNoticeALostGroundStation) {
   const auto scenario = longArrow();
   std::vector<std::unique_ptr<Process>> agents;
-  for (int id = 1; id <= 5; ++id)
-    agents.push_back(std::make_unique<Process>(agent(27, id), log("agent" + std::to_string(id))));
+  std::vector<const Process*> logs;
+  for (int id = 1; id <= 5; ++id) {
+    agents.push_back(std::make_unique<Process>(agent(27, id, {}, false), log("agent" + std::to_string(id))));
+    logs.push_back(agents.back().get());
+  }
   Process g(ground(27, "out", {"--quiet"}, scenario), log("ground"));
-  std::this_thread::sleep_for(3s);
+  ASSERT_TRUE(waitForLogs(logs, "ready in")) << g.output();
+  std::this_thread::sleep_for(1s);
   ASSERT_TRUE(g.running()) << g.output();
   g.signal(SIGKILL);
   for (auto& a : agents) {
