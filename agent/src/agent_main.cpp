@@ -622,6 +622,9 @@ bool Agent::inlineWork() {
       ++inline_steps_;
       return next_step_ >= mission_.steps;
     }
+    // Relayed plans come with the tick: one missing from it never comes, so the main thread
+    // (which flies without it, counted) must look now.
+    if (relayed() && ticks_.count(next_step_) > 0 && !allPlansSeen(next_step_)) return true;
     // Not ready (a plan or the obstacle map still on its way): the sample that completes it
     // steps here. The main thread's timeouts start when its next poll (<= 0.2 s) sees the tick.
     return false;
@@ -665,9 +668,10 @@ void Agent::runLockstep() {
         who += (who.empty() ? "" : ", ") + std::to_string(u.id);
       }
       if (missing_logged++ < 5)
-        spdlog::warn("step {}: no plan stamped {} from UAV {} within {} s: flying without it "
+        spdlog::warn("step {}: no plan stamped {} from UAV {} {}: flying without it "
                      "(the run is no longer equivalent to skein-sim)",
-                     k, k - 1, who, mission_.run.plan_timeout_s);
+                     k, k - 1, who,
+                     relayed() ? std::string("in the tick") : fmt::format("within {} s", mission_.run.plan_timeout_s));
     }
     if (moved()) continue;
     runStep(k);

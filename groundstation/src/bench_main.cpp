@@ -290,9 +290,13 @@ int main(int argc, char** argv) {
   bench["instances_by_kind"] = counts;
 
   if (!only_solver.empty()) {
+    if (only_solver == "ipopt" && !ipoptAvailable()) {
+      spdlog::error("--only-solver ipopt: this build has no IPOPT backend");
+      return 2;
+    }
     const Variant v{only_solver, only_solver != "finite_difference", only_solver != "cold_start",
                     only_solver == "ipopt" ? SolverBackend::kIpopt : SolverBackend::kSlsqp};
-    const nlohmann::json r = solveAll(instances, {v}, nullptr, nullptr, repeats)[0];
+    const nlohmann::json r = solveAll(instances, {v}, nullptr, nullptr, only_solver == "ipopt" ? 1 : repeats)[0];
     std::printf("%s: p50 %.1f us, p99 %.1f us, evaluations p50 %.0f, mean %.1f, max %.0f over %d instances\n",
                 only_solver.c_str(), r["p50_us"].get<double>(), r["p99_us"].get<double>(),
                 r["iterations_p50"].get<double>(), r["iterations_mean"].get<double>(),

@@ -119,6 +119,7 @@ void writeStatus(const std::string& dir, const skein::ground::GroundResult& r, c
   j["timings"] = timings(r);
   j["telemetry_rows"] = r.records.size();
   j["ground_invalid_samples"] = r.invalid_samples;
+  j["ground_invalid_by_source"] = r.invalid_by_source;
   j["run_id"] = r.run_id;
   j["mission_id"] = r.mission_id;
   j["agents"] = r.agents;

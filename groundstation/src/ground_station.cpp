@@ -119,6 +119,7 @@ struct GroundStation::Impl {
   std::vector<msg::UavPlan> relay;
   std::set<std::string> logged;
   std::uint64_t invalid_samples = 0;
+  std::map<std::string, std::uint64_t> invalid_by_source;  // "topic:sender id" (-1: none)
   std::uint32_t obstacle_revision = 1;
   std::size_t next_update = 0;
   std::optional<std::string> failure;
@@ -172,6 +173,7 @@ struct GroundStation::Impl {
 
   void invalid(const std::string& topic, int sender, const std::string& why) {
     ++invalid_samples;
+    ++invalid_by_source[topic + ":" + std::to_string(sender)];
     if (logged.insert(topic + ":" + std::to_string(sender)).second)
       spdlog::warn("dropped an invalid {} sample{}: {} (further ones from this sender are counted, "
                    "not logged)",
@@ -676,6 +678,7 @@ GroundResult GroundStation::run() {
   } release{impl};
   GroundResult r = impl_->runAll();
   r.invalid_samples = impl_->invalid_samples;
+  r.invalid_by_source = impl_->invalid_by_source;
   r.run_id = std::to_string(impl_->run.run_id);
   r.mission_id = impl_->run.mission_id;
   return r;

@@ -3,6 +3,7 @@
 // lockstep) the tick; collects every UAV's telemetry; notices agents that never appear or are
 // lost. The math stays in common/ (ReferenceTrajectory, buildSummary, writeRunOutputs).
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -71,6 +72,7 @@ struct GroundResult {
   std::vector<StepRecord> records;
   nlohmann::json agents = nlohmann::json::object();  // per UAV id: its counters
   std::uint64_t invalid_samples = 0;  // received by the ground station, dropped
+  std::map<std::string, std::uint64_t> invalid_by_source;  // of those: per "topic:sender id"
   std::string run_id;
   std::string mission_id;
   std::string plan_exchange;  // "direct" / "relayed"

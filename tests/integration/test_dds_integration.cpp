@@ -1,7 +1,8 @@
 // The distributed system as users run it: skein-ground and skein-agent processes over Fast DDS on
 // loopback. Every test has its own DDS domain and output folder, checks outcomes from
 // summary.json / log.csv / run_status.json (never from log text, never timings), and kills every
-// process it started, whatever happens (process.hpp).
+// process it started, whatever happens (process.hpp). Log lines only tell a test when a run is
+// under way (the "ready" lines), so that it acts mid-run without a fixed sleep.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -154,6 +155,11 @@ class DdsRun : public ::testing::Test {
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   }
+  static std::string agentLogs(const std::vector<const Process*>& ps) {
+    std::string out;
+    for (const Process* p : ps) out += "\n--- agent log:\n" + p->output();
+    return out;
+  }
   // Waits until every process's log holds `text` (a loaded machine may take seconds to start a
   // run: no fixed sleep before acting mid-run). False after `limit`.
   static bool waitForLogs(const std::vector<const Process*>& ps, const std::string& text,
@@ -174,16 +180,19 @@ class DdsRun : public ::testing::Test {
     if (!code && fs::exists("/usr/bin/gdb")) {
       std::vector<pid_t> pids = skein::test::childrenOf(p.pid());
       pids.insert(pids.begin(), p.pid());
-      for (pid_t pid : pids) {
-        const std::string cmd = "/usr/bin/gdb -p " + std::to_string(pid) +
-                                " -batch -ex 'thread apply all bt 20' 2>/dev/null | grep -E '^(#|Thread)' >> " +
-                                log(name + "_stacks");
-        if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "gdb failed on pid %d\n", pid);
+      std::fprintf(stderr, "%s did not finish in %lld s; stacks of it and its children (gdb):\n", name.c_str(),
+                   static_cast<long long>(limit.count()));
+      for (std::size_t i = 0; i < pids.size() && i < 8; ++i) {  // the first few: within ctest's limit
+        const std::string file = log(name + "_stacks_" + std::to_string(pids[i]));
+        const std::string cmd = "timeout 15 /usr/bin/gdb -p " + std::to_string(pids[i]) +
+                                " -batch -ex 'thread apply all bt 20' > '" + file + "' 2>&1";
+        const int rc = std::system(cmd.c_str());
+        std::ifstream in(file);
+        std::string stacks, line;
+        while (std::getline(in, line))
+          if (line.rfind("#", 0) == 0 || line.rfind("Thread", 0) == 0) stacks += line + "\n";
+        std::fprintf(stderr, "--- pid %d (gdb exit %d)\n%s", pids[i], rc, stacks.substr(0, 12000).c_str());
       }
-      std::ifstream in(log(name + "_stacks"));
-      const std::string stacks((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-      std::fprintf(stderr, "%s did not finish in %lld s; its stacks:\n%s\n", name.c_str(),
-                   static_cast<long long>(limit.count()), stacks.substr(0, 30000).c_str());
     }
     EXPECT_TRUE(code.has_value()) << name << " did not finish:\n" << p.output();
     if (code && *code != 0) std::fprintf(stderr, "%s exited %d:\n%s\n", name.c_str(), *code, p.output().c_str());
@@ -459,7 +468,7 @@ TEST_F(DdsRun, ExternalAgentKilledMidRunIsFoundByItsSilence) {
     logs.push_back(agents.back().get());
   }
   Process g(ground(20, "out", {"--quiet"}, scenario), log("ground"));
-  ASSERT_TRUE(waitForLogs(logs, "ready in")) << g.output();
+  ASSERT_TRUE(waitForLogs(logs, "(plans relayed by the ground station)")) << g.output() << agentLogs(logs);
   std::this_thread::sleep_for(1s);  // 8000 steps: well inside the run
   ASSERT_TRUE(g.running()) << g.output();
   agents[1]->signal(SIGKILL);  // UAV 2
@@ -486,7 +495,7 @@ TEST_F(DdsRun, AgentsNoticeALostGroundStation) {
     logs.push_back(agents.back().get());
   }
   Process g(ground(27, "out", {"--quiet"}, scenario), log("ground"));
-  ASSERT_TRUE(waitForLogs(logs, "ready in")) << g.output();
+  ASSERT_TRUE(waitForLogs(logs, "(plans relayed by the ground station)")) << g.output() << agentLogs(logs);
   std::this_thread::sleep_for(1s);
   ASSERT_TRUE(g.running()) << g.output();
   g.signal(SIGKILL);
@@ -572,9 +581,8 @@ TEST_F(DdsRun, InvalidSamplesAreDroppedCountedAndNeverUsed) {
     EXPECT_LE(maxPositionDifference(readLog(dir / "sim/log.csv"), readLog(dir / out / "log.csv")), 1e-6);
     const auto status = readJson(dir / out / "run_status.json");
     EXPECT_GT(status["ground_invalid_samples"].get<long>(), 0) << status.dump();
-    // UAV 2's "telemetry" from the rogue was dropped for its plan (logged once per sender).
-    EXPECT_NE(output("ground_" + exchange).find("telemetry of UAV 2: plan of UAV 2"), std::string::npos)
-        << output("ground_" + exchange);
+    // The rogue's "telemetry" of UAV 2, whose only fault is its plan, was dropped.
+    EXPECT_GT(status["ground_invalid_by_source"].value("telemetry:2", 0), 0) << status.dump();
     long agents_invalid = 0;
     for (const auto& [id, a] : status["agents"].items()) {
       agents_invalid += a["invalid_samples"].get<long>();
@@ -586,8 +594,9 @@ TEST_F(DdsRun, InvalidSamplesAreDroppedCountedAndNeverUsed) {
 
 // SIGINT to the ground station: it stops, its agents are stopped and reaped.
 TEST_F(DdsRun, SigintStopsTheGroundStationAndItsAgents) {
-  Process g(ground(23, "out", {"--spawn", "--clock", "realtime", "--time-scale", "2", "--quiet"}), log("ground"));
-  std::this_thread::sleep_for(3s);
+  Process g(ground(23, "out", {"--spawn", "--clock", "realtime", "--time-scale", "2"}), log("ground"));
+  ASSERT_TRUE(waitForLogs({&g}, "UAVs ready in")) << g.output();
+  std::this_thread::sleep_for(1s);
   const auto agents = skein::test::childrenOf(g.pid());
   EXPECT_EQ(agents.size(), 5u);
   g.signal(SIGINT);
