@@ -263,6 +263,16 @@ TEST_F(SkeinPlotCliTest, DrawsTheChosenUavAndQuietPrintsNothing) {
   EXPECT_NE(readText(run / "report.md").find("](plots/uav2_inputs.png)"), std::string::npos);
 }
 
+// A folder given relative to the working directory (as `demo.sh --out results/demo` does): gnuplot
+// runs in the plots folder, and still finds its scripts.
+TEST_F(SkeinPlotCliTest, RelativeFolderIsDrawn) {
+  simulate(dir);
+  const auto r = runCommand("cd " + quote(dir) + " && " + plot() + " --quiet run");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const Png img = decodePng(dir / "run" / "plots" / "trajectories.png");
+  EXPECT_TRUE(img.ok) << img.error;
+}
+
 TEST_F(SkeinPlotCliTest, UnknownUavFailsNamingTheUavs) {
   const fs::path run = simulate(dir);
   const auto r = runCommand(plot() + " --uav 9 " + quote(run));

@@ -703,9 +703,14 @@ struct Job {
   std::string spawn_error;
 };
 
-Job spawnGnuplot(const std::string& program, const fs::path& plots_dir, const std::string& name) {
+Job spawnGnuplot(const std::string& program, const fs::path& plots_dir_in, const std::string& name) {
   Job job;
   job.name = name;
+  // Absolute: gnuplot changes to the plots folder before it loads the script, so a path
+  // relative to our working directory (--out results/demo) would not be found from there.
+  std::error_code ec;
+  fs::path plots_dir = fs::absolute(plots_dir_in, ec);
+  if (ec) plots_dir = plots_dir_in;
   const std::string cd = "cd " + sq(plots_dir.string());
   const std::string script = "gnuplot/" + name + ".gp";
   const std::string log = (plots_dir / "gnuplot" / (name + ".log")).string();
