@@ -484,8 +484,6 @@ std::string fromPlan(const msg::UavPlan& m, int horizon, NeighbourPlan& out) {
 
 msg::UavTelemetry toTelemetry(std::uint64_t run_id, const StepRecord& r, const AgentCounters& c,
                               const NeighbourPlan& plan) {
-  if (plan.horizon < 1 || plan.horizon > kMaxHorizon)
-    throw std::invalid_argument("plan horizon " + std::to_string(plan.horizon));
   // The relayed plan takes id, step, distance error and obstacle mode from the record: they must
   // be the plan's, or a relayed plan would differ from the direct one.
   if (plan.id != r.id || plan.step != r.step || !sameBits(plan.distance_error_m, r.distance_error_m) ||
@@ -517,11 +515,7 @@ msg::UavTelemetry toTelemetry(std::uint64_t run_id, const StepRecord& r, const A
   m.solver_status(static_cast<std::int32_t>(r.solver_status));
   m.fallback_used(r.fallback_used);
   m.cost(r.cost);
-  m.plan_positions().resize(static_cast<std::size_t>(plan.horizon) + 1);
-  for (int s = 0; s <= plan.horizon; ++s) {
-    m.plan_positions()[static_cast<std::size_t>(s)].x_m(plan.positions[s].x());
-    m.plan_positions()[static_cast<std::size_t>(s)].y_m(plan.positions[s].y());
-  }
+  m.plan_positions(toPlan(run_id, plan).positions());  // checks the horizon too
   m.solver_failures(c.solver_failures);
   m.invalid_samples(c.invalid_samples);
   m.dropped_plans(c.dropped_plans);

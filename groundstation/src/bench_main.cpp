@@ -101,6 +101,17 @@ struct Variant {
   SolverBackend backend = SolverBackend::kSlsqp;
 };
 
+// The variants compared (bench.json "solve"), in their order there.
+const Variant kVariants[] = {{"default", true, true, SolverBackend::kSlsqp},
+                             {"finite_difference", false, true, SolverBackend::kSlsqp},
+                             {"cold_start", true, false, SolverBackend::kSlsqp},
+                             {"ipopt", true, true, SolverBackend::kIpopt}};
+const Variant& variant(const std::string& name) {
+  for (const Variant& v : kVariants)
+    if (v.name == name) return v;
+  throw std::invalid_argument("no solver variant '" + name + "'");
+}
+
 // Solves every instance with every variant, interleaved (instance by instance, repeat by repeat,
 // variant by variant), so that the ratios between variants do not depend on how fast this VM
 // happens to be during one variant's pass. Per instance the fastest of `repeats` counts. Costs
@@ -294,9 +305,9 @@ int main(int argc, char** argv) {
       spdlog::error("--only-solver ipopt: this build has no IPOPT backend");
       return 2;
     }
-    const Variant v{only_solver, only_solver != "finite_difference", only_solver != "cold_start",
-                    only_solver == "ipopt" ? SolverBackend::kIpopt : SolverBackend::kSlsqp};
-    const nlohmann::json r = solveAll(instances, {v}, nullptr, nullptr, only_solver == "ipopt" ? 1 : repeats)[0];
+    const Variant& v = variant(only_solver);
+    const bool ipopt = v.backend == SolverBackend::kIpopt;
+    const nlohmann::json r = solveAll(instances, {v}, nullptr, nullptr, ipopt ? 1 : repeats)[0];
     std::printf("%s: p50 %.1f us, p99 %.1f us, evaluations p50 %.0f, mean %.1f, max %.0f over %d instances\n",
                 only_solver.c_str(), r["p50_us"].get<double>(), r["p99_us"].get<double>(),
                 r["iterations_p50"].get<double>(), r["iterations_mean"].get<double>(),
@@ -306,18 +317,15 @@ int main(int argc, char** argv) {
 
   // The default, finite differences and cold start interleaved; IPOPT (~500x slower) apart.
   std::vector<double> ref_costs;
-  const Variant def{"default", true, true, SolverBackend::kSlsqp};
+  const Variant& def = variant("default");
   const std::vector<nlohmann::json> slsqp =
-      solveAll(instances,
-               {def, {"finite_difference", false, true, SolverBackend::kSlsqp},
-                {"cold_start", true, false, SolverBackend::kSlsqp}},
-               nullptr, &ref_costs, repeats);
+      solveAll(instances, {def, variant("finite_difference"), variant("cold_start")}, nullptr, &ref_costs, repeats);
   bench["solve"]["default"] = slsqp[0];
   bench["solve"]["finite_difference"] = slsqp[1];
   bench["solve"]["cold_start"] = slsqp[2];
   if (ipoptAvailable())
     bench["solve"]["ipopt"] =
-        solveAll(instances, {{"ipopt", true, true, SolverBackend::kIpopt}}, &ref_costs, nullptr, 1)[0];
+        solveAll(instances, {variant("ipopt")}, &ref_costs, nullptr, 1)[0];
   else
     bench["solve"]["ipopt"] = nullptr;
   // Per kind, the default only (where the time goes).

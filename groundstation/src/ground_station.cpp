@@ -9,7 +9,6 @@
 #include <map>
 #include <memory>
 #include <random>
-#include <set>
 
 #include "ground_spawn.hpp"
 #include "skein/dds/context.hpp"
@@ -117,9 +116,8 @@ struct GroundStation::Impl {
   // Relayed plans: per roster index, the plan of the UAV's telemetry of the step in flight (tick
   // k carries those of step k - 1).
   std::vector<msg::UavPlan> relay;
-  std::set<std::string> logged;
   std::uint64_t invalid_samples = 0;
-  std::map<std::string, std::uint64_t> invalid_by_source;  // "topic:sender id" (-1: none)
+  std::map<std::string, std::uint64_t> invalid_by_source;  // "topic:sender id" (-1: none); the first is logged
   std::uint32_t obstacle_revision = 1;
   std::size_t next_update = 0;
   std::optional<std::string> failure;
@@ -173,8 +171,7 @@ struct GroundStation::Impl {
 
   void invalid(const std::string& topic, int sender, const std::string& why) {
     ++invalid_samples;
-    ++invalid_by_source[topic + ":" + std::to_string(sender)];
-    if (logged.insert(topic + ":" + std::to_string(sender)).second)
+    if (++invalid_by_source[topic + ":" + std::to_string(sender)] == 1)
       spdlog::warn("dropped an invalid {} sample{}: {} (further ones from this sender are counted, "
                    "not logged)",
                    topic, sender >= 0 ? fmt::format(" from UAV {}", sender) : std::string(), why);
