@@ -19,6 +19,17 @@ add_executable(skein-scenario src/scenario_main.cpp)
 target_link_libraries(skein-scenario PRIVATE skein_groundstation)
 target_compile_options(skein-scenario PRIVATE -Wall -Wextra -Wpedantic)
 
+# Monte-Carlo campaigns: skein-sim once per seed, the runs' totals, report and figures. Runs the
+# skein-sim found next to it.
+add_executable(skein-sweep
+  src/sweep_main.cpp
+  src/sweep_results.cpp
+  src/sweep_figures.cpp
+)
+target_link_libraries(skein-sweep PRIVATE skein_groundstation)
+target_compile_options(skein-sweep PRIVATE -Wall -Wextra -Wpedantic)
+add_dependencies(skein-sweep skein-sim)
+
 # Figures and the run report (issue 4).
 include(${CMAKE_CURRENT_SOURCE_DIR}/plots.cmake OPTIONAL)
 

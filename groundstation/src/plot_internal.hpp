@@ -77,6 +77,33 @@ FigureResult drawFigures(const RunData& data, const PlotOptions& options);
 std::string reportMarkdown(const RunData& data, const PlotOptions& options,
                            const FigureResult& figures);
 
+// ---- Writing and running gnuplot scripts (plot_figures.cpp); skein-sweep draws with these too.
+
+// printf of one number ("%g", "%.1f", ...); g(v) is "%.7g", the precision of every data file.
+std::string fmt(const char* f, double v);
+std::string g(double v);
+// A gnuplot double-quoted string that reads literally in enhanced mode (q), and a single-quoted
+// one for file names (sq).
+std::string q(const std::string& text);
+std::string sq(const std::string& text);
+std::string join(const std::vector<std::string>& parts, const std::string& sep);
+// "plot " and the clauses, one per line.
+std::string plotCommand(const std::vector<std::string>& clauses);
+// Throws PlotError naming the path.
+void writeFile(const std::filesystem::path& path, const std::string& text);
+// The "set terminal ... set output 'BASE.png'" (or .svg) lines of every figure.
+std::string terminal(const PlotOptions& o, bool png, const std::string& base);
+// Creates PLOTS/, PLOTS/data/ (emptied first) and PLOTS/gnuplot/. Throws PlotError.
+void preparePlotsFolder(const std::filesystem::path& plots);
+// Writes PLOTS/gnuplot/NAME.gp: `header`, then `body` drawn to NAME.png and again to NAME.svg
+// (paths relative to PLOTS/); removes an earlier NAME.png/.svg.
+void writeFigureScript(const std::filesystem::path& plots, const PlotOptions& o,
+                       const std::string& header, const std::string& name, const std::string& body);
+// Runs `program` (gnuplot) on PLOTS/gnuplot/NAME.gp for every name, all at once, from PLOTS/;
+// its output goes to PLOTS/gnuplot/NAME.log. A figure without its PNG and SVG is a failure.
+FigureResult runGnuplot(const std::string& program, const std::filesystem::path& plots,
+                        const std::vector<std::string>& names);
+
 // Wrapped to (-pi, pi].
 double wrapAngle(double a);
 

@@ -15,12 +15,6 @@ namespace {
 
 using nlohmann::json;
 
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), f, v);
-  return buf;
-}
-
 bool isNum(const json& j, const char* key) {
   return j.is_object() && j.contains(key) && j[key].is_number();
 }

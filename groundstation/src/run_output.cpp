@@ -33,10 +33,10 @@ nlohmann::json writeRunOutputs(const std::filesystem::path& dir, const Scenario&
   return summary;
 }
 
-ProgressLine::ProgressLine(const char* label, bool quiet)
-    : label_(label), quiet_(quiet), start_s_(nowSeconds()) {}
+ProgressLine::ProgressLine(const char* label, bool quiet, const char* unit)
+    : label_(label), quiet_(quiet), unit_(unit), start_s_(nowSeconds()) {}
 
-void ProgressLine::update(std::int64_t done, std::int64_t total) {
+void ProgressLine::update(std::int64_t done, std::int64_t total, const std::string& note) {
   if (quiet_) return;
   const double now = nowSeconds();
   // Only runs that last long enough get a progress line (no flicker on fast runs).
@@ -45,8 +45,9 @@ void ProgressLine::update(std::int64_t done, std::int64_t total) {
   last_print_s_ = now;
   printed_ = true;
   const int pct = total > 0 ? static_cast<int>(100 * done / total) : 100;
-  std::fprintf(stderr, "\r%s: step %lld/%lld (%3d%%) %.1f s", label_, static_cast<long long>(done),
-               static_cast<long long>(total), pct, now - start_s_);
+  std::fprintf(stderr, "\r%s: %s %lld/%lld (%3d%%) %.1f s%s%s", label_, unit_,
+               static_cast<long long>(done), static_cast<long long>(total), pct, now - start_s_,
+               note.empty() ? "" : ", ", note.c_str());
   std::fflush(stderr);
 }
 

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "skein/cli.hpp"
 #include "skein/scenario.hpp"
 #include "skein/scenario_generator.hpp"
 
@@ -39,14 +40,7 @@ int main(int argc, char** argv) {
   app.add_option("--name", name, "Scenario name (default <base>_<layout>_n<N>_s<seed>)");
   app.add_option("--out,-o", out_path, "Output YAML file ('-' for standard output)")->required();
   app.add_flag("--quiet,-q", quiet, "Print only errors");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
+  if (const auto rc = skein::parseCommandLine(app, argc, argv)) return *rc;
 
   skein::GeneratedScenario g;
   try {

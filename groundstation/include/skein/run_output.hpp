@@ -2,6 +2,7 @@
 // Writing a run's results (log.csv, summary.json) and printing its table: shared by skein-sim
 // and skein-ground so that both produce the same schema.
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -15,16 +16,18 @@ namespace skein {
 nlohmann::json writeRunOutputs(const std::filesystem::path& dir, const Scenario& scenario,
                                const std::vector<StepRecord>& records, const RunInfo& info);
 
-// Prints a single-line progress bar to stderr at most every ~0.5 s unless quiet.
+// Prints a single-line progress bar to stderr at most every ~0.5 s unless quiet:
+// "LABEL: UNIT done/total (pct%) elapsed s" and the note, if any.
 class ProgressLine {
  public:
-  ProgressLine(const char* label, bool quiet);
-  void update(std::int64_t done, std::int64_t total);
+  ProgressLine(const char* label, bool quiet, const char* unit = "step");
+  void update(std::int64_t done, std::int64_t total, const std::string& note = {});
   void finish();
 
  private:
   const char* label_;
   bool quiet_;
+  const char* unit_;
   double last_print_s_ = -1;
   double start_s_;
   bool printed_ = false;

@@ -1,0 +1,370 @@
+// skein-sweep's results: a row per run from its summary.json, sweep.csv's text, the totals of
+// sweep.json and report.md.
+#include <algorithm>
+#include <charconv>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "plot_internal.hpp"
+#include "skein/metrics.hpp"
+#include "sweep.hpp"
+
+namespace skein::sweep {
+
+namespace {
+
+using nlohmann::json;
+
+// `where` is the path of `j` in the summary ("", "uavs[2].", ...), for the messages.
+const json& field(const json& j, const char* key, const std::string& where) {
+  if (!j.is_object() || !j.contains(key))
+    throw std::runtime_error("summary.json: no \"" + where + key + "\"");
+  return j[key];
+}
+
+std::optional<double> optionalNumber(const json& j, const char* key, const std::string& where) {
+  const json& v = field(j, key, where);
+  if (v.is_null()) return std::nullopt;
+  if (!v.is_number())
+    throw std::runtime_error("summary.json: \"" + where + key + "\" is not a number or null");
+  return v.get<double>();
+}
+
+std::int64_t count(const json& j, const char* key, const std::string& where) {
+  const json& v = field(j, key, where);
+  if (!v.is_number_integer())
+    throw std::runtime_error("summary.json: \"" + where + key + "\" is not an integer");
+  return v.get<std::int64_t>();
+}
+
+// Shortest text that reads back to the same double, so that sweep.csv equals summary.json.
+std::string roundTrip(double v) {
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, res.ptr);
+}
+
+std::string optionalText(const std::optional<double>& v) { return v ? roundTrip(*v) : ""; }
+
+json optionalJson(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+const char* statusOf(const RunRow& r) {
+  if (!r.completed) return "failed";
+  return r.unsafe() ? "unsafe" : "ok";
+}
+
+// Completed runs with a value of `get`, ascending by value (ties by seed).
+template <typename Get>
+std::vector<const RunRow*> ascending(const std::vector<RunRow>& rows, Get get) {
+  std::vector<const RunRow*> out;
+  for (const RunRow& r : rows)
+    if (r.completed && get(r)) out.push_back(&r);
+  std::stable_sort(out.begin(), out.end(), [&](const RunRow* a, const RunRow* b) {
+    return *get(*a) != *get(*b) ? *get(*a) < *get(*b) : a->seed < b->seed;
+  });
+  return out;
+}
+
+// Completed runs, the slowest to form first: those where fewer UAVs formed, then by formation
+// time descending (ties by seed).
+std::vector<const RunRow*> byFormationTime(const std::vector<RunRow>& rows) {
+  std::vector<const RunRow*> out;
+  for (const RunRow& r : rows)
+    if (r.completed) out.push_back(&r);
+  auto missing = [](const RunRow* r) { return r->uavs - r->uavs_formed; };
+  std::stable_sort(out.begin(), out.end(), [&](const RunRow* a, const RunRow* b) {
+    if (missing(a) != missing(b)) return missing(a) > missing(b);
+    const double ta = a->formation_time_s.value_or(0), tb = b->formation_time_s.value_or(0);
+    return ta != tb ? ta > tb : a->seed < b->seed;
+  });
+  return out;
+}
+
+std::vector<std::uint64_t> seedsWhere(const std::vector<RunRow>& rows, bool (*pred)(const RunRow&)) {
+  std::vector<std::uint64_t> out;
+  for (const RunRow& r : rows)
+    if (pred(r)) out.push_back(r.seed);
+  return out;
+}
+
+std::string seedList(const json& seeds) {
+  std::string out;
+  for (const json& s : seeds) out += (out.empty() ? "" : ", ") + std::to_string(s.get<std::uint64_t>());
+  return out;
+}
+
+std::string numOr(const json& j, const char* key, const char* f, const std::string& none = "-") {
+  return j.is_object() && j.contains(key) && j[key].is_number() ? plots::fmt(f, j[key].get<double>())
+                                                                  : none;
+}
+
+std::string cell(const std::optional<double>& v, const char* f, const std::string& none = "-") {
+  return v ? plots::fmt(f, *v) : none;
+}
+
+std::string folderCell(const RunRow& r) {
+  return r.kept ? "[runs/" + std::to_string(r.seed) + "/](runs/" + std::to_string(r.seed) + "/)" : "-";
+}
+
+}  // namespace
+
+void readSummary(const json& summary, RunRow& row) {
+  row.collisions = count(summary, "collisions", "");
+  row.incursions = count(summary, "obstacle_incursions", "");
+  row.bound_violations = count(summary, "bound_violations", "");
+  row.min_separation_m = optionalNumber(summary, "min_separation_m", "");
+  row.min_clearance_m = optionalNumber(summary, "min_obstacle_clearance_m", "");
+  const json& uavs = field(summary, "uavs", "");
+  if (!uavs.is_array()) throw std::runtime_error("summary.json: \"uavs\" is not an array");
+  row.uavs = static_cast<int>(uavs.size());
+  row.uavs_formed = 0;
+  row.solver_failures = 0;
+  row.solve_p99_us.reset();
+  double last_formed = 0;
+  for (std::size_t i = 0; i < uavs.size(); ++i) {
+    const std::string where = "uavs[" + std::to_string(i) + "].";
+    const json& u = uavs[i];
+    if (const auto t = optionalNumber(u, "formation_time_s", where)) {
+      ++row.uavs_formed;
+      last_formed = std::max(last_formed, *t);
+    }
+    row.solver_failures += count(u, "solver_failures", where);
+    if (const auto p99 = optionalNumber(field(u, "solve_us", where), "p99", where + "solve_us."))
+      row.solve_p99_us = std::max(row.solve_p99_us.value_or(*p99), *p99);
+  }
+  row.formation_time_s.reset();
+  if (row.uavs > 0 && row.uavs_formed == row.uavs) row.formation_time_s = last_formed;
+  row.completed = true;
+  row.error.clear();
+}
+
+std::string csvHeader() {
+  return "seed,exit_code,collisions,incursions,min_separation_m,min_clearance_m,formation_time_s,"
+         "uavs_formed,uavs,solver_failures,solve_p99_us,bound_violations,wall_s,status\n";
+}
+
+std::string csvRow(const RunRow& r) {
+  std::ostringstream os;
+  os << r.seed << ',' << r.exit_code << ',';
+  if (r.completed)
+    os << r.collisions << ',' << r.incursions << ',' << optionalText(r.min_separation_m) << ','
+       << optionalText(r.min_clearance_m) << ',' << optionalText(r.formation_time_s) << ','
+       << r.uavs_formed << ',' << r.uavs << ',' << r.solver_failures << ','
+       << optionalText(r.solve_p99_us) << ',' << r.bound_violations << ',';
+  else
+    os << ",,,,,,,,,,";
+  os << plots::fmt("%.3f", r.wall_s) << ',' << statusOf(r) << '\n';
+  return os.str();
+}
+
+json totalsJson(const SweepSettings& s, const std::vector<RunRow>& rows, double wall_s,
+                bool interrupted) {
+  json out;
+  out["scenario"] = s.scenario_path;
+  out["scenario_name"] = s.scenario_name;
+  out["mode"] = s.generate.empty() ? "random-init" : "generate";
+  out["generate"] = s.generate.empty() ? json(nullptr)
+                                       : json{{"layout", s.generate}, {"uavs", s.generate_uavs}};
+  out["seeds"] = {{"from", s.seed_from}, {"to", s.seed_to}};
+  out["jobs"] = s.jobs;
+  out["sim"] = s.sim_path;
+  out["qos"] = s.qos_path.empty() ? json(nullptr) : json(s.qos_path);
+  out["delay_seed"] = s.delay_seed ? json(*s.delay_seed) : json(nullptr);
+  out["duration_s"] = s.duration_s;
+  out["formed_by_s"] = s.formed_by_s;
+  out["collision_distance_m"] = s.collision_distance_m;
+  out["interrupted"] = interrupted;
+  out["wall_s"] = wall_s;
+
+  out["runs_planned"] = s.seed_to - s.seed_from + 1;
+  out["runs"] = rows.size();
+  out["completed_runs"] = seedsWhere(rows, [](const RunRow& r) { return r.completed; }).size();
+  out["failed_seeds"] = seedsWhere(rows, [](const RunRow& r) { return !r.completed; });
+  out["failed_runs"] = out["failed_seeds"].size();
+  out["collision_seeds"] =
+      seedsWhere(rows, [](const RunRow& r) { return r.completed && r.collisions > 0; });
+  out["runs_with_collisions"] = out["collision_seeds"].size();
+  out["incursion_seeds"] =
+      seedsWhere(rows, [](const RunRow& r) { return r.completed && r.incursions > 0; });
+  out["runs_with_incursions"] = out["incursion_seeds"].size();
+  out["unsafe_runs"] = seedsWhere(rows, [](const RunRow& r) { return r.unsafe(); }).size();
+  out["not_formed_seeds"] =
+      seedsWhere(rows, [](const RunRow& r) { return r.completed && !r.allFormed(); });
+  out["runs_not_formed"] = out["not_formed_seeds"].size();
+  std::size_t formed_by = 0;
+  std::int64_t failures = 0;
+  std::size_t runs_failures = 0, runs_bounds = 0;
+  for (const RunRow& r : rows) {
+    if (r.allFormed() && *r.formation_time_s <= s.formed_by_s + 1e-9) ++formed_by;
+    failures += r.solver_failures;
+    runs_failures += r.solver_failures > 0;
+    runs_bounds += r.bound_violations > 0;
+  }
+  out["runs_all_formed_by"] = formed_by;
+  out["solver_failures"] = failures;
+  out["runs_with_solver_failures"] = runs_failures;
+  out["runs_with_bound_violations"] = runs_bounds;
+
+  const auto sep = ascending(rows, [](const RunRow& r) { return r.min_separation_m; });
+  out["worst_min_separation"] =
+      sep.empty() ? json(nullptr)
+                  : json{{"seed", sep[0]->seed}, {"min_separation_m", *sep[0]->min_separation_m}};
+  const auto clear = ascending(rows, [](const RunRow& r) { return r.min_clearance_m; });
+  out["worst_min_clearance"] =
+      clear.empty() ? json(nullptr)
+                    : json{{"seed", clear[0]->seed}, {"min_clearance_m", *clear[0]->min_clearance_m}};
+  const auto solve = ascending(rows, [](const RunRow& r) { return r.solve_p99_us; });
+  out["largest_solve_p99"] =
+      solve.empty() ? json(nullptr)
+                    : json{{"seed", solve.back()->seed}, {"solve_p99_us", *solve.back()->solve_p99_us}};
+
+  // Over the runs in which every UAV formed (the others are counted in runs_not_formed).
+  const auto formed = ascending(rows, [](const RunRow& r) { return r.formation_time_s; });
+  std::vector<double> times;
+  for (const RunRow* r : formed) times.push_back(*r->formation_time_s);
+  out["formation_time_s"] = {{"runs", times.size()},
+                             {"p50", nearestRank(times, 50)},
+                             {"p99", nearestRank(times, 99)},
+                             {"max", times.empty() ? json(nullptr) : json(times.back())},
+                             {"max_seed", formed.empty() ? json(nullptr) : json(formed.back()->seed)}};
+
+  json worst_sep = json::array();
+  for (std::size_t i = 0; i < sep.size() && i < 5; ++i)
+    worst_sep.push_back({{"seed", sep[i]->seed},
+                         {"min_separation_m", *sep[i]->min_separation_m},
+                         {"collisions", sep[i]->collisions}});
+  out["worst_by_min_separation"] = worst_sep;
+  const auto slow = byFormationTime(rows);
+  json worst_formed = json::array();
+  for (std::size_t i = 0; i < slow.size() && i < 5; ++i)
+    worst_formed.push_back({{"seed", slow[i]->seed},
+                            {"formation_time_s", optionalJson(slow[i]->formation_time_s)},
+                            {"uavs_formed", slow[i]->uavs_formed},
+                            {"uavs", slow[i]->uavs}});
+  out["worst_by_formation_time"] = worst_formed;
+  return out;
+}
+
+std::string reportMarkdown(const SweepSettings& s, const json& t, const std::vector<RunRow>& rows,
+                           const std::vector<std::string>& figures,
+                           const std::vector<std::string>& figure_notes) {
+  std::ostringstream os;
+  const std::string seeds = std::to_string(s.seed_from) + ".." + std::to_string(s.seed_to);
+  os << "# Sweep of " << s.scenario_name << ", seeds " << seeds << "\n\n"
+     << "```\n" << s.command_line << "\n```\n\n";
+  if (s.generate.empty())
+    os << "Every run: `skein-sim --scenario " << s.scenario_path
+       << " --random-init SEED`: the initial states drawn from the scenario's `random_init` box.";
+  else
+    os << "Every run: the scenario generated from `" << s.scenario_path << "` with `--layout "
+       << s.generate << " --uavs " << s.generate_uavs << " --seed SEED` (as `skein-scenario` makes it), "
+       << "flown by `skein-sim` as generated.";
+  os << " Delay model: " << (s.qos_path.empty() ? "the scenario's" : "`" + s.qos_path + "`");
+  if (s.delay_seed) os << ", seed " << *s.delay_seed;
+  os << ". " << s.jobs << " at a time, " << plots::fmt("%.1f", t["wall_s"].get<double>()) << " s in all.";
+  if (t["interrupted"].get<bool>())
+    os << " **Interrupted**: " << t["runs"].get<std::size_t>() << " of "
+       << t["runs_planned"].get<std::uint64_t>() << " runs recorded.";
+  os << "\n\n## Totals\n\n| | |\n|---|---|\n";
+  os << "| runs | " << t["runs"].get<std::size_t>() << " (" << t["completed_runs"].get<std::size_t>()
+     << " completed, " << t["failed_runs"].get<std::size_t>() << " failed" << ") |\n";
+  os << "| runs with collisions (separation < 2 d_M = " << plots::fmt("%g", s.collision_distance_m)
+     << " m) | " << t["runs_with_collisions"].get<std::size_t>() << " |\n";
+  os << "| runs with obstacle incursions | " << t["runs_with_incursions"].get<std::size_t>() << " |\n";
+  os << "| runs in which every UAV formed by " << plots::fmt("%g", s.formed_by_s) << " s | "
+     << t["runs_all_formed_by"].get<std::size_t>() << " |\n";
+  os << "| runs in which some UAV never formed | " << t["runs_not_formed"].get<std::size_t>() << " |\n";
+  const json& ws = t["worst_min_separation"];
+  os << "| worst min separation | "
+     << (ws.is_null() ? "-" : numOr(ws, "min_separation_m", "%.2f") + " m (seed " +
+                                  std::to_string(ws["seed"].get<std::uint64_t>()) + ")")
+     << " |\n";
+  const json& wc = t["worst_min_clearance"];
+  os << "| worst min obstacle clearance | "
+     << (wc.is_null() ? "-" : numOr(wc, "min_clearance_m", "%.2f") + " m (seed " +
+                                  std::to_string(wc["seed"].get<std::uint64_t>()) + ")")
+     << " |\n";
+  const json& ft = t["formation_time_s"];
+  os << "| formation time p50 / p99 / max (the last UAV's, over the " << ft["runs"].get<std::size_t>()
+     << " runs that formed) | " << numOr(ft, "p50", "%.1f") << " / " << numOr(ft, "p99", "%.1f")
+     << " / " << numOr(ft, "max", "%.1f") << " s";
+  if (ft["max_seed"].is_number()) os << " (seed " << ft["max_seed"].get<std::uint64_t>() << ")";
+  os << " |\n";
+  os << "| solver failures | " << t["solver_failures"].get<std::int64_t>() << " in "
+     << t["runs_with_solver_failures"].get<std::size_t>() << " runs |\n";
+  const json& sp = t["largest_solve_p99"];
+  os << "| largest solve-time p99 | "
+     << (sp.is_null() ? "-" : numOr(sp, "solve_p99_us", "%.1f") + " us (seed " +
+                                  std::to_string(sp["seed"].get<std::uint64_t>()) + ")")
+     << " |\n";
+  os << "| runs with bound violations | " << t["runs_with_bound_violations"].get<std::size_t>() << " |\n\n";
+  if (!t["collision_seeds"].empty()) os << "Seeds with collisions: " << seedList(t["collision_seeds"]) << ".\n\n";
+  if (!t["incursion_seeds"].empty()) os << "Seeds with incursions: " << seedList(t["incursion_seeds"]) << ".\n\n";
+
+  bool any_failed = false;
+  for (const RunRow& r : rows) {
+    if (r.completed) continue;
+    if (!any_failed) os << "### Failed runs\n\n";
+    any_failed = true;
+    os << "- seed " << r.seed << ": " << r.error << (r.kept ? " (folder `runs/" + std::to_string(r.seed) + "/`)" : "")
+       << "\n";
+  }
+  if (any_failed) os << "\n";
+
+  os << "## Worst seeds\n\nBy min separation:\n\n"
+     << "| seed | min separation [m] | collisions | min clearance [m] | formation time [s] | folder |\n"
+     << "|---:|---:|---:|---:|---:|---|\n";
+  const auto sep = ascending(rows, [](const RunRow& r) { return r.min_separation_m; });
+  for (std::size_t i = 0; i < sep.size() && i < 5; ++i) {
+    const RunRow& r = *sep[i];
+    os << "| " << r.seed << " | " << cell(r.min_separation_m, "%.2f") << " | " << r.collisions << " | "
+       << cell(r.min_clearance_m, "%.2f") << " | " << cell(r.formation_time_s, "%.1f", "never") << " | "
+       << folderCell(r) << " |\n";
+  }
+  os << "\nBy formation time (the last UAV's; \"never\": some UAV never formed):\n\n"
+     << "| seed | formation time [s] | UAVs formed | min separation [m] | folder |\n"
+     << "|---:|---:|---:|---:|---|\n";
+  const auto slow = byFormationTime(rows);
+  for (std::size_t i = 0; i < slow.size() && i < 5; ++i) {
+    const RunRow& r = *slow[i];
+    os << "| " << r.seed << " | " << cell(r.formation_time_s, "%.1f", "never") << " | " << r.uavs_formed
+       << "/" << r.uavs << " | " << cell(r.min_separation_m, "%.2f") << " | " << folderCell(r) << " |\n";
+  }
+  const std::string sim_options = (s.qos_path.empty() ? "" : " --qos " + s.qos_path) +
+                                  (s.delay_seed ? " --delay-seed " + std::to_string(*s.delay_seed) : "");
+  os << "\nTo fly one seed again with its figures: ";
+  if (s.generate.empty())
+    os << "`skein-sim --scenario " << s.scenario_path << " --random-init SEED" << sim_options
+       << " --out DIR`.\n";
+  else
+    os << "`skein-scenario --base " << s.scenario_path << " --layout " << s.generate << " --uavs "
+       << s.generate_uavs << " --seed SEED --out DIR/scenario.yaml`, then `skein-sim --scenario "
+       << "DIR/scenario.yaml" << sim_options << " --out DIR`.\n";
+
+  if (!figures.empty() || !figure_notes.empty()) {
+    os << "\n## Figures\n\n";
+    for (const std::string& f : figures) os << "![" << f << "](" << f << ")\n\n";
+    for (const std::string& n : figure_notes) os << "- not drawn: " << n << "\n";
+  }
+  return os.str();
+}
+
+std::string summaryLine(const SweepSettings& s, const json& t, const std::string& out_dir) {
+  const json& ws = t["worst_min_separation"];
+  const json& ft = t["formation_time_s"];
+  std::ostringstream os;
+  os << "skein-sweep: " << t["runs"].get<std::size_t>() << " runs, " << t["failed_runs"].get<std::size_t>()
+     << " failed, " << t["runs_with_collisions"].get<std::size_t>() << " with collisions, "
+     << t["runs_with_incursions"].get<std::size_t>() << " with incursions, "
+     << t["runs_all_formed_by"].get<std::size_t>() << " all formed by " << plots::fmt("%g", s.formed_by_s)
+     << " s; worst min separation "
+     << (ws.is_null() ? "-"
+                      : numOr(ws, "min_separation_m", "%.2f") + " m (seed " +
+                            std::to_string(ws["seed"].get<std::uint64_t>()) + ")")
+     << "; formation time p50 " << numOr(ft, "p50", "%.1f") << " s, p99 " << numOr(ft, "p99", "%.1f")
+     << " s; " << plots::fmt("%.1f", t["wall_s"].get<double>()) << " s; results in " << out_dir << "/\n";
+  return os.str();
+}
+
+}  // namespace skein::sweep
