@@ -19,6 +19,7 @@ add_library(skein_common STATIC
   src/uav.cpp
   src/scenario.cpp
   src/scenario_generator.cpp
+  src/start_feasibility.cpp
   src/metrics.cpp
   src/simulation.cpp
 )

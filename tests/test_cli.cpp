@@ -65,6 +65,25 @@ TEST_F(SimCliTest, InvalidScenarioFailsNamingFileKeyAndValue) {
   EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));
 }
 
+// The loader's start-feasibility warnings reach the user (also with --quiet), naming the UAVs;
+// with --random-init the file's start is not flown, so it is not warned about.
+TEST_F(SimCliTest, AStartInUnavoidableConflictIsWarnedAbout) {
+  std::string body = smallScenario();
+  body.replace(body.find("duration_s: 10"), 14, "duration_s: 2");
+  // UAV 2 400 m ahead of UAV 1 (heading 80 deg), head-on at 170 m/s: within 41 m after 1.1 s.
+  body.replace(body.find("x_m: -600, y_m: -400, heading_deg: 95, speed_mps: 140"), 53,
+               "x_m: 193.9, y_m: 169.5, heading_deg: 260, speed_mps: 170");
+  const auto path = writeScenario(body);
+  const auto r = runCommand(sim() + " --quiet --no-plots --scenario " + path.string() + " --out " +
+                            (dir / "out").string());
+  EXPECT_NE(r.output.find("warn"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("scenario.yaml: initial states in unavoidable conflict: UAV 1 and UAV 2"),
+            std::string::npos) << r.output;
+  const auto drawn = runCommand(sim() + " --quiet --no-plots --random-init 1 --scenario " +
+                                path.string() + " --out " + (dir / "drawn").string());
+  EXPECT_EQ(drawn.output.find("unavoidable conflict"), std::string::npos) << drawn.output;
+}
+
 TEST_F(SimCliTest, ShortRunWritesLogAndSummary) {
   const auto path = writeScenario(smallScenario());
   const fs::path out = dir / "out";

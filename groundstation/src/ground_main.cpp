@@ -192,6 +192,7 @@ int main(int argc, char** argv) {
   skein::Scenario scenario;
   try {
     scenario = skein::loadScenario(opt.scenario_path);
+    for (const std::string& w : scenario.warnings) spdlog::warn("{}", w);
     for (const std::string& u : updates) opt.obstacle_updates.push_back(parseObstacleUpdate(u, scenario.steps()));
     std::stable_sort(opt.obstacle_updates.begin(), opt.obstacle_updates.end(),
                      [](const auto& a, const auto& b) { return a.step < b.step; });
