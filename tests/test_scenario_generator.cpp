@@ -2,6 +2,7 @@
 // keep the base's other keys, start safe, and are deterministic.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -25,6 +26,27 @@ std::string readFile(const std::string& path) {
   std::ostringstream os;
   os << in.rdbuf();
   return os.str();
+}
+// How far the slots reach behind, ahead of and to the side of the reference point.
+struct Footprint {
+  double rear = -1e300, front = -1e300, side = 0;
+};
+Footprint footprint(const Scenario& sc) {
+  Footprint f;
+  for (const UavSpec& u : sc.uavs) {
+    f.rear = std::max(f.rear, -u.offset.forward_m);
+    f.front = std::max(f.front, u.offset.forward_m);
+    f.side = std::max(f.side, std::abs(u.offset.right_m));
+  }
+  return f;
+}
+// Distances from each UAV's start to its slot at t = 0.
+std::vector<double> startToSlot(const Scenario& sc) {
+  const ReferencePoint r0 = ReferenceTrajectory(sc.reference).at(0.0);
+  std::vector<double> d;
+  for (const UavSpec& u : sc.uavs)
+    d.push_back((Position(u.initial.x_m, u.initial.y_m) - slotPosition(r0, u.offset)).norm());
+  return d;
 }
 GeneratedScenario gen(int n, FormationLayout layout, std::uint64_t seed = 1,
                       ObstacleScaling obstacles = ObstacleScaling::kShift) {
@@ -103,12 +125,15 @@ TEST_P(ScenarioGeneratorTest, LoadsStrictlyKeepsTheBaseAndStartsSafe) {
     EXPECT_GE(a.speed_mps, sc.controller.bounds.speed_min_mps);
     EXPECT_LE(a.speed_mps, sc.controller.bounds.speed_max_mps);
   }
-  // The start box keeps the base's area per UAV.
-  const double base_area = (base.random_init.behind_m + base.random_init.ahead_m) *
-                           2 * base.random_init.half_width_m / base.uavs.size();
-  const double area = (sc.random_init.behind_m + sc.random_init.ahead_m) * 2 *
-                      sc.random_init.half_width_m / n;
-  EXPECT_NEAR(area / base_area, 1.0, 0.02);
+  // The start box is the formation's footprint with the base's margins around it.
+  const Footprint fb = footprint(base), fs = footprint(sc);
+  EXPECT_NEAR(sc.random_init.behind_m, fs.rear + (base.random_init.behind_m - fb.rear), 0.51);
+  EXPECT_NEAR(sc.random_init.ahead_m, fs.front + (base.random_init.ahead_m - fb.front), 0.51);
+  EXPECT_NEAR(sc.random_init.half_width_m,
+              fs.side + (base.random_init.half_width_m - fb.side), 0.51);
+  EXPECT_NEAR(g.box_margin_behind_m, base.random_init.behind_m - fb.rear, 1e-9);
+  // The file as written passes the loader's start-feasibility test.
+  EXPECT_TRUE(sc.warnings.empty()) << sc.warnings.front();
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -163,6 +188,49 @@ TEST(ScenarioGenerator, ObstaclesScaleAboutTheReferencePathOnRequest) {
     EXPECT_NEAR(g.scenario.obstacles[i].x_m, base.obstacles[i].x_m, 0.06) << i;
     EXPECT_NEAR(g.scenario.obstacles[i].y_m - 4000, s * (base.obstacles[i].y_m - 4000), 0.06) << i;
     EXPECT_NEAR(g.scenario.obstacles[i].radius_m, s * base.obstacles[i].radius_m, 0.06) << i;
+  }
+}
+
+// The start box grows with the formation's footprint, not with sqrt(N): the distance from a
+// start to its slot stays about the base's (before: N = 50's UAVs started up to 10 km from their
+// slots, mean 5.8 km; N = 5: mean 1.9 km, at most 3.5 km).
+TEST(ScenarioGenerator, StartToSlotDistancesStayTheBasesAsNGrows) {
+  for (FormationLayout layout : {FormationLayout::kV, FormationLayout::kGrid}) {
+    double base_mean = 0, mean = 0, worst = 0;
+    int base_count = 0, count = 0;
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      for (double d : startToSlot(gen(5, layout, seed).scenario)) {
+        base_mean += d;
+        ++base_count;
+      }
+      for (double d : startToSlot(gen(50, layout, seed).scenario)) {
+        mean += d;
+        ++count;
+        worst = std::max(worst, d);
+      }
+    }
+    base_mean /= base_count;
+    mean /= count;
+    SCOPED_TRACE(toString(layout));
+    EXPECT_LT(mean, 1.3 * base_mean) << "N = 5: " << base_mean << " m, N = 50: " << mean << " m";
+    EXPECT_LT(worst, 5000);
+  }
+}
+
+// Up to 64 UAVs, both layouts, seeds 1..20: the draw succeeds in the box, and the start it
+// returns passes the start-feasibility test (with the draw's margins).
+TEST(ScenarioGenerator, TheDrawSucceedsUpTo64UavsAndIsFeasible) {
+  for (FormationLayout layout : {FormationLayout::kV, FormationLayout::kGrid}) {
+    const Scenario sc = gen(64, layout, 1).scenario;
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+      SCOPED_TRACE(std::string(toString(layout)) + " seed " + std::to_string(seed));
+      std::vector<VehicleState> states;
+      ASSERT_NO_THROW(states = drawInitialStates(sc, seed));
+      ASSERT_EQ(states.size(), 64u);
+      const StartFeasibilityReport r =
+          checkStartFeasibility(states, sc.obstacles, sc.controller, drawFeasibilityOptions());
+      EXPECT_TRUE(r.feasible()) << describeConflicts(r, {}, sc.obstacles).front();
+    }
   }
 }
 

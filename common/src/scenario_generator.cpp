@@ -1,5 +1,6 @@
 // Scenario generator for N UAVs: slots (V or grid), obstacles scaled to the formation, a start
-// box of the base's UAV density, seeded initial states. See scenario_generator.hpp.
+// box about the formation with the base's margins, seeded initial states. See
+// scenario_generator.hpp.
 //
 // Why this geometry:
 // - Slot spacing. paper_arrow's slots are 500 m apart (2.5 d_D): formed neighbours sit outside
@@ -26,19 +27,33 @@
 // - Obstacles never move inwards (shift >= 0, scale >= 1): fewer UAVs than the base's fly the
 //   base's obstacles; scale ratios within 1 % of 1 are taken as 1, so the base's own formation,
 //   rounded to 0.1 m, keeps the base's obstacles exactly.
-// - Start box. Area per UAV as in the base (paper_arrow: 3.5 km x 5 km for 5 UAVs): each side
-//   times sqrt(N / N_base). The draw itself is drawInitialStates: at least 2 d_D apart, at least
-//   min_obstacle_clearance_m outside every obstacle and not in obstacle mode at t = 0, then
-//   assigned to the slots so that the straight ways to them do not cross.
+// - Start box: the formation's footprint grown by the base's margins. What decides how long a
+//   UAV takes to form is its distance to its slot, so the box is kept about the formation, not
+//   scaled: its edges are the formation's rearmost, foremost and outermost slots (reference
+//   frame, t = 0) plus how far the base's box reaches beyond the base's formation (paper_arrow:
+//   2712 m behind its rear slots, 77 m short of its tip, 2000 m beyond its wings). The box's area
+//   per UAV falls as N grows (paper_arrow 3.5 km^2; 64 UAVs 1.0 km^2 in a V, 0.7 km^2 on a
+//   grid), still far from what UAVs 2 d_D apart fill (a 200 m disc each, 0.13 km^2: 13-17 %),
+//   so the draw succeeds for every N up to 64 (tested: both layouts, seeds 1..20).
+//   The earlier law, the base's box times sqrt(N / N_base) on every side (the base's area per
+//   UAV), started N = 50's UAVs up to ~10 km behind their slots, and 13-18 of 50 never formed in
+//   200 s. Start-to-slot distance at t = 0 (km, mean / max over seeds 1..20), earlier -> this:
+//     N =  5   v 1.9 / 3.3 -> 1.9 / 3.3    grid 1.9 / 3.5 -> 1.9 / 3.4
+//     N = 10   v 2.6 / 4.6 -> 1.8 / 3.3    grid 2.7 / 4.9 -> 2.0 / 3.7
+//     N = 20   v 3.7 / 6.3 -> 1.8 / 3.4    grid 3.6 / 6.4 -> 1.9 / 3.7
+//     N = 50   v 5.8 / 9.7 -> 1.8 / 3.8    grid 5.8 / 10.2 -> 2.0 / 4.2
+//   The draw itself is drawInitialStates: at least 2 d_D apart, at least
+//   min_obstacle_clearance_m outside every obstacle, not in obstacle mode at t = 0, and no UAV
+//   in unavoidable conflict (start_feasibility.hpp), then assigned to the slots so that the
+//   straight ways to them do not cross.
 //
-// What skein-sim made of them (paper_arrow base, paper_delay's d_max = 2, seed 1): N = 10 and
-// 20, both layouts, no collision, no incursion, every UAV formed; N = 50: v 0 collisions, 0
-// incursions, 32/50 formed; grid 3 collision steps, 31/50 formed. At N = 50 most seeds have
-// some collision steps (v seeds 1..7: 0, 6, 4, 12, 3, 21, 0; grid: 3, 8, 19, 16, 12, 7, 1): UAVs
-// still kilometres from their slots meet at 200 m/s during form-up, which the penalty with the
-// paper's b cannot always resolve, and most of the far ones do not reach their slots in 200 s.
-// Neither a 5 deg heading spread, a box centred on the reference start, a deeper narrower box
-// of the same area nor 650 m slot spacing removed them (tried on seeds 1..3).
+// What skein-sim made of the earlier, scaled boxes (paper_arrow base, paper_delay's d_max = 2,
+// the paper-mode controller of issue 5): at N = 50 most seeds had some collision steps (v seeds
+// 1..7: 0, 6, 4, 12, 3, 21, 0; grid: 3, 8, 19, 16, 12, 7, 1) and 31-32 of 50 UAVs formed in
+// 200 s: UAVs still kilometres from their slots met at 200 m/s during form-up, and most of the
+// far ones did not reach their slots in 200 s. Neither a 5 deg heading spread, a box centred on
+// the reference start, a deeper narrower box of the same area nor 650 m slot spacing removed
+// them (tried on seeds 1..3).
 
 #include "skein/scenario_generator.hpp"
 
@@ -81,6 +96,21 @@ double extentOf(const std::vector<FormationOffset>& slots) {
   double e = 0;
   for (const FormationOffset& o : slots) e = std::max(e, std::hypot(o.right_m, o.forward_m));
   return e;
+}
+
+// How far a formation reaches behind, ahead of and to the side of the reference point.
+struct Footprint {
+  double rear_m = 0, front_m = 0, half_width_m = 0;  // max of -forward, forward, |right|
+};
+Footprint footprintOf(const std::vector<FormationOffset>& slots) {
+  Footprint f;
+  f.rear_m = f.front_m = -std::numeric_limits<double>::infinity();
+  for (const FormationOffset& o : slots) {
+    f.rear_m = std::max(f.rear_m, -o.forward_m);
+    f.front_m = std::max(f.front_m, o.forward_m);
+    f.half_width_m = std::max(f.half_width_m, std::abs(o.right_m));
+  }
+  return f;
 }
 
 // Smallest distance between two slots of the base, or 0 for a single UAV.
@@ -232,7 +262,6 @@ GeneratedScenario generateScenario(const std::string& base_yaml, const std::stri
   };
   const double shift_right = std::max(0.0, halfWidth(slots, 1) - halfWidth(base_slots, 1));
   const double shift_left = std::max(0.0, halfWidth(slots, -1) - halfWidth(base_slots, -1));
-  g.box_scale = std::sqrt(static_cast<double>(opt.uavs) / static_cast<double>(base.uavs.size()));
 
   // The scenario as drawInitialStates needs it.
   Scenario sc = base;
@@ -278,10 +307,15 @@ GeneratedScenario generateScenario(const std::string& base_yaml, const std::stri
   g.obstacle_scale = opt.obstacles == ObstacleScaling::kScale ? scale : 1.0;
   g.obstacle_shift_left_m = opt.obstacles == ObstacleScaling::kScale ? 0.0 : shift_left;
   g.obstacle_shift_right_m = opt.obstacles == ObstacleScaling::kScale ? 0.0 : shift_right;
+  // The start box: this formation's footprint with the base's margins around it (see above).
+  const Footprint fp = footprintOf(slots), base_fp = footprintOf(base_slots);
+  g.box_margin_behind_m = base.random_init.behind_m - base_fp.rear_m;
+  g.box_margin_ahead_m = base.random_init.ahead_m - base_fp.front_m;
+  g.box_margin_side_m = base.random_init.half_width_m - base_fp.half_width_m;
   RandomInitParams& ri = sc.random_init;
-  ri.behind_m = std::round(base.random_init.behind_m * g.box_scale);
-  ri.ahead_m = std::round(base.random_init.ahead_m * g.box_scale);
-  ri.half_width_m = std::round(base.random_init.half_width_m * g.box_scale);
+  ri.behind_m = std::round(fp.rear_m + g.box_margin_behind_m);
+  ri.ahead_m = std::round(fp.front_m + g.box_margin_ahead_m);
+  ri.half_width_m = std::max(0.0, std::round(fp.half_width_m + g.box_margin_side_m));
   if (ri.ahead_m < -ri.behind_m) ri.ahead_m = -ri.behind_m;
   const std::vector<VehicleState> init = drawInitialStates(sc, opt.seed);
 
@@ -362,10 +396,15 @@ GeneratedScenario generateScenario(const std::string& base_yaml, const std::stri
                     num(shift_left, 0.1) + " m, right " + num(shift_right, 0.1) +
                     " m): the gaps between the formation's outer tracks and the obstacles stay "
                     "the base's.\n")
-      << "# random_init box: the base's times " << num(g.box_scale, 1e-4)
-      << " (sqrt(N / N_base): the base's UAV density).\n"
+      << "# random_init box: this formation's footprint (its rearmost, foremost and outermost "
+         "slots) grown by the base's\n"
+      << "#   margins around the base's formation (behind " << num(g.box_margin_behind_m, 1)
+      << " m, ahead " << num(g.box_margin_ahead_m, 1) << " m, to each side "
+      << num(g.box_margin_side_m, 1) << " m), so the start-to-slot\n"
+      << "#   distances stay about the base's at any N.\n"
       << "# Initial states: drawInitialStates(seed " << opt.seed
-      << ") from that box, rounded to 0.1 m, 0.1 deg, 0.1 m/s.\n"
+      << ") from that box (2 d_D apart, clear of the obstacles, none in\n"
+      << "#   unavoidable conflict: start_feasibility.hpp), rounded to 0.1 m, 0.1 deg, 0.1 m/s.\n"
       << "# Every other key is the base's, verbatim (its comments are not copied).\n"
       << e.c_str() << "\n";
   g.yaml = doc.str();

@@ -1,6 +1,7 @@
 // skein-scenario: generates a scenario of N UAVs (V or grid of slots, the base's obstacles scaled
-// to the formation, a start box of the base's UAV density, seeded initial states) from a base
-// scenario such as deploy/scenarios/paper_arrow.yaml. The output loads with loadScenario.
+// to the formation, a start box around the formation with the base's margins, seeded initial
+// states) from a base scenario such as deploy/scenarios/paper_arrow.yaml. The output loads with
+// loadScenario.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -20,9 +21,12 @@ int main(int argc, char** argv) {
       "the base's slot spacing; N = 5 is paper_arrow's arrow), --layout grid a square grid. "
       "Obstacles (--obstacles shift, default): the base's radii, moved out from the reference path by "
       "the growth of the formation's half-width on their side; --obstacles scale multiplies their "
-      "offsets from the path and radii by max(1, formation extent / the base's). Start box (random_init): the base's times sqrt(N / N_base). Initial states: "
-      "drawInitialStates(--seed), at least 2 d_D apart and clear of every obstacle. Every other "
-      "key of the base is kept. Exit code 0 on success, 2 for bad input."};
+      "offsets from the path and radii by max(1, formation extent / the base's). Start box (random_init): "
+      "the formation's footprint grown by the base's margins around its own formation, so the "
+      "distances from the starts to the slots stay the base's at any N. Initial states: "
+      "drawInitialStates(--seed), at least 2 d_D apart, clear of every obstacle and in no "
+      "unavoidable conflict. Every other key of the base is kept. Exit code 0 on success, 2 for "
+      "bad input."};
   std::string base_path, out_path, layout_name = "v", obstacles_name = "shift", name;
   int uavs = 0;
   std::uint64_t seed = 1;
@@ -90,11 +94,16 @@ int main(int argc, char** argv) {
   if (!quiet) {
     std::fprintf(stderr,
                  "skein-scenario: %s: %d UAVs, layout %s, seed %llu, spacing %.1f m, extent %.1f m, "
-                 "obstacles %s (x%.4f, out left %.1f m, right %.1f m), start box x%.4f\n",
+                 "obstacles %s (x%.4f, out left %.1f m, right %.1f m), start box: the formation "
+                 "+ %.0f m behind, %.0f m ahead, %.0f m to each side\n",
                  out_path == "-" ? "(stdout)" : out_path.c_str(), uavs, layout_name.c_str(),
                  static_cast<unsigned long long>(seed), g.spacing_m, g.extent_m, obstacles_name.c_str(), g.obstacle_scale,
                  g.obstacle_shift_left_m, g.obstacle_shift_right_m,
-                 g.box_scale);
+                 g.box_margin_behind_m, g.box_margin_ahead_m, g.box_margin_side_m);
   }
+  // The loader's warnings on the file as written (drawn starts pass the feasibility test with
+  // margins that cover the rounding, so there should be none).
+  for (const std::string& w : g.scenario.warnings)
+    std::fprintf(stderr, "skein-scenario: warning: %s\n", w.c_str());
   return 0;
 }

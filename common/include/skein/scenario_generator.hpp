@@ -1,8 +1,8 @@
 #pragma once
 // Scenario generator for N UAVs (issue 5, "Scale"): from a base scenario (paper_arrow), a
 // scenario with N UAVs whose slots are a V (the paper's arrow, extended) or a grid, the base's
-// obstacles scaled to the formation's size, a start box scaled so that the density of UAVs stays
-// the base's, and initial states drawn (seeded) by drawInitialStates. Every other key of the base
+// obstacles scaled to the formation's size, a start box around the formation's footprint with the
+// base's margins, and initial states drawn (seeded) by drawInitialStates. Every other key of the base
 // (controller, reference, delay, tolerances...) is kept verbatim. Pure: no IO.
 //
 // Geometry (see scenario_generator.cpp for the reasons):
@@ -20,8 +20,11 @@
 //   it with the base's gap (paper_arrow: the right wing 100 m from O3's edge). "scale" instead
 //   multiplies each centre's offset from the path and its radius by max(1, E_N / E_base),
 //   E = the largest distance of a slot from the reference point.
-// - Start box (random_init): behind_m, ahead_m and half_width_m times sqrt(N / N_base), so the
-//   box's area per UAV is the base's.
+// - Start box (random_init): the formation's footprint (rearmost, foremost and outermost slot
+//   in the reference frame) grown by the base's margins (how far the base's box reaches beyond
+//   the base's formation behind, ahead and to each side), so the distance from a UAV's start to
+//   its slot stays about the base's at any N. The initial states are drawInitialStates' (no UAV in
+//   unavoidable conflict, start_feasibility.hpp).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -56,7 +59,9 @@ struct GeneratedScenario {
   double spacing_m = 0;      // slot spacing used
   double obstacle_scale = 1; // kScale: factor of obstacle offsets and radii (1 for kShift)
   double obstacle_shift_left_m = 0, obstacle_shift_right_m = 0;  // kShift: outward moves
-  double box_scale = 1;      // factor applied to the random_init box
+  // The random_init box: the base's box beyond the base's formation (rearmost, foremost,
+  // outermost slot), kept around this formation (paper_arrow: 2712, -77, 2000 m).
+  double box_margin_behind_m = 0, box_margin_ahead_m = 0, box_margin_side_m = 0;
   double extent_m = 0;       // E_N
 };
 
