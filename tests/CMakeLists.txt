@@ -10,6 +10,7 @@ add_executable(skein_unit_tests
   test_nmpc.cpp
   test_scenario.cpp
   test_start_feasibility.cpp
+  test_safety.cpp
   test_metrics.cpp
 )
 target_link_libraries(skein_unit_tests PRIVATE skein::common GTest::gtest_main)

@@ -389,12 +389,13 @@ TEST_F(MetricsTest, CsvHeaderIsExact) {
   EXPECT_EQ(logCsvHeader(),
             "step,t_s,id,x_m,y_m,heading_rad,speed_mps,roll_rad,cmd_speed_mps,cmd_roll_rad,"
             "x_des_m,y_des_m,heading_des_rad,distance_error_m,priority_rank,obstacle_active,"
-            "avoiding_ids,plan_age_steps,solve_us,iterations,solver_status,cost,fallback\n");
+            "avoiding_ids,plan_age_steps,solve_us,iterations,solver_status,cost,fallback,"
+            "safety_rows,safety_violation_m,safety_fallback\n");
 }
 
 TEST_F(MetricsTest, CsvRowMatchesHeader) {
   const auto header = splitFields(stripNewline(logCsvHeader()));
-  ASSERT_EQ(header.size(), 23u);
+  ASSERT_EQ(header.size(), 26u);
 
   StepRecord r = row(7, 2, 0.1 + 0.2);
   r.state.x_m = 1.0 / 3.0;
@@ -407,6 +408,9 @@ TEST_F(MetricsTest, CsvRowMatchesHeader) {
   r.iterations = 42;
   r.cost = 0.123456789012345;
   r.priority_rank = 2;
+  r.safety_rows = 17;
+  r.safety_violation_m = 2.5;
+  r.safety_fallback = true;
   const std::string line = logCsvRow(r);
   ASSERT_FALSE(line.empty());
   EXPECT_EQ(line.back(), '\n');
@@ -432,6 +436,9 @@ TEST_F(MetricsTest, CsvRowMatchesHeader) {
   EXPECT_EQ(field("cost"), "0.123456789");
   EXPECT_EQ(field("priority_rank"), "2");
   EXPECT_EQ(field("fallback"), "0");
+  EXPECT_EQ(field("safety_rows"), "17");
+  EXPECT_EQ(field("safety_violation_m"), "2.500");
+  EXPECT_EQ(field("safety_fallback"), "1");
 
   // Empty lists leave empty fields; the count stays the same.
   StepRecord q = row(0, 1);

@@ -340,7 +340,11 @@ void expectBitwiseEqual(const Scenario& sc) {
 }  // namespace
 
 TEST(InteractionFilter, PaperArrowIsBitwiseTheSameWithAndWithoutIt) {
-  expectBitwiseEqual(loadScenario(basePath()));
+  // Paper mode: with 5 UAVs safe mode's wider range (the planes' reach over the look-ahead)
+  // keeps every neighbour; the generated N = 20 below is in safe mode.
+  Scenario sc = loadScenario(basePath());
+  sc.controller.avoidance = AvoidanceMode::kPaper;
+  expectBitwiseEqual(sc);
 }
 
 TEST(InteractionFilter, GeneratedTwentyIsBitwiseTheSameWithAndWithoutIt) {

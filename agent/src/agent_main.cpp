@@ -387,7 +387,7 @@ void Agent::handlePlan(const msg::UavPlan& m, std::int64_t source_ns, std::int64
     return;
   }
   NeighbourPlan plan;
-  std::string bad = fromPlan(m, mission_.controller.horizon, plan);
+  std::string bad = fromPlan(m, mission_.controller.planSteps(), plan);
   if (bad.empty() && plan.step >= mission_.steps)
     bad = fmt::format("step {} beyond the mission's {} steps", plan.step, mission_.steps);
   if (!bad.empty()) {

@@ -120,6 +120,11 @@ msg::ControllerParams toController(const ControllerParams& p) {
   s.analytic_gradients(p.solver.analytic_gradients);
   s.warm_start(p.solver.warm_start);
   m.max_plan_age_steps(p.max_plan_age_steps);
+  m.avoidance(static_cast<std::int32_t>(p.avoidance));
+  m.safety().lookahead_steps(p.safety.lookahead_steps);
+  m.safety().obstacle_lookahead_steps(p.safety.obstacle_lookahead_steps);
+  m.safety().separation_m(p.safety.separation_m);
+  m.safety().obstacle_margin_m(p.safety.obstacle_margin_m);
   return m;
 }
 
@@ -161,6 +166,11 @@ ControllerParams fromController(const msg::ControllerParams& m) {
   p.solver.analytic_gradients = s.analytic_gradients();
   p.solver.warm_start = s.warm_start();
   p.max_plan_age_steps = m.max_plan_age_steps();
+  p.avoidance = static_cast<AvoidanceMode>(m.avoidance());
+  p.safety.lookahead_steps = m.safety().lookahead_steps();
+  p.safety.obstacle_lookahead_steps = m.safety().obstacle_lookahead_steps();
+  p.safety.separation_m = m.safety().separation_m();
+  p.safety.obstacle_margin_m = m.safety().obstacle_margin_m();
   return p;
 }
 
@@ -172,9 +182,10 @@ bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 static_assert(sizeof(VehicleParams) == 3 * sizeof(double) && sizeof(InputBounds) == 5 * sizeof(double) &&
                   sizeof(TrackingWeights) == 8 * sizeof(double) &&
                   sizeof(ObstaclePenaltyParams) == 3 * sizeof(double) &&
-                  sizeof(InterUavPenaltyParams) == 3 * sizeof(double),
+                  sizeof(InterUavPenaltyParams) == 3 * sizeof(double) &&
+                  sizeof(SafetyParams) == 2 * sizeof(int) + 2 * sizeof(double),
               "a controller parameter was added: carry it in the DDS Mission");
-static_assert(sizeof(SolverOptions) == 48 && sizeof(ControllerParams) == 248,
+static_assert(sizeof(SolverOptions) == 48 && sizeof(ControllerParams) == 280,
               "a controller/solver parameter was added: carry it in the DDS Mission");
 
 }  // namespace
@@ -275,6 +286,9 @@ std::string fromMission(const msg::Mission& m, MissionInfo& out) {
              m.heartbeat_timeout_s() <= 3600,
          "heartbeat_timeout_s", m.heartbeat_timeout_s(), "in [0.5, 3600]");
   c.positive("formation_tolerance_m", m.formation_tolerance_m());
+  c.that(m.controller().avoidance() == static_cast<std::int32_t>(AvoidanceMode::kSafe) ||
+             m.controller().avoidance() == static_cast<std::int32_t>(AvoidanceMode::kPaper),
+         "controller.avoidance", m.controller().avoidance(), "0 (safe) or 1 (paper)");
   c.that(m.controller().solver().backend() == static_cast<std::int32_t>(SolverBackend::kSlsqp) ||
              m.controller().solver().backend() == static_cast<std::int32_t>(SolverBackend::kIpopt) ||
              m.controller().solver().backend() == static_cast<std::int32_t>(SolverBackend::kNlopt),
@@ -445,7 +459,7 @@ std::string fromObstacleMap(const msg::ObstacleMap& m, std::vector<Obstacle>& ou
 const char* planExchangeName(PlanExchange e) { return e == PlanExchange::kRelayed ? "relayed" : "direct"; }
 
 msg::UavPlan toPlan(std::uint64_t run_id, const NeighbourPlan& plan, std::int64_t sent_ns) {
-  if (plan.horizon < 1 || plan.horizon > kMaxHorizon)
+  if (plan.horizon < 1 || plan.horizon > kMaxLookahead)
     throw std::invalid_argument("plan horizon " + std::to_string(plan.horizon));
   msg::UavPlan m;
   m.id(plan.id);
@@ -515,6 +529,9 @@ msg::UavTelemetry toTelemetry(std::uint64_t run_id, const StepRecord& r, const A
   m.solver_status(static_cast<std::int32_t>(r.solver_status));
   m.fallback_used(r.fallback_used);
   m.cost(r.cost);
+  m.safety_rows(r.safety_rows);
+  m.safety_violation_m(r.safety_violation_m);
+  m.safety_fallback(r.safety_fallback);
   m.plan_positions(toPlan(run_id, plan).positions());  // checks the horizon too
   m.solver_failures(c.solver_failures);
   m.invalid_samples(c.invalid_samples);
@@ -553,6 +570,10 @@ std::string fromTelemetry(const msg::UavTelemetry& m, std::int64_t steps, StepRe
   c.that(m.solver_status() >= 0 && m.solver_status() <= static_cast<int>(SolverStatus::kForcedFallback),
          "solver_status", m.solver_status(), "a skein::SolverStatus (0 .. 7)");
   c.finite("cost", m.cost());
+  c.that(m.safety_rows() >= 0 && m.safety_rows() <= kMaxSafetyRows, "safety_rows", m.safety_rows(),
+         ("in [0, " + std::to_string(kMaxSafetyRows) + "]").c_str());
+  c.that(std::isfinite(m.safety_violation_m()) && m.safety_violation_m() >= 0, "safety_violation_m",
+         m.safety_violation_m(), "finite, >= 0");
   if (!c.ok()) return c.error();
 
   StepRecord r;
@@ -573,6 +594,9 @@ std::string fromTelemetry(const msg::UavTelemetry& m, std::int64_t steps, StepRe
   r.solver_status = static_cast<SolverStatus>(m.solver_status());
   r.fallback_used = m.fallback_used();
   r.cost = m.cost();
+  r.safety_rows = m.safety_rows();
+  r.safety_violation_m = m.safety_violation_m();
+  r.safety_fallback = m.safety_fallback();
   out = std::move(r);
   counters.solver_failures = m.solver_failures();
   counters.invalid_samples = m.invalid_samples();
@@ -604,6 +628,10 @@ std::string compareBitwise(const ControllerParams& a, const ControllerParams& b)
   if (a.horizon != b.horizon) return "horizon";
   if (a.solver.backend != b.solver.backend) return "solver.backend";
   if (a.max_plan_age_steps != b.max_plan_age_steps) return "max_plan_age_steps";
+  if (a.avoidance != b.avoidance) return "avoidance";
+  if (a.safety.lookahead_steps != b.safety.lookahead_steps) return "safety.lookahead_steps";
+  if (a.safety.obstacle_lookahead_steps != b.safety.obstacle_lookahead_steps)
+    return "safety.obstacle_lookahead_steps";
   if (a.solver.max_iterations != b.solver.max_iterations) return "solver.max_iterations";
   if (a.solver.model_substeps != b.solver.model_substeps) return "solver.model_substeps";
   if (a.solver.plant_substeps != b.solver.plant_substeps) return "solver.plant_substeps";
@@ -636,6 +664,8 @@ std::string compareBitwise(const ControllerParams& a, const ControllerParams& b)
       {"solver.max_time_s", {a.solver.max_time_s, b.solver.max_time_s}},
       {"solver.ftol_rel", {a.solver.ftol_rel, b.solver.ftol_rel}},
       {"solver.xtol_rel", {a.solver.xtol_rel, b.solver.xtol_rel}},
+      {"safety.separation_m", {a.safety.separation_m, b.safety.separation_m}},
+      {"safety.obstacle_margin_m", {a.safety.obstacle_margin_m, b.safety.obstacle_margin_m}},
   };
   for (const auto& [key, v] : doubles)
     if (!sameBits(v.first, v.second)) return key;

@@ -1,16 +1,44 @@
 #include "skein/controller.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace skein {
 
 FormationController::FormationController(int id, FormationOffset slot,
                                          const ControllerParams& params)
-    : id_(id), slot_(slot), params_(params), solver_(params) {}
+    : id_(id), slot_(slot), params_(params), solver_(params) {
+  escape_side_.fill(-1);
+}
 
 void FormationController::reset(const InputVector& initial_command) {
   last_command_ = initial_command;
   has_previous_plan_ = false;
+}
+
+double safetyReach_m(const ControllerParams& p, double t_s) {
+  return 0.5 * p.vehicle.gravity_mps2 * std::tan(p.bounds.roll_max_rad) * t_s * t_s + 30.0;
+}
+
+InputSequence FormationController::committedPlan() const {
+  // The previous plan shifted by one period, its last input held: the manoeuvre this UAV
+  // published last step, continued (in safe mode its look-ahead is the same trajectory).
+  InputSequence plan{};
+  const int N = params_.horizon;
+  for (int s = 0; s < N; ++s)
+    plan[s] = has_previous_plan_ ? previous_plan_[std::min(s + 1, N - 1)] : last_command_;
+  return plan;
+}
+
+InputSequence FormationController::escapeNow(LookaheadKind side) const {
+  // The escape turn's commands from the command held now: roll to the bound, speed to its
+  // minimum, both at the rate limits (admissible by construction).
+  InputSequence plan{};
+  InputVector cmd = last_command_;
+  bool ramping[2];
+  for (int s = 0; s < params_.horizon; ++s) plan[s] = cmd = solver_.escapeCommand(side, cmd, ramping);
+  return solver_.project(last_command_, plan);
 }
 
 InputSequence FormationController::warmStart() const {
@@ -38,11 +66,19 @@ void FormationController::buildProblem(const StateVector& state,
   for (int s = 0; s <= N; ++s) {
     const ReferencePoint& ref = window[s];
     const Position slot = slotPosition(ref, slot_);  // (2.4)
-    pb.desired[s] = {slot.x(), slot.y(), ref.heading_rad, ref.speed_mps};
-    if (s < N) {
-      // u^d: the reference point's speed and coordinated-turn roll (SPEC.md).
-      pb.desired_input[s] << ref.speed_mps,
-          std::atan(ref.speed_mps * ref.turn_rate_radps / params_.vehicle.gravity_mps2);
+    if (params_.safe()) {
+      // Safe mode: the slot's own heading, speed and roll as it moves with the formation.
+      const SlotMotion m = slotMotion(ref, slot_, params_.vehicle.gravity_mps2);
+      pb.desired[s] = {slot.x(), slot.y(), m.heading_rad, m.speed_mps};
+      if (s < N) pb.desired_input[s] << m.speed_mps, m.roll_rad;
+      if (s == N) pb.tail = {m.heading_rad, ref.turn_rate_radps, m.roll_rad};
+    } else {
+      pb.desired[s] = {slot.x(), slot.y(), ref.heading_rad, ref.speed_mps};
+      if (s < N) {
+        // u^d: the reference point's speed and coordinated-turn roll (SPEC.md).
+        pb.desired_input[s] << ref.speed_mps,
+            std::atan(ref.speed_mps * ref.turn_rate_radps / params_.vehicle.gravity_mps2);
+      }
     }
   }
   const Position p(state[kX], state[kY]);
@@ -78,6 +114,105 @@ void FormationController::buildProblem(const StateVector& state,
   // Outside interaction range: farther than 2 d_D at s = 0 for certain, so only the rank.
   for (int j = 0; j < num_out_of_range; ++j)
     if (outranks(out_of_range[j], mine)) ++out_.priority_rank;
+  pb.num_safety_rows = 0;
+}
+
+void FormationController::addSafetyRows(const std::vector<Obstacle>& obstacles,
+                                        const NeighbourView* neighbours, int num_neighbours,
+                                        const InputSequence& guess) {
+  // Only rows that could bind are added (safetyReach_m, from the warm start), then sorted as
+  // evaluateSafetyRows walks them: rows at s <= N, then each continuation beyond N, by step.
+  NmpcProblem& pb = problem_;
+  const SafetyParams& sp = params_.safety;
+  const int N = params_.horizon, L = sp.lookahead_steps, L_esc = sp.obstacle_lookahead_steps;
+  const double dt = params_.dt_s;
+  const InputSequence start = solver_.project(last_command_, guess);
+  pb.num_safety_rows = 0;
+  out_.safety_rows_truncated = false;
+  auto add = [&](const SafetyRow& row) {
+    if (pb.num_safety_rows < kMaxSafetyRows) pb.safety_rows[pb.num_safety_rows++] = row;
+    else out_.safety_rows_truncated = true;
+  };
+
+  // Obstacles, on an escape turn away from each (SafetyRow). The side is the one whose turn
+  // from the warm start keeps clear of the obstacle by more, kept unless the other side is
+  // better by 50 m (no chattering when heading straight at it). Sampled: every step of the
+  // horizon, every second beyond (and the last); 1 s of flight is at most 200 m, whose chord
+  // cuts into a circle of radius R by 200^2 / 8R (12 m at R = 400 m), inside the margin.
+  auto sampled = [&](int s) { return s <= N || s % 2 == 0 || s == L_esc; };
+  const int num_obstacles = std::min<int>(static_cast<int>(obstacles.size()), kMaxActiveObstacles);
+  bool predicted[2] = {false, false};
+  auto escape = [&](int side) -> const LookaheadStates& {  // side 0: left, 1: right
+    if (!predicted[side]) {
+      solver_.predictEscape(pb.state, start,
+                            side == 0 ? LookaheadKind::kEscapeLeft : LookaheadKind::kEscapeRight,
+                            L_esc, side == 0 ? escape_left_ : escape_right_);
+      predicted[side] = true;
+    }
+    return side == 0 ? escape_left_ : escape_right_;
+  };
+  for (int o = 0; o < num_obstacles; ++o) {
+    const Obstacle& ob = obstacles[static_cast<std::size_t>(o)];
+    const double bound = ob.radius_m + sp.obstacle_margin_m;
+    // Beyond any reach of the look-ahead: no rows, and the side is chosen afresh next time.
+    const double reach = L_esc * dt * params_.bounds.speed_max_mps;
+    if ((pb.state.head<2>() - ob.centre()).norm() - bound > reach) {
+      escape_side_[o] = -1;
+      continue;
+    }
+    double slack[2];  // the least clearance beyond the reach bound, per side
+    for (int side = 0; side < 2; ++side) {
+      const LookaheadStates& x = escape(side);
+      slack[side] = std::numeric_limits<double>::infinity();
+      for (int s = 1; s <= L_esc; ++s)
+        if (sampled(s))
+          slack[side] = std::min(slack[side], (x[s].head<2>() - ob.centre()).norm() - bound -
+                                                  2 * safetyReach_m(params_, s * dt));
+    }
+    int side = escape_side_[o];
+    if (side < 0 || slack[1 - side] > slack[side] + 50.0) side = slack[1] > slack[0] ? 1 : 0;
+    escape_side_[o] = side;
+    if (slack[side] >= 0) continue;  // cannot bind
+    const LookaheadKind tail = side == 0 ? LookaheadKind::kEscapeLeft : LookaheadKind::kEscapeRight;
+    for (int s = 1; s <= L_esc; ++s)
+      if (sampled(s)) add({SafetyRow::kCircle, s, tail, ob.x_m, ob.y_m, bound, o});
+  }
+
+  // Neighbours, on the nominal look-ahead (what both UAVs publish).
+  solver_.predictLookahead(pb.state, start, pb.tail, L, lookahead_);
+  for (int j = 0; j < num_neighbours; ++j) {
+    const NeighbourView& nb = neighbours[j];
+    for (int s = 1; s <= L; ++s) {
+      // The plane through the midpoint of the two plans of stamp k', normal from the
+      // neighbour's towards this UAV's: both UAVs keeping separation / 2 on their side keeps
+      // the pair separation apart whatever each of them plans now (Buffered Voronoi Cells in
+      // time, Zhou et al. 2017; MADER's separating planes).
+      const Position mine = nb.has_own ? nb.own_aligned[s] : lookahead_[s].head<2>();
+      const Position other = nb.aligned[s];
+      const Position d = mine - other;
+      const double dist = d.norm();
+      if (!(dist < sp.separation_m + 2 * safetyReach_m(params_, (s + nb.age_steps) * dt)))
+        continue;
+      if (dist < 1e-6) continue;  // no direction: the penalty and the next step separate them
+      const Position n = d / dist;
+      const Position mid = 0.5 * (mine + other);
+      add({SafetyRow::kPlane, s, LookaheadKind::kNominal, n.x(), n.y(),
+           n.dot(mid) + 0.5 * sp.separation_m, nb.id});
+    }
+  }
+
+  // Sort (insertion sort: stable, no allocation) by group, then step.
+  auto key = [&](const SafetyRow& r) {
+    return (r.s <= N ? 0 : 1 + static_cast<int>(r.tail)) * (kMaxObstacleLookahead + 1) + r.s;
+  };
+  for (int i = 1; i < pb.num_safety_rows; ++i) {
+    const SafetyRow row = pb.safety_rows[i];
+    const int k = key(row);
+    int j = i - 1;
+    for (; j >= 0 && key(pb.safety_rows[j]) > k; --j) pb.safety_rows[j + 1] = pb.safety_rows[j];
+    pb.safety_rows[j + 1] = row;
+  }
+  out_.safety_rows = pb.num_safety_rows;
 }
 
 const ControlOutput& FormationController::update(std::int64_t, const StateVector& state,
@@ -87,11 +222,11 @@ const ControlOutput& FormationController::update(std::int64_t, const StateVector
                                                  int num_neighbours,
                                                  const PriorityKey* out_of_range,
                                                  int num_out_of_range) {
-  const int N = params_.horizon;
   buildProblem(state, window, obstacles, neighbours, num_neighbours, out_of_range,
                num_out_of_range);
   const InputSequence guess = warmStart();
   last_guess_ = guess;
+  if (params_.safe()) addSafetyRows(obstacles, neighbours, num_neighbours, guess);
 
   if (inject_failure_) {
     inject_failure_ = false;
@@ -103,19 +238,64 @@ const ControlOutput& FormationController::update(std::int64_t, const StateVector
 
   InputSequence flown;
   out_.fallback_used = isFailure(out_.solve.status);
-  if (out_.fallback_used) {
+  out_.safety_fallback = false;
+  out_.safety_violation_m = 0;
+  bool fly_solver_point = !out_.fallback_used;
+  if (params_.safe() && problem_.num_safety_rows > 0) {
+    // Of the new plan and the committed one, fly the one that violates the hard rows least. A
+    // failed solve (e.g. rows that cannot all hold) still offers its best point when it keeps
+    // the bounds and rate limits: with an unavoidable violation, the least one is the escape.
+    constexpr double kViolationTol_m = 0.01;
+    const bool usable = out_.solve.status != SolverStatus::kForcedFallback &&
+                        solver_.feasible(last_command_, out_.solve.inputs, 1e-7);
+    const double v_new = usable ? solver_.safetyViolation(problem_, out_.solve.inputs)
+                                : std::numeric_limits<double>::infinity();
+    InputSequence fallback{};
+    if (v_new > kViolationTol_m || out_.fallback_used) {
+      // The alternatives: the committed plan, and the escape turns flown from now (the
+      // manoeuvre the obstacle rows keep possible from k+N, begun N steps earlier).
+      double v_best = std::numeric_limits<double>::infinity();
+      const InputSequence candidates[3] = {solver_.project(last_command_, committedPlan()),
+                                           escapeNow(LookaheadKind::kEscapeLeft),
+                                           escapeNow(LookaheadKind::kEscapeRight)};
+      for (const InputSequence& c : candidates) {
+        const double v = solver_.safetyViolation(problem_, c);
+        if (v < v_best) {
+          v_best = v;
+          fallback = c;
+        }
+      }
+      fly_solver_point = usable && !(v_best < v_new);
+      out_.safety_fallback = !out_.fallback_used && !fly_solver_point;
+      out_.safety_violation_m = std::max(0.0, fly_solver_point ? v_new : v_best);
+    } else {
+      out_.safety_violation_m = std::max(0.0, v_new);
+    }
+    out_.fallback_used = !fly_solver_point;
+    if (fly_solver_point) {
+      out_.solve.inputs = solver_.project(last_command_, out_.solve.inputs);
+    } else {
+      out_.solve.inputs = fallback;
+      out_.solve.cost = solver_.cost(problem_, fallback, nullptr);
+    }
+    flown = out_.solve.inputs;
+  } else if (out_.fallback_used) {
     // Safe fallback: the shifted previous plan (or the held command) projected onto the bounds
     // and rate limits, so the applied command is always admissible.
-    InputSequence shifted{};
-    for (int s = 0; s < N; ++s)
-      shifted[s] = has_previous_plan_ ? previous_plan_[std::min(s + 1, N - 1)] : last_command_;
-    flown = solver_.project(last_command_, shifted);
+    flown = solver_.project(last_command_, committedPlan());
     out_.solve.cost = solver_.cost(problem_, flown, nullptr);
   } else {
     flown = out_.solve.inputs;
   }
   out_.command = flown[0];
   solver_.predict(state, flown, out_.predicted);
+  const int plan_steps = params_.planSteps();
+  if (params_.safe()) {
+    solver_.predictLookahead(state, flown, problem_.tail, plan_steps, lookahead_);
+    for (int s = 0; s <= plan_steps; ++s) out_.plan_positions[s] = lookahead_[s].head<2>();
+  } else {
+    for (int s = 0; s <= plan_steps; ++s) out_.plan_positions[s] = out_.predicted[s].head<2>();
+  }
   previous_plan_ = flown;
   has_previous_plan_ = true;
   last_command_ = out_.command;

@@ -64,7 +64,8 @@ bool commandStepOk(double prev_speed, double prev_roll, const InputVector& u, do
 std::string logCsvHeader() {
   return "step,t_s,id,x_m,y_m,heading_rad,speed_mps,roll_rad,cmd_speed_mps,cmd_roll_rad,"
          "x_des_m,y_des_m,heading_des_rad,distance_error_m,priority_rank,obstacle_active,"
-         "avoiding_ids,plan_age_steps,solve_us,iterations,solver_status,cost,fallback\n";
+         "avoiding_ids,plan_age_steps,solve_us,iterations,solver_status,cost,fallback,"
+         "safety_rows,safety_violation_m,safety_fallback\n";
 }
 
 std::string logCsvRow(const StepRecord& r) {
@@ -101,6 +102,12 @@ std::string logCsvRow(const StepRecord& r) {
   appendFormat(s, "%.10g", r.cost);
   s += ',';
   s += r.fallback_used ? '1' : '0';
+  s += ',';
+  s += std::to_string(r.safety_rows);
+  s += ',';
+  appendFormat(s, "%.3f", r.safety_violation_m);
+  s += ',';
+  s += r.safety_fallback ? '1' : '0';
   s += '\n';
   return s;
 }
@@ -247,7 +254,8 @@ nlohmann::json buildSummary(const Scenario& scenario, const std::vector<StepReco
 
     double max_after = 0;
     double max_roll = 0;
-    int obstacle_steps = 0, avoidance_steps = 0, failures = 0;
+    int obstacle_steps = 0, avoidance_steps = 0, failures = 0, safety_fallbacks = 0;
+    double max_violation = 0;
     std::vector<int> iterations;
     std::vector<double> solve_us;
     std::map<int, int> ages;
@@ -257,7 +265,9 @@ nlohmann::json buildSummary(const Scenario& scenario, const std::vector<StepReco
       max_roll = std::max(max_roll, std::abs(rec->command(kCmdRoll)));
       if (rec->obstacle_active) ++obstacle_steps;
       if (!rec->avoiding_ids.empty()) ++avoidance_steps;
-      if (rec->fallback_used) ++failures;
+      if (rec->fallback_used && !rec->safety_fallback) ++failures;
+      if (rec->safety_fallback) ++safety_fallbacks;
+      if (rec->safety_violation_m > max_violation) max_violation = rec->safety_violation_m;
       iterations.push_back(rec->iterations);
       solve_us.push_back(rec->solve_us);
       for (int a : rec->plan_ages_steps) ++ages[a];
@@ -267,6 +277,8 @@ nlohmann::json buildSummary(const Scenario& scenario, const std::vector<StepReco
     u["obstacle_active_steps"] = obstacle_steps;
     u["avoidance_steps"] = avoidance_steps;
     u["solver_failures"] = failures;
+    u["safety_fallbacks"] = safety_fallbacks;
+    u["max_safety_violation_m"] = max_violation;
     u["iterations_p50"] = nearestRank(iterations, 50);
     u["solve_us"] = {{"p50", nearestRank(solve_us, 50)},
                      {"p99", nearestRank(solve_us, 99)},

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <ctime>
 #include <cmath>
+#include <limits>
 
 namespace skein {
 
@@ -26,10 +27,13 @@ const char* toString(SolverStatus s) {
 namespace {
 constexpr double kFeasibilityTol = 1e-7;  // on rates, in SI units
 constexpr double kConstraintTol = 1e-10;  // SLSQP's feasibility test of c(z) <= 0 (scaled)
+constexpr double kSafetyRowScale_m = 100;  // safety rows enter SLSQP in units of 100 m
 }
 
 NmpcSolver::NmpcSolver(const ControllerParams& params)
-    : params_(params), model_(params.vehicle), slsqp_(2 * params.horizon, 4 * params.horizon) {
+    : params_(params),
+      model_(params.vehicle),
+      slsqp_(2 * params.horizon, 4 * params.horizon + (params.safe() ? kMaxSafetyRows : 0)) {
   const int n = 2 * params_.horizon;
   // Decision variables are scaled to O(1): z = u / scale (speed by its half range, roll by its
   // bound), so SLSQP's initial identity Hessian fits both inputs.
@@ -139,7 +143,10 @@ double NmpcSolver::cost(const NmpcProblem& pb, const InputSequence& u, double* g
       }
     }
   }
-  for (int s = 0; s < N; ++s) {
+  // (3.2): P weighs u(k) .. u(k+N-2); u(k+N-1) enters through x(k+N) and Q_N alone. Safe mode
+  // also weighs u(k+N-1): its speed command is held beyond the horizon (the look-ahead).
+  const int penalised_inputs = params_.safe() ? N : N - 1;
+  for (int s = 0; s < penalised_inputs; ++s) {
     const InputVector e = u[s] - pb.desired_input[s];
     J += w.p_speed * e[0] * e[0] + w.p_roll * e[1] * e[1];
   }
@@ -153,8 +160,9 @@ double NmpcSolver::cost(const NmpcProblem& pb, const InputSequence& u, double* g
     StateVector mu_prev = s > 0 ? dcost_ds_[s] : StateVector::Zero();
     InputVector gu = InputVector::Zero();
     model_.stepAdjointRecorded(&tape_[s * stages], params_.dt_s, substeps, mu, mu_prev, gu);
-    grad[2 * s] = 2 * w.p_speed * e[0] + gu[0];
-    grad[2 * s + 1] = 2 * w.p_roll * e[1] + gu[1];
+    const double penalised = s < penalised_inputs ? 1.0 : 0.0;
+    grad[2 * s] = penalised * 2 * w.p_speed * e[0] + gu[0];
+    grad[2 * s + 1] = penalised * 2 * w.p_roll * e[1] + gu[1];
     mu = mu_prev;
   }
   return J;
@@ -217,6 +225,184 @@ double NmpcSolver::slsqpObjective(const double* z, double* grad, void* self_ptr)
 void NmpcSolver::slsqpConstraints(const double* z, double* result, double* jac, void* self_ptr) {
   auto* self = static_cast<NmpcSolver*>(self_ptr);
   self->evaluateRateConstraints(self->problem_->last_command, z, result, jac);
+  if (self->problem_->num_safety_rows > 0) {
+    const int rate_rows = 4 * self->params_.horizon, n = 2 * self->params_.horizon;
+    self->evaluateSafetyRows(*self->problem_, z, result + rate_rows, jac ? jac + rate_rows * n : nullptr);
+  }
+}
+
+InputVector NmpcSolver::tailCommand(const LookaheadTail& tail, const InputSequence& u,
+                                    const StateVector& x, int s, double* droll_dheading) const {
+  const int N = params_.horizon;
+  const double target = tail.heading_rad + tail.turn_rate_radps * (s - N) * params_.dt_s;
+  const double raw = tail.roll_rad + kTailHeadingGain * wrapAngle(target - x[kHeading]);
+  const double lim = params_.bounds.roll_max_rad;
+  InputVector cmd;
+  cmd << u[N - 1][kCmdSpeed], std::clamp(raw, -lim, lim);
+  if (droll_dheading) *droll_dheading = std::abs(raw) < lim ? -kTailHeadingGain : 0.0;
+  return cmd;
+}
+
+void NmpcSolver::predictLookahead(const StateVector& s0, const InputSequence& u,
+                                  const LookaheadTail& tail, int steps,
+                                  LookaheadStates& states) const {
+  const int N = params_.horizon;
+  states[0] = s0;
+  for (int s = 0; s < steps; ++s) {
+    if (s < N)
+      states[s + 1] = model_.step(states[s], u[s], params_.dt_s, params_.solver.model_substeps);
+    else
+      states[s + 1] = model_.step(states[s], tailCommand(tail, u, states[s], s, nullptr),
+                                  params_.dt_s, 1);
+  }
+}
+
+InputVector NmpcSolver::escapeCommand(LookaheadKind kind, const InputVector& previous,
+                                      bool ramping[2]) const {
+  const double target[2] = {params_.bounds.speed_min_mps,
+                            kind == LookaheadKind::kEscapeLeft ? -params_.bounds.roll_max_rad
+                                                               : params_.bounds.roll_max_rad};
+  const double step[2] = {params_.speedStepMax(), params_.rollStepMax()};
+  InputVector cmd;
+  for (int i = 0; i < 2; ++i) {
+    const double d = target[i] - previous[i];
+    ramping[i] = std::abs(d) > step[i];
+    cmd[i] = ramping[i] ? previous[i] + (d > 0 ? step[i] : -step[i]) : target[i];
+  }
+  return cmd;
+}
+
+void NmpcSolver::predictEscape(const StateVector& s0, const InputSequence& u, LookaheadKind kind,
+                               int steps, LookaheadStates& states) const {
+  const int N = params_.horizon;
+  states[0] = s0;
+  InputVector cmd = u[N - 1];
+  bool ramping[2];
+  for (int s = 0; s < steps; ++s) {
+    if (s < N) {
+      states[s + 1] = model_.step(states[s], u[s], params_.dt_s, params_.solver.model_substeps);
+    } else {
+      cmd = escapeCommand(kind, cmd, ramping);
+      states[s + 1] = model_.step(states[s], cmd, params_.dt_s, 1);
+    }
+  }
+}
+
+namespace {
+// d value / d p of a row at position x, and its value.
+double rowValue(const SafetyRow& row, const StateVector& x, double& gx, double& gy) {
+  if (row.kind == SafetyRow::kPlane) {
+    gx = row.ax;
+    gy = row.ay;
+    return row.ax * x[kX] + row.ay * x[kY];
+  }
+  const double dx = x[kX] - row.ax, dy = x[kY] - row.ay;
+  const double d = std::hypot(dx, dy);
+  gx = d > 1e-9 ? dx / d : 0.0;
+  gy = d > 1e-9 ? dy / d : 0.0;
+  return d;
+}
+}  // namespace
+
+void NmpcSolver::evaluateSafetyRows(const NmpcProblem& pb, const double* z, double* result,
+                                    double* jac) {
+  // Safe mode's hard constraints (issue 10) on positions of the look-ahead, c(z) <= 0 in units
+  // of kSafetyRowScale_m, with d s / d z carried forward (tangent RK4). Rows come grouped as
+  // buildProblem sorts them: every row at s <= N first (one pass over the horizon), then the
+  // rows beyond N of each continuation (one pass each, from s(k+N)), each group by step.
+  const int N = params_.horizon, n = 2 * N;
+  for (int s = 0; s < N; ++s) {
+    u_[s][0] = z[2 * s] * scale_[2 * s];
+    u_[s][1] = z[2 * s + 1] * scale_[2 * s + 1];
+  }
+  int r = 0;
+  auto evaluateRowsAt = [&](int s, LookaheadKind tail, const StateVector& x) {
+    for (; r < pb.num_safety_rows && pb.safety_rows[r].s == s &&
+           (s <= N || pb.safety_rows[r].tail == tail);
+         ++r) {
+      const SafetyRow& row = pb.safety_rows[r];
+      double gx = 0, gy = 0;
+      const double value = rowValue(row, x, gx, gy);
+      result[r] = (row.bound_m - value) / kSafetyRowScale_m;
+      if (jac) {
+        double* g = jac + static_cast<std::ptrdiff_t>(r) * n;
+        for (int c = 0; c < n; ++c)
+          g[c] = -(gx * sens_[5 * c + kX] + gy * sens_[5 * c + kY]) * scale_[c] / kSafetyRowScale_m;
+      }
+    }
+  };
+  // The horizon, shared by every continuation.
+  StateVector x = pb.state;
+  if (jac) std::fill(sens_.begin(), sens_.begin() + 5 * n, 0.0);
+  for (int s = 1; s <= N; ++s) {
+    if (jac) {
+      std::fill(du_.begin(), du_.begin() + 2 * n, 0.0);
+      du_[2 * (2 * (s - 1))] = 1.0;          // speed command of u(s-1)
+      du_[2 * (2 * (s - 1) + 1) + 1] = 1.0;  // roll command of u(s-1)
+      x = model_.stepTangent(x, u_[s - 1], params_.dt_s, params_.solver.model_substeps,
+                             sens_.data(), n, du_.data());
+    } else {
+      x = model_.step(x, u_[s - 1], params_.dt_s, params_.solver.model_substeps);
+    }
+    evaluateRowsAt(s, LookaheadKind::kNominal, x);
+  }
+  const StateVector x_n = x;
+  if (jac) std::copy(sens_.begin(), sens_.begin() + 5 * n, sens_n_.begin());
+  // Each continuation beyond N.
+  while (r < pb.num_safety_rows) {
+    const LookaheadKind tail = pb.safety_rows[r].tail;
+    int last = pb.safety_rows[r].s;
+    for (int q = r; q < pb.num_safety_rows && pb.safety_rows[q].tail == tail; ++q)
+      last = std::max(last, pb.safety_rows[q].s);
+    x = x_n;
+    if (jac) std::copy(sens_n_.begin(), sens_n_.begin() + 5 * n, sens_.begin());
+    InputVector cmd = u_[N - 1];
+    bool follows[2] = {true, true};
+    const int start = r;
+    for (int s = N + 1; s <= last; ++s) {
+      bool ramping[2] = {false, false};
+      double droll = 0;
+      if (tail == LookaheadKind::kNominal) {
+        cmd = tailCommand(pb.tail, u_, x, s - 1, jac ? &droll : nullptr);
+        ramping[0] = true;  // the held speed command of u(k+N-1)
+      } else {
+        // A component follows u(k+N-1) only while it has moved at its rate limit ever since N.
+        bool now[2];
+        cmd = escapeCommand(tail, cmd, now);
+        follows[0] = follows[0] && now[0];
+        follows[1] = follows[1] && now[1];
+        ramping[0] = follows[0];
+        ramping[1] = follows[1];
+      }
+      if (jac) {
+        for (int c = 0; c < n; ++c) {
+          du_[2 * c] = ramping[0] && c == 2 * (N - 1) ? 1.0 : 0.0;
+          du_[2 * c + 1] = tail == LookaheadKind::kNominal
+                               ? droll * sens_[5 * c + kHeading]
+                               : (ramping[1] && c == 2 * (N - 1) + 1 ? 1.0 : 0.0);
+        }
+        x = model_.stepTangent(x, cmd, params_.dt_s, 1, sens_.data(), n, du_.data());
+      } else {
+        x = model_.step(x, cmd, params_.dt_s, 1);
+      }
+      evaluateRowsAt(s, tail, x);
+    }
+    if (r == start) ++r;  // malformed group (cannot happen: rows are sorted): skip it
+  }
+}
+
+double NmpcSolver::safetyViolation(const NmpcProblem& pb, const InputSequence& u) {
+  if (pb.num_safety_rows == 0) return -std::numeric_limits<double>::infinity();
+  std::array<double, 2 * kMaxHorizon> z{};
+  for (int s = 0; s < params_.horizon; ++s) {
+    z[2 * s] = u[s][0] / scale_[2 * s];
+    z[2 * s + 1] = u[s][1] / scale_[2 * s + 1];
+  }
+  std::array<double, kMaxSafetyRows> rows{};
+  evaluateSafetyRows(pb, z.data(), rows.data(), nullptr);
+  double worst = -std::numeric_limits<double>::infinity();
+  for (int r = 0; r < pb.num_safety_rows; ++r) worst = std::max(worst, rows[r] * kSafetyRowScale_m);
+  return worst;
 }
 
 void NmpcSolver::rateConstraints(unsigned, double* result, unsigned, const double* z,
@@ -324,6 +510,7 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, const InputSequence& g
     st.xtol_rel = params_.solver.xtol_rel;
     st.max_evaluations = params_.solver.max_iterations;
     st.constraint_tol = kConstraintTol;
+    st.constraints = 4 * N + problem.num_safety_rows;
     const SlsqpResult code = slsqp_.minimize(&NmpcSolver::slsqpObjective, &NmpcSolver::slsqpConstraints,
                                              this, lb_.data(), ub_.data(), z_.data(), &f, st);
     r.nlopt_result = static_cast<int>(code);

@@ -24,6 +24,10 @@ const char* toString(SolverBackend b) {
   return "unknown";
 }
 
+const char* toString(AvoidanceMode m) {
+  return m == AvoidanceMode::kSafe ? "safe" : "paper";
+}
+
 bool ipoptAvailable() {
 #ifdef SKEIN_WITH_IPOPT
   return true;
@@ -92,6 +96,25 @@ std::string validate(const ControllerParams& p) {
   if (s.plant_substeps < s.model_substeps || s.plant_substeps > 200)
     return bad("controller.solver.plant_substeps", s.plant_substeps,
                "an integer in [model_substeps, 200] (the plant at least as fine as the model)");
+  if (p.safe() && p.solver.backend != SolverBackend::kSlsqp)
+    return std::string("key 'controller.solver.backend': value '") + toString(p.solver.backend) +
+           "': expected 'slsqp' with controller.avoidance 'safe' (its hard constraints are "
+           "SLSQP rows; use avoidance 'paper' to compare backends)";
+  const auto& sf = p.safety;
+  if (sf.lookahead_steps < p.horizon || sf.lookahead_steps > kMaxLookahead)
+    return bad("controller.safety.lookahead_steps", sf.lookahead_steps,
+               "an integer in [horizon, 31]");
+  if (sf.obstacle_lookahead_steps < sf.lookahead_steps ||
+      sf.obstacle_lookahead_steps > kMaxObstacleLookahead)
+    return bad("controller.safety.obstacle_lookahead_steps", sf.obstacle_lookahead_steps,
+               "an integer in [lookahead_steps, 120]");
+  if (!(std::isfinite(sf.separation_m) && sf.separation_m > 2 * p.inter_uav.collision_radius_m &&
+        sf.separation_m < 2 * p.inter_uav.protection_radius_m))
+    return bad("controller.safety.separation_m", sf.separation_m,
+               "a number above 2 collision_radius_m and below 2 protection_radius_m");
+  if (!finiteNonNegative(sf.obstacle_margin_m) || sf.obstacle_margin_m > 1e4)
+    return bad("controller.safety.obstacle_margin_m", sf.obstacle_margin_m,
+               "a number in [0, 10000]");
   if (p.max_plan_age_steps < 1 || p.max_plan_age_steps > 100)
     return bad("controller.max_plan_age_steps", p.max_plan_age_steps, "an integer in [1, 100]");
   return {};

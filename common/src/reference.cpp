@@ -76,4 +76,17 @@ Position slotPosition(const ReferencePoint& ref, const FormationOffset& o) {
           ref.y_m - s * o.right_m + c * o.forward_m};
 }
 
+SlotMotion slotMotion(const ReferencePoint& ref, const FormationOffset& o, double gravity_mps2) {
+  const double w = ref.turn_rate_radps;
+  const double along = ref.speed_mps - w * o.right_m;  // along f
+  const double across = w * o.forward_m;               // along r
+  const double sp = std::sin(ref.heading_rad), cp = std::cos(ref.heading_rad);
+  const double ve = along * sp + across * cp, vn = along * cp - across * sp;  // east, north
+  SlotMotion m;
+  m.speed_mps = std::hypot(ve, vn);
+  m.heading_rad = std::atan2(ve, vn);  // from north, clockwise (2.1)
+  m.roll_rad = std::atan(m.speed_mps * w / gravity_mps2);
+  return m;
+}
+
 }  // namespace skein

@@ -358,8 +358,21 @@ void orderedAbove(const MapView& m, const std::string& lo_name, const char* hi_k
 void parseController(const MapView& top, ControllerParams& c) {
   const Ctx& ctx = top.ctx();
   const MapView m = top.optionalMap(
-      "controller", {"vehicle", "bounds", "weights", "obstacle_penalty", "inter_uav_penalty",
-                     "solver", "max_plan_age_steps"});
+      "controller", {"avoidance", "safety", "vehicle", "bounds", "weights", "obstacle_penalty",
+                     "inter_uav_penalty", "solver", "max_plan_age_steps"});
+  if (const Field* f = m.find("avoidance")) {
+    const std::string name = parseString(ctx, *f);
+    if (name == "safe") c.avoidance = AvoidanceMode::kSafe;
+    else if (name == "paper") c.avoidance = AvoidanceMode::kPaper;
+    else ctx.bad(*f, "expected 'safe' or 'paper'");
+  }
+  const MapView sf = m.optionalMap("safety", {"lookahead_steps", "obstacle_lookahead_steps",
+                                              "separation_m", "obstacle_margin_m"});
+  sf.integer("lookahead_steps", c.safety.lookahead_steps, Range::closed(1, kMaxLookahead));
+  sf.integer("obstacle_lookahead_steps", c.safety.obstacle_lookahead_steps,
+             Range::closed(1, kMaxObstacleLookahead));
+  sf.number("separation_m", c.safety.separation_m, Range::positive());
+  sf.number("obstacle_margin_m", c.safety.obstacle_margin_m, Range::nonNegative());
 
   const MapView veh = m.optionalMap("vehicle", {"speed_lag_s", "roll_lag_s", "gravity_mps2"});
   veh.number("speed_lag_s", c.vehicle.speed_lag_s, Range::positive());
@@ -582,6 +595,22 @@ void parseRandomInit(const MapView& top, RandomInitParams& r) {
   m.integer("max_attempts", r.max_attempts, Range::atLeast(1));
 }
 
+// The loader's warnings: UAVs whose initial states, as written, fail the start-feasibility test.
+std::vector<std::string> startWarnings(const Scenario& sc) {
+  std::vector<VehicleState> starts;
+  std::vector<int> ids;
+  for (const UavSpec& u : sc.uavs) {
+    starts.push_back(u.initial);
+    ids.push_back(u.id);
+  }
+  const StartFeasibilityReport report =
+      checkStartFeasibility(starts, sc.obstacles, sc.controller, loaderFeasibilityOptions());
+  std::vector<std::string> out;
+  for (const std::string& c : describeConflicts(report, ids, sc.obstacles))
+    out.push_back(sc.source_file + ": initial states in unavoidable conflict: " + c);
+  return out;
+}
+
 Scenario parseDocument(const Ctx& ctx, const YAML::Node& root) {
   if (!root.IsDefined() || root.IsNull()) {
     ctx.fail("empty scenario: expected a map with at least name, duration_s, dt_s, horizon, "
@@ -624,6 +653,7 @@ Scenario parseDocument(const Ctx& ctx, const YAML::Node& root) {
   top.number("formation_tolerance_m", sc.formation_tolerance_m, Range::positive());
   top.number("formation_hold_s", sc.formation_hold_s, Range::positive());
   parseRandomInit(top, sc.random_init);
+  sc.warnings = startWarnings(sc);
   return sc;
 }
 
@@ -696,8 +726,23 @@ void assignToSlots(const Scenario& scenario, std::vector<VehicleState>& states) 
 }
 }  // namespace
 
-std::vector<VehicleState> drawInitialStates(const Scenario& scenario, std::uint64_t seed) {
+FeasibilityOptions loaderFeasibilityOptions() { return FeasibilityOptions{}; }
+
+FeasibilityOptions drawFeasibilityOptions() {
+  FeasibilityOptions o;
+  o.separation_margin_m = 10;
+  o.clearance_margin_m = 10;
+  return o;
+}
+
+std::vector<VehicleState> drawInitialStates(const Scenario& scenario, std::uint64_t seed,
+                                            InitialStateDraw* stats) {
+  InitialStateDraw st;
   const RandomInitParams& ri = scenario.random_init;
+  const StartFeasibility feasibility(scenario.obstacles, scenario.controller,
+                                     drawFeasibilityOptions());
+  std::vector<EscapeSet> escapes;  // of the UAVs placed so far
+  escapes.reserve(scenario.uavs.size());
   const InputBounds& b = scenario.controller.bounds;
   const double min_sep = 2 * scenario.controller.inter_uav.protection_radius_m;
   const ReferenceDefinition& ref = scenario.reference;
@@ -726,6 +771,7 @@ std::vector<VehicleState> drawInitialStates(const Scenario& scenario, std::uint6
       for (const VehicleState& o : out) {
         if (std::hypot(s.x_m - o.x_m, s.y_m - o.y_m) < min_sep) {
           ok = false;
+          ++st.rejected_separation;
           break;
         }
       }
@@ -737,7 +783,18 @@ std::vector<VehicleState> drawInitialStates(const Scenario& scenario, std::uint6
         if (obstacleClearance(pos, o) < ri.min_obstacle_clearance_m ||
             obstaclePenaltyActive(pos, s.heading_rad, o, scenario.controller.obstacle)) {
           ok = false;
+          ++st.rejected_obstacle;
         }
+      }
+      // Last, as it is the costly one: no unavoidable conflict with an obstacle or with a UAV
+      // placed before (a candidate that fails is redrawn, from the same sequence of draws).
+      if (ok) {
+        EscapeSet e = feasibility.escapes(s);
+        ok = !feasibility.obstacleConflict(e);
+        for (std::size_t j = 0; ok && j < escapes.size(); ++j)
+          ok = !feasibility.pairConflict(escapes[j], e);
+        if (ok) escapes.push_back(std::move(e));
+        else ++st.rejected_infeasible;
       }
       if (ok) {
         out.push_back(s);
@@ -752,11 +809,12 @@ std::vector<VehicleState> drawInitialStates(const Scenario& scenario, std::uint6
           "): the box (behind_m " + fmt(ri.behind_m) + ", ahead_m " + fmt(ri.ahead_m) +
           ", half_width_m " + fmt(ri.half_width_m) + ") is too small for " +
           std::to_string(scenario.uavs.size()) + " UAVs " + fmt(min_sep) +
-          " m apart and at least " + fmt(ri.min_obstacle_clearance_m) +
-          " m outside every obstacle");
+          " m apart, at least " + fmt(ri.min_obstacle_clearance_m) +
+          " m outside every obstacle and in no unavoidable conflict");
     }
   }
   assignToSlots(scenario, out);
+  if (stats != nullptr) *stats = st;
   return out;
 }
 

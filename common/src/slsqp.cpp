@@ -48,7 +48,9 @@ SlsqpResult SlsqpSolver::minimize(Objective f, Constraints cons, void* data, con
                                   const double* ub, double* x, double* minf,
                                   const SlsqpSettings& st) {
   const int n = n_, mpi1 = la_;
-  int m = m_, meq = 0, la = la_, ni = n, len_w = len_w_, len_jw = len_jw_;
+  // Fewer rows than sized for: the arrays keep their leading dimension la (SLSQP's own layout).
+  const int m_used = st.constraints >= 0 && st.constraints < m_ ? st.constraints : m_;
+  int m = m_used, meq = 0, la = la_, ni = n, len_w = len_w_, len_jw = len_jw_;
   slsqpb_state state{};
   state.lsq_w = lsq_w_.data();
   state.lsq_len_w = static_cast<int>(lsq_w_.size());
@@ -140,7 +142,7 @@ SlsqpResult SlsqpSolver::minimize(Objective f, Constraints cons, void* data, con
           ret = SlsqpResult::kForcedStop;
           goto done;
         }
-        for (int k = 0; k < m_; ++k) {
+        for (int k = 0; k < m_used; ++k) {
           infeasibility_cur = std::max(infeasibility_cur, c[k]);
           feasible_cur = feasible_cur && c[k] <= st.constraint_tol;
           if (newcgrad)

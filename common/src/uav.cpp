@@ -12,7 +12,8 @@ UavAgentCore::UavAgentCore(int id, FormationOffset slot, const VehicleState& ini
       plant_(params.vehicle),
       state_(initial.vector()),
       controller_(id, slot, params),
-      store_(std::max(8, delay.params().max_steps + 2)) {
+      store_(std::max(8, delay.params().max_steps + 2)),
+      own_plans_(std::max(8, params.max_plan_age_steps + 2)) {
   // Before the run the autopilot holds the vehicle's own speed and roll.
   InputVector held;
   held << initial.speed_mps, initial.roll_rad;
@@ -22,12 +23,20 @@ UavAgentCore::UavAgentCore(int id, FormationOffset slot, const VehicleState& ini
   record_.avoiding_ids.reserve(kMaxAvoidedNeighbours);
   record_.plan_ages_steps.reserve(kMaxNeighbours);
   plan_.id = id;
-  plan_.horizon = params.horizon;
+  plan_.horizon = params.planSteps();
+  // Interaction range: paper mode, the penalty's 2 d_D; safe mode also every pair whose
+  // separating planes could bind over the look-ahead of a plan of the oldest usable age.
+  interaction_range_m_ = 2.0 * params.inter_uav.protection_radius_m;
+  if (params.safe()) {
+    const double t = (params.safety.lookahead_steps + params.max_plan_age_steps) * params.dt_s;
+    interaction_range_m_ = std::max(interaction_range_m_,
+                                    params.safety.separation_m + 2 * safetyReach_m(params, t));
+  }
 }
 
 PlanReceipt UavAgentCore::receivePlan(const NeighbourPlan& plan, std::string* why) {
   if (plan.id == id_) return PlanReceipt::kOwn;
-  const std::string problem = checkPlan(plan, params_.horizon);
+  const std::string problem = checkPlan(plan, params_.planSteps());
   if (!problem.empty()) {
     ++counters_.invalid_plans;
     if (why) *why = problem;
@@ -43,7 +52,7 @@ PlanReceipt UavAgentCore::receivePlan(const NeighbourPlan& plan, std::string* wh
 
 const StepRecord& UavAgentCore::step(std::int64_t k, const std::vector<ReferencePoint>& window,
                                      const std::vector<Obstacle>& obstacles) {
-  const int N = params_.horizon;
+  const int L = params_.planSteps();
   // Neighbour plans: the freshest usable one is stamped k-1; the delay model adds d steps.
   views_.clear();
   out_of_range_.clear();
@@ -52,30 +61,38 @@ const StepRecord& UavAgentCore::step(std::int64_t k, const std::vector<Reference
   // moves at most N dt max(v, v_max) (the speed lags towards commands within the bounds); the
   // factor covers the RK4 stages' rounding.
   const Position own(state_[kX], state_[kY]);
-  const double own_reach = N * params_.dt_s *
+  const double own_reach = L * params_.dt_s *
                            std::max(state_[kSpeed], params_.bounds.speed_max_mps) * (1 + 1e-6);
-  const double range = 2.0 * params_.inter_uav.protection_radius_m;
-  for (int sender : store_.senders()) {  // ascending id: a fixed order of summation
-    if (static_cast<int>(views_.size() + out_of_range_.size()) >= kMaxNeighbours) break;
+  const double range = interaction_range_m_;
+  store_.forEachSender([&](int sender) {  // ascending id: a fixed order of summation
+    if (static_cast<int>(views_.size() + out_of_range_.size()) >= kMaxNeighbours) return;
     const int d = delay_.extraDelaySteps(id_, sender, k);
     const StoredPlan* held = store_.newestStoredAtOrBefore(sender, k - 1 - d);
-    if (!held) continue;
+    if (!held) return;
     const NeighbourPlan* plan = &held->plan;
     const int age = static_cast<int>(k - plan->step);
-    if (age > params_.max_plan_age_steps) continue;  // expired (the topic's lifespan)
+    if (age > params_.max_plan_age_steps) return;  // expired (the topic's lifespan)
     record_.plan_ages_steps.push_back(age);
     const PriorityKey priority{plan->obstacle_active, plan->distance_error_m, sender};
-    if (filter_ && !mayInteract(own, own_reach, *plan, held->max_step_m, k, N, range)) {
+    if (filter_ && !mayInteract(own, own_reach, *plan, held->max_step_m, k, L, range)) {
       out_of_range_.push_back(priority);
-      continue;
+      return;
     }
-    NeighbourView v;
+    views_.emplace_back();
+    NeighbourView& v = views_.back();
     v.id = sender;
     v.age_steps = age;
-    v.aligned = alignPlan(*plan, k, N);
+    v.aligned = alignPlan(*plan, k, L);
+    v.has_own = false;
+    if (params_.safe()) {
+      // This UAV's own plan of the neighbour's stamp (the pair's common data, see NeighbourView).
+      if (const NeighbourPlan* mine = own_plans_.newestAtOrBefore(id_, plan->step)) {
+        v.own_aligned = alignPlan(*mine, k, L);
+        v.has_own = true;
+      }
+    }
     v.priority = priority;
-    views_.push_back(v);
-  }
+  });
   record_.neighbours_known = static_cast<int>(record_.plan_ages_steps.size());
   record_.neighbours_considered = static_cast<int>(views_.size());
   counters_.neighbours_known += record_.neighbours_known;
@@ -84,7 +101,8 @@ const StepRecord& UavAgentCore::step(std::int64_t k, const std::vector<Reference
   const ControlOutput& out = controller_.update(
       k, state_, window, obstacles, views_.data(), static_cast<int>(views_.size()),
       out_of_range_.data(), static_cast<int>(out_of_range_.size()));
-  if (out.fallback_used) ++counters_.solver_failures;
+  if (out.fallback_used && !out.safety_fallback) ++counters_.solver_failures;
+  if (out.safety_fallback) ++counters_.safety_fallbacks;
 
   record_.step = k;
   record_.t_s = static_cast<double>(k) * params_.dt_s;
@@ -102,12 +120,16 @@ const StepRecord& UavAgentCore::step(std::int64_t k, const std::vector<Reference
   record_.solver_status = out.solve.status;
   record_.fallback_used = out.fallback_used;
   record_.cost = out.solve.cost;
+  record_.safety_rows = out.safety_rows;
+  record_.safety_violation_m = out.safety_violation_m;
+  record_.safety_fallback = out.safety_fallback;
 
-  // The plan published for step k: p_i(k+s | k), s = 0..N.
+  // The plan published for step k: p_i(k+s | k), s = 0..N (safe mode: 0..L).
   plan_.step = k;
-  for (int s = 0; s <= N; ++s) plan_.positions[s] = out.predicted[s].head<2>();
+  for (int s = 0; s <= L; ++s) plan_.positions[s] = out.plan_positions[s];
   plan_.distance_error_m = out.distance_error_m;
   plan_.obstacle_active = out.obstacle_active;
+  if (params_.safe()) own_plans_.insert(plan_);
 
   // The simulated vehicle flies the first input for one period (zero-order hold).
   state_ = plant_.step(state_, out.command, params_.dt_s, params_.solver.plant_substeps);

@@ -67,6 +67,51 @@ StateVector VehicleModel::stepRecorded(const StateVector& s, const InputVector& 
   return x;
 }
 
+StateVector VehicleModel::stepTangent(const StateVector& s, const InputVector& u, double dt_s,
+                                      int substeps, double* sens, int columns,
+                                      const double* du) const {
+  // Forward mode of step(): for each column, delta+ = delta + h/6 (d1 + 2 d2 + 2 d3 + d4) with
+  // d_j = A(x_j) delta_j + B delta_u (the sparse Jacobians of (2.1)). x and y never feed back,
+  // so each column needs only its heading, speed and roll components through the stages.
+  const double h = dt_s / substeps;
+  const double g = params_.gravity_mps2, av = params_.speed_lag_s, ar = params_.roll_lag_s;
+  StateVector x = s;
+  for (int i = 0; i < substeps; ++i) {
+    std::array<StageTape, 4> st;
+    const StateVector k1 = derivative(x, u, st[0]);
+    const StateVector k2 = derivative(x + 0.5 * h * k1, u, st[1]);
+    const StateVector k3 = derivative(x + 0.5 * h * k2, u, st[2]);
+    const StateVector k4 = derivative(x + h * k3, u, st[3]);
+    x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    for (int c = 0; c < columns; ++c) {
+      double* d = sens + 5 * c;
+      const double du_v = du[2 * c] / av;
+      const double du_r = du[2 * c + 1] / ar;
+      double acc[5] = {0, 0, 0, 0, 0};
+      double cur[5] = {d[0], d[1], d[2], d[3], d[4]};
+      const double wstage[4] = {1, 2, 2, 1};
+      const double next_step[4] = {0.5 * h, 0.5 * h, h, 0};
+      for (int j = 0; j < 4; ++j) {
+        const StageTape& t = st[static_cast<std::size_t>(j)];
+        const double dpsi = cur[kHeading], dv = cur[kSpeed], dg = cur[kRoll];
+        double r[5];
+        r[kX] = t.speed_mps * t.cos_heading * dpsi + t.sin_heading * dv;
+        r[kY] = -t.speed_mps * t.sin_heading * dpsi + t.cos_heading * dv;
+        r[kHeading] = -g * t.tan_roll / (t.speed_mps * t.speed_mps) * dv +
+                      g * (1.0 + t.tan_roll * t.tan_roll) / t.speed_mps * dg;
+        r[kSpeed] = -dv / av + du_v;
+        r[kRoll] = -dg / ar + du_r;
+        for (int q = 0; q < 5; ++q) {
+          acc[q] += wstage[j] * r[q];
+          cur[q] = d[q] + next_step[j] * r[q];
+        }
+      }
+      for (int q = 0; q < 5; ++q) d[q] += (h / 6.0) * acc[q];
+    }
+  }
+  return x;
+}
+
 void VehicleModel::vectorJacobian(const StageTape& st, const StateVector& w, StateVector& wA,
                                   InputVector& wB) const {
   const double v = st.speed_mps, sp = st.sin_heading, cp = st.cos_heading, tg = st.tan_roll;

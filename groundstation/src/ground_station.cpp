@@ -279,7 +279,7 @@ struct GroundStation::Impl {
       std::string bad = fromTelemetry(t, steps(), rec, counters);
       msg::UavPlan plan;
       // The plan it carries is checked in every run (a sample with a bad plan is a bad sample).
-      if (bad.empty()) bad = planOfTelemetry(t, sc.horizon, item.source_ns, plan);
+      if (bad.empty()) bad = planOfTelemetry(t, sc.controller.planSteps(), item.source_ns, plan);
       if (!bad.empty()) {
         invalid("telemetry", t.id(), bad);
         continue;

@@ -24,6 +24,11 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "Output folder (log.csv, summary.json)")->required();
   app.add_option("--random-init", random_init,
                  "Replace the initial states by a seeded random draw (scenario's random_init box)");
+  std::string avoidance;
+  app.add_option("--avoidance", avoidance,
+                 "Override the scenario's controller.avoidance: safe (hard separation and clearance, "
+                 "the default) or paper (the paper's soft penalties, (3.3)-(3.8))")
+      ->check(CLI::IsMember({"safe", "paper"}));
   app.add_option("--delay-seed", delay_seed, "Seed of the delay model (default: the scenario's delay.seed)");
   app.add_option("--qos", qos_file,
                  "Fast DDS QoS profile file whose plan_reader properties give the delay model, exactly "
@@ -36,10 +41,18 @@ int main(int argc, char** argv) {
   skein::Scenario scenario;
   try {
     scenario = skein::loadScenario(scenario_path);
+    if (!avoidance.empty()) {
+      scenario.controller.avoidance =
+          avoidance == "paper" ? skein::AvoidanceMode::kPaper : skein::AvoidanceMode::kSafe;
+      const std::string bad = skein::validate(scenario.controller);
+      if (!bad.empty()) throw skein::ScenarioError(scenario_path + ": with --avoidance " + avoidance + ": " + bad);
+    }
     if (random_init) {
       const auto states = skein::drawInitialStates(scenario, *random_init);
       for (std::size_t i = 0; i < states.size(); ++i) scenario.uavs[i].initial = states[i];
       spdlog::info("initial states drawn with seed {}", *random_init);
+    } else {
+      for (const std::string& w : scenario.warnings) spdlog::warn("{}", w);  // the file's start
     }
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
@@ -63,9 +76,9 @@ int main(int argc, char** argv) {
   }
   if (delay_seed) delay.seed = *delay_seed;
 
-  spdlog::info("scenario '{}' ({}): {} UAVs, {} steps of {} s, delay d in [{}, {}] seed {}",
+  spdlog::info("scenario '{}' ({}): {} UAVs, {} steps of {} s, avoidance {}, delay d in [{}, {}] seed {}",
                scenario.name, scenario_path, scenario.uavs.size(), scenario.steps(),
-               scenario.dt_s, delay.min_steps, delay.max_steps, delay.seed);
+               scenario.dt_s, skein::toString(scenario.controller.avoidance), delay.min_steps, delay.max_steps, delay.seed);
   const auto t0 = std::chrono::steady_clock::now();
   skein::InProcessSimulation sim(scenario, delay);
   skein::ProgressLine progress("skein-sim", quiet);

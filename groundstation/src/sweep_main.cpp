@@ -232,6 +232,7 @@ class Sweep {
     }
     args.insert(args.end(), {"--out", dir.string(), "--no-plots", "--quiet"});
     if (!opt_.s.qos_path.empty()) args.insert(args.end(), {"--qos", opt_.s.qos_path});
+    if (!opt_.s.avoidance.empty()) args.insert(args.end(), {"--avoidance", opt_.s.avoidance});
     if (opt_.s.delay_seed) args.insert(args.end(), {"--delay-seed", std::to_string(*opt_.s.delay_seed)});
 
     std::vector<char*> argv;
@@ -326,6 +327,8 @@ int main(int argc, char** argv) {
   app.add_option("--uavs,-n", opt.s.generate_uavs, "With --generate: number of UAVs, 1 to 64");
   app.add_option("--qos", opt.s.qos_path, "Passed to skein-sim: QoS profile file of the delay model");
   app.add_option("--delay-seed", opt.s.delay_seed, "Passed to skein-sim: seed of the delay model");
+  app.add_option("--avoidance", opt.s.avoidance, "Passed to skein-sim: safe or paper (default: the scenario's)")
+      ->check(CLI::IsMember({"safe", "paper"}));
   app.add_option("--formed-by", opt.formed_by_s,
                  "Count the runs in which every UAV formed by this time, in s (default: the duration)");
   app.add_option("--sim", opt.s.sim_path, "The skein-sim to run (default: the one next to skein-sweep)");

@@ -170,6 +170,7 @@ json totalsJson(const SweepSettings& s, const std::vector<RunRow>& rows, double 
   out["jobs"] = s.jobs;
   out["sim"] = s.sim_path;
   out["qos"] = s.qos_path.empty() ? json(nullptr) : json(s.qos_path);
+  out["avoidance"] = s.avoidance.empty() ? json(nullptr) : json(s.avoidance);
   out["delay_seed"] = s.delay_seed ? json(*s.delay_seed) : json(nullptr);
   out["duration_s"] = s.duration_s;
   out["formed_by_s"] = s.formed_by_s;
@@ -262,6 +263,7 @@ std::string reportMarkdown(const SweepSettings& s, const json& t, const std::vec
        << "flown by `skein-sim` as generated.";
   os << " Delay model: " << (s.qos_path.empty() ? "the scenario's" : "`" + s.qos_path + "`");
   if (s.delay_seed) os << ", seed " << *s.delay_seed;
+  os << ". Avoidance: " << (s.avoidance.empty() ? "the scenario's" : "`" + s.avoidance + "`");
   os << ". " << s.jobs << " at a time, " << plots::fmt("%.1f", t["wall_s"].get<double>()) << " s in all.";
   if (t["interrupted"].get<bool>())
     os << " **Interrupted**: " << t["runs"].get<std::size_t>() << " of "
@@ -332,7 +334,8 @@ std::string reportMarkdown(const SweepSettings& s, const json& t, const std::vec
        << "/" << r.uavs << " | " << cell(r.min_separation_m, "%.2f") << " | " << folderCell(r) << " |\n";
   }
   const std::string sim_options = (s.qos_path.empty() ? "" : " --qos " + s.qos_path) +
-                                  (s.delay_seed ? " --delay-seed " + std::to_string(*s.delay_seed) : "");
+                                  (s.delay_seed ? " --delay-seed " + std::to_string(*s.delay_seed) : "") +
+                                  (s.avoidance.empty() ? "" : " --avoidance " + s.avoidance);
   os << "\nTo fly one seed again with its figures: ";
   if (s.generate.empty())
     os << "`skein-sim --scenario " << s.scenario_path << " --random-init SEED" << sim_options

@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
   if (!have) return 1;
   const std::uint64_t run = mission.run.run_id;
   const int victim = mission.uavs.front().id;
-  const int N = mission.controller.horizon;
+  const int N = mission.controller.planSteps();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   int sent = 0;
   bool stop = false;

@@ -19,7 +19,12 @@ constexpr int kMaxNeighbours = 64;
 struct NeighbourView {  // one neighbour as this UAV sees it at step k
   int id = 0;
   int age_steps = 0;           // k - k' of the plan used
-  PositionTrajectory aligned{};  // p_j(k+s | k'), s = 0..N
+  PositionTrajectory aligned{};  // p_j(k+s | k'), s = 0..N (paper mode) or 0..L (safe mode)
+  // Safe mode: this UAV's own plan of the same stamp k', aligned the same way. The pair's
+  // separating planes are drawn between the two plans of one stamp, so that both UAVs of the
+  // pair draw the same plane when they hold each other's plans of the same age.
+  PositionTrajectory own_aligned{};
+  bool has_own = false;
   PriorityKey priority;
 };
 
@@ -35,11 +40,24 @@ struct ControlOutput {
   int num_avoiding = 0;
   std::array<int, kMaxAvoidedNeighbours> avoiding_ids{};
   StateSequence predicted{};  // s(k..k+N) under the flown plan
+  PositionTrajectory plan_positions{};  // p(k+s), s = 0..planSteps(): what this UAV publishes
+  // Safe mode (zero in paper mode).
+  int safety_rows = 0;              // hard separation / clearance rows in the problem
+  bool safety_rows_truncated = false;  // more rows than kMaxSafetyRows were asked for
+  double safety_violation_m = 0;    // largest violation of a row by the flown plan (<= 0: none)
+  bool safety_fallback = false;     // the committed plan was flown: the new one violated more
 };
+
+// Safe mode: how far a new plan may put p(k+s) from a plan made `t_s` seconds earlier, used to
+// leave out rows that cannot bind: half the lateral acceleration of the roll bound times t^2,
+// plus 30 m for the speed command. A row it leaves out by error is seen, and kept, one step
+// later (the warm start then comes near it).
+double safetyReach_m(const ControllerParams& params, double t_s);
 
 class FormationController {
  public:
   FormationController(int id, FormationOffset slot, const ControllerParams& params);
+  // (escape_side_ starts at -1: no side chosen for any obstacle yet)
 
   // Sets the command the autopilot holds before the first step (rate limits start from it).
   void reset(const InputVector& initial_command);
@@ -71,6 +89,11 @@ class FormationController {
   void buildProblem(const StateVector& state, const std::vector<ReferencePoint>& window,
                     const std::vector<Obstacle>& obstacles, const NeighbourView* neighbours,
                     int num_neighbours, const PriorityKey* out_of_range, int num_out_of_range);
+  // Safe mode: the separation and clearance rows, on demand, from the warm start's look-ahead.
+  void addSafetyRows(const std::vector<Obstacle>& obstacles, const NeighbourView* neighbours,
+                     int num_neighbours, const InputSequence& guess);
+  InputSequence committedPlan() const;  // the shifted previous plan (or the held command)
+  InputSequence escapeNow(LookaheadKind side) const;  // safe mode: an escape turn from now
   InputSequence warmStart() const;
 
   int id_;
@@ -82,6 +105,9 @@ class FormationController {
   InputVector last_command_ = InputVector::Zero();
   InputSequence previous_plan_{};
   InputSequence last_guess_{};
+  LookaheadStates lookahead_{};  // workspace of the warm start's and the flown plan's look-ahead
+  LookaheadStates escape_left_{}, escape_right_{};  // the warm start's escape turns
+  std::array<int, kMaxActiveObstacles> escape_side_{};  // per obstacle: 0 left, 1 right, -1 none
   bool has_previous_plan_ = false;
   bool inject_failure_ = false;
 };

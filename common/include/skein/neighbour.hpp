@@ -65,6 +65,11 @@ class NeighbourPlanStore {
   const NeighbourPlan* newestAtOrBefore(int sender, std::int64_t latest_step) const;
   const StoredPlan* newestStoredAtOrBefore(int sender, std::int64_t latest_step) const;
   std::vector<int> senders() const;
+  // Calls f(sender) for every sender held, in ascending id, without allocating.
+  template <class F>
+  void forEachSender(F&& f) const {
+    for (const auto& entry : plans_) f(entry.first);
+  }
   void clear() { plans_.clear(); }
 
  private:

@@ -20,12 +20,49 @@ namespace skein {
 constexpr int kMaxActiveObstacles = 32;
 constexpr int kMaxAvoidedNeighbours = 32;
 
+constexpr int kMaxSafetyRows = 256;  // safe mode: separation and clearance rows per solve
+
 using InputSequence = std::array<InputVector, kMaxHorizon>;
 using StateSequence = std::array<StateVector, kMaxHorizon + 1>;
+// States over safe mode's look-ahead, s = 0..L_obs: u(k+N-1) is held beyond the horizon.
+using LookaheadStates = std::array<StateVector, kMaxObstacleLookahead + 1>;
+
+// A hard constraint of safe mode on the position p(k+s) (issue 10), in metres:
+//   kPlane:  normal . p(k+s) >= bound_m       (stay on this UAV's side of a separating plane)
+//   kCircle: |p(k+s) - centre| >= bound_m     (stay outside an obstacle plus its margin)
+// Beyond the horizon (s > N) a row is taken on one of three continuations of the plan: the
+// nominal look-ahead (LookaheadTail: what is published, for separating planes) or an escape
+// turn to the left or right (obstacles: roll commanded to the bound away from the obstacle and
+// speed to its minimum, both at the rate limits). An obstacle row on the escape turn keeps the
+// UAV where it can still turn away from that obstacle: a safe set of fixed-wing practice, which
+// sees a conflict as early as it becomes hard to avoid, not 2.5 s before.
+enum class LookaheadKind : int { kNominal = 0, kEscapeLeft = 1, kEscapeRight = 2 };
+
+struct SafetyRow {
+  enum Kind : int { kPlane = 0, kCircle = 1 };
+  Kind kind = kPlane;
+  int s = 1;            // step of the look-ahead, 1..L_obs
+  LookaheadKind tail = LookaheadKind::kNominal;  // continuation beyond N
+  double ax = 0, ay = 0;  // kPlane: unit normal; kCircle: the centre
+  double bound_m = 0;
+  int source = 0;       // the neighbour's id (kPlane) or the obstacle's index (kCircle)
+};
 
 struct DesiredState {  // x^d of (2.6): [x^d, y^d, psi_r, v_r]
   double x_m = 0, y_m = 0, heading_rad = 0, speed_mps = 0;
 };
+
+// Safe mode's look-ahead beyond the horizon, s > N: the speed command u(k+N-1) held and the roll
+// commanded by a heading-hold law towards the slot's heading (which turns with the formation):
+// gamma^c = sat(roll_rad + kTailHeadingGain wrap(heading_rad + turn_rate_radps (s - N) Ts - psi)).
+// A UAV that approaches its slot at an angle is predicted to turn parallel to the formation,
+// not to fly on straight across it.
+struct LookaheadTail {
+  double heading_rad = 0;      // the slot's heading at k+N
+  double turn_rate_radps = 0;  // the reference's turn rate at k+N
+  double roll_rad = 0;         // the slot's coordinated-turn roll at k+N
+};
+constexpr double kTailHeadingGain = 1.5;  // rad of roll per rad of heading error (~10 s to align)
 
 struct NmpcProblem {
   StateVector state = StateVector::Zero();         // s(k)
@@ -36,6 +73,9 @@ struct NmpcProblem {
   std::array<Obstacle, kMaxActiveObstacles> obstacles{};
   int num_avoided = 0;  // higher-priority neighbours inside 2 d_D, aligned to k..k+N
   std::array<PositionTrajectory, kMaxAvoidedNeighbours> avoided{};
+  LookaheadTail tail;  // safe mode: how the look-ahead goes on beyond the horizon
+  int num_safety_rows = 0;  // safe mode's hard constraints (none in paper mode)
+  std::array<SafetyRow, kMaxSafetyRows> safety_rows{};
 };
 
 enum class SolverStatus : int {
@@ -75,6 +115,22 @@ class NmpcSolver {
   double cost(const NmpcProblem& problem, const InputSequence& u, double* grad);
   // Predicted states s(k..k+N) under inputs u.
   void predict(const StateVector& s0, const InputSequence& u, StateSequence& states) const;
+  // Predicted states s(k..k+steps) of safe mode's look-ahead (beyond N: LookaheadTail): the
+  // same integration as predict() for s <= N, one RK4 step per period beyond.
+  void predictLookahead(const StateVector& s0, const InputSequence& u, const LookaheadTail& tail,
+                        int steps, LookaheadStates& states) const;
+  // Predicted states of an escape turn (LookaheadKind) beyond N, s = 0..steps.
+  void predictEscape(const StateVector& s0, const InputSequence& u, LookaheadKind kind, int steps,
+                     LookaheadStates& states) const;
+  // The command of look-ahead step s >= N from state x; *droll_dheading receives its derivative
+  // in the heading (0 when saturated).
+  InputVector tailCommand(const LookaheadTail& tail, const InputSequence& u, const StateVector& x,
+                          int s, double* droll_dheading) const;
+  // The command of escape step s >= N given the previous command; *ramping[i] says whether
+  // component i still moves at its rate limit (then it follows u(k+N-1)'s, else it is constant).
+  InputVector escapeCommand(LookaheadKind kind, const InputVector& previous, bool ramping[2]) const;
+  // The largest violation, in metres, of the problem's safety rows by inputs u (<= 0: none).
+  double safetyViolation(const NmpcProblem& problem, const InputSequence& u);
   // True when u is finite and satisfies the bounds and rate limits within tol.
   bool feasible(const InputVector& last_command, const InputSequence& u, double tol) const;
   // Closest sequence to u (componentwise, forward in s) that satisfies every bound and rate.
@@ -85,6 +141,9 @@ class NmpcSolver {
   void evaluateRateConstraints(const InputVector& last_command, const double* z, double* result,
                                double* grad) const;
   const double* scale() const { return scale_.data(); }
+  // Safe mode's rows of `problem` c(z) <= 0 (in units of 100 m, scaled variables z), with their
+  // Jacobian (row-major, rows x 2N) when jac != nullptr.
+  void evaluateSafetyRows(const NmpcProblem& problem, const double* z, double* result, double* jac);
 
   const ControllerParams& params() const { return params_; }
   int horizon() const { return params_.horizon; }
@@ -96,6 +155,7 @@ class NmpcSolver {
   // The same two callbacks in SlsqpSolver's form.
   static double slsqpObjective(const double* z, double* grad, void* self);
   static void slsqpConstraints(const double* z, double* result, double* jac, void* self);
+
   bool timeBoundHit();
   double scaledCost(const double* z, double* grad);
   // IPOPT backend (nmpc_ipopt.cpp): solves from z_ in place, fills status and evaluations.
@@ -119,6 +179,10 @@ class NmpcSolver {
   InputSequence u_{};
   StateSequence states_{};
   std::array<StateVector, kMaxHorizon + 1> dcost_ds_{};
+  LookaheadStates look_states_{};
+  std::array<double, 5 * 2 * kMaxHorizon> sens_{};  // d s / d u of the look-ahead (tangent)
+  std::array<double, 2 * 2 * kMaxHorizon> du_{};    // d u / d z of one look-ahead step
+  std::array<double, 5 * 2 * kMaxHorizon> sens_n_{};  // d s(k+N) / d u, where the tails start
   std::vector<StageTape> tape_;  // RK4 stages of the last prediction with gradient (N x 4 x substeps)
 };
 

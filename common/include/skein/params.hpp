@@ -60,7 +60,29 @@ struct SolverOptions {
   bool warm_start = true;          // shifted previous plan as the initial guess
 };
 
+// How UAVs keep apart (issue 10). kPaper is the paper's method, (3.3)-(3.8): soft penalties over
+// the N-step horizon, the lower-priority UAV of a pair avoids. kSafe adds, on top of the same
+// cost, hard constraints over a look-ahead well beyond N (see SafetyParams) that every UAV keeps
+// with every neighbour, and makes each slot's desired heading, speed and roll its own motion.
+enum class AvoidanceMode { kSafe, kPaper };
+const char* toString(AvoidanceMode m);
+
+// Safe mode (controller.safety). The plan is u(k..k+N-1) free, then u(k+N-1) held: a committed
+// constant-turn manoeuvre that every UAV publishes over lookahead_steps (the plan's points) and
+// predicts for obstacles over obstacle_lookahead_steps. At every step s of the look-ahead:
+// - each pair stays on its own side of a plane between the two UAVs' previous plans, buffered
+//   by separation_m / 2 (both UAVs keep it, so the pair is separation_m apart whatever both do);
+// - each UAV stays obstacle_margin_m outside every obstacle.
+struct SafetyParams {
+  int lookahead_steps = 20;           // L >= N: points s = 0..L of the published plan
+  int obstacle_lookahead_steps = 40;  // >= L: steps of the escape turns checked against obstacles
+  double separation_m = 120;          // hard separation of any pair (> 2 d_M)
+  double obstacle_margin_m = 60;      // hard clearance from every obstacle's edge
+};
+
 struct ControllerParams {
+  AvoidanceMode avoidance = AvoidanceMode::kSafe;
+  SafetyParams safety;
   int horizon = 5;   // N
   double dt_s = 0.5; // Ts
   VehicleParams vehicle;
@@ -73,6 +95,11 @@ struct ControllerParams {
 
   double speedStepMax() const { return bounds.speed_rate_max_mps2 * dt_s; }
   double rollStepMax() const { return bounds.roll_rate_max_radps * dt_s; }
+  bool safe() const { return avoidance == AvoidanceMode::kSafe; }
+  // Steps of the published plan: L in safe mode, N in paper mode.
+  int planSteps() const { return safe() ? safety.lookahead_steps : horizon; }
+  // Steps the solver predicts: the obstacle look-ahead in safe mode, N in paper mode.
+  int predictionSteps() const { return safe() ? safety.obstacle_lookahead_steps : horizon; }
 };
 
 // Returns an empty string when valid, otherwise "key: value: what was expected".

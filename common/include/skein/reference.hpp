@@ -47,4 +47,14 @@ struct FormationOffset {
 // (2.4): the slot's inertial position for a reference point.
 Position slotPosition(const ReferencePoint& ref, const FormationOffset& offset);
 
+// How a slot of a rigid formation moves (safe mode, issue 10): the derivative of (2.4) with the
+// reference turning at w_r. With f = (sin psi_r, cos psi_r) and r = (cos psi_r, -sin psi_r),
+// d/dt (p_r + x^dr r + y^dr f) = (v_r - w_r x^dr) f + w_r y^dr r: a slot on the inside of a turn
+// flies slower, one ahead of the reference point flies off psi_r towards the turn. It turns at
+// w_r, so its coordinated-turn roll is atan(v w_r / g).
+struct SlotMotion {
+  double heading_rad = 0, speed_mps = 0, roll_rad = 0;
+};
+SlotMotion slotMotion(const ReferencePoint& ref, const FormationOffset& offset, double gravity_mps2);
+
 }  // namespace skein

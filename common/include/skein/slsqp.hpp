@@ -24,6 +24,7 @@ struct SlsqpSettings {
   double xtol_rel = 0;   // NLopt's xtol_rel (0: off)
   int max_evaluations = 0;       // NLopt's maxeval (<= 0: no bound)
   double constraint_tol = 0;     // a point is feasible when every c_i(x) <= constraint_tol
+  int constraints = -1;          // rows of c used in this call, <= m (< 0: all m)
 };
 
 class SlsqpSolver {

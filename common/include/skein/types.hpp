@@ -9,6 +9,8 @@ namespace skein {
 constexpr int kStateDim = 5;  // s = [x, y, psi, v, gamma] (SPEC.md "Vehicle")
 constexpr int kInputDim = 2;  // u = [v^c, gamma^c]
 constexpr int kMaxHorizon = 20;
+constexpr int kMaxLookahead = 31;           // steps of a plan (safe mode's L): L + 1 <= 32 points (the IDL's MAX_HORIZON)
+constexpr int kMaxObstacleLookahead = 120;  // steps of the obstacle look-ahead (safe mode)
 
 using StateVector = Eigen::Matrix<double, kStateDim, 1>;
 using InputVector = Eigen::Matrix<double, kInputDim, 1>;
@@ -19,8 +21,8 @@ using Position = Eigen::Vector2d;
 enum StateIndex : int { kX = 0, kY = 1, kHeading = 2, kSpeed = 3, kRoll = 4 };
 enum InputIndex : int { kCmdSpeed = 0, kCmdRoll = 1 };
 
-// Positions over a horizon, s = 0..N (N <= kMaxHorizon).
-using PositionTrajectory = std::array<Position, kMaxHorizon + 1>;
+// Positions over a plan, s = 0..L (N in paper mode, the look-ahead L in safe mode).
+using PositionTrajectory = std::array<Position, kMaxLookahead + 1>;
 
 constexpr double kPi = 3.14159265358979323846;
 inline constexpr double degToRad(double deg) { return deg * kPi / 180.0; }

@@ -36,12 +36,19 @@ struct StepRecord {
   SolverStatus solver_status = SolverStatus::kConverged;
   bool fallback_used = false;
   double cost = 0;
+  // Safe mode (0 / false in paper mode): hard rows in the problem, the flown plan's largest
+  // violation of one (metres, 0: none), and whether the committed plan was flown instead of a
+  // new plan that violated more.
+  int safety_rows = 0;
+  double safety_violation_m = 0;
+  bool safety_fallback = false;
 };
 
 enum class PlanReceipt { kAccepted, kOwn, kInvalid, kDropped };
 
 struct UavCounters {
   int solver_failures = 0;
+  int safety_fallbacks = 0;  // safe mode: committed plan flown since the new one violated more
   int invalid_plans = 0;  // non-finite or out-of-range samples, dropped
   int dropped_plans = 0;  // lost by the emulated communication model
   std::int64_t neighbours_known = 0;       // sums over the steps of StepRecord's counts
@@ -82,6 +89,8 @@ class UavAgentCore {
   StateVector state_;
   FormationController controller_;
   NeighbourPlanStore store_;
+  NeighbourPlanStore own_plans_;  // safe mode: this UAV's own recent plans, by stamp
+  double interaction_range_m_ = 0;
   std::vector<NeighbourView> views_;
   std::vector<PriorityKey> out_of_range_;
   bool filter_ = true;

@@ -48,6 +48,12 @@ class VehicleModel {
   void stepAdjoint(const StateVector& s, const InputVector& u, double dt_s, int substeps,
                    const StateVector& mu_next, StateVector& mu_s, InputVector& mu_u) const;
 
+  // step() that also carries forward the sensitivities of the state to the decision variables
+  // (tangent linear RK4): `sens` holds d s / d z_c for `columns` variables (column-major, 5 per
+  // column), and du[2c], du[2c + 1] are d u / d z_c of this step's speed and roll commands.
+  StateVector stepTangent(const StateVector& s, const InputVector& u, double dt_s, int substeps,
+                          double* sens, int columns, const double* du) const;
+
   const VehicleParams& params() const { return params_; }
 
  private:
