@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# The safety campaign of issue 10: skein-sweep over
+#   --random-init seeds 1..1000 on paper_arrow and paper_sharp_turn, and
+#   skein-scenario V and grid layouts, N = 10, 20, 50, seeds 1..20 each,
+# in safe mode (the default), and a table of the results (campaign.md).
+# Usage: deploy/safety_campaign.sh [--out DIR] [--jobs J] [--seeds A..B] [--gen-seeds A..B]
+#        [--avoidance safe|paper] [--only random|generated]
+# Environment: BUILD_DIR (default build). Takes ~45 min on 2 cores.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+bin="$here/${BUILD_DIR:-build}/bin"
+out=results/safety_campaign jobs=2 seeds=1..1000 gen_seeds=1..20 avoidance=safe only=
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --out) out="$2"; shift 2 ;;
+    --jobs) jobs="$2"; shift 2 ;;
+    --seeds) seeds="$2"; shift 2 ;;
+    --gen-seeds) gen_seeds="$2"; shift 2 ;;
+    --avoidance) avoidance="$2"; shift 2 ;;
+    --only) only="$2"; shift 2 ;;
+    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
+    *) echo "safety_campaign.sh: unknown option $1" >&2; exit 2 ;;
+  esac
+done
+[ -x "$bin/skein-sweep" ] || { echo "safety_campaign.sh: $bin/skein-sweep missing (run deploy/setup.sh)" >&2; exit 2; }
+mkdir -p "$out"
+sweep() {  # name, then skein-sweep options
+  local name="$1"; shift
+  echo "== $name"
+  "$bin/skein-sweep" --jobs "$jobs" --avoidance "$avoidance" --out "$out/$name" "$@" || true
+}
+if [ "$only" != generated ]; then
+  for sc in paper_arrow paper_sharp_turn; do
+    sweep "$sc" --scenario "$here/deploy/scenarios/$sc.yaml" --seeds "$seeds" --formed-by 150
+  done
+fi
+if [ "$only" != random ]; then
+  for layout in v grid; do
+    for n in 10 20 50; do
+      sweep "${layout}_n$n" --scenario "$here/deploy/scenarios/paper_arrow.yaml" --generate "$layout" \
+        --uavs "$n" --seeds "$gen_seeds"
+    done
+  done
+fi
+python3 - "$out" <<'EOF'
+import json, os, sys
+out = sys.argv[1]
+rows = []
+for name in sorted(os.listdir(out)):
+    f = os.path.join(out, name, "sweep.json")
+    if not os.path.isfile(f):
+        continue
+    t = json.load(open(f))
+    ws = t["worst_by_min_separation"][0] if t["worst_by_min_separation"] else {}
+    rows.append((name, t["runs"], t["failed_runs"], t["runs_with_collisions"], t["runs_with_incursions"],
+                 t["runs_all_formed_by"], t["formed_by_s"], t["runs_not_formed"],
+                 ws.get("min_separation_m"), ws.get("seed"), t["solver_failures"]))
+with open(os.path.join(out, "campaign.md"), "w") as f:
+    f.write("| campaign | runs | failed | with collisions | with incursions | all formed by | never all formed | worst min separation (seed) | solver failures |\n")
+    f.write("|---|---|---|---|---|---|---|---|---|\n")
+    for r in rows:
+        sep = "-" if r[8] is None else "%.1f m (%s)" % (r[8], r[9])
+        f.write("| %s | %d | %d | %d | %d | %d (%g s) | %d | %s | %d |\n" % (r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], sep, r[10]))
+print(open(os.path.join(out, "campaign.md")).read())
+EOF
