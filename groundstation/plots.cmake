@@ -16,7 +16,10 @@ if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   find_package(PNG REQUIRED)
   include(GoogleTest)
-  add_executable(skein_plot_tests ${PROJECT_SOURCE_DIR}/tests/test_plots.cpp)
+  # test_report.cpp checks the report's verdicts on synthetic run data (plot_internal.hpp).
+  add_executable(skein_plot_tests ${PROJECT_SOURCE_DIR}/tests/test_plots.cpp
+                                  ${PROJECT_SOURCE_DIR}/tests/test_report.cpp)
+  target_include_directories(skein_plot_tests PRIVATE ${CMAKE_CURRENT_LIST_DIR}/src)
   target_link_libraries(skein_plot_tests PRIVATE skein_groundstation PNG::PNG GTest::gtest_main)
   target_compile_options(skein_plot_tests PRIVATE -Wall -Wextra -Wpedantic)
   target_compile_definitions(skein_plot_tests PRIVATE

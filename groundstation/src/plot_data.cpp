@@ -174,8 +174,11 @@ void useScenario(const Scenario& sc, RunData& data) {
   if (!data.summary.contains("formation_tolerance_m"))
     data.formation_tolerance_m = sc.formation_tolerance_m;
   if (data.name.empty()) data.name = sc.name;
-  for (const UavSpec& u : sc.uavs)
+  for (const UavSpec& u : sc.uavs) {
     data.formation_right_extent_m = std::max(data.formation_right_extent_m, std::abs(u.offset.right_m));
+    data.offsets[u.id] = u.offset;
+  }
+  data.gravity_mps2 = sc.controller.vehicle.gravity_mps2;
   data.solver_max_time_s = sc.controller.solver.max_time_s;
 }
 

@@ -56,6 +56,8 @@ struct RunData {
   double obstacle_min_clearance_m = 100;
   double formation_tolerance_m = 50;
   double formation_right_extent_m = 0;  // largest |x^dr| of the slots (0 without scenario)
+  std::map<int, FormationOffset> offsets;  // every UAV's slot (empty without scenario)
+  double gravity_mps2 = 9.81;
   double solver_max_time_s = 0;         // the solve's wall-clock bound (0 without scenario)
 
   int uav_id = 4;  // of the inputs figure
