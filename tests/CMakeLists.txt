@@ -59,3 +59,21 @@ gtest_discover_tests(skein_sweep_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1
 if(SKEIN_WITH_DDS)
   add_subdirectory(integration)
 endif()
+
+# Safety campaigns in small (issue 10), safe mode: skein-sweep over a seed range; every run must
+# be free of collisions and obstacle incursions (--require-safe, exit 3 otherwise), and nearly
+# every run formed (--require-formed: 98 % of 50 runs lets one run be late, the sample size of the
+# campaign's >= 99 % figure; the full campaign is deploy/safety_campaign.sh). Outcomes, not times.
+set(SKEIN_SWEEP_OUT ${CMAKE_CURRENT_BINARY_DIR}/safety_sweeps)
+foreach(sc paper_arrow paper_sharp_turn)
+  add_test(NAME SafetySweep.${sc}_seeds_1_50
+           COMMAND skein-sweep --scenario ${PROJECT_SOURCE_DIR}/deploy/scenarios/${sc}.yaml
+                   --seeds 1..50 --jobs 2 --formed-by 150 --require-safe --require-formed 98
+                   --no-plots --quiet --out ${SKEIN_SWEEP_OUT}/${sc})
+  set_tests_properties(SafetySweep.${sc}_seeds_1_50 PROPERTIES TIMEOUT 900 PROCESSORS 2)
+endforeach()
+add_test(NAME SafetySweep.v_n20_seeds_1_6
+         COMMAND skein-sweep --scenario ${PROJECT_SOURCE_DIR}/deploy/scenarios/paper_arrow.yaml
+                 --generate v --uavs 20 --seeds 1..6 --jobs 2 --require-safe --require-formed 100
+                 --no-plots --quiet --out ${SKEIN_SWEEP_OUT}/v_n20)
+set_tests_properties(SafetySweep.v_n20_seeds_1_6 PROPERTIES TIMEOUT 900 PROCESSORS 2)

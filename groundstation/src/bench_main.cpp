@@ -1,10 +1,17 @@
 // skein-bench: the performance figures of the project, measured in one run.
-//  1. Records real NMPC instances from paper_arrow / paper_sharp_turn runs (straight flight,
-//     obstacle mode, inter-UAV penalty, the sharp turn's saturated steps) and solves each with
-//     the default (SLSQP, analytic gradients, warm start), SLSQP with finite differences, SLSQP
-//     without warm start and IPOPT: solve time p50/p99, evaluations p50, cost against the default.
-//  2. Counts heap allocations across 1000 steady-state solves (skein_allocation_counter).
-//  3. End to end (--e2e): wall time of skein-sim, of the lockstep DDS run with 5 agents, and
+//  1. Records real NMPC instances, in both avoidance modes, from paper_arrow, paper_sharp_turn,
+//     a few --random-init draws of paper_arrow and a generated V of N = 20 (Source): in safe
+//     mode (the default) instances with separating-plane rows that bind at the solution, with
+//     only inactive plane rows, with obstacle-clearance rows, and without rows; in paper mode
+//     straight flight, obstacle mode, inter-UAV penalty and the sharp turn's saturated steps.
+//     A uniform sample of each kind over all runs (Reservoir) is kept.
+//  2. Solves each: safe mode with the default solver (SLSQP, analytic gradients, warm start);
+//     paper mode with the default, SLSQP with finite differences, SLSQP without warm start and
+//     IPOPT (which has no safety rows): solve time p50/p99, evaluations, cost against the default.
+//  3. Counts heap allocations across 1000 steady-state solves (skein_allocation_counter) and
+//     across every control step of the recorded runs after a warm-up (UavAgentCore::step; the
+//     plans received between steps, receivePlan, apart).
+//  4. End to end (--e2e): wall time of skein-sim, of the lockstep DDS run with 5 agents, and
 //     DDS runs with N agents from a generated scenario.
 // Timings are noisy: this is a benchmark, never a test. Writes bench.json (--out).
 #include <CLI/CLI.hpp>
@@ -19,6 +26,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -26,6 +34,7 @@
 #include <map>
 #include <numeric>
 #include <memory>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -33,9 +42,12 @@
 #include <nlohmann/json.hpp>
 
 #include "skein/allocation_counter.hpp"
+#include "skein/reference.hpp"
 #include "skein/run_output.hpp"
 #include "skein/scenario.hpp"
+#include "skein/scenario_generator.hpp"
 #include "skein/simulation.hpp"
+#include "skein/uav.hpp"
 #include "bench_e2e.hpp"
 
 namespace fs = std::filesystem;
@@ -43,48 +55,178 @@ using namespace skein;
 
 namespace {
 
+// The instance kinds of each mode, in the order of bench.json and the tables.
+const std::vector<std::string> kPaperKinds{"straight", "obstacle", "inter_uav", "saturated"};
+const std::vector<std::string> kSafeKinds{"separation_active", "separation", "clearance",
+                                          "saturated", "straight"};
+const std::vector<std::string>& kindsOf(AvoidanceMode m) {
+  return m == AvoidanceMode::kSafe ? kSafeKinds : kPaperKinds;
+}
+
+// A safety row binds at a solution when it is within this of its bound (or violated).
+constexpr double kActiveRow_m = 0.1;
+// evaluateSafetyRows' unit (nmpc.hpp: "in units of 100 m").
+constexpr double kSafetyRowUnit_m = 100;
+// Control steps before the allocations per step are counted (the plan stores' rings fill).
+constexpr int kWarmupSteps = 20;
+
 struct Instance {
-  std::string kind;  // straight | obstacle | inter_uav | saturated
+  std::string kind;    // one of kindsOf(params.avoidance)
+  std::string source;  // Source::name of the run it was recorded from
   ControllerParams params;
   NmpcProblem problem;
   InputSequence warm{};
   InputSequence cold{};
+  // Safe mode: the problem's rows, and those that bind at the default solve's solution.
+  int plane_rows = 0, circle_rows = 0, active_plane_rows = 0, active_circle_rows = 0;
 };
 
-// Runs a scenario in process and keeps up to `per_kind` instances of each kind.
-void record(const Scenario& sc, bool sharp, int per_kind, std::vector<Instance>& out,
-            std::map<std::string, int>& counts) {
-  InProcessSimulation sim(sc, sc.delay);
-  ReferenceTrajectory ref(sc.reference);
-  while (!sim.done()) {
-    const double t = static_cast<double>(sim.currentStep()) * sc.dt_s;
-    sim.step();
-    for (const auto& uav : sim.uavs()) {
-      FormationController& c = uav->controller();
-      const NmpcProblem& pb = c.lastProblem();
-      std::string kind;
-      if (sharp) {
-        if (std::abs(c.lastCommand()[1]) >= sc.controller.bounds.roll_max_rad - degToRad(0.1) &&
-            ref.turnRateAt(t) != 0)
-          kind = "saturated";
-      } else if (pb.num_obstacles > 0) {
-        kind = "obstacle";
-      } else if (pb.num_avoided > 0) {
-        kind = "inter_uav";
-      } else if (ref.turnRateAt(t) == 0 && t > 60) {
-        kind = "straight";  // formed or forming, no turn, no penalty
-      }
-      if (kind.empty() || counts[kind] >= per_kind) continue;
-      ++counts[kind];
-      Instance in;
-      in.kind = kind;
-      in.params = sc.controller;
-      in.problem = pb;
-      in.warm = c.lastGuess();
-      for (int s = 0; s < sc.controller.horizon; ++s) in.cold[s] = pb.last_command;
-      out.push_back(in);
-    }
+// A run the instances are recorded from (in each mode).
+struct Source {
+  std::string name;  // paper_arrow, paper_sharp_turn, paper_arrow_r<seed>, v<N>_s<seed>
+  Scenario scenario;
+  bool sharp = false;  // the sharp turn's kinds (saturated steps) rather than the arrow's
+};
+
+// A uniform sample of at most `capacity` of the instances offered (reservoir sampling, seeded:
+// the same instances every run), so that a kind is sampled over all runs and steps, not where
+// it first occurs.
+class Reservoir {
+ public:
+  Reservoir(int capacity, std::uint64_t seed) : capacity_(capacity), rng_(seed) {
+    kept_.reserve(static_cast<std::size_t>(capacity));
   }
+  // The slot the instance offered goes to, or nullptr when it is passed over.
+  Instance* offer() {
+    ++seen_;
+    if (static_cast<int>(kept_.size()) < capacity_) return &kept_.emplace_back();
+    const std::uint64_t j = rng_() % static_cast<std::uint64_t>(seen_);
+    return j < static_cast<std::uint64_t>(capacity_) ? &kept_[j] : nullptr;
+  }
+  std::vector<Instance>& kept() { return kept_; }
+  long seen() const { return seen_; }
+
+ private:
+  int capacity_;
+  std::mt19937_64 rng_;
+  long seen_ = 0;
+  std::vector<Instance> kept_;
+};
+
+// Allocations of the control steps counted (after kWarmupSteps) of one mode's runs.
+struct StepAllocations {
+  long steps = 0, allocations = 0;            // UavAgentCore::step
+  long plans = 0, plan_allocations = 0;       // receivePlan between the steps
+};
+
+// Counts the rows of a safe-mode problem and those that bind at the solution of `solver` from
+// the warm start.
+void countRows(NmpcSolver& solver, Instance& in) {
+  const NmpcProblem& pb = in.problem;
+  for (int r = 0; r < pb.num_safety_rows; ++r)
+    ++(pb.safety_rows[r].kind == SafetyRow::kPlane ? in.plane_rows : in.circle_rows);
+  if (pb.num_safety_rows == 0) return;
+  const SolveResult res = solver.solve(pb, in.warm);
+  if (isFailure(res.status)) return;
+  std::array<double, 2 * kMaxHorizon> z{};
+  for (int i = 0; i < 2 * solver.horizon(); ++i) z[i] = res.inputs[i / 2][i % 2] / solver.scale()[i];
+  std::array<double, kMaxSafetyRows> c{};
+  solver.evaluateSafetyRows(pb, z.data(), c.data(), nullptr);
+  for (int r = 0; r < pb.num_safety_rows; ++r)
+    if (c[r] * kSafetyRowUnit_m >= -kActiveRow_m)
+      ++(pb.safety_rows[r].kind == SafetyRow::kPlane ? in.active_plane_rows : in.active_circle_rows);
+}
+
+// The kind of UAV `c`'s problem at time t, or "" when it is none of its mode's kinds.
+std::string kindOf(const Source& src, const Instance& in, const FormationController& c,
+                   double turn_rate, double t) {
+  const NmpcProblem& pb = in.problem;
+  const ControllerParams& p = in.params;
+  if (p.safe()) {
+    if (in.active_plane_rows > 0) return "separation_active";
+    if (in.circle_rows > 0) return "clearance";
+    if (in.plane_rows > 0) return "separation";
+  } else if (!src.sharp) {
+    if (pb.num_obstacles > 0) return "obstacle";
+    if (pb.num_avoided > 0) return "inter_uav";
+  }
+  if (src.sharp) {
+    const bool saturated = std::abs(c.lastCommand()[1]) >= p.bounds.roll_max_rad - degToRad(0.1);
+    return saturated && turn_rate != 0 ? "saturated" : "";
+  }
+  return turn_rate == 0 && t > 60 ? "straight" : "";  // formed or forming, no turn, no rows
+}
+
+// Flies a source in `mode` as InProcessSimulation does (every UAV steps k, then every plan of
+// step k is delivered), counting the allocations of each step and plan delivery after the
+// warm-up, and offers each UAV's problem of each step to its kind's reservoir.
+void record(const Source& src, AvoidanceMode mode, std::map<std::string, Reservoir>& kinds,
+            StepAllocations& allocations) {
+  Scenario sc = src.scenario;
+  sc.controller.avoidance = mode;
+  const std::string bad = validate(sc.controller);
+  if (!bad.empty()) throw std::invalid_argument(src.name + ": " + bad);
+  std::vector<std::unique_ptr<UavAgentCore>> uavs;
+  for (const UavSpec& u : sc.uavs)
+    uavs.push_back(std::make_unique<UavAgentCore>(u.id, u.offset, u.initial, sc.controller,
+                                                  DelayModel(sc.delay)));
+  const ReferenceTrajectory ref(sc.reference);
+  std::vector<ReferencePoint> window;
+  NmpcSolver checker(sc.controller);
+  Instance in;
+  in.source = src.name;
+  in.params = sc.controller;
+  for (int k = 0; k < sc.steps(); ++k) {
+    const double t = static_cast<double>(k) * sc.dt_s;
+    const bool counted = k >= kWarmupSteps;
+    ref.window(k, sc.horizon, sc.dt_s, window);
+    for (auto& uav : uavs) {
+      long n = 0;
+      {
+        const AllocationCount count;
+        uav->step(k, window, sc.obstacles);
+        n = count.count();
+      }
+      if (counted) {
+        ++allocations.steps;
+        allocations.allocations += n;
+      }
+      const FormationController& c = uav->controller();
+      in.problem = c.lastProblem();
+      in.warm = c.lastGuess();
+      in.plane_rows = in.circle_rows = in.active_plane_rows = in.active_circle_rows = 0;
+      if (mode == AvoidanceMode::kSafe) countRows(checker, in);
+      in.kind = kindOf(src, in, c, ref.turnRateAt(t), t);
+      if (in.kind.empty()) continue;
+      Instance* slot = kinds.at(in.kind).offer();
+      if (!slot) continue;
+      *slot = in;
+      for (int s = 0; s < sc.controller.horizon; ++s) slot->cold[s] = in.problem.last_command;
+    }
+    for (auto& sender : uavs)
+      for (auto& receiver : uavs) {
+        if (receiver == sender) continue;
+        const AllocationCount count;
+        receiver->receivePlan(sender->plan());
+        if (counted) {
+          ++allocations.plans;
+          allocations.plan_allocations += count.count();
+        }
+      }
+  }
+}
+
+// Records every source in `mode`: the kept instances, by kind in kindsOf(mode)'s order.
+std::vector<Instance> recordAll(const std::vector<Source>& sources, AvoidanceMode mode,
+                                int per_kind, StepAllocations& allocations) {
+  std::map<std::string, Reservoir> kinds;
+  const auto& names = kindsOf(mode);
+  for (std::size_t i = 0; i < names.size(); ++i) kinds.emplace(names[i], Reservoir(per_kind, 1 + i));
+  for (const Source& src : sources) record(src, mode, kinds, allocations);
+  std::vector<Instance> out;
+  for (const std::string& kind : names)
+    for (Instance& in : kinds.at(kind).kept()) out.push_back(std::move(in));
+  return out;
 }
 
 double percentile(std::vector<double> v, double p) {
@@ -114,15 +256,12 @@ const Variant& variant(const std::string& name) {
 
 // Solves every instance with every variant, interleaved (instance by instance, repeat by repeat,
 // variant by variant), so that the ratios between variants do not depend on how fast this VM
-// happens to be during one variant's pass. Per instance the fastest of `repeats` counts. Costs
-// are compared with reference_costs (or, when null, returned in costs_out for the first variant).
-std::vector<nlohmann::json> solveAll(const std::vector<Instance>& instances,
-                                     const std::vector<Variant>& variants,
-                                     const std::vector<double>* reference_costs,
-                                     std::vector<double>* costs_out, int repeats) {
+// happens to be during one variant's pass. Per instance the fastest of `repeats` counts.
+// Returns [variant][instance].
+std::vector<std::vector<SolveResult>> solveAll(const std::vector<Instance>& instances,
+                                               const std::vector<Variant>& variants, int repeats) {
   const std::size_t nv = variants.size();
-  std::vector<std::vector<double>> times(nv), evals(nv), rel(nv);
-  std::vector<int> failures(nv, 0);
+  std::vector<std::vector<SolveResult>> best(nv, std::vector<SolveResult>(instances.size()));
   for (std::size_t i = 0; i < instances.size(); ++i) {
     const Instance& in = instances[i];
     std::vector<std::unique_ptr<NmpcSolver>> solvers;
@@ -133,42 +272,95 @@ std::vector<nlohmann::json> solveAll(const std::vector<Instance>& instances,
       if (v.backend == SolverBackend::kIpopt) p.solver.max_time_s = 1.0;
       solvers.push_back(std::make_unique<NmpcSolver>(p));
     }
-    std::vector<SolveResult> best(nv);
     std::vector<double> t_best(nv, 1e300);
     for (int r = 0; r < repeats; ++r)
       for (std::size_t k = 0; k < nv; ++k) {
         const SolveResult res = solvers[k]->solve(in.problem, variants[k].warm ? in.warm : in.cold);
         if (res.solve_us < t_best[k]) {
           t_best[k] = res.solve_us;
-          best[k] = res;
+          best[k][i] = res;
         }
       }
-    for (std::size_t k = 0; k < nv; ++k) {
-      failures[k] += isFailure(best[k].status);
-      times[k].push_back(best[k].solve_us);
-      evals[k].push_back(best[k].evaluations);
-      const double cost = isFailure(best[k].status) ? std::nan("") : best[k].cost;
-      if (k == 0 && costs_out) costs_out->push_back(cost);
-      const double* ref = reference_costs ? &(*reference_costs)[i] : (costs_out ? &costs_out->back() : nullptr);
-      if (ref) rel[k].push_back(std::abs(cost - *ref) / std::max(1.0, std::abs(*ref)));
+  }
+  return best;
+}
+
+// The cost of each result (NaN for a failure): what the other variants are compared with.
+std::vector<double> costsOf(const std::vector<SolveResult>& results) {
+  std::vector<double> c;
+  for (const SolveResult& r : results) c.push_back(isFailure(r.status) ? std::nan("") : r.cost);
+  return c;
+}
+
+// The figures of one variant's results over the instances whose kind is `kind` (all when
+// empty); costs relative to reference_costs (none when null).
+nlohmann::json summarise(const std::vector<Instance>& instances, const std::vector<SolveResult>& results,
+                         const std::vector<double>* reference_costs, const std::string& kind = "") {
+  std::vector<double> times, evals;
+  int failures = 0;
+  double worst_rel = 0;
+  for (std::size_t i = 0; i < instances.size(); ++i) {
+    if (!kind.empty() && instances[i].kind != kind) continue;
+    const SolveResult& r = results[i];
+    failures += isFailure(r.status);
+    times.push_back(r.solve_us);
+    evals.push_back(r.evaluations);
+    if (!reference_costs) continue;
+    const double cost = isFailure(r.status) ? std::nan("") : r.cost, ref = (*reference_costs)[i];
+    const double rel = std::abs(cost - ref) / std::max(1.0, std::abs(ref));
+    worst_rel = std::isfinite(rel) ? std::max(worst_rel, rel) : 1e300;
+  }
+  return {{"p50_us", percentile(times, 50)},
+          {"p99_us", percentile(times, 99)},
+          {"max_us", times.empty() ? 0.0 : *std::max_element(times.begin(), times.end())},
+          {"iterations_p50", percentile(evals, 50)},
+          {"iterations_mean", std::accumulate(evals.begin(), evals.end(), 0.0) /
+                                  static_cast<double>(std::max<std::size_t>(1, evals.size()))},
+          {"iterations_max", evals.empty() ? 0.0 : *std::max_element(evals.begin(), evals.end())},
+          {"cost_rel_diff", worst_rel},
+          {"same_optimum", worst_rel <= 1e-3},
+          {"failures", failures},
+          {"instances", static_cast<int>(times.size())}};
+}
+
+// Per kind: instances recorded (and from which source), solve figures of `results`, and in
+// safe mode the rows (p50 / max per instance, all and binding).
+void describeKinds(const std::vector<Instance>& instances, const std::vector<SolveResult>& results,
+                   AvoidanceMode mode, nlohmann::json& out) {
+  for (const std::string& kind : kindsOf(mode)) {
+    std::map<std::string, int> by_source;
+    std::vector<double> plane, circle, active_plane, active_circle;
+    for (const Instance& in : instances) {
+      if (in.kind != kind) continue;
+      ++by_source[in.source];
+      plane.push_back(in.plane_rows);
+      circle.push_back(in.circle_rows);
+      active_plane.push_back(in.active_plane_rows);
+      active_circle.push_back(in.active_circle_rows);
     }
+    out["instances_by_kind"][kind] = static_cast<int>(plane.size());
+    out["instances_by_source"][kind] = by_source;
+    if (plane.empty()) continue;
+    out["solve_by_kind"][kind] = summarise(instances, results, nullptr, kind);
+    if (mode != AvoidanceMode::kSafe) continue;
+    auto stats = [](const std::vector<double>& v) {
+      return nlohmann::json{{"p50", percentile(v, 50)}, {"max", percentile(v, 100)}};
+    };
+    out["rows_by_kind"][kind] = {{"plane", stats(plane)},
+                                 {"circle", stats(circle)},
+                                 {"active_plane", stats(active_plane)},
+                                 {"active_circle", stats(active_circle)}};
   }
-  std::vector<nlohmann::json> out;
-  for (std::size_t k = 0; k < nv; ++k) {
-    double worst_rel = 0;
-    for (double r : rel[k]) worst_rel = std::isfinite(r) ? std::max(worst_rel, r) : 1e300;
-    out.push_back({{"p50_us", percentile(times[k], 50)},
-                   {"p99_us", percentile(times[k], 99)},
-                   {"iterations_p50", percentile(evals[k], 50)},
-                   {"iterations_mean", std::accumulate(evals[k].begin(), evals[k].end(), 0.0) /
-                                           std::max<std::size_t>(1, evals[k].size())},
-                   {"iterations_max", evals[k].empty() ? 0.0 : *std::max_element(evals[k].begin(), evals[k].end())},
-                   {"cost_rel_diff", worst_rel},
-                   {"same_optimum", worst_rel <= 1e-3},
-                   {"failures", failures[k]},
-                   {"instances", static_cast<int>(instances.size())}});
-  }
-  return out;
+}
+
+nlohmann::json allocationFigures(const StepAllocations& a) {
+  return {{"steps", a.steps},
+          {"allocations", a.allocations},
+          {"per_step", static_cast<double>(a.allocations) / static_cast<double>(std::max(1L, a.steps))},
+          {"plans_received", a.plans},
+          {"per_plan_received",
+           static_cast<double>(a.plan_allocations) / static_cast<double>(std::max(1L, a.plans))},
+          {"warmup_steps", kWarmupSteps}};
 }
 
 long countAllocations(const std::vector<Instance>& instances, int solves) {
@@ -181,6 +373,42 @@ long countAllocations(const std::vector<Instance>& instances, int solves) {
     solver.solve(in.problem, in.warm);
   }
   return allocations.count();
+}
+
+// The runs recorded from: the paper's two scenarios, `seeds` draws of paper_arrow's
+// --random-init, and a generated V of `generated_uavs` (0: none) with `generated_seed`.
+std::vector<Source> loadSources(const std::string& dir, const std::vector<std::uint64_t>& seeds,
+                                int generated_uavs, std::uint64_t generated_seed, bool tiny) {
+  const std::string arrow_path = dir + "/paper_arrow.yaml";
+  std::vector<Source> out;
+  out.push_back({"paper_arrow", loadScenario(arrow_path), false});
+  out.push_back({"paper_sharp_turn", loadScenario(dir + "/paper_sharp_turn.yaml"), true});
+  for (const std::uint64_t seed : seeds) {
+    Source s{"paper_arrow_r" + std::to_string(seed), out[0].scenario, false};
+    const auto states = drawInitialStates(s.scenario, seed);
+    for (std::size_t i = 0; i < states.size(); ++i) s.scenario.uavs[i].initial = states[i];
+    out.push_back(std::move(s));
+  }
+  if (generated_uavs > 0) {
+    std::ifstream f(arrow_path);
+    std::stringstream text;
+    text << f.rdbuf();
+    GeneratorOptions opt;
+    opt.uavs = generated_uavs;
+    opt.seed = generated_seed;
+    out.push_back({"v" + std::to_string(generated_uavs) + "_s" + std::to_string(generated_seed),
+                   generateScenario(text.str(), arrow_path, opt).scenario, false});
+  }
+  if (tiny)
+    for (Source& s : out) s.scenario.duration_s = s.sharp ? 120 : 60;
+  return out;
+}
+
+// One table row of solve figures.
+void printRow(const char* name, const nlohmann::json& s, const std::string& extra) {
+  std::printf("%-18s %10.1f %10.1f %10.1f %10.0f %10d%s\n", name, s["p50_us"].get<double>(),
+              s["p99_us"].get<double>(), s["max_us"].get<double>(), s["iterations_p50"].get<double>(),
+              s["instances"].get<int>(), extra.c_str());
 }
 
 std::string machineName() {
@@ -253,13 +481,26 @@ int main(int argc, char** argv) {
   bool tiny = false, e2e = false;
   std::vector<int> scale_n{5, 10, 20, 50};
   std::vector<std::string> plan_exchange{"relayed", "direct"};
-  std::string only_solver;
+  std::vector<std::uint64_t> random_init{1, 2, 3};
+  int generated_uavs = 20;
+  std::uint64_t generated_seed = 1;
+  std::string only_solver, only_mode;
   app.add_option("--scenarios", scenarios_dir, "Folder with paper_arrow.yaml and paper_sharp_turn.yaml")
       ->capture_default_str();
   app.add_option("--out", out, "Where to write bench.json")->capture_default_str();
   app.add_option("--work", work, "Folder for the runs' outputs")->capture_default_str();
-  app.add_option("--per-kind", per_kind, "Recorded instances per kind")->capture_default_str();
+  app.add_option("--per-kind", per_kind, "Recorded instances per kind (a uniform sample of all runs)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--repeats", repeats, "Solves per instance (the fastest counts)")->capture_default_str();
+  app.add_option("--random-init", random_init,
+                 "Also record from paper_arrow with these --random-init seeds")
+      ->capture_default_str();
+  app.add_option("--generated-uavs", generated_uavs,
+                 "Also record from a generated V of this many UAVs (skein-scenario; 0: none)")
+      ->check(CLI::Range(0, 64))
+      ->capture_default_str();
+  app.add_option("--generated-seed", generated_seed, "Seed of the generated scenario")->capture_default_str();
   app.add_flag("--tiny", tiny, "A tiny size, to check that the benchmark runs (ctest)");
   app.add_flag("--e2e", e2e, "Also time skein-sim and the DDS runs (needs the executables beside this one)");
   app.add_option("--scale", scale_n, "Agent counts of the DDS scale runs")->capture_default_str();
@@ -271,74 +512,102 @@ int main(int argc, char** argv) {
                  "Solve the recorded instances with this one variant only, print its figures and stop "
                  "(for a profiler: callgrind --toggle-collect='*solveAll*')")
       ->check(CLI::IsMember({"default", "finite_difference", "cold_start", "ipopt"}));
+  app.add_option("--mode", only_mode,
+                 "With --only-solver: the instances' avoidance mode (default: safe for the default "
+                 "solver, paper for the others; IPOPT has paper mode only)")
+      ->check(CLI::IsMember({"safe", "paper"}));
   CLI11_PARSE(app, argc, argv);
   if (tiny) {
     per_kind = 5;
     repeats = 1;
     alloc_solves = 50;
+    random_init.resize(std::min<std::size_t>(random_init.size(), 1));
+  }
+  if (only_mode.empty()) only_mode = only_solver == "default" ? "safe" : "paper";
+  if (only_solver == "ipopt" && only_mode == "safe") {
+    spdlog::error("--only-solver ipopt: IPOPT has no safety rows (--mode paper)");
+    return 2;
+  }
+  if (only_solver == "ipopt" && !ipoptAvailable()) {
+    spdlog::error("--only-solver ipopt: this build has no IPOPT backend");
+    return 2;
   }
 
   nlohmann::json bench;
   bench["machine"] = machineName();
-  std::vector<Instance> instances;
-  std::map<std::string, int> counts;
+  // Paper-mode instances: bench.json's "solve", "solve_by_kind", "instances_by_kind" (the
+  // variants compared, as before safe mode existed); safe-mode ones: bench.json's "safe".
+  std::vector<Instance> paper, safe;
+  StepAllocations paper_steps, safe_steps;
   try {
-    Scenario arrow = loadScenario(scenarios_dir + "/paper_arrow.yaml");
-    Scenario sharp = loadScenario(scenarios_dir + "/paper_sharp_turn.yaml");
-    if (tiny) {
-      arrow.duration_s = 60;
-      sharp.duration_s = 120;
-    }
-    record(arrow, false, per_kind, instances, counts);
-    record(sharp, true, per_kind, instances, counts);
+    const std::vector<Source> sources =
+        loadSources(scenarios_dir, random_init, generated_uavs, generated_seed, tiny);
+    for (const Source& s : sources)
+      bench["sources"].push_back({{"name", s.name},
+                                  {"uavs", static_cast<int>(s.scenario.uavs.size())},
+                                  {"steps", s.scenario.steps()}});
+    if (only_solver.empty() || only_mode == "safe")
+      safe = recordAll(sources, AvoidanceMode::kSafe, per_kind, safe_steps);
+    if (only_solver.empty() || only_mode == "paper")
+      paper = recordAll(sources, AvoidanceMode::kPaper, per_kind, paper_steps);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 2;
   }
-  spdlog::info("recorded {} instances: straight {}, obstacle {}, inter_uav {}, saturated {}",
-               instances.size(), counts["straight"], counts["obstacle"], counts["inter_uav"],
-               counts["saturated"]);
-  bench["instances_by_kind"] = counts;
+  for (const auto* set : {&safe, &paper}) {
+    if (set->empty()) continue;
+    std::map<std::string, int> counts;
+    for (const Instance& in : *set) ++counts[in.kind];
+    std::string list;
+    for (const auto& [kind, n] : counts) list += (list.empty() ? "" : ", ") + kind + " " + std::to_string(n);
+    spdlog::info("recorded {} {}-mode instances: {}", set->size(), set == &safe ? "safe" : "paper", list);
+  }
 
   if (!only_solver.empty()) {
-    if (only_solver == "ipopt" && !ipoptAvailable()) {
-      spdlog::error("--only-solver ipopt: this build has no IPOPT backend");
-      return 2;
-    }
     const Variant& v = variant(only_solver);
+    const std::vector<Instance>& set = only_mode == "safe" ? safe : paper;
     const bool ipopt = v.backend == SolverBackend::kIpopt;
-    const nlohmann::json r = solveAll(instances, {v}, nullptr, nullptr, ipopt ? 1 : repeats)[0];
-    std::printf("%s: p50 %.1f us, p99 %.1f us, evaluations p50 %.0f, mean %.1f, max %.0f over %d instances\n",
-                only_solver.c_str(), r["p50_us"].get<double>(), r["p99_us"].get<double>(),
-                r["iterations_p50"].get<double>(), r["iterations_mean"].get<double>(),
-                r["iterations_max"].get<double>(), r["instances"].get<int>());
+    const nlohmann::json r = summarise(set, solveAll(set, {v}, ipopt ? 1 : repeats)[0], nullptr);
+    std::printf("%s (%s mode): p50 %.1f us, p99 %.1f us, max %.1f us, evaluations p50 %.0f, mean %.1f, "
+                "max %.0f over %d instances\n",
+                only_solver.c_str(), only_mode.c_str(), r["p50_us"].get<double>(), r["p99_us"].get<double>(),
+                r["max_us"].get<double>(), r["iterations_p50"].get<double>(),
+                r["iterations_mean"].get<double>(), r["iterations_max"].get<double>(),
+                r["instances"].get<int>());
     return 0;
   }
 
-  // The default, finite differences and cold start interleaved; IPOPT (~500x slower) apart.
-  std::vector<double> ref_costs;
+  // Paper mode: the default, finite differences and cold start interleaved; IPOPT (~500x
+  // slower) apart. Costs against the default's.
   const Variant& def = variant("default");
-  const std::vector<nlohmann::json> slsqp =
-      solveAll(instances, {def, variant("finite_difference"), variant("cold_start")}, nullptr, &ref_costs, repeats);
-  bench["solve"]["default"] = slsqp[0];
-  bench["solve"]["finite_difference"] = slsqp[1];
-  bench["solve"]["cold_start"] = slsqp[2];
+  const auto slsqp = solveAll(paper, {def, variant("finite_difference"), variant("cold_start")}, repeats);
+  const std::vector<double> ref_costs = costsOf(slsqp[0]);
+  bench["solve"]["default"] = summarise(paper, slsqp[0], &ref_costs);
+  bench["solve"]["finite_difference"] = summarise(paper, slsqp[1], &ref_costs);
+  bench["solve"]["cold_start"] = summarise(paper, slsqp[2], &ref_costs);
   if (ipoptAvailable())
-    bench["solve"]["ipopt"] =
-        solveAll(instances, {variant("ipopt")}, &ref_costs, nullptr, 1)[0];
+    bench["solve"]["ipopt"] = summarise(paper, solveAll(paper, {variant("ipopt")}, 1)[0], &ref_costs);
   else
     bench["solve"]["ipopt"] = nullptr;
-  // Per kind, the default only (where the time goes).
-  for (const char* kind : {"straight", "obstacle", "inter_uav", "saturated"}) {
-    std::vector<Instance> sub;
-    for (const auto& in : instances)
-      if (in.kind == kind) sub.push_back(in);
-    if (!sub.empty()) bench["solve_by_kind"][kind] = solveAll(sub, {def}, nullptr, nullptr, repeats)[0];
-  }
+  describeKinds(paper, slsqp[0], AvoidanceMode::kPaper, bench);  // per kind: the default
 
-  const long allocs = countAllocations(instances, alloc_solves);
-  bench["allocations_per_solve"] = static_cast<double>(allocs) / alloc_solves;
+  // Safe mode (the default controller): the default solver, overall and per kind.
+  const auto safe_results = solveAll(safe, {def}, repeats)[0];
+  nlohmann::json& sb = bench["safe"];
+  sb["solve"] = summarise(safe, safe_results, nullptr);
+  describeKinds(safe, safe_results, AvoidanceMode::kSafe, sb);
+  sb["active_row_m"] = kActiveRow_m;
+  sb["targets"] = {{"p50_us", 200.0},
+                   {"p99_us", 2000.0},
+                   {"met", sb["solve"]["p50_us"].get<double>() <= 200.0 &&
+                               sb["solve"]["p99_us"].get<double>() <= 2000.0}};
+
+  bench["allocations_per_solve"] = static_cast<double>(countAllocations(paper, alloc_solves)) / alloc_solves;
+  sb["allocations_per_solve"] = static_cast<double>(countAllocations(safe, alloc_solves)) / alloc_solves;
   bench["allocation_solves"] = alloc_solves;
+  bench["allocations_per_step"] = {{"safe", allocationFigures(safe_steps)},
+                                   {"paper", allocationFigures(paper_steps)}};
+
 
   if (e2e) {
     const fs::path bin = fs::canonical("/proc/self/exe").parent_path();
@@ -363,8 +632,28 @@ int main(int argc, char** argv) {
     bench["sim"] = nullptr;
   }
 
-  // The table.
+  // The tables.
   std::printf("\nskein-bench on %s\n", bench["machine"].get<std::string>().c_str());
+  auto kindHeader = [](const char* first) {
+    std::printf("%-18s %10s %10s %10s %10s %10s\n", first, "p50_us", "p99_us", "max_us", "evals_p50",
+                "instances");
+  };
+  std::printf("\nsafe mode (controller.avoidance: safe, the default), default solver, by kind:\n");
+  kindHeader("kind");
+  for (const std::string& kind : kSafeKinds) {
+    if (!sb["solve_by_kind"].contains(kind)) continue;
+    const auto& rows = sb["rows_by_kind"][kind];
+    char extra[128];
+    std::snprintf(extra, sizeof extra, "  rows p50: %.0f plane (%.0f binding), %.0f circle (%.0f binding)",
+                  rows["plane"]["p50"].get<double>(), rows["active_plane"]["p50"].get<double>(),
+                  rows["circle"]["p50"].get<double>(), rows["active_circle"]["p50"].get<double>());
+    printRow(kind.c_str(), sb["solve_by_kind"][kind], extra);
+  }
+  printRow("all", sb["solve"],
+           sb["targets"]["met"].get<bool>() ? "  (target p50 <= 200, p99 <= 2000: met)"
+                                            : "  (target p50 <= 200, p99 <= 2000: NOT met)");
+
+  std::printf("\npaper mode (controller.avoidance: paper), solver variants:\n");
   std::printf("%-18s %10s %10s %10s %14s %10s\n", "solver", "p50_us", "p99_us", "evals_p50",
               "cost_rel_diff", "instances");
   for (const char* v : {"default", "finite_difference", "cold_start", "ipopt"}) {
@@ -385,8 +674,21 @@ int main(int argc, char** argv) {
               bench["solve"]["ipopt"].is_null()
                   ? ""
                   : (", IPOPT " + std::to_string(bench["solve"]["ipopt"]["p50_us"].get<double>() / d50) + "x").c_str());
-  std::printf("heap allocations per steady-state solve: %.3f (over %d solves)\n",
-              bench["allocations_per_solve"].get<double>(), alloc_solves);
+  std::printf("paper mode, default solver, by kind:\n");
+  kindHeader("kind");
+  for (const std::string& kind : kPaperKinds)
+    if (bench["solve_by_kind"].contains(kind)) printRow(kind.c_str(), bench["solve_by_kind"][kind], "");
+
+  std::printf("\nheap allocations per steady-state solve: safe %.3f, paper %.3f (over %d solves each)\n",
+              sb["allocations_per_solve"].get<double>(), bench["allocations_per_solve"].get<double>(),
+              alloc_solves);
+  for (const char* m : {"safe", "paper"}) {
+    const auto& a = bench["allocations_per_step"][m];
+    std::printf("heap allocations per control step, %s mode: %.3f over %ld steps (UavAgentCore::step "
+                "after %d warm-up steps); per plan received %.3f over %ld\n",
+                m, a["per_step"].get<double>(), a["steps"].get<long>(), kWarmupSteps,
+                a["per_plan_received"].get<double>(), a["plans_received"].get<long>());
+  }
   if (!bench["sim"].is_null())
     std::printf("skein-sim paper_arrow: %.3f s wall (process), %.3f s of steps\n",
                 bench["sim"]["wall_s"].get<double>(),

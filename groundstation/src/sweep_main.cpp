@@ -39,7 +39,8 @@ using skein::sweep::RunRow;
 
 namespace {
 
-constexpr int kExitOk = 0, kExitRunFailed = 1, kExitBadInput = 2, kExitUnsafe = 3, kExitInterrupted = 130;
+constexpr int kExitOk = 0, kExitRunFailed = 1, kExitBadInput = 2, kExitUnsafe = 3, kExitNotFormed = 4,
+              kExitInterrupted = 130;
 
 volatile std::sig_atomic_t g_stop_signal = 0;
 extern "C" void onStopSignal(int sig) { g_stop_signal = sig; }
@@ -122,6 +123,7 @@ struct Options {
   std::string out_dir, gnuplot = "gnuplot";
   std::optional<double> formed_by_s;
   bool keep_runs = false, no_plots = false, require_safe = false, quiet = false;
+  std::optional<double> require_formed_pct;  // exit 4 below this share of runs all formed by formed_by
 };
 
 // One seed's skein-sim, running.
@@ -306,7 +308,8 @@ const char* kDescription =
     "the run failed, or it had a collision or an obstacle incursion.\n"
     "Exit codes: 0 every run completed; 1 some run failed (skein-sim exited non-zero or left no "
     "readable summary.json); 2 bad input; 3 with --require-safe, every run completed but some had a "
-    "collision or incursion; 130 interrupted (SIGINT/SIGTERM: the finished runs are written).";
+    "collision or incursion; 4 with --require-formed P, fewer than P % of the runs had every UAV in "
+    "formation by --formed-by; 130 interrupted (SIGINT/SIGTERM: the finished runs are written).";
 
 }  // namespace
 
@@ -336,6 +339,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-plots", opt.no_plots, "Skip the figures");
   app.add_flag("--require-safe", opt.require_safe,
                "Exit 3 when a run had a collision or an obstacle incursion");
+  app.add_option("--require-formed", opt.require_formed_pct,
+                 "Exit 4 when fewer than this percentage of the runs had every UAV formed by --formed-by")
+      ->check(CLI::Range(0.0, 100.0));
   app.add_flag("--quiet,-q", opt.quiet, "Print only errors");
   if (const auto rc = skein::parseCommandLine(app, argc, argv)) return *rc;
 
@@ -456,6 +462,15 @@ int main(int argc, char** argv) {
     }
     if (failed > 0) return kExitRunFailed;
     if (opt.require_safe && unsafe > 0) return kExitUnsafe;
+    if (opt.require_formed_pct) {
+      const double runs = static_cast<double>(totals["runs"].get<std::size_t>());
+      const double formed = static_cast<double>(totals["runs_all_formed_by"].get<std::size_t>());
+      if (runs > 0 && 100.0 * formed / runs < *opt.require_formed_pct) {
+        std::fprintf(stderr, "skein-sweep: %.0f of %.0f runs had every UAV formed by %g s (%.1f %%, required %g %%)\n",
+                     formed, runs, totals["formed_by_s"].get<double>(), 100.0 * formed / runs, *opt.require_formed_pct);
+        return kExitNotFormed;
+      }
+    }
     return kExitOk;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "skein-sweep: error: %s\n", e.what());

@@ -81,10 +81,18 @@ TEST(DdsConvert, MissionCarriesEveryValueBitwise) {
   ASSERT_EQ(info.reference.turns.size(), sc.reference.turns.size());
   EXPECT_TRUE(sameBits(info.reference.turns[0].rate_radps, sc.reference.turns[0].rate_radps));
   EXPECT_TRUE(sameBits(info.reference.heading_rad, sc.reference.heading_rad));
-  if (ipoptAvailable()) {  // the backend travels too
+  // Safe mode's parameters travel too (the values above are the defaults: change them).
+  sc.controller.safety.separation_m = 100.0 / 3.0 + 100;
+  sc.controller.safety.lookahead_steps = 17;
+  ASSERT_EQ(fromMission(wire<msg::MissionPubSubType>(toMission(sc, settings())), info), "");
+  EXPECT_EQ(compareBitwise(info.controller, sc.controller), "");
+  EXPECT_EQ(info.controller.safety.lookahead_steps, 17);
+  if (ipoptAvailable()) {  // the backend travels too (paper mode: IPOPT has no safety rows)
+    sc.controller.avoidance = AvoidanceMode::kPaper;
     sc.controller.solver.backend = SolverBackend::kIpopt;
     ASSERT_EQ(fromMission(wire<msg::MissionPubSubType>(toMission(sc, settings())), info), "");
     EXPECT_EQ(info.controller.solver.backend, SolverBackend::kIpopt);
+    EXPECT_EQ(info.controller.avoidance, AvoidanceMode::kPaper);
   }
 }
 

@@ -75,6 +75,35 @@ double maxPositionDifference(const Log& a, const Log& b) {
   return a.size() == b.size() ? worst : INFINITY;
 }
 
+// Rows whose state or command differ in any bit between two logs (log.csv writes doubles
+// round-trip exact, so equal text is equal bits); every row of a must be in b.
+int bitwiseDifferences(const Log& a, const Log& b) {
+  int diff = a.size() == b.size() ? 0 : 1;
+  for (const auto& [key, row] : a) {
+    const auto it = b.find(key);
+    if (it == b.end()) return diff + 1;
+    for (const char* c : {"x_m", "y_m", "heading_rad", "speed_mps", "roll_rad", "cmd_speed_mps",
+                          "cmd_roll_rad", "distance_error_m", "safety_rows", "safety_fallback"})
+      if (row.at(c) != it->second.at(c)) {
+        ++diff;
+        break;
+      }
+  }
+  return diff;
+}
+
+// paper_arrow with controller.avoidance: paper (the paper's method).
+std::string paperModeArrow() {
+  std::ifstream in(kArrow);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const std::string key = "\ncontroller:\n";
+  const auto at = text.find(key);
+  if (at != std::string::npos) text.insert(at + key.size(), "  avoidance: paper\n");
+  return text;
+}
+
 // Four UAVs that start inside each other's protection zones (2 d_D = 400 m) and spread to
 // their slots: their plans matter (inter-UAV penalty, priorities), and nobody collides.
 std::string interactingScenario() {
@@ -234,6 +263,7 @@ TEST_F(DdsRun, LockstepPaperArrowMatchesSkeinSim) {
   ASSERT_EQ(sim.size(), 2000u);
   ASSERT_EQ(dds.size(), sim.size());
   EXPECT_LE(maxPositionDifference(sim, dds), 1e-6);
+  EXPECT_EQ(bitwiseDifferences(sim, dds), 0) << "safe mode, lockstep: bit for bit skein-sim's run";
   for (const auto& [key, row] : sim)  // the same delay draws: the same plan ages
     ASSERT_EQ(row.at("plan_age_steps"), dds.at(key).at("plan_age_steps")) << key.first << "/" << key.second;
   const auto summary = readJson(dir / "dds/summary.json");
@@ -263,6 +293,24 @@ TEST_F(DdsRun, LockstepPaperArrowMatchesSkeinSim) {
   // The harness prints the result table (stdout) and makes the run's figures and report.
   EXPECT_NE(output("ground").find("min separation"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "dds/report.md"));
+}
+
+// Paper mode (controller.avoidance: paper) in lockstep: bit for bit skein-sim's run too.
+TEST_F(DdsRun, LockstepPaperModeMatchesSkeinSimBitwise) {
+  const auto scenario = write("paper_mode.yaml", paperModeArrow()).string();
+  ASSERT_EQ(run({bin("skein-sim"), "--scenario", scenario, "--qos", qos("paper_delay"), "--delay-seed", "7",
+                 "--out", (dir / "sim").string(), "--no-plots"},
+                "sim"),
+            0);
+  ASSERT_NE(output("sim").find("avoidance paper"), std::string::npos) << output("sim");
+  ASSERT_EQ(run(ground(33, "dds", {"--spawn", "--quiet", "--qos", qos("paper_delay"), "--delay-seed", "7"},
+                       scenario),
+                "ground"),
+            0);
+  const Log sim = readLog(dir / "sim/log.csv"), dds = readLog(dir / "dds/log.csv");
+  ASSERT_EQ(sim.size(), 2000u);
+  EXPECT_EQ(bitwiseDifferences(sim, dds), 0);
+  expectExact(readJson(dir / "dds/run_status.json"));
 }
 
 // The same with every plan sent directly from agent to agent (skein_plan): the same run.
