@@ -24,10 +24,19 @@ double safetyReach_m(const ControllerParams& p, double t_s) {
 InputSequence FormationController::committedPlan() const {
   // The previous plan shifted by one period, its last input held: the manoeuvre this UAV
   // published last step, continued (in safe mode its look-ahead is the same trajectory).
+  // In safe mode, when obstacle rows bound the last plan, its new last input begins the escape
+  // turn those rows kept possible: the committed plan then flies the very trajectory the rows
+  // checked, so it stays as clear as it was (recursive feasibility, up to the plant's rounding).
   InputSequence plan{};
   const int N = params_.horizon;
   for (int s = 0; s < N; ++s)
     plan[s] = has_previous_plan_ ? previous_plan_[std::min(s + 1, N - 1)] : last_command_;
+  if (params_.safe() && has_previous_plan_ && committed_escape_ >= 0) {
+    bool ramping[2];
+    plan[N - 1] = solver_.escapeCommand(
+        committed_escape_ == 0 ? LookaheadKind::kEscapeLeft : LookaheadKind::kEscapeRight,
+        previous_plan_[N - 1], ramping);
+  }
   return plan;
 }
 
@@ -44,6 +53,7 @@ InputSequence FormationController::escapeNow(LookaheadKind side) const {
 InputSequence FormationController::warmStart() const {
   InputSequence guess{};
   const int N = params_.horizon;
+  if (params_.safe() && params_.solver.warm_start && has_previous_plan_) return committedPlan();
   if (params_.solver.warm_start && has_previous_plan_) {
     // Shift the previous plan by one period and repeat its last input.
     for (int s = 0; s + 1 < N; ++s) guess[s] = previous_plan_[s + 1];
@@ -129,6 +139,8 @@ void FormationController::addSafetyRows(const std::vector<Obstacle>& obstacles,
   const InputSequence start = solver_.project(last_command_, guess);
   pb.num_safety_rows = 0;
   out_.safety_rows_truncated = false;
+  double tightest = std::numeric_limits<double>::infinity();
+  committed_escape_ = -1;
   auto add = [&](const SafetyRow& row) {
     if (pb.num_safety_rows < kMaxSafetyRows) pb.safety_rows[pb.num_safety_rows++] = row;
     else out_.safety_rows_truncated = true;
@@ -160,19 +172,28 @@ void FormationController::addSafetyRows(const std::vector<Obstacle>& obstacles,
       escape_side_[o] = -1;
       continue;
     }
-    double slack[2];  // the least clearance beyond the reach bound, per side
+    double clear[2], slack[2];  // least clearance of each side's escape, and beyond the reach
     for (int side = 0; side < 2; ++side) {
       const LookaheadStates& x = escape(side);
-      slack[side] = std::numeric_limits<double>::infinity();
-      for (int s = 1; s <= L_esc; ++s)
-        if (sampled(s))
-          slack[side] = std::min(slack[side], (x[s].head<2>() - ob.centre()).norm() - bound -
-                                                  2 * safetyReach_m(params_, s * dt));
+      clear[side] = slack[side] = std::numeric_limits<double>::infinity();
+      for (int s = 1; s <= L_esc; ++s) {
+        if (!sampled(s)) continue;
+        const double c = (x[s].head<2>() - ob.centre()).norm() - bound;
+        clear[side] = std::min(clear[side], c);
+        slack[side] = std::min(slack[side], c - 2 * safetyReach_m(params_, s * dt));
+      }
     }
+    // The side: kept while its escape clears; else the other if it clears by 50 m more (no
+    // chattering when heading straight at the obstacle); at first, the one that clears more.
     int side = escape_side_[o];
-    if (side < 0 || slack[1 - side] > slack[side] + 50.0) side = slack[1] > slack[0] ? 1 : 0;
+    if (side < 0) side = clear[1] > clear[0] ? 1 : 0;
+    else if (clear[side] < 0 && clear[1 - side] > clear[side] + 50.0) side = 1 - side;
     escape_side_[o] = side;
     if (slack[side] >= 0) continue;  // cannot bind
+    if (clear[side] < tightest) {  // the escape the flown plan continues into (committedPlan)
+      tightest = clear[side];
+      committed_escape_ = side;
+    }
     const LookaheadKind tail = side == 0 ? LookaheadKind::kEscapeLeft : LookaheadKind::kEscapeRight;
     for (int s = 1; s <= L_esc; ++s)
       if (sampled(s)) add({SafetyRow::kCircle, s, tail, ob.x_m, ob.y_m, bound, o});
@@ -226,6 +247,7 @@ const ControlOutput& FormationController::update(std::int64_t, const StateVector
                num_out_of_range);
   const InputSequence guess = warmStart();
   last_guess_ = guess;
+  const InputSequence committed = committedPlan();  // before addSafetyRows picks this step's side
   if (params_.safe()) addSafetyRows(obstacles, neighbours, num_neighbours, guess);
 
   if (inject_failure_) {
@@ -255,7 +277,7 @@ const ControlOutput& FormationController::update(std::int64_t, const StateVector
       // The alternatives: the committed plan, and the escape turns flown from now (the
       // manoeuvre the obstacle rows keep possible from k+N, begun N steps earlier).
       double v_best = std::numeric_limits<double>::infinity();
-      const InputSequence candidates[3] = {solver_.project(last_command_, committedPlan()),
+      const InputSequence candidates[3] = {solver_.project(last_command_, committed),
                                            escapeNow(LookaheadKind::kEscapeLeft),
                                            escapeNow(LookaheadKind::kEscapeRight)};
       for (const InputSequence& c : candidates) {
@@ -282,7 +304,7 @@ const ControlOutput& FormationController::update(std::int64_t, const StateVector
   } else if (out_.fallback_used) {
     // Safe fallback: the shifted previous plan (or the held command) projected onto the bounds
     // and rate limits, so the applied command is always admissible.
-    flown = solver_.project(last_command_, committedPlan());
+    flown = solver_.project(last_command_, committed);
     out_.solve.cost = solver_.cost(problem_, flown, nullptr);
   } else {
     flown = out_.solve.inputs;

@@ -108,6 +108,7 @@ class FormationController {
   LookaheadStates lookahead_{};  // workspace of the warm start's and the flown plan's look-ahead
   LookaheadStates escape_left_{}, escape_right_{};  // the warm start's escape turns
   std::array<int, kMaxActiveObstacles> escape_side_{};  // per obstacle: 0 left, 1 right, -1 none
+  int committed_escape_ = -1;  // the escape side of the tightest obstacle rows (-1: none)
   bool has_previous_plan_ = false;
   bool inject_failure_ = false;
 };
