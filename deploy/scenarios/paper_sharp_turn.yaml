@@ -91,6 +91,19 @@ random_init:
 # The NMPC of (3.9)-(3.10). Every sub-map and key is optional (defaults: params.hpp).
 # horizon and dt_s are taken from the top level.
 controller:
+  # How UAVs keep apart (issue 10). safe [default]: the paper's cost, plus hard constraints that
+  # every UAV keeps on its own, from the plans it received: each pair stays separation_m apart at
+  # every step of a look-ahead of lookahead_steps (planes between the pair's plans, both UAVs take
+  # them), and each UAV keeps obstacle_margin_m outside every obstacle on an escape turn (roll to
+  # the bound away from it, speed to the minimum) over obstacle_lookahead_steps after the horizon.
+  # Slots' desired heading, speed and roll follow their own motion in turns. paper: the paper's
+  # method only, (3.2)-(3.8) (soft penalties, the lower-priority UAV avoids).
+  avoidance: safe               # [default] safe | paper
+  safety:                       # safe mode only
+    lookahead_steps: 20         # [default] L: points of the published plan (10 s)
+    obstacle_lookahead_steps: 40  # [default] steps of the escape turns checked (20 s)
+    separation_m: 120           # [default] hard pair separation, > 2 d_M = 40 m (3x, for delays and sampling)
+    obstacle_margin_m: 60       # [default] hard clearance from an obstacle's edge
   vehicle:                      # (2.1), Table 1
     speed_lag_s: 3.2            # [paper] alpha_v
     roll_lag_s: 0.6             # [paper] alpha_gamma (Table 1: alpha_r)
