@@ -321,6 +321,37 @@ void runE2e(const E2eOptions& o, nlohmann::json& bench) {
       }
   }
   bench["scale"] = scale;
+
+  // Safety of the scale scenarios over several seeds (a DDS row flies one seed's start; its
+  // collisions say little about the next one): skein-sweep of the same generated V, seeds
+  // 1..safety_seeds, in process.
+  json safety = json::array();
+  for (int n : o.scale_n) {
+    if (o.safety_seeds <= 0) break;
+    const fs::path out = fs::path(o.work_dir) / ("scale_safety_n" + std::to_string(n));
+    const std::string cmd = o.bin_dir + "/skein-sweep --scenario " + arrow + " --generate v --uavs " +
+                            std::to_string(n) + " --seeds 1.." + std::to_string(o.safety_seeds) +
+                            " --jobs 2 --no-plots --quiet --out " + out.string();
+    spdlog::info("e2e: scale N = {}: safety over seeds 1..{}", n, o.safety_seeds);
+    const int rc = std::system(cmd.c_str());
+    std::ifstream in(out / "sweep.json");
+    const json t = in ? json::parse(in, nullptr, false) : json();
+    if (rc != 0 || !t.is_object()) {
+      spdlog::error("e2e: {} failed (exit {})", cmd, rc);
+      continue;
+    }
+    json row = {{"n", n},
+                {"seeds", "1.." + std::to_string(o.safety_seeds)},
+                {"runs", t["runs"]},
+                {"runs_with_collisions", t["runs_with_collisions"]},
+                {"runs_with_incursions", t["runs_with_incursions"]},
+                {"runs_not_formed", t["runs_not_formed"]},
+                {"worst_min_separation_m", nullptr}};
+    if (!t["worst_by_min_separation"].empty())
+      row["worst_min_separation_m"] = t["worst_by_min_separation"][0]["min_separation_m"];
+    safety.push_back(row);
+  }
+  bench["scale_safety"] = safety;
 }
 
 std::string formatE2e(const nlohmann::json& bench) {
@@ -353,6 +384,16 @@ std::string formatE2e(const nlohmann::json& bench) {
                     num(r, "startup_s"), num(r, "steps_per_s"), num(r.value("step_latency_us", json::object()), "p50"),
                     1e3 * num(r, "cpu_s_per_step"), num(r, "rss_mb_per_agent"), num(r, "rss_mb_max"),
                     r.value("collisions", -1), r.value("completed", false) ? "yes" : "NO");
+      out += buf;
+    }
+  }
+  if (bench.contains("scale_safety") && bench["scale_safety"].is_array() && !bench["scale_safety"].empty()) {
+    out += "scale scenarios over seeds (skein-sweep, in process):\n";
+    for (const json& r : bench["scale_safety"]) {
+      std::snprintf(buf, sizeof buf, "  N = %d seeds %s: %d runs, %d with collisions, %d with incursions, %d not all formed, worst separation %.1f m\n",
+                    r.value("n", 0), r.value("seeds", std::string("?")).c_str(), r.value("runs", 0),
+                    r.value("runs_with_collisions", -1), r.value("runs_with_incursions", -1),
+                    r.value("runs_not_formed", -1), num(r, "worst_min_separation_m"));
       out += buf;
     }
   }

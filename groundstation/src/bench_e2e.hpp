@@ -21,6 +21,9 @@ struct E2eOptions {
   std::vector<std::string> plan_exchange{"relayed", "direct"};
   int repeats = 3;           // 5-agent runs (the median is reported)
   int first_domain = 60;     // run i uses domain first_domain + i
+  // The scale rows' safety over several seeds (skein-sweep, in process: the lockstep DDS runs
+  // equal skein-sim bit for bit): seeds 1..safety_seeds of each N (0: none).
+  int safety_seeds = 5;
 };
 
 // Sets bench["dds"] (the first plan exchange), bench["dds_by_plan_exchange"] and bench["scale"].
