@@ -67,11 +67,13 @@ const std::vector<std::string>& kindsOf(AvoidanceMode m) {
 constexpr double kActiveRow_m = 0.1;
 // evaluateSafetyRows' unit (nmpc.hpp: "in units of 100 m").
 constexpr double kSafetyRowUnit_m = 100;
+// The sample of every UAV step (of any kind) holds this many times --per-kind.
+constexpr int kEveryStepSample = 4;
 // Control steps before the allocations per step are counted (the plan stores' rings fill).
 constexpr int kWarmupSteps = 20;
 
 struct Instance {
-  std::string kind;    // one of kindsOf(params.avoidance)
+  std::string kind;    // one of kindsOf(params.avoidance); "other" in the sample of every step
   std::string source;  // Source::name of the run it was recorded from
   ControllerParams params;
   NmpcProblem problem;
@@ -96,20 +98,23 @@ class Reservoir {
   Reservoir(int capacity, std::uint64_t seed) : capacity_(capacity), rng_(seed) {
     kept_.reserve(static_cast<std::size_t>(capacity));
   }
-  // The slot the instance offered goes to, or nullptr when it is passed over.
-  Instance* offer() {
+  // The slot the instance offered (recorded from `source`) goes to, or nullptr when it is
+  // passed over.
+  Instance* offer(const std::string& source) {
     ++seen_;
+    ++seen_by_source_[source];
     if (static_cast<int>(kept_.size()) < capacity_) return &kept_.emplace_back();
     const std::uint64_t j = rng_() % static_cast<std::uint64_t>(seen_);
     return j < static_cast<std::uint64_t>(capacity_) ? &kept_[j] : nullptr;
   }
   std::vector<Instance>& kept() { return kept_; }
-  long seen() const { return seen_; }
+  const std::map<std::string, long>& seenBySource() const { return seen_by_source_; }
 
  private:
   int capacity_;
   std::mt19937_64 rng_;
   long seen_ = 0;
+  std::map<std::string, long> seen_by_source_;
   std::vector<Instance> kept_;
 };
 
@@ -137,31 +142,33 @@ void countRows(NmpcSolver& solver, Instance& in) {
       ++(pb.safety_rows[r].kind == SafetyRow::kPlane ? in.active_plane_rows : in.active_circle_rows);
 }
 
-// The kind of UAV `c`'s problem at time t, or "" when it is none of its mode's kinds.
+// The kind of UAV `c`'s problem at time t, or "" when it is none of its mode's kinds. Safe mode:
+// binding plane rows, else clearance rows, else the sharp turn's saturated steps, else plane
+// rows, else straight flight. Paper mode (the kinds of the benchmarks before safe mode): the
+// sharp turn's saturated steps; the arrow's obstacle mode, else inter-UAV penalty, else
+// straight flight.
 std::string kindOf(const Source& src, const Instance& in, const FormationController& c,
                    double turn_rate, double t) {
   const NmpcProblem& pb = in.problem;
   const ControllerParams& p = in.params;
-  if (p.safe()) {
-    if (in.active_plane_rows > 0) return "separation_active";
-    if (in.circle_rows > 0) return "clearance";
-    if (in.plane_rows > 0) return "separation";
-  } else if (!src.sharp) {
-    if (pb.num_obstacles > 0) return "obstacle";
-    if (pb.num_avoided > 0) return "inter_uav";
-  }
-  if (src.sharp) {
-    const bool saturated = std::abs(c.lastCommand()[1]) >= p.bounds.roll_max_rad - degToRad(0.1);
-    return saturated && turn_rate != 0 ? "saturated" : "";
-  }
-  return turn_rate == 0 && t > 60 ? "straight" : "";  // formed or forming, no turn, no rows
+  const bool safe = p.safe();
+  if (safe && in.active_plane_rows > 0) return "separation_active";
+  if (safe && in.circle_rows > 0) return "clearance";
+  if (!safe && !src.sharp && pb.num_obstacles > 0) return "obstacle";
+  if (!safe && !src.sharp && pb.num_avoided > 0) return "inter_uav";
+  if (src.sharp && turn_rate != 0 &&
+      std::abs(c.lastCommand()[1]) >= p.bounds.roll_max_rad - degToRad(0.1))
+    return "saturated";
+  if (safe && in.plane_rows > 0) return "separation";
+  return !src.sharp && turn_rate == 0 && t > 60 ? "straight" : "";  // formed or forming, no turn
 }
 
 // Flies a source in `mode` as InProcessSimulation does (every UAV steps k, then every plan of
 // step k is delivered), counting the allocations of each step and plan delivery after the
-// warm-up, and offers each UAV's problem of each step to its kind's reservoir.
+// warm-up, and offers each UAV's problem of each step to its kind's reservoir and to `every`
+// (every step, of any kind or none: "other").
 void record(const Source& src, AvoidanceMode mode, std::map<std::string, Reservoir>& kinds,
-            StepAllocations& allocations) {
+            Reservoir& every, StepAllocations& allocations) {
   Scenario sc = src.scenario;
   sc.controller.avoidance = mode;
   const std::string bad = validate(sc.controller);
@@ -197,11 +204,13 @@ void record(const Source& src, AvoidanceMode mode, std::map<std::string, Reservo
       in.plane_rows = in.circle_rows = in.active_plane_rows = in.active_circle_rows = 0;
       if (mode == AvoidanceMode::kSafe) countRows(checker, in);
       in.kind = kindOf(src, in, c, ref.turnRateAt(t), t);
+      for (int s = 0; s < sc.controller.horizon; ++s) in.cold[s] = in.problem.last_command;
+      if (Instance* slot = every.offer(src.name)) {
+        *slot = in;
+        if (in.kind.empty()) slot->kind = "other";
+      }
       if (in.kind.empty()) continue;
-      Instance* slot = kinds.at(in.kind).offer();
-      if (!slot) continue;
-      *slot = in;
-      for (int s = 0; s < sc.controller.horizon; ++s) slot->cold[s] = in.problem.last_command;
+      if (Instance* slot = kinds.at(in.kind).offer(src.name)) *slot = in;
     }
     for (auto& sender : uavs)
       for (auto& receiver : uavs) {
@@ -216,16 +225,27 @@ void record(const Source& src, AvoidanceMode mode, std::map<std::string, Reservo
   }
 }
 
-// Records every source in `mode`: the kept instances, by kind in kindsOf(mode)'s order.
-std::vector<Instance> recordAll(const std::vector<Source>& sources, AvoidanceMode mode,
-                                int per_kind, StepAllocations& allocations) {
+// What the runs of one mode gave: the kept instances, by kind in kindsOf(mode)'s order, the UAV
+// steps of each kind per source (candidates, kept or not), and the allocations per step.
+struct Recording {
+  std::vector<Instance> instances;
+  std::vector<Instance> every_step;  // a uniform sample of every UAV step, of any kind
+  std::map<std::string, std::map<std::string, long>> seen;  // kind -> source -> UAV steps
+  StepAllocations allocations;
+};
+
+Recording recordAll(const std::vector<Source>& sources, AvoidanceMode mode, int per_kind) {
   std::map<std::string, Reservoir> kinds;
   const auto& names = kindsOf(mode);
   for (std::size_t i = 0; i < names.size(); ++i) kinds.emplace(names[i], Reservoir(per_kind, 1 + i));
-  for (const Source& src : sources) record(src, mode, kinds, allocations);
-  std::vector<Instance> out;
-  for (const std::string& kind : names)
-    for (Instance& in : kinds.at(kind).kept()) out.push_back(std::move(in));
+  Reservoir every(kEveryStepSample * per_kind, 99);
+  Recording out;
+  for (const Source& src : sources) record(src, mode, kinds, every, out.allocations);
+  out.every_step = std::move(every.kept());
+  for (const std::string& kind : names) {
+    out.seen[kind] = kinds.at(kind).seenBySource();
+    for (Instance& in : kinds.at(kind).kept()) out.instances.push_back(std::move(in));
+  }
   return out;
 }
 
@@ -254,14 +274,27 @@ const Variant& variant(const std::string& name) {
   throw std::invalid_argument("no solver variant '" + name + "'");
 }
 
+// One instance's fastest solve of the repeats, and the least thread CPU time of a repeat (what
+// the solve costs without the time this thread waited for a core: the machine is shared).
+struct Timed {
+  SolveResult result;
+  double cpu_us = 0;
+};
+
+double threadCpuUs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e6 * static_cast<double>(ts.tv_sec) + 1e-3 * static_cast<double>(ts.tv_nsec);
+}
+
 // Solves every instance with every variant, interleaved (instance by instance, repeat by repeat,
 // variant by variant), so that the ratios between variants do not depend on how fast this VM
 // happens to be during one variant's pass. Per instance the fastest of `repeats` counts.
 // Returns [variant][instance].
-std::vector<std::vector<SolveResult>> solveAll(const std::vector<Instance>& instances,
-                                               const std::vector<Variant>& variants, int repeats) {
+std::vector<std::vector<Timed>> solveAll(const std::vector<Instance>& instances,
+                                         const std::vector<Variant>& variants, int repeats) {
   const std::size_t nv = variants.size();
-  std::vector<std::vector<SolveResult>> best(nv, std::vector<SolveResult>(instances.size()));
+  std::vector<std::vector<Timed>> best(nv, std::vector<Timed>(instances.size()));
   for (std::size_t i = 0; i < instances.size(); ++i) {
     const Instance& in = instances[i];
     std::vector<std::unique_ptr<NmpcSolver>> solvers;
@@ -273,12 +306,15 @@ std::vector<std::vector<SolveResult>> solveAll(const std::vector<Instance>& inst
       solvers.push_back(std::make_unique<NmpcSolver>(p));
     }
     std::vector<double> t_best(nv, 1e300);
+    for (std::size_t k = 0; k < nv; ++k) best[k][i].cpu_us = 1e300;
     for (int r = 0; r < repeats; ++r)
       for (std::size_t k = 0; k < nv; ++k) {
+        const double cpu0 = threadCpuUs();
         const SolveResult res = solvers[k]->solve(in.problem, variants[k].warm ? in.warm : in.cold);
+        best[k][i].cpu_us = std::min(best[k][i].cpu_us, threadCpuUs() - cpu0);
         if (res.solve_us < t_best[k]) {
           t_best[k] = res.solve_us;
-          best[k][i] = res;
+          best[k][i].result = res;
         }
       }
   }
@@ -286,24 +322,25 @@ std::vector<std::vector<SolveResult>> solveAll(const std::vector<Instance>& inst
 }
 
 // The cost of each result (NaN for a failure): what the other variants are compared with.
-std::vector<double> costsOf(const std::vector<SolveResult>& results) {
+std::vector<double> costsOf(const std::vector<Timed>& results) {
   std::vector<double> c;
-  for (const SolveResult& r : results) c.push_back(isFailure(r.status) ? std::nan("") : r.cost);
+  for (const Timed& t : results) c.push_back(isFailure(t.result.status) ? std::nan("") : t.result.cost);
   return c;
 }
 
 // The figures of one variant's results over the instances whose kind is `kind` (all when
 // empty); costs relative to reference_costs (none when null).
-nlohmann::json summarise(const std::vector<Instance>& instances, const std::vector<SolveResult>& results,
+nlohmann::json summarise(const std::vector<Instance>& instances, const std::vector<Timed>& results,
                          const std::vector<double>* reference_costs, const std::string& kind = "") {
-  std::vector<double> times, evals;
+  std::vector<double> times, cpu, evals;
   int failures = 0;
   double worst_rel = 0;
   for (std::size_t i = 0; i < instances.size(); ++i) {
     if (!kind.empty() && instances[i].kind != kind) continue;
-    const SolveResult& r = results[i];
+    const SolveResult& r = results[i].result;
     failures += isFailure(r.status);
     times.push_back(r.solve_us);
+    cpu.push_back(results[i].cpu_us);
     evals.push_back(r.evaluations);
     if (!reference_costs) continue;
     const double cost = isFailure(r.status) ? std::nan("") : r.cost, ref = (*reference_costs)[i];
@@ -312,7 +349,9 @@ nlohmann::json summarise(const std::vector<Instance>& instances, const std::vect
   }
   return {{"p50_us", percentile(times, 50)},
           {"p99_us", percentile(times, 99)},
-          {"max_us", times.empty() ? 0.0 : *std::max_element(times.begin(), times.end())},
+          {"max_us", percentile(times, 100)},
+          {"cpu_p50_us", percentile(cpu, 50)},
+          {"cpu_p99_us", percentile(cpu, 99)},
           {"iterations_p50", percentile(evals, 50)},
           {"iterations_mean", std::accumulate(evals.begin(), evals.end(), 0.0) /
                                   static_cast<double>(std::max<std::size_t>(1, evals.size()))},
@@ -325,7 +364,7 @@ nlohmann::json summarise(const std::vector<Instance>& instances, const std::vect
 
 // Per kind: instances recorded (and from which source), solve figures of `results`, and in
 // safe mode the rows (p50 / max per instance, all and binding).
-void describeKinds(const std::vector<Instance>& instances, const std::vector<SolveResult>& results,
+void describeKinds(const std::vector<Instance>& instances, const std::vector<Timed>& results,
                    AvoidanceMode mode, nlohmann::json& out) {
   for (const std::string& kind : kindsOf(mode)) {
     std::map<std::string, int> by_source;
@@ -351,6 +390,16 @@ void describeKinds(const std::vector<Instance>& instances, const std::vector<Sol
                                  {"active_plane", stats(active_plane)},
                                  {"active_circle", stats(active_circle)}};
   }
+}
+
+// The default solver over the uniform sample of every UAV step: "solve_every_step", and the
+// kinds in that sample, "every_step_kinds".
+void describeEveryStep(const Recording& run, int repeats, nlohmann::json& out) {
+  const std::vector<Timed> results = solveAll(run.every_step, {variant("default")}, repeats)[0];
+  out["solve_every_step"] = summarise(run.every_step, results, nullptr);
+  std::map<std::string, int> kinds;
+  for (const Instance& in : run.every_step) ++kinds[in.kind];
+  out["every_step_kinds"] = kinds;
 }
 
 nlohmann::json allocationFigures(const StepAllocations& a) {
@@ -406,8 +455,9 @@ std::vector<Source> loadSources(const std::string& dir, const std::vector<std::u
 
 // One table row of solve figures.
 void printRow(const char* name, const nlohmann::json& s, const std::string& extra) {
-  std::printf("%-18s %10.1f %10.1f %10.1f %10.0f %10d%s\n", name, s["p50_us"].get<double>(),
-              s["p99_us"].get<double>(), s["max_us"].get<double>(), s["iterations_p50"].get<double>(),
+  std::printf("%-18s %8.1f %8.1f %8.1f %8.1f %8.1f %9.0f %9d%s\n", name, s["p50_us"].get<double>(),
+              s["p99_us"].get<double>(), s["max_us"].get<double>(), s["cpu_p50_us"].get<double>(),
+              s["cpu_p99_us"].get<double>(), s["iterations_p50"].get<double>(),
               s["instances"].get<int>(), extra.c_str());
 }
 
@@ -481,10 +531,11 @@ int main(int argc, char** argv) {
   bool tiny = false, e2e = false;
   std::vector<int> scale_n{5, 10, 20, 50};
   std::vector<std::string> plan_exchange{"relayed", "direct"};
-  std::vector<std::uint64_t> random_init{1, 2, 3};
+  // The seeds with the most steps with binding separation rows of seeds 1..24 in safe mode.
+  std::vector<std::uint64_t> random_init{4, 14, 7};
   int generated_uavs = 20;
   std::uint64_t generated_seed = 1;
-  std::string only_solver, only_mode;
+  std::string only_solver, only_mode, only_kind;
   app.add_option("--scenarios", scenarios_dir, "Folder with paper_arrow.yaml and paper_sharp_turn.yaml")
       ->capture_default_str();
   app.add_option("--out", out, "Where to write bench.json")->capture_default_str();
@@ -516,6 +567,10 @@ int main(int argc, char** argv) {
                  "With --only-solver: the instances' avoidance mode (default: safe for the default "
                  "solver, paper for the others; IPOPT has paper mode only)")
       ->check(CLI::IsMember({"safe", "paper"}));
+  std::vector<std::string> all_kinds = kSafeKinds;
+  all_kinds.insert(all_kinds.end(), kPaperKinds.begin(), kPaperKinds.end());
+  app.add_option("--kind", only_kind, "With --only-solver: the instances of this kind only")
+      ->check(CLI::IsMember(all_kinds));
   CLI11_PARSE(app, argc, argv);
   if (tiny) {
     per_kind = 5;
@@ -537,8 +592,7 @@ int main(int argc, char** argv) {
   bench["machine"] = machineName();
   // Paper-mode instances: bench.json's "solve", "solve_by_kind", "instances_by_kind" (the
   // variants compared, as before safe mode existed); safe-mode ones: bench.json's "safe".
-  std::vector<Instance> paper, safe;
-  StepAllocations paper_steps, safe_steps;
+  Recording paper_run, safe_run;
   try {
     const std::vector<Source> sources =
         loadSources(scenarios_dir, random_init, generated_uavs, generated_seed, tiny);
@@ -547,13 +601,17 @@ int main(int argc, char** argv) {
                                   {"uavs", static_cast<int>(s.scenario.uavs.size())},
                                   {"steps", s.scenario.steps()}});
     if (only_solver.empty() || only_mode == "safe")
-      safe = recordAll(sources, AvoidanceMode::kSafe, per_kind, safe_steps);
+      safe_run = recordAll(sources, AvoidanceMode::kSafe, per_kind);
     if (only_solver.empty() || only_mode == "paper")
-      paper = recordAll(sources, AvoidanceMode::kPaper, per_kind, paper_steps);
+      paper_run = recordAll(sources, AvoidanceMode::kPaper, per_kind);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 2;
   }
+  const std::vector<Instance>& safe = safe_run.instances;
+  const std::vector<Instance>& paper = paper_run.instances;
+  bench["candidates_by_source"] = paper_run.seen;
+  bench["safe"]["candidates_by_source"] = safe_run.seen;
   for (const auto* set : {&safe, &paper}) {
     if (set->empty()) continue;
     std::map<std::string, int> counts;
@@ -565,7 +623,13 @@ int main(int argc, char** argv) {
 
   if (!only_solver.empty()) {
     const Variant& v = variant(only_solver);
-    const std::vector<Instance>& set = only_mode == "safe" ? safe : paper;
+    std::vector<Instance> set;
+    for (const Instance& in : only_mode == "safe" ? safe : paper)
+      if (only_kind.empty() || in.kind == only_kind) set.push_back(in);
+    if (set.empty()) {
+      spdlog::error("--kind {}: no {}-mode instance of that kind", only_kind, only_mode);
+      return 2;
+    }
     const bool ipopt = v.backend == SolverBackend::kIpopt;
     const nlohmann::json r = summarise(set, solveAll(set, {v}, ipopt ? 1 : repeats)[0], nullptr);
     std::printf("%s (%s mode): p50 %.1f us, p99 %.1f us, max %.1f us, evaluations p50 %.0f, mean %.1f, "
@@ -590,23 +654,29 @@ int main(int argc, char** argv) {
   else
     bench["solve"]["ipopt"] = nullptr;
   describeKinds(paper, slsqp[0], AvoidanceMode::kPaper, bench);  // per kind: the default
+  describeEveryStep(paper_run, repeats, bench);
 
   // Safe mode (the default controller): the default solver, overall and per kind.
   const auto safe_results = solveAll(safe, {def}, repeats)[0];
   nlohmann::json& sb = bench["safe"];
   sb["solve"] = summarise(safe, safe_results, nullptr);
   describeKinds(safe, safe_results, AvoidanceMode::kSafe, sb);
+  describeEveryStep(safe_run, repeats, sb);
   sb["active_row_m"] = kActiveRow_m;
+  // Issue 10's figures, on the kinds as recorded ("solve") and on every step.
+  auto met = [](const nlohmann::json& s) {
+    return s["p50_us"].get<double>() <= 200.0 && s["p99_us"].get<double>() <= 2000.0;
+  };
   sb["targets"] = {{"p50_us", 200.0},
                    {"p99_us", 2000.0},
-                   {"met", sb["solve"]["p50_us"].get<double>() <= 200.0 &&
-                               sb["solve"]["p99_us"].get<double>() <= 2000.0}};
+                   {"met", met(sb["solve"])},
+                   {"met_every_step", met(sb["solve_every_step"])}};
 
   bench["allocations_per_solve"] = static_cast<double>(countAllocations(paper, alloc_solves)) / alloc_solves;
   sb["allocations_per_solve"] = static_cast<double>(countAllocations(safe, alloc_solves)) / alloc_solves;
   bench["allocation_solves"] = alloc_solves;
-  bench["allocations_per_step"] = {{"safe", allocationFigures(safe_steps)},
-                                   {"paper", allocationFigures(paper_steps)}};
+  bench["allocations_per_step"] = {{"safe", allocationFigures(safe_run.allocations)},
+                                   {"paper", allocationFigures(paper_run.allocations)}};
 
 
   if (e2e) {
@@ -635,8 +705,8 @@ int main(int argc, char** argv) {
   // The tables.
   std::printf("\nskein-bench on %s\n", bench["machine"].get<std::string>().c_str());
   auto kindHeader = [](const char* first) {
-    std::printf("%-18s %10s %10s %10s %10s %10s\n", first, "p50_us", "p99_us", "max_us", "evals_p50",
-                "instances");
+    std::printf("%-18s %8s %8s %8s %8s %8s %9s %9s\n", first, "p50_us", "p99_us", "max_us",
+                "cpu_p50", "cpu_p99", "evals_p50", "instances");
   };
   std::printf("\nsafe mode (controller.avoidance: safe, the default), default solver, by kind:\n");
   kindHeader("kind");
@@ -649,9 +719,13 @@ int main(int argc, char** argv) {
                   rows["circle"]["p50"].get<double>(), rows["active_circle"]["p50"].get<double>());
     printRow(kind.c_str(), sb["solve_by_kind"][kind], extra);
   }
-  printRow("all", sb["solve"],
-           sb["targets"]["met"].get<bool>() ? "  (target p50 <= 200, p99 <= 2000: met)"
-                                            : "  (target p50 <= 200, p99 <= 2000: NOT met)");
+  auto verdict = [](bool met) {
+    return std::string("  (target p50 <= 200, p99 <= 2000: ") + (met ? "met)" : "NOT met)");
+  };
+  printRow("all kinds", sb["solve"], verdict(sb["targets"]["met"].get<bool>()));
+  printRow("every step", sb["solve_every_step"], verdict(sb["targets"]["met_every_step"].get<bool>()));
+  std::printf("(every step: a uniform sample of every UAV step of the runs, kinds %s)\n",
+              sb["every_step_kinds"].dump().c_str());
 
   std::printf("\npaper mode (controller.avoidance: paper), solver variants:\n");
   std::printf("%-18s %10s %10s %10s %14s %10s\n", "solver", "p50_us", "p99_us", "evals_p50",
@@ -678,6 +752,7 @@ int main(int argc, char** argv) {
   kindHeader("kind");
   for (const std::string& kind : kPaperKinds)
     if (bench["solve_by_kind"].contains(kind)) printRow(kind.c_str(), bench["solve_by_kind"][kind], "");
+  printRow("every step", bench["solve_every_step"], "");
 
   std::printf("\nheap allocations per steady-state solve: safe %.3f, paper %.3f (over %d solves each)\n",
               sb["allocations_per_solve"].get<double>(), bench["allocations_per_solve"].get<double>(),
