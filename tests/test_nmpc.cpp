@@ -253,6 +253,8 @@ TEST(WarmStartTest, ReducesEvaluationsOverThePaperMission) {
 }
 
 TEST_F(FormationControllerTest, LowerPriorityUavAvoidsAndHigherIgnores) {
+  // The paper's priority rule (3.6): paper mode (safe mode replaces the penalty by planes).
+  params.avoidance = AvoidanceMode::kPaper;
   FormationController c(3, {250, 144}, params);
   c.reset(InputVector(150, 0));
   const StateVector s = initial();

@@ -104,6 +104,10 @@ void FormationController::buildProblem(const StateVector& state,
       pb.obstacles[pb.num_obstacles++] = o;
   }
   out_.obstacle_active = pb.num_obstacles > 0;
+  // Safe mode keeps the activation (it is the obstacle mode of the priority rule and of the
+  // planes' shares) but not the penalty: the hard rows keep the UAV clear, and the paper's
+  // push away from the obstacle's centre, blind to the slot and to the neighbours, fought them
+  // (in sweeps it turned pairs heading for one obstacle into each other).
 
   // (3.6): only the lower-priority UAV of a pair inside 2 d_D carries the penalty.
   const PriorityKey mine{out_.obstacle_active, out_.distance_error_m, id_};
@@ -120,6 +124,17 @@ void FormationController::buildProblem(const StateVector& state,
       pb.avoided[pb.num_avoided++] = nb.aligned;
       out_.avoiding_ids[out_.num_avoiding++] = nb.id;
     }
+  }
+  if (params_.safe()) {
+    // Safe mode keeps the obstacle penalty (3.3): it steers round obstacles from l_D, early,
+    // where the escape rows only bind once turning away starts to be hard (without it UAV 4 of
+    // paper_arrow met obstacle O3 too fast to pass it on its slot's side). It drops the
+    // inter-UAV penalty (3.6): both UAVs of a pair keep their planes instead, and the push of
+    // the lower-priority UAV fought the planes (sweeps of 100 seeds: 86 -> 92 runs formed by
+    // 150 s, no run less safe). The ids logged as avoided are those this UAV has plane rows
+    // with (addSafetyRows).
+    pb.num_avoided = 0;
+    out_.num_avoiding = 0;
   }
   // Outside interaction range: farther than 2 d_D at s = 0 for certain, so only the rank.
   for (int j = 0; j < num_out_of_range; ++j)
@@ -139,30 +154,70 @@ void FormationController::addSafetyRows(const std::vector<Obstacle>& obstacles,
   const InputSequence start = solver_.project(last_command_, guess);
   pb.num_safety_rows = 0;
   out_.safety_rows_truncated = false;
-  double tightest = std::numeric_limits<double>::infinity();
   committed_escape_ = -1;
   auto add = [&](const SafetyRow& row) {
     if (pb.num_safety_rows < kMaxSafetyRows) pb.safety_rows[pb.num_safety_rows++] = row;
     else out_.safety_rows_truncated = true;
   };
 
-  // Obstacles, on an escape turn away from each (SafetyRow). The side is the one whose turn
-  // from the warm start keeps clear of the obstacle by more, kept unless the other side is
-  // better by 50 m (no chattering when heading straight at it). Sampled: every step of the
+  // Neighbours, on the nominal look-ahead (what both UAVs publish).
+  solver_.predictLookahead(pb.state, start, pb.tail, L, lookahead_);
+  for (int j = 0; j < num_neighbours; ++j) {
+    const NeighbourView& nb = neighbours[j];
+    // The share of the separation this UAV keeps: half, but a UAV in obstacle mode (3.3), hemmed
+    // in by the obstacle, keeps a fifth and the other four fifths, as the paper's priority has
+    // it. Both UAVs read the flags from the same two plans of stamp k', so their shares add up
+    // to the whole separation.
+    const bool mine_hemmed = nb.has_own && nb.own_obstacle_active;
+    const bool other_hemmed = nb.priority.obstacle_active;
+    const double share = mine_hemmed == other_hemmed ? 0.5 : (mine_hemmed ? 0.2 : 0.8);
+    for (int s = 1; s <= L; ++s) {
+      // The plane through the midpoint of the two plans of stamp k', normal from the
+      // neighbour's towards this UAV's: both UAVs keeping separation / 2 on their side keeps
+      // the pair separation apart whatever each of them plans now (Buffered Voronoi Cells in
+      // time, Zhou et al. 2017; MADER's separating planes).
+      const Position mine = nb.has_own ? nb.own_aligned[s] : lookahead_[s].head<2>();
+      const Position other = nb.aligned[s];
+      const Position d = mine - other;
+      const double dist = d.norm();
+      if (!(dist < sp.separation_m + 2 * safetyReach_m(params_, (s + nb.age_steps) * dt)))
+        continue;
+      if (dist < 1e-6) continue;  // no direction: the penalty and the next step separate them
+      const Position n = d / dist;
+      const Position mid = 0.5 * (mine + other);
+      add({SafetyRow::kPlane, s, LookaheadKind::kNominal, n.x(), n.y(),
+           n.dot(mid) + share * sp.separation_m, nb.id});
+      if ((out_.num_avoiding == 0 || out_.avoiding_ids[out_.num_avoiding - 1] != nb.id) &&
+          out_.num_avoiding < kMaxAvoidedNeighbours)
+        out_.avoiding_ids[out_.num_avoiding++] = nb.id;
+    }
+  }
+  const int num_planes = pb.num_safety_rows;
+
+  // Obstacles, on an escape turn away from each (SafetyRow). Sampled: every step of the
   // horizon, every second beyond (and the last); 1 s of flight is at most 200 m, whose chord
   // cuts into a circle of radius R by 200^2 / 8R (12 m at R = 400 m), inside the margin.
   auto sampled = [&](int s) { return s <= N || s % 2 == 0 || s == L_esc; };
   const int num_obstacles = std::min<int>(static_cast<int>(obstacles.size()), kMaxActiveObstacles);
   bool predicted[2] = {false, false};
+  double plane_violation[2] = {0, 0};  // of the neighbours' planes by each escape turn, m
   auto escape = [&](int side) -> const LookaheadStates& {  // side 0: left, 1: right
+    LookaheadStates& x = side == 0 ? escape_left_ : escape_right_;
     if (!predicted[side]) {
       solver_.predictEscape(pb.state, start,
                             side == 0 ? LookaheadKind::kEscapeLeft : LookaheadKind::kEscapeRight,
-                            L_esc, side == 0 ? escape_left_ : escape_right_);
+                            L_esc, x);
       predicted[side] = true;
+      double v = 0;
+      for (int r = 0; r < num_planes; ++r) {
+        const SafetyRow& row = pb.safety_rows[r];
+        v = std::max(v, row.bound_m - (row.ax * x[row.s][kX] + row.ay * x[row.s][kY]));
+      }
+      plane_violation[side] = v;
     }
-    return side == 0 ? escape_left_ : escape_right_;
+    return x;
   };
+  double tightest = std::numeric_limits<double>::infinity();
   for (int o = 0; o < num_obstacles; ++o) {
     const Obstacle& ob = obstacles[static_cast<std::size_t>(o)];
     const double bound = ob.radius_m + sp.obstacle_margin_m;
@@ -183,11 +238,36 @@ void FormationController::addSafetyRows(const std::vector<Obstacle>& obstacles,
         slack[side] = std::min(slack[side], c - 2 * safetyReach_m(params_, s * dt));
       }
     }
-    // The side: kept while its escape clears; else the other if it clears by 50 m more (no
-    // chattering when heading straight at the obstacle); at first, the one that clears more.
+    // The side. Of the turns that clear the obstacle, the one that does not turn into a
+    // neighbour (its planes: two UAVs heading for the same obstacle must not escape towards
+    // each other), then the one towards the slot (passing the obstacle on the slot's side), then
+    // the one that clears more. Kept while its turn clears (a plan that keeps its rows sits on
+    // them: lost only by more than 5 m) and keeps the planes; changed when the other side does
+    // clearly better (50 m).
+    const auto clears = [&](int side) { return clear[side] >= -5.0; };
+    const auto crosses = [&](int side) { return plane_violation[side] > 10.0; };
     int side = escape_side_[o];
-    if (side < 0) side = clear[1] > clear[0] ? 1 : 0;
-    else if (clear[side] < 0 && clear[1 - side] > clear[side] + 50.0) side = 1 - side;
+    const bool keep = side >= 0 && clears(side) &&
+                      !(crosses(side) && clears(1 - side) &&
+                        plane_violation[1 - side] + 50.0 < plane_violation[side]);
+    if (!keep && side >= 0 && !clears(side) && !(clear[1 - side] > clear[side] + 50.0)) {
+      // Neither turn clears by much: stay on the side already taken.
+    } else if (!keep) {
+      const Position to_obstacle = ob.centre() - pb.state.head<2>();
+      const Position to_slot = Position(pb.desired[N].x_m, pb.desired[N].y_m) - pb.state.head<2>();
+      const double cross = to_obstacle.x() * to_slot.y() - to_obstacle.y() * to_slot.x();
+      // The slot left of the obstacle: pass it on its left, obstacle on the right, escape left.
+      const int goal = to_slot.dot(to_obstacle) > 0 ? (cross > 0 ? 0 : 1) : -1;
+      auto better = [&](int a, int b) {  // is side a a better choice than b?
+        if (clears(a) != clears(b)) return clears(a);
+        if (!clears(a)) return clear[a] > clear[b];
+        if (std::abs(plane_violation[a] - plane_violation[b]) > 10.0)
+          return plane_violation[a] < plane_violation[b];
+        if (goal >= 0) return a == goal;
+        return clear[a] > clear[b];
+      };
+      side = better(1, 0) ? 1 : 0;
+    }
     escape_side_[o] = side;
     if (slack[side] >= 0) continue;  // cannot bind
     if (clear[side] < tightest) {  // the escape the flown plan continues into (committedPlan)
@@ -197,29 +277,6 @@ void FormationController::addSafetyRows(const std::vector<Obstacle>& obstacles,
     const LookaheadKind tail = side == 0 ? LookaheadKind::kEscapeLeft : LookaheadKind::kEscapeRight;
     for (int s = 1; s <= L_esc; ++s)
       if (sampled(s)) add({SafetyRow::kCircle, s, tail, ob.x_m, ob.y_m, bound, o});
-  }
-
-  // Neighbours, on the nominal look-ahead (what both UAVs publish).
-  solver_.predictLookahead(pb.state, start, pb.tail, L, lookahead_);
-  for (int j = 0; j < num_neighbours; ++j) {
-    const NeighbourView& nb = neighbours[j];
-    for (int s = 1; s <= L; ++s) {
-      // The plane through the midpoint of the two plans of stamp k', normal from the
-      // neighbour's towards this UAV's: both UAVs keeping separation / 2 on their side keeps
-      // the pair separation apart whatever each of them plans now (Buffered Voronoi Cells in
-      // time, Zhou et al. 2017; MADER's separating planes).
-      const Position mine = nb.has_own ? nb.own_aligned[s] : lookahead_[s].head<2>();
-      const Position other = nb.aligned[s];
-      const Position d = mine - other;
-      const double dist = d.norm();
-      if (!(dist < sp.separation_m + 2 * safetyReach_m(params_, (s + nb.age_steps) * dt)))
-        continue;
-      if (dist < 1e-6) continue;  // no direction: the penalty and the next step separate them
-      const Position n = d / dist;
-      const Position mid = 0.5 * (mine + other);
-      add({SafetyRow::kPlane, s, LookaheadKind::kNominal, n.x(), n.y(),
-           n.dot(mid) + 0.5 * sp.separation_m, nb.id});
-    }
   }
 
   // Sort (insertion sort: stable, no allocation) by group, then step.

@@ -84,10 +84,12 @@ const StepRecord& UavAgentCore::step(std::int64_t k, const std::vector<Reference
     v.age_steps = age;
     v.aligned = alignPlan(*plan, k, L);
     v.has_own = false;
+    v.own_obstacle_active = false;
     if (params_.safe()) {
       // This UAV's own plan of the neighbour's stamp (the pair's common data, see NeighbourView).
       if (const NeighbourPlan* mine = own_plans_.newestAtOrBefore(id_, plan->step)) {
         v.own_aligned = alignPlan(*mine, k, L);
+        v.own_obstacle_active = mine->obstacle_active;
         v.has_own = true;
       }
     }

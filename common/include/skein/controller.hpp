@@ -25,6 +25,7 @@ struct NeighbourView {  // one neighbour as this UAV sees it at step k
   // pair draw the same plane when they hold each other's plans of the same age.
   PositionTrajectory own_aligned{};
   bool has_own = false;
+  bool own_obstacle_active = false;  // this UAV's obstacle mode in its own plan of that stamp
   PriorityKey priority;
 };
 
