@@ -98,22 +98,23 @@ std::string paperModeArrow() {
   std::stringstream ss;
   ss << in.rdbuf();
   std::string text = ss.str();
-  const std::string key = "\ncontroller:\n";
+  const std::string key = "avoidance: safe";
   const auto at = text.find(key);
-  if (at != std::string::npos) text.insert(at + key.size(), "  avoidance: paper\n");
+  if (at != std::string::npos) text.replace(at, key.size(), "avoidance: paper");
   return text;
 }
 
-// Four UAVs that start inside each other's protection zones (2 d_D = 400 m) and spread to
-// their slots: their plans matter (inter-UAV penalty, priorities), and nobody collides.
+// Four UAVs that start inside each other's protection zones (2 d_D = 400 m), each pair abreast
+// with its slots swapped, so that they cross to reach them: their plans matter (safe mode's
+// separating planes), and nobody collides.
 std::string interactingScenario() {
   return "name: interacting\nduration_s: 60\ndt_s: 0.5\nhorizon: 5\nseed: 3\n"
          "reference: {x_m: 0, y_m: 0, heading_deg: 90, speed_mps: 150}\n"
          "uavs:\n"
-         "  - {id: 1, offset_m: [-300, 0], initial: {x_m: -1000, y_m: 100, heading_deg: 90, speed_mps: 150, roll_deg: 0}}\n"
-         "  - {id: 2, offset_m: [300, 0], initial: {x_m: -1000, y_m: -150, heading_deg: 90, speed_mps: 150, roll_deg: 0}}\n"
-         "  - {id: 3, offset_m: [-300, -600], initial: {x_m: -1300, y_m: 150, heading_deg: 80, speed_mps: 160, roll_deg: 0}}\n"
-         "  - {id: 4, offset_m: [300, -600], initial: {x_m: -1300, y_m: -120, heading_deg: 100, speed_mps: 160, roll_deg: 0}}\n";
+         "  - {id: 1, offset_m: [300, 0], initial: {x_m: -1000, y_m: 100, heading_deg: 90, speed_mps: 150, roll_deg: 0}}\n"
+         "  - {id: 2, offset_m: [-300, 0], initial: {x_m: -1000, y_m: -150, heading_deg: 90, speed_mps: 150, roll_deg: 0}}\n"
+         "  - {id: 3, offset_m: [300, -600], initial: {x_m: -1300, y_m: 150, heading_deg: 80, speed_mps: 160, roll_deg: 0}}\n"
+         "  - {id: 4, offset_m: [-300, -600], initial: {x_m: -1300, y_m: -120, heading_deg: 100, speed_mps: 160, roll_deg: 0}}\n";
 }
 
 // n UAVs abreast, already in their slots, 500 m apart.
