@@ -555,6 +555,10 @@ int main(int argc, char** argv) {
   app.add_flag("--tiny", tiny, "A tiny size, to check that the benchmark runs (ctest)");
   app.add_flag("--e2e", e2e, "Also time skein-sim and the DDS runs (needs the executables beside this one)");
   app.add_option("--scale", scale_n, "Agent counts of the DDS scale runs")->capture_default_str();
+  int scale_safety_seeds = 5;
+  app.add_option("--scale-safety-seeds", scale_safety_seeds,
+                 "Seeds 1..S of each scale scenario flown in process for its collision count (0: none)")
+      ->capture_default_str();
   app.add_option("--plan-exchange", plan_exchange,
                  "skein-ground --plan-exchange of the DDS runs (the first is bench.json's \"dds\")")
       ->check(CLI::IsMember({"relayed", "direct"}))
@@ -696,6 +700,7 @@ int main(int argc, char** argv) {
     dds_opt.deploy_dir = fs::absolute(scenarios_dir).parent_path().string();
     dds_opt.work_dir = fs::absolute(work).string();
     dds_opt.scale_n = scale_n;
+    dds_opt.safety_seeds = scale_safety_seeds;
     dds_opt.plan_exchange = plan_exchange;
     skein::bench::runE2e(dds_opt, bench);
   } else {
