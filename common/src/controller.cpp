@@ -154,6 +154,7 @@ void FormationController::addSafetyRows(const std::vector<Obstacle>& obstacles,
   const InputSequence start = solver_.project(last_command_, guess);
   pb.num_safety_rows = 0;
   out_.safety_rows_truncated = false;
+  out_.hemmed = false;
   committed_escape_ = -1;
   auto add = [&](const SafetyRow& row) {
     if (pb.num_safety_rows < kMaxSafetyRows) pb.safety_rows[pb.num_safety_rows++] = row;
@@ -164,9 +165,10 @@ void FormationController::addSafetyRows(const std::vector<Obstacle>& obstacles,
   solver_.predictLookahead(pb.state, start, pb.tail, L, lookahead_);
   for (int j = 0; j < num_neighbours; ++j) {
     const NeighbourView& nb = neighbours[j];
-    // The share of the separation this UAV keeps: half, but a UAV in obstacle mode (3.3), hemmed
-    // in by the obstacle, keeps a fifth and the other four fifths, as the paper's priority has
-    // it. Both UAVs read the flags from the same two plans of stamp k', so their shares add up
+    // The share of the separation this UAV keeps: half, but a UAV hemmed in by an obstacle (one
+    // side left to turn away to: ControlOutput::hemmed, published as the plan's obstacle mode)
+    // keeps a fifth and the other four fifths, as the paper's priority favours a UAV in obstacle
+    // mode. Both UAVs read the flags from the same two plans of stamp k', so their shares add up
     // to the whole separation.
     const bool mine_hemmed = nb.has_own && nb.own_obstacle_active;
     const bool other_hemmed = nb.priority.obstacle_active;
@@ -270,6 +272,7 @@ void FormationController::addSafetyRows(const std::vector<Obstacle>& obstacles,
     }
     escape_side_[o] = side;
     if (slack[side] >= 0) continue;  // cannot bind
+    if (clear[1 - side] < 0) out_.hemmed = true;
     if (clear[side] < tightest) {  // the escape the flown plan continues into (committedPlan)
       tightest = clear[side];
       committed_escape_ = side;

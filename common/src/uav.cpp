@@ -130,7 +130,7 @@ const StepRecord& UavAgentCore::step(std::int64_t k, const std::vector<Reference
   plan_.step = k;
   for (int s = 0; s <= L; ++s) plan_.positions[s] = out.plan_positions[s];
   plan_.distance_error_m = out.distance_error_m;
-  plan_.obstacle_active = out.obstacle_active;
+  plan_.obstacle_active = params_.safe() ? out.hemmed : out.obstacle_active;
   if (params_.safe()) own_plans_.insert(plan_);
 
   // The simulated vehicle flies the first input for one period (zero-order hold).

@@ -47,6 +47,10 @@ struct ControlOutput {
   bool safety_rows_truncated = false;  // more rows than kMaxSafetyRows were asked for
   double safety_violation_m = 0;    // largest violation of a row by the flown plan (<= 0: none)
   bool safety_fallback = false;     // the committed plan was flown: the new one violated more
+  // Safe mode: some near obstacle leaves this UAV a single side to turn away to. Its plan says
+  // so (in obstacle mode, NeighbourPlan::obstacle_active), so that neighbours take the larger
+  // share of their planes with it.
+  bool hemmed = false;
 };
 
 // Safe mode: how far a new plan may put p(k+s) from a plan made `t_s` seconds earlier, used to
