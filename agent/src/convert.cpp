@@ -498,10 +498,10 @@ std::string fromPlan(const msg::UavPlan& m, int horizon, NeighbourPlan& out) {
 
 msg::UavTelemetry toTelemetry(std::uint64_t run_id, const StepRecord& r, const AgentCounters& c,
                               const NeighbourPlan& plan) {
-  // The relayed plan takes id, step, distance error and obstacle mode from the record: they must
-  // be the plan's, or a relayed plan would differ from the direct one.
-  if (plan.id != r.id || plan.step != r.step || !sameBits(plan.distance_error_m, r.distance_error_m) ||
-      plan.obstacle_active != r.obstacle_active)
+  // The relayed plan takes id, step and distance error from the record: they must be the plan's,
+  // or a relayed plan would differ from the direct one. Its obstacle mode travels on its own
+  // (plan_obstacle_active): in safe mode it is the plan's "hemmed in" flag, not the record's.
+  if (plan.id != r.id || plan.step != r.step || !sameBits(plan.distance_error_m, r.distance_error_m))
     throw std::invalid_argument("telemetry of UAV " + std::to_string(r.id) + " step " + std::to_string(r.step) +
                                 ": the plan (UAV " + std::to_string(plan.id) + " step " +
                                 std::to_string(plan.step) + ") is not the one made at this step");
@@ -532,6 +532,7 @@ msg::UavTelemetry toTelemetry(std::uint64_t run_id, const StepRecord& r, const A
   m.safety_rows(r.safety_rows);
   m.safety_violation_m(r.safety_violation_m);
   m.safety_fallback(r.safety_fallback);
+  m.plan_obstacle_active(plan.obstacle_active);
   m.plan_positions(toPlan(run_id, plan).positions());  // checks the horizon too
   m.solver_failures(c.solver_failures);
   m.invalid_samples(c.invalid_samples);
@@ -614,7 +615,7 @@ std::string planOfTelemetry(const msg::UavTelemetry& m, int horizon, std::int64_
   p.step(m.step());
   p.positions(m.plan_positions());
   p.distance_error_m(m.distance_error_m());
-  p.obstacle_active(m.obstacle_active());
+  p.obstacle_active(m.plan_obstacle_active());
   p.sent_ns(sent_ns);
   NeighbourPlan checked;
   const std::string bad = fromPlan(p, horizon, checked);
