@@ -162,7 +162,7 @@ void FormationController::addSafetyRows(const std::vector<Obstacle>& obstacles,
   };
 
   // Neighbours, on the nominal look-ahead (what both UAVs publish).
-  solver_.predictLookahead(pb.state, start, pb.tail, L, lookahead_);
+  if (num_neighbours > 0) solver_.predictLookahead(pb.state, start, pb.tail, L, lookahead_);
   for (int j = 0; j < num_neighbours; ++j) {
     const NeighbourView& nb = neighbours[j];
     // The share of the separation this UAV keeps: half, but a UAV hemmed in by an obstacle (one

@@ -179,7 +179,6 @@ class NmpcSolver {
   InputSequence u_{};
   StateSequence states_{};
   std::array<StateVector, kMaxHorizon + 1> dcost_ds_{};
-  LookaheadStates look_states_{};
   std::array<double, 5 * 2 * kMaxHorizon> sens_{};  // d s / d u of the look-ahead (tangent)
   std::array<double, 2 * 2 * kMaxHorizon> du_{};    // d u / d z of one look-ahead step
   std::array<double, 5 * 2 * kMaxHorizon> sens_n_{};  // d s(k+N) / d u, where the tails start
