@@ -1,8 +1,26 @@
-# The DDS agent (issue 3).
-#   skein_dds    the DDS glue shared by skein-agent and skein-ground: profile loading, the
-#                participant, topics and endpoints, conversions between skein::msg and the
-#                common types (with validation), the delay model read from the QoS profile.
-#   skein-agent  one UAV: UavAgentCore (common/) behind DDS.
+# The agent.
+#   skein_agent_session  the agent's protocol core (AgentSession): what it waits for, when it
+#                        steps, when it gives up; pure (no DDS, no threads, no clock), built
+#                        without SKEIN_WITH_DDS too, for its unit tests.
+#   skein_dds            the DDS glue shared by skein-agent and skein-ground: profile loading, the
+#                        participant, topics and endpoints, conversions between skein::msg and the
+#                        common types (with validation), the delay model read from the QoS profile.
+#   skein-agent          one UAV: the session and UavAgentCore (common/) behind DDS.
+find_package(fmt REQUIRED)
+
+add_library(skein_agent_session STATIC
+  src/session.cpp
+  src/session_schedule.cpp
+)
+add_library(skein::agent_session ALIAS skein_agent_session)
+target_include_directories(skein_agent_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(skein_agent_session PUBLIC skein::common PRIVATE fmt::fmt)
+target_compile_options(skein_agent_session PRIVATE -Wall -Wextra -Wpedantic)
+
+if(NOT SKEIN_WITH_DDS)
+  return()
+endif()
+
 find_package(fastrtps REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -17,6 +35,10 @@ target_include_directories(skein_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(skein_dds PUBLIC skein::common skein_idl fastrtps Threads::Threads)
 target_compile_options(skein_dds PRIVATE -Wall -Wextra -Wpedantic)
 
-add_executable(skein-agent src/agent_main.cpp)
-target_link_libraries(skein-agent PRIVATE skein_dds spdlog::spdlog CLI11::CLI11)
+add_executable(skein-agent
+  src/agent_main.cpp
+  src/agent.cpp
+  src/agent_io.cpp
+)
+target_link_libraries(skein-agent PRIVATE skein_agent_session skein_dds spdlog::spdlog CLI11::CLI11)
 target_compile_options(skein-agent PRIVATE -Wall -Wextra -Wpedantic)

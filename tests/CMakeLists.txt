@@ -12,8 +12,9 @@ add_executable(skein_unit_tests
   test_start_feasibility.cpp
   test_safety.cpp
   test_metrics.cpp
+  test_agent_session.cpp
 )
-target_link_libraries(skein_unit_tests PRIVATE skein::common GTest::gtest_main)
+target_link_libraries(skein_unit_tests PRIVATE skein::common skein::agent_session GTest::gtest_main)
 target_compile_definitions(skein_unit_tests PRIVATE
   SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(skein_unit_tests DISCOVERY_TIMEOUT 60)

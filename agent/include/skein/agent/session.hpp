@@ -1,0 +1,248 @@
+#pragma once
+// The agent's protocol core: what one UAV waits for, when it steps and when it gives up, without
+// DDS, threads or clocks. The DDS adapter (skein-agent) converts every sample it reads into
+// common types and hands it in with the time it read it; it then asks next(now) what to do and
+// does it: wait, create the mission's endpoints, run step k, end. Everything the protocol
+// decides by time (the poll period, the plan timeout, the ground station's loss, the heartbeat,
+// the realtime schedule) is decided here from the `now` passed in, so that a fake clock can
+// drive it through every path.
+//
+// Lockstep equivalence with skein-sim: before step k the session holds every other UAV's plan
+// stamped k-1, and beginStep(k) hands over the plans stamped <= k-1 sorted by (sender, stamp),
+// as InProcessSimulation delivers step k-1's plans after every UAV has stepped k-1.
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "skein/neighbour.hpp"
+#include "skein/obstacle.hpp"
+#include "skein/reference.hpp"
+
+namespace skein::agent {
+
+// Both clocks the protocol uses, read once by the caller: steady for timeouts, system for the
+// realtime schedule (every host's step k is at the same system time).
+struct Now {
+  std::int64_t steady_ns = 0;
+  std::int64_t system_ns = 0;
+};
+
+// What the session needs of a received mission.
+struct SessionConfig {
+  std::uint64_t run_id = 0;
+  std::string mission_id;
+  std::vector<int> uav_ids;
+  std::int64_t steps = 0;
+  double dt_s = 0;
+  bool realtime = false;
+  double time_scale = 1;            // realtime: simulated seconds per wall second
+  std::int64_t start_time_ns = 0;   // realtime: system time of step 0; 0 = not yet known
+  bool relayed = false;             // plans ride on the lockstep ticks
+  double plan_timeout_s = 2;        // lockstep: longest wait for a step's inputs
+  double heartbeat_timeout_s = 3;   // the ground station not heard from for this long is lost
+  std::uint32_t obstacle_revision = 1;  // the map revision the mission starts with
+};
+
+// The states the agent reports in its status (msg::AgentState).
+enum class AgentState { kWaitingMission, kPreparing, kReady, kRunning, kDone, kFailed };
+
+struct StatusUpdate {
+  AgentState state;
+  std::string reason;
+};
+
+// A line for the log: the adapter prints it as it is.
+struct Notice {
+  enum class Level { kInfo, kWarn } level;
+  std::string text;
+};
+
+// Endpoints of other participants matched with this agent's (readiness).
+struct Matching {
+  int plan_writers = 0;
+  int plan_readers = 0;
+  int tick_writers = 0;
+  int reference_writers = 0;
+  int telemetry_readers = 0;
+};
+
+struct SessionCounters {
+  std::uint64_t invalid_samples = 0;
+  std::uint64_t missing_plans = 0;
+  std::uint64_t late_steps = 0;
+  std::uint64_t local_references = 0;
+};
+
+// Why a run ends before its last step.
+enum class EndReason {
+  kStopSignal,       // SIGINT / SIGTERM to this agent
+  kStoppedByGround,  // the ground station's stop tick before the last step
+  kGroundLost,       // the ground station's silence or lost liveliness
+  kNotInMission,     // this agent's id is not in the mission
+};
+
+struct Decision {
+  enum class Kind {
+    kWait,          // nothing to do before until_steady_ns (earlier if a sample arrives)
+    kStartMission,  // the mission is here: create its endpoints and the controller
+    kReady,         // every endpoint matched, the obstacle map held
+    kStartClock,    // realtime: step 0's system time is known (SessionConfig::start_time_ns)
+    kStep,          // run `step` now: beginStep(step), the controller, endStep(step)
+    kStepsDone,     // every step run; the session now waits for the stop
+    kDone,          // the run is over
+    kEnd,           // the run ends early: `end`, `message`
+  };
+  Kind kind = Kind::kWait;
+  std::int64_t step = -1;
+  std::int64_t until_steady_ns = 0;
+  EndReason end = EndReason::kStopSignal;
+  std::string message;
+  static Decision of(Kind kind, std::int64_t step = -1) {
+    Decision d;
+    d.kind = kind;
+    d.step = step;
+    return d;
+  }
+};
+
+// A tick as received, its reference window already converted (bad_reference: why it is not).
+struct TickSample {
+  std::uint64_t run_id = 0;
+  std::int64_t step = 0;
+  bool stop = false;
+  std::string stop_reason;
+  std::uint32_t obstacle_revision = 0;
+  bool has_reference = false;
+  std::vector<ReferencePoint> reference;
+  std::string bad_reference;
+};
+
+// What a step gets: the neighbours' plans to hand to the controller in this order, the reference
+// window (null: the session has none, compute it locally) and the obstacle map.
+struct StepInputs {
+  std::vector<NeighbourPlan> plans;
+  const std::vector<ReferencePoint>* reference = nullptr;
+  const std::vector<Obstacle>* obstacles = nullptr;
+};
+
+class AgentSession {
+ public:
+  static constexpr std::int64_t kPollNs = 200'000'000;         // longest sleep between looks
+  static constexpr std::int64_t kFlushWaitNs = 10'000'000'000;  // for the stop after the last step
+  static constexpr double kBeatBeforeMissionS = 0.5;
+
+  explicit AgentSession(int my_id);
+
+  // Inputs. Samples of another run are ignored; `bad` (empty: valid) is what the conversion
+  // found wrong with a sample: it is counted and logged once per topic and sender.
+  bool hasMission() const { return have_mission_; }
+  // The first valid mission (hasMission() false). False if this agent is not in it (the session
+  // then ends with kNotInMission).
+  bool onMission(const SessionConfig& mission, Now now);
+  // Any mission once one is held: the same run's repeats carry the realtime start time.
+  void onMissionAgain(std::uint64_t run_id, const std::string& mission_id, std::int64_t start_time_ns);
+  void onObstacleMap(std::uint64_t run_id, std::uint32_t revision, std::vector<Obstacle> obstacles,
+                     const std::string& bad);
+  void onReference(std::uint64_t run_id, std::int64_t step, std::vector<ReferencePoint> window,
+                   const std::string& bad);
+  // True when the tick is one of a step still to come (its relayed plans go to onPlan next).
+  bool onTick(TickSample tick, Now now);
+  enum class PlanVerdict { kIgnored, kInvalid, kAccepted };
+  // kIgnored: another run's, or this agent's own.
+  PlanVerdict onPlan(std::uint64_t run_id, int sender, const NeighbourPlan& plan, const std::string& bad);
+  // The ground station's liveliness (alive writers of its tick topic).
+  void onGroundLiveliness(int alive_count, Now now);
+  void onStopSignal(const std::string& name);  // "SIGINT" / "SIGTERM"
+  bool awaitsPeers() const { return phase_ == Phase::kPreparing; }
+  void setMatching(const Matching& m) { matching_ = m; }
+  void invalid(const std::string& topic, int sender, const std::string& why);
+  // Time passes: the loss timers.
+  void advance(Now now);
+
+  // Answers.
+  Decision next(Now now);
+  StepInputs beginStep(std::int64_t k, Now now);
+  void endStep(std::int64_t k);
+  // A status to publish now (a new state, or the heartbeat is due); marks it sent.
+  std::optional<StatusUpdate> takeStatus(Now now);
+  std::vector<Notice> takeNotices();
+
+  // For a step taken in a reader listener (lockstep's hot path): the next step when everything
+  // it needs is here, before any timeout.
+  std::optional<std::int64_t> readyStep() const;
+  bool mustEnd() const;
+  bool allStepsRun() const { return have_mission_ && next_step_ >= mission_.steps; }
+  // Relayed: the tick of the next step is here without some UAV's plan, which never comes.
+  bool relayedPlanMissing() const;
+
+  const SessionConfig& mission() const { return mission_; }
+  std::int64_t nextStep() const { return next_step_; }
+  bool stopReceived() const { return stop_reason_.has_value(); }
+  const SessionCounters& counters() const { return counters_; }
+  const std::vector<Obstacle>& obstacles() const { return obstacles_; }
+  AgentState state() const { return state_; }
+
+ private:
+  enum class Phase { kWaitingMission, kPreparing, kWaitingStart, kRunning, kFlushing, kFinished, kEnded };
+  std::optional<Decision> endDecision();
+  Decision readiness(Now now);
+  Decision lockstepStep(Now now);
+  Decision realtimeStep(Now now);
+  Decision wait(Now now, std::optional<std::int64_t> deadline_ns = std::nullopt) const;
+  bool stepReady(std::int64_t k) const;
+  bool obstaclesFor(std::int64_t k) const;
+  bool allPlansSeen(std::int64_t k) const;
+  void countMissingPlans(std::int64_t k);
+  void setState(AgentState s, const std::string& reason = {});
+  void notice(Notice::Level level, std::string text);
+  bool ofThisRun(std::uint64_t run_id) const { return have_mission_ && run_id == mission_.run_id; }
+  std::int64_t timeoutNs(double s) const { return static_cast<std::int64_t>(s * 1e9); }
+
+  int my_id_;
+  Phase phase_ = Phase::kWaitingMission;
+  bool have_mission_ = false;
+  SessionConfig mission_;
+  std::optional<Decision> fatal_;  // kNotInMission
+  std::optional<std::string> stop_signal_;
+  std::optional<std::string> stop_reason_;
+
+  std::vector<Obstacle> obstacles_;
+  std::uint32_t obstacle_revision_ = 0;
+  bool have_obstacles_ = false;
+  std::map<std::int64_t, std::uint32_t> ticks_;  // lockstep: step -> obstacle revision
+  std::map<std::int64_t, std::vector<ReferencePoint>> references_;
+  std::vector<NeighbourPlan> pending_;  // received, not yet handed to the controller
+  std::map<int, std::int64_t> seen_;    // highest stamp seen per sender
+  std::int64_t next_step_ = 0;
+  std::optional<std::int64_t> deadline_step_;  // lockstep: the step deadline_ns_ is for
+  std::int64_t deadline_ns_ = 0;
+  std::int64_t flush_deadline_ns_ = 0;
+  int missing_logged_ = 0;
+
+  Matching matching_;
+  int last_plan_writers_ = -1, last_plan_readers_ = -1;  // readiness progress last reported
+  std::string last_waiting_for_;
+
+  // The ground station's liveliness and heartbeats (advance()).
+  bool ground_alive_seen_ = false;
+  std::optional<std::int64_t> ground_unalive_since_ns_;
+  bool ground_heartbeats_ = false;
+  std::int64_t ground_heard_ns_ = 0;
+  bool ground_lost_ = false;
+  std::string lost_why_;
+
+  AgentState state_ = AgentState::kWaitingMission;
+  std::string state_reason_;
+  bool status_pending_ = true;
+  std::int64_t status_sent_ns_ = 0;
+
+  SessionCounters counters_;
+  std::set<std::string> logged_;  // "topic:sender" already logged as invalid
+  std::set<std::uint64_t> ignored_missions_;
+  std::vector<Notice> notices_;
+};
+
+}  // namespace skein::agent

@@ -1,0 +1,133 @@
+#pragma once
+// skein-agent's DDS adapter: the entities of one UAV, the samples they read handed to the
+// AgentSession (converted and validated), and the session's answers carried out: the mission's
+// endpoints, the controller step (UavAgentCore), the plan, telemetry and status it publishes.
+//
+// Plans travel as the mission says (msg::PlanExchange): direct, on skein_plan from every agent to
+// every other one; or relayed (lockstep only), inside the telemetry to the ground station, which
+// hands every UAV's plan of step k-1 to every agent in tick k. Either way the agent treats a
+// received plan alike (validated, then the emulated delay model of its --qos profile).
+#include <chrono>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "skein/agent/session.hpp"
+#include "skein/dds/context.hpp"
+#include "skein/dds/convert.hpp"
+#include "skein/dds/latency.hpp"
+#include "skein/uav.hpp"
+
+namespace skein::agent {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailed = 1;
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitAborted = 3;  // the ground station stopped the run before its end
+inline constexpr int kExitGroundLost = 4;
+
+struct Options {
+  int id = -1;
+  int domain = 0;
+  std::string dds_file;
+  std::string qos_file;
+  bool quiet = false;
+};
+
+inline std::int64_t systemNowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+// Where a lockstep step's wall time goes, per step, in microseconds (logged at the end).
+struct StepTimes {
+  std::vector<double> dds, listener, wake, inputs, compute, publish;
+  std::string text() const;
+};
+
+class Agent {
+ public:
+  Agent(const Options& opt, dds::Wakeup& wakeup, dds::SignalWatcher& signals);
+  ~Agent();
+  int run();  // the exit code
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  Now now() const;
+  void createBaseEntities();
+  void startMission();
+  // Everything that arrived since the last call, into the session.
+  void pump();
+  void handleMission(const msg::Mission& m, Now now);
+  void takeObstacleMaps();
+  void handleTick(const dds::Inbox<msg::StepTick>::Item& item, Now now);
+  // A neighbour's plan, from skein_plan (direct) or from a tick (relayed); both stamps are this
+  // host's system clock (0: unknown).
+  void handlePlan(const msg::UavPlan& m, std::int64_t source_ns, std::int64_t reception_ns);
+  bool relayed() const { return mission_.run.plan_exchange == dds::PlanExchange::kRelayed; }
+  Matching matching() const;
+  // One control period, with the lockstep bookkeeping.
+  void runStep(std::int64_t k);
+  void step(std::int64_t k, const StepInputs& in);
+  // In a reader listener with the work lock (Wakeup): steps when the step is ready, so the
+  // lockstep hot path has no hop to the main thread. True when the main thread must look.
+  bool inlineWork();
+  void logReady(Clock::time_point t_ready);
+  void logClock();
+  int end(const Decision& d);
+  int finish();
+  void publishDueStatus();
+  void logNotices();
+  dds::AgentCounters counters() const;
+
+  Options opt_;
+  dds::Wakeup& wakeup_;
+  dds::SignalWatcher& signals_;
+  std::uint64_t wake_seen_ = 0;
+  std::string host_;
+  AgentSession session_;
+
+  // Listeners outlive the participant (declared before it).
+  dds::Inbox<msg::Mission> mission_in_;
+  dds::Inbox<msg::ObstacleMap> obstacles_in_;
+  dds::Inbox<msg::StepTick> tick_in_;
+  dds::Inbox<msg::ReferenceWindow> reference_in_;
+  dds::Inbox<msg::UavPlan> plan_in_;
+  dds::WriterListener plan_listener_;
+  dds::WriterListener telemetry_listener_;
+  std::unique_ptr<dds::Participant> dds_;
+  dds::fdds::Topic* plan_topic_ = nullptr;
+  dds::fdds::Topic* telemetry_topic_ = nullptr;
+  dds::fdds::DataWriter* status_writer_ = nullptr;
+  dds::fdds::DataWriter* plan_writer_ = nullptr;
+  dds::fdds::DataWriter* telemetry_writer_ = nullptr;
+  dds::fdds::DataReader* mission_reader_ = nullptr;
+  dds::fdds::DataReader* obstacles_reader_ = nullptr;
+  dds::fdds::DataReader* tick_reader_ = nullptr;
+  dds::fdds::DataReader* reference_reader_ = nullptr;
+  dds::fdds::DataReader* plan_reader_ = nullptr;
+
+  dds::MissionInfo mission_;
+  const UavSpec* me_ = nullptr;
+  std::unique_ptr<UavAgentCore> core_;
+  std::unique_ptr<ReferenceTrajectory> reference_;
+  std::vector<ReferencePoint> window_;
+
+  // Obstacle maps received, not yet handed to the session: in arrival order, with the writer of
+  // each (before the mission, which says which run's maps count).
+  std::vector<std::pair<dds::fdds::InstanceHandle_t, msg::ObstacleMap>> early_obstacles_;
+  struct TickArrival {
+    std::int64_t source_ns, reception_ns, queued_ns, picked_ns;
+  };
+  std::map<std::int64_t, TickArrival> tick_arrivals_;
+  StepTimes times_;
+  dds::LatencyHistogram delivery_{msg::DELIVERY_BUCKETS};  // neighbours' plans: reception - source
+  bool lockstep_running_ = false;  // listeners may step (inlineWork)
+  std::int64_t inline_steps_ = 0;
+};
+
+}  // namespace skein::agent

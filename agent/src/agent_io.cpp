@@ -1,0 +1,259 @@
+// skein-agent's DDS adapter (agent.hpp): the samples it reads, converted into the session, and
+// the step it runs: plans to the controller, then telemetry, plan and status out.
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <csignal>
+
+#include "agent.hpp"
+
+namespace skein::agent {
+
+using namespace skein::dds;
+
+namespace {
+
+SessionConfig sessionConfig(const MissionInfo& m) {
+  SessionConfig c;
+  c.run_id = m.run.run_id;
+  c.mission_id = m.run.mission_id;
+  for (const UavSpec& u : m.uavs) c.uav_ids.push_back(u.id);
+  c.steps = m.steps;
+  c.dt_s = m.controller.dt_s;
+  c.realtime = m.run.realtime;
+  c.time_scale = m.run.time_scale;
+  c.start_time_ns = m.run.start_time_ns;
+  c.relayed = m.run.plan_exchange == PlanExchange::kRelayed;
+  c.plan_timeout_s = m.run.plan_timeout_s;
+  c.heartbeat_timeout_s = m.run.heartbeat_timeout_s;
+  c.obstacle_revision = m.run.obstacle_revision;
+  return c;
+}
+
+msg::AgentState toMsg(AgentState s) {
+  switch (s) {
+    case AgentState::kWaitingMission: return msg::AGENT_WAITING_MISSION;
+    case AgentState::kPreparing: return msg::AGENT_PREPARING;
+    case AgentState::kReady: return msg::AGENT_READY;
+    case AgentState::kRunning: return msg::AGENT_RUNNING;
+    case AgentState::kDone: return msg::AGENT_DONE;
+    case AgentState::kFailed: break;
+  }
+  return msg::AGENT_FAILED;
+}
+
+}  // namespace
+
+void Agent::pump() {
+  const Now t = now();
+  if (const int sig = signals_.stopSignal()) session_.onStopSignal(sig == SIGINT ? "SIGINT" : "SIGTERM");
+  for (auto& item : mission_in_.drain()) handleMission(item.sample, t);
+  for (auto& item : obstacles_in_.drain()) early_obstacles_.emplace_back(item.publication, std::move(item.sample));
+  takeObstacleMaps();
+  if (session_.hasMission()) {
+    for (auto& item : tick_in_.drain()) handleTick(item, t);
+    for (auto& item : reference_in_.drain()) {
+      std::vector<ReferencePoint> window;
+      const std::string bad = fromReferenceWindow(item.sample, mission_.controller.horizon, window);
+      session_.onReference(item.sample.run_id(), item.sample.step(), std::move(window), bad);
+    }
+    if (plan_reader_)
+      for (auto& item : plan_in_.drain()) handlePlan(item.sample, item.source_ns, item.reception_ns);
+  }
+  for (const LivelinessEvent& e : tick_in_.drainLiveliness()) session_.onGroundLiveliness(e.alive_count, t);
+  if (session_.awaitsPeers()) session_.setMatching(matching());
+  session_.advance(t);
+  logNotices();
+  publishDueStatus();
+}
+
+void Agent::handleMission(const msg::Mission& m, Now now) {
+  if (session_.hasMission()) {
+    session_.onMissionAgain(m.run_id(), m.mission_id().to_string(), m.start_time_ns());
+    return;
+  }
+  MissionInfo info;
+  const std::string bad = fromMission(m, info);
+  if (!bad.empty()) {
+    session_.invalid("mission", -1, bad);
+    return;
+  }
+  if (!session_.onMission(sessionConfig(info), now)) return;
+  mission_ = std::move(info);
+  me_ = mission_.find(opt_.id);
+}
+
+// Obstacle maps: each sample on its own (a bad one must not hide a good one). Maps that came
+// before the mission wait for it.
+void Agent::takeObstacleMaps() {
+  if (!session_.hasMission()) {
+    if (early_obstacles_.size() <= 64) return;
+    // Before a mission only each writer's newest map matters; a writer that floods the topic
+    // must not push the ground station's (durable, sent once) map out.
+    std::vector<std::pair<fdds::InstanceHandle_t, msg::ObstacleMap>> newest;
+    for (auto it = early_obstacles_.rbegin(); it != early_obstacles_.rend(); ++it)
+      if (std::none_of(newest.begin(), newest.end(), [&](const auto& n) { return n.first == it->first; }))
+        newest.push_back(std::move(*it));
+    early_obstacles_.assign(std::make_move_iterator(newest.rbegin()), std::make_move_iterator(newest.rend()));
+    return;
+  }
+  for (const auto& [writer, map] : early_obstacles_) {
+    std::vector<Obstacle> obstacles;
+    const std::string bad = fromObstacleMap(map, obstacles);
+    session_.onObstacleMap(map.run_id(), map.revision(), std::move(obstacles), bad);
+  }
+  early_obstacles_.clear();
+}
+
+void Agent::handleTick(const Inbox<msg::StepTick>::Item& item, Now now) {
+  const msg::StepTick& m = item.sample;
+  TickSample tick;
+  tick.run_id = m.run_id();
+  tick.step = m.step();
+  tick.stop = m.stop();
+  tick.stop_reason = m.reason().to_string();
+  tick.obstacle_revision = m.obstacle_revision();
+  if (!m.stop() && !m.reference().empty()) {  // lockstep: the step's reference rides on its tick
+    msg::ReferenceWindow w;
+    w.run_id(m.run_id());
+    w.step(m.step());
+    w.points(m.reference());
+    tick.has_reference = true;
+    tick.bad_reference = fromReferenceWindow(w, mission_.controller.horizon, tick.reference);
+  }
+  if (!session_.onTick(std::move(tick), now)) return;
+  tick_arrivals_[m.step()] = {item.source_ns, item.reception_ns, item.queued_ns, systemNowNs()};
+  // Relayed: every UAV's plan of step k-1, from the moment its UAV sent its telemetry.
+  for (const msg::UavPlan& p : m.plans()) handlePlan(p, p.sent_ns(), item.reception_ns);
+}
+
+void Agent::handlePlan(const msg::UavPlan& m, std::int64_t source_ns, std::int64_t reception_ns) {
+  NeighbourPlan plan;
+  const std::string bad = fromPlan(m, mission_.controller.planSteps(), plan);
+  if (session_.onPlan(m.run_id(), m.id(), plan, bad) == AgentSession::PlanVerdict::kIgnored) return;
+  // Both stamps are this host's system clock (writer and reader on one machine).
+  if (source_ns > 0 && reception_ns >= source_ns)
+    delivery_.add(static_cast<double>(reception_ns - source_ns) * 1e-3);
+}
+
+Matching Agent::matching() const {
+  Matching m;
+  m.plan_writers = plan_in_.remoteWriters(plan_reader_);
+  m.plan_readers = plan_listener_.remoteReaders(plan_writer_);
+  m.tick_writers = tick_in_.remoteWriters(tick_reader_);
+  m.reference_writers = reference_in_.remoteWriters(reference_reader_);
+  m.telemetry_readers = telemetry_listener_.remoteReaders(telemetry_writer_);
+  return m;
+}
+
+void Agent::runStep(std::int64_t k) {
+  const StepInputs in = session_.beginStep(k, now());
+  logNotices();
+  publishDueStatus();  // RUNNING before step 0's telemetry
+  const std::int64_t inputs_ns = systemNowNs();
+  step(k, in);
+  const auto a = tick_arrivals_.find(k);
+  if (a != tick_arrivals_.end()) {
+    const TickArrival& t = a->second;
+    times_.dds.push_back((t.reception_ns - t.source_ns) * 1e-3);
+    times_.listener.push_back((t.queued_ns - t.reception_ns) * 1e-3);
+    times_.wake.push_back((t.picked_ns - t.queued_ns) * 1e-3);
+    times_.inputs.push_back((inputs_ns - t.picked_ns) * 1e-3);
+    tick_arrivals_.erase(tick_arrivals_.begin(), std::next(a));
+  }
+}
+
+void Agent::step(std::int64_t k, const StepInputs& in) {
+  for (const NeighbourPlan& p : in.plans) {
+    std::string why;
+    if (core_->receivePlan(p, &why) == PlanReceipt::kInvalid) session_.invalid("plan", p.id, why);
+  }
+  logNotices();
+  if (in.reference)
+    window_ = *in.reference;
+  else
+    reference_->window(k, mission_.controller.horizon, mission_.controller.dt_s, window_);
+  const std::int64_t t0 = systemNowNs();
+  const StepRecord& rec = core_->step(k, window_, *in.obstacles);
+  const std::int64_t t1 = systemNowNs();
+
+  // Telemetry first: in lockstep it is what the ground station waits for before the next tick
+  // (a neighbour that gets that tick before this plan waits for the plan: nothing changes).
+  // It carries the plan too (relayed runs: the only way the plan leaves this agent).
+  msg::UavTelemetry tele = toTelemetry(mission_.run.run_id, rec, counters(), core_->plan());
+  if (telemetry_writer_->write(&tele) != true) spdlog::warn("step {}: writing the telemetry failed", k);
+  if (plan_writer_) {
+    msg::UavPlan plan = toPlan(mission_.run.run_id, core_->plan(), systemNowNs());
+    if (plan_writer_->write(&plan) != true) spdlog::warn("step {}: writing the plan failed", k);
+  }
+  times_.compute.push_back((t1 - t0) * 1e-3);
+  times_.publish.push_back((systemNowNs() - t1) * 1e-3);
+  session_.endStep(k);
+}
+
+bool Agent::inlineWork() {
+  if (!lockstep_running_) return true;  // start-up and the end: the main thread does it all
+  try {
+    pump();
+    if (session_.mustEnd() || session_.allStepsRun()) return true;
+    if (const auto k = session_.readyStep()) {
+      runStep(*k);
+      ++inline_steps_;
+      return session_.allStepsRun();
+    }
+    // Relayed plans come with the tick: one missing from it never comes, so the main thread
+    // (which flies without it, counted) must look now. Otherwise a plan or the obstacle map is
+    // still on its way: the sample that completes the step steps here.
+    return session_.relayedPlanMissing();
+  } catch (...) {
+    // The main thread meets the same problem on its own path; stop stepping here.
+    lockstep_running_ = false;
+    return true;
+  }
+}
+
+AgentCounters Agent::counters() const {
+  AgentCounters c;
+  const SessionCounters& s = session_.counters();
+  c.invalid_samples = s.invalid_samples;
+  c.missing_plans = s.missing_plans;
+  c.late_steps = s.late_steps;
+  c.local_references = s.local_references;
+  if (core_) {
+    c.solver_failures = static_cast<std::uint64_t>(core_->counters().solver_failures);
+    c.dropped_plans = static_cast<std::uint64_t>(core_->counters().dropped_plans);
+  }
+  return c;
+}
+
+void Agent::logNotices() {
+  for (const Notice& n : session_.takeNotices()) {
+    if (n.level == Notice::Level::kWarn)
+      spdlog::warn("{}", n.text);
+    else
+      spdlog::info("{}", n.text);
+  }
+}
+
+void Agent::publishDueStatus() {
+  if (!status_writer_) return;
+  const std::optional<StatusUpdate> due = session_.takeStatus(now());
+  if (!due) return;
+  msg::AgentStatus s;
+  s.id(opt_.id);
+  s.run_id(session_.hasMission() ? mission_.run.run_id : 0);
+  s.state(toMsg(due->state));
+  s.step(session_.nextStep() - 1);
+  s.pid(static_cast<std::int32_t>(getpid()));
+  s.host(host_.substr(0, 64).c_str());
+  s.plan_writers_matched(plan_in_.remoteWriters(plan_reader_));
+  s.plan_readers_matched(plan_listener_.remoteReaders(plan_writer_));
+  s.reason(due->reason.substr(0, 128).c_str());
+  if (delivery_.count() > 0) s.plan_delivery_histogram(delivery_.counts());
+  s.plan_delivery_count(delivery_.count());
+  s.plan_delivery_max_us(delivery_.maxUs());
+  status_writer_->write(&s);
+}
+
+}  // namespace skein::agent

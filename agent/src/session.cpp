@@ -1,0 +1,178 @@
+// AgentSession's inputs: which samples count, which are stale or invalid, and the timers that
+// decide when the ground station is lost. The schedule (next()) is in session_schedule.cpp.
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "skein/agent/session.hpp"
+
+namespace skein::agent {
+
+AgentSession::AgentSession(int my_id) : my_id_(my_id) {}
+
+void AgentSession::notice(Notice::Level level, std::string text) {
+  notices_.push_back({level, std::move(text)});
+}
+
+std::vector<Notice> AgentSession::takeNotices() {
+  std::vector<Notice> out;
+  out.swap(notices_);
+  return out;
+}
+
+void AgentSession::invalid(const std::string& topic, int sender, const std::string& why) {
+  ++counters_.invalid_samples;
+  if (logged_.insert(topic + ":" + std::to_string(sender)).second)
+    notice(Notice::Level::kWarn,
+           fmt::format("dropped an invalid {} sample{}: {} (further ones from this sender are counted, "
+                       "not logged)",
+                       topic, sender >= 0 ? fmt::format(" from UAV {}", sender) : std::string(), why));
+}
+
+bool AgentSession::onMission(const SessionConfig& mission, Now now) {
+  if (have_mission_ || fatal_) return false;
+  if (std::find(mission.uav_ids.begin(), mission.uav_ids.end(), my_id_) == mission.uav_ids.end()) {
+    std::string roster;
+    for (int id : mission.uav_ids) roster += (roster.empty() ? "" : ", ") + std::to_string(id);
+    const std::string why =
+        fmt::format("UAV id {} is not in mission '{}' (its UAV ids: {})", my_id_, mission.mission_id, roster);
+    setState(AgentState::kFailed, why);
+    Decision d = Decision::of(Decision::Kind::kEnd);
+    d.end = EndReason::kNotInMission;
+    d.message = why;
+    fatal_ = d;
+    return false;
+  }
+  mission_ = mission;
+  have_mission_ = true;
+  ground_heard_ns_ = now.steady_ns;
+  return true;
+}
+
+void AgentSession::onMissionAgain(std::uint64_t run_id, const std::string& mission_id,
+                                  std::int64_t start_time_ns) {
+  if (!have_mission_) return;
+  if (run_id == mission_.run_id) {
+    if (mission_.start_time_ns == 0 && start_time_ns > 0) mission_.start_time_ns = start_time_ns;
+  } else if (ignored_missions_.insert(run_id).second) {
+    notice(Notice::Level::kWarn,
+           fmt::format("ignoring mission '{}': already flying mission '{}'", mission_id, mission_.mission_id));
+  }
+}
+
+void AgentSession::onObstacleMap(std::uint64_t run_id, std::uint32_t revision, std::vector<Obstacle> obstacles,
+                                 const std::string& bad) {
+  if (!ofThisRun(run_id)) return;
+  if (!bad.empty()) {
+    invalid("obstacles", -1, bad);
+    return;
+  }
+  // The newest valid revision wins.
+  if (have_obstacles_ && revision <= obstacle_revision_) return;
+  if (have_obstacles_)
+    notice(Notice::Level::kInfo, fmt::format("obstacle map revision {}: {} obstacles (from step {})", revision,
+                                             obstacles.size(), next_step_));
+  obstacles_ = std::move(obstacles);
+  obstacle_revision_ = revision;
+  have_obstacles_ = true;
+}
+
+void AgentSession::onReference(std::uint64_t run_id, std::int64_t step, std::vector<ReferencePoint> window,
+                               const std::string& bad) {
+  if (!ofThisRun(run_id) || step < next_step_) return;
+  if (!bad.empty()) {
+    invalid("reference", -1, bad);
+    return;
+  }
+  references_.emplace(step, std::move(window));  // never replaces the tick's
+}
+
+bool AgentSession::onTick(TickSample t, Now now) {
+  if (!ofThisRun(t.run_id)) return false;
+  ground_heard_ns_ = now.steady_ns;  // every tick is a sign of life (step -1: only that)
+  // Before READY the ground station may still be matching: its silence counts from then on.
+  if (state_ == AgentState::kRunning || state_ == AgentState::kReady) ground_heartbeats_ = true;
+  if (t.stop) {
+    if (!stop_reason_) stop_reason_ = t.stop_reason;
+    return false;
+  }
+  if (t.step < next_step_) return false;
+  ticks_[t.step] = t.obstacle_revision;
+  if (t.has_reference) {  // lockstep: the step's reference rides on its tick
+    if (t.bad_reference.empty())
+      references_[t.step] = std::move(t.reference);
+    else
+      invalid("tick", -1, t.bad_reference);
+  }
+  return true;
+}
+
+AgentSession::PlanVerdict AgentSession::onPlan(std::uint64_t run_id, int sender, const NeighbourPlan& plan,
+                                               const std::string& bad) {
+  if (!ofThisRun(run_id)) return PlanVerdict::kIgnored;  // another run's
+  if (sender == my_id_) return PlanVerdict::kIgnored;   // our own, through our own reader or a tick
+  std::string why;
+  if (std::find(mission_.uav_ids.begin(), mission_.uav_ids.end(), sender) == mission_.uav_ids.end())
+    why = fmt::format("UAV {} is not in the mission", sender);
+  else if (!bad.empty())
+    why = bad;
+  else if (plan.step >= mission_.steps)
+    why = fmt::format("step {} beyond the mission's {} steps", plan.step, mission_.steps);
+  if (!why.empty()) {
+    invalid("plan", sender, why);
+    return PlanVerdict::kInvalid;
+  }
+  auto [it, inserted] = seen_.emplace(sender, plan.step);
+  if (!inserted) it->second = std::max(it->second, plan.step);
+  pending_.push_back(plan);
+  return PlanVerdict::kAccepted;
+}
+
+void AgentSession::onGroundLiveliness(int alive_count, Now now) {
+  if (alive_count > 0) {
+    ground_alive_seen_ = true;
+    ground_unalive_since_ns_.reset();
+  } else if (ground_alive_seen_ && !ground_unalive_since_ns_) {
+    ground_unalive_since_ns_ = now.steady_ns;
+  }
+}
+
+void AgentSession::onStopSignal(const std::string& name) {
+  if (!stop_signal_) stop_signal_ = name;
+}
+
+// Once the ground station's heartbeats count, only their silence decides: a DDS lease also
+// "ends" when this agent itself was paused or starved, and that is not a lost ground station.
+// Before that, lost liveliness counts only if it is not regained within heartbeat_timeout_s (50
+// agents starting on 2 cores starve the ground station's announcements for seconds).
+void AgentSession::advance(Now now) {
+  if (!have_mission_ || ground_lost_) return;
+  const std::int64_t timeout = timeoutNs(mission_.heartbeat_timeout_s);
+  if (ground_unalive_since_ns_ && !ground_heartbeats_ && now.steady_ns - *ground_unalive_since_ns_ > timeout) {
+    ground_lost_ = true;
+    lost_why_ = "its DDS liveliness ended";
+  } else if (ground_heartbeats_ && now.steady_ns - ground_heard_ns_ > timeout) {
+    ground_lost_ = true;
+    lost_why_ = fmt::format("not heard from for {} s", mission_.heartbeat_timeout_s);
+  }
+}
+
+bool AgentSession::mustEnd() const {
+  return fatal_.has_value() || stop_signal_.has_value() || stop_reason_.has_value() || ground_lost_;
+}
+
+void AgentSession::setState(AgentState s, const std::string& reason) {
+  state_ = s;
+  state_reason_ = reason;
+  status_pending_ = true;
+}
+
+std::optional<StatusUpdate> AgentSession::takeStatus(Now now) {
+  const double beat_s = have_mission_ ? mission_.heartbeat_timeout_s / 6 : kBeatBeforeMissionS;
+  if (!status_pending_ && now.steady_ns - status_sent_ns_ <= timeoutNs(beat_s)) return std::nullopt;
+  status_pending_ = false;
+  status_sent_ns_ = now.steady_ns;
+  return StatusUpdate{state_, state_reason_};
+}
+
+}  // namespace skein::agent

@@ -1,0 +1,219 @@
+// AgentSession's answers: readiness, when a step may run (lockstep: its tick and inputs, or the
+// plan timeout; realtime: its system time), what it is handed, and how a run ends.
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "skein/agent/session.hpp"
+
+namespace skein::agent {
+
+Decision AgentSession::wait(Now now, std::optional<std::int64_t> deadline_ns) const {
+  Decision d = Decision::of(Decision::Kind::kWait);
+  d.until_steady_ns = now.steady_ns + kPollNs;
+  if (deadline_ns) d.until_steady_ns = std::min(d.until_steady_ns, *deadline_ns);
+  return d;
+}
+
+std::optional<Decision> AgentSession::endDecision() {
+  if (fatal_) return fatal_;
+  Decision d = Decision::of(Decision::Kind::kEnd);
+  if (stop_signal_) {
+    d.end = EndReason::kStopSignal;
+    d.message = fmt::format("stopped by {} at step {}", *stop_signal_, next_step_);
+    setState(AgentState::kFailed, d.message);
+  } else if (stop_reason_) {
+    // The stop that follows the last step is the normal end (flush, then DONE).
+    if (allStepsRun()) return std::nullopt;
+    d.end = EndReason::kStoppedByGround;
+    d.message = fmt::format("the ground station stopped the run at step {}: {}", next_step_, *stop_reason_);
+  } else if (ground_lost_) {
+    d.end = EndReason::kGroundLost;
+    d.message = fmt::format("lost the ground station ({}) at step {}", lost_why_, next_step_);
+    setState(AgentState::kFailed, "ground station lost");
+  } else {
+    return std::nullopt;
+  }
+  fatal_ = d;  // the answer from now on
+  return d;
+}
+
+Decision AgentSession::next(Now now) {
+  advance(now);
+  if (phase_ == Phase::kFinished) return Decision::of(Decision::Kind::kDone);
+  if (phase_ == Phase::kFlushing) {
+    // The ground station sends the stop tick once it holds every UAV's last telemetry, which
+    // each UAV sent after using our last plans: then nothing we wrote is still needed.
+    if (!mustEnd() && now.steady_ns < flush_deadline_ns_) return wait(now, flush_deadline_ns_);
+    phase_ = Phase::kFinished;
+    setState(AgentState::kDone);
+    return Decision::of(Decision::Kind::kDone);
+  }
+  if (phase_ == Phase::kRunning && allStepsRun()) {
+    phase_ = Phase::kFlushing;
+    flush_deadline_ns_ = now.steady_ns + kFlushWaitNs;
+    return Decision::of(Decision::Kind::kStepsDone);
+  }
+  if (auto end = endDecision()) {
+    phase_ = Phase::kEnded;
+    return *end;
+  }
+  switch (phase_) {
+    case Phase::kWaitingMission:
+      if (!have_mission_) return wait(now);
+      phase_ = Phase::kPreparing;
+      setState(AgentState::kPreparing);
+      return Decision::of(Decision::Kind::kStartMission);
+    case Phase::kPreparing:
+      return readiness(now);
+    case Phase::kWaitingStart:
+      if (mission_.start_time_ns <= 0) return wait(now);
+      phase_ = Phase::kRunning;
+      setState(AgentState::kRunning);
+      return Decision::of(Decision::Kind::kStartClock);
+    case Phase::kRunning:
+      return mission_.realtime ? realtimeStep(now) : lockstepStep(now);
+    default:
+      return wait(now);
+  }
+}
+
+Decision AgentSession::readiness(Now now) {
+  const int peers = mission_.relayed ? 0 : static_cast<int>(mission_.uav_ids.size()) - 1;
+  const Matching& m = matching_;
+  const bool map_held = have_obstacles_ && obstacle_revision_ >= mission_.obstacle_revision;
+  const bool ok = map_held && m.plan_readers >= peers && m.plan_writers >= peers && m.tick_writers >= 1 &&
+                  m.reference_writers >= 1 && m.telemetry_readers >= 1;
+  if (ok) {
+    phase_ = mission_.realtime ? Phase::kWaitingStart : Phase::kRunning;
+    setState(AgentState::kReady);
+    return Decision::of(Decision::Kind::kReady);
+  }
+  // Keep the ground station informed of the progress of matching (it names who is missing).
+  std::string why;
+  if (!map_held)
+    why += fmt::format(" obstacle map revision {} (holds {})", mission_.obstacle_revision,
+                       have_obstacles_ ? std::to_string(obstacle_revision_) : std::string("none"));
+  if (m.tick_writers < 1) why += " tick writer";
+  if (m.reference_writers < 1) why += " reference writer";
+  if (m.telemetry_readers < 1) why += " telemetry reader";
+  if (m.plan_writers < peers || m.plan_readers < peers) why += " plan endpoints";
+  if (!why.empty()) why = "waiting for:" + why;
+  if (m.plan_writers != last_plan_writers_ || m.plan_readers != last_plan_readers_ || why != last_waiting_for_) {
+    last_plan_writers_ = m.plan_writers;
+    last_plan_readers_ = m.plan_readers;
+    last_waiting_for_ = why;
+    setState(AgentState::kPreparing, why);
+  }
+  return wait(now);
+}
+
+bool AgentSession::obstaclesFor(std::int64_t k) const {
+  const auto tick = ticks_.find(k);
+  return tick != ticks_.end() && have_obstacles_ && obstacle_revision_ >= tick->second;
+}
+
+bool AgentSession::allPlansSeen(std::int64_t k) const {
+  for (int id : mission_.uav_ids) {
+    if (id == my_id_) continue;
+    const auto it = seen_.find(id);
+    if (it == seen_.end() || it->second < k - 1) return false;
+  }
+  return true;
+}
+
+// Everything step k needs is here: its tick, its obstacle revision, its reference, plans k-1.
+bool AgentSession::stepReady(std::int64_t k) const {
+  return obstaclesFor(k) && references_.count(k) > 0 && (k == 0 || allPlansSeen(k));
+}
+
+std::optional<std::int64_t> AgentSession::readyStep() const {
+  if (phase_ != Phase::kRunning || mission_.realtime || allStepsRun() || !stepReady(next_step_))
+    return std::nullopt;
+  return next_step_;
+}
+
+bool AgentSession::relayedPlanMissing() const {
+  return mission_.relayed && ticks_.count(next_step_) > 0 && !allPlansSeen(next_step_);
+}
+
+// Step k runs once its tick is here and its inputs are, or plan_timeout_s after the tick was
+// first looked at, with what there is (counted, logged). Relayed plans all come with the tick:
+// one missing then never comes, so it is not waited for.
+Decision AgentSession::lockstepStep(Now now) {
+  const std::int64_t k = next_step_;
+  if (ticks_.count(k) == 0) return wait(now);
+  const Decision step = Decision::of(Decision::Kind::kStep, k);
+  if (stepReady(k)) return step;
+  if (deadline_step_ != k) {
+    deadline_step_ = k;
+    deadline_ns_ = now.steady_ns + timeoutNs(mission_.plan_timeout_s);
+  }
+  const bool plans_awaited = !mission_.relayed && k > 0 && !allPlansSeen(k);
+  const bool inputs_awaited = !obstaclesFor(k) || references_.count(k) == 0 || plans_awaited;
+  if (inputs_awaited && now.steady_ns < deadline_ns_) return wait(now, deadline_ns_);
+  return step;
+}
+
+Decision AgentSession::realtimeStep(Now now) {
+  const std::int64_t k = next_step_;
+  const double period_s = mission_.dt_s / mission_.time_scale;
+  const std::int64_t t_k = mission_.start_time_ns + timeoutNs(period_s * static_cast<double>(k));
+  if (now.system_ns < t_k) return wait(now, now.steady_ns + (t_k - now.system_ns));
+  return Decision::of(Decision::Kind::kStep, k);
+}
+
+void AgentSession::countMissingPlans(std::int64_t k) {
+  std::string who;
+  for (int id : mission_.uav_ids) {
+    const auto it = seen_.find(id);
+    if (id == my_id_ || (it != seen_.end() && it->second >= k - 1)) continue;
+    ++counters_.missing_plans;
+    who += (who.empty() ? "" : ", ") + std::to_string(id);
+  }
+  if (missing_logged_++ < 5)
+    notice(Notice::Level::kWarn,
+           fmt::format("step {}: no plan stamped {} from UAV {} {}: flying without it "
+                       "(the run is no longer equivalent to skein-sim)",
+                       k, k - 1, who,
+                       mission_.relayed ? std::string("in the tick")
+                                        : fmt::format("within {} s", mission_.plan_timeout_s)));
+}
+
+StepInputs AgentSession::beginStep(std::int64_t k, Now now) {
+  if (mission_.realtime) {
+    const double period_s = mission_.dt_s / mission_.time_scale;
+    const std::int64_t t_k = mission_.start_time_ns + timeoutNs(period_s * static_cast<double>(k));
+    if (static_cast<double>(now.system_ns - t_k) > period_s / 2 * 1e9) ++counters_.late_steps;
+  } else {
+    if (k == 0) setState(AgentState::kRunning);
+    if (!obstaclesFor(k))
+      notice(Notice::Level::kWarn,
+             fmt::format("step {}: obstacle map revision {} not received in time, flying with revision {}", k,
+                         ticks_.count(k) ? ticks_.at(k) : 0u, obstacle_revision_));
+    if (k > 0 && !allPlansSeen(k)) countMissingPlans(k);
+  }
+  StepInputs in;
+  // Plans stamped <= k-1, in a fixed order; the rest wait for a later step.
+  std::vector<NeighbourPlan> later;
+  for (NeighbourPlan& p : pending_) (p.step <= k - 1 ? in.plans : later).push_back(std::move(p));
+  pending_ = std::move(later);
+  std::sort(in.plans.begin(), in.plans.end(), [](const NeighbourPlan& a, const NeighbourPlan& b) {
+    return a.id != b.id ? a.id < b.id : a.step < b.step;
+  });
+  const auto ref = references_.find(k);
+  if (ref != references_.end())
+    in.reference = &ref->second;
+  else
+    ++counters_.local_references;
+  in.obstacles = &obstacles_;
+  return in;
+}
+
+void AgentSession::endStep(std::int64_t k) {
+  next_step_ = k + 1;
+  references_.erase(references_.begin(), references_.upper_bound(k));
+  ticks_.erase(ticks_.begin(), ticks_.upper_bound(k));
+}
+
+}  // namespace skein::agent
