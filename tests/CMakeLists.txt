@@ -13,6 +13,7 @@ add_executable(skein_unit_tests
   test_safety.cpp
   test_metrics.cpp
   test_agent_session.cpp
+  test_agent_session_end.cpp
 )
 target_link_libraries(skein_unit_tests PRIVATE skein::common skein::agent_session GTest::gtest_main)
 target_compile_definitions(skein_unit_tests PRIVATE
