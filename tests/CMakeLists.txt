@@ -49,7 +49,7 @@ gtest_discover_tests(skein_cli_tests DISCOVERY_TIMEOUT 60)
 
 # skein-sweep (Monte-Carlo campaigns) over skein-sim runs of paper_arrow.
 add_executable(skein_sweep_tests test_sweep.cpp)
-target_link_libraries(skein_sweep_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(skein_sweep_tests PRIVATE skein_groundstation GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(skein_sweep_tests PRIVATE SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SKEIN_SWEEP_BIN="$<TARGET_FILE:skein-sweep>" SKEIN_SIM_BIN="$<TARGET_FILE:skein-sim>")
 add_dependencies(skein_sweep_tests skein-sweep skein-sim)

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "skein/run_output.hpp"
 #include "support/run_command.hpp"
 
 namespace fs = std::filesystem;
@@ -46,11 +47,6 @@ std::vector<std::map<std::string, std::string>> readCsv(const fs::path& p) {
     rows.push_back(row);
   }
   return rows;
-}
-
-json readJson(const fs::path& p) {
-  std::ifstream in(p);
-  return json::parse(in);
 }
 
 // A number of summary.json as sweep.csv must write it: empty for null, else the same double.
@@ -155,7 +151,7 @@ TEST_F(SweepCliTest, ThreeSeedsOfPaperArrowAreTheirRunsSummaries) {
     const std::string seed = std::to_string(i + 1);
     ASSERT_EQ(row.at("seed"), seed) << "sorted by seed";
     EXPECT_EQ(row.at("exit_code"), "0");
-    const json s = readJson(out / "runs" / seed / "summary.json");
+    const json s = skein::readJsonFile(out / "runs" / seed / "summary.json");
     EXPECT_EQ(row.at("collisions"), std::to_string(s["collisions"].get<long long>()));
     EXPECT_EQ(row.at("incursions"), std::to_string(s["obstacle_incursions"].get<long long>()));
     EXPECT_EQ(row.at("bound_violations"), std::to_string(s["bound_violations"].get<long long>()));
@@ -186,10 +182,10 @@ TEST_F(SweepCliTest, ThreeSeedsOfPaperArrowAreTheirRunsSummaries) {
   const auto direct = runCommand(std::string(SKEIN_SIM_BIN) + " -q --no-plots --scenario " + kArrow +
                                  " --random-init 2 --out " + (dir / "direct").string());
   ASSERT_EQ(direct.exit_code, 0) << direct.output;
-  EXPECT_EQ(readJson(dir / "direct" / "summary.json")["min_separation_m"],
-            readJson(out / "runs" / "2" / "summary.json")["min_separation_m"]);
+  EXPECT_EQ(skein::readJsonFile(dir / "direct" / "summary.json")["min_separation_m"],
+            skein::readJsonFile(out / "runs" / "2" / "summary.json")["min_separation_m"]);
 
-  const json t = readJson(out / "sweep.json");
+  const json t = skein::readJsonFile(out / "sweep.json");
   EXPECT_EQ(t["runs"], 3);
   EXPECT_EQ(t["failed_runs"], 0);
   EXPECT_EQ(t["worst_by_min_separation"].size(), 3u);
@@ -209,7 +205,7 @@ TEST_F(SweepCliTest, GeneratedScenariosAreWrittenAndFlown) {
     EXPECT_EQ(row.at("uavs"), "3");
     const fs::path run = out / "runs" / row.at("seed");
     EXPECT_TRUE(fs::exists(run / "scenario.yaml"));
-    EXPECT_EQ(readJson(run / "summary.json")["source_file"], (run / "scenario.yaml").string());
+    EXPECT_EQ(skein::readJsonFile(run / "summary.json")["source_file"], (run / "scenario.yaml").string());
   }
   // The figures and the report that shows them.
   for (const char* f : {"plots/min_separation_cdf.png", "plots/formation_time_cdf.png", "report.md"})
@@ -241,7 +237,7 @@ TEST_F(SweepCliTest, FailedAndUnsafeRunsAreRowsAndKeepTheirFolders) {
   EXPECT_EQ(rows[3].at("status"), "failed") << "no summary";
   EXPECT_FALSE(fs::exists(out / "runs" / "1")) << "a safe run's folder is deleted";
   for (const char* kept : {"2", "3", "4"}) EXPECT_TRUE(fs::exists(out / "runs" / kept)) << kept;
-  const json t = readJson(out / "sweep.json");
+  const json t = skein::readJsonFile(out / "sweep.json");
   EXPECT_EQ(t["failed_seeds"], json::array({2, 4}));
   EXPECT_EQ(t["collision_seeds"], json::array({3}));
 

@@ -29,6 +29,7 @@
 #include "skein/dds/convert.hpp"
 #include "skein/dds/latency.hpp"
 #include "skein/dds/topics.hpp"
+#include "skein/percentile.hpp"
 #include "skeinPubSubTypes.h"
 
 namespace {
@@ -61,10 +62,9 @@ std::int64_t systemNowNs() {
 // Where a lockstep step's wall time goes, per step, in microseconds (logged at the end).
 struct StepTimes {
   std::vector<double> dds, listener, wake, inputs, compute, publish;
-  static std::string summary(const char* name, std::vector<double> v) {
+  static std::string summary(const char* name, const std::vector<double>& v) {
     if (v.empty()) return {};
-    std::sort(v.begin(), v.end());
-    return fmt::format(" {} {:.0f}/{:.0f}", name, v[v.size() / 2], v[std::min(v.size() - 1, v.size() * 9 / 10)]);
+    return fmt::format(" {} {:.0f}/{:.0f}", name, *percentile(v, 50), *percentile(v, 90));
   }
   std::string text() const {
     return summary("tick transport", dds) + summary("listener", listener) + summary("main-thread wake", wake) +
@@ -78,12 +78,6 @@ class AgentError : public std::runtime_error {
   AgentError(int code, const std::string& what) : std::runtime_error(what), code(code) {}
   int code;
 };
-
-std::string hostName() {
-  char buf[256] = {};
-  if (gethostname(buf, sizeof buf - 1) != 0) return "?";
-  return buf;
-}
 
 class Agent {
  public:
@@ -280,11 +274,8 @@ void Agent::startMission() {
   }
   telemetry_writer_ = dds_->writer(telemetry_topic_, kTelemetryProfile, &telemetry_listener_);
 
-  // The emulated communication model: from the plan reader's QoS, as the profile file set it
-  // (relayed: the same profile, read from the file).
-  DelayModelParams delay = plan_reader_
-                               ? delayModelFromProperties(plan_reader_->get_qos().properties(), opt_.qos_file)
-                               : delayModelFromQosFile(opt_.qos_file);
+  // The emulated communication model of the --qos file, read as skein-ground and skein-sim read it.
+  DelayModelParams delay = delayModelFromQosFile(opt_.qos_file);
   if (mission_.run.delay_seed_override) delay.seed = mission_.run.delay.seed;
   const DelayModelParams& g = mission_.run.delay;
   if (delay.min_steps != g.min_steps || delay.max_steps != g.max_steps ||
@@ -759,7 +750,7 @@ int main(int argc, char** argv) {
     if (opt.dds_file.empty()) opt.dds_file = findDeployFile("dds/loopback.xml");
     if (opt.qos_file.empty()) opt.qos_file = findDeployFile("qos/ideal.xml");
     loadProfileFile(opt.dds_file, "--dds");
-    loadProfileFile(opt.qos_file, "--qos");
+    loadQosFiles(opt.qos_file);
     checkQosProfiles(opt.qos_file);
     delayModelFromQosFile(opt.qos_file);  // the profile's delay model is valid
   } catch (const std::exception& e) {

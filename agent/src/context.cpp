@@ -53,16 +53,44 @@ void loadProfileFile(const std::string& path, const std::string& option) {
   g_loaded.insert(key);
 }
 
+std::string endpointsFileFor(const std::string& qos_file) {
+  const auto beside = std::filesystem::path(qos_file).parent_path() / kEndpointsFile;
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(beside, ec)) return beside.string();
+  return findDeployFile(std::string("qos/") + kEndpointsFile);
+}
+
+void loadQosFiles(const std::string& qos_file) {
+  const std::string endpoints = endpointsFileFor(qos_file);
+  loadProfileFile(endpoints, "endpoint QoS");
+  try {
+    loadProfileFile(qos_file, "--qos");
+  } catch (const DdsError& e) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(qos_file, ec)) throw;
+    // The likeliest cause: a complete profile file, which redefines the shared profiles.
+    throw DdsError(std::string(e.what()) + "; a qos FILE holds only the " + kDelayModelProfile +
+                   " profile, the endpoint profiles are in " + endpoints);
+  }
+}
+
 void checkQosProfiles(const std::string& qos_file) {
+  loadQosFiles(qos_file);
+  const std::string endpoints = endpointsFileFor(qos_file);
   for (const char* p : kSkeinProfiles) {
     eprosima::fastrtps::PublisherAttributes pub;
     eprosima::fastrtps::SubscriberAttributes sub;
     const std::string w = std::string(p) + "_writer", r = std::string(p) + "_reader";
     if (xml::XMLProfileManager::fillPublisherAttributes(w, pub, false) != xml::XMLP_ret::XML_OK)
-      throw DdsError("--qos " + qos_file + ": no data_writer profile '" + w + "'");
+      throw DdsError(endpoints + ": no data_writer profile '" + w + "'");
     if (xml::XMLProfileManager::fillSubscriberAttributes(r, sub, false) != xml::XMLP_ret::XML_OK)
-      throw DdsError("--qos " + qos_file + ": no data_reader profile '" + r + "'");
+      throw DdsError(endpoints + ": no data_reader profile '" + r + "'");
   }
+  eprosima::fastrtps::SubscriberAttributes model;
+  if (xml::XMLProfileManager::fillSubscriberAttributes(kDelayModelProfile, model, false) !=
+      xml::XMLP_ret::XML_OK)
+    throw DdsError("--qos " + qos_file + ": no data_reader profile '" + kDelayModelProfile +
+                   "' (the communication model)");
 }
 
 namespace {
@@ -95,7 +123,7 @@ DelayModelParams delayModelFromProperties(const eprosima::fastrtps::rtps::Proper
                                           const std::string& source) {
   using eprosima::fastrtps::rtps::PropertyPolicyHelper;
   auto where = [&](const char* key) {
-    return source + ": plan_reader property '" + key + "'";
+    return source + ": " + kDelayModelProfile + " property '" + key + "'";
   };
   auto text = [&](const char* key, bool required) -> const std::string* {
     const std::string* v = PropertyPolicyHelper::find_property(props, key);
@@ -124,19 +152,21 @@ DelayModelParams delayModelFromProperties(const eprosima::fastrtps::rtps::Proper
 }
 
 DelayModelParams delayModelFromQosFile(const std::string& qos_file) {
-  loadProfileFile(qos_file, "--qos");
-  eprosima::fastrtps::SubscriberAttributes attrs;
-  if (xml::XMLProfileManager::fillSubscriberAttributes("plan_reader", attrs, false) !=
-      xml::XMLP_ret::XML_OK)
-    throw DdsError("--qos " + qos_file + ": no data_reader profile 'plan_reader'");
-  const DelayModelParams d = delayModelFromProperties(attrs.properties, qos_file);
-  if (attrs.qos.m_reliability.kind != eprosima::fastrtps::RELIABLE_RELIABILITY_QOS)
-    throw DdsError(qos_file + ": plan_reader: reliability must be RELIABLE");
-  if (attrs.topic.historyQos.kind == eprosima::fastrtps::KEEP_LAST_HISTORY_QOS &&
-      attrs.topic.historyQos.depth < d.max_steps + 2)
-    throw DdsError(qos_file + ": plan_reader: history depth " +
-                   std::to_string(attrs.topic.historyQos.depth) +
-                   " is below max_steps + 2 = " + std::to_string(d.max_steps + 2));
+  checkQosProfiles(qos_file);
+  eprosima::fastrtps::SubscriberAttributes model, plan;
+  xml::XMLProfileManager::fillSubscriberAttributes(kDelayModelProfile, model, false);
+  const DelayModelParams d = delayModelFromProperties(model.properties, qos_file);
+  // The plan reader must keep every plan the model may still use: the shared profile is checked
+  // against this model.
+  const std::string endpoints = endpointsFileFor(qos_file);
+  xml::XMLProfileManager::fillSubscriberAttributes(std::string(kPlanProfile) + "_reader", plan, false);
+  if (plan.qos.m_reliability.kind != eprosima::fastrtps::RELIABLE_RELIABILITY_QOS)
+    throw DdsError(endpoints + ": plan_reader: reliability must be RELIABLE");
+  if (plan.topic.historyQos.kind == eprosima::fastrtps::KEEP_LAST_HISTORY_QOS &&
+      plan.topic.historyQos.depth < d.max_steps + 2)
+    throw DdsError(endpoints + ": plan_reader: history depth " +
+                   std::to_string(plan.topic.historyQos.depth) + " is below max_steps + 2 = " +
+                   std::to_string(d.max_steps + 2) + " of --qos " + qos_file);
   return d;
 }
 
@@ -149,6 +179,12 @@ std::filesystem::path executableDir() {
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (ec) return std::filesystem::current_path(ec);
   return exe.parent_path();
+}
+
+std::string hostName() {
+  char buf[256] = {};
+  if (gethostname(buf, sizeof buf - 1) != 0) return "?";
+  return buf;
 }
 
 std::string findDeployFile(const std::string& relative) {

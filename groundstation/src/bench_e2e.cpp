@@ -18,6 +18,8 @@
 #include <sstream>
 #include <thread>
 
+#include "skein/run_output.hpp"
+
 namespace skein::bench {
 
 namespace {
@@ -30,12 +32,6 @@ double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
-}
-
-json readJson(const fs::path& p) {
-  std::ifstream f(p);
-  if (!f) return nullptr;
-  return json::parse(f, nullptr, false);
 }
 
 // /proc/<pid>/stat: parent pid and CPU seconds (user + system).
@@ -211,8 +207,8 @@ DdsRun runOne(const E2eOptions& o, const std::string& scenario, int agents, cons
     kill(-server, SIGTERM);
     waitpid(server, nullptr, 0);
   }
-  const json status = readJson(out / "run_status.json");
-  const json summary = readJson(out / "summary.json");
+  const json status = readJsonFile(out / "run_status.json");
+  const json summary = readJsonFile(out / "summary.json");
   std::vector<double> rss;
   for (const auto& [p, mb] : r.agent_rss_mb) rss.push_back(mb);
   double rss_mean = 0;
@@ -334,8 +330,7 @@ void runE2e(const E2eOptions& o, nlohmann::json& bench) {
                             " --jobs 2 --no-plots --quiet --out " + out.string();
     spdlog::info("e2e: scale N = {}: safety over seeds 1..{}", n, o.safety_seeds);
     const int rc = std::system(cmd.c_str());
-    std::ifstream in(out / "sweep.json");
-    const json t = in ? json::parse(in, nullptr, false) : json();
+    const json t = readJsonFile(out / "sweep.json");
     if (rc != 0 || !t.is_object()) {
       spdlog::error("e2e: {} failed (exit {})", cmd, rc);
       continue;

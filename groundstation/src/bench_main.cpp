@@ -42,6 +42,8 @@
 #include <nlohmann/json.hpp>
 
 #include "skein/allocation_counter.hpp"
+#include "skein/exit_codes.hpp"
+#include "skein/percentile.hpp"
 #include "skein/reference.hpp"
 #include "skein/run_output.hpp"
 #include "skein/scenario.hpp"
@@ -249,13 +251,6 @@ Recording recordAll(const std::vector<Source>& sources, AvoidanceMode mode, int 
   return out;
 }
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const std::size_t r = static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(v.size())));
-  return v[std::clamp<std::size_t>(r, 1, v.size()) - 1];
-}
-
 struct Variant {
   std::string name;
   bool analytic = true;
@@ -347,12 +342,12 @@ nlohmann::json summarise(const std::vector<Instance>& instances, const std::vect
     const double rel = std::abs(cost - ref) / std::max(1.0, std::abs(ref));
     worst_rel = std::isfinite(rel) ? std::max(worst_rel, rel) : 1e300;
   }
-  return {{"p50_us", percentile(times, 50)},
-          {"p99_us", percentile(times, 99)},
-          {"max_us", percentile(times, 100)},
-          {"cpu_p50_us", percentile(cpu, 50)},
-          {"cpu_p99_us", percentile(cpu, 99)},
-          {"iterations_p50", percentile(evals, 50)},
+  return {{"p50_us", percentile(times, 50).value_or(0)},
+          {"p99_us", percentile(times, 99).value_or(0)},
+          {"max_us", percentile(times, 100).value_or(0)},
+          {"cpu_p50_us", percentile(cpu, 50).value_or(0)},
+          {"cpu_p99_us", percentile(cpu, 99).value_or(0)},
+          {"iterations_p50", percentile(evals, 50).value_or(0)},
           {"iterations_mean", std::accumulate(evals.begin(), evals.end(), 0.0) /
                                   static_cast<double>(std::max<std::size_t>(1, evals.size()))},
           {"iterations_max", evals.empty() ? 0.0 : *std::max_element(evals.begin(), evals.end())},
@@ -383,7 +378,7 @@ void describeKinds(const std::vector<Instance>& instances, const std::vector<Tim
     out["solve_by_kind"][kind] = summarise(instances, results, nullptr, kind);
     if (mode != AvoidanceMode::kSafe) continue;
     auto stats = [](const std::vector<double>& v) {
-      return nlohmann::json{{"p50", percentile(v, 50)}, {"max", percentile(v, 100)}};
+      return nlohmann::json{{"p50", percentile(v, 50).value_or(0)}, {"max", percentile(v, 100).value_or(0)}};
     };
     out["rows_by_kind"][kind] = {{"plane", stats(plane)},
                                  {"circle", stats(circle)},
@@ -512,16 +507,6 @@ ChildRun runChild(const std::vector<std::string>& argv, const fs::path& log) {
   return r;
 }
 
-nlohmann::json readJson(const fs::path& p) {
-  std::ifstream f(p);
-  if (!f) return nullptr;
-  try {
-    return nlohmann::json::parse(f);
-  } catch (const std::exception&) {
-    return nullptr;
-  }
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -585,11 +570,11 @@ int main(int argc, char** argv) {
   if (only_mode.empty()) only_mode = only_solver == "default" ? "safe" : "paper";
   if (only_solver == "ipopt" && only_mode == "safe") {
     spdlog::error("--only-solver ipopt: IPOPT has no safety rows (--mode paper)");
-    return 2;
+    return skein::kExitBadInput;
   }
   if (only_solver == "ipopt" && !ipoptAvailable()) {
     spdlog::error("--only-solver ipopt: this build has no IPOPT backend");
-    return 2;
+    return skein::kExitBadInput;
   }
 
   nlohmann::json bench;
@@ -610,7 +595,7 @@ int main(int argc, char** argv) {
       paper_run = recordAll(sources, AvoidanceMode::kPaper, per_kind);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
-    return 2;
+    return skein::kExitBadInput;
   }
   const std::vector<Instance>& safe = safe_run.instances;
   const std::vector<Instance>& paper = paper_run.instances;
@@ -632,7 +617,7 @@ int main(int argc, char** argv) {
       if (only_kind.empty() || in.kind == only_kind) set.push_back(in);
     if (set.empty()) {
       spdlog::error("--kind {}: no {}-mode instance of that kind", only_kind, only_mode);
-      return 2;
+      return skein::kExitBadInput;
     }
     const bool ipopt = v.backend == SolverBackend::kIpopt;
     const nlohmann::json r = summarise(set, solveAll(set, {v}, ipopt ? 1 : repeats)[0], nullptr);
@@ -642,7 +627,7 @@ int main(int argc, char** argv) {
                 r["max_us"].get<double>(), r["iterations_p50"].get<double>(),
                 r["iterations_mean"].get<double>(), r["iterations_max"].get<double>(),
                 r["instances"].get<int>());
-    return 0;
+    return skein::kExitOk;
   }
 
   // Paper mode: the default, finite differences and cold start interleaved; IPOPT (~500x
@@ -691,7 +676,7 @@ int main(int argc, char** argv) {
                                    work + "/sim", "--quiet", "--no-plots"},
                                   fs::path(work) / "sim.log");
     bench["sim"] = {{"scenario", "paper_arrow"}, {"wall_s", sim.wall_s}, {"exit_code", sim.exit_code}};
-    const nlohmann::json sim_summary = readJson(fs::path(work) / "sim" / "summary.json");
+    const nlohmann::json sim_summary = readJsonFile(fs::path(work) / "sim" / "summary.json");
     if (!sim_summary.is_null()) bench["sim"]["steps_wall_s"] = sim_summary["wall_s"];
     // The distributed runs (bench_e2e.cpp): 5 agents, then the scale runs.
     skein::bench::E2eOptions dds_opt;
@@ -778,7 +763,7 @@ int main(int argc, char** argv) {
   std::ofstream f(out);
   if (!f) {
     spdlog::error("cannot write {}", out);
-    return 1;
+    return skein::kExitRunFailed;
   }
   f << bench.dump(2) << "\n";
   spdlog::info("wrote {}", out);
@@ -814,5 +799,5 @@ int main(int argc, char** argv) {
     }
     spdlog::info("wrote {}", dat);
   }
-  return 0;
+  return skein::kExitOk;
 }

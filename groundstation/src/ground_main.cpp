@@ -14,15 +14,16 @@
 #include "ground_spawn.hpp"
 #include "ground_station.hpp"
 #include "skein/dds/context.hpp"
+#include "skein/exit_codes.hpp"
 #include "skein/plots.hpp"
 #include "skein/run_output.hpp"
 #include "skein/scenario.hpp"
 
 namespace {
 
-constexpr int kExitOk = 0;
-constexpr int kExitRunFailed = 1;
-constexpr int kExitBadInput = 2;
+using skein::kExitBadInput;
+using skein::kExitOk;
+using skein::kExitRunFailed;
 
 // --obstacles-at STEP:FILE. FILE holds `obstacles:` as a scenario does (other keys are ignored,
 // so a scenario file works too).
@@ -91,12 +92,7 @@ nlohmann::json timings(const skein::ground::GroundResult& r) {
 // Adds the timings to the summary.json that writeRunOutputs wrote.
 void addTimingsToSummary(const std::string& dir, const skein::ground::GroundResult& r) {
   const auto path = std::filesystem::path(dir) / "summary.json";
-  nlohmann::json j;
-  {
-    std::ifstream in(path);
-    if (!in) return;
-    j = nlohmann::json::parse(in, nullptr, false);
-  }
+  nlohmann::json j = skein::readJsonFile(path);
   if (!j.is_object()) return;
   j["dds"] = timings(r);
   j["dds"]["plan_exchange"] = r.plan_exchange;
@@ -202,7 +198,7 @@ int main(int argc, char** argv) {
     opt.dds_file = std::filesystem::absolute(opt.dds_file).string();
     opt.qos_file = std::filesystem::absolute(opt.qos_file).string();
     skein::dds::loadProfileFile(opt.dds_file, "--dds");
-    skein::dds::loadProfileFile(opt.qos_file, "--qos");
+    skein::dds::loadQosFiles(opt.qos_file);
     skein::dds::checkQosProfiles(opt.qos_file);
     skein::dds::delayModelFromQosFile(opt.qos_file);
   } catch (const std::exception& e) {

@@ -15,6 +15,7 @@
 #include "skein/dds/convert.hpp"
 #include "skein/dds/latency.hpp"
 #include "skein/dds/topics.hpp"
+#include "skein/percentile.hpp"
 #include "skein/run_output.hpp"
 #include "skeinPubSubTypes.h"
 
@@ -491,8 +492,8 @@ struct GroundStation::Impl {
     lockstep_active = false;
     progress = nullptr;
     if (!round_trip_us.empty()) {
-      result.step_latency_p50_us = percentileOf(round_trip_us, 50);
-      result.step_latency_p99_us = percentileOf(round_trip_us, 99);
+      result.step_latency_p50_us = percentile(round_trip_us, 50).value_or(0);
+      result.step_latency_p99_us = percentile(round_trip_us, 99).value_or(0);
       result.step_latency_max_us = *std::max_element(round_trip_us.begin(), round_trip_us.end());
       spdlog::info("lockstep: tick to the last UAV's telemetry p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us",
                    result.step_latency_p50_us, result.step_latency_p99_us, result.step_latency_max_us);

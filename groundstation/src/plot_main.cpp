@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "skein/exit_codes.hpp"
 #include "skein/plots.hpp"
 
 int main(int argc, char** argv) {
@@ -48,7 +49,7 @@ int main(int argc, char** argv) {
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "skein-plot: error: %s\n", e.what());
-    return 1;
+    return skein::kExitRunFailed;
   }
-  return 0;
+  return skein::kExitOk;
 }

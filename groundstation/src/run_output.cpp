@@ -33,6 +33,13 @@ nlohmann::json writeRunOutputs(const std::filesystem::path& dir, const Scenario&
   return summary;
 }
 
+nlohmann::json readJsonFile(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) return nullptr;
+  nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  return j.is_discarded() ? nlohmann::json(nullptr) : j;
+}
+
 ProgressLine::ProgressLine(const char* label, bool quiet, const char* unit)
     : label_(label), quiet_(quiet), unit_(unit), start_s_(nowSeconds()) {}
 

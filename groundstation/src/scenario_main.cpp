@@ -11,6 +11,7 @@
 #include <string>
 
 #include "skein/cli.hpp"
+#include "skein/exit_codes.hpp"
 #include "skein/scenario.hpp"
 #include "skein/scenario_generator.hpp"
 
@@ -62,7 +63,7 @@ int main(int argc, char** argv) {
     g = skein::generateScenario(text.str(), base_path, opt);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "skein-scenario: error: %s\n", e.what());
-    return 2;
+    return skein::kExitBadInput;
   }
 
   if (out_path == "-") {
@@ -70,7 +71,7 @@ int main(int argc, char** argv) {
     std::cout.flush();
     if (!std::cout) {
       std::fprintf(stderr, "skein-scenario: error: cannot write to standard output\n");
-      return 1;
+      return skein::kExitRunFailed;
     }
   } else {
     // Written next to the target and renamed, so a reader never sees half a file.
@@ -82,13 +83,13 @@ int main(int argc, char** argv) {
       if (!out) {
         std::fprintf(stderr, "skein-scenario: error: %s: cannot write\n", tmp.c_str());
         std::remove(tmp.c_str());
-        return 2;
+        return skein::kExitBadInput;
       }
     }
     if (std::rename(tmp.c_str(), out_path.c_str()) != 0) {
       std::fprintf(stderr, "skein-scenario: error: %s: cannot write\n", out_path.c_str());
       std::remove(tmp.c_str());
-      return 2;
+      return skein::kExitBadInput;
     }
   }
   if (!quiet) {
@@ -105,5 +106,5 @@ int main(int argc, char** argv) {
   // margins that cover the rounding, so there should be none).
   for (const std::string& w : g.scenario.warnings)
     std::fprintf(stderr, "skein-scenario: warning: %s\n", w.c_str());
-  return 0;
+  return skein::kExitOk;
 }

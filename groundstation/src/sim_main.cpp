@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <optional>
 
+#include "skein/exit_codes.hpp"
 #include "skein/plots.hpp"
 #include "skein/run_output.hpp"
 #include "skein/scenario.hpp"
@@ -31,8 +32,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"safe", "paper"}));
   app.add_option("--delay-seed", delay_seed, "Seed of the delay model (default: the scenario's delay.seed)");
   app.add_option("--qos", qos_file,
-                 "Fast DDS QoS profile file whose plan_reader properties give the delay model, exactly "
-                 "as skein-agent reads it (default: the scenario's delay)");
+                 "QoS profile file of the communication model (its delay_model properties), read "
+                 "exactly as skein-agent reads it (default: the scenario's delay)");
   app.add_flag("--quiet,-q", quiet, "Only print errors");
   app.add_flag("--no-plots", no_plots, "Skip the figures and report.md (default: make them)");
   CLI11_PARSE(app, argc, argv);
@@ -56,7 +57,7 @@ int main(int argc, char** argv) {
     }
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
-    return 2;
+    return skein::kExitBadInput;
   }
   skein::DelayModelParams delay = scenario.delay;
   std::optional<std::string> qos_profile;
@@ -67,11 +68,11 @@ int main(int argc, char** argv) {
       qos_profile = skein::dds::profileName(qos_file);
     } catch (const std::exception& e) {
       spdlog::error("{}", e.what());
-      return 2;
+      return skein::kExitBadInput;
     }
 #else
     spdlog::error("--qos {}: this skein-sim was built without Fast DDS (SKEIN_WITH_DDS=OFF)", qos_file);
-    return 2;
+    return skein::kExitBadInput;
 #endif
   }
   if (delay_seed) delay.seed = *delay_seed;
@@ -104,7 +105,7 @@ int main(int argc, char** argv) {
                  no_plots ? "" : ", report.md, plots/");
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
-    return 1;
+    return skein::kExitRunFailed;
   }
-  return 0;
+  return skein::kExitOk;
 }

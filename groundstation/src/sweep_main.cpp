@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "skein/cli.hpp"
+#include "skein/exit_codes.hpp"
 #include "skein/run_output.hpp"
 #include "skein/scenario.hpp"
 #include "skein/scenario_generator.hpp"
@@ -39,8 +40,10 @@ using skein::sweep::RunRow;
 
 namespace {
 
-constexpr int kExitOk = 0, kExitRunFailed = 1, kExitBadInput = 2, kExitUnsafe = 3, kExitNotFormed = 4,
-              kExitInterrupted = 130;
+using skein::kExitBadInput;
+using skein::kExitOk;
+using skein::kExitRunFailed;
+constexpr int kExitUnsafe = 3, kExitNotFormed = 4, kExitInterrupted = 130;
 
 volatile std::sig_atomic_t g_stop_signal = 0;
 extern "C" void onStopSignal(int sig) { g_stop_signal = sig; }

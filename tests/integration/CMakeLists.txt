@@ -6,7 +6,7 @@ find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
 
-add_executable(skein_dds_tests test_dds_convert.cpp)
+add_executable(skein_dds_tests test_dds_convert.cpp test_dds_qos.cpp)
 target_link_libraries(skein_dds_tests PRIVATE skein_dds GTest::gtest_main)
 target_compile_definitions(skein_dds_tests PRIVATE SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(skein_dds_tests DISCOVERY_TIMEOUT 60)
@@ -16,7 +16,7 @@ add_executable(skein_rogue_publisher rogue_publisher.cpp)
 target_link_libraries(skein_rogue_publisher PRIVATE skein_dds)
 
 add_executable(skein_integration_tests test_dds_integration.cpp)
-target_link_libraries(skein_integration_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(skein_integration_tests PRIVATE skein_groundstation GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(skein_integration_tests PRIVATE
   SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SKEIN_BIN_DIR="$<TARGET_FILE_DIR:skein-ground>"

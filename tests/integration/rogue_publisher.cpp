@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
   Wakeup wakeup;
   SignalWatcher signals(wakeup, false);
   loadProfileFile(dds_file, "--dds");
-  loadProfileFile(qos_file, "--qos");
+  loadQosFiles(qos_file);
   Inbox<msg::Mission> missions(wakeup);
   Inbox<msg::StepTick> ticks(wakeup);
   auto dds = std::make_unique<Participant>(domain, dds_file);

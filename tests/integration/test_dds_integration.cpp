@@ -16,9 +16,11 @@
 #include <nlohmann/json.hpp>
 
 #include "process.hpp"
+#include "skein/run_output.hpp"
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
+using skein::readJsonFile;
 using skein::test::Process;
 
 namespace {
@@ -55,12 +57,6 @@ Log readLog(const fs::path& path) {
     out[{std::stol(row["step"]), std::stoi(row["id"])}] = row;
   }
   return out;
-}
-
-nlohmann::json readJson(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) return nullptr;
-  return nlohmann::json::parse(in, nullptr, false);
 }
 
 // Largest |dx|, |dy| between two logs over the same (step, id) rows.
@@ -259,7 +255,7 @@ TEST_F(DdsRun, LockstepPaperArrowMatchesSkeinSim) {
                                    "--delay-seed", "7", "--plots"}),
                 "ground"),
             0);
-  EXPECT_EQ(readJson(dir / "dds/run_status.json")["plan_exchange"], "relayed");
+  EXPECT_EQ(readJsonFile(dir / "dds/run_status.json")["plan_exchange"], "relayed");
   const Log sim = readLog(dir / "sim/log.csv"), dds = readLog(dir / "dds/log.csv");
   ASSERT_EQ(sim.size(), 2000u);
   ASSERT_EQ(dds.size(), sim.size());
@@ -267,13 +263,13 @@ TEST_F(DdsRun, LockstepPaperArrowMatchesSkeinSim) {
   EXPECT_EQ(bitwiseDifferences(sim, dds), 0) << "safe mode, lockstep: bit for bit skein-sim's run";
   for (const auto& [key, row] : sim)  // the same delay draws: the same plan ages
     ASSERT_EQ(row.at("plan_age_steps"), dds.at(key).at("plan_age_steps")) << key.first << "/" << key.second;
-  const auto summary = readJson(dir / "dds/summary.json");
+  const auto summary = readJsonFile(dir / "dds/summary.json");
   EXPECT_EQ(summary["mode"], "dds");
   EXPECT_EQ(summary["clock"], "lockstep");
   EXPECT_EQ(summary["qos_profile"], "paper_delay");
-  EXPECT_EQ(readJson(dir / "sim/summary.json")["qos_profile"], "paper_delay");
+  EXPECT_EQ(readJsonFile(dir / "sim/summary.json")["qos_profile"], "paper_delay");
   EXPECT_EQ(summary["steps"], 400);
-  const auto status = readJson(dir / "dds/run_status.json");
+  const auto status = readJsonFile(dir / "dds/run_status.json");
   EXPECT_EQ(status["completed"], true);
   expectExact(status);
   // The run's timings are recorded (their values are not checked: no timing in tests): a step
@@ -311,7 +307,7 @@ TEST_F(DdsRun, LockstepPaperModeMatchesSkeinSimBitwise) {
   const Log sim = readLog(dir / "sim/log.csv"), dds = readLog(dir / "dds/log.csv");
   ASSERT_EQ(sim.size(), 2000u);
   EXPECT_EQ(bitwiseDifferences(sim, dds), 0);
-  expectExact(readJson(dir / "dds/run_status.json"));
+  expectExact(readJsonFile(dir / "dds/run_status.json"));
 }
 
 // The same with every plan sent directly from agent to agent (skein_plan): the same run.
@@ -329,7 +325,7 @@ TEST_F(DdsRun, LockstepDirectPlansMatchSkeinSim) {
   EXPECT_LE(maxPositionDifference(sim, dds), 1e-6);
   for (const auto& [key, row] : sim)
     ASSERT_EQ(row.at("plan_age_steps"), dds.at(key).at("plan_age_steps")) << key.first << "/" << key.second;
-  const auto status = readJson(dir / "dds/run_status.json");
+  const auto status = readJsonFile(dir / "dds/run_status.json");
   EXPECT_EQ(status["plan_exchange"], "direct");
   expectExact(status);
   EXPECT_EQ(status["timings"]["delivery_latency_us"]["agents"], 5);
@@ -360,12 +356,12 @@ TEST_F(DdsRun, LockstepInteractingUavsMatchSkeinSim) {
     const Log sim = readLog(dir / "sim/log.csv"), dds = readLog(dir / out / "log.csv");
     ASSERT_EQ(sim.size(), 4u * 120u);
     EXPECT_LE(maxPositionDifference(sim, dds), 1e-6);
-    const auto summary = readJson(dir / out / "summary.json");
+    const auto summary = readJsonFile(dir / out / "summary.json");
     int avoiding = 0;
     for (const auto& u : summary["uavs"]) avoiding += u["avoidance_steps"].get<int>();
     EXPECT_GT(avoiding, 0);
     EXPECT_EQ(summary["collisions"], 0);
-    const auto status = readJson(dir / out / "run_status.json");
+    const auto status = readJsonFile(dir / out / "run_status.json");
     EXPECT_EQ(status["plan_exchange"], exchange);
     expectExact(status);
     long dropped = 0;
@@ -398,13 +394,13 @@ TEST_F(DdsRun, LockstepSurvivesAPauseLongerThanThePlanLifespan) {
   ASSERT_EQ(g.wait(120s), std::optional<int>(0)) << g.output();
   for (auto& a : agents) EXPECT_EQ(a->wait(30s), std::optional<int>(0)) << a->output();
   EXPECT_LE(maxPositionDifference(readLog(dir / "sim/log.csv"), readLog(dir / "dds/log.csv")), 1e-6);
-  expectExact(readJson(dir / "dds/run_status.json"));
+  expectExact(readJsonFile(dir / "dds/run_status.json"));
 }
 
 // (b) Swapping the QoS file is the only change: fixed2 -> every plan used is 3 steps old.
 TEST_F(DdsRun, Fixed2ProfileUsesPlansExactlyThreeStepsOld) {
   ASSERT_EQ(run(ground(13, "out", {"--spawn", "--qos", qos("fixed2"), "--quiet"}), "ground"), 0);
-  const auto s = readJson(dir / "out/summary.json");
+  const auto s = readJsonFile(dir / "out/summary.json");
   EXPECT_EQ(s["qos_profile"], "fixed2");
   for (const auto& u : s["uavs"]) {
     SCOPED_TRACE("UAV " + std::to_string(u["id"].get<int>()));
@@ -415,7 +411,7 @@ TEST_F(DdsRun, Fixed2ProfileUsesPlansExactlyThreeStepsOld) {
 
 TEST_F(DdsRun, IdealProfileUsesPlansExactlyOneStepOld) {
   ASSERT_EQ(run(ground(14, "out", {"--spawn", "--qos", qos("ideal"), "--quiet"}), "ground"), 0);
-  const auto s = readJson(dir / "out/summary.json");
+  const auto s = readJsonFile(dir / "out/summary.json");
   EXPECT_EQ(s["qos_profile"], "ideal");
   for (const auto& u : s["uavs"]) {
     SCOPED_TRACE("UAV " + std::to_string(u["id"].get<int>()));
@@ -426,11 +422,11 @@ TEST_F(DdsRun, IdealProfileUsesPlansExactlyOneStepOld) {
 
 TEST_F(DdsRun, LossyProfileHasNoCollisions) {
   ASSERT_EQ(run(ground(15, "out", {"--spawn", "--qos", qos("lossy"), "--quiet"}), "ground"), 0);
-  const auto s = readJson(dir / "out/summary.json");
+  const auto s = readJsonFile(dir / "out/summary.json");
   EXPECT_EQ(s["qos_profile"], "lossy");
   EXPECT_EQ(s["collisions"], 0);
   EXPECT_EQ(s["steps"], 400);
-  const auto status = readJson(dir / "out/run_status.json");
+  const auto status = readJsonFile(dir / "out/run_status.json");
   long dropped = 0;
   for (const auto& [id, a] : status["agents"].items()) dropped += a["dropped_plans"].get<long>();
   EXPECT_GT(dropped, 0);
@@ -442,7 +438,7 @@ TEST_F(DdsRun, RealtimePaperArrowAtTimeScale10) {
                                    "--qos", qos("paper_delay"), "--quiet"}),
                 "ground"),
             0);
-  const auto s = readJson(dir / "out/summary.json");
+  const auto s = readJsonFile(dir / "out/summary.json");
   EXPECT_EQ(s["clock"], "realtime");
   EXPECT_EQ(s["mode"], "dds");
   EXPECT_EQ(s["steps"], 400);
@@ -464,7 +460,7 @@ TEST_F(DdsRun, AgentsStartedBeforeTheGroundStation) {
   std::this_thread::sleep_for(1s);  // not a timing assert: the agents are just up first
   ASSERT_EQ(run(ground(17, "out", {"--quiet"}), "ground"), 0);
   for (auto& a : agents) EXPECT_EQ(a->wait(30s), std::optional<int>(0)) << a->output();
-  EXPECT_EQ(readJson(dir / "out/summary.json")["steps"], 400);
+  EXPECT_EQ(readJsonFile(dir / "out/summary.json")["steps"], 400);
 }
 
 // (direct plans: the agents' plan endpoints match each other while the ground station waits)
@@ -476,8 +472,8 @@ TEST_F(DdsRun, GroundStationStartedBeforeTheAgents) {
     agents.push_back(std::make_unique<Process>(agent(18, id), log("agent" + std::to_string(id))));
   EXPECT_EQ(g.wait(120s), std::optional<int>(0)) << g.output();
   for (auto& a : agents) EXPECT_EQ(a->wait(30s), std::optional<int>(0)) << a->output();
-  EXPECT_EQ(readJson(dir / "out/summary.json")["steps"], 400);
-  EXPECT_EQ(readJson(dir / "out/run_status.json")["completed"], true);
+  EXPECT_EQ(readJsonFile(dir / "out/summary.json")["steps"], 400);
+  EXPECT_EQ(readJsonFile(dir / "out/run_status.json")["completed"], true);
 }
 
 // (e) SIGKILL one spawned agent mid-run: the ground station ends non-zero naming it, and no
@@ -500,7 +496,7 @@ TEST_F(DdsRun, SpawnedAgentKilledMidRunIsNamedAndNothingIsLeft) {
   const auto code = g.wait(60s);
   ASSERT_TRUE(code.has_value()) << g.output();
   EXPECT_NE(*code, 0);
-  const auto status = readJson(dir / "out/run_status.json");
+  const auto status = readJsonFile(dir / "out/run_status.json");
   EXPECT_EQ(status["completed"], false);
   EXPECT_EQ(status["lost_ids"], nlohmann::json::array({3})) << status.dump();
   for (pid_t p : agents) EXPECT_TRUE(skein::test::gone(p)) << "agent pid " << p << " left behind";
@@ -524,7 +520,7 @@ TEST_F(DdsRun, ExternalAgentKilledMidRunIsFoundByItsSilence) {
   const auto code = g.wait(60s);
   ASSERT_TRUE(code.has_value()) << g.output();
   EXPECT_NE(*code, 0);
-  const auto status = readJson(dir / "out/run_status.json");
+  const auto status = readJsonFile(dir / "out/run_status.json");
   EXPECT_EQ(status["completed"], false);
   EXPECT_EQ(status["lost_ids"], nlohmann::json::array({2})) << status.dump();
   // The others end by themselves (the stop tick, or the ground station's liveliness).
@@ -583,10 +579,10 @@ TEST_F(DdsRun, LargeRunFindsEveryAgent) {
   ASSERT_EQ(run(ground(22, "out", {"--spawn", "--quiet", "--timeout-s", "120", "--plan-exchange", "direct"}, scenario),
                 "ground"),
             0);
-  const auto s = readJson(dir / "out/summary.json");
+  const auto s = readJsonFile(dir / "out/summary.json");
   EXPECT_EQ(s["uav_count"], n);
   EXPECT_EQ(readLog(dir / "out/log.csv").size(), static_cast<std::size_t>(n) * 10);
-  expectExact(readJson(dir / "out/run_status.json"));
+  expectExact(readJsonFile(dir / "out/run_status.json"));
 }
 
 // deploy/dds/discovery-server.xml against a local fast-discovery-server (fastdds-tools), on a
@@ -604,7 +600,7 @@ TEST_F(DdsRun, DiscoveryServerProfileRunsThePaperArrow) {
   // Direct plans: the agents' plan endpoints find each other through the server too.
   ASSERT_EQ(run(ground(28, "out", {"--spawn", "--quiet", "--dds", profile, "--plan-exchange", "direct"}), "ground"),
             0);
-  EXPECT_EQ(readJson(dir / "out/summary.json")["steps"], 400);
+  EXPECT_EQ(readJsonFile(dir / "out/summary.json")["steps"], 400);
 }
 
 // Samples with non-finite or out-of-range fields (from another participant, with the run's id)
@@ -628,7 +624,7 @@ TEST_F(DdsRun, InvalidSamplesAreDroppedCountedAndNeverUsed) {
     rogue.signal(SIGTERM);
     EXPECT_TRUE(rogue.wait(30s).has_value()) << rogue.output();
     EXPECT_LE(maxPositionDifference(readLog(dir / "sim/log.csv"), readLog(dir / out / "log.csv")), 1e-6);
-    const auto status = readJson(dir / out / "run_status.json");
+    const auto status = readJsonFile(dir / out / "run_status.json");
     EXPECT_GT(status["ground_invalid_samples"].get<long>(), 0) << status.dump();
     // The rogue's "telemetry" of UAV 2, whose only fault is its plan, was dropped.
     EXPECT_GT(status["ground_invalid_by_source"].value("telemetry:2", 0), 0) << status.dump();
@@ -652,7 +648,7 @@ TEST_F(DdsRun, SigintStopsTheGroundStationAndItsAgents) {
   const auto code = g.wait(30s);
   ASSERT_TRUE(code.has_value()) << g.output();
   EXPECT_NE(*code, 0);
-  EXPECT_EQ(readJson(dir / "out/run_status.json")["completed"], false);
+  EXPECT_EQ(readJsonFile(dir / "out/run_status.json")["completed"], false);
   for (pid_t p : agents) EXPECT_TRUE(skein::test::gone(p)) << "agent pid " << p << " left behind";
 }
 
@@ -668,7 +664,7 @@ TEST_F(DdsRun, AgentWhoseIdIsNotInTheMissionSaysSo) {
   Process a(agent(25, 9), log("agent"));
   const int code = run(ground(25, "out", {"--timeout-s", "3"}), "ground");
   EXPECT_EQ(code, 1);
-  EXPECT_EQ(readJson(dir / "out/run_status.json")["missing_ids"], nlohmann::json::array({1, 2, 3, 4, 5}));
+  EXPECT_EQ(readJsonFile(dir / "out/run_status.json")["missing_ids"], nlohmann::json::array({1, 2, 3, 4, 5}));
   EXPECT_EQ(a.wait(20s), std::optional<int>(2));
   EXPECT_NE(a.output().find("UAV id 9 is not in mission"), std::string::npos) << a.output();
 }

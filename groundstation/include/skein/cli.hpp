@@ -5,6 +5,8 @@
 
 #include <optional>
 
+#include "skein/exit_codes.hpp"
+
 namespace skein {
 
 // Parses argv into `app`. Returns the exit code when the program is to stop: 0 after --help
@@ -14,7 +16,7 @@ inline std::optional<int> parseCommandLine(CLI::App& app, int argc, char** argv)
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
-    return e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success) ? rc : 2;
+    return e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success) ? rc : kExitBadInput;
   }
   return std::nullopt;
 }

@@ -1,6 +1,6 @@
 #pragma once
 // Writing a run's results (log.csv, summary.json) and printing its table: shared by skein-sim
-// and skein-ground so that both produce the same schema.
+// and skein-ground so that both produce the same schema; reading its JSON files back.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -15,6 +15,10 @@ namespace skein {
 // Throws std::runtime_error naming the path when a file cannot be written.
 nlohmann::json writeRunOutputs(const std::filesystem::path& dir, const Scenario& scenario,
                                const std::vector<StepRecord>& records, const RunInfo& info);
+
+// The JSON document in `path`; null when the file is missing or not valid JSON (a run that
+// stopped before writing it, or while writing it).
+nlohmann::json readJsonFile(const std::filesystem::path& path);
 
 // Prints a single-line progress bar to stderr at most every ~0.5 s unless quiet:
 // "LABEL: UNIT done/total (pct%) elapsed s" and the note, if any.

@@ -2,7 +2,7 @@
 // The DDS glue shared by skein-agent and skein-ground: profile files, the participant (always
 // from the "skein_participant" profile, never Fast DDS's built-in transports), topics and
 // endpoints from the QoS profiles, listener inboxes that hand samples to the main thread, the
-// delay model read from the plan reader's QoS properties, signals, and default file paths.
+// delay model read from the --qos file, signals, and default file paths.
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -46,7 +46,12 @@ class DdsError : public std::runtime_error {
 // Throws DdsError naming the file when it is missing or Fast DDS rejects it.
 void loadProfileFile(const std::string& path, const std::string& option);
 
-// Checks that a loaded QoS file defines every writer/reader profile Skein uses.
+// The endpoint profiles every communication model shares: endpoints.xml beside `qos_file` (so a
+// folder of models carries its own), else deploy/qos/endpoints.xml (findDeployFile).
+std::string endpointsFileFor(const std::string& qos_file);
+// Loads endpointsFileFor(qos_file) and then the communication model `qos_file` (--qos), each once.
+void loadQosFiles(const std::string& qos_file);
+// Checks that the loaded files define every writer/reader profile Skein uses and the model.
 void checkQosProfiles(const std::string& qos_file);
 
 // The emulated communication model from the skein.delay.* properties (topics.hpp). `source`
@@ -54,8 +59,9 @@ void checkQosProfiles(const std::string& qos_file);
 // (1) optional; integers 0 <= min <= max <= 20, drop_probability in [0, 1].
 DelayModelParams delayModelFromProperties(const eprosima::fastrtps::rtps::PropertyPolicy& props,
                                           const std::string& source);
-// Loads `qos_file` (once) and reads the plan_reader profile: its delay model, after checking
-// that the profile is RELIABLE with a KEEP_LAST depth of at least max_steps + 2.
+// Loads the QoS files (once) and reads the delay_model profile of `qos_file`, after checking
+// that the shared plan_reader profile is RELIABLE with a KEEP_LAST depth of at least
+// max_steps + 2. Every program reads the model this way, so they cannot disagree.
 DelayModelParams delayModelFromQosFile(const std::string& qos_file);
 // "paper_delay" for ".../paper_delay.xml": the summary's qos_profile.
 std::string profileName(const std::string& qos_file);
@@ -64,6 +70,8 @@ std::string profileName(const std::string& qos_file);
 // layout build/bin/), else of the current directory. Throws DdsError saying where it looked.
 std::string findDeployFile(const std::string& relative);
 std::filesystem::path executableDir();
+// This machine's name (gethostname), "?" when it has none: the AgentStatus host, mission ids.
+std::string hostName();
 
 // The main thread sleeps on this; listeners, the signal thread and child watchers wake it.
 //

@@ -1,6 +1,6 @@
 #pragma once
-// Latency statistics of a distributed run: exact percentiles of a list of samples, and the
-// log-scale histogram (8 buckets per factor 2, ~9 % wide) in which agents report their plan
+// Latency statistics of a distributed run (exact ones of a list of samples: skein::percentile):
+// the log-scale histogram (8 buckets per factor 2, ~9 % wide) in which agents report their plan
 // delivery latencies to the ground station (AgentStatus.plan_delivery_histogram), so that the
 // ground station can aggregate every agent's samples without receiving them one by one.
 #include <algorithm>
@@ -9,15 +9,6 @@
 #include <vector>
 
 namespace skein::dds {
-
-// The p-th percentile (0..100) of `v` (nearest rank on the sorted samples); 0 when empty.
-inline double percentileOf(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const double rank = std::ceil(p / 100.0 * static_cast<double>(v.size()));
-  const std::size_t i = static_cast<std::size_t>(std::clamp(rank, 1.0, static_cast<double>(v.size()))) - 1;
-  return v[i];
-}
 
 class LatencyHistogram {
  public:

@@ -1,5 +1,5 @@
 #pragma once
-// Topic and QoS-profile names shared by skein-agent and skein-ground (deploy/qos/*.xml).
+// Topic and QoS-profile names shared by skein-agent and skein-ground (deploy/qos/).
 namespace skein::dds {
 
 inline constexpr const char* kParticipantProfile = "skein_participant";  // deploy/dds/*.xml
@@ -21,7 +21,12 @@ inline constexpr const char* kPlanProfile = "plan";
 inline constexpr const char* kTelemetryProfile = "telemetry";
 inline constexpr const char* kStatusProfile = "status";
 
-// Properties of the plan_reader profile that carry the emulated communication model.
+// The endpoint profiles above are in this file (endpointsFileFor), shared by every communication
+// model; the run's --qos file holds only the model: the properties below in profile "delay_model".
+inline constexpr const char* kEndpointsFile = "endpoints.xml";
+inline constexpr const char* kDelayModelProfile = "delay_model";
+
+// Properties of the delay_model profile that carry the emulated communication model.
 inline constexpr const char* kDelayMinProperty = "skein.delay.min_steps";
 inline constexpr const char* kDelayMaxProperty = "skein.delay.max_steps";
 inline constexpr const char* kDropProperty = "skein.delay.drop_probability";
