@@ -3,11 +3,11 @@
 #include "agent.hpp"
 
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
 #include <algorithm>
 
 #include "skein/dds/topics.hpp"
+#include "skein/percentile.hpp"
 #include "skeinPubSubTypes.h"
 
 namespace skein::agent {
@@ -17,16 +17,9 @@ using eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {
 
-std::string hostName() {
-  char buf[256] = {};
-  if (gethostname(buf, sizeof buf - 1) != 0) return "?";
-  return buf;
-}
-
-std::string summary(const char* name, std::vector<double> v) {
+std::string summary(const char* name, const std::vector<double>& v) {
   if (v.empty()) return {};
-  std::sort(v.begin(), v.end());
-  return fmt::format(" {} {:.0f}/{:.0f}", name, v[v.size() / 2], v[std::min(v.size() - 1, v.size() * 9 / 10)]);
+  return fmt::format(" {} {:.0f}/{:.0f}", name, *percentile(v, 50), *percentile(v, 90));
 }
 
 }  // namespace
@@ -198,11 +191,8 @@ void Agent::startMission() {
   }
   telemetry_writer_ = dds_->writer(telemetry_topic_, kTelemetryProfile, &telemetry_listener_);
 
-  // The emulated communication model: from the plan reader's QoS, as the profile file set it
-  // (relayed: the same profile, read from the file).
-  DelayModelParams delay = plan_reader_
-                               ? delayModelFromProperties(plan_reader_->get_qos().properties(), opt_.qos_file)
-                               : delayModelFromQosFile(opt_.qos_file);
+  // The emulated communication model of the --qos file, read as skein-ground and skein-sim read it.
+  DelayModelParams delay = delayModelFromQosFile(opt_.qos_file);
   if (mission_.run.delay_seed_override) delay.seed = mission_.run.delay.seed;
   const DelayModelParams& g = mission_.run.delay;
   if (delay.min_steps != g.min_steps || delay.max_steps != g.max_steps ||

@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
     if (opt.dds_file.empty()) opt.dds_file = findDeployFile("dds/loopback.xml");
     if (opt.qos_file.empty()) opt.qos_file = findDeployFile("qos/ideal.xml");
     loadProfileFile(opt.dds_file, "--dds");
-    loadProfileFile(opt.qos_file, "--qos");
+    loadQosFiles(opt.qos_file);
     checkQosProfiles(opt.qos_file);
     delayModelFromQosFile(opt.qos_file);  // the profile's delay model is valid
   } catch (const std::exception& e) {
