@@ -8,7 +8,9 @@ add_library(skein_common STATIC
   src/types.cpp
   src/vehicle.cpp
   src/reference.cpp
+  src/range.cpp
   src/params.cpp
+  src/params_table.cpp
   src/obstacle.cpp
   src/priority.cpp
   src/neighbour.cpp

@@ -9,6 +9,7 @@ add_executable(skein_unit_tests
   test_neighbour.cpp
   test_nmpc.cpp
   test_scenario.cpp
+  test_params_table.cpp
   test_start_feasibility.cpp
   test_safety.cpp
   test_metrics.cpp
@@ -42,7 +43,7 @@ add_dependencies(skein_generator_tests skein-scenario)
 gtest_discover_tests(skein_generator_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(skein_cli_tests test_cli.cpp)
-target_link_libraries(skein_cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(skein_cli_tests PRIVATE skein::common GTest::gtest_main nlohmann_json::nlohmann_json)  # log_columns.hpp
 target_compile_definitions(skein_cli_tests PRIVATE SKEIN_SIM_BIN="$<TARGET_FILE:skein-sim>")
 add_dependencies(skein_cli_tests skein-sim)
 gtest_discover_tests(skein_cli_tests DISCOVERY_TIMEOUT 60)

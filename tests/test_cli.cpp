@@ -14,6 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "skein/log_columns.hpp"
+
 namespace fs = std::filesystem;
 
 using skein::test::runCommand;
@@ -141,7 +143,8 @@ TEST_F(SimCliTest, SameSeedsGiveTheSameRun) {
     std::stringstream in(slurp(p)), out;
     for (std::string line; std::getline(in, line);) {
       std::size_t pos = 0;
-      for (int c = 0; c < 18 && pos != std::string::npos; ++c) pos = line.find(',', pos + 1);
+      const auto before = static_cast<std::size_t>(skein::LogColumn::kSolveUs);
+      for (std::size_t c = 0; c < before && pos != std::string::npos; ++c) pos = line.find(',', pos + 1);
       out << line.substr(0, pos) << "\n";
     }
     return out.str();

@@ -385,6 +385,8 @@ TEST_F(MetricsTest, NearestRankPercentiles) {
   EXPECT_TRUE(uav(s, 2)["final_distance_error_m"].is_null());
 }
 
+// The file's format as its readers outside this code (scripts, notebooks) see it: a change to
+// log_columns.hpp shows here.
 TEST_F(MetricsTest, CsvHeaderIsExact) {
   EXPECT_EQ(logCsvHeader(),
             "step,t_s,id,x_m,y_m,heading_rad,speed_mps,roll_rad,cmd_speed_mps,cmd_roll_rad,"
@@ -395,7 +397,7 @@ TEST_F(MetricsTest, CsvHeaderIsExact) {
 
 TEST_F(MetricsTest, CsvRowMatchesHeader) {
   const auto header = splitFields(stripNewline(logCsvHeader()));
-  ASSERT_EQ(header.size(), 26u);
+  ASSERT_EQ(header.size(), kLogColumnCount);
 
   StepRecord r = row(7, 2, 0.1 + 0.2);
   r.state.x_m = 1.0 / 3.0;
@@ -417,28 +419,28 @@ TEST_F(MetricsTest, CsvRowMatchesHeader) {
   EXPECT_EQ(std::count(line.begin(), line.end(), '\n'), 1);
   const auto f = splitFields(stripNewline(line));
   ASSERT_EQ(f.size(), header.size());
-  auto field = [&](const std::string& name) {
-    const auto it = std::find(header.begin(), header.end(), name);
+  auto field = [&](LogColumn c) {
+    const auto it = std::find(header.begin(), header.end(), columnName(c));
     return f[static_cast<std::size_t>(it - header.begin())];
   };
-  EXPECT_EQ(field("step"), "7");
-  EXPECT_EQ(field("id"), "2");
-  EXPECT_EQ(std::strtod(field("x_m").c_str(), nullptr), 1.0 / 3.0);  // round-trips exactly
-  EXPECT_EQ(std::strtod(field("heading_rad").c_str(), nullptr), -2.718281828459045);
-  EXPECT_EQ(std::strtod(field("cmd_roll_rad").c_str(), nullptr), degToRad(-17));
-  EXPECT_EQ(std::strtod(field("distance_error_m").c_str(), nullptr), 0.1 + 0.2);
-  EXPECT_EQ(field("obstacle_active"), "1");
-  EXPECT_EQ(field("avoiding_ids"), "1;3");
-  EXPECT_EQ(field("plan_age_steps"), "1;2;3");
-  EXPECT_EQ(field("solve_us"), "1234.6");
-  EXPECT_EQ(field("iterations"), "42");
-  EXPECT_EQ(field("solver_status"), toString(SolverStatus::kConverged));
-  EXPECT_EQ(field("cost"), "0.123456789");
-  EXPECT_EQ(field("priority_rank"), "2");
-  EXPECT_EQ(field("fallback"), "0");
-  EXPECT_EQ(field("safety_rows"), "17");
-  EXPECT_EQ(field("safety_violation_m"), "2.500");
-  EXPECT_EQ(field("safety_fallback"), "1");
+  EXPECT_EQ(field(LogColumn::kStep), "7");
+  EXPECT_EQ(field(LogColumn::kId), "2");
+  EXPECT_EQ(std::strtod(field(LogColumn::kX).c_str(), nullptr), 1.0 / 3.0);  // round-trips exactly
+  EXPECT_EQ(std::strtod(field(LogColumn::kHeading).c_str(), nullptr), -2.718281828459045);
+  EXPECT_EQ(std::strtod(field(LogColumn::kCmdRoll).c_str(), nullptr), degToRad(-17));
+  EXPECT_EQ(std::strtod(field(LogColumn::kDistanceError).c_str(), nullptr), 0.1 + 0.2);
+  EXPECT_EQ(field(LogColumn::kObstacleActive), "1");
+  EXPECT_EQ(field(LogColumn::kAvoidingIds), "1;3");
+  EXPECT_EQ(field(LogColumn::kPlanAgeSteps), "1;2;3");
+  EXPECT_EQ(field(LogColumn::kSolveUs), "1234.6");
+  EXPECT_EQ(field(LogColumn::kIterations), "42");
+  EXPECT_EQ(field(LogColumn::kSolverStatus), toString(SolverStatus::kConverged));
+  EXPECT_EQ(field(LogColumn::kCost), "0.123456789");
+  EXPECT_EQ(field(LogColumn::kPriorityRank), "2");
+  EXPECT_EQ(field(LogColumn::kFallback), "0");
+  EXPECT_EQ(field(LogColumn::kSafetyRows), "17");
+  EXPECT_EQ(field(LogColumn::kSafetyViolation), "2.500");
+  EXPECT_EQ(field(LogColumn::kSafetyFallback), "1");
 
   // Empty lists leave empty fields; the count stays the same.
   StepRecord q = row(0, 1);

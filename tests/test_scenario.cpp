@@ -12,18 +12,10 @@
 #include <vector>
 
 #include "skein/scenario.hpp"
+#include "support/expect_contains.hpp"
 
 namespace skein {
 namespace {
-
-// `text` contains `part` (plain GoogleTest: the test target does not link gmock).
-::testing::AssertionResult assertContains(const char* text_expr, const char* part_expr,
-                                          const std::string& text, const std::string& part) {
-  if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << text_expr << " does not contain " << part_expr
-                                       << "\n  text: " << text << "\n  part: " << part;
-}
-#define EXPECT_CONTAINS(text, part) EXPECT_PRED_FORMAT2(assertContains, text, part)
 
 // The shipped scenarios (may not exist yet while the project is being written).
 const std::string kScenarioDir = std::string(SKEIN_SOURCE_DIR) + "/deploy/scenarios";

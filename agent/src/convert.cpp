@@ -5,8 +5,10 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 #include "skein/dds/topics.hpp"
+#include "skein/params_table.hpp"
 
 namespace skein::dds {
 
@@ -82,113 +84,38 @@ VehicleState fromState(const msg::UavState& m) {
   return s;
 }
 
+bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// Enumerations travel as their enumerator's number.
+template <typename T>
+auto toWire(T v) {
+  if constexpr (std::is_enum_v<T>) return static_cast<std::int32_t>(v);
+  else return v;
+}
+
+}  // namespace
+
+// The IDL mirrors ControllerParams group by group and member by member, under the same names.
 msg::ControllerParams toController(const ControllerParams& p) {
   msg::ControllerParams m;
-  m.horizon(p.horizon);
-  m.dt_s(p.dt_s);
-  m.vehicle().alpha_v_s(p.vehicle.speed_lag_s);
-  m.vehicle().alpha_roll_s(p.vehicle.roll_lag_s);
-  m.vehicle().gravity_mps2(p.vehicle.gravity_mps2);
-  m.bounds().speed_min_mps(p.bounds.speed_min_mps);
-  m.bounds().speed_max_mps(p.bounds.speed_max_mps);
-  m.bounds().roll_max_rad(p.bounds.roll_max_rad);
-  m.bounds().speed_rate_max_mps2(p.bounds.speed_rate_max_mps2);
-  m.bounds().roll_rate_max_radps(p.bounds.roll_rate_max_radps);
-  auto& w = m.weights();
-  w.q_position(p.weights.q_position);
-  w.q_heading(p.weights.q_heading);
-  w.q_speed(p.weights.q_speed);
-  w.qn_position(p.weights.qn_position);
-  w.qn_heading(p.weights.qn_heading);
-  w.qn_speed(p.weights.qn_speed);
-  w.p_speed(p.weights.p_speed);
-  w.p_roll(p.weights.p_roll);
-  m.obstacle().danger_distance_m(p.obstacle.danger_distance_m);
-  m.obstacle().min_clearance_m(p.obstacle.min_clearance_m);
-  m.obstacle().weight_per_m(p.obstacle.weight_per_m);
-  m.inter_uav().protection_radius_m(p.inter_uav.protection_radius_m);
-  m.inter_uav().collision_radius_m(p.inter_uav.collision_radius_m);
-  m.inter_uav().weight_per_m(p.inter_uav.weight_per_m);
-  auto& s = m.solver();
-  s.backend(static_cast<std::int32_t>(p.solver.backend));
-  s.max_iterations(p.solver.max_iterations);
-  s.max_time_s(p.solver.max_time_s);
-  s.ftol_rel(p.solver.ftol_rel);
-  s.xtol_rel(p.solver.xtol_rel);
-  s.model_substeps(p.solver.model_substeps);
-  s.plant_substeps(p.solver.plant_substeps);
-  s.analytic_gradients(p.solver.analytic_gradients);
-  s.warm_start(p.solver.warm_start);
-  m.max_plan_age_steps(p.max_plan_age_steps);
-  m.avoidance(static_cast<std::int32_t>(p.avoidance));
-  m.safety().lookahead_steps(p.safety.lookahead_steps);
-  m.safety().obstacle_lookahead_steps(p.safety.obstacle_lookahead_steps);
-  m.safety().separation_m(p.safety.separation_m);
-  m.safety().obstacle_margin_m(p.safety.obstacle_margin_m);
+#define SKEIN_TO_MSG_G(group, member, ...) m.group().member(toWire(p.group.member));
+#define SKEIN_TO_MSG_T(member, ...) m.member(toWire(p.member));
+  SKEIN_CONTROLLER_PARAMETERS(SKEIN_TO_MSG_G, SKEIN_TO_MSG_T)
+#undef SKEIN_TO_MSG_G
+#undef SKEIN_TO_MSG_T
   return m;
 }
 
 ControllerParams fromController(const msg::ControllerParams& m) {
   ControllerParams p;
-  p.horizon = m.horizon();
-  p.dt_s = m.dt_s();
-  p.vehicle.speed_lag_s = m.vehicle().alpha_v_s();
-  p.vehicle.roll_lag_s = m.vehicle().alpha_roll_s();
-  p.vehicle.gravity_mps2 = m.vehicle().gravity_mps2();
-  p.bounds.speed_min_mps = m.bounds().speed_min_mps();
-  p.bounds.speed_max_mps = m.bounds().speed_max_mps();
-  p.bounds.roll_max_rad = m.bounds().roll_max_rad();
-  p.bounds.speed_rate_max_mps2 = m.bounds().speed_rate_max_mps2();
-  p.bounds.roll_rate_max_radps = m.bounds().roll_rate_max_radps();
-  const auto& w = m.weights();
-  p.weights.q_position = w.q_position();
-  p.weights.q_heading = w.q_heading();
-  p.weights.q_speed = w.q_speed();
-  p.weights.qn_position = w.qn_position();
-  p.weights.qn_heading = w.qn_heading();
-  p.weights.qn_speed = w.qn_speed();
-  p.weights.p_speed = w.p_speed();
-  p.weights.p_roll = w.p_roll();
-  p.obstacle.danger_distance_m = m.obstacle().danger_distance_m();
-  p.obstacle.min_clearance_m = m.obstacle().min_clearance_m();
-  p.obstacle.weight_per_m = m.obstacle().weight_per_m();
-  p.inter_uav.protection_radius_m = m.inter_uav().protection_radius_m();
-  p.inter_uav.collision_radius_m = m.inter_uav().collision_radius_m();
-  p.inter_uav.weight_per_m = m.inter_uav().weight_per_m();
-  const auto& s = m.solver();
-  p.solver.backend = static_cast<SolverBackend>(s.backend());
-  p.solver.max_iterations = s.max_iterations();
-  p.solver.max_time_s = s.max_time_s();
-  p.solver.ftol_rel = s.ftol_rel();
-  p.solver.xtol_rel = s.xtol_rel();
-  p.solver.model_substeps = s.model_substeps();
-  p.solver.plant_substeps = s.plant_substeps();
-  p.solver.analytic_gradients = s.analytic_gradients();
-  p.solver.warm_start = s.warm_start();
-  p.max_plan_age_steps = m.max_plan_age_steps();
-  p.avoidance = static_cast<AvoidanceMode>(m.avoidance());
-  p.safety.lookahead_steps = m.safety().lookahead_steps();
-  p.safety.obstacle_lookahead_steps = m.safety().obstacle_lookahead_steps();
-  p.safety.separation_m = m.safety().separation_m();
-  p.safety.obstacle_margin_m = m.safety().obstacle_margin_m();
+#define SKEIN_FROM_MSG_G(group, member, ...) \
+  p.group.member = static_cast<decltype(p.group.member)>(m.group().member());
+#define SKEIN_FROM_MSG_T(member, ...) p.member = static_cast<decltype(p.member)>(m.member());
+  SKEIN_CONTROLLER_PARAMETERS(SKEIN_FROM_MSG_G, SKEIN_FROM_MSG_T)
+#undef SKEIN_FROM_MSG_G
+#undef SKEIN_FROM_MSG_T
   return p;
 }
-
-bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-
-// Every field of ControllerParams must travel in the Mission (lockstep equivalence with
-// skein-sim). A new field changes the size: carry it in idl/skein.idl, toController,
-// fromController and compareBitwise, then update these numbers.
-static_assert(sizeof(VehicleParams) == 3 * sizeof(double) && sizeof(InputBounds) == 5 * sizeof(double) &&
-                  sizeof(TrackingWeights) == 8 * sizeof(double) &&
-                  sizeof(ObstaclePenaltyParams) == 3 * sizeof(double) &&
-                  sizeof(InterUavPenaltyParams) == 3 * sizeof(double) &&
-                  sizeof(SafetyParams) == 2 * sizeof(int) + 2 * sizeof(double),
-              "a controller parameter was added: carry it in the DDS Mission");
-static_assert(sizeof(SolverOptions) == 48 && sizeof(ControllerParams) == 280,
-              "a controller/solver parameter was added: carry it in the DDS Mission");
-
-}  // namespace
 
 const UavSpec* MissionInfo::find(int id) const {
   for (const UavSpec& u : uavs)
@@ -331,9 +258,9 @@ std::string fromMission(const msg::Mission& m, MissionInfo& out) {
   }
   const auto& d = m.delay();
   c.that(d.min_steps() >= 0 && d.min_steps() <= kMaxDelaySteps, "delay.min_steps", d.min_steps(),
-         "in [0, 20]");
+         ("in [0, " + std::to_string(kMaxDelaySteps) + "]").c_str());
   c.that(d.max_steps() >= d.min_steps() && d.max_steps() <= kMaxDelaySteps, "delay.max_steps",
-         d.max_steps(), "in [min_steps, 20]");
+         d.max_steps(), ("in [min_steps, " + std::to_string(kMaxDelaySteps) + "]").c_str());
   c.that(std::isfinite(d.drop_probability()) && d.drop_probability() >= 0 &&
              d.drop_probability() <= 1,
          "delay.drop_probability", d.drop_probability(), "in [0, 1]");
@@ -625,51 +552,9 @@ std::string planOfTelemetry(const msg::UavTelemetry& m, int horizon, std::int64_
 }
 
 std::string compareBitwise(const ControllerParams& a, const ControllerParams& b) {
-  // Every field of ControllerParams (params.hpp), in its order.
-  if (a.horizon != b.horizon) return "horizon";
-  if (a.solver.backend != b.solver.backend) return "solver.backend";
-  if (a.max_plan_age_steps != b.max_plan_age_steps) return "max_plan_age_steps";
-  if (a.avoidance != b.avoidance) return "avoidance";
-  if (a.safety.lookahead_steps != b.safety.lookahead_steps) return "safety.lookahead_steps";
-  if (a.safety.obstacle_lookahead_steps != b.safety.obstacle_lookahead_steps)
-    return "safety.obstacle_lookahead_steps";
-  if (a.solver.max_iterations != b.solver.max_iterations) return "solver.max_iterations";
-  if (a.solver.model_substeps != b.solver.model_substeps) return "solver.model_substeps";
-  if (a.solver.plant_substeps != b.solver.plant_substeps) return "solver.plant_substeps";
-  if (a.solver.analytic_gradients != b.solver.analytic_gradients) return "solver.analytic_gradients";
-  if (a.solver.warm_start != b.solver.warm_start) return "solver.warm_start";
-  const std::pair<const char*, std::pair<double, double>> doubles[] = {
-      {"dt_s", {a.dt_s, b.dt_s}},
-      {"vehicle.speed_lag_s", {a.vehicle.speed_lag_s, b.vehicle.speed_lag_s}},
-      {"vehicle.roll_lag_s", {a.vehicle.roll_lag_s, b.vehicle.roll_lag_s}},
-      {"vehicle.gravity_mps2", {a.vehicle.gravity_mps2, b.vehicle.gravity_mps2}},
-      {"bounds.speed_min_mps", {a.bounds.speed_min_mps, b.bounds.speed_min_mps}},
-      {"bounds.speed_max_mps", {a.bounds.speed_max_mps, b.bounds.speed_max_mps}},
-      {"bounds.roll_max_rad", {a.bounds.roll_max_rad, b.bounds.roll_max_rad}},
-      {"bounds.speed_rate_max_mps2", {a.bounds.speed_rate_max_mps2, b.bounds.speed_rate_max_mps2}},
-      {"bounds.roll_rate_max_radps", {a.bounds.roll_rate_max_radps, b.bounds.roll_rate_max_radps}},
-      {"weights.q_position", {a.weights.q_position, b.weights.q_position}},
-      {"weights.q_heading", {a.weights.q_heading, b.weights.q_heading}},
-      {"weights.q_speed", {a.weights.q_speed, b.weights.q_speed}},
-      {"weights.qn_position", {a.weights.qn_position, b.weights.qn_position}},
-      {"weights.qn_heading", {a.weights.qn_heading, b.weights.qn_heading}},
-      {"weights.qn_speed", {a.weights.qn_speed, b.weights.qn_speed}},
-      {"weights.p_speed", {a.weights.p_speed, b.weights.p_speed}},
-      {"weights.p_roll", {a.weights.p_roll, b.weights.p_roll}},
-      {"obstacle.danger_distance_m", {a.obstacle.danger_distance_m, b.obstacle.danger_distance_m}},
-      {"obstacle.min_clearance_m", {a.obstacle.min_clearance_m, b.obstacle.min_clearance_m}},
-      {"obstacle.weight_per_m", {a.obstacle.weight_per_m, b.obstacle.weight_per_m}},
-      {"inter_uav.protection_radius_m", {a.inter_uav.protection_radius_m, b.inter_uav.protection_radius_m}},
-      {"inter_uav.collision_radius_m", {a.inter_uav.collision_radius_m, b.inter_uav.collision_radius_m}},
-      {"inter_uav.weight_per_m", {a.inter_uav.weight_per_m, b.inter_uav.weight_per_m}},
-      {"solver.max_time_s", {a.solver.max_time_s, b.solver.max_time_s}},
-      {"solver.ftol_rel", {a.solver.ftol_rel, b.solver.ftol_rel}},
-      {"solver.xtol_rel", {a.solver.xtol_rel, b.solver.xtol_rel}},
-      {"safety.separation_m", {a.safety.separation_m, b.safety.separation_m}},
-      {"safety.obstacle_margin_m", {a.safety.obstacle_margin_m, b.safety.obstacle_margin_m}},
-  };
-  for (const auto& [key, v] : doubles)
-    if (!sameBits(v.first, v.second)) return key;
+  // Integers, booleans and enumerators are exact as doubles.
+  for (const ParamSpec& s : kControllerParams)
+    if (!sameBits(s.get(a), s.get(b))) return s.member;
   return {};
 }
 

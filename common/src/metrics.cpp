@@ -10,6 +10,7 @@
 #include <sstream>
 #include <utility>
 
+#include "skein/log_columns.hpp"
 #include "skein/nmpc.hpp"
 #include "skein/obstacle.hpp"
 
@@ -59,55 +60,59 @@ bool commandStepOk(double prev_speed, double prev_roll, const InputVector& u, do
   return dv <= max_dv + kBoundTol && dg <= max_droll + kBoundTol;
 }
 
+void appendCell(std::string& s, const StepRecord& r, LogColumn c) {
+  switch (c) {
+    case LogColumn::kStep: s += std::to_string(r.step); return;
+    case LogColumn::kTime: appendRoundTrip(s, r.t_s); return;
+    case LogColumn::kId: s += std::to_string(r.id); return;
+    case LogColumn::kX: appendRoundTrip(s, r.state.x_m); return;
+    case LogColumn::kY: appendRoundTrip(s, r.state.y_m); return;
+    case LogColumn::kHeading: appendRoundTrip(s, r.state.heading_rad); return;
+    case LogColumn::kSpeed: appendRoundTrip(s, r.state.speed_mps); return;
+    case LogColumn::kRoll: appendRoundTrip(s, r.state.roll_rad); return;
+    case LogColumn::kCmdSpeed: appendRoundTrip(s, r.command(kCmdSpeed)); return;
+    case LogColumn::kCmdRoll: appendRoundTrip(s, r.command(kCmdRoll)); return;
+    case LogColumn::kXDesired: appendRoundTrip(s, r.desired_position.x()); return;
+    case LogColumn::kYDesired: appendRoundTrip(s, r.desired_position.y()); return;
+    case LogColumn::kHeadingDesired: appendRoundTrip(s, r.desired_heading_rad); return;
+    case LogColumn::kDistanceError: appendRoundTrip(s, r.distance_error_m); return;
+    case LogColumn::kPriorityRank: s += std::to_string(r.priority_rank); return;
+    case LogColumn::kObstacleActive: s += r.obstacle_active ? '1' : '0'; return;
+    case LogColumn::kAvoidingIds: appendJoined(s, r.avoiding_ids); return;
+    case LogColumn::kPlanAgeSteps: appendJoined(s, r.plan_ages_steps); return;
+    case LogColumn::kSolveUs: appendFormat(s, "%.1f", r.solve_us); return;
+    case LogColumn::kIterations: s += std::to_string(r.iterations); return;
+    case LogColumn::kSolverStatus: {
+      const char* status = toString(r.solver_status);
+      s += status != nullptr ? status : "";
+      return;
+    }
+    case LogColumn::kCost: appendFormat(s, "%.10g", r.cost); return;
+    case LogColumn::kFallback: s += r.fallback_used ? '1' : '0'; return;
+    case LogColumn::kSafetyRows: s += std::to_string(r.safety_rows); return;
+    case LogColumn::kSafetyViolation: appendFormat(s, "%.3f", r.safety_violation_m); return;
+    case LogColumn::kSafetyFallback: s += r.safety_fallback ? '1' : '0'; return;
+  }
+}
+
 }  // namespace
 
 std::string logCsvHeader() {
-  return "step,t_s,id,x_m,y_m,heading_rad,speed_mps,roll_rad,cmd_speed_mps,cmd_roll_rad,"
-         "x_des_m,y_des_m,heading_des_rad,distance_error_m,priority_rank,obstacle_active,"
-         "avoiding_ids,plan_age_steps,solve_us,iterations,solver_status,cost,fallback,"
-         "safety_rows,safety_violation_m,safety_fallback\n";
+  std::string s;
+  for (std::size_t i = 0; i < kLogColumnCount; ++i) {
+    if (i > 0) s += ',';
+    s += kLogColumnNames[i];
+  }
+  return s + '\n';
 }
 
 std::string logCsvRow(const StepRecord& r) {
   std::string s;
   s.reserve(384);
-  s += std::to_string(r.step);
-  s += ',';
-  appendRoundTrip(s, r.t_s);
-  s += ',';
-  s += std::to_string(r.id);
-  for (double v : {r.state.x_m, r.state.y_m, r.state.heading_rad, r.state.speed_mps,
-                   r.state.roll_rad, r.command(kCmdSpeed), r.command(kCmdRoll),
-                   r.desired_position.x(), r.desired_position.y(), r.desired_heading_rad,
-                   r.distance_error_m}) {
-    s += ',';
-    appendRoundTrip(s, v);
+  for (std::size_t i = 0; i < kLogColumnCount; ++i) {
+    if (i > 0) s += ',';
+    appendCell(s, r, logColumn(i));
   }
-  s += ',';
-  s += std::to_string(r.priority_rank);
-  s += ',';
-  s += r.obstacle_active ? '1' : '0';
-  s += ',';
-  appendJoined(s, r.avoiding_ids);
-  s += ',';
-  appendJoined(s, r.plan_ages_steps);
-  s += ',';
-  appendFormat(s, "%.1f", r.solve_us);
-  s += ',';
-  s += std::to_string(r.iterations);
-  s += ',';
-  const char* status = toString(r.solver_status);
-  s += status != nullptr ? status : "";
-  s += ',';
-  appendFormat(s, "%.10g", r.cost);
-  s += ',';
-  s += r.fallback_used ? '1' : '0';
-  s += ',';
-  s += std::to_string(r.safety_rows);
-  s += ',';
-  appendFormat(s, "%.3f", r.safety_violation_m);
-  s += ',';
-  s += r.safety_fallback ? '1' : '0';
   s += '\n';
   return s;
 }

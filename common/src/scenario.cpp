@@ -11,7 +11,6 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
-#include <initializer_list>
 #include <limits>
 #include <locale>
 #include <map>
@@ -21,21 +20,15 @@
 #include <utility>
 
 #include "skein/controller.hpp"  // kMaxNeighbours
+#include "skein/params_table.hpp"
 
 namespace skein {
 
 namespace {
 
 constexpr int kMaxUavs = kMaxNeighbours;  // every neighbour of every UAV must fit the views
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string fmt(double v) {
-  std::ostringstream os;
-  os.imbue(std::locale::classic());
-  os.precision(10);
-  os << v;
-  return os.str();
-}
+std::string fmt(double v) { return formatNumber(v); }
 
 std::string lineSuffix(const YAML::Mark& mark) {
   if (mark.is_null() || mark.line < 0) return "";
@@ -77,49 +70,6 @@ class Ctx {
 
  private:
   std::string source_;
-};
-
-// ---- ranges -----------------------------------------------------------------------------
-
-struct Range {
-  double lo = -kInf, hi = kInf;
-  bool lo_open = false, hi_open = false;
-  std::string lo_name, hi_name;  // when a bound is another key ("speed_min_mps")
-
-  static Range any() { return {}; }
-  static Range positive() { return above(0); }
-  static Range nonNegative() { return atLeast(0); }
-  static Range above(double v) { Range r; r.lo = v; r.lo_open = true; return r; }
-  static Range atLeast(double v) { Range r; r.lo = v; return r; }
-  static Range closed(double a, double b) { Range r; r.lo = a; r.hi = b; return r; }
-  static Range open(double a, double b) {
-    Range r = closed(a, b);
-    r.lo_open = r.hi_open = true;
-    return r;
-  }
-
-  bool contains(double v) const {
-    if (lo_open ? !(v > lo) : !(v >= lo)) return false;
-    if (hi_open ? !(v < hi) : !(v <= hi)) return false;
-    return true;
-  }
-  bool unbounded() const { return lo == -kInf && hi == kInf; }
-
-  std::string bound(double v, const std::string& name) const {
-    return name.empty() ? fmt(v) : name + " (" + fmt(v) + ")";
-  }
-  // "expected a number in [100, 200]", "expected an integer >= 0", ...
-  std::string describe(const char* what) const {
-    std::string s = std::string("expected ") + what;
-    if (unbounded()) return s;
-    if (lo != -kInf && hi != kInf && lo_name.empty() && hi_name.empty()) {
-      return s + " in " + (lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + (hi_open ? ")" : "]");
-    }
-    if (lo != -kInf) s += std::string(lo_open ? " > " : " >= ") + bound(lo, lo_name);
-    if (lo != -kInf && hi != kInf) s += " and";
-    if (hi != kInf) s += std::string(hi_open ? " < " : " <= ") + bound(hi, hi_name);
-    return s;
-  }
 };
 
 // ---- scalars ----------------------------------------------------------------------------
@@ -234,9 +184,8 @@ std::size_t editDistance(const std::string& a, const std::string& b) {
 // A YAML map with a fixed set of allowed keys: unknown and duplicate keys are errors.
 class MapView {
  public:
-  MapView(const Ctx& ctx, const Field& f, std::initializer_list<const char*> allowed,
-          bool null_is_empty)
-      : ctx_(&ctx), self_(f), allowed_(allowed.begin(), allowed.end()) {
+  MapView(const Ctx& ctx, const Field& f, std::vector<std::string> allowed, bool null_is_empty)
+      : ctx_(&ctx), self_(f), allowed_(std::move(allowed)) {
     if (null_is_empty && f.node.IsNull()) return;
     if (!f.node.IsMap()) ctx.bad(f, "expected a map");
     for (auto it = f.node.begin(); it != f.node.end(); ++it) {
@@ -300,11 +249,11 @@ class MapView {
     if (const Field* f = find(key)) out = parseBool(*ctx_, *f);
   }
 
-  MapView map(const char* key, std::initializer_list<const char*> allowed) const {
+  MapView map(const char* key, std::vector<std::string> allowed) const {
     return MapView(*ctx_, require(key), allowed, false);
   }
   // An absent or empty (null) optional map reads as a map without keys.
-  MapView optionalMap(const char* key, std::initializer_list<const char*> allowed) const {
+  MapView optionalMap(const char* key, std::vector<std::string> allowed) const {
     if (const Field* f = find(key)) return MapView(*ctx_, *f, allowed, true);
     return MapView(*ctx_, Field{YAML::Node(YAML::NodeType::Null), self_.mark, pathOf(key)},
                    allowed, true);
@@ -343,7 +292,7 @@ class MapView {
 void orderedAbove(const MapView& m, const std::string& lo_name, const char* hi_key, double& hi,
                   double lo, bool strict) {
   Range r = strict ? Range::above(lo) : Range::atLeast(lo);
-  r.lo_name = lo_name;
+  r.lo_name = lo_name.c_str();
   if (m.find(hi_key) != nullptr) {
     m.number(hi_key, hi, r);
     return;
@@ -355,91 +304,103 @@ void orderedAbove(const MapView& m, const std::string& lo_name, const char* hi_k
                         " (default " + fmt(hi) + ")");
 }
 
-void parseController(const MapView& top, ControllerParams& c) {
-  const Ctx& ctx = top.ctx();
-  const MapView m = top.optionalMap(
-      "controller", {"avoidance", "safety", "vehicle", "bounds", "weights", "obstacle_penalty",
-                     "inter_uav_penalty", "solver", "max_plan_age_steps"});
-  if (const Field* f = m.find("avoidance")) {
-    const std::string name = parseString(ctx, *f);
-    if (name == "safe") c.avoidance = AvoidanceMode::kSafe;
-    else if (name == "paper") c.avoidance = AvoidanceMode::kPaper;
-    else ctx.bad(*f, "expected 'safe' or 'paper'");
+// ---- controller parameters (params_table.hpp) --------------------------------------------
+
+// One map of the controller section: controller itself ("") or one of its groups ("solver").
+struct ControllerSection {
+  std::string name;
+  std::vector<std::string> keys;  // as allowed in the map
+  std::vector<const ParamSpec*> params;
+};
+
+// The controller section's maps, in the table's order; section 0 is controller itself.
+std::vector<ControllerSection> controllerSections() {
+  std::vector<ControllerSection> out(1);
+  const std::string prefix = "controller.";
+  for (const ParamSpec& s : kControllerParams) {
+    if (s.required()) continue;
+    const std::string rest = std::string(s.key).substr(prefix.size());
+    const std::size_t dot = rest.find('.');
+    const std::string section = dot == std::string::npos ? "" : rest.substr(0, dot);
+    auto it = std::find_if(out.begin(), out.end(),
+                           [&](const ControllerSection& c) { return c.name == section; });
+    if (it == out.end()) it = out.insert(out.end(), ControllerSection{section, {}, {}});
+    it->keys.push_back(dot == std::string::npos ? rest : rest.substr(dot + 1));
+    it->params.push_back(&s);
   }
-  const MapView sf = m.optionalMap("safety", {"lookahead_steps", "obstacle_lookahead_steps",
-                                              "separation_m", "obstacle_margin_m"});
-  sf.integer("lookahead_steps", c.safety.lookahead_steps, Range::closed(1, kMaxLookahead));
-  sf.integer("obstacle_lookahead_steps", c.safety.obstacle_lookahead_steps,
-             Range::closed(1, kMaxObstacleLookahead));
-  sf.number("separation_m", c.safety.separation_m, Range::positive());
-  sf.number("obstacle_margin_m", c.safety.obstacle_margin_m, Range::nonNegative());
-
-  const MapView veh = m.optionalMap("vehicle", {"speed_lag_s", "roll_lag_s", "gravity_mps2"});
-  veh.number("speed_lag_s", c.vehicle.speed_lag_s, Range::positive());
-  veh.number("roll_lag_s", c.vehicle.roll_lag_s, Range::positive());
-  veh.number("gravity_mps2", c.vehicle.gravity_mps2, Range::positive());
-
-  const MapView bnd = m.optionalMap("bounds", {"speed_min_mps", "speed_max_mps", "roll_max_deg",
-                                               "speed_rate_max_mps2", "roll_rate_max_degps"});
-  bnd.number("speed_min_mps", c.bounds.speed_min_mps, Range::positive());
-  orderedAbove(bnd, "speed_min_mps", "speed_max_mps", c.bounds.speed_max_mps,
-               c.bounds.speed_min_mps, true);
-  bnd.degrees("roll_max_deg", c.bounds.roll_max_rad, Range::open(0, 90));
-  bnd.number("speed_rate_max_mps2", c.bounds.speed_rate_max_mps2, Range::positive());
-  bnd.degrees("roll_rate_max_degps", c.bounds.roll_rate_max_radps, Range::positive());
-
-  const MapView w = m.optionalMap("weights", {"q_position", "q_heading", "q_speed", "qn_position",
-                                              "qn_heading", "qn_speed", "p_speed", "p_roll"});
-  w.number("q_position", c.weights.q_position, Range::nonNegative());
-  w.number("q_heading", c.weights.q_heading, Range::nonNegative());
-  w.number("q_speed", c.weights.q_speed, Range::nonNegative());
-  w.number("qn_position", c.weights.qn_position, Range::nonNegative());
-  w.number("qn_heading", c.weights.qn_heading, Range::nonNegative());
-  w.number("qn_speed", c.weights.qn_speed, Range::nonNegative());
-  w.number("p_speed", c.weights.p_speed, Range::nonNegative());
-  w.number("p_roll", c.weights.p_roll, Range::nonNegative());
-
-  const MapView ob = m.optionalMap("obstacle_penalty",
-                                   {"danger_distance_m", "min_clearance_m", "weight_per_m"});
-  ob.number("danger_distance_m", c.obstacle.danger_distance_m, Range::positive());
-  ob.number("min_clearance_m", c.obstacle.min_clearance_m, Range::nonNegative());
-  ob.number("weight_per_m", c.obstacle.weight_per_m, Range::nonNegative());
-
-  const MapView iu = m.optionalMap("inter_uav_penalty",
-                                   {"protection_radius_m", "collision_radius_m", "weight_per_m"});
-  iu.number("protection_radius_m", c.inter_uav.protection_radius_m, Range::positive());
-  iu.number("collision_radius_m", c.inter_uav.collision_radius_m, Range::positive());
-  iu.number("weight_per_m", c.inter_uav.weight_per_m, Range::nonNegative());
-
-  const MapView so = m.optionalMap(
-      "solver", {"max_iterations", "max_time_s", "ftol_rel", "xtol_rel", "model_substeps",
-                 "plant_substeps", "analytic_gradients", "warm_start", "backend"});
-  if (const Field* f = so.find("backend")) {
-    const std::string name = parseString(ctx, *f);
-    if (name == "slsqp") c.solver.backend = SolverBackend::kSlsqp;
-    else if (name == "ipopt") c.solver.backend = SolverBackend::kIpopt;
-    else if (name == "nlopt") c.solver.backend = SolverBackend::kNlopt;
-    else ctx.bad(*f, "expected 'slsqp', 'ipopt' or 'nlopt'");
-  }
-  so.integer("max_iterations", c.solver.max_iterations, Range::atLeast(1));
-  so.number("max_time_s", c.solver.max_time_s, Range::positive());
-  so.number("ftol_rel", c.solver.ftol_rel, Range::nonNegative());
-  so.number("xtol_rel", c.solver.xtol_rel, Range::nonNegative());
-  so.integer("model_substeps", c.solver.model_substeps, Range::closed(1, 1000));
-  so.integer("plant_substeps", c.solver.plant_substeps, Range::closed(1, 1000));
-  if (c.solver.plant_substeps < c.solver.model_substeps) {  // SPEC: the plant at least as finely
-    const Field* f = so.find("plant_substeps") != nullptr ? so.find("plant_substeps")
-                                                          : so.find("model_substeps");
-    ctx.bad(*f, "expected plant_substeps (" + std::to_string(c.solver.plant_substeps) +
-                    ") >= model_substeps (" + std::to_string(c.solver.model_substeps) +
-                    "): the simulated vehicle is integrated at least as finely as the model");
-  }
-  so.boolean("analytic_gradients", c.solver.analytic_gradients);
-  so.boolean("warm_start", c.solver.warm_start);
-
-  m.integer("max_plan_age_steps", c.max_plan_age_steps, Range::atLeast(1));
+  for (std::size_t i = 1; i < out.size(); ++i) out[0].keys.push_back(out[i].name);
+  return out;
 }
 
+double parseChoice(const Ctx& ctx, const Field& f, const ParamSpec& s) {
+  const std::string name = parseString(ctx, f);
+  std::string expected = "expected ";
+  for (std::size_t i = 0; i < s.choice_count; ++i) {
+    if (name == s.choices[i]) return static_cast<double>(i);
+    expected += std::string(i == 0 ? "" : i + 1 == s.choice_count ? " or " : ", ") + "'" +
+                s.choices[i] + "'";
+  }
+  ctx.bad(f, expected);
+}
+
+// Reads parameter `s` from `f` into `c` (radians for a key in degrees).
+void readParam(const Ctx& ctx, const Field& f, const ParamSpec& s, ControllerParams& c) {
+  switch (s.kind) {
+    case ParamKind::kNumber: s.set(c, parseNumber(ctx, f, s.range)); break;
+    case ParamKind::kDegrees: s.set(c, degToRad(parseNumber(ctx, f, s.range))); break;
+    case ParamKind::kInteger: s.set(c, parseInt(ctx, f, s.range)); break;
+    case ParamKind::kBoolean: s.set(c, parseBool(ctx, f) ? 1 : 0); break;
+    case ParamKind::kChoice: s.set(c, parseChoice(ctx, f, s)); break;
+  }
+}
+
+// A parameter below the one that bounds it (ParamFloor) is reported where the user wrote it:
+// at the parameter when written, else at its floor (whose value then exceeds the default).
+void checkFloors(const Ctx& ctx, const std::map<std::string, Field>& written,
+                 const ControllerParams& c) {
+  for (const ParamSpec& s : kControllerParams) {
+    if (s.floor.key == nullptr) continue;
+    const ParamSpec& floor = *findParam(s.floor.key);
+    const double v = s.get(c), lo = floor.get(c);
+    if (s.floor.strict ? v > lo : v >= lo) continue;
+    const char* what = s.kind == ParamKind::kInteger ? "an integer" : "a number";
+    if (const auto it = written.find(s.key); it != written.end()) {
+      Range r = s.range;
+      r.lo = lo;
+      r.lo_open = s.floor.strict;
+      r.lo_name = shortKey(floor.key);
+      ctx.bad(it->second, r.describe(what));
+    }
+    if (const auto it = written.find(floor.key); it != written.end()) {
+      ctx.bad(it->second, std::string("expected ") + what + (s.floor.strict ? " < " : " <= ") +
+                              shortKey(s.key) + " (default " + fmt(v) + ")");
+    }
+  }
+}
+
+// Every parameter of the table: the top-level ones (horizon, dt_s) and the controller section.
+void parseController(const MapView& top, ControllerParams& c) {
+  const Ctx& ctx = top.ctx();
+  std::map<std::string, Field> written;  // by full key
+  for (const ParamSpec& s : kControllerParams) {
+    if (!s.required()) continue;
+    const Field& f = top.require(s.key);
+    readParam(ctx, f, s, c);
+    written.emplace(s.key, f);
+  }
+  const std::vector<ControllerSection> sections = controllerSections();
+  const MapView m = top.optionalMap("controller", sections[0].keys);
+  for (const ControllerSection& section : sections) {
+    const MapView view = section.name.empty() ? m : m.optionalMap(section.name.c_str(), section.keys);
+    for (std::size_t i = 0; i < section.params.size(); ++i) {
+      if (const Field* f = view.find(section.keys[i].c_str())) {
+        readParam(ctx, *f, *section.params[i], c);
+        written.emplace(section.params[i]->key, *f);
+      }
+    }
+  }
+  checkFloors(ctx, written, c);
+}
 void parseReference(const MapView& top, const ControllerParams& c, ReferenceDefinition& ref) {
   const Ctx& ctx = top.ctx();
   const MapView m = top.map("reference", {"x_m", "y_m", "heading_deg", "speed_mps", "turns"});
@@ -566,7 +527,7 @@ void parseDelay(const MapView& top, std::uint64_t default_seed, DelayModelParams
       top.optionalMap("delay", {"min_steps", "max_steps", "drop_probability", "seed"});
   d = DelayModelParams{};
   d.seed = default_seed;
-  m.integer("max_steps", d.max_steps, Range::nonNegative());
+  m.integer("max_steps", d.max_steps, Range::closed(0, kMaxDelaySteps));
   Range min_range = Range::closed(0, d.max_steps);
   min_range.hi_name = "max_steps";
   m.integer("min_steps", d.min_steps, min_range);
@@ -625,7 +586,9 @@ Scenario parseDocument(const Ctx& ctx, const YAML::Node& root) {
   sc.source_file = ctx.source();
   sc.name = top.string("name");
   sc.duration_s = top.number("duration_s", Range::positive());
-  sc.dt_s = top.number("dt_s", Range::positive());
+  parseController(top, sc.controller);  // with the top-level horizon and dt_s
+  sc.horizon = sc.controller.horizon;
+  sc.dt_s = sc.controller.dt_s;
   const double periods = sc.duration_s / sc.dt_s;
   if (!(periods <= static_cast<double>(std::numeric_limits<int>::max() / 2))) {
     ctx.bad(top.require("duration_s"), "expected at most " +
@@ -637,12 +600,7 @@ Scenario parseDocument(const Ctx& ctx, const YAML::Node& root) {
     ctx.bad(top.require("duration_s"),
             "expected a whole number (>= 1) of periods dt_s (" + fmt(sc.dt_s) + ")");
   }
-  sc.horizon = top.integer("horizon", Range::closed(1, kMaxHorizon));
   top.uint64("seed", sc.seed);
-
-  parseController(top, sc.controller);
-  sc.controller.horizon = sc.horizon;
-  sc.controller.dt_s = sc.dt_s;
   const std::string invalid = validate(sc.controller);
   if (!invalid.empty()) ctx.fail(invalid);  // "key: value: expected ..." from params.cpp
 

@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "plot_internal.hpp"
+#include "skein/log_columns.hpp"
 
 namespace fs = std::filesystem;
 
@@ -55,23 +56,22 @@ void readLog(const fs::path& file, RunData& data) {
   const std::vector<std::string> header = splitCsv(line);
   std::unordered_map<std::string, std::size_t> col;
   for (std::size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
-  static const char* kRequired[] = {"step",       "t_s",           "id",
-                                    "x_m",        "y_m",           "heading_rad",
-                                    "speed_mps",  "roll_rad",      "cmd_speed_mps",
-                                    "cmd_roll_rad", "x_des_m",     "y_des_m",
-                                    "heading_des_rad", "distance_error_m"};
+  using C = LogColumn;
+  static constexpr LogColumn kRequired[] = {
+      C::kStep, C::kTime, C::kId, C::kX, C::kY, C::kHeading, C::kSpeed, C::kRoll, C::kCmdSpeed,
+      C::kCmdRoll, C::kXDesired, C::kYDesired, C::kHeadingDesired, C::kDistanceError};
   std::string missing;
-  for (const char* name : kRequired)
-    if (!col.count(name)) missing += std::string(missing.empty() ? "" : ", ") + name;
+  for (const LogColumn c : kRequired)
+    if (!col.count(columnName(c))) missing += std::string(missing.empty() ? "" : ", ") + columnName(c);
   if (!missing.empty())
     throw PlotError(file.string() + ": header lacks column(s) " + missing);
-  auto optional = [&](const char* name) -> long {
-    const auto it = col.find(name);
+  auto optional = [&](LogColumn c) -> long {
+    const auto it = col.find(columnName(c));
     return it == col.end() ? -1 : static_cast<long>(it->second);
   };
-  const long c_obst = optional("obstacle_active"), c_avoid = optional("avoiding_ids"),
-             c_solve = optional("solve_us"), c_iter = optional("iterations"),
-             c_fallback = optional("fallback");
+  const long c_obst = optional(C::kObstacleActive), c_avoid = optional(C::kAvoidingIds),
+             c_solve = optional(C::kSolveUs), c_iter = optional(C::kIterations),
+             c_fallback = optional(C::kFallback);
 
   std::size_t line_no = 1;
   while (std::getline(in, line)) {
@@ -82,28 +82,30 @@ void readLog(const fs::path& file, RunData& data) {
       throw PlotError(file.string() + ":" + std::to_string(line_no) + ": " +
                       std::to_string(cells.size()) + " columns, the header has " +
                       std::to_string(header.size()));
-    auto num = [&](const char* name) { return toDouble(cells[col[name]], file, line_no, name); };
+    auto num = [&](LogColumn c) {
+      return toDouble(cells[col[columnName(c)]], file, line_no, columnName(c));
+    };
     LogRow r;
-    r.step = static_cast<std::int64_t>(num("step"));
-    r.t_s = num("t_s");
-    r.id = static_cast<int>(num("id"));
-    r.x_m = num("x_m");
-    r.y_m = num("y_m");
-    r.heading_rad = num("heading_rad");
-    r.speed_mps = num("speed_mps");
-    r.roll_rad = num("roll_rad");
-    r.cmd_speed_mps = num("cmd_speed_mps");
-    r.cmd_roll_rad = num("cmd_roll_rad");
-    r.x_des_m = num("x_des_m");
-    r.y_des_m = num("y_des_m");
-    r.heading_des_rad = num("heading_des_rad");
-    r.distance_error_m = num("distance_error_m");
+    r.step = static_cast<std::int64_t>(num(C::kStep));
+    r.t_s = num(C::kTime);
+    r.id = static_cast<int>(num(C::kId));
+    r.x_m = num(C::kX);
+    r.y_m = num(C::kY);
+    r.heading_rad = num(C::kHeading);
+    r.speed_mps = num(C::kSpeed);
+    r.roll_rad = num(C::kRoll);
+    r.cmd_speed_mps = num(C::kCmdSpeed);
+    r.cmd_roll_rad = num(C::kCmdRoll);
+    r.x_des_m = num(C::kXDesired);
+    r.y_des_m = num(C::kYDesired);
+    r.heading_des_rad = num(C::kHeadingDesired);
+    r.distance_error_m = num(C::kDistanceError);
     if (c_obst >= 0) r.obstacle_active = cells[c_obst] == "1";
     if (c_avoid >= 0) r.avoiding = !cells[c_avoid].empty();
     if (c_solve >= 0 && !cells[c_solve].empty())
-      r.solve_us = toDouble(cells[c_solve], file, line_no, "solve_us");
+      r.solve_us = toDouble(cells[c_solve], file, line_no, columnName(C::kSolveUs));
     if (c_iter >= 0 && !cells[c_iter].empty())
-      r.iterations = static_cast<int>(toDouble(cells[c_iter], file, line_no, "iterations"));
+      r.iterations = static_cast<int>(toDouble(cells[c_iter], file, line_no, columnName(C::kIterations)));
     if (c_fallback >= 0) r.fallback = cells[c_fallback] == "1";
     data.by_uav[r.id].push_back(r);
   }

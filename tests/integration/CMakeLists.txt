@@ -16,7 +16,9 @@ add_executable(skein_rogue_publisher rogue_publisher.cpp)
 target_link_libraries(skein_rogue_publisher PRIVATE skein_dds)
 
 add_executable(skein_integration_tests test_dds_integration.cpp)
-target_link_libraries(skein_integration_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+# skein::common for the names of the log.csv columns (log_columns.hpp) only: the tests drive
+# the programs from outside.
+target_link_libraries(skein_integration_tests PRIVATE skein::common GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(skein_integration_tests PRIVATE
   SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SKEIN_BIN_DIR="$<TARGET_FILE_DIR:skein-ground>"

@@ -11,6 +11,7 @@
 
 #include "skein/dds/context.hpp"
 #include "skein/dds/convert.hpp"
+#include "skein/params_table.hpp"
 #include "skein/simulation.hpp"
 #include "skeinPubSubTypes.h"
 
@@ -93,6 +94,26 @@ TEST(DdsConvert, MissionCarriesEveryValueBitwise) {
     ASSERT_EQ(fromMission(wire<msg::MissionPubSubType>(toMission(sc, settings())), info), "");
     EXPECT_EQ(info.controller.solver.backend, SolverBackend::kIpopt);
     EXPECT_EQ(info.controller.avoidance, AvoidanceMode::kPaper);
+  }
+}
+
+// Each parameter of the table on its own: changed, it travels through the IDL (and CDR) and
+// back exactly, and compareBitwise names it.
+TEST(DdsConvert, EveryControllerParameterTravelsAndIsCompared) {
+  const ControllerParams defaults;
+  for (const ParamSpec& s : kControllerParams) {
+    const double v = s.get(defaults);
+    double changed_value = v * 1.5 + 1.0 / 3.0;
+    if (s.kind == ParamKind::kInteger) changed_value = v + 1;
+    if (s.kind == ParamKind::kBoolean) changed_value = 1 - v;
+    if (s.kind == ParamKind::kChoice) changed_value = std::fmod(v + 1, static_cast<double>(s.choice_count));
+    ControllerParams changed = defaults;
+    s.set(changed, changed_value);
+    EXPECT_EQ(compareBitwise(changed, defaults), s.member) << s.key;
+    const ControllerParams back =
+        fromController(wire<msg::ControllerParamsPubSubType>(toController(changed)));
+    EXPECT_EQ(compareBitwise(back, changed), "") << s.key;
+    EXPECT_TRUE(sameBits(s.get(back), changed_value)) << s.key;
   }
 }
 

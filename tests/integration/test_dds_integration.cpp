@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "process.hpp"
+#include "skein/log_columns.hpp"
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
@@ -32,6 +33,10 @@ std::string qos(const char* name) { return source(std::string("deploy/qos/") + n
 
 using Row = std::map<std::string, std::string>;
 using Log = std::map<std::pair<long, int>, Row>;  // (step, id) -> columns
+using skein::LogColumn;
+using skein::columnName;
+
+const std::string& cell(const Row& row, LogColumn c) { return row.at(columnName(c)); }
 
 Log readLog(const fs::path& path) {
   std::ifstream in(path);
@@ -47,12 +52,12 @@ Log readLog(const fs::path& path) {
   while (std::getline(in, line)) {
     std::vector<std::string> cells;
     std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    std::string text;
+    while (std::getline(ss, text, ',')) cells.push_back(text);
     if (!line.empty() && line.back() == ',') cells.emplace_back();
     Row row;
     for (std::size_t i = 0; i < header.size() && i < cells.size(); ++i) row[header[i]] = cells[i];
-    out[{std::stol(row["step"]), std::stoi(row["id"])}] = row;
+    out[{std::stol(cell(row, LogColumn::kStep)), std::stoi(cell(row, LogColumn::kId))}] = row;
   }
   return out;
 }
@@ -69,8 +74,10 @@ double maxPositionDifference(const Log& a, const Log& b) {
   for (const auto& [key, row] : a) {
     const auto it = b.find(key);
     if (it == b.end()) return INFINITY;
-    worst = std::max({worst, std::abs(std::stod(row.at("x_m")) - std::stod(it->second.at("x_m"))),
-                      std::abs(std::stod(row.at("y_m")) - std::stod(it->second.at("y_m")))});
+    auto d = [&](LogColumn c) {
+      return std::abs(std::stod(cell(row, c)) - std::stod(cell(it->second, c)));
+    };
+    worst = std::max({worst, d(LogColumn::kX), d(LogColumn::kY)});
   }
   return a.size() == b.size() ? worst : INFINITY;
 }
@@ -82,9 +89,10 @@ int bitwiseDifferences(const Log& a, const Log& b) {
   for (const auto& [key, row] : a) {
     const auto it = b.find(key);
     if (it == b.end()) return diff + 1;
-    for (const char* c : {"x_m", "y_m", "heading_rad", "speed_mps", "roll_rad", "cmd_speed_mps",
-                          "cmd_roll_rad", "distance_error_m", "safety_rows", "safety_fallback"})
-      if (row.at(c) != it->second.at(c)) {
+    using C = LogColumn;
+    for (const LogColumn c : {C::kX, C::kY, C::kHeading, C::kSpeed, C::kRoll, C::kCmdSpeed,
+                              C::kCmdRoll, C::kDistanceError, C::kSafetyRows, C::kSafetyFallback})
+      if (cell(row, c) != cell(it->second, c)) {
         ++diff;
         break;
       }
@@ -266,7 +274,8 @@ TEST_F(DdsRun, LockstepPaperArrowMatchesSkeinSim) {
   EXPECT_LE(maxPositionDifference(sim, dds), 1e-6);
   EXPECT_EQ(bitwiseDifferences(sim, dds), 0) << "safe mode, lockstep: bit for bit skein-sim's run";
   for (const auto& [key, row] : sim)  // the same delay draws: the same plan ages
-    ASSERT_EQ(row.at("plan_age_steps"), dds.at(key).at("plan_age_steps")) << key.first << "/" << key.second;
+    ASSERT_EQ(cell(row, LogColumn::kPlanAgeSteps), cell(dds.at(key), LogColumn::kPlanAgeSteps))
+        << key.first << "/" << key.second;
   const auto summary = readJson(dir / "dds/summary.json");
   EXPECT_EQ(summary["mode"], "dds");
   EXPECT_EQ(summary["clock"], "lockstep");
@@ -328,7 +337,8 @@ TEST_F(DdsRun, LockstepDirectPlansMatchSkeinSim) {
   ASSERT_EQ(dds.size(), sim.size());
   EXPECT_LE(maxPositionDifference(sim, dds), 1e-6);
   for (const auto& [key, row] : sim)
-    ASSERT_EQ(row.at("plan_age_steps"), dds.at(key).at("plan_age_steps")) << key.first << "/" << key.second;
+    ASSERT_EQ(cell(row, LogColumn::kPlanAgeSteps), cell(dds.at(key), LogColumn::kPlanAgeSteps))
+        << key.first << "/" << key.second;
   const auto status = readJson(dir / "dds/run_status.json");
   EXPECT_EQ(status["plan_exchange"], "direct");
   expectExact(status);
@@ -569,9 +579,9 @@ TEST_F(DdsRun, ObstacleMapUpdateReachesAgentsMidRun) {
   ASSERT_EQ(run(ground(21, "out", {"--spawn", "--quiet", "--obstacles-at", "10:" + obstacles}, scenario), "ground"), 0);
   const Log rows = readLog(dir / "out/log.csv");
   ASSERT_EQ(rows.size(), 40u);
-  for (long k = 0; k < 10; ++k) EXPECT_EQ(rows.at({k, 1}).at("obstacle_active"), "0") << k;
-  EXPECT_EQ(rows.at({10, 1}).at("obstacle_active"), "1");
-  EXPECT_EQ(rows.at({10, 2}).at("obstacle_active"), "0");  // 800 m to the side
+  for (long k = 0; k < 10; ++k) EXPECT_EQ(cell(rows.at({k, 1}), LogColumn::kObstacleActive), "0") << k;
+  EXPECT_EQ(cell(rows.at({10, 1}), LogColumn::kObstacleActive), "1");
+  EXPECT_EQ(cell(rows.at({10, 2}), LogColumn::kObstacleActive), "0");  // 800 m to the side
 }
 
 // Discovery finds every agent of a large run (unicast initial peers on loopback, sized by

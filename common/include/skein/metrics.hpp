@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "skein/log_columns.hpp"
 #include "skein/scenario.hpp"
 #include "skein/uav.hpp"
 
@@ -35,6 +36,7 @@ nlohmann::json nearestRank(std::vector<T> values, double p) {
   return values[static_cast<std::size_t>(rank - 1)];
 }
 
+// log.csv: the header and one row per record, in the columns of log_columns.hpp.
 std::string logCsvHeader();
 std::string logCsvRow(const StepRecord& r);
 

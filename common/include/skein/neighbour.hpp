@@ -24,6 +24,11 @@ struct NeighbourPlan {
 // Empty when the plan is usable, otherwise what is wrong with it (non-finite or out of range).
 std::string checkPlan(const NeighbourPlan& plan, int expected_horizon);
 
+// Longest plan delay d_max, for the scenario file, the QoS profiles' plan_reader properties and
+// the received Mission alike, so a delay skein-sim runs is one the DDS agents run too; small, as
+// every plan_reader history (depth >= max_steps + 2) and plan store keeps that many per sender.
+constexpr int kMaxDelaySteps = 20;
+
 struct DelayModelParams {
   int min_steps = 0;   // d >= min_steps
   int max_steps = 0;   // d <= max_steps (d_max)

@@ -17,7 +17,10 @@ struct VehicleParams {
 struct StageTape {
   double speed_mps = 0, sin_heading = 0, cos_heading = 0, tan_roll = 0;
 };
-constexpr int kMaxModelSubsteps = 50;  // validate(): controller.solver.model_substeps <= 50
+constexpr int kMaxModelSubsteps = 50;  // the adjoint's stage tape (controller.solver.model_substeps)
+// controller.solver.plant_substeps: 200 RK4 steps of a control period integrate (2.1) to
+// round-off already; more would only cost time in every agent, at every step.
+constexpr int kMaxPlantSubsteps = 200;
 
 struct VehicleState {
   double x_m = 0, y_m = 0, heading_rad = 0, speed_mps = 0, roll_rad = 0;

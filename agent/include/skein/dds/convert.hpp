@@ -89,6 +89,10 @@ std::string fromTelemetry(const msg::UavTelemetry& m, std::int64_t steps, StepRe
 // telemetry's source timestamp); checked as fromPlan checks a received plan.
 std::string planOfTelemetry(const msg::UavTelemetry& m, int horizon, std::int64_t sent_ns, msg::UavPlan& out);
 
+// Every parameter of the table (params_table.hpp), exactly.
+msg::ControllerParams toController(const ControllerParams& p);
+ControllerParams fromController(const msg::ControllerParams& m);
+
 // The mission's ControllerParams and the scenario's must be bitwise equal; empty when they are,
 // otherwise the first key that differs (used by tests and by skein-ground as a self-check).
 std::string compareBitwise(const ControllerParams& a, const ControllerParams& b);

@@ -26,6 +26,5 @@ inline constexpr const char* kDelayMinProperty = "skein.delay.min_steps";
 inline constexpr const char* kDelayMaxProperty = "skein.delay.max_steps";
 inline constexpr const char* kDropProperty = "skein.delay.drop_probability";
 inline constexpr const char* kSeedProperty = "skein.delay.seed";
-inline constexpr int kMaxDelaySteps = 20;
 
 }  // namespace skein::dds

@@ -1,0 +1,81 @@
+#include "skein/params_table.hpp"
+
+#include <cstring>
+
+namespace skein {
+
+// A member of ControllerParams that is in no table entry would not travel in the DDS Mission
+// (the agents would fly another controller than skein-sim): these sizes count the members.
+static_assert(sizeof(VehicleParams) == 3 * sizeof(double) &&
+                  sizeof(InputBounds) == 5 * sizeof(double) &&
+                  sizeof(TrackingWeights) == 8 * sizeof(double) &&
+                  sizeof(ObstaclePenaltyParams) == 3 * sizeof(double) &&
+                  sizeof(InterUavPenaltyParams) == 3 * sizeof(double) &&
+                  sizeof(SafetyParams) == 2 * sizeof(int) + 2 * sizeof(double) &&
+                  sizeof(SolverOptions) == 48 && sizeof(ControllerParams) == 280,
+              "a controller parameter was added: list it in SKEIN_CONTROLLER_PARAMETERS");
+
+bool ParamSpec::required() const { return std::strncmp(key, "controller.", 11) != 0; }
+
+double ParamSpec::fileValue(const ControllerParams& p) const {
+  return kind == ParamKind::kDegrees ? radToDeg(get(p)) : get(p);
+}
+
+const ParamSpec* findParam(const std::string& key) {
+  for (const ParamSpec& s : kControllerParams)
+    if (key == s.key) return &s;
+  return nullptr;
+}
+
+const char* shortKey(const char* key) {
+  const char* dot = std::strrchr(key, '.');
+  return dot == nullptr ? key : dot + 1;
+}
+
+namespace {
+
+std::string defaultText(const ParamSpec& s, const ControllerParams& d) {
+  if (s.required()) return "required";
+  const double v = s.get(d);
+  switch (s.kind) {
+    case ParamKind::kBoolean: return v != 0 ? "true" : "false";
+    case ParamKind::kChoice: return std::string("`") + s.choices[static_cast<std::size_t>(v)] + "`";
+    default: return formatNumber(s.fileValue(d));
+  }
+}
+
+// "(0, 80)", "[1, 20]", "> 0", "> speed_min_mps", "[model_substeps, 200]", "safe, paper".
+std::string rangeText(const ParamSpec& s) {
+  if (s.kind == ParamKind::kBoolean) return "true, false";
+  if (s.kind == ParamKind::kChoice) {
+    std::string out;
+    for (std::size_t i = 0; i < s.choice_count; ++i) out += (i ? ", " : "") + std::string(s.choices[i]);
+    return out;
+  }
+  const Range& r = s.range;
+  const bool has_lo = s.floor.key != nullptr || r.lo != -Range::kInf;
+  const bool lo_open = s.floor.key != nullptr ? s.floor.strict : r.lo_open;
+  const std::string lo = s.floor.key != nullptr ? shortKey(s.floor.key) : formatNumber(r.lo);
+  const bool has_hi = r.hi != Range::kInf;
+  if (has_lo && has_hi)
+    return (lo_open ? "(" : "[") + lo + ", " + formatNumber(r.hi) + (r.hi_open ? ")" : "]");
+  if (has_lo) return (lo_open ? "> " : "≥ ") + lo;
+  if (has_hi) return (r.hi_open ? "< " : "≤ ") + formatNumber(r.hi);
+  return "any";
+}
+
+}  // namespace
+
+std::string controllerParameterTable() {
+  const ControllerParams defaults;
+  std::string out =
+      "| key | unit | default | range | meaning |\n"
+      "|---|---|---|---|---|\n";
+  for (const ParamSpec& s : kControllerParams) {
+    out += std::string("| `") + s.key + "` | " + s.unit + " | " + defaultText(s, defaults) +
+           " | " + rangeText(s) + " | " + s.meaning + " |\n";
+  }
+  return out;
+}
+
+}  // namespace skein
