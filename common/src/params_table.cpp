@@ -72,8 +72,9 @@ std::string controllerParameterTable() {
       "| key | unit | default | range | meaning |\n"
       "|---|---|---|---|---|\n";
   for (const ParamSpec& s : kControllerParams) {
-    out += std::string("| `") + s.key + "` | " + s.unit + " | " + defaultText(s, defaults) +
-           " | " + rangeText(s) + " | " + s.meaning + " |\n";
+    const std::string unit = *s.unit != '\0' ? std::string(" ") + s.unit + " " : " ";
+    out += std::string("| `") + s.key + "` |" + unit + "| " + defaultText(s, defaults) + " | " +
+           rangeText(s) + " | " + s.meaning + " |\n";
   }
   return out;
 }

@@ -12,7 +12,6 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
-#include <locale>
 #include <map>
 #include <random>
 #include <sstream>
