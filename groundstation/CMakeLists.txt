@@ -10,6 +10,19 @@ target_include_directories(skein_groundstation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(skein_groundstation PUBLIC skein::common spdlog::spdlog CLI11::CLI11)
 target_compile_options(skein_groundstation PRIVATE -Wall -Wextra -Wpedantic)
 
+# The ground station's protocol core (RunMonitor): the lockstep barrier, the relayed plans, the
+# loss of agents, the end of the run; pure (no DDS, no threads, no clock), built without
+# SKEIN_WITH_DDS too, for its unit tests.
+find_package(fmt REQUIRED)
+add_library(skein_run_monitor STATIC
+  src/run_monitor.cpp
+  src/run_monitor_schedule.cpp
+)
+add_library(skein::run_monitor ALIAS skein_run_monitor)
+target_include_directories(skein_run_monitor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(skein_run_monitor PUBLIC skein::common PRIVATE fmt::fmt)
+target_compile_options(skein_run_monitor PRIVATE -Wall -Wextra -Wpedantic)
+
 add_executable(skein-sim src/sim_main.cpp)
 target_link_libraries(skein-sim PRIVATE skein_groundstation)
 target_compile_options(skein-sim PRIVATE -Wall -Wextra -Wpedantic)
@@ -43,9 +56,10 @@ if(SKEIN_WITH_DDS)
   add_executable(skein-ground
     src/ground_main.cpp
     src/ground_station.cpp
+    src/ground_station_io.cpp
     src/ground_spawn.cpp
   )
-  target_link_libraries(skein-ground PRIVATE skein_dds skein_groundstation yaml-cpp)
+  target_link_libraries(skein-ground PRIVATE skein_run_monitor skein_dds skein_groundstation yaml-cpp)
   target_compile_options(skein-ground PRIVATE -Wall -Wextra -Wpedantic)
   # skein-ground --spawn starts the agents found next to it.
   add_dependencies(skein-ground skein-agent)

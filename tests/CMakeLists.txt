@@ -14,8 +14,11 @@ add_executable(skein_unit_tests
   test_metrics.cpp
   test_agent_session.cpp
   test_agent_session_end.cpp
+  test_run_monitor.cpp
+  test_run_monitor_end.cpp
 )
-target_link_libraries(skein_unit_tests PRIVATE skein::common skein::agent_session GTest::gtest_main)
+target_link_libraries(skein_unit_tests PRIVATE skein::common skein::agent_session skein::run_monitor
+                      GTest::gtest_main)
 target_compile_definitions(skein_unit_tests PRIVATE
   SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(skein_unit_tests DISCOVERY_TIMEOUT 60)

@@ -88,23 +88,6 @@ nlohmann::json timings(const skein::ground::GroundResult& r) {
                                    {"agents", r.delivery_agents}}}};
 }
 
-// Adds the timings to the summary.json that writeRunOutputs wrote.
-void addTimingsToSummary(const std::string& dir, const skein::ground::GroundResult& r) {
-  const auto path = std::filesystem::path(dir) / "summary.json";
-  nlohmann::json j;
-  {
-    std::ifstream in(path);
-    if (!in) return;
-    j = nlohmann::json::parse(in, nullptr, false);
-  }
-  if (!j.is_object()) return;
-  j["dds"] = timings(r);
-  j["dds"]["plan_exchange"] = r.plan_exchange;
-  std::ofstream out(path, std::ios::trunc);
-  out << j.dump(2) << "\n";
-  if (!out) throw std::runtime_error("cannot write " + path.string());
-}
-
 void writeStatus(const std::string& dir, const skein::ground::GroundResult& r, const std::string& clock) {
   nlohmann::json j;
   j["completed"] = r.completed;
@@ -235,8 +218,10 @@ int main(int argc, char** argv) {
     info.qos_profile = skein::dds::profileName(opt.qos_file);
     info.wall_s = result.steps_s;
     if (!result.records.empty() || result.completed) {
-      const auto summary = skein::writeRunOutputs(opt.out_dir, scenario, result.records, info);
-      addTimingsToSummary(opt.out_dir, result);
+      nlohmann::json dds = timings(result);
+      dds["plan_exchange"] = result.plan_exchange;
+      const auto summary =
+          skein::writeRunOutputs(opt.out_dir, scenario, result.records, info, nlohmann::json{{"dds", dds}});
       if (result.completed) {
         std::printf("%s", skein::formatResultTable(summary).c_str());
         std::fflush(stdout);

@@ -20,7 +20,8 @@ void writeText(const std::filesystem::path& path, const std::string& text) {
 }  // namespace
 
 nlohmann::json writeRunOutputs(const std::filesystem::path& dir, const Scenario& scenario,
-                               const std::vector<StepRecord>& records, const RunInfo& info) {
+                               const std::vector<StepRecord>& records, const RunInfo& info,
+                               const nlohmann::json& extra) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create output folder " + dir.string() + ": " + ec.message());
@@ -29,6 +30,7 @@ nlohmann::json writeRunOutputs(const std::filesystem::path& dir, const Scenario&
   for (const StepRecord& r : records) csv += logCsvRow(r);
   writeText(dir / "log.csv", csv);
   nlohmann::json summary = buildSummary(scenario, records, info);
+  for (const auto& [key, value] : extra.items()) summary[key] = value;
   writeText(dir / "summary.json", summary.dump(2) + "\n");
   return summary;
 }

@@ -11,10 +11,12 @@
 
 namespace skein {
 
-// Writes DIR/log.csv and DIR/summary.json (creating DIR) and returns the summary.
+// Writes DIR/log.csv and DIR/summary.json (creating DIR) and returns the summary; `extra`'s keys
+// are added to the summary as they are (skein-ground's "dds" timings), so that it is written once.
 // Throws std::runtime_error naming the path when a file cannot be written.
 nlohmann::json writeRunOutputs(const std::filesystem::path& dir, const Scenario& scenario,
-                               const std::vector<StepRecord>& records, const RunInfo& info);
+                               const std::vector<StepRecord>& records, const RunInfo& info,
+                               const nlohmann::json& extra = nlohmann::json::object());
 
 // Prints a single-line progress bar to stderr at most every ~0.5 s unless quiet:
 // "LABEL: UNIT done/total (pct%) elapsed s" and the note, if any.

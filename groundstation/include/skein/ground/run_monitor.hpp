@@ -1,0 +1,216 @@
+#pragma once
+// The ground station's protocol core: who is waited for, when a lockstep step may be ticked,
+// which plans ride on a tick, when a UAV counts as lost and when the run is over, without DDS,
+// threads or clocks. The DDS adapter (skein-ground) converts every sample it reads into the
+// inputs below and hands them in with the time it read them; it then asks next(now) what to do
+// and does it: wait, publish an obstacle map, tick step k, publish a reference, end. Every
+// decision by time (start-up timeout, step timeout, silence, the realtime schedule, the
+// heartbeat) is made here from the `now` passed in, so that a fake clock can drive it.
+//
+// Lockstep equivalence with skein-sim: tick k goes out only once every UAV's telemetry of step
+// k-1 is in, and (relayed plans) carries exactly the plans those samples carried.
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "skein/metrics.hpp"
+#include "skein/neighbour.hpp"
+
+namespace skein::ground {
+
+// Both clocks, read once by the caller: steady for timeouts, system for the realtime schedule
+// (the agents step on the system clock).
+struct Now {
+  std::int64_t steady_ns = 0;
+  std::int64_t system_ns = 0;
+};
+
+struct MonitorConfig {
+  std::vector<int> uav_ids;  // the roster, in the mission's order
+  std::int64_t steps = 0;
+  double dt_s = 0;
+  bool realtime = false;
+  double time_scale = 1;           // realtime: simulated seconds per wall second
+  bool relayed = false;            // ticks carry the plans (lockstep only)
+  double timeout_s = 30;           // for every agent to appear and be ready
+  double step_timeout_s = 10;      // for one step's telemetry (realtime: the lag allowed)
+  double heartbeat_timeout_s = 3;  // an agent not heard from for this long is lost
+  std::vector<std::int64_t> obstacle_update_steps;  // ascending: each map applies from its step
+};
+
+// The agents' states as their status reports them (msg::AgentState).
+enum class UavState { kWaitingMission, kPreparing, kReady, kRunning, kDone, kFailed };
+const char* uavStateName(UavState s);  // "matching its peers", ...
+
+// An AgentStatus as received.
+struct StatusSample {
+  int id = 0;
+  std::uint64_t run_id = 0;  // 0: the agent holds no mission yet
+  UavState state = UavState::kWaitingMission;
+  std::string reason;
+  std::int64_t step = -1;
+  int pid = 0;
+  std::string host;
+  int plan_writers = 0, plan_readers = 0;
+  std::vector<std::uint32_t> delivery_counts;  // its plan delivery latency histogram
+  std::uint64_t delivery_count = 0;
+  double delivery_max_us = 0;
+};
+
+// The plan a telemetry sample carries, as it is relayed (sent_ns: the sample's source time).
+struct RelayedPlan {
+  NeighbourPlan plan;
+  std::int64_t sent_ns = 0;
+};
+
+// A UavTelemetry as received, converted and checked (bad: why it is not valid; empty if it is).
+struct TelemetrySample {
+  std::uint64_t run_id = 0;
+  int id = 0;
+  std::string bad;
+  StepRecord record;
+  RelayedPlan plan;
+};
+
+// Endpoints of the agents matched with the ground station's (readiness).
+struct GroundMatching {
+  int tick_readers = 0;
+  int reference_readers = 0;
+  int telemetry_writers = 0;
+};
+
+struct MonitorNotice {
+  enum class Level { kInfo, kWarn, kError } level;
+  std::string text;
+};
+
+struct RunDecision {
+  enum class Kind {
+    kWait,        // nothing to do before until_steady_ns (earlier if a sample arrives)
+    kReady,       // every agent ready: the steps begin
+    kStartClock,  // realtime: step 0 is at start_system_ns; republish the mission with it
+    kObstacles,   // publish obstacle update `update` (an index into obstacle_update_steps)
+    kTick,        // lockstep: tick `step`, with `plans` (relayed)
+    kReference,   // realtime: publish the reference window of `step`
+    kDone,        // every UAV's telemetry of every step is in
+    kFail,        // the run ends early: failure()
+  };
+  Kind kind = Kind::kWait;
+  std::int64_t step = -1;
+  std::size_t update = 0;
+  std::int64_t until_steady_ns = 0;
+  std::int64_t start_system_ns = 0;
+  std::vector<RelayedPlan> plans;
+};
+
+struct RunFailure {
+  std::string reason;
+  std::vector<int> lost_ids;     // agents lost during the run
+  std::vector<int> missing_ids;  // agents that never appeared, or that are rows short at the end
+};
+
+// What the monitor keeps of one UAV.
+struct UavRecord {
+  int id = 0;
+  bool appeared = false;
+  UavState state = UavState::kWaitingMission;
+  std::string reason;
+  int pid = 0;
+  std::string host;
+  int plan_writers = 0, plan_readers = 0;
+  std::int64_t last_step = -1;
+  std::int64_t received = 0;  // distinct steps with telemetry
+  std::vector<char> got;      // per step: telemetry in
+  std::int64_t heard_ns = 0;  // steady time of its last status or telemetry
+  std::vector<std::uint32_t> delivery_counts;
+  std::uint64_t delivery_count = 0;
+  double delivery_max_us = 0;
+};
+
+class RunMonitor {
+ public:
+  static constexpr std::int64_t kPollNs = 100'000'000;  // longest sleep between looks
+  // The realtime lead: step 0 this long after the agents are ready (at least), in periods.
+  static constexpr double kLeadPeriods = 2;
+
+  RunMonitor(MonitorConfig config, std::uint64_t run_id, Now now);
+
+  // Inputs. False / kIgnored: another run's sample, or not a roster UAV's status.
+  bool onStatus(const StatusSample& s, Now now);
+  // An agent's status writer lost its liveliness (the adapter maps writers to the ids onStatus
+  // accepted).
+  void onLivelinessLost(int id);
+  enum class TelemetryVerdict { kIgnored, kInvalid, kDuplicate, kAccepted };
+  TelemetryVerdict onTelemetry(TelemetrySample s, Now now);
+  void onChildExit(int id, int pid, const std::string& how, bool success);
+  void onStopSignal(const std::string& name);  // "SIGINT" / "SIGTERM"
+  // The adapter could not carry out an answer: the run ends with `why`.
+  void abort(const std::string& why) { fail(why); }
+  void setMatching(const GroundMatching& m) { matching_ = m; }
+  // Time passes: the silence of agents.
+  void advance(Now now);
+
+  // Answers.
+  RunDecision next(Now now);
+  // Our heartbeat is due (no tick went out for a sixth of the heartbeat timeout); marks it sent.
+  bool takeHeartbeat(Now now);
+  std::vector<MonitorNotice> takeNotices();
+
+  const std::optional<RunFailure>& failure() const { return failure_; }
+  bool running() const { return phase_ != Phase::kStartup; }
+  bool ended() const { return failure_.has_value() || phase_ == Phase::kDone; }
+  std::int64_t stepInFlight() const { return cur_step_; }
+  std::int64_t stepsDone() const;  // for the progress line
+  // After the stop: every agent that appeared and is not lost has sent its final state.
+  bool finalStatusesIn() const;
+  const std::vector<UavRecord>& uavs() const { return uavs_; }
+  const std::vector<double>& stepLatenciesUs() const { return round_trip_us_; }
+  std::uint64_t invalidSamples() const { return invalid_samples_; }
+  const std::map<std::string, std::uint64_t>& invalidBySource() const { return invalid_by_source_; }
+  // The telemetry records, ordered by step and roster index (takes them).
+  std::vector<StepRecord> takeRecords();
+
+ private:
+  enum class Phase { kStartup, kSteps, kDone };
+  RunDecision startup(Now now);
+  RunDecision lockstep(Now now);
+  RunDecision realtime(Now now);
+  RunDecision wait(Now now, std::int64_t until_ns) const;
+  RunDecision tick(std::int64_t k, Now now);
+  std::string notReadyReason() const;
+  bool allReady() const;
+  bool stepComplete(std::int64_t k) const;
+  bool owes(const UavRecord& u) const { return u.received < config_.steps; }
+  void fail(const std::string& why, int lost_id = -1);
+  void invalid(int sender, const std::string& why);
+  void notice(MonitorNotice::Level level, std::string text);
+  UavRecord* find(int id);
+  std::int64_t ns(double s) const { return static_cast<std::int64_t>(s * 1e9); }
+  double periodS() const { return config_.dt_s / config_.time_scale; }
+
+  MonitorConfig config_;
+  std::uint64_t run_id_;
+  std::vector<UavRecord> uavs_;
+  std::vector<StepRecord> records_;
+  std::vector<RelayedPlan> relay_;  // per roster index: the plan of its telemetry of the step in flight
+  GroundMatching matching_;
+  Phase phase_ = Phase::kStartup;
+  std::optional<RunFailure> failure_;
+  std::int64_t startup_deadline_ns_;
+  std::int64_t last_tick_ns_;          // any tick, heartbeats included
+  std::int64_t cur_step_ = -1;         // lockstep: the step whose tick is out
+  std::int64_t tick_ns_ = 0;           // lockstep: when it went out
+  std::optional<std::int64_t> pending_tick_;  // lockstep: the step to tick once its maps are out
+  std::size_t next_update_ = 0;        // obstacle updates published
+  std::optional<std::int64_t> start_system_ns_;  // realtime: step 0
+  std::int64_t published_reference_ = -1;
+  std::vector<double> round_trip_us_;  // lockstep: tick -> the step's last telemetry
+  std::uint64_t invalid_samples_ = 0;
+  std::map<std::string, std::uint64_t> invalid_by_source_;  // "telemetry:sender id"
+  std::vector<MonitorNotice> notices_;
+};
+
+}  // namespace skein::ground

@@ -1,0 +1,185 @@
+// RunMonitor's intake (run_monitor.hpp): statuses, liveliness, telemetry, child exits and
+// signals into the per-UAV bookkeeping. The schedule (next) is in run_monitor_schedule.cpp.
+#include "skein/ground/run_monitor.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <map>
+
+namespace skein::ground {
+
+const char* uavStateName(UavState s) {
+  switch (s) {
+    case UavState::kWaitingMission: return "waiting for the mission";
+    case UavState::kPreparing: return "matching its peers";
+    case UavState::kReady: return "ready";
+    case UavState::kRunning: return "running";
+    case UavState::kDone: return "done";
+    case UavState::kFailed: return "failed";
+  }
+  return "?";
+}
+
+RunMonitor::RunMonitor(MonitorConfig config, std::uint64_t run_id, Now now)
+    : config_(std::move(config)),
+      run_id_(run_id),
+      startup_deadline_ns_(now.steady_ns + ns(config_.timeout_s)),
+      last_tick_ns_(now.steady_ns) {
+  for (int id : config_.uav_ids) {
+    UavRecord u;
+    u.id = id;
+    u.got.assign(static_cast<std::size_t>(config_.steps), 0);
+    uavs_.push_back(std::move(u));
+  }
+  relay_.resize(uavs_.size());
+  for (RelayedPlan& p : relay_) p.plan.step = -1;  // none yet
+}
+
+UavRecord* RunMonitor::find(int id) {
+  for (UavRecord& u : uavs_)
+    if (u.id == id) return &u;
+  return nullptr;
+}
+
+void RunMonitor::notice(MonitorNotice::Level level, std::string text) {
+  notices_.push_back({level, std::move(text)});
+}
+
+std::vector<MonitorNotice> RunMonitor::takeNotices() {
+  std::vector<MonitorNotice> out;
+  out.swap(notices_);
+  return out;
+}
+
+void RunMonitor::fail(const std::string& why, int lost_id) {
+  if (failure_) return;  // the first problem is the reason; what follows is its consequence
+  failure_ = RunFailure{why, {}, {}};
+  if (lost_id >= 0) failure_->lost_ids.push_back(lost_id);
+  notice(MonitorNotice::Level::kError, why);
+}
+
+void RunMonitor::invalid(int sender, const std::string& why) {
+  ++invalid_samples_;
+  if (++invalid_by_source_["telemetry:" + std::to_string(sender)] == 1)
+    notice(MonitorNotice::Level::kWarn,
+           fmt::format("dropped an invalid telemetry sample{}: {} (further ones from this sender are "
+                       "counted, not logged)",
+                       sender >= 0 ? fmt::format(" from UAV {}", sender) : std::string(), why));
+}
+
+bool RunMonitor::onStatus(const StatusSample& s, Now now) {
+  UavRecord* u = find(s.id);
+  if (!u) return false;                                   // not one of ours
+  if (s.run_id != 0 && s.run_id != run_id_) return false;  // another run's agent
+  if (!u->appeared) notice(MonitorNotice::Level::kInfo, fmt::format("UAV {} appeared (pid {} on {})", u->id, s.pid, s.host));
+  u->appeared = true;
+  u->heard_ns = now.steady_ns;
+  u->pid = s.pid;
+  u->host = s.host;
+  u->plan_writers = s.plan_writers;
+  u->plan_readers = s.plan_readers;
+  if (s.delivery_count > 0 && s.delivery_count >= u->delivery_count) {
+    u->delivery_counts = s.delivery_counts;
+    u->delivery_count = s.delivery_count;
+    u->delivery_max_us = s.delivery_max_us;
+  }
+  if (s.run_id == run_id_) {
+    u->state = s.state;
+    u->reason = s.reason;
+    if (u->state == UavState::kFailed && owes(*u))
+      fail(fmt::format("UAV {} failed at step {}: {}", u->id, s.step + 1, u->reason), u->id);
+  }
+  return true;
+}
+
+void RunMonitor::onLivelinessLost(int id) {
+  const UavRecord* u = find(id);
+  if (u && owes(*u))
+    fail(fmt::format("lost UAV {} (pid {} on {}): its DDS liveliness ended at step {}", u->id, u->pid, u->host,
+                     u->last_step + 1),
+         u->id);
+}
+
+RunMonitor::TelemetryVerdict RunMonitor::onTelemetry(TelemetrySample s, Now now) {
+  if (s.run_id != run_id_) return TelemetryVerdict::kIgnored;
+  UavRecord* u = find(s.id);
+  if (!u) {
+    invalid(s.id, fmt::format("UAV {} is not in the mission", s.id));
+    return TelemetryVerdict::kInvalid;
+  }
+  if (!s.bad.empty()) {
+    invalid(s.id, s.bad);
+    return TelemetryVerdict::kInvalid;
+  }
+  const std::int64_t k = s.record.step;
+  if (k < 0 || k >= config_.steps) {
+    invalid(s.id, fmt::format("step {} outside [0, {})", k, config_.steps));
+    return TelemetryVerdict::kInvalid;
+  }
+  // Lockstep: the step in flight is the only one an agent can have flown; a sample for a later
+  // step is not any agent's (and taking it would shadow the real one when it comes).
+  if (!config_.realtime && k > cur_step_) {
+    invalid(s.id, fmt::format("step {} is ahead of the lockstep step {}", k, cur_step_));
+    return TelemetryVerdict::kInvalid;
+  }
+  u->heard_ns = now.steady_ns;
+  char& got = u->got[static_cast<std::size_t>(k)];
+  if (got) return TelemetryVerdict::kDuplicate;
+  got = 1;
+  ++u->received;
+  u->last_step = std::max(u->last_step, k);
+  if (config_.relayed && k == cur_step_) relay_[static_cast<std::size_t>(u - uavs_.data())] = std::move(s.plan);
+  records_.push_back(std::move(s.record));
+  return TelemetryVerdict::kAccepted;
+}
+
+void RunMonitor::onChildExit(int id, int pid, const std::string& how, bool success) {
+  const UavRecord* u = find(id);
+  if (!u) return;
+  if (owes(*u))
+    fail(fmt::format("lost UAV {} (pid {}): the agent {} at step {}", id, pid, how, u->last_step + 1), id);
+  else if (!success)
+    notice(MonitorNotice::Level::kWarn, fmt::format("UAV {} (pid {}) {} after its last step", id, pid, how));
+}
+
+void RunMonitor::onStopSignal(const std::string& name) { fail(fmt::format("interrupted by {}", name)); }
+
+void RunMonitor::advance(Now now) {
+  // Silence counts from step 0 on (while everybody starts up, a loaded machine may be slow to
+  // deliver; the start-up has its own timeout).
+  if (phase_ == Phase::kStartup) return;
+  for (const UavRecord& u : uavs_)
+    if (u.appeared && owes(u) && now.steady_ns - u.heard_ns > ns(config_.heartbeat_timeout_s))
+      fail(fmt::format("lost UAV {} (pid {} on {}): not heard from for {} s, at step {}", u.id, u.pid, u.host,
+                       config_.heartbeat_timeout_s, u.last_step + 1),
+           u.id);
+}
+
+bool RunMonitor::takeHeartbeat(Now now) {
+  if (now.steady_ns - last_tick_ns_ <= ns(config_.heartbeat_timeout_s / 6)) return false;
+  last_tick_ns_ = now.steady_ns;
+  return true;
+}
+
+bool RunMonitor::finalStatusesIn() const {
+  for (const UavRecord& u : uavs_) {
+    const bool lost = failure_ && std::find(failure_->lost_ids.begin(), failure_->lost_ids.end(), u.id) !=
+                                      failure_->lost_ids.end();
+    if (u.appeared && u.state != UavState::kDone && u.state != UavState::kFailed && !lost) return false;
+  }
+  return true;
+}
+
+std::vector<StepRecord> RunMonitor::takeRecords() {
+  std::map<int, std::size_t> index;
+  for (std::size_t i = 0; i < uavs_.size(); ++i) index[uavs_[i].id] = i;
+  std::sort(records_.begin(), records_.end(), [&](const StepRecord& a, const StepRecord& b) {
+    return a.step != b.step ? a.step < b.step : index[a.id] < index[b.id];
+  });
+  std::vector<StepRecord> out;
+  out.swap(records_);
+  return out;
+}
+
+}  // namespace skein::ground
