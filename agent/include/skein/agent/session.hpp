@@ -18,17 +18,11 @@
 #include <vector>
 
 #include "skein/neighbour.hpp"
+#include "skein/now.hpp"
 #include "skein/obstacle.hpp"
 #include "skein/reference.hpp"
 
 namespace skein::agent {
-
-// Both clocks the protocol uses, read once by the caller: steady for timeouts, system for the
-// realtime schedule (every host's step k is at the same system time).
-struct Now {
-  std::int64_t steady_ns = 0;
-  std::int64_t system_ns = 0;
-};
 
 // What the session needs of a received mission.
 struct SessionConfig {

@@ -18,15 +18,9 @@
 
 #include "skein/metrics.hpp"
 #include "skein/neighbour.hpp"
+#include "skein/now.hpp"
 
 namespace skein::ground {
-
-// Both clocks, read once by the caller: steady for timeouts, system for the realtime schedule
-// (the agents step on the system clock).
-struct Now {
-  std::int64_t steady_ns = 0;
-  std::int64_t system_ns = 0;
-};
 
 struct MonitorConfig {
   std::vector<int> uav_ids;  // the roster, in the mission's order
