@@ -11,10 +11,12 @@
 
 namespace skein {
 
-// Writes DIR/log.csv and DIR/summary.json (creating DIR) and returns the summary.
+// Writes DIR/log.csv and DIR/summary.json (creating DIR) and returns the summary; `extra`'s keys
+// are added to the summary as they are (skein-ground's "dds" timings), so that it is written once.
 // Throws std::runtime_error naming the path when a file cannot be written.
 nlohmann::json writeRunOutputs(const std::filesystem::path& dir, const Scenario& scenario,
-                               const std::vector<StepRecord>& records, const RunInfo& info);
+                               const std::vector<StepRecord>& records, const RunInfo& info,
+                               const nlohmann::json& extra = nlohmann::json::object());
 
 // The JSON document in `path`; null when the file is missing or not valid JSON (a run that
 // stopped before writing it, or while writing it).
