@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The safety campaign of issue 10: skein-sweep over
+# The safety campaign: skein-sweep over
 #   --random-init seeds 1..1000 on paper_arrow and paper_sharp_turn, and
 #   skein-scenario V and grid layouts, N = 10, 20, 50, seeds 1..20 each,
 # in safe mode (the default), and a table of the results (campaign.md).

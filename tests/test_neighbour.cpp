@@ -101,7 +101,7 @@ TEST_F(NeighbourPlanTest, CheckPlanRejectsNonFiniteAndOutOfRange) {
   EXPECT_NE(checkPlan(plan(3), 7), "");  // wrong horizon
 }
 
-// The interaction-range filter (issue 5): mayInteract on a clear fixture.
+// The interaction-range filter: mayInteract on a clear fixture.
 class InteractionRangeTest : public ::testing::Test {
  protected:
   static constexpr int kN = 5;

@@ -1,4 +1,4 @@
-// Figures and report of a run folder (issue 4): a real skein-sim run of a small scenario, then
+// Figures and report of a run folder: a real skein-sim run of a small scenario, then
 // makeRunArtifacts / skein-plot on it; every PNG is decoded with libpng.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The sharp-turn roll verdict of report.md (issue 10) on synthetic run data: the paper's claim is
+// The sharp-turn roll verdict of report.md on synthetic run data: the paper's claim is
 // that the roll of UAV 4 (Fig. 9) saturates, so the verdict judges UAV 4 whatever the other UAVs
 // do, and says why when the claim is not reproduced, from the slots' geometry.
 #include <gtest/gtest.h>

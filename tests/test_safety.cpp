@@ -1,4 +1,4 @@
-// Safe mode (issue 10): slot kinematics, the tangent of the RK4 map, the safety rows and their
+// Safe mode: slot kinematics, the tangent of the RK4 map, the safety rows and their
 // gradients, the separating planes of a pair, and the controller's choice between a new plan
 // and the committed one. Hand-computed cases and finite differences.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The scenario generator (issue 5, "Scale"): generated scenarios load with the strict loader,
+// The scenario generator: generated scenarios load with the strict loader,
 // keep the base's other keys, start safe, and are deterministic.
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // The paper's scenarios end to end in the in-process simulator, checked on summary.json's
 // figures (issue: "What it must show"), in both avoidance modes; paper mode also bit for bit
-// against a recorded run (issue 10: the paper's figures stay reproducible).
+// against a recorded run (the paper's figures stay reproducible).
 #include <gtest/gtest.h>
 
 #include <cmath>

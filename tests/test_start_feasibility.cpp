@@ -1,4 +1,4 @@
-// Start feasibility (issue 10): hand-computed cases of unavoidable and avoidable conflicts, the
+// Start feasibility: hand-computed cases of unavoidable and avoidable conflicts, the
 // loader's warnings, and drawInitialStates never returning a start that fails the test.
 #include <gtest/gtest.h>
 

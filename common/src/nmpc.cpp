@@ -306,7 +306,7 @@ double rowValue(const SafetyRow& row, const StateVector& x, double& gx, double& 
 
 void NmpcSolver::evaluateSafetyRows(const NmpcProblem& pb, const double* z, double* result,
                                     double* jac) {
-  // Safe mode's hard constraints (issue 10) on positions of the look-ahead, c(z) <= 0 in units
+  // Safe mode's hard constraints on positions of the look-ahead, c(z) <= 0 in units
   // of kSafetyRowScale_m, with d s / d z carried forward (tangent RK4). Rows come grouped as
   // buildProblem sorts them: every row at s <= N first (one pass over the horizon), then the
   // rows beyond N of each continuation (one pass each, from s(k+N)), each group by step.

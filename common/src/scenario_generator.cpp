@@ -48,7 +48,7 @@
 //   straight ways to them do not cross.
 //
 // What skein-sim made of the earlier, scaled boxes (paper_arrow base, paper_delay's d_max = 2,
-// the paper-mode controller of issue 5): at N = 50 most seeds had some collision steps (v seeds
+// the paper-mode controller): at N = 50 most seeds had some collision steps (v seeds
 // 1..7: 0, 6, 4, 12, 3, 21, 0; grid: 3, 8, 19, 16, 12, 7, 1) and 31-32 of 50 UAVs formed in
 // 200 s: UAVs still kilometres from their slots met at 200 m/s during form-up, and most of the
 // far ones did not reach their slots in 200 s. Neither a 5 deg heading spread, a box centred on

@@ -87,7 +87,7 @@ random_init:
 # The NMPC of (3.9)-(3.10). Every sub-map and key is optional (defaults: params.hpp).
 # horizon and dt_s are taken from the top level.
 controller:
-  # How UAVs keep apart (issue 10). safe [default]: the paper's cost, plus hard constraints that
+  # How UAVs keep apart. safe [default]: the paper's cost, plus hard constraints that
   # every UAV keeps on its own, from the plans it received: each pair stays separation_m apart at
   # every step of a look-ahead of lookahead_steps (planes between the pair's plans, both UAVs take
   # them), and each UAV keeps obstacle_margin_m outside every obstacle on an escape turn (roll to

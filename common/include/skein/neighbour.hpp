@@ -82,7 +82,7 @@ class NeighbourPlanStore {
   std::map<int, std::vector<StoredPlan>> plans_;  // per sender, ascending stamp
 };
 
-// Interaction-range test (issue 5): false only when the neighbour's aligned trajectory
+// Interaction-range test: false only when the neighbour's aligned trajectory
 // p_j(k+s | k'), s = 0..horizon (alignPlan of `plan` at step k), cannot come within
 // `distance_m` of this UAV at any s, given that this UAV is at `own_position` at step k and
 // moves at most `own_reach_m` over the horizon. O(1), before any alignment: with a =

@@ -27,7 +27,7 @@ using StateSequence = std::array<StateVector, kMaxHorizon + 1>;
 // States over safe mode's look-ahead, s = 0..L_obs: u(k+N-1) is held beyond the horizon.
 using LookaheadStates = std::array<StateVector, kMaxObstacleLookahead + 1>;
 
-// A hard constraint of safe mode on the position p(k+s) (issue 10), in metres:
+// A hard constraint of safe mode on the position p(k+s), in metres:
 //   kPlane:  normal . p(k+s) >= bound_m       (stay on this UAV's side of a separating plane)
 //   kCircle: |p(k+s) - centre| >= bound_m     (stay outside an obstacle plus its margin)
 // Beyond the horizon (s > N) a row is taken on one of three continuations of the plan: the

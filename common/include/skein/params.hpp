@@ -60,7 +60,7 @@ struct SolverOptions {
   bool warm_start = true;          // shifted previous plan as the initial guess
 };
 
-// How UAVs keep apart (issue 10). kPaper is the paper's method, (3.3)-(3.8): soft penalties over
+// How UAVs keep apart. kPaper is the paper's method, (3.3)-(3.8): soft penalties over
 // the N-step horizon, the lower-priority UAV of a pair avoids. kSafe adds, on top of the same
 // cost, hard constraints over a look-ahead well beyond N (see SafetyParams) that every UAV keeps
 // with every neighbour, and makes each slot's desired heading, speed and roll its own motion.

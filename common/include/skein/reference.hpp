@@ -47,7 +47,7 @@ struct FormationOffset {
 // (2.4): the slot's inertial position for a reference point.
 Position slotPosition(const ReferencePoint& ref, const FormationOffset& offset);
 
-// How a slot of a rigid formation moves (safe mode, issue 10): the derivative of (2.4) with the
+// How a slot of a rigid formation moves (safe mode): the derivative of (2.4) with the
 // reference turning at w_r. With f = (sin psi_r, cos psi_r) and r = (cos psi_r, -sin psi_r),
 // d/dt (p_r + x^dr r + y^dr f) = (v_r - w_r x^dr) f + w_r y^dr r: a slot on the inside of a turn
 // flies slower, one ahead of the reference point flies off psi_r towards the turn. It turns at

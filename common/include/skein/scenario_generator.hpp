@@ -1,5 +1,5 @@
 #pragma once
-// Scenario generator for N UAVs (issue 5, "Scale"): from a base scenario (paper_arrow), a
+// Scenario generator for N UAVs (scale runs): from a base scenario (paper_arrow), a
 // scenario with N UAVs whose slots are a V (the paper's arrow, extended) or a grid, the base's
 // obstacles scaled to the formation's size, a start box around the formation's footprint with the
 // base's margins, and initial states drawn (seeded) by drawInitialStates. Every other key of the base

@@ -1,5 +1,5 @@
 #pragma once
-// Start feasibility (issue 10): can a start still be made safe, or is some UAV already in an
+// Start feasibility: can a start still be made safe, or is some UAV already in an
 // unavoidable conflict with an obstacle or with another UAV? Pure: no IO, no global state.
 //
 // The test. Every UAV is flown, with the real discrete model (VehicleModel, RK4 with the
