@@ -20,6 +20,8 @@ add_library(skein_common STATIC
   src/controller.cpp
   src/uav.cpp
   src/scenario.cpp
+  src/yaml_fields.cpp
+  src/random_init.cpp
   src/scenario_generator.cpp
   src/start_feasibility.cpp
   src/metrics.cpp
