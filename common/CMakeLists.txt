@@ -15,6 +15,7 @@ add_library(skein_common STATIC
   src/priority.cpp
   src/neighbour.cpp
   src/nmpc.cpp
+  src/nmpc_safety.cpp
   src/slsqp.cpp
   src/slsqp_lsq.cpp
   src/controller.cpp

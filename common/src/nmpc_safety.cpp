@@ -1,0 +1,190 @@
+// Safe mode's part of the NMPC: the look-ahead beyond the horizon (nominal tail, escape turns)
+// and the hard separation and clearance rows evaluated on it, with their Jacobian.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "skein/nmpc.hpp"
+
+namespace skein {
+
+namespace {
+constexpr double kSafetyRowScale_m = 100;  // safety rows enter SLSQP in units of 100 m
+}  // namespace
+
+InputVector NmpcSolver::tailCommand(const LookaheadTail& tail, const InputSequence& u,
+                                    const StateVector& x, int s, double* droll_dheading) const {
+  const int N = params_.horizon;
+  const double target = tail.heading_rad + tail.turn_rate_radps * (s - N) * params_.dt_s;
+  const double raw = tail.roll_rad + kTailHeadingGain * wrapAngle(target - x[kHeading]);
+  const double lim = params_.bounds.roll_max_rad;
+  InputVector cmd;
+  cmd << u[N - 1][kCmdSpeed], std::clamp(raw, -lim, lim);
+  if (droll_dheading) *droll_dheading = std::abs(raw) < lim ? -kTailHeadingGain : 0.0;
+  return cmd;
+}
+
+void NmpcSolver::predictLookahead(const StateVector& s0, const InputSequence& u,
+                                  const LookaheadTail& tail, int steps,
+                                  LookaheadStates& states) const {
+  const int N = params_.horizon;
+  states[0] = s0;
+  for (int s = 0; s < steps; ++s) {
+    if (s < N)
+      states[s + 1] = model_.step(states[s], u[s], params_.dt_s, params_.solver.model_substeps);
+    else
+      states[s + 1] = model_.step(states[s], tailCommand(tail, u, states[s], s, nullptr),
+                                  params_.dt_s, 1);
+  }
+}
+
+InputVector NmpcSolver::escapeCommand(LookaheadKind kind, const InputVector& previous,
+                                      bool ramping[2]) const {
+  const double target[2] = {params_.bounds.speed_min_mps,
+                            kind == LookaheadKind::kEscapeLeft ? -params_.bounds.roll_max_rad
+                                                               : params_.bounds.roll_max_rad};
+  const double step[2] = {params_.speedStepMax(), params_.rollStepMax()};
+  InputVector cmd;
+  for (int i = 0; i < 2; ++i) {
+    const double d = target[i] - previous[i];
+    ramping[i] = std::abs(d) > step[i];
+    cmd[i] = ramping[i] ? previous[i] + (d > 0 ? step[i] : -step[i]) : target[i];
+  }
+  return cmd;
+}
+
+void NmpcSolver::predictEscape(const StateVector& s0, const InputSequence& u, LookaheadKind kind,
+                               int steps, LookaheadStates& states) const {
+  const int N = params_.horizon;
+  states[0] = s0;
+  InputVector cmd = u[N - 1];
+  bool ramping[2];
+  for (int s = 0; s < steps; ++s) {
+    if (s < N) {
+      states[s + 1] = model_.step(states[s], u[s], params_.dt_s, params_.solver.model_substeps);
+    } else {
+      cmd = escapeCommand(kind, cmd, ramping);
+      states[s + 1] = model_.step(states[s], cmd, params_.dt_s, 1);
+    }
+  }
+}
+
+namespace {
+// d value / d p of a row at position x, and its value.
+double rowValue(const SafetyRow& row, const StateVector& x, double& gx, double& gy) {
+  if (row.kind == SafetyRow::kPlane) {
+    gx = row.ax;
+    gy = row.ay;
+    return row.ax * x[kX] + row.ay * x[kY];
+  }
+  const double dx = x[kX] - row.ax, dy = x[kY] - row.ay;
+  const double d = std::hypot(dx, dy);
+  gx = d > 1e-9 ? dx / d : 0.0;
+  gy = d > 1e-9 ? dy / d : 0.0;
+  return d;
+}
+}  // namespace
+
+void NmpcSolver::evaluateSafetyRows(const NmpcProblem& pb, const double* z, double* result,
+                                    double* jac) {
+  // Safe mode's hard constraints on positions of the look-ahead, c(z) <= 0 in units
+  // of kSafetyRowScale_m, with d s / d z carried forward (tangent RK4). Rows come grouped as
+  // buildProblem sorts them: every row at s <= N first (one pass over the horizon), then the
+  // rows beyond N of each continuation (one pass each, from s(k+N)), each group by step.
+  const int N = params_.horizon, n = 2 * N;
+  for (int s = 0; s < N; ++s) {
+    u_[s][0] = z[2 * s] * scale_[2 * s];
+    u_[s][1] = z[2 * s + 1] * scale_[2 * s + 1];
+  }
+  int r = 0;
+  auto evaluateRowsAt = [&](int s, LookaheadKind tail, const StateVector& x) {
+    for (; r < pb.num_safety_rows && pb.safety_rows[r].s == s &&
+           (s <= N || pb.safety_rows[r].tail == tail);
+         ++r) {
+      const SafetyRow& row = pb.safety_rows[r];
+      double gx = 0, gy = 0;
+      const double value = rowValue(row, x, gx, gy);
+      result[r] = (row.bound_m - value) / kSafetyRowScale_m;
+      if (jac) {
+        double* g = jac + static_cast<std::ptrdiff_t>(r) * n;
+        for (int c = 0; c < n; ++c)
+          g[c] = -(gx * sens_[5 * c + kX] + gy * sens_[5 * c + kY]) * scale_[c] / kSafetyRowScale_m;
+      }
+    }
+  };
+  // The horizon, shared by every continuation.
+  StateVector x = pb.state;
+  if (jac) std::fill(sens_.begin(), sens_.begin() + 5 * n, 0.0);
+  for (int s = 1; s <= N; ++s) {
+    if (jac) {
+      std::fill(du_.begin(), du_.begin() + 2 * n, 0.0);
+      du_[2 * (2 * (s - 1))] = 1.0;          // speed command of u(s-1)
+      du_[2 * (2 * (s - 1) + 1) + 1] = 1.0;  // roll command of u(s-1)
+      x = model_.stepTangent(x, u_[s - 1], params_.dt_s, params_.solver.model_substeps,
+                             sens_.data(), n, du_.data());
+    } else {
+      x = model_.step(x, u_[s - 1], params_.dt_s, params_.solver.model_substeps);
+    }
+    evaluateRowsAt(s, LookaheadKind::kNominal, x);
+  }
+  const StateVector x_n = x;
+  if (jac) std::copy(sens_.begin(), sens_.begin() + 5 * n, sens_n_.begin());
+  // Each continuation beyond N.
+  while (r < pb.num_safety_rows) {
+    const LookaheadKind tail = pb.safety_rows[r].tail;
+    int last = pb.safety_rows[r].s;
+    for (int q = r; q < pb.num_safety_rows && pb.safety_rows[q].tail == tail; ++q)
+      last = std::max(last, pb.safety_rows[q].s);
+    x = x_n;
+    if (jac) std::copy(sens_n_.begin(), sens_n_.begin() + 5 * n, sens_.begin());
+    InputVector cmd = u_[N - 1];
+    bool follows[2] = {true, true};
+    const int start = r;
+    for (int s = N + 1; s <= last; ++s) {
+      bool ramping[2] = {false, false};
+      double droll = 0;
+      if (tail == LookaheadKind::kNominal) {
+        cmd = tailCommand(pb.tail, u_, x, s - 1, jac ? &droll : nullptr);
+        ramping[0] = true;  // the held speed command of u(k+N-1)
+      } else {
+        // A component follows u(k+N-1) only while it has moved at its rate limit ever since N.
+        bool now[2];
+        cmd = escapeCommand(tail, cmd, now);
+        follows[0] = follows[0] && now[0];
+        follows[1] = follows[1] && now[1];
+        ramping[0] = follows[0];
+        ramping[1] = follows[1];
+      }
+      if (jac) {
+        for (int c = 0; c < n; ++c) {
+          du_[2 * c] = ramping[0] && c == 2 * (N - 1) ? 1.0 : 0.0;
+          du_[2 * c + 1] = tail == LookaheadKind::kNominal
+                               ? droll * sens_[5 * c + kHeading]
+                               : (ramping[1] && c == 2 * (N - 1) + 1 ? 1.0 : 0.0);
+        }
+        x = model_.stepTangent(x, cmd, params_.dt_s, 1, sens_.data(), n, du_.data());
+      } else {
+        x = model_.step(x, cmd, params_.dt_s, 1);
+      }
+      evaluateRowsAt(s, tail, x);
+    }
+    if (r == start) ++r;  // malformed group (cannot happen: rows are sorted): skip it
+  }
+}
+
+double NmpcSolver::safetyViolation(const NmpcProblem& pb, const InputSequence& u) {
+  if (pb.num_safety_rows == 0) return -std::numeric_limits<double>::infinity();
+  std::array<double, 2 * kMaxHorizon> z{};
+  for (int s = 0; s < params_.horizon; ++s) {
+    z[2 * s] = u[s][0] / scale_[2 * s];
+    z[2 * s + 1] = u[s][1] / scale_[2 * s + 1];
+  }
+  std::array<double, kMaxSafetyRows> rows{};
+  evaluateSafetyRows(pb, z.data(), rows.data(), nullptr);
+  double worst = -std::numeric_limits<double>::infinity();
+  for (int r = 0; r < pb.num_safety_rows; ++r) worst = std::max(worst, rows[r] * kSafetyRowScale_m);
+  return worst;
+}
+
+}  // namespace skein
