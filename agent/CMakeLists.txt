@@ -2,10 +2,8 @@
 #   skein_agent_session  the agent's protocol core (AgentSession): what it waits for, when it
 #                        steps, when it gives up; pure (no DDS, no threads, no clock), built
 #                        without SKEIN_WITH_DDS too, for its unit tests.
-#   skein_dds            the DDS glue shared by skein-agent and skein-ground: profile loading, the
-#                        participant, topics and endpoints, conversions between skein::msg and the
-#                        common types (with validation), the delay model read from the QoS profile.
-#   skein-agent          one UAV: the session and UavAgentCore (common/) behind DDS.
+#   skein-agent          one UAV: the session and UavAgentCore (common/) behind DDS
+#                        (skein_dds, common/dds/).
 find_package(fmt REQUIRED)
 
 add_library(skein_agent_session STATIC
@@ -21,19 +19,8 @@ if(NOT SKEIN_WITH_DDS)
   return()
 endif()
 
-find_package(fastrtps REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(Threads REQUIRED)
-
-add_library(skein_dds STATIC
-  src/convert.cpp
-  src/context.cpp
-)
-add_library(skein::dds ALIAS skein_dds)
-target_include_directories(skein_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(skein_dds PUBLIC skein::common skein_idl fastrtps Threads::Threads)
-target_compile_options(skein_dds PRIVATE -Wall -Wextra -Wpedantic)
 
 add_executable(skein-agent
   src/agent_main.cpp

@@ -6,6 +6,8 @@
 
 #include <algorithm>
 
+#include "skein/dds/paths.hpp"
+#include "skein/dds/profiles.hpp"
 #include "skein/dds/topics.hpp"
 #include "skein/percentile.hpp"
 #include "skeinPubSubTypes.h"

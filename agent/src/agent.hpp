@@ -16,7 +16,9 @@
 #include <vector>
 
 #include "skein/agent/session.hpp"
-#include "skein/dds/context.hpp"
+#include "skein/dds/inbox.hpp"
+#include "skein/dds/participant.hpp"
+#include "skein/dds/signals.hpp"
 #include "skein/dds/convert.hpp"
 #include "skein/dds/latency.hpp"
 #include "skein/uav.hpp"

@@ -7,6 +7,8 @@
 #include <spdlog/spdlog.h>
 
 #include "agent.hpp"
+#include "skein/dds/paths.hpp"
+#include "skein/dds/profiles.hpp"
 
 int main(int argc, char** argv) {
   using namespace skein::agent;

@@ -13,7 +13,9 @@
 
 #include "ground_spawn.hpp"
 #include "ground_station.hpp"
-#include "skein/dds/context.hpp"
+#include "skein/dds/paths.hpp"
+#include "skein/dds/profiles.hpp"
+#include "skein/dds/signals.hpp"
 #include "skein/exit_codes.hpp"
 #include "skein/plots.hpp"
 #include "skein/run_output.hpp"

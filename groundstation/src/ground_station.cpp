@@ -10,6 +10,7 @@
 
 #include "ground_station_impl.hpp"
 #include "skein/dds/latency.hpp"
+#include "skein/dds/paths.hpp"
 #include "skein/percentile.hpp"
 #include "skeinPubSubTypes.h"
 

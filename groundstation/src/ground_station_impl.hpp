@@ -11,7 +11,9 @@
 
 #include "ground_spawn.hpp"
 #include "ground_station.hpp"
-#include "skein/dds/context.hpp"
+#include "skein/dds/inbox.hpp"
+#include "skein/dds/participant.hpp"
+#include "skein/dds/signals.hpp"
 #include "skein/dds/convert.hpp"
 #include "skein/ground/run_monitor.hpp"
 #include "skein/run_output.hpp"

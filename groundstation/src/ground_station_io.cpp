@@ -7,6 +7,8 @@
 #include <random>
 
 #include "ground_station_impl.hpp"
+#include "skein/dds/paths.hpp"
+#include "skein/dds/profiles.hpp"
 #include "skein/dds/topics.hpp"
 #include "skeinPubSubTypes.h"
 

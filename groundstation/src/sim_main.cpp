@@ -13,7 +13,7 @@
 #include "skein/scenario.hpp"
 #include "skein/simulation.hpp"
 #ifdef SKEIN_HAVE_DDS
-#include "skein/dds/context.hpp"
+#include "skein/dds/profiles.hpp"
 #endif
 
 int main(int argc, char** argv) {

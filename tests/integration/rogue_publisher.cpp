@@ -10,7 +10,10 @@
 #include <string>
 #include <thread>
 
-#include "skein/dds/context.hpp"
+#include "skein/dds/inbox.hpp"
+#include "skein/dds/participant.hpp"
+#include "skein/dds/profiles.hpp"
+#include "skein/dds/signals.hpp"
 #include "skein/dds/convert.hpp"
 #include "skein/dds/topics.hpp"
 #include "skeinPubSubTypes.h"

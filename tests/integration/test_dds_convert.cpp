@@ -9,7 +9,7 @@
 
 #include <fastdds/rtps/common/SerializedPayload.h>
 
-#include "skein/dds/context.hpp"
+#include "skein/dds/profiles.hpp"
 #include "skein/dds/convert.hpp"
 #include "skein/params_table.hpp"
 #include "skein/simulation.hpp"

@@ -19,7 +19,7 @@
 #include <fastrtps/attributes/SubscriberAttributes.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
-#include "skein/dds/context.hpp"
+#include "skein/dds/profiles.hpp"
 
 using namespace skein;
 using namespace skein::dds;

@@ -1,0 +1,25 @@
+# skein_dds: the DDS glue shared by skein-agent, skein-ground and skein-sim, above the pure core
+# (skein_common never links it). Built only with SKEIN_WITH_DDS.
+#   error        DdsError, the one exception type of the glue
+#   profiles     the XML profile files, their checks, the delay model read from the --qos file
+#   participant  the participant, topics and endpoints from the QoS profiles
+#   wakeup       what the main thread sleeps on; inbox: reader/writer listeners that wake it
+#   signals      SIGINT/SIGTERM/SIGCHLD on a thread of their own
+#   paths        deploy/ files, the host name
+#   convert      skein::msg <-> common types, with validation of everything received
+#   topics, latency  topic and profile names; the plan-latency histogram of AgentStatus
+find_package(fastrtps REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(skein_dds STATIC
+  src/convert.cpp
+  src/participant.cpp
+  src/paths.cpp
+  src/profiles.cpp
+  src/signals.cpp
+  src/wakeup.cpp
+)
+add_library(skein::dds ALIAS skein_dds)
+target_include_directories(skein_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(skein_dds PUBLIC skein::common skein_idl fastrtps Threads::Threads)
+target_compile_options(skein_dds PRIVATE -Wall -Wextra -Wpedantic)
