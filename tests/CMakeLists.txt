@@ -61,6 +61,19 @@ target_compile_definitions(skein_sweep_tests PRIVATE SKEIN_SOURCE_DIR="${PROJECT
 add_dependencies(skein_sweep_tests skein-sweep skein-sim)
 gtest_discover_tests(skein_sweep_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
+# Figures (drawn by gnuplot, read back with libpng) and the run report's verdicts on synthetic run
+# data (test_report.cpp reaches the report's internals, plot_internal.hpp).
+find_package(PNG REQUIRED)
+add_executable(skein_plot_tests test_plots.cpp test_report.cpp)
+target_include_directories(skein_plot_tests PRIVATE ${PROJECT_SOURCE_DIR}/groundstation/lib)
+target_link_libraries(skein_plot_tests PRIVATE skein_groundstation PNG::PNG GTest::gtest_main)
+target_compile_options(skein_plot_tests PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_definitions(skein_plot_tests PRIVATE
+  SKEIN_SIM_BIN="$<TARGET_FILE:skein-sim>"
+  SKEIN_PLOT_BIN="$<TARGET_FILE:skein-plot>")
+add_dependencies(skein_plot_tests skein-sim skein-plot)
+gtest_discover_tests(skein_plot_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
 # The distributed system (issue 3): DDS conversions and the multi-process integration tests.
 if(SKEIN_WITH_DDS)
   add_subdirectory(integration)
