@@ -39,7 +39,7 @@ target_link_libraries(skein_scenario_tests PRIVATE skein::common GTest::gtest_ma
 target_compile_definitions(skein_scenario_tests PRIVATE SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(skein_scenario_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
-# The scenario generator of N UAVs (issue 5, scale).
+# The scenario generator of N UAVs (scale runs).
 add_executable(skein_generator_tests test_scenario_generator.cpp)
 target_link_libraries(skein_generator_tests PRIVATE skein::common GTest::gtest_main)
 target_compile_definitions(skein_generator_tests PRIVATE SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -74,12 +74,12 @@ target_compile_definitions(skein_plot_tests PRIVATE
 add_dependencies(skein_plot_tests skein-sim skein-plot)
 gtest_discover_tests(skein_plot_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
-# The distributed system (issue 3): DDS conversions and the multi-process integration tests.
+# The distributed system: DDS conversions and the multi-process integration tests.
 if(SKEIN_WITH_DDS)
   add_subdirectory(integration)
 endif()
 
-# Safety campaigns in small (issue 10), safe mode: skein-sweep over a seed range; every run must
+# Safety campaigns in small, safe mode: skein-sweep over a seed range; every run must
 # be free of collisions and obstacle incursions (--require-safe, exit 3 otherwise). The generated
 # formation must also be formed by the end of every run (the issue's figure for it). The paper
 # scenarios' formation figure (>= 99 % of runs formed by 150 s) is not met today (97 % / ~90 %,

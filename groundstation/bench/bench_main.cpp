@@ -652,7 +652,7 @@ int main(int argc, char** argv) {
   describeKinds(safe, safe_results, AvoidanceMode::kSafe, sb);
   describeEveryStep(safe_run, repeats, sb);
   sb["active_row_m"] = kActiveRow_m;
-  // Issue 10's figures, on the kinds as recorded ("solve") and on every step.
+  // Safe mode's solve-time figures, on the kinds as recorded ("solve") and on every step.
   auto met = [](const nlohmann::json& s) {
     return s["p50_us"].get<double>() <= 200.0 && s["p99_us"].get<double>() <= 2000.0;
   };

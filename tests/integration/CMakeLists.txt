@@ -1,4 +1,4 @@
-# Integration tests of the distributed system (issue 3). Built only with SKEIN_WITH_DDS.
+# Integration tests of the distributed system. Built only with SKEIN_WITH_DDS.
 #   skein_dds_tests          conversions, validation and QoS-profile reading (no network)
 #   skein_integration_tests  skein-ground / skein-agent / skein-sim processes over Fast DDS on
 #                            loopback; each test its own DDS domain (11 .. 31)

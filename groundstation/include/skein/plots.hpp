@@ -1,5 +1,5 @@
 #pragma once
-// Figures and the report of a run folder (issue 4): reads DIR/log.csv and DIR/summary.json (and
+// Figures and the report of a run folder: reads DIR/log.csv and DIR/summary.json (and
 // the scenario file they name, for obstacles, bounds and the reference path), draws the paper's
 // figures with gnuplot into DIR/plots/ (PNG and SVG) and writes DIR/report.md.
 //
