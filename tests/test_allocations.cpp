@@ -130,18 +130,14 @@ StepAllocations flyCounting(Scenario sc, AvoidanceMode mode, int steps, int warm
       a.steps_with_plane_rows += plane;
       a.steps_with_circle_rows += circle;
     }
-    for (auto& sender : uavs)
-      for (auto& receiver : uavs) {
-        if (receiver == sender) continue;
-        const AllocationCount count;
-        receiver->receivePlan(sender->plan());
-        if (counted) {
-          ++a.plans;
-          a.plan_allocations += count.count();
-        } else {
-          a.warmup_allocations += count.count();
-        }
+    exchangePlansCounting(uavs, [&](long n) {
+      if (counted) {
+        ++a.plans;
+        a.plan_allocations += n;
+      } else {
+        a.warmup_allocations += n;
       }
+    });
   }
   return a;
 }

@@ -214,16 +214,11 @@ void record(const Source& src, AvoidanceMode mode, std::map<std::string, Reservo
       if (in.kind.empty()) continue;
       if (Instance* slot = kinds.at(in.kind).offer(src.name)) *slot = in;
     }
-    for (auto& sender : uavs)
-      for (auto& receiver : uavs) {
-        if (receiver == sender) continue;
-        const AllocationCount count;
-        receiver->receivePlan(sender->plan());
-        if (counted) {
-          ++allocations.plans;
-          allocations.plan_allocations += count.count();
-        }
-      }
+    exchangePlansCounting(uavs, [&](long n) {
+      if (!counted) return;
+      ++allocations.plans;
+      allocations.plan_allocations += n;
+    });
   }
 }
 

@@ -13,4 +13,17 @@ class AllocationCount {
   AllocationCount& operator=(const AllocationCount&) = delete;
 };
 
+// The plan exchange of a lockstep step as InProcessSimulation runs it (every UAV's plan to every
+// other), with the allocations of each delivery passed to `counted(n)`.
+template <typename Uavs, typename OnDelivery>
+void exchangePlansCounting(Uavs& uavs, OnDelivery counted) {
+  for (auto& sender : uavs)
+    for (auto& receiver : uavs) {
+      if (receiver == sender) continue;
+      const AllocationCount count;
+      receiver->receivePlan(sender->plan());
+      counted(count.count());
+    }
+}
+
 }  // namespace skein
