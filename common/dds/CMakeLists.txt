@@ -13,6 +13,7 @@ find_package(Threads REQUIRED)
 
 add_library(skein_dds STATIC
   src/convert.cpp
+  src/convert_mission.cpp
   src/participant.cpp
   src/paths.cpp
   src/profiles.cpp

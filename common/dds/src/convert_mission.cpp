@@ -1,0 +1,234 @@
+// The mission and its controller parameters on the wire, both ways, and their bitwise comparison.
+#include "skein/dds/convert.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <type_traits>
+
+#include "skein/dds/topics.hpp"
+#include "skein/params_table.hpp"
+#include "convert_checks.hpp"
+
+namespace skein::dds {
+
+using namespace detail;
+
+// The IDL mirrors ControllerParams group by group and member by member, under the same names.
+msg::ControllerParams toController(const ControllerParams& p) {
+  msg::ControllerParams m;
+#define SKEIN_TO_MSG_G(group, member, ...) m.group().member(toWire(p.group.member));
+#define SKEIN_TO_MSG_T(member, ...) m.member(toWire(p.member));
+  SKEIN_CONTROLLER_PARAMETERS(SKEIN_TO_MSG_G, SKEIN_TO_MSG_T)
+#undef SKEIN_TO_MSG_G
+#undef SKEIN_TO_MSG_T
+  return m;
+}
+
+ControllerParams fromController(const msg::ControllerParams& m) {
+  ControllerParams p;
+#define SKEIN_FROM_MSG_G(group, member, ...) \
+  p.group.member = static_cast<decltype(p.group.member)>(m.group().member());
+#define SKEIN_FROM_MSG_T(member, ...) p.member = static_cast<decltype(p.member)>(m.member());
+  SKEIN_CONTROLLER_PARAMETERS(SKEIN_FROM_MSG_G, SKEIN_FROM_MSG_T)
+#undef SKEIN_FROM_MSG_G
+#undef SKEIN_FROM_MSG_T
+  return p;
+}
+
+const UavSpec* MissionInfo::find(int id) const {
+  for (const UavSpec& u : uavs)
+    if (u.id == id) return &u;
+  return nullptr;
+}
+
+std::string MissionInfo::rosterText() const {
+  std::string s;
+  for (const UavSpec& u : uavs) {
+    if (!s.empty()) s += ", ";
+    s += std::to_string(u.id);
+  }
+  return s;
+}
+
+msg::Mission toMission(const Scenario& sc, const RunSettings& run) {
+  auto fail = [&](const std::string& what) {
+    throw std::invalid_argument(sc.source_file + ": " + what);
+  };
+  if (sc.uavs.empty() || sc.uavs.size() > static_cast<std::size_t>(msg::MAX_UAVS))
+    fail("uavs: " + std::to_string(sc.uavs.size()) + " UAVs (the DDS mission holds 1 .. " +
+         std::to_string(msg::MAX_UAVS) + ")");
+  if (sc.reference.turns.size() > static_cast<std::size_t>(msg::MAX_TURN_SEGMENTS))
+    fail("reference.turns: " + std::to_string(sc.reference.turns.size()) +
+         " segments (the DDS mission holds at most " + std::to_string(msg::MAX_TURN_SEGMENTS) + ")");
+  if (sc.obstacles.size() > static_cast<std::size_t>(msg::MAX_OBSTACLES))
+    fail("obstacles: " + std::to_string(sc.obstacles.size()) +
+         " obstacles (the DDS obstacle map holds at most " + std::to_string(msg::MAX_OBSTACLES) + ")");
+  if (sc.controller.horizon != sc.horizon || !sameBits(sc.controller.dt_s, sc.dt_s))
+    fail("controller horizon/dt_s differ from the top-level horizon/dt_s");
+  if (run.run_id == 0) throw std::invalid_argument("run_id must not be 0");
+
+  msg::Mission m;
+  m.run_id(run.run_id);
+  setString(m.mission_id(), run.mission_id);
+  setString(m.scenario(), sc.name);
+  m.steps(sc.steps());
+  m.clock_mode(run.realtime ? msg::REALTIME : msg::LOCKSTEP);
+  m.time_scale(run.time_scale);
+  m.start_time_ns(run.start_time_ns);
+  m.plan_timeout_s(run.plan_timeout_s);
+  m.heartbeat_timeout_s(run.heartbeat_timeout_s);
+  m.formation_tolerance_m(sc.formation_tolerance_m);
+  m.controller(toController(sc.controller));
+  auto& ref = m.reference();
+  ref.x_m(sc.reference.x_m);
+  ref.y_m(sc.reference.y_m);
+  ref.heading_rad(sc.reference.heading_rad);
+  ref.speed_mps(sc.reference.speed_mps);
+  for (const TurnSegment& t : sc.reference.turns) {
+    msg::TurnSegment s;
+    s.from_s(t.from_s);
+    s.to_s(t.to_s);
+    s.rate_radps(t.rate_radps);
+    ref.turns().push_back(s);
+  }
+  for (const UavSpec& u : sc.uavs) {
+    msg::UavSlot s;
+    s.id(u.id);
+    s.right_m(u.offset.right_m);
+    s.forward_m(u.offset.forward_m);
+    s.initial(toState(u.initial));
+    m.uavs().push_back(s);
+  }
+  m.obstacle_revision(run.obstacle_revision);
+  m.delay().min_steps(run.delay.min_steps);
+  m.delay().max_steps(run.delay.max_steps);
+  m.delay().drop_probability(run.delay.drop_probability);
+  m.delay().seed(run.delay.seed);
+  m.delay_seed_override(run.delay_seed_override);
+  setString(m.qos_profile(), run.qos_profile);
+  if (run.plan_exchange == PlanExchange::kRelayed && run.realtime)
+    throw std::invalid_argument("plan exchange 'relayed' needs the lockstep clock (the ground station's ticks carry the plans)");
+  m.plan_exchange(run.plan_exchange == PlanExchange::kRelayed ? msg::PLANS_RELAYED : msg::PLANS_DIRECT);
+  return m;
+}
+
+std::string fromMission(const msg::Mission& m, MissionInfo& out) {
+  Check c("mission.");
+  c.that(m.run_id() != 0, "run_id", m.run_id(), "non-zero");
+  c.that(m.steps() >= 1 && m.steps() <= kMaxSteps, "steps", m.steps(), "in [1, 1e8]");
+  const auto clock = static_cast<std::uint32_t>(m.clock_mode());
+  c.that(clock <= 1, "clock_mode", clock, "LOCKSTEP or REALTIME");
+  const auto exchange = static_cast<std::uint32_t>(m.plan_exchange());
+  c.that(exchange <= 1, "plan_exchange", exchange, "PLANS_DIRECT or PLANS_RELAYED");
+  c.that(m.plan_exchange() != msg::PLANS_RELAYED || m.clock_mode() == msg::LOCKSTEP, "plan_exchange",
+         exchange, "PLANS_DIRECT with the REALTIME clock (relayed plans ride on the lockstep ticks)");
+  c.that(std::isfinite(m.time_scale()) && m.time_scale() > 0 && m.time_scale() <= 1e4,
+         "time_scale", m.time_scale(), "in (0, 1e4]");
+  c.that(m.start_time_ns() >= 0, "start_time_ns", m.start_time_ns(), ">= 0");
+  c.that(std::isfinite(m.plan_timeout_s()) && m.plan_timeout_s() > 0 && m.plan_timeout_s() <= 3600,
+         "plan_timeout_s", m.plan_timeout_s(), "in (0, 3600]");
+  c.that(std::isfinite(m.heartbeat_timeout_s()) && m.heartbeat_timeout_s() >= 0.5 &&
+             m.heartbeat_timeout_s() <= 3600,
+         "heartbeat_timeout_s", m.heartbeat_timeout_s(), "in [0.5, 3600]");
+  c.positive("formation_tolerance_m", m.formation_tolerance_m());
+  c.that(m.controller().avoidance() == static_cast<std::int32_t>(AvoidanceMode::kSafe) ||
+             m.controller().avoidance() == static_cast<std::int32_t>(AvoidanceMode::kPaper),
+         "controller.avoidance", m.controller().avoidance(), "0 (safe) or 1 (paper)");
+  c.that(m.controller().solver().backend() == static_cast<std::int32_t>(SolverBackend::kSlsqp) ||
+             m.controller().solver().backend() == static_cast<std::int32_t>(SolverBackend::kIpopt) ||
+             m.controller().solver().backend() == static_cast<std::int32_t>(SolverBackend::kNlopt),
+         "controller.solver.backend", m.controller().solver().backend(),
+         "0 (SLSQP), 1 (IPOPT) or 2 (libnlopt SLSQP)");
+  const ControllerParams params = fromController(m.controller());
+  if (c.ok()) {
+    const std::string bad = validate(params);
+    if (!bad.empty()) return "mission.controller: " + bad;
+  }
+  const auto& ref = m.reference();
+  c.coordinate("reference.x_m", ref.x_m());
+  c.coordinate("reference.y_m", ref.y_m());
+  c.that(std::isfinite(ref.heading_rad()) && std::abs(ref.heading_rad()) <= 1e3,
+         "reference.heading_rad", ref.heading_rad(), "finite, |.| <= 1000 rad");
+  c.that(std::isfinite(ref.speed_mps()) && ref.speed_mps() > 0 && ref.speed_mps() < 1000,
+         "reference.speed_mps", ref.speed_mps(), "in (0, 1000) m/s");
+  c.size("reference.turns", ref.turns().size(), msg::MAX_TURN_SEGMENTS);
+  for (std::size_t i = 0; c.ok() && i < ref.turns().size(); ++i) {
+    const auto& t = ref.turns()[i];
+    const std::string key = "reference.turns[" + std::to_string(i) + "]";
+    c.that(std::isfinite(t.from_s()) && t.from_s() >= 0, key + ".from_s", t.from_s(), "finite, >= 0");
+    c.that(std::isfinite(t.to_s()) && t.to_s() > t.from_s(), key + ".to_s", t.to_s(), "finite, > from_s");
+    c.that(std::isfinite(t.rate_radps()) && std::abs(t.rate_radps()) <= 10, key + ".rate_radps",
+           t.rate_radps(), "finite, |.| <= 10 rad/s");
+  }
+  c.that(!m.uavs().empty(), "uavs length", m.uavs().size(), "at least 1");
+  c.size("uavs", m.uavs().size(), msg::MAX_UAVS);
+  std::set<int> ids;
+  for (std::size_t i = 0; c.ok() && i < m.uavs().size(); ++i) {
+    const auto& u = m.uavs()[i];
+    const std::string key = "uavs[" + std::to_string(i) + "]";
+    c.that(u.id() >= 0, key + ".id", u.id(), ">= 0");
+    c.that(ids.insert(u.id()).second, key + ".id", u.id(), "unique");
+    c.that(std::isfinite(u.right_m()) && std::abs(u.right_m()) <= 1e6, key + ".right_m", u.right_m(),
+           "finite, |.| <= 1e6 m");
+    c.that(std::isfinite(u.forward_m()) && std::abs(u.forward_m()) <= 1e6, key + ".forward_m",
+           u.forward_m(), "finite, |.| <= 1e6 m");
+    checkState(c, key + ".initial", u.initial());
+  }
+  const auto& d = m.delay();
+  c.that(d.min_steps() >= 0 && d.min_steps() <= kMaxDelaySteps, "delay.min_steps", d.min_steps(),
+         ("in [0, " + std::to_string(kMaxDelaySteps) + "]").c_str());
+  c.that(d.max_steps() >= d.min_steps() && d.max_steps() <= kMaxDelaySteps, "delay.max_steps",
+         d.max_steps(), ("in [min_steps, " + std::to_string(kMaxDelaySteps) + "]").c_str());
+  c.that(std::isfinite(d.drop_probability()) && d.drop_probability() >= 0 &&
+             d.drop_probability() <= 1,
+         "delay.drop_probability", d.drop_probability(), "in [0, 1]");
+  if (!c.ok()) return c.error();
+
+  MissionInfo info;
+  info.run.run_id = m.run_id();
+  info.run.mission_id = m.mission_id().to_string();
+  info.run.realtime = m.clock_mode() == msg::REALTIME;
+  info.run.time_scale = m.time_scale();
+  info.run.start_time_ns = m.start_time_ns();
+  info.run.plan_timeout_s = m.plan_timeout_s();
+  info.run.heartbeat_timeout_s = m.heartbeat_timeout_s();
+  info.run.obstacle_revision = m.obstacle_revision();
+  info.run.delay.min_steps = d.min_steps();
+  info.run.delay.max_steps = d.max_steps();
+  info.run.delay.drop_probability = d.drop_probability();
+  info.run.delay.seed = d.seed();
+  info.run.delay_seed_override = m.delay_seed_override();
+  info.run.qos_profile = m.qos_profile().to_string();
+  info.run.plan_exchange = m.plan_exchange() == msg::PLANS_RELAYED ? PlanExchange::kRelayed : PlanExchange::kDirect;
+  info.scenario = m.scenario().to_string();
+  info.steps = m.steps();
+  info.formation_tolerance_m = m.formation_tolerance_m();
+  info.controller = params;
+  info.reference.x_m = ref.x_m();
+  info.reference.y_m = ref.y_m();
+  info.reference.heading_rad = ref.heading_rad();
+  info.reference.speed_mps = ref.speed_mps();
+  for (const auto& t : ref.turns()) info.reference.turns.push_back({t.from_s(), t.to_s(), t.rate_radps()});
+  for (const auto& u : m.uavs()) {
+    UavSpec s;
+    s.id = u.id();
+    s.offset.right_m = u.right_m();
+    s.offset.forward_m = u.forward_m();
+    s.initial = fromState(u.initial());
+    info.uavs.push_back(s);
+  }
+  out = std::move(info);
+  return {};
+}
+
+std::string compareBitwise(const ControllerParams& a, const ControllerParams& b) {
+  // Integers, booleans and enumerators are exact as doubles.
+  for (const ParamSpec& s : kControllerParams)
+    if (!sameBits(s.get(a), s.get(b))) return s.member;
+  return {};
+}
+
+}  // namespace skein::dds
