@@ -16,6 +16,7 @@
 #include "skein/reference.hpp"
 #include "skein/scenario.hpp"
 #include "skein/scenario_generator.hpp"
+#include "skein/simulation.hpp"
 #include "skein/uav.hpp"
 #include "support/random_problems.hpp"
 
@@ -97,10 +98,7 @@ struct StepAllocations {
 StepAllocations flyCounting(Scenario sc, AvoidanceMode mode, int steps, int warmup) {
   sc.controller.avoidance = mode;
   EXPECT_EQ(validate(sc.controller), "");
-  std::vector<std::unique_ptr<UavAgentCore>> uavs;
-  for (const UavSpec& u : sc.uavs)
-    uavs.push_back(std::make_unique<UavAgentCore>(u.id, u.offset, u.initial, sc.controller,
-                                                  DelayModel(sc.delay)));
+  std::vector<std::unique_ptr<UavAgentCore>> uavs = makeUavs(sc, sc.delay);
   const ReferenceTrajectory reference(sc.reference);
   std::vector<ReferencePoint> window;
   StepAllocations a;

@@ -2,11 +2,20 @@
 
 namespace skein {
 
+std::vector<std::unique_ptr<UavAgentCore>> makeUavs(const Scenario& scenario,
+                                                    const DelayModelParams& delay) {
+  std::vector<std::unique_ptr<UavAgentCore>> uavs;
+  for (const UavSpec& u : scenario.uavs)
+    uavs.push_back(std::make_unique<UavAgentCore>(u.id, u.offset, u.initial, scenario.controller,
+                                                  DelayModel(delay)));
+  return uavs;
+}
+
 InProcessSimulation::InProcessSimulation(const Scenario& scenario, const DelayModelParams& delay)
-    : scenario_(scenario), reference_(scenario.reference), steps_(scenario.steps()) {
-  for (const UavSpec& u : scenario_.uavs)
-    uavs_.push_back(std::make_unique<UavAgentCore>(u.id, u.offset, u.initial,
-                                                   scenario_.controller, DelayModel(delay)));
+    : scenario_(scenario),
+      reference_(scenario.reference),
+      uavs_(makeUavs(scenario, delay)),
+      steps_(scenario.steps()) {
   records_.reserve(static_cast<std::size_t>(steps_) * uavs_.size());
 }
 

@@ -175,10 +175,7 @@ void record(const Source& src, AvoidanceMode mode, std::map<std::string, Reservo
   sc.controller.avoidance = mode;
   const std::string bad = validate(sc.controller);
   if (!bad.empty()) throw std::invalid_argument(src.name + ": " + bad);
-  std::vector<std::unique_ptr<UavAgentCore>> uavs;
-  for (const UavSpec& u : sc.uavs)
-    uavs.push_back(std::make_unique<UavAgentCore>(u.id, u.offset, u.initial, sc.controller,
-                                                  DelayModel(sc.delay)));
+  std::vector<std::unique_ptr<UavAgentCore>> uavs = makeUavs(sc, sc.delay);
   const ReferenceTrajectory ref(sc.reference);
   std::vector<ReferencePoint> window;
   NmpcSolver checker(sc.controller);

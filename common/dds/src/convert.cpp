@@ -48,8 +48,7 @@ std::string fromReferenceWindow(const msg::ReferenceWindow& m, int horizon,
     c.coordinate(key + ".y_m", p.y_m());
     c.that(std::isfinite(p.heading_rad()) && std::abs(p.heading_rad()) <= 1e6, key + ".heading_rad",
            p.heading_rad(), "finite");
-    c.that(std::isfinite(p.speed_mps()) && p.speed_mps() > 0 && p.speed_mps() < 1000,
-           key + ".speed_mps", p.speed_mps(), "in (0, 1000) m/s");
+    c.speed(key + ".speed_mps", p.speed_mps());
     c.that(std::isfinite(p.turn_rate_radps()) && std::abs(p.turn_rate_radps()) <= 10,
            key + ".turn_rate_radps", p.turn_rate_radps(), "finite, |.| <= 10 rad/s");
   }
@@ -189,10 +188,8 @@ std::string fromTelemetry(const msg::UavTelemetry& m, std::int64_t steps, StepRe
          ("in [0, " + std::to_string(steps) + ")").c_str());
   c.that(std::isfinite(m.t_s()) && m.t_s() >= 0, "t_s", m.t_s(), "finite, >= 0");
   checkState(c, "state", m.state());
-  c.that(std::isfinite(m.cmd_speed_mps()) && m.cmd_speed_mps() > 0 && m.cmd_speed_mps() < 1000,
-         "cmd_speed_mps", m.cmd_speed_mps(), "in (0, 1000) m/s");
-  c.that(std::isfinite(m.cmd_roll_rad()) && std::abs(m.cmd_roll_rad()) < kPi / 2, "cmd_roll_rad",
-         m.cmd_roll_rad(), "in (-pi/2, pi/2)");
+  c.speed("cmd_speed_mps", m.cmd_speed_mps());
+  c.roll("cmd_roll_rad", m.cmd_roll_rad());
   c.coordinate("desired_x_m", m.desired_x_m());
   c.coordinate("desired_y_m", m.desired_y_m());
   c.finite("desired_heading_rad", m.desired_heading_rad());

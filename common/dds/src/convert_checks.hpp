@@ -38,6 +38,13 @@ class Check {
   void positive(const std::string& key, double v) {
     that(std::isfinite(v) && v > 0, key, v, "a positive number");
   }
+  // Speeds and roll angles of a fixed-wing UAV, flown or commanded.
+  void speed(const std::string& key, double v) {
+    that(std::isfinite(v) && v > 0 && v < 1000, key, v, "in (0, 1000) m/s");
+  }
+  void roll(const std::string& key, double v) {
+    that(std::isfinite(v) && std::abs(v) < kPi / 2, key, v, "in (-pi/2, pi/2)");
+  }
   void size(const std::string& key, std::size_t n, std::size_t max) {
     that(n <= max, key + " length", n, ("at most " + std::to_string(max)).c_str());
   }
@@ -57,10 +64,8 @@ inline void checkState(Check& c, const std::string& key, const msg::UavState& s)
   c.coordinate(key + ".y_m", s.y_m());
   c.that(std::isfinite(s.heading_rad()) && std::abs(s.heading_rad()) <= 1e3, key + ".heading_rad",
          s.heading_rad(), "finite, |.| <= 1000 rad");
-  c.that(std::isfinite(s.speed_mps()) && s.speed_mps() > 0 && s.speed_mps() < 1000,
-         key + ".speed_mps", s.speed_mps(), "in (0, 1000) m/s");
-  c.that(std::isfinite(s.roll_rad()) && std::abs(s.roll_rad()) < kPi / 2, key + ".roll_rad",
-         s.roll_rad(), "in (-pi/2, pi/2)");
+  c.speed(key + ".speed_mps", s.speed_mps());
+  c.roll(key + ".roll_rad", s.roll_rad());
 }
 
 inline msg::UavState toState(const VehicleState& s) {

@@ -152,8 +152,7 @@ std::string fromMission(const msg::Mission& m, MissionInfo& out) {
   c.coordinate("reference.y_m", ref.y_m());
   c.that(std::isfinite(ref.heading_rad()) && std::abs(ref.heading_rad()) <= 1e3,
          "reference.heading_rad", ref.heading_rad(), "finite, |.| <= 1000 rad");
-  c.that(std::isfinite(ref.speed_mps()) && ref.speed_mps() > 0 && ref.speed_mps() < 1000,
-         "reference.speed_mps", ref.speed_mps(), "in (0, 1000) m/s");
+  c.speed("reference.speed_mps", ref.speed_mps());
   c.size("reference.turns", ref.turns().size(), msg::MAX_TURN_SEGMENTS);
   for (std::size_t i = 0; c.ok() && i < ref.turns().size(); ++i) {
     const auto& t = ref.turns()[i];

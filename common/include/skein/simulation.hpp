@@ -10,6 +10,11 @@
 
 namespace skein {
 
+// The UAVs of a scenario, each with its controller, vehicle and delay model, as the in-process
+// run flies them (the benchmark and the allocation tests fly them step by step themselves).
+std::vector<std::unique_ptr<UavAgentCore>> makeUavs(const Scenario& scenario,
+                                                    const DelayModelParams& delay);
+
 class InProcessSimulation {
  public:
   InProcessSimulation(const Scenario& scenario, const DelayModelParams& delay);
