@@ -17,9 +17,10 @@ add_executable(skein_unit_tests
   test_agent_session_end.cpp
   test_run_monitor.cpp
   test_run_monitor_end.cpp
+  test_process.cpp
 )
 target_link_libraries(skein_unit_tests PRIVATE skein::common skein::agent_session skein::run_monitor
-                      GTest::gtest_main)
+                      skein::process GTest::gtest_main)
 target_compile_definitions(skein_unit_tests PRIVATE
   SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(skein_unit_tests DISCOVERY_TIMEOUT 60)
