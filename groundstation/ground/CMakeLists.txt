@@ -9,7 +9,7 @@ if(SKEIN_WITH_DDS)
     ground_station_io.cpp
     ground_spawn.cpp
   )
-  target_link_libraries(skein-ground PRIVATE skein_run_monitor skein_dds skein_groundstation yaml-cpp)
+  target_link_libraries(skein-ground PRIVATE skein_run_monitor skein_dds skein_groundstation skein::process yaml-cpp)
   target_compile_options(skein-ground PRIVATE -Wall -Wextra -Wpedantic)
   # skein-ground --spawn starts the agents found next to it.
   add_dependencies(skein-ground skein-agent)

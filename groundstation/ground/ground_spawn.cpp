@@ -3,8 +3,6 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -16,19 +14,6 @@
 namespace skein::ground {
 
 namespace {
-
-std::string describe(int status) {
-  char buf[96];
-  if (WIFEXITED(status)) {
-    std::snprintf(buf, sizeof buf, "exited with status %d", WEXITSTATUS(status));
-  } else if (WIFSIGNALED(status)) {
-    std::snprintf(buf, sizeof buf, "killed by signal %d (%s)", WTERMSIG(status),
-                  strsignal(WTERMSIG(status)));
-  } else {
-    std::snprintf(buf, sizeof buf, "ended (status 0x%x)", status);
-  }
-  return buf;
-}
 
 std::mutex g_output_mutex;
 
@@ -44,50 +29,21 @@ void AgentProcesses::spawn(int id, const std::string& exe, const std::vector<std
     throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
   int out[2];
   if (pipe2(out, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
-  // Everything the child needs is prepared before fork (only async-signal-safe calls after it).
-  std::vector<std::string> storage;
-  storage.push_back(exe);
-  storage.insert(storage.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& s : storage) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  const pid_t parent = getpid();
-  const int devnull = open("/dev/null", O_RDONLY | O_CLOEXEC);
-
-  // vfork: no copy of the ground station's page tables (fork of this multi-threaded, DDS-sized
-  // process cost ~50 ms each on a paravirtualised VM: seconds for 50 agents). The child only
-  // makes system calls on prepared data until exec or _exit.
-  const pid_t pid = vfork();
-  if (pid < 0) {
+  std::vector<std::string> argv{exe};
+  argv.insert(argv.end(), args.begin(), args.end());
+  process::SpawnOptions o;
+  o.output_fd = out[1];
+  o.die_with_parent = true;  // the agents die with the ground station, even when it is SIGKILLed
+  process::Child child;
+  try {
+    child = process::spawn(argv, o);
+  } catch (...) {
     close(out[0]);
     close(out[1]);
-    if (devnull >= 0) close(devnull);
-    throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
-  }
-  if (pid == 0) {
-    // The child: dies with the ground station, even when that one is SIGKILLed.
-    prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (getppid() != parent) _exit(127);
-    // Default dispositions and an empty mask for the agent (exec keeps the mask; the
-    // dispositions of caught signals reset, ignored ones would stay ignored).
-    struct sigaction dfl{};
-    dfl.sa_handler = SIG_DFL;
-    for (int sig : {SIGINT, SIGTERM, SIGCHLD, SIGPIPE}) sigaction(sig, &dfl, nullptr);
-    sigset_t none;
-    sigemptyset(&none);
-    sigprocmask(SIG_SETMASK, &none, nullptr);
-    if (devnull >= 0) dup2(devnull, STDIN_FILENO);
-    dup2(out[1], STDOUT_FILENO);
-    dup2(out[1], STDERR_FILENO);
-    execv(argv[0], argv.data());
-    const char msg[] = "skein-ground: cannot execute the agent\n";
-    ssize_t ignored = write(STDERR_FILENO, msg, sizeof msg - 1);
-    (void)ignored;
-    _exit(127);
+    throw;
   }
   close(out[1]);
-  if (devnull >= 0) close(devnull);
-  children_.push_back({id, pid, out[0], true});
+  children_.push_back({id, std::move(child), out[0], true});
 }
 
 void AgentProcesses::startForwarding() {
@@ -152,16 +108,10 @@ std::vector<ChildExit> AgentProcesses::reapLocked(bool block) {
   std::vector<ChildExit> out;
   for (Child& c : children_) {
     if (!c.running) continue;
-    int status = 0;
-    const pid_t r = waitpid(c.pid, &status, block ? 0 : WNOHANG);
-    if (r == c.pid || (r < 0 && errno == ECHILD)) {
+    const std::optional<process::Exit> exit = block ? c.process.wait() : c.process.tryWait();
+    if (exit) {
       c.running = false;
-      ChildExit e;
-      e.id = c.id;
-      e.pid = c.pid;
-      e.how = r == c.pid ? describe(status) : "vanished";
-      e.success = r == c.pid && WIFEXITED(status) && WEXITSTATUS(status) == 0;
-      out.push_back(e);
+      out.push_back({c.id, c.process.pid(), exit->describe(), exit->success()});
     }
   }
   return out;
@@ -192,14 +142,14 @@ void AgentProcesses::stopAll(std::chrono::milliseconds grace) {
     std::lock_guard<std::mutex> lock(m_);
     reapLocked(false);
     for (const Child& c : children_)
-      if (c.running) kill(c.pid, SIGTERM);
+      if (c.running) c.process.signal(SIGTERM);
   }
   if (!waitAll(grace)) {
     std::lock_guard<std::mutex> lock(m_);
     for (const Child& c : children_)
       if (c.running) {
-        std::fprintf(stderr, "skein-ground: UAV %d (pid %d) did not stop: SIGKILL\n", c.id, c.pid);
-        kill(c.pid, SIGKILL);
+        std::fprintf(stderr, "skein-ground: UAV %d (pid %d) did not stop: SIGKILL\n", c.id, c.process.pid());
+        c.process.signal(SIGKILL);
       }
     reapLocked(true);
   }
@@ -235,7 +185,7 @@ int AgentProcesses::running() const {
 pid_t AgentProcesses::pidOf(int id) const {
   std::lock_guard<std::mutex> lock(m_);
   for (const Child& c : children_)
-    if (c.id == id) return c.pid;
+    if (c.id == id) return c.process.pid();
   return -1;
 }
 

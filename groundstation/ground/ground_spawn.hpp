@@ -10,6 +10,8 @@
 #include <thread>
 #include <vector>
 
+#include "skein/process.hpp"
+
 namespace skein::ground {
 
 struct ChildExit {
@@ -26,7 +28,7 @@ class AgentProcesses {
   AgentProcesses(const AgentProcesses&) = delete;
   AgentProcesses& operator=(const AgentProcesses&) = delete;
 
-  // Starts `exe args...` as UAV `id`. Throws std::runtime_error when fork/exec setup fails.
+  // Starts `exe args...` as UAV `id`. Throws std::runtime_error when it cannot be started.
   void spawn(int id, const std::string& exe, const std::vector<std::string>& args);
   // Starts forwarding the children's output (call once, after the last spawn).
   void startForwarding();
@@ -42,7 +44,7 @@ class AgentProcesses {
  private:
   struct Child {
     int id;
-    pid_t pid;
+    process::Child process;
     int fd;  // read end of its stdout+stderr
     bool running;
   };

@@ -12,5 +12,5 @@ add_library(skein_groundstation STATIC
   plot_artifacts.cpp
 )
 target_include_directories(skein_groundstation PUBLIC ${PROJECT_SOURCE_DIR}/groundstation/include)
-target_link_libraries(skein_groundstation PUBLIC skein::common spdlog::spdlog CLI11::CLI11)
+target_link_libraries(skein_groundstation PUBLIC skein::common spdlog::spdlog CLI11::CLI11 PRIVATE skein::process)
 target_compile_options(skein_groundstation PRIVATE -Wall -Wextra -Wpedantic)

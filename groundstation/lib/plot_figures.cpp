@@ -1,7 +1,5 @@
 // The figures of a run (the paper's Figs. 4-11 and the solver's times), drawn by gnuplot from
 // generated data files and scripts in DIR/plots/.
-#include <fcntl.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,9 +13,8 @@
 #include <sstream>
 
 #include "plot_internal.hpp"
+#include "skein/process.hpp"
 #include "skein/types.hpp"
-
-extern char** environ;
 
 namespace fs = std::filesystem;
 
@@ -699,7 +696,7 @@ std::string solveTimesBody(const RunData& d, const PlotOptions&, const Layout& l
 
 struct Job {
   std::string name;
-  pid_t pid = -1;
+  process::Child gnuplot;  // none when it could not be started
   std::string spawn_error;
 };
 
@@ -713,23 +710,14 @@ Job spawnGnuplot(const std::string& program, const fs::path& plots_dir_in, const
   if (ec) plots_dir = plots_dir_in;
   const std::string cd = "cd " + sq(plots_dir.string());
   const std::string script = "gnuplot/" + name + ".gp";
-  const std::string log = (plots_dir / "gnuplot" / (name + ".log")).string();
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  std::vector<std::string> args = {program, "-e", cd, (plots_dir / script).string()};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const int rc = posix_spawnp(&job.pid, program.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) {
-    job.pid = -1;
-    job.spawn_error = rc == ENOENT ? "'" + program +
-                                         "' not found: install gnuplot (Debian: gnuplot-nox)"
-                                   : "cannot start '" + program + "': " + std::strerror(rc);
+  process::SpawnOptions o;
+  o.output_file = (plots_dir / "gnuplot" / (name + ".log")).string();
+  o.search_path = true;
+  try {
+    job.gnuplot = process::spawn({program, "-e", cd, (plots_dir / script).string()}, o);
+  } catch (const process::SpawnError& e) {
+    job.spawn_error = e.error == ENOENT ? "'" + program + "' not found: install gnuplot (Debian: gnuplot-nox)"
+                                        : e.what();
   }
   return job;
 }
@@ -774,13 +762,11 @@ FigureResult runGnuplot(const std::string& program, const fs::path& plots,
   for (const std::string& name : names) jobs.push_back(spawnGnuplot(program, plots, name));
   for (Job& job : jobs) {
     const fs::path log = plots / "gnuplot" / (job.name + ".log");
-    if (job.pid < 0) {
+    if (job.gnuplot.pid() < 0) {
       res.failures.push_back(job.name + ": " + job.spawn_error);
       continue;
     }
-    int status = 0;
-    while (waitpid(job.pid, &status, 0) < 0 && errno == EINTR) {
-    }
+    const int status = job.gnuplot.wait().status;
     const fs::path png = plots / (job.name + ".png"), svg = plots / (job.name + ".svg");
     const bool ok_exit = WIFEXITED(status) && WEXITSTATUS(status) == 0;
     const bool have_png = fs::is_regular_file(png, ec) && fs::file_size(png, ec) > 0;

@@ -247,11 +247,11 @@ std::optional<Exit> Child::waitFor(std::chrono::milliseconds timeout) {
   return exit_;
 }
 
-void Child::signal(int sig) {
-  if (running()) ::kill(pid_, sig);
+void Child::signal(int sig) const {
+  if (pid_ > 0 && !exit_) ::kill(pid_, sig);  // an unreaped zombie ignores it
 }
 
-void Child::signalGroup(int sig) {
+void Child::signalGroup(int sig) const {
   if (pid_ > 0 && own_group_) ::kill(-pid_, sig);
 }
 

@@ -18,7 +18,7 @@ target_link_libraries(skein_rogue_publisher PRIVATE skein_dds)
 add_executable(skein_integration_tests test_dds_integration.cpp)
 # skein::common for the names of the log.csv columns (log_columns.hpp); skein_groundstation for
 # readJsonFile: the tests drive the programs from outside.
-target_link_libraries(skein_integration_tests PRIVATE skein_groundstation skein::common GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(skein_integration_tests PRIVATE skein_groundstation skein::common skein::process GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(skein_integration_tests PRIVATE
   SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SKEIN_BIN_DIR="$<TARGET_FILE_DIR:skein-ground>"

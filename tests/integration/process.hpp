@@ -3,15 +3,12 @@
 // log file, killed (the whole group) and reaped by the destructor whatever the test's outcome.
 // The test process is a child subreaper, so agents orphaned by a killed ground station come back
 // to it and sweepOrphans() kills and reaps them too.
-#include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <cerrno>
 #include <chrono>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -20,66 +17,34 @@
 #include <thread>
 #include <vector>
 
+#include "skein/process.hpp"
+
 namespace skein::test {
 
 class Process {
  public:
-  Process(const std::vector<std::string>& argv, const std::filesystem::path& log) : log_(log) {
-    std::vector<std::string> args = argv;
-    std::vector<char*> cargv;
-    for (auto& a : args) cargv.push_back(a.data());
-    cargv.push_back(nullptr);
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::setpgid(0, 0);
-      if (fd >= 0) {
-        ::dup2(fd, STDOUT_FILENO);
-        ::dup2(fd, STDERR_FILENO);
-      }
-      const int null_in = ::open("/dev/null", O_RDONLY);
-      if (null_in >= 0) ::dup2(null_in, STDIN_FILENO);
-      ::execv(cargv[0], cargv.data());
-      ::_exit(127);
-    }
-    if (pid_ > 0) ::setpgid(pid_, pid_);  // no race with the child's own call
-    if (fd >= 0) ::close(fd);
-  }
+  Process(const std::vector<std::string>& argv, const std::filesystem::path& log)
+      : log_(log), child_(process::spawn(argv, options(log))) {}
   ~Process() { killGroup(); }
   Process(const Process&) = delete;
   Process& operator=(const Process&) = delete;
 
-  pid_t pid() const { return pid_; }
-  bool running() {
-    poll();
-    return !status_.has_value();
-  }
+  pid_t pid() const { return child_.pid(); }
+  bool running() { return child_.running(); }
   // Exit code (or 128 + signal), or nullopt on timeout.
   std::optional<int> wait(std::chrono::milliseconds timeout) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (running()) {
-      if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return code();
+    const auto exit = child_.waitFor(timeout);
+    return exit ? std::optional<int>(exit->code()) : std::nullopt;
   }
-  std::optional<int> code() const {
-    if (!status_) return std::nullopt;
-    if (WIFEXITED(*status_)) return WEXITSTATUS(*status_);
-    if (WIFSIGNALED(*status_)) return 128 + WTERMSIG(*status_);
-    return -1;
+  std::optional<int> code() {
+    const auto exit = child_.tryWait();
+    return exit ? std::optional<int>(exit->code()) : std::nullopt;
   }
-  void signal(int sig) {
-    if (running()) ::kill(pid_, sig);
-  }
+  void signal(int sig) { child_.signal(sig); }
   // SIGKILL to the whole group (the ground station's spawned agents are in it), then reap.
   void killGroup() {
-    if (pid_ <= 0) return;
-    ::kill(-pid_, SIGKILL);
-    if (!status_) {
-      int st = 0;
-      if (::waitpid(pid_, &st, 0) == pid_) status_ = st;
-    }
+    child_.signalGroup(SIGKILL);
+    child_.wait();
   }
   std::string output() const {
     std::ifstream in(log_);
@@ -89,16 +54,14 @@ class Process {
   }
 
  private:
-  void poll() {
-    if (status_ || pid_ <= 0) return;
-    int st = 0;
-    const pid_t r = ::waitpid(pid_, &st, WNOHANG);
-    if (r == pid_) status_ = st;
-    if (r < 0 && errno == ECHILD) status_ = 0xff00;  // reaped elsewhere: gone, code unknown
+  static process::SpawnOptions options(const std::filesystem::path& log) {
+    process::SpawnOptions o;
+    o.output_file = log.string();
+    o.own_group = true;
+    return o;
   }
   std::filesystem::path log_;
-  pid_t pid_ = -1;
-  std::optional<int> status_;
+  process::Child child_;
 };
 
 // Pids of live processes whose parent is `parent` (zombies excluded).

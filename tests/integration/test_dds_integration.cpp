@@ -218,9 +218,12 @@ class DdsRun : public ::testing::Test {
                    static_cast<long long>(limit.count()));
       for (std::size_t i = 0; i < pids.size() && i < 8; ++i) {  // the first few: within ctest's limit
         const std::string file = log(name + "_stacks_" + std::to_string(pids[i]));
-        const std::string cmd = "timeout 15 /usr/bin/gdb -p " + std::to_string(pids[i]) +
-                                " -batch -ex 'thread apply all bt 20' > '" + file + "' 2>&1";
-        const int rc = std::system(cmd.c_str());
+        skein::process::SpawnOptions to_file;
+        to_file.output_file = file;
+        skein::process::Child gdb = skein::process::spawn(
+            {"/usr/bin/gdb", "-p", std::to_string(pids[i]), "-batch", "-ex", "thread apply all bt 20"}, to_file);
+        const auto done = gdb.waitFor(15s);
+        const int rc = (done ? *done : gdb.terminate(2s)).code();
         std::ifstream in(file);
         std::string stacks, line;
         while (std::getline(in, line))

@@ -63,8 +63,8 @@ class Child {
   Exit wait();  // blocks until it ends
   // Waits up to `timeout`; nullopt when it still runs.
   std::optional<Exit> waitFor(std::chrono::milliseconds timeout);
-  void signal(int sig);       // to the child, while it runs
-  void signalGroup(int sig);  // to its group (own_group), also once the child itself is reaped
+  void signal(int sig) const;       // to the child, until it is reaped
+  void signalGroup(int sig) const;  // to its group (own_group), also once the child is reaped
   // SIGTERM (to the group when it has one), SIGKILL after `grace`; reaped when this returns.
   Exit terminate(std::chrono::milliseconds grace);
 
