@@ -1,7 +1,8 @@
 # skein-bench: solver comparison on recorded NMPC instances, allocation count, end-to-end runs.
 # Not a test: deploy/bench.sh runs it; ctest only checks that it runs on a tiny size.
-add_executable(skein-bench bench_main.cpp bench_e2e.cpp)
-target_link_libraries(skein-bench PRIVATE skein_groundstation skein_allocation_counter)
+add_executable(skein-bench bench_main.cpp bench_record.cpp bench_solve.cpp bench_tables.cpp bench_e2e.cpp
+  bench_children.cpp)
+target_link_libraries(skein-bench PRIVATE skein_groundstation skein_allocation_counter skein::process)
 target_compile_options(skein-bench PRIVATE -Wall -Wextra -Wpedantic)
 
 if(BUILD_TESTING)
