@@ -235,7 +235,10 @@ Exit Child::wait() {
       exit_ = e;
     }
   }
-  return exit_.value_or(Exit{});
+  if (exit_) return *exit_;
+  Exit none;  // no child was started
+  none.vanished = true;
+  return none;
 }
 
 std::optional<Exit> Child::waitFor(std::chrono::milliseconds timeout) {

@@ -60,7 +60,7 @@ class Child {
   // Reaps the child if it has ended, without blocking.
   std::optional<Exit> tryWait();
   bool running() { return pid_ > 0 && !tryWait(); }
-  Exit wait();  // blocks until it ends
+  Exit wait();  // blocks until it ends (vanished for a Child that holds none)
   // Waits up to `timeout`; nullopt when it still runs.
   std::optional<Exit> waitFor(std::chrono::milliseconds timeout);
   void signal(int sig) const;       // to the child, until it is reaped
