@@ -242,29 +242,26 @@ TEST_F(RunMonitorRelay, TickKCarriesEveryUavsPlanOfStepKMinus1AsReceived) {
   const RunDecision d = expectTick(1);
   ASSERT_EQ(d.plans.size(), 3u);
   for (std::size_t i = 0; i < 3; ++i) {
-    const int id = static_cast<int>(i) + 1;
-    EXPECT_EQ(d.plans[i].plan.id, id);  // roster order
-    EXPECT_EQ(d.plans[i].plan.step, 0);
-    EXPECT_EQ(d.plans[i].plan.distance_error_m, 10.0 * id);
-    EXPECT_EQ(d.plans[i].sent_ns, 5000 + 10 * id);
+    EXPECT_EQ(d.plans[i].id, static_cast<int>(i) + 1);  // roster order
+    EXPECT_EQ(d.plans[i].step, 0);
   }
   telemetryOf(1);
   const RunDecision d2 = expectTick(2);
   ASSERT_EQ(d2.plans.size(), 3u);
-  for (const RelayedPlan& p : d2.plans) EXPECT_EQ(p.plan.step, 1);
+  for (const RelayedPlan& p : d2.plans) EXPECT_EQ(p.step, 1);
 }
 
+// The adapter keeps the plan of the accepted sample only: a duplicate must say so and relay nothing more.
 TEST_F(RunMonitorRelay, ADuplicateDoesNotReplaceTheRelayedPlan) {
   restart(config(true));
   ready();
   expectTick(0);
   telemetryOf(0);
-  TelemetrySample again = telemetry(2, 0);
-  again.plan.plan.distance_error_m = -1;
-  EXPECT_EQ(monitor.onTelemetry(again, t), Verdict::kDuplicate);
+  EXPECT_EQ(monitor.onTelemetry(telemetry(2, 0), t), Verdict::kDuplicate);
   const RunDecision d = expectTick(1);
   ASSERT_EQ(d.plans.size(), 3u);
-  EXPECT_EQ(d.plans[1].plan.distance_error_m, 20.0);
+  EXPECT_EQ(d.plans[1].id, 2);
+  EXPECT_EQ(d.plans[1].step, 0);
 }
 
 TEST_F(RunMonitorRelay, DirectPlansAreNeverRelayed) {

@@ -65,6 +65,7 @@ struct GroundStation::Impl {
   std::unique_ptr<RunMonitor> monitor;
   std::map<fdds::InstanceHandle_t, int> status_writers;  // writer handle -> UAV id
   std::map<int, AgentCounters> counters;                 // per UAV id: from its latest telemetry
+  std::map<int, msg::UavPlan> relay_plans;               // relayed: per UAV id, the plan of its accepted telemetry
   std::uint32_t obstacle_revision = 1;
   GroundResult result;
   Clock::time_point reaped = Clock::now();

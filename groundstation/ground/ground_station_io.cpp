@@ -147,9 +147,10 @@ void GroundStation::Impl::takeTelemetry(Now t) {
     // The plan it carries is checked in every run (a sample with a bad plan is a bad sample).
     msg::UavPlan plan;
     if (s.bad.empty()) s.bad = planOfTelemetry(m, horizon, item.source_ns, plan);
-    if (s.bad.empty() && relayed) s.bad = fromPlan(plan, horizon, s.plan.plan);
-    s.plan.sent_ns = item.source_ns;
-    if (monitor->onTelemetry(std::move(s), t) == RunMonitor::TelemetryVerdict::kAccepted) counters[m.id()] = c;
+    if (monitor->onTelemetry(std::move(s), t) != RunMonitor::TelemetryVerdict::kAccepted) continue;
+    counters[m.id()] = c;
+    // Relayed as it came (no round trip through NeighbourPlan): the ticks carry the agents' bits.
+    if (relayed) relay_plans[m.id()] = std::move(plan);
   }
 }
 
@@ -216,7 +217,13 @@ void GroundStation::Impl::publishTick(const RunDecision& d) {
   tick.obstacle_revision(obstacle_revision);
   tick.stop(false);
   tick.reference(toReferenceWindow(run.run_id, d.step, window).points());
-  for (const RelayedPlan& p : d.plans) tick.plans().push_back(toPlan(run.run_id, p.plan, p.sent_ns));
+  for (const RelayedPlan& p : d.plans) {
+    const auto it = relay_plans.find(p.id);
+    if (it == relay_plans.end() || it->second.step() != p.step)
+      throw std::logic_error(fmt::format("tick {}: no plan of UAV {} step {} to relay", d.step, p.id, p.step));
+    tick.plans().push_back(std::move(it->second));
+    relay_plans.erase(it);
+  }
   tick_w->write(&tick);
 }
 

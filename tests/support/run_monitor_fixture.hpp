@@ -70,10 +70,6 @@ class RunMonitorTest : public ::testing::Test {
     s.id = id;
     s.record.id = id;
     s.record.step = step;
-    s.plan.plan.id = id;
-    s.plan.plan.step = step;
-    s.plan.plan.distance_error_m = 10.0 * id + static_cast<double>(step);
-    s.plan.sent_ns = 5000 + 10 * id + step;
     return s;
   }
   void telemetryOf(std::int64_t step, std::vector<int> ids = {1, 2, 3}) {

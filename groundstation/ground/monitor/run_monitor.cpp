@@ -32,8 +32,7 @@ RunMonitor::RunMonitor(MonitorConfig config, std::uint64_t run_id, Now now)
     u.got.assign(static_cast<std::size_t>(config_.steps), 0);
     uavs_.push_back(std::move(u));
   }
-  relay_.resize(uavs_.size());
-  for (RelayedPlan& p : relay_) p.plan.step = -1;  // none yet
+  for (const UavRecord& u : uavs_) relay_.push_back({u.id, -1});
 }
 
 UavRecord* RunMonitor::find(int id) {
@@ -129,7 +128,7 @@ RunMonitor::TelemetryVerdict RunMonitor::onTelemetry(TelemetrySample s, Now now)
   got = 1;
   ++u->received;
   u->last_step = std::max(u->last_step, k);
-  if (config_.relayed && k == cur_step_) relay_[static_cast<std::size_t>(u - uavs_.data())] = std::move(s.plan);
+  if (config_.relayed && k == cur_step_) relay_[static_cast<std::size_t>(u - uavs_.data())].step = k;
   records_.push_back(std::move(s.record));
   return TelemetryVerdict::kAccepted;
 }

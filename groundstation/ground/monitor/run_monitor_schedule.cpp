@@ -112,7 +112,7 @@ RunDecision RunMonitor::tick(std::int64_t k, Now now) {
   // Relayed: every UAV's plan of step k - 1 (step k - 1 is done: they are all here).
   if (config_.relayed && k > 0)
     for (const RelayedPlan& p : relay_)
-      if (p.plan.step == k - 1) d.plans.push_back(p);
+      if (p.step == k - 1) d.plans.push_back(p);
   cur_step_ = k;
   tick_ns_ = now.steady_ns;
   last_tick_ns_ = now.steady_ns;

@@ -16,7 +16,6 @@
 #include <vector>
 
 #include "skein/metrics.hpp"
-#include "skein/neighbour.hpp"
 #include "skein/now.hpp"
 
 namespace skein::ground {
@@ -53,19 +52,21 @@ struct StatusSample {
   double delivery_max_us = 0;
 };
 
-// The plan a telemetry sample carries, as it is relayed (sent_ns: the sample's source time).
+// A plan to relay: the one carried by UAV `id`'s telemetry of `step`. The adapter keeps the
+// plans themselves (as received, so that it relays them bit for bit); the protocol needs only
+// which ones go out.
 struct RelayedPlan {
-  NeighbourPlan plan;
-  std::int64_t sent_ns = 0;
+  int id = 0;
+  std::int64_t step = -1;
 };
 
-// A UavTelemetry as received, converted and checked (bad: why it is not valid; empty if it is).
+// A UavTelemetry as received, converted and checked (bad: why it is not valid, the plan it
+// carries included; empty if it is).
 struct TelemetrySample {
   std::uint64_t run_id = 0;
   int id = 0;
   std::string bad;
   StepRecord record;
-  RelayedPlan plan;
 };
 
 // Endpoints of the agents matched with the ground station's (readiness).
@@ -188,7 +189,7 @@ class RunMonitor {
   std::uint64_t run_id_;
   std::vector<UavRecord> uavs_;
   std::vector<StepRecord> records_;
-  std::vector<RelayedPlan> relay_;  // per roster index: the plan of its telemetry of the step in flight
+  std::vector<RelayedPlan> relay_;  // per roster index: its telemetry of the step in flight (step -1: none)
   GroundMatching matching_;
   Phase phase_ = Phase::kStartup;
   std::optional<RunFailure> failure_;
