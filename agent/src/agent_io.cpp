@@ -54,6 +54,7 @@ void Agent::pump() {
   if (session_.hasMission()) {
     for (auto& item : tick_in_.drain()) handleTick(item, t);
     for (auto& item : reference_in_.drain()) {
+      if (!session_.takesStep(item.sample.run_id(), item.sample.step())) continue;  // stale: not converted
       std::vector<ReferencePoint> window;
       const std::string bad = fromReferenceWindow(item.sample, mission_.controller.horizon, window);
       session_.onReference(item.sample.run_id(), item.sample.step(), std::move(window), bad);
@@ -99,6 +100,7 @@ void Agent::takeObstacleMaps() {
     return;
   }
   for (const auto& [writer, map] : early_obstacles_) {
+    if (!session_.ofThisRun(map.run_id())) continue;  // another run's: not converted
     std::vector<Obstacle> obstacles;
     const std::string bad = fromObstacleMap(map, obstacles);
     session_.onObstacleMap(map.run_id(), map.revision(), std::move(obstacles), bad);
@@ -114,7 +116,8 @@ void Agent::handleTick(const Inbox<msg::StepTick>::Item& item, Now now) {
   tick.stop = m.stop();
   tick.stop_reason = m.reason().to_string();
   tick.obstacle_revision = m.obstacle_revision();
-  if (!m.stop() && !m.reference().empty()) {  // lockstep: the step's reference rides on its tick
+  // Lockstep: the step's reference rides on its tick (converted only for a step still to come).
+  if (!m.stop() && !m.reference().empty() && session_.takesStep(m.run_id(), m.step())) {
     msg::ReferenceWindow w;
     w.run_id(m.run_id());
     w.step(m.step());
@@ -129,6 +132,8 @@ void Agent::handleTick(const Inbox<msg::StepTick>::Item& item, Now now) {
 }
 
 void Agent::handlePlan(const msg::UavPlan& m, std::int64_t source_ns, std::int64_t reception_ns) {
+  // Another run's or our own (every relayed tick carries it): dropped before it is converted.
+  if (!session_.takesPlan(m.run_id(), m.id())) return;
   NeighbourPlan plan;
   const std::string bad = fromPlan(m, mission_.controller.planSteps(), plan);
   if (session_.onPlan(m.run_id(), m.id(), plan, bad) == AgentSession::PlanVerdict::kIgnored) return;

@@ -79,7 +79,7 @@ void AgentSession::onObstacleMap(std::uint64_t run_id, std::uint32_t revision, s
 
 void AgentSession::onReference(std::uint64_t run_id, std::int64_t step, std::vector<ReferencePoint> window,
                                const std::string& bad) {
-  if (!ofThisRun(run_id) || step < next_step_) return;
+  if (!takesStep(run_id, step)) return;
   if (!bad.empty()) {
     invalid("reference", -1, bad);
     return;
@@ -109,8 +109,8 @@ bool AgentSession::onTick(TickSample t, Now now) {
 
 AgentSession::PlanVerdict AgentSession::onPlan(std::uint64_t run_id, int sender, const NeighbourPlan& plan,
                                                const std::string& bad) {
-  if (!ofThisRun(run_id)) return PlanVerdict::kIgnored;  // another run's
-  if (sender == my_id_) return PlanVerdict::kIgnored;   // our own, through our own reader or a tick
+  // Another run's, or our own (through our own reader or a tick).
+  if (!takesPlan(run_id, sender)) return PlanVerdict::kIgnored;
   std::string why;
   if (std::find(mission_.uav_ids.begin(), mission_.uav_ids.end(), sender) == mission_.uav_ids.end())
     why = fmt::format("UAV {} is not in the mission", sender);

@@ -147,6 +147,13 @@ class AgentSession {
   enum class PlanVerdict { kIgnored, kInvalid, kAccepted };
   // kIgnored: another run's, or this agent's own.
   PlanVerdict onPlan(std::uint64_t run_id, int sender, const NeighbourPlan& plan, const std::string& bad);
+  // What the adapter checks on a sample's header before converting it: a sample these reject is
+  // one the matching on* call would ignore unread (nothing counted, nothing logged).
+  bool ofThisRun(std::uint64_t run_id) const { return have_mission_ && run_id == mission_.run_id; }
+  // A reference window (on its own or on a tick) for a step still to come.
+  bool takesStep(std::uint64_t run_id, std::int64_t step) const { return ofThisRun(run_id) && step >= next_step_; }
+  // A neighbour's plan: this run's, and not this agent's own.
+  bool takesPlan(std::uint64_t run_id, int sender) const { return ofThisRun(run_id) && sender != my_id_; }
   // The ground station's liveliness (alive writers of its tick topic).
   void onGroundLiveliness(int alive_count, Now now);
   void onStopSignal(const std::string& name);  // "SIGINT" / "SIGTERM"
@@ -192,7 +199,6 @@ class AgentSession {
   void countMissingPlans(std::int64_t k);
   void setState(AgentState s, const std::string& reason = {});
   void notice(Notice::Level level, std::string text);
-  bool ofThisRun(std::uint64_t run_id) const { return have_mission_ && run_id == mission_.run_id; }
   std::int64_t timeoutNs(double s) const { return static_cast<std::int64_t>(s * 1e9); }
 
   int my_id_;
