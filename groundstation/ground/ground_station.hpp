@@ -87,7 +87,7 @@ class GroundStation {
   GroundResult run();
 
  private:
-  struct Impl;
+  class Impl;
   std::unique_ptr<Impl> impl_;
 };
 

@@ -20,103 +20,111 @@
 
 namespace skein::ground {
 
-using dds::AgentCounters;
-using dds::Inbox;
-using dds::Participant;
-using dds::RunSettings;
-using dds::SignalWatcher;
-using dds::Wakeup;
-using dds::WriterListener;
-namespace fdds = dds::fdds;
 using Clock = std::chrono::steady_clock;
-using SysClock = std::chrono::system_clock;
 
 inline Now readClocks() {
   return {std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count(),
-          std::chrono::duration_cast<std::chrono::nanoseconds>(SysClock::now().time_since_epoch()).count()};
+          std::chrono::duration_cast<std::chrono::nanoseconds>(
+              std::chrono::system_clock::now().time_since_epoch())
+              .count()};
 }
 
-struct GroundStation::Impl {
-  const GroundOptions& opt;
-  Scenario sc;
-  Wakeup& wakeup;
-  SignalWatcher& signals;
-  AgentProcesses* children;
-  std::uint64_t wake_seen = 0;
-  Clock::time_point t0 = Clock::now();
-  const Now t0_clocks = readClocks();
+class GroundStation::Impl {
+ public:
+  Impl(const GroundOptions& o, const Scenario& s, dds::Wakeup& w, dds::SignalWatcher& sig, AgentProcesses* c);
+  // The whole run. The main thread holds the work lock but while it sleeps; the telemetry
+  // listener may then advance the lockstep itself (inlineWork).
+  GroundResult run();
 
-  // Listeners outlive the participant (declared before it).
-  Inbox<msg::UavTelemetry> telemetry_in;
-  Inbox<msg::AgentStatus> status_in;
-  WriterListener obstacles_l, tick_l, reference_l, mission_l;
-  std::unique_ptr<Participant> dds;
-  fdds::DataWriter* mission_w = nullptr;
-  fdds::DataWriter* obstacles_w = nullptr;
-  fdds::DataWriter* tick_w = nullptr;
-  fdds::DataWriter* reference_w = nullptr;
-  fdds::DataReader* telemetry_r = nullptr;
-  fdds::DataReader* status_r = nullptr;
+ private:
+  // The run's DDS entities; the listeners outlive the participant (declared before it).
+  struct Endpoints {
+    explicit Endpoints(dds::Wakeup& w);
+    void create(int domain, const std::string& dds_file);
+    GroundMatching matching();
 
-  RunSettings run;
-  msg::Mission mission;
-  ReferenceTrajectory reference;
-  std::vector<ReferencePoint> window;
-  std::unique_ptr<RunMonitor> monitor;
-  std::map<fdds::InstanceHandle_t, int> status_writers;  // writer handle -> UAV id
-  std::map<int, AgentCounters> counters;                 // per UAV id: from its latest telemetry
-  std::map<int, msg::UavPlan> relay_plans;               // relayed: per UAV id, the plan of its accepted telemetry
-  std::uint32_t obstacle_revision = 1;
-  GroundResult result;
-  Clock::time_point reaped = Clock::now();
-  Clock::time_point t_steps;
-  // Lockstep: while lockstep_active, the telemetry listener (Wakeup's inline handler) publishes
-  // the next tick itself as soon as the last telemetry of the step is in: no hop to the main
-  // thread on the hot path.
-  bool lockstep_active = false;
-  ProgressLine* progress = nullptr;
+    dds::Inbox<msg::UavTelemetry> telemetry_in;
+    dds::Inbox<msg::AgentStatus> status_in;
+    dds::WriterListener obstacles_l, tick_l, reference_l, mission_l;
+    std::unique_ptr<dds::Participant> participant;
+    dds::fdds::DataWriter* mission_w = nullptr;
+    dds::fdds::DataWriter* obstacles_w = nullptr;
+    dds::fdds::DataWriter* tick_w = nullptr;
+    dds::fdds::DataWriter* reference_w = nullptr;
+    dds::fdds::DataReader* telemetry_r = nullptr;
+    dds::fdds::DataReader* status_r = nullptr;
+  };
 
-  Impl(const GroundOptions& o, const Scenario& s, Wakeup& w, SignalWatcher& sig, AgentProcesses* c)
-      : opt(o),
-        sc(s),
-        wakeup(w),
-        signals(sig),
-        children(c),
-        telemetry_in(w),
-        status_in(w),
-        obstacles_l(w),
-        tick_l(w),
-        reference_l(w),
-        mission_l(w),
-        reference(s.reference) {}
+  std::int64_t steps() const { return sc_.steps(); }
+  bool failed() const { return monitor_ && monitor_->failure().has_value(); }
+  bool relayed() const { return run_.plan_exchange == dds::PlanExchange::kRelayed; }
 
-  std::int64_t steps() const { return sc.steps(); }
-  bool failed() const { return monitor && monitor->failure().has_value(); }
-
+  // Set-up (ground_station_io.cpp): the run's settings, the mission (checked), the monitor, the
+  // entities, the first obstacle map and mission out.
   MonitorConfig monitorConfig() const;
+  dds::RunSettings runSettings() const;
+  void makeMission();
   void setup();
+  void logMission() const;
+
+  // Samples in, time passing, notices out.
   void takeStatuses(Now t);
   void takeTelemetry(Now t);
+  void reapChildren();
+  void sendHeartbeat(Now t);
   void pump();
   void logNotices();
-  GroundMatching matching();
+
+  // Samples out.
   void publishObstacleUpdate(const ObstacleUpdate& up);
   void publishReference(std::int64_t k);
   // Lockstep step k: the tick, which carries the reference and (relayed) the plans of step k - 1.
   void publishTick(const RunDecision& d);
+  void publishStop(const std::string& reason);
+
+  // The run (ground_station.cpp).
   // Carries out one of the monitor's answers other than wait / done / fail.
   void execute(const RunDecision& d);
   // In a reader listener, with the work lock. True when the main thread must look.
   bool inlineWork();
   // From the start-up to the last telemetry (or the failure).
   void runSteps(ProgressLine& line);
+  void recordStepLatencies();
   // After the stop tick: the agents' last statuses (DONE) carry their delivery latencies.
   void collectDeliveryLatencies();
-  void stopAgents(const std::string& reason);
   void spawnAgents();
+  void endAgents();
   // Per UAV id: its counters (run_status.json "agents").
   void agentCounters();
   GroundResult runAll();
+
+  const GroundOptions& opt_;
+  const Scenario sc_;
+  dds::Wakeup& wakeup_;
+  dds::SignalWatcher& signals_;
+  AgentProcesses* children_;
+  std::uint64_t wake_seen_ = 0;
+  const Clock::time_point t0_ = Clock::now();
+  const Now t0_clocks_ = readClocks();
+
+  Endpoints io_;
+  dds::RunSettings run_;
+  msg::Mission mission_;
+  ReferenceTrajectory reference_;
+  std::vector<ReferencePoint> window_;
+  std::unique_ptr<RunMonitor> monitor_;
+  std::map<dds::fdds::InstanceHandle_t, int> status_writers_;  // writer handle -> UAV id
+  std::map<int, dds::AgentCounters> counters_;                 // per UAV id: from its latest telemetry
+  std::map<int, msg::UavPlan> relay_plans_;  // relayed: per UAV id, the plan of its accepted telemetry
+  std::uint32_t obstacle_revision_ = 1;
+  GroundResult result_;
+  Clock::time_point reaped_ = Clock::now();
+  Clock::time_point t_steps_;
+  // Lockstep: while lockstep_active_, the telemetry listener (Wakeup's inline handler) publishes
+  // the next tick itself as soon as the last telemetry of the step is in: no hop to the main
+  // thread on the hot path.
+  bool lockstep_active_ = false;
+  ProgressLine* progress_ = nullptr;
 };
 
 }  // namespace skein::ground

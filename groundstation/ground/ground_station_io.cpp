@@ -1,5 +1,5 @@
-// skein-ground's DDS entities and samples (ground_station_impl.hpp): the samples read, converted
-// into RunMonitor inputs; the mission, obstacle maps, references and ticks written.
+// skein-ground's DDS entities and samples (ground_station_impl.hpp): the set-up, the samples read,
+// converted into RunMonitor inputs; the mission, obstacle maps, references, ticks and stop written.
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -40,76 +40,95 @@ std::uint64_t newRunId() {
 
 }  // namespace
 
+GroundStation::Impl::Endpoints::Endpoints(Wakeup& w)
+    : telemetry_in(w), status_in(w), obstacles_l(w), tick_l(w), reference_l(w), mission_l(w) {}
+
+void GroundStation::Impl::Endpoints::create(int domain, const std::string& dds_file) {
+  participant = std::make_unique<Participant>(domain, dds_file);
+  Participant& p = *participant;
+  telemetry_r = p.reader(p.topic<msg::UavTelemetryPubSubType>(kTelemetryTopic), kTelemetryProfile, &telemetry_in);
+  status_r = p.reader(p.topic<msg::AgentStatusPubSubType>(kStatusTopic), kStatusProfile, &status_in);
+  obstacles_w = p.writer(p.topic<msg::ObstacleMapPubSubType>(kObstaclesTopic), kObstaclesProfile, &obstacles_l);
+  tick_w = p.writer(p.topic<msg::StepTickPubSubType>(kTickTopic), kTickProfile, &tick_l);
+  reference_w = p.writer(p.topic<msg::ReferenceWindowPubSubType>(kReferenceTopic), kReferenceProfile, &reference_l);
+  mission_w = p.writer(p.topic<msg::MissionPubSubType>(kMissionTopic), kMissionProfile, &mission_l);
+}
+
+GroundMatching GroundStation::Impl::Endpoints::matching() {
+  return {tick_l.remoteReaders(tick_w), reference_l.remoteReaders(reference_w),
+          telemetry_in.remoteWriters(telemetry_r)};
+}
+
 MonitorConfig GroundStation::Impl::monitorConfig() const {
   MonitorConfig c;
-  for (const UavSpec& u : sc.uavs) c.uav_ids.push_back(u.id);
+  for (const UavSpec& u : sc_.uavs) c.uav_ids.push_back(u.id);
   c.steps = steps();
-  c.dt_s = sc.dt_s;
-  c.realtime = opt.realtime;
-  c.time_scale = opt.time_scale;
-  c.relayed = run.plan_exchange == PlanExchange::kRelayed;
-  c.timeout_s = opt.timeout_s;
-  c.step_timeout_s = opt.step_timeout_s;
-  c.heartbeat_timeout_s = opt.heartbeat_timeout_s;
-  for (const ObstacleUpdate& up : opt.obstacle_updates) c.obstacle_update_steps.push_back(up.step);
+  c.dt_s = sc_.dt_s;
+  c.realtime = opt_.realtime;
+  c.time_scale = opt_.time_scale;
+  c.relayed = relayed();
+  c.timeout_s = opt_.timeout_s;
+  c.step_timeout_s = opt_.step_timeout_s;
+  c.heartbeat_timeout_s = opt_.heartbeat_timeout_s;
+  for (const ObstacleUpdate& up : opt_.obstacle_updates) c.obstacle_update_steps.push_back(up.step);
   return c;
 }
 
-void GroundStation::Impl::setup() {
-  run.run_id = newRunId();
-  run.mission_id = fmt::format("{}-{}-{}", sc.name, skein::dds::hostName(), getpid()).substr(0, 64);
-  run.realtime = opt.realtime;
-  run.time_scale = opt.time_scale;
-  run.plan_timeout_s = opt.plan_timeout_s;
-  run.heartbeat_timeout_s = opt.heartbeat_timeout_s;
-  run.obstacle_revision = obstacle_revision;
-  run.delay = delayModelFromQosFile(opt.qos_file);
-  if (opt.delay_seed) {
-    run.delay.seed = *opt.delay_seed;
-    run.delay_seed_override = true;
+RunSettings GroundStation::Impl::runSettings() const {
+  RunSettings r;
+  r.run_id = newRunId();
+  r.mission_id = fmt::format("{}-{}-{}", sc_.name, skein::dds::hostName(), getpid()).substr(0, 64);
+  r.realtime = opt_.realtime;
+  r.time_scale = opt_.time_scale;
+  r.plan_timeout_s = opt_.plan_timeout_s;
+  r.heartbeat_timeout_s = opt_.heartbeat_timeout_s;
+  r.obstacle_revision = obstacle_revision_;
+  r.delay = delayModelFromQosFile(opt_.qos_file);
+  if (opt_.delay_seed) {
+    r.delay.seed = *opt_.delay_seed;
+    r.delay_seed_override = true;
   }
-  run.qos_profile = profileName(opt.qos_file);
-  run.plan_exchange = opt.plan_exchange;
-  result.plan_exchange = planExchangeName(run.plan_exchange);
-  mission = toMission(sc, run);
+  r.qos_profile = profileName(opt_.qos_file);
+  r.plan_exchange = opt_.plan_exchange;
+  return r;
+}
+
+void GroundStation::Impl::makeMission() {
+  mission_ = toMission(sc_, run_);
   // Self-check: what the agents will decode is bitwise what skein-sim flies.
   MissionInfo back;
-  const std::string bad = fromMission(mission, back);
-  if (!bad.empty()) throw std::invalid_argument(sc.source_file + ": " + bad);
-  const std::string differs = compareBitwise(back.controller, sc.controller);
+  const std::string bad = fromMission(mission_, back);
+  if (!bad.empty()) throw std::invalid_argument(sc_.source_file + ": " + bad);
+  const std::string differs = compareBitwise(back.controller, sc_.controller);
   if (!differs.empty())
     throw std::logic_error("the mission does not carry controller." + differs + " exactly");
-  monitor = std::make_unique<RunMonitor>(monitorConfig(), run.run_id, t0_clocks);
+}
 
-  dds = std::make_unique<Participant>(opt.domain, opt.dds_file);
-  auto* mission_t = dds->topic<msg::MissionPubSubType>(kMissionTopic);
-  auto* obstacles_t = dds->topic<msg::ObstacleMapPubSubType>(kObstaclesTopic);
-  auto* tick_t = dds->topic<msg::StepTickPubSubType>(kTickTopic);
-  auto* reference_t = dds->topic<msg::ReferenceWindowPubSubType>(kReferenceTopic);
-  auto* telemetry_t = dds->topic<msg::UavTelemetryPubSubType>(kTelemetryTopic);
-  auto* status_t = dds->topic<msg::AgentStatusPubSubType>(kStatusTopic);
-  telemetry_r = dds->reader(telemetry_t, kTelemetryProfile, &telemetry_in);
-  status_r = dds->reader(status_t, kStatusProfile, &status_in);
-  obstacles_w = dds->writer(obstacles_t, kObstaclesProfile, &obstacles_l);
-  tick_w = dds->writer(tick_t, kTickProfile, &tick_l);
-  reference_w = dds->writer(reference_t, kReferenceProfile, &reference_l);
-  mission_w = dds->writer(mission_t, kMissionProfile, &mission_l);
+void GroundStation::Impl::setup() {
+  run_ = runSettings();
+  result_.plan_exchange = planExchangeName(run_.plan_exchange);
+  makeMission();
+  monitor_ = std::make_unique<RunMonitor>(monitorConfig(), run_.run_id, t0_clocks_);
+  io_.create(opt_.domain, opt_.dds_file);
+  msg::ObstacleMap map = toObstacleMap(run_.run_id, obstacle_revision_, sc_.obstacles);
+  io_.obstacles_w->write(&map);
+  io_.mission_w->write(&mission_);
+  logMission();
+}
 
-  msg::ObstacleMap map = toObstacleMap(run.run_id, obstacle_revision, sc.obstacles);
-  obstacles_w->write(&map);
-  mission_w->write(&mission);
+void GroundStation::Impl::logMission() const {
   spdlog::info("mission {}: {} UAVs, {} steps of {} s, {} clock{}, plans {}, QoS {} (d {}..{}, drop {}, seed {}), "
                "domain {}",
-               run.mission_id, sc.uavs.size(), steps(), sc.dt_s,
-               run.realtime ? "realtime" : "lockstep",
-               run.realtime ? fmt::format(" x{}", run.time_scale) : std::string(),
-               planExchangeName(run.plan_exchange), run.qos_profile,
-               run.delay.min_steps, run.delay.max_steps, run.delay.drop_probability, run.delay.seed,
-               opt.domain);
+               run_.mission_id, sc_.uavs.size(), steps(), sc_.dt_s,
+               run_.realtime ? "realtime" : "lockstep",
+               run_.realtime ? fmt::format(" x{}", run_.time_scale) : std::string(),
+               planExchangeName(run_.plan_exchange), run_.qos_profile,
+               run_.delay.min_steps, run_.delay.max_steps, run_.delay.drop_probability, run_.delay.seed,
+               opt_.domain);
 }
 
 void GroundStation::Impl::takeStatuses(Now t) {
-  for (auto& item : status_in.drain()) {
+  for (auto& item : io_.status_in.drain()) {
     const msg::AgentStatus& m = item.sample;
     StatusSample s;
     s.id = m.id();
@@ -124,21 +143,20 @@ void GroundStation::Impl::takeStatuses(Now t) {
     s.delivery_counts = m.plan_delivery_histogram();
     s.delivery_count = m.plan_delivery_count();
     s.delivery_max_us = m.plan_delivery_max_us();
-    if (monitor->onStatus(s, t)) status_writers[item.publication] = s.id;
+    if (monitor_->onStatus(s, t)) status_writers_[item.publication] = s.id;
   }
-  for (const LivelinessEvent& e : status_in.drainLiveliness()) {
+  for (const LivelinessEvent& e : io_.status_in.drainLiveliness()) {
     if (e.alive_change >= 0) continue;
-    const auto it = status_writers.find(e.publication);
-    if (it != status_writers.end()) monitor->onLivelinessLost(it->second);
+    const auto it = status_writers_.find(e.publication);
+    if (it != status_writers_.end()) monitor_->onLivelinessLost(it->second);
   }
 }
 
 void GroundStation::Impl::takeTelemetry(Now t) {
-  const int horizon = sc.controller.planSteps();
-  const bool relayed = run.plan_exchange == PlanExchange::kRelayed;
-  for (auto& item : telemetry_in.drain()) {
+  const int horizon = sc_.controller.planSteps();
+  for (auto& item : io_.telemetry_in.drain()) {
     const msg::UavTelemetry& m = item.sample;
-    if (m.run_id() != run.run_id) continue;  // another run's (the monitor would ignore it too)
+    if (m.run_id() != run_.run_id) continue;  // another run's (the monitor would ignore it too)
     TelemetrySample s;
     s.run_id = m.run_id();
     s.id = m.id();
@@ -147,40 +165,46 @@ void GroundStation::Impl::takeTelemetry(Now t) {
     // The plan it carries is checked in every run (a sample with a bad plan is a bad sample).
     msg::UavPlan plan;
     if (s.bad.empty()) s.bad = planOfTelemetry(m, horizon, item.source_ns, plan);
-    if (monitor->onTelemetry(std::move(s), t) != RunMonitor::TelemetryVerdict::kAccepted) continue;
-    counters[m.id()] = c;
+    if (monitor_->onTelemetry(std::move(s), t) != RunMonitor::TelemetryVerdict::kAccepted) continue;
+    counters_[m.id()] = c;
     // Relayed as it came (no round trip through NeighbourPlan): the ticks carry the agents' bits.
-    if (relayed) relay_plans[m.id()] = std::move(plan);
+    if (relayed()) relay_plans_[m.id()] = std::move(plan);
   }
+}
+
+// waitpid for every child on every sample would be N syscalls per sample: only on SIGCHLD (and
+// every 0.5 s, in case one was missed).
+void GroundStation::Impl::reapChildren() {
+  const auto now = Clock::now();
+  if (!children_ || !(signals_.takeChildEvent() || now - reaped_ > std::chrono::milliseconds(500))) return;
+  reaped_ = now;
+  for (const ChildExit& e : children_->reap()) monitor_->onChildExit(e.id, e.pid, e.how, e.success);
+}
+
+// Our own heartbeat, when no tick went out lately.
+void GroundStation::Impl::sendHeartbeat(Now t) {
+  if (!io_.tick_w || !monitor_->takeHeartbeat(t)) return;
+  msg::StepTick beat;
+  beat.run_id(run_.run_id);
+  beat.step(-1);
+  beat.obstacle_revision(obstacle_revision_);
+  beat.stop(false);
+  io_.tick_w->write(&beat);
 }
 
 void GroundStation::Impl::pump() {
   const Now t = readClocks();
   takeStatuses(t);
   takeTelemetry(t);
-  const auto clock_now = Clock::now();
-  // waitpid for every child on every sample would be N syscalls per sample: only on SIGCHLD
-  // (and every 0.5 s, in case one was missed).
-  if (children && (signals.takeChildEvent() || clock_now - reaped > std::chrono::milliseconds(500))) {
-    reaped = clock_now;
-    for (const ChildExit& e : children->reap()) monitor->onChildExit(e.id, e.pid, e.how, e.success);
-  }
-  monitor->advance(t);
-  // Our own heartbeat, when no tick went out lately.
-  if (tick_w && monitor->takeHeartbeat(t)) {
-    msg::StepTick beat;
-    beat.run_id(run.run_id);
-    beat.step(-1);
-    beat.obstacle_revision(obstacle_revision);
-    beat.stop(false);
-    tick_w->write(&beat);
-  }
-  if (signals.stopSignal() != 0) monitor->onStopSignal(signals.stopSignal() == SIGINT ? "SIGINT" : "SIGTERM");
+  reapChildren();
+  monitor_->advance(t);
+  sendHeartbeat(t);
+  if (signals_.stopSignal() != 0) monitor_->onStopSignal(signals_.stopSignal() == SIGINT ? "SIGINT" : "SIGTERM");
   logNotices();
 }
 
 void GroundStation::Impl::logNotices() {
-  for (const MonitorNotice& n : monitor->takeNotices()) {
+  for (const MonitorNotice& n : monitor_->takeNotices()) {
     switch (n.level) {
       case MonitorNotice::Level::kInfo: spdlog::info("{}", n.text); break;
       case MonitorNotice::Level::kWarn: spdlog::warn("{}", n.text); break;
@@ -189,42 +213,50 @@ void GroundStation::Impl::logNotices() {
   }
 }
 
-GroundMatching GroundStation::Impl::matching() {
-  return {tick_l.remoteReaders(tick_w), reference_l.remoteReaders(reference_w),
-          telemetry_in.remoteWriters(telemetry_r)};
-}
-
 void GroundStation::Impl::publishObstacleUpdate(const ObstacleUpdate& up) {
-  ++obstacle_revision;
-  msg::ObstacleMap map = toObstacleMap(run.run_id, obstacle_revision, up.obstacles);
-  obstacles_w->write(&map);
-  spdlog::info("obstacle map revision {} ({} obstacles from {}) for step {}", obstacle_revision,
+  ++obstacle_revision_;
+  msg::ObstacleMap map = toObstacleMap(run_.run_id, obstacle_revision_, up.obstacles);
+  io_.obstacles_w->write(&map);
+  spdlog::info("obstacle map revision {} ({} obstacles from {}) for step {}", obstacle_revision_,
                up.obstacles.size(), up.file, up.step);
 }
 
 void GroundStation::Impl::publishReference(std::int64_t k) {
-  reference.window(k, sc.horizon, sc.dt_s, window);
-  msg::ReferenceWindow w = toReferenceWindow(run.run_id, k, window);
-  reference_w->write(&w);
+  reference_.window(k, sc_.horizon, sc_.dt_s, window_);
+  msg::ReferenceWindow w = toReferenceWindow(run_.run_id, k, window_);
+  io_.reference_w->write(&w);
 }
 
 // Lockstep step k: the tick, which carries the reference and (relayed) the plans of step k - 1.
 void GroundStation::Impl::publishTick(const RunDecision& d) {
-  reference.window(d.step, sc.horizon, sc.dt_s, window);
+  reference_.window(d.step, sc_.horizon, sc_.dt_s, window_);
   msg::StepTick tick;
-  tick.run_id(run.run_id);
+  tick.run_id(run_.run_id);
   tick.step(d.step);
-  tick.obstacle_revision(obstacle_revision);
+  tick.obstacle_revision(obstacle_revision_);
   tick.stop(false);
-  tick.reference(toReferenceWindow(run.run_id, d.step, window).points());
+  tick.reference(toReferenceWindow(run_.run_id, d.step, window_).points());
   for (const RelayedPlan& p : d.plans) {
-    const auto it = relay_plans.find(p.id);
-    if (it == relay_plans.end() || it->second.step() != p.step)
+    const auto it = relay_plans_.find(p.id);
+    if (it == relay_plans_.end() || it->second.step() != p.step)
       throw std::logic_error(fmt::format("tick {}: no plan of UAV {} step {} to relay", d.step, p.id, p.step));
     tick.plans().push_back(std::move(it->second));
-    relay_plans.erase(it);
+    relay_plans_.erase(it);
   }
-  tick_w->write(&tick);
+  io_.tick_w->write(&tick);
+}
+
+void GroundStation::Impl::publishStop(const std::string& reason) {
+  if (!io_.tick_w) return;
+  msg::StepTick tick;
+  tick.run_id(run_.run_id);
+  tick.step(steps());
+  tick.obstacle_revision(obstacle_revision_);
+  tick.stop(true);
+  tick.reason(reason.substr(0, 128).c_str());
+  io_.tick_w->write(&tick);
+  // A lost agent never acknowledges: after a failure, do not wait for it long.
+  io_.tick_w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(failed() ? 0.5 : 2.0));
 }
 
 }  // namespace skein::ground
