@@ -116,17 +116,19 @@ void writeStatus(const std::string& dir, const skein::ground::GroundResult& r, c
   if (!out) throw std::runtime_error("cannot write " + (std::filesystem::path(dir) / "run_status.json").string());
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"skein-ground: the ground station of a distributed Skein run (Fast DDS)"};
+// The command line, parsed.
+struct Cli {
   skein::ground::GroundOptions opt;
   std::string clock = "lockstep";
-  std::vector<std::string> updates;
+  std::vector<std::string> updates;  // --obstacles-at, as given
   bool no_plots = false;
+};
+
+void addOptions(CLI::App& app, Cli& cli, std::string& plan_exchange) {
+  skein::ground::GroundOptions& opt = cli.opt;
   app.add_option("--scenario", opt.scenario_path, "Scenario YAML file")->required()->check(CLI::ExistingFile);
   app.add_option("--out", opt.out_dir, "Output folder (log.csv, summary.json, run_status.json)")->required();
-  app.add_option("--clock", clock, "lockstep (deterministic, as fast as possible) or realtime")
+  app.add_option("--clock", cli.clock, "lockstep (deterministic, as fast as possible) or realtime")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_option("--time-scale", opt.time_scale, "realtime: simulated seconds per wall second (default 1)")
       ->check(CLI::Range(1e-3, 1e4));
@@ -146,7 +148,6 @@ int main(int argc, char** argv) {
                  "Seconds without a sign of life after which an agent (or, for the agents, the ground "
                  "station) is lost (default 3)")
       ->check(CLI::Range(0.5, 3600.0));
-  std::string plan_exchange;
   app.add_option("--plan-exchange", plan_exchange,
                  "How the UAVs' plans travel: direct (every agent to every other one, skein_plan) or "
                  "relayed (in the telemetry to the ground station and on in the next tick: 2N instead "
@@ -154,12 +155,105 @@ int main(int argc, char** argv) {
                  "realtime")
       ->check(CLI::IsMember({"direct", "relayed"}));
   app.add_option("--delay-seed", opt.delay_seed, "Seed of the delay model (default: the QoS profile's)");
-  app.add_option("--obstacles-at", updates,
+  app.add_option("--obstacles-at", cli.updates,
                  "STEP:FILE: from step STEP on, the obstacle map is FILE's `obstacles:` (repeatable)");
-  app.add_flag("--no-plots", no_plots, "Skip the figures and report.md (default: make them)");
+  app.add_flag("--no-plots", cli.no_plots, "Skip the figures and report.md (default: make them)");
   app.add_flag("--quiet,-q", opt.quiet, "Only print warnings, errors and the result table");
+}
+
+// The scenario, the obstacle updates and the profile files (absolute, checked). False: logged.
+bool loadInputs(Cli& cli, skein::Scenario& scenario) {
+  skein::ground::GroundOptions& opt = cli.opt;
+  try {
+    scenario = skein::loadScenario(opt.scenario_path);
+    for (const std::string& w : scenario.warnings) spdlog::warn("{}", w);
+    for (const std::string& u : cli.updates) opt.obstacle_updates.push_back(parseObstacleUpdate(u, scenario.steps()));
+    std::stable_sort(opt.obstacle_updates.begin(), opt.obstacle_updates.end(),
+                     [](const auto& a, const auto& b) { return a.step < b.step; });
+    if (opt.dds_file.empty()) opt.dds_file = skein::dds::findDeployFile("dds/loopback.xml");
+    if (opt.qos_file.empty()) opt.qos_file = skein::dds::findDeployFile("qos/ideal.xml");
+    // Children get absolute paths: they may not share our working directory's meaning.
+    opt.dds_file = std::filesystem::absolute(opt.dds_file).string();
+    opt.qos_file = std::filesystem::absolute(opt.qos_file).string();
+    skein::dds::loadProfileFile(opt.dds_file, "--dds");
+    skein::dds::loadQosFiles(opt.qos_file);
+    skein::dds::checkQosProfiles(opt.qos_file);
+    skein::dds::delayModelFromQosFile(opt.qos_file);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return false;
+  }
+  return true;
+}
+
+// The run itself; the exit code when it could not be carried out.
+std::optional<int> runStation(const Cli& cli, const skein::Scenario& scenario, skein::dds::Wakeup& wakeup,
+                              skein::dds::SignalWatcher& signals, skein::ground::GroundResult& result) {
+  skein::ground::AgentProcesses children;  // stops and reaps the agents on every way out
+  try {
+    skein::ground::GroundStation station(cli.opt, scenario, wakeup, signals, cli.opt.spawn ? &children : nullptr);
+    result = station.run();
+  } catch (const skein::dds::DdsError& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    spdlog::error("{}", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitRunFailed;
+  }
+  return std::nullopt;
+}
+
+// log.csv, summary.json (and the result table), run_status.json, the figures; the closing line.
+void writeOutputs(const Cli& cli, const skein::Scenario& scenario, const skein::ground::GroundResult& result) {
+  const skein::ground::GroundOptions& opt = cli.opt;
+  skein::RunInfo info;
+  info.mode = "dds";
+  info.clock = cli.clock;
+  info.qos_profile = skein::dds::profileName(opt.qos_file);
+  info.wall_s = result.steps_s;
+  if (!result.records.empty() || result.completed) {
+    nlohmann::json dds = timings(result);
+    dds["plan_exchange"] = result.plan_exchange;
+    const auto summary =
+        skein::writeRunOutputs(opt.out_dir, scenario, result.records, info, nlohmann::json{{"dds", dds}});
+    if (result.completed) {
+      std::printf("%s", skein::formatResultTable(summary).c_str());
+      std::fflush(stdout);
+    }
+  }
+  writeStatus(opt.out_dir, result, cli.clock);
+  if (result.completed && !cli.no_plots) {
+    skein::PlotOptions popt;
+    popt.quiet = opt.quiet;
+    popt.scenario = &scenario;
+    skein::makeRunArtifacts(opt.out_dir, popt);
+  }
+  if (result.completed) {
+    spdlog::info("start-up {:.2f} s, {} steps in {:.2f} s ({:.2f} ms/step); results in {}/ (log.csv, "
+                 "summary.json, run_status.json{})",
+                 result.startup_s, scenario.steps(), result.steps_s,
+                 1e3 * result.steps_s / std::max(1, scenario.steps()), opt.out_dir,
+                 cli.no_plots ? "" : ", report.md, plots/");
+  } else {
+    spdlog::error("run not completed: {}{}", result.reason,
+                  result.lost_ids.empty() ? std::string()
+                                          : fmt::format(" (lost UAV ids: {})", fmt::join(result.lost_ids, ", ")));
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"skein-ground: the ground station of a distributed Skein run (Fast DDS)"};
+  Cli cli;
+  std::string plan_exchange;
+  addOptions(app, cli, plan_exchange);
   CLI11_PARSE(app, argc, argv);
-  opt.realtime = clock == "realtime";
+  skein::ground::GroundOptions& opt = cli.opt;
+  opt.realtime = cli.clock == "realtime";
   if (opt.quiet) spdlog::set_level(spdlog::level::warn);
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] ground: %v");
   if (plan_exchange.empty()) plan_exchange = opt.realtime ? "direct" : "relayed";
@@ -176,78 +270,11 @@ int main(int argc, char** argv) {
   skein::dds::SignalWatcher signals(wakeup, opt.spawn);
 
   skein::Scenario scenario;
-  try {
-    scenario = skein::loadScenario(opt.scenario_path);
-    for (const std::string& w : scenario.warnings) spdlog::warn("{}", w);
-    for (const std::string& u : updates) opt.obstacle_updates.push_back(parseObstacleUpdate(u, scenario.steps()));
-    std::stable_sort(opt.obstacle_updates.begin(), opt.obstacle_updates.end(),
-                     [](const auto& a, const auto& b) { return a.step < b.step; });
-    if (opt.dds_file.empty()) opt.dds_file = skein::dds::findDeployFile("dds/loopback.xml");
-    if (opt.qos_file.empty()) opt.qos_file = skein::dds::findDeployFile("qos/ideal.xml");
-    // Children get absolute paths: they may not share our working directory's meaning.
-    opt.dds_file = std::filesystem::absolute(opt.dds_file).string();
-    opt.qos_file = std::filesystem::absolute(opt.qos_file).string();
-    skein::dds::loadProfileFile(opt.dds_file, "--dds");
-    skein::dds::loadQosFiles(opt.qos_file);
-    skein::dds::checkQosProfiles(opt.qos_file);
-    skein::dds::delayModelFromQosFile(opt.qos_file);
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return kExitBadInput;
-  }
-
+  if (!loadInputs(cli, scenario)) return kExitBadInput;
   skein::ground::GroundResult result;
-  {
-    skein::ground::AgentProcesses children;  // stops and reaps the agents on every way out
-    try {
-      skein::ground::GroundStation station(opt, scenario, wakeup, signals, opt.spawn ? &children : nullptr);
-      result = station.run();
-    } catch (const skein::dds::DdsError& e) {
-      spdlog::error("{}", e.what());
-      return kExitBadInput;
-    } catch (const std::invalid_argument& e) {
-      spdlog::error("{}", e.what());
-      return kExitBadInput;
-    } catch (const std::exception& e) {
-      spdlog::error("{}", e.what());
-      return kExitRunFailed;
-    }
-  }
-
+  if (const std::optional<int> code = runStation(cli, scenario, wakeup, signals, result)) return *code;
   try {
-    skein::RunInfo info;
-    info.mode = "dds";
-    info.clock = clock;
-    info.qos_profile = skein::dds::profileName(opt.qos_file);
-    info.wall_s = result.steps_s;
-    if (!result.records.empty() || result.completed) {
-      nlohmann::json dds = timings(result);
-      dds["plan_exchange"] = result.plan_exchange;
-      const auto summary =
-          skein::writeRunOutputs(opt.out_dir, scenario, result.records, info, nlohmann::json{{"dds", dds}});
-      if (result.completed) {
-        std::printf("%s", skein::formatResultTable(summary).c_str());
-        std::fflush(stdout);
-      }
-    }
-    writeStatus(opt.out_dir, result, clock);
-    if (result.completed && !no_plots) {
-      skein::PlotOptions popt;
-      popt.quiet = opt.quiet;
-      popt.scenario = &scenario;
-      skein::makeRunArtifacts(opt.out_dir, popt);
-    }
-    if (result.completed) {
-      spdlog::info("start-up {:.2f} s, {} steps in {:.2f} s ({:.2f} ms/step); results in {}/ (log.csv, "
-                   "summary.json, run_status.json{})",
-                   result.startup_s, scenario.steps(), result.steps_s,
-                   1e3 * result.steps_s / std::max(1, scenario.steps()), opt.out_dir,
-                   no_plots ? "" : ", report.md, plots/");
-    } else {
-      spdlog::error("run not completed: {}{}", result.reason,
-                    result.lost_ids.empty() ? std::string()
-                                            : fmt::format(" (lost UAV ids: {})", fmt::join(result.lost_ids, ", ")));
-    }
+    writeOutputs(cli, scenario, result);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return kExitRunFailed;
