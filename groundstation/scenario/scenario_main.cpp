@@ -15,6 +15,41 @@
 #include "skein/scenario.hpp"
 #include "skein/scenario_generator.hpp"
 
+namespace {
+
+// To `out_path` ('-': standard output); the exit code.
+int writeScenario(const std::string& out_path, const std::string& yaml) {
+  if (out_path == "-") {
+    std::cout << yaml;
+    std::cout.flush();
+    if (!std::cout) {
+      std::fprintf(stderr, "skein-scenario: error: cannot write to standard output\n");
+      return skein::kExitRunFailed;
+    }
+  } else {
+    // Written next to the target and renamed, so a reader never sees half a file.
+    const std::string tmp = out_path + ".tmp";
+    {
+      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+      out << yaml;
+      out.close();
+      if (!out) {
+        std::fprintf(stderr, "skein-scenario: error: %s: cannot write\n", tmp.c_str());
+        std::remove(tmp.c_str());
+        return skein::kExitBadInput;
+      }
+    }
+    if (std::rename(tmp.c_str(), out_path.c_str()) != 0) {
+      std::fprintf(stderr, "skein-scenario: error: %s: cannot write\n", out_path.c_str());
+      std::remove(tmp.c_str());
+      return skein::kExitBadInput;
+    }
+  }
+  return skein::kExitOk;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{
       "skein-scenario: generate a scenario of N UAVs from a base scenario.\n"
@@ -66,32 +101,7 @@ int main(int argc, char** argv) {
     return skein::kExitBadInput;
   }
 
-  if (out_path == "-") {
-    std::cout << g.yaml;
-    std::cout.flush();
-    if (!std::cout) {
-      std::fprintf(stderr, "skein-scenario: error: cannot write to standard output\n");
-      return skein::kExitRunFailed;
-    }
-  } else {
-    // Written next to the target and renamed, so a reader never sees half a file.
-    const std::string tmp = out_path + ".tmp";
-    {
-      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-      out << g.yaml;
-      out.close();
-      if (!out) {
-        std::fprintf(stderr, "skein-scenario: error: %s: cannot write\n", tmp.c_str());
-        std::remove(tmp.c_str());
-        return skein::kExitBadInput;
-      }
-    }
-    if (std::rename(tmp.c_str(), out_path.c_str()) != 0) {
-      std::fprintf(stderr, "skein-scenario: error: %s: cannot write\n", out_path.c_str());
-      std::remove(tmp.c_str());
-      return skein::kExitBadInput;
-    }
-  }
+  if (const int rc = writeScenario(out_path, g.yaml); rc != skein::kExitOk) return rc;
   if (!quiet) {
     std::fprintf(stderr,
                  "skein-scenario: %s: %d UAVs, layout %s, seed %llu, spacing %.1f m, extent %.1f m, "

@@ -16,6 +16,63 @@
 #include "skein/dds/profiles.hpp"
 #endif
 
+namespace {
+
+// The scenario with --avoidance and --random-init applied. Throws on a bad file or override.
+skein::Scenario loadScenario(const std::string& path, const std::string& avoidance,
+                             const std::optional<std::uint64_t>& random_init) {
+  skein::Scenario scenario = skein::loadScenario(path);
+  if (!avoidance.empty()) {
+    scenario.controller.avoidance = avoidance == "paper" ? skein::AvoidanceMode::kPaper : skein::AvoidanceMode::kSafe;
+    const std::string bad = skein::validate(scenario.controller);
+    if (!bad.empty()) throw skein::ScenarioError(path + ": with --avoidance " + avoidance + ": " + bad);
+  }
+  if (random_init) {
+    const auto states = skein::drawInitialStates(scenario, *random_init);
+    for (std::size_t i = 0; i < states.size(); ++i) scenario.uavs[i].initial = states[i];
+    spdlog::info("initial states drawn with seed {}", *random_init);
+  } else {
+    for (const std::string& w : scenario.warnings) spdlog::warn("{}", w);  // the file's start
+  }
+  return scenario;
+}
+
+// --qos: the delay model and profile name as skein-agent reads them. False: logged.
+bool delayFromQos(const std::string& qos_file, skein::DelayModelParams& delay,
+                  std::optional<std::string>& qos_profile) {
+#ifdef SKEIN_HAVE_DDS
+  try {
+    delay = skein::dds::delayModelFromQosFile(qos_file);
+    qos_profile = skein::dds::profileName(qos_file);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return false;
+  }
+  return true;
+#else
+  (void)delay;
+  (void)qos_profile;
+  spdlog::error("--qos {}: this skein-sim was built without Fast DDS (SKEIN_WITH_DDS=OFF)", qos_file);
+  return false;
+#endif
+}
+
+// log.csv, summary.json (and the result table), the figures. Throws when a file cannot be written.
+void writeOutputs(const std::string& out_dir, const skein::Scenario& scenario, const skein::InProcessSimulation& sim,
+                  const skein::RunInfo& info, bool quiet, bool no_plots) {
+  const auto summary = skein::writeRunOutputs(out_dir, scenario, sim.records(), info);
+  if (!quiet) std::printf("%s", skein::formatResultTable(summary).c_str());
+  if (!no_plots) {
+    skein::PlotOptions popt;
+    popt.quiet = quiet;
+    popt.scenario = &scenario;
+    skein::makeRunArtifacts(out_dir, popt);
+  }
+  spdlog::info("results in {}/ (log.csv, summary.json{})", out_dir, no_plots ? "" : ", report.md, plots/");
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"skein-sim: run a Skein scenario in one process (in-process reference simulator)"};
   std::string scenario_path, out_dir, qos_file;
@@ -41,40 +98,14 @@ int main(int argc, char** argv) {
 
   skein::Scenario scenario;
   try {
-    scenario = skein::loadScenario(scenario_path);
-    if (!avoidance.empty()) {
-      scenario.controller.avoidance =
-          avoidance == "paper" ? skein::AvoidanceMode::kPaper : skein::AvoidanceMode::kSafe;
-      const std::string bad = skein::validate(scenario.controller);
-      if (!bad.empty()) throw skein::ScenarioError(scenario_path + ": with --avoidance " + avoidance + ": " + bad);
-    }
-    if (random_init) {
-      const auto states = skein::drawInitialStates(scenario, *random_init);
-      for (std::size_t i = 0; i < states.size(); ++i) scenario.uavs[i].initial = states[i];
-      spdlog::info("initial states drawn with seed {}", *random_init);
-    } else {
-      for (const std::string& w : scenario.warnings) spdlog::warn("{}", w);  // the file's start
-    }
+    scenario = loadScenario(scenario_path, avoidance, random_init);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return skein::kExitBadInput;
   }
   skein::DelayModelParams delay = scenario.delay;
   std::optional<std::string> qos_profile;
-  if (!qos_file.empty()) {
-#ifdef SKEIN_HAVE_DDS
-    try {
-      delay = skein::dds::delayModelFromQosFile(qos_file);
-      qos_profile = skein::dds::profileName(qos_file);
-    } catch (const std::exception& e) {
-      spdlog::error("{}", e.what());
-      return skein::kExitBadInput;
-    }
-#else
-    spdlog::error("--qos {}: this skein-sim was built without Fast DDS (SKEIN_WITH_DDS=OFF)", qos_file);
-    return skein::kExitBadInput;
-#endif
-  }
+  if (!qos_file.empty() && !delayFromQos(qos_file, delay, qos_profile)) return skein::kExitBadInput;
   if (delay_seed) delay.seed = *delay_seed;
 
   spdlog::info("scenario '{}' ({}): {} UAVs, {} steps of {} s, avoidance {}, delay d in [{}, {}] seed {}",
@@ -91,18 +122,8 @@ int main(int argc, char** argv) {
   skein::RunInfo info;
   info.qos_profile = qos_profile;
   info.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
   try {
-    const auto summary = skein::writeRunOutputs(out_dir, scenario, sim.records(), info);
-    if (!quiet) std::printf("%s", skein::formatResultTable(summary).c_str());
-    if (!no_plots) {
-      skein::PlotOptions popt;
-      popt.quiet = quiet;
-      popt.scenario = &scenario;
-      skein::makeRunArtifacts(out_dir, popt);
-    }
-    spdlog::info("results in {}/ (log.csv, summary.json{})", out_dir,
-                 no_plots ? "" : ", report.md, plots/");
+    writeOutputs(out_dir, scenario, sim, info, quiet, no_plots);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return skein::kExitRunFailed;
