@@ -115,8 +115,10 @@ msg::Mission toMission(const Scenario& sc, const RunSettings& run) {
   return m;
 }
 
-std::string fromMission(const msg::Mission& m, MissionInfo& out) {
-  Check c("mission.");
+namespace {
+
+// The run's settings and clock (fromMission's first checks).
+void checkRun(Check& c, const msg::Mission& m) {
   c.that(m.run_id() != 0, "run_id", m.run_id(), "non-zero");
   c.that(m.steps() >= 1 && m.steps() <= kMaxSteps, "steps", m.steps(), "in [1, 1e8]");
   const auto clock = static_cast<std::uint32_t>(m.clock_mode());
@@ -134,6 +136,10 @@ std::string fromMission(const msg::Mission& m, MissionInfo& out) {
              m.heartbeat_timeout_s() <= 3600,
          "heartbeat_timeout_s", m.heartbeat_timeout_s(), "in [0.5, 3600]");
   c.positive("formation_tolerance_m", m.formation_tolerance_m());
+}
+
+// The controller's enumerators, before its values are read.
+void checkControllerEnums(Check& c, const msg::Mission& m) {
   c.that(m.controller().avoidance() == static_cast<std::int32_t>(AvoidanceMode::kSafe) ||
              m.controller().avoidance() == static_cast<std::int32_t>(AvoidanceMode::kPaper),
          "controller.avoidance", m.controller().avoidance(), "0 (safe) or 1 (paper)");
@@ -142,11 +148,9 @@ std::string fromMission(const msg::Mission& m, MissionInfo& out) {
              m.controller().solver().backend() == static_cast<std::int32_t>(SolverBackend::kNlopt),
          "controller.solver.backend", m.controller().solver().backend(),
          "0 (SLSQP), 1 (IPOPT) or 2 (libnlopt SLSQP)");
-  const ControllerParams params = fromController(m.controller());
-  if (c.ok()) {
-    const std::string bad = validate(params);
-    if (!bad.empty()) return "mission.controller: " + bad;
-  }
+}
+
+void checkReference(Check& c, const msg::Mission& m) {
   const auto& ref = m.reference();
   c.coordinate("reference.x_m", ref.x_m());
   c.coordinate("reference.y_m", ref.y_m());
@@ -162,6 +166,9 @@ std::string fromMission(const msg::Mission& m, MissionInfo& out) {
     c.that(std::isfinite(t.rate_radps()) && std::abs(t.rate_radps()) <= 10, key + ".rate_radps",
            t.rate_radps(), "finite, |.| <= 10 rad/s");
   }
+}
+
+void checkUavs(Check& c, const msg::Mission& m) {
   c.that(!m.uavs().empty(), "uavs length", m.uavs().size(), "at least 1");
   c.size("uavs", m.uavs().size(), msg::MAX_UAVS);
   std::set<int> ids;
@@ -176,6 +183,9 @@ std::string fromMission(const msg::Mission& m, MissionInfo& out) {
            u.forward_m(), "finite, |.| <= 1e6 m");
     checkState(c, key + ".initial", u.initial());
   }
+}
+
+void checkDelay(Check& c, const msg::Mission& m) {
   const auto& d = m.delay();
   c.that(d.min_steps() >= 0 && d.min_steps() <= kMaxDelaySteps, "delay.min_steps", d.min_steps(),
          ("in [0, " + std::to_string(kMaxDelaySteps) + "]").c_str());
@@ -184,41 +194,76 @@ std::string fromMission(const msg::Mission& m, MissionInfo& out) {
   c.that(std::isfinite(d.drop_probability()) && d.drop_probability() >= 0 &&
              d.drop_probability() <= 1,
          "delay.drop_probability", d.drop_probability(), "in [0, 1]");
-  if (!c.ok()) return c.error();
+}
 
-  MissionInfo info;
-  info.run.run_id = m.run_id();
-  info.run.mission_id = m.mission_id().to_string();
-  info.run.realtime = m.clock_mode() == msg::REALTIME;
-  info.run.time_scale = m.time_scale();
-  info.run.start_time_ns = m.start_time_ns();
-  info.run.plan_timeout_s = m.plan_timeout_s();
-  info.run.heartbeat_timeout_s = m.heartbeat_timeout_s();
-  info.run.obstacle_revision = m.obstacle_revision();
-  info.run.delay.min_steps = d.min_steps();
-  info.run.delay.max_steps = d.max_steps();
-  info.run.delay.drop_probability = d.drop_probability();
-  info.run.delay.seed = d.seed();
-  info.run.delay_seed_override = m.delay_seed_override();
-  info.run.qos_profile = m.qos_profile().to_string();
-  info.run.plan_exchange = m.plan_exchange() == msg::PLANS_RELAYED ? PlanExchange::kRelayed : PlanExchange::kDirect;
-  info.scenario = m.scenario().to_string();
-  info.steps = m.steps();
-  info.formation_tolerance_m = m.formation_tolerance_m();
-  info.controller = params;
-  info.reference.x_m = ref.x_m();
-  info.reference.y_m = ref.y_m();
-  info.reference.heading_rad = ref.heading_rad();
-  info.reference.speed_mps = ref.speed_mps();
-  for (const auto& t : ref.turns()) info.reference.turns.push_back({t.from_s(), t.to_s(), t.rate_radps()});
+RunSettings runOf(const msg::Mission& m) {
+  RunSettings r;
+  r.run_id = m.run_id();
+  r.mission_id = m.mission_id().to_string();
+  r.realtime = m.clock_mode() == msg::REALTIME;
+  r.time_scale = m.time_scale();
+  r.start_time_ns = m.start_time_ns();
+  r.plan_timeout_s = m.plan_timeout_s();
+  r.heartbeat_timeout_s = m.heartbeat_timeout_s();
+  r.obstacle_revision = m.obstacle_revision();
+  r.delay.min_steps = m.delay().min_steps();
+  r.delay.max_steps = m.delay().max_steps();
+  r.delay.drop_probability = m.delay().drop_probability();
+  r.delay.seed = m.delay().seed();
+  r.delay_seed_override = m.delay_seed_override();
+  r.qos_profile = m.qos_profile().to_string();
+  r.plan_exchange = m.plan_exchange() == msg::PLANS_RELAYED ? PlanExchange::kRelayed : PlanExchange::kDirect;
+  return r;
+}
+
+ReferenceDefinition referenceOf(const msg::Mission& m) {
+  const auto& ref = m.reference();
+  ReferenceDefinition r;
+  r.x_m = ref.x_m();
+  r.y_m = ref.y_m();
+  r.heading_rad = ref.heading_rad();
+  r.speed_mps = ref.speed_mps();
+  for (const auto& t : ref.turns()) r.turns.push_back({t.from_s(), t.to_s(), t.rate_radps()});
+  return r;
+}
+
+std::vector<UavSpec> uavsOf(const msg::Mission& m) {
+  std::vector<UavSpec> uavs;
   for (const auto& u : m.uavs()) {
     UavSpec s;
     s.id = u.id();
     s.offset.right_m = u.right_m();
     s.offset.forward_m = u.forward_m();
     s.initial = fromState(u.initial());
-    info.uavs.push_back(s);
+    uavs.push_back(s);
   }
+  return uavs;
+}
+
+}  // namespace
+
+std::string fromMission(const msg::Mission& m, MissionInfo& out) {
+  Check c("mission.");
+  checkRun(c, m);
+  checkControllerEnums(c, m);
+  const ControllerParams params = fromController(m.controller());
+  if (c.ok()) {
+    const std::string bad = validate(params);
+    if (!bad.empty()) return "mission.controller: " + bad;
+  }
+  checkReference(c, m);
+  checkUavs(c, m);
+  checkDelay(c, m);
+  if (!c.ok()) return c.error();
+
+  MissionInfo info;
+  info.run = runOf(m);
+  info.scenario = m.scenario().to_string();
+  info.steps = m.steps();
+  info.formation_tolerance_m = m.formation_tolerance_m();
+  info.controller = params;
+  info.reference = referenceOf(m);
+  info.uavs = uavsOf(m);
   out = std::move(info);
   return {};
 }
