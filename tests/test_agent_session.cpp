@@ -239,6 +239,24 @@ TEST_F(SessionSamples, StaleAndForeignSamplesAreIgnoredUncounted) {
   EXPECT_EQ(next().kind, Kind::kWait);  // still no tick of step 1
 }
 
+// What the adapter skips unconverted is what the session would ignore, nothing that it counts.
+TEST_F(SessionSamples, HeaderChecksPassEverySampleTheSessionWouldUseOrCount) {
+  EXPECT_FALSE(session.ofThisRun(kRun));  // no mission yet
+  EXPECT_FALSE(session.takesPlan(kRun, 2));
+  ready();
+  ASSERT_TRUE(session.onTick(tick(0), t));
+  runStep(0);
+  EXPECT_TRUE(session.ofThisRun(kRun));
+  EXPECT_FALSE(session.ofThisRun(kRun + 1));
+  EXPECT_FALSE(session.takesStep(kRun, 0));  // a past step
+  EXPECT_FALSE(session.takesStep(kRun + 1, 1));
+  EXPECT_TRUE(session.takesStep(kRun, 1));
+  EXPECT_FALSE(session.takesPlan(kRun, 1));  // our own
+  EXPECT_FALSE(session.takesPlan(kRun + 1, 2));
+  EXPECT_TRUE(session.takesPlan(kRun, 2));
+  EXPECT_TRUE(session.takesPlan(kRun, 9));  // not in the mission: onPlan counts it
+}
+
 TEST_F(SessionSamples, InvalidSamplesAreCountedLoggedOncePerSenderAndNeverUsed) {
   ready();
   EXPECT_EQ(session.onPlan(kRun, 9, plan(9, 0), ""), AgentSession::PlanVerdict::kInvalid);

@@ -1,8 +1,9 @@
 #pragma once
 // The agent's protocol core: what one UAV waits for, when it steps and when it gives up, without
-// DDS, threads or clocks. The DDS adapter (skein-agent) converts every sample it reads into
-// common types and hands it in with the time it read it; it then asks next(now) what to do and
-// does it: wait, create the mission's endpoints, run step k, end. Everything the protocol
+// DDS, threads or clocks. The DDS adapter (skein-agent) converts every sample it reads (but those
+// whose header already says they are ignored: ofThisRun, takesStep, takesPlan) into common types
+// and hands it in with the time it read it; it then asks next(now) what to do and does it:
+// wait, create the mission's endpoints, run step k, end. Everything the protocol
 // decides by time (the poll period, the plan timeout, the ground station's loss, the heartbeat,
 // the realtime schedule) is decided here from the `now` passed in, so that a fake clock can
 // drive it through every path.
