@@ -54,7 +54,7 @@ void Agent::pump() {
   if (session_.hasMission()) {
     for (auto& item : tick_in_.drain()) handleTick(item, t);
     for (auto& item : reference_in_.drain()) {
-      if (!session_.takesStep(item.sample.run_id(), item.sample.step())) continue;  // stale: not converted
+      if (!session_.takesStep(item.sample.run_id(), item.sample.step())) continue;  // past or foreign: not converted
       std::vector<ReferencePoint> window;
       const std::string bad = fromReferenceWindow(item.sample, mission_.controller.horizon, window);
       session_.onReference(item.sample.run_id(), item.sample.step(), std::move(window), bad);
