@@ -1,8 +1,9 @@
 #pragma once
 // The agent's protocol core: what one UAV waits for, when it steps and when it gives up, without
-// DDS, threads or clocks. The DDS adapter (skein-agent) converts every sample it reads into
-// common types and hands it in with the time it read it; it then asks next(now) what to do and
-// does it: wait, create the mission's endpoints, run step k, end. Everything the protocol
+// DDS, threads or clocks. The DDS adapter (skein-agent) converts every sample it reads (but those
+// whose header already says they are ignored: ofThisRun, takesStep, takesPlan) into common types
+// and hands it in with the time it read it; it then asks next(now) what to do and does it:
+// wait, create the mission's endpoints, run step k, end. Everything the protocol
 // decides by time (the poll period, the plan timeout, the ground station's loss, the heartbeat,
 // the realtime schedule) is decided here from the `now` passed in, so that a fake clock can
 // drive it through every path.
@@ -147,6 +148,13 @@ class AgentSession {
   enum class PlanVerdict { kIgnored, kInvalid, kAccepted };
   // kIgnored: another run's, or this agent's own.
   PlanVerdict onPlan(std::uint64_t run_id, int sender, const NeighbourPlan& plan, const std::string& bad);
+  // What the adapter checks on a sample's header before converting it: a sample these reject is
+  // one the matching on* call would ignore unread (nothing counted, nothing logged).
+  bool ofThisRun(std::uint64_t run_id) const { return have_mission_ && run_id == mission_.run_id; }
+  // A reference window (on its own or on a tick) for a step still to come.
+  bool takesStep(std::uint64_t run_id, std::int64_t step) const { return ofThisRun(run_id) && step >= next_step_; }
+  // A neighbour's plan: this run's, and not this agent's own.
+  bool takesPlan(std::uint64_t run_id, int sender) const { return ofThisRun(run_id) && sender != my_id_; }
   // The ground station's liveliness (alive writers of its tick topic).
   void onGroundLiveliness(int alive_count, Now now);
   void onStopSignal(const std::string& name);  // "SIGINT" / "SIGTERM"
@@ -192,7 +200,6 @@ class AgentSession {
   void countMissingPlans(std::int64_t k);
   void setState(AgentState s, const std::string& reason = {});
   void notice(Notice::Level level, std::string text);
-  bool ofThisRun(std::uint64_t run_id) const { return have_mission_ && run_id == mission_.run_id; }
   std::int64_t timeoutNs(double s) const { return static_cast<std::int64_t>(s * 1e9); }
 
   int my_id_;
