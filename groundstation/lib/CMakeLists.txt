@@ -7,6 +7,12 @@ find_package(CLI11 REQUIRED)
 add_library(skein_groundstation STATIC
   run_output.cpp
   plot_data.cpp
+  plot_script.cpp
+  plot_series.cpp
+  plot_style.cpp
+  plot_tracks.cpp
+  plot_errors.cpp
+  plot_solves.cpp
   plot_figures.cpp
   report.cpp
   plot_artifacts.cpp

@@ -1,5 +1,5 @@
 #pragma once
-// Shared between plot_data.cpp, plot_figures.cpp and report.cpp (not installed).
+// Shared by the run's figures and report (plot_*.cpp, report*.cpp) and skein-sweep (not installed).
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -79,7 +79,8 @@ FigureResult drawFigures(const RunData& data, const PlotOptions& options);
 std::string reportMarkdown(const RunData& data, const PlotOptions& options,
                            const FigureResult& figures);
 
-// ---- Writing and running gnuplot scripts (plot_figures.cpp); skein-sweep draws with these too.
+// ---- Writing (plot_script.cpp) and running (plot_figures.cpp) gnuplot scripts; skein-sweep draws
+// with these too.
 
 // printf of one number ("%g", "%.1f", ...); g(v) is "%.7g", the precision of every data file.
 std::string fmt(const char* f, double v);
