@@ -15,6 +15,8 @@ add_library(skein_groundstation STATIC
   plot_solves.cpp
   plot_figures.cpp
   report.cpp
+  report_verdicts.cpp
+  report_turn.cpp
   plot_artifacts.cpp
 )
 target_include_directories(skein_groundstation PUBLIC ${PROJECT_SOURCE_DIR}/groundstation/include)
