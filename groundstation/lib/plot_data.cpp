@@ -47,74 +47,78 @@ double toDouble(const std::string& s, const fs::path& file, std::size_t line_no,
   return v;
 }
 
-void readLog(const fs::path& file, RunData& data) {
-  std::ifstream in(file);
-  if (!in) throw PlotError("cannot read " + file.string());
-  std::string line;
-  if (!std::getline(in, line))
-    throw PlotError(file.string() + " is empty: expected the log.csv header and rows");
-  const std::vector<std::string> header = splitCsv(line);
+// log.csv's header: where each column is (the optional ones -1 when absent).
+struct LogHeader {
+  std::size_t size = 0;
   std::unordered_map<std::string, std::size_t> col;
-  for (std::size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
+  long obstacle = -1, avoiding = -1, solve = -1, iterations = -1, fallback = -1;
+};
+
+LogHeader readHeader(const fs::path& file, const std::string& line) {
+  LogHeader h;
+  const std::vector<std::string> header = splitCsv(line);
+  h.size = header.size();
+  for (std::size_t i = 0; i < header.size(); ++i) h.col[header[i]] = i;
   using C = LogColumn;
   static constexpr LogColumn kRequired[] = {
       C::kStep, C::kTime, C::kId, C::kX, C::kY, C::kHeading, C::kSpeed, C::kRoll, C::kCmdSpeed,
       C::kCmdRoll, C::kXDesired, C::kYDesired, C::kHeadingDesired, C::kDistanceError};
   std::string missing;
   for (const LogColumn c : kRequired)
-    if (!col.count(columnName(c))) missing += std::string(missing.empty() ? "" : ", ") + columnName(c);
+    if (!h.col.count(columnName(c))) missing += std::string(missing.empty() ? "" : ", ") + columnName(c);
   if (!missing.empty())
     throw PlotError(file.string() + ": header lacks column(s) " + missing);
   auto optional = [&](LogColumn c) -> long {
-    const auto it = col.find(columnName(c));
-    return it == col.end() ? -1 : static_cast<long>(it->second);
+    const auto it = h.col.find(columnName(c));
+    return it == h.col.end() ? -1 : static_cast<long>(it->second);
   };
-  const long c_obst = optional(C::kObstacleActive), c_avoid = optional(C::kAvoidingIds),
-             c_solve = optional(C::kSolveUs), c_iter = optional(C::kIterations),
-             c_fallback = optional(C::kFallback);
+  h.obstacle = optional(C::kObstacleActive);
+  h.avoiding = optional(C::kAvoidingIds);
+  h.solve = optional(C::kSolveUs);
+  h.iterations = optional(C::kIterations);
+  h.fallback = optional(C::kFallback);
+  return h;
+}
 
-  std::size_t line_no = 1;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty() || line == "\r") continue;
-    const std::vector<std::string> cells = splitCsv(line);
-    if (cells.size() < header.size())
-      throw PlotError(file.string() + ":" + std::to_string(line_no) + ": " +
-                      std::to_string(cells.size()) + " columns, the header has " +
-                      std::to_string(header.size()));
-    auto num = [&](LogColumn c) {
-      return toDouble(cells[col[columnName(c)]], file, line_no, columnName(c));
-    };
-    LogRow r;
-    r.step = static_cast<std::int64_t>(num(C::kStep));
-    r.t_s = num(C::kTime);
-    r.id = static_cast<int>(num(C::kId));
-    r.x_m = num(C::kX);
-    r.y_m = num(C::kY);
-    r.heading_rad = num(C::kHeading);
-    r.speed_mps = num(C::kSpeed);
-    r.roll_rad = num(C::kRoll);
-    r.cmd_speed_mps = num(C::kCmdSpeed);
-    r.cmd_roll_rad = num(C::kCmdRoll);
-    r.x_des_m = num(C::kXDesired);
-    r.y_des_m = num(C::kYDesired);
-    r.heading_des_rad = num(C::kHeadingDesired);
-    r.distance_error_m = num(C::kDistanceError);
-    if (c_obst >= 0) r.obstacle_active = cells[c_obst] == "1";
-    if (c_avoid >= 0) r.avoiding = !cells[c_avoid].empty();
-    if (c_solve >= 0 && !cells[c_solve].empty())
-      r.solve_us = toDouble(cells[c_solve], file, line_no, columnName(C::kSolveUs));
-    if (c_iter >= 0 && !cells[c_iter].empty())
-      r.iterations = static_cast<int>(toDouble(cells[c_iter], file, line_no, columnName(C::kIterations)));
-    if (c_fallback >= 0) r.fallback = cells[c_fallback] == "1";
-    data.by_uav[r.id].push_back(r);
-  }
-  if (data.by_uav.empty()) throw PlotError(file.string() + " has a header but no rows");
+// One row of log.csv (line line_no), with at least the header's cells.
+LogRow readRow(const fs::path& file, std::size_t line_no, const LogHeader& h,
+               const std::vector<std::string>& cells) {
+  using C = LogColumn;
+  auto num = [&](LogColumn c) {
+    return toDouble(cells[h.col.at(columnName(c))], file, line_no, columnName(c));
+  };
+  LogRow r;
+  r.step = static_cast<std::int64_t>(num(C::kStep));
+  r.t_s = num(C::kTime);
+  r.id = static_cast<int>(num(C::kId));
+  r.x_m = num(C::kX);
+  r.y_m = num(C::kY);
+  r.heading_rad = num(C::kHeading);
+  r.speed_mps = num(C::kSpeed);
+  r.roll_rad = num(C::kRoll);
+  r.cmd_speed_mps = num(C::kCmdSpeed);
+  r.cmd_roll_rad = num(C::kCmdRoll);
+  r.x_des_m = num(C::kXDesired);
+  r.y_des_m = num(C::kYDesired);
+  r.heading_des_rad = num(C::kHeadingDesired);
+  r.distance_error_m = num(C::kDistanceError);
+  if (h.obstacle >= 0) r.obstacle_active = cells[h.obstacle] == "1";
+  if (h.avoiding >= 0) r.avoiding = !cells[h.avoiding].empty();
+  if (h.solve >= 0 && !cells[h.solve].empty())
+    r.solve_us = toDouble(cells[h.solve], file, line_no, columnName(C::kSolveUs));
+  if (h.iterations >= 0 && !cells[h.iterations].empty())
+    r.iterations =
+        static_cast<int>(toDouble(cells[h.iterations], file, line_no, columnName(C::kIterations)));
+  if (h.fallback >= 0) r.fallback = cells[h.fallback] == "1";
+  return r;
+}
 
+// Every UAV's rows by step, a (step, id) logged twice counting once, the later row winning (as in
+// buildSummary); the ids and the end time.
+void orderRows(RunData& data) {
   for (auto& [id, rows] : data.by_uav) {
     std::stable_sort(rows.begin(), rows.end(),
                      [](const LogRow& a, const LogRow& b) { return a.step < b.step; });
-    // A (step, id) logged twice counts once, the later row wins (as in buildSummary).
     std::vector<LogRow> unique;
     for (const LogRow& r : rows) {
       if (!unique.empty() && unique.back().step == r.step)
@@ -126,8 +130,10 @@ void readLog(const fs::path& file, RunData& data) {
     data.ids.push_back(id);
     data.t_end_s = std::max(data.t_end_s, rows.back().t_s);
   }
+}
 
-  // Separations of every pair at every step where both are logged.
+// Separations of every pair at every step where both are logged.
+void pairSeparations(RunData& data) {
   std::map<std::int64_t, std::vector<const LogRow*>> by_step;
   for (const auto& [id, rows] : data.by_uav)
     for (const LogRow& r : rows) by_step[r.step].push_back(&r);
@@ -146,6 +152,30 @@ void readLog(const fs::path& file, RunData& data) {
     }
   }
   for (auto& [key, s] : pairs) data.pairs.push_back(std::move(s));
+}
+
+void readLog(const fs::path& file, RunData& data) {
+  std::ifstream in(file);
+  if (!in) throw PlotError("cannot read " + file.string());
+  std::string line;
+  if (!std::getline(in, line))
+    throw PlotError(file.string() + " is empty: expected the log.csv header and rows");
+  const LogHeader header = readHeader(file, line);
+  std::size_t line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty() || line == "\r") continue;
+    const std::vector<std::string> cells = splitCsv(line);
+    if (cells.size() < header.size)
+      throw PlotError(file.string() + ":" + std::to_string(line_no) + ": " +
+                      std::to_string(cells.size()) + " columns, the header has " +
+                      std::to_string(header.size));
+    const LogRow r = readRow(file, line_no, header, cells);
+    data.by_uav[r.id].push_back(r);
+  }
+  if (data.by_uav.empty()) throw PlotError(file.string() + " has a header but no rows");
+  orderRows(data);
+  pairSeparations(data);
 }
 
 void readSummary(const fs::path& file, RunData& data) {
