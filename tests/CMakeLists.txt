@@ -9,10 +9,13 @@ add_executable(skein_unit_tests
   test_neighbour.cpp
   test_nmpc.cpp
   test_scenario.cpp
+  test_scenario_validation.cpp
+  test_initial_states.cpp
   test_params_table.cpp
   test_start_feasibility.cpp
   test_safety.cpp
   test_metrics.cpp
+  test_metrics_text.cpp
   test_agent_session.cpp
   test_agent_session_end.cpp
   test_run_monitor.cpp
