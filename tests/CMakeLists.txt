@@ -35,6 +35,8 @@ gtest_discover_tests(skein_slsqp_tests DISCOVERY_TIMEOUT 60)
 # Heap allocations while solving (the allocator is interposed in this executable only).
 add_executable(skein_allocation_tests test_allocations.cpp)
 target_link_libraries(skein_allocation_tests PRIVATE skein::common skein_allocation_counter GTest::gtest_main)
+# The scenarios' folder: __FILE__ is relative under a compiler cache's base_dir, so not a way to it.
+target_compile_definitions(skein_allocation_tests PRIVATE SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(skein_allocation_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(skein_scenario_tests test_scenarios.cpp)

@@ -69,7 +69,7 @@ TEST_F(SolverAllocationTest, CounterSeesTheLibraryBackendsMallocPerSolve) {
 // them (receivePlan is not part of the step; its allocations are counted apart).
 namespace {
 
-// This executable gets no SKEIN_SOURCE_DIR: the repository from this file's path.
+// The repository: SKEIN_SOURCE_DIR (tests/CMakeLists.txt), else this file's path.
 std::string scenarioPath(const std::string& name) {
 #ifdef SKEIN_SOURCE_DIR
   const std::filesystem::path root = SKEIN_SOURCE_DIR;
