@@ -1,5 +1,5 @@
 // The figures of a run (the paper's Figs. 4-11 and the solver's times), drawn by gnuplot from
-// generated data files and scripts in DIR/plots/: one gnuplot per figure, all at once.
+// generated data files and scripts in DIR/plots/.
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -11,6 +11,8 @@
 #include <sstream>
 
 #include "plot_figure_parts.hpp"
+#include "plot_internal.hpp"
+#include "skein/types.hpp"
 
 extern char** environ;
 
