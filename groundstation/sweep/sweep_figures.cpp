@@ -60,89 +60,105 @@ std::string header(const SweepSettings& s) {
          ".\n# Re-run by hand from the plots folder: cd DIR/plots && gnuplot gnuplot/NAME.gp\n";
 }
 
+// The completed runs' values to draw, sorted, and how many have none.
+struct FigureRuns {
+  std::vector<std::pair<double, std::uint64_t>> sep, formed;  // (value, seed)
+  std::size_t completed = 0, no_pair = 0, never = 0;
+  std::string left_out;  // for the titles: the failed runs not drawn
+};
+
+FigureRuns figureRuns(const std::vector<RunRow>& rows) {
+  FigureRuns f;
+  for (const RunRow& r : rows) {
+    if (!r.completed) continue;
+    ++f.completed;
+    if (r.min_separation_m) f.sep.emplace_back(*r.min_separation_m, r.seed);
+    else ++f.no_pair;
+    if (r.formation_time_s) f.formed.emplace_back(*r.formation_time_s, r.seed);
+    else ++f.never;
+  }
+  std::sort(f.sep.begin(), f.sep.end());
+  std::sort(f.formed.begin(), f.formed.end());
+  const std::size_t failed = rows.size() - f.completed;
+  f.left_out = failed ? ", " + std::to_string(failed) + " failed runs left out" : "";
+  return f;
+}
+
+// Min separation, with 2 d_M.
+void writeSeparationFigure(const fs::path& plots, const PlotOptions& o, const SweepSettings& s,
+                           const FigureRuns& f) {
+  const auto& sep = f.sep;
+  const double right = std::max(sep.empty() ? 1.0 : sep.back().first, s.collision_distance_m) * 1.08;
+  plots::writeFile(plots / "data" / "min_separation.dat", cdfData("min separation [m]", sep, sep.size(), right));
+  std::ostringstream os;
+  std::string title = "Min separation over " + std::to_string(sep.size()) + " runs, " + s.scenario_name;
+  if (!sep.empty())
+    title += ": worst " + plots::fmt("%.1f", sep.front().first) + " m (seed " +
+             std::to_string(sep.front().second) + ")";
+  if (f.no_pair) title += ", " + std::to_string(f.no_pair) + " runs without a pair";
+  os << "set title " << q(title + f.left_out) << "\n"
+     << commonSettings("min separation over the run [m]") << "set xrange [0:" << g(right) << "]\n"
+     << verticalLine(s.collision_distance_m, "#d62728",
+                     "2 d_M = " + plots::fmt("%g", s.collision_distance_m) + " m (collision)");
+  std::vector<std::string> c = cdfClauses("data/min_separation.dat", sep.size());
+  if (sep.empty()) c = {"NaN notitle"};
+  os << plots::plotCommand(c);
+  plots::writeFigureScript(plots, o, header(s), kSeparationFigure, os.str());
+}
+
+// Formation time: the runs that never formed at the right edge.
+void writeFormationFigure(const fs::path& plots, const PlotOptions& o, const SweepSettings& s,
+                          const FigureRuns& f) {
+  const auto& formed = f.formed;
+  const std::size_t completed = f.completed, never = f.never;
+  const double right = std::max(s.duration_s, formed.empty() ? 0.0 : formed.back().first);
+  std::string data = cdfData("formation time [s] (the last UAV's)", formed, completed, right);
+  std::ostringstream edge;
+  edge << "# runs in which some UAV never formed, at the right edge: x cdf seed\n";
+  for (std::size_t k = 0; k < never; ++k)
+    edge << g(right) << ' ' << g(static_cast<double>(formed.size() + k + 1) / static_cast<double>(completed))
+         << " -\n";
+  plots::writeFile(plots / "data" / "formation_time.dat", data);
+  plots::writeFile(plots / "data" / "never_formed.dat", edge.str());
+  std::ostringstream os;
+  std::string title = "Formation time over " + std::to_string(completed) + " runs, " + s.scenario_name + ": " +
+                      std::to_string(never) + " never formed" +
+                      (never ? " (at the right edge, " + plots::fmt("%g", right) + " s)" : "");
+  os << "set title " << q(title + f.left_out) << "\n"
+     << commonSettings("formation time: the last UAV's [s]") << "set xrange [0:" << g(right) << "]\n";
+  if (s.formed_by_s < right)
+    os << verticalLine(s.formed_by_s, "#2ca02c", "--formed-by " + plots::fmt("%g", s.formed_by_s) + " s");
+  std::vector<std::string> c;
+  if (!formed.empty()) c = cdfClauses("data/formation_time.dat", formed.size());
+  if (never)
+    c.push_back("'data/never_formed.dat' using 1:2 with points pt 9 ps 1.6 lc rgb '#d62728' title " +
+                q("never formed (" + std::to_string(never) + ")"));
+  if (c.empty()) c.push_back("NaN notitle");
+  os << plots::plotCommand(c);
+  plots::writeFigureScript(plots, o, header(s), kFormationFigure, os.str());
+}
+
 }  // namespace
 
 std::vector<std::string> drawFigures(const fs::path& dir, const SweepSettings& s,
                                      const std::vector<RunRow>& rows, const std::string& gnuplot,
                                      std::vector<std::string>& failures) {
-  std::vector<std::pair<double, std::uint64_t>> sep, formed;
-  std::size_t completed = 0, no_pair = 0, never = 0;
-  for (const RunRow& r : rows) {
-    if (!r.completed) continue;
-    ++completed;
-    if (r.min_separation_m) sep.emplace_back(*r.min_separation_m, r.seed);
-    else ++no_pair;
-    if (r.formation_time_s) formed.emplace_back(*r.formation_time_s, r.seed);
-    else ++never;
-  }
+  const FigureRuns runs = figureRuns(rows);
   const fs::path plots = dir / "plots";
-  std::error_code ec;
-  if (completed == 0) {
+  if (runs.completed == 0) {
+    std::error_code ec;
     for (const char* name : {kSeparationFigure, kFormationFigure})
       for (const char* ext : {".png", ".svg"}) fs::remove(plots / (std::string(name) + ext), ec);
     failures.push_back("no run completed: no figures");
     return {};
   }
-  std::sort(sep.begin(), sep.end());
-  std::sort(formed.begin(), formed.end());
-  const std::size_t failed = rows.size() - completed;
-  const std::string left_out = failed ? ", " + std::to_string(failed) + " failed runs left out" : "";
-
   PlotOptions o;
   o.gnuplot = gnuplot;
   o.png_width = 1200;
   o.png_height = 800;
   plots::preparePlotsFolder(plots);
-
-  // Min separation, with 2 d_M.
-  {
-    const double right = std::max(sep.empty() ? 1.0 : sep.back().first, s.collision_distance_m) * 1.08;
-    plots::writeFile(plots / "data" / "min_separation.dat",
-                     cdfData("min separation [m]", sep, sep.size(), right));
-    std::ostringstream os;
-    std::string title = "Min separation over " + std::to_string(sep.size()) + " runs, " + s.scenario_name;
-    if (!sep.empty())
-      title += ": worst " + plots::fmt("%.1f", sep.front().first) + " m (seed " +
-               std::to_string(sep.front().second) + ")";
-    if (no_pair) title += ", " + std::to_string(no_pair) + " runs without a pair";
-    os << "set title " << q(title + left_out) << "\n"
-       << commonSettings("min separation over the run [m]") << "set xrange [0:" << g(right) << "]\n"
-       << verticalLine(s.collision_distance_m, "#d62728",
-                       "2 d_M = " + plots::fmt("%g", s.collision_distance_m) + " m (collision)");
-    std::vector<std::string> c = cdfClauses("data/min_separation.dat", sep.size());
-    if (sep.empty()) c = {"NaN notitle"};
-    os << plots::plotCommand(c);
-    plots::writeFigureScript(plots, o, header(s), kSeparationFigure, os.str());
-  }
-
-  // Formation time: the runs that never formed at the right edge.
-  {
-    const double right = std::max(s.duration_s, formed.empty() ? 0.0 : formed.back().first);
-    std::string data = cdfData("formation time [s] (the last UAV's)", formed, completed, right);
-    std::ostringstream edge;
-    edge << "# runs in which some UAV never formed, at the right edge: x cdf seed\n";
-    for (std::size_t k = 0; k < never; ++k)
-      edge << g(right) << ' '
-           << g(static_cast<double>(formed.size() + k + 1) / static_cast<double>(completed)) << " -\n";
-    plots::writeFile(plots / "data" / "formation_time.dat", data);
-    plots::writeFile(plots / "data" / "never_formed.dat", edge.str());
-    std::ostringstream os;
-    std::string title = "Formation time over " + std::to_string(completed) + " runs, " + s.scenario_name + ": " +
-                        std::to_string(never) + " never formed" +
-                        (never ? " (at the right edge, " + plots::fmt("%g", right) + " s)" : "");
-    os << "set title " << q(title + left_out) << "\n"
-       << commonSettings("formation time: the last UAV's [s]") << "set xrange [0:" << g(right) << "]\n";
-    if (s.formed_by_s < right)
-      os << verticalLine(s.formed_by_s, "#2ca02c", "--formed-by " + plots::fmt("%g", s.formed_by_s) + " s");
-    std::vector<std::string> c;
-    if (!formed.empty()) c = cdfClauses("data/formation_time.dat", formed.size());
-    if (never)
-      c.push_back("'data/never_formed.dat' using 1:2 with points pt 9 ps 1.6 lc rgb '#d62728' title " +
-                  q("never formed (" + std::to_string(never) + ")"));
-    if (c.empty()) c.push_back("NaN notitle");
-    os << plots::plotCommand(c);
-    plots::writeFigureScript(plots, o, header(s), kFormationFigure, os.str());
-  }
+  writeSeparationFigure(plots, o, s, runs);
+  writeFormationFigure(plots, o, s, runs);
 
   const plots::FigureResult res = plots::runGnuplot(gnuplot, plots, {kSeparationFigure, kFormationFigure});
   failures.insert(failures.end(), res.failures.begin(), res.failures.end());

@@ -107,6 +107,211 @@ std::string folderCell(const RunRow& r) {
   return r.kept ? "[runs/" + std::to_string(r.seed) + "/](runs/" + std::to_string(r.seed) + "/)" : "-";
 }
 
+
+
+// The sweep as it was asked for.
+void putSettings(json& out, const SweepSettings& s, double wall_s, bool interrupted) {
+  out["scenario"] = s.scenario_path;
+  out["scenario_name"] = s.scenario_name;
+  out["mode"] = s.generate.empty() ? "random-init" : "generate";
+  out["generate"] = s.generate.empty() ? json(nullptr)
+                                       : json{{"layout", s.generate}, {"uavs", s.generate_uavs}};
+  out["seeds"] = {{"from", s.seed_from}, {"to", s.seed_to}};
+  out["jobs"] = s.jobs;
+  out["sim"] = s.sim_path;
+  out["qos"] = s.qos_path.empty() ? json(nullptr) : json(s.qos_path);
+  out["avoidance"] = s.avoidance.empty() ? json(nullptr) : json(s.avoidance);
+  out["delay_seed"] = s.delay_seed ? json(*s.delay_seed) : json(nullptr);
+  out["duration_s"] = s.duration_s;
+  out["formed_by_s"] = s.formed_by_s;
+  out["collision_distance_m"] = s.collision_distance_m;
+  out["interrupted"] = interrupted;
+  out["wall_s"] = wall_s;
+}
+
+// How many runs, and which seeds, failed, were unsafe, did not form or had solver failures.
+void putCounts(json& out, const SweepSettings& s, const std::vector<RunRow>& rows) {
+  out["runs_planned"] = s.seed_to - s.seed_from + 1;
+  out["runs"] = rows.size();
+  out["completed_runs"] = seedsWhere(rows, [](const RunRow& r) { return r.completed; }).size();
+  out["failed_seeds"] = seedsWhere(rows, [](const RunRow& r) { return !r.completed; });
+  out["failed_runs"] = out["failed_seeds"].size();
+  out["collision_seeds"] =
+      seedsWhere(rows, [](const RunRow& r) { return r.completed && r.collisions > 0; });
+  out["runs_with_collisions"] = out["collision_seeds"].size();
+  out["incursion_seeds"] =
+      seedsWhere(rows, [](const RunRow& r) { return r.completed && r.incursions > 0; });
+  out["runs_with_incursions"] = out["incursion_seeds"].size();
+  out["unsafe_runs"] = seedsWhere(rows, [](const RunRow& r) { return r.unsafe(); }).size();
+  out["not_formed_seeds"] =
+      seedsWhere(rows, [](const RunRow& r) { return r.completed && !r.allFormed(); });
+  out["runs_not_formed"] = out["not_formed_seeds"].size();
+  std::size_t formed_by = 0;
+  std::int64_t failures = 0;
+  std::size_t runs_failures = 0, runs_bounds = 0;
+  for (const RunRow& r : rows) {
+    if (r.allFormed() && *r.formation_time_s <= s.formed_by_s + 1e-9) ++formed_by;
+    failures += r.solver_failures;
+    runs_failures += r.solver_failures > 0;
+    runs_bounds += r.bound_violations > 0;
+  }
+  out["runs_all_formed_by"] = formed_by;
+  out["solver_failures"] = failures;
+  out["runs_with_solver_failures"] = runs_failures;
+  out["runs_with_bound_violations"] = runs_bounds;
+}
+
+// The extreme runs: the worst separation and clearance, the largest solve time, the formation
+// times and the five worst seeds by separation and by formation time.
+void putExtremes(json& out, const std::vector<RunRow>& rows) {
+  const auto sep = ascending(rows, [](const RunRow& r) { return r.min_separation_m; });
+  out["worst_min_separation"] =
+      sep.empty() ? json(nullptr)
+                  : json{{"seed", sep[0]->seed}, {"min_separation_m", *sep[0]->min_separation_m}};
+  const auto clear = ascending(rows, [](const RunRow& r) { return r.min_clearance_m; });
+  out["worst_min_clearance"] =
+      clear.empty() ? json(nullptr)
+                    : json{{"seed", clear[0]->seed}, {"min_clearance_m", *clear[0]->min_clearance_m}};
+  const auto solve = ascending(rows, [](const RunRow& r) { return r.solve_p99_us; });
+  out["largest_solve_p99"] =
+      solve.empty() ? json(nullptr)
+                    : json{{"seed", solve.back()->seed}, {"solve_p99_us", *solve.back()->solve_p99_us}};
+
+  // Over the runs in which every UAV formed (the others are counted in runs_not_formed).
+  const auto formed = ascending(rows, [](const RunRow& r) { return r.formation_time_s; });
+  std::vector<double> times;
+  for (const RunRow* r : formed) times.push_back(*r->formation_time_s);
+  out["formation_time_s"] = {{"runs", times.size()},
+                             {"p50", nearestRank(times, 50)},
+                             {"p99", nearestRank(times, 99)},
+                             {"max", times.empty() ? json(nullptr) : json(times.back())},
+                             {"max_seed", formed.empty() ? json(nullptr) : json(formed.back()->seed)}};
+
+  json worst_sep = json::array();
+  for (std::size_t i = 0; i < sep.size() && i < 5; ++i)
+    worst_sep.push_back({{"seed", sep[i]->seed},
+                         {"min_separation_m", *sep[i]->min_separation_m},
+                         {"collisions", sep[i]->collisions}});
+  out["worst_by_min_separation"] = worst_sep;
+  const auto slow = byFormationTime(rows);
+  json worst_formed = json::array();
+  for (std::size_t i = 0; i < slow.size() && i < 5; ++i)
+    worst_formed.push_back({{"seed", slow[i]->seed},
+                            {"formation_time_s", optionalJson(slow[i]->formation_time_s)},
+                            {"uavs_formed", slow[i]->uavs_formed},
+                            {"uavs", slow[i]->uavs}});
+  out["worst_by_formation_time"] = worst_formed;
+}
+
+// "12.34 m (seed 7)" of a worst-run entry of sweep.json, "-" when there is none.
+std::string valueAndSeed(const json& w, const char* key, const char* f, const char* unit) {
+  return w.is_null() ? "-"
+                     : numOr(w, key, f) + " " + unit + " (seed " + std::to_string(w["seed"].get<std::uint64_t>()) +
+                           ")";
+}
+
+// The title, the command line and how every run was made.
+void reportIntro(std::ostringstream& os, const SweepSettings& s, const json& t) {
+  const std::string seeds = std::to_string(s.seed_from) + ".." + std::to_string(s.seed_to);
+  os << "# Sweep of " << s.scenario_name << ", seeds " << seeds << "\n\n"
+     << "```\n" << s.command_line << "\n```\n\n";
+  if (s.generate.empty())
+    os << "Every run: `skein-sim --scenario " << s.scenario_path
+       << " --random-init SEED`: the initial states drawn from the scenario's `random_init` box.";
+  else
+    os << "Every run: the scenario generated from `" << s.scenario_path << "` with `--layout "
+       << s.generate << " --uavs " << s.generate_uavs << " --seed SEED` (as `skein-scenario` makes it), "
+       << "flown by `skein-sim` as generated.";
+  os << " Delay model: " << (s.qos_path.empty() ? "the scenario's" : "`" + s.qos_path + "`");
+  if (s.delay_seed) os << ", seed " << *s.delay_seed;
+  os << ". Avoidance: " << (s.avoidance.empty() ? "the scenario's" : "`" + s.avoidance + "`");
+  os << ". " << s.jobs << " at a time, " << plots::fmt("%.1f", t["wall_s"].get<double>()) << " s in all.";
+  if (t["interrupted"].get<bool>())
+    os << " **Interrupted**: " << t["runs"].get<std::size_t>() << " of "
+       << t["runs_planned"].get<std::uint64_t>() << " runs recorded.";
+  os << "\n\n";
+}
+
+// The totals of sweep.json as a table, then the unsafe seeds.
+void reportTotals(std::ostringstream& os, const SweepSettings& s, const json& t) {
+  os << "## Totals\n\n| | |\n|---|---|\n";
+  os << "| runs | " << t["runs"].get<std::size_t>() << " (" << t["completed_runs"].get<std::size_t>()
+     << " completed, " << t["failed_runs"].get<std::size_t>() << " failed" << ") |\n";
+  os << "| runs with collisions (separation < 2 d_M = " << plots::fmt("%g", s.collision_distance_m)
+     << " m) | " << t["runs_with_collisions"].get<std::size_t>() << " |\n";
+  os << "| runs with obstacle incursions | " << t["runs_with_incursions"].get<std::size_t>() << " |\n";
+  os << "| runs in which every UAV formed by " << plots::fmt("%g", s.formed_by_s) << " s | "
+     << t["runs_all_formed_by"].get<std::size_t>() << " |\n";
+  os << "| runs in which some UAV never formed | " << t["runs_not_formed"].get<std::size_t>() << " |\n";
+  os << "| worst min separation | " << valueAndSeed(t["worst_min_separation"], "min_separation_m", "%.2f", "m")
+     << " |\n";
+  os << "| worst min obstacle clearance | "
+     << valueAndSeed(t["worst_min_clearance"], "min_clearance_m", "%.2f", "m") << " |\n";
+  const json& ft = t["formation_time_s"];
+  os << "| formation time p50 / p99 / max (the last UAV's, over the " << ft["runs"].get<std::size_t>()
+     << " runs that formed) | " << numOr(ft, "p50", "%.1f") << " / " << numOr(ft, "p99", "%.1f")
+     << " / " << numOr(ft, "max", "%.1f") << " s";
+  if (ft["max_seed"].is_number()) os << " (seed " << ft["max_seed"].get<std::uint64_t>() << ")";
+  os << " |\n";
+  os << "| solver failures | " << t["solver_failures"].get<std::int64_t>() << " in "
+     << t["runs_with_solver_failures"].get<std::size_t>() << " runs |\n";
+  os << "| largest solve-time p99 | " << valueAndSeed(t["largest_solve_p99"], "solve_p99_us", "%.1f", "us")
+     << " |\n";
+  os << "| runs with bound violations | " << t["runs_with_bound_violations"].get<std::size_t>() << " |\n\n";
+  if (!t["collision_seeds"].empty()) os << "Seeds with collisions: " << seedList(t["collision_seeds"]) << ".\n\n";
+  if (!t["incursion_seeds"].empty()) os << "Seeds with incursions: " << seedList(t["incursion_seeds"]) << ".\n\n";
+}
+
+void reportFailedRuns(std::ostringstream& os, const std::vector<RunRow>& rows) {
+  bool any_failed = false;
+  for (const RunRow& r : rows) {
+    if (r.completed) continue;
+    if (!any_failed) os << "### Failed runs\n\n";
+    any_failed = true;
+    os << "- seed " << r.seed << ": " << r.error << (r.kept ? " (folder `runs/" + std::to_string(r.seed) + "/`)" : "")
+       << "\n";
+  }
+  if (any_failed) os << "\n";
+}
+
+// The five worst seeds by min separation and by formation time.
+void reportWorstSeeds(std::ostringstream& os, const std::vector<RunRow>& rows) {
+  os << "## Worst seeds\n\nBy min separation:\n\n"
+     << "| seed | min separation [m] | collisions | min clearance [m] | formation time [s] | folder |\n"
+     << "|---:|---:|---:|---:|---:|---|\n";
+  const auto sep = ascending(rows, [](const RunRow& r) { return r.min_separation_m; });
+  for (std::size_t i = 0; i < sep.size() && i < 5; ++i) {
+    const RunRow& r = *sep[i];
+    os << "| " << r.seed << " | " << cell(r.min_separation_m, "%.2f") << " | " << r.collisions << " | "
+       << cell(r.min_clearance_m, "%.2f") << " | " << cell(r.formation_time_s, "%.1f", "never") << " | "
+       << folderCell(r) << " |\n";
+  }
+  os << "\nBy formation time (the last UAV's; \"never\": some UAV never formed):\n\n"
+     << "| seed | formation time [s] | UAVs formed | min separation [m] | folder |\n"
+     << "|---:|---:|---:|---:|---|\n";
+  const auto slow = byFormationTime(rows);
+  for (std::size_t i = 0; i < slow.size() && i < 5; ++i) {
+    const RunRow& r = *slow[i];
+    os << "| " << r.seed << " | " << cell(r.formation_time_s, "%.1f", "never") << " | " << r.uavs_formed
+       << "/" << r.uavs << " | " << cell(r.min_separation_m, "%.2f") << " | " << folderCell(r) << " |\n";
+  }
+}
+
+// The commands that fly one seed again, with the sweep's options.
+void reportRerun(std::ostringstream& os, const SweepSettings& s) {
+  const std::string sim_options = (s.qos_path.empty() ? "" : " --qos " + s.qos_path) +
+                                  (s.delay_seed ? " --delay-seed " + std::to_string(*s.delay_seed) : "") +
+                                  (s.avoidance.empty() ? "" : " --avoidance " + s.avoidance);
+  os << "\nTo fly one seed again with its figures: ";
+  if (s.generate.empty())
+    os << "`skein-sim --scenario " << s.scenario_path << " --random-init SEED" << sim_options
+       << " --out DIR`.\n";
+  else
+    os << "`skein-scenario --base " << s.scenario_path << " --layout " << s.generate << " --uavs "
+       << s.generate_uavs << " --seed SEED --out DIR/scenario.yaml`, then `skein-sim --scenario "
+       << "DIR/scenario.yaml" << sim_options << " --out DIR`.\n";
+}
+
 }  // namespace
 
 void readSummary(const json& summary, RunRow& row) {
@@ -161,89 +366,9 @@ std::string csvRow(const RunRow& r) {
 json totalsJson(const SweepSettings& s, const std::vector<RunRow>& rows, double wall_s,
                 bool interrupted) {
   json out;
-  out["scenario"] = s.scenario_path;
-  out["scenario_name"] = s.scenario_name;
-  out["mode"] = s.generate.empty() ? "random-init" : "generate";
-  out["generate"] = s.generate.empty() ? json(nullptr)
-                                       : json{{"layout", s.generate}, {"uavs", s.generate_uavs}};
-  out["seeds"] = {{"from", s.seed_from}, {"to", s.seed_to}};
-  out["jobs"] = s.jobs;
-  out["sim"] = s.sim_path;
-  out["qos"] = s.qos_path.empty() ? json(nullptr) : json(s.qos_path);
-  out["avoidance"] = s.avoidance.empty() ? json(nullptr) : json(s.avoidance);
-  out["delay_seed"] = s.delay_seed ? json(*s.delay_seed) : json(nullptr);
-  out["duration_s"] = s.duration_s;
-  out["formed_by_s"] = s.formed_by_s;
-  out["collision_distance_m"] = s.collision_distance_m;
-  out["interrupted"] = interrupted;
-  out["wall_s"] = wall_s;
-
-  out["runs_planned"] = s.seed_to - s.seed_from + 1;
-  out["runs"] = rows.size();
-  out["completed_runs"] = seedsWhere(rows, [](const RunRow& r) { return r.completed; }).size();
-  out["failed_seeds"] = seedsWhere(rows, [](const RunRow& r) { return !r.completed; });
-  out["failed_runs"] = out["failed_seeds"].size();
-  out["collision_seeds"] =
-      seedsWhere(rows, [](const RunRow& r) { return r.completed && r.collisions > 0; });
-  out["runs_with_collisions"] = out["collision_seeds"].size();
-  out["incursion_seeds"] =
-      seedsWhere(rows, [](const RunRow& r) { return r.completed && r.incursions > 0; });
-  out["runs_with_incursions"] = out["incursion_seeds"].size();
-  out["unsafe_runs"] = seedsWhere(rows, [](const RunRow& r) { return r.unsafe(); }).size();
-  out["not_formed_seeds"] =
-      seedsWhere(rows, [](const RunRow& r) { return r.completed && !r.allFormed(); });
-  out["runs_not_formed"] = out["not_formed_seeds"].size();
-  std::size_t formed_by = 0;
-  std::int64_t failures = 0;
-  std::size_t runs_failures = 0, runs_bounds = 0;
-  for (const RunRow& r : rows) {
-    if (r.allFormed() && *r.formation_time_s <= s.formed_by_s + 1e-9) ++formed_by;
-    failures += r.solver_failures;
-    runs_failures += r.solver_failures > 0;
-    runs_bounds += r.bound_violations > 0;
-  }
-  out["runs_all_formed_by"] = formed_by;
-  out["solver_failures"] = failures;
-  out["runs_with_solver_failures"] = runs_failures;
-  out["runs_with_bound_violations"] = runs_bounds;
-
-  const auto sep = ascending(rows, [](const RunRow& r) { return r.min_separation_m; });
-  out["worst_min_separation"] =
-      sep.empty() ? json(nullptr)
-                  : json{{"seed", sep[0]->seed}, {"min_separation_m", *sep[0]->min_separation_m}};
-  const auto clear = ascending(rows, [](const RunRow& r) { return r.min_clearance_m; });
-  out["worst_min_clearance"] =
-      clear.empty() ? json(nullptr)
-                    : json{{"seed", clear[0]->seed}, {"min_clearance_m", *clear[0]->min_clearance_m}};
-  const auto solve = ascending(rows, [](const RunRow& r) { return r.solve_p99_us; });
-  out["largest_solve_p99"] =
-      solve.empty() ? json(nullptr)
-                    : json{{"seed", solve.back()->seed}, {"solve_p99_us", *solve.back()->solve_p99_us}};
-
-  // Over the runs in which every UAV formed (the others are counted in runs_not_formed).
-  const auto formed = ascending(rows, [](const RunRow& r) { return r.formation_time_s; });
-  std::vector<double> times;
-  for (const RunRow* r : formed) times.push_back(*r->formation_time_s);
-  out["formation_time_s"] = {{"runs", times.size()},
-                             {"p50", nearestRank(times, 50)},
-                             {"p99", nearestRank(times, 99)},
-                             {"max", times.empty() ? json(nullptr) : json(times.back())},
-                             {"max_seed", formed.empty() ? json(nullptr) : json(formed.back()->seed)}};
-
-  json worst_sep = json::array();
-  for (std::size_t i = 0; i < sep.size() && i < 5; ++i)
-    worst_sep.push_back({{"seed", sep[i]->seed},
-                         {"min_separation_m", *sep[i]->min_separation_m},
-                         {"collisions", sep[i]->collisions}});
-  out["worst_by_min_separation"] = worst_sep;
-  const auto slow = byFormationTime(rows);
-  json worst_formed = json::array();
-  for (std::size_t i = 0; i < slow.size() && i < 5; ++i)
-    worst_formed.push_back({{"seed", slow[i]->seed},
-                            {"formation_time_s", optionalJson(slow[i]->formation_time_s)},
-                            {"uavs_formed", slow[i]->uavs_formed},
-                            {"uavs", slow[i]->uavs}});
-  out["worst_by_formation_time"] = worst_formed;
+  putSettings(out, s, wall_s, interrupted);
+  putCounts(out, s, rows);
+  putExtremes(out, rows);
   return out;
 }
 
@@ -251,100 +376,11 @@ std::string reportMarkdown(const SweepSettings& s, const json& t, const std::vec
                            const std::vector<std::string>& figures,
                            const std::vector<std::string>& figure_notes) {
   std::ostringstream os;
-  const std::string seeds = std::to_string(s.seed_from) + ".." + std::to_string(s.seed_to);
-  os << "# Sweep of " << s.scenario_name << ", seeds " << seeds << "\n\n"
-     << "```\n" << s.command_line << "\n```\n\n";
-  if (s.generate.empty())
-    os << "Every run: `skein-sim --scenario " << s.scenario_path
-       << " --random-init SEED`: the initial states drawn from the scenario's `random_init` box.";
-  else
-    os << "Every run: the scenario generated from `" << s.scenario_path << "` with `--layout "
-       << s.generate << " --uavs " << s.generate_uavs << " --seed SEED` (as `skein-scenario` makes it), "
-       << "flown by `skein-sim` as generated.";
-  os << " Delay model: " << (s.qos_path.empty() ? "the scenario's" : "`" + s.qos_path + "`");
-  if (s.delay_seed) os << ", seed " << *s.delay_seed;
-  os << ". Avoidance: " << (s.avoidance.empty() ? "the scenario's" : "`" + s.avoidance + "`");
-  os << ". " << s.jobs << " at a time, " << plots::fmt("%.1f", t["wall_s"].get<double>()) << " s in all.";
-  if (t["interrupted"].get<bool>())
-    os << " **Interrupted**: " << t["runs"].get<std::size_t>() << " of "
-       << t["runs_planned"].get<std::uint64_t>() << " runs recorded.";
-  os << "\n\n## Totals\n\n| | |\n|---|---|\n";
-  os << "| runs | " << t["runs"].get<std::size_t>() << " (" << t["completed_runs"].get<std::size_t>()
-     << " completed, " << t["failed_runs"].get<std::size_t>() << " failed" << ") |\n";
-  os << "| runs with collisions (separation < 2 d_M = " << plots::fmt("%g", s.collision_distance_m)
-     << " m) | " << t["runs_with_collisions"].get<std::size_t>() << " |\n";
-  os << "| runs with obstacle incursions | " << t["runs_with_incursions"].get<std::size_t>() << " |\n";
-  os << "| runs in which every UAV formed by " << plots::fmt("%g", s.formed_by_s) << " s | "
-     << t["runs_all_formed_by"].get<std::size_t>() << " |\n";
-  os << "| runs in which some UAV never formed | " << t["runs_not_formed"].get<std::size_t>() << " |\n";
-  const json& ws = t["worst_min_separation"];
-  os << "| worst min separation | "
-     << (ws.is_null() ? "-" : numOr(ws, "min_separation_m", "%.2f") + " m (seed " +
-                                  std::to_string(ws["seed"].get<std::uint64_t>()) + ")")
-     << " |\n";
-  const json& wc = t["worst_min_clearance"];
-  os << "| worst min obstacle clearance | "
-     << (wc.is_null() ? "-" : numOr(wc, "min_clearance_m", "%.2f") + " m (seed " +
-                                  std::to_string(wc["seed"].get<std::uint64_t>()) + ")")
-     << " |\n";
-  const json& ft = t["formation_time_s"];
-  os << "| formation time p50 / p99 / max (the last UAV's, over the " << ft["runs"].get<std::size_t>()
-     << " runs that formed) | " << numOr(ft, "p50", "%.1f") << " / " << numOr(ft, "p99", "%.1f")
-     << " / " << numOr(ft, "max", "%.1f") << " s";
-  if (ft["max_seed"].is_number()) os << " (seed " << ft["max_seed"].get<std::uint64_t>() << ")";
-  os << " |\n";
-  os << "| solver failures | " << t["solver_failures"].get<std::int64_t>() << " in "
-     << t["runs_with_solver_failures"].get<std::size_t>() << " runs |\n";
-  const json& sp = t["largest_solve_p99"];
-  os << "| largest solve-time p99 | "
-     << (sp.is_null() ? "-" : numOr(sp, "solve_p99_us", "%.1f") + " us (seed " +
-                                  std::to_string(sp["seed"].get<std::uint64_t>()) + ")")
-     << " |\n";
-  os << "| runs with bound violations | " << t["runs_with_bound_violations"].get<std::size_t>() << " |\n\n";
-  if (!t["collision_seeds"].empty()) os << "Seeds with collisions: " << seedList(t["collision_seeds"]) << ".\n\n";
-  if (!t["incursion_seeds"].empty()) os << "Seeds with incursions: " << seedList(t["incursion_seeds"]) << ".\n\n";
-
-  bool any_failed = false;
-  for (const RunRow& r : rows) {
-    if (r.completed) continue;
-    if (!any_failed) os << "### Failed runs\n\n";
-    any_failed = true;
-    os << "- seed " << r.seed << ": " << r.error << (r.kept ? " (folder `runs/" + std::to_string(r.seed) + "/`)" : "")
-       << "\n";
-  }
-  if (any_failed) os << "\n";
-
-  os << "## Worst seeds\n\nBy min separation:\n\n"
-     << "| seed | min separation [m] | collisions | min clearance [m] | formation time [s] | folder |\n"
-     << "|---:|---:|---:|---:|---:|---|\n";
-  const auto sep = ascending(rows, [](const RunRow& r) { return r.min_separation_m; });
-  for (std::size_t i = 0; i < sep.size() && i < 5; ++i) {
-    const RunRow& r = *sep[i];
-    os << "| " << r.seed << " | " << cell(r.min_separation_m, "%.2f") << " | " << r.collisions << " | "
-       << cell(r.min_clearance_m, "%.2f") << " | " << cell(r.formation_time_s, "%.1f", "never") << " | "
-       << folderCell(r) << " |\n";
-  }
-  os << "\nBy formation time (the last UAV's; \"never\": some UAV never formed):\n\n"
-     << "| seed | formation time [s] | UAVs formed | min separation [m] | folder |\n"
-     << "|---:|---:|---:|---:|---|\n";
-  const auto slow = byFormationTime(rows);
-  for (std::size_t i = 0; i < slow.size() && i < 5; ++i) {
-    const RunRow& r = *slow[i];
-    os << "| " << r.seed << " | " << cell(r.formation_time_s, "%.1f", "never") << " | " << r.uavs_formed
-       << "/" << r.uavs << " | " << cell(r.min_separation_m, "%.2f") << " | " << folderCell(r) << " |\n";
-  }
-  const std::string sim_options = (s.qos_path.empty() ? "" : " --qos " + s.qos_path) +
-                                  (s.delay_seed ? " --delay-seed " + std::to_string(*s.delay_seed) : "") +
-                                  (s.avoidance.empty() ? "" : " --avoidance " + s.avoidance);
-  os << "\nTo fly one seed again with its figures: ";
-  if (s.generate.empty())
-    os << "`skein-sim --scenario " << s.scenario_path << " --random-init SEED" << sim_options
-       << " --out DIR`.\n";
-  else
-    os << "`skein-scenario --base " << s.scenario_path << " --layout " << s.generate << " --uavs "
-       << s.generate_uavs << " --seed SEED --out DIR/scenario.yaml`, then `skein-sim --scenario "
-       << "DIR/scenario.yaml" << sim_options << " --out DIR`.\n";
-
+  reportIntro(os, s, t);
+  reportTotals(os, s, t);
+  reportFailedRuns(os, rows);
+  reportWorstSeeds(os, rows);
+  reportRerun(os, s);
   if (!figures.empty() || !figure_notes.empty()) {
     os << "\n## Figures\n\n";
     for (const std::string& f : figures) os << "![" << f << "](" << f << ")\n\n";
@@ -354,17 +390,13 @@ std::string reportMarkdown(const SweepSettings& s, const json& t, const std::vec
 }
 
 std::string summaryLine(const SweepSettings& s, const json& t, const std::string& out_dir) {
-  const json& ws = t["worst_min_separation"];
   const json& ft = t["formation_time_s"];
   std::ostringstream os;
   os << "skein-sweep: " << t["runs"].get<std::size_t>() << " runs, " << t["failed_runs"].get<std::size_t>()
      << " failed, " << t["runs_with_collisions"].get<std::size_t>() << " with collisions, "
      << t["runs_with_incursions"].get<std::size_t>() << " with incursions, "
      << t["runs_all_formed_by"].get<std::size_t>() << " all formed by " << plots::fmt("%g", s.formed_by_s)
-     << " s; worst min separation "
-     << (ws.is_null() ? "-"
-                      : numOr(ws, "min_separation_m", "%.2f") + " m (seed " +
-                            std::to_string(ws["seed"].get<std::uint64_t>()) + ")")
+     << " s; worst min separation " << valueAndSeed(t["worst_min_separation"], "min_separation_m", "%.2f", "m")
      << "; formation time p50 " << numOr(ft, "p50", "%.1f") << " s, p99 " << numOr(ft, "p99", "%.1f")
      << " s; " << plots::fmt("%.1f", t["wall_s"].get<double>()) << " s; results in " << out_dir << "/\n";
   return os.str();
