@@ -7,8 +7,10 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "skein/dds/inbox.hpp"
 #include "skein/dds/participant.hpp"
@@ -21,28 +23,105 @@
 using namespace skein;
 using namespace skein::dds;
 
-int main(int argc, char** argv) {
+namespace {
+
+struct Options {
   int domain = 0;
   std::string dds_file, qos_file;
+};
+
+Options parseOptions(int argc, char** argv) {
+  Options o;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i];
-    if (k == "--domain") domain = std::stoi(argv[i + 1]);
-    if (k == "--dds") dds_file = argv[i + 1];
-    if (k == "--qos") qos_file = argv[i + 1];
+    if (k == "--domain") o.domain = std::stoi(argv[i + 1]);
+    if (k == "--dds") o.dds_file = argv[i + 1];
+    if (k == "--qos") o.qos_file = argv[i + 1];
   }
+  return o;
+}
+
+// The participant with the readers it listens on and the writers of the invalid samples.
+struct Rogue {
+  Rogue(const Options& o, Wakeup& wakeup) : missions(wakeup), ticks(wakeup) {
+    loadProfileFile(o.dds_file, "--dds");
+    loadQosFiles(o.qos_file);
+    dds = std::make_unique<Participant>(o.domain, o.dds_file);
+    dds->reader(dds->topic<msg::MissionPubSubType>(kMissionTopic), kMissionProfile, &missions);
+    dds->reader(dds->topic<msg::StepTickPubSubType>(kTickTopic), kTickProfile, &ticks);
+    plan_w = dds->writer(dds->topic<msg::UavPlanPubSubType>(kPlanTopic), kPlanProfile);
+    tele_w = dds->writer(dds->topic<msg::UavTelemetryPubSubType>(kTelemetryTopic), kTelemetryProfile);
+    ref_w = dds->writer(dds->topic<msg::ReferenceWindowPubSubType>(kReferenceTopic), kReferenceProfile);
+    obst_w = dds->writer(dds->topic<msg::ObstacleMapPubSubType>(kObstaclesTopic), kObstaclesProfile);
+  }
+  Inbox<msg::Mission> missions;
+  Inbox<msg::StepTick> ticks;
+  std::unique_ptr<Participant> dds;
+  fdds::DataWriter *plan_w = nullptr, *tele_w = nullptr, *ref_w = nullptr, *obst_w = nullptr;
+};
+
+// Plans with a NaN position and with too few points, as `p.id`.
+void sendBadPlans(Rogue& rogue, std::uint64_t run, const NeighbourPlan& p) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  msg::UavPlan bad = toPlan(run, p);
+  bad.positions()[2].x_m(nan);
+  rogue.plan_w->write(&bad);
+  msg::UavPlan short_plan = toPlan(run, p);
+  short_plan.positions().resize(2);
+  rogue.plan_w->write(&short_plan);
+}
+
+// Telemetry with a NaN speed, and a valid record of the second roster UAV that carries a plan
+// with a NaN: the ground station must check the plan it would relay.
+void sendBadTelemetry(Rogue& rogue, std::uint64_t run, const MissionInfo& mission, const NeighbourPlan& p) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  StepRecord r;
+  r.id = p.id;
+  r.step = p.step;
+  r.state = {0, 0, 0, nan, 0};
+  r.command << 150, 0;
+  msg::UavTelemetry t = toTelemetry(run, r, {}, p);
+  rogue.tele_w->write(&t);
+  if (mission.uavs.size() > 1) {
+    StepRecord r2 = r;
+    r2.id = mission.uavs[1].id;
+    r2.state = {0, 0, 0, 150, 0};
+    r2.desired_position = Position(0, 0);
+    r2.priority_rank = 1;
+    NeighbourPlan p2 = p;
+    p2.id = r2.id;
+    msg::UavTelemetry t2 = toTelemetry(run, r2, {}, p2);
+    t2.plan_positions()[1].y_m(nan);
+    rogue.tele_w->write(&t2);
+  }
+}
+
+// One round of every kind of invalid sample; `sent` rounds went before it.
+void sendRound(Rogue& rogue, std::uint64_t run, const MissionInfo& mission, int sent) {
+  const int N = mission.controller.planSteps();
+  NeighbourPlan p;
+  p.id = mission.uavs.front().id;
+  p.step = 1 + sent % 50;
+  p.horizon = N;
+  for (int s = 0; s <= N; ++s) p.positions[s] = Position(1000.0 + s, 2000.0);
+  sendBadPlans(rogue, run, p);
+  sendBadTelemetry(rogue, run, mission, p);
+  std::vector<ReferencePoint> window(static_cast<std::size_t>(N) + 1, ReferencePoint{0, 0, 0, 150, 0});
+  window[1].y_m = std::numeric_limits<double>::quiet_NaN();
+  msg::ReferenceWindow w = toReferenceWindow(run, 1 + sent % 50, window);
+  rogue.ref_w->write(&w);
+  msg::ObstacleMap map = toObstacleMap(run, 1000 + sent, {{0, 0, 100}});
+  map.obstacles()[0].radius_m(-5);
+  rogue.obst_w->write(&map);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options options = parseOptions(argc, argv);
   Wakeup wakeup;
   SignalWatcher signals(wakeup, false);
-  loadProfileFile(dds_file, "--dds");
-  loadQosFiles(qos_file);
-  Inbox<msg::Mission> missions(wakeup);
-  Inbox<msg::StepTick> ticks(wakeup);
-  auto dds = std::make_unique<Participant>(domain, dds_file);
-  dds->reader(dds->topic<msg::MissionPubSubType>(kMissionTopic), kMissionProfile, &missions);
-  dds->reader(dds->topic<msg::StepTickPubSubType>(kTickTopic), kTickProfile, &ticks);
-  auto* plan_w = dds->writer(dds->topic<msg::UavPlanPubSubType>(kPlanTopic), kPlanProfile);
-  auto* tele_w = dds->writer(dds->topic<msg::UavTelemetryPubSubType>(kTelemetryTopic), kTelemetryProfile);
-  auto* ref_w = dds->writer(dds->topic<msg::ReferenceWindowPubSubType>(kReferenceTopic), kReferenceProfile);
-  auto* obst_w = dds->writer(dds->topic<msg::ObstacleMapPubSubType>(kObstaclesTopic), kObstaclesProfile);
+  Rogue rogue(options, wakeup);
 
   std::uint64_t seen = 0;
   MissionInfo mission;
@@ -50,58 +129,17 @@ int main(int argc, char** argv) {
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (!have && signals.stopSignal() == 0 && std::chrono::steady_clock::now() < give_up) {
     wakeup.waitFor(seen, std::chrono::milliseconds(100));
-    for (auto& m : missions.drain()) have = have || fromMission(m.sample, mission).empty();
+    for (auto& m : rogue.missions.drain()) have = have || fromMission(m.sample, mission).empty();
   }
   if (!have) return 1;
   const std::uint64_t run = mission.run.run_id;
-  const int victim = mission.uavs.front().id;
-  const int N = mission.controller.planSteps();
-  const double nan = std::numeric_limits<double>::quiet_NaN();
   int sent = 0;
   bool stop = false;
   while (!stop && signals.stopSignal() == 0 && std::chrono::steady_clock::now() < give_up) {
-    NeighbourPlan p;
-    p.id = victim;
-    p.step = 1 + sent % 50;
-    p.horizon = N;
-    for (int s = 0; s <= N; ++s) p.positions[s] = Position(1000.0 + s, 2000.0);
-    msg::UavPlan bad = toPlan(run, p);
-    bad.positions()[2].x_m(nan);
-    plan_w->write(&bad);
-    msg::UavPlan short_plan = toPlan(run, p);
-    short_plan.positions().resize(2);
-    plan_w->write(&short_plan);
-    StepRecord r;
-    r.id = victim;
-    r.step = 1 + sent % 50;
-    r.state = {0, 0, 0, nan, 0};
-    r.command << 150, 0;
-    msg::UavTelemetry t = toTelemetry(run, r, {}, p);
-    tele_w->write(&t);
-    // A valid record of the second roster UAV that carries a plan with a NaN: the ground station
-    // must check the plan it would relay.
-    if (mission.uavs.size() > 1) {
-      StepRecord r2 = r;
-      r2.id = mission.uavs[1].id;
-      r2.state = {0, 0, 0, 150, 0};
-      r2.desired_position = Position(0, 0);
-      r2.priority_rank = 1;
-      NeighbourPlan p2 = p;
-      p2.id = r2.id;
-      msg::UavTelemetry t2 = toTelemetry(run, r2, {}, p2);
-      t2.plan_positions()[1].y_m(nan);
-      tele_w->write(&t2);
-    }
-    std::vector<ReferencePoint> window(static_cast<std::size_t>(N) + 1, ReferencePoint{0, 0, 0, 150, 0});
-    window[1].y_m = nan;
-    msg::ReferenceWindow w = toReferenceWindow(run, 1 + sent % 50, window);
-    ref_w->write(&w);
-    msg::ObstacleMap map = toObstacleMap(run, 1000 + sent, {{0, 0, 100}});
-    map.obstacles()[0].radius_m(-5);
-    obst_w->write(&map);
+    sendRound(rogue, run, mission, sent);
     ++sent;
     wakeup.waitFor(seen, std::chrono::milliseconds(5));
-    for (auto& t2 : ticks.drain()) stop = stop || (t2.sample.run_id() == run && t2.sample.stop());
+    for (auto& t : rogue.ticks.drain()) stop = stop || (t.sample.run_id() == run && t.sample.stop());
   }
   std::printf("rogue: sent %d rounds of invalid samples\n", sent);
   return 0;
