@@ -54,14 +54,16 @@ add_dependencies(skein_generator_tests skein-scenario)
 gtest_discover_tests(skein_generator_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(skein_cli_tests test_cli.cpp)
-target_link_libraries(skein_cli_tests PRIVATE skein::common GTest::gtest_main nlohmann_json::nlohmann_json)  # log_columns.hpp
+target_link_libraries(skein_cli_tests PRIVATE skein::common skein::process GTest::gtest_main
+                      nlohmann_json::nlohmann_json)  # log_columns.hpp
 target_compile_definitions(skein_cli_tests PRIVATE SKEIN_SIM_BIN="$<TARGET_FILE:skein-sim>")
 add_dependencies(skein_cli_tests skein-sim)
 gtest_discover_tests(skein_cli_tests DISCOVERY_TIMEOUT 60)
 
 # skein-sweep (Monte-Carlo campaigns) over skein-sim runs of paper_arrow.
 add_executable(skein_sweep_tests test_sweep.cpp)
-target_link_libraries(skein_sweep_tests PRIVATE skein_groundstation GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(skein_sweep_tests PRIVATE skein_groundstation skein::process GTest::gtest_main
+                      nlohmann_json::nlohmann_json)
 target_compile_definitions(skein_sweep_tests PRIVATE SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SKEIN_SWEEP_BIN="$<TARGET_FILE:skein-sweep>" SKEIN_SIM_BIN="$<TARGET_FILE:skein-sim>")
 add_dependencies(skein_sweep_tests skein-sweep skein-sim)
@@ -72,7 +74,7 @@ gtest_discover_tests(skein_sweep_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1
 find_package(PNG REQUIRED)
 add_executable(skein_plot_tests test_plots.cpp test_report.cpp)
 target_include_directories(skein_plot_tests PRIVATE ${PROJECT_SOURCE_DIR}/groundstation/lib)
-target_link_libraries(skein_plot_tests PRIVATE skein_groundstation PNG::PNG GTest::gtest_main)
+target_link_libraries(skein_plot_tests PRIVATE skein_groundstation skein::process PNG::PNG GTest::gtest_main)
 target_compile_options(skein_plot_tests PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(skein_plot_tests PRIVATE
   SKEIN_SIM_BIN="$<TARGET_FILE:skein-sim>"

@@ -1,12 +1,8 @@
 // The skein-sim executable as a user meets it: --help, a bad scenario, a short run's files.
 #include <gtest/gtest.h>
 
-#include "support/run_command.hpp"
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -15,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "skein/log_columns.hpp"
+#include "support/run_command.hpp"
 
 namespace fs = std::filesystem;
 
@@ -49,7 +46,7 @@ class SimCliTest : public ::testing::Test {
 };
 
 TEST_F(SimCliTest, HelpListsEveryOption) {
-  const auto r = runCommand(sim() + " --help");
+  const auto r = runCommand({sim(), "--help"});
   EXPECT_EQ(r.exit_code, 0);
   for (const char* opt : {"--scenario", "--out", "--random-init", "--delay-seed", "--quiet"})
     EXPECT_NE(r.output.find(opt), std::string::npos) << opt;
@@ -59,7 +56,7 @@ TEST_F(SimCliTest, InvalidScenarioFailsNamingFileKeyAndValue) {
   std::string body = smallScenario();
   body.replace(body.find("radius_m: 300"), 13, "radius_m: -5");
   const auto path = writeScenario(body);
-  const auto r = runCommand(sim() + " --scenario " + path.string() + " --out " + (dir / "out").string());
+  const auto r = runCommand({sim(), "--scenario", path.string(), "--out", (dir / "out").string()});
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("scenario.yaml"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("obstacles[0].radius_m"), std::string::npos) << r.output;
@@ -76,21 +73,20 @@ TEST_F(SimCliTest, AStartInUnavoidableConflictIsWarnedAbout) {
   body.replace(body.find("x_m: -600, y_m: -400, heading_deg: 95, speed_mps: 140"), 53,
                "x_m: 193.9, y_m: 169.5, heading_deg: 260, speed_mps: 170");
   const auto path = writeScenario(body);
-  const auto r = runCommand(sim() + " --quiet --no-plots --scenario " + path.string() + " --out " +
-                            (dir / "out").string());
+  const auto r = runCommand({sim(), "--quiet", "--no-plots", "--scenario", path.string(), "--out",
+                             (dir / "out").string()});
   EXPECT_NE(r.output.find("warn"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("scenario.yaml: initial states in unavoidable conflict: UAV 1 and UAV 2"),
             std::string::npos) << r.output;
-  const auto drawn = runCommand(sim() + " --quiet --no-plots --random-init 1 --scenario " +
-                                path.string() + " --out " + (dir / "drawn").string());
+  const auto drawn = runCommand({sim(), "--quiet", "--no-plots", "--random-init", "1", "--scenario", path.string(),
+                                 "--out", (dir / "drawn").string()});
   EXPECT_EQ(drawn.output.find("unavoidable conflict"), std::string::npos) << drawn.output;
 }
 
 TEST_F(SimCliTest, ShortRunWritesLogAndSummary) {
   const auto path = writeScenario(smallScenario());
   const fs::path out = dir / "out";
-  const auto r = runCommand(sim() + " --scenario " + path.string() + " --out " + out.string() +
-                            " --delay-seed 5");
+  const auto r = runCommand({sim(), "--scenario", path.string(), "--out", out.string(), "--delay-seed", "5"});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("min separation"), std::string::npos) << "the result table is printed";
 
@@ -135,8 +131,8 @@ TEST_F(SimCliTest, ShortRunWritesLogAndSummary) {
 TEST_F(SimCliTest, SameSeedsGiveTheSameRun) {
   const auto path = writeScenario(smallScenario());
   for (const char* name : {"a", "b"})
-    ASSERT_EQ(runCommand(sim() + " -q --scenario " + path.string() + " --out " + (dir / name).string() +
-                         " --delay-seed 9").exit_code, 0);
+    ASSERT_EQ(runCommand({sim(), "-q", "--scenario", path.string(), "--out", (dir / name).string(), "--delay-seed",
+                          "9"}).exit_code, 0);
   auto slurp = [](const fs::path& p) { std::ifstream f(p); std::stringstream ss; ss << f.rdbuf(); return ss.str(); };
   // solve_us differs run to run; compare the columns before it.
   auto trajectories = [&](const fs::path& p) {

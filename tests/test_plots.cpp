@@ -2,10 +2,8 @@
 // makeRunArtifacts / skein-plot on it; every PNG is decoded with libpng.
 #include <gtest/gtest.h>
 
-#include "support/run_command.hpp"
-#include <unistd.h>
 #include <png.h>
-#include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -18,6 +16,7 @@
 #include <vector>
 
 #include "skein/plots.hpp"
+#include "support/run_command.hpp"
 
 namespace fs = std::filesystem;
 
@@ -31,8 +30,6 @@ std::string readText(const fs::path& p) {
   ss << in.rdbuf();
   return ss.str();
 }
-
-std::string quote(const fs::path& p) { return "'" + p.string() + "'"; }
 
 struct Png {
   bool ok = false;
@@ -110,8 +107,7 @@ fs::path simulate(const fs::path& dir) {
   const fs::path scenario = dir / "scenario.yaml";
   std::ofstream(scenario) << kScenario;
   const fs::path run = dir / "run";
-  const auto r = runCommand(std::string(SKEIN_SIM_BIN) + " --quiet --scenario " +
-                              quote(scenario) + " --out " + quote(run));
+  const auto r = runCommand({SKEIN_SIM_BIN, "--quiet", "--scenario", scenario.string(), "--out", run.string()});
   EXPECT_EQ(r.exit_code, 0) << r.output;
   return run;
 }
@@ -232,7 +228,7 @@ class SkeinPlotCliTest : public ::testing::Test {
 };
 
 TEST_F(SkeinPlotCliTest, EmptyFolderFailsNamingTheMissingLog) {
-  const auto r = runCommand(plot() + " " + quote(dir));
+  const auto r = runCommand({plot(), dir.string()});
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find((dir / "log.csv").string()), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("missing"), std::string::npos) << r.output;
@@ -240,13 +236,13 @@ TEST_F(SkeinPlotCliTest, EmptyFolderFailsNamingTheMissingLog) {
 }
 
 TEST_F(SkeinPlotCliTest, MissingFolderFails) {
-  const auto r = runCommand(plot() + " " + quote(dir / "nope"));
+  const auto r = runCommand({plot(), (dir / "nope").string()});
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("does not exist"), std::string::npos) << r.output;
 }
 
 TEST_F(SkeinPlotCliTest, HelpListsEveryOption) {
-  const auto r = runCommand(plot() + " --help");
+  const auto r = runCommand({plot(), "--help"});
   EXPECT_EQ(r.exit_code, 0) << r.output;
   for (const char* opt : {"DIR", "--uav", "--scenario", "--gnuplot", "--width", "--height",
                           "--marks", "--deadline", "--sharp-turn", "--quiet"})
@@ -255,7 +251,7 @@ TEST_F(SkeinPlotCliTest, HelpListsEveryOption) {
 
 TEST_F(SkeinPlotCliTest, DrawsTheChosenUavAndQuietPrintsNothing) {
   const fs::path run = simulate(dir);
-  const auto r = runCommand(plot() + " --quiet --uav 2 " + quote(run));
+  const auto r = runCommand({plot(), "--quiet", "--uav", "2", run.string()});
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(r.output.empty()) << r.output;
   const Png img = decodePng(run / "plots" / "uav2_inputs.png");
@@ -267,7 +263,7 @@ TEST_F(SkeinPlotCliTest, DrawsTheChosenUavAndQuietPrintsNothing) {
 // runs in the plots folder, and still finds its scripts.
 TEST_F(SkeinPlotCliTest, RelativeFolderIsDrawn) {
   simulate(dir);
-  const auto r = runCommand("cd " + quote(dir) + " && " + plot() + " --quiet run");
+  const auto r = runCommand({plot(), "--quiet", "run"}, dir.string());
   EXPECT_EQ(r.exit_code, 0) << r.output;
   const Png img = decodePng(dir / "run" / "plots" / "trajectories.png");
   EXPECT_TRUE(img.ok) << img.error;
@@ -275,7 +271,7 @@ TEST_F(SkeinPlotCliTest, RelativeFolderIsDrawn) {
 
 TEST_F(SkeinPlotCliTest, UnknownUavFailsNamingTheUavs) {
   const fs::path run = simulate(dir);
-  const auto r = runCommand(plot() + " --uav 9 " + quote(run));
+  const auto r = runCommand({plot(), "--uav", "9", run.string()});
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("no rows of UAV 9"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("1, 2, 4"), std::string::npos) << r.output;

@@ -19,8 +19,14 @@
 namespace fs = std::filesystem;
 using nlohmann::json;
 using skein::test::runCommand;
+using Args = std::vector<std::string>;
 
 namespace {
+
+Args operator+(Args a, const Args& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
 
 const std::string kArrow = std::string(SKEIN_SOURCE_DIR) + "/deploy/scenarios/paper_arrow.yaml";
 
@@ -72,7 +78,7 @@ class SweepCliTest : public ::testing::Test {
     fs::create_directories(dir);
   }
   void TearDown() override { fs::remove_all(dir); }
-  static std::string sweep() { return SKEIN_SWEEP_BIN; }
+  static Args sweep() { return {SKEIN_SWEEP_BIN}; }
 
   // A stand-in for skein-sim: seed 2 fails, seed 3 collides, seed 4 leaves no summary.
   fs::path fakeSim() {
@@ -103,7 +109,7 @@ EOF
 };
 
 TEST_F(SweepCliTest, HelpExitsZeroAndListsOptionsAndExitCodes) {
-  const auto r = runCommand(sweep() + " --help");
+  const auto r = runCommand(sweep() + Args{"--help"});
   EXPECT_EQ(r.exit_code, 0) << r.output;
   for (const char* opt : {"--scenario", "--seeds", "--seed-from", "--seed-to", "--jobs", "--out", "--generate",
                           "--uavs", "--qos", "--delay-seed", "--sim", "--keep-runs", "--no-plots",
@@ -112,25 +118,27 @@ TEST_F(SweepCliTest, HelpExitsZeroAndListsOptionsAndExitCodes) {
 }
 
 TEST_F(SweepCliTest, BadOptionsExitTwoNamingOptionAndValue) {
-  const std::string out = " --out " + (dir / "out").string();
-  const std::string arrow = " --scenario " + kArrow;
-  const std::vector<std::pair<std::string, std::string>> cases = {
-      {arrow + " --seeds 5..2", "--seeds 5..2"},
-      {arrow + " --seeds 1..x", "--seeds 1..x"},
-      {arrow + " --seed-from 3", "--seed-from 3"},
-      {arrow + " --seeds 1..2 --seed-from 1 --seed-to 2", "--seeds 1..2"},
+  const Args out = {"--out", (dir / "out").string()};
+  const Args arrow = {"--scenario", kArrow};
+  const Args seeds = arrow + Args{"--seeds", "1..2"};
+  const std::vector<std::pair<Args, std::string>> cases = {
+      {arrow + Args{"--seeds", "5..2"}, "--seeds 5..2"},
+      {arrow + Args{"--seeds", "1..x"}, "--seeds 1..x"},
+      {arrow + Args{"--seed-from", "3"}, "--seed-from 3"},
+      {seeds + Args{"--seed-from", "1", "--seed-to", "2"}, "--seeds 1..2"},
       {arrow, "no seeds"},
-      {" --scenario " + (dir / "missing.yaml").string() + " --seeds 1..2", "missing.yaml"},
-      {arrow + " --seeds 1..2 --generate v", "--generate v"},
-      {arrow + " --seeds 1..2 --generate hex --uavs 3", "--generate hex"},
-      {arrow + " --seeds 1..2 --generate v --uavs 65", "--uavs 65"},
-      {arrow + " --seeds 1..2 --uavs 3", "--uavs 3"},
-      {arrow + " --seeds 1..2 --jobs 0", "--jobs 0"},
-      {arrow + " --seeds 1..2 --sim " + (dir / "no-sim").string(), "no-sim"},
-      {arrow + " --seeds 1..2 --qos " + (dir / "no-qos.xml").string(), "no-qos.xml"},
+      {Args{"--scenario", (dir / "missing.yaml").string(), "--seeds", "1..2"}, "missing.yaml"},
+      {seeds + Args{"--generate", "v"}, "--generate v"},
+      {seeds + Args{"--generate", "hex", "--uavs", "3"}, "--generate hex"},
+      {seeds + Args{"--generate", "v", "--uavs", "65"}, "--uavs 65"},
+      {seeds + Args{"--uavs", "3"}, "--uavs 3"},
+      {seeds + Args{"--jobs", "0"}, "--jobs 0"},
+      {seeds + Args{"--sim", (dir / "no-sim").string()}, "no-sim"},
+      {seeds + Args{"--qos", (dir / "no-qos.xml").string()}, "no-qos.xml"},
   };
-  for (const auto& [args, expected] : cases) {
-    const auto r = runCommand(sweep() + args + out);
+  for (const auto& [args_v, expected] : cases) {
+    const std::string args = skein::process::commandLine(args_v);
+    const auto r = runCommand(sweep() + args_v + out);
     EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
     EXPECT_NE(r.output.find(expected), std::string::npos) << args << "\n" << r.output;
   }
@@ -139,8 +147,8 @@ TEST_F(SweepCliTest, BadOptionsExitTwoNamingOptionAndValue) {
 
 TEST_F(SweepCliTest, ThreeSeedsOfPaperArrowAreTheirRunsSummaries) {
   const fs::path out = dir / "out";
-  const auto r = runCommand(sweep() + " --scenario " + kArrow + " --seeds 1..3 --jobs 2 --no-plots --keep-runs --out " +
-                            out.string());
+  const auto r = runCommand(sweep() + Args{"--scenario", kArrow, "--seeds", "1..3", "--jobs", "2", "--no-plots",
+                                             "--keep-runs", "--out", out.string()});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("3 runs, 0 failed"), std::string::npos) << r.output;
 
@@ -179,8 +187,8 @@ TEST_F(SweepCliTest, ThreeSeedsOfPaperArrowAreTheirRunsSummaries) {
   }
 
   // Seed 2 is skein-sim --random-init 2.
-  const auto direct = runCommand(std::string(SKEIN_SIM_BIN) + " -q --no-plots --scenario " + kArrow +
-                                 " --random-init 2 --out " + (dir / "direct").string());
+  const auto direct = runCommand({SKEIN_SIM_BIN, "-q", "--no-plots", "--scenario", kArrow, "--random-init", "2", "--out",
+                                  (dir / "direct").string()});
   ASSERT_EQ(direct.exit_code, 0) << direct.output;
   EXPECT_EQ(skein::readJsonFile(dir / "direct" / "summary.json")["min_separation_m"],
             skein::readJsonFile(out / "runs" / "2" / "summary.json")["min_separation_m"]);
@@ -195,9 +203,9 @@ TEST_F(SweepCliTest, ThreeSeedsOfPaperArrowAreTheirRunsSummaries) {
 
 TEST_F(SweepCliTest, GeneratedScenariosAreWrittenAndFlown) {
   const fs::path out = dir / "out";
-  const auto r = runCommand(sweep() + " -q --scenario " + kArrow +
-                            " --generate v --uavs 3 --seed-from 4 --seed-to 5 --jobs 2 --keep-runs --out " +
-                            out.string());
+  const auto r = runCommand(sweep() + Args{"-q", "--scenario", kArrow, "--generate", "v", "--uavs", "3", "--seed-from",
+                                             "4", "--seed-to", "5", "--jobs", "2", "--keep-runs", "--out",
+                                             out.string()});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto rows = readCsv(out / "sweep.csv");
   ASSERT_EQ(rows.size(), 2u);
@@ -218,8 +226,8 @@ TEST_F(SweepCliTest, GeneratedScenariosAreWrittenAndFlown) {
 
 TEST_F(SweepCliTest, FailedAndUnsafeRunsAreRowsAndKeepTheirFolders) {
   const fs::path out = dir / "out";
-  const std::string base = sweep() + " -q --no-plots --scenario " + kArrow + " --sim " + fakeSim().string();
-  const auto r = runCommand(base + " --seeds 1..4 --jobs 2 --out " + out.string());
+  const Args base = sweep() + Args{"-q", "--no-plots", "--scenario", kArrow, "--sim", fakeSim().string()};
+  const auto r = runCommand(base + Args{"--seeds", "1..4", "--jobs", "2", "--out", out.string()});
   EXPECT_EQ(r.exit_code, 1) << r.output;
   const auto rows = readCsv(out / "sweep.csv");
   ASSERT_EQ(rows.size(), 4u);
@@ -242,7 +250,7 @@ TEST_F(SweepCliTest, FailedAndUnsafeRunsAreRowsAndKeepTheirFolders) {
   EXPECT_EQ(t["collision_seeds"], json::array({3}));
 
   // Every run completed: 0, or 3 when --require-safe meets the collision of seed 3.
-  EXPECT_EQ(runCommand(base + " --seeds 3 --out " + (dir / "b").string()).exit_code, 0);
-  EXPECT_EQ(runCommand(base + " --seeds 3 --require-safe --out " + (dir / "c").string()).exit_code, 3);
-  EXPECT_EQ(runCommand(base + " --seeds 1 --require-safe --out " + (dir / "d").string()).exit_code, 0);
+  EXPECT_EQ(runCommand(base + Args{"--seeds", "3", "--out", (dir / "b").string()}).exit_code, 0);
+  EXPECT_EQ(runCommand(base + Args{"--seeds", "3", "--require-safe", "--out", (dir / "c").string()}).exit_code, 3);
+  EXPECT_EQ(runCommand(base + Args{"--seeds", "1", "--require-safe", "--out", (dir / "d").string()}).exit_code, 0);
 }
