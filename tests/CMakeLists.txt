@@ -45,9 +45,10 @@ target_link_libraries(skein_scenario_tests PRIVATE skein::common GTest::gtest_ma
 target_compile_definitions(skein_scenario_tests PRIVATE SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(skein_scenario_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
-# The scenario generator of N UAVs (scale runs).
-add_executable(skein_generator_tests test_scenario_generator.cpp)
-target_link_libraries(skein_generator_tests PRIVATE skein::common GTest::gtest_main)
+# The scenario generator of N UAVs (scale runs), the interaction filter on its scenarios, and
+# skein-scenario. The CLI tests start the programs through skein::process (support/run_command.hpp).
+add_executable(skein_generator_tests test_scenario_generator.cpp test_interaction_filter.cpp test_scenario_cli.cpp)
+target_link_libraries(skein_generator_tests PRIVATE skein::common skein::process GTest::gtest_main)
 target_compile_definitions(skein_generator_tests PRIVATE SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SKEIN_SCENARIO_BIN="$<TARGET_FILE:skein-scenario>")
 add_dependencies(skein_generator_tests skein-scenario)

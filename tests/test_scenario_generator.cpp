@@ -2,31 +2,25 @@
 // keep the base's other keys, start safe, and are deterministic.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "skein/scenario.hpp"
 #include "skein/scenario_generator.hpp"
 #include "skein/simulation.hpp"
+#include "support/generator_fixture.hpp"
 
 using namespace skein;
+using skein::test::basePath;
+using skein::test::gen;
+using skein::test::readFile;
 
 namespace {
-std::string basePath() { return std::string(SKEIN_SOURCE_DIR) + "/deploy/scenarios/paper_arrow.yaml"; }
-std::string readFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
 // How far the slots reach behind, ahead of and to the side of the reference point.
 struct Footprint {
   double rear = -1e300, front = -1e300, side = 0;
@@ -47,15 +41,6 @@ std::vector<double> startToSlot(const Scenario& sc) {
   for (const UavSpec& u : sc.uavs)
     d.push_back((Position(u.initial.x_m, u.initial.y_m) - slotPosition(r0, u.offset)).norm());
   return d;
-}
-GeneratedScenario gen(int n, FormationLayout layout, std::uint64_t seed = 1,
-                      ObstacleScaling obstacles = ObstacleScaling::kShift) {
-  GeneratorOptions o;
-  o.obstacles = obstacles;
-  o.uavs = n;
-  o.layout = layout;
-  o.seed = seed;
-  return generateScenario(readFile(basePath()), basePath(), o);
 }
 }  // namespace
 
@@ -281,132 +266,4 @@ TEST(ScenarioGenerator, BadOptionsAreNamed) {
   EXPECT_THROW(parseFormationLayout("arrow"), std::invalid_argument);
   EXPECT_THROW(parseObstacleScaling("grow"), std::invalid_argument);
   EXPECT_THROW(generateScenario("name: [", "bad.yaml", GeneratorOptions{}), ScenarioError);
-}
-
-// The interaction-range filter is conservative: every logged figure (state, command, desired
-// state, errors, rank, obstacle mode, ids avoided, plan ages, evaluations, status, cost) is
-// bitwise the same with it on and off; only the solve time and the neighbours considered differ.
-namespace {
-struct FilterRun {
-  std::vector<StepRecord> records;
-  std::int64_t known = 0, considered = 0;
-};
-FilterRun runWithFilter(const Scenario& sc, bool filter) {
-  InProcessSimulation sim(sc, sc.delay);
-  for (const auto& uav : sim.uavs()) uav->setInteractionFilter(filter);
-  while (!sim.done()) sim.step();
-  FilterRun r;
-  r.records = sim.records();
-  for (const auto& uav : sim.uavs()) {
-    r.known += uav->counters().neighbours_known;
-    r.considered += uav->counters().neighbours_considered;
-  }
-  return r;
-}
-bool same(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-void expectBitwiseEqual(const Scenario& sc) {
-  const FilterRun on = runWithFilter(sc, true), off = runWithFilter(sc, false);
-  ASSERT_EQ(on.records.size(), off.records.size());
-  for (std::size_t i = 0; i < on.records.size(); ++i) {
-    const StepRecord& a = on.records[i];
-    const StepRecord& b = off.records[i];
-    SCOPED_TRACE("step " + std::to_string(a.step) + " UAV " + std::to_string(a.id));
-    ASSERT_EQ(a.step, b.step);
-    ASSERT_EQ(a.id, b.id);
-    ASSERT_TRUE(same(a.state.x_m, b.state.x_m) && same(a.state.y_m, b.state.y_m) &&
-                same(a.state.heading_rad, b.state.heading_rad) &&
-                same(a.state.speed_mps, b.state.speed_mps) && same(a.state.roll_rad, b.state.roll_rad));
-    ASSERT_TRUE(same(a.command[0], b.command[0]) && same(a.command[1], b.command[1]));
-    ASSERT_TRUE(same(a.desired_position.x(), b.desired_position.x()) &&
-                same(a.desired_position.y(), b.desired_position.y()) &&
-                same(a.desired_heading_rad, b.desired_heading_rad));
-    ASSERT_TRUE(same(a.distance_error_m, b.distance_error_m));
-    ASSERT_TRUE(same(a.cost, b.cost));
-    ASSERT_EQ(a.priority_rank, b.priority_rank);
-    ASSERT_EQ(a.obstacle_active, b.obstacle_active);
-    ASSERT_EQ(a.avoiding_ids, b.avoiding_ids);
-    ASSERT_EQ(a.plan_ages_steps, b.plan_ages_steps);
-    ASSERT_EQ(a.iterations, b.iterations);
-    ASSERT_EQ(a.solver_status, b.solver_status);
-    ASSERT_EQ(a.fallback_used, b.fallback_used);
-    ASSERT_EQ(a.neighbours_known, b.neighbours_known);
-    ASSERT_EQ(b.neighbours_considered, b.neighbours_known);  // off: every neighbour aligned
-    ASSERT_LE(a.neighbours_considered, a.neighbours_known);
-  }
-  EXPECT_EQ(on.known, off.known);
-  EXPECT_EQ(off.considered, off.known);
-  EXPECT_LT(on.considered, off.considered) << "the filter must leave some neighbour out";
-}
-}  // namespace
-
-TEST(InteractionFilter, PaperArrowIsBitwiseTheSameWithAndWithoutIt) {
-  // Paper mode: with 5 UAVs safe mode's wider range (the planes' reach over the look-ahead)
-  // keeps every neighbour; the generated N = 20 below is in safe mode.
-  Scenario sc = loadScenario(basePath());
-  sc.controller.avoidance = AvoidanceMode::kPaper;
-  expectBitwiseEqual(sc);
-}
-
-TEST(InteractionFilter, GeneratedTwentyIsBitwiseTheSameWithAndWithoutIt) {
-  expectBitwiseEqual(gen(20, FormationLayout::kV, 1).scenario);
-}
-
-// The CLI: --help, a generated file that loads, bad options with a clear message and exit 2.
-namespace {
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-CommandResult runScenarioCli(const std::string& args) {
-  const std::string cmd = std::string(SKEIN_SCENARIO_BIN) + " " + args + " 2>&1";
-  CommandResult r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-  const int status = ::pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-}  // namespace
-
-TEST(ScenarioCli, HelpGenerateAndBadOptions) {
-  const CommandResult help = runScenarioCli("--help");
-  EXPECT_EQ(help.exit_code, 0);
-  EXPECT_NE(help.output.find("--layout"), std::string::npos) << help.output;
-  EXPECT_NE(help.output.find("--seed"), std::string::npos) << help.output;
-
-  const std::string out = ::testing::TempDir() + "cli_gen_" + std::to_string(::getpid()) + ".yaml";
-  const CommandResult ok = runScenarioCli("--base " + basePath() + " --uavs 12 --layout grid --seed 4 --out " + out);
-  ASSERT_EQ(ok.exit_code, 0) << ok.output;
-  Scenario sc;
-  ASSERT_NO_THROW(sc = loadScenario(out));
-  EXPECT_EQ(sc.uavs.size(), 12u);
-  // The same as the library call, byte for byte (seeded, deterministic).
-  EXPECT_EQ(readFile(out), gen(12, FormationLayout::kGrid, 4).yaml);
-  std::remove(out.c_str());
-
-  const CommandResult stdout_run = runScenarioCli("-q --base " + basePath() + " --uavs 3 --out -");
-  EXPECT_EQ(stdout_run.exit_code, 0);
-  EXPECT_EQ(stdout_run.output, gen(3, FormationLayout::kV, 1).yaml);
-
-  struct Bad {
-    std::string args, expected;
-  } bad[] = {
-      {"--base " + basePath() + " --uavs 0 --out /dev/null", "--uavs"},
-      {"--base " + basePath() + " --uavs 65 --out /dev/null", "1 to 64"},
-      {"--base " + basePath() + " --uavs 5 --layout diamond --out /dev/null", "'v' or 'grid'"},
-      {"--base " + basePath() + " --uavs 5 --obstacles grow --out /dev/null", "'shift' or 'scale'"},
-      {"--base " + basePath() + " --uavs 5 --spacing-m 300 --out /dev/null", "--spacing-m"},
-      {"--base /nonexistent.yaml --uavs 5 --out /dev/null", "cannot open"},
-      {"--base " + basePath() + " --uavs five --out /dev/null", "--uavs"},
-      {"--uavs 5 --out /dev/null", "--base"},
-      {"--base " + basePath() + " --uavs 5 --out /nonexistent-dir/x.yaml", "cannot write"},
-  };
-  for (const Bad& b : bad) {
-    const CommandResult r = runScenarioCli(b.args);
-    EXPECT_EQ(r.exit_code, 2) << b.args << "\n" << r.output;
-    EXPECT_NE(r.output.find(b.expected), std::string::npos) << b.args << "\n" << r.output;
-  }
 }
