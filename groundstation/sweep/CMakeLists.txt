@@ -4,6 +4,7 @@ add_executable(skein-sweep
   sweep_main.cpp
   sweep_run.cpp
   sweep_results.cpp
+  sweep_report.cpp
   sweep_figures.cpp
 )
 # The campaign's figures and totals reuse the run report's internals (plot_internal.hpp).

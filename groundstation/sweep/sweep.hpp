@@ -2,6 +2,7 @@
 // skein-sweep (Monte-Carlo campaigns): one row per run from its summary.json, the sweep's totals
 // (sweep.json), its report (report.md) and its figures. The runs themselves are started by
 // sweep_main.cpp.
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -29,6 +30,22 @@ struct RunRow {
   bool unsafe() const { return completed && (collisions > 0 || incursions > 0); }
   bool allFormed() const { return completed && uavs > 0 && uavs_formed == uavs; }
 };
+
+// Completed runs with a value of `get`, ascending by value (ties by seed).
+template <typename Get>
+std::vector<const RunRow*> ascending(const std::vector<RunRow>& rows, Get get) {
+  std::vector<const RunRow*> out;
+  for (const RunRow& r : rows)
+    if (r.completed && get(r)) out.push_back(&r);
+  std::stable_sort(out.begin(), out.end(), [&](const RunRow* a, const RunRow* b) {
+    return *get(*a) != *get(*b) ? *get(*a) < *get(*b) : a->seed < b->seed;
+  });
+  return out;
+}
+
+// Completed runs, the slowest to form first: those where fewer UAVs formed, then by formation
+// time descending (ties by seed).
+std::vector<const RunRow*> byFormationTime(const std::vector<RunRow>& rows);
 
 // Fills the summary's fields of `row` from summary.json (buildSummary's schema) and sets
 // completed. Throws std::runtime_error naming the key when the summary lacks one.

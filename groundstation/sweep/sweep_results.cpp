@@ -1,5 +1,5 @@
-// skein-sweep's results: a row per run from its summary.json, sweep.csv's text, the totals of
-// sweep.json and report.md.
+// skein-sweep's results: a row per run from its summary.json, sweep.csv's text and the totals of
+// sweep.json.
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
@@ -54,60 +54,12 @@ const char* statusOf(const RunRow& r) {
   return r.unsafe() ? "unsafe" : "ok";
 }
 
-// Completed runs with a value of `get`, ascending by value (ties by seed).
-template <typename Get>
-std::vector<const RunRow*> ascending(const std::vector<RunRow>& rows, Get get) {
-  std::vector<const RunRow*> out;
-  for (const RunRow& r : rows)
-    if (r.completed && get(r)) out.push_back(&r);
-  std::stable_sort(out.begin(), out.end(), [&](const RunRow* a, const RunRow* b) {
-    return *get(*a) != *get(*b) ? *get(*a) < *get(*b) : a->seed < b->seed;
-  });
-  return out;
-}
-
-// Completed runs, the slowest to form first: those where fewer UAVs formed, then by formation
-// time descending (ties by seed).
-std::vector<const RunRow*> byFormationTime(const std::vector<RunRow>& rows) {
-  std::vector<const RunRow*> out;
-  for (const RunRow& r : rows)
-    if (r.completed) out.push_back(&r);
-  auto missing = [](const RunRow* r) { return r->uavs - r->uavs_formed; };
-  std::stable_sort(out.begin(), out.end(), [&](const RunRow* a, const RunRow* b) {
-    if (missing(a) != missing(b)) return missing(a) > missing(b);
-    const double ta = a->formation_time_s.value_or(0), tb = b->formation_time_s.value_or(0);
-    return ta != tb ? ta > tb : a->seed < b->seed;
-  });
-  return out;
-}
-
 std::vector<std::uint64_t> seedsWhere(const std::vector<RunRow>& rows, bool (*pred)(const RunRow&)) {
   std::vector<std::uint64_t> out;
   for (const RunRow& r : rows)
     if (pred(r)) out.push_back(r.seed);
   return out;
 }
-
-std::string seedList(const json& seeds) {
-  std::string out;
-  for (const json& s : seeds) out += (out.empty() ? "" : ", ") + std::to_string(s.get<std::uint64_t>());
-  return out;
-}
-
-std::string numOr(const json& j, const char* key, const char* f, const std::string& none = "-") {
-  return j.is_object() && j.contains(key) && j[key].is_number() ? plots::fmt(f, j[key].get<double>())
-                                                                  : none;
-}
-
-std::string cell(const std::optional<double>& v, const char* f, const std::string& none = "-") {
-  return v ? plots::fmt(f, *v) : none;
-}
-
-std::string folderCell(const RunRow& r) {
-  return r.kept ? "[runs/" + std::to_string(r.seed) + "/](runs/" + std::to_string(r.seed) + "/)" : "-";
-}
-
-
 
 // The sweep as it was asked for.
 void putSettings(json& out, const SweepSettings& s, double wall_s, bool interrupted) {
@@ -203,116 +155,21 @@ void putExtremes(json& out, const std::vector<RunRow>& rows) {
   out["worst_by_formation_time"] = worst_formed;
 }
 
-// "12.34 m (seed 7)" of a worst-run entry of sweep.json, "-" when there is none.
-std::string valueAndSeed(const json& w, const char* key, const char* f, const char* unit) {
-  return w.is_null() ? "-"
-                     : numOr(w, key, f) + " " + unit + " (seed " + std::to_string(w["seed"].get<std::uint64_t>()) +
-                           ")";
-}
-
-// The title, the command line and how every run was made.
-void reportIntro(std::ostringstream& os, const SweepSettings& s, const json& t) {
-  const std::string seeds = std::to_string(s.seed_from) + ".." + std::to_string(s.seed_to);
-  os << "# Sweep of " << s.scenario_name << ", seeds " << seeds << "\n\n"
-     << "```\n" << s.command_line << "\n```\n\n";
-  if (s.generate.empty())
-    os << "Every run: `skein-sim --scenario " << s.scenario_path
-       << " --random-init SEED`: the initial states drawn from the scenario's `random_init` box.";
-  else
-    os << "Every run: the scenario generated from `" << s.scenario_path << "` with `--layout "
-       << s.generate << " --uavs " << s.generate_uavs << " --seed SEED` (as `skein-scenario` makes it), "
-       << "flown by `skein-sim` as generated.";
-  os << " Delay model: " << (s.qos_path.empty() ? "the scenario's" : "`" + s.qos_path + "`");
-  if (s.delay_seed) os << ", seed " << *s.delay_seed;
-  os << ". Avoidance: " << (s.avoidance.empty() ? "the scenario's" : "`" + s.avoidance + "`");
-  os << ". " << s.jobs << " at a time, " << plots::fmt("%.1f", t["wall_s"].get<double>()) << " s in all.";
-  if (t["interrupted"].get<bool>())
-    os << " **Interrupted**: " << t["runs"].get<std::size_t>() << " of "
-       << t["runs_planned"].get<std::uint64_t>() << " runs recorded.";
-  os << "\n\n";
-}
-
-// The totals of sweep.json as a table, then the unsafe seeds.
-void reportTotals(std::ostringstream& os, const SweepSettings& s, const json& t) {
-  os << "## Totals\n\n| | |\n|---|---|\n";
-  os << "| runs | " << t["runs"].get<std::size_t>() << " (" << t["completed_runs"].get<std::size_t>()
-     << " completed, " << t["failed_runs"].get<std::size_t>() << " failed" << ") |\n";
-  os << "| runs with collisions (separation < 2 d_M = " << plots::fmt("%g", s.collision_distance_m)
-     << " m) | " << t["runs_with_collisions"].get<std::size_t>() << " |\n";
-  os << "| runs with obstacle incursions | " << t["runs_with_incursions"].get<std::size_t>() << " |\n";
-  os << "| runs in which every UAV formed by " << plots::fmt("%g", s.formed_by_s) << " s | "
-     << t["runs_all_formed_by"].get<std::size_t>() << " |\n";
-  os << "| runs in which some UAV never formed | " << t["runs_not_formed"].get<std::size_t>() << " |\n";
-  os << "| worst min separation | " << valueAndSeed(t["worst_min_separation"], "min_separation_m", "%.2f", "m")
-     << " |\n";
-  os << "| worst min obstacle clearance | "
-     << valueAndSeed(t["worst_min_clearance"], "min_clearance_m", "%.2f", "m") << " |\n";
-  const json& ft = t["formation_time_s"];
-  os << "| formation time p50 / p99 / max (the last UAV's, over the " << ft["runs"].get<std::size_t>()
-     << " runs that formed) | " << numOr(ft, "p50", "%.1f") << " / " << numOr(ft, "p99", "%.1f")
-     << " / " << numOr(ft, "max", "%.1f") << " s";
-  if (ft["max_seed"].is_number()) os << " (seed " << ft["max_seed"].get<std::uint64_t>() << ")";
-  os << " |\n";
-  os << "| solver failures | " << t["solver_failures"].get<std::int64_t>() << " in "
-     << t["runs_with_solver_failures"].get<std::size_t>() << " runs |\n";
-  os << "| largest solve-time p99 | " << valueAndSeed(t["largest_solve_p99"], "solve_p99_us", "%.1f", "us")
-     << " |\n";
-  os << "| runs with bound violations | " << t["runs_with_bound_violations"].get<std::size_t>() << " |\n\n";
-  if (!t["collision_seeds"].empty()) os << "Seeds with collisions: " << seedList(t["collision_seeds"]) << ".\n\n";
-  if (!t["incursion_seeds"].empty()) os << "Seeds with incursions: " << seedList(t["incursion_seeds"]) << ".\n\n";
-}
-
-void reportFailedRuns(std::ostringstream& os, const std::vector<RunRow>& rows) {
-  bool any_failed = false;
-  for (const RunRow& r : rows) {
-    if (r.completed) continue;
-    if (!any_failed) os << "### Failed runs\n\n";
-    any_failed = true;
-    os << "- seed " << r.seed << ": " << r.error << (r.kept ? " (folder `runs/" + std::to_string(r.seed) + "/`)" : "")
-       << "\n";
-  }
-  if (any_failed) os << "\n";
-}
-
-// The five worst seeds by min separation and by formation time.
-void reportWorstSeeds(std::ostringstream& os, const std::vector<RunRow>& rows) {
-  os << "## Worst seeds\n\nBy min separation:\n\n"
-     << "| seed | min separation [m] | collisions | min clearance [m] | formation time [s] | folder |\n"
-     << "|---:|---:|---:|---:|---:|---|\n";
-  const auto sep = ascending(rows, [](const RunRow& r) { return r.min_separation_m; });
-  for (std::size_t i = 0; i < sep.size() && i < 5; ++i) {
-    const RunRow& r = *sep[i];
-    os << "| " << r.seed << " | " << cell(r.min_separation_m, "%.2f") << " | " << r.collisions << " | "
-       << cell(r.min_clearance_m, "%.2f") << " | " << cell(r.formation_time_s, "%.1f", "never") << " | "
-       << folderCell(r) << " |\n";
-  }
-  os << "\nBy formation time (the last UAV's; \"never\": some UAV never formed):\n\n"
-     << "| seed | formation time [s] | UAVs formed | min separation [m] | folder |\n"
-     << "|---:|---:|---:|---:|---|\n";
-  const auto slow = byFormationTime(rows);
-  for (std::size_t i = 0; i < slow.size() && i < 5; ++i) {
-    const RunRow& r = *slow[i];
-    os << "| " << r.seed << " | " << cell(r.formation_time_s, "%.1f", "never") << " | " << r.uavs_formed
-       << "/" << r.uavs << " | " << cell(r.min_separation_m, "%.2f") << " | " << folderCell(r) << " |\n";
-  }
-}
-
-// The commands that fly one seed again, with the sweep's options.
-void reportRerun(std::ostringstream& os, const SweepSettings& s) {
-  const std::string sim_options = (s.qos_path.empty() ? "" : " --qos " + s.qos_path) +
-                                  (s.delay_seed ? " --delay-seed " + std::to_string(*s.delay_seed) : "") +
-                                  (s.avoidance.empty() ? "" : " --avoidance " + s.avoidance);
-  os << "\nTo fly one seed again with its figures: ";
-  if (s.generate.empty())
-    os << "`skein-sim --scenario " << s.scenario_path << " --random-init SEED" << sim_options
-       << " --out DIR`.\n";
-  else
-    os << "`skein-scenario --base " << s.scenario_path << " --layout " << s.generate << " --uavs "
-       << s.generate_uavs << " --seed SEED --out DIR/scenario.yaml`, then `skein-sim --scenario "
-       << "DIR/scenario.yaml" << sim_options << " --out DIR`.\n";
-}
-
 }  // namespace
+
+std::vector<const RunRow*> byFormationTime(const std::vector<RunRow>& rows) {
+  std::vector<const RunRow*> out;
+  for (const RunRow& r : rows)
+    if (r.completed) out.push_back(&r);
+  auto missing = [](const RunRow* r) { return r->uavs - r->uavs_formed; };
+  std::stable_sort(out.begin(), out.end(), [&](const RunRow* a, const RunRow* b) {
+    if (missing(a) != missing(b)) return missing(a) > missing(b);
+    const double ta = a->formation_time_s.value_or(0), tb = b->formation_time_s.value_or(0);
+    return ta != tb ? ta > tb : a->seed < b->seed;
+  });
+  return out;
+}
+
 
 void readSummary(const json& summary, RunRow& row) {
   row.collisions = count(summary, "collisions", "");
@@ -370,36 +227,6 @@ json totalsJson(const SweepSettings& s, const std::vector<RunRow>& rows, double 
   putCounts(out, s, rows);
   putExtremes(out, rows);
   return out;
-}
-
-std::string reportMarkdown(const SweepSettings& s, const json& t, const std::vector<RunRow>& rows,
-                           const std::vector<std::string>& figures,
-                           const std::vector<std::string>& figure_notes) {
-  std::ostringstream os;
-  reportIntro(os, s, t);
-  reportTotals(os, s, t);
-  reportFailedRuns(os, rows);
-  reportWorstSeeds(os, rows);
-  reportRerun(os, s);
-  if (!figures.empty() || !figure_notes.empty()) {
-    os << "\n## Figures\n\n";
-    for (const std::string& f : figures) os << "![" << f << "](" << f << ")\n\n";
-    for (const std::string& n : figure_notes) os << "- not drawn: " << n << "\n";
-  }
-  return os.str();
-}
-
-std::string summaryLine(const SweepSettings& s, const json& t, const std::string& out_dir) {
-  const json& ft = t["formation_time_s"];
-  std::ostringstream os;
-  os << "skein-sweep: " << t["runs"].get<std::size_t>() << " runs, " << t["failed_runs"].get<std::size_t>()
-     << " failed, " << t["runs_with_collisions"].get<std::size_t>() << " with collisions, "
-     << t["runs_with_incursions"].get<std::size_t>() << " with incursions, "
-     << t["runs_all_formed_by"].get<std::size_t>() << " all formed by " << plots::fmt("%g", s.formed_by_s)
-     << " s; worst min separation " << valueAndSeed(t["worst_min_separation"], "min_separation_m", "%.2f", "m")
-     << "; formation time p50 " << numOr(ft, "p50", "%.1f") << " s, p99 " << numOr(ft, "p99", "%.1f")
-     << " s; " << plots::fmt("%.1f", t["wall_s"].get<double>()) << " s; results in " << out_dir << "/\n";
-  return os.str();
 }
 
 }  // namespace skein::sweep
