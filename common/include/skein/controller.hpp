@@ -97,6 +97,22 @@ class FormationController {
   // Safe mode: the separation and clearance rows, on demand, from the warm start's look-ahead.
   void addSafetyRows(const std::vector<Obstacle>& obstacles, const NeighbourView* neighbours,
                      int num_neighbours, const InputSequence& guess);
+  // addSafetyRows' state within one step: the warm start projected onto the bounds, the escape
+  // turns predicted so far, and how far each violates the neighbours' planes (m).
+  struct EscapeTurns {
+    InputSequence start{};
+    int num_planes = 0;  // the plane rows come first
+    bool predicted[2] = {false, false};
+    double plane_violation[2] = {0, 0};
+  };
+  void addSafetyRow(const SafetyRow& row);  // counted as truncated when the rows are full
+  void addPlaneRows(const NeighbourView* neighbours, int num_neighbours, const InputSequence& start);
+  const LookaheadStates& escapeTurn(int side, EscapeTurns& turns);  // 0 left, 1 right
+  // The escape side for obstacle o from each side's least clearance and plane violation.
+  int chooseEscapeSide(int o, const Obstacle& ob, const double clear[2],
+                       const double plane_violation[2]) const;
+  void addObstacleRows(const std::vector<Obstacle>& obstacles, EscapeTurns& turns);
+  void sortSafetyRows();  // as evaluateSafetyRows walks them
   InputSequence committedPlan() const;  // the shifted previous plan (or the held command)
   InputSequence escapeNow(LookaheadKind side) const;  // safe mode: an escape turn from now
   InputSequence warmStart() const;
