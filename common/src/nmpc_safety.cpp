@@ -92,28 +92,43 @@ void NmpcSolver::evaluateSafetyRows(const NmpcProblem& pb, const double* z, doub
   // of kSafetyRowScale_m, with d s / d z carried forward (tangent RK4). Rows come grouped as
   // buildProblem sorts them: every row at s <= N first (one pass over the horizon), then the
   // rows beyond N of each continuation (one pass each, from s(k+N)), each group by step.
-  const int N = params_.horizon, n = 2 * N;
+  const int N = params_.horizon;
   for (int s = 0; s < N; ++s) {
     u_[s][0] = z[2 * s] * scale_[2 * s];
     u_[s][1] = z[2 * s + 1] * scale_[2 * s + 1];
   }
   int r = 0;
-  auto evaluateRowsAt = [&](int s, LookaheadKind tail, const StateVector& x) {
-    for (; r < pb.num_safety_rows && pb.safety_rows[r].s == s &&
-           (s <= N || pb.safety_rows[r].tail == tail);
-         ++r) {
-      const SafetyRow& row = pb.safety_rows[r];
-      double gx = 0, gy = 0;
-      const double value = rowValue(row, x, gx, gy);
-      result[r] = (row.bound_m - value) / kSafetyRowScale_m;
-      if (jac) {
-        double* g = jac + static_cast<std::ptrdiff_t>(r) * n;
-        for (int c = 0; c < n; ++c)
-          g[c] = -(gx * sens_[5 * c + kX] + gy * sens_[5 * c + kY]) * scale_[c] / kSafetyRowScale_m;
-      }
+  const StateVector x_n = evaluateHorizonRows(pb, r, result, jac);
+  while (r < pb.num_safety_rows) {
+    const int start = r;
+    evaluateContinuationRows(pb, r, x_n, result, jac);
+    if (r == start) ++r;  // malformed group (cannot happen: rows are sorted): skip it
+  }
+}
+
+void NmpcSolver::evaluateRowsAt(const NmpcProblem& pb, int& r, int s, LookaheadKind tail,
+                                const StateVector& x, double* result, double* jac) const {
+  // The rows from r on that sit at step s of this pass (at s <= N every continuation shares it).
+  const int n = 2 * params_.horizon;
+  for (; r < pb.num_safety_rows && pb.safety_rows[r].s == s &&
+         (s <= params_.horizon || pb.safety_rows[r].tail == tail);
+       ++r) {
+    const SafetyRow& row = pb.safety_rows[r];
+    double gx = 0, gy = 0;
+    const double value = rowValue(row, x, gx, gy);
+    result[r] = (row.bound_m - value) / kSafetyRowScale_m;
+    if (jac) {
+      double* g = jac + static_cast<std::ptrdiff_t>(r) * n;
+      for (int c = 0; c < n; ++c)
+        g[c] = -(gx * sens_[5 * c + kX] + gy * sens_[5 * c + kY]) * scale_[c] / kSafetyRowScale_m;
     }
-  };
-  // The horizon, shared by every continuation.
+  }
+}
+
+StateVector NmpcSolver::evaluateHorizonRows(const NmpcProblem& pb, int& r, double* result,
+                                            double* jac) {
+  // The horizon, shared by every continuation; leaves d s(k+N) / d u in sens_n_.
+  const int N = params_.horizon, n = 2 * N;
   StateVector x = pb.state;
   if (jac) std::fill(sens_.begin(), sens_.begin() + 5 * n, 0.0);
   for (int s = 1; s <= N; ++s) {
@@ -126,50 +141,51 @@ void NmpcSolver::evaluateSafetyRows(const NmpcProblem& pb, const double* z, doub
     } else {
       x = model_.step(x, u_[s - 1], params_.dt_s, params_.solver.model_substeps);
     }
-    evaluateRowsAt(s, LookaheadKind::kNominal, x);
+    evaluateRowsAt(pb, r, s, LookaheadKind::kNominal, x, result, jac);
   }
-  const StateVector x_n = x;
   if (jac) std::copy(sens_.begin(), sens_.begin() + 5 * n, sens_n_.begin());
-  // Each continuation beyond N.
-  while (r < pb.num_safety_rows) {
-    const LookaheadKind tail = pb.safety_rows[r].tail;
-    int last = pb.safety_rows[r].s;
-    for (int q = r; q < pb.num_safety_rows && pb.safety_rows[q].tail == tail; ++q)
-      last = std::max(last, pb.safety_rows[q].s);
-    x = x_n;
-    if (jac) std::copy(sens_n_.begin(), sens_n_.begin() + 5 * n, sens_.begin());
-    InputVector cmd = u_[N - 1];
-    bool follows[2] = {true, true};
-    const int start = r;
-    for (int s = N + 1; s <= last; ++s) {
-      bool ramping[2] = {false, false};
-      double droll = 0;
-      if (tail == LookaheadKind::kNominal) {
-        cmd = tailCommand(pb.tail, u_, x, s - 1, jac ? &droll : nullptr);
-        ramping[0] = true;  // the held speed command of u(k+N-1)
-      } else {
-        // A component follows u(k+N-1) only while it has moved at its rate limit ever since N.
-        bool now[2];
-        cmd = escapeCommand(tail, cmd, now);
-        follows[0] = follows[0] && now[0];
-        follows[1] = follows[1] && now[1];
-        ramping[0] = follows[0];
-        ramping[1] = follows[1];
-      }
-      if (jac) {
-        for (int c = 0; c < n; ++c) {
-          du_[2 * c] = ramping[0] && c == 2 * (N - 1) ? 1.0 : 0.0;
-          du_[2 * c + 1] = tail == LookaheadKind::kNominal
-                               ? droll * sens_[5 * c + kHeading]
-                               : (ramping[1] && c == 2 * (N - 1) + 1 ? 1.0 : 0.0);
-        }
-        x = model_.stepTangent(x, cmd, params_.dt_s, 1, sens_.data(), n, du_.data());
-      } else {
-        x = model_.step(x, cmd, params_.dt_s, 1);
-      }
-      evaluateRowsAt(s, tail, x);
+  return x;
+}
+
+void NmpcSolver::evaluateContinuationRows(const NmpcProblem& pb, int& r, const StateVector& x_n,
+                                          double* result, double* jac) {
+  // The group of rows from r on: one continuation beyond N, flown from s(k+N).
+  const int N = params_.horizon, n = 2 * N;
+  const LookaheadKind tail = pb.safety_rows[r].tail;
+  int last = pb.safety_rows[r].s;
+  for (int q = r; q < pb.num_safety_rows && pb.safety_rows[q].tail == tail; ++q)
+    last = std::max(last, pb.safety_rows[q].s);
+  StateVector x = x_n;
+  if (jac) std::copy(sens_n_.begin(), sens_n_.begin() + 5 * n, sens_.begin());
+  InputVector cmd = u_[N - 1];
+  bool follows[2] = {true, true};
+  for (int s = N + 1; s <= last; ++s) {
+    bool ramping[2] = {false, false};
+    double droll = 0;
+    if (tail == LookaheadKind::kNominal) {
+      cmd = tailCommand(pb.tail, u_, x, s - 1, jac ? &droll : nullptr);
+      ramping[0] = true;  // the held speed command of u(k+N-1)
+    } else {
+      // A component follows u(k+N-1) only while it has moved at its rate limit ever since N.
+      bool now[2];
+      cmd = escapeCommand(tail, cmd, now);
+      follows[0] = follows[0] && now[0];
+      follows[1] = follows[1] && now[1];
+      ramping[0] = follows[0];
+      ramping[1] = follows[1];
     }
-    if (r == start) ++r;  // malformed group (cannot happen: rows are sorted): skip it
+    if (jac) {
+      for (int c = 0; c < n; ++c) {
+        du_[2 * c] = ramping[0] && c == 2 * (N - 1) ? 1.0 : 0.0;
+        du_[2 * c + 1] = tail == LookaheadKind::kNominal
+                             ? droll * sens_[5 * c + kHeading]
+                             : (ramping[1] && c == 2 * (N - 1) + 1 ? 1.0 : 0.0);
+      }
+      x = model_.stepTangent(x, cmd, params_.dt_s, 1, sens_.data(), n, du_.data());
+    } else {
+      x = model_.step(x, cmd, params_.dt_s, 1);
+    }
+    evaluateRowsAt(pb, r, s, tail, x, result, jac);
   }
 }
 

@@ -157,6 +157,12 @@ class NmpcSolver {
   static void slsqpConstraints(const double* z, double* result, double* jac, void* self);
 
   bool timeBoundHit();
+  // evaluateSafetyRows' passes; r is the next row to evaluate, advanced past those evaluated.
+  void evaluateRowsAt(const NmpcProblem& problem, int& r, int s, LookaheadKind tail,
+                      const StateVector& x, double* result, double* jac) const;
+  StateVector evaluateHorizonRows(const NmpcProblem& problem, int& r, double* result, double* jac);
+  void evaluateContinuationRows(const NmpcProblem& problem, int& r, const StateVector& x_n,
+                                double* result, double* jac);
   double scaledCost(const double* z, double* grad);
   // IPOPT backend (nmpc_ipopt.cpp): solves from z_ in place, fills status and evaluations.
   double solveIpopt(SolveResult& r);
