@@ -52,6 +52,21 @@ PlanReceipt UavAgentCore::receivePlan(const NeighbourPlan& plan, std::string* wh
 
 const StepRecord& UavAgentCore::step(std::int64_t k, const std::vector<ReferencePoint>& window,
                                      const std::vector<Obstacle>& obstacles) {
+  gatherNeighbours(k);
+  const ControlOutput& out = controller_.update(
+      k, state_, window, obstacles, views_.data(), static_cast<int>(views_.size()),
+      out_of_range_.data(), static_cast<int>(out_of_range_.size()));
+  if (out.fallback_used && !out.safety_fallback) ++counters_.solver_failures;
+  if (out.safety_fallback) ++counters_.safety_fallbacks;
+  record(k, out);
+  publish(k, out);
+
+  // The simulated vehicle flies the first input for one period (zero-order hold).
+  state_ = plant_.step(state_, out.command, params_.dt_s, params_.solver.plant_substeps);
+  return record_;
+}
+
+void UavAgentCore::gatherNeighbours(std::int64_t k) {
   const int L = params_.planSteps();
   // Neighbour plans: the freshest usable one is stamped k-1; the delay model adds d steps.
   views_.clear();
@@ -99,13 +114,9 @@ const StepRecord& UavAgentCore::step(std::int64_t k, const std::vector<Reference
   record_.neighbours_considered = static_cast<int>(views_.size());
   counters_.neighbours_known += record_.neighbours_known;
   counters_.neighbours_considered += record_.neighbours_considered;
+}
 
-  const ControlOutput& out = controller_.update(
-      k, state_, window, obstacles, views_.data(), static_cast<int>(views_.size()),
-      out_of_range_.data(), static_cast<int>(out_of_range_.size()));
-  if (out.fallback_used && !out.safety_fallback) ++counters_.solver_failures;
-  if (out.safety_fallback) ++counters_.safety_fallbacks;
-
+void UavAgentCore::record(std::int64_t k, const ControlOutput& out) {
   record_.step = k;
   record_.t_s = static_cast<double>(k) * params_.dt_s;
   record_.id = id_;
@@ -125,17 +136,16 @@ const StepRecord& UavAgentCore::step(std::int64_t k, const std::vector<Reference
   record_.safety_rows = out.safety_rows;
   record_.safety_violation_m = out.safety_violation_m;
   record_.safety_fallback = out.safety_fallback;
+}
 
+void UavAgentCore::publish(std::int64_t k, const ControlOutput& out) {
   // The plan published for step k: p_i(k+s | k), s = 0..N (safe mode: 0..L).
+  const int L = params_.planSteps();
   plan_.step = k;
   for (int s = 0; s <= L; ++s) plan_.positions[s] = out.plan_positions[s];
   plan_.distance_error_m = out.distance_error_m;
   plan_.obstacle_active = params_.safe() ? out.hemmed : out.obstacle_active;
   if (params_.safe()) own_plans_.insert(plan_);
-
-  // The simulated vehicle flies the first input for one period (zero-order hold).
-  state_ = plant_.step(state_, out.command, params_.dt_s, params_.solver.plant_substeps);
-  return record_;
 }
 
 }  // namespace skein

@@ -82,6 +82,12 @@ class UavAgentCore {
   bool interactionFilter() const { return filter_; }
 
  private:
+  // step's parts: the neighbours' plans usable at k (views_, out_of_range_), the step's record,
+  // and the plan this UAV publishes for k.
+  void gatherNeighbours(std::int64_t k);
+  void record(std::int64_t k, const ControlOutput& out);
+  void publish(std::int64_t k, const ControlOutput& out);
+
   int id_;
   ControllerParams params_;
   DelayModel delay_;
