@@ -95,6 +95,183 @@ void appendCell(std::string& s, const StepRecord& r, LogColumn c) {
   }
 }
 
+using RowsByStep = std::map<std::int64_t, std::map<int, const StepRecord*>>;
+using RowsOfUav = std::vector<const StepRecord*>;  // ascending step
+
+// Separations between every pair present at a step (ids ascending, so the pair is ordered).
+void addSeparations(nlohmann::json& out, const Scenario& scenario, const RowsByStep& by_step) {
+  const double collision_distance = 2.0 * scenario.controller.inter_uav.collision_radius_m;
+  bool has_sep = false;
+  double min_sep = std::numeric_limits<double>::infinity();
+  int min_a = 0, min_b = 0;
+  double min_sep_t = 0;
+  int collisions = 0;
+  for (const auto& [step, rows] : by_step) {
+    bool collided = false;
+    for (auto a = rows.begin(); a != rows.end(); ++a) {
+      for (auto b = std::next(a); b != rows.end(); ++b) {
+        const double dx = a->second->state.x_m - b->second->state.x_m;
+        const double dy = a->second->state.y_m - b->second->state.y_m;
+        const double d = std::hypot(dx, dy);
+        if (d < collision_distance) collided = true;
+        if (!has_sep || d < min_sep) {
+          has_sep = true;
+          min_sep = d;
+          min_a = a->first;
+          min_b = b->first;
+          min_sep_t = a->second->t_s;
+        }
+      }
+    }
+    if (collided) ++collisions;
+  }
+  out["min_separation_m"] = optionalNumber(has_sep, min_sep);
+  out["min_separation_pair"] =
+      has_sep ? nlohmann::json::array({min_a, min_b}) : nlohmann::json(nullptr);
+  out["min_separation_t_s"] = optionalNumber(has_sep, min_sep_t);
+  out["collisions"] = collisions;
+}
+
+// Obstacle clearance of every row, and the incursions (rows inside some obstacle).
+void addClearances(nlohmann::json& out, const Scenario& scenario, const RowsByStep& by_step) {
+  bool has_clear = false;
+  double min_clear = std::numeric_limits<double>::infinity();
+  int incursions = 0;
+  for (const auto& [step, rows] : by_step) {
+    for (const auto& [id, rec] : rows) {
+      bool inside = false;
+      const Position p(rec->state.x_m, rec->state.y_m);
+      for (const Obstacle& o : scenario.obstacles) {
+        const double c = obstacleClearance(p, o);
+        if (c < 0) inside = true;
+        if (!has_clear || c < min_clear) {
+          has_clear = true;
+          min_clear = c;
+        }
+      }
+      if (inside) ++incursions;
+    }
+  }
+  out["min_obstacle_clearance_m"] = optionalNumber(has_clear, min_clear);
+  out["obstacle_incursions"] = incursions;
+}
+
+// Commands outside Table 1's box, or that moved more than one step's rate from the last one.
+int boundViolations(const Scenario& scenario, const std::map<int, RowsOfUav>& by_uav) {
+  const InputBounds& bounds = scenario.controller.bounds;
+  const double max_dv = bounds.speed_rate_max_mps2 * scenario.dt_s;
+  const double max_droll = bounds.roll_rate_max_radps * scenario.dt_s;
+  int bound_violations = 0;
+  for (const auto& [id, rows] : by_uav) {
+    bool has_prev = false;
+    double prev_v = 0, prev_g = 0;
+    for (const UavSpec& u : scenario.uavs) {
+      if (u.id == id) {
+        has_prev = true;
+        prev_v = u.initial.speed_mps;
+        prev_g = u.initial.roll_rad;
+        break;
+      }
+    }
+    for (const StepRecord* rec : rows) {
+      bool ok = commandInBox(rec->command, bounds);
+      if (has_prev && !commandStepOk(prev_v, prev_g, rec->command, max_dv, max_droll)) ok = false;
+      if (!ok) ++bound_violations;
+      has_prev = true;
+      prev_v = rec->command(kCmdSpeed);
+      prev_g = rec->command(kCmdRoll);
+    }
+  }
+  return bound_violations;
+}
+
+// Formation time: the start of the first streak of rows with e < tol that reaches t + hold.
+bool formationTime(const RowsOfUav& rows, double tol, double hold, double& formation_t) {
+  bool in_streak = false;
+  double streak_start = 0;
+  for (const StepRecord* rec : rows) {
+    if (rec->distance_error_m < tol) {
+      if (!in_streak) {
+        in_streak = true;
+        streak_start = rec->t_s;
+      }
+      if (rec->t_s >= streak_start + hold - kTimeTol) {
+        formation_t = streak_start;
+        return true;
+      }
+    } else {
+      in_streak = false;
+    }
+  }
+  return false;
+}
+
+nlohmann::json uavSummary(int id, const RowsOfUav& rows, const Scenario& scenario) {
+  using nlohmann::json;
+  json u;
+  u["id"] = id;
+  double formation_t = 0;
+  const bool formed =
+      formationTime(rows, scenario.formation_tolerance_m, scenario.formation_hold_s, formation_t);
+  u["formation_time_s"] = optionalNumber(formed, formation_t);
+  u["final_distance_error_m"] =
+      rows.empty() ? json(nullptr) : json(rows.back()->distance_error_m);
+
+  double max_after = 0, max_roll = 0;
+  int obstacle_steps = 0, avoidance_steps = 0, failures = 0, safety_fallbacks = 0;
+  double max_violation = 0;
+  std::vector<int> iterations;
+  std::vector<double> solve_us;
+  std::map<int, int> ages;
+  for (const StepRecord* rec : rows) {
+    if (formed && rec->t_s >= formation_t - kTimeTol)
+      max_after = std::max(max_after, rec->distance_error_m);
+    max_roll = std::max(max_roll, std::abs(rec->command(kCmdRoll)));
+    if (rec->obstacle_active) ++obstacle_steps;
+    if (!rec->avoiding_ids.empty()) ++avoidance_steps;
+    if (rec->fallback_used && !rec->safety_fallback) ++failures;
+    if (rec->safety_fallback) ++safety_fallbacks;
+    if (rec->safety_violation_m > max_violation) max_violation = rec->safety_violation_m;
+    iterations.push_back(rec->iterations);
+    solve_us.push_back(rec->solve_us);
+    for (int a : rec->plan_ages_steps) ++ages[a];
+  }
+  u["max_distance_error_after_formation_m"] = optionalNumber(formed, max_after);
+  u["max_abs_cmd_roll_deg"] = optionalNumber(!rows.empty(), radToDeg(max_roll));
+  u["obstacle_active_steps"] = obstacle_steps;
+  u["avoidance_steps"] = avoidance_steps;
+  u["solver_failures"] = failures;
+  u["safety_fallbacks"] = safety_fallbacks;
+  u["max_safety_violation_m"] = max_violation;
+  u["iterations_p50"] = nearestRank(iterations, 50);
+  u["solve_us"] = {{"p50", nearestRank(solve_us, 50)},
+                   {"p99", nearestRank(solve_us, 99)},
+                   {"max", nearestRank(solve_us, 100)}};
+  json hist = json::object();
+  for (const auto& [age, count] : ages) hist[std::to_string(age)] = count;
+  u["plan_age_steps"] = hist;
+  return u;
+}
+
+// A number with `decimals` decimals, or "-" when the value is missing or null.
+std::string num(const nlohmann::json& j, const char* key, int decimals) {
+  if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", decimals, j[key].get<double>());
+  return buf;
+}
+
+std::string integer(const nlohmann::json& j, const char* key) {
+  if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return "-";
+  return std::to_string(j[key].get<long long>());
+}
+
+void cell(std::ostringstream& os, const std::string& text, int width) {
+  const int pad = width - static_cast<int>(text.size());
+  if (pad > 0) os << std::string(static_cast<std::size_t>(pad), ' ');
+  os << text;
+}
+
 }  // namespace
 
 std::string logCsvHeader() {
@@ -122,9 +299,9 @@ nlohmann::json buildSummary(const Scenario& scenario, const std::vector<StepReco
   using nlohmann::json;
 
   // Group by step and id. A (step, id) that occurs twice counts once: the later record wins.
-  std::map<std::int64_t, std::map<int, const StepRecord*>> by_step;
+  RowsByStep by_step;
   for (const StepRecord& r : records) by_step[r.step][r.id] = &r;
-  std::map<int, std::vector<const StepRecord*>> by_uav;  // each in ascending step
+  std::map<int, RowsOfUav> by_uav;
   for (const auto& [step, rows] : by_step) {
     for (const auto& [id, rec] : rows) by_uav[id].push_back(rec);
   }
@@ -141,157 +318,15 @@ nlohmann::json buildSummary(const Scenario& scenario, const std::vector<StepReco
   out["steps"] = by_step.size();
   out["wall_s"] = info.wall_s;
   out["formation_tolerance_m"] = scenario.formation_tolerance_m;
+  addSeparations(out, scenario, by_step);
+  addClearances(out, scenario, by_step);
+  out["bound_violations"] = boundViolations(scenario, by_uav);
 
-  // Separations between every pair present at a step (ids ascending, so the pair is ordered).
-  const double collision_distance = 2.0 * scenario.controller.inter_uav.collision_radius_m;
-  bool has_sep = false;
-  double min_sep = std::numeric_limits<double>::infinity();
-  int min_a = 0, min_b = 0;
-  double min_sep_t = 0;
-  int collisions = 0;
-  for (const auto& [step, rows] : by_step) {
-    bool collided = false;
-    for (auto a = rows.begin(); a != rows.end(); ++a) {
-      for (auto b = std::next(a); b != rows.end(); ++b) {
-        const double dx = a->second->state.x_m - b->second->state.x_m;
-        const double dy = a->second->state.y_m - b->second->state.y_m;
-        const double d = std::hypot(dx, dy);
-        if (d < collision_distance) collided = true;
-        if (!has_sep || d < min_sep) {
-          has_sep = true;
-          min_sep = d;
-          min_a = a->first;
-          min_b = b->first;
-          min_sep_t = a->second->t_s;
-        }
-      }
-    }
-    if (collided) ++collisions;
-  }
-  out["min_separation_m"] = optionalNumber(has_sep, min_sep);
-  out["min_separation_pair"] = has_sep ? json::array({min_a, min_b}) : json(nullptr);
-  out["min_separation_t_s"] = optionalNumber(has_sep, min_sep_t);
-  out["collisions"] = collisions;
-
-  // Obstacle clearance of every row, and the incursions (rows inside some obstacle).
-  bool has_clear = false;
-  double min_clear = std::numeric_limits<double>::infinity();
-  int incursions = 0;
-  for (const auto& [step, rows] : by_step) {
-    for (const auto& [id, rec] : rows) {
-      bool inside = false;
-      const Position p(rec->state.x_m, rec->state.y_m);
-      for (const Obstacle& o : scenario.obstacles) {
-        const double c = obstacleClearance(p, o);
-        if (c < 0) inside = true;
-        if (!has_clear || c < min_clear) {
-          has_clear = true;
-          min_clear = c;
-        }
-      }
-      if (inside) ++incursions;
-    }
-  }
-  out["min_obstacle_clearance_m"] = optionalNumber(has_clear, min_clear);
-  out["obstacle_incursions"] = incursions;
-
-  // Commands outside Table 1's box, or that moved more than one step's rate from the last one.
-  const InputBounds& bounds = scenario.controller.bounds;
-  const double max_dv = bounds.speed_rate_max_mps2 * scenario.dt_s;
-  const double max_droll = bounds.roll_rate_max_radps * scenario.dt_s;
-  int bound_violations = 0;
-  for (const auto& [id, rows] : by_uav) {
-    bool has_prev = false;
-    double prev_v = 0, prev_g = 0;
-    for (const UavSpec& u : scenario.uavs) {
-      if (u.id == id) {
-        has_prev = true;
-        prev_v = u.initial.speed_mps;
-        prev_g = u.initial.roll_rad;
-        break;
-      }
-    }
-    for (const StepRecord* rec : rows) {
-      bool ok = commandInBox(rec->command, bounds);
-      if (has_prev && !commandStepOk(prev_v, prev_g, rec->command, max_dv, max_droll)) ok = false;
-      if (!ok) ++bound_violations;
-      has_prev = true;
-      prev_v = rec->command(kCmdSpeed);
-      prev_g = rec->command(kCmdRoll);
-    }
-  }
-  out["bound_violations"] = bound_violations;
-
-  // Per UAV.
-  const double tol = scenario.formation_tolerance_m;
-  const double hold = scenario.formation_hold_s;
+  const RowsOfUav none;  // a scenario's UAV without rows
   json uavs = json::array();
   for (int id : ids) {
-    static const std::vector<const StepRecord*> kNone;
     const auto it = by_uav.find(id);
-    const std::vector<const StepRecord*>& rows = it != by_uav.end() ? it->second : kNone;
-    json u;
-    u["id"] = id;
-
-    // Formation time: the start of the first streak of rows with e < tol that reaches t + hold.
-    bool formed = false;
-    double formation_t = 0;
-    bool in_streak = false;
-    double streak_start = 0;
-    for (const StepRecord* rec : rows) {
-      if (rec->distance_error_m < tol) {
-        if (!in_streak) {
-          in_streak = true;
-          streak_start = rec->t_s;
-        }
-        if (rec->t_s >= streak_start + hold - kTimeTol) {
-          formed = true;
-          formation_t = streak_start;
-          break;
-        }
-      } else {
-        in_streak = false;
-      }
-    }
-    u["formation_time_s"] = optionalNumber(formed, formation_t);
-    u["final_distance_error_m"] =
-        rows.empty() ? json(nullptr) : json(rows.back()->distance_error_m);
-
-    double max_after = 0;
-    double max_roll = 0;
-    int obstacle_steps = 0, avoidance_steps = 0, failures = 0, safety_fallbacks = 0;
-    double max_violation = 0;
-    std::vector<int> iterations;
-    std::vector<double> solve_us;
-    std::map<int, int> ages;
-    for (const StepRecord* rec : rows) {
-      if (formed && rec->t_s >= formation_t - kTimeTol)
-        max_after = std::max(max_after, rec->distance_error_m);
-      max_roll = std::max(max_roll, std::abs(rec->command(kCmdRoll)));
-      if (rec->obstacle_active) ++obstacle_steps;
-      if (!rec->avoiding_ids.empty()) ++avoidance_steps;
-      if (rec->fallback_used && !rec->safety_fallback) ++failures;
-      if (rec->safety_fallback) ++safety_fallbacks;
-      if (rec->safety_violation_m > max_violation) max_violation = rec->safety_violation_m;
-      iterations.push_back(rec->iterations);
-      solve_us.push_back(rec->solve_us);
-      for (int a : rec->plan_ages_steps) ++ages[a];
-    }
-    u["max_distance_error_after_formation_m"] = optionalNumber(formed, max_after);
-    u["max_abs_cmd_roll_deg"] = optionalNumber(!rows.empty(), radToDeg(max_roll));
-    u["obstacle_active_steps"] = obstacle_steps;
-    u["avoidance_steps"] = avoidance_steps;
-    u["solver_failures"] = failures;
-    u["safety_fallbacks"] = safety_fallbacks;
-    u["max_safety_violation_m"] = max_violation;
-    u["iterations_p50"] = nearestRank(iterations, 50);
-    u["solve_us"] = {{"p50", nearestRank(solve_us, 50)},
-                     {"p99", nearestRank(solve_us, 99)},
-                     {"max", nearestRank(solve_us, 100)}};
-    json hist = json::object();
-    for (const auto& [age, count] : ages) hist[std::to_string(age)] = count;
-    u["plan_age_steps"] = hist;
-    uavs.push_back(std::move(u));
+    uavs.push_back(uavSummary(id, it != by_uav.end() ? it->second : none, scenario));
   }
   out["uavs"] = std::move(uavs);
 
@@ -300,29 +335,6 @@ nlohmann::json buildSummary(const Scenario& scenario, const std::vector<StepReco
   out["source_file"] = scenario.source_file;
   return out;
 }
-
-namespace {
-
-// A number with `decimals` decimals, or "-" when the value is missing or null.
-std::string num(const nlohmann::json& j, const char* key, int decimals) {
-  if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, j[key].get<double>());
-  return buf;
-}
-
-std::string integer(const nlohmann::json& j, const char* key) {
-  if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return "-";
-  return std::to_string(j[key].get<long long>());
-}
-
-void cell(std::ostringstream& os, const std::string& text, int width) {
-  const int pad = width - static_cast<int>(text.size());
-  if (pad > 0) os << std::string(static_cast<std::size_t>(pad), ' ');
-  os << text;
-}
-
-}  // namespace
 
 std::string formatResultTable(const nlohmann::json& summary) {
   std::ostringstream os;
