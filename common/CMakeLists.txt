@@ -24,6 +24,7 @@ add_library(skein_common STATIC
   src/yaml_fields.cpp
   src/random_init.cpp
   src/scenario_generator.cpp
+  src/scenario_document.cpp
   src/start_feasibility.cpp
   src/metrics.cpp
   src/simulation.cpp

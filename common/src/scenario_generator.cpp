@@ -57,16 +57,12 @@
 
 #include "skein/scenario_generator.hpp"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <cmath>
-#include <iomanip>
 #include <limits>
-#include <locale>
-#include <sstream>
 #include <stdexcept>
 
+#include "scenario_document.hpp"
 #include "skein/controller.hpp"  // kMaxNeighbours
 
 namespace skein {
@@ -74,23 +70,13 @@ namespace skein {
 namespace {
 
 constexpr int kMaxGeneratedUavs = kMaxNeighbours;
+using scenario_document::rounded;
 
 [[noreturn]] void badOption(const std::string& option, const std::string& value,
                             const std::string& expected) {
   throw std::invalid_argument("option " + option + ": value '" + value + "': expected " +
                               expected);
 }
-
-std::string num(double v, double quantum) {
-  double r = std::round(v / quantum) * quantum;
-  if (r == 0) r = 0;  // no "-0"
-  std::ostringstream os;
-  os.imbue(std::locale::classic());
-  os << std::setprecision(12) << r;
-  return os.str();
-}
-
-YAML::Node scalar(const std::string& text) { return YAML::Node(text); }
 
 double extentOf(const std::vector<FormationOffset>& slots) {
   double e = 0;
@@ -189,7 +175,7 @@ const char* toString(ObstacleScaling mode) {
 std::vector<FormationOffset> formationSlots(int n, FormationLayout layout, double spacing_m) {
   if (n < 1) badOption("--uavs", std::to_string(n), "at least 1");
   if (!(std::isfinite(spacing_m) && spacing_m > 0))
-    badOption("--spacing-m", num(spacing_m, 1e-9), "a positive number");
+    badOption("--spacing-m", rounded(spacing_m, 1e-9), "a positive number");
   std::vector<FormationOffset> out;
   out.reserve(static_cast<std::size_t>(n));
   if (layout == FormationLayout::kV) {
@@ -224,33 +210,62 @@ std::vector<FormationOffset> formationSlots(int n, FormationLayout layout, doubl
   return out;
 }
 
-GeneratedScenario generateScenario(const std::string& base_yaml, const std::string& base_source,
-                                   const GeneratorOptions& opt) {
-  if (opt.uavs < 1 || opt.uavs > kMaxGeneratedUavs)
-    badOption("--uavs", std::to_string(opt.uavs),
-              "an integer from 1 to " + std::to_string(kMaxGeneratedUavs));
-  if (!(std::isfinite(opt.spacing_m) && opt.spacing_m >= 0))
-    badOption("--spacing-m", num(opt.spacing_m, 1e-9), "a positive number (0: the base's)");
+namespace {
 
-  const Scenario base = parseScenario(base_yaml, base_source);  // validates the base
-  const YAML::Node root = YAML::Load(base_yaml);
+// The slot spacing: the option's, or the base's smallest slot distance to 10 m (paper_arrow's
+// offsets are rounded to 1 m: its 500 m lattice measures 499.1 m); above 2 d_D.
+double slotSpacing(const Scenario& base, const GeneratorOptions& opt) {
   const double d_d = base.controller.inter_uav.protection_radius_m;
-
-  GeneratedScenario g;
-  // The base's smallest slot distance, to 10 m (paper_arrow's offsets are rounded to 1 m: its
-  // 500 m lattice measures 499.1 m).
-  g.spacing_m = opt.spacing_m > 0 ? opt.spacing_m : std::round(smallestSlotDistance(base.uavs) / 10) * 10;
-  if (g.spacing_m == 0) g.spacing_m = 2.5 * d_d;  // a one-UAV base: the paper's 2.5 d_D
-  if (!(g.spacing_m > 2 * d_d)) {
-    badOption(opt.spacing_m > 0 ? "--spacing-m" : "--base", num(g.spacing_m, 0.1),
-              "a slot spacing above 2 d_D = " + num(2 * d_d, 0.1) +
+  double spacing = opt.spacing_m > 0 ? opt.spacing_m : std::round(smallestSlotDistance(base.uavs) / 10) * 10;
+  if (spacing == 0) spacing = 2.5 * d_d;  // a one-UAV base: the paper's 2.5 d_D
+  if (!(spacing > 2 * d_d)) {
+    badOption(opt.spacing_m > 0 ? "--spacing-m" : "--base", rounded(spacing, 0.1),
+              "a slot spacing above 2 d_D = " + rounded(2 * d_d, 0.1) +
                   " m (formed neighbours would sit inside each other's protection zones)");
   }
+  return spacing;
+}
 
-  const std::vector<FormationOffset> slots = formationSlots(opt.uavs, opt.layout, g.spacing_m);
-  std::vector<FormationOffset> base_slots;
-  for (const UavSpec& u : base.uavs) base_slots.push_back(u.offset);
-  g.extent_m = extentOf(slots);
+// The base's obstacle i moved for the formation (see the top of this file), rounded to 0.1 m.
+Obstacle movedObstacle(const Scenario& base, const std::string& base_source, std::size_t i,
+                       const std::vector<Position>& path, const GeneratorOptions& opt,
+                       double scale, double shift_left, double shift_right) {
+  const Obstacle& o = base.obstacles[i];
+  const Position c = o.centre();
+  Position tangent;
+  const Position q = nearestOnPolyline(path, c, &tangent);
+  const Position d = c - q;  // from the path out to the centre
+  Position nc = c;
+  double radius = o.radius_m;
+  if (opt.obstacles == ObstacleScaling::kScale) {
+    nc = q + scale * d;
+    radius = scale * o.radius_m;
+  } else if (d.norm() > 0) {
+    const Position right(tangent.y(), -tangent.x());
+    const double shift = d.dot(right) >= 0 ? shift_right : shift_left;
+    nc = q + d * ((d.norm() + shift) / d.norm());
+  }
+  Obstacle n;
+  n.x_m = std::round(nc.x() * 10) / 10;
+  n.y_m = std::round(nc.y() * 10) / 10;
+  n.radius_m = std::round(radius * 10) / 10;
+  // An obstacle over the reference path itself would make the mission unflyable.
+  if (distanceToPolyline(path, n.centre()) <= n.radius_m &&
+      distanceToPolyline(path, c) > o.radius_m) {
+    throw std::invalid_argument(
+        base_source + ": obstacles[" + std::to_string(i) +
+        "] moved for the formation covers the reference path; use fewer UAVs or a smaller "
+        "--spacing-m");
+  }
+  return n;
+}
+
+// The base's obstacles moved for `slots`; fills g's obstacle scale and shifts.
+std::vector<Obstacle> movedObstacles(const Scenario& base, const std::string& base_source,
+                                     const GeneratorOptions& opt,
+                                     const std::vector<FormationOffset>& slots,
+                                     const std::vector<FormationOffset>& base_slots,
+                                     GeneratedScenario& g) {
   const double base_extent = extentOf(base_slots);
   double scale = base_extent > 0 ? g.extent_m / base_extent : 1.0;
   if (scale < 1.01) scale = 1.0;
@@ -262,6 +277,48 @@ GeneratedScenario generateScenario(const std::string& base_yaml, const std::stri
   };
   const double shift_right = std::max(0.0, halfWidth(slots, 1) - halfWidth(base_slots, 1));
   const double shift_left = std::max(0.0, halfWidth(slots, -1) - halfWidth(base_slots, -1));
+  const std::vector<Position> path = referencePolyline(base);
+  std::vector<Obstacle> out;
+  for (std::size_t i = 0; i < base.obstacles.size(); ++i)
+    out.push_back(movedObstacle(base, base_source, i, path, opt, scale, shift_left, shift_right));
+  g.obstacle_scale = opt.obstacles == ObstacleScaling::kScale ? scale : 1.0;
+  g.obstacle_shift_left_m = opt.obstacles == ObstacleScaling::kScale ? 0.0 : shift_left;
+  g.obstacle_shift_right_m = opt.obstacles == ObstacleScaling::kScale ? 0.0 : shift_right;
+  return out;
+}
+
+// The start box: this formation's footprint with the base's margins around it (see the top).
+RandomInitParams startBox(const Scenario& base, const std::vector<FormationOffset>& slots,
+                          const std::vector<FormationOffset>& base_slots, GeneratedScenario& g) {
+  const Footprint fp = footprintOf(slots), base_fp = footprintOf(base_slots);
+  g.box_margin_behind_m = base.random_init.behind_m - base_fp.rear_m;
+  g.box_margin_ahead_m = base.random_init.ahead_m - base_fp.front_m;
+  g.box_margin_side_m = base.random_init.half_width_m - base_fp.half_width_m;
+  RandomInitParams ri = base.random_init;
+  ri.behind_m = std::round(fp.rear_m + g.box_margin_behind_m);
+  ri.ahead_m = std::round(fp.front_m + g.box_margin_ahead_m);
+  ri.half_width_m = std::max(0.0, std::round(fp.half_width_m + g.box_margin_side_m));
+  if (ri.ahead_m < -ri.behind_m) ri.ahead_m = -ri.behind_m;
+  return ri;
+}
+
+}  // namespace
+
+GeneratedScenario generateScenario(const std::string& base_yaml, const std::string& base_source,
+                                   const GeneratorOptions& opt) {
+  if (opt.uavs < 1 || opt.uavs > kMaxGeneratedUavs)
+    badOption("--uavs", std::to_string(opt.uavs),
+              "an integer from 1 to " + std::to_string(kMaxGeneratedUavs));
+  if (!(std::isfinite(opt.spacing_m) && opt.spacing_m >= 0))
+    badOption("--spacing-m", rounded(opt.spacing_m, 1e-9), "a positive number (0: the base's)");
+
+  const Scenario base = parseScenario(base_yaml, base_source);  // validates the base
+  GeneratedScenario g;
+  g.spacing_m = slotSpacing(base, opt);
+  const std::vector<FormationOffset> slots = formationSlots(opt.uavs, opt.layout, g.spacing_m);
+  std::vector<FormationOffset> base_slots;
+  for (const UavSpec& u : base.uavs) base_slots.push_back(u.offset);
+  g.extent_m = extentOf(slots);
 
   // The scenario as drawInitialStates needs it.
   Scenario sc = base;
@@ -272,143 +329,15 @@ GeneratedScenario generateScenario(const std::string& base_yaml, const std::stri
     u.offset = slots[static_cast<std::size_t>(i)];
     sc.uavs.push_back(u);
   }
-  const std::vector<Position> path = referencePolyline(base);
-  sc.obstacles.clear();
-  for (std::size_t i = 0; i < base.obstacles.size(); ++i) {
-    const Obstacle& o = base.obstacles[i];
-    const Position c = o.centre();
-    Position tangent;
-    const Position q = nearestOnPolyline(path, c, &tangent);
-    const Position d = c - q;  // from the path out to the centre
-    Position nc = c;
-    double radius = o.radius_m;
-    if (opt.obstacles == ObstacleScaling::kScale) {
-      nc = q + scale * d;
-      radius = scale * o.radius_m;
-    } else if (d.norm() > 0) {
-      const Position right(tangent.y(), -tangent.x());
-      const double shift = d.dot(right) >= 0 ? shift_right : shift_left;
-      nc = q + d * ((d.norm() + shift) / d.norm());
-    }
-    Obstacle n;
-    n.x_m = std::round(nc.x() * 10) / 10;
-    n.y_m = std::round(nc.y() * 10) / 10;
-    n.radius_m = std::round(radius * 10) / 10;
-    // An obstacle over the reference path itself would make the mission unflyable.
-    if (distanceToPolyline(path, n.centre()) <= n.radius_m &&
-        distanceToPolyline(path, c) > o.radius_m) {
-      throw std::invalid_argument(
-          base_source + ": obstacles[" + std::to_string(i) +
-          "] moved for the formation covers the reference path; use fewer UAVs or a smaller "
-          "--spacing-m");
-    }
-    sc.obstacles.push_back(n);
-  }
-  g.obstacle_scale = opt.obstacles == ObstacleScaling::kScale ? scale : 1.0;
-  g.obstacle_shift_left_m = opt.obstacles == ObstacleScaling::kScale ? 0.0 : shift_left;
-  g.obstacle_shift_right_m = opt.obstacles == ObstacleScaling::kScale ? 0.0 : shift_right;
-  // The start box: this formation's footprint with the base's margins around it (see above).
-  const Footprint fp = footprintOf(slots), base_fp = footprintOf(base_slots);
-  g.box_margin_behind_m = base.random_init.behind_m - base_fp.rear_m;
-  g.box_margin_ahead_m = base.random_init.ahead_m - base_fp.front_m;
-  g.box_margin_side_m = base.random_init.half_width_m - base_fp.half_width_m;
-  RandomInitParams& ri = sc.random_init;
-  ri.behind_m = std::round(fp.rear_m + g.box_margin_behind_m);
-  ri.ahead_m = std::round(fp.front_m + g.box_margin_ahead_m);
-  ri.half_width_m = std::max(0.0, std::round(fp.half_width_m + g.box_margin_side_m));
-  if (ri.ahead_m < -ri.behind_m) ri.ahead_m = -ri.behind_m;
+  sc.obstacles = movedObstacles(base, base_source, opt, slots, base_slots, g);
+  sc.random_init = startBox(base, slots, base_slots, g);
   const std::vector<VehicleState> init = drawInitialStates(sc, opt.seed);
 
-  // The document: the base's keys in the base's order, verbatim, but for these four.
-  const std::string name = !opt.name.empty()
-                               ? opt.name
-                               : base.name + "_" + toString(opt.layout) + "_n" +
-                                     std::to_string(opt.uavs) + "_s" + std::to_string(opt.seed);
-  YAML::Node uavs(YAML::NodeType::Sequence);
-  for (int i = 0; i < opt.uavs; ++i) {
-    const UavSpec& u = sc.uavs[static_cast<std::size_t>(i)];
-    const VehicleState& st = init[static_cast<std::size_t>(i)];
-    YAML::Node n;
-    n["id"] = u.id;
-    YAML::Node off(YAML::NodeType::Sequence);
-    off.push_back(scalar(num(u.offset.right_m, 0.1)));
-    off.push_back(scalar(num(u.offset.forward_m, 0.1)));
-    off.SetStyle(YAML::EmitterStyle::Flow);
-    n["offset_m"] = off;
-    YAML::Node in;
-    in["x_m"] = scalar(num(st.x_m, 0.1));
-    in["y_m"] = scalar(num(st.y_m, 0.1));
-    in["heading_deg"] = scalar(num(radToDeg(st.heading_rad), 0.1));
-    in["speed_mps"] = scalar(num(st.speed_mps, 0.1));
-    in["roll_deg"] = scalar(num(radToDeg(st.roll_rad), 0.1));
-    in.SetStyle(YAML::EmitterStyle::Flow);
-    n["initial"] = in;
-    uavs.push_back(n);
-  }
-  YAML::Node obstacles(YAML::NodeType::Sequence);
-  for (const Obstacle& o : sc.obstacles) {
-    YAML::Node n;
-    n["x_m"] = scalar(num(o.x_m, 0.1));
-    n["y_m"] = scalar(num(o.y_m, 0.1));
-    n["radius_m"] = scalar(num(o.radius_m, 0.1));
-    n.SetStyle(YAML::EmitterStyle::Flow);
-    obstacles.push_back(n);
-  }
-  YAML::Node box(YAML::NodeType::Map);
-  if (root["random_init"] && root["random_init"].IsMap()) box = YAML::Clone(root["random_init"]);
-  box["behind_m"] = scalar(num(ri.behind_m, 1));
-  box["ahead_m"] = scalar(num(ri.ahead_m, 1));
-  box["half_width_m"] = scalar(num(ri.half_width_m, 1));
-
-  YAML::Node out(YAML::NodeType::Map);
-  bool has_obstacles = false, has_box = false;
-  for (const auto& kv : root) {
-    const std::string key = kv.first.Scalar();
-    if (key == "name") out["name"] = name;
-    else if (key == "uavs") out["uavs"] = uavs;
-    else if (key == "obstacles") { out["obstacles"] = obstacles; has_obstacles = true; }
-    else if (key == "random_init") { out["random_init"] = box; has_box = true; }
-    else out[key] = YAML::Clone(kv.second);
-  }
-  if (!has_obstacles && !sc.obstacles.empty()) out["obstacles"] = obstacles;
-  if (!has_box) out["random_init"] = box;
-
-  YAML::Emitter e;
-  e.SetIndent(2);
-  e << out;
-  if (!e.good()) throw std::runtime_error("scenario generator: YAML emitter: " + e.GetLastError());
-
-  std::ostringstream doc;
-  doc.imbue(std::locale::classic());
-  doc << "# " << name << ": generated by skein-scenario from " << base_source << "\n"
-      << "#   --uavs " << opt.uavs << " --layout " << toString(opt.layout) << " --obstacles "
-      << toString(opt.obstacles) << " --seed " << opt.seed << " (spacing " << num(g.spacing_m, 0.1) << " m)\n"
-      << "# Slots: " << (opt.layout == FormationLayout::kV
-                             ? "the base's arrow extended row by row (a wedge on the triangular "
-                               "lattice, rows filled from their ends inwards)"
-                             : "a square grid, rows filled front to back, the last one centred")
-      << "; extent " << num(g.extent_m, 0.1) << " m.\n"
-      << (opt.obstacles == ObstacleScaling::kScale
-              ? "# Obstacles: offsets from the reference path and radii times " +
-                    num(g.obstacle_scale, 1e-4) + " (formation extent / the base's, at least 1).\n"
-              : "# Obstacles: the base's radii, moved out from the reference path by the growth of "
-                "the formation's half-width on their side (left " +
-                    num(shift_left, 0.1) + " m, right " + num(shift_right, 0.1) +
-                    " m): the gaps between the formation's outer tracks and the obstacles stay "
-                    "the base's.\n")
-      << "# random_init box: this formation's footprint (its rearmost, foremost and outermost "
-         "slots) grown by the base's\n"
-      << "#   margins around the base's formation (behind " << num(g.box_margin_behind_m, 1)
-      << " m, ahead " << num(g.box_margin_ahead_m, 1) << " m, to each side "
-      << num(g.box_margin_side_m, 1) << " m), so the start-to-slot\n"
-      << "#   distances stay about the base's at any N.\n"
-      << "# Initial states: drawInitialStates(seed " << opt.seed
-      << ") from that box (2 d_D apart, clear of the obstacles, none in\n"
-      << "#   unavoidable conflict: start_feasibility.hpp), rounded to 0.1 m, 0.1 deg, 0.1 m/s.\n"
-      << "# Every other key is the base's, verbatim (its comments are not copied).\n"
-      << e.c_str() << "\n";
-  g.yaml = doc.str();
-  g.scenario = parseScenario(g.yaml, opt.name.empty() ? name + ".yaml" : opt.name + ".yaml");
+  sc.name = !opt.name.empty() ? opt.name
+                              : base.name + "_" + toString(opt.layout) + "_n" +
+                                    std::to_string(opt.uavs) + "_s" + std::to_string(opt.seed);
+  g.yaml = scenario_document::text(base_yaml, base_source, opt, g, sc, init);
+  g.scenario = parseScenario(g.yaml, opt.name.empty() ? sc.name + ".yaml" : opt.name + ".yaml");
   return g;
 }
 
