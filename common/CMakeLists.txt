@@ -19,6 +19,7 @@ add_library(skein_common STATIC
   src/slsqp.cpp
   src/slsqp_lsq.cpp
   src/controller.cpp
+  src/controller_safety.cpp
   src/uav.cpp
   src/scenario.cpp
   src/yaml_fields.cpp
