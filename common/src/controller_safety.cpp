@@ -176,7 +176,8 @@ void FormationController::addObstacleRows(const std::vector<Obstacle>& obstacles
     }
     const LookaheadKind tail = side == 0 ? LookaheadKind::kEscapeLeft : LookaheadKind::kEscapeRight;
     for (int s = 1; s <= L_esc; ++s)
-      if (sampledStep(s, N, L_esc)) addSafetyRow({SafetyRow::kCircle, s, tail, ob.x_m, ob.y_m, bound, o});
+      if (sampledStep(s, N, L_esc))
+        addSafetyRow({SafetyRow::kCircle, s, tail, ob.x_m, ob.y_m, bound, o});
   }
 }
 

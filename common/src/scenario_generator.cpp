@@ -216,7 +216,8 @@ namespace {
 // offsets are rounded to 1 m: its 500 m lattice measures 499.1 m); above 2 d_D.
 double slotSpacing(const Scenario& base, const GeneratorOptions& opt) {
   const double d_d = base.controller.inter_uav.protection_radius_m;
-  double spacing = opt.spacing_m > 0 ? opt.spacing_m : std::round(smallestSlotDistance(base.uavs) / 10) * 10;
+  double spacing = opt.spacing_m > 0 ? opt.spacing_m
+                                     : std::round(smallestSlotDistance(base.uavs) / 10) * 10;
   if (spacing == 0) spacing = 2.5 * d_d;  // a one-UAV base: the paper's 2.5 d_D
   if (!(spacing > 2 * d_d)) {
     badOption(opt.spacing_m > 0 ? "--spacing-m" : "--base", rounded(spacing, 0.1),

@@ -106,7 +106,8 @@ class FormationController {
     double plane_violation[2] = {0, 0};
   };
   void addSafetyRow(const SafetyRow& row);  // counted as truncated when the rows are full
-  void addPlaneRows(const NeighbourView* neighbours, int num_neighbours, const InputSequence& start);
+  void addPlaneRows(const NeighbourView* neighbours, int num_neighbours,
+                    const InputSequence& start);
   const LookaheadStates& escapeTurn(int side, EscapeTurns& turns);  // 0 left, 1 right
   // The escape side for obstacle o from each side's least clearance and plane violation.
   int chooseEscapeSide(int o, const Obstacle& ob, const double clear[2],
