@@ -19,11 +19,13 @@ add_library(skein_common STATIC
   src/slsqp.cpp
   src/slsqp_lsq.cpp
   src/controller.cpp
+  src/controller_safety.cpp
   src/uav.cpp
   src/scenario.cpp
   src/yaml_fields.cpp
   src/random_init.cpp
   src/scenario_generator.cpp
+  src/scenario_document.cpp
   src/start_feasibility.cpp
   src/metrics.cpp
   src/simulation.cpp
