@@ -21,6 +21,16 @@ TEST_F(ScenarioValidation, MissingKeyNamesTheFullPath) {
   EXPECT_CONTAINS(errorOf(with(", roll_deg: -5}", "}")), "missing key 'uavs[2].initial.roll_deg'");
 }
 
+TEST_F(ScenarioValidation, ARunTooLongToHoldIsRefusedBeforeItFlies) {
+  // 2e7 s of 0.5 s periods for 3 UAVs: 1.2e8 UAV-steps, which aborted with bad_alloc.
+  const std::string msg = errorOf(with("duration_s: 20", "duration_s: 2e7"));
+  EXPECT_CONTAINS(msg, "test.yaml: key 'duration_s': value '2e7': expected at most 2000000 UAV-steps");
+  EXPECT_CONTAINS(msg, "times 3 UAVs");
+  // At the bound it loads: 666 666 periods (333 333 s) of 3 UAVs.
+  EXPECT_EQ(parseScenario(with("duration_s: 20", "duration_s: 333333"), "test.yaml").steps(), 666666);
+  EXPECT_CONTAINS(errorOf(with("duration_s: 20", "duration_s: 333334")), "UAV-steps");
+}
+
 TEST_F(ScenarioValidation, WrongTypeIsAnError) {
   std::string msg = errorOf(with("duration_s: 20", "duration_s: twenty"));
   EXPECT_CONTAINS(msg, "test.yaml: key 'duration_s': value 'twenty': expected a number");

@@ -353,6 +353,12 @@ Scenario parseDocument(const Ctx& ctx, const YAML::Node& root) {
   parseReference(top, sc.controller, sc.reference);
   parseObstacles(top, sc.obstacles);
   parseUavs(top, sc.controller, sc.obstacles, sc.uavs);
+  if (whole * static_cast<double>(sc.uavs.size()) > kMaxUavSteps) {
+    ctx.bad(top.require("duration_s"),
+            "expected at most " + fmt(kMaxUavSteps) + " UAV-steps in a run: " + fmt(whole) +
+                " periods of dt_s (" + fmt(sc.dt_s) + ") times " + std::to_string(sc.uavs.size()) +
+                " UAVs");
+  }
   parseDelay(top, sc.seed, sc.delay);
   top.number("formation_tolerance_m", sc.formation_tolerance_m, Range::positive());
   top.number("formation_hold_s", sc.formation_hold_s, Range::positive());

@@ -36,6 +36,11 @@ struct RandomInitParams {
   int max_attempts = 100000;
 };
 
+// The most UAV-steps (duration_s / dt_s periods times UAVs) one run may have: every step's
+// record of every UAV is held until the run ends (~0.3 kB each, so ~0.6 GB at the bound). A
+// scenario above it is refused when loaded, before anything is allocated for it.
+constexpr double kMaxUavSteps = 2e6;
+
 struct Scenario {
   std::string name;
   std::string source_file;
