@@ -10,7 +10,10 @@
 #include <string>
 #include <thread>
 
+#include <gtest/gtest-spi.h>
+
 #include "skein/process.hpp"
+#include "support/run_command.hpp"
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
@@ -143,4 +146,21 @@ TEST(Process, WaitForAnyExitNamesTheChildWithoutReapingIt) {
   Child quick = spawn({"/bin/sh", "-c", "exit 4"});
   EXPECT_EQ(skein::process::waitForAnyExit(), quick.pid());
   EXPECT_EQ(quick.tryWait().value().code(), 4);
+}
+
+// A CLI test's program that hangs is killed with what it started, and the test fails saying so.
+TEST(Process, RunCommandKillsAHungProgramAndFailsTheTest) {
+  skein::test::CommandResult r;
+  EXPECT_NONFATAL_FAILURE(r = skein::test::runCommand({"/bin/sh", "-c", "echo started; sleep 60 & wait"}, "", 1s),
+                          "still running after 1 s, killed");
+  EXPECT_TRUE(r.timed_out);
+  EXPECT_EQ(r.exit_code, 128 + SIGKILL);
+  EXPECT_EQ(r.output, "started\n");
+}
+
+TEST(Process, RunCommandReturnsTheExitCodeAndOutputOfAQuickProgram) {
+  const auto r = skein::test::runCommand({"/bin/sh", "-c", "echo out; echo err >&2; exit 3"});
+  EXPECT_FALSE(r.timed_out);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_EQ(r.output, "out\nerr\n");
 }
