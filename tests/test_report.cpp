@@ -164,3 +164,26 @@ TEST(SharpTurnRollVerdict, SlotUnknownToTheScenarioSaysSo) {
   expectParts(rollVerdict(d), {"- **FAIL**", "UAV 4's slot is not in the scenario: the roll it "
                                              "needs cannot be computed"});
 }
+
+// After --obstacles-at the report lists every map with its steps, and says what the incursions
+// were judged against.
+TEST(ObstacleMapsInTheReport, EveryMapWithItsStepsAndSource) {
+  RunData d = sharpTurnRun(0.02, [](int, double) { return 0.0; });
+  d.summary = nlohmann::json::parse(R"({"obstacle_count": 2, "obstacle_incursions": 0, "obstacle_maps": [
+      {"from_step": 0, "to_step": 5, "source": "scenario", "obstacle_count": 2, "obstacles": []},
+      {"from_step": 5, "to_step": 5, "source": "a.yaml", "obstacle_count": 1, "obstacles": []},
+      {"from_step": 5, "to_step": 400, "source": "empty.yaml", "obstacle_count": 0, "obstacles": []}]})");
+  const std::string report = skein::plots::reportMarkdown(d, skein::PlotOptions{}, {});
+  expectParts(report, {"| obstacles | 2 (the scenario's map); maps in force: steps 0-4: 2 (scenario); "
+                       "replaced at step 5: 1 (a.yaml); steps 5-399: 0 (empty.yaml) |",
+                       "Obstacle incursions: 0 rows (each row against the map in force at its step)"});
+}
+
+TEST(ObstacleMapsInTheReport, OneMapIsJustTheCount) {
+  RunData d = sharpTurnRun(0.02, [](int, double) { return 0.0; });
+  d.summary = nlohmann::json::parse(R"({"obstacle_count": 2, "obstacle_maps": [
+      {"from_step": 0, "to_step": 400, "source": "scenario", "obstacle_count": 2, "obstacles": []}]})");
+  const std::string report = skein::plots::reportMarkdown(d, skein::PlotOptions{}, {});
+  expectParts(report, {"| obstacles | 2 |"});
+  EXPECT_FALSE(has(report, "map in force"));
+}

@@ -276,6 +276,55 @@ void loadScenarioFor(RunData& data, const PlotOptions& options) {
   data.warnings.push_back(msg);
 }
 
+bool sameObstacle(const Obstacle& a, const Obstacle& b) {
+  return a.x_m == b.x_m && a.y_m == b.y_m && a.radius_m == b.radius_m;
+}
+
+// The summary's obstacle_maps (buildSummary), when it has them: every obstacle that was in force
+// at some step, and when ("t FROM-TO s", spans that follow each other joined).
+void useObstacleMaps(RunData& data) {
+  using json = nlohmann::json;
+  const json& maps = data.summary.contains("obstacle_maps") ? data.summary["obstacle_maps"] : json();
+  if (!maps.is_array() || maps.empty()) {
+    data.obstacle_in_force.assign(data.obstacles.size(), "");
+    return;
+  }
+  std::vector<Obstacle> all;
+  std::vector<std::vector<std::pair<double, double>>> when;  // per obstacle: [t_from, t_to) spans
+  double end_s = 0;  // of the last map
+  for (const json& m : maps) {
+    if (!m.is_object() || !m.value("to_step", json()).is_number() || !m.value("from_step", json()).is_number() ||
+        !m.value("obstacles", json()).is_array())
+      continue;
+    const double from_s = m["from_step"].get<double>() * data.dt_s, to_s = m["to_step"].get<double>() * data.dt_s;
+    if (to_s <= from_s) continue;  // replaced before it flew
+    end_s = std::max(end_s, to_s);
+    for (const json& o : m["obstacles"]) {
+      const Obstacle ob{o.value("x_m", 0.0), o.value("y_m", 0.0), o.value("radius_m", 0.0)};
+      std::size_t i = 0;
+      while (i < all.size() && !sameObstacle(all[i], ob)) ++i;
+      if (i == all.size()) {
+        all.push_back(ob);
+        when.emplace_back();
+      }
+      if (!when[i].empty() && when[i].back().second == from_s)
+        when[i].back().second = to_s;
+      else
+        when[i].emplace_back(from_s, to_s);
+    }
+  }
+  if (end_s == 0) return;
+  data.obstacles = all;
+  data.obstacle_in_force.clear();
+  for (const auto& w : when) {
+    const bool throughout = w.size() == 1 && w[0].first == 0 && w[0].second == end_s;
+    std::string text;
+    for (const auto& [from, to] : w)
+      text += (text.empty() ? "t " : ", ") + fmt("%g", from) + "-" + fmt("%g", to) + " s";
+    data.obstacle_in_force.push_back(throughout ? "" : text);
+  }
+}
+
 }  // namespace
 
 RunData loadRunData(const fs::path& dir, const PlotOptions& options) {
@@ -293,6 +342,7 @@ RunData loadRunData(const fs::path& dir, const PlotOptions& options) {
   readSummary(summary, data);
   readLog(log, data);
   loadScenarioFor(data, options);
+  useObstacleMaps(data);
 
   if (options.uav_id) {
     if (!data.by_uav.count(*options.uav_id)) {

@@ -48,7 +48,10 @@ struct RunData {
   // From the scenario (or defaults when it could not be found).
   bool have_scenario = false;
   std::string scenario_path;  // the file read ("" when none)
-  std::vector<Obstacle> obstacles;
+  std::vector<Obstacle> obstacles;  // every obstacle of every map in force at some step
+  // Per obstacle: when it was in force ("" throughout the run, else "t 0-2.5 s"), from the
+  // summary's obstacle_maps (--obstacles-at).
+  std::vector<std::string> obstacle_in_force;
   std::optional<ReferenceDefinition> reference;
   std::vector<TurnSegment> turns;
   InputBounds bounds;

@@ -118,7 +118,10 @@ std::string trajectoriesBody(const RunData& d, const PlotOptions& o, const Layou
   for (std::size_t i = 0; i < d.obstacles.size(); ++i) {
     const Obstacle& ob = d.obstacles[i];
     const std::string name = "O" + std::to_string(i + 1);
-    const std::string radius = "R " + fmt("%g", ob.radius_m / 1000) + " km";
+    std::string radius = "R " + fmt("%g", ob.radius_m / 1000) + " km";
+    // An obstacle of a map that was not in force the whole run (--obstacles-at) says when it was.
+    const std::string when = i < d.obstacle_in_force.size() ? d.obstacle_in_force[i] : "";
+    if (!when.empty()) radius += "\n" + when;
     if (2 * ob.radius_m / 1000 >= 0.06 * span)  // room inside the circle
       os << "set label " << q(name + "\n" + radius) << " at " << g(ob.x_m / 1000) << ","
          << g(ob.y_m / 1000) << " center front font ',12' tc rgb '#333333'\n";

@@ -43,6 +43,23 @@ namespace {
 
 using namespace report;
 
+// After the scenario's obstacle count, when maps replaced it (--obstacles-at): every map, its
+// count and the steps it was in force.
+std::string obstacleMapsText(const json& s) {
+  const json& maps = s.contains("obstacle_maps") ? s["obstacle_maps"] : json();
+  if (!maps.is_array() || maps.size() < 2) return "";
+  std::string text = " (the scenario's map); maps in force:";
+  for (std::size_t i = 0; i < maps.size(); ++i) {
+    const json& m = maps[i];
+    const bool flew = isNum(m, "from_step") && isNum(m, "to_step") && m["to_step"] > m["from_step"];
+    text += std::string(i ? ";" : "") +
+            (flew ? " steps " + integer(m, "from_step") + "-" + std::to_string(m["to_step"].get<long long>() - 1)
+                  : " replaced at step " + integer(m, "from_step")) +
+            ": " + integer(m, "obstacle_count") + " (" + str(m, "source") + ")";
+  }
+  return text;
+}
+
 // The table of what was run.
 void runTable(std::ostringstream& os, const RunData& d, const json& s) {
   os << "| | |\n|---|---|\n"
@@ -62,7 +79,7 @@ void runTable(std::ostringstream& os, const RunData& d, const json& s) {
      << (isNum(s, "steps") ? fmt("%g", s["steps"].get<double>() * d.dt_s) : std::string("-"))
      << " s |\n"
      << "| UAVs | " << d.ids.size() << " |\n"
-     << "| obstacles | " << integer(s, "obstacle_count") << " |\n"
+     << "| obstacles | " << integer(s, "obstacle_count") << obstacleMapsText(s) << " |\n"
      << "| formation tolerance | " << fmt("%g", d.formation_tolerance_m) << " m |\n"
      << "| wall time | " << num(s, "wall_s", "%.2f") << " s |\n\n";
 }
@@ -104,7 +121,8 @@ void safety(std::ostringstream& os, const RunData& d, const json& s) {
      << (isNum(s, "min_obstacle_clearance_m") ? " m" : "") << " (l_M = "
      << fmt("%g", d.obstacle_min_clearance_m) << " m)\n"
      << "- Collisions: " << integer(s, "collisions") << " steps\n"
-     << "- Obstacle incursions: " << integer(s, "obstacle_incursions") << " rows\n"
+     << "- Obstacle incursions: " << integer(s, "obstacle_incursions") << " rows"
+     << (obstacleMapsText(s).empty() ? "" : " (each row against the map in force at its step)") << "\n"
      << "- Bound violations: " << integer(s, "bound_violations") << " rows\n\n";
 }
 
