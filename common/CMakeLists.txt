@@ -12,6 +12,7 @@ add_library(skein_common STATIC
   src/params.cpp
   src/params_table.cpp
   src/obstacle.cpp
+  src/obstacle_schedule.cpp
   src/priority.cpp
   src/neighbour.cpp
   src/nmpc.cpp
@@ -28,6 +29,7 @@ add_library(skein_common STATIC
   src/scenario_document.cpp
   src/start_feasibility.cpp
   src/metrics.cpp
+  src/metrics_clearance.cpp
   src/simulation.cpp
 )
 add_library(skein::common ALIAS skein_common)

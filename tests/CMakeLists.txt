@@ -16,6 +16,7 @@ add_executable(skein_unit_tests
   test_safety.cpp
   test_metrics.cpp
   test_metrics_text.cpp
+  test_obstacle_schedule.cpp
   test_agent_session.cpp
   test_agent_session_end.cpp
   test_run_monitor.cpp

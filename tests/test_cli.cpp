@@ -48,8 +48,23 @@ class SimCliTest : public ::testing::Test {
 TEST_F(SimCliTest, HelpListsEveryOption) {
   const auto r = runCommand({sim(), "--help"});
   EXPECT_EQ(r.exit_code, 0);
-  for (const char* opt : {"--scenario", "--out", "--random-init", "--delay-seed", "--quiet"})
+  for (const char* opt : {"--scenario", "--out", "--random-init", "--delay-seed", "--obstacles-at", "--quiet"})
     EXPECT_NE(r.output.find(opt), std::string::npos) << opt;
+}
+
+TEST_F(SimCliTest, BadObstacleUpdateFailsBeforeTheRunNamingIt) {
+  const auto path = writeScenario(smallScenario());
+  const fs::path map = dir / "map.yaml";
+  std::ofstream(map) << "obstacles:\n  - {x_m: 1, y_m: 2, radius_m: 0}\n";
+  const auto r = runCommand({sim(), "--scenario", path.string(), "--out", (dir / "out").string(), "--obstacles-at",
+                             "3:" + map.string()});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(map.string() + ": key 'obstacles[0].radius_m': value '0'"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out" / "log.csv"));
+  const auto late = runCommand({sim(), "--scenario", path.string(), "--out", (dir / "out").string(),
+                                "--obstacles-at", "100000:" + map.string()});
+  EXPECT_EQ(late.exit_code, 2) << late.output;
+  EXPECT_NE(late.output.find("--obstacles-at '100000:"), std::string::npos) << late.output;
 }
 
 TEST_F(SimCliTest, InvalidScenarioFailsNamingFileKeyAndValue) {

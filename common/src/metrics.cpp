@@ -12,7 +12,7 @@
 
 #include "skein/log_columns.hpp"
 #include "skein/nmpc.hpp"
-#include "skein/obstacle.hpp"
+#include "metrics_parts.hpp"
 
 namespace skein {
 
@@ -95,7 +95,7 @@ void appendCell(std::string& s, const StepRecord& r, LogColumn c) {
   }
 }
 
-using RowsByStep = std::map<std::int64_t, std::map<int, const StepRecord*>>;
+using metrics::RowsByStep;
 using RowsOfUav = std::vector<const StepRecord*>;  // ascending step
 
 // Separations between every pair present at a step (ids ascending, so the pair is ordered).
@@ -130,30 +130,6 @@ void addSeparations(nlohmann::json& out, const Scenario& scenario, const RowsByS
       has_sep ? nlohmann::json::array({min_a, min_b}) : nlohmann::json(nullptr);
   out["min_separation_t_s"] = optionalNumber(has_sep, min_sep_t);
   out["collisions"] = collisions;
-}
-
-// Obstacle clearance of every row, and the incursions (rows inside some obstacle).
-void addClearances(nlohmann::json& out, const Scenario& scenario, const RowsByStep& by_step) {
-  bool has_clear = false;
-  double min_clear = std::numeric_limits<double>::infinity();
-  int incursions = 0;
-  for (const auto& [step, rows] : by_step) {
-    for (const auto& [id, rec] : rows) {
-      bool inside = false;
-      const Position p(rec->state.x_m, rec->state.y_m);
-      for (const Obstacle& o : scenario.obstacles) {
-        const double c = obstacleClearance(p, o);
-        if (c < 0) inside = true;
-        if (!has_clear || c < min_clear) {
-          has_clear = true;
-          min_clear = c;
-        }
-      }
-      if (inside) ++incursions;
-    }
-  }
-  out["min_obstacle_clearance_m"] = optionalNumber(has_clear, min_clear);
-  out["obstacle_incursions"] = incursions;
 }
 
 // Commands outside Table 1's box, or that moved more than one step's rate from the last one.
@@ -319,7 +295,8 @@ nlohmann::json buildSummary(const Scenario& scenario, const std::vector<StepReco
   out["wall_s"] = info.wall_s;
   out["formation_tolerance_m"] = scenario.formation_tolerance_m;
   addSeparations(out, scenario, by_step);
-  addClearances(out, scenario, by_step);
+  metrics::addClearances(out, ObstacleSchedule(scenario.obstacles, info.obstacle_updates), by_step,
+                         scenario.steps());
   out["bound_violations"] = boundViolations(scenario, by_uav);
 
   const RowsOfUav none;  // a scenario's UAV without rows

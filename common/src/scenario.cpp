@@ -194,7 +194,10 @@ void parseReference(const MapView& top, const ControllerParams& c, ReferenceDefi
   for (const Turn& t : turns) ref.turns.push_back(t.seg);
 }
 
-void parseObstacles(const MapView& top, std::vector<Obstacle>& out) {
+}  // namespace
+
+// Scenario files and obstacle map files (obstacle_schedule.cpp).
+void yaml_fields::parseObstacles(const MapView& top, std::vector<Obstacle>& out) {
   out.clear();
   const Field* f = top.find("obstacles");
   if (f == nullptr) return;
@@ -207,6 +210,8 @@ void parseObstacles(const MapView& top, std::vector<Obstacle>& out) {
     out.push_back(ob);
   }
 }
+
+namespace {
 
 void parseUavs(const MapView& top, const ControllerParams& c,
                const std::vector<Obstacle>& obstacles, std::vector<UavSpec>& out) {
@@ -323,11 +328,7 @@ Scenario parseDocument(const Ctx& ctx, const YAML::Node& root) {
     ctx.fail("empty scenario: expected a map with at least name, duration_s, dt_s, horizon, "
              "reference and uavs");
   }
-  const MapView top(ctx, Field{root, root.Mark(), ""},
-                    {"name", "duration_s", "dt_s", "horizon", "seed", "reference", "uavs",
-                     "obstacles", "delay", "formation_tolerance_m", "formation_hold_s",
-                     "random_init", "controller"},
-                    false);
+  const MapView top(ctx, Field{root, root.Mark(), ""}, scenarioKeys(), false);
   Scenario sc;
   sc.source_file = ctx.source();
   sc.name = top.string("name");
@@ -369,18 +370,18 @@ Scenario parseDocument(const Ctx& ctx, const YAML::Node& root) {
 
 }  // namespace
 
+const std::vector<std::string>& yaml_fields::scenarioKeys() {
+  static const std::vector<std::string> keys = {
+      "name",      "duration_s", "dt_s",  "horizon", "seed", "reference", "uavs", "obstacles",
+      "delay",     "formation_tolerance_m", "formation_hold_s", "random_init", "controller"};
+  return keys;
+}
+
 int Scenario::steps() const { return static_cast<int>(std::llround(duration_s / dt_s)); }
 
 Scenario parseScenario(const std::string& yaml_text, const std::string& source) {
   const Ctx ctx(source);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    throw ScenarioError(source + ": YAML syntax error: " + e.msg + lineSuffix(e.mark));
-  } catch (const YAML::Exception& e) {
-    throw ScenarioError(source + ": " + e.what());
-  }
+  const YAML::Node root = loadDocument(yaml_text, source);
   try {
     return parseDocument(ctx, root);
   } catch (const YAML::Exception& e) {  // not expected: every access is checked first
@@ -389,21 +390,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& source) 
 }
 
 Scenario loadScenario(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    throw ScenarioError(path + ": cannot open scenario file" +
-                        (err != 0 ? std::string(": ") + std::strerror(err) : std::string()));
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad() || text.fail()) {
-    // A directory opens on Linux but cannot be read; an empty file reads as "" (caught later).
-    if (in.peek() != std::ifstream::traits_type::eof() || in.bad()) {
-      throw ScenarioError(path + ": cannot read scenario file");
-    }
-  }
-  return parseScenario(text.str(), path);
+  return parseScenario(readDocumentFile(path, "scenario file"), path);
 }
 
 }  // namespace skein

@@ -1,5 +1,7 @@
 #include "skein/simulation.hpp"
 
+#include <utility>
+
 namespace skein {
 
 std::vector<std::unique_ptr<UavAgentCore>> makeUavs(const Scenario& scenario,
@@ -11,9 +13,11 @@ std::vector<std::unique_ptr<UavAgentCore>> makeUavs(const Scenario& scenario,
   return uavs;
 }
 
-InProcessSimulation::InProcessSimulation(const Scenario& scenario, const DelayModelParams& delay)
+InProcessSimulation::InProcessSimulation(const Scenario& scenario, const DelayModelParams& delay,
+                                         std::vector<ObstacleUpdate> obstacle_updates)
     : scenario_(scenario),
       reference_(scenario.reference),
+      obstacles_(scenario.obstacles, std::move(obstacle_updates)),
       uavs_(makeUavs(scenario, delay)),
       steps_(scenario.steps()) {
   records_.reserve(static_cast<std::size_t>(steps_) * uavs_.size());
@@ -23,7 +27,7 @@ void InProcessSimulation::step() {
   if (done()) return;
   reference_.window(k_, scenario_.horizon, scenario_.dt_s, window_);
   // Every UAV solves step k from plans stamped k-1 or older, as they would in parallel...
-  for (auto& uav : uavs_) records_.push_back(uav->step(k_, window_, scenario_.obstacles));
+  for (auto& uav : uavs_) records_.push_back(uav->step(k_, window_, obstacles_.at(k_)));
   // ...then the plans of step k reach everybody (each receiver's delay model decides the rest).
   for (auto& sender : uavs_)
     for (auto& receiver : uavs_)

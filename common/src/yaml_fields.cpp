@@ -2,7 +2,11 @@
 
 #include <cctype>
 #include <charconv>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
 #include <system_error>
 
 namespace skein::yaml_fields {
@@ -134,6 +138,34 @@ std::size_t editDistance(const std::string& a, const std::string& b) {
     std::swap(prev, cur);
   }
   return prev[b.size()];
+}
+
+std::string readDocumentFile(const std::string& path, const std::string& what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    const int err = errno;
+    throw ScenarioError(path + ": cannot open " + what +
+                        (err != 0 ? std::string(": ") + std::strerror(err) : std::string()));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad() || text.fail()) {
+    // A directory opens on Linux but cannot be read; an empty file reads as "" (caught later).
+    if (in.peek() != std::ifstream::traits_type::eof() || in.bad()) {
+      throw ScenarioError(path + ": cannot read " + what);
+    }
+  }
+  return text.str();
+}
+
+YAML::Node loadDocument(const std::string& yaml_text, const std::string& source) {
+  try {
+    return YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(source + ": YAML syntax error: " + e.msg + lineSuffix(e.mark));
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(source + ": " + e.what());
+  }
 }
 
 }  // namespace skein::yaml_fields

@@ -162,4 +162,14 @@ class MapView {
   std::map<std::string, Field> entries_;
 };
 
+// The whole text of a file (`what` names it in the error: "scenario file"), and a YAML document
+// from text. Both throw ScenarioError naming `source`.
+std::string readDocumentFile(const std::string& path, const std::string& what);
+YAML::Node loadDocument(const std::string& yaml_text, const std::string& source);
+
+// Sections that obstacle map files share with scenarios (scenario.cpp): the top-level keys and
+// the `obstacles:` list (absent: none).
+const std::vector<std::string>& scenarioKeys();
+void parseObstacles(const MapView& top, std::vector<Obstacle>& out);
+
 }  // namespace skein::yaml_fields

@@ -2,14 +2,13 @@ add_subdirectory(monitor)
 
 if(SKEIN_WITH_DDS)
   # The ground station (and, with --spawn, the local harness) of a distributed run.
-  find_package(yaml-cpp REQUIRED)
   add_executable(skein-ground
     ground_main.cpp
     ground_station.cpp
     ground_station_io.cpp
     ground_spawn.cpp
   )
-  target_link_libraries(skein-ground PRIVATE skein_run_monitor skein_dds skein_groundstation skein::process yaml-cpp)
+  target_link_libraries(skein-ground PRIVATE skein_run_monitor skein_dds skein_groundstation skein::process)
   target_compile_options(skein-ground PRIVATE -Wall -Wextra -Wpedantic)
   # skein-ground --spawn starts the agents found next to it.
   add_dependencies(skein-ground skein-agent)

@@ -4,7 +4,6 @@
 // DIR/run_status.json (completed, lost ids, timings). With --spawn it is also the local harness.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
-#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <cstdio>
@@ -17,6 +16,7 @@
 #include "skein/dds/profiles.hpp"
 #include "skein/dds/signals.hpp"
 #include "skein/exit_codes.hpp"
+#include "skein/obstacle_schedule.hpp"
 #include "skein/plots.hpp"
 #include "skein/run_output.hpp"
 #include "skein/scenario.hpp"
@@ -26,59 +26,6 @@ namespace {
 using skein::kExitBadInput;
 using skein::kExitOk;
 using skein::kExitRunFailed;
-
-// --obstacles-at STEP:FILE. FILE holds `obstacles:` as a scenario does (other keys are ignored,
-// so a scenario file works too).
-skein::ground::ObstacleUpdate parseObstacleUpdate(const std::string& spec, std::int64_t steps) {
-  const auto colon = spec.find(':');
-  auto bad = [&](const std::string& what) {
-    return std::invalid_argument("--obstacles-at '" + spec + "': " + what);
-  };
-  if (colon == std::string::npos || colon == 0) throw bad("expected STEP:FILE");
-  skein::ground::ObstacleUpdate up;
-  try {
-    std::size_t used = 0;
-    up.step = std::stoll(spec.substr(0, colon), &used);
-    if (used != colon) throw std::invalid_argument("");
-  } catch (const std::exception&) {
-    throw bad("step '" + spec.substr(0, colon) + "' is not an integer");
-  }
-  if (up.step < 0 || up.step >= steps)
-    throw bad("step " + std::to_string(up.step) + " outside [0, " + std::to_string(steps) + ")");
-  up.file = spec.substr(colon + 1);
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(up.file);
-  } catch (const std::exception& e) {
-    throw std::invalid_argument(up.file + ": cannot read: " + e.what());
-  }
-  const YAML::Node list = root["obstacles"];
-  if (!list || !list.IsSequence()) throw std::invalid_argument(up.file + ": key 'obstacles': expected a list");
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    skein::Obstacle o;
-    const std::string at = up.file + ": obstacles[" + std::to_string(i) + "].";
-    auto number = [&](const char* key, bool positive) {
-      const YAML::Node n = list[i][key];
-      double v = 0;
-      try {
-        if (!n) throw std::invalid_argument("");
-        v = n.as<double>();
-      } catch (const std::exception&) {
-        throw std::invalid_argument(at + key + ": value '" + (n ? n.as<std::string>("?") : std::string("missing")) +
-                                    "': expected a number");
-      }
-      if (!std::isfinite(v) || (positive && v <= 0))
-        throw std::invalid_argument(at + key + ": value '" + n.as<std::string>("?") + "': expected " +
-                                    (positive ? "a positive number" : "a finite number"));
-      return v;
-    };
-    o.x_m = number("x_m", false);
-    o.y_m = number("y_m", false);
-    o.radius_m = number("radius_m", true);
-    up.obstacles.push_back(o);
-  }
-  return up;
-}
 
 // The distributed run's timings (run_status.json and summary.json "dds").
 nlohmann::json timings(const skein::ground::GroundResult& r) {
@@ -167,7 +114,7 @@ bool loadInputs(Cli& cli, skein::Scenario& scenario) {
   try {
     scenario = skein::loadScenario(opt.scenario_path);
     for (const std::string& w : scenario.warnings) spdlog::warn("{}", w);
-    for (const std::string& u : cli.updates) opt.obstacle_updates.push_back(parseObstacleUpdate(u, scenario.steps()));
+    for (const std::string& u : cli.updates) opt.obstacle_updates.push_back(skein::parseObstacleUpdate(u, scenario.steps()));
     std::stable_sort(opt.obstacle_updates.begin(), opt.obstacle_updates.end(),
                      [](const auto& a, const auto& b) { return a.step < b.step; });
     if (opt.dds_file.empty()) opt.dds_file = skein::dds::findDeployFile("dds/loopback.xml");
@@ -214,6 +161,7 @@ void writeOutputs(const Cli& cli, const skein::Scenario& scenario, const skein::
   info.clock = cli.clock;
   info.qos_profile = skein::dds::profileName(opt.qos_file);
   info.wall_s = result.steps_s;
+  info.obstacle_updates = opt.obstacle_updates;
   if (!result.records.empty() || result.completed) {
     nlohmann::json dds = timings(result);
     dds["plan_exchange"] = result.plan_exchange;

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "skein/dds/convert.hpp"
+#include "skein/obstacle_schedule.hpp"
 #include "skein/scenario.hpp"
 #include "skein/uav.hpp"
 
@@ -24,12 +25,6 @@ class SignalWatcher;
 namespace skein::ground {
 
 class AgentProcesses;
-
-struct ObstacleUpdate {
-  std::int64_t step = 0;  // the map applies from this step on
-  std::string file;
-  std::vector<Obstacle> obstacles;
-};
 
 struct GroundOptions {
   std::string scenario_path;
@@ -49,7 +44,7 @@ struct GroundOptions {
   // makes it the lockstep default).
   dds::PlanExchange plan_exchange = dds::PlanExchange::kDirect;
   bool quiet = false;
-  std::vector<ObstacleUpdate> obstacle_updates;
+  std::vector<ObstacleUpdate> obstacle_updates;  // ascending step (skein/obstacle_schedule.hpp)
 };
 
 // The outcome, also written to DIR/run_status.json.

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "skein/exit_codes.hpp"
+#include "skein/obstacle_schedule.hpp"
 #include "skein/plots.hpp"
 #include "skein/run_output.hpp"
 #include "skein/scenario.hpp"
@@ -77,6 +78,7 @@ int main(int argc, char** argv) {
   CLI::App app{"skein-sim: run a Skein scenario in one process (in-process reference simulator)"};
   std::string scenario_path, out_dir, qos_file;
   std::optional<std::uint64_t> random_init, delay_seed;
+  std::vector<std::string> updates;
   bool quiet = false, no_plots = false;
   app.add_option("--scenario", scenario_path, "Scenario YAML file")->required()->check(CLI::ExistingFile);
   app.add_option("--out", out_dir, "Output folder (log.csv, summary.json)")->required();
@@ -91,14 +93,20 @@ int main(int argc, char** argv) {
   app.add_option("--qos", qos_file,
                  "QoS profile file of the communication model (its delay_model properties), read "
                  "exactly as skein-agent reads it (default: the scenario's delay)");
+  app.add_option("--obstacles-at", updates,
+                 "STEP:FILE: from step STEP on, the obstacle map is FILE's `obstacles:` (repeatable), as "
+                 "skein-ground publishes it");
   app.add_flag("--quiet,-q", quiet, "Only print errors");
   app.add_flag("--no-plots", no_plots, "Skip the figures and report.md (default: make them)");
   CLI11_PARSE(app, argc, argv);
   if (quiet) spdlog::set_level(spdlog::level::warn);
 
   skein::Scenario scenario;
+  skein::RunInfo info;
   try {
     scenario = loadScenario(scenario_path, avoidance, random_init);
+    for (const std::string& u : updates)
+      info.obstacle_updates.push_back(skein::parseObstacleUpdate(u, scenario.steps()));
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return skein::kExitBadInput;
@@ -112,14 +120,13 @@ int main(int argc, char** argv) {
                scenario.name, scenario_path, scenario.uavs.size(), scenario.steps(),
                scenario.dt_s, skein::toString(scenario.controller.avoidance), delay.min_steps, delay.max_steps, delay.seed);
   const auto t0 = std::chrono::steady_clock::now();
-  skein::InProcessSimulation sim(scenario, delay);
+  skein::InProcessSimulation sim(scenario, delay, info.obstacle_updates);
   skein::ProgressLine progress("skein-sim", quiet);
   while (!sim.done()) {
     sim.step();
     progress.update(sim.currentStep(), sim.steps());
   }
   progress.finish();
-  skein::RunInfo info;
   info.qos_profile = qos_profile;
   info.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   try {

@@ -15,7 +15,8 @@ gtest_discover_tests(skein_dds_tests DISCOVERY_TIMEOUT 60)
 add_executable(skein_rogue_publisher rogue_publisher.cpp)
 target_link_libraries(skein_rogue_publisher PRIVATE skein_dds)
 
-add_executable(skein_integration_tests test_dds_lockstep.cpp test_dds_lifecycle.cpp test_dds_inputs.cpp)
+add_executable(skein_integration_tests test_dds_lockstep.cpp test_dds_lifecycle.cpp test_dds_inputs.cpp
+  test_dds_obstacle_maps.cpp)
 # skein::common for the names of the log.csv columns (log_columns.hpp); skein_groundstation for
 # readJsonFile: the tests drive the programs from outside.
 target_link_libraries(skein_integration_tests PRIVATE skein_groundstation skein::common skein::process GTest::gtest_main nlohmann_json::nlohmann_json)

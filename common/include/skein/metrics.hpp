@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "skein/log_columns.hpp"
+#include "skein/obstacle_schedule.hpp"
 #include "skein/percentile.hpp"
 #include "skein/scenario.hpp"
 #include "skein/uav.hpp"
@@ -21,6 +22,9 @@ struct RunInfo {
   std::string clock = "lockstep";  // "lockstep" | "realtime"
   std::optional<std::string> qos_profile;
   double wall_s = 0;
+  // The maps that replaced the scenario's obstacles from their step on (--obstacles-at): the
+  // clearance of each row is judged against the map in force at its step.
+  std::vector<ObstacleUpdate> obstacle_updates;
 };
 
 // percentile() (percentile.hpp) as summary.json writes it: null when there are no values.

@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "skein/obstacle_schedule.hpp"
 #include "skein/scenario.hpp"
 #include "skein/uav.hpp"
 
@@ -17,7 +18,10 @@ std::vector<std::unique_ptr<UavAgentCore>> makeUavs(const Scenario& scenario,
 
 class InProcessSimulation {
  public:
-  InProcessSimulation(const Scenario& scenario, const DelayModelParams& delay);
+  // `obstacle_updates`: maps replacing the scenario's from their step on (--obstacles-at), flown
+  // from exactly that step, as a lockstep distributed run does.
+  InProcessSimulation(const Scenario& scenario, const DelayModelParams& delay,
+                      std::vector<ObstacleUpdate> obstacle_updates = {});
   bool done() const { return k_ >= steps_; }
   std::int64_t currentStep() const { return k_; }
   int steps() const { return steps_; }
@@ -29,6 +33,7 @@ class InProcessSimulation {
  private:
   Scenario scenario_;
   ReferenceTrajectory reference_;
+  ObstacleSchedule obstacles_;
   std::vector<std::unique_ptr<UavAgentCore>> uavs_;
   std::vector<ReferencePoint> window_;
   std::vector<StepRecord> records_;

@@ -1,0 +1,75 @@
+#include <algorithm>
+#include <iterator>
+#include <limits>
+#include <vector>
+
+#include "metrics_parts.hpp"
+
+namespace skein::metrics {
+
+namespace {
+
+// The closest rows came to an obstacle of their map, and the rows inside one.
+struct Clearance {
+  bool has = false;
+  double min_m = std::numeric_limits<double>::infinity();
+  int incursions = 0;
+
+  void add(const Position& p, const std::vector<Obstacle>& obstacles) {
+    bool inside = false;
+    for (const Obstacle& o : obstacles) {
+      const double c = obstacleClearance(p, o);
+      if (c < 0) inside = true;
+      if (!has || c < min_m) {
+        has = true;
+        min_m = c;
+      }
+    }
+    if (inside) ++incursions;
+  }
+  void add(const Clearance& other) {
+    if (other.has && (!has || other.min_m < min_m)) min_m = other.min_m;
+    has = has || other.has;
+    incursions += other.incursions;
+  }
+  nlohmann::json min() const { return has ? nlohmann::json(min_m) : nlohmann::json(nullptr); }
+};
+
+nlohmann::json obstaclesJson(const std::vector<Obstacle>& obstacles) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const Obstacle& o : obstacles) list.push_back({{"x_m", o.x_m}, {"y_m", o.y_m}, {"radius_m", o.radius_m}});
+  return list;
+}
+
+}  // namespace
+
+void addClearances(nlohmann::json& out, const ObstacleSchedule& maps, const RowsByStep& by_step,
+                   std::int64_t steps) {
+  const std::vector<ObstacleMapSpan> spans = maps.spans(steps);
+  std::vector<Clearance> per_map(spans.size());
+  for (const auto& [step, rows] : by_step) {
+    // The map of `step` is the last to come into force by then (rows outside [0, steps), which
+    // a run's own log does not have, go to the first or the last map, as ObstacleSchedule::at).
+    const auto after = std::upper_bound(spans.begin(), spans.end(), std::max<std::int64_t>(step, 0),
+                                        [](std::int64_t k, const ObstacleMapSpan& s) { return k < s.from_step; });
+    const std::size_t i = static_cast<std::size_t>(std::distance(spans.begin(), after)) - 1;
+    for (const auto& [id, rec] : rows) per_map[i].add(Position(rec->state.x_m, rec->state.y_m), *spans[i].obstacles);
+  }
+  Clearance run;
+  nlohmann::json list = nlohmann::json::array();
+  for (std::size_t i = 0; i < spans.size(); ++i) {
+    run.add(per_map[i]);
+    list.push_back({{"from_step", spans[i].from_step},
+                    {"to_step", spans[i].to_step},
+                    {"source", spans[i].source},
+                    {"obstacle_count", spans[i].obstacles->size()},
+                    {"obstacles", obstaclesJson(*spans[i].obstacles)},
+                    {"min_obstacle_clearance_m", per_map[i].min()},
+                    {"obstacle_incursions", per_map[i].incursions}});
+  }
+  out["min_obstacle_clearance_m"] = run.min();
+  out["obstacle_incursions"] = run.incursions;
+  out["obstacle_maps"] = std::move(list);
+}
+
+}  // namespace skein::metrics
