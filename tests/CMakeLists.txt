@@ -21,9 +21,11 @@ add_executable(skein_unit_tests
   test_run_monitor.cpp
   test_run_monitor_end.cpp
   test_process.cpp
+  test_run_files.cpp
 )
+# skein_groundstation: the run's files (run_files.hpp), streamed and replaced atomically.
 target_link_libraries(skein_unit_tests PRIVATE skein::common skein::agent_session skein::run_monitor
-                      skein::process GTest::gtest_main)
+                      skein::process skein_groundstation GTest::gtest_main)
 target_compile_definitions(skein_unit_tests PRIVATE
   SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(skein_unit_tests DISCOVERY_TIMEOUT 60)

@@ -147,3 +147,46 @@ TEST_F(SimCliTest, SameSeedsGiveTheSameRun) {
   };
   EXPECT_EQ(trajectories(dir / "a" / "log.csv"), trajectories(dir / "b" / "log.csv"));
 }
+
+// --- The run's files: streamed, refused early, write errors named -----------------------------
+
+TEST_F(SimCliTest, AFinishedRunSaysSoInRunStatus) {
+  const auto path = writeScenario(smallScenario());
+  const auto r = runCommand({sim(), "-q", "--no-plots", "--scenario", path.string(), "--out", (dir / "out").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(dir / "out" / "run_status.json");
+  const auto s = nlohmann::json::parse(in);
+  EXPECT_EQ(s["completed"], true);
+  EXPECT_EQ(s["state"], "completed");
+  EXPECT_EQ(s["steps_complete"], 20);
+  EXPECT_EQ(s["exit_code"], 0);
+}
+
+// --out under a regular file (ENOTDIR; root cannot write there either): refused before flying.
+TEST_F(SimCliTest, AnOutFolderThatCannotBeWrittenIsRefusedBeforeFlying) {
+  const auto path = writeScenario(smallScenario());
+  std::ofstream(dir / "file") << "x";
+  const fs::path out = dir / "file" / "out";
+  const auto r = runCommand({sim(), "--no-plots", "--scenario", path.string(), "--out", out.string()});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--out: output folder " + out.string() + ": Not a directory"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("scenario 'small'"), std::string::npos) << "it flew:\n" << r.output;
+}
+
+// log.csv on a full device (/dev/full: every write fails with ENOSPC).
+TEST_F(SimCliTest, AFullDeviceIsNamedWithItsReason) {
+  const auto path = writeScenario(smallScenario());
+  fs::create_directories(dir / "out");
+  fs::create_symlink("/dev/full", dir / "out" / "log.csv");
+  const auto r = runCommand({sim(), "--no-plots", "--scenario", path.string(), "--out", (dir / "out").string()});
+  EXPECT_EQ(r.exit_code, 5) << r.output;  // kExitOutputFailed
+  EXPECT_NE(r.output.find((dir / "out" / "log.csv").string() + ": No space left on device"), std::string::npos)
+      << r.output;
+  std::ifstream in(dir / "out" / "run_status.json");
+  const auto s = nlohmann::json::parse(in, nullptr, false);
+  ASSERT_TRUE(s.is_object()) << r.output;
+  EXPECT_EQ(s["completed"], false);
+  EXPECT_EQ(s["exit_code"], 5);
+  EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));
+}

@@ -128,6 +128,17 @@ TEST_F(RunMonitorLockstep, TheLastStepsTelemetryEndsTheRunWithEveryRecordInOrder
   }
 }
 
+// log.csv is streamed by the steps the monitor calls complete: every UAV's row of it in.
+TEST_F(RunMonitorLockstep, AStepIsCompleteOnceEveryUavsTelemetryOfItIsIn) {
+  flyTo(1);
+  EXPECT_EQ(monitor.completeSteps(), 1);
+  telemetryOf(1, {1, 3});
+  EXPECT_EQ(monitor.completeSteps(), 1);
+  telemetryOf(1, {2});
+  EXPECT_EQ(monitor.completeSteps(), 2);
+  EXPECT_EQ(monitor.records().size(), 6u);
+}
+
 TEST_F(RunMonitorLockstep, StepLatencyRunsFromTheTickToTheLastTelemetry) {
   ready();
   expectTick(0);

@@ -240,6 +240,17 @@ TEST_F(RunMonitorRealtime, TelemetryOfAnyStepIsTakenAndEveryRowEndsTheRun) {
   EXPECT_EQ(next().kind, Kind::kDone);
 }
 
+// Realtime rows come in any step order: the complete steps are those before the first one that
+// still misses a row.
+TEST_F(RunMonitorRealtime, CompleteStepsWaitForTheSlowestUav) {
+  telemetryOf(0, {1, 2, 3});
+  telemetryOf(1, {1, 3});
+  telemetryOf(2, {1, 2, 3});
+  EXPECT_EQ(monitor.completeSteps(), 1);
+  telemetryOf(1, {2});
+  EXPECT_EQ(monitor.completeSteps(), 3);
+}
+
 TEST_F(RunMonitorRealtime, AUavLaggingTheClockByMoreThanTheStepTimeoutIsLost) {
   MonitorConfig c = config(false, true);
   c.steps = 100;

@@ -7,6 +7,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <optional>
@@ -18,6 +19,7 @@
 #include "skein/dds/signals.hpp"
 #include "skein/exit_codes.hpp"
 #include "skein/plots.hpp"
+#include "skein/run_files.hpp"
 #include "skein/run_output.hpp"
 #include "skein/scenario.hpp"
 
@@ -25,6 +27,7 @@ namespace {
 
 using skein::kExitBadInput;
 using skein::kExitOk;
+using skein::kExitOutputFailed;
 using skein::kExitRunFailed;
 
 // --obstacles-at STEP:FILE. FILE holds `obstacles:` as a scenario does (other keys are ignored,
@@ -91,11 +94,14 @@ nlohmann::json timings(const skein::ground::GroundResult& r) {
                                    {"agents", r.delivery_agents}}}};
 }
 
-void writeStatus(const std::string& dir, const skein::ground::GroundResult& r, const std::string& clock) {
+// The final run_status.json: the outcome over the in-progress document (state, steps in log.csv).
+void writeStatus(const std::string& dir, const skein::ground::GroundResult& r, const std::string& clock,
+                 std::int64_t steps) {
   nlohmann::json j;
-  j["completed"] = r.completed;
   j["exit_code"] = r.exit_code;
   j["reason"] = r.reason;
+  j["output_error"] = r.output_error.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.output_error);
+  j["mode"] = "dds";
   j["clock"] = clock;
   j["plan_exchange"] = r.plan_exchange;
   j["lost_ids"] = r.lost_ids;
@@ -109,11 +115,7 @@ void writeStatus(const std::string& dir, const skein::ground::GroundResult& r, c
   j["run_id"] = r.run_id;
   j["mission_id"] = r.mission_id;
   j["agents"] = r.agents;
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  std::ofstream out(std::filesystem::path(dir) / "run_status.json", std::ios::trunc);
-  out << j.dump(2) << "\n";
-  if (!out) throw std::runtime_error("cannot write " + (std::filesystem::path(dir) / "run_status.json").string());
+  skein::RunStatusFile(dir, nlohmann::json::object(), steps).finish(j, r.completed, r.steps_logged);
 }
 
 // The command line, parsed.
@@ -199,6 +201,10 @@ std::optional<int> runStation(const Cli& cli, const skein::Scenario& scenario, s
   } catch (const std::invalid_argument& e) {
     spdlog::error("{}", e.what());
     return kExitBadInput;
+  } catch (const skein::OutputError& e) {  // log.csv or run_status.json, before anything flew
+    result.reason = result.output_error = e.what();
+    result.exit_code = kExitOutputFailed;
+    return std::nullopt;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return kExitRunFailed;
@@ -206,8 +212,9 @@ std::optional<int> runStation(const Cli& cli, const skein::Scenario& scenario, s
   return std::nullopt;
 }
 
-// log.csv, summary.json (and the result table), run_status.json, the figures; the closing line.
-void writeOutputs(const Cli& cli, const skein::Scenario& scenario, const skein::ground::GroundResult& result) {
+// summary.json (and the result table), the final run_status.json, the figures; the closing line.
+// (log.csv was streamed during the run.) A summary that cannot be written is in run_status.json.
+void writeOutputs(const Cli& cli, const skein::Scenario& scenario, skein::ground::GroundResult& result) {
   const skein::ground::GroundOptions& opt = cli.opt;
   skein::RunInfo info;
   info.mode = "dds";
@@ -217,14 +224,20 @@ void writeOutputs(const Cli& cli, const skein::Scenario& scenario, const skein::
   if (!result.records.empty() || result.completed) {
     nlohmann::json dds = timings(result);
     dds["plan_exchange"] = result.plan_exchange;
-    const auto summary =
-        skein::writeRunOutputs(opt.out_dir, scenario, result.records, info, nlohmann::json{{"dds", dds}});
-    if (result.completed) {
-      std::printf("%s", skein::formatResultTable(summary).c_str());
-      std::fflush(stdout);
+    try {
+      const auto summary =
+          skein::writeSummary(opt.out_dir, scenario, result.records, info, nlohmann::json{{"dds", dds}});
+      if (result.completed) {
+        std::printf("%s", skein::formatResultTable(summary).c_str());
+        std::fflush(stdout);
+      }
+    } catch (const skein::OutputError& e) {
+      result.reason = result.output_error = e.what();
+      result.exit_code = kExitOutputFailed;
+      result.completed = false;
     }
   }
-  writeStatus(opt.out_dir, result, cli.clock);
+  writeStatus(opt.out_dir, result, cli.clock, scenario.steps());
   if (result.completed && !cli.no_plots) {
     skein::PlotOptions popt;
     popt.quiet = opt.quiet;
@@ -265,19 +278,31 @@ int main(int argc, char** argv) {
   opt.plan_exchange = plan_exchange == "relayed" ? skein::dds::PlanExchange::kRelayed
                                                  : skein::dds::PlanExchange::kDirect;
 
+  // A file size limit reads as a write error naming the file (EFBIG), not as a kill.
+  std::signal(SIGXFSZ, SIG_IGN);
   // Before any other thread exists: signals (and child exits) go to one watcher thread.
   skein::dds::Wakeup wakeup;
   skein::dds::SignalWatcher signals(wakeup, opt.spawn);
 
   skein::Scenario scenario;
   if (!loadInputs(cli, scenario)) return kExitBadInput;
+  try {
+    skein::checkOutputFolder(opt.out_dir);  // before anything flies
+  } catch (const skein::OutputError& e) {
+    spdlog::error("--out: {}", e.what());
+    return kExitBadInput;
+  }
   skein::ground::GroundResult result;
   if (const std::optional<int> code = runStation(cli, scenario, wakeup, signals, result)) return *code;
   try {
     writeOutputs(cli, scenario, result);
+  } catch (const skein::OutputError& e) {
+    spdlog::error("{}", e.what());
+    return kExitOutputFailed;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return kExitRunFailed;
   }
+  if (!result.output_error.empty()) return kExitOutputFailed;
   return result.completed ? kExitOk : kExitRunFailed;
 }

@@ -11,6 +11,7 @@
 #include "ground_station_impl.hpp"
 #include "skein/dds/latency.hpp"
 #include "skein/dds/paths.hpp"
+#include "skein/exit_codes.hpp"
 #include "skein/percentile.hpp"
 #include "skeinPubSubTypes.h"
 
@@ -62,7 +63,10 @@ bool GroundStation::Impl::inlineWork() {
     pump();
     for (;;) {
       const RunDecision d = monitor_->next(readClocks());
-      if (d.kind == RunDecision::Kind::kWait) return false;
+      if (d.kind == RunDecision::Kind::kWait) {
+        streamResults();  // after the tick: the agents fly the next step meanwhile
+        return failed();
+      }
       if (d.kind == RunDecision::Kind::kDone || d.kind == RunDecision::Kind::kFail) return true;
       execute(d);
     }
@@ -71,6 +75,49 @@ bool GroundStation::Impl::inlineWork() {
     logNotices();
   }
   return true;
+}
+
+void GroundStation::Impl::openOutputs() {
+  std::vector<int> roster;
+  for (const UavSpec& u : sc_.uavs) roster.push_back(u.id);
+  log_ = std::make_unique<RunLogWriter>(opt_.out_dir, roster);
+  const nlohmann::json base = {{"mode", "dds"},
+                               {"clock", opt_.realtime ? "realtime" : "lockstep"},
+                               {"plan_exchange", planExchangeName(run_.plan_exchange)},
+                               {"run_id", std::to_string(run_.run_id)},
+                               {"mission_id", run_.mission_id}};
+  status_ = std::make_unique<RunStatusFile>(opt_.out_dir, base, steps());
+  status_->progress("starting", 0);
+}
+
+// The rows of the steps every UAV has flown to log.csv, run_status.json brought up to date. A
+// write that fails ends the run (the agents are stopped as on any failure).
+void GroundStation::Impl::streamResults() {
+  if (!log_ || !result_.output_error.empty()) return;
+  try {
+    const std::vector<StepRecord>& records = monitor_->records();
+    for (; rows_logged_ < records.size(); ++rows_logged_) log_->add(records[rows_logged_]);
+    log_->writeSteps(monitor_->completeSteps());
+    if (!monitor_->ended()) status_->progress(monitor_->running() ? "running" : "starting", log_->stepsWritten());
+  } catch (const OutputError& e) {
+    result_.output_error = e.what();
+    monitor_->abort(e.what());
+    logNotices();
+  }
+}
+
+// The run is over: the rows of incomplete steps too (a failed run's log holds all it received).
+void GroundStation::Impl::finishLog() {
+  streamResults();
+  if (log_ && result_.output_error.empty()) {
+    try {
+      log_->writeAll();
+    } catch (const OutputError& e) {
+      result_.output_error = e.what();
+      spdlog::error("{}", e.what());
+    }
+  }
+  if (log_) result_.steps_logged = log_->stepsWritten();
 }
 
 // From the start-up to the last telemetry (or the failure).
@@ -83,6 +130,8 @@ void GroundStation::Impl::runSteps(ProgressLine& line) {
     logNotices();
     if (d.kind == RunDecision::Kind::kDone || d.kind == RunDecision::Kind::kFail) break;
     if (d.kind == RunDecision::Kind::kWait) {
+      streamResults();
+      if (failed()) continue;  // a write failed: the monitor ends the run
       if (monitor_->running() && opt_.realtime) line.update(monitor_->stepsDone(), steps());
       wakeup_.waitUntil(wake_seen_, Clock::time_point(std::chrono::nanoseconds(d.until_steady_ns)));
       continue;
@@ -181,8 +230,9 @@ GroundResult GroundStation::Impl::runAll() {
   ProgressLine line("skein-ground", opt_.quiet);
   runSteps(line);
   line.finish();
+  finishLog();
   const auto& failure = monitor_->failure();
-  result_.completed = !failure;
+  result_.completed = !failure && result_.output_error.empty();
   result_.reason = failure ? failure->reason : "mission complete";
   if (failure) {
     result_.lost_ids = failure->lost_ids;
@@ -191,7 +241,7 @@ GroundResult GroundStation::Impl::runAll() {
   publishStop(result_.reason);
   if (result_.completed) collectDeliveryLatencies();
   endAgents();
-  result_.exit_code = result_.completed ? 0 : 1;
+  result_.exit_code = !result_.output_error.empty() ? kExitOutputFailed : result_.completed ? kExitOk : kExitRunFailed;
   agentCounters();
   result_.records = monitor_->takeRecords();
   return result_;

@@ -52,7 +52,8 @@ struct GroundOptions {
   std::vector<ObstacleUpdate> obstacle_updates;
 };
 
-// The outcome, also written to DIR/run_status.json.
+// The outcome, also written to DIR/run_status.json (kept current during the run: the state and
+// the steps in log.csv, which is streamed a whole step at a time).
 struct GroundResult {
   bool completed = false;
   int exit_code = 1;
@@ -77,6 +78,9 @@ struct GroundResult {
   std::string run_id;
   std::string mission_id;
   std::string plan_exchange;  // "direct" / "relayed"
+  // A result file could not be written ("FILE: REASON"; the run was ended there); empty if none.
+  std::string output_error;
+  std::int64_t steps_logged = 0;  // the steps whose rows log.csv holds in full
 };
 
 class GroundStation {

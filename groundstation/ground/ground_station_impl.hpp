@@ -16,6 +16,7 @@
 #include "skein/dds/signals.hpp"
 #include "skein/dds/convert.hpp"
 #include "skein/ground/run_monitor.hpp"
+#include "skein/run_files.hpp"
 #include "skein/run_output.hpp"
 
 namespace skein::ground {
@@ -92,6 +93,11 @@ class GroundStation::Impl {
   void recordStepLatencies();
   // After the stop tick: the agents' last statuses (DONE) carry their delivery latencies.
   void collectDeliveryLatencies();
+  // log.csv and run_status.json: opened before any DDS entity (a file that cannot be written
+  // ends the run before anything flies), streamed as steps complete; a write error ends the run.
+  void openOutputs();
+  void streamResults();
+  void finishLog();
   void spawnAgents();
   void endAgents();
   // Per UAV id: its counters (run_status.json "agents").
@@ -125,6 +131,9 @@ class GroundStation::Impl {
   // thread on the hot path.
   bool lockstep_active_ = false;
   ProgressLine* progress_ = nullptr;
+  std::unique_ptr<RunLogWriter> log_;
+  std::unique_ptr<RunStatusFile> status_;
+  std::size_t rows_logged_ = 0;  // of the monitor's records, those handed to log_
 };
 
 }  // namespace skein::ground

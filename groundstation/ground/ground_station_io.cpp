@@ -108,6 +108,7 @@ void GroundStation::Impl::setup() {
   run_ = runSettings();
   result_.plan_exchange = planExchangeName(run_.plan_exchange);
   makeMission();
+  openOutputs();
   monitor_ = std::make_unique<RunMonitor>(monitorConfig(), run_.run_id, t0_clocks_);
   io_.create(opt_.domain, opt_.dds_file);
   msg::ObstacleMap map = toObstacleMap(run_.run_id, obstacle_revision_, sc_.obstacles);

@@ -5,33 +5,22 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "skein/run_files.hpp"
+
 namespace skein {
 
 namespace {
 double nowSeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
-void writeText(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error("cannot write " + path.string());
-  out << text;
-  if (!out) throw std::runtime_error("failed writing " + path.string());
-}
 }  // namespace
 
-nlohmann::json writeRunOutputs(const std::filesystem::path& dir, const Scenario& scenario,
-                               const std::vector<StepRecord>& records, const RunInfo& info,
-                               const nlohmann::json& extra) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("cannot create output folder " + dir.string() + ": " + ec.message());
-  std::string csv = logCsvHeader();
-  csv.reserve(records.size() * 256);
-  for (const StepRecord& r : records) csv += logCsvRow(r);
-  writeText(dir / "log.csv", csv);
+nlohmann::json writeSummary(const std::filesystem::path& dir, const Scenario& scenario,
+                            const std::vector<StepRecord>& records, const RunInfo& info,
+                            const nlohmann::json& extra) {
   nlohmann::json summary = buildSummary(scenario, records, info);
   for (const auto& [key, value] : extra.items()) summary[key] = value;
-  writeText(dir / "summary.json", summary.dump(2) + "\n");
+  writeFileAtomically(dir / "summary.json", summary.dump(2) + "\n");
   return summary;
 }
 

@@ -4,11 +4,13 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <optional>
 
 #include "skein/exit_codes.hpp"
 #include "skein/plots.hpp"
+#include "skein/run_files.hpp"
 #include "skein/run_output.hpp"
 #include "skein/scenario.hpp"
 #include "skein/simulation.hpp"
@@ -57,18 +59,55 @@ bool delayFromQos(const std::string& qos_file, skein::DelayModelParams& delay,
 #endif
 }
 
-// log.csv, summary.json (and the result table), the figures. Throws when a file cannot be written.
-void writeOutputs(const std::string& out_dir, const skein::Scenario& scenario, const skein::InProcessSimulation& sim,
-                  const skein::RunInfo& info, bool quiet, bool no_plots) {
-  const auto summary = skein::writeRunOutputs(out_dir, scenario, sim.records(), info);
-  if (!quiet) std::printf("%s", skein::formatResultTable(summary).c_str());
+// Flies the run, log.csv streamed a step at a time and run_status.json kept current; then
+// summary.json (and the result table), the final run_status.json, the figures. Returns the exit
+// code: kExitOutputFailed, the message naming the file and the reason, when a file cannot be
+// written (the run stops there).
+int flyAndWrite(const std::string& out_dir, const skein::Scenario& scenario, const skein::DelayModelParams& delay,
+                skein::RunInfo info, bool quiet, bool no_plots) {
+  const auto t0 = std::chrono::steady_clock::now();
+  skein::InProcessSimulation sim(scenario, delay);
+  std::vector<int> roster;
+  for (const skein::UavSpec& u : scenario.uavs) roster.push_back(u.id);
+  const nlohmann::json base = {{"mode", "inprocess"}, {"clock", "lockstep"}};
+  skein::RunStatusFile status(out_dir, base, sim.steps());
+  std::int64_t steps_logged = 0;
+  try {
+    skein::RunLogWriter log(out_dir, roster);
+    status.progress("running", 0);
+    skein::ProgressLine progress("skein-sim", quiet);
+    while (!sim.done()) {
+      const std::size_t before = sim.records().size();
+      sim.step();
+      for (std::size_t i = before; i < sim.records().size(); ++i) log.add(sim.records()[i]);
+      log.writeSteps(sim.currentStep());
+      steps_logged = log.stepsWritten();
+      status.progress("running", steps_logged);
+      progress.update(sim.currentStep(), sim.steps());
+    }
+    progress.finish();
+    info.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto summary = skein::writeSummary(out_dir, scenario, sim.records(), info);
+    status.finish({{"exit_code", skein::kExitOk}, {"reason", "mission complete"}}, true, steps_logged);
+    if (!quiet) std::printf("%s", skein::formatResultTable(summary).c_str());
+  } catch (const skein::OutputError& e) {
+    spdlog::error("{}", e.what());
+    try {  // the file that failed may be another one than run_status.json
+      status.finish({{"exit_code", skein::kExitOutputFailed}, {"reason", e.what()}, {"output_error", e.what()}},
+                    false, steps_logged);
+    } catch (const skein::OutputError&) {
+    }
+    return skein::kExitOutputFailed;
+  }
   if (!no_plots) {
     skein::PlotOptions popt;
     popt.quiet = quiet;
     popt.scenario = &scenario;
     skein::makeRunArtifacts(out_dir, popt);
   }
-  spdlog::info("results in {}/ (log.csv, summary.json{})", out_dir, no_plots ? "" : ", report.md, plots/");
+  spdlog::info("results in {}/ (log.csv, summary.json, run_status.json{})", out_dir,
+               no_plots ? "" : ", report.md, plots/");
+  return skein::kExitOk;
 }
 
 }  // namespace
@@ -79,7 +118,7 @@ int main(int argc, char** argv) {
   std::optional<std::uint64_t> random_init, delay_seed;
   bool quiet = false, no_plots = false;
   app.add_option("--scenario", scenario_path, "Scenario YAML file")->required()->check(CLI::ExistingFile);
-  app.add_option("--out", out_dir, "Output folder (log.csv, summary.json)")->required();
+  app.add_option("--out", out_dir, "Output folder (log.csv, summary.json, run_status.json)")->required();
   app.add_option("--random-init", random_init,
                  "Replace the initial states by a seeded random draw (scenario's random_init box)");
   std::string avoidance;
@@ -95,6 +134,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-plots", no_plots, "Skip the figures and report.md (default: make them)");
   CLI11_PARSE(app, argc, argv);
   if (quiet) spdlog::set_level(spdlog::level::warn);
+  std::signal(SIGXFSZ, SIG_IGN);  // a file size limit reads as a write error naming the file
 
   skein::Scenario scenario;
   try {
@@ -108,25 +148,16 @@ int main(int argc, char** argv) {
   if (!qos_file.empty() && !delayFromQos(qos_file, delay, qos_profile)) return skein::kExitBadInput;
   if (delay_seed) delay.seed = *delay_seed;
 
+  try {
+    skein::checkOutputFolder(out_dir);  // before anything flies
+  } catch (const skein::OutputError& e) {
+    spdlog::error("--out: {}", e.what());
+    return skein::kExitBadInput;
+  }
   spdlog::info("scenario '{}' ({}): {} UAVs, {} steps of {} s, avoidance {}, delay d in [{}, {}] seed {}",
                scenario.name, scenario_path, scenario.uavs.size(), scenario.steps(),
                scenario.dt_s, skein::toString(scenario.controller.avoidance), delay.min_steps, delay.max_steps, delay.seed);
-  const auto t0 = std::chrono::steady_clock::now();
-  skein::InProcessSimulation sim(scenario, delay);
-  skein::ProgressLine progress("skein-sim", quiet);
-  while (!sim.done()) {
-    sim.step();
-    progress.update(sim.currentStep(), sim.steps());
-  }
-  progress.finish();
   skein::RunInfo info;
   info.qos_profile = qos_profile;
-  info.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  try {
-    writeOutputs(out_dir, scenario, sim, info, quiet, no_plots);
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return skein::kExitRunFailed;
-  }
-  return skein::kExitOk;
+  return flyAndWrite(out_dir, scenario, delay, info, quiet, no_plots);
 }

@@ -130,6 +130,7 @@ RunMonitor::TelemetryVerdict RunMonitor::onTelemetry(TelemetrySample s, Now now)
   u->last_step = std::max(u->last_step, k);
   if (config_.relayed && k == cur_step_) relay_[static_cast<std::size_t>(u - uavs_.data())].step = k;
   records_.push_back(std::move(s.record));
+  while (complete_steps_ < config_.steps && stepComplete(complete_steps_)) ++complete_steps_;
   return TelemetryVerdict::kAccepted;
 }
 

@@ -1,10 +1,14 @@
 #pragma once
 // The exit codes the programs share (scripts, skein-sweep and the tests read them). A program
-// with more outcomes numbers them from 3 up itself.
+// with more outcomes numbers them 3 and 4 itself (skein-sweep, skein-agent); the shared ones
+// after that are taken by none of them.
 namespace skein {
 
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitRunFailed = 1;  // the run or the requested work failed
 inline constexpr int kExitBadInput = 2;   // a bad command line, input file or option value
+// A result file (log.csv, summary.json, run_status.json) could not be written: the message
+// names the file and the OS reason; the run was ended at once.
+inline constexpr int kExitOutputFailed = 5;
 
 }  // namespace skein

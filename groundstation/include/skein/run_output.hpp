@@ -1,6 +1,7 @@
 #pragma once
-// Writing a run's results (log.csv, summary.json) and printing its table: shared by skein-sim
-// and skein-ground so that both produce the same schema; reading its JSON files back.
+// Writing a run's summary.json and printing its table: shared by skein-sim and skein-ground so
+// that both produce the same schema (log.csv and run_status.json are streamed as the run goes,
+// run_files.hpp); reading its JSON files back.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -11,10 +12,10 @@
 
 namespace skein {
 
-// Writes DIR/log.csv and DIR/summary.json (creating DIR) and returns the summary; `extra`'s keys
-// are added to the summary as they are (skein-ground's "dds" timings), so that it is written once.
-// Throws std::runtime_error naming the path when a file cannot be written.
-nlohmann::json writeRunOutputs(const std::filesystem::path& dir, const Scenario& scenario,
+// Writes DIR/summary.json (atomically) and returns the summary; `extra`'s keys are added to the
+// summary as they are (skein-ground's "dds" timings), so that it is written once. Throws
+// OutputError (run_files.hpp) naming the file and the reason when it cannot be written.
+nlohmann::json writeSummary(const std::filesystem::path& dir, const Scenario& scenario,
                                const std::vector<StepRecord>& records, const RunInfo& info,
                                const nlohmann::json& extra = nlohmann::json::object());
 

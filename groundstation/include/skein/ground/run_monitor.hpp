@@ -158,6 +158,11 @@ class RunMonitor {
   bool ended() const { return failure_.has_value() || phase_ == Phase::kDone; }
   std::int64_t stepInFlight() const { return cur_step_; }
   std::int64_t stepsDone() const;  // for the progress line
+  // The steps before this one have every UAV's telemetry: their rows can go to log.csv (in
+  // realtime rows arrive out of step order; a UAV that lags past the step timeout ends the run).
+  std::int64_t completeSteps() const { return complete_steps_; }
+  // The accepted telemetry records so far, in the order they came.
+  const std::vector<StepRecord>& records() const { return records_; }
   // After the stop: every agent that appeared and is not lost has sent its final state.
   bool finalStatusesIn() const;
   const std::vector<UavRecord>& uavs() const { return uavs_; }
@@ -196,6 +201,7 @@ class RunMonitor {
   std::int64_t startup_deadline_ns_;
   std::int64_t last_tick_ns_;          // any tick, heartbeats included
   std::int64_t cur_step_ = -1;         // lockstep: the step whose tick is out
+  std::int64_t complete_steps_ = 0;    // completeSteps()
   std::int64_t tick_ns_ = 0;           // lockstep: when it went out
   std::optional<std::int64_t> pending_tick_;  // lockstep: the step to tick once its maps are out
   std::size_t next_update_ = 0;        // obstacle updates published
