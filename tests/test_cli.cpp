@@ -1,12 +1,15 @@
 // The skein-sim executable as a user meets it: --help, a bad scenario, a short run's files.
 #include <gtest/gtest.h>
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -189,4 +192,50 @@ TEST_F(SimCliTest, AFullDeviceIsNamedWithItsReason) {
   EXPECT_EQ(s["completed"], false);
   EXPECT_EQ(s["exit_code"], 5);
   EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));
+}
+
+// A SIGKILL mid-run leaves a log.csv of whole steps and a run_status.json that says it was running.
+TEST_F(SimCliTest, ASigkillMidRunLeavesFilesThatParse) {
+  std::string body = smallScenario();
+  body.replace(body.find("duration_s: 10"), 14, "duration_s: 20000");  // 40000 steps
+  const auto path = writeScenario(body);
+  const fs::path out = dir / "out";
+  skein::process::SpawnOptions o;
+  o.output_file = (dir / "sim.log").string();
+  skein::process::Child sim_run =
+      skein::process::spawn({sim(), "-q", "--no-plots", "--scenario", path.string(), "--out", out.string()}, o);
+  auto rows = [&] {
+    std::ifstream in(out / "log.csv");
+    int n = -1;  // the header
+    for (std::string line; std::getline(in, line);) ++n;
+    return n;
+  };
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (rows() < 20 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(sim_run.running()) << "the run ended before the kill";
+  sim_run.signal(SIGKILL);
+  sim_run.wait();
+
+  std::ifstream in(out / "log.csv", std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text.back(), '\n') << "log.csv ends on a partial row";
+  std::stringstream ss(text);
+  std::string line;
+  std::getline(ss, line);
+  const auto columns = std::count(line.begin(), line.end(), ',');
+  long n = 0;
+  for (; std::getline(ss, line); ++n) {
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), columns) << "row " << n;
+    EXPECT_EQ(std::stol(line.substr(0, line.find(','))), n / 2) << "row " << n;  // 2 UAVs a step
+  }
+  EXPECT_GE(n, 20);
+  EXPECT_EQ(n % 2, 0) << "a step's rows are written together";
+  std::ifstream st(out / "run_status.json");
+  const auto s = nlohmann::json::parse(st, nullptr, false);
+  ASSERT_TRUE(s.is_object());
+  EXPECT_EQ(s["completed"], false);
+  EXPECT_EQ(s["state"], "running");
+  EXPECT_EQ(s["steps_total"], 40000);
 }
