@@ -1,12 +1,15 @@
 // The skein-sim executable as a user meets it: --help, a bad scenario, a short run's files.
 #include <gtest/gtest.h>
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -161,4 +164,93 @@ TEST_F(SimCliTest, SameSeedsGiveTheSameRun) {
     return out.str();
   };
   EXPECT_EQ(trajectories(dir / "a" / "log.csv"), trajectories(dir / "b" / "log.csv"));
+}
+
+// --- The run's files: streamed, refused early, write errors named -----------------------------
+
+TEST_F(SimCliTest, AFinishedRunSaysSoInRunStatus) {
+  const auto path = writeScenario(smallScenario());
+  const auto r = runCommand({sim(), "-q", "--no-plots", "--scenario", path.string(), "--out", (dir / "out").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(dir / "out" / "run_status.json");
+  const auto s = nlohmann::json::parse(in);
+  EXPECT_EQ(s["completed"], true);
+  EXPECT_EQ(s["state"], "completed");
+  EXPECT_EQ(s["steps_complete"], 20);
+  EXPECT_EQ(s["exit_code"], 0);
+}
+
+// --out under a regular file (ENOTDIR; root cannot write there either): refused before flying.
+TEST_F(SimCliTest, AnOutFolderThatCannotBeWrittenIsRefusedBeforeFlying) {
+  const auto path = writeScenario(smallScenario());
+  std::ofstream(dir / "file") << "x";
+  const fs::path out = dir / "file" / "out";
+  const auto r = runCommand({sim(), "--no-plots", "--scenario", path.string(), "--out", out.string()});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--out: output folder " + out.string() + ": Not a directory"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("scenario 'small'"), std::string::npos) << "it flew:\n" << r.output;
+}
+
+// log.csv on a full device (/dev/full: every write fails with ENOSPC).
+TEST_F(SimCliTest, AFullDeviceIsNamedWithItsReason) {
+  const auto path = writeScenario(smallScenario());
+  fs::create_directories(dir / "out");
+  fs::create_symlink("/dev/full", dir / "out" / "log.csv");
+  const auto r = runCommand({sim(), "--no-plots", "--scenario", path.string(), "--out", (dir / "out").string()});
+  EXPECT_EQ(r.exit_code, 5) << r.output;  // kExitOutputFailed
+  EXPECT_NE(r.output.find((dir / "out" / "log.csv").string() + ": No space left on device"), std::string::npos)
+      << r.output;
+  std::ifstream in(dir / "out" / "run_status.json");
+  const auto s = nlohmann::json::parse(in, nullptr, false);
+  ASSERT_TRUE(s.is_object()) << r.output;
+  EXPECT_EQ(s["completed"], false);
+  EXPECT_EQ(s["exit_code"], 5);
+  EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));
+}
+
+// A SIGKILL mid-run leaves a log.csv of whole steps and a run_status.json that says it was running.
+TEST_F(SimCliTest, ASigkillMidRunLeavesFilesThatParse) {
+  std::string body = smallScenario();
+  body.replace(body.find("duration_s: 10"), 14, "duration_s: 20000");  // 40000 steps
+  const auto path = writeScenario(body);
+  const fs::path out = dir / "out";
+  skein::process::SpawnOptions o;
+  o.output_file = (dir / "sim.log").string();
+  skein::process::Child sim_run =
+      skein::process::spawn({sim(), "-q", "--no-plots", "--scenario", path.string(), "--out", out.string()}, o);
+  auto rows = [&] {
+    std::ifstream in(out / "log.csv");
+    int n = -1;  // the header
+    for (std::string line; std::getline(in, line);) ++n;
+    return n;
+  };
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (rows() < 20 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(sim_run.running()) << "the run ended before the kill";
+  sim_run.signal(SIGKILL);
+  sim_run.wait();
+
+  std::ifstream in(out / "log.csv", std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text.back(), '\n') << "log.csv ends on a partial row";
+  std::stringstream ss(text);
+  std::string line;
+  std::getline(ss, line);
+  const auto columns = std::count(line.begin(), line.end(), ',');
+  long n = 0;
+  for (; std::getline(ss, line); ++n) {
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), columns) << "row " << n;
+    EXPECT_EQ(std::stol(line.substr(0, line.find(','))), n / 2) << "row " << n;  // 2 UAVs a step
+  }
+  EXPECT_GE(n, 20);
+  EXPECT_EQ(n % 2, 0) << "a step's rows are written together";
+  std::ifstream st(out / "run_status.json");
+  const auto s = nlohmann::json::parse(st, nullptr, false);
+  ASSERT_TRUE(s.is_object());
+  EXPECT_EQ(s["completed"], false);
+  EXPECT_EQ(s["state"], "running");
+  EXPECT_EQ(s["steps_total"], 40000);
 }
