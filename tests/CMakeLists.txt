@@ -20,6 +20,8 @@ add_executable(skein_unit_tests
   test_agent_session_end.cpp
   test_run_monitor.cpp
   test_run_monitor_end.cpp
+  test_identity_ground.cpp
+  test_identity_agent.cpp
   test_process.cpp
 )
 target_link_libraries(skein_unit_tests PRIVATE skein::common skein::agent_session skein::run_monitor

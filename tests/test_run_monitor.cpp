@@ -78,8 +78,10 @@ TEST_F(RunMonitorStartup, AnotherRunsAgentIsIgnoredAndOneWithoutAMissionOnlyAppe
   EXPECT_FALSE(monitor.onStatus(status(1, UavState::kReady, 99), t));
   EXPECT_FALSE(monitor.onStatus(status(9, UavState::kReady), t));  // not in the roster
   EXPECT_FALSE(monitor.uavs()[0].appeared);
-  EXPECT_TRUE(monitor.onStatus(status(1, UavState::kReady, 0), t));
+  // It appears, but claims nothing (it holds no mission yet): its liveliness is not watched.
+  EXPECT_FALSE(monitor.onStatus(status(1, UavState::kReady, 0), t));
   EXPECT_TRUE(monitor.uavs()[0].appeared);
+  EXPECT_FALSE(monitor.uavs()[0].held);
   EXPECT_EQ(monitor.uavs()[0].state, UavState::kWaitingMission);  // a state of no run yet
 }
 

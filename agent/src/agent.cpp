@@ -37,12 +37,13 @@ Agent::Agent(const Options& opt, Wakeup& wakeup, SignalWatcher& signals)
       wakeup_(wakeup),
       signals_(signals),
       host_(hostName()),
-      session_(opt.id),
+      session_(opt.id, opt.run_id),
       mission_in_(wakeup),
       obstacles_in_(wakeup),
       tick_in_(wakeup),
       reference_in_(wakeup),
       plan_in_(wakeup),
+      status_in_(wakeup),
       plan_listener_(wakeup),
       telemetry_listener_(wakeup) {}
 
@@ -135,6 +136,9 @@ int Agent::end(const Decision& d) {
     case EndReason::kNotInMission:
       spdlog::error("{}", d.message);
       return kExitBadInput;
+    case EndReason::kIdTaken:
+      spdlog::error("{}", d.message);
+      return kExitIdTaken;
   }
   return kExitFailed;
 }
@@ -152,20 +156,20 @@ int Agent::finish() {
   return kExitOk;
 }
 
+// Domain-wide: the mission and the status (the run's own endpoints come with its mission).
 void Agent::createBaseEntities() {
   dds_ = std::make_unique<Participant>(opt_.domain, opt_.dds_file);
+  session_.setSelf(dds_->key());
   auto* mission_t = dds_->topic<msg::MissionPubSubType>(kMissionTopic);
-  auto* obstacles_t = dds_->topic<msg::ObstacleMapPubSubType>(kObstaclesTopic);
-  auto* tick_t = dds_->topic<msg::StepTickPubSubType>(kTickTopic);
-  auto* reference_t = dds_->topic<msg::ReferenceWindowPubSubType>(kReferenceTopic);
   auto* status_t = dds_->topic<msg::AgentStatusPubSubType>(kStatusTopic);
+  obstacles_topic_ = dds_->topic<msg::ObstacleMapPubSubType>(kObstaclesTopic);
+  tick_topic_ = dds_->topic<msg::StepTickPubSubType>(kTickTopic);
+  reference_topic_ = dds_->topic<msg::ReferenceWindowPubSubType>(kReferenceTopic);
   plan_topic_ = dds_->topic<msg::UavPlanPubSubType>(kPlanTopic);
   telemetry_topic_ = dds_->topic<msg::UavTelemetryPubSubType>(kTelemetryTopic);
   status_writer_ = dds_->writer(status_t, kStatusProfile);
+  status_reader_ = dds_->reader(status_t, kStatusProfile, &status_in_);
   mission_reader_ = dds_->reader(mission_t, kMissionProfile, &mission_in_);
-  obstacles_reader_ = dds_->reader(obstacles_t, kObstaclesProfile, &obstacles_in_);
-  tick_reader_ = dds_->reader(tick_t, kTickProfile, &tick_in_);
-  reference_reader_ = dds_->reader(reference_t, kReferenceProfile, &reference_in_);
 }
 
 void Agent::startMission() {
@@ -183,15 +187,23 @@ void Agent::startMission() {
       d = eprosima::fastrtps::Duration_t(s / scale);
     }
   };
+  // The run's partition: only this run's ground station and agents match these.
+  dds_->joinRun(mission_.run.run_id);
+  const Scope run = Scope::kRun;
+  obstacles_reader_ = dds_->reader(obstacles_topic_, kObstaclesProfile, &obstacles_in_, {}, run);
+  tick_reader_ = dds_->reader(tick_topic_, kTickProfile, &tick_in_, {}, run);
+  reference_reader_ = dds_->reader(reference_topic_, kReferenceProfile, &reference_in_, {}, run);
   // Relayed plans come with the ticks: no plan endpoints, so nothing to match between agents
   // (N (N - 1) fewer endpoint pairs at start-up).
   if (!relayed()) {
-    plan_reader_ = dds_->reader(plan_topic_, kPlanProfile, &plan_in_,
-                                [&](fdds::DataReaderQos& q) { lifespan(q.lifespan().duration); });
-    plan_writer_ = dds_->writer(plan_topic_, kPlanProfile, &plan_listener_,
-                                [&](fdds::DataWriterQos& q) { lifespan(q.lifespan().duration); });
+    plan_reader_ = dds_->reader(
+        plan_topic_, kPlanProfile, &plan_in_, [&](fdds::DataReaderQos& q) { lifespan(q.lifespan().duration); },
+        run);
+    plan_writer_ = dds_->writer(
+        plan_topic_, kPlanProfile, &plan_listener_,
+        [&](fdds::DataWriterQos& q) { lifespan(q.lifespan().duration); }, run);
   }
-  telemetry_writer_ = dds_->writer(telemetry_topic_, kTelemetryProfile, &telemetry_listener_);
+  telemetry_writer_ = dds_->writer(telemetry_topic_, kTelemetryProfile, &telemetry_listener_, {}, run);
 
   // The emulated communication model of the --qos file, read as skein-ground and skein-sim read it.
   DelayModelParams delay = delayModelFromQosFile(opt_.qos_file);

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -30,12 +31,14 @@ inline constexpr int kExitFailed = 1;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitAborted = 3;  // the ground station stopped the run before its end
 inline constexpr int kExitGroundLost = 4;
+inline constexpr int kExitIdTaken = 5;  // another participant flies this UAV id in the run (skein::kExitIdentityTaken)
 
 struct Options {
   int id = -1;
   int domain = 0;
   std::string dds_file;
   std::string qos_file;
+  std::optional<std::uint64_t> run_id;  // join only this run (--run-id); else the first mission heard
   bool quiet = false;
 };
 
@@ -67,9 +70,12 @@ class Agent {
   void handleMission(const msg::Mission& m, Now now);
   void takeObstacleMaps();
   void handleTick(const dds::Inbox<msg::StepTick>::Item& item, Now now);
+  // Other participants' statuses of this UAV id, until the first step (AgentSession::onClaim).
+  void takeClaims();
   // A neighbour's plan, from skein_plan (direct) or from a tick (relayed); both stamps are this
   // host's system clock (0: unknown).
-  void handlePlan(const msg::UavPlan& m, std::int64_t source_ns, std::int64_t reception_ns);
+  void handlePlan(const msg::UavPlan& m, std::int64_t source_ns, std::int64_t reception_ns,
+                  const SenderKey& from = {});
   bool relayed() const { return mission_.run.plan_exchange == dds::PlanExchange::kRelayed; }
   Matching matching() const;
   // One control period, with the lockstep bookkeeping.
@@ -99,12 +105,17 @@ class Agent {
   dds::Inbox<msg::StepTick> tick_in_;
   dds::Inbox<msg::ReferenceWindow> reference_in_;
   dds::Inbox<msg::UavPlan> plan_in_;
+  dds::Inbox<msg::AgentStatus> status_in_;  // who else claims this UAV id
   dds::WriterListener plan_listener_;
   dds::WriterListener telemetry_listener_;
   std::unique_ptr<dds::Participant> dds_;
   dds::fdds::Topic* plan_topic_ = nullptr;
   dds::fdds::Topic* telemetry_topic_ = nullptr;
+  dds::fdds::Topic* obstacles_topic_ = nullptr;
+  dds::fdds::Topic* tick_topic_ = nullptr;
+  dds::fdds::Topic* reference_topic_ = nullptr;
   dds::fdds::DataWriter* status_writer_ = nullptr;
+  dds::fdds::DataReader* status_reader_ = nullptr;
   dds::fdds::DataWriter* plan_writer_ = nullptr;
   dds::fdds::DataWriter* telemetry_writer_ = nullptr;
   dds::fdds::DataReader* mission_reader_ = nullptr;
@@ -119,9 +130,6 @@ class Agent {
   std::unique_ptr<ReferenceTrajectory> reference_;
   std::vector<ReferencePoint> window_;
 
-  // Obstacle maps received, not yet handed to the session: in arrival order, with the writer of
-  // each (before the mission, which says which run's maps count).
-  std::vector<std::pair<dds::fdds::InstanceHandle_t, msg::ObstacleMap>> early_obstacles_;
   struct TickArrival {
     std::int64_t source_ns, reception_ns, queued_ns, picked_ns;
   };

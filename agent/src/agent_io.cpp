@@ -31,6 +31,18 @@ SessionConfig sessionConfig(const MissionInfo& m) {
   return c;
 }
 
+AgentState stateOf(msg::AgentState s) {
+  switch (s) {
+    case msg::AGENT_WAITING_MISSION: return AgentState::kWaitingMission;
+    case msg::AGENT_PREPARING: return AgentState::kPreparing;
+    case msg::AGENT_READY: return AgentState::kReady;
+    case msg::AGENT_RUNNING: return AgentState::kRunning;
+    case msg::AGENT_DONE: return AgentState::kDone;
+    case msg::AGENT_FAILED: break;
+  }
+  return AgentState::kFailed;
+}
+
 msg::AgentState toMsg(AgentState s) {
   switch (s) {
     case AgentState::kWaitingMission: return msg::AGENT_WAITING_MISSION;
@@ -49,7 +61,7 @@ void Agent::pump() {
   const Now t = now();
   if (const int sig = signals_.stopSignal()) session_.onStopSignal(sig == SIGINT ? "SIGINT" : "SIGTERM");
   for (auto& item : mission_in_.drain()) handleMission(item.sample, t);
-  for (auto& item : obstacles_in_.drain()) early_obstacles_.emplace_back(item.publication, std::move(item.sample));
+  takeClaims();
   takeObstacleMaps();
   if (session_.hasMission()) {
     for (auto& item : tick_in_.drain()) handleTick(item, t);
@@ -60,7 +72,8 @@ void Agent::pump() {
       session_.onReference(item.sample.run_id(), item.sample.step(), std::move(window), bad);
     }
     if (plan_reader_)
-      for (auto& item : plan_in_.drain()) handlePlan(item.sample, item.source_ns, item.reception_ns);
+      for (auto& item : plan_in_.drain())
+        handlePlan(item.sample, item.source_ns, item.reception_ns, senderOf(item.publication));
   }
   for (const LivelinessEvent& e : tick_in_.drainLiveliness()) session_.onGroundLiveliness(e.alive_count, t);
   if (session_.awaitsPeers()) session_.setMatching(matching());
@@ -85,27 +98,39 @@ void Agent::handleMission(const msg::Mission& m, Now now) {
   me_ = mission_.find(opt_.id);
 }
 
-// Obstacle maps: each sample on its own (a bad one must not hide a good one). Maps that came
-// before the mission wait for it.
-void Agent::takeObstacleMaps() {
-  if (!session_.hasMission()) {
-    if (early_obstacles_.size() <= 64) return;
-    // Before a mission only each writer's newest map matters; a writer that floods the topic
-    // must not push the ground station's (durable, sent once) map out.
-    std::vector<std::pair<fdds::InstanceHandle_t, msg::ObstacleMap>> newest;
-    for (auto it = early_obstacles_.rbegin(); it != early_obstacles_.rend(); ++it)
-      if (std::none_of(newest.begin(), newest.end(), [&](const auto& n) { return n.first == it->first; }))
-        newest.push_back(std::move(*it));
-    early_obstacles_.assign(std::make_move_iterator(newest.rbegin()), std::make_move_iterator(newest.rend()));
+void Agent::takeClaims() {
+  if (!session_.watchesClaims()) {  // flying: the ground station refuses a latecomer
+    status_in_.mute();
+    status_in_.drain();
+    status_in_.drainLiveliness();
     return;
   }
-  for (const auto& [writer, map] : early_obstacles_) {
+  for (auto& item : status_in_.drain()) {
+    const msg::AgentStatus& m = item.sample;
+    if (m.id() != opt_.id) continue;
+    Claim c;
+    c.from = senderOf(item.publication);
+    c.run_id = m.run_id();
+    c.state = stateOf(m.state());
+    c.step = m.step();
+    c.pid = m.pid();
+    c.host = m.host().to_string();
+    session_.onClaim(c);
+  }
+  for (const LivelinessEvent& e : status_in_.drainLiveliness())
+    if (e.alive_change < 0) session_.onClaimGone(senderOf(e.publication));
+}
+
+// Obstacle maps: each sample on its own (a bad one must not hide a good one). Their reader is
+// created with the mission, in the run's partition: none comes before it.
+void Agent::takeObstacleMaps() {
+  for (auto& item : obstacles_in_.drain()) {
+    const msg::ObstacleMap& map = item.sample;
     if (!session_.ofThisRun(map.run_id())) continue;  // another run's: not converted
     std::vector<Obstacle> obstacles;
     const std::string bad = fromObstacleMap(map, obstacles);
     session_.onObstacleMap(map.run_id(), map.revision(), std::move(obstacles), bad);
   }
-  early_obstacles_.clear();
 }
 
 void Agent::handleTick(const Inbox<msg::StepTick>::Item& item, Now now) {
@@ -131,12 +156,14 @@ void Agent::handleTick(const Inbox<msg::StepTick>::Item& item, Now now) {
   for (const msg::UavPlan& p : m.plans()) handlePlan(p, p.sent_ns(), item.reception_ns);
 }
 
-void Agent::handlePlan(const msg::UavPlan& m, std::int64_t source_ns, std::int64_t reception_ns) {
+void Agent::handlePlan(const msg::UavPlan& m, std::int64_t source_ns, std::int64_t reception_ns,
+                       const SenderKey& from) {
   // Another run's or our own (every relayed tick carries it): dropped before it is converted.
   if (!session_.takesPlan(m.run_id(), m.id())) return;
   NeighbourPlan plan;
   const std::string bad = fromPlan(m, mission_.controller.planSteps(), plan);
-  if (session_.onPlan(m.run_id(), m.id(), plan, bad) == AgentSession::PlanVerdict::kIgnored) return;
+  const auto verdict = session_.onPlan(m.run_id(), m.id(), plan, bad, from);
+  if (verdict == AgentSession::PlanVerdict::kIgnored || verdict == AgentSession::PlanVerdict::kRefused) return;
   // Both stamps are this host's system clock (writer and reader on one machine).
   if (source_ns > 0 && reception_ns >= source_ns)
     delivery_.add(static_cast<double>(reception_ns - source_ns) * 1e-3);
@@ -247,7 +274,7 @@ void Agent::publishDueStatus() {
   if (!due) return;
   msg::AgentStatus s;
   s.id(opt_.id);
-  s.run_id(session_.hasMission() ? mission_.run.run_id : 0);
+  s.run_id(session_.statusRunId());
   s.state(toMsg(due->state));
   s.step(session_.nextStep() - 1);
   s.pid(static_cast<std::int32_t>(getpid()));

@@ -6,6 +6,8 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <limits>
+
 #include "agent.hpp"
 #include "skein/dds/paths.hpp"
 #include "skein/dds/profiles.hpp"
@@ -20,6 +22,10 @@ int main(int argc, char** argv) {
   app.add_option("--domain", opt.domain, "DDS domain id (default 0)")->check(CLI::Range(0, 231));
   app.add_option("--dds", opt.dds_file, "Fast DDS participant profile file (default deploy/dds/loopback.xml)");
   app.add_option("--qos", opt.qos_file, "QoS profile file: the communication model (default deploy/qos/ideal.xml)");
+  app.add_option("--run-id", opt.run_id,
+                 "Join only the run of this id (skein-ground --run-id; --spawn passes its own). Default: "
+                 "the first mission heard, and from then on only that run")
+      ->check(CLI::Range(std::uint64_t{1}, std::numeric_limits<std::uint64_t>::max()));
   app.add_flag("--quiet,-q", opt.quiet, "Only print warnings and errors");
   CLI11_PARSE(app, argc, argv);
   spdlog::set_pattern(fmt::format("[%H:%M:%S.%e] [%^%l%$] uav {}: %v", opt.id));

@@ -8,7 +8,7 @@
 
 namespace skein::agent {
 
-AgentSession::AgentSession(int my_id) : my_id_(my_id) {}
+AgentSession::AgentSession(int my_id, std::optional<std::uint64_t> run_id) : my_id_(my_id), wanted_run_(run_id) {}
 
 void AgentSession::notice(Notice::Level level, std::string text) {
   notices_.push_back({level, std::move(text)});
@@ -31,6 +31,12 @@ void AgentSession::invalid(const std::string& topic, int sender, const std::stri
 
 bool AgentSession::onMission(const SessionConfig& mission, Now now) {
   if (have_mission_ || fatal_) return false;
+  if (wanted_run_ && mission.run_id != *wanted_run_) {
+    if (ignored_missions_.insert(mission.run_id).second)
+      notice(Notice::Level::kInfo, fmt::format("ignoring mission '{}' (run id {}): this agent was started for run {}",
+                                               mission.mission_id, mission.run_id, *wanted_run_));
+    return false;
+  }
   if (std::find(mission.uav_ids.begin(), mission.uav_ids.end(), my_id_) == mission.uav_ids.end()) {
     std::string roster;
     for (int id : mission.uav_ids) roster += (roster.empty() ? "" : ", ") + std::to_string(id);
@@ -108,7 +114,7 @@ bool AgentSession::onTick(TickSample t, Now now) {
 }
 
 AgentSession::PlanVerdict AgentSession::onPlan(std::uint64_t run_id, int sender, const NeighbourPlan& plan,
-                                               const std::string& bad) {
+                                               const std::string& bad, const SenderKey& from) {
   // Another run's, or our own (through our own reader or a tick).
   if (!takesPlan(run_id, sender)) return PlanVerdict::kIgnored;
   std::string why;
@@ -122,10 +128,29 @@ AgentSession::PlanVerdict AgentSession::onPlan(std::uint64_t run_id, int sender,
     invalid("plan", sender, why);
     return PlanVerdict::kInvalid;
   }
+  if (from.known()) {
+    const auto [holder, first] = plan_senders_.emplace(sender, from);
+    if (!first && holder->second != from) {
+      if (counters_.refused_plans++ == 0)
+        notice(Notice::Level::kWarn,
+               fmt::format("refused plans of UAV {} from participant {}: UAV {}'s plans come from participant {} "
+                           "(further ones are counted, not logged)",
+                           sender, from.text(), sender, holder->second.text()));
+      return PlanVerdict::kRefused;
+    }
+  }
   auto [it, inserted] = seen_.emplace(sender, plan.step);
   if (!inserted) it->second = std::max(it->second, plan.step);
   pending_.push_back(plan);
   return PlanVerdict::kAccepted;
+}
+
+void AgentSession::onClaim(const Claim& c) {
+  if (c.from == self_) return;
+  if (c.state == AgentState::kFailed || c.state == AgentState::kDone || c.run_id == 0)
+    claims_.erase(c.from);  // it flies nothing (any more)
+  else
+    claims_[c.from] = c;
 }
 
 void AgentSession::onGroundLiveliness(int alive_count, Now now) {

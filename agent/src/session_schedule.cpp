@@ -15,8 +15,30 @@ Decision AgentSession::wait(Now now, std::optional<std::int64_t> deadline_ns) co
   return d;
 }
 
+// Before its first step: a live claimant of this UAV id in this run that has flown, or has the
+// lower key, keeps the id (session.hpp).
+std::optional<Decision> AgentSession::idTaken() {
+  if (!have_mission_ || next_step_ > 0) return std::nullopt;
+  for (const auto& [key, c] : claims_) {
+    if (c.run_id != mission_.run_id || !(c.step >= 0 || key < self_)) continue;
+    Decision d = Decision::of(Decision::Kind::kEnd);
+    d.end = EndReason::kIdTaken;
+    d.message = fmt::format("UAV id {} is already flown in mission '{}' (run id {}) by participant {} (pid {} on "
+                            "{}){}: refusing to fly it twice",
+                            my_id_, mission_.mission_id, mission_.run_id, key.text(), c.pid, c.host,
+                            c.step >= 0 ? fmt::format(", at step {}", c.step) : std::string());
+    setState(AgentState::kFailed, fmt::format("UAV id {} already flown by pid {} on {}", my_id_, c.pid, c.host));
+    return d;
+  }
+  return std::nullopt;
+}
+
 std::optional<Decision> AgentSession::endDecision() {
   if (fatal_) return fatal_;
+  if (auto taken = idTaken()) {
+    fatal_ = taken;
+    return taken;
+  }
   Decision d = Decision::of(Decision::Kind::kEnd);
   if (stop_signal_) {
     d.end = EndReason::kStopSignal;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <optional>
 
 #include "ground_spawn.hpp"
@@ -109,6 +110,7 @@ void writeStatus(const std::string& dir, const skein::ground::GroundResult& r, c
   j["run_id"] = r.run_id;
   j["mission_id"] = r.mission_id;
   j["agents"] = r.agents;
+  j["refused_claims"] = r.refused_claims;
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   std::ofstream out(std::filesystem::path(dir) / "run_status.json", std::ios::trunc);
@@ -155,6 +157,10 @@ void addOptions(CLI::App& app, Cli& cli, std::string& plan_exchange) {
                  "realtime")
       ->check(CLI::IsMember({"direct", "relayed"}));
   app.add_option("--delay-seed", opt.delay_seed, "Seed of the delay model (default: the QoS profile's)");
+  app.add_option("--run-id", opt.run_id,
+                 "The run's id (a positive 64-bit integer; default random): agents started by hand with "
+                 "the same --run-id join only this run. Refused if another ground station holds it")
+      ->check(CLI::Range(std::uint64_t{1}, std::numeric_limits<std::uint64_t>::max()));
   app.add_option("--obstacles-at", cli.updates,
                  "STEP:FILE: from step STEP on, the obstacle map is FILE's `obstacles:` (repeatable)");
   app.add_flag("--no-plots", cli.no_plots, "Skip the figures and report.md (default: make them)");
@@ -279,5 +285,5 @@ int main(int argc, char** argv) {
     spdlog::error("{}", e.what());
     return kExitRunFailed;
   }
-  return result.completed ? kExitOk : kExitRunFailed;
+  return result.exit_code;
 }

@@ -11,6 +11,7 @@
 #include "ground_station_impl.hpp"
 #include "skein/dds/latency.hpp"
 #include "skein/dds/paths.hpp"
+#include "skein/exit_codes.hpp"
 #include "skein/percentile.hpp"
 #include "skeinPubSubTypes.h"
 
@@ -137,18 +138,21 @@ void GroundStation::Impl::spawnAgents() {
   if (access(exe.c_str(), X_OK) != 0)
     throw DdsError("--spawn: cannot execute " + exe + " (skein-agent is expected next to skein-ground)");
   for (const UavSpec& u : sc_.uavs) {
+    // --run-id: they join this run only, whatever else flies on the domain.
     std::vector<std::string> args = {"--id",  std::to_string(u.id), "--domain", std::to_string(opt_.domain),
-                                     "--dds", opt_.dds_file,         "--qos",    opt_.qos_file};
+                                     "--dds", opt_.dds_file,         "--qos",    opt_.qos_file,
+                                     "--run-id", std::to_string(run_.run_id)};
     if (opt_.quiet) args.push_back("--quiet");
     children_->spawn(u.id, exe, args);
   }
   children_->startForwarding();
+  spawned_ = true;
   spdlog::info("spawned {} agents", sc_.uavs.size());
 }
 
 // Agents leave by themselves at the end of the mission or on the stop tick.
 void GroundStation::Impl::endAgents() {
-  if (!children_) return;
+  if (!children_ || !spawned_) return;
   if (!children_->waitAll(std::chrono::milliseconds(5000)))
     spdlog::warn("some agents did not exit within 5 s of the end: stopping them");
   children_->stopAll(std::chrono::milliseconds(2000));
@@ -176,11 +180,13 @@ void GroundStation::Impl::agentCounters() {
 
 GroundResult GroundStation::Impl::runAll() {
   setup();
-  if (opt_.spawn && children_) spawnAgents();
-  spdlog::info("waiting up to {} s for UAVs {}", opt_.timeout_s, fmt::join(monitorConfig().uav_ids, ", "));
-  ProgressLine line("skein-ground", opt_.quiet);
-  runSteps(line);
-  line.finish();
+  if (!failed()) {
+    if (opt_.spawn && children_) spawnAgents();
+    spdlog::info("waiting up to {} s for UAVs {}", opt_.timeout_s, fmt::join(monitorConfig().uav_ids, ", "));
+    ProgressLine line("skein-ground", opt_.quiet);
+    runSteps(line);
+    line.finish();
+  }
   const auto& failure = monitor_->failure();
   result_.completed = !failure;
   result_.reason = failure ? failure->reason : "mission complete";
@@ -188,10 +194,11 @@ GroundResult GroundStation::Impl::runAll() {
     result_.lost_ids = failure->lost_ids;
     result_.missing_ids = failure->missing_ids;
   }
-  publishStop(result_.reason);
+  const bool refused = failure && failure->refused;
+  if (!refused) publishStop(result_.reason);  // a refused run is the other ground station's to stop
   if (result_.completed) collectDeliveryLatencies();
   endAgents();
-  result_.exit_code = result_.completed ? 0 : 1;
+  result_.exit_code = result_.completed ? kExitOk : refused ? kExitIdentityTaken : kExitRunFailed;
   agentCounters();
   result_.records = monitor_->takeRecords();
   return result_;
@@ -211,6 +218,9 @@ GroundResult GroundStation::Impl::run() {
   GroundResult r = runAll();
   r.invalid_samples = monitor_->invalidSamples();
   r.invalid_by_source = monitor_->invalidBySource();
+  for (const RefusedClaim& c : monitor_->refusedClaims())
+    r.refused_claims.push_back({{"uav_id", c.id}, {"participant", c.who.text()}, {"pid", c.pid}, {"host", c.host},
+                                {"samples_dropped", c.samples}, {"flown_by", c.holder.text()}});
   r.run_id = std::to_string(run_.run_id);
   r.mission_id = run_.mission_id;
   return r;

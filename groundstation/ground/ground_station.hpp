@@ -45,6 +45,9 @@ struct GroundOptions {
   double plan_timeout_s = 2;   // agents' wait for a neighbour's plan (lockstep)
   double heartbeat_timeout_s = 3;  // a process not heard from for this long is lost
   std::optional<std::uint64_t> delay_seed;
+  // The run's id (--run-id): agents started by hand with the same --run-id join only this run.
+  // Without one, a random id (agents without --run-id take the first mission they hear).
+  std::optional<std::uint64_t> run_id;
   // How plans travel; kRelayed (the ticks carry them) only with the lockstep clock (skein-ground
   // makes it the lockstep default).
   dds::PlanExchange plan_exchange = dds::PlanExchange::kDirect;
@@ -74,6 +77,8 @@ struct GroundResult {
   nlohmann::json agents = nlohmann::json::object();  // per UAV id: its counters
   std::uint64_t invalid_samples = 0;  // received by the ground station, dropped
   std::map<std::string, std::uint64_t> invalid_by_source;  // of those: per "topic:sender id"
+  // Participants refused because another one flies the UAV id they claimed (run_status.json).
+  nlohmann::json refused_claims = nlohmann::json::array();
   std::string run_id;
   std::string mission_id;
   std::string plan_exchange;  // "direct" / "relayed"

@@ -40,11 +40,12 @@ class GroundStation::Impl {
   // The run's DDS entities; the listeners outlive the participant (declared before it).
   struct Endpoints {
     explicit Endpoints(dds::Wakeup& w);
-    void create(int domain, const std::string& dds_file);
+    void create(int domain, const std::string& dds_file, std::uint64_t run_id);
     GroundMatching matching();
 
     dds::Inbox<msg::UavTelemetry> telemetry_in;
     dds::Inbox<msg::AgentStatus> status_in;
+    dds::Inbox<msg::Mission> mission_in;  // other ground stations' missions
     dds::WriterListener obstacles_l, tick_l, reference_l, mission_l;
     std::unique_ptr<dds::Participant> participant;
     dds::fdds::DataWriter* mission_w = nullptr;
@@ -53,6 +54,7 @@ class GroundStation::Impl {
     dds::fdds::DataWriter* reference_w = nullptr;
     dds::fdds::DataReader* telemetry_r = nullptr;
     dds::fdds::DataReader* status_r = nullptr;
+    dds::fdds::DataReader* mission_r = nullptr;
   };
 
   std::int64_t steps() const { return sc_.steps(); }
@@ -70,6 +72,9 @@ class GroundStation::Impl {
   // Samples in, time passing, notices out.
   void takeStatuses(Now t);
   void takeTelemetry(Now t);
+  void takeMissions();
+  // With an explicit --run-id: listens for another ground station of that run before flying.
+  void listenForOtherGround();
   void reapChildren();
   void sendHeartbeat(Now t);
   void pump();
@@ -124,6 +129,7 @@ class GroundStation::Impl {
   // the next tick itself as soon as the last telemetry of the step is in: no hop to the main
   // thread on the hot path.
   bool lockstep_active_ = false;
+  bool spawned_ = false;  // --spawn: the agents are started (not when the run was refused first)
   ProgressLine* progress_ = nullptr;
 };
 

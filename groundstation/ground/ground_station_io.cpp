@@ -41,17 +41,25 @@ std::uint64_t newRunId() {
 }  // namespace
 
 GroundStation::Impl::Endpoints::Endpoints(Wakeup& w)
-    : telemetry_in(w), status_in(w), obstacles_l(w), tick_l(w), reference_l(w), mission_l(w) {}
+    : telemetry_in(w), status_in(w), mission_in(w), obstacles_l(w), tick_l(w), reference_l(w), mission_l(w) {}
 
-void GroundStation::Impl::Endpoints::create(int domain, const std::string& dds_file) {
+// The mission and the status domain-wide, the rest in the run's partition (topics.hpp).
+void GroundStation::Impl::Endpoints::create(int domain, const std::string& dds_file, std::uint64_t run_id) {
   participant = std::make_unique<Participant>(domain, dds_file);
   Participant& p = *participant;
-  telemetry_r = p.reader(p.topic<msg::UavTelemetryPubSubType>(kTelemetryTopic), kTelemetryProfile, &telemetry_in);
+  p.joinRun(run_id);
+  const Scope run = Scope::kRun;
+  telemetry_r =
+      p.reader(p.topic<msg::UavTelemetryPubSubType>(kTelemetryTopic), kTelemetryProfile, &telemetry_in, {}, run);
   status_r = p.reader(p.topic<msg::AgentStatusPubSubType>(kStatusTopic), kStatusProfile, &status_in);
-  obstacles_w = p.writer(p.topic<msg::ObstacleMapPubSubType>(kObstaclesTopic), kObstaclesProfile, &obstacles_l);
-  tick_w = p.writer(p.topic<msg::StepTickPubSubType>(kTickTopic), kTickProfile, &tick_l);
-  reference_w = p.writer(p.topic<msg::ReferenceWindowPubSubType>(kReferenceTopic), kReferenceProfile, &reference_l);
-  mission_w = p.writer(p.topic<msg::MissionPubSubType>(kMissionTopic), kMissionProfile, &mission_l);
+  obstacles_w =
+      p.writer(p.topic<msg::ObstacleMapPubSubType>(kObstaclesTopic), kObstaclesProfile, &obstacles_l, {}, run);
+  tick_w = p.writer(p.topic<msg::StepTickPubSubType>(kTickTopic), kTickProfile, &tick_l, {}, run);
+  reference_w = p.writer(p.topic<msg::ReferenceWindowPubSubType>(kReferenceTopic), kReferenceProfile,
+                         &reference_l, {}, run);
+  auto* mission_t = p.topic<msg::MissionPubSubType>(kMissionTopic);
+  mission_r = p.reader(mission_t, kMissionProfile, &mission_in);
+  mission_w = p.writer(mission_t, kMissionProfile, &mission_l);
 }
 
 GroundMatching GroundStation::Impl::Endpoints::matching() {
@@ -76,7 +84,7 @@ MonitorConfig GroundStation::Impl::monitorConfig() const {
 
 RunSettings GroundStation::Impl::runSettings() const {
   RunSettings r;
-  r.run_id = newRunId();
+  r.run_id = opt_.run_id.value_or(newRunId());
   r.mission_id = fmt::format("{}-{}-{}", sc_.name, skein::dds::hostName(), getpid()).substr(0, 64);
   r.realtime = opt_.realtime;
   r.time_scale = opt_.time_scale;
@@ -109,11 +117,34 @@ void GroundStation::Impl::setup() {
   result_.plan_exchange = planExchangeName(run_.plan_exchange);
   makeMission();
   monitor_ = std::make_unique<RunMonitor>(monitorConfig(), run_.run_id, t0_clocks_);
-  io_.create(opt_.domain, opt_.dds_file);
+  io_.create(opt_.domain, opt_.dds_file, run_.run_id);
+  listenForOtherGround();
+  if (failed()) return;
   msg::ObstacleMap map = toObstacleMap(run_.run_id, obstacle_revision_, sc_.obstacles);
   io_.obstacles_w->write(&map);
   io_.mission_w->write(&mission_);
   logMission();
+}
+
+// A random run id cannot clash; one given with --run-id can. Discovery on loopback takes well
+// under this; a ground station heard later is still refused until step 0 (RunMonitor).
+void GroundStation::Impl::listenForOtherGround() {
+  if (!opt_.run_id) return;
+  const auto until = Clock::now() + std::chrono::seconds(2);
+  while (Clock::now() < until && !failed()) {
+    wakeup_.waitUntil(wake_seen_, std::min(until, Clock::now() + std::chrono::milliseconds(50)));
+    takeMissions();
+  }
+  logNotices();
+}
+
+void GroundStation::Impl::takeMissions() {
+  const SenderKey self = io_.participant->key();
+  for (auto& item : io_.mission_in.drain()) {
+    const SenderKey from = senderOf(item.publication);
+    if (from != self && item.sample.run_id() == run_.run_id)
+      monitor_->onOtherGround(from, item.sample.mission_id().to_string());
+  }
 }
 
 void GroundStation::Impl::logMission() const {
@@ -131,6 +162,7 @@ void GroundStation::Impl::takeStatuses(Now t) {
   for (auto& item : io_.status_in.drain()) {
     const msg::AgentStatus& m = item.sample;
     StatusSample s;
+    s.from = senderOf(item.publication);
     s.id = m.id();
     s.run_id = m.run_id();
     s.state = stateOf(m.state());
@@ -148,7 +180,7 @@ void GroundStation::Impl::takeStatuses(Now t) {
   for (const LivelinessEvent& e : io_.status_in.drainLiveliness()) {
     if (e.alive_change >= 0) continue;
     const auto it = status_writers_.find(e.publication);
-    if (it != status_writers_.end()) monitor_->onLivelinessLost(it->second);
+    if (it != status_writers_.end()) monitor_->onLivelinessLost(it->second, senderOf(e.publication));
   }
 }
 
@@ -158,6 +190,7 @@ void GroundStation::Impl::takeTelemetry(Now t) {
     const msg::UavTelemetry& m = item.sample;
     if (m.run_id() != run_.run_id) continue;  // another run's (the monitor would ignore it too)
     TelemetrySample s;
+    s.from = senderOf(item.publication);
     s.run_id = m.run_id();
     s.id = m.id();
     AgentCounters c;
@@ -196,6 +229,7 @@ void GroundStation::Impl::pump() {
   const Now t = readClocks();
   takeStatuses(t);
   takeTelemetry(t);
+  takeMissions();
   reapChildren();
   monitor_->advance(t);
   sendHeartbeat(t);

@@ -41,18 +41,23 @@ Options parseOptions(int argc, char** argv) {
   return o;
 }
 
-// The participant with the readers it listens on and the writers of the invalid samples.
+// The participant with the readers it listens on and the writers of the invalid samples (in the
+// run's partition, which it joins once it has the mission).
 struct Rogue {
   Rogue(const Options& o, Wakeup& wakeup) : missions(wakeup), ticks(wakeup) {
     loadProfileFile(o.dds_file, "--dds");
     loadQosFiles(o.qos_file);
     dds = std::make_unique<Participant>(o.domain, o.dds_file);
     dds->reader(dds->topic<msg::MissionPubSubType>(kMissionTopic), kMissionProfile, &missions);
-    dds->reader(dds->topic<msg::StepTickPubSubType>(kTickTopic), kTickProfile, &ticks);
-    plan_w = dds->writer(dds->topic<msg::UavPlanPubSubType>(kPlanTopic), kPlanProfile);
-    tele_w = dds->writer(dds->topic<msg::UavTelemetryPubSubType>(kTelemetryTopic), kTelemetryProfile);
-    ref_w = dds->writer(dds->topic<msg::ReferenceWindowPubSubType>(kReferenceTopic), kReferenceProfile);
-    obst_w = dds->writer(dds->topic<msg::ObstacleMapPubSubType>(kObstaclesTopic), kObstaclesProfile);
+  }
+  void join(std::uint64_t run) {
+    dds->joinRun(run);
+    const Scope r = Scope::kRun;
+    dds->reader(dds->topic<msg::StepTickPubSubType>(kTickTopic), kTickProfile, &ticks, {}, r);
+    plan_w = dds->writer(dds->topic<msg::UavPlanPubSubType>(kPlanTopic), kPlanProfile, nullptr, {}, r);
+    tele_w = dds->writer(dds->topic<msg::UavTelemetryPubSubType>(kTelemetryTopic), kTelemetryProfile, nullptr, {}, r);
+    ref_w = dds->writer(dds->topic<msg::ReferenceWindowPubSubType>(kReferenceTopic), kReferenceProfile, nullptr, {}, r);
+    obst_w = dds->writer(dds->topic<msg::ObstacleMapPubSubType>(kObstaclesTopic), kObstaclesProfile, nullptr, {}, r);
   }
   Inbox<msg::Mission> missions;
   Inbox<msg::StepTick> ticks;
@@ -133,6 +138,7 @@ int main(int argc, char** argv) {
   }
   if (!have) return 1;
   const std::uint64_t run = mission.run.run_id;
+  rogue.join(run);
   int sent = 0;
   bool stop = false;
   while (!stop && signals.stopSignal() == 0 && std::chrono::steady_clock::now() < give_up) {

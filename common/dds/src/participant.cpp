@@ -1,6 +1,8 @@
 #include "skein/dds/participant.hpp"
 
+#include <algorithm>
 #include <sstream>
+#include <stdexcept>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
@@ -52,28 +54,59 @@ fdds::Topic* Participant::createTopic(fdds::TypeSupport& type, const char* name)
   return t;
 }
 
+void Participant::joinRun(std::uint64_t run_id) {
+  if (run_publisher_) throw std::logic_error("a participant joins one run");
+  const std::string partition = runPartition(run_id);
+  fdds::PublisherQos pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
+  pub_qos.partition().push_back(partition.c_str());
+  fdds::SubscriberQos sub_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+  sub_qos.partition().push_back(partition.c_str());
+  run_publisher_ = participant_->create_publisher(pub_qos);
+  run_subscriber_ = participant_->create_subscriber(sub_qos);
+  if (!run_publisher_ || !run_subscriber_)
+    throw DdsError("cannot create the DDS publisher/subscriber of partition " + partition);
+}
+
+SenderKey Participant::key() const {
+  SenderKey k;
+  const auto& prefix = participant_->guid().guidPrefix;
+  std::copy(std::begin(prefix.value), std::end(prefix.value), k.bytes.begin());
+  return k;
+}
+
+SenderKey senderOf(const fdds::InstanceHandle_t& publication) {
+  SenderKey k;
+  const auto guid = eprosima::fastrtps::rtps::iHandle2GUID(publication);
+  std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), k.bytes.begin());
+  return k;
+}
+
 fdds::DataWriter* Participant::writer(fdds::Topic* topic, const std::string& profile,
                                       fdds::DataWriterListener* listener,
-                                      const std::function<void(fdds::DataWriterQos&)>& tweak) {
+                                      const std::function<void(fdds::DataWriterQos&)>& tweak, Scope scope) {
   const std::string name = profile + "_writer";
+  fdds::Publisher* publisher = scope == Scope::kRun ? run_publisher_ : publisher_;
+  if (!publisher) throw std::logic_error("writer of profile '" + name + "': the participant joined no run");
   fdds::DataWriterQos qos;
-  if (publisher_->get_datawriter_qos_from_profile(name, qos) != ReturnCode_t::RETCODE_OK)
+  if (publisher->get_datawriter_qos_from_profile(name, qos) != ReturnCode_t::RETCODE_OK)
     throw DdsError("QoS profile '" + name + "' not found (--qos file)");
   if (tweak) tweak(qos);
-  fdds::DataWriter* w = publisher_->create_datawriter(topic, qos, listener);
+  fdds::DataWriter* w = publisher->create_datawriter(topic, qos, listener);
   if (!w) throw DdsError("cannot create the DDS writer of profile '" + name + "'");
   return w;
 }
 
 fdds::DataReader* Participant::reader(fdds::Topic* topic, const std::string& profile,
                                       fdds::DataReaderListener* listener,
-                                      const std::function<void(fdds::DataReaderQos&)>& tweak) {
+                                      const std::function<void(fdds::DataReaderQos&)>& tweak, Scope scope) {
   const std::string name = profile + "_reader";
+  fdds::Subscriber* subscriber = scope == Scope::kRun ? run_subscriber_ : subscriber_;
+  if (!subscriber) throw std::logic_error("reader of profile '" + name + "': the participant joined no run");
   fdds::DataReaderQos qos;
-  if (subscriber_->get_datareader_qos_from_profile(name, qos) != ReturnCode_t::RETCODE_OK)
+  if (subscriber->get_datareader_qos_from_profile(name, qos) != ReturnCode_t::RETCODE_OK)
     throw DdsError("QoS profile '" + name + "' not found (--qos file)");
   if (tweak) tweak(qos);
-  fdds::DataReader* r = subscriber_->create_datareader(topic, qos, listener);
+  fdds::DataReader* r = subscriber->create_datareader(topic, qos, listener);
   if (!r) throw DdsError("cannot create the DDS reader of profile '" + name + "'");
   return r;
 }

@@ -53,7 +53,7 @@ std::vector<MonitorNotice> RunMonitor::takeNotices() {
 
 void RunMonitor::fail(const std::string& why, int lost_id) {
   if (failure_) return;  // the first problem is the reason; what follows is its consequence
-  failure_ = RunFailure{why, {}, {}};
+  failure_ = RunFailure{why, false, {}, {}};
   if (lost_id >= 0) failure_->lost_ids.push_back(lost_id);
   notice(MonitorNotice::Level::kError, why);
 }
@@ -67,10 +67,55 @@ void RunMonitor::invalid(int sender, const std::string& why) {
                        sender >= 0 ? fmt::format(" from UAV {}", sender) : std::string(), why));
 }
 
+RefusedClaim& RunMonitor::refusal(const UavRecord& u, const SenderKey& from) {
+  for (RefusedClaim& r : refused_)
+    if (r.id == u.id && r.who == from) return r;
+  refused_.push_back({u.id, from, 0, {}, u.holder, 0});
+  return refused_.back();
+}
+
+// The first participant of this run to speak for a UAV holds it. Before step 0 two claimants
+// settle as the agents do among themselves (AgentSession): the lower key keeps the id, so that
+// ground station and agents agree on who flies it. From step 0 on the holder stays.
+bool RunMonitor::claim(UavRecord& u, const SenderKey& from, int pid, const std::string& host) {
+  if (!u.held || u.holder == from) {
+    u.held = true;
+    u.holder = from;
+    return true;
+  }
+  if (phase_ == Phase::kStartup && from < u.holder) {
+    RefusedClaim& old = refusal(u, u.holder);
+    old.pid = u.pid;
+    old.host = u.host;
+    old.holder = from;
+    notice(MonitorNotice::Level::kWarn,
+           fmt::format("UAV {}: participant {} (pid {} on {}) and participant {} both claim it before step 0; "
+                       "the lower key, {}, keeps it",
+                       u.id, u.holder.text(), u.pid, u.host, from.text(), from.text()));
+    u.holder = from;
+    return true;
+  }
+  RefusedClaim& r = refusal(u, from);
+  if (pid != 0) {
+    r.pid = pid;
+    r.host = host;
+  }
+  if (r.samples++ == 0)
+    notice(MonitorNotice::Level::kWarn,
+           fmt::format("refused participant {}{} claiming UAV {}: it is flown by participant {} (pid {} on {}); "
+                       "its samples are dropped (counted, not logged)",
+                       from.text(), pid != 0 ? fmt::format(" (pid {} on {})", pid, host) : std::string(), u.id,
+                       u.holder.text(), u.pid, u.host));
+  return false;
+}
+
 bool RunMonitor::onStatus(const StatusSample& s, Now now) {
   UavRecord* u = find(s.id);
   if (!u) return false;                                   // not one of ours
   if (s.run_id != 0 && s.run_id != run_id_) return false;  // another run's agent
+  // Without a mission yet an agent claims nothing; once the id is held, only its holder speaks.
+  if (s.run_id == 0 && u->held && u->holder != s.from) return false;
+  if (s.run_id == run_id_ && !claim(*u, s.from, s.pid, s.host)) return false;
   if (!u->appeared) notice(MonitorNotice::Level::kInfo, fmt::format("UAV {} appeared (pid {} on {})", u->id, s.pid, s.host));
   u->appeared = true;
   u->heard_ns = now.steady_ns;
@@ -83,18 +128,19 @@ bool RunMonitor::onStatus(const StatusSample& s, Now now) {
     u->delivery_count = s.delivery_count;
     u->delivery_max_us = s.delivery_max_us;
   }
-  if (s.run_id == run_id_) {
-    u->state = s.state;
-    u->reason = s.reason;
-    if (u->state == UavState::kFailed && owes(*u))
-      fail(fmt::format("UAV {} failed at step {}: {}", u->id, s.step + 1, u->reason), u->id);
-  }
+  if (s.run_id != run_id_) return false;
+  u->state = s.state;
+  u->reason = s.reason;
+  if (u->state == UavState::kFailed && owes(*u))
+    fail(fmt::format("UAV {} failed at step {}: {}", u->id, s.step + 1, u->reason), u->id);
   return true;
 }
 
-void RunMonitor::onLivelinessLost(int id) {
-  const UavRecord* u = find(id);
-  if (u && owes(*u))
+void RunMonitor::onLivelinessLost(int id, const SenderKey& from) {
+  UavRecord* u = find(id);
+  if (!u || (u->held && u->holder != from)) return;  // a refused claimant's loss changes nothing
+  u->held = false;
+  if (owes(*u))
     fail(fmt::format("lost UAV {} (pid {} on {}): its DDS liveliness ended at step {}", u->id, u->pid, u->host,
                      u->last_step + 1),
          u->id);
@@ -122,6 +168,7 @@ RunMonitor::TelemetryVerdict RunMonitor::onTelemetry(TelemetrySample s, Now now)
     invalid(s.id, fmt::format("step {} is ahead of the lockstep step {}", k, cur_step_));
     return TelemetryVerdict::kInvalid;
   }
+  if (!claim(*u, s.from, 0, {})) return TelemetryVerdict::kRefused;
   u->heard_ns = now.steady_ns;
   char& got = u->got[static_cast<std::size_t>(k)];
   if (got) return TelemetryVerdict::kDuplicate;
@@ -143,6 +190,23 @@ void RunMonitor::onChildExit(int id, int pid, const std::string& how, bool succe
 }
 
 void RunMonitor::onStopSignal(const std::string& name) { fail(fmt::format("interrupted by {}", name)); }
+
+void RunMonitor::onOtherGround(const SenderKey& who, const std::string& mission_id) {
+  if (std::find(other_grounds_.begin(), other_grounds_.end(), who) != other_grounds_.end()) return;
+  other_grounds_.push_back(who);
+  if (phase_ != Phase::kStartup) {
+    notice(MonitorNotice::Level::kWarn,
+           fmt::format("another ground station (participant {}, mission '{}') claims run {}: this one already "
+                       "flies it and keeps it",
+                       who.text(), mission_id, run_id_));
+    return;
+  }
+  if (failure_) return;  // failed already: that is the reason
+  fail(fmt::format("run {} already has a ground station: mission '{}' (participant {}); refusing to run it "
+                   "twice",
+                   run_id_, mission_id, who.text()));
+  failure_->refused = true;
+}
 
 void RunMonitor::advance(Now now) {
   // Silence counts from step 0 on (while everybody starts up, a loaded machine may be slow to

@@ -22,6 +22,7 @@
 #include "skein/now.hpp"
 #include "skein/obstacle.hpp"
 #include "skein/reference.hpp"
+#include "skein/sender_key.hpp"
 
 namespace skein::agent {
 
@@ -69,6 +70,7 @@ struct SessionCounters {
   std::uint64_t missing_plans = 0;
   std::uint64_t late_steps = 0;
   std::uint64_t local_references = 0;
+  std::uint64_t refused_plans = 0;  // valid plans from a participant other than the sender id's holder
 };
 
 // Why a run ends before its last step.
@@ -77,6 +79,17 @@ enum class EndReason {
   kStoppedByGround,  // the ground station's stop tick before the last step
   kGroundLost,       // the ground station's silence or lost liveliness
   kNotInMission,     // this agent's id is not in the mission
+  kIdTaken,          // another participant already flies this agent's UAV id in its run
+};
+
+// Another participant's AgentStatus for this agent's own UAV id: someone else claims it.
+struct Claim {
+  SenderKey from;
+  std::uint64_t run_id = 0;
+  AgentState state = AgentState::kWaitingMission;
+  std::int64_t step = -1;  // its last step flown
+  int pid = 0;
+  std::string host;
 };
 
 struct Decision {
@@ -129,7 +142,9 @@ class AgentSession {
   static constexpr std::int64_t kFlushWaitNs = 10'000'000'000;  // for the stop after the last step
   static constexpr double kBeatBeforeMissionS = 0.5;
 
-  explicit AgentSession(int my_id);
+  // run_id: the run this agent was started for (--run-id): only that run's mission is taken.
+  // Without one, the first valid mission heard, and from then on only that run.
+  explicit AgentSession(int my_id, std::optional<std::uint64_t> run_id = std::nullopt);
 
   // Inputs. Samples of another run are ignored; `bad` (empty: valid) is what the conversion
   // found wrong with a sample: it is counted and logged once per topic and sender.
@@ -145,9 +160,14 @@ class AgentSession {
                    const std::string& bad);
   // True when the tick is one of a step still to come (its relayed plans go to onPlan next).
   bool onTick(TickSample tick, Now now);
-  enum class PlanVerdict { kIgnored, kInvalid, kAccepted };
-  // kIgnored: another run's, or this agent's own.
-  PlanVerdict onPlan(std::uint64_t run_id, int sender, const NeighbourPlan& plan, const std::string& bad);
+  enum class PlanVerdict { kIgnored, kInvalid, kRefused, kAccepted };
+  // kIgnored: another run's, or this agent's own. `from` (unknown for relayed plans, which the
+  // ground station checked): the first participant whose valid plan comes for an id holds it;
+  // valid plans for that id from another one are kRefused (counted, named once). A restarted
+  // agent taking its id up again would need the holder released when its writer's liveliness
+  // ends (not done: a lost UAV ends the run).
+  PlanVerdict onPlan(std::uint64_t run_id, int sender, const NeighbourPlan& plan, const std::string& bad,
+                     const SenderKey& from = {});
   // What the adapter checks on a sample's header before converting it: a sample these reject is
   // one the matching on* call would ignore unread (nothing counted, nothing logged).
   bool ofThisRun(std::uint64_t run_id) const { return have_mission_ && run_id == mission_.run_id; }
@@ -155,6 +175,17 @@ class AgentSession {
   bool takesStep(std::uint64_t run_id, std::int64_t step) const { return ofThisRun(run_id) && step >= next_step_; }
   // A neighbour's plan: this run's, and not this agent's own.
   bool takesPlan(std::uint64_t run_id, int sender) const { return ofThisRun(run_id) && sender != my_id_; }
+  // The run id this agent's status carries: its mission's, else the one it was started for, else 0.
+  std::uint64_t statusRunId() const { return have_mission_ ? mission_.run_id : wanted_run_.value_or(0); }
+  // Who flies which UAV id. Before its first step an agent gives its id up (kIdTaken) to a live
+  // participant claiming it in the same run that has flown a step, or, if neither has, whose key
+  // is lower (the ground station settles such a start-up tie alike). After its first step it
+  // keeps the id; the ground station refuses the other. The adapter passes its own key, the
+  // claims (statuses of its id from other participants) and the loss of a claimant's writer.
+  void setSelf(const SenderKey& self) { self_ = self; }
+  bool watchesClaims() const { return !fatal_ && next_step_ == 0; }
+  void onClaim(const Claim& c);
+  void onClaimGone(const SenderKey& from) { claims_.erase(from); }
   // The ground station's liveliness (alive writers of its tick topic).
   void onGroundLiveliness(int alive_count, Now now);
   void onStopSignal(const std::string& name);  // "SIGINT" / "SIGTERM"
@@ -190,6 +221,7 @@ class AgentSession {
  private:
   enum class Phase { kWaitingMission, kPreparing, kWaitingStart, kRunning, kFlushing, kFinished, kEnded };
   std::optional<Decision> endDecision();
+  std::optional<Decision> idTaken();
   Decision readiness(Now now);
   Decision lockstepStep(Now now);
   Decision realtimeStep(Now now);
@@ -203,6 +235,10 @@ class AgentSession {
   std::int64_t timeoutNs(double s) const { return static_cast<std::int64_t>(s * 1e9); }
 
   int my_id_;
+  std::optional<std::uint64_t> wanted_run_;
+  SenderKey self_;
+  std::map<SenderKey, Claim> claims_;
+  std::map<int, SenderKey> plan_senders_;  // per UAV id: the participant whose plans count
   Phase phase_ = Phase::kWaitingMission;
   bool have_mission_ = false;
   SessionConfig mission_;

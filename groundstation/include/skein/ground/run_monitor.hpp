@@ -17,6 +17,7 @@
 
 #include "skein/metrics.hpp"
 #include "skein/now.hpp"
+#include "skein/sender_key.hpp"
 
 namespace skein::ground {
 
@@ -39,6 +40,7 @@ const char* uavStateName(UavState s);  // "matching its peers", ...
 
 // An AgentStatus as received.
 struct StatusSample {
+  SenderKey from;  // the participant that wrote it
   int id = 0;
   std::uint64_t run_id = 0;  // 0: the agent holds no mission yet
   UavState state = UavState::kWaitingMission;
@@ -63,6 +65,7 @@ struct RelayedPlan {
 // A UavTelemetry as received, converted and checked (bad: why it is not valid, the plan it
 // carries included; empty if it is).
 struct TelemetrySample {
+  SenderKey from;  // the participant that wrote it
   std::uint64_t run_id = 0;
   int id = 0;
   std::string bad;
@@ -102,6 +105,9 @@ struct RunDecision {
 
 struct RunFailure {
   std::string reason;
+  // Refused: another ground station holds this run id. Nothing of the run is this one's: it
+  // must not stop the run (its stop tick would reach the other one's agents).
+  bool refused = false;
   std::vector<int> lost_ids;     // agents lost during the run
   std::vector<int> missing_ids;  // agents that never appeared, or that are rows short at the end
 };
@@ -122,6 +128,20 @@ struct UavRecord {
   std::vector<std::uint32_t> delivery_counts;
   std::uint64_t delivery_count = 0;
   double delivery_max_us = 0;
+  // The participant that flies this UAV in this run: bound at first contact (its first status
+  // or telemetry of this run), then the only one whose samples count for the id.
+  bool held = false;
+  SenderKey holder;
+};
+
+// A participant refused because another one already flies the UAV id it claims.
+struct RefusedClaim {
+  int id = 0;
+  SenderKey who;
+  int pid = 0;  // from its status (0: only its telemetry was seen)
+  std::string host;
+  SenderKey holder;  // the one flying the id when it was refused
+  std::uint64_t samples = 0;  // its statuses and telemetry dropped
 };
 
 class RunMonitor {
@@ -132,15 +152,23 @@ class RunMonitor {
 
   RunMonitor(MonitorConfig config, std::uint64_t run_id, Now now);
 
-  // Inputs. False / kIgnored: another run's sample, or not a roster UAV's status.
+  // Inputs. onStatus is true when the sender holds the UAV in this run (the adapter then watches
+  // that writer's liveliness); false: another run's, not a roster UAV's, a status without a
+  // mission yet, or one from a participant refused because another one holds the id.
   bool onStatus(const StatusSample& s, Now now);
   // An agent's status writer lost its liveliness (the adapter maps writers to the ids onStatus
-  // accepted).
-  void onLivelinessLost(int id);
-  enum class TelemetryVerdict { kIgnored, kInvalid, kDuplicate, kAccepted };
+  // accepted). Only the holder's loss counts; the id is then released: a participant that
+  // claims it later binds it (the way back in for a restarted agent).
+  void onLivelinessLost(int id, const SenderKey& from = {});
+  // kRefused: valid, but from a participant other than the UAV's holder (dropped, counted).
+  enum class TelemetryVerdict { kIgnored, kInvalid, kDuplicate, kRefused, kAccepted };
   TelemetryVerdict onTelemetry(TelemetrySample s, Now now);
   void onChildExit(int id, int pid, const std::string& how, bool success);
   void onStopSignal(const std::string& name);  // "SIGINT" / "SIGTERM"
+  // Another participant's mission for this run id: a second ground station of the run. Before
+  // step 0 this one gives way (fails, refused); from step 0 on it keeps the run (the other one
+  // gives way) and warns once.
+  void onOtherGround(const SenderKey& who, const std::string& mission_id);
   // The adapter could not carry out an answer: the run ends with `why`.
   void abort(const std::string& why) { fail(why); }
   void setMatching(const GroundMatching& m) { matching_ = m; }
@@ -164,6 +192,7 @@ class RunMonitor {
   const std::vector<double>& stepLatenciesUs() const { return round_trip_us_; }
   std::uint64_t invalidSamples() const { return invalid_samples_; }
   const std::map<std::string, std::uint64_t>& invalidBySource() const { return invalid_by_source_; }
+  const std::vector<RefusedClaim>& refusedClaims() const { return refused_; }
   // The telemetry records, ordered by step and roster index (takes them).
   std::vector<StepRecord> takeRecords();
 
@@ -180,6 +209,9 @@ class RunMonitor {
   bool owes(const UavRecord& u) const { return u.received < config_.steps; }
   void fail(const std::string& why, int lost_id = -1);
   void invalid(int sender, const std::string& why);
+  // Binds `from` to u at first contact; false (counted, named once) when another holds it.
+  bool claim(UavRecord& u, const SenderKey& from, int pid, const std::string& host);
+  RefusedClaim& refusal(const UavRecord& u, const SenderKey& from);
   void notice(MonitorNotice::Level level, std::string text);
   UavRecord* find(int id);
   std::int64_t ns(double s) const { return static_cast<std::int64_t>(s * 1e9); }
@@ -204,6 +236,8 @@ class RunMonitor {
   std::vector<double> round_trip_us_;  // lockstep: tick -> the step's last telemetry
   std::uint64_t invalid_samples_ = 0;
   std::map<std::string, std::uint64_t> invalid_by_source_;  // "telemetry:sender id"
+  std::vector<RefusedClaim> refused_;
+  std::vector<SenderKey> other_grounds_;  // warned about
   std::vector<MonitorNotice> notices_;
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 // Endpoint listeners: reader inboxes that hand samples and liveliness changes to the main
 // thread (Wakeup), and the matched-endpoint bookkeeping of readers and writers.
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <mutex>
@@ -65,6 +66,13 @@ class Inbox : public fdds::DataReaderListener {
   explicit Inbox(Wakeup& wakeup) : wakeup_(wakeup) {}
 
   void on_data_available(fdds::DataReader* reader) override {
+    if (muted_) {  // taken and dropped, nobody woken
+      T sample;
+      fdds::SampleInfo info;
+      while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      }
+      return;
+    }
     {
       std::lock_guard<std::mutex> lock(m_);
       Item item;
@@ -83,6 +91,7 @@ class Inbox : public fdds::DataReaderListener {
     wakeup_.dataArrived();
   }
   void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& s) override {
+    if (muted_) return;
     {
       std::lock_guard<std::mutex> lock(m_);
       events_.push_back({s.alive_count, s.not_alive_count, s.alive_count_change,
@@ -98,6 +107,10 @@ class Inbox : public fdds::DataReaderListener {
   int remoteWriters(fdds::DataReader* reader) const {
     return reader ? matches_.remote(reader->guid()) : 0;
   }
+
+  // From now on samples and liveliness changes are dropped as they come (a reader no longer
+  // needed costs no wake-up; deleting it could wait for a listener that waits for the work lock).
+  void mute() { muted_ = true; }
 
   std::vector<Item> drain() {
     std::vector<Item> out;
@@ -115,6 +128,7 @@ class Inbox : public fdds::DataReaderListener {
  private:
   Wakeup& wakeup_;
   MatchTracker matches_;
+  std::atomic<bool> muted_{false};
   std::mutex m_;
   std::vector<Item> items_;
   std::vector<LivelinessEvent> events_;

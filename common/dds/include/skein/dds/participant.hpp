@@ -17,12 +17,18 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "skein/dds/error.hpp"
+#include "skein/sender_key.hpp"
 
 namespace skein::dds {
 
 namespace fdds = eprosima::fastdds::dds;
 
-// One DomainParticipant of the "skein_participant" profile with a publisher and a subscriber.
+// Where an endpoint lives: domain-wide (the mission, the agents' status) or in the run's
+// partition (runPartition, topics.hpp; joinRun first).
+enum class Scope { kDomain, kRun };
+
+// One DomainParticipant of the "skein_participant" profile with a publisher and a subscriber,
+// and once it joined a run, a second pair in the run's partition.
 // Destroy it before the listeners it was given.
 class Participant {
  public:
@@ -38,14 +44,20 @@ class Participant {
     fdds::TypeSupport type(new PubSubType());
     return createTopic(type, name);
   }
+  // The publisher and subscriber of run `run_id`'s partition (once: a participant flies one run).
+  void joinRun(std::uint64_t run_id);
   // "<profile>_writer" / "<profile>_reader" of the QoS file; `tweak` may adjust the QoS.
   fdds::DataWriter* writer(fdds::Topic* topic, const std::string& profile,
                            fdds::DataWriterListener* listener = nullptr,
-                           const std::function<void(fdds::DataWriterQos&)>& tweak = {});
+                           const std::function<void(fdds::DataWriterQos&)>& tweak = {},
+                           Scope scope = Scope::kDomain);
   fdds::DataReader* reader(fdds::Topic* topic, const std::string& profile,
                            fdds::DataReaderListener* listener,
-                           const std::function<void(fdds::DataReaderQos&)>& tweak = {});
+                           const std::function<void(fdds::DataReaderQos&)>& tweak = {},
+                           Scope scope = Scope::kDomain);
   fdds::DomainParticipant* get() { return participant_; }
+  // This participant's GUID prefix (what SenderKey holds).
+  SenderKey key() const;
   int domain() const { return domain_; }
 
  private:
@@ -54,7 +66,12 @@ class Participant {
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
+  fdds::Publisher* run_publisher_ = nullptr;
+  fdds::Subscriber* run_subscriber_ = nullptr;
 };
+
+// The participant that wrote a sample (from its writer's handle).
+SenderKey senderOf(const fdds::InstanceHandle_t& publication);
 
 int matchedReaders(fdds::DataWriter* w);   // current_count of the publication-matched status
 int matchedWriters(fdds::DataReader* r);   // current_count of the subscription-matched status

@@ -1,5 +1,8 @@
 #pragma once
 // Topic and QoS-profile names shared by skein-agent and skein-ground (deploy/qos/).
+#include <cstdint>
+#include <string>
+
 namespace skein::dds {
 
 inline constexpr const char* kParticipantProfile = "skein_participant";  // deploy/dds/*.xml
@@ -11,6 +14,11 @@ inline constexpr const char* kTickTopic = "skein_tick";
 inline constexpr const char* kPlanTopic = "skein_plan";
 inline constexpr const char* kTelemetryTopic = "skein_telemetry";
 inline constexpr const char* kStatusTopic = "skein_status";
+
+// Every topic but the mission and the agents' status lives in its run's own DDS partition: two
+// runs on one domain never match each other's run endpoints (readiness, liveliness and traffic
+// stay per run). The mission and the status are domain-wide: agents find the run there.
+inline std::string runPartition(std::uint64_t run_id) { return "skein-run-" + std::to_string(run_id); }
 
 // Profile prefixes: "<prefix>_writer" / "<prefix>_reader" in the QoS file.
 inline constexpr const char* kMissionProfile = "mission";

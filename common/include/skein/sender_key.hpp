@@ -1,0 +1,36 @@
+#pragma once
+// Who sent a sample, as the protocol cores (AgentSession, RunMonitor) see it: the sending DDS
+// participant's GUID prefix, 12 opaque bytes. The adapters copy it from the sample's writer
+// handle; the cores only compare keys (cheap: no strings on the hot path) and print one when they
+// name a participant. All zero: unknown (a sample whose sender is not told, e.g. a relayed plan).
+#include <array>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+namespace skein {
+
+struct SenderKey {
+  std::array<std::uint8_t, 12> bytes{};
+
+  bool known() const {
+    for (std::uint8_t b : bytes)
+      if (b != 0) return true;
+    return false;
+  }
+  bool operator==(const SenderKey& o) const { return bytes == o.bytes; }
+  bool operator!=(const SenderKey& o) const { return bytes != o.bytes; }
+  bool operator<(const SenderKey& o) const { return bytes < o.bytes; }
+  // As Fast DDS prints a GUID prefix: "01.0f.a3.…" (12 bytes).
+  std::string text() const {
+    std::string out;
+    char hex[4];
+    for (std::size_t i = 0; i < bytes.size(); ++i) {
+      std::snprintf(hex, sizeof hex, "%02x", bytes[i]);
+      out += (i ? "." : "") + std::string(hex);
+    }
+    return out;
+  }
+};
+
+}  // namespace skein
