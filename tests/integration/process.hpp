@@ -103,4 +103,19 @@ inline int sweepOrphans() {
   return static_cast<int>(kids.size());
 }
 
+// Waits up to timeout for the orphans reparented to this process (e.g. the agents of a killed
+// ground station, which die with their parent a moment later) to exit, reaping them; returns
+// how many are still alive. Call it only once every Process child has been waited for.
+inline int awaitOrphans(std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    int st = 0;
+    while (::waitpid(-1, &st, WNOHANG) > 0) {
+    }
+    const auto kids = childrenOf(::getpid());
+    if (kids.empty() || std::chrono::steady_clock::now() >= end) return static_cast<int>(kids.size());
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+}
+
 }  // namespace skein::test

@@ -75,7 +75,8 @@ TEST_F(DdsRun, GroundStationSigkilledMidRunWithSpawnLeavesFilesThatParse) {
   Process g(ground(40, "out", {"--spawn", "--quiet"}, longArrow()), log("ground"));
   ASSERT_TRUE(waitForRows(dir / "out/log.csv", 50)) << g.output();
   ASSERT_TRUE(g.running()) << g.output();
-  g.killGroup();  // the ground station and the agents it spawned
+  g.killGroup();  // the ground station; the agents it spawned die with it
+  EXPECT_EQ(awaitOrphans(std::chrono::seconds(10)), 0) << "spawned agents outlived their ground station";
   expectSurvivingFiles(dir / "out");
 }
 

@@ -10,5 +10,8 @@ inline constexpr int kExitBadInput = 2;   // a bad command line, input file or o
 // A result file (log.csv, summary.json, run_status.json) could not be written: the message
 // names the file and the OS reason; the run was ended at once.
 inline constexpr int kExitOutputFailed = 5;
+// Refused: the identity asked for is already taken (skein-ground: another ground station holds
+// the run id; skein-agent: another participant flies the UAV id in the run).
+inline constexpr int kExitIdentityTaken = 6;
 
 }  // namespace skein
