@@ -9,6 +9,7 @@ add_library(skein_common STATIC
   src/vehicle.cpp
   src/reference.cpp
   src/range.cpp
+  src/scenario_ranges.cpp
   src/params.cpp
   src/params_table.cpp
   src/obstacle.cpp
@@ -22,6 +23,7 @@ add_library(skein_common STATIC
   src/controller_safety.cpp
   src/uav.cpp
   src/scenario.cpp
+  src/scenario_uavs.cpp
   src/yaml_fields.cpp
   src/random_init.cpp
   src/scenario_generator.cpp

@@ -12,6 +12,7 @@ add_executable(skein_unit_tests
   test_scenario_validation.cpp
   test_initial_states.cpp
   test_params_table.cpp
+  test_scenario_ranges.cpp
   test_start_feasibility.cpp
   test_safety.cpp
   test_metrics.cpp

@@ -3,13 +3,12 @@
 // the ones the system honours, and the README lists the table.
 #include <gtest/gtest.h>
 
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include "skein/params_table.hpp"
 #include "skein/scenario.hpp"
 #include "support/expect_contains.hpp"
+#include "support/readme_section.hpp"
 
 namespace skein {
 namespace {
@@ -141,17 +140,7 @@ TEST_F(ParamsTableTest, LookaheadIsAtLeastTheHorizon) {
 }
 
 TEST_F(ParamsTableTest, ReadmeListsTheTable) {
-  std::ifstream in(std::string(SKEIN_SOURCE_DIR) + "/README.md");
-  ASSERT_TRUE(in);
-  std::stringstream text;
-  text << in.rdbuf();
-  const std::string readme = text.str();
-  const std::string begin = "<!-- controller parameters: begin -->\n";
-  const std::string end = "<!-- controller parameters: end -->";
-  const std::size_t b = readme.find(begin), e = readme.find(end);
-  ASSERT_NE(b, std::string::npos);
-  ASSERT_NE(e, std::string::npos);
-  EXPECT_EQ(readme.substr(b + begin.size(), e - b - begin.size()), controllerParameterTable())
+  EXPECT_EQ(test::readmeSection("controller parameters"), controllerParameterTable())
       << "README.md between the markers should read:\n" << controllerParameterTable();
 }
 

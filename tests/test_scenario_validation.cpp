@@ -62,7 +62,7 @@ TEST_F(ScenarioValidation, WrongTypeIsAnError) {
 TEST_F(ScenarioValidation, NegativeRadiusNamesKeyAndValue) {
   const std::string msg = errorOf(with("radius_m: 1000", "radius_m: -3"));
   EXPECT_CONTAINS(msg, "test.yaml: key 'obstacles[0].radius_m': value '-3'");
-  EXPECT_CONTAINS(msg, "expected a number > 0");
+  EXPECT_CONTAINS(msg, "expected a number in (0, 100000]");
 }
 
 TEST_F(ScenarioValidation, TwoUavsWithOneIdIsAnError) {
@@ -132,7 +132,7 @@ TEST_F(ScenarioValidation, TurnsMustBeOrderedIntervalsThatDoNotOverlap) {
 }
 
 TEST_F(ScenarioValidation, OtherRangeChecks) {
-  EXPECT_CONTAINS(errorOf(with("dt_s: 0.5", "dt_s: 0")), "key 'dt_s': value '0': expected a number > 0");
+  EXPECT_CONTAINS(errorOf(with("dt_s: 0.5", "dt_s: 0")), "key 'dt_s': value '0': expected a number in [0.01, 10]");
   EXPECT_CONTAINS(errorOf(with("horizon: 5", "horizon: 21")), "expected an integer in [1, 20]");
   EXPECT_CONTAINS(errorOf(with("duration_s: 20", "duration_s: 20.2")), "key 'duration_s'");
   EXPECT_CONTAINS(errorOf(with("delay: {max_steps: 2}", "delay: {max_steps: 2, min_steps: 3}")),
@@ -145,7 +145,7 @@ TEST_F(ScenarioValidation, OtherRangeChecks) {
   EXPECT_CONTAINS(errorOf(with("bounds: {roll_max_deg: 25}", "bounds: {roll_max_deg: 25, speed_max_mps: 90}")),
               "key 'controller.bounds.speed_max_mps': value '90': expected a number > speed_min_mps (100)");
   EXPECT_CONTAINS(errorOf(with("weights: {q_heading: 0.7}", "weights: {q_heading: -0.7}")),
-              "key 'controller.weights.q_heading': value '-0.7': expected a number >= 0");
+              "key 'controller.weights.q_heading': value '-0.7': expected a number in [0, 1000000]");
   EXPECT_CONTAINS(errorOf(with("weights: {q_heading: 0.7}", "solver: {warm_start: maybe}")),
               "key 'controller.solver.warm_start': value 'maybe': expected a boolean");
   EXPECT_CONTAINS(errorOf(with("name: unit_test", "name: ''")), "key 'name'");

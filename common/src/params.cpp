@@ -48,6 +48,22 @@ std::string checkFloor(const ParamSpec& s, const ControllerParams& p) {
   return bad(s, s.fileValue(p), r.describe(what(s)));
 }
 
+// The prediction model's RK4 step against the vehicle's lags: beyond kMaxStepPerLag the step
+// amplifies instead of damping (the plant's step is finer: plant_substeps >= model_substeps).
+std::string checkLagStability(const ControllerParams& p) {
+  const double step_s = p.dt_s / p.solver.model_substeps;
+  const double min_lag_s = step_s / kMaxStepPerLag;
+  for (const char* key : {"controller.vehicle.speed_lag_s", "controller.vehicle.roll_lag_s"}) {
+    const ParamSpec& s = *findParam(key);
+    if (s.get(p) >= min_lag_s) continue;
+    return bad(s, s.get(p),
+               "expected a number >= dt_s / model_substeps / " + formatNumber(kMaxStepPerLag) +
+                   " (" + formatNumber(min_lag_s) + "): RK4's step of " + formatNumber(step_s) +
+                   " s is unstable on a shorter lag");
+  }
+  return {};
+}
+
 }  // namespace
 
 const char* toString(SolverBackend b) {
@@ -83,6 +99,8 @@ std::string validate(const ControllerParams& p) {
     return std::string("key 'controller.solver.backend': value '") + toString(p.solver.backend) +
            "': expected 'slsqp' with controller.avoidance 'safe' (its hard constraints are "
            "SLSQP rows; use avoidance 'paper' to compare backends)";
+  const std::string lag = checkLagStability(p);
+  if (!lag.empty()) return lag;
   const double sep = p.safety.separation_m;
   if (!(sep > 2 * p.inter_uav.collision_radius_m && sep < 2 * p.inter_uav.protection_radius_m))
     return "key 'controller.safety.separation_m': value '" + formatNumber(sep) +

@@ -52,16 +52,12 @@ std::string rangeText(const ParamSpec& s) {
     for (std::size_t i = 0; i < s.choice_count; ++i) out += (i ? ", " : "") + std::string(s.choices[i]);
     return out;
   }
-  const Range& r = s.range;
-  const bool has_lo = s.floor.key != nullptr || r.lo != -Range::kInf;
-  const bool lo_open = s.floor.key != nullptr ? s.floor.strict : r.lo_open;
-  const std::string lo = s.floor.key != nullptr ? shortKey(s.floor.key) : formatNumber(r.lo);
-  const bool has_hi = r.hi != Range::kInf;
-  if (has_lo && has_hi)
-    return (lo_open ? "(" : "[") + lo + ", " + formatNumber(r.hi) + (r.hi_open ? ")" : "]");
-  if (has_lo) return (lo_open ? "> " : "≥ ") + lo;
-  if (has_hi) return (r.hi_open ? "< " : "≤ ") + formatNumber(r.hi);
-  return "any";
+  Range r = s.range;
+  if (s.floor.key != nullptr) {
+    r.lo_name = shortKey(s.floor.key);
+    r.lo_open = s.floor.strict;
+  }
+  return r.text();
 }
 
 }  // namespace
@@ -69,12 +65,12 @@ std::string rangeText(const ParamSpec& s) {
 std::string controllerParameterTable() {
   const ControllerParams defaults;
   std::string out =
-      "| key | unit | default | range | meaning |\n"
-      "|---|---|---|---|---|\n";
+      "| key | unit | default | range | meaning | why this range |\n"
+      "|---|---|---|---|---|---|\n";
   for (const ParamSpec& s : kControllerParams) {
     const std::string unit = *s.unit != '\0' ? std::string(" ") + s.unit + " " : " ";
     out += std::string("| `") + s.key + "` |" + unit + "| " + defaultText(s, defaults) + " | " +
-           rangeText(s) + " | " + s.meaning + " |\n";
+           rangeText(s) + " | " + s.meaning + " | " + s.why + " |\n";
   }
   return out;
 }

@@ -32,4 +32,15 @@ std::string Range::describe(const char* what) const {
   return s;
 }
 
+std::string Range::text() const {
+  const bool has_lo = lo_name != nullptr || lo != -kInf;
+  const bool has_hi = hi_name != nullptr || hi != kInf;
+  const std::string l = lo_name != nullptr ? lo_name : formatNumber(lo);
+  const std::string h = hi_name != nullptr ? hi_name : formatNumber(hi);
+  if (has_lo && has_hi) return (lo_open ? "(" : "[") + l + ", " + h + (hi_open ? ")" : "]");
+  if (has_lo) return (lo_open ? "> " : "≥ ") + l;
+  if (has_hi) return (hi_open ? "< " : "≤ ") + h;
+  return "any";
+}
+
 }  // namespace skein

@@ -18,26 +18,25 @@
 #include <system_error>
 #include <utility>
 
-#include "skein/controller.hpp"  // kMaxNeighbours
 #include "skein/params_table.hpp"
+#include "skein/scenario_ranges.hpp"
+#include "scenario_uavs.hpp"
 #include "yaml_fields.hpp"
 
 namespace skein {
 
 namespace {
 
-constexpr int kMaxUavs = kMaxNeighbours;  // every neighbour of every UAV must fit the views
-
 using namespace yaml_fields;
 
 // ---- sections ---------------------------------------------------------------------------
 
-// `hi_key` (optional, default `hi`) must be above `lo` (strictly when `strict`), the value of
-// key `lo_name` (already read). A bad explicit `hi_key` is reported there; a default
+// `hi_key` (optional, default `hi`) must be in [lo, hi_max], lo the value of key `lo_name`
+// (already read). A bad explicit `hi_key` is reported there; a default
 // `hi` that the explicit low bound exceeds is reported at the low key.
 void orderedAbove(const MapView& m, const std::string& lo_name, const char* hi_key, double& hi,
-                  double lo, bool strict) {
-  Range r = strict ? Range::above(lo) : Range::atLeast(lo);
+                  double lo, double hi_max) {
+  Range r = Range::closed(lo, hi_max);
   r.lo_name = lo_name.c_str();
   if (m.find(hi_key) != nullptr) {
     m.number(hi_key, hi, r);
@@ -46,7 +45,7 @@ void orderedAbove(const MapView& m, const std::string& lo_name, const char* hi_k
   if (r.contains(hi)) return;
   const Field* low = m.find(lo_name.c_str());
   if (low == nullptr) return;  // both defaults: nothing the user wrote is wrong
-  m.ctx().bad(*low, std::string("expected a number ") + (strict ? "< " : "<= ") + hi_key +
+  m.ctx().bad(*low, std::string("expected a number <= ") + hi_key +
                         " (default " + fmt(hi) + ")");
 }
 
@@ -150,10 +149,10 @@ void parseController(const MapView& top, ControllerParams& c) {
 void parseReference(const MapView& top, const ControllerParams& c, ReferenceDefinition& ref) {
   const Ctx& ctx = top.ctx();
   const MapView m = top.map("reference", {"x_m", "y_m", "heading_deg", "speed_mps", "turns"});
-  ref.x_m = m.number("x_m");
-  ref.y_m = m.number("y_m");
-  ref.heading_rad = m.degrees("heading_deg");
-  ref.speed_mps = m.number("speed_mps", Range::positive());
+  ref.x_m = m.number("x_m", scenarioRange("reference.x_m"));
+  ref.y_m = m.number("y_m", scenarioRange("reference.y_m"));
+  ref.heading_rad = m.degrees("heading_deg", scenarioRange("reference.heading_deg"));
+  ref.speed_mps = m.number("speed_mps", scenarioRange("reference.speed_mps"));
   if (ref.speed_mps < c.bounds.speed_min_mps || ref.speed_mps > c.bounds.speed_max_mps) {
     ctx.bad(m.require("speed_mps"),
             Range::closed(c.bounds.speed_min_mps, c.bounds.speed_max_mps).describe("a number") +
@@ -171,11 +170,13 @@ void parseReference(const MapView& top, const ControllerParams& c, ReferenceDefi
     for (const Field& el : parseList(ctx, *tf, true)) {
       const MapView t(ctx, el, {"from_s", "to_s", "rate_radps"}, false);
       TurnSegment s;
-      s.from_s = t.number("from_s", Range::nonNegative());
-      Range to_range = Range::above(s.from_s);
+      s.from_s = t.number("from_s", scenarioRange("reference.turns[].from_s"));
+      Range to_range = scenarioRange("reference.turns[].to_s");
+      to_range.lo = s.from_s;
+      to_range.lo_open = true;
       to_range.lo_name = "from_s";
       s.to_s = t.number("to_s", to_range);
-      s.rate_radps = t.number("rate_radps");
+      s.rate_radps = t.number("rate_radps", scenarioRange("reference.turns[].rate_radps"));
       turns.push_back({s, el.path, t.require("from_s")});
     }
   }
@@ -201,70 +202,10 @@ void parseObstacles(const MapView& top, std::vector<Obstacle>& out) {
   for (const Field& el : parseList(top.ctx(), *f, true)) {
     const MapView o(top.ctx(), el, {"x_m", "y_m", "radius_m"}, false);
     Obstacle ob;
-    ob.x_m = o.number("x_m");
-    ob.y_m = o.number("y_m");
-    ob.radius_m = o.number("radius_m", Range::positive());
+    ob.x_m = o.number("x_m", scenarioRange("obstacles[].x_m"));
+    ob.y_m = o.number("y_m", scenarioRange("obstacles[].y_m"));
+    ob.radius_m = o.number("radius_m", scenarioRange("obstacles[].radius_m"));
     out.push_back(ob);
-  }
-}
-
-void parseUavs(const MapView& top, const ControllerParams& c,
-               const std::vector<Obstacle>& obstacles, std::vector<UavSpec>& out) {
-  const Ctx& ctx = top.ctx();
-  const Field& lf = top.require("uavs");
-  const std::vector<Field> list = parseList(ctx, lf, false);
-  if (list.empty() || static_cast<int>(list.size()) > kMaxUavs) {
-    ctx.bad(lf, "expected a list of 1 to " + std::to_string(kMaxUavs) + " UAVs");
-  }
-  out.clear();
-  std::map<int, std::string> ids;  // id -> path of the UAV that has it
-  const double roll_max_deg = radToDeg(c.bounds.roll_max_rad);
-  for (const Field& el : list) {
-    const MapView u(ctx, el, {"id", "offset_m", "initial"}, false);
-    UavSpec spec;
-    spec.id = u.integer("id", Range::nonNegative());
-    const auto seen = ids.find(spec.id);
-    if (seen != ids.end()) {
-      ctx.bad(u.require("id"), "expected a unique id: two UAVs with id " +
-                                   std::to_string(spec.id) + " (" + seen->second + " and " +
-                                   el.path + ")");
-    }
-    ids.emplace(spec.id, el.path);
-
-    const Field& of = u.require("offset_m");
-    const std::vector<Field> off = parseList(ctx, of, false);
-    if (off.size() != 2) ctx.bad(of, "expected a list of exactly 2 numbers [right_m, forward_m]");
-    spec.offset.right_m = parseNumber(ctx, off[0], Range::any());
-    spec.offset.forward_m = parseNumber(ctx, off[1], Range::any());
-
-    const MapView in = u.map("initial", {"x_m", "y_m", "heading_deg", "speed_mps", "roll_deg"});
-    VehicleState& s = spec.initial;
-    s.x_m = in.number("x_m");
-    s.y_m = in.number("y_m");
-    s.heading_rad = in.degrees("heading_deg");
-    s.speed_mps = in.number("speed_mps");
-    if (s.speed_mps < c.bounds.speed_min_mps || s.speed_mps > c.bounds.speed_max_mps) {
-      ctx.bad(in.require("speed_mps"),
-              Range::closed(c.bounds.speed_min_mps, c.bounds.speed_max_mps).describe("a number") +
-                  " (the controller's speed bounds)");
-    }
-    const double roll_deg = in.number("roll_deg");
-    s.roll_rad = degToRad(roll_deg);
-    if (std::abs(s.roll_rad) > c.bounds.roll_max_rad * (1 + 1e-12)) {
-      ctx.bad(in.require("roll_deg"),
-              Range::closed(-roll_max_deg, roll_max_deg).describe("a number") +
-                  " (the controller's roll bound)");
-    }
-    for (std::size_t i = 0; i < obstacles.size(); ++i) {
-      const Obstacle& o = obstacles[i];
-      if (std::hypot(s.x_m - o.x_m, s.y_m - o.y_m) <= o.radius_m) {
-        ctx.bad(in.self(), "expected a position outside every obstacle, but (" + fmt(s.x_m) +
-                               ", " + fmt(s.y_m) + ") is inside obstacles[" + std::to_string(i) +
-                               "] (centre (" + fmt(o.x_m) + ", " + fmt(o.y_m) + "), radius " +
-                               fmt(o.radius_m) + ")");
-      }
-    }
-    out.push_back(spec);
   }
 }
 
@@ -273,11 +214,12 @@ void parseDelay(const MapView& top, std::uint64_t default_seed, DelayModelParams
       top.optionalMap("delay", {"min_steps", "max_steps", "drop_probability", "seed"});
   d = DelayModelParams{};
   d.seed = default_seed;
-  m.integer("max_steps", d.max_steps, Range::closed(0, kMaxDelaySteps));
-  Range min_range = Range::closed(0, d.max_steps);
+  m.integer("max_steps", d.max_steps, scenarioRange("delay.max_steps"));
+  Range min_range = scenarioRange("delay.min_steps");
+  min_range.hi = d.max_steps;
   min_range.hi_name = "max_steps";
   m.integer("min_steps", d.min_steps, min_range);
-  m.number("drop_probability", d.drop_probability, Range::closed(0, 1));
+  m.number("drop_probability", d.drop_probability, scenarioRange("delay.drop_probability"));
   m.uint64("seed", d.seed);
 }
 
@@ -286,20 +228,23 @@ void parseRandomInit(const MapView& top, RandomInitParams& r) {
       "random_init", {"behind_m", "ahead_m", "half_width_m", "heading_spread_deg",
                       "speed_min_mps", "speed_max_mps", "min_obstacle_clearance_m",
                       "max_attempts"});
-  m.number("behind_m", r.behind_m, Range::any());
-  m.number("ahead_m", r.ahead_m, Range::any());
+  m.number("behind_m", r.behind_m, scenarioRange("random_init.behind_m"));
+  m.number("ahead_m", r.ahead_m, scenarioRange("random_init.ahead_m"));
   if (!(r.ahead_m >= -r.behind_m)) {  // the box is [-behind_m, ahead_m] along the heading
     const Field* f = m.find("ahead_m") != nullptr ? m.find("ahead_m") : m.find("behind_m");
     m.ctx().bad(*f, "expected -behind_m <= ahead_m (the box is [-behind_m, ahead_m] along the "
                     "reference heading; behind_m " + fmt(r.behind_m) + ", ahead_m " +
                     fmt(r.ahead_m) + ")");
   }
-  m.number("half_width_m", r.half_width_m, Range::nonNegative());
-  m.number("heading_spread_deg", r.heading_spread_deg, Range::closed(0, 180));
-  m.number("speed_min_mps", r.speed_min_mps, Range::positive());
-  orderedAbove(m, "speed_min_mps", "speed_max_mps", r.speed_max_mps, r.speed_min_mps, false);
-  m.number("min_obstacle_clearance_m", r.min_obstacle_clearance_m, Range::nonNegative());
-  m.integer("max_attempts", r.max_attempts, Range::atLeast(1));
+  m.number("half_width_m", r.half_width_m, scenarioRange("random_init.half_width_m"));
+  m.number("heading_spread_deg", r.heading_spread_deg,
+           scenarioRange("random_init.heading_spread_deg"));
+  m.number("speed_min_mps", r.speed_min_mps, scenarioRange("random_init.speed_min_mps"));
+  orderedAbove(m, "speed_min_mps", "speed_max_mps", r.speed_max_mps, r.speed_min_mps,
+               scenarioRange("random_init.speed_max_mps").hi);
+  m.number("min_obstacle_clearance_m", r.min_obstacle_clearance_m,
+           scenarioRange("random_init.min_obstacle_clearance_m"));
+  m.integer("max_attempts", r.max_attempts, scenarioRange("random_init.max_attempts"));
 }
 
 // The loader's warnings: UAVs whose initial states, as written, fail the start-feasibility test.
@@ -331,7 +276,10 @@ Scenario parseDocument(const Ctx& ctx, const YAML::Node& root) {
   Scenario sc;
   sc.source_file = ctx.source();
   sc.name = top.string("name");
-  sc.duration_s = top.number("duration_s", Range::positive());
+  if (sc.name.size() > kMaxNameBytes)
+    ctx.bad(top.require("name"), "expected a name of at most " + std::to_string(kMaxNameBytes) +
+                                     " bytes (it travels in the Mission's string<64>)");
+  sc.duration_s = top.number("duration_s", scenarioRange("duration_s"));
   parseController(top, sc.controller);  // with the top-level horizon and dt_s
   sc.horizon = sc.controller.horizon;
   sc.dt_s = sc.controller.dt_s;
@@ -352,7 +300,7 @@ Scenario parseDocument(const Ctx& ctx, const YAML::Node& root) {
 
   parseReference(top, sc.controller, sc.reference);
   parseObstacles(top, sc.obstacles);
-  parseUavs(top, sc.controller, sc.obstacles, sc.uavs);
+  scenario_uavs::parseUavs(top, sc.controller, sc.obstacles, sc.uavs);
   if (whole * static_cast<double>(sc.uavs.size()) > kMaxUavSteps) {
     ctx.bad(top.require("duration_s"),
             "expected at most " + fmt(kMaxUavSteps) + " UAV-steps in a run: " + fmt(whole) +
@@ -360,8 +308,9 @@ Scenario parseDocument(const Ctx& ctx, const YAML::Node& root) {
                 " UAVs");
   }
   parseDelay(top, sc.seed, sc.delay);
-  top.number("formation_tolerance_m", sc.formation_tolerance_m, Range::positive());
-  top.number("formation_hold_s", sc.formation_hold_s, Range::positive());
+  top.number("formation_tolerance_m", sc.formation_tolerance_m,
+             scenarioRange("formation_tolerance_m"));
+  top.number("formation_hold_s", sc.formation_hold_s, scenarioRange("formation_hold_s"));
   parseRandomInit(top, sc.random_init);
   sc.warnings = startWarnings(sc);
   return sc;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <system_error>
 
+#include "skein/scenario_ranges.hpp"
+
 namespace skein::yaml_fields {
 
 namespace {
@@ -107,7 +109,23 @@ bool parseBool(const Ctx& ctx, const Field& f) {
 
 std::string parseString(const Ctx& ctx, const Field& f) {
   if (!f.node.IsScalar() || f.node.Scalar().empty()) ctx.bad(f, "expected a non-empty string");
-  return f.node.Scalar();
+  const std::string& text = f.node.Scalar();
+  if (!isValidUtf8(text)) {
+    // The message shows the bytes escaped, so that it is valid UTF-8 itself.
+    std::string shown;
+    for (const char c : text) {
+      const auto b = static_cast<unsigned char>(c);
+      if (b < 0x80) {
+        shown += c;
+        continue;
+      }
+      static const char* hex = "0123456789abcdef";
+      shown += std::string("\\x") + hex[b >> 4] + hex[b & 15];
+    }
+    ctx.fail("key '" + f.path + "': value '" + shown + "': expected a string of valid UTF-8",
+             f.mark);
+  }
+  return text;
 }
 
 std::vector<Field> parseList(const Ctx& ctx, const Field& f, bool null_is_empty) {

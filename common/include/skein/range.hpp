@@ -26,6 +26,16 @@ struct Range {
     r.lo = v;
     return r;
   }
+  static constexpr Range atMost(double v) {
+    Range r;
+    r.hi = v;
+    return r;
+  }
+  static constexpr Range leftOpen(double a, double b) {  // (a, b]
+    Range r = closed(a, b);
+    r.lo_open = true;
+    return r;
+  }
   static constexpr Range closed(double a, double b) {
     Range r;
     r.lo = a;
@@ -47,6 +57,8 @@ struct Range {
 
   // "expected a number in [100, 200]", "expected an integer >= 0", ... (`what`: "a number").
   std::string describe(const char* what) const;
+  // The README's form: "(0, 80)", "[1, 20]", "> 0", "≤ 500", "[model_substeps, 200]", "any".
+  std::string text() const;
 };
 
 // A number for messages: 10 significant digits, the classic locale.
