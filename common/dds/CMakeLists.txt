@@ -2,7 +2,8 @@
 # (skein_common never links it). Built only with SKEIN_WITH_DDS.
 #   error        DdsError, the one exception type of the glue
 #   profiles     the XML profile files, their checks, the delay model read from the --qos file
-#   participant  the participant, topics and endpoints from the QoS profiles
+#   participant  the participant, topics and endpoints from the QoS profiles; transport_check
+#                whether its profile can find peers at all
 #   wakeup       what the main thread sleeps on; inbox: reader/writer listeners that wake it
 #   signals      SIGINT/SIGTERM/SIGCHLD on a thread of their own
 #   paths        deploy/ files, the host name
@@ -18,6 +19,7 @@ add_library(skein_dds STATIC
   src/paths.cpp
   src/profiles.cpp
   src/signals.cpp
+  src/transport_check.cpp
   src/wakeup.cpp
 )
 add_library(skein::dds ALIAS skein_dds)

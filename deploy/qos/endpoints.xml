@@ -16,8 +16,9 @@
   (receiver, sender, step) from `seed` (skein::DelayModel); a plan is lost with
   drop_probability per (receiver, sender, stamp). The delay-seed option of
   skein-ground and skein-sim replaces the seed. Checked when loaded: integers
-  0 <= min_steps <= max_steps <= 20, drop_probability in [0, 1], and the
-  plan_reader history depth below >= max_steps + 2.
+  0 <= min_steps <= max_steps <= 20, drop_probability in [0, 1] (the scenario's
+  delay ranges), each skein.* property given once, every KEEP_LAST depth below
+  >= 1, and the plan_reader history depth below >= max_steps + 2.
 
   Data sharing is OFF on every endpoint (Fast DDS turns it on by default for
   bounded types): its segments hold inter-process mutexes, and a process

@@ -13,6 +13,7 @@
 
 #include "ground_spawn.hpp"
 #include "ground_station.hpp"
+#include "skein/dds/participant.hpp"
 #include "skein/dds/paths.hpp"
 #include "skein/dds/profiles.hpp"
 #include "skein/dds/signals.hpp"
@@ -176,6 +177,7 @@ bool loadInputs(Cli& cli, skein::Scenario& scenario) {
     opt.dds_file = std::filesystem::absolute(opt.dds_file).string();
     opt.qos_file = std::filesystem::absolute(opt.qos_file).string();
     skein::dds::loadProfileFile(opt.dds_file, "--dds");
+    skein::dds::checkParticipantProfile(opt.dds_file);  // before any agent is spawned
     skein::dds::loadQosFiles(opt.qos_file);
     skein::dds::checkQosProfiles(opt.qos_file);
     skein::dds::delayModelFromQosFile(opt.qos_file);

@@ -1,12 +1,12 @@
 # Integration tests of the distributed system. Built only with SKEIN_WITH_DDS.
 #   skein_dds_tests          conversions, validation and QoS-profile reading (no network)
 #   skein_integration_tests  skein-ground / skein-agent / skein-sim processes over Fast DDS on
-#                            loopback; each test its own DDS domain (11 .. 31)
+#                            loopback; each test its own DDS domain (11 .. 33, 53 .. 57)
 find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
 
-add_executable(skein_dds_tests test_dds_convert.cpp test_dds_qos.cpp)
+add_executable(skein_dds_tests test_dds_convert.cpp test_dds_qos.cpp test_dds_profile_checks.cpp)
 target_link_libraries(skein_dds_tests PRIVATE skein_dds GTest::gtest_main)
 target_compile_definitions(skein_dds_tests PRIVATE SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(skein_dds_tests DISCOVERY_TIMEOUT 60)
@@ -15,7 +15,8 @@ gtest_discover_tests(skein_dds_tests DISCOVERY_TIMEOUT 60)
 add_executable(skein_rogue_publisher rogue_publisher.cpp)
 target_link_libraries(skein_rogue_publisher PRIVATE skein_dds)
 
-add_executable(skein_integration_tests test_dds_lockstep.cpp test_dds_lifecycle.cpp test_dds_inputs.cpp)
+add_executable(skein_integration_tests test_dds_lockstep.cpp test_dds_lifecycle.cpp test_dds_inputs.cpp
+               test_dds_validation.cpp)
 # skein::common for the names of the log.csv columns (log_columns.hpp); skein_groundstation for
 # readJsonFile: the tests drive the programs from outside.
 target_link_libraries(skein_integration_tests PRIVATE skein_groundstation skein::common skein::process GTest::gtest_main nlohmann_json::nlohmann_json)

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <mutex>
 #include <set>
 
@@ -16,6 +17,7 @@
 
 #include "skein/dds/paths.hpp"
 #include "skein/dds/topics.hpp"
+#include "skein/scenario_ranges.hpp"
 
 namespace skein::dds {
 
@@ -37,6 +39,15 @@ std::string canonical(const std::string& path) {
 const char* const kSkeinProfiles[] = {kMissionProfile, kReferenceProfile, kObstaclesProfile,
                                       kTickProfile,    kPlanProfile,      kTelemetryProfile,
                                       kStatusProfile};
+
+// A KEEP_LAST history keeps `depth` samples per instance: below 1 it keeps none (Fast DDS 2.9
+// accepts <depth>-5</depth> and then delivers nothing the protocol waits for).
+void checkHistory(const std::string& file, const std::string& profile,
+                  const eprosima::fastrtps::HistoryQosPolicy& history) {
+  if (history.kind == eprosima::fastrtps::KEEP_LAST_HISTORY_QOS && history.depth < 1)
+    throw DdsError(file + ": " + profile + ": history depth " + std::to_string(history.depth) +
+                   ": expected an integer >= 1 (KEEP_LAST keeps that many samples per instance)");
+}
 
 }  // namespace
 
@@ -86,6 +97,8 @@ void checkQosProfiles(const std::string& qos_file) {
       throw DdsError(endpoints + ": no data_writer profile '" + w + "'");
     if (xml::XMLProfileManager::fillSubscriberAttributes(r, sub, false) != xml::XMLP_ret::XML_OK)
       throw DdsError(endpoints + ": no data_reader profile '" + r + "'");
+    checkHistory(endpoints, w, pub.topic.historyQos);
+    checkHistory(endpoints, r, sub.topic.historyQos);
   }
   eprosima::fastrtps::SubscriberAttributes model;
   if (xml::XMLProfileManager::fillSubscriberAttributes(kDelayModelProfile, model, false) !=
@@ -120,9 +133,29 @@ bool parseNumber(const std::string& text, T& out) {
 
 }  // namespace
 
+namespace {
+
+// Fast DDS keeps every <property> of a profile, and its look-up finds the first: a skein.*
+// property given twice would silently take the first value.
+void refuseDuplicates(const eprosima::fastrtps::rtps::PropertyPolicy& props,
+                      const std::string& source) {
+  std::map<std::string, std::string> seen;
+  for (const auto& p : props.properties()) {
+    if (p.name().rfind("skein.", 0) != 0) continue;
+    const auto [it, fresh] = seen.emplace(p.name(), p.value());
+    if (!fresh)
+      throw DdsError(source + ": " + kDelayModelProfile + " property '" + p.name() +
+                     "' is given twice, with values '" + it->second + "' and '" + p.value() +
+                     "': expected it once");
+  }
+}
+
+}  // namespace
+
 DelayModelParams delayModelFromProperties(const eprosima::fastrtps::rtps::PropertyPolicy& props,
                                           const std::string& source) {
   using eprosima::fastrtps::rtps::PropertyPolicyHelper;
+  refuseDuplicates(props, source);
   auto where = [&](const char* key) {
     return source + ": " + kDelayModelProfile + " property '" + key + "'";
   };
@@ -131,18 +164,26 @@ DelayModelParams delayModelFromProperties(const eprosima::fastrtps::rtps::Proper
     if (!v && required) throw DdsError(where(key) + " is missing");
     return v;
   };
+  // The scenario's delay keys and these properties share one table of ranges.
+  const Range& min_range = scenarioRange("delay.min_steps");
+  Range max_range = scenarioRange("delay.max_steps");
+  const Range& drop_range = scenarioRange("delay.drop_probability");
   DelayModelParams d;
   const std::string* min_s = text(kDelayMinProperty, true);
   const std::string* max_s = text(kDelayMaxProperty, true);
-  if (!parseNumber(*min_s, d.min_steps) || d.min_steps < 0 || d.min_steps > kMaxDelaySteps)
-    throw DdsError(where(kDelayMinProperty) + ": value '" + *min_s + "': expected an integer in [0, 20]");
-  if (!parseNumber(*max_s, d.max_steps) || d.max_steps < d.min_steps || d.max_steps > kMaxDelaySteps)
-    throw DdsError(where(kDelayMaxProperty) + ": value '" + *max_s +
-                   "': expected an integer in [min_steps, 20]");
+  if (!parseNumber(*min_s, d.min_steps) || !min_range.contains(d.min_steps))
+    throw DdsError(where(kDelayMinProperty) + ": value '" + *min_s + "': " +
+                   min_range.describe("an integer"));
+  max_range.lo = d.min_steps;
+  max_range.lo_name = "min_steps";
+  if (!parseNumber(*max_s, d.max_steps) || !max_range.contains(d.max_steps))
+    throw DdsError(where(kDelayMaxProperty) + ": value '" + *max_s + "': " +
+                   max_range.describe("an integer"));
   if (const std::string* drop = text(kDropProperty, false)) {
     if (!parseNumber(*drop, d.drop_probability) || !std::isfinite(d.drop_probability) ||
-        d.drop_probability < 0 || d.drop_probability > 1)
-      throw DdsError(where(kDropProperty) + ": value '" + *drop + "': expected a number in [0, 1]");
+        !drop_range.contains(d.drop_probability))
+      throw DdsError(where(kDropProperty) + ": value '" + *drop + "': " +
+                     drop_range.describe("a number"));
   }
   if (const std::string* seed = text(kSeedProperty, false)) {
     if (!parseNumber(*seed, d.seed))

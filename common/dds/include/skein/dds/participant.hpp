@@ -5,6 +5,7 @@
 #include <string>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -27,7 +28,7 @@ namespace fdds = eprosima::fastdds::dds;
 class Participant {
  public:
   // The profile files must be loaded. Throws DdsError when the participant cannot be created or
-  // its profile would use Fast DDS's built-in transports.
+  // its profile could not find peers (checkParticipantProfile).
   Participant(int domain_id, const std::string& dds_file);
   ~Participant();
   Participant(const Participant&) = delete;
@@ -55,6 +56,15 @@ class Participant {
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
 };
+
+// Why a participant of this QoS could not find its peers ("" when it can): Fast DDS's built-in
+// transports or none; SIMPLE discovery whose port-less initial peers expand to no port
+// (maxInitialPeersRange 0), or without initial peers over loopback-only transports (multicast
+// does not travel there); a discovery client without a server.
+std::string peerDiscoveryProblem(const fdds::DomainParticipantQos& qos);
+// The "skein_participant" profile of the loaded --dds file `dds_file` against
+// peerDiscoveryProblem. Throws DdsError naming the file and the reason.
+void checkParticipantProfile(const std::string& dds_file);
 
 int matchedReaders(fdds::DataWriter* w);   // current_count of the publication-matched status
 int matchedWriters(fdds::DataReader* r);   // current_count of the subscription-matched status

@@ -1,0 +1,95 @@
+// What a participant profile needs to find its peers at all, checked before anything starts:
+// without it, a run waits its whole discovery timeout and then blames the UAVs that never
+// appeared.
+#include <algorithm>
+#include <cstdlib>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/transport/SocketTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include "skein/dds/participant.hpp"
+#include "skein/dds/topics.hpp"
+
+namespace skein::dds {
+
+namespace {
+
+using eprosima::fastrtps::rtps::DiscoveryProtocol_t;
+using eprosima::fastrtps::rtps::Locator_t;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+std::string transportProblem(const fdds::DomainParticipantQos& qos) {
+  if (qos.transport().use_builtin_transports || qos.transport().user_transports.empty())
+    return std::string("participant profile '") + kParticipantProfile +
+           "' must set useBuiltinTransports false and list its userTransports";
+  return {};
+}
+
+bool isLoopbackAddress(const std::string& a) { return a.rfind("127.", 0) == 0 || a == "::1"; }
+
+// Every transport a UDP/TCP socket transport whitelisted to loopback addresses only (shared
+// memory, which carries discovery between the processes of a host, is none).
+bool loopbackOnly(const fdds::DomainParticipantQos& qos) {
+  for (const auto& t : qos.transport().user_transports) {
+    const auto* socket = dynamic_cast<const eprosima::fastdds::rtps::SocketTransportDescriptor*>(t.get());
+    if (socket == nullptr || socket->interfaceWhiteList.empty()) return false;
+    for (const std::string& a : socket->interfaceWhiteList)
+      if (!isLoopbackAddress(a)) return false;
+  }
+  return true;
+}
+
+// SIMPLE discovery announces to every initial peer (none: Fast DDS's multicast default); one without a port stands for the
+// well-known ports of participant ids 0 .. maxInitialPeersRange - 1 of the transports.
+std::string simpleProblem(const fdds::DomainParticipantQos& qos) {
+  const auto& peers = qos.wire_protocol().builtin.initialPeersList;
+  if (peers.empty() && loopbackOnly(qos))
+    return "no initialPeersList, and every transport is whitelisted to loopback: SIMPLE discovery "
+           "would announce to the multicast group 239.255.0.1, which loopback does not carry "
+           "(list 127.0.0.1 as an initial peer, as deploy/dds/loopback.xml does)";
+  bool portless = false;
+  std::string portless_address;
+  for (const Locator_t& l : peers) {
+    if (l.port != 0) continue;
+    portless = true;
+    portless_address = eprosima::fastrtps::rtps::IPLocator::ip_to_string(l);
+  }
+  if (!portless) return {};
+  std::uint32_t range = 0;
+  for (const auto& t : qos.transport().user_transports) range = std::max(range, t->maxInitialPeersRange);
+  if (range > 0) return {};
+  return "maxInitialPeersRange 0 in every transport: the initial peer " + portless_address +
+         " has no port, so discovery announces to no participant (expected at least 1, one port "
+         "per Skein process on that host)";
+}
+
+std::string clientProblem(const fdds::DomainParticipantQos& qos) {
+  if (!qos.wire_protocol().builtin.discovery_config.m_DiscoveryServers.empty()) return {};
+  if (std::getenv("ROS_DISCOVERY_SERVER") != nullptr) return {};  // Fast DDS fills the list from it
+  return "discoveryProtocol CLIENT without a discoveryServersList: there is no server to find "
+         "peers through";
+}
+
+}  // namespace
+
+std::string peerDiscoveryProblem(const fdds::DomainParticipantQos& qos) {
+  if (std::string why = transportProblem(qos); !why.empty()) return why;
+  switch (qos.wire_protocol().builtin.discovery_config.discoveryProtocol) {
+    case DiscoveryProtocol_t::SIMPLE: return simpleProblem(qos);
+    case DiscoveryProtocol_t::CLIENT:
+    case DiscoveryProtocol_t::SUPER_CLIENT: return clientProblem(qos);
+    default: return {};
+  }
+}
+
+void checkParticipantProfile(const std::string& dds_file) {
+  fdds::DomainParticipantQos qos;
+  if (fdds::DomainParticipantFactory::get_instance()->get_participant_qos_from_profile(
+          kParticipantProfile, qos) != ReturnCode_t::RETCODE_OK)
+    throw DdsError("--dds " + dds_file + ": no participant profile '" + kParticipantProfile + "'");
+  if (const std::string why = peerDiscoveryProblem(qos); !why.empty())
+    throw DdsError("--dds " + dds_file + ": " + why);
+}
+
+}  // namespace skein::dds
