@@ -21,6 +21,7 @@
 #include "skein/plots.hpp"
 #include "skein/run_output.hpp"
 #include "skein/scenario.hpp"
+#include "skein/scenario_ranges.hpp"
 
 namespace {
 
@@ -58,7 +59,8 @@ skein::ground::ObstacleUpdate parseObstacleUpdate(const std::string& spec, std::
   for (std::size_t i = 0; i < list.size(); ++i) {
     skein::Obstacle o;
     const std::string at = up.file + ": obstacles[" + std::to_string(i) + "].";
-    auto number = [&](const char* key, bool positive) {
+    // The scenario's ranges of an obstacle (scenario_ranges.hpp).
+    auto number = [&](const char* key, const char* range_key) {
       const YAML::Node n = list[i][key];
       double v = 0;
       try {
@@ -68,14 +70,15 @@ skein::ground::ObstacleUpdate parseObstacleUpdate(const std::string& spec, std::
         throw std::invalid_argument(at + key + ": value '" + (n ? n.as<std::string>("?") : std::string("missing")) +
                                     "': expected a number");
       }
-      if (!std::isfinite(v) || (positive && v <= 0))
-        throw std::invalid_argument(at + key + ": value '" + n.as<std::string>("?") + "': expected " +
-                                    (positive ? "a positive number" : "a finite number"));
+      const skein::Range& range = skein::scenarioRange(range_key);
+      if (!std::isfinite(v) || !range.contains(v))
+        throw std::invalid_argument(at + key + ": value '" + n.as<std::string>("?") + "': " +
+                                    range.describe("a number"));
       return v;
     };
-    o.x_m = number("x_m", false);
-    o.y_m = number("y_m", false);
-    o.radius_m = number("radius_m", true);
+    o.x_m = number("x_m", "obstacles[].x_m");
+    o.y_m = number("y_m", "obstacles[].y_m");
+    o.radius_m = number("radius_m", "obstacles[].radius_m");
     up.obstacles.push_back(o);
   }
   return up;

@@ -90,6 +90,12 @@ TEST_F(DdsValidation, NonsenseValuesAreRefusedBeforeAnythingFlies) {
     if (std::string(c.name) == "slot" || std::string(c.name) == "lags")
       expectRefused(ground(54, "out", {"--spawn", "--quiet"}, scenario), parts, std::string("ground_") + c.name);
   }
+  // An obstacle map for later steps has the scenario's ranges too.
+  const auto scenario = write("base.yaml", base).string();
+  const auto far = write("far.yaml", "obstacles:\n  - {x_m: 1e300, y_m: 0, radius_m: 200}\n").string();
+  expectRefused(ground(54, "out", {"--spawn", "--quiet", "--obstacles-at", "5:" + far}, scenario),
+                {"far.yaml: obstacles[0].x_m: value '1e300': expected a number in [-1000000, 1000000]"},
+                "ground_obstacles_at");
 }
 
 // skein.delay.max_steps given twice: the first value silently won.
