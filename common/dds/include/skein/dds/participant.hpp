@@ -5,6 +5,7 @@
 #include <string>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -33,7 +34,7 @@ enum class Scope { kDomain, kRun };
 class Participant {
  public:
   // The profile files must be loaded. Throws DdsError when the participant cannot be created or
-  // its profile would use Fast DDS's built-in transports.
+  // its profile could not find peers (checkParticipantProfile).
   Participant(int domain_id, const std::string& dds_file);
   ~Participant();
   Participant(const Participant&) = delete;
@@ -72,6 +73,14 @@ class Participant {
 
 // The participant that wrote a sample (from its writer's handle).
 SenderKey senderOf(const fdds::InstanceHandle_t& publication);
+// Why a participant of this QoS could not find its peers ("" when it can): Fast DDS's built-in
+// transports or none; SIMPLE discovery whose port-less initial peers expand to no port
+// (maxInitialPeersRange 0), or without initial peers over loopback-only transports (multicast
+// does not travel there); a discovery client without a server.
+std::string peerDiscoveryProblem(const fdds::DomainParticipantQos& qos);
+// The "skein_participant" profile of the loaded --dds file `dds_file` against
+// peerDiscoveryProblem. Throws DdsError naming the file and the reason.
+void checkParticipantProfile(const std::string& dds_file);
 
 int matchedReaders(fdds::DataWriter* w);   // current_count of the publication-matched status
 int matchedWriters(fdds::DataReader* r);   // current_count of the subscription-matched status
