@@ -10,15 +10,21 @@ namespace skein::dds {
 
 using eprosima::fastrtps::types::ReturnCode_t;
 
-Participant::Participant(int domain_id, const std::string& dds_file) : domain_(domain_id) {
-  auto* factory = fdds::DomainParticipantFactory::get_instance();
+fdds::DomainParticipantQos participantQosFromProfile(const std::string& dds_file) {
   fdds::DomainParticipantQos qos;
-  if (factory->get_participant_qos_from_profile(kParticipantProfile, qos) != ReturnCode_t::RETCODE_OK)
+  if (fdds::DomainParticipantFactory::get_instance()->get_participant_qos_from_profile(
+          kParticipantProfile, qos) != ReturnCode_t::RETCODE_OK)
     throw DdsError("--dds " + dds_file + ": no participant profile '" + kParticipantProfile + "'");
   // Never Fast DDS's built-in transports (UDP on every interface, multicast discovery).
   if (qos.transport().use_builtin_transports || qos.transport().user_transports.empty())
     throw DdsError("--dds " + dds_file + ": participant profile '" + kParticipantProfile +
                    "' must set useBuiltinTransports false and list its userTransports");
+  return qos;
+}
+
+Participant::Participant(int domain_id, const std::string& dds_file) : domain_(domain_id) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  participantQosFromProfile(dds_file);
   participant_ = factory->create_participant_with_profile(domain_id, kParticipantProfile);
   if (!participant_)
     throw DdsError("cannot create a DDS participant on domain " + std::to_string(domain_id) +

@@ -54,6 +54,12 @@ void loadProfileFile(const std::string& path, const std::string& option) {
   g_loaded.insert(key);
 }
 
+void forgetProfileFiles() {
+  std::lock_guard<std::mutex> lock(g_loaded_mutex);
+  g_loaded.clear();
+  xml::XMLProfileManager::DeleteInstance();
+}
+
 std::string endpointsFileFor(const std::string& qos_file) {
   const auto beside = std::filesystem::path(qos_file).parent_path() / kEndpointsFile;
   std::error_code ec;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -21,6 +22,10 @@
 namespace skein::dds {
 
 namespace fdds = eprosima::fastdds::dds;
+
+// The QoS of the loaded "skein_participant" profile of `dds_file`, checked: throws DdsError when
+// there is none or it would use Fast DDS's built-in transports. Opens nothing (the fuzzers use it).
+fdds::DomainParticipantQos participantQosFromProfile(const std::string& dds_file);
 
 // One DomainParticipant of the "skein_participant" profile with a publisher and a subscriber.
 // Destroy it before the listeners it was given.

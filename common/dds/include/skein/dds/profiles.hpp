@@ -14,6 +14,11 @@ namespace skein::dds {
 // Throws DdsError naming the file when it is missing or Fast DDS rejects it.
 void loadProfileFile(const std::string& path, const std::string& option);
 
+// Forgets every loaded profile (Fast DDS's and the record of files loaded once), so that a file
+// of the same path or profile names can be loaded again: for a process that reads many profile
+// files one after the other (the fuzzers), never while a participant is alive.
+void forgetProfileFiles();
+
 // The endpoint profiles every communication model shares: endpoints.xml beside `qos_file` (so a
 // folder of models carries its own), else deploy/qos/endpoints.xml (findDeployFile).
 std::string endpointsFileFor(const std::string& qos_file);
