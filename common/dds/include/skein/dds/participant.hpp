@@ -18,6 +18,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "skein/dds/error.hpp"
+#include "skein/dds/type_support.hpp"
 
 namespace skein::dds {
 
@@ -40,7 +41,7 @@ class Participant {
 
   template <typename PubSubType>
   fdds::Topic* topic(const char* name) {
-    fdds::TypeSupport type(new PubSubType());
+    fdds::TypeSupport type(new CheckedTypeSupport<PubSubType>());
     return createTopic(type, name);
   }
   // "<profile>_writer" / "<profile>_reader" of the QoS file; `tweak` may adjust the QoS.
