@@ -211,6 +211,23 @@ TEST_F(RunMonitorLockstep, InvalidSamplesAreCountedPerSenderAndLoggedOnce) {
   expectTick(1);
 }
 
+// A status that fails its check (dds::checkStatus) is counted under "status:id" and dropped: it
+// neither makes its UAV appear nor counts as a sign of life, nor does its text reach the result.
+TEST_F(RunMonitorLockstep, InvalidStatusIsCountedAndDropped) {
+  StatusSample bad = status(2, UavState::kFailed);
+  bad.reason = "not UTF-8";
+  bad.bad = "status of UAV 2: host: (9 bytes) (expected UTF-8 text)";
+  EXPECT_FALSE(monitor.onStatus(bad, t));
+  EXPECT_FALSE(monitor.uavs()[1].appeared);
+  EXPECT_EQ(monitor.invalidBySource(), (std::map<std::string, std::uint64_t>{{"status:2", 1}}));
+  const std::vector<MonitorNotice> notices = monitor.takeNotices();
+  ASSERT_EQ(notices.size(), 1u);
+  EXPECT_EQ(notices[0].text, "dropped an invalid status sample from UAV 2: " + bad.bad +
+                                 " (further ones from this sender are counted, not logged)");
+  ready();  // the run goes on with UAV 2's valid statuses
+  expectTick(0);
+}
+
 TEST_F(RunMonitorLockstep, ObstacleMapsDueGoOutBeforeTheirTick) {
   MonitorConfig c = config();
   c.obstacle_update_steps = {0, 2};

@@ -143,6 +143,7 @@ void GroundStation::Impl::takeStatuses(Now t) {
     s.delivery_counts = m.plan_delivery_histogram();
     s.delivery_count = m.plan_delivery_count();
     s.delivery_max_us = m.plan_delivery_max_us();
+    s.bad = checkStatus(m);
     if (monitor_->onStatus(s, t)) status_writers_[item.publication] = s.id;
   }
   for (const LivelinessEvent& e : io_.status_in.drainLiveliness()) {

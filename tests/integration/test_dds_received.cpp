@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <vector>
 
 #include <fastdds/rtps/common/SerializedPayload.h>
 
+#include "skein/dds/convert.hpp"
 #include "skein/dds/type_support.hpp"
 #include "skeinPubSubTypes.h"
 
@@ -35,7 +38,71 @@ bool receive(const std::vector<std::uint8_t>& bytes, T& out) {
   return type.deserialize(&payload, &out);
 }
 
+msg::AgentStatus runningStatus() {
+  msg::AgentStatus s;
+  s.id(2);
+  s.run_id(7);
+  s.state(msg::AGENT_RUNNING);
+  s.step(3);
+  s.pid(4242);
+  s.host("skein-host");
+  s.plan_writers_matched(4);
+  s.plan_readers_matched(4);
+  s.plan_delivery_histogram(std::vector<std::uint32_t>(msg::DELIVERY_BUCKETS, 0));
+  s.plan_delivery_histogram()[80] = 3;
+  s.plan_delivery_count(3);
+  s.plan_delivery_max_us(1100.5);
+  return s;
+}
+
 }  // namespace
+
+// skein_fuzz_samples: an AgentStatus was taken unchecked, so an infinite largest latency reached
+// the summary (as null) and a host name that is not UTF-8 made the run_status.json writer throw.
+TEST(DdsReceived, AgentStatusIsCheckedNamingTheField) {
+  EXPECT_EQ(checkStatus(runningStatus()), "");
+  msg::AgentStatus waiting;  // before its first plan: no histogram, no latency
+  waiting.id(1);
+  waiting.step(-1);
+  EXPECT_EQ(checkStatus(waiting), "");
+  auto rejects = [](msg::AgentStatus s, const std::string& field) {
+    const std::string why = checkStatus(s);
+    EXPECT_NE(why.find("status of UAV " + std::to_string(s.id()) + ": " + field), std::string::npos) << why;
+  };
+  msg::AgentStatus s = runningStatus();
+  s.plan_delivery_max_us(std::numeric_limits<double>::infinity());
+  rejects(s, "plan_delivery_max_us: inf");
+  s.plan_delivery_max_us(std::nan(""));
+  rejects(s, "plan_delivery_max_us");
+  s = runningStatus();
+  s.host("skein-\xff\xfehost");
+  rejects(s, "host");
+  s = runningStatus();
+  s.reason("cut in the middle of \xc3");
+  rejects(s, "reason");
+  s = runningStatus();
+  s.plan_delivery_histogram().resize(3);
+  rejects(s, "plan_delivery_histogram length: 3");
+  s = runningStatus();
+  s.plan_delivery_count(4);
+  rejects(s, "plan_delivery_count: 4");
+  s = runningStatus();
+  s.state(static_cast<msg::AgentState>(9));
+  rejects(s, "state: 9");
+  s = runningStatus();
+  s.step(-2);
+  rejects(s, "step: -2");
+  s = runningStatus();
+  s.plan_writers_matched(-1);
+  rejects(s, "plan_writers_matched: -1");
+  s = runningStatus();
+  s.reason("d\xc3\xa9j\xc3\xa0 vu, \xe2\x9c\x88 \xf0\x9f\x9b\xa9");  // accents, symbols, 4-byte code points
+  EXPECT_EQ(checkStatus(s), "");
+  s.reason("\xed\xa0\x80 surrogate");
+  rejects(s, "reason");
+  s.reason("\xc0\xaf overlong");
+  rejects(s, "reason");
+}
 
 // skein_fuzz_samples: a boolean byte of 2 made the generated type support throw Fast CDR's
 // BadParamException out of deserialize (so out of a reader's take(), ending the process). The

@@ -260,4 +260,29 @@ std::string planOfTelemetry(const msg::UavTelemetry& m, int horizon, std::int64_
   return {};
 }
 
+std::string checkStatus(const msg::AgentStatus& m) {
+  Check c("status of UAV " + std::to_string(m.id()) + ": ");
+  c.that(m.id() >= 0, "id", m.id(), ">= 0");
+  const auto state = static_cast<std::uint32_t>(m.state());
+  c.that(state <= static_cast<std::uint32_t>(msg::AGENT_FAILED), "state", state, "an AgentState (0 .. 5)");
+  c.that(m.step() >= -1, "step", m.step(), ">= -1");
+  c.that(m.plan_writers_matched() >= 0 && m.plan_writers_matched() <= msg::MAX_UAVS, "plan_writers_matched",
+         m.plan_writers_matched(), "in [0, 64]");
+  c.that(m.plan_readers_matched() >= 0 && m.plan_readers_matched() <= msg::MAX_UAVS, "plan_readers_matched",
+         m.plan_readers_matched(), "in [0, 64]");
+  c.utf8("host", m.host().to_string());
+  c.utf8("reason", m.reason().to_string());
+  const auto& h = m.plan_delivery_histogram();
+  c.that(h.empty() || h.size() == static_cast<std::size_t>(msg::DELIVERY_BUCKETS), "plan_delivery_histogram length",
+         h.size(), "0 or 160");
+  std::uint64_t total = 0;
+  for (const std::uint32_t n : h) total += n;
+  c.that(total == m.plan_delivery_count(), "plan_delivery_count", m.plan_delivery_count(),
+         "the sum of the histogram's counts");
+  c.that(std::isfinite(m.plan_delivery_max_us()) && m.plan_delivery_max_us() >= 0 &&
+             (m.plan_delivery_count() > 0 || m.plan_delivery_max_us() == 0),
+         "plan_delivery_max_us", m.plan_delivery_max_us(), "finite, >= 0, 0 without samples");
+  return c.error();
+}
+
 }  // namespace skein::dds

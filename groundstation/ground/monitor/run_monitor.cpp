@@ -58,19 +58,23 @@ void RunMonitor::fail(const std::string& why, int lost_id) {
   notice(MonitorNotice::Level::kError, why);
 }
 
-void RunMonitor::invalid(int sender, const std::string& why) {
+void RunMonitor::invalid(int sender, const std::string& why, const char* kind) {
   ++invalid_samples_;
-  if (++invalid_by_source_["telemetry:" + std::to_string(sender)] == 1)
+  if (++invalid_by_source_[fmt::format("{}:{}", kind, sender)] == 1)
     notice(MonitorNotice::Level::kWarn,
-           fmt::format("dropped an invalid telemetry sample{}: {} (further ones from this sender are "
+           fmt::format("dropped an invalid {} sample{}: {} (further ones from this sender are "
                        "counted, not logged)",
-                       sender >= 0 ? fmt::format(" from UAV {}", sender) : std::string(), why));
+                       kind, sender >= 0 ? fmt::format(" from UAV {}", sender) : std::string(), why));
 }
 
 bool RunMonitor::onStatus(const StatusSample& s, Now now) {
   UavRecord* u = find(s.id);
   if (!u) return false;                                   // not one of ours
   if (s.run_id != 0 && s.run_id != run_id_) return false;  // another run's agent
+  if (!s.bad.empty()) {
+    invalid(s.id, s.bad, "status");
+    return false;
+  }
   if (!u->appeared) notice(MonitorNotice::Level::kInfo, fmt::format("UAV {} appeared (pid {} on {})", u->id, s.pid, s.host));
   u->appeared = true;
   u->heard_ns = now.steady_ns;

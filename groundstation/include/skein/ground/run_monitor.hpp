@@ -50,6 +50,7 @@ struct StatusSample {
   std::vector<std::uint32_t> delivery_counts;  // its plan delivery latency histogram
   std::uint64_t delivery_count = 0;
   double delivery_max_us = 0;
+  std::string bad;  // why the sample is not valid (skein::dds::checkStatus); empty when it is
 };
 
 // A plan to relay: the one carried by UAV `id`'s telemetry of `step`. The adapter keeps the
@@ -132,7 +133,8 @@ class RunMonitor {
 
   RunMonitor(MonitorConfig config, std::uint64_t run_id, Now now);
 
-  // Inputs. False / kIgnored: another run's sample, or not a roster UAV's status.
+  // Inputs. False / kIgnored: another run's sample, or not a roster UAV's status. An invalid
+  // status (bad) is counted and dropped: it is not even a sign of life.
   bool onStatus(const StatusSample& s, Now now);
   // An agent's status writer lost its liveliness (the adapter maps writers to the ids onStatus
   // accepted).
@@ -179,7 +181,7 @@ class RunMonitor {
   bool stepComplete(std::int64_t k) const;
   bool owes(const UavRecord& u) const { return u.received < config_.steps; }
   void fail(const std::string& why, int lost_id = -1);
-  void invalid(int sender, const std::string& why);
+  void invalid(int sender, const std::string& why, const char* kind = "telemetry");
   void notice(MonitorNotice::Level level, std::string text);
   UavRecord* find(int id);
   std::int64_t ns(double s) const { return static_cast<std::int64_t>(s * 1e9); }
@@ -203,7 +205,7 @@ class RunMonitor {
   std::int64_t published_reference_ = -1;
   std::vector<double> round_trip_us_;  // lockstep: tick -> the step's last telemetry
   std::uint64_t invalid_samples_ = 0;
-  std::map<std::string, std::uint64_t> invalid_by_source_;  // "telemetry:sender id"
+  std::map<std::string, std::uint64_t> invalid_by_source_;  // "telemetry:id", "status:id"
   std::vector<MonitorNotice> notices_;
 };
 

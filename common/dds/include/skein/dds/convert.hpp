@@ -89,6 +89,12 @@ std::string fromTelemetry(const msg::UavTelemetry& m, std::int64_t steps, StepRe
 // telemetry's source timestamp); checked as fromPlan checks a received plan.
 std::string planOfTelemetry(const msg::UavTelemetry& m, int horizon, std::int64_t sent_ns, msg::UavPlan& out);
 
+// An agent's status (AgentStatus) as the ground station takes it: empty when it is valid,
+// otherwise its first bad field. Its text reaches run_status.json (so must be UTF-8) and its
+// latency histogram the summary (so must be the one layout, its counts adding up, its largest
+// latency finite).
+std::string checkStatus(const msg::AgentStatus& m);
+
 // Every parameter of the table (params_table.hpp), exactly.
 msg::ControllerParams toController(const ControllerParams& p);
 ControllerParams fromController(const msg::ControllerParams& m);
