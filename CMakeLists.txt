@@ -13,6 +13,24 @@ option(SKEIN_WITH_DDS "Build the distributed system (Fast DDS agent and ground s
 
 include(CTest)
 
+# libFuzzer targets (tests/fuzz): a clang build is a fuzzing build, its every library instrumented
+# for coverage and built with ASan and UBSan (any report aborts, so libFuzzer keeps the input).
+# The main build is gcc's; deploy/setup.sh builds the fuzzers in a second, clang build dir.
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  set(skein_fuzz_default ON)
+else()
+  set(skein_fuzz_default OFF)
+endif()
+option(SKEIN_FUZZ "Build the libFuzzer targets, instrumenting the whole build (clang only)" ${skein_fuzz_default})
+if(SKEIN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SKEIN_FUZZ needs clang's libFuzzer (configure with CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(common)
 add_subdirectory(groundstation)
 if(SKEIN_WITH_DDS)

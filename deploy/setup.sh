@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Installs the Debian packages Skein needs (if missing), then configures and builds it in build/.
-# Usage: deploy/setup.sh [--no-build]   Environment: BUILD_DIR (default build), JOBS.
+# Installs the Debian packages Skein needs (if missing), then configures and builds it in build/
+# (gcc) and, with --with-fuzzers (test.sh), its libFuzzer targets in build-fuzz/ (clang; only
+# the fuzzers, tests/fuzz). Usage: deploy/setup.sh [--no-build | --with-fuzzers]
+# Environment: BUILD_DIR (default build), JOBS.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
@@ -9,7 +11,8 @@ packages=(build-essential cmake ninja-build pkg-config
           libeigen3-dev libnlopt-cxx-dev libnlopt-dev libyaml-cpp-dev libspdlog-dev libgtest-dev
           nlohmann-json3-dev libcli11-dev
           libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
-          gnuplot-nox procps coinor-libipopt-dev libpng-dev)
+          gnuplot-nox procps coinor-libipopt-dev libpng-dev
+          clang libclang-rt-14-dev)  # libFuzzer and the sanitizers of Debian 12's clang 14
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -28,3 +31,8 @@ build_dir="${BUILD_DIR:-build}"
 jobs="${JOBS:-$(nproc)}"
 cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build_dir" -j "$jobs"
+[ "${1:-}" = "--with-fuzzers" ] || exit 0
+# The fuzzers, in a build of their own: ctest's Fuzz.* tests in build/ run them from there.
+CC=clang CXX=clang++ cmake -S . -B "$build_dir-fuzz" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DSKEIN_FUZZ=ON >/dev/null
+cmake --build "$build_dir-fuzz" -j "$jobs" --target skein_fuzzers

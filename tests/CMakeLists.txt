@@ -88,6 +88,9 @@ if(SKEIN_WITH_DDS)
   add_subdirectory(integration)
 endif()
 
+# The libFuzzer targets (built in a clang build) and their bounded runs (Fuzz.*, in every build).
+add_subdirectory(fuzz)
+
 # Safety campaigns in small, safe mode: skein-sweep over a seed range; every run must
 # be free of collisions and obstacle incursions (--require-safe, exit 3 otherwise). The generated
 # formation must also be formed by the end of every run (the issue's figure for it). The paper

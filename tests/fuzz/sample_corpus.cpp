@@ -1,0 +1,118 @@
+// Writes the received-sample fuzzer's seed corpus: one valid sample of every message type from
+// paper_arrow, as its writer publishes it (type byte + CDR bytes, samples.hpp). Usage: DIR.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+#include "samples.hpp"
+#include "skein/dds/convert.hpp"
+#include "skein/reference.hpp"
+#include "skeinPubSubTypes.h"
+
+namespace {
+
+using namespace skein;
+using namespace skein::fuzz;
+namespace msg = skein::msg;
+
+template <typename PubSubType, typename Message>
+void write(const std::filesystem::path& dir, SampleType t, Message m, int variant = 0) {
+  PubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&m)());
+  if (!type.serialize(&m, &payload)) throw std::runtime_error(std::string("cannot serialize ") + sampleTypeName(t));
+  std::ofstream out(dir / (std::string(sampleTypeName(t)) + "-" + std::to_string(variant)), std::ios::binary);
+  const char tag = static_cast<char>(t);
+  out.write(&tag, 1);
+  out.write(reinterpret_cast<const char*>(payload.data), payload.length);
+}
+
+NeighbourPlan planOf(const SampleContext& c, const UavSpec& u, std::int64_t step) {
+  NeighbourPlan p;
+  p.id = u.id;
+  p.step = step;
+  p.horizon = c.plan_steps;
+  for (int s = 0; s <= p.horizon; ++s)
+    p.positions[s] = Position(u.initial.x_m + s * 10.0, u.initial.y_m + s * 70.0);
+  p.distance_error_m = 12.5;
+  return p;
+}
+
+StepRecord recordOf(const UavSpec& u, std::int64_t step, double dt_s) {
+  StepRecord r;
+  r.step = step;
+  r.t_s = static_cast<double>(step) * dt_s;
+  r.id = u.id;
+  r.state = u.initial;
+  r.command << u.initial.speed_mps, 0.1;
+  r.desired_position = Position(u.initial.x_m + 5, u.initial.y_m - 5);
+  r.distance_error_m = 12.5;
+  r.avoiding_ids = {2};
+  r.plan_ages_steps = {1, 1, 2};
+  r.solve_us = 850;
+  r.iterations = 7;
+  r.cost = 3.25;
+  return r;
+}
+
+void writeCorpus(const std::filesystem::path& dir) {
+  const SampleContext c = paperContext();
+  const Scenario& sc = c.scenario;
+  dds::RunSettings run;
+  run.run_id = 0x5eed;
+  run.mission_id = "paper_arrow-fuzz-1";
+  run.qos_profile = "paper_delay";
+  write<msg::MissionPubSubType>(dir, SampleType::kMission, dds::toMission(sc, run));
+  const auto window = ReferenceTrajectory(sc.reference).window(3, c.horizon, sc.dt_s);
+  write<msg::ReferenceWindowPubSubType>(dir, SampleType::kReference, dds::toReferenceWindow(run.run_id, 3, window));
+  write<msg::ObstacleMapPubSubType>(dir, SampleType::kObstacles, dds::toObstacleMap(run.run_id, 1, sc.obstacles));
+  const UavSpec& u = sc.uavs.front();
+  const NeighbourPlan plan = planOf(c, u, 3);
+  write<msg::UavPlanPubSubType>(dir, SampleType::kPlan, dds::toPlan(run.run_id, plan, 1'000'000));
+  msg::StepTick tick;
+  tick.run_id(run.run_id);
+  tick.step(4);
+  tick.obstacle_revision(1);
+  tick.reference(dds::toReferenceWindow(run.run_id, 4, window).points());
+  for (const UavSpec& v : sc.uavs) tick.plans().push_back(dds::toPlan(run.run_id, planOf(c, v, 3), 1'000'000));
+  write<msg::StepTickPubSubType>(dir, SampleType::kTick, tick);
+  msg::StepTick stop;
+  stop.run_id(run.run_id);
+  stop.step(9);
+  stop.stop(true);
+  stop.reason("ground station: run complete");
+  write<msg::StepTickPubSubType>(dir, SampleType::kTick, stop, 1);
+  write<msg::UavTelemetryPubSubType>(dir, SampleType::kTelemetry,
+                                     dds::toTelemetry(run.run_id, recordOf(u, 3, sc.dt_s), {}, plan));
+  msg::AgentStatus status;
+  status.id(u.id);
+  status.run_id(run.run_id);
+  status.state(msg::AGENT_RUNNING);
+  status.step(3);
+  status.pid(4242);
+  status.host("skein-host");
+  status.plan_writers_matched(4);
+  status.plan_readers_matched(4);
+  status.plan_delivery_histogram(std::vector<std::uint32_t>(msg::DELIVERY_BUCKETS, 0));
+  status.plan_delivery_histogram()[80] = 3;
+  status.plan_delivery_count(3);
+  status.plan_delivery_max_us(1100.5);
+  write<msg::AgentStatusPubSubType>(dir, SampleType::kStatus, status);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: %s DIR\n", argv[0]);
+    return 2;
+  }
+  try {
+    std::filesystem::create_directories(argv[1]);
+    writeCorpus(argv[1]);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", argv[0], e.what());
+    return 1;
+  }
+  return 0;
+}
