@@ -35,7 +35,8 @@ if(SKEIN_FUZZ)
     add_custom_target(skein_fuzz_sample_seeds DEPENDS ${seeds}/.written)
     list(APPEND skein_fuzzers skein_fuzz_qos skein_fuzz_transport skein_fuzz_samples skein_fuzz_sample_seeds)
   endif()
-  add_custom_target(skein_fuzzers DEPENDS ${skein_fuzzers})
+  add_custom_target(skein_fuzzers)  # what deploy/setup.sh builds in the clang build dir
+  add_dependencies(skein_fuzzers ${skein_fuzzers})
 endif()
 
 # The bounded runs. Without the clang build they fail under CI=true and are skipped elsewhere.
