@@ -251,10 +251,10 @@ void Agent::publishDueStatus() {
   s.state(toMsg(due->state));
   s.step(session_.nextStep() - 1);
   s.pid(static_cast<std::int32_t>(getpid()));
-  s.host(host_.substr(0, 64).c_str());
+  s.host(utf8Prefix(host_, 64).c_str());
   s.plan_writers_matched(plan_in_.remoteWriters(plan_reader_));
   s.plan_readers_matched(plan_listener_.remoteReaders(plan_writer_));
-  s.reason(due->reason.substr(0, 128).c_str());
+  s.reason(utf8Prefix(due->reason, 128).c_str());
   if (delivery_.count() > 0) s.plan_delivery_histogram(delivery_.counts());
   s.plan_delivery_count(delivery_.count());
   s.plan_delivery_max_us(delivery_.maxUs());

@@ -104,6 +104,23 @@ TEST(DdsReceived, AgentStatusIsCheckedNamingTheField) {
   rejects(s, "reason");
 }
 
+// Bounded strings are cut at a character, so that an agent's own long reason passes its check.
+TEST(DdsReceived, BoundedTextIsCutAtACharacter) {
+  EXPECT_EQ(utf8Prefix("abc", 8), "abc");
+  EXPECT_EQ(utf8Prefix("abcdef", 3), "abc");
+  EXPECT_EQ(utf8Prefix("ab\xc3\xa9", 3), "ab");          // e-acute would be split
+  EXPECT_EQ(utf8Prefix("a\xf0\x9f\x9b\xa9", 4), "a");  // so would a 4-byte code point
+  EXPECT_EQ(utf8Prefix("a\xf0\x9f\x9b\xa9", 5), "a\xf0\x9f\x9b\xa9");
+  std::string reason;
+  while (reason.size() < 300) reason += "\xc3\xa9" "chec ";  // "echec" with an accent, many times
+  msg::AgentStatus s = runningStatus();
+  s.state(msg::AGENT_FAILED);
+  s.reason(utf8Prefix(reason, 128).c_str());
+  EXPECT_EQ(checkStatus(s), "");
+  s.plan_writers_matched(80);  // other runs' writers on the same domain count too
+  EXPECT_EQ(checkStatus(s), "");
+}
+
 // skein_fuzz_samples: a boolean byte of 2 made the generated type support throw Fast CDR's
 // BadParamException out of deserialize (so out of a reader's take(), ending the process). The
 // registered type support refuses such bytes, and an unknown encapsulation, as it refuses a

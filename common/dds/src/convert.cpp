@@ -260,16 +260,23 @@ std::string planOfTelemetry(const msg::UavTelemetry& m, int horizon, std::int64_
   return {};
 }
 
+std::string utf8Prefix(const std::string& text, std::size_t max_bytes) {
+  if (text.size() <= max_bytes) return text;
+  std::size_t n = max_bytes;
+  // Back to the first byte of the character that the cut would split (continuations: 10xxxxxx).
+  while (n > 0 && (static_cast<unsigned char>(text[n]) & 0xC0) == 0x80) --n;
+  return text.substr(0, n);
+}
+
 std::string checkStatus(const msg::AgentStatus& m) {
   Check c("status of UAV " + std::to_string(m.id()) + ": ");
   c.that(m.id() >= 0, "id", m.id(), ">= 0");
   const auto state = static_cast<std::uint32_t>(m.state());
   c.that(state <= static_cast<std::uint32_t>(msg::AGENT_FAILED), "state", state, "an AgentState (0 .. 5)");
   c.that(m.step() >= -1, "step", m.step(), ">= -1");
-  c.that(m.plan_writers_matched() >= 0 && m.plan_writers_matched() <= msg::MAX_UAVS, "plan_writers_matched",
-         m.plan_writers_matched(), "in [0, 64]");
-  c.that(m.plan_readers_matched() >= 0 && m.plan_readers_matched() <= msg::MAX_UAVS, "plan_readers_matched",
-         m.plan_readers_matched(), "in [0, 64]");
+  // Counts of matched endpoints: other runs' on the same domain count too, so no upper bound.
+  c.that(m.plan_writers_matched() >= 0, "plan_writers_matched", m.plan_writers_matched(), ">= 0");
+  c.that(m.plan_readers_matched() >= 0, "plan_readers_matched", m.plan_readers_matched(), ">= 0");
   c.utf8("host", m.host().to_string());
   c.utf8("reason", m.reason().to_string());
   const auto& h = m.plan_delivery_histogram();

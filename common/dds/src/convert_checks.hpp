@@ -9,6 +9,7 @@
 #include <string>
 #include <type_traits>
 
+#include "skein/dds/convert.hpp"
 #include "skein/types.hpp"
 #include "skein.h"
 
@@ -84,7 +85,7 @@ class Check {
 
 template <std::size_t N>
 void setString(eprosima::fastrtps::fixed_string<N>& dst, const std::string& src) {
-  dst = src.substr(0, N).c_str();
+  dst = utf8Prefix(src, N).c_str();
 }
 
 inline void checkState(Check& c, const std::string& key, const msg::UavState& s) {

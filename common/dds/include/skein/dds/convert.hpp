@@ -94,6 +94,10 @@ std::string planOfTelemetry(const msg::UavTelemetry& m, int horizon, std::int64_
 // latency histogram the summary (so must be the one layout, its counts adding up, its largest
 // latency finite).
 std::string checkStatus(const msg::AgentStatus& m);
+// The longest start of `text` of at most max_bytes that does not cut a UTF-8 character: what a
+// writer puts in a bounded string field (string<64>, string<128>), so that checkStatus and the
+// JSON writers take it.
+std::string utf8Prefix(const std::string& text, std::size_t max_bytes);
 
 // Every parameter of the table (params_table.hpp), exactly.
 msg::ControllerParams toController(const ControllerParams& p);
