@@ -25,14 +25,22 @@ inline void requireFinite(double v, const char* what) { SKEIN_FUZZ_REQUIRE(std::
 
 inline std::filesystem::path sourceDir() { return SKEIN_SOURCE_DIR; }
 
-// /dev/shm when there is one (an input is written once per run), else the temporary folder.
+// /dev/shm when there is one (an input is written once per run), else the temporary folder;
+// removed when the fuzzer exits.
 inline std::filesystem::path scratchDir(const std::string& name) {
+  struct Scratch {
+    std::filesystem::path dir;
+    ~Scratch() {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+    }
+  };
   std::error_code ec;
   const std::filesystem::path base =
       std::filesystem::is_directory("/dev/shm", ec) ? "/dev/shm" : std::filesystem::temp_directory_path();
-  const auto dir = base / ("skein-fuzz-" + name + "-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return dir;
+  static Scratch scratch{base / ("skein-fuzz-" + name + "-" + std::to_string(::getpid()))};
+  std::filesystem::create_directories(scratch.dir);
+  return scratch.dir;
 }
 
 inline void writeFile(const std::filesystem::path& p, const std::uint8_t* data, std::size_t size) {
