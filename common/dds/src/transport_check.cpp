@@ -83,13 +83,16 @@ std::string peerDiscoveryProblem(const fdds::DomainParticipantQos& qos) {
   }
 }
 
-void checkParticipantProfile(const std::string& dds_file) {
+fdds::DomainParticipantQos participantQosFromProfile(const std::string& dds_file) {
   fdds::DomainParticipantQos qos;
   if (fdds::DomainParticipantFactory::get_instance()->get_participant_qos_from_profile(
           kParticipantProfile, qos) != ReturnCode_t::RETCODE_OK)
     throw DdsError("--dds " + dds_file + ": no participant profile '" + kParticipantProfile + "'");
   if (const std::string why = peerDiscoveryProblem(qos); !why.empty())
     throw DdsError("--dds " + dds_file + ": " + why);
+  return qos;
 }
+
+void checkParticipantProfile(const std::string& dds_file) { participantQosFromProfile(dds_file); }
 
 }  // namespace skein::dds

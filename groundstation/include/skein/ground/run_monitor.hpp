@@ -52,6 +52,7 @@ struct StatusSample {
   std::vector<std::uint32_t> delivery_counts;  // its plan delivery latency histogram
   std::uint64_t delivery_count = 0;
   double delivery_max_us = 0;
+  std::string bad;  // why the sample is not valid (skein::dds::checkStatus); empty when it is
 };
 
 // A plan to relay: the one carried by UAV `id`'s telemetry of `step`. The adapter keeps the
@@ -155,6 +156,7 @@ class RunMonitor {
   // Inputs. onStatus is true when the sender holds the UAV in this run (the adapter then watches
   // that writer's liveliness); false: another run's, not a roster UAV's, a status without a
   // mission yet, or one from a participant refused because another one holds the id.
+  // An invalid status (bad) is counted and dropped: it is not even a sign of life.
   bool onStatus(const StatusSample& s, Now now);
   // An agent's status writer lost its liveliness (the adapter maps writers to the ids onStatus
   // accepted). Only the holder's loss counts; the id is then released: a participant that
@@ -213,7 +215,7 @@ class RunMonitor {
   bool stepComplete(std::int64_t k) const;
   bool owes(const UavRecord& u) const { return u.received < config_.steps; }
   void fail(const std::string& why, int lost_id = -1);
-  void invalid(int sender, const std::string& why);
+  void invalid(int sender, const std::string& why, const char* kind = "telemetry");
   // Binds `from` to u at first contact; false (counted, named once) when another holds it.
   bool claim(UavRecord& u, const SenderKey& from, int pid, const std::string& host);
   RefusedClaim& refusal(const UavRecord& u, const SenderKey& from);
@@ -241,7 +243,7 @@ class RunMonitor {
   std::int64_t published_reference_ = -1;
   std::vector<double> round_trip_us_;  // lockstep: tick -> the step's last telemetry
   std::uint64_t invalid_samples_ = 0;
-  std::map<std::string, std::uint64_t> invalid_by_source_;  // "telemetry:sender id"
+  std::map<std::string, std::uint64_t> invalid_by_source_;  // "telemetry:id", "status:id"
   std::vector<RefusedClaim> refused_;
   std::vector<SenderKey> other_grounds_;  // warned about
   std::vector<MonitorNotice> notices_;

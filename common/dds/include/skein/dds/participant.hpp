@@ -19,10 +19,16 @@
 
 #include "skein/dds/error.hpp"
 #include "skein/sender_key.hpp"
+#include "skein/dds/type_support.hpp"
 
 namespace skein::dds {
 
 namespace fdds = eprosima::fastdds::dds;
+
+// The QoS of the loaded "skein_participant" profile of `dds_file`, checked against
+// peerDiscoveryProblem (never Fast DDS's built-in transports): throws DdsError naming the file
+// and the reason. Opens nothing (the fuzzers use it).
+fdds::DomainParticipantQos participantQosFromProfile(const std::string& dds_file);
 
 // Where an endpoint lives: domain-wide (the mission, the agents' status) or in the run's
 // partition (runPartition, topics.hpp; joinRun first).
@@ -42,7 +48,7 @@ class Participant {
 
   template <typename PubSubType>
   fdds::Topic* topic(const char* name) {
-    fdds::TypeSupport type(new PubSubType());
+    fdds::TypeSupport type(new CheckedTypeSupport<PubSubType>());
     return createTopic(type, name);
   }
   // The publisher and subscriber of run `run_id`'s partition (once: a participant flies one run).
