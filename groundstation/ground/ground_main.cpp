@@ -133,7 +133,7 @@ bool loadInputs(Cli& cli, skein::Scenario& scenario) {
     opt.dds_file = std::filesystem::absolute(opt.dds_file).string();
     opt.qos_file = std::filesystem::absolute(opt.qos_file).string();
     skein::dds::loadProfileFile(opt.dds_file, "--dds");
-    skein::dds::checkParticipantProfile(opt.dds_file);  // before any agent is spawned
+    skein::dds::participantQosFromProfile(opt.dds_file);  // before any agent is spawned
     skein::dds::loadQosFiles(opt.qos_file);
     skein::dds::checkQosProfiles(opt.qos_file);
     skein::dds::delayModelFromQosFile(opt.qos_file);

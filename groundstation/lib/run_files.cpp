@@ -75,8 +75,9 @@ void writeFileAtomically(const fs::path& path, const std::string& text) {
   }
 }
 
-RunLogWriter::RunLogWriter(const fs::path& dir, std::vector<int> roster_ids)
-    : path_(dir / "log.csv"), roster_ids_(std::move(roster_ids)) {
+RunLogWriter::RunLogWriter(const fs::path& dir, const std::vector<int>& roster_ids)
+    : path_(dir / "log.csv") {
+  for (std::size_t i = 0; i < roster_ids.size(); ++i) roster_index_[roster_ids[i]] = i;
   fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) throw osError(path_, errno);
   writeText(logCsvHeader());
@@ -103,10 +104,14 @@ void RunLogWriter::writeText(const std::string& text) {
 
 void RunLogWriter::writeRows(std::vector<StepRecord>& rows) {
   if (rows.empty()) return;
-  std::map<int, std::size_t> index;
-  for (std::size_t i = 0; i < roster_ids_.size(); ++i) index[roster_ids_[i]] = i;
+  // Ids off the roster (none in a run's own records) after it, in id order.
+  const auto rank = [&](int id) {
+    const auto it = roster_index_.find(id);
+    return it != roster_index_.end() ? std::pair<std::size_t, int>(it->second, 0)
+                                     : std::pair<std::size_t, int>(roster_index_.size(), id);
+  };
   std::stable_sort(rows.begin(), rows.end(), [&](const StepRecord& a, const StepRecord& b) {
-    return a.step != b.step ? a.step < b.step : index[a.id] < index[b.id];
+    return a.step != b.step ? a.step < b.step : rank(a.id) < rank(b.id);
   });
   std::string text;
   text.reserve(rows.size() * 256);

@@ -148,7 +148,7 @@ TEST(DdsProfileChecks, EveryShippedParticipantProfilePasses) {
     SCOPED_TRACE(file);
     EXPECT_EXIT(orExit([&] {
                   loadProfileFile(file, "--dds");
-                  checkParticipantProfile(file);
+                  participantQosFromProfile(file);
                 }),
                 ::testing::ExitedWithCode(0), "");
   }

@@ -10,37 +10,13 @@
 #include <type_traits>
 
 #include "skein/dds/convert.hpp"
+#include "skein/scenario_ranges.hpp"  // isValidUtf8: what the JSON writers accept
 #include "skein/types.hpp"
 #include "skein.h"
 
 namespace skein::dds::detail {
 inline constexpr double kCoordinateLimitM = 1e8;  // as checkPlan: farther is garbage, not a UAV
 inline constexpr std::int64_t kMaxSteps = 100'000'000;
-
-// Well-formed UTF-8 (no overlong forms, surrogates or code points above U+10FFFF): what the
-// JSON writer of the summary and run_status.json accepts.
-inline bool isUtf8(const std::string& text) {
-  const auto* p = reinterpret_cast<const unsigned char*>(text.data());
-  const auto* end = p + text.size();
-  while (p < end) {
-    const unsigned char b = *p;
-    int more = 0;
-    std::uint32_t cp = 0, min = 0;
-    if (b < 0x80) { ++p; continue; }
-    if ((b & 0xE0) == 0xC0) { more = 1; cp = b & 0x1F; min = 0x80; }
-    else if ((b & 0xF0) == 0xE0) { more = 2; cp = b & 0x0F; min = 0x800; }
-    else if ((b & 0xF8) == 0xF0) { more = 3; cp = b & 0x07; min = 0x10000; }
-    else return false;
-    if (end - p <= more) return false;
-    for (int i = 1; i <= more; ++i) {
-      if ((p[i] & 0xC0) != 0x80) return false;
-      cp = (cp << 6) | (p[i] & 0x3F);
-    }
-    if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
-    p += more + 1;
-  }
-  return true;
-}
 
 // Collects the first problem of a sample: "key: value (expected ...)".
 class Check {
@@ -72,7 +48,7 @@ class Check {
     that(std::isfinite(v) && std::abs(v) < kPi / 2, key, v, "in (-pi/2, pi/2)");
   }
   void utf8(const std::string& key, const std::string& text) {
-    that(isUtf8(text), key, "(" + std::to_string(text.size()) + " bytes)", "UTF-8 text");
+    that(isValidUtf8(text), key, "(" + std::to_string(text.size()) + " bytes)", "UTF-8 text");
   }
   void size(const std::string& key, std::size_t n, std::size_t max) {
     that(n <= max, key + " length", n, ("at most " + std::to_string(max)).c_str());

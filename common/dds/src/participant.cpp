@@ -16,7 +16,7 @@ Participant::Participant(int domain_id, const std::string& dds_file) : domain_(d
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // Never Fast DDS's built-in transports (UDP on every interface, multicast discovery), and
   // never a profile that cannot find its peers.
-  checkParticipantProfile(dds_file);
+  participantQosFromProfile(dds_file);
   participant_ = factory->create_participant_with_profile(domain_id, kParticipantProfile);
   if (!participant_)
     throw DdsError("cannot create a DDS participant on domain " + std::to_string(domain_id) +

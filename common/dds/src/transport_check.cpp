@@ -93,6 +93,5 @@ fdds::DomainParticipantQos participantQosFromProfile(const std::string& dds_file
   return qos;
 }
 
-void checkParticipantProfile(const std::string& dds_file) { participantQosFromProfile(dds_file); }
 
 }  // namespace skein::dds

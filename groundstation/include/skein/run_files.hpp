@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -37,7 +38,7 @@ void writeFileAtomically(const std::filesystem::path& path, const std::string& t
 class RunLogWriter {
  public:
   // Creates (truncates) DIR/log.csv and writes its header. Throws OutputError.
-  RunLogWriter(const std::filesystem::path& dir, std::vector<int> roster_ids);
+  RunLogWriter(const std::filesystem::path& dir, const std::vector<int>& roster_ids);
   ~RunLogWriter();
   RunLogWriter(const RunLogWriter&) = delete;
   RunLogWriter& operator=(const RunLogWriter&) = delete;
@@ -56,7 +57,7 @@ class RunLogWriter {
   void writeText(const std::string& text);
 
   std::filesystem::path path_;
-  std::vector<int> roster_ids_;
+  std::map<int, std::size_t> roster_index_;  // UAV id -> its place in the roster
   int fd_ = -1;
   std::vector<StepRecord> pending_;  // rows of steps not yet complete
   std::int64_t steps_written_ = 0;   // every row of the steps before this one is in the file

@@ -40,7 +40,7 @@ enum class Scope { kDomain, kRun };
 class Participant {
  public:
   // The profile files must be loaded. Throws DdsError when the participant cannot be created or
-  // its profile could not find peers (checkParticipantProfile).
+  // its profile could not find peers (participantQosFromProfile).
   Participant(int domain_id, const std::string& dds_file);
   ~Participant();
   Participant(const Participant&) = delete;
@@ -84,9 +84,6 @@ SenderKey senderOf(const fdds::InstanceHandle_t& publication);
 // (maxInitialPeersRange 0), or without initial peers over loopback-only transports (multicast
 // does not travel there); a discovery client without a server.
 std::string peerDiscoveryProblem(const fdds::DomainParticipantQos& qos);
-// The "skein_participant" profile of the loaded --dds file `dds_file` against
-// peerDiscoveryProblem. Throws DdsError naming the file and the reason.
-void checkParticipantProfile(const std::string& dds_file);
 
 int matchedReaders(fdds::DataWriter* w);   // current_count of the publication-matched status
 int matchedWriters(fdds::DataReader* r);   // current_count of the subscription-matched status
