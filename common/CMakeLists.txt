@@ -20,6 +20,7 @@ add_library(skein_common STATIC
   src/nmpc_safety.cpp
   src/slsqp.cpp
   src/slsqp_lsq.cpp
+  src/formup_guide.cpp
   src/controller.cpp
   src/controller_safety.cpp
   src/uav.cpp

@@ -8,13 +8,14 @@ namespace skein {
 
 FormationController::FormationController(int id, FormationOffset slot,
                                          const ControllerParams& params)
-    : id_(id), slot_(slot), params_(params), solver_(params) {
+    : id_(id), slot_(slot), params_(params), solver_(params), guide_(params, slot) {
   escape_side_.fill(-1);
 }
 
 void FormationController::reset(const InputVector& initial_command) {
   last_command_ = initial_command;
   has_previous_plan_ = false;
+  guide_.reset();
 }
 
 double safetyReach_m(const ControllerParams& p, double t_s) {
@@ -95,6 +96,18 @@ void FormationController::buildProblem(const StateVector& state,
   out_.desired_position = Position(pb.desired[0].x_m, pb.desired[0].y_m);
   out_.desired_heading_rad = pb.desired[0].heading_rad;
   out_.distance_error_m = (p - out_.desired_position).norm();
+  side_goal_ = Position(pb.desired[N].x_m, pb.desired[N].y_m);
+  if (params_.safe() && params_.safety.formup_guide) {
+    // Far from the slot, the NMPC tracks the form-up guide's manoeuvre instead (formup_guide.hpp).
+    const int n = std::min(num_neighbours, kMaxNeighbours);
+    for (int j = 0; j < n; ++j) guide_neighbours_[j] = {&neighbours[j].aligned, params_.planSteps()};
+    const FormUpPlan& g = guide_.plan(state, window[0], obstacles, guide_neighbours_.data(), n);
+    if (g.active) {
+      for (int s = 1; s <= N; ++s) pb.desired[s] = g.desired[s];
+      for (int s = 0; s < N; ++s) pb.desired_input[s] = g.desired_input[s];
+      side_goal_ = g.aim;
+    }
+  }
 
   // (3.3): activation decided once from the state at k, held over the horizon.
   pb.num_obstacles = 0;
@@ -104,10 +117,8 @@ void FormationController::buildProblem(const StateVector& state,
       pb.obstacles[pb.num_obstacles++] = o;
   }
   out_.obstacle_active = pb.num_obstacles > 0;
-  // Safe mode keeps the activation (it is the obstacle mode of the priority rule and of the
-  // planes' shares) but not the penalty: the hard rows keep the UAV clear, and the paper's
-  // push away from the obstacle's centre, blind to the slot and to the neighbours, fought them
-  // (in sweeps it turned pairs heading for one obstacle into each other).
+  // Both modes: the activation is the obstacle mode of the priority rule (3.8); safe mode keeps
+  // the penalty too (below, with why) and adds the hard rows.
 
   // (3.6): only the lower-priority UAV of a pair inside 2 d_D carries the penalty.
   const PriorityKey mine{out_.obstacle_active, out_.distance_error_m, id_};

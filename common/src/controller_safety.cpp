@@ -109,7 +109,6 @@ int FormationController::chooseEscapeSide(int o, const Obstacle& ob, const doubl
   // more. Kept while its turn clears (a plan that keeps its rows sits on them: lost only by more
   // than 5 m) and keeps the planes; changed when the other side does clearly better (50 m).
   const NmpcProblem& pb = problem_;
-  const int N = params_.horizon;
   const auto clears = [&](int side) { return clear[side] >= -5.0; };
   const auto crosses = [&](int side) { return plane_violation[side] > 10.0; };
   int side = escape_side_[o];
@@ -120,7 +119,7 @@ int FormationController::chooseEscapeSide(int o, const Obstacle& ob, const doubl
     // Neither turn clears by much: stay on the side already taken.
   } else if (!keep) {
     const Position to_obstacle = ob.centre() - pb.state.head<2>();
-    const Position to_slot = Position(pb.desired[N].x_m, pb.desired[N].y_m) - pb.state.head<2>();
+    const Position to_slot = side_goal_ - pb.state.head<2>();
     const double cross = to_obstacle.x() * to_slot.y() - to_obstacle.y() * to_slot.x();
     // The slot left of the obstacle: pass it on its left, obstacle on the right, escape left.
     const int goal = to_slot.dot(to_obstacle) > 0 ? (cross > 0 ? 0 : 1) : -1;

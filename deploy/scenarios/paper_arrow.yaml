@@ -100,6 +100,9 @@ controller:
     obstacle_lookahead_steps: 40  # [default] steps of the escape turns checked (20 s)
     separation_m: 120           # [default] hard pair separation, > 2 d_M = 40 m (3x, for delays and sampling)
     obstacle_margin_m: 60       # [default] hard clearance from an obstacle's edge
+    # Far from its slot with an obstacle in the way, a UAV tracks a form-up path planned round
+    # it over 60 s (a manoeuvre then pursuit, the one that arrives first) instead of the slot.
+    formup_guide: true          # [default]
   vehicle:                      # (2.1), Table 1
     speed_lag_s: 3.2            # [paper] alpha_v
     roll_lag_s: 0.6             # [paper] alpha_gamma (Table 1: alpha_r)

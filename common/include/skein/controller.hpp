@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "skein/formup_guide.hpp"
 #include "skein/neighbour.hpp"
 #include "skein/nmpc.hpp"
 #include "skein/priority.hpp"
@@ -122,6 +123,9 @@ class FormationController {
   FormationOffset slot_;
   ControllerParams params_;
   NmpcSolver solver_;
+  FormUpGuide guide_;
+  std::array<GuideNeighbour, kMaxNeighbours> guide_neighbours_{};
+  Position side_goal_ = Position::Zero();  // safe mode: where the escape side choice aims
   NmpcProblem problem_;
   ControlOutput out_;
   InputVector last_command_ = InputVector::Zero();

@@ -78,6 +78,9 @@ struct SafetyParams {
   int obstacle_lookahead_steps = 40;  // >= L: steps of the escape turns checked against obstacles
   double separation_m = 120;          // hard separation of any pair (> 2 d_M)
   double obstacle_margin_m = 60;      // hard clearance from every obstacle's edge
+  // Far from the slot with an obstacle in the way, the cost tracks a form-up path planned round
+  // the obstacles over a minute (formup_guide.hpp) instead of the slot. Shapes the cost only.
+  bool formup_guide = true;
 };
 
 struct ControllerParams {

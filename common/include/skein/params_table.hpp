@@ -39,6 +39,8 @@
     "between 2 collision_radius_m and 2 protection_radius_m")                                     \
   G(safety, obstacle_margin_m, "controller.safety.obstacle_margin_m", "m", Range::closed(0, 1e4), \
     kNoFloor, "hard clearance from every obstacle's edge (safe mode)", kWhyDistance)              \
+  G(safety, formup_guide, "controller.safety.formup_guide", "", Range::any(), kNoFloor,           \
+    "far from the slot with an obstacle in the way, track a path planned round it (safe mode)", "") \
   G(vehicle, speed_lag_s, "controller.vehicle.speed_lag_s", "s", Range::closed(0.01, 100),        \
     kNoFloor, "alpha_v of (2.1), Table 1", kWhyLag)                                               \
   G(vehicle, roll_lag_s, "controller.vehicle.roll_lag_s", "s", Range::closed(0.01, 100),          \
