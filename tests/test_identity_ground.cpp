@@ -62,7 +62,7 @@ TEST_F(GroundIdentity, ASecondParticipantClaimingAFlyingIdIsRefusedCountedAndNam
   EXPECT_EQ(monitor.uavs()[2].pid, 103);
   // The impostor's failed status or lost liveliness changes nothing.
   EXPECT_FALSE(monitor.onStatus(statusFrom(3, UavState::kFailed, 9, 999), t));
-  monitor.onLivelinessLost(3, key(9));
+  monitor.onLivelinessLost(3, key(9), t);
   EXPECT_FALSE(monitor.failure());
 }
 
@@ -87,7 +87,7 @@ TEST_F(GroundIdentity, BeforeStepZeroTheLowerKeyKeepsTheIdAsTheAgentsDecide) {
 
 TEST_F(GroundIdentity, TheHoldersLostLivelinessReleasesTheIdForARejoin) {
   runningWithHolders();
-  monitor.onLivelinessLost(2, key(2));
+  monitor.onLivelinessLost(2, key(2), t);
   ASSERT_TRUE(monitor.failure());  // a lost UAV still ends the run
   EXPECT_FALSE(monitor.uavs()[1].held);
 }

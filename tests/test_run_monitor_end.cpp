@@ -40,7 +40,7 @@ TEST_F(RunMonitorLoss, SilenceDuringTheStartupDoesNotCount) {
 
 TEST_F(RunMonitorLoss, AUavWhoseLivelinessEndsBeforeItsLastStepIsLost) {
   flyTo(2);
-  monitor.onLivelinessLost(3);
+  monitor.onLivelinessLost(3, {}, t);
   EXPECT_EQ(next().kind, Kind::kFail);
   EXPECT_EQ(reason(), "lost UAV 3 (pid 103 on host): its DDS liveliness ended at step 2");
   EXPECT_EQ(monitor.failure()->lost_ids, std::vector<int>({3}));
@@ -50,14 +50,14 @@ TEST_F(RunMonitorLoss, LivelinessEndingAfterTheLastStepIsNoLoss) {
   flyTo(3);
   telemetryOf(3);
   EXPECT_EQ(next().kind, Kind::kDone);
-  monitor.onLivelinessLost(2);
+  monitor.onLivelinessLost(2, {}, t);
   EXPECT_FALSE(monitor.failure());
 }
 
 // A spawned agent killed mid-run: its exit names it at once.
 TEST_F(RunMonitorLoss, ASpawnedAgentExitingMidRunIsLost) {
   flyTo(1);
-  monitor.onChildExit(3, 4242, "killed by signal 9 (Killed)", false);
+  monitor.onChildExit(3, 4242, "killed by signal 9 (Killed)", false, t);
   EXPECT_EQ(next().kind, Kind::kFail);
   EXPECT_EQ(reason(), "lost UAV 3 (pid 4242): the agent killed by signal 9 (Killed) at step 1");
   EXPECT_EQ(monitor.failure()->lost_ids, std::vector<int>({3}));
@@ -68,7 +68,7 @@ TEST_F(RunMonitorLoss, AnAgentFailingAfterItsLastStepIsOnlyAWarning) {
   telemetryOf(3);
   ASSERT_EQ(next().kind, Kind::kDone);
   monitor.takeNotices();
-  monitor.onChildExit(2, 4242, "exited with status 1", false);
+  monitor.onChildExit(2, 4242, "exited with status 1", false, t);
   EXPECT_FALSE(monitor.failure());
   const std::vector<MonitorNotice> notices = monitor.takeNotices();
   ASSERT_EQ(notices.size(), 1u);
@@ -88,8 +88,8 @@ TEST_F(RunMonitorLoss, AnAgentReportingFailedMidRunIsLost) {
 
 TEST_F(RunMonitorLoss, TheFirstProblemIsTheReasonAndTheOnlyLostUav) {
   flyTo(1);
-  monitor.onLivelinessLost(2);
-  monitor.onChildExit(3, 4242, "exited with status 1", false);
+  monitor.onLivelinessLost(2, {}, t);
+  monitor.onChildExit(3, 4242, "exited with status 1", false, t);
   monitor.onStopSignal("SIGTERM");
   EXPECT_EQ(next().kind, Kind::kFail);
   EXPECT_EQ(reason(), "lost UAV 2 (pid 102 on host): its DDS liveliness ended at step 1");

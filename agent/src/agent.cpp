@@ -44,6 +44,7 @@ Agent::Agent(const Options& opt, Wakeup& wakeup, SignalWatcher& signals)
       reference_in_(wakeup),
       plan_in_(wakeup),
       status_in_(wakeup),
+      held_state_in_(wakeup),
       plan_listener_(wakeup),
       telemetry_listener_(wakeup) {}
 
@@ -89,6 +90,10 @@ int Agent::run() {
       case Decision::Kind::kStartClock:
         publishDueStatus();
         logClock();
+        break;
+      case Decision::Kind::kResume:
+        core_->resume(held_state_, d.step);
+        publishDueStatus();
         break;
       case Decision::Kind::kStep:
         runStep(d.step);
@@ -204,6 +209,8 @@ void Agent::startMission() {
         [&](fdds::DataWriterQos& q) { lifespan(q.lifespan().duration); }, run);
   }
   telemetry_writer_ = dds_->writer(telemetry_topic_, kTelemetryProfile, &telemetry_listener_, {}, run);
+  held_state_reader_ = dds_->reader(dds_->topic<msg::UavTelemetryPubSubType>(kHeldStateTopic), kStatusProfile,
+                                    &held_state_in_, {}, run);
 
   // The emulated communication model of the --qos file, read as skein-ground and skein-sim read it.
   DelayModelParams delay = delayModelFromQosFile(opt_.qos_file);

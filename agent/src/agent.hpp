@@ -72,6 +72,8 @@ class Agent {
   void handleTick(const dds::Inbox<msg::StepTick>::Item& item, Now now);
   // Other participants' statuses of this UAV id, until the first step (AgentSession::onClaim).
   void takeClaims();
+  // The held state of this agent's UAV (a restart mid-run: AgentSession::onResume).
+  void takeHeldState();
   // A neighbour's plan, from skein_plan (direct) or from a tick (relayed); both stamps are this
   // host's system clock (0: unknown).
   void handlePlan(const msg::UavPlan& m, std::int64_t source_ns, std::int64_t reception_ns,
@@ -106,6 +108,7 @@ class Agent {
   dds::Inbox<msg::ReferenceWindow> reference_in_;
   dds::Inbox<msg::UavPlan> plan_in_;
   dds::Inbox<msg::AgentStatus> status_in_;  // who else claims this UAV id
+  dds::Inbox<msg::UavTelemetry> held_state_in_;  // the ground station's last state of a lost UAV
   dds::WriterListener plan_listener_;
   dds::WriterListener telemetry_listener_;
   std::unique_ptr<dds::Participant> dds_;
@@ -123,10 +126,12 @@ class Agent {
   dds::fdds::DataReader* tick_reader_ = nullptr;
   dds::fdds::DataReader* reference_reader_ = nullptr;
   dds::fdds::DataReader* plan_reader_ = nullptr;
+  dds::fdds::DataReader* held_state_reader_ = nullptr;
 
   dds::MissionInfo mission_;
   const UavSpec* me_ = nullptr;
   std::unique_ptr<UavAgentCore> core_;
+  StepRecord held_state_;  // valid once the session was told of it
   std::unique_ptr<ReferenceTrajectory> reference_;
   std::vector<ReferencePoint> window_;
 

@@ -63,6 +63,7 @@ void Agent::pump() {
   for (auto& item : mission_in_.drain()) handleMission(item.sample, t);
   takeClaims();
   takeObstacleMaps();
+  takeHeldState();
   if (session_.hasMission()) {
     for (auto& item : tick_in_.drain()) handleTick(item, t);
     for (auto& item : reference_in_.drain()) {
@@ -119,6 +120,22 @@ void Agent::takeClaims() {
   }
   for (const LivelinessEvent& e : status_in_.drainLiveliness())
     if (e.alive_change < 0) session_.onClaimGone(senderOf(e.publication));
+}
+
+void Agent::takeHeldState() {
+  for (auto& item : held_state_in_.drain()) {
+    const msg::UavTelemetry& m = item.sample;
+    if (m.id() != opt_.id || !session_.ofThisRun(m.run_id()) || session_.nextStep() > 0) continue;
+    StepRecord record;
+    AgentCounters ignored;
+    const std::string bad = fromTelemetry(m, mission_.steps, record, ignored);
+    if (!bad.empty()) {
+      session_.invalid("held state", m.id(), bad);
+      continue;
+    }
+    held_state_ = record;
+    session_.onResume(m.run_id(), record.step);
+  }
 }
 
 // Obstacle maps: each sample on its own (a bad one must not hide a good one). Their reader is

@@ -102,7 +102,7 @@ bool AgentSession::onTick(TickSample t, Now now) {
     if (!stop_reason_) stop_reason_ = t.stop_reason;
     return false;
   }
-  if (t.step < next_step_) return false;
+  if (t.step < next_step_ || ticks_.count(t.step) > 0) return false;
   ticks_[t.step] = t.obstacle_revision;
   if (t.has_reference) {  // lockstep: the step's reference rides on its tick
     if (t.bad_reference.empty())
@@ -111,6 +111,11 @@ bool AgentSession::onTick(TickSample t, Now now) {
       invalid("tick", -1, t.bad_reference);
   }
   return true;
+}
+
+void AgentSession::onResume(std::uint64_t run_id, std::int64_t last_step) {
+  if (!ofThisRun(run_id) || resumed_ || next_step_ > 0 || last_step < 0 || last_step + 1 >= mission_.steps) return;
+  resume_from_ = last_step;
 }
 
 AgentSession::PlanVerdict AgentSession::onPlan(std::uint64_t run_id, int sender, const NeighbourPlan& plan,
@@ -130,6 +135,16 @@ AgentSession::PlanVerdict AgentSession::onPlan(std::uint64_t run_id, int sender,
   }
   if (from.known()) {
     const auto [holder, first] = plan_senders_.emplace(sender, from);
+    const double beat_steps = mission_.heartbeat_timeout_s * (mission_.realtime ? mission_.time_scale : 1) /
+                              mission_.dt_s;
+    const auto newest = seen_.find(sender);
+    if (!first && holder->second != from && newest != seen_.end() &&
+        static_cast<double>(plan.step - newest->second) > beat_steps) {
+      notice(Notice::Level::kInfo,
+             fmt::format("UAV {}'s plans now come from participant {} (participant {} sent none since step {})",
+                         sender, from.text(), holder->second.text(), newest->second));
+      holder->second = from;
+    }
     if (!first && holder->second != from) {
       if (counters_.refused_plans++ == 0)
         notice(Notice::Level::kWarn,

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "skein/agent/session.hpp"
 
@@ -90,10 +91,13 @@ Decision AgentSession::next(Now now) {
       return readiness(now);
     case Phase::kWaitingStart:
       if (mission_.start_time_ns <= 0) return wait(now);
+      // Ready only after step 0's time: the run began without this agent (a restarted one).
+      late_start_ = now.system_ns > mission_.start_time_ns;
       phase_ = Phase::kRunning;
       setState(AgentState::kRunning);
       return Decision::of(Decision::Kind::kStartClock);
     case Phase::kRunning:
+      if (auto r = resume(now)) return *r;
       return mission_.realtime ? realtimeStep(now) : lockstepStep(now);
     default:
       return wait(now);
@@ -177,9 +181,42 @@ Decision AgentSession::lockstepStep(Now now) {
   return step;
 }
 
+// A restarted agent: it takes its UAV up at the step the run is at (AgentSession::onResume).
+std::optional<Decision> AgentSession::resume(Now now) {
+  if (!resume_from_ || resumed_) return std::nullopt;
+  std::int64_t k = *resume_from_ + 1;
+  if (mission_.realtime) {
+    const double period_ns = mission_.dt_s / mission_.time_scale * 1e9;
+    const double due = std::ceil(static_cast<double>(now.system_ns - mission_.start_time_ns) / period_ns);
+    k = std::max<std::int64_t>(k, static_cast<std::int64_t>(due));
+  }
+  if (k >= mission_.steps) return std::nullopt;
+  resumed_ = true;
+  next_step_ = k;
+  references_.erase(references_.begin(), references_.lower_bound(k));
+  ticks_.erase(ticks_.begin(), ticks_.lower_bound(k));
+  notice(Notice::Level::kInfo, fmt::format("rejoining the run at step {} from the ground station's last state of "
+                                           "UAV {} (step {})",
+                                           k, my_id_, *resume_from_));
+  setState(AgentState::kRunning);
+  return Decision::of(Decision::Kind::kResume, k);
+}
+
+bool AgentSession::underWayWithoutUs() {
+  const bool late = late_start_ && !resumed_;
+  if (late && !under_way_noticed_) {
+    under_way_noticed_ = true;
+    notice(Notice::Level::kInfo, fmt::format("the run is under way: waiting for the ground station's last state "
+                                             "of UAV {} to rejoin it",
+                                             my_id_));
+  }
+  return late;
+}
+
 Decision AgentSession::realtimeStep(Now now) {
   const std::int64_t k = next_step_;
   const double period_s = mission_.dt_s / mission_.time_scale;
+  if (underWayWithoutUs()) return wait(now);
   const std::int64_t t_k = mission_.start_time_ns + timeoutNs(period_s * static_cast<double>(k));
   if (now.system_ns < t_k) return wait(now, now.steady_ns + (t_k - now.system_ns));
   return Decision::of(Decision::Kind::kStep, k);

@@ -34,6 +34,13 @@ UavAgentCore::UavAgentCore(int id, FormationOffset slot, const VehicleState& ini
   }
 }
 
+void UavAgentCore::resume(const StepRecord& last, std::int64_t k) {
+  state_ = last.state.vector();
+  for (std::int64_t j = last.step; j < k; ++j)
+    state_ = plant_.step(state_, last.command, params_.dt_s, params_.solver.plant_substeps);
+  controller_.reset(last.command);
+}
+
 PlanReceipt UavAgentCore::receivePlan(const NeighbourPlan& plan, std::string* why) {
   if (plan.id == id_) return PlanReceipt::kOwn;
   const std::string problem = checkPlan(plan, params_.planSteps());

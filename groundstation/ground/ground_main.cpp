@@ -66,6 +66,7 @@ void writeStatus(const std::string& dir, const skein::ground::GroundResult& r, c
   j["mission_id"] = r.mission_id;
   j["agents"] = r.agents;
   j["refused_claims"] = r.refused_claims;
+  j["outages"] = r.outages;
   skein::RunStatusFile(dir, nlohmann::json::object(), steps).finish(j, r.completed, r.steps_logged);
 }
 
@@ -101,6 +102,11 @@ void addOptions(CLI::App& app, Cli& cli, std::string& plan_exchange) {
                  "Seconds without a sign of life after which an agent (or, for the agents, the ground "
                  "station) is lost (default 3)")
       ->check(CLI::Range(0.5, 3600.0));
+  app.add_option("--rejoin-timeout-s", opt.rejoin_timeout_s,
+                 "Seconds a lost UAV is waited for to rejoin (an agent of its id restarted: it resumes "
+                 "from the UAV's last telemetry) before the run fails naming it; 0: a lost UAV ends the "
+                 "run at once (default 10)")
+      ->check(CLI::Range(0.0, 3600.0));
   app.add_option("--plan-exchange", plan_exchange,
                  "How the UAVs' plans travel: direct (every agent to every other one, skein_plan) or "
                  "relayed (in the telemetry to the ground station and on in the next tick: 2N instead "
@@ -182,8 +188,8 @@ void writeOutputs(const Cli& cli, const skein::Scenario& scenario, skein::ground
     nlohmann::json dds = timings(result);
     dds["plan_exchange"] = result.plan_exchange;
     try {
-      const auto summary =
-          skein::writeSummary(opt.out_dir, scenario, result.records, info, nlohmann::json{{"dds", dds}});
+      const auto summary = skein::writeSummary(opt.out_dir, scenario, result.records, info,
+                                               nlohmann::json{{"dds", dds}, {"outages", result.outages}});
       if (result.completed) {
         std::printf("%s", skein::formatResultTable(summary).c_str());
         std::fflush(stdout);

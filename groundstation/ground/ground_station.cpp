@@ -48,6 +48,8 @@ void GroundStation::Impl::execute(const RunDecision& d) {
     case RunDecision::Kind::kObstacles: publishObstacleUpdate(opt_.obstacle_updates[d.update]); break;
     case RunDecision::Kind::kTick: publishTick(d); break;
     case RunDecision::Kind::kReference: publishReference(d.step); break;
+    case RunDecision::Kind::kHoldState: publishHeldState(d.uav); break;
+    case RunDecision::Kind::kRetick: io_.tick_w->write(&last_tick_); break;
     case RunDecision::Kind::kWait:
     case RunDecision::Kind::kDone:
     case RunDecision::Kind::kFail: break;
@@ -273,6 +275,11 @@ GroundResult GroundStation::Impl::run() {
   for (const RefusedClaim& c : monitor_->refusedClaims())
     r.refused_claims.push_back({{"uav_id", c.id}, {"participant", c.who.text()}, {"pid", c.pid}, {"host", c.host},
                                 {"samples_dropped", c.samples}, {"flown_by", c.holder.text()}});
+  for (const Outage& o : monitor_->outages())
+    r.outages.push_back({{"id", o.id}, {"lost_at_step", o.lost_at_step},
+                         {"rejoined_at_step", o.rejoined_at_step < 0 ? nlohmann::json(nullptr)
+                                                                     : nlohmann::json(o.rejoined_at_step)},
+                         {"steps_missing", o.steps_missing}, {"outage_s", o.outage_s}, {"cause", o.cause}});
   r.run_id = std::to_string(run_.run_id);
   r.mission_id = run_.mission_id;
   return r;

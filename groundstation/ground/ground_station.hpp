@@ -39,6 +39,7 @@ struct GroundOptions {
   double step_timeout_s = 10;  // for one step's telemetry
   double plan_timeout_s = 2;   // agents' wait for a neighbour's plan (lockstep)
   double heartbeat_timeout_s = 3;  // a process not heard from for this long is lost
+  double rejoin_timeout_s = 10;    // a lost UAV is waited for this long to rejoin (0: the run fails)
   std::optional<std::uint64_t> delay_seed;
   // The run's id (--run-id): agents started by hand with the same --run-id join only this run.
   // Without one, a random id (agents without --run-id take the first mission they hear).
@@ -75,6 +76,8 @@ struct GroundResult {
   std::map<std::string, std::uint64_t> invalid_by_source;  // of those: per "topic:sender id"
   // Participants refused because another one flies the UAV id they claimed (run_status.json).
   nlohmann::json refused_claims = nlohmann::json::array();
+  // UAVs lost and taken up again by a restarted agent (RunMonitor::outages), in order.
+  nlohmann::json outages = nlohmann::json::array();
   std::string run_id;
   std::string mission_id;
   std::string plan_exchange;  // "direct" / "relayed"

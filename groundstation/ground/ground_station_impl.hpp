@@ -47,12 +47,13 @@ class GroundStation::Impl {
     dds::Inbox<msg::UavTelemetry> telemetry_in;
     dds::Inbox<msg::AgentStatus> status_in;
     dds::Inbox<msg::Mission> mission_in;  // other ground stations' missions
-    dds::WriterListener obstacles_l, tick_l, reference_l, mission_l;
+    dds::WriterListener obstacles_l, tick_l, reference_l, mission_l, held_state_l;
     std::unique_ptr<dds::Participant> participant;
     dds::fdds::DataWriter* mission_w = nullptr;
     dds::fdds::DataWriter* obstacles_w = nullptr;
     dds::fdds::DataWriter* tick_w = nullptr;
     dds::fdds::DataWriter* reference_w = nullptr;
+    dds::fdds::DataWriter* held_state_w = nullptr;  // a lost UAV's last telemetry, durable
     dds::fdds::DataReader* telemetry_r = nullptr;
     dds::fdds::DataReader* status_r = nullptr;
     dds::fdds::DataReader* mission_r = nullptr;
@@ -87,6 +88,7 @@ class GroundStation::Impl {
   // Lockstep step k: the tick, which carries the reference and (relayed) the plans of step k - 1.
   void publishTick(const RunDecision& d);
   void publishStop(const std::string& reason);
+  void publishHeldState(int id);
 
   // The run (ground_station.cpp).
   // Carries out one of the monitor's answers other than wait / done / fail.
@@ -127,6 +129,9 @@ class GroundStation::Impl {
   std::map<dds::fdds::InstanceHandle_t, int> status_writers_;  // writer handle -> UAV id
   std::map<int, dds::AgentCounters> counters_;                 // per UAV id: from its latest telemetry
   std::map<int, msg::UavPlan> relay_plans_;  // relayed: per UAV id, the plan of its accepted telemetry
+  // Per UAV id its last accepted telemetry: what a restarted agent resumes from (kHoldState).
+  std::map<int, msg::UavTelemetry> last_telemetry_;
+  msg::StepTick last_tick_;  // lockstep: the tick in flight, repeated for a rejoining agent
   std::uint32_t obstacle_revision_ = 1;
   GroundResult result_;
   Clock::time_point reaped_ = Clock::now();

@@ -41,7 +41,8 @@ std::uint64_t newRunId() {
 }  // namespace
 
 GroundStation::Impl::Endpoints::Endpoints(Wakeup& w)
-    : telemetry_in(w), status_in(w), mission_in(w), obstacles_l(w), tick_l(w), reference_l(w), mission_l(w) {}
+    : telemetry_in(w), status_in(w), mission_in(w), obstacles_l(w), tick_l(w), reference_l(w), mission_l(w),
+      held_state_l(w) {}
 
 // The mission and the status domain-wide, the rest in the run's partition (topics.hpp).
 void GroundStation::Impl::Endpoints::create(int domain, const std::string& dds_file, std::uint64_t run_id) {
@@ -57,6 +58,9 @@ void GroundStation::Impl::Endpoints::create(int domain, const std::string& dds_f
   tick_w = p.writer(p.topic<msg::StepTickPubSubType>(kTickTopic), kTickProfile, &tick_l, {}, run);
   reference_w = p.writer(p.topic<msg::ReferenceWindowPubSubType>(kReferenceTopic), kReferenceProfile,
                          &reference_l, {}, run);
+  // The status's QoS: durable, one sample per UAV id, so that an agent started later gets it.
+  held_state_w = p.writer(p.topic<msg::UavTelemetryPubSubType>(kHeldStateTopic), kStatusProfile,
+                          &held_state_l, {}, run);
   auto* mission_t = p.topic<msg::MissionPubSubType>(kMissionTopic);
   mission_r = p.reader(mission_t, kMissionProfile, &mission_in);
   mission_w = p.writer(mission_t, kMissionProfile, &mission_l);
@@ -78,6 +82,7 @@ MonitorConfig GroundStation::Impl::monitorConfig() const {
   c.timeout_s = opt_.timeout_s;
   c.step_timeout_s = opt_.step_timeout_s;
   c.heartbeat_timeout_s = opt_.heartbeat_timeout_s;
+  c.rejoin_timeout_s = opt_.rejoin_timeout_s;
   for (const ObstacleUpdate& up : opt_.obstacle_updates) c.obstacle_update_steps.push_back(up.step);
   return c;
 }
@@ -182,7 +187,7 @@ void GroundStation::Impl::takeStatuses(Now t) {
   for (const LivelinessEvent& e : io_.status_in.drainLiveliness()) {
     if (e.alive_change >= 0) continue;
     const auto it = status_writers_.find(e.publication);
-    if (it != status_writers_.end()) monitor_->onLivelinessLost(it->second, senderOf(e.publication));
+    if (it != status_writers_.end()) monitor_->onLivelinessLost(it->second, senderOf(e.publication), t);
   }
 }
 
@@ -202,6 +207,7 @@ void GroundStation::Impl::takeTelemetry(Now t) {
     if (s.bad.empty()) s.bad = planOfTelemetry(m, horizon, item.source_ns, plan);
     if (monitor_->onTelemetry(std::move(s), t) != RunMonitor::TelemetryVerdict::kAccepted) continue;
     counters_[m.id()] = c;
+    last_telemetry_[m.id()] = m;  // copy-assigned: the sequences' storage is reused
     // Relayed as it came (no round trip through NeighbourPlan): the ticks carry the agents' bits.
     if (relayed()) relay_plans_[m.id()] = std::move(plan);
   }
@@ -213,7 +219,7 @@ void GroundStation::Impl::reapChildren() {
   const auto now = Clock::now();
   if (!children_ || !(signals_.takeChildEvent() || now - reaped_ > std::chrono::milliseconds(500))) return;
   reaped_ = now;
-  for (const ChildExit& e : children_->reap()) monitor_->onChildExit(e.id, e.pid, e.how, e.success);
+  for (const ChildExit& e : children_->reap()) monitor_->onChildExit(e.id, e.pid, e.how, e.success, readClocks());
 }
 
 // Our own heartbeat, when no tick went out lately.
@@ -280,6 +286,16 @@ void GroundStation::Impl::publishTick(const RunDecision& d) {
     relay_plans_.erase(it);
   }
   io_.tick_w->write(&tick);
+  last_tick_ = std::move(tick);
+}
+
+// A lost UAV's last telemetry, durable in the run's partition: the restarted agent of its id
+// resumes from it (AgentSession::onResume).
+void GroundStation::Impl::publishHeldState(int id) {
+  const auto it = last_telemetry_.find(id);
+  if (it == last_telemetry_.end()) return;
+  io_.held_state_w->write(&it->second);
+  spdlog::info("UAV {}: its last state (step {}) published for its restart", id, it->second.step());
 }
 
 void GroundStation::Impl::publishStop(const std::string& reason) {

@@ -26,7 +26,8 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using skein::readJsonFile;
 
-inline const std::string kBin = SKEIN_BIN_DIR;
+// SKEIN_TEST_BIN_DIR runs the tests against other builds of the programs (e.g. an older one).
+inline const std::string kBin = std::getenv("SKEIN_TEST_BIN_DIR") ? std::getenv("SKEIN_TEST_BIN_DIR") : SKEIN_BIN_DIR;
 inline const std::string kSource = SKEIN_SOURCE_DIR;
 inline std::string bin(const char* name) { return kBin + "/" + name; }
 inline std::string source(const std::string& rel) { return kSource + "/" + rel; }

@@ -69,6 +69,12 @@ class UavAgentCore {
   const StepRecord& step(std::int64_t k, const std::vector<ReferencePoint>& window,
                          const std::vector<Obstacle>& obstacles);
 
+  // A restarted agent takes the UAV up at step k from its last record (step j < k), as the
+  // ground station held it: the vehicle flies the record's command on from its state to t_k
+  // (k = j + 1: exactly where the lost agent's vehicle was), and the controller starts afresh
+  // from that command. Nothing else of the lost agent is known (plans, warm start).
+  void resume(const StepRecord& last, std::int64_t k);
+
   const NeighbourPlan& plan() const { return plan_; }  // published after step()
   VehicleState state() const { return VehicleState::fromVector(state_); }
   const UavCounters& counters() const { return counters_; }

@@ -79,6 +79,10 @@ RefusedClaim& RunMonitor::refusal(const UavRecord& u, const SenderKey& from) {
 // ground station and agents agree on who flies it. From step 0 on the holder stays.
 bool RunMonitor::claim(UavRecord& u, const SenderKey& from, int pid, const std::string& host) {
   if (!u.held || u.holder == from) {
+    if (!u.held)  // a participant refused while the id was held, now its holder (a rejoin)
+      refused_.erase(std::remove_if(refused_.begin(), refused_.end(),
+                                    [&](const RefusedClaim& r) { return r.id == u.id && r.who == from; }),
+                     refused_.end());
     u.held = true;
     u.holder = from;
     return true;
@@ -120,6 +124,11 @@ bool RunMonitor::onStatus(const StatusSample& s, Now now) {
   // Without a mission yet an agent claims nothing; once the id is held, only its holder speaks.
   if (s.run_id == 0 && u->held && u->holder != s.from) return false;
   if (s.run_id == run_id_ && !claim(*u, s.from, s.pid, s.host)) return false;
+  if (s.run_id == run_id_ && u->lost && s.state != UavState::kFailed && s.state != UavState::kDone) {
+    u->pid = s.pid;
+    u->host = s.host;
+    rejoined(*u, now);
+  }
   if (!u->appeared) notice(MonitorNotice::Level::kInfo, fmt::format("UAV {} appeared (pid {} on {})", u->id, s.pid, s.host));
   u->appeared = true;
   u->heard_ns = now.steady_ns;
@@ -140,14 +149,93 @@ bool RunMonitor::onStatus(const StatusSample& s, Now now) {
   return true;
 }
 
-void RunMonitor::onLivelinessLost(int id, const SenderKey& from) {
+void RunMonitor::onLivelinessLost(int id, const SenderKey& from, Now now) {
   UavRecord* u = find(id);
   if (!u || (u->held && u->holder != from)) return;  // a refused claimant's loss changes nothing
+  if (u->lost) return;                                // lost already (its silence)
   u->held = false;
   if (owes(*u))
-    fail(fmt::format("lost UAV {} (pid {} on {}): its DDS liveliness ended at step {}", u->id, u->pid, u->host,
+    lose(*u,
+         fmt::format("lost UAV {} (pid {} on {}): its DDS liveliness ended at step {}", u->id, u->pid, u->host,
                      u->last_step + 1),
-         u->id);
+         now);
+}
+
+void RunMonitor::lose(UavRecord& u, const std::string& why, Now now) {
+  u.held = false;  // the way back in: a restarted agent binds the id again
+  if (config_.rejoin_timeout_s <= 0 || phase_ != Phase::kSteps) {
+    fail(why, u.id);
+    return;
+  }
+  if (u.lost) return;
+  const bool again = u.rejoining;  // lost before its first telemetry back: the same outage
+  u.lost = true;
+  u.rejoining = false;
+  u.lost_ns = now.steady_ns;
+  if (!again) {
+    outages_.push_back({u.id, u.last_step + 1, -1, 0, 0, why});
+    if (u.last_step >= 0) hold_state_.push_back(u.id);
+  }
+  notice(MonitorNotice::Level::kWarn,
+         fmt::format("{}: waiting up to {} s for it to rejoin", why, config_.rejoin_timeout_s));
+}
+
+void RunMonitor::rejoined(UavRecord& u, Now now) {
+  u.lost = false;
+  u.rejoining = true;
+  u.heard_ns = now.steady_ns;
+  u.back_ns = now.steady_ns;
+  tick_ns_ = now.steady_ns;  // lockstep: the step timeout counts from its return
+  retick_ns_ = 0;            // repeat the tick in flight at once
+  notice(MonitorNotice::Level::kInfo,
+         fmt::format("UAV {} rejoins (pid {} on {}, participant {})", u.id, u.pid, u.host, u.holder.text()));
+}
+
+// Its first telemetry after an outage: the outage ends; the steps it skipped have no row.
+void RunMonitor::backWith(UavRecord& u, std::int64_t step, Now now) {
+  u.rejoining = false;
+  for (auto it = outages_.rbegin(); it != outages_.rend(); ++it) {
+    if (it->id != u.id || it->rejoined_at_step >= 0) continue;
+    for (std::int64_t k = it->lost_at_step; k < step; ++k) {
+      char& got = u.got[static_cast<std::size_t>(k)];
+      if (got == kNone) {
+        got = kSkipped;
+        ++u.skipped;
+        ++it->steps_missing;
+      }
+    }
+    it->rejoined_at_step = step;
+    it->outage_s = static_cast<double>(now.steady_ns - u.lost_ns) * 1e-9;
+    notice(MonitorNotice::Level::kInfo,
+           fmt::format("UAV {} is back at step {} (lost at step {}, {} steps without it)", u.id, step,
+                       it->lost_at_step, it->steps_missing));
+    break;
+  }
+}
+
+bool RunMonitor::awaitingRejoin() const {
+  for (const UavRecord& u : uavs_)
+    if (u.lost || u.rejoining) return true;
+  return false;
+}
+
+std::optional<std::int64_t> RunMonitor::rejoinDeadline(Now now) {
+  std::optional<std::int64_t> earliest;
+  for (const UavRecord& u : uavs_) {
+    if (!u.lost) continue;
+    const std::int64_t deadline = u.lost_ns + ns(config_.rejoin_timeout_s);
+    if (now.steady_ns >= deadline) {
+      const Outage* o = nullptr;
+      for (const Outage& x : outages_)
+        if (x.id == u.id) o = &x;
+      fail(fmt::format("UAV {} did not rejoin within {} s ({})", u.id, config_.rejoin_timeout_s,
+                       o ? o->cause : std::string("lost")),
+           u.id);
+      continue;
+    }
+    earliest = std::min(earliest.value_or(deadline), deadline);
+  }
+  return earliest;
 }
 
 RunMonitor::TelemetryVerdict RunMonitor::onTelemetry(TelemetrySample s, Now now) {
@@ -173,10 +261,12 @@ RunMonitor::TelemetryVerdict RunMonitor::onTelemetry(TelemetrySample s, Now now)
     return TelemetryVerdict::kInvalid;
   }
   if (!claim(*u, s.from, 0, {})) return TelemetryVerdict::kRefused;
+  if (u->lost) rejoined(*u, now);  // its telemetry came before its status
   u->heard_ns = now.steady_ns;
   char& got = u->got[static_cast<std::size_t>(k)];
-  if (got) return TelemetryVerdict::kDuplicate;
-  got = 1;
+  if (got != kNone) return TelemetryVerdict::kDuplicate;
+  if (u->rejoining) backWith(*u, k, now);
+  got = kGot;
   ++u->received;
   u->last_step = std::max(u->last_step, k);
   if (config_.relayed && k == cur_step_) relay_[static_cast<std::size_t>(u - uavs_.data())].step = k;
@@ -185,11 +275,15 @@ RunMonitor::TelemetryVerdict RunMonitor::onTelemetry(TelemetrySample s, Now now)
   return TelemetryVerdict::kAccepted;
 }
 
-void RunMonitor::onChildExit(int id, int pid, const std::string& how, bool success) {
-  const UavRecord* u = find(id);
+void RunMonitor::onChildExit(int id, int pid, const std::string& how, bool success, Now now) {
+  UavRecord* u = find(id);
   if (!u) return;
+  // A child of ours that flew a UAV since taken up by another agent (a restart) loses nothing.
+  const bool taken_up = std::any_of(outages_.begin(), outages_.end(), [&](const Outage& o) { return o.id == id; }) &&
+                        (u->lost || u->rejoining || pid != u->pid);
+  if (taken_up) return;
   if (owes(*u))
-    fail(fmt::format("lost UAV {} (pid {}): the agent {} at step {}", id, pid, how, u->last_step + 1), id);
+    lose(*u, fmt::format("lost UAV {} (pid {}): the agent {} at step {}", id, pid, how, u->last_step + 1), now);
   else if (!success)
     notice(MonitorNotice::Level::kWarn, fmt::format("UAV {} (pid {}) {} after its last step", id, pid, how));
 }
@@ -217,11 +311,13 @@ void RunMonitor::advance(Now now) {
   // Silence counts from step 0 on (while everybody starts up, a loaded machine may be slow to
   // deliver; the start-up has its own timeout).
   if (phase_ == Phase::kStartup) return;
-  for (const UavRecord& u : uavs_)
-    if (u.appeared && owes(u) && now.steady_ns - u.heard_ns > ns(config_.heartbeat_timeout_s))
-      fail(fmt::format("lost UAV {} (pid {} on {}): not heard from for {} s, at step {}", u.id, u.pid, u.host,
+  for (UavRecord& u : uavs_)
+    if (u.appeared && owes(u) && !u.lost && now.steady_ns - u.heard_ns > ns(config_.heartbeat_timeout_s))
+      lose(u,
+           fmt::format("lost UAV {} (pid {} on {}): not heard from for {} s, at step {}", u.id, u.pid, u.host,
                        config_.heartbeat_timeout_s, u.last_step + 1),
-           u.id);
+           now);
+  rejoinDeadline(now);
 }
 
 bool RunMonitor::takeHeartbeat(Now now) {
@@ -234,7 +330,7 @@ bool RunMonitor::finalStatusesIn() const {
   for (const UavRecord& u : uavs_) {
     const bool lost = failure_ && std::find(failure_->lost_ids.begin(), failure_->lost_ids.end(), u.id) !=
                                       failure_->lost_ids.end();
-    if (u.appeared && u.state != UavState::kDone && u.state != UavState::kFailed && !lost) return false;
+    if (u.appeared && u.state != UavState::kDone && u.state != UavState::kFailed && !lost && !u.lost) return false;
   }
   return true;
 }

@@ -31,6 +31,12 @@ bool readyState(UavState s) { return s == UavState::kReady || s == UavState::kRu
 RunDecision RunMonitor::next(Now now) {
   advance(now);
   if (failure_) return decision(RunDecision::Kind::kFail);
+  if (!hold_state_.empty()) {
+    RunDecision d = decision(RunDecision::Kind::kHoldState);
+    d.uav = hold_state_.front();
+    hold_state_.erase(hold_state_.begin());
+    return d;
+  }
   switch (phase_) {
     case Phase::kStartup: return startup(now);
     case Phase::kSteps: return config_.realtime ? realtime(now) : lockstep(now);
@@ -103,7 +109,7 @@ std::string RunMonitor::notReadyReason() const {
 bool RunMonitor::stepComplete(std::int64_t k) const {
   const std::size_t ks = static_cast<std::size_t>(k);
   for (const UavRecord& u : uavs_)
-    if (!u.got[ks]) return false;
+    if (u.got[ks] == kNone) return false;
   return true;
 }
 
@@ -141,11 +147,26 @@ RunDecision RunMonitor::lockstep(Now now) {
     pending_tick_.reset();
     return tick(k, now);
   }
+  if (awaitingRejoin()) {
+    // A lost UAV holds the barrier (nothing is flown for it) until it is back or its time is up;
+    // one that rejoins gets the tick in flight again every beat until its telemetry is in.
+    const std::optional<std::int64_t> rejoin_by = rejoinDeadline(now);
+    if (failure_) return decision(RunDecision::Kind::kFail);
+    bool rejoining = false;
+    for (const UavRecord& u : uavs_)
+      rejoining = rejoining || (u.rejoining && u.got[static_cast<std::size_t>(cur_step_)] == kNone);
+    if (rejoining && now.steady_ns - retick_ns_ >= ns(config_.heartbeat_timeout_s / 6)) {
+      retick_ns_ = now.steady_ns;
+      last_tick_ns_ = now.steady_ns;
+      return decision(RunDecision::Kind::kRetick, cur_step_);
+    }
+    if (rejoin_by) return wait(now, *rejoin_by);
+  }
   const std::int64_t deadline_ns = tick_ns_ + ns(config_.step_timeout_s);
   if (now.steady_ns < deadline_ns) return wait(now, deadline_ns);
   std::vector<int> late;
   for (const UavRecord& u : uavs_)
-    if (!u.got[static_cast<std::size_t>(cur_step_)]) late.push_back(u.id);
+    if (u.got[static_cast<std::size_t>(cur_step_)] == kNone) late.push_back(u.id);
   fail(fmt::format("no telemetry for step {} within {} s from UAV {}", cur_step_, config_.step_timeout_s,
                    joinIds(late)));
   failure_->lost_ids = late;
@@ -163,8 +184,7 @@ RunDecision RunMonitor::realtime(Now now) {
     d.start_system_ns = *start_system_ns_;
     return d;
   }
-  const std::size_t expected = uavs_.size() * static_cast<std::size_t>(config_.steps);
-  if (records_.size() == expected) {
+  if (std::none_of(uavs_.begin(), uavs_.end(), [&](const UavRecord& u) { return owes(u); })) {
     phase_ = Phase::kDone;
     return decision(RunDecision::Kind::kDone);
   }
@@ -182,7 +202,14 @@ RunDecision RunMonitor::realtime(Now now) {
   }
   // An agent whose telemetry lags the clock by more than the step timeout is lost.
   const double lag_steps = std::ceil(config_.step_timeout_s / period_s);
+  rejoinDeadline(now);  // a lost UAV is not lagging: it has its own time to come back
   for (const UavRecord& u : uavs_) {
+    if (u.lost) continue;
+    if (u.rejoining) {
+      if (now.steady_ns - u.back_ns > ns(config_.step_timeout_s))
+        fail(fmt::format("UAV {} rejoined but sent no telemetry within {} s", u.id, config_.step_timeout_s), u.id);
+      continue;
+    }
     const double behind = std::min(k_now, steps) - static_cast<double>(u.last_step + 1);
     if (k_now > 0 && behind > lag_steps && owes(u))
       fail(fmt::format("lost UAV {}: no telemetry for {:.0f} steps ({} s) after step {}", u.id, behind,

@@ -98,6 +98,7 @@ struct Decision {
     kStartMission,  // the mission is here: create its endpoints and the controller
     kReady,         // every endpoint matched, the obstacle map held
     kStartClock,    // realtime: step 0's system time is known (SessionConfig::start_time_ns)
+    kResume,        // a restarted agent takes its UAV up again: from the held state, at `step`
     kStep,          // run `step` now: beginStep(step), the controller, endStep(step)
     kStepsDone,     // every step run; the session now waits for the stop
     kDone,          // the run is over
@@ -158,14 +159,20 @@ class AgentSession {
                      const std::string& bad);
   void onReference(std::uint64_t run_id, std::int64_t step, std::vector<ReferencePoint> window,
                    const std::string& bad);
-  // True when the tick is one of a step still to come (its relayed plans go to onPlan next).
+  // True when the tick is one of a step still to come, and the first of that step (its relayed
+  // plans go to onPlan next; a tick repeated for a rejoining agent is taken once).
   bool onTick(TickSample tick, Now now);
+  // The ground station's last telemetry of this UAV (its step `last_step`), held for a restart:
+  // before its first step the agent takes the UAV up from it (kResume) at step last_step + 1
+  // (lockstep: where the barrier waits) or at the step then due (realtime: the steps missed
+  // are gone). Until it has it, an agent that finds its run under way does not step.
+  void onResume(std::uint64_t run_id, std::int64_t last_step);
   enum class PlanVerdict { kIgnored, kInvalid, kRefused, kAccepted };
   // kIgnored: another run's, or this agent's own. `from` (unknown for relayed plans, which the
   // ground station checked): the first participant whose valid plan comes for an id holds it;
-  // valid plans for that id from another one are kRefused (counted, named once). A restarted
-  // agent taking its id up again would need the holder released when its writer's liveliness
-  // ends (not done: a lost UAV ends the run).
+  // valid plans for that id from another one are kRefused (counted, named once), unless the
+  // holder's newest plan is a heartbeat timeout of mission time older: it is gone, and the new
+  // one (a restarted agent of that UAV) holds the id from then on.
   PlanVerdict onPlan(std::uint64_t run_id, int sender, const NeighbourPlan& plan, const std::string& bad,
                      const SenderKey& from = {});
   // What the adapter checks on a sample's header before converting it: a sample these reject is
@@ -225,6 +232,10 @@ class AgentSession {
   Decision readiness(Now now);
   Decision lockstepStep(Now now);
   Decision realtimeStep(Now now);
+  std::optional<Decision> resume(Now now);
+  // Realtime: ready only after step 0's time (the run began without it): a restarted agent,
+  // which waits for its UAV's held state rather than fly from the initial one.
+  bool underWayWithoutUs();
   Decision wait(Now now, std::optional<std::int64_t> deadline_ns = std::nullopt) const;
   bool stepReady(std::int64_t k) const;
   bool obstaclesFor(std::int64_t k) const;
@@ -254,6 +265,10 @@ class AgentSession {
   std::vector<NeighbourPlan> pending_;  // received, not yet handed to the controller
   std::map<int, std::int64_t> seen_;    // highest stamp seen per sender
   std::int64_t next_step_ = 0;
+  std::optional<std::int64_t> resume_from_;  // the held state's step (onResume)
+  bool resumed_ = false;
+  bool late_start_ = false;
+  bool under_way_noticed_ = false;
   std::optional<std::int64_t> deadline_step_;  // lockstep: the step deadline_ns_ is for
   std::int64_t deadline_ns_ = 0;
   std::int64_t flush_deadline_ns_ = 0;

@@ -31,6 +31,9 @@ struct MonitorConfig {
   double timeout_s = 30;           // for every agent to appear and be ready
   double step_timeout_s = 10;      // for one step's telemetry (realtime: the lag allowed)
   double heartbeat_timeout_s = 3;  // an agent not heard from for this long is lost
+  // How long a lost UAV is waited for to rejoin (a restarted agent of its id) before the run
+  // fails naming it; 0: a lost UAV ends the run at once.
+  double rejoin_timeout_s = 0;
   std::vector<std::int64_t> obstacle_update_steps;  // ascending: each map applies from its step
 };
 
@@ -93,12 +96,15 @@ struct RunDecision {
     kObstacles,   // publish obstacle update `update` (an index into obstacle_update_steps)
     kTick,        // lockstep: tick `step`, with `plans` (relayed)
     kReference,   // realtime: publish the reference window of `step`
+    kHoldState,   // publish UAV `uav`'s last accepted telemetry durably: a restarted agent resumes from it
+    kRetick,      // lockstep: repeat the tick of the step in flight (a rejoined agent has not had it)
     kDone,        // every UAV's telemetry of every step is in
     kFail,        // the run ends early: failure()
   };
   Kind kind = Kind::kWait;
   std::int64_t step = -1;
   std::size_t update = 0;
+  int uav = -1;  // kHoldState
   std::int64_t until_steady_ns = 0;
   std::int64_t start_system_ns = 0;
   std::vector<RelayedPlan> plans;
@@ -124,7 +130,8 @@ struct UavRecord {
   int plan_writers = 0, plan_readers = 0;
   std::int64_t last_step = -1;
   std::int64_t received = 0;  // distinct steps with telemetry
-  std::vector<char> got;      // per step: telemetry in
+  std::int64_t skipped = 0;   // steps missed in an outage (realtime): no row will come
+  std::vector<char> got;      // per step: kNone, kGot or kSkipped
   std::int64_t heard_ns = 0;  // steady time of its last status or telemetry
   std::vector<std::uint32_t> delivery_counts;
   std::uint64_t delivery_count = 0;
@@ -133,6 +140,23 @@ struct UavRecord {
   // or telemetry of this run), then the only one whose samples count for the id.
   bool held = false;
   SenderKey holder;
+  // Lost and awaited back (rejoin_timeout_s > 0): since lost_ns; rejoining once a new holder
+  // speaks for it, until its first telemetry.
+  bool lost = false;
+  bool rejoining = false;
+  std::int64_t lost_ns = 0;
+  std::int64_t back_ns = 0;  // when it began to rejoin
+};
+inline constexpr char kNone = 0, kGot = 1, kSkipped = 2;
+
+// A UAV lost and (maybe) back: the steps it was away for.
+struct Outage {
+  int id = 0;
+  std::int64_t lost_at_step = 0;       // the first step without its telemetry
+  std::int64_t rejoined_at_step = -1;  // the step of its first telemetry after it (-1: not back)
+  std::int64_t steps_missing = 0;      // steps with no row of it (lockstep: 0, the barrier waited)
+  double outage_s = 0;                 // lost to rejoined (or to the end)
+  std::string cause;
 };
 
 // A participant refused because another one already flies the UAV id it claims.
@@ -161,11 +185,11 @@ class RunMonitor {
   // An agent's status writer lost its liveliness (the adapter maps writers to the ids onStatus
   // accepted). Only the holder's loss counts; the id is then released: a participant that
   // claims it later binds it (the way back in for a restarted agent).
-  void onLivelinessLost(int id, const SenderKey& from = {});
+  void onLivelinessLost(int id, const SenderKey& from, Now now);
   // kRefused: valid, but from a participant other than the UAV's holder (dropped, counted).
   enum class TelemetryVerdict { kIgnored, kInvalid, kDuplicate, kRefused, kAccepted };
   TelemetryVerdict onTelemetry(TelemetrySample s, Now now);
-  void onChildExit(int id, int pid, const std::string& how, bool success);
+  void onChildExit(int id, int pid, const std::string& how, bool success, Now now);
   void onStopSignal(const std::string& name);  // "SIGINT" / "SIGTERM"
   // Another participant's mission for this run id: a second ground station of the run. Before
   // step 0 this one gives way (fails, refused); from step 0 on it keeps the run (the other one
@@ -200,6 +224,8 @@ class RunMonitor {
   std::uint64_t invalidSamples() const { return invalid_samples_; }
   const std::map<std::string, std::uint64_t>& invalidBySource() const { return invalid_by_source_; }
   const std::vector<RefusedClaim>& refusedClaims() const { return refused_; }
+  // Every loss in the run, in order, and whether and when its UAV came back.
+  const std::vector<Outage>& outages() const { return outages_; }
   // The telemetry records, ordered by step and roster index (takes them).
   std::vector<StepRecord> takeRecords();
 
@@ -213,8 +239,16 @@ class RunMonitor {
   std::string notReadyReason() const;
   bool allReady() const;
   bool stepComplete(std::int64_t k) const;
-  bool owes(const UavRecord& u) const { return u.received < config_.steps; }
+  bool owes(const UavRecord& u) const { return u.received + u.skipped < config_.steps; }
   void fail(const std::string& why, int lost_id = -1);
+  // A UAV is lost: the run fails (rejoin_timeout_s 0) or waits for it to come back.
+  void lose(UavRecord& u, const std::string& why, Now now);
+  // A new holder speaks for a lost UAV; its first telemetry after it ends the outage.
+  void rejoined(UavRecord& u, Now now);
+  void backWith(UavRecord& u, std::int64_t step, Now now);
+  // A lost UAV not back within rejoin_timeout_s fails the run; the earliest such deadline.
+  std::optional<std::int64_t> rejoinDeadline(Now now);
+  bool awaitingRejoin() const;
   void invalid(int sender, const std::string& why, const char* kind = "telemetry");
   // Binds `from` to u at first contact; false (counted, named once) when another holds it.
   bool claim(UavRecord& u, const SenderKey& from, int pid, const std::string& host);
@@ -246,6 +280,9 @@ class RunMonitor {
   std::map<std::string, std::uint64_t> invalid_by_source_;  // "telemetry:id", "status:id"
   std::vector<RefusedClaim> refused_;
   std::vector<SenderKey> other_grounds_;  // warned about
+  std::vector<Outage> outages_;
+  std::vector<int> hold_state_;         // kHoldState decisions due
+  std::int64_t retick_ns_ = 0;          // lockstep: the last repeat of the tick in flight
   std::vector<MonitorNotice> notices_;
 };
 

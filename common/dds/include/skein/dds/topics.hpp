@@ -14,6 +14,9 @@ inline constexpr const char* kTickTopic = "skein_tick";
 inline constexpr const char* kPlanTopic = "skein_plan";
 inline constexpr const char* kTelemetryTopic = "skein_telemetry";
 inline constexpr const char* kStatusTopic = "skein_status";
+// UavTelemetry: a lost UAV's last telemetry, republished by the ground station (status QoS:
+// durable, one per UAV id) for the restarted agent of that id to resume from.
+inline constexpr const char* kHeldStateTopic = "skein_held_state";
 
 // Every topic but the mission and the agents' status lives in its run's own DDS partition: two
 // runs on one domain never match each other's run endpoints (readiness, liveliness and traffic
