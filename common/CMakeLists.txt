@@ -23,6 +23,7 @@ add_library(skein_common STATIC
   src/controller.cpp
   src/controller_safety.cpp
   src/uav.cpp
+  src/held_plan.cpp
   src/scenario.cpp
   src/scenario_uavs.cpp
   src/yaml_fields.cpp

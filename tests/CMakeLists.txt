@@ -26,6 +26,7 @@ add_executable(skein_unit_tests
   test_identity_agent.cpp
   test_run_monitor_rejoin.cpp
   test_agent_rejoin.cpp
+  test_held_plan.cpp
   test_process.cpp
   test_run_files.cpp
 )

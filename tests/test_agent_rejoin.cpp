@@ -75,3 +75,24 @@ TEST_F(AgentRejoin, ANeighboursPlansComeFromItsRestartedAgentOnceTheOldOnesStopp
 }
 
 }  // namespace
+
+namespace {
+
+using namespace skein;
+using namespace skein::test;
+
+TEST_F(AgentSessionTest, HeldPlansOfTheGroundStationAreUsedButClaimNoId) {
+  SessionConfig c = mission();
+  c.steps = 100;
+  ready(c);
+  using V = AgentSession::PlanVerdict;
+  ASSERT_EQ(session.onPlan(kRun, 2, plan(2, 0), "", key(2)), V::kAccepted);
+  // UAV 2 lost: the ground station holds its slot (its own participant, flagged held).
+  EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 1), "", key(50), true), V::kAccepted);
+  EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 6), "", key(50), true), V::kAccepted);
+  EXPECT_EQ(session.counters().refused_plans, 0u);
+  // The restarted agent: the held plans were no sign of the old holder.
+  EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 7), "", key(9)), V::kAccepted);
+}
+
+}  // namespace

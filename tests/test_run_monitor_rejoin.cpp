@@ -179,10 +179,15 @@ TEST_F(RunMonitorRejoin, InRealtimeTheOthersFlyOnAndTheMissedStepsHaveNoRow) {
   advance(1);  // step 0
   for (int id : {1, 2, 3}) ASSERT_EQ(telemetryFrom(id, 0, static_cast<std::uint8_t>(id)), Verdict::kAccepted);
   monitor.onChildExit(3, 303, "killed by signal 9 (Killed)", false, t);
+  std::vector<std::int64_t> held;  // the steps of UAV 3's held plans
   auto answers = [&] {
     for (RunDecision d = next(); d.kind != Kind::kWait; d = next()) {
       if (d.kind == Kind::kDone) return d.kind;
-      EXPECT_TRUE(d.kind == Kind::kReference || d.kind == Kind::kHoldState) << reason();
+      if (d.kind == Kind::kHeldPlan) {
+        EXPECT_EQ(d.uav, 3);
+        held.push_back(d.step);
+      }
+      EXPECT_TRUE(d.kind == Kind::kReference || d.kind == Kind::kHoldState || d.kind == Kind::kHeldPlan) << reason();
       if (d.kind == Kind::kFail) return d.kind;
     }
     return Kind::kWait;
@@ -193,6 +198,10 @@ TEST_F(RunMonitorRejoin, InRealtimeTheOthersFlyOnAndTheMissedStepsHaveNoRow) {
     ASSERT_EQ(answers(), Kind::kWait);  // 29 steps without UAV 3: more than the lag allowed, but it is lost
   }
   EXPECT_EQ(monitor.completeSteps(), 1);  // steps 1..29 wait for UAV 3
+  // Its slot is held for the neighbours: a plan of every step while it is away.
+  ASSERT_EQ(held.size(), 29u);
+  EXPECT_EQ(held.front(), 1);
+  EXPECT_EQ(held.back(), 29);
   // Back at step 30: steps 1..29 have no row of it.
   advance(0.05);
   ASSERT_EQ(telemetryFrom(3, 30, 9), Verdict::kAccepted);
@@ -201,6 +210,7 @@ TEST_F(RunMonitorRejoin, InRealtimeTheOthersFlyOnAndTheMissedStepsHaveNoRow) {
     for (int id : {1, 2, 3})
       if (k > 30 || id != 3) ASSERT_EQ(telemetryFrom(id, k, id == 3 ? 9 : static_cast<std::uint8_t>(id)), Verdict::kAccepted);
   EXPECT_EQ(answers(), Kind::kDone) << reason();
+  EXPECT_EQ(held.size(), 29u);  // none once it is back
   ASSERT_EQ(monitor.outages().size(), 1u);
   EXPECT_EQ(monitor.outages()[0].lost_at_step, 1);
   EXPECT_EQ(monitor.outages()[0].rejoined_at_step, 30);

@@ -92,7 +92,7 @@ int Agent::run() {
         logClock();
         break;
       case Decision::Kind::kResume:
-        core_->resume(held_state_, d.step);
+        core_->resume(held_state_, held_plan_, d.step);
         publishDueStatus();
         break;
       case Decision::Kind::kStep:

@@ -132,6 +132,7 @@ class Agent {
   const UavSpec* me_ = nullptr;
   std::unique_ptr<UavAgentCore> core_;
   StepRecord held_state_;  // valid once the session was told of it
+  NeighbourPlan held_plan_;  // the plan made with it
   std::unique_ptr<ReferenceTrajectory> reference_;
   std::vector<ReferencePoint> window_;
 

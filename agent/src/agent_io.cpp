@@ -128,12 +128,17 @@ void Agent::takeHeldState() {
     if (m.id() != opt_.id || !session_.ofThisRun(m.run_id()) || session_.nextStep() > 0) continue;
     StepRecord record;
     AgentCounters ignored;
-    const std::string bad = fromTelemetry(m, mission_.steps, record, ignored);
+    msg::UavPlan plan;
+    NeighbourPlan held_plan;
+    std::string bad = fromTelemetry(m, mission_.steps, record, ignored);
+    if (bad.empty()) bad = planOfTelemetry(m, mission_.controller.planSteps(), 0, plan);
+    if (bad.empty()) bad = fromPlan(plan, mission_.controller.planSteps(), held_plan);
     if (!bad.empty()) {
       session_.invalid("held state", m.id(), bad);
       continue;
     }
     held_state_ = record;
+    held_plan_ = held_plan;
     session_.onResume(m.run_id(), record.step);
   }
 }
@@ -179,7 +184,7 @@ void Agent::handlePlan(const msg::UavPlan& m, std::int64_t source_ns, std::int64
   if (!session_.takesPlan(m.run_id(), m.id())) return;
   NeighbourPlan plan;
   const std::string bad = fromPlan(m, mission_.controller.planSteps(), plan);
-  const auto verdict = session_.onPlan(m.run_id(), m.id(), plan, bad, from);
+  const auto verdict = session_.onPlan(m.run_id(), m.id(), plan, bad, from, m.held());
   if (verdict == AgentSession::PlanVerdict::kIgnored || verdict == AgentSession::PlanVerdict::kRefused) return;
   // Both stamps are this host's system clock (writer and reader on one machine).
   if (source_ns > 0 && reception_ns >= source_ns)

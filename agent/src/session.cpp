@@ -119,7 +119,7 @@ void AgentSession::onResume(std::uint64_t run_id, std::int64_t last_step) {
 }
 
 AgentSession::PlanVerdict AgentSession::onPlan(std::uint64_t run_id, int sender, const NeighbourPlan& plan,
-                                               const std::string& bad, const SenderKey& from) {
+                                               const std::string& bad, const SenderKey& from, bool held) {
   // Another run's, or our own (through our own reader or a tick).
   if (!takesPlan(run_id, sender)) return PlanVerdict::kIgnored;
   std::string why;
@@ -133,12 +133,12 @@ AgentSession::PlanVerdict AgentSession::onPlan(std::uint64_t run_id, int sender,
     invalid("plan", sender, why);
     return PlanVerdict::kInvalid;
   }
-  if (from.known()) {
+  if (from.known() && !held) {
     const auto [holder, first] = plan_senders_.emplace(sender, from);
     const double beat_steps = mission_.heartbeat_timeout_s * (mission_.realtime ? mission_.time_scale : 1) /
                               mission_.dt_s;
-    const auto newest = seen_.find(sender);
-    if (!first && holder->second != from && newest != seen_.end() &&
+    const auto newest = holder_stamp_.find(sender);
+    if (!first && holder->second != from && newest != holder_stamp_.end() &&
         static_cast<double>(plan.step - newest->second) > beat_steps) {
       notice(Notice::Level::kInfo,
              fmt::format("UAV {}'s plans now come from participant {} (participant {} sent none since step {})",
@@ -153,6 +153,8 @@ AgentSession::PlanVerdict AgentSession::onPlan(std::uint64_t run_id, int sender,
                            sender, from.text(), sender, holder->second.text()));
       return PlanVerdict::kRefused;
     }
+    std::int64_t& stamp = holder_stamp_.emplace(sender, plan.step).first->second;
+    stamp = std::max(stamp, plan.step);
   }
   auto [it, inserted] = seen_.emplace(sender, plan.step);
   if (!inserted) it->second = std::max(it->second, plan.step);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "skein/held_plan.hpp"
+
 namespace skein {
 
 UavAgentCore::UavAgentCore(int id, FormationOffset slot, const VehicleState& initial,
@@ -34,11 +36,19 @@ UavAgentCore::UavAgentCore(int id, FormationOffset slot, const VehicleState& ini
   }
 }
 
-void UavAgentCore::resume(const StepRecord& last, std::int64_t k) {
-  state_ = last.state.vector();
-  for (std::int64_t j = last.step; j < k; ++j)
-    state_ = plant_.step(state_, last.command, params_.dt_s, params_.solver.plant_substeps);
-  controller_.reset(last.command);
+void UavAgentCore::resume(const StepRecord& last, const NeighbourPlan& last_plan, std::int64_t k) {
+  if (k == last.step + 1) {
+    state_ = plant_.step(last.state.vector(), last.command, params_.dt_s, params_.solver.plant_substeps);
+    controller_.reset(last.command);
+    return;
+  }
+  VehicleState s = heldState(last_plan, k, params_.dt_s, params_.vehicle.gravity_mps2);
+  s.speed_mps = std::clamp(s.speed_mps, params_.bounds.speed_min_mps, params_.bounds.speed_max_mps);
+  s.roll_rad = std::clamp(s.roll_rad, -params_.bounds.roll_max_rad, params_.bounds.roll_max_rad);
+  state_ = s.vector();
+  InputVector held;
+  held << s.speed_mps, s.roll_rad;
+  controller_.reset(held);
 }
 
 PlanReceipt UavAgentCore::receivePlan(const NeighbourPlan& plan, std::string* why) {

@@ -50,6 +50,7 @@ void GroundStation::Impl::execute(const RunDecision& d) {
     case RunDecision::Kind::kReference: publishReference(d.step); break;
     case RunDecision::Kind::kHoldState: publishHeldState(d.uav); break;
     case RunDecision::Kind::kRetick: io_.tick_w->write(&last_tick_); break;
+    case RunDecision::Kind::kHeldPlan: publishHeldPlan(d.uav, d.step); break;
     case RunDecision::Kind::kWait:
     case RunDecision::Kind::kDone:
     case RunDecision::Kind::kFail: break;

@@ -41,19 +41,20 @@ class GroundStation::Impl {
   // The run's DDS entities; the listeners outlive the participant (declared before it).
   struct Endpoints {
     explicit Endpoints(dds::Wakeup& w);
-    void create(int domain, const std::string& dds_file, std::uint64_t run_id);
+    void create(int domain, const std::string& dds_file, std::uint64_t run_id, bool direct_plans);
     GroundMatching matching();
 
     dds::Inbox<msg::UavTelemetry> telemetry_in;
     dds::Inbox<msg::AgentStatus> status_in;
     dds::Inbox<msg::Mission> mission_in;  // other ground stations' missions
-    dds::WriterListener obstacles_l, tick_l, reference_l, mission_l, held_state_l;
+    dds::WriterListener obstacles_l, tick_l, reference_l, mission_l, held_state_l, plan_l;
     std::unique_ptr<dds::Participant> participant;
     dds::fdds::DataWriter* mission_w = nullptr;
     dds::fdds::DataWriter* obstacles_w = nullptr;
     dds::fdds::DataWriter* tick_w = nullptr;
     dds::fdds::DataWriter* reference_w = nullptr;
     dds::fdds::DataWriter* held_state_w = nullptr;  // a lost UAV's last telemetry, durable
+    dds::fdds::DataWriter* plan_w = nullptr;        // direct plans: a lost UAV's held plan
     dds::fdds::DataReader* telemetry_r = nullptr;
     dds::fdds::DataReader* status_r = nullptr;
     dds::fdds::DataReader* mission_r = nullptr;
@@ -89,6 +90,7 @@ class GroundStation::Impl {
   void publishTick(const RunDecision& d);
   void publishStop(const std::string& reason);
   void publishHeldState(int id);
+  void publishHeldPlan(int id, std::int64_t k);
 
   // The run (ground_station.cpp).
   // Carries out one of the monitor's answers other than wait / done / fail.

@@ -10,6 +10,7 @@
 #include "skein/dds/paths.hpp"
 #include "skein/dds/profiles.hpp"
 #include "skein/dds/topics.hpp"
+#include "skein/held_plan.hpp"
 #include "skeinPubSubTypes.h"
 
 namespace skein::ground {
@@ -42,10 +43,11 @@ std::uint64_t newRunId() {
 
 GroundStation::Impl::Endpoints::Endpoints(Wakeup& w)
     : telemetry_in(w), status_in(w), mission_in(w), obstacles_l(w), tick_l(w), reference_l(w), mission_l(w),
-      held_state_l(w) {}
+      held_state_l(w), plan_l(w) {}
 
 // The mission and the status domain-wide, the rest in the run's partition (topics.hpp).
-void GroundStation::Impl::Endpoints::create(int domain, const std::string& dds_file, std::uint64_t run_id) {
+void GroundStation::Impl::Endpoints::create(int domain, const std::string& dds_file, std::uint64_t run_id,
+                                            bool direct_plans) {
   participant = std::make_unique<Participant>(domain, dds_file);
   Participant& p = *participant;
   p.joinRun(run_id);
@@ -61,6 +63,9 @@ void GroundStation::Impl::Endpoints::create(int domain, const std::string& dds_f
   // The status's QoS: durable, one sample per UAV id, so that an agent started later gets it.
   held_state_w = p.writer(p.topic<msg::UavTelemetryPubSubType>(kHeldStateTopic), kStatusProfile,
                           &held_state_l, {}, run);
+  if (direct_plans)  // for a lost UAV's held plan (no lifespan: the agents' readers apply theirs)
+    plan_w = p.writer(p.topic<msg::UavPlanPubSubType>(kPlanTopic), kPlanProfile, &plan_l,
+                      [](fdds::DataWriterQos& q) { q.lifespan().duration = eprosima::fastrtps::c_TimeInfinite; }, run);
   auto* mission_t = p.topic<msg::MissionPubSubType>(kMissionTopic);
   mission_r = p.reader(mission_t, kMissionProfile, &mission_in);
   mission_w = p.writer(mission_t, kMissionProfile, &mission_l);
@@ -123,7 +128,7 @@ void GroundStation::Impl::setup() {
   makeMission();
   openOutputs();
   monitor_ = std::make_unique<RunMonitor>(monitorConfig(), run_.run_id, t0_clocks_);
-  io_.create(opt_.domain, opt_.dds_file, run_.run_id);
+  io_.create(opt_.domain, opt_.dds_file, run_.run_id, !relayed());
   listenForOtherGround();
   if (failed()) return;
   msg::ObstacleMap map = toObstacleMap(run_.run_id, obstacle_revision_, sc_.obstacles);
@@ -296,6 +301,21 @@ void GroundStation::Impl::publishHeldState(int id) {
   if (it == last_telemetry_.end()) return;
   io_.held_state_w->write(&it->second);
   spdlog::info("UAV {}: its last state (step {}) published for its restart", id, it->second.step());
+}
+
+// Direct plans: a lost UAV's plan of step k, its last one continued (held_plan.hpp), flagged held.
+void GroundStation::Impl::publishHeldPlan(int id, std::int64_t k) {
+  const auto it = last_telemetry_.find(id);
+  if (!io_.plan_w || it == last_telemetry_.end()) return;
+  const int horizon = sc_.controller.planSteps();
+  msg::UavPlan last;
+  NeighbourPlan plan;
+  if (!planOfTelemetry(it->second, horizon, 0, last).empty() || !fromPlan(last, horizon, plan).empty()) return;
+  const auto now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                          std::chrono::system_clock::now().time_since_epoch()).count();
+  msg::UavPlan held = toPlan(run_.run_id, heldPlan(plan, k), now_ns);
+  held.held(true);
+  io_.plan_w->write(&held);
 }
 
 void GroundStation::Impl::publishStop(const std::string& reason) {

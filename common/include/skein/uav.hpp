@@ -69,11 +69,13 @@ class UavAgentCore {
   const StepRecord& step(std::int64_t k, const std::vector<ReferencePoint>& window,
                          const std::vector<Obstacle>& obstacles);
 
-  // A restarted agent takes the UAV up at step k from its last record (step j < k), as the
-  // ground station held it: the vehicle flies the record's command on from its state to t_k
-  // (k = j + 1: exactly where the lost agent's vehicle was), and the controller starts afresh
-  // from that command. Nothing else of the lost agent is known (plans, warm start).
-  void resume(const StepRecord& last, std::int64_t k);
+  // A restarted agent takes the UAV up at step k from its last record (step j < k) and the plan
+  // made with it, as the ground station held them. k = j + 1: the vehicle flies the record's
+  // command on from its state to t_k, exactly where the lost agent's vehicle was; later (realtime:
+  // steps went by without it), the state on the held trajectory (held_plan.hpp), within the
+  // bounds. The controller starts afresh from that speed and roll; nothing else of the lost
+  // agent is known (its neighbours' plans, its warm start).
+  void resume(const StepRecord& last, const NeighbourPlan& last_plan, std::int64_t k);
 
   const NeighbourPlan& plan() const { return plan_; }  // published after step()
   VehicleState state() const { return VehicleState::fromVector(state_); }

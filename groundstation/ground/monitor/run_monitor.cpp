@@ -33,6 +33,7 @@ RunMonitor::RunMonitor(MonitorConfig config, std::uint64_t run_id, Now now)
     uavs_.push_back(std::move(u));
   }
   for (const UavRecord& u : uavs_) relay_.push_back({u.id, -1});
+  held_plan_step_.assign(uavs_.size(), -1);
 }
 
 UavRecord* RunMonitor::find(int id) {

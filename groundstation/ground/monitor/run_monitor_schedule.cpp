@@ -173,6 +173,21 @@ RunDecision RunMonitor::lockstep(Now now) {
   return decision(RunDecision::Kind::kFail);
 }
 
+// A lost UAV's slot, held for its neighbours: its plan of every step until it is back.
+std::optional<RunDecision> RunMonitor::heldPlanDue(double k_now) {
+  if (k_now < 0) return std::nullopt;
+  const std::int64_t k = std::min(static_cast<std::int64_t>(k_now), config_.steps - 1);
+  for (std::size_t i = 0; i < uavs_.size(); ++i) {
+    const UavRecord& u = uavs_[i];
+    if (!(u.lost || u.rejoining) || u.last_step < 0 || held_plan_step_[i] >= k) continue;
+    held_plan_step_[i] = k;
+    RunDecision d = decision(RunDecision::Kind::kHeldPlan, k);
+    d.uav = u.id;
+    return d;
+  }
+  return std::nullopt;
+}
+
 RunDecision RunMonitor::realtime(Now now) {
   const double period_s = periodS();
   if (!start_system_ns_) {
@@ -200,6 +215,7 @@ RunDecision RunMonitor::realtime(Now now) {
     d.update = next_update_++;
     return d;
   }
+  if (auto held = heldPlanDue(k_now)) return *held;
   // An agent whose telemetry lags the clock by more than the step timeout is lost.
   const double lag_steps = std::ceil(config_.step_timeout_s / period_s);
   rejoinDeadline(now);  // a lost UAV is not lagging: it has its own time to come back

@@ -173,8 +173,10 @@ class AgentSession {
   // valid plans for that id from another one are kRefused (counted, named once), unless the
   // holder's newest plan is a heartbeat timeout of mission time older: it is gone, and the new
   // one (a restarted agent of that UAV) holds the id from then on.
+  // held: the ground station's plan for a lost UAV (held_plan.hpp): used as the UAV's plan, and
+  // no claim on its id.
   PlanVerdict onPlan(std::uint64_t run_id, int sender, const NeighbourPlan& plan, const std::string& bad,
-                     const SenderKey& from = {});
+                     const SenderKey& from = {}, bool held = false);
   // What the adapter checks on a sample's header before converting it: a sample these reject is
   // one the matching on* call would ignore unread (nothing counted, nothing logged).
   bool ofThisRun(std::uint64_t run_id) const { return have_mission_ && run_id == mission_.run_id; }
@@ -250,6 +252,7 @@ class AgentSession {
   SenderKey self_;
   std::map<SenderKey, Claim> claims_;
   std::map<int, SenderKey> plan_senders_;  // per UAV id: the participant whose plans count
+  std::map<int, std::int64_t> holder_stamp_;  // per UAV id: the newest stamp of that participant's plans
   Phase phase_ = Phase::kWaitingMission;
   bool have_mission_ = false;
   SessionConfig mission_;

@@ -98,13 +98,14 @@ struct RunDecision {
     kReference,   // realtime: publish the reference window of `step`
     kHoldState,   // publish UAV `uav`'s last accepted telemetry durably: a restarted agent resumes from it
     kRetick,      // lockstep: repeat the tick of the step in flight (a rejoined agent has not had it)
+    kHeldPlan,    // realtime: publish lost UAV `uav`'s held plan of `step` (held_plan.hpp) for its neighbours
     kDone,        // every UAV's telemetry of every step is in
     kFail,        // the run ends early: failure()
   };
   Kind kind = Kind::kWait;
   std::int64_t step = -1;
   std::size_t update = 0;
-  int uav = -1;  // kHoldState
+  int uav = -1;  // kHoldState, kHeldPlan
   std::int64_t until_steady_ns = 0;
   std::int64_t start_system_ns = 0;
   std::vector<RelayedPlan> plans;
@@ -234,6 +235,7 @@ class RunMonitor {
   RunDecision startup(Now now);
   RunDecision lockstep(Now now);
   RunDecision realtime(Now now);
+  std::optional<RunDecision> heldPlanDue(double k_now);
   RunDecision wait(Now now, std::int64_t until_ns) const;
   RunDecision tick(std::int64_t k, Now now);
   std::string notReadyReason() const;
@@ -283,6 +285,7 @@ class RunMonitor {
   std::vector<Outage> outages_;
   std::vector<int> hold_state_;         // kHoldState decisions due
   std::int64_t retick_ns_ = 0;          // lockstep: the last repeat of the tick in flight
+  std::vector<std::int64_t> held_plan_step_;  // realtime, per roster index: its last held plan's step
   std::vector<MonitorNotice> notices_;
 };
 
