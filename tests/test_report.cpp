@@ -187,3 +187,18 @@ TEST(ObstacleMapsInTheReport, OneMapIsJustTheCount) {
   expectParts(report, {"| obstacles | 2 |"});
   EXPECT_FALSE(has(report, "map in force"));
 }
+
+// A distributed run's outages (UAVs lost and taken up again) are listed with their steps.
+TEST(OutagesInTheReport, EveryOutageWithItsSteps) {
+  RunData d = sharpTurnRun(0.05, [](int, double) { return 0.0; });
+  d.summary = nlohmann::json::parse(R"({"outages": [
+      {"id": 3, "lost_at_step": 90, "rejoined_at_step": 138, "steps_missing": 48, "outage_s": 2.3,
+       "cause": "lost UAV 3 (pid 7 on vm): not heard from for 3 s, at step 90"},
+      {"id": 2, "lost_at_step": 200, "rejoined_at_step": null, "steps_missing": 0, "outage_s": 0, "cause": "lost UAV 2"}]})");
+  const std::string report = skein::plots::reportMarkdown(d, skein::PlotOptions{}, {});
+  expectParts(report, {"- UAV 3: lost at step 90 (lost UAV 3 (pid 7 on vm): not heard from for 3 s, at step 90), "
+                       "back at step 138 after 2.3 s; 48 steps without its row",
+                       "- UAV 2: lost at step 200 (lost UAV 2), never back"});
+  d.summary = nlohmann::json::object();
+  EXPECT_FALSE(has(skein::plots::reportMarkdown(d, skein::PlotOptions{}, {}), "## Outages"));
+}

@@ -179,6 +179,7 @@ TEST_F(RunMonitorRejoin, InRealtimeTheOthersFlyOnAndTheMissedStepsHaveNoRow) {
   advance(1);  // step 0
   for (int id : {1, 2, 3}) ASSERT_EQ(telemetryFrom(id, 0, static_cast<std::uint8_t>(id)), Verdict::kAccepted);
   monitor.onChildExit(3, 303, "killed by signal 9 (Killed)", false, t);
+  ASSERT_EQ(next().kind, Kind::kHoldState);
   std::vector<std::int64_t> held;  // the steps of UAV 3's held plans
   auto answers = [&] {
     for (RunDecision d = next(); d.kind != Kind::kWait; d = next()) {
@@ -201,6 +202,7 @@ TEST_F(RunMonitorRejoin, InRealtimeTheOthersFlyOnAndTheMissedStepsHaveNoRow) {
   // Its slot is held for the neighbours: a plan of every step while it is away.
   ASSERT_EQ(held.size(), 29u);
   EXPECT_EQ(held.front(), 1);
+  EXPECT_EQ(held[1], 2);
   EXPECT_EQ(held.back(), 29);
   // Back at step 30: steps 1..29 have no row of it.
   advance(0.05);
@@ -216,6 +218,36 @@ TEST_F(RunMonitorRejoin, InRealtimeTheOthersFlyOnAndTheMissedStepsHaveNoRow) {
   EXPECT_EQ(monitor.outages()[0].rejoined_at_step, 30);
   EXPECT_EQ(monitor.outages()[0].steps_missing, 29);
   EXPECT_EQ(monitor.takeRecords().size(), 3u + 2 * 29 + 3 * 10);
+}
+
+// Before a silent UAV counts as lost (here: a minute of heartbeat timeout), its slot is held once
+// its telemetry lags by more than kHoldLagSteps; the run does not wait for it any longer than today.
+TEST_F(RunMonitorRejoin, InRealtimeASilentUavsSlotIsHeldBeforeItCountsAsLost) {
+  MonitorConfig c = config(false, true);
+  c.steps = 40;
+  c.time_scale = 10;
+  c.heartbeat_timeout_s = 60;
+  c.step_timeout_s = 10;
+  c.rejoin_timeout_s = 10;
+  restart(c);
+  for (int id : {1, 2, 3})
+    ASSERT_TRUE(monitor.onStatus(statusFrom(id, UavState::kReady, static_cast<std::uint8_t>(id)), t));
+  monitor.setMatching({3, 3, 3});
+  ASSERT_EQ(next().kind, Kind::kReady);
+  ASSERT_EQ(next().kind, Kind::kStartClock);
+  advance(1);
+  for (int id : {1, 2, 3}) ASSERT_EQ(telemetryFrom(id, 0, static_cast<std::uint8_t>(id)), Verdict::kAccepted);
+  std::vector<std::int64_t> held;
+  for (std::int64_t k = 1; k <= 8; ++k) {
+    advance(0.05);
+    for (int id : {1, 2}) ASSERT_EQ(telemetryFrom(id, k, static_cast<std::uint8_t>(id)), Verdict::kAccepted);
+    for (RunDecision d = next(); d.kind != Kind::kWait; d = next()) {
+      ASSERT_NE(d.kind, Kind::kFail) << reason();
+      if (d.kind == Kind::kHeldPlan) held.push_back(d.step);
+    }
+  }
+  EXPECT_EQ(held, std::vector<std::int64_t>({5, 6, 7, 8}));  // from more than 4 steps behind
+  EXPECT_TRUE(monitor.outages().empty());
 }
 
 }  // namespace

@@ -126,6 +126,22 @@ void safety(std::ostringstream& os, const RunData& d, const json& s) {
      << "- Bound violations: " << integer(s, "bound_violations") << " rows\n\n";
 }
 
+// UAVs lost and taken up again by a restarted agent (a distributed run's "outages").
+void outagesSection(std::ostringstream& os, const json& s) {
+  if (!s.contains("outages") || !s["outages"].is_array() || s["outages"].empty()) return;
+  os << "## Outages\n\n";
+  for (const json& o : s["outages"]) {
+    os << "- UAV " << integer(o, "id") << ": lost at step " << integer(o, "lost_at_step") << " (" << str(o, "cause")
+       << "), ";
+    if (isNum(o, "rejoined_at_step"))
+      os << "back at step " << integer(o, "rejoined_at_step") << " after " << num(o, "outage_s", "%.1f") << " s; "
+         << integer(o, "steps_missing") << " steps without its row\n";
+    else
+      os << "never back\n";
+  }
+  os << "\n";
+}
+
 struct FigureInfo {
   std::string base, title, paper;
 };
@@ -184,6 +200,7 @@ std::string reportMarkdown(const RunData& d, const PlotOptions& o, const FigureR
 
   perUavTable(os, s);
   safety(os, d, s);
+  outagesSection(os, s);
   figuresSection(os, d, figures);
   notesSection(os, d, figures);
   os << "Data and gnuplot scripts of the figures: plots/data/, plots/gnuplot/ (re-run with "

@@ -173,13 +173,17 @@ RunDecision RunMonitor::lockstep(Now now) {
   return decision(RunDecision::Kind::kFail);
 }
 
-// A lost UAV's slot, held for its neighbours: its plan of every step until it is back.
+// A lost UAV's slot, held for its neighbours: its plan of every step until it is back. Also
+// for a UAV silent for kHoldLagSteps, before it counts as lost (the heartbeat timeout): its
+// neighbours would otherwise lose sight of it once its last plan expires. A UAV merely late
+// then has both plans in flight; the newer stamp is used, its own plan continued.
 std::optional<RunDecision> RunMonitor::heldPlanDue(double k_now) {
   if (k_now < 0) return std::nullopt;
   const std::int64_t k = std::min(static_cast<std::int64_t>(k_now), config_.steps - 1);
   for (std::size_t i = 0; i < uavs_.size(); ++i) {
     const UavRecord& u = uavs_[i];
-    if (!(u.lost || u.rejoining) || u.last_step < 0 || held_plan_step_[i] >= k) continue;
+    const bool silent = owes(u) && k - u.last_step > kHoldLagSteps;
+    if (!(u.lost || u.rejoining || silent) || u.last_step < 0 || held_plan_step_[i] >= k) continue;
     held_plan_step_[i] = k;
     RunDecision d = decision(RunDecision::Kind::kHeldPlan, k);
     d.uav = u.id;

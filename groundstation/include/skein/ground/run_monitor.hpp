@@ -175,6 +175,9 @@ class RunMonitor {
   static constexpr std::int64_t kPollNs = 100'000'000;  // longest sleep between looks
   // The realtime lead: step 0 this long after the agents are ready (at least), in periods.
   static constexpr double kLeadPeriods = 2;
+  // Realtime: a UAV whose telemetry lags the clock by more steps than this has its slot held
+  // for its neighbours (kHeldPlan) until it is heard again.
+  static constexpr std::int64_t kHoldLagSteps = 4;
 
   RunMonitor(MonitorConfig config, std::uint64_t run_id, Now now);
 
