@@ -27,3 +27,10 @@ target_compile_definitions(skein_integration_tests PRIVATE
 add_dependencies(skein_integration_tests skein-ground skein-agent skein-sim skein_rogue_publisher)
 gtest_discover_tests(skein_integration_tests DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 240 LABELS integration)
+
+# The soak's quick mode (deploy/soak.sh --quick: 3 minutes of mission time in realtime x20, one
+# agent killed and restarted, about 20 s): the run completes, no collision, the kill recovered.
+add_test(NAME Soak.quick
+         COMMAND ${PROJECT_SOURCE_DIR}/deploy/soak.sh --quick --domain 66 --bin $<TARGET_FILE_DIR:skein-ground>
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/soak_quick)
+set_tests_properties(Soak.quick PROPERTIES TIMEOUT 120 LABELS integration)
