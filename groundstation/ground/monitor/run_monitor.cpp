@@ -173,6 +173,7 @@ void RunMonitor::lose(UavRecord& u, const std::string& why, Now now) {
   u.lost = true;
   u.rejoining = false;
   u.lost_ns = now.steady_ns;
+  if (!again) u.silent_ns = u.heard_ns;
   if (!again) {
     outages_.push_back({u.id, u.last_step + 1, -1, 0, 0, why});
     if (u.last_step >= 0) hold_state_.push_back(u.id);
@@ -206,7 +207,7 @@ void RunMonitor::backWith(UavRecord& u, std::int64_t step, Now now) {
       }
     }
     it->rejoined_at_step = step;
-    it->outage_s = static_cast<double>(now.steady_ns - u.lost_ns) * 1e-9;
+    it->outage_s = static_cast<double>(now.steady_ns - u.silent_ns) * 1e-9;
     notice(MonitorNotice::Level::kInfo,
            fmt::format("UAV {} is back at step {} (lost at step {}, {} steps without it)", u.id, step,
                        it->lost_at_step, it->steps_missing));

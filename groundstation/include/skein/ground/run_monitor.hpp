@@ -146,7 +146,8 @@ struct UavRecord {
   bool lost = false;
   bool rejoining = false;
   std::int64_t lost_ns = 0;
-  std::int64_t back_ns = 0;  // when it began to rejoin
+  std::int64_t silent_ns = 0;  // its last sign of life before it was lost
+  std::int64_t back_ns = 0;    // when it began to rejoin
 };
 inline constexpr char kNone = 0, kGot = 1, kSkipped = 2;
 
@@ -156,7 +157,7 @@ struct Outage {
   std::int64_t lost_at_step = 0;       // the first step without its telemetry
   std::int64_t rejoined_at_step = -1;  // the step of its first telemetry after it (-1: not back)
   std::int64_t steps_missing = 0;      // steps with no row of it (lockstep: 0, the barrier waited)
-  double outage_s = 0;                 // lost to rejoined (or to the end)
+  double outage_s = 0;                 // its last sign of life before the loss to its first telemetry back
   std::string cause;
 };
 
