@@ -47,7 +47,7 @@ GroundStation::Impl::Endpoints::Endpoints(Wakeup& w)
 
 // The mission and the status domain-wide, the rest in the run's partition (topics.hpp).
 void GroundStation::Impl::Endpoints::create(int domain, const std::string& dds_file, std::uint64_t run_id,
-                                            bool direct_plans) {
+                                            bool held_plans) {
   participant = std::make_unique<Participant>(domain, dds_file);
   Participant& p = *participant;
   p.joinRun(run_id);
@@ -63,7 +63,7 @@ void GroundStation::Impl::Endpoints::create(int domain, const std::string& dds_f
   // The status's QoS: durable, one sample per UAV id, so that an agent started later gets it.
   held_state_w = p.writer(p.topic<msg::UavTelemetryPubSubType>(kHeldStateTopic), kStatusProfile,
                           &held_state_l, {}, run);
-  if (direct_plans)  // for a lost UAV's held plan (no lifespan: the agents' readers apply theirs)
+  if (held_plans)  // for a lost UAV's held plan (no lifespan: the agents' readers apply theirs)
     plan_w = p.writer(p.topic<msg::UavPlanPubSubType>(kPlanTopic), kPlanProfile, &plan_l,
                       [](fdds::DataWriterQos& q) { q.lifespan().duration = eprosima::fastrtps::c_TimeInfinite; }, run);
   auto* mission_t = p.topic<msg::MissionPubSubType>(kMissionTopic);
@@ -128,7 +128,7 @@ void GroundStation::Impl::setup() {
   makeMission();
   openOutputs();
   monitor_ = std::make_unique<RunMonitor>(monitorConfig(), run_.run_id, t0_clocks_);
-  io_.create(opt_.domain, opt_.dds_file, run_.run_id, !relayed());
+  io_.create(opt_.domain, opt_.dds_file, run_.run_id, opt_.realtime);  // held plans: realtime only
   listenForOtherGround();
   if (failed()) return;
   msg::ObstacleMap map = toObstacleMap(run_.run_id, obstacle_revision_, sc_.obstacles);
