@@ -1,7 +1,7 @@
 # Integration tests of the distributed system. Built only with SKEIN_WITH_DDS.
 #   skein_dds_tests          conversions, validation and QoS-profile reading (no network)
 #   skein_integration_tests  skein-ground / skein-agent / skein-sim processes over Fast DDS on
-#                            loopback; each test its own DDS domain (11 .. 63)
+#                            loopback; each test its own DDS domain (11 .. 66)
 find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)

@@ -22,7 +22,7 @@ bool waitForJson(const fs::path& path, Pred pred, std::chrono::seconds limit = 6
   return false;
 }
 
-// Rows of UAV `id` in a log, and the steps of the log.
+// Rows of UAV `id` in a log.
 std::size_t rowsOf(const Log& log, int id) {
   std::size_t n = 0;
   for (const auto& [key, row] : log) n += key.second == id;
