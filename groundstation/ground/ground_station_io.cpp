@@ -10,6 +10,7 @@
 #include "skein/dds/paths.hpp"
 #include "skein/dds/profiles.hpp"
 #include "skein/dds/topics.hpp"
+#include "skein/held_plan.hpp"
 #include "skeinPubSubTypes.h"
 
 namespace skein::ground {
@@ -41,10 +42,12 @@ std::uint64_t newRunId() {
 }  // namespace
 
 GroundStation::Impl::Endpoints::Endpoints(Wakeup& w)
-    : telemetry_in(w), status_in(w), mission_in(w), obstacles_l(w), tick_l(w), reference_l(w), mission_l(w) {}
+    : telemetry_in(w), status_in(w), mission_in(w), obstacles_l(w), tick_l(w), reference_l(w), mission_l(w),
+      held_state_l(w), plan_l(w) {}
 
 // The mission and the status domain-wide, the rest in the run's partition (topics.hpp).
-void GroundStation::Impl::Endpoints::create(int domain, const std::string& dds_file, std::uint64_t run_id) {
+void GroundStation::Impl::Endpoints::create(int domain, const std::string& dds_file, std::uint64_t run_id,
+                                            bool held_plans) {
   participant = std::make_unique<Participant>(domain, dds_file);
   Participant& p = *participant;
   p.joinRun(run_id);
@@ -57,6 +60,12 @@ void GroundStation::Impl::Endpoints::create(int domain, const std::string& dds_f
   tick_w = p.writer(p.topic<msg::StepTickPubSubType>(kTickTopic), kTickProfile, &tick_l, {}, run);
   reference_w = p.writer(p.topic<msg::ReferenceWindowPubSubType>(kReferenceTopic), kReferenceProfile,
                          &reference_l, {}, run);
+  // The status's QoS: durable, one sample per UAV id, so that an agent started later gets it.
+  held_state_w = p.writer(p.topic<msg::UavTelemetryPubSubType>(kHeldStateTopic), kStatusProfile,
+                          &held_state_l, {}, run);
+  if (held_plans)  // for a lost UAV's held plan (no lifespan: the agents' readers apply theirs)
+    plan_w = p.writer(p.topic<msg::UavPlanPubSubType>(kPlanTopic), kPlanProfile, &plan_l,
+                      [](fdds::DataWriterQos& q) { q.lifespan().duration = eprosima::fastrtps::c_TimeInfinite; }, run);
   auto* mission_t = p.topic<msg::MissionPubSubType>(kMissionTopic);
   mission_r = p.reader(mission_t, kMissionProfile, &mission_in);
   mission_w = p.writer(mission_t, kMissionProfile, &mission_l);
@@ -78,6 +87,7 @@ MonitorConfig GroundStation::Impl::monitorConfig() const {
   c.timeout_s = opt_.timeout_s;
   c.step_timeout_s = opt_.step_timeout_s;
   c.heartbeat_timeout_s = opt_.heartbeat_timeout_s;
+  c.rejoin_timeout_s = opt_.rejoin_timeout_s;
   for (const ObstacleUpdate& up : opt_.obstacle_updates) c.obstacle_update_steps.push_back(up.step);
   return c;
 }
@@ -118,7 +128,7 @@ void GroundStation::Impl::setup() {
   makeMission();
   openOutputs();
   monitor_ = std::make_unique<RunMonitor>(monitorConfig(), run_.run_id, t0_clocks_);
-  io_.create(opt_.domain, opt_.dds_file, run_.run_id);
+  io_.create(opt_.domain, opt_.dds_file, run_.run_id, opt_.realtime);  // held plans: realtime only
   listenForOtherGround();
   if (failed()) return;
   msg::ObstacleMap map = toObstacleMap(run_.run_id, obstacle_revision_, sc_.obstacles);
@@ -182,7 +192,7 @@ void GroundStation::Impl::takeStatuses(Now t) {
   for (const LivelinessEvent& e : io_.status_in.drainLiveliness()) {
     if (e.alive_change >= 0) continue;
     const auto it = status_writers_.find(e.publication);
-    if (it != status_writers_.end()) monitor_->onLivelinessLost(it->second, senderOf(e.publication));
+    if (it != status_writers_.end()) monitor_->onLivelinessLost(it->second, senderOf(e.publication), t);
   }
 }
 
@@ -202,6 +212,7 @@ void GroundStation::Impl::takeTelemetry(Now t) {
     if (s.bad.empty()) s.bad = planOfTelemetry(m, horizon, item.source_ns, plan);
     if (monitor_->onTelemetry(std::move(s), t) != RunMonitor::TelemetryVerdict::kAccepted) continue;
     counters_[m.id()] = c;
+    last_telemetry_[m.id()] = m;  // copy-assigned: the sequences' storage is reused
     // Relayed as it came (no round trip through NeighbourPlan): the ticks carry the agents' bits.
     if (relayed()) relay_plans_[m.id()] = std::move(plan);
   }
@@ -213,7 +224,7 @@ void GroundStation::Impl::reapChildren() {
   const auto now = Clock::now();
   if (!children_ || !(signals_.takeChildEvent() || now - reaped_ > std::chrono::milliseconds(500))) return;
   reaped_ = now;
-  for (const ChildExit& e : children_->reap()) monitor_->onChildExit(e.id, e.pid, e.how, e.success);
+  for (const ChildExit& e : children_->reap()) monitor_->onChildExit(e.id, e.pid, e.how, e.success, readClocks());
 }
 
 // Our own heartbeat, when no tick went out lately.
@@ -280,6 +291,31 @@ void GroundStation::Impl::publishTick(const RunDecision& d) {
     relay_plans_.erase(it);
   }
   io_.tick_w->write(&tick);
+  last_tick_ = std::move(tick);
+}
+
+// A lost UAV's last telemetry, durable in the run's partition: the restarted agent of its id
+// resumes from it (AgentSession::onResume).
+void GroundStation::Impl::publishHeldState(int id) {
+  const auto it = last_telemetry_.find(id);
+  if (it == last_telemetry_.end()) return;
+  io_.held_state_w->write(&it->second);
+  spdlog::info("UAV {}: its last state (step {}) published for its restart", id, it->second.step());
+}
+
+// Direct plans: a lost UAV's plan of step k, its last one continued (held_plan.hpp), flagged held.
+void GroundStation::Impl::publishHeldPlan(int id, std::int64_t k) {
+  const auto it = last_telemetry_.find(id);
+  if (!io_.plan_w || it == last_telemetry_.end()) return;
+  const int horizon = sc_.controller.planSteps();
+  msg::UavPlan last;
+  NeighbourPlan plan;
+  if (!planOfTelemetry(it->second, horizon, 0, last).empty() || !fromPlan(last, horizon, plan).empty()) return;
+  const auto now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                          std::chrono::system_clock::now().time_since_epoch()).count();
+  msg::UavPlan held = toPlan(run_.run_id, heldPlan(plan, k), now_ns);
+  held.held(true);
+  io_.plan_w->write(&held);
 }
 
 void GroundStation::Impl::publishStop(const std::string& reason) {
