@@ -22,6 +22,8 @@ add_executable(skein_unit_tests
   test_agent_session_end.cpp
   test_run_monitor.cpp
   test_run_monitor_end.cpp
+  test_run_monitor_resume.cpp
+  test_agent_session_hold.cpp
   test_identity_ground.cpp
   test_identity_agent.cpp
   test_process.cpp

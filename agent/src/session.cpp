@@ -95,6 +95,12 @@ void AgentSession::onReference(std::uint64_t run_id, std::int64_t step, std::vec
 
 bool AgentSession::onTick(TickSample t, Now now) {
   if (!ofThisRun(t.run_id)) return false;
+  if (ground_silent_noticed_) {
+    ground_silent_noticed_ = false;
+    notice(Notice::Level::kInfo, fmt::format("the ground station is back after {:.1f} s: continuing at step {}",
+                                             static_cast<double>(now.steady_ns - ground_heard_ns_) * 1e-9,
+                                             next_step_));
+  }
   ground_heard_ns_ = now.steady_ns;  // every tick is a sign of life (step -1: only that)
   // Before READY the ground station may still be matching: its silence counts from then on.
   if (state_ == AgentState::kRunning || state_ == AgentState::kReady) ground_heartbeats_ = true;
@@ -170,15 +176,23 @@ void AgentSession::onStopSignal(const std::string& name) {
 // "ends" when this agent itself was paused or starved, and that is not a lost ground station.
 // Before that, lost liveliness counts only if it is not regained within heartbeat_timeout_s (50
 // agents starting on 2 cores starve the ground station's announcements for seconds).
+// With a hold window (holdForGround) both limits are the window.
 void AgentSession::advance(Now now) {
   if (!have_mission_ || ground_lost_) return;
-  const std::int64_t timeout = timeoutNs(mission_.heartbeat_timeout_s);
+  const std::int64_t timeout = timeoutNs(groundLossS());
   if (ground_unalive_since_ns_ && !ground_heartbeats_ && now.steady_ns - *ground_unalive_since_ns_ > timeout) {
     ground_lost_ = true;
     lost_why_ = "its DDS liveliness ended";
   } else if (ground_heartbeats_ && now.steady_ns - ground_heard_ns_ > timeout) {
     ground_lost_ = true;
-    lost_why_ = fmt::format("not heard from for {} s", mission_.heartbeat_timeout_s);
+    lost_why_ = fmt::format("not heard from for {} s", groundLossS());
+  } else if (ground_heartbeats_ && !ground_silent_noticed_ && ground_hold_s_ > mission_.heartbeat_timeout_s &&
+             now.steady_ns - ground_heard_ns_ > timeoutNs(mission_.heartbeat_timeout_s)) {
+    ground_silent_noticed_ = true;
+    notice(Notice::Level::kWarn,
+           fmt::format("the ground station is silent for {} s: holding at step {} for up to {} s "
+                       "(--ground-timeout-s) for it or a ground station resuming the run",
+                       mission_.heartbeat_timeout_s, next_step_, ground_hold_s_));
   }
 }
 

@@ -63,6 +63,7 @@ bool RunMonitor::allReady() const {
 RunDecision RunMonitor::startup(Now now) {
   if (allReady()) {
     phase_ = Phase::kSteps;
+    tick_ns_ = now.steady_ns;  // resumed: the wait for the first tick's plans counts from here
     for (UavRecord& u : uavs_) u.heard_ns = std::max(u.heard_ns, now.steady_ns);
     return decision(RunDecision::Kind::kReady);
   }
@@ -107,12 +108,24 @@ bool RunMonitor::stepComplete(std::int64_t k) const {
   return true;
 }
 
+bool RunMonitor::relayPlansIn(std::int64_t k) const {
+  if (!config_.relayed || k == 0) return true;
+  for (const std::set<std::int64_t>& steps : relay_)
+    if (steps.count(k - 1) == 0) return false;
+  return true;
+}
+
 RunDecision RunMonitor::tick(std::int64_t k, Now now) {
   RunDecision d = decision(RunDecision::Kind::kTick, k);
   // Relayed: every UAV's plan of step k - 1 (step k - 1 is done: they are all here).
   if (config_.relayed && k > 0)
-    for (const RelayedPlan& p : relay_)
-      if (p.step == k - 1) d.plans.push_back(p);
+    for (std::size_t i = 0; i < uavs_.size(); ++i) {
+      std::set<std::int64_t>& steps = relay_[i];
+      if (steps.count(k - 1)) d.plans.push_back({uavs_[i].id, k - 1});
+      steps.erase(steps.begin(), steps.upper_bound(k - 1));
+    }
+  // Resumed: the agents flew the steps whose telemetry is already in on the lost one's ticks.
+  if (resumed_from_ && !resumed_at_ && !stepComplete(k)) resumed_at_ = k;
   cur_step_ = k;
   tick_ns_ = now.steady_ns;
   last_tick_ns_ = now.steady_ns;
@@ -122,7 +135,8 @@ RunDecision RunMonitor::tick(std::int64_t k, Now now) {
 RunDecision RunMonitor::lockstep(Now now) {
   if (!pending_tick_ && cur_step_ < 0) pending_tick_ = 0;
   if (!pending_tick_ && stepComplete(cur_step_)) {
-    round_trip_us_.push_back(static_cast<double>(now.steady_ns - tick_ns_) * 1e-3);
+    if (!resumed_from_ || cur_step_ >= *resumed_from_)  // a step of log.csv was not ticked here
+      round_trip_us_.push_back(static_cast<double>(now.steady_ns - tick_ns_) * 1e-3);
     if (cur_step_ + 1 >= config_.steps) {
       cur_step_ = config_.steps;
       phase_ = Phase::kDone;
@@ -138,15 +152,21 @@ RunDecision RunMonitor::lockstep(Now now) {
       d.update = next_update_++;
       return d;
     }
-    pending_tick_.reset();
-    return tick(k, now);
+    // Resumed: the plans of the step before the first tick come with the agents' telemetry
+    // history (that step is in log.csv already).
+    if (relayPlansIn(k)) {
+      pending_tick_.reset();
+      return tick(k, now);
+    }
   }
   const std::int64_t deadline_ns = tick_ns_ + ns(config_.step_timeout_s);
   if (now.steady_ns < deadline_ns) return wait(now, deadline_ns);
+  const std::int64_t awaited = pending_tick_ ? *pending_tick_ - 1 : cur_step_;
   std::vector<int> late;
-  for (const UavRecord& u : uavs_)
-    if (!u.got[static_cast<std::size_t>(cur_step_)]) late.push_back(u.id);
-  fail(fmt::format("no telemetry for step {} within {} s from UAV {}", cur_step_, config_.step_timeout_s,
+  for (std::size_t i = 0; i < uavs_.size(); ++i)
+    if (!uavs_[i].got[static_cast<std::size_t>(awaited)] || (pending_tick_ && relay_[i].count(awaited) == 0))
+      late.push_back(uavs_[i].id);
+  fail(fmt::format("no telemetry for step {} within {} s from UAV {}", awaited, config_.step_timeout_s,
                    joinIds(late)));
   failure_->lost_ids = late;
   return decision(RunDecision::Kind::kFail);

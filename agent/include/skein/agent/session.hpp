@@ -11,6 +11,7 @@
 // Lockstep equivalence with skein-sim: before step k the session holds every other UAV's plan
 // stamped k-1, and beginStep(k) hands over the plans stamped <= k-1 sorted by (sender, stamp),
 // as InProcessSimulation delivers step k-1's plans after every UAV has stepped k-1.
+#include <algorithm>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -188,6 +189,10 @@ class AgentSession {
   void onClaimGone(const SenderKey& from) { claims_.erase(from); }
   // The ground station's liveliness (alive writers of its tick topic).
   void onGroundLiveliness(int alive_count, Now now);
+  // Hold window (--ground-timeout-s): a silent ground station is lost only after this long (at
+  // least the mission's heartbeat_timeout_s). Meanwhile a lockstep agent just waits for the next
+  // tick, from whichever ground station sends it: one restarted with --resume takes the run up.
+  void holdForGround(double s) { ground_hold_s_ = s; }
   void onStopSignal(const std::string& name);  // "SIGINT" / "SIGTERM"
   bool awaitsPeers() const { return phase_ == Phase::kPreparing; }
   void setMatching(const Matching& m) { matching_ = m; }
@@ -233,6 +238,7 @@ class AgentSession {
   void setState(AgentState s, const std::string& reason = {});
   void notice(Notice::Level level, std::string text);
   std::int64_t timeoutNs(double s) const { return static_cast<std::int64_t>(s * 1e9); }
+  double groundLossS() const { return std::max(mission_.heartbeat_timeout_s, ground_hold_s_); }
 
   int my_id_;
   std::optional<std::uint64_t> wanted_run_;
@@ -270,6 +276,8 @@ class AgentSession {
   std::int64_t ground_heard_ns_ = 0;
   bool ground_lost_ = false;
   std::string lost_why_;
+  double ground_hold_s_ = 0;            // holdForGround()
+  bool ground_silent_noticed_ = false;  // "holding" logged: the ground's return is logged too
 
   AgentState state_ = AgentState::kWaitingMission;
   std::string state_reason_;

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -163,7 +164,9 @@ class RunMonitor {
   // claims it later binds it (the way back in for a restarted agent).
   void onLivelinessLost(int id, const SenderKey& from = {});
   // kRefused: valid, but from a participant other than the UAV's holder (dropped, counted).
-  enum class TelemetryVerdict { kIgnored, kInvalid, kDuplicate, kRefused, kAccepted };
+  // kLogged (resumed run): a step already in log.csv, dropped; the adapter keeps its plan (relayed:
+  // the first tick needs the plans of the step before it).
+  enum class TelemetryVerdict { kIgnored, kInvalid, kDuplicate, kRefused, kLogged, kAccepted };
   TelemetryVerdict onTelemetry(TelemetrySample s, Now now);
   void onChildExit(int id, int pid, const std::string& how, bool success);
   void onStopSignal(const std::string& name);  // "SIGINT" / "SIGTERM"
@@ -171,6 +174,15 @@ class RunMonitor {
   // step 0 this one gives way (fails, refused); from step 0 on it keeps the run (the other one
   // gives way) and warns once.
   void onOtherGround(const SenderKey& who, const std::string& mission_id);
+  // A ground station restarted with --resume: the steps before `steps_logged` are in log.csv
+  // (every UAV's row), the agents kept flying. Called before any input. The first tick is that
+  // of step steps_logged; the agents' telemetry of the steps they flew meanwhile (their writers'
+  // durable history, at most steps_logged + 1: the lost ground station ticked at most one step
+  // past its log) is taken as it comes, and a tick an agent already flew it ignores.
+  void resume(std::int64_t steps_logged);
+  bool resumed() const { return resumed_from_.has_value(); }
+  // The first step this ground station ticked that was not flown yet (nullopt: none yet).
+  std::optional<std::int64_t> resumedAtStep() const { return resumed_at_; }
   // The adapter could not carry out an answer: the run ends with `why`.
   void abort(const std::string& why) { fail(why); }
   void setMatching(const GroundMatching& m) { matching_ = m; }
@@ -228,7 +240,11 @@ class RunMonitor {
   std::uint64_t run_id_;
   std::vector<UavRecord> uavs_;
   std::vector<StepRecord> records_;
-  std::vector<RelayedPlan> relay_;  // per roster index: its telemetry of the step in flight (step -1: none)
+  // Relayed: per roster index, the steps of its telemetry whose plans the adapter holds.
+  std::vector<std::set<std::int64_t>> relay_;
+  bool relayPlansIn(std::int64_t k) const;  // every UAV's plan of step k - 1 (k > 0)
+  std::optional<std::int64_t> resumed_from_;  // resume(): the steps already in log.csv
+  std::optional<std::int64_t> resumed_at_;
   GroundMatching matching_;
   Phase phase_ = Phase::kStartup;
   std::optional<RunFailure> failure_;
