@@ -28,6 +28,7 @@ add_executable(skein_unit_tests
   test_identity_agent.cpp
   test_process.cpp
   test_run_files.cpp
+  test_run_resume.cpp
 )
 # skein_groundstation: the run's files (run_files.hpp), streamed and replaced atomically.
 target_link_libraries(skein_unit_tests PRIVATE skein::common skein::agent_session skein::run_monitor

@@ -45,7 +45,9 @@ Agent::Agent(const Options& opt, Wakeup& wakeup, SignalWatcher& signals)
       plan_in_(wakeup),
       status_in_(wakeup),
       plan_listener_(wakeup),
-      telemetry_listener_(wakeup) {}
+      telemetry_listener_(wakeup) {
+  session_.holdForGround(opt.ground_timeout_s);
+}
 
 Agent::~Agent() {
   // No listener may step this agent any more (the members it uses go first).

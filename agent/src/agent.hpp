@@ -39,6 +39,7 @@ struct Options {
   std::string dds_file;
   std::string qos_file;
   std::optional<std::uint64_t> run_id;  // join only this run (--run-id); else the first mission heard
+  double ground_timeout_s = 0;  // --ground-timeout-s: hold this long for a silent ground station (0: none)
   bool quiet = false;
 };
 

@@ -26,6 +26,12 @@ int main(int argc, char** argv) {
                  "Join only the run of this id (skein-ground --run-id; --spawn passes its own). Default: "
                  "the first mission heard, and from then on only that run")
       ->check(CLI::Range(std::uint64_t{1}, std::numeric_limits<std::uint64_t>::max()));
+  app.add_option("--ground-timeout-s", opt.ground_timeout_s,
+                 "Hold this long for a ground station that went silent before giving up (exit 4); "
+                 "at least the mission's heartbeat timeout. A lockstep agent then waits for the next "
+                 "tick: a ground station restarted with skein-ground --resume takes the run up. "
+                 "Default: the heartbeat timeout (no hold)")
+      ->check(CLI::Range(0.5, 86400.0));
   app.add_flag("--quiet,-q", opt.quiet, "Only print warnings and errors");
   CLI11_PARSE(app, argc, argv);
   spdlog::set_pattern(fmt::format("[%H:%M:%S.%e] [%^%l%$] uav {}: %v", opt.id));

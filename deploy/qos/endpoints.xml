@@ -45,7 +45,9 @@
                  time_scale in realtime runs, and not at all in lockstep runs
                  (which may run slower than real time), where the controller
                  discards plans older than max_plan_age_steps by their stamp.
-    telemetry_*  UavTelemetry: RELIABLE, KEEP_LAST 32 per UAV, VOLATILE.
+    telemetry_*  UavTelemetry: RELIABLE, KEEP_LAST 32 per UAV, TRANSIENT_LOCAL: a
+                 ground station restarted with skein-ground --resume gets the
+                 steps the agents flew while it was gone (at most two).
     status_*     AgentStatus: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 per UAV,
                  AUTOMATIC liveliness, lease 2 s: the ground station names a
                  killed agent within the lease.
@@ -156,7 +158,7 @@
           <kind>RELIABLE</kind>
         </reliability>
         <durability>
-          <kind>VOLATILE</kind>
+          <kind>TRANSIENT_LOCAL</kind>
         </durability>
         <data_sharing>
           <kind>OFF</kind>
@@ -190,7 +192,7 @@
           <kind>RELIABLE</kind>
         </reliability>
         <durability>
-          <kind>VOLATILE</kind>
+          <kind>TRANSIENT_LOCAL</kind>
         </durability>
         <data_sharing>
           <kind>OFF</kind>

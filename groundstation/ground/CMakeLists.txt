@@ -7,6 +7,7 @@ if(SKEIN_WITH_DDS)
     ground_station.cpp
     ground_station_io.cpp
     ground_spawn.cpp
+    ground_resume.cpp
   )
   target_link_libraries(skein-ground PRIVATE skein_run_monitor skein_dds skein_groundstation skein::process)
   target_compile_options(skein-ground PRIVATE -Wall -Wextra -Wpedantic)

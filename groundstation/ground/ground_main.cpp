@@ -12,6 +12,7 @@
 #include <limits>
 #include <optional>
 
+#include "ground_resume.hpp"
 #include "ground_spawn.hpp"
 #include "ground_station.hpp"
 #include "skein/dds/participant.hpp"
@@ -23,6 +24,7 @@
 #include "skein/plots.hpp"
 #include "skein/run_files.hpp"
 #include "skein/run_output.hpp"
+#include "skein/run_resume.hpp"
 #include "skein/scenario.hpp"
 #include "skein/scenario_ranges.hpp"
 
@@ -66,6 +68,7 @@ void writeStatus(const std::string& dir, const skein::ground::GroundResult& r, c
   j["mission_id"] = r.mission_id;
   j["agents"] = r.agents;
   j["refused_claims"] = r.refused_claims;
+  j["ground_outages"] = r.ground_outages;
   skein::RunStatusFile(dir, nlohmann::json::object(), steps).finish(j, r.completed, r.steps_logged);
 }
 
@@ -75,47 +78,62 @@ struct Cli {
   std::string clock = "lockstep";
   std::vector<std::string> updates;  // --obstacles-at, as given
   bool no_plots = false;
+  std::string resume_dir;  // --resume DIR
 };
 
-void addOptions(CLI::App& app, Cli& cli, std::string& plan_exchange) {
+// The options; those that make the run also go into `run` (--resume takes them from the run).
+void addOptions(CLI::App& app, Cli& cli, std::string& plan_exchange, std::vector<CLI::Option*>& run) {
   skein::ground::GroundOptions& opt = cli.opt;
-  app.add_option("--scenario", opt.scenario_path, "Scenario YAML file")->required()->check(CLI::ExistingFile);
-  app.add_option("--out", opt.out_dir, "Output folder (log.csv, summary.json, run_status.json)")->required();
-  app.add_option("--clock", cli.clock, "lockstep (deterministic, as fast as possible) or realtime")
-      ->check(CLI::IsMember({"lockstep", "realtime"}));
-  app.add_option("--time-scale", opt.time_scale, "realtime: simulated seconds per wall second (default 1)")
-      ->check(CLI::Range(1e-3, 1e4));
-  app.add_option("--qos", opt.qos_file, "QoS profile file: the communication model (default deploy/qos/ideal.xml)");
-  app.add_option("--dds", opt.dds_file, "Fast DDS participant profile file (default deploy/dds/loopback.xml)");
-  app.add_option("--domain", opt.domain, "DDS domain id (default 0)")->check(CLI::Range(0, 231));
-  app.add_flag("--spawn", opt.spawn, "Start the scenario's agents as child processes (local harness)");
+  run.push_back(app.add_option("--scenario", opt.scenario_path, "Scenario YAML file (required but with --resume)")
+                    ->check(CLI::ExistingFile));
+  run.push_back(app.add_option("--out", opt.out_dir,
+                               "Output folder (log.csv, summary.json, run_status.json; required but with --resume)"));
+  run.push_back(app.add_option("--clock", cli.clock, "lockstep (deterministic, as fast as possible) or realtime")
+                    ->check(CLI::IsMember({"lockstep", "realtime"})));
+  run.push_back(
+      app.add_option("--time-scale", opt.time_scale, "realtime: simulated seconds per wall second (default 1)")
+          ->check(CLI::Range(1e-3, 1e4)));
+  run.push_back(app.add_option("--qos", opt.qos_file,
+                               "QoS profile file: the communication model (default deploy/qos/ideal.xml)"));
+  run.push_back(
+      app.add_option("--dds", opt.dds_file, "Fast DDS participant profile file (default deploy/dds/loopback.xml)"));
+  run.push_back(app.add_option("--domain", opt.domain, "DDS domain id (default 0)")->check(CLI::Range(0, 231)));
+  run.push_back(app.add_flag("--spawn", opt.spawn, "Start the scenario's agents as child processes (local harness)"));
   app.add_option("--timeout-s", opt.timeout_s, "Seconds for every agent to appear and be ready (default 30)")
       ->check(CLI::Range(0.1, 86400.0));
-  app.add_option("--step-timeout-s", opt.step_timeout_s,
-                 "Seconds without a UAV's telemetry after which it is lost (default 10)")
-      ->check(CLI::Range(0.1, 86400.0));
-  app.add_option("--plan-timeout-s", opt.plan_timeout_s,
-                 "lockstep: longest wait of an agent for a neighbour's plan (default 2)")
-      ->check(CLI::Range(0.01, 3600.0));
-  app.add_option("--heartbeat-timeout-s", opt.heartbeat_timeout_s,
-                 "Seconds without a sign of life after which an agent (or, for the agents, the ground "
-                 "station) is lost (default 3)")
-      ->check(CLI::Range(0.5, 3600.0));
-  app.add_option("--plan-exchange", plan_exchange,
-                 "How the UAVs' plans travel: direct (every agent to every other one, skein_plan) or "
-                 "relayed (in the telemetry to the ground station and on in the next tick: 2N instead "
-                 "of N(N-1) deliveries a step; lockstep only). Default: relayed in lockstep, direct in "
-                 "realtime")
-      ->check(CLI::IsMember({"direct", "relayed"}));
-  app.add_option("--delay-seed", opt.delay_seed, "Seed of the delay model (default: the QoS profile's)");
+  run.push_back(app.add_option("--step-timeout-s", opt.step_timeout_s,
+                               "Seconds without a UAV's telemetry after which it is lost (default 10)")
+                    ->check(CLI::Range(0.1, 86400.0)));
+  run.push_back(app.add_option("--plan-timeout-s", opt.plan_timeout_s,
+                               "lockstep: longest wait of an agent for a neighbour's plan (default 2)")
+                    ->check(CLI::Range(0.01, 3600.0)));
+  run.push_back(app.add_option("--heartbeat-timeout-s", opt.heartbeat_timeout_s,
+                               "Seconds without a sign of life after which an agent (or, for the agents, the ground "
+                               "station) is lost (default 3)")
+                    ->check(CLI::Range(0.5, 3600.0)));
+  run.push_back(app.add_option("--plan-exchange", plan_exchange,
+                               "How the UAVs' plans travel: direct (every agent to every other one, skein_plan) or "
+                               "relayed (in the telemetry to the ground station and on in the next tick: 2N instead "
+                               "of N(N-1) deliveries a step; lockstep only). Default: relayed in lockstep, direct in "
+                               "realtime")
+                    ->check(CLI::IsMember({"direct", "relayed"})));
+  run.push_back(app.add_option("--delay-seed", opt.delay_seed, "Seed of the delay model (default: the QoS profile's)"));
   app.add_option("--run-id", opt.run_id,
                  "The run's id (a positive 64-bit integer; default random): agents started by hand with "
                  "the same --run-id join only this run. Refused if another ground station holds it")
       ->check(CLI::Range(std::uint64_t{1}, std::numeric_limits<std::uint64_t>::max()));
-  app.add_option("--obstacles-at", cli.updates,
-                 "STEP:FILE: from step STEP on, the obstacle map is FILE's `obstacles:` (repeatable)");
+  run.push_back(app.add_option("--obstacles-at", cli.updates,
+                               "STEP:FILE: from step STEP on, the obstacle map is FILE's `obstacles:` (repeatable)"));
   app.add_flag("--no-plots", cli.no_plots, "Skip the figures and report.md (default: make them)");
   app.add_flag("--quiet,-q", opt.quiet, "Only print warnings, errors and the result table");
+  CLI::Option* resume =
+      app.add_option("--resume", cli.resume_dir,
+                     "DIR: go on with the run of a ground station that was lost (killed) mid-run: DIR is its "
+                     "--out; the run's settings come from DIR/run_status.json, its steps so far from "
+                     "DIR/log.csv, and the agents that kept flying (lockstep, started by hand with "
+                     "--ground-timeout-s) resume on this one's ticks. Refused (exit 7) for a run that is "
+                     "complete or ended, of another --run-id, started with --spawn, or realtime");
+  for (CLI::Option* o : run) resume->excludes(o);
 }
 
 // The scenario, the obstacle updates and the profile files (absolute, checked). False: logged.
@@ -181,9 +199,10 @@ void writeOutputs(const Cli& cli, const skein::Scenario& scenario, skein::ground
   if (!result.records.empty() || result.completed) {
     nlohmann::json dds = timings(result);
     dds["plan_exchange"] = result.plan_exchange;
+    nlohmann::json extra = {{"dds", dds}};
+    if (!result.ground_outages.empty()) extra["ground_outages"] = result.ground_outages;  // --resume
     try {
-      const auto summary =
-          skein::writeSummary(opt.out_dir, scenario, result.records, info, nlohmann::json{{"dds", dds}});
+      const auto summary = skein::writeSummary(opt.out_dir, scenario, result.records, info, extra);
       if (result.completed) {
         std::printf("%s", skein::formatResultTable(summary).c_str());
         std::fflush(stdout);
@@ -214,18 +233,62 @@ void writeOutputs(const Cli& cli, const skein::Scenario& scenario, skein::ground
   }
 }
 
+// --resume DIR: the run's settings from DIR/run_status.json. The exit code when refused.
+std::optional<int> takeResumeSettings(Cli& cli, std::string& plan_exchange, nlohmann::json& status) {
+  if (cli.resume_dir.empty()) {
+    if (!cli.opt.scenario_path.empty() && !cli.opt.out_dir.empty()) return std::nullopt;
+    spdlog::error("--scenario and --out are required (but with --resume DIR)");
+    return kExitBadInput;
+  }
+  try {
+    status = skein::readResumableStatus(cli.resume_dir);
+    skein::ground::applyResumeSettings(status, cli.resume_dir, cli.opt, cli.clock, plan_exchange, cli.updates);
+  } catch (const skein::ResumeError& e) {
+    spdlog::error("--resume: {}", e.what());
+    return skein::kExitResumeRefused;
+  }
+  return std::nullopt;
+}
+
+// --resume DIR: the steps of DIR/log.csv. The exit code when refused.
+std::optional<int> resumeLog(Cli& cli, const skein::Scenario& scenario, const nlohmann::json& status) {
+  if (cli.resume_dir.empty()) return std::nullopt;
+  std::vector<int> roster;
+  for (const skein::UavSpec& u : scenario.uavs) roster.push_back(u.id);
+  try {
+    skein::LoggedSteps logged = skein::readLoggedSteps(cli.resume_dir, roster);
+    skein::ground::GroundOptions::Resume r;
+    r.mission_id = status.value("mission_id", std::string());
+    r.steps_logged = logged.steps;
+    r.log_bytes = logged.bytes;
+    r.records = std::move(logged.records);
+    r.lost_unix_s = logged.last_write_unix_s;
+    if (status.contains("ground_outages") && status["ground_outages"].is_array()) r.outages = status["ground_outages"];
+    spdlog::info("resuming run {} from {}: {} of {} steps in log.csv", status["run_id"].get<std::string>(),
+                 cli.resume_dir, r.steps_logged, scenario.steps());
+    cli.opt.resume = std::move(r);
+  } catch (const skein::ResumeError& e) {
+    spdlog::error("--resume: {}", e.what());
+    return skein::kExitResumeRefused;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"skein-ground: the ground station of a distributed Skein run (Fast DDS)"};
   Cli cli;
   std::string plan_exchange;
-  addOptions(app, cli, plan_exchange);
+  std::vector<CLI::Option*> run_options;
+  addOptions(app, cli, plan_exchange, run_options);
   CLI11_PARSE(app, argc, argv);
+  spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] ground: %v");
+  nlohmann::json resumed_status;
+  if (const std::optional<int> code = takeResumeSettings(cli, plan_exchange, resumed_status)) return *code;
   skein::ground::GroundOptions& opt = cli.opt;
   opt.realtime = cli.clock == "realtime";
   if (opt.quiet) spdlog::set_level(spdlog::level::warn);
-  spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] ground: %v");
   if (plan_exchange.empty()) plan_exchange = opt.realtime ? "direct" : "relayed";
   if (plan_exchange == "relayed" && opt.realtime) {
     spdlog::error("--plan-exchange relayed needs --clock lockstep (the ticks carry the plans); "
@@ -243,6 +306,8 @@ int main(int argc, char** argv) {
 
   skein::Scenario scenario;
   if (!loadInputs(cli, scenario)) return kExitBadInput;
+  if (const std::optional<int> code = resumeLog(cli, scenario, resumed_status)) return *code;
+  opt.resume_settings = skein::ground::resumeSettings(opt, cli.clock);
   try {
     skein::checkOutputFolder(opt.out_dir);  // before anything flies
   } catch (const skein::OutputError& e) {

@@ -38,6 +38,7 @@ void GroundStation::Impl::execute(const RunDecision& d) {
       result_.startup_s = since(t0_);
       spdlog::info("all {} UAVs ready in {:.2f} s", sc_.uavs.size(), result_.startup_s);
       t_steps_ = Clock::now();
+      if (opt_.resume) recordOutage();
       lockstep_active_ = !opt_.realtime;
       break;
     case RunDecision::Kind::kStartClock:
@@ -80,14 +81,30 @@ bool GroundStation::Impl::inlineWork() {
 void GroundStation::Impl::openOutputs() {
   std::vector<int> roster;
   for (const UavSpec& u : sc_.uavs) roster.push_back(u.id);
-  log_ = std::make_unique<RunLogWriter>(opt_.out_dir, roster);
+  const auto& resume = opt_.resume;
+  log_ = resume ? std::make_unique<RunLogWriter>(opt_.out_dir, roster, resume->steps_logged, resume->log_bytes)
+                : std::make_unique<RunLogWriter>(opt_.out_dir, roster);
+  if (resume) result_.ground_outages = resume->outages;
   const nlohmann::json base = {{"mode", "dds"},
                                {"clock", opt_.realtime ? "realtime" : "lockstep"},
                                {"plan_exchange", planExchangeName(run_.plan_exchange)},
                                {"run_id", std::to_string(run_.run_id)},
-                               {"mission_id", run_.mission_id}};
+                               {"mission_id", run_.mission_id},
+                               {"resume", opt_.resume_settings},
+                               {"ground_outages", result_.ground_outages}};
   status_ = std::make_unique<RunStatusFile>(opt_.out_dir, base, steps());
-  status_->progress("starting", 0);
+  status_->progress("starting", log_->stepsWritten());
+}
+
+// Resumed: the outage ends as the steps begin again (its resumed_at_step once known, runAll).
+void GroundStation::Impl::recordOutage() {
+  const double now_s = static_cast<double>(readClocks().system_ns) * 1e-9;
+  result_.ground_outages.push_back({{"from_step", opt_.resume->steps_logged},
+                                    {"resumed_at_step", nullptr},
+                                    {"wall_s", std::max(0.0, now_s - opt_.resume->lost_unix_s)}});
+  status_->set("ground_outages", result_.ground_outages);
+  spdlog::info("resumed run {} at step {} ({:.1f} s after log.csv's last write)", run_.run_id,
+               opt_.resume->steps_logged, result_.ground_outages.back()["wall_s"].get<double>());
 }
 
 // The rows of the steps every UAV has flown to log.csv, run_status.json brought up to date. A
@@ -253,6 +270,11 @@ GroundResult GroundStation::Impl::runAll() {
                                                          : kExitRunFailed;
   agentCounters();
   result_.records = monitor_->takeRecords();
+  if (opt_.resume) {  // the summary covers the whole run: the rows of log.csv before the resume first
+    result_.records.insert(result_.records.begin(), opt_.resume->records.begin(), opt_.resume->records.end());
+    if (!result_.ground_outages.empty() && monitor_->resumedAtStep())
+      result_.ground_outages.back()["resumed_at_step"] = *monitor_->resumedAtStep();
+  }
   return result_;
 }
 

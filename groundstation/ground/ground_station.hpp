@@ -48,6 +48,18 @@ struct GroundOptions {
   dds::PlanExchange plan_exchange = dds::PlanExchange::kDirect;
   bool quiet = false;
   std::vector<ObstacleUpdate> obstacle_updates;  // ascending step (skein/obstacle_schedule.hpp)
+  // run_status.json "resume": the options above as given (ground_resume.hpp), for a restart.
+  nlohmann::json resume_settings;
+  // --resume DIR: the run goes on from what the lost ground station left in DIR (out_dir).
+  struct Resume {
+    std::string mission_id;
+    std::int64_t steps_logged = 0;  // whole steps in log.csv
+    std::uint64_t log_bytes = 0;    // where they end
+    std::vector<StepRecord> records;  // their rows (the summary covers the whole run)
+    nlohmann::json outages = nlohmann::json::array();  // earlier ones (run_status "ground_outages")
+    double lost_unix_s = 0;  // log.csv's last write
+  };
+  std::optional<Resume> resume;
 };
 
 // The outcome, also written to DIR/run_status.json (kept current during the run: the state and
@@ -81,6 +93,8 @@ struct GroundResult {
   // A result file could not be written ("FILE: REASON"; the run was ended there); empty if none.
   std::string output_error;
   std::int64_t steps_logged = 0;  // the steps whose rows log.csv holds in full
+  // Ground stations lost and resumed (--resume): [{from_step, resumed_at_step, wall_s}].
+  nlohmann::json ground_outages = nlohmann::json::array();
 };
 
 class GroundStation {

@@ -101,6 +101,7 @@ class GroundStation::Impl {
   // log.csv and run_status.json: opened before any DDS entity (a file that cannot be written
   // ends the run before anything flies), streamed as steps complete; a write error ends the run.
   void openOutputs();
+  void recordOutage();
   void streamResults();
   void finishLog();
   void spawnAgents();
@@ -126,7 +127,8 @@ class GroundStation::Impl {
   std::unique_ptr<RunMonitor> monitor_;
   std::map<dds::fdds::InstanceHandle_t, int> status_writers_;  // writer handle -> UAV id
   std::map<int, dds::AgentCounters> counters_;                 // per UAV id: from its latest telemetry
-  std::map<int, msg::UavPlan> relay_plans_;  // relayed: per UAV id, the plan of its accepted telemetry
+  // Relayed: per (UAV id, step), the plan of its telemetry, until the tick that carries it.
+  std::map<std::pair<int, std::int64_t>, msg::UavPlan> relay_plans_;
   std::uint32_t obstacle_revision_ = 1;
   GroundResult result_;
   Clock::time_point reaped_ = Clock::now();

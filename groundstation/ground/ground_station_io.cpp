@@ -85,7 +85,8 @@ MonitorConfig GroundStation::Impl::monitorConfig() const {
 RunSettings GroundStation::Impl::runSettings() const {
   RunSettings r;
   r.run_id = opt_.run_id.value_or(newRunId());
-  r.mission_id = fmt::format("{}-{}-{}", sc_.name, skein::dds::hostName(), getpid()).substr(0, 64);
+  r.mission_id = opt_.resume ? opt_.resume->mission_id
+                             : fmt::format("{}-{}-{}", sc_.name, skein::dds::hostName(), getpid()).substr(0, 64);
   r.realtime = opt_.realtime;
   r.time_scale = opt_.time_scale;
   r.plan_timeout_s = opt_.plan_timeout_s;
@@ -113,15 +114,25 @@ void GroundStation::Impl::makeMission() {
 }
 
 void GroundStation::Impl::setup() {
+  // Resumed: the map of the log's last step, with the revision the agents know it by (every
+  // update before the log's end was published by the lost ground station).
+  const std::vector<Obstacle>* map_now = &sc_.obstacles;
+  if (opt_.resume)
+    for (const ObstacleUpdate& up : opt_.obstacle_updates)
+      if (up.step < opt_.resume->steps_logged) {
+        map_now = &up.obstacles;
+        ++obstacle_revision_;
+      }
   run_ = runSettings();
   result_.plan_exchange = planExchangeName(run_.plan_exchange);
   makeMission();
   openOutputs();
   monitor_ = std::make_unique<RunMonitor>(monitorConfig(), run_.run_id, t0_clocks_);
+  if (opt_.resume) monitor_->resume(opt_.resume->steps_logged);
   io_.create(opt_.domain, opt_.dds_file, run_.run_id);
   listenForOtherGround();
   if (failed()) return;
-  msg::ObstacleMap map = toObstacleMap(run_.run_id, obstacle_revision_, sc_.obstacles);
+  msg::ObstacleMap map = toObstacleMap(run_.run_id, obstacle_revision_, *map_now);
   io_.obstacles_w->write(&map);
   io_.mission_w->write(&mission_);
   logMission();
@@ -200,10 +211,11 @@ void GroundStation::Impl::takeTelemetry(Now t) {
     // The plan it carries is checked in every run (a sample with a bad plan is a bad sample).
     msg::UavPlan plan;
     if (s.bad.empty()) s.bad = planOfTelemetry(m, horizon, item.source_ns, plan);
-    if (monitor_->onTelemetry(std::move(s), t) != RunMonitor::TelemetryVerdict::kAccepted) continue;
+    const RunMonitor::TelemetryVerdict v = monitor_->onTelemetry(std::move(s), t);
+    if (v != RunMonitor::TelemetryVerdict::kAccepted && v != RunMonitor::TelemetryVerdict::kLogged) continue;
     counters_[m.id()] = c;
     // Relayed as it came (no round trip through NeighbourPlan): the ticks carry the agents' bits.
-    if (relayed()) relay_plans_[m.id()] = std::move(plan);
+    if (relayed()) relay_plans_[{m.id(), m.step()}] = std::move(plan);
   }
 }
 
@@ -273,12 +285,14 @@ void GroundStation::Impl::publishTick(const RunDecision& d) {
   tick.stop(false);
   tick.reference(toReferenceWindow(run_.run_id, d.step, window_).points());
   for (const RelayedPlan& p : d.plans) {
-    const auto it = relay_plans_.find(p.id);
-    if (it == relay_plans_.end() || it->second.step() != p.step)
+    const auto it = relay_plans_.find({p.id, p.step});
+    if (it == relay_plans_.end())
       throw std::logic_error(fmt::format("tick {}: no plan of UAV {} step {} to relay", d.step, p.id, p.step));
     tick.plans().push_back(std::move(it->second));
-    relay_plans_.erase(it);
   }
+  // The plans of this tick's step and before are no longer needed.
+  for (auto it = relay_plans_.begin(); it != relay_plans_.end();)
+    it = it->first.second < d.step ? relay_plans_.erase(it) : std::next(it);
   io_.tick_w->write(&tick);
 }
 

@@ -7,6 +7,7 @@ find_package(CLI11 REQUIRED)
 add_library(skein_groundstation STATIC
   run_output.cpp
   run_files.cpp
+  run_resume.cpp
   plot_data.cpp
   plot_script.cpp
   plot_series.cpp

@@ -83,6 +83,21 @@ RunLogWriter::RunLogWriter(const fs::path& dir, const std::vector<int>& roster_i
   writeText(logCsvHeader());
 }
 
+RunLogWriter::RunLogWriter(const fs::path& dir, const std::vector<int>& roster_ids, std::int64_t steps_logged,
+                           std::uint64_t bytes)
+    : path_(dir / "log.csv"), steps_written_(steps_logged), bytes_written_(bytes) {
+  for (std::size_t i = 0; i < roster_ids.size(); ++i) roster_index_[roster_ids[i]] = i;
+  fd_ = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC);
+  if (fd_ < 0) throw osError(path_, errno);
+  // A row cut by the crash goes: the file ends on its last whole step.
+  if (::ftruncate(fd_, static_cast<off_t>(bytes)) != 0 || ::lseek(fd_, 0, SEEK_END) < 0) {
+    const int err = errno;
+    ::close(fd_);
+    fd_ = -1;
+    throw osError(path_, err);
+  }
+}
+
 RunLogWriter::~RunLogWriter() {
   if (fd_ >= 0) ::close(fd_);
 }

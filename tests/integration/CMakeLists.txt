@@ -16,7 +16,8 @@ add_executable(skein_rogue_publisher rogue_publisher.cpp)
 target_link_libraries(skein_rogue_publisher PRIVATE skein_dds)
 
 add_executable(skein_integration_tests test_dds_lockstep.cpp test_dds_lifecycle.cpp test_dds_inputs.cpp
-  test_dds_obstacle_maps.cpp test_dds_outputs.cpp test_dds_identity.cpp test_dds_validation.cpp)
+  test_dds_obstacle_maps.cpp test_dds_outputs.cpp test_dds_identity.cpp test_dds_validation.cpp
+  test_dds_resume.cpp)
 # skein::common for the names of the log.csv columns (log_columns.hpp); skein_groundstation for
 # readJsonFile: the tests drive the programs from outside.
 target_link_libraries(skein_integration_tests PRIVATE skein_groundstation skein::common skein::process GTest::gtest_main nlohmann_json::nlohmann_json)

@@ -13,5 +13,8 @@ inline constexpr int kExitOutputFailed = 5;
 // Refused: the identity asked for is already taken (skein-ground: another ground station holds
 // the run id; skein-agent: another participant flies the UAV id in the run).
 inline constexpr int kExitIdentityTaken = 6;
+// skein-ground --resume DIR refused: DIR's run is complete or ended, its files do not parse, it
+// is another --run-id's, or it cannot be resumed (--spawn, realtime); the message says which.
+inline constexpr int kExitResumeRefused = 7;
 
 }  // namespace skein

@@ -39,6 +39,10 @@ class RunLogWriter {
  public:
   // Creates (truncates) DIR/log.csv and writes its header. Throws OutputError.
   RunLogWriter(const std::filesystem::path& dir, const std::vector<int>& roster_ids);
+  // A resumed run (skein-ground --resume): DIR/log.csv is kept up to `bytes`, the end of its
+  // first `steps_logged` whole steps (run_resume.hpp), and the rows to come are appended.
+  RunLogWriter(const std::filesystem::path& dir, const std::vector<int>& roster_ids, std::int64_t steps_logged,
+               std::uint64_t bytes);
   ~RunLogWriter();
   RunLogWriter(const RunLogWriter&) = delete;
   RunLogWriter& operator=(const RunLogWriter&) = delete;
@@ -75,6 +79,8 @@ class RunStatusFile {
                 std::chrono::milliseconds period = std::chrono::milliseconds(1000));
   // Written when `state` changed or `period` passed since the last write. Throws OutputError.
   void progress(const std::string& state, std::int64_t steps_complete);
+  // A key of the base from the next write on (skein-ground's "ground_outages").
+  void set(const std::string& key, nlohmann::json value) { base_[key] = std::move(value); last_state_.clear(); }
   // The final document: `result`'s keys over the base, with state "completed" or "failed".
   void finish(const nlohmann::json& result, bool completed, std::int64_t steps_complete);
   const std::filesystem::path& path() const { return path_; }

@@ -1,0 +1,68 @@
+#include "ground_resume.hpp"
+
+#include <filesystem>
+
+#include "skein/dds/convert.hpp"
+#include "skein/run_resume.hpp"
+
+namespace skein::ground {
+
+namespace fs = std::filesystem;
+
+nlohmann::json resumeSettings(const GroundOptions& opt, const std::string& clock) {
+  nlohmann::json updates = nlohmann::json::array();
+  for (const ObstacleUpdate& u : opt.obstacle_updates)
+    updates.push_back(std::to_string(u.step) + ":" + fs::absolute(u.file).string());
+  return {{"scenario", fs::absolute(opt.scenario_path).string()},
+          {"clock", clock},
+          {"time_scale", opt.time_scale},
+          {"qos", opt.qos_file},
+          {"dds", opt.dds_file},
+          {"domain", opt.domain},
+          {"spawn", opt.spawn},
+          {"step_timeout_s", opt.step_timeout_s},
+          {"plan_timeout_s", opt.plan_timeout_s},
+          {"heartbeat_timeout_s", opt.heartbeat_timeout_s},
+          {"plan_exchange", dds::planExchangeName(opt.plan_exchange)},
+          {"delay_seed", opt.delay_seed ? nlohmann::json(*opt.delay_seed) : nlohmann::json(nullptr)},
+          {"obstacles_at", updates}};
+}
+
+void applyResumeSettings(const nlohmann::json& status, const std::string& dir, GroundOptions& opt,
+                         std::string& clock, std::string& plan_exchange, std::vector<std::string>& obstacles_at) {
+  const std::string file = (fs::path(dir) / "run_status.json").string();
+  const nlohmann::json& r = status["resume"];
+  const std::string run_id = status["run_id"];
+  if (opt.run_id && std::to_string(*opt.run_id) != run_id)
+    throw ResumeError(file + ": the run in " + dir + " is run " + run_id + ", not run " +
+                      std::to_string(*opt.run_id) + " (--run-id)");
+  try {
+    if (r.at("spawn").get<bool>())
+      throw ResumeError(file + ": the run was started with --spawn: its agents died with its ground station, "
+                               "nothing is left to resume with (start the agents by hand, with "
+                               "--ground-timeout-s, to make a run resumable)");
+    clock = r.at("clock").get<std::string>();
+    if (clock != "lockstep")
+      throw ResumeError(file + ": a " + clock + " run: only lockstep runs can be resumed (realtime agents fly "
+                               "on by the clock without the ground station)");
+    opt.scenario_path = r.at("scenario").get<std::string>();
+    opt.out_dir = dir;
+    opt.time_scale = r.at("time_scale").get<double>();
+    opt.qos_file = r.at("qos").get<std::string>();
+    opt.dds_file = r.at("dds").get<std::string>();
+    opt.domain = r.at("domain").get<int>();
+    opt.step_timeout_s = r.at("step_timeout_s").get<double>();
+    opt.plan_timeout_s = r.at("plan_timeout_s").get<double>();
+    opt.heartbeat_timeout_s = r.at("heartbeat_timeout_s").get<double>();
+    plan_exchange = r.at("plan_exchange").get<std::string>();
+    if (!r.at("delay_seed").is_null()) opt.delay_seed = r.at("delay_seed").get<std::uint64_t>();
+    obstacles_at = r.at("obstacles_at").get<std::vector<std::string>>();
+    opt.run_id = std::stoull(run_id);
+  } catch (const nlohmann::json::exception& e) {
+    throw ResumeError(file + ": \"resume\": " + e.what());
+  } catch (const std::logic_error& e) {  // stoull
+    throw ResumeError(file + ": run_id '" + run_id + "': not a run id");
+  }
+}
+
+}  // namespace skein::ground

@@ -1,0 +1,181 @@
+// A ground station lost mid-run and restarted with --resume DIR: the agents (started by hand with
+// --ground-timeout-s) hold, then fly on with the new one's ticks, and the run's log.csv is
+// skein-sim's bit for bit; a folder that cannot be resumed is refused (exit 7) with the reason.
+// Domains 67..72.
+#include "dds_run_fixture.hpp"
+
+namespace skein::test {
+namespace {
+
+constexpr int kResumeRefused = 7;  // kExitResumeRefused
+
+std::size_t lines(const fs::path& path) {
+  std::ifstream in(path);
+  std::size_t n = 0;
+  std::string line;
+  while (std::getline(in, line)) ++n;
+  return n;
+}
+
+bool waitForLines(const fs::path& path, std::size_t n, std::chrono::seconds limit = 90s) {
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (fs::exists(path) && lines(path) >= n) return true;
+    std::this_thread::sleep_for(20ms);
+  }
+  return false;
+}
+
+class GroundResume : public DdsRun {
+ protected:
+  // Five agents started by hand, a ground station SIGKILLed after 100 steps of 4000 and
+  // restarted with --resume: the run completes, bit for bit skein-sim's.
+  void killAndResume(int domain, const std::vector<std::string>& ground_extra,
+                     const std::vector<std::string>& run_extra = {}) {
+    const std::string scenario = longArrow("2000");  // 4000 steps
+    const std::vector<std::string> model = {"--qos", qos("paper_delay")};
+    std::vector<std::unique_ptr<Process>> agents;
+    for (int id = 1; id <= 5; ++id) {
+      std::vector<std::string> extra = model;
+      extra.insert(extra.end(), {"--ground-timeout-s", "60"});
+      agents.push_back(std::make_unique<Process>(agent(domain, id, extra), log("agent" + std::to_string(id))));
+    }
+    std::vector<std::string> g_args = model;
+    g_args.insert(g_args.end(), {"--delay-seed", "7", "--quiet"});
+    g_args.insert(g_args.end(), ground_extra.begin(), ground_extra.end());
+    g_args.insert(g_args.end(), run_extra.begin(), run_extra.end());
+    {
+      Process g(ground(domain, "dds", g_args, scenario), log("ground"));
+      ASSERT_TRUE(waitForLines(dir / "dds/log.csv", 1 + 5 * 100)) << g.output();
+      ASSERT_TRUE(g.running()) << "the run ended before it could be killed mid-run:\n" << g.output();
+      g.signal(SIGKILL);
+      ASSERT_TRUE(g.wait(10s).has_value());
+    }
+    const auto lost = readJsonFile(dir / "dds/run_status.json");
+    ASSERT_EQ(lost["state"], "running");
+    ASSERT_LT(lines(dir / "dds/log.csv"), 1u + 5 * 4000);
+    // The agents hold (a lost ground station ends them after 3 s without --ground-timeout-s).
+    std::this_thread::sleep_for(4s);
+    for (auto& a : agents) ASSERT_TRUE(a->running()) << a->output();
+
+    EXPECT_EQ(run({bin("skein-ground"), "--resume", (dir / "dds").string(), "--quiet", "--no-plots"}, "resumed"), 0);
+    for (auto& a : agents) EXPECT_EQ(a->wait(30s), 0) << a->output();
+    std::vector<std::string> sim_args = {bin("skein-sim"), "--scenario", scenario, "--qos", qos("paper_delay"),
+                                         "--delay-seed", "7", "--out", (dir / "sim").string(), "--quiet", "--no-plots"};
+    sim_args.insert(sim_args.end(), run_extra.begin(), run_extra.end());
+    ASSERT_EQ(run(sim_args, "sim"), 0);
+    // Every step once (no row twice, none missing), every UAV's state and command bit for bit.
+    EXPECT_EQ(lines(dir / "dds/log.csv"), 1u + 5 * 4000);
+    const Log sim = readLog(dir / "sim/log.csv"), dds = readLog(dir / "dds/log.csv");
+    ASSERT_EQ(sim.size(), 5u * 4000);
+    EXPECT_EQ(bitwiseDifferences(sim, dds), 0);
+    for (const auto& [key, row] : sim)
+      ASSERT_EQ(cell(row, LogColumn::kPlanAgeSteps), cell(dds.at(key), LogColumn::kPlanAgeSteps))
+          << key.first << "/" << key.second;
+
+    const auto status = readJsonFile(dir / "dds/run_status.json");
+    EXPECT_EQ(status["completed"], true);
+    EXPECT_EQ(status["run_id"], lost["run_id"]);
+    EXPECT_EQ(status["mission_id"], lost["mission_id"]);
+    expectExact(status);
+    ASSERT_EQ(status["ground_outages"].size(), 1u) << status.dump(2);
+    const auto& outage = status["ground_outages"][0];
+    EXPECT_GT(outage["from_step"].get<long>(), 0);
+    EXPECT_GE(outage["resumed_at_step"].get<long>(), outage["from_step"].get<long>());
+    EXPECT_LE(outage["resumed_at_step"].get<long>(), outage["from_step"].get<long>() + 2);
+    EXPECT_GT(outage["wall_s"].get<double>(), 0);
+    const auto summary = readJsonFile(dir / "dds/summary.json");
+    EXPECT_EQ(summary["steps"], 4000);  // the whole run, not the resumed part
+    EXPECT_EQ(summary["ground_outages"], status["ground_outages"]);
+    EXPECT_EQ(summary["collisions"], readJsonFile(dir / "sim/summary.json")["collisions"]);
+  }
+};
+
+// Plans relayed in the ticks (the lockstep default): the first tick carries the plans of a step
+// that is in log.csv already, from the agents' telemetry history.
+TEST_F(GroundResume, AGroundStationKilledMidRunIsResumedAndTheRunIsSkeinSimsBitForBit) {
+  killAndResume(67, {});
+  EXPECT_EQ(readJsonFile(dir / "dds/run_status.json")["plan_exchange"], "relayed");
+}
+
+TEST_F(GroundResume, WithDirectPlansTooTheResumedRunIsSkeinSimsBitForBit) {
+  killAndResume(69, {"--plan-exchange", "direct"});
+  EXPECT_EQ(readJsonFile(dir / "dds/run_status.json")["plan_exchange"], "direct");
+}
+
+// Obstacle maps: one in force from before the kill (not published again, its revision kept), one
+// from after it (published by the resumed ground station before its step's tick).
+TEST_F(GroundResume, ObstacleMapUpdatesBeforeAndAfterTheResumeAreFlownAsInSkeinSim) {
+  const auto ahead = write("ahead.yaml", "obstacles:\n  - {x_m: 14000, y_m: 4300, radius_m: 300}\n").string();
+  const auto none = write("none.yaml", "obstacles: []\n").string();
+  killAndResume(70, {}, {"--obstacles-at", "20:" + ahead, "--obstacles-at", "3000:" + none});
+  const auto summary = readJsonFile(dir / "dds/summary.json");
+  EXPECT_EQ(summary["obstacle_maps"], readJsonFile(dir / "sim/summary.json")["obstacle_maps"]);
+}
+
+class ResumeRefusal : public DdsRun {
+ protected:
+  // A folder as a lost ground station leaves it: run_status.json saying "running", log.csv's header.
+  fs::path lostRun(nlohmann::json change = nlohmann::json::object()) {
+    const fs::path out = dir / "lost";
+    fs::create_directories(out);
+    nlohmann::json status = {
+        {"state", "running"}, {"completed", false}, {"run_id", "4242"}, {"mission_id", "arrow-host-1"},
+        {"resume",
+         {{"scenario", kArrow}, {"clock", "lockstep"}, {"time_scale", 1.0}, {"qos", qos("ideal")},
+          {"dds", source("deploy/dds/loopback.xml")}, {"domain", 68}, {"spawn", false}, {"step_timeout_s", 10.0},
+          {"plan_timeout_s", 2.0}, {"heartbeat_timeout_s", 3.0}, {"plan_exchange", "relayed"},
+          {"delay_seed", nullptr}, {"obstacles_at", nlohmann::json::array()}}}};
+    status.merge_patch(change);
+    std::ofstream(out / "run_status.json") << status.dump(2);
+    std::ofstream(out / "log.csv") << logCsvHeaderText();
+    return out;
+  }
+  static std::string logCsvHeaderText() {
+    std::string h;
+    for (std::size_t i = 0; i < kLogColumnCount; ++i) h += std::string(i ? "," : "") + kLogColumnNames[i];
+    return h + "\n";
+  }
+  // skein-ground --resume DIR EXTRA...: its exit code; `said` what it printed.
+  int resume(const fs::path& out, std::vector<std::string> extra, std::string& said) {
+    std::vector<std::string> argv = {bin("skein-ground"), "--resume", out.string(), "--no-plots"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    const int code = run(argv, "resume");
+    said = output("resume");
+    return code;
+  }
+};
+
+TEST_F(ResumeRefusal, ACompletedRunAnotherRunIdFilesThatDoNotParseAndSpawnedAgentsAreRefused) {
+  std::string said;
+  EXPECT_EQ(resume(lostRun({{"state", "completed"}}), {}, said), kResumeRefused);
+  EXPECT_NE(said.find("run_status.json: the run is complete: nothing to resume"), std::string::npos) << said;
+
+  EXPECT_EQ(resume(lostRun(), {"--run-id", "99"}, said), kResumeRefused);
+  EXPECT_NE(said.find("is run 4242, not run 99 (--run-id)"), std::string::npos) << said;
+
+  EXPECT_EQ(resume(lostRun({{"resume", {{"spawn", true}}}}), {}, said), kResumeRefused);
+  EXPECT_NE(said.find("started with --spawn: its agents died with its ground station"), std::string::npos) << said;
+
+  EXPECT_EQ(resume(lostRun({{"resume", {{"clock", "realtime"}}}}), {}, said), kResumeRefused);
+  EXPECT_NE(said.find("only lockstep runs can be resumed"), std::string::npos) << said;
+
+  const fs::path out = lostRun();
+  std::ofstream(out / "log.csv", std::ios::app) << "0,0,1,not a row\n";
+  EXPECT_EQ(resume(out, {}, said), kResumeRefused);
+  EXPECT_NE(said.find("log.csv:2: 4 columns, expected"), std::string::npos) << said;
+
+  std::ofstream(out / "run_status.json") << "{\"state\": \"runn";  // cut mid-write (never: it is atomic)
+  EXPECT_EQ(resume(out, {}, said), kResumeRefused);
+  EXPECT_NE(said.find("run_status.json: not a JSON object"), std::string::npos) << said;
+
+  fs::remove(out / "run_status.json");
+  EXPECT_EQ(resume(out, {}, said), kResumeRefused);
+  EXPECT_NE(said.find("run_status.json: missing"), std::string::npos) << said;
+  // With --resume, the run's own options come from the run: giving one is a usage error.
+  EXPECT_NE(run({bin("skein-ground"), "--resume", out.string(), "--clock", "realtime"}, "usage"), 0);
+  EXPECT_NE(output("usage").find("excludes"), std::string::npos) << output("usage");
+}
+
+}  // namespace
+}  // namespace skein::test
