@@ -1,6 +1,9 @@
 #include "ground_resume.hpp"
 
+#include <fmt/format.h>
+
 #include <filesystem>
+#include <fstream>
 
 #include "skein/dds/convert.hpp"
 #include "skein/run_resume.hpp"
@@ -9,11 +12,24 @@ namespace skein::ground {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// The scenario file's text, fingerprinted (FNV-1a): a resume must fly the run that was started.
+std::string fingerprint(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::uint64_t h = 1469598103934665603ull;
+  for (char c; in.get(c);) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  return fmt::format("{:016x}", h);
+}
+
+}  // namespace
+
 nlohmann::json resumeSettings(const GroundOptions& opt, const std::string& clock) {
   nlohmann::json updates = nlohmann::json::array();
   for (const ObstacleUpdate& u : opt.obstacle_updates)
     updates.push_back(std::to_string(u.step) + ":" + fs::absolute(u.file).string());
   return {{"scenario", fs::absolute(opt.scenario_path).string()},
+          {"scenario_fnv1a", fingerprint(opt.scenario_path)},
           {"clock", clock},
           {"time_scale", opt.time_scale},
           {"qos", opt.qos_file},
@@ -46,6 +62,8 @@ void applyResumeSettings(const nlohmann::json& status, const std::string& dir, G
       throw ResumeError(file + ": a " + clock + " run: only lockstep runs can be resumed (realtime agents fly "
                                "on by the clock without the ground station)");
     opt.scenario_path = r.at("scenario").get<std::string>();
+    if (fingerprint(opt.scenario_path) != r.at("scenario_fnv1a").get<std::string>())
+      throw ResumeError(file + ": the scenario " + opt.scenario_path + " changed since the run started (or is gone)");
     opt.out_dir = dir;
     opt.time_scale = r.at("time_scale").get<double>();
     opt.qos_file = r.at("qos").get<std::string>();

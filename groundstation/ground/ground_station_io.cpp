@@ -290,7 +290,7 @@ void GroundStation::Impl::publishTick(const RunDecision& d) {
       throw std::logic_error(fmt::format("tick {}: no plan of UAV {} step {} to relay", d.step, p.id, p.step));
     tick.plans().push_back(std::move(it->second));
   }
-  // The plans of this tick's step and before are no longer needed.
+  // The plans of the steps before this tick's are no longer needed.
   for (auto it = relay_plans_.begin(); it != relay_plans_.end();)
     it = it->first.second < d.step ? relay_plans_.erase(it) : std::next(it);
   io_.tick_w->write(&tick);

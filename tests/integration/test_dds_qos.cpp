@@ -89,7 +89,7 @@ std::string endpointQosDifferences() {
     return a;
   };
   reader("plan_reader", rtps::VOLATILE_DURABILITY_QOS, 8);
-  reader("telemetry_reader", rtps::VOLATILE_DURABILITY_QOS, 32);
+  reader("telemetry_reader", rtps::TRANSIENT_LOCAL_DURABILITY_QOS, 32);  // --resume gets the history
   reader("mission_reader", rtps::TRANSIENT_LOCAL_DURABILITY_QOS, 1);
   reader("obstacles_reader", rtps::TRANSIENT_LOCAL_DURABILITY_QOS, 1);
   reader("reference_reader", rtps::VOLATILE_DURABILITY_QOS, 8);

@@ -122,7 +122,7 @@ class ResumeRefusal : public DdsRun {
     nlohmann::json status = {
         {"state", "running"}, {"completed", false}, {"run_id", "4242"}, {"mission_id", "arrow-host-1"},
         {"resume",
-         {{"scenario", kArrow}, {"clock", "lockstep"}, {"time_scale", 1.0}, {"qos", qos("ideal")},
+         {{"scenario", kArrow}, {"scenario_fnv1a", arrowFingerprint()}, {"clock", "lockstep"}, {"time_scale", 1.0}, {"qos", qos("ideal")},
           {"dds", source("deploy/dds/loopback.xml")}, {"domain", 68}, {"spawn", false}, {"step_timeout_s", 10.0},
           {"plan_timeout_s", 2.0}, {"heartbeat_timeout_s", 3.0}, {"plan_exchange", "relayed"},
           {"delay_seed", nullptr}, {"obstacles_at", nlohmann::json::array()}}}};
@@ -130,6 +130,15 @@ class ResumeRefusal : public DdsRun {
     std::ofstream(out / "run_status.json") << status.dump(2);
     std::ofstream(out / "log.csv") << logCsvHeaderText();
     return out;
+  }
+  // paper_arrow.yaml's FNV-1a, as skein-ground keeps it in "resume".
+  static std::string arrowFingerprint() {
+    std::ifstream in(kArrow, std::ios::binary);
+    std::uint64_t h = 1469598103934665603ull;
+    for (char c; in.get(c);) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+    char text[17];
+    std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
+    return text;
   }
   static std::string logCsvHeaderText() {
     std::string h;
@@ -146,7 +155,7 @@ class ResumeRefusal : public DdsRun {
   }
 };
 
-TEST_F(ResumeRefusal, ACompletedRunAnotherRunIdFilesThatDoNotParseAndSpawnedAgentsAreRefused) {
+TEST_F(ResumeRefusal, ACompletedRunAnotherRunIdSpawnedAgentsAChangedScenarioAndBadFilesAreRefused) {
   std::string said;
   EXPECT_EQ(resume(lostRun({{"state", "completed"}}), {}, said), kResumeRefused);
   EXPECT_NE(said.find("run_status.json: the run is complete: nothing to resume"), std::string::npos) << said;
@@ -159,6 +168,9 @@ TEST_F(ResumeRefusal, ACompletedRunAnotherRunIdFilesThatDoNotParseAndSpawnedAgen
 
   EXPECT_EQ(resume(lostRun({{"resume", {{"clock", "realtime"}}}}), {}, said), kResumeRefused);
   EXPECT_NE(said.find("only lockstep runs can be resumed"), std::string::npos) << said;
+
+  EXPECT_EQ(resume(lostRun({{"resume", {{"scenario_fnv1a", "0123456789abcdef"}}}}), {}, said), kResumeRefused);
+  EXPECT_NE(said.find("paper_arrow.yaml changed since the run started"), std::string::npos) << said;
 
   const fs::path out = lostRun();
   std::ofstream(out / "log.csv", std::ios::app) << "0,0,1,not a row\n";
