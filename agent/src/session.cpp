@@ -189,10 +189,12 @@ void AgentSession::advance(Now now) {
   } else if (ground_heartbeats_ && !ground_silent_noticed_ && ground_hold_s_ > mission_.heartbeat_timeout_s &&
              now.steady_ns - ground_heard_ns_ > timeoutNs(mission_.heartbeat_timeout_s)) {
     ground_silent_noticed_ = true;
+    const std::string what = mission_.realtime ? fmt::format("flying on by the clock from step {}", next_step_)
+                                               : fmt::format("holding at step {}", next_step_);
     notice(Notice::Level::kWarn,
-           fmt::format("the ground station is silent for {} s: holding at step {} for up to {} s "
-                       "(--ground-timeout-s) for it or a ground station resuming the run",
-                       mission_.heartbeat_timeout_s, next_step_, ground_hold_s_));
+           fmt::format("the ground station is silent for {} s: {} for up to {} s (--ground-timeout-s) for it "
+                       "or a ground station resuming the run",
+                       mission_.heartbeat_timeout_s, what, ground_hold_s_));
   }
 }
 

@@ -47,7 +47,10 @@ void GroundStation::Impl::execute(const RunDecision& d) {
       io_.mission_w->write(&mission_);
       break;
     case RunDecision::Kind::kObstacles: publishObstacleUpdate(opt_.obstacle_updates[d.update]); break;
-    case RunDecision::Kind::kTick: publishTick(d); break;
+    case RunDecision::Kind::kTick:
+      publishTick(d);
+      if (opt_.resume) noteResumedAt();
+      break;
     case RunDecision::Kind::kReference: publishReference(d.step); break;
     case RunDecision::Kind::kWait:
     case RunDecision::Kind::kDone:
@@ -96,7 +99,7 @@ void GroundStation::Impl::openOutputs() {
   status_->progress("starting", log_->stepsWritten());
 }
 
-// Resumed: the outage ends as the steps begin again (its resumed_at_step once known, runAll).
+// Resumed: the outage ends as the steps begin again (its resumed_at_step at the first tick).
 void GroundStation::Impl::recordOutage() {
   const double now_s = static_cast<double>(readClocks().system_ns) * 1e-9;
   result_.ground_outages.push_back({{"from_step", opt_.resume->steps_logged},
@@ -105,6 +108,16 @@ void GroundStation::Impl::recordOutage() {
   status_->set("ground_outages", result_.ground_outages);
   spdlog::info("resumed run {} at step {} ({:.1f} s after log.csv's last write)", run_.run_id,
                opt_.resume->steps_logged, result_.ground_outages.back()["wall_s"].get<double>());
+}
+
+// The outage's resumed_at_step, into run_status.json as soon as the monitor knows it (this
+// ground station may be lost in its turn).
+void GroundStation::Impl::noteResumedAt() {
+  if (result_.ground_outages.empty() || !monitor_->resumedAtStep()) return;
+  nlohmann::json& at = result_.ground_outages.back()["resumed_at_step"];
+  if (!at.is_null()) return;
+  at = *monitor_->resumedAtStep();
+  status_->set("ground_outages", result_.ground_outages);
 }
 
 // The rows of the steps every UAV has flown to log.csv, run_status.json brought up to date. A
@@ -270,11 +283,8 @@ GroundResult GroundStation::Impl::runAll() {
                                                          : kExitRunFailed;
   agentCounters();
   result_.records = monitor_->takeRecords();
-  if (opt_.resume) {  // the summary covers the whole run: the rows of log.csv before the resume first
+  if (opt_.resume)  // the summary covers the whole run: the rows of log.csv before the resume first
     result_.records.insert(result_.records.begin(), opt_.resume->records.begin(), opt_.resume->records.end());
-    if (!result_.ground_outages.empty() && monitor_->resumedAtStep())
-      result_.ground_outages.back()["resumed_at_step"] = *monitor_->resumedAtStep();
-  }
   return result_;
 }
 

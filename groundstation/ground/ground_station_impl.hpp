@@ -102,6 +102,7 @@ class GroundStation::Impl {
   // ends the run before anything flies), streamed as steps complete; a write error ends the run.
   void openOutputs();
   void recordOutage();
+  void noteResumedAt();
   void streamResults();
   void finishLog();
   void spawnAgents();

@@ -29,9 +29,10 @@ bool waitForLines(const fs::path& path, std::size_t n, std::chrono::seconds limi
 class GroundResume : public DdsRun {
  protected:
   // Five agents started by hand, a ground station SIGKILLed after 100 steps of 4000 and
-  // restarted with --resume: the run completes, bit for bit skein-sim's.
+  // restarted with --resume (`losses` times: each resumed one is killed 100 steps later, but the
+  // last): the run completes, bit for bit skein-sim's.
   void killAndResume(int domain, const std::vector<std::string>& ground_extra,
-                     const std::vector<std::string>& run_extra = {}) {
+                     const std::vector<std::string>& run_extra = {}, int losses = 1) {
     const std::string scenario = longArrow("2000");  // 4000 steps
     const std::vector<std::string> model = {"--qos", qos("paper_delay")};
     std::vector<std::unique_ptr<Process>> agents;
@@ -44,9 +45,12 @@ class GroundResume : public DdsRun {
     g_args.insert(g_args.end(), {"--delay-seed", "7", "--quiet"});
     g_args.insert(g_args.end(), ground_extra.begin(), ground_extra.end());
     g_args.insert(g_args.end(), run_extra.begin(), run_extra.end());
-    {
-      Process g(ground(domain, "dds", g_args, scenario), log("ground"));
-      ASSERT_TRUE(waitForLines(dir / "dds/log.csv", 1 + 5 * 100)) << g.output();
+    const std::vector<std::string> resumed = {bin("skein-ground"), "--resume", (dir / "dds").string(), "--quiet",
+                                              "--no-plots"};
+    for (int loss = 0; loss < losses; ++loss) {
+      const std::size_t before = loss == 0 ? 1 : lines(dir / "dds/log.csv");
+      Process g(loss == 0 ? ground(domain, "dds", g_args, scenario) : resumed, log("ground" + std::to_string(loss)));
+      ASSERT_TRUE(waitForLines(dir / "dds/log.csv", before + 5 * 100)) << g.output();
       ASSERT_TRUE(g.running()) << "the run ended before it could be killed mid-run:\n" << g.output();
       g.signal(SIGKILL);
       ASSERT_TRUE(g.wait(10s).has_value());
@@ -58,7 +62,7 @@ class GroundResume : public DdsRun {
     std::this_thread::sleep_for(4s);
     for (auto& a : agents) ASSERT_TRUE(a->running()) << a->output();
 
-    EXPECT_EQ(run({bin("skein-ground"), "--resume", (dir / "dds").string(), "--quiet", "--no-plots"}, "resumed"), 0);
+    EXPECT_EQ(run(resumed, "resumed"), 0);
     for (auto& a : agents) EXPECT_EQ(a->wait(30s), 0) << a->output();
     std::vector<std::string> sim_args = {bin("skein-sim"), "--scenario", scenario, "--qos", qos("paper_delay"),
                                          "--delay-seed", "7", "--out", (dir / "sim").string(), "--quiet", "--no-plots"};
@@ -78,12 +82,15 @@ class GroundResume : public DdsRun {
     EXPECT_EQ(status["run_id"], lost["run_id"]);
     EXPECT_EQ(status["mission_id"], lost["mission_id"]);
     expectExact(status);
-    ASSERT_EQ(status["ground_outages"].size(), 1u) << status.dump(2);
-    const auto& outage = status["ground_outages"][0];
-    EXPECT_GT(outage["from_step"].get<long>(), 0);
-    EXPECT_GE(outage["resumed_at_step"].get<long>(), outage["from_step"].get<long>());
-    EXPECT_LE(outage["resumed_at_step"].get<long>(), outage["from_step"].get<long>() + 2);
-    EXPECT_GT(outage["wall_s"].get<double>(), 0);
+    ASSERT_EQ(status["ground_outages"].size(), static_cast<std::size_t>(losses)) << status.dump(2);
+    long previous = 0;
+    for (const auto& outage : status["ground_outages"]) {
+      EXPECT_GE(outage["from_step"].get<long>(), previous + 100);
+      EXPECT_GE(outage["resumed_at_step"].get<long>(), outage["from_step"].get<long>());
+      EXPECT_LE(outage["resumed_at_step"].get<long>(), outage["from_step"].get<long>() + 2);
+      EXPECT_GT(outage["wall_s"].get<double>(), 0);
+      previous = outage["from_step"].get<long>();
+    }
     const auto summary = readJsonFile(dir / "dds/summary.json");
     EXPECT_EQ(summary["steps"], 4000);  // the whole run, not the resumed part
     EXPECT_EQ(summary["ground_outages"], status["ground_outages"]);
@@ -95,6 +102,12 @@ class GroundResume : public DdsRun {
 // that is in log.csv already, from the agents' telemetry history.
 TEST_F(GroundResume, AGroundStationKilledMidRunIsResumedAndTheRunIsSkeinSimsBitForBit) {
   killAndResume(67, {});
+  EXPECT_EQ(readJsonFile(dir / "dds/run_status.json")["plan_exchange"], "relayed");
+}
+
+// The resumed ground station is lost too, and resumed again: both outages listed, the same run.
+TEST_F(GroundResume, AResumedGroundStationLostInItsTurnIsResumedAgain) {
+  killAndResume(71, {}, {}, 2);
   EXPECT_EQ(readJsonFile(dir / "dds/run_status.json")["plan_exchange"], "relayed");
 }
 
