@@ -57,5 +57,26 @@ TEST_F(SessionHold, AWindowShorterThanTheHeartbeatTimeoutChangesNothing) {
   EXPECT_FALSE(noticed("holding"));
 }
 
+// Lost after the last telemetry: the stop of a resumed ground station is waited for as long.
+TEST_F(SessionHold, AfterTheLastStepTheStopIsAwaitedForTheHoldWindow) {
+  session.holdForGround(30);
+  ready();
+  flyAllSteps();
+  ASSERT_EQ(next().kind, Kind::kStepsDone);
+  advance(20);
+  EXPECT_EQ(next().kind, Kind::kWait);  // beyond the usual 10 s
+  session.onTick(stopTick("mission complete"), t);
+  EXPECT_EQ(next().kind, Kind::kDone);
+}
+
+TEST_F(SessionHold, AfterTheLastStepAGroundStationSilentPastTheWindowEndsTheWait) {
+  session.holdForGround(30);
+  ready();
+  flyAllSteps();
+  ASSERT_EQ(next().kind, Kind::kStepsDone);
+  advance(30.1);
+  EXPECT_EQ(next().kind, Kind::kDone);
+}
+
 }  // namespace
 }  // namespace skein::test

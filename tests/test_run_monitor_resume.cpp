@@ -84,5 +84,15 @@ TEST_F(RunMonitorResume, ObstacleUpdatesOfLoggedStepsAreNotPublishedAgain) {
   expectTick(3);
 }
 
+// Lost after the last step was logged: the resumed one has nothing to tick and ends the run
+// (its stop is what the agents wait for).
+TEST_F(RunMonitorResume, ALogOfEveryStepEndsTheRunOnceTheAgentsAreThere) {
+  resumeAt(4, config(true));
+  ASSERT_EQ(next().kind, Kind::kReady);
+  EXPECT_EQ(next().kind, Kind::kDone);
+  EXPECT_EQ(monitor.completeSteps(), 4);
+  EXPECT_TRUE(monitor.records().empty());
+}
+
 }  // namespace
 }  // namespace skein::test

@@ -27,7 +27,8 @@ int main(int argc, char** argv) {
                  "the first mission heard, and from then on only that run")
       ->check(CLI::Range(std::uint64_t{1}, std::numeric_limits<std::uint64_t>::max()));
   app.add_option("--ground-timeout-s", opt.ground_timeout_s,
-                 "Hold this long for a ground station that went silent before giving up (exit 4); "
+                 "Hold this long for a ground station that went silent before giving up (exit 4), and "
+                 "after the last step for its stop; "
                  "at least the mission's heartbeat timeout. A lockstep agent then waits for the next "
                  "tick: a ground station restarted with skein-ground --resume takes the run up. "
                  "Default: the heartbeat timeout (no hold)")

@@ -73,7 +73,9 @@ Decision AgentSession::next(Now now) {
   }
   if (phase_ == Phase::kRunning && allStepsRun()) {
     phase_ = Phase::kFlushing;
-    flush_deadline_ns_ = now.steady_ns + kFlushWaitNs;
+    // A ground station lost after the last telemetry may be resumed within the hold window:
+    // its stop is waited for that long (a lost one ends the wait, mustEnd()).
+    flush_deadline_ns_ = now.steady_ns + std::max(kFlushWaitNs, timeoutNs(ground_hold_s_));
     return Decision::of(Decision::Kind::kStepsDone);
   }
   if (auto end = endDecision()) {

@@ -60,6 +60,19 @@ std::string obstacleMapsText(const json& s) {
   return text;
 }
 
+// skein-ground --resume: every ground station lost mid-run and where its successor took up.
+std::string groundOutagesRow(const json& s) {
+  const json& outages = s.contains("ground_outages") ? s["ground_outages"] : json();
+  if (!outages.is_array() || outages.empty()) return "";
+  std::string text = "| ground station lost |";
+  for (std::size_t i = 0; i < outages.size(); ++i) {
+    const json& o = outages[i];
+    text += std::string(i ? ";" : "") + " before step " + integer(o, "from_step") + ", resumed at step " +
+            integer(o, "resumed_at_step") + " after " + num(o, "wall_s", "%.1f") + " s";
+  }
+  return text + " (skein-ground --resume; the wall time is the last ground station's) |\n";
+}
+
 // The table of what was run.
 void runTable(std::ostringstream& os, const RunData& d, const json& s) {
   os << "| | |\n|---|---|\n"
@@ -81,7 +94,8 @@ void runTable(std::ostringstream& os, const RunData& d, const json& s) {
      << "| UAVs | " << d.ids.size() << " |\n"
      << "| obstacles | " << integer(s, "obstacle_count") << obstacleMapsText(s) << " |\n"
      << "| formation tolerance | " << fmt("%g", d.formation_tolerance_m) << " m |\n"
-     << "| wall time | " << num(s, "wall_s", "%.2f") << " s |\n\n";
+     << "| wall time | " << num(s, "wall_s", "%.2f") << " s |\n"
+     << groundOutagesRow(s) << "\n";
 }
 
 void perUavTable(std::ostringstream& os, const json& s) {
