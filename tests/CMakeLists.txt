@@ -22,19 +22,18 @@ add_executable(skein_unit_tests
   test_agent_session_end.cpp
   test_run_monitor.cpp
   test_run_monitor_end.cpp
-  test_run_monitor_resume.cpp
-  test_agent_session_hold.cpp
   test_identity_ground.cpp
   test_identity_agent.cpp
   test_process.cpp
   test_run_files.cpp
-  test_run_resume.cpp
 )
 # skein_groundstation: the run's files (run_files.hpp), streamed and replaced atomically.
 target_link_libraries(skein_unit_tests PRIVATE skein::common skein::agent_session skein::run_monitor
                       skein::process skein_groundstation GTest::gtest_main)
 target_compile_definitions(skein_unit_tests PRIVATE
   SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# A ground station restarted with --resume: the agent's hold, the resumed monitor, the files read back.
+target_sources(skein_unit_tests PRIVATE test_agent_session_hold.cpp test_run_monitor_resume.cpp test_run_resume.cpp)
 gtest_discover_tests(skein_unit_tests DISCOVERY_TIMEOUT 60)
 
 # The LSQ subproblem of SLSQP against NLopt's original (the vendored C core is internal).

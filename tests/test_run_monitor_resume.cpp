@@ -20,10 +20,10 @@ class RunMonitorResume : public RunMonitorTest {
 
 TEST_F(RunMonitorResume, TheFirstTickWaitsForThePlansOfTheLoggedStepBeforeIt) {
   resumeAt(2, config(true));
-  EXPECT_EQ(telemetryAt(1, 0), Verdict::kLogged);  // the history reaches back before the log's end
+  EXPECT_EQ(telemetryAt(1, 0), Verdict::kDuplicate);  // the history reaches back before the log's end
   ASSERT_EQ(next().kind, Kind::kReady);
   EXPECT_EQ(next().kind, Kind::kWait);  // step 1 is in log.csv, but its plans are not here yet
-  for (int id : {1, 2, 3}) EXPECT_EQ(telemetryAt(id, 1), Verdict::kLogged);
+  for (int id : {1, 2, 3}) EXPECT_EQ(telemetryAt(id, 1), Verdict::kDuplicate);
   // UAVs 1 and 2 flew step 2 on the lost ground station's tick; UAV 3 did not get it.
   EXPECT_EQ(telemetryAt(1, 2), Verdict::kAccepted);
   EXPECT_EQ(telemetryAt(2, 2), Verdict::kAccepted);
@@ -58,7 +58,7 @@ TEST_F(RunMonitorResume, TelemetryBeyondTheStepAfterTheLogsEndIsInvalid) {
 
 TEST_F(RunMonitorResume, PlansThatNeverComeFailTheRunAfterTheStepTimeout) {
   resumeAt(2, config(true));
-  for (int id : {1, 2}) EXPECT_EQ(telemetryAt(id, 1), Verdict::kLogged);
+  for (int id : {1, 2}) EXPECT_EQ(telemetryAt(id, 1), Verdict::kDuplicate);
   ASSERT_EQ(next().kind, Kind::kReady);
   for (int s = 0; s < 10; ++s) {
     ASSERT_TRUE(monitor.onStatus(status(3, UavState::kRunning), t));

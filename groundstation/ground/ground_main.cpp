@@ -66,9 +66,9 @@ void writeStatus(const std::string& dir, const skein::ground::GroundResult& r, c
   j["ground_invalid_by_source"] = r.invalid_by_source;
   j["run_id"] = r.run_id;
   j["mission_id"] = r.mission_id;
+  j["ground_outages"] = r.ground_outages;  // --resume
   j["agents"] = r.agents;
   j["refused_claims"] = r.refused_claims;
-  j["ground_outages"] = r.ground_outages;
   skein::RunStatusFile(dir, nlohmann::json::object(), steps).finish(j, r.completed, r.steps_logged);
 }
 
@@ -81,51 +81,51 @@ struct Cli {
   std::string resume_dir;  // --resume DIR
 };
 
-// The options; those that make the run also go into `run` (--resume takes them from the run).
-void addOptions(CLI::App& app, Cli& cli, std::string& plan_exchange, std::vector<CLI::Option*>& run) {
+void addOptions(CLI::App& app, Cli& cli, std::string& plan_exchange) {
   skein::ground::GroundOptions& opt = cli.opt;
-  run.push_back(app.add_option("--scenario", opt.scenario_path, "Scenario YAML file (required but with --resume)")
-                    ->check(CLI::ExistingFile));
-  run.push_back(app.add_option("--out", opt.out_dir,
-                               "Output folder (log.csv, summary.json, run_status.json; required but with --resume)"));
-  run.push_back(app.add_option("--clock", cli.clock, "lockstep (deterministic, as fast as possible) or realtime")
-                    ->check(CLI::IsMember({"lockstep", "realtime"})));
-  run.push_back(
-      app.add_option("--time-scale", opt.time_scale, "realtime: simulated seconds per wall second (default 1)")
-          ->check(CLI::Range(1e-3, 1e4)));
-  run.push_back(app.add_option("--qos", opt.qos_file,
-                               "QoS profile file: the communication model (default deploy/qos/ideal.xml)"));
-  run.push_back(
-      app.add_option("--dds", opt.dds_file, "Fast DDS participant profile file (default deploy/dds/loopback.xml)"));
-  run.push_back(app.add_option("--domain", opt.domain, "DDS domain id (default 0)")->check(CLI::Range(0, 231)));
-  run.push_back(app.add_flag("--spawn", opt.spawn, "Start the scenario's agents as child processes (local harness)"));
+  app.add_option("--scenario", opt.scenario_path, "Scenario YAML file (required but with --resume)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--out", opt.out_dir,
+                 "Output folder (log.csv, summary.json, run_status.json; required but with --resume)");
+  app.add_option("--clock", cli.clock, "lockstep (deterministic, as fast as possible) or realtime")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  app.add_option("--time-scale", opt.time_scale, "realtime: simulated seconds per wall second (default 1)")
+      ->check(CLI::Range(1e-3, 1e4));
+  app.add_option("--qos", opt.qos_file, "QoS profile file: the communication model (default deploy/qos/ideal.xml)");
+  app.add_option("--dds", opt.dds_file, "Fast DDS participant profile file (default deploy/dds/loopback.xml)");
+  app.add_option("--domain", opt.domain, "DDS domain id (default 0)")->check(CLI::Range(0, 231));
+  app.add_flag("--spawn", opt.spawn, "Start the scenario's agents as child processes (local harness)");
   app.add_option("--timeout-s", opt.timeout_s, "Seconds for every agent to appear and be ready (default 30)")
       ->check(CLI::Range(0.1, 86400.0));
-  run.push_back(app.add_option("--step-timeout-s", opt.step_timeout_s,
-                               "Seconds without a UAV's telemetry after which it is lost (default 10)")
-                    ->check(CLI::Range(0.1, 86400.0)));
-  run.push_back(app.add_option("--plan-timeout-s", opt.plan_timeout_s,
-                               "lockstep: longest wait of an agent for a neighbour's plan (default 2)")
-                    ->check(CLI::Range(0.01, 3600.0)));
-  run.push_back(app.add_option("--heartbeat-timeout-s", opt.heartbeat_timeout_s,
-                               "Seconds without a sign of life after which an agent (or, for the agents, the ground "
-                               "station) is lost (default 3)")
-                    ->check(CLI::Range(0.5, 3600.0)));
-  run.push_back(app.add_option("--plan-exchange", plan_exchange,
-                               "How the UAVs' plans travel: direct (every agent to every other one, skein_plan) or "
-                               "relayed (in the telemetry to the ground station and on in the next tick: 2N instead "
-                               "of N(N-1) deliveries a step; lockstep only). Default: relayed in lockstep, direct in "
-                               "realtime")
-                    ->check(CLI::IsMember({"direct", "relayed"})));
-  run.push_back(app.add_option("--delay-seed", opt.delay_seed, "Seed of the delay model (default: the QoS profile's)"));
+  app.add_option("--step-timeout-s", opt.step_timeout_s,
+                 "Seconds without a UAV's telemetry after which it is lost (default 10)")
+      ->check(CLI::Range(0.1, 86400.0));
+  app.add_option("--plan-timeout-s", opt.plan_timeout_s,
+                 "lockstep: longest wait of an agent for a neighbour's plan (default 2)")
+      ->check(CLI::Range(0.01, 3600.0));
+  app.add_option("--heartbeat-timeout-s", opt.heartbeat_timeout_s,
+                 "Seconds without a sign of life after which an agent (or, for the agents, the ground "
+                 "station) is lost (default 3)")
+      ->check(CLI::Range(0.5, 3600.0));
+  app.add_option("--plan-exchange", plan_exchange,
+                 "How the UAVs' plans travel: direct (every agent to every other one, skein_plan) or "
+                 "relayed (in the telemetry to the ground station and on in the next tick: 2N instead "
+                 "of N(N-1) deliveries a step; lockstep only). Default: relayed in lockstep, direct in "
+                 "realtime")
+      ->check(CLI::IsMember({"direct", "relayed"}));
+  app.add_option("--delay-seed", opt.delay_seed, "Seed of the delay model (default: the QoS profile's)");
   app.add_option("--run-id", opt.run_id,
                  "The run's id (a positive 64-bit integer; default random): agents started by hand with "
                  "the same --run-id join only this run. Refused if another ground station holds it")
       ->check(CLI::Range(std::uint64_t{1}, std::numeric_limits<std::uint64_t>::max()));
-  run.push_back(app.add_option("--obstacles-at", cli.updates,
-                               "STEP:FILE: from step STEP on, the obstacle map is FILE's `obstacles:` (repeatable)"));
+  app.add_option("--obstacles-at", cli.updates,
+                 "STEP:FILE: from step STEP on, the obstacle map is FILE's `obstacles:` (repeatable)");
   app.add_flag("--no-plots", cli.no_plots, "Skip the figures and report.md (default: make them)");
   app.add_flag("--quiet,-q", opt.quiet, "Only print warnings, errors and the result table");
+}
+
+// --resume DIR: the options that make the run come from the run, so it excludes them.
+void addResumeOption(CLI::App& app, Cli& cli) {
   CLI::Option* resume =
       app.add_option("--resume", cli.resume_dir,
                      "DIR: go on with the run of a ground station that was lost (killed) mid-run: DIR is its "
@@ -133,7 +133,10 @@ void addOptions(CLI::App& app, Cli& cli, std::string& plan_exchange, std::vector
                      "DIR/log.csv, and the agents that kept flying (lockstep, started by hand with "
                      "--ground-timeout-s) resume on this one's ticks. Refused (exit 7) for a run that is "
                      "complete or ended, of another --run-id, started with --spawn, or realtime");
-  for (CLI::Option* o : run) resume->excludes(o);
+  for (const char* name : {"--scenario", "--out", "--clock", "--time-scale", "--qos", "--dds", "--domain", "--spawn",
+                           "--step-timeout-s", "--plan-timeout-s", "--heartbeat-timeout-s", "--plan-exchange",
+                           "--delay-seed", "--obstacles-at"})
+    resume->excludes(app.get_option(name));
 }
 
 // The scenario, the obstacle updates and the profile files (absolute, checked). False: logged.
@@ -280,8 +283,8 @@ int main(int argc, char** argv) {
   CLI::App app{"skein-ground: the ground station of a distributed Skein run (Fast DDS)"};
   Cli cli;
   std::string plan_exchange;
-  std::vector<CLI::Option*> run_options;
-  addOptions(app, cli, plan_exchange, run_options);
+  addOptions(app, cli, plan_exchange);
+  addResumeOption(app, cli);
   CLI11_PARSE(app, argc, argv);
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] ground: %v");
   nlohmann::json resumed_status;

@@ -47,10 +47,7 @@ void GroundStation::Impl::execute(const RunDecision& d) {
       io_.mission_w->write(&mission_);
       break;
     case RunDecision::Kind::kObstacles: publishObstacleUpdate(opt_.obstacle_updates[d.update]); break;
-    case RunDecision::Kind::kTick:
-      publishTick(d);
-      if (opt_.resume) noteResumedAt();
-      break;
+    case RunDecision::Kind::kTick: publishTick(d); break;
     case RunDecision::Kind::kReference: publishReference(d.step); break;
     case RunDecision::Kind::kWait:
     case RunDecision::Kind::kDone:
@@ -99,7 +96,7 @@ void GroundStation::Impl::openOutputs() {
   status_->progress("starting", log_->stepsWritten());
 }
 
-// Resumed: the outage ends as the steps begin again (its resumed_at_step at the first tick).
+// Resumed: the outage ends as the steps begin again (its resumed_at_step once a tick finds it).
 void GroundStation::Impl::recordOutage() {
   const double now_s = static_cast<double>(readClocks().system_ns) * 1e-9;
   result_.ground_outages.push_back({{"from_step", opt_.resume->steps_logged},
@@ -110,8 +107,8 @@ void GroundStation::Impl::recordOutage() {
                opt_.resume->steps_logged, result_.ground_outages.back()["wall_s"].get<double>());
 }
 
-// The outage's resumed_at_step, into run_status.json as soon as the monitor knows it (this
-// ground station may be lost in its turn).
+// The outage's resumed_at_step, into run_status.json as soon as the monitor knows it (after the
+// tick that finds it: this ground station may be lost in its turn).
 void GroundStation::Impl::noteResumedAt() {
   if (result_.ground_outages.empty() || !monitor_->resumedAtStep()) return;
   nlohmann::json& at = result_.ground_outages.back()["resumed_at_step"];
@@ -124,6 +121,7 @@ void GroundStation::Impl::noteResumedAt() {
 // write that fails ends the run (the agents are stopped as on any failure).
 void GroundStation::Impl::streamResults() {
   if (!log_ || !result_.output_error.empty()) return;
+  if (opt_.resume) noteResumedAt();
   try {
     const std::vector<StepRecord>& records = monitor_->records();
     for (; rows_logged_ < records.size(); ++rows_logged_) log_->add(records[rows_logged_]);

@@ -128,10 +128,11 @@ void GroundStation::Impl::setup() {
   makeMission();
   openOutputs();
   monitor_ = std::make_unique<RunMonitor>(monitorConfig(), run_.run_id, t0_clocks_);
-  if (opt_.resume) monitor_->resume(opt_.resume->steps_logged);
   io_.create(opt_.domain, opt_.dds_file, run_.run_id);
   listenForOtherGround();
   if (failed()) return;
+  // Before any telemetry is taken (pump): the agents' history of the steps flown meanwhile.
+  if (opt_.resume) monitor_->resume(opt_.resume->steps_logged);
   msg::ObstacleMap map = toObstacleMap(run_.run_id, obstacle_revision_, *map_now);
   io_.obstacles_w->write(&map);
   io_.mission_w->write(&mission_);
@@ -211,8 +212,9 @@ void GroundStation::Impl::takeTelemetry(Now t) {
     // The plan it carries is checked in every run (a sample with a bad plan is a bad sample).
     msg::UavPlan plan;
     if (s.bad.empty()) s.bad = planOfTelemetry(m, horizon, item.source_ns, plan);
+    // A duplicate's plan too: resumed, the first tick relays the plans of a step in log.csv.
     const RunMonitor::TelemetryVerdict v = monitor_->onTelemetry(std::move(s), t);
-    if (v != RunMonitor::TelemetryVerdict::kAccepted && v != RunMonitor::TelemetryVerdict::kLogged) continue;
+    if (v != RunMonitor::TelemetryVerdict::kAccepted && v != RunMonitor::TelemetryVerdict::kDuplicate) continue;
     counters_[m.id()] = c;
     // Relayed as it came (no round trip through NeighbourPlan): the ticks carry the agents' bits.
     if (relayed()) relay_plans_[{m.id(), m.step()}] = std::move(plan);

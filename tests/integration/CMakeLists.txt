@@ -16,8 +16,7 @@ add_executable(skein_rogue_publisher rogue_publisher.cpp)
 target_link_libraries(skein_rogue_publisher PRIVATE skein_dds)
 
 add_executable(skein_integration_tests test_dds_lockstep.cpp test_dds_lifecycle.cpp test_dds_inputs.cpp
-  test_dds_obstacle_maps.cpp test_dds_outputs.cpp test_dds_identity.cpp test_dds_validation.cpp
-  test_dds_resume.cpp)
+  test_dds_obstacle_maps.cpp test_dds_outputs.cpp test_dds_identity.cpp test_dds_validation.cpp)
 # skein::common for the names of the log.csv columns (log_columns.hpp); skein_groundstation for
 # readJsonFile: the tests drive the programs from outside.
 target_link_libraries(skein_integration_tests PRIVATE skein_groundstation skein::common skein::process GTest::gtest_main nlohmann_json::nlohmann_json)
@@ -25,6 +24,8 @@ target_compile_definitions(skein_integration_tests PRIVATE
   SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SKEIN_BIN_DIR="$<TARGET_FILE_DIR:skein-ground>"
   SKEIN_ROGUE_BIN="$<TARGET_FILE:skein_rogue_publisher>")
+# A ground station killed and restarted with --resume (domains 67 .. 72).
+target_sources(skein_integration_tests PRIVATE test_dds_resume.cpp)
 add_dependencies(skein_integration_tests skein-ground skein-agent skein-sim skein_rogue_publisher)
 gtest_discover_tests(skein_integration_tests DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 240 LABELS integration)

@@ -10,3 +10,5 @@ add_library(skein::run_monitor ALIAS skein_run_monitor)
 target_include_directories(skein_run_monitor PUBLIC ${PROJECT_SOURCE_DIR}/groundstation/include)
 target_link_libraries(skein_run_monitor PUBLIC skein::common PRIVATE fmt::fmt)
 target_compile_options(skein_run_monitor PRIVATE -Wall -Wextra -Wpedantic)
+# A ground station restarted with --resume (RunMonitor::resume).
+target_sources(skein_run_monitor PRIVATE run_monitor_resume.cpp)

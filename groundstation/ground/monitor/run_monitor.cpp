@@ -32,21 +32,7 @@ RunMonitor::RunMonitor(MonitorConfig config, std::uint64_t run_id, Now now)
     u.got.assign(static_cast<std::size_t>(config_.steps), 0);
     uavs_.push_back(std::move(u));
   }
-  relay_.resize(uavs_.size());
-}
-
-void RunMonitor::resume(std::int64_t steps_logged) {
-  const std::int64_t logged = std::clamp<std::int64_t>(steps_logged, 0, config_.steps);
-  resumed_from_ = logged;
-  for (UavRecord& u : uavs_) {
-    std::fill(u.got.begin(), u.got.begin() + logged, 1);
-    u.received = logged;
-    u.last_step = logged - 1;
-  }
-  complete_steps_ = logged;
-  cur_step_ = logged - 1;  // complete: the schedule's next tick is that of step `logged`
-  for (std::int64_t k : config_.obstacle_update_steps)
-    if (k < logged) ++next_update_;  // published before the lost ground station's ticks
+  for (const UavRecord& u : uavs_) relay_.push_back({u.id, -1});
 }
 
 UavRecord* RunMonitor::find(int id) {
@@ -183,24 +169,20 @@ RunMonitor::TelemetryVerdict RunMonitor::onTelemetry(TelemetrySample s, Now now)
   // Lockstep: the step in flight is the only one an agent can have flown; a sample for a later
   // step is not any agent's (and taking it would shadow the real one when it comes). Resumed:
   // the lost ground station may have ticked one step past its log.
-  const std::int64_t flown = resumed_from_ ? std::max(cur_step_, *resumed_from_ + 1) : cur_step_;
-  if (!config_.realtime && k > flown) {
+  if (!config_.realtime && k > (resumed_from_ ? std::max(cur_step_, *resumed_from_ + 1) : cur_step_)) {
     invalid(s.id, fmt::format("step {} is ahead of the lockstep step {}", k, cur_step_));
     return TelemetryVerdict::kInvalid;
   }
   if (!claim(*u, s.from, 0, {})) return TelemetryVerdict::kRefused;
+  if (resumed_from_ && k < *resumed_from_) return resumedLogged(*u, k);
   u->heard_ns = now.steady_ns;
-  const std::size_t index = static_cast<std::size_t>(u - uavs_.data());
-  if (resumed_from_ && k < *resumed_from_) {
-    if (config_.relayed && k == *resumed_from_ - 1) relay_[index].insert(k);
-    return TelemetryVerdict::kLogged;
-  }
   char& got = u->got[static_cast<std::size_t>(k)];
   if (got) return TelemetryVerdict::kDuplicate;
   got = 1;
   ++u->received;
   u->last_step = std::max(u->last_step, k);
-  if (config_.relayed && k >= cur_step_) relay_[index].insert(k);
+  if (config_.relayed && k == cur_step_) relay_[static_cast<std::size_t>(u - uavs_.data())].step = k;
+  if (config_.relayed && k > cur_step_) early_plans_.insert({static_cast<std::size_t>(u - uavs_.data()), k});
   records_.push_back(std::move(s.record));
   while (complete_steps_ < config_.steps && stepComplete(complete_steps_)) ++complete_steps_;
   return TelemetryVerdict::kAccepted;

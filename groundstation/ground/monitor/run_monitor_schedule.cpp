@@ -108,24 +108,13 @@ bool RunMonitor::stepComplete(std::int64_t k) const {
   return true;
 }
 
-bool RunMonitor::relayPlansIn(std::int64_t k) const {
-  if (!config_.relayed || k == 0) return true;
-  for (const std::set<std::int64_t>& steps : relay_)
-    if (steps.count(k - 1) == 0) return false;
-  return true;
-}
-
 RunDecision RunMonitor::tick(std::int64_t k, Now now) {
   RunDecision d = decision(RunDecision::Kind::kTick, k);
   // Relayed: every UAV's plan of step k - 1 (step k - 1 is done: they are all here).
   if (config_.relayed && k > 0)
-    for (std::size_t i = 0; i < uavs_.size(); ++i) {
-      std::set<std::int64_t>& steps = relay_[i];
-      if (steps.count(k - 1)) d.plans.push_back({uavs_[i].id, k - 1});
-      steps.erase(steps.begin(), steps.upper_bound(k - 1));
-    }
-  // Resumed: the agents flew the steps whose telemetry is already in on the lost one's ticks.
-  if (resumed_from_ && !resumed_at_ && !stepComplete(k)) resumed_at_ = k;
+    for (const RelayedPlan& p : relay_)
+      if (p.step == k - 1) d.plans.push_back(p);
+  if (resumed_from_) resumedTick(k);
   cur_step_ = k;
   tick_ns_ = now.steady_ns;
   last_tick_ns_ = now.steady_ns;
@@ -152,21 +141,16 @@ RunDecision RunMonitor::lockstep(Now now) {
       d.update = next_update_++;
       return d;
     }
-    // Resumed: the plans of the step before the first tick come with the agents' telemetry
-    // history (that step is in log.csv already).
-    if (relayPlansIn(k)) {
-      pending_tick_.reset();
-      return tick(k, now);
-    }
+    if (!relayPlansIn(k)) return awaitRelayPlans(k, now);  // resumed: the first tick's plans
+    pending_tick_.reset();
+    return tick(k, now);
   }
   const std::int64_t deadline_ns = tick_ns_ + ns(config_.step_timeout_s);
   if (now.steady_ns < deadline_ns) return wait(now, deadline_ns);
-  const std::int64_t awaited = pending_tick_ ? *pending_tick_ - 1 : cur_step_;
   std::vector<int> late;
-  for (std::size_t i = 0; i < uavs_.size(); ++i)
-    if (!uavs_[i].got[static_cast<std::size_t>(awaited)] || (pending_tick_ && relay_[i].count(awaited) == 0))
-      late.push_back(uavs_[i].id);
-  fail(fmt::format("no telemetry for step {} within {} s from UAV {}", awaited, config_.step_timeout_s,
+  for (const UavRecord& u : uavs_)
+    if (!u.got[static_cast<std::size_t>(cur_step_)]) late.push_back(u.id);
+  fail(fmt::format("no telemetry for step {} within {} s from UAV {}", cur_step_, config_.step_timeout_s,
                    joinIds(late)));
   failure_->lost_ids = late;
   return decision(RunDecision::Kind::kFail);

@@ -164,9 +164,7 @@ class RunMonitor {
   // claims it later binds it (the way back in for a restarted agent).
   void onLivelinessLost(int id, const SenderKey& from = {});
   // kRefused: valid, but from a participant other than the UAV's holder (dropped, counted).
-  // kLogged (resumed run): a step already in log.csv, dropped; the adapter keeps its plan (relayed:
-  // the first tick needs the plans of the step before it).
-  enum class TelemetryVerdict { kIgnored, kInvalid, kDuplicate, kRefused, kLogged, kAccepted };
+  enum class TelemetryVerdict { kIgnored, kInvalid, kDuplicate, kRefused, kAccepted };
   TelemetryVerdict onTelemetry(TelemetrySample s, Now now);
   void onChildExit(int id, int pid, const std::string& how, bool success);
   void onStopSignal(const std::string& name);  // "SIGINT" / "SIGTERM"
@@ -178,7 +176,9 @@ class RunMonitor {
   // (every UAV's row), the agents kept flying. Called before any input. The first tick is that
   // of step steps_logged; the agents' telemetry of the steps they flew meanwhile (their writers'
   // durable history, at most steps_logged + 1: the lost ground station ticked at most one step
-  // past its log) is taken as it comes, and a tick an agent already flew it ignores.
+  // past its log) is taken as it comes, and a tick an agent already flew it ignores. Telemetry
+  // of a step in log.csv is kDuplicate; with relayed plans that of its last step is kept for the
+  // plans the first tick carries (the adapter keeps the plan of a duplicate too).
   void resume(std::int64_t steps_logged);
   bool resumed() const { return resumed_from_.has_value(); }
   // The first step this ground station ticked that was not flown yet (nullopt: none yet).
@@ -240,11 +240,7 @@ class RunMonitor {
   std::uint64_t run_id_;
   std::vector<UavRecord> uavs_;
   std::vector<StepRecord> records_;
-  // Relayed: per roster index, the steps of its telemetry whose plans the adapter holds.
-  std::vector<std::set<std::int64_t>> relay_;
-  bool relayPlansIn(std::int64_t k) const;  // every UAV's plan of step k - 1 (k > 0)
-  std::optional<std::int64_t> resumed_from_;  // resume(): the steps already in log.csv
-  std::optional<std::int64_t> resumed_at_;
+  std::vector<RelayedPlan> relay_;  // per roster index: its telemetry of the step in flight (step -1: none)
   GroundMatching matching_;
   Phase phase_ = Phase::kStartup;
   std::optional<RunFailure> failure_;
@@ -257,6 +253,15 @@ class RunMonitor {
   std::size_t next_update_ = 0;        // obstacle updates published
   std::optional<std::int64_t> start_system_ns_;  // realtime: step 0
   std::int64_t published_reference_ = -1;
+  // Resumed (run_monitor_resume.cpp): the steps in log.csv; the first step ticked not yet flown;
+  // relayed, per (roster index, step), telemetry taken ahead of the step in flight.
+  std::optional<std::int64_t> resumed_from_;
+  std::optional<std::int64_t> resumed_at_;
+  std::set<std::pair<std::size_t, std::int64_t>> early_plans_;
+  bool relayPlansIn(std::int64_t k) const;  // every UAV's plan of step k - 1 is held
+  void resumedTick(std::int64_t k);         // before tick k goes out
+  RunDecision awaitRelayPlans(std::int64_t k, Now now);
+  TelemetryVerdict resumedLogged(UavRecord& u, std::int64_t k);  // telemetry of a step in log.csv
   std::vector<double> round_trip_us_;  // lockstep: tick -> the step's last telemetry
   std::uint64_t invalid_samples_ = 0;
   std::map<std::string, std::uint64_t> invalid_by_source_;  // "telemetry:id", "status:id"
