@@ -165,6 +165,20 @@ TEST(SharpTurnRollVerdict, SlotUnknownToTheScenarioSaysSo) {
                                              "needs cannot be computed"});
 }
 
+// A run whose ground station was lost and resumed (skein-ground --resume) says so, per outage.
+TEST(GroundOutagesInTheReport, EveryOutageWithItsStepsAndWallTime) {
+  RunData d = sharpTurnRun(0.02, [](int, double) { return 0.0; });
+  d.summary = nlohmann::json::parse(R"({"ground_outages": [
+      {"from_step": 115, "resumed_at_step": 116, "wall_s": 9.61},
+      {"from_step": 300, "resumed_at_step": 300, "wall_s": 2.04}]})");
+  expectParts(skein::plots::reportMarkdown(d, skein::PlotOptions{}, {}),
+              {"| ground station lost | before step 115, resumed at step 116 after 9.6 s; before step 300, "
+               "resumed at step 300 after 2.0 s (skein-ground --resume; the wall time is the last ground "
+               "station's) |"});
+  d.summary = nlohmann::json::object();
+  EXPECT_FALSE(has(skein::plots::reportMarkdown(d, skein::PlotOptions{}, {}), "ground station lost"));
+}
+
 // After --obstacles-at the report lists every map with its steps, and says what the incursions
 // were judged against.
 TEST(ObstacleMapsInTheReport, EveryMapWithItsStepsAndSource) {
@@ -188,16 +202,3 @@ TEST(ObstacleMapsInTheReport, OneMapIsJustTheCount) {
   EXPECT_FALSE(has(report, "map in force"));
 }
 
-// A run whose ground station was lost and resumed (skein-ground --resume) says so, per outage.
-TEST(GroundOutagesInTheReport, EveryOutageWithItsStepsAndWallTime) {
-  RunData d = sharpTurnRun(0.02, [](int, double) { return 0.0; });
-  d.summary = nlohmann::json::parse(R"({"ground_outages": [
-      {"from_step": 115, "resumed_at_step": 116, "wall_s": 9.61},
-      {"from_step": 300, "resumed_at_step": 300, "wall_s": 2.04}]})");
-  expectParts(skein::plots::reportMarkdown(d, skein::PlotOptions{}, {}),
-              {"| ground station lost | before step 115, resumed at step 116 after 9.6 s; before step 300, "
-               "resumed at step 300 after 2.0 s (skein-ground --resume; the wall time is the last ground "
-               "station's) |"});
-  d.summary = nlohmann::json::object();
-  EXPECT_FALSE(has(skein::plots::reportMarkdown(d, skein::PlotOptions{}, {}), "ground station lost"));
-}

@@ -174,8 +174,8 @@ RunMonitor::TelemetryVerdict RunMonitor::onTelemetry(TelemetrySample s, Now now)
     return TelemetryVerdict::kInvalid;
   }
   if (!claim(*u, s.from, 0, {})) return TelemetryVerdict::kRefused;
-  if (resumed_from_ && k < *resumed_from_) return resumedLogged(*u, k);
   u->heard_ns = now.steady_ns;
+  if (resumed_from_ && k < *resumed_from_) return resumedLogged(*u, k);
   char& got = u->got[static_cast<std::size_t>(k)];
   if (got) return TelemetryVerdict::kDuplicate;
   got = 1;
