@@ -201,4 +201,3 @@ TEST(ObstacleMapsInTheReport, OneMapIsJustTheCount) {
   expectParts(report, {"| obstacles | 2 |"});
   EXPECT_FALSE(has(report, "map in force"));
 }
-
