@@ -46,7 +46,9 @@ Agent::Agent(const Options& opt, Wakeup& wakeup, SignalWatcher& signals)
       status_in_(wakeup),
       held_state_in_(wakeup),
       plan_listener_(wakeup),
-      telemetry_listener_(wakeup) {}
+      telemetry_listener_(wakeup) {
+  session_.holdForGround(opt.ground_timeout_s);
+}
 
 Agent::~Agent() {
   // No listener may step this agent any more (the members it uses go first).

@@ -12,6 +12,7 @@
 #include <limits>
 #include <optional>
 
+#include "ground_resume.hpp"
 #include "ground_spawn.hpp"
 #include "ground_station.hpp"
 #include "skein/dds/participant.hpp"
@@ -23,6 +24,7 @@
 #include "skein/plots.hpp"
 #include "skein/run_files.hpp"
 #include "skein/run_output.hpp"
+#include "skein/run_resume.hpp"
 #include "skein/scenario.hpp"
 #include "skein/scenario_ranges.hpp"
 
@@ -64,6 +66,7 @@ void writeStatus(const std::string& dir, const skein::ground::GroundResult& r, c
   j["ground_invalid_by_source"] = r.invalid_by_source;
   j["run_id"] = r.run_id;
   j["mission_id"] = r.mission_id;
+  j["ground_outages"] = r.ground_outages;  // --resume
   j["agents"] = r.agents;
   j["refused_claims"] = r.refused_claims;
   j["outages"] = r.outages;
@@ -76,12 +79,15 @@ struct Cli {
   std::string clock = "lockstep";
   std::vector<std::string> updates;  // --obstacles-at, as given
   bool no_plots = false;
+  std::string resume_dir;  // --resume DIR
 };
 
 void addOptions(CLI::App& app, Cli& cli, std::string& plan_exchange) {
   skein::ground::GroundOptions& opt = cli.opt;
-  app.add_option("--scenario", opt.scenario_path, "Scenario YAML file")->required()->check(CLI::ExistingFile);
-  app.add_option("--out", opt.out_dir, "Output folder (log.csv, summary.json, run_status.json)")->required();
+  app.add_option("--scenario", opt.scenario_path, "Scenario YAML file (required but with --resume)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--out", opt.out_dir,
+                 "Output folder (log.csv, summary.json, run_status.json; required but with --resume)");
   app.add_option("--clock", cli.clock, "lockstep (deterministic, as fast as possible) or realtime")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_option("--time-scale", opt.time_scale, "realtime: simulated seconds per wall second (default 1)")
@@ -122,6 +128,21 @@ void addOptions(CLI::App& app, Cli& cli, std::string& plan_exchange) {
                  "STEP:FILE: from step STEP on, the obstacle map is FILE's `obstacles:` (repeatable)");
   app.add_flag("--no-plots", cli.no_plots, "Skip the figures and report.md (default: make them)");
   app.add_flag("--quiet,-q", opt.quiet, "Only print warnings, errors and the result table");
+}
+
+// --resume DIR: the options that make the run come from the run, so it excludes them.
+void addResumeOption(CLI::App& app, Cli& cli) {
+  CLI::Option* resume =
+      app.add_option("--resume", cli.resume_dir,
+                     "DIR: go on with the run of a ground station that was lost (killed) mid-run: DIR is its "
+                     "--out; the run's settings come from DIR/run_status.json, its steps so far from "
+                     "DIR/log.csv, and the agents that kept flying (lockstep, started by hand with "
+                     "--ground-timeout-s) resume on this one's ticks. Refused (exit 7) for a run that is "
+                     "complete or ended, of another --run-id, started with --spawn, or realtime");
+  for (const char* name : {"--scenario", "--out", "--clock", "--time-scale", "--qos", "--dds", "--domain", "--spawn",
+                           "--step-timeout-s", "--plan-timeout-s", "--heartbeat-timeout-s", "--plan-exchange",
+                           "--delay-seed", "--obstacles-at"})
+    resume->excludes(app.get_option(name));
 }
 
 // The scenario, the obstacle updates and the profile files (absolute, checked). False: logged.
@@ -187,9 +208,11 @@ void writeOutputs(const Cli& cli, const skein::Scenario& scenario, skein::ground
   if (!result.records.empty() || result.completed) {
     nlohmann::json dds = timings(result);
     dds["plan_exchange"] = result.plan_exchange;
+    nlohmann::json extra = {{"dds", dds}};
+    if (!result.ground_outages.empty()) extra["ground_outages"] = result.ground_outages;  // --resume
     try {
-      const auto summary = skein::writeSummary(opt.out_dir, scenario, result.records, info,
-                                               nlohmann::json{{"dds", dds}, {"outages", result.outages}});
+      extra["outages"] = result.outages;  // agents lost and rejoined
+      const auto summary = skein::writeSummary(opt.out_dir, scenario, result.records, info, extra);
       if (result.completed) {
         std::printf("%s", skein::formatResultTable(summary).c_str());
         std::fflush(stdout);
@@ -220,6 +243,47 @@ void writeOutputs(const Cli& cli, const skein::Scenario& scenario, skein::ground
   }
 }
 
+// --resume DIR: the run's settings from DIR/run_status.json. The exit code when refused.
+std::optional<int> takeResumeSettings(Cli& cli, std::string& plan_exchange, nlohmann::json& status) {
+  if (cli.resume_dir.empty()) {
+    if (!cli.opt.scenario_path.empty() && !cli.opt.out_dir.empty()) return std::nullopt;
+    spdlog::error("--scenario and --out are required (but with --resume DIR)");
+    return kExitBadInput;
+  }
+  try {
+    status = skein::readResumableStatus(cli.resume_dir);
+    skein::ground::applyResumeSettings(status, cli.resume_dir, cli.opt, cli.clock, plan_exchange, cli.updates);
+  } catch (const skein::ResumeError& e) {
+    spdlog::error("--resume: {}", e.what());
+    return skein::kExitResumeRefused;
+  }
+  return std::nullopt;
+}
+
+// --resume DIR: the steps of DIR/log.csv. The exit code when refused.
+std::optional<int> resumeLog(Cli& cli, const skein::Scenario& scenario, const nlohmann::json& status) {
+  if (cli.resume_dir.empty()) return std::nullopt;
+  std::vector<int> roster;
+  for (const skein::UavSpec& u : scenario.uavs) roster.push_back(u.id);
+  try {
+    skein::LoggedSteps logged = skein::readLoggedSteps(cli.resume_dir, roster);
+    skein::ground::GroundOptions::Resume r;
+    r.mission_id = status.value("mission_id", std::string());
+    r.steps_logged = logged.steps;
+    r.log_bytes = logged.bytes;
+    r.records = std::move(logged.records);
+    r.lost_unix_s = logged.last_write_unix_s;
+    if (status.contains("ground_outages") && status["ground_outages"].is_array()) r.outages = status["ground_outages"];
+    spdlog::info("resuming run {} from {}: {} of {} steps in log.csv", status["run_id"].get<std::string>(),
+                 cli.resume_dir, r.steps_logged, scenario.steps());
+    cli.opt.resume = std::move(r);
+  } catch (const skein::ResumeError& e) {
+    spdlog::error("--resume: {}", e.what());
+    return skein::kExitResumeRefused;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -227,11 +291,14 @@ int main(int argc, char** argv) {
   Cli cli;
   std::string plan_exchange;
   addOptions(app, cli, plan_exchange);
+  addResumeOption(app, cli);
   CLI11_PARSE(app, argc, argv);
+  spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] ground: %v");
+  nlohmann::json resumed_status;
+  if (const std::optional<int> code = takeResumeSettings(cli, plan_exchange, resumed_status)) return *code;
   skein::ground::GroundOptions& opt = cli.opt;
   opt.realtime = cli.clock == "realtime";
   if (opt.quiet) spdlog::set_level(spdlog::level::warn);
-  spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] ground: %v");
   if (plan_exchange.empty()) plan_exchange = opt.realtime ? "direct" : "relayed";
   if (plan_exchange == "relayed" && opt.realtime) {
     spdlog::error("--plan-exchange relayed needs --clock lockstep (the ticks carry the plans); "
@@ -249,6 +316,8 @@ int main(int argc, char** argv) {
 
   skein::Scenario scenario;
   if (!loadInputs(cli, scenario)) return kExitBadInput;
+  if (const std::optional<int> code = resumeLog(cli, scenario, resumed_status)) return *code;
+  opt.resume_settings = skein::ground::resumeSettings(opt, cli.clock);
   try {
     skein::checkOutputFolder(opt.out_dir);  // before anything flies
   } catch (const skein::OutputError& e) {

@@ -38,6 +38,7 @@ void GroundStation::Impl::execute(const RunDecision& d) {
       result_.startup_s = since(t0_);
       spdlog::info("all {} UAVs ready in {:.2f} s", sc_.uavs.size(), result_.startup_s);
       t_steps_ = Clock::now();
+      if (opt_.resume) recordOutage();
       lockstep_active_ = !opt_.realtime;
       break;
     case RunDecision::Kind::kStartClock:
@@ -83,20 +84,47 @@ bool GroundStation::Impl::inlineWork() {
 void GroundStation::Impl::openOutputs() {
   std::vector<int> roster;
   for (const UavSpec& u : sc_.uavs) roster.push_back(u.id);
-  log_ = std::make_unique<RunLogWriter>(opt_.out_dir, roster);
+  const auto& resume = opt_.resume;
+  log_ = resume ? std::make_unique<RunLogWriter>(opt_.out_dir, roster, resume->steps_logged, resume->log_bytes)
+                : std::make_unique<RunLogWriter>(opt_.out_dir, roster);
+  if (resume) result_.ground_outages = resume->outages;
   const nlohmann::json base = {{"mode", "dds"},
                                {"clock", opt_.realtime ? "realtime" : "lockstep"},
                                {"plan_exchange", planExchangeName(run_.plan_exchange)},
                                {"run_id", std::to_string(run_.run_id)},
-                               {"mission_id", run_.mission_id}};
+                               {"mission_id", run_.mission_id},
+                               {"resume", opt_.resume_settings},
+                               {"ground_outages", result_.ground_outages}};
   status_ = std::make_unique<RunStatusFile>(opt_.out_dir, base, steps());
-  status_->progress("starting", 0);
+  status_->progress("starting", log_->stepsWritten());
+}
+
+// Resumed: the outage ends as the steps begin again (its resumed_at_step once a tick finds it).
+void GroundStation::Impl::recordOutage() {
+  const double now_s = static_cast<double>(readClocks().system_ns) * 1e-9;
+  result_.ground_outages.push_back({{"from_step", opt_.resume->steps_logged},
+                                    {"resumed_at_step", nullptr},
+                                    {"wall_s", std::max(0.0, now_s - opt_.resume->lost_unix_s)}});
+  status_->set("ground_outages", result_.ground_outages);
+  spdlog::info("resumed run {} at step {} ({:.1f} s after log.csv's last write)", run_.run_id,
+               opt_.resume->steps_logged, result_.ground_outages.back()["wall_s"].get<double>());
+}
+
+// The outage's resumed_at_step, into run_status.json as soon as the monitor knows it (after the
+// tick that finds it: this ground station may be lost in its turn).
+void GroundStation::Impl::noteResumedAt() {
+  if (result_.ground_outages.empty() || !monitor_->resumedAtStep()) return;
+  nlohmann::json& at = result_.ground_outages.back()["resumed_at_step"];
+  if (!at.is_null()) return;
+  at = *monitor_->resumedAtStep();
+  status_->set("ground_outages", result_.ground_outages);
 }
 
 // The rows of the steps every UAV has flown to log.csv, run_status.json brought up to date. A
 // write that fails ends the run (the agents are stopped as on any failure).
 void GroundStation::Impl::streamResults() {
   if (!log_ || !result_.output_error.empty()) return;
+  if (opt_.resume) noteResumedAt();
   try {
     const std::vector<StepRecord>& records = monitor_->records();
     for (; rows_logged_ < records.size(); ++rows_logged_) log_->add(records[rows_logged_]);
@@ -256,6 +284,8 @@ GroundResult GroundStation::Impl::runAll() {
                                                          : kExitRunFailed;
   agentCounters();
   result_.records = monitor_->takeRecords();
+  if (opt_.resume)  // the summary covers the whole run: the rows of log.csv before the resume first
+    result_.records.insert(result_.records.begin(), opt_.resume->records.begin(), opt_.resume->records.end());
   return result_;
 }
 

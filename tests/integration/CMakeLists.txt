@@ -24,6 +24,8 @@ target_compile_definitions(skein_integration_tests PRIVATE
   SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SKEIN_BIN_DIR="$<TARGET_FILE_DIR:skein-ground>"
   SKEIN_ROGUE_BIN="$<TARGET_FILE:skein_rogue_publisher>")
+# A ground station killed and restarted with --resume (domains 67 .. 72).
+target_sources(skein_integration_tests PRIVATE test_dds_resume.cpp)
 add_dependencies(skein_integration_tests skein-ground skein-agent skein-sim skein_rogue_publisher)
 gtest_discover_tests(skein_integration_tests DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 240 LABELS integration)

@@ -257,14 +257,16 @@ RunMonitor::TelemetryVerdict RunMonitor::onTelemetry(TelemetrySample s, Now now)
     return TelemetryVerdict::kInvalid;
   }
   // Lockstep: the step in flight is the only one an agent can have flown; a sample for a later
-  // step is not any agent's (and taking it would shadow the real one when it comes).
-  if (!config_.realtime && k > cur_step_) {
+  // step is not any agent's (and taking it would shadow the real one when it comes). Resumed:
+  // the lost ground station may have ticked one step past its log.
+  if (!config_.realtime && k > (resumed_from_ ? std::max(cur_step_, *resumed_from_ + 1) : cur_step_)) {
     invalid(s.id, fmt::format("step {} is ahead of the lockstep step {}", k, cur_step_));
     return TelemetryVerdict::kInvalid;
   }
   if (!claim(*u, s.from, 0, {})) return TelemetryVerdict::kRefused;
   if (u->lost) rejoined(*u, now);  // its telemetry came before its status
   u->heard_ns = now.steady_ns;
+  if (resumed_from_ && k < *resumed_from_) return resumedLogged(*u, k);
   char& got = u->got[static_cast<std::size_t>(k)];
   if (got != kNone) return TelemetryVerdict::kDuplicate;
   if (u->rejoining) backWith(*u, k, now);
@@ -272,6 +274,7 @@ RunMonitor::TelemetryVerdict RunMonitor::onTelemetry(TelemetrySample s, Now now)
   ++u->received;
   u->last_step = std::max(u->last_step, k);
   if (config_.relayed && k == cur_step_) relay_[static_cast<std::size_t>(u - uavs_.data())].step = k;
+  if (config_.relayed && k > cur_step_) early_plans_.insert({static_cast<std::size_t>(u - uavs_.data()), k});
   records_.push_back(std::move(s.record));
   while (complete_steps_ < config_.steps && stepComplete(complete_steps_)) ++complete_steps_;
   return TelemetryVerdict::kAccepted;

@@ -69,6 +69,7 @@ bool RunMonitor::allReady() const {
 RunDecision RunMonitor::startup(Now now) {
   if (allReady()) {
     phase_ = Phase::kSteps;
+    tick_ns_ = now.steady_ns;  // resumed: the wait for the first tick's plans counts from here
     for (UavRecord& u : uavs_) u.heard_ns = std::max(u.heard_ns, now.steady_ns);
     return decision(RunDecision::Kind::kReady);
   }
@@ -119,6 +120,7 @@ RunDecision RunMonitor::tick(std::int64_t k, Now now) {
   if (config_.relayed && k > 0)
     for (const RelayedPlan& p : relay_)
       if (p.step == k - 1) d.plans.push_back(p);
+  if (resumed_from_) resumedTick(k);
   cur_step_ = k;
   tick_ns_ = now.steady_ns;
   last_tick_ns_ = now.steady_ns;
@@ -128,7 +130,8 @@ RunDecision RunMonitor::tick(std::int64_t k, Now now) {
 RunDecision RunMonitor::lockstep(Now now) {
   if (!pending_tick_ && cur_step_ < 0) pending_tick_ = 0;
   if (!pending_tick_ && stepComplete(cur_step_)) {
-    round_trip_us_.push_back(static_cast<double>(now.steady_ns - tick_ns_) * 1e-3);
+    if (!resumed_from_ || cur_step_ >= *resumed_from_)  // a step of log.csv was not ticked here
+      round_trip_us_.push_back(static_cast<double>(now.steady_ns - tick_ns_) * 1e-3);
     if (cur_step_ + 1 >= config_.steps) {
       cur_step_ = config_.steps;
       phase_ = Phase::kDone;
@@ -144,6 +147,7 @@ RunDecision RunMonitor::lockstep(Now now) {
       d.update = next_update_++;
       return d;
     }
+    if (!relayPlansIn(k)) return awaitRelayPlans(k, now);  // resumed: the first tick's plans
     pending_tick_.reset();
     return tick(k, now);
   }

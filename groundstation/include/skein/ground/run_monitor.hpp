@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -200,6 +201,17 @@ class RunMonitor {
   // step 0 this one gives way (fails, refused); from step 0 on it keeps the run (the other one
   // gives way) and warns once.
   void onOtherGround(const SenderKey& who, const std::string& mission_id);
+  // A ground station restarted with --resume: the steps before `steps_logged` are in log.csv
+  // (every UAV's row), the agents kept flying. Called before any input. The first tick is that
+  // of step steps_logged; the agents' telemetry of the steps they flew meanwhile (their writers'
+  // durable history, at most steps_logged + 1: the lost ground station ticked at most one step
+  // past its log) is taken as it comes, and a tick an agent already flew it ignores. Telemetry
+  // of a step in log.csv is kDuplicate; with relayed plans that of its last step is kept for the
+  // plans the first tick carries (the adapter keeps the plan of a duplicate too).
+  void resume(std::int64_t steps_logged);
+  bool resumed() const { return resumed_from_.has_value(); }
+  // The first step this ground station ticked that was not flown yet (nullopt: none yet).
+  std::optional<std::int64_t> resumedAtStep() const { return resumed_at_; }
   // The adapter could not carry out an answer: the run ends with `why`.
   void abort(const std::string& why) { fail(why); }
   void setMatching(const GroundMatching& m) { matching_ = m; }
@@ -281,6 +293,15 @@ class RunMonitor {
   std::size_t next_update_ = 0;        // obstacle updates published
   std::optional<std::int64_t> start_system_ns_;  // realtime: step 0
   std::int64_t published_reference_ = -1;
+  // Resumed (run_monitor_resume.cpp): the steps in log.csv; the first step ticked not yet flown;
+  // relayed, per (roster index, step), telemetry taken ahead of the step in flight.
+  std::optional<std::int64_t> resumed_from_;
+  std::optional<std::int64_t> resumed_at_;
+  std::set<std::pair<std::size_t, std::int64_t>> early_plans_;
+  bool relayPlansIn(std::int64_t k) const;  // every UAV's plan of step k - 1 is held
+  void resumedTick(std::int64_t k);         // before tick k goes out
+  RunDecision awaitRelayPlans(std::int64_t k, Now now);
+  TelemetryVerdict resumedLogged(UavRecord& u, std::int64_t k);  // telemetry of a step in log.csv
   std::vector<double> round_trip_us_;  // lockstep: tick -> the step's last telemetry
   std::uint64_t invalid_samples_ = 0;
   std::map<std::string, std::uint64_t> invalid_by_source_;  // "telemetry:id", "status:id"
