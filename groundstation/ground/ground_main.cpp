@@ -140,7 +140,8 @@ void addResumeOption(CLI::App& app, Cli& cli) {
                      "--ground-timeout-s) resume on this one's ticks. Refused (exit 7) for a run that is "
                      "complete or ended, of another --run-id, started with --spawn, or realtime");
   for (const char* name : {"--scenario", "--out", "--clock", "--time-scale", "--qos", "--dds", "--domain", "--spawn",
-                           "--step-timeout-s", "--plan-timeout-s", "--heartbeat-timeout-s", "--plan-exchange",
+                           "--step-timeout-s", "--plan-timeout-s", "--heartbeat-timeout-s", "--rejoin-timeout-s",
+                           "--plan-exchange",
                            "--delay-seed", "--obstacles-at"})
     resume->excludes(app.get_option(name));
 }

@@ -39,6 +39,7 @@ nlohmann::json resumeSettings(const GroundOptions& opt, const std::string& clock
           {"step_timeout_s", opt.step_timeout_s},
           {"plan_timeout_s", opt.plan_timeout_s},
           {"heartbeat_timeout_s", opt.heartbeat_timeout_s},
+          {"rejoin_timeout_s", opt.rejoin_timeout_s},
           {"plan_exchange", dds::planExchangeName(opt.plan_exchange)},
           {"delay_seed", opt.delay_seed ? nlohmann::json(*opt.delay_seed) : nlohmann::json(nullptr)},
           {"obstacles_at", updates}};
@@ -72,6 +73,7 @@ void applyResumeSettings(const nlohmann::json& status, const std::string& dir, G
     opt.step_timeout_s = r.at("step_timeout_s").get<double>();
     opt.plan_timeout_s = r.at("plan_timeout_s").get<double>();
     opt.heartbeat_timeout_s = r.at("heartbeat_timeout_s").get<double>();
+    opt.rejoin_timeout_s = r.value("rejoin_timeout_s", opt.rejoin_timeout_s);  // older files: the default
     plan_exchange = r.at("plan_exchange").get<std::string>();
     if (!r.at("delay_seed").is_null()) opt.delay_seed = r.at("delay_seed").get<std::uint64_t>();
     obstacles_at = r.at("obstacles_at").get<std::vector<std::string>>();

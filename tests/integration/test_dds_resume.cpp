@@ -137,7 +137,7 @@ class ResumeRefusal : public DdsRun {
         {"resume",
          {{"scenario", kArrow}, {"scenario_fnv1a", arrowFingerprint()}, {"clock", "lockstep"}, {"time_scale", 1.0}, {"qos", qos("ideal")},
           {"dds", source("deploy/dds/loopback.xml")}, {"domain", 68}, {"spawn", false}, {"step_timeout_s", 10.0},
-          {"plan_timeout_s", 2.0}, {"heartbeat_timeout_s", 3.0}, {"plan_exchange", "relayed"},
+          {"plan_timeout_s", 2.0}, {"heartbeat_timeout_s", 3.0}, {"rejoin_timeout_s", 10.0}, {"plan_exchange", "relayed"},
           {"delay_seed", nullptr}, {"obstacles_at", nlohmann::json::array()}}}};
     status.merge_patch(change);
     std::ofstream(out / "run_status.json") << status.dump(2);
