@@ -135,7 +135,11 @@ TEST_F(FormUpGuideTest, ControllerReportsTheSlotsErrorWhileTheGuideSteers) {
     window.push_back(r);
   }
   const std::vector<Obstacle> in_the_way{{-1500, 400, 300}};
-  const ControlOutput& out = controller.update(0, x, window, in_the_way, nullptr, 0);
+  // Not in the first 2 s (start_after_s): the neighbours' first plans are not in yet.
+  controller.update(0, x, window, in_the_way, nullptr, 0);
+  EXPECT_NEAR(controller.lastProblem().desired[1].x_m, window[1].x_m, 1e-9);
+  for (int k = 1; k < 4; ++k) controller.update(k, x, window, in_the_way, nullptr, 0);
+  const ControlOutput& out = controller.update(4, x, window, in_the_way, nullptr, 0);
   EXPECT_NEAR(out.distance_error_m, std::hypot(3000.0, 500.0), 1e-9);
   EXPECT_NEAR(out.desired_position.x(), 0, 1e-9);
   EXPECT_GT(controller.lastProblem().desired[1].x_m, -3000 + 50);  // the guide's, near the UAV

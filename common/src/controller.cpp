@@ -16,6 +16,7 @@ void FormationController::reset(const InputVector& initial_command) {
   last_command_ = initial_command;
   has_previous_plan_ = false;
   guide_.reset();
+  steps_flown_ = 0;
 }
 
 double safetyReach_m(const ControllerParams& p, double t_s) {
@@ -101,7 +102,8 @@ void FormationController::buildProblem(const StateVector& state,
     // Far from the slot, the NMPC tracks the form-up guide's manoeuvre instead (formup_guide.hpp).
     const int n = std::min(num_neighbours, kMaxNeighbours);
     for (int j = 0; j < n; ++j) guide_neighbours_[j] = {&neighbours[j].aligned, params_.planSteps()};
-    const FormUpPlan& g = guide_.plan(state, window[0], obstacles, guide_neighbours_.data(), n);
+    const FormUpPlan& g = guide_.plan(state, window[0], obstacles, guide_neighbours_.data(), n,
+                                      static_cast<double>(steps_flown_) * params_.dt_s);
     if (g.active) {
       for (int s = 1; s <= N; ++s) pb.desired[s] = g.desired[s];
       for (int s = 0; s < N; ++s) pb.desired_input[s] = g.desired_input[s];
@@ -237,6 +239,7 @@ const ControlOutput& FormationController::update(std::int64_t, const StateVector
   }
   previous_plan_ = flown;
   has_previous_plan_ = true;
+  ++steps_flown_;
   last_command_ = out_.command;
   return out_;
 }

@@ -178,7 +178,8 @@ void FormUpGuide::sampleNeighbours(const GuideNeighbour* neighbours, int num_nei
 
 const FormUpPlan& FormUpGuide::plan(const StateVector& state, const ReferencePoint& reference,
                                     const std::vector<Obstacle>& obstacles,
-                                    const GuideNeighbour* neighbours, int num_neighbours) {
+                                    const GuideNeighbour* neighbours, int num_neighbours,
+                                    double flown_s) {
   reference_ = reference;
   slot_samples_[0] = slotAt(0);
   const double slot_speed = slot_samples_[0].speed_mps;
@@ -198,7 +199,7 @@ const FormUpPlan& FormUpGuide::plan(const StateVector& state, const ReferencePoi
   } else {
     hold_steps_ = 0;
   }
-  plan_.active = engaged_ && hold_steps_ > 0;
+  plan_.active = engaged_ && hold_steps_ > 0 && flown_s >= guide_.start_after_s;
   if (!plan_.active) return plan_;
   sampleNeighbours(neighbours, num_neighbours);
 

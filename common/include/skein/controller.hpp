@@ -125,6 +125,7 @@ class FormationController {
   NmpcSolver solver_;
   FormUpGuide guide_;
   std::array<GuideNeighbour, kMaxNeighbours> guide_neighbours_{};
+  std::int64_t steps_flown_ = 0;  // updates since reset()
   Position side_goal_ = Position::Zero();  // safe mode: where the escape side choice aims
   NmpcProblem problem_;
   ControlOutput out_;

@@ -32,6 +32,10 @@ struct FormUpGuideParams {
   // buffer of one. Elsewhere the slot is tracked as without the guide (its pursuit crosses a
   // dense formation's lanes more steeply than the slot tracking does). Held this long after.
   double hold_s = 10;
+  // Not in a UAV's first seconds: the neighbours' first plans are not in yet, so the guide would
+  // steer blind of them, and the separating planes start from those first plans (paper_arrow
+  // --random-init 942: two guided UAVs' first plans crossed, the planes could not be kept, 25.8 m).
+  double start_after_s = 2;
   // Neighbours: a manoeuvre that comes within this of a neighbour's published plan (continued
   // at its last velocity) within traffic_s counts traffic_penalty_s more. Without it the
   // tangents round one obstacle funnel the UAVs that take them into one lane.
@@ -64,9 +68,11 @@ class FormUpGuide {
   // Plans from the state at k, the reference point at k (its turn rate held beyond: all a UAV
   // knows of the formation's future) and the obstacles. Engagement has hysteresis (engage_m,
   // release_m), so the guide keeps one bit of state; reset() clears it.
+  // `flown_s`: how long this UAV has been flying under this guide (since reset()).
   const FormUpPlan& plan(const StateVector& state, const ReferencePoint& reference,
                          const std::vector<Obstacle>& obstacles,
-                         const GuideNeighbour* neighbours = nullptr, int num_neighbours = 0);
+                         const GuideNeighbour* neighbours = nullptr, int num_neighbours = 0,
+                         double flown_s = 1e9);
   void reset() {
     engaged_ = false;
     hold_steps_ = 0;
