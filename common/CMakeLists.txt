@@ -23,6 +23,7 @@ add_library(skein_common STATIC
   src/formup_guide.cpp
   src/controller.cpp
   src/controller_safety.cpp
+  src/escape_side.cpp
   src/uav.cpp
   src/held_plan.cpp
   src/scenario.cpp

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "skein/controller.hpp"
+#include "skein/escape_side.hpp"
 
 namespace skein {
 
@@ -101,41 +102,6 @@ const LookaheadStates& FormationController::escapeTurn(int side, EscapeTurns& tu
   return x;
 }
 
-int FormationController::chooseEscapeSide(int o, const Obstacle& ob, const double clear[2],
-                                          const double plane_violation[2]) const {
-  // Of the turns that clear the obstacle, the one that does not turn into a neighbour (its
-  // planes: two UAVs heading for the same obstacle must not escape towards each other), then the
-  // one towards the slot (passing the obstacle on the slot's side), then the one that clears
-  // more. Kept while its turn clears (a plan that keeps its rows sits on them: lost only by more
-  // than 5 m) and keeps the planes; changed when the other side does clearly better (50 m).
-  const NmpcProblem& pb = problem_;
-  const auto clears = [&](int side) { return clear[side] >= -5.0; };
-  const auto crosses = [&](int side) { return plane_violation[side] > 10.0; };
-  int side = escape_side_[o];
-  const bool keep = side >= 0 && clears(side) &&
-                    !(crosses(side) && clears(1 - side) &&
-                      plane_violation[1 - side] + 50.0 < plane_violation[side]);
-  if (!keep && side >= 0 && !clears(side) && !(clear[1 - side] > clear[side] + 50.0)) {
-    // Neither turn clears by much: stay on the side already taken.
-  } else if (!keep) {
-    const Position to_obstacle = ob.centre() - pb.state.head<2>();
-    const Position to_slot = side_goal_ - pb.state.head<2>();
-    const double cross = to_obstacle.x() * to_slot.y() - to_obstacle.y() * to_slot.x();
-    // The slot left of the obstacle: pass it on its left, obstacle on the right, escape left.
-    const int goal = to_slot.dot(to_obstacle) > 0 ? (cross > 0 ? 0 : 1) : -1;
-    auto better = [&](int a, int b) {  // is side a a better choice than b?
-      if (clears(a) != clears(b)) return clears(a);
-      if (!clears(a)) return clear[a] > clear[b];
-      if (std::abs(plane_violation[a] - plane_violation[b]) > 10.0)
-        return plane_violation[a] < plane_violation[b];
-      if (goal >= 0) return a == goal;
-      return clear[a] > clear[b];
-    };
-    side = better(1, 0) ? 1 : 0;
-  }
-  return side;
-}
-
 void FormationController::addObstacleRows(const std::vector<Obstacle>& obstacles,
                                           EscapeTurns& turns) {
   // Obstacles, on an escape turn away from each (SafetyRow), sampled (sampledStep).
@@ -165,7 +131,10 @@ void FormationController::addObstacleRows(const std::vector<Obstacle>& obstacles
         slack[side] = std::min(slack[side], c - 2 * safetyReach_m(params_, s * dt));
       }
     }
-    const int side = chooseEscapeSide(o, ob, clear, turns.plane_violation);
+    const int side = chooseEscapeSide(
+        {escape_side_[o], {clear[0], clear[1]},
+         {turns.plane_violation[0], turns.plane_violation[1]},
+         slotSideOf(pb.state.head<2>(), ob.centre(), side_goal_)});
     escape_side_[o] = side;
     if (slack[side] >= 0) continue;  // cannot bind
     if (clear[1 - side] < 0) out_.hemmed = true;

@@ -36,16 +36,7 @@ FormUpGuide::Manoeuvre FormUpGuide::manoeuvre(int index, double slot_speed_mps) 
 FormUpGuide::SlotSample FormUpGuide::slotAt(double t_s) const {
   // The reference point flown on at its present turn rate (closed form, as (2.2)), then (2.4).
   ReferencePoint r = reference_;
-  const double w = reference_.turn_rate_radps, v = reference_.speed_mps;
-  const double psi0 = reference_.heading_rad, psi = psi0 + w * t_s;
-  if (std::abs(w) < 1e-9) {
-    r.x_m += v * t_s * std::sin(psi0);
-    r.y_m += v * t_s * std::cos(psi0);
-  } else {
-    r.x_m += v / w * (std::cos(psi0) - std::cos(psi));
-    r.y_m += v / w * (std::sin(psi) - std::sin(psi0));
-  }
-  r.heading_rad = psi;
+  advanceReference(r, reference_.turn_rate_radps, t_s);
   const SlotMotion m = slotMotion(r, slot_, params_.vehicle.gravity_mps2);
   return {slotPosition(r, slot_), m.heading_rad, m.speed_mps};
 }

@@ -19,9 +19,7 @@ double ReferenceTrajectory::turnRateAt(double t_s) const {
   return 0.0;
 }
 
-namespace {
-// Advances a point flying at speed v with constant turn rate w for tau seconds (exact).
-void advance(ReferencePoint& p, double w, double tau) {
+void advanceReference(ReferencePoint& p, double w, double tau) {
   if (tau <= 0) return;
   const double psi0 = p.heading_rad;
   if (std::abs(w) < 1e-12) {
@@ -35,7 +33,6 @@ void advance(ReferencePoint& p, double w, double tau) {
     p.heading_rad = psi1;
   }
 }
-}  // namespace
 
 ReferencePoint ReferenceTrajectory::at(double t_s) const {
   ReferencePoint p{def_.x_m, def_.y_m, def_.heading_rad, def_.speed_mps, 0.0};
@@ -43,12 +40,12 @@ ReferencePoint ReferenceTrajectory::at(double t_s) const {
   for (const auto& seg : def_.turns) {
     if (seg.from_s >= t_s) break;
     const double from = std::max(seg.from_s, t);
-    advance(p, 0.0, from - t);  // straight gap before the segment
+    advanceReference(p, 0.0, from - t);  // straight gap before the segment
     const double to = std::min(seg.to_s, t_s);
-    advance(p, seg.rate_radps, to - from);
+    advanceReference(p, seg.rate_radps, to - from);
     t = to;
   }
-  advance(p, 0.0, t_s - t);
+  advanceReference(p, 0.0, t_s - t);
   p.heading_rad = wrapAngle(p.heading_rad);
   return p;
 }

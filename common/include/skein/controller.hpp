@@ -111,8 +111,6 @@ class FormationController {
                     const InputSequence& start);
   const LookaheadStates& escapeTurn(int side, EscapeTurns& turns);  // 0 left, 1 right
   // The escape side for obstacle o from each side's least clearance and plane violation.
-  int chooseEscapeSide(int o, const Obstacle& ob, const double clear[2],
-                       const double plane_violation[2]) const;
   void addObstacleRows(const std::vector<Obstacle>& obstacles, EscapeTurns& turns);
   void sortSafetyRows();  // as evaluateSafetyRows walks them
   InputSequence committedPlan() const;  // the shifted previous plan (or the held command)

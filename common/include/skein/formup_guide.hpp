@@ -38,10 +38,14 @@ struct FormUpGuideParams {
   double start_after_s = 2;
   // Neighbours: a manoeuvre that comes within this of a neighbour's published plan (continued
   // at its last velocity) within traffic_s counts traffic_penalty_s more. Without it the
-  // tangents round one obstacle funnel the UAVs that take them into one lane.
+  // tangents round one obstacle funnel the UAVs that take them into one lane. The penalty is
+  // about the time a lane change costs, not a ban: at 200 s a shared lane was never taken, and
+  // a UAV went round the far side of a 1 km obstacle to avoid a plan that would have turned
+  // away (paper_sharp_turn --random-init 340: 137 s by the far side against 72.5 s by the
+  // slot's; of the 21 runs of 1..1000 late by 150 s, 15 stay late at 200 s, 9 at 60 s).
   double traffic_m = 240;
   double traffic_s = 20;
-  double traffic_penalty_s = 200;
+  double traffic_penalty_s = 60;
 };
 
 // A neighbour's published plan as the guide reads it: positions at k + s dt, s = 0..steps.

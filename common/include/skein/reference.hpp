@@ -18,6 +18,11 @@ struct ReferencePoint {
   double turn_rate_radps = 0;  // rate held over the control period that starts here
 };
 
+// The point flown on at its speed and a constant turn rate w for tau seconds, in closed form
+// ((2.2) integrated exactly): what the reference does within a turn segment, and how a UAV
+// extrapolates the formation beyond what it knows (the rate held).
+void advanceReference(ReferencePoint& p, double w_radps, double tau_s);
+
 struct ReferenceDefinition {
   double x_m = 0, y_m = 0, heading_rad = 0, speed_mps = 150;
   std::vector<TurnSegment> turns;  // non-overlapping; w_r = 0 outside them
