@@ -11,7 +11,7 @@ packages=(build-essential cmake ninja-build pkg-config
           libeigen3-dev libnlopt-cxx-dev libnlopt-dev libyaml-cpp-dev libspdlog-dev libgtest-dev
           nlohmann-json3-dev libcli11-dev
           libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
-          gnuplot-nox procps coinor-libipopt-dev libpng-dev
+          gnuplot-nox procps coinor-libipopt-dev libpng-dev openssl
           clang libclang-rt-14-dev)  # libFuzzer and the sanitizers of Debian 12's clang 14
 missing=()
 for p in "${packages[@]}"; do

@@ -165,7 +165,8 @@ int Agent::finish() {
 
 // Domain-wide: the mission and the status (the run's own endpoints come with its mission).
 void Agent::createBaseEntities() {
-  dds_ = std::make_unique<Participant>(opt_.domain, opt_.dds_file);
+  dds_ = std::make_unique<Participant>(opt_.domain, opt_.dds_file, opt_.security_dir);
+  dds_->speakAs(opt_.id);
   session_.setSelf(dds_->key());
   auto* mission_t = dds_->topic<msg::MissionPubSubType>(kMissionTopic);
   auto* status_t = dds_->topic<msg::AgentStatusPubSubType>(kStatusTopic);
@@ -174,8 +175,9 @@ void Agent::createBaseEntities() {
   reference_topic_ = dds_->topic<msg::ReferenceWindowPubSubType>(kReferenceTopic);
   plan_topic_ = dds_->topic<msg::UavPlanPubSubType>(kPlanTopic);
   telemetry_topic_ = dds_->topic<msg::UavTelemetryPubSubType>(kTelemetryTopic);
-  status_writer_ = dds_->writer(status_t, kStatusProfile);
-  status_reader_ = dds_->reader(status_t, kStatusProfile, &status_in_);
+  // The status in this UAV's own partition (what DDS Security permissions grant it).
+  status_writer_ = dds_->writer(status_t, kStatusProfile, nullptr, {}, Scope::kUav);
+  status_reader_ = dds_->reader(status_t, kStatusProfile, &status_in_, {}, Scope::kUav);
   mission_reader_ = dds_->reader(mission_t, kMissionProfile, &mission_in_);
 }
 
@@ -208,9 +210,10 @@ void Agent::startMission() {
         run);
     plan_writer_ = dds_->writer(
         plan_topic_, kPlanProfile, &plan_listener_,
-        [&](fdds::DataWriterQos& q) { lifespan(q.lifespan().duration); }, run);
+        [&](fdds::DataWriterQos& q) { lifespan(q.lifespan().duration); }, Scope::kRunUav);
   }
-  telemetry_writer_ = dds_->writer(telemetry_topic_, kTelemetryProfile, &telemetry_listener_, {}, run);
+  telemetry_writer_ =
+      dds_->writer(telemetry_topic_, kTelemetryProfile, &telemetry_listener_, {}, Scope::kRunUav);
   held_state_reader_ = dds_->reader(dds_->topic<msg::UavTelemetryPubSubType>(kHeldStateTopic), kStatusProfile,
                                     &held_state_in_, {}, run);
 

@@ -38,6 +38,7 @@ struct Options {
   int domain = 0;
   std::string dds_file;
   std::string qos_file;
+  std::string security_dir;  // --security: DDS Security from this directory's files ("": none)
   std::optional<std::uint64_t> run_id;  // join only this run (--run-id); else the first mission heard
   double ground_timeout_s = 0;  // --ground-timeout-s: hold this long for a silent ground station (0: none)
   bool quiet = false;

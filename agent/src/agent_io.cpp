@@ -73,8 +73,14 @@ void Agent::pump() {
       session_.onReference(item.sample.run_id(), item.sample.step(), std::move(window), bad);
     }
     if (plan_reader_)
-      for (auto& item : plan_in_.drain())
-        handlePlan(item.sample, item.source_ns, item.reception_ns, senderOf(item.publication));
+      for (auto& item : plan_in_.drain()) {
+        // A writer of another UAV's partition: refused before anything else (counted once a sender).
+        const std::string speaker = dds_->speakerMismatch(item.publication, item.sample.id());
+        if (!speaker.empty())
+          session_.invalid("plan", item.sample.id(), speaker);
+        else
+          handlePlan(item.sample, item.source_ns, item.reception_ns, senderOf(item.publication));
+      }
   }
   for (const LivelinessEvent& e : tick_in_.drainLiveliness()) session_.onGroundLiveliness(e.alive_count, t);
   if (session_.awaitsPeers()) session_.setMatching(matching());
@@ -109,6 +115,10 @@ void Agent::takeClaims() {
   for (auto& item : status_in_.drain()) {
     const msg::AgentStatus& m = item.sample;
     if (m.id() != opt_.id) continue;
+    if (const std::string speaker = dds_->speakerMismatch(item.publication, m.id()); !speaker.empty()) {
+      session_.invalid("status", m.id(), speaker);
+      continue;
+    }
     Claim c;
     c.from = senderOf(item.publication);
     c.run_id = m.run_id();

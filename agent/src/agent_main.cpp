@@ -11,6 +11,7 @@
 #include "agent.hpp"
 #include "skein/dds/paths.hpp"
 #include "skein/dds/profiles.hpp"
+#include "skein/dds/security.hpp"
 
 int main(int argc, char** argv) {
   using namespace skein::agent;
@@ -22,6 +23,10 @@ int main(int argc, char** argv) {
   app.add_option("--domain", opt.domain, "DDS domain id (default 0)")->check(CLI::Range(0, 231));
   app.add_option("--dds", opt.dds_file, "Fast DDS participant profile file (default deploy/dds/loopback.xml)");
   app.add_option("--qos", opt.qos_file, "QoS profile file: the communication model (default deploy/qos/ideal.xml)");
+  app.add_option("--security", opt.security_dir,
+                 "DIR: DDS Security (authentication, access control, encryption) with this UAV's files "
+                 "from deploy/security/make_keys.sh (OUTDIR/uav<id>). Default: unsecured")
+      ->check(CLI::ExistingDirectory);
   app.add_option("--run-id", opt.run_id,
                  "Join only the run of this id (skein-ground --run-id; --spawn passes its own). Default: "
                  "the first mission heard, and from then on only that run")
@@ -37,6 +42,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   spdlog::set_pattern(fmt::format("[%H:%M:%S.%e] [%^%l%$] uav {}: %v", opt.id));
   if (opt.quiet) spdlog::set_level(spdlog::level::warn);
+  if (opt.security_dir.empty()) spdlog::warn("{}", kUnsecuredNotice);
 
   Wakeup wakeup;
   SignalWatcher signals(wakeup, false);  // before any other thread

@@ -2,6 +2,7 @@
 # (skein_common never links it). Built only with SKEIN_WITH_DDS.
 #   error        DdsError, the one exception type of the glue
 #   profiles     the XML profile files, their checks, the delay model read from the --qos file
+#   security     DDS Security properties of a --security directory; the per-UAV partitions
 #   participant  the participant, topics and endpoints from the QoS profiles; transport_check
 #                whether its profile can find peers at all
 #   wakeup       what the main thread sleeps on; inbox: reader/writer listeners that wake it
@@ -18,6 +19,7 @@ add_library(skein_dds STATIC
   src/participant.cpp
   src/paths.cpp
   src/profiles.cpp
+  src/security.cpp
   src/signals.cpp
   src/transport_check.cpp
   src/wakeup.cpp

@@ -18,6 +18,7 @@
 #include "skein/dds/participant.hpp"
 #include "skein/dds/paths.hpp"
 #include "skein/dds/profiles.hpp"
+#include "skein/dds/security.hpp"
 #include "skein/dds/signals.hpp"
 #include "skein/exit_codes.hpp"
 #include "skein/obstacle_schedule.hpp"
@@ -95,6 +96,11 @@ void addOptions(CLI::App& app, Cli& cli, std::string& plan_exchange) {
   app.add_option("--qos", opt.qos_file, "QoS profile file: the communication model (default deploy/qos/ideal.xml)");
   app.add_option("--dds", opt.dds_file, "Fast DDS participant profile file (default deploy/dds/loopback.xml)");
   app.add_option("--domain", opt.domain, "DDS domain id (default 0)")->check(CLI::Range(0, 231));
+  app.add_option("--security", opt.security_dir,
+                 "DIR: DDS Security (authentication, access control, encryption) with the ground "
+                 "station's files from deploy/security/make_keys.sh (OUTDIR/ground); --spawn gives each "
+                 "agent OUTDIR/uav<id>. Default: unsecured")
+      ->check(CLI::ExistingDirectory);
   app.add_flag("--spawn", opt.spawn, "Start the scenario's agents as child processes (local harness)");
   app.add_option("--timeout-s", opt.timeout_s, "Seconds for every agent to appear and be ready (default 30)")
       ->check(CLI::Range(0.1, 86400.0));
@@ -300,6 +306,7 @@ int main(int argc, char** argv) {
   skein::ground::GroundOptions& opt = cli.opt;
   opt.realtime = cli.clock == "realtime";
   if (opt.quiet) spdlog::set_level(spdlog::level::warn);
+  if (opt.security_dir.empty()) spdlog::warn("{}", skein::dds::kUnsecuredNotice);
   if (plan_exchange.empty()) plan_exchange = opt.realtime ? "direct" : "relayed";
   if (plan_exchange == "relayed" && opt.realtime) {
     spdlog::error("--plan-exchange relayed needs --clock lockstep (the ticks carry the plans); "

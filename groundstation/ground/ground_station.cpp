@@ -11,6 +11,7 @@
 #include "ground_station_impl.hpp"
 #include "skein/dds/latency.hpp"
 #include "skein/dds/paths.hpp"
+#include "skein/dds/security.hpp"
 #include "skein/exit_codes.hpp"
 #include "skein/percentile.hpp"
 #include "skeinPubSubTypes.h"
@@ -222,6 +223,8 @@ void GroundStation::Impl::spawnAgents() {
                                      "--dds", opt_.dds_file,         "--qos",    opt_.qos_file,
                                      "--run-id", std::to_string(run_.run_id)};
     if (opt_.quiet) args.push_back("--quiet");
+    if (!opt_.security_dir.empty())  // each agent its own files, beside the ground station's
+      args.insert(args.end(), {"--security", uavSecurityDir(opt_.security_dir, u.id)});
     children_->spawn(u.id, exe, args);
   }
   children_->startForwarding();

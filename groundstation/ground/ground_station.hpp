@@ -33,6 +33,7 @@ struct GroundOptions {
   double time_scale = 1;
   std::string qos_file;
   std::string dds_file;
+  std::string security_dir;  // --security: DDS Security from this directory ("": none)
   int domain = 0;
   bool spawn = false;
   double timeout_s = 30;       // for the agents to appear and be ready

@@ -41,7 +41,8 @@ class GroundStation::Impl {
   // The run's DDS entities; the listeners outlive the participant (declared before it).
   struct Endpoints {
     explicit Endpoints(dds::Wakeup& w);
-    void create(int domain, const std::string& dds_file, std::uint64_t run_id, bool held_plans);
+    void create(int domain, const std::string& dds_file, const std::string& security_dir, std::uint64_t run_id,
+                bool held_plans);
     GroundMatching matching();
 
     dds::Inbox<msg::UavTelemetry> telemetry_in;

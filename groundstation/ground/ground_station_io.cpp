@@ -46,15 +46,15 @@ GroundStation::Impl::Endpoints::Endpoints(Wakeup& w)
       held_state_l(w), plan_l(w) {}
 
 // The mission and the status domain-wide, the rest in the run's partition (topics.hpp).
-void GroundStation::Impl::Endpoints::create(int domain, const std::string& dds_file, std::uint64_t run_id,
-                                            bool held_plans) {
-  participant = std::make_unique<Participant>(domain, dds_file);
+void GroundStation::Impl::Endpoints::create(int domain, const std::string& dds_file,
+                                            const std::string& security_dir, std::uint64_t run_id, bool held_plans) {
+  participant = std::make_unique<Participant>(domain, dds_file, security_dir);
   Participant& p = *participant;
   p.joinRun(run_id);
   const Scope run = Scope::kRun;
   telemetry_r =
       p.reader(p.topic<msg::UavTelemetryPubSubType>(kTelemetryTopic), kTelemetryProfile, &telemetry_in, {}, run);
-  status_r = p.reader(p.topic<msg::AgentStatusPubSubType>(kStatusTopic), kStatusProfile, &status_in);
+  status_r = p.reader(p.topic<msg::AgentStatusPubSubType>(kStatusTopic), kStatusProfile, &status_in, {}, Scope::kUav);
   obstacles_w =
       p.writer(p.topic<msg::ObstacleMapPubSubType>(kObstaclesTopic), kObstaclesProfile, &obstacles_l, {}, run);
   tick_w = p.writer(p.topic<msg::StepTickPubSubType>(kTickTopic), kTickProfile, &tick_l, {}, run);
@@ -138,7 +138,7 @@ void GroundStation::Impl::setup() {
   makeMission();
   openOutputs();
   monitor_ = std::make_unique<RunMonitor>(monitorConfig(), run_.run_id, t0_clocks_);
-  io_.create(opt_.domain, opt_.dds_file, run_.run_id, opt_.realtime);  // held plans: realtime only
+  io_.create(opt_.domain, opt_.dds_file, opt_.security_dir, run_.run_id, opt_.realtime);  // held plans: realtime only
   listenForOtherGround();
   if (failed()) return;
   // Before any telemetry is taken (pump): the agents' history of the steps flown meanwhile.
@@ -199,6 +199,7 @@ void GroundStation::Impl::takeStatuses(Now t) {
     s.delivery_count = m.plan_delivery_count();
     s.delivery_max_us = m.plan_delivery_max_us();
     s.bad = checkStatus(m);
+    if (s.bad.empty()) s.bad = io_.participant->speakerMismatch(item.publication, m.id());
     if (monitor_->onStatus(s, t)) status_writers_[item.publication] = s.id;
   }
   for (const LivelinessEvent& e : io_.status_in.drainLiveliness()) {
@@ -222,6 +223,7 @@ void GroundStation::Impl::takeTelemetry(Now t) {
     // The plan it carries is checked in every run (a sample with a bad plan is a bad sample).
     msg::UavPlan plan;
     if (s.bad.empty()) s.bad = planOfTelemetry(m, horizon, item.source_ns, plan);
+    if (s.bad.empty()) s.bad = io_.participant->speakerMismatch(item.publication, m.id());
     // A duplicate's plan too: resumed, the first tick relays the plans of a step in log.csv.
     const RunMonitor::TelemetryVerdict v = monitor_->onTelemetry(std::move(s), t);
     if (v != RunMonitor::TelemetryVerdict::kAccepted && v != RunMonitor::TelemetryVerdict::kDuplicate) continue;

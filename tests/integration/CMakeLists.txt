@@ -6,7 +6,8 @@ find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
 
-add_executable(skein_dds_tests test_dds_convert.cpp test_dds_qos.cpp test_dds_profile_checks.cpp test_dds_received.cpp)
+add_executable(skein_dds_tests test_dds_convert.cpp test_dds_qos.cpp test_dds_profile_checks.cpp test_dds_received.cpp
+  test_dds_security_files.cpp)
 target_link_libraries(skein_dds_tests PRIVATE skein_dds GTest::gtest_main)
 target_compile_definitions(skein_dds_tests PRIVATE SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(skein_dds_tests DISCOVERY_TIMEOUT 60)
@@ -26,6 +27,8 @@ target_compile_definitions(skein_integration_tests PRIVATE
   SKEIN_ROGUE_BIN="$<TARGET_FILE:skein_rogue_publisher>")
 # A ground station killed and restarted with --resume (domains 67 .. 72).
 target_sources(skein_integration_tests PRIVATE test_dds_resume.cpp)
+# DDS Security: keys made by deploy/security/make_keys.sh at run time (domains 73 .. 77).
+target_sources(skein_integration_tests PRIVATE test_dds_security.cpp)
 add_dependencies(skein_integration_tests skein-ground skein-agent skein-sim skein_rogue_publisher)
 gtest_discover_tests(skein_integration_tests DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 240 LABELS integration)

@@ -6,21 +6,29 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
+#include "skein/dds/security.hpp"
 #include "skein/dds/topics.hpp"
 
 namespace skein::dds {
 
 using eprosima::fastrtps::types::ReturnCode_t;
 
-Participant::Participant(int domain_id, const std::string& dds_file) : domain_(domain_id) {
+Participant::Participant(int domain_id, const std::string& dds_file, const std::string& security_dir)
+    : domain_(domain_id) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // Never Fast DDS's built-in transports (UDP on every interface, multicast discovery), and
   // never a profile that cannot find its peers.
-  participantQosFromProfile(dds_file);
-  participant_ = factory->create_participant_with_profile(domain_id, kParticipantProfile);
+  fdds::DomainParticipantQos qos = participantQosFromProfile(dds_file);
+  if (!security_dir.empty()) addSecurity(qos, security_dir);
+  // The listener hears only discovery (no status: the endpoints have listeners of their own).
+  participant_ = factory->create_participant(domain_id, qos, &speakers_, fdds::StatusMask::none());
   if (!participant_)
     throw DdsError("cannot create a DDS participant on domain " + std::to_string(domain_id) +
-                   " from profile '" + kParticipantProfile + "' of " + dds_file);
+                   " from profile '" + kParticipantProfile + "' of " + dds_file +
+                   (security_dir.empty() ? std::string()
+                                         : " with --security " + security_dir +
+                                               " (a certificate that is expired, revoked or not of the CA, "
+                                               "or permissions the CA did not sign?)"));
   if (participant_->get_qos().transport().use_builtin_transports) {
     factory->delete_participant(participant_);
     participant_ = nullptr;
@@ -50,18 +58,87 @@ fdds::Topic* Participant::createTopic(fdds::TypeSupport& type, const char* name)
   return t;
 }
 
+namespace {
+
+fdds::Publisher* publisherIn(fdds::DomainParticipant* p, const std::string& partition) {
+  fdds::PublisherQos qos = fdds::PUBLISHER_QOS_DEFAULT;
+  qos.partition().push_back(partition.c_str());
+  fdds::Publisher* pub = p->create_publisher(qos);
+  if (!pub) throw DdsError("cannot create the DDS publisher of partition " + partition);
+  return pub;
+}
+
+fdds::Subscriber* subscriberIn(fdds::DomainParticipant* p, const std::vector<std::string>& partitions) {
+  fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+  for (const std::string& name : partitions) qos.partition().push_back(name.c_str());
+  fdds::Subscriber* sub = p->create_subscriber(qos);
+  if (!sub) throw DdsError("cannot create the DDS subscriber of partition " + partitions.front());
+  return sub;
+}
+
+}  // namespace
+
 void Participant::joinRun(std::uint64_t run_id) {
   if (run_publisher_) throw std::logic_error("a participant joins one run");
-  const std::string partition = runPartition(run_id);
-  fdds::PublisherQos pub_qos = fdds::PUBLISHER_QOS_DEFAULT;
-  pub_qos.partition().push_back(partition.c_str());
-  fdds::SubscriberQos sub_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
-  sub_qos.partition().push_back(partition.c_str());
-  run_publisher_ = participant_->create_publisher(pub_qos);
-  run_subscriber_ = participant_->create_subscriber(sub_qos);
-  if (!run_publisher_ || !run_subscriber_)
-    throw DdsError("cannot create the DDS publisher/subscriber of partition " + partition);
+  run_partition_ = runPartition(run_id);
+  run_publisher_ = publisherIn(participant_, run_partition_);
+  run_subscriber_ = subscriberIn(participant_, {run_partition_, uavRunPartitions(run_partition_)});
 }
+
+void Participant::speakAs(int uav_id) {
+  if (uav_id_) throw std::logic_error("a participant speaks as one UAV");
+  uav_id_ = uav_id;
+}
+
+fdds::Publisher* Participant::publisherOf(Scope scope, const std::string& name) {
+  if (scope == Scope::kDomain) return publisher_;
+  if (!run_publisher_ && scope != Scope::kUav)
+    throw std::logic_error("writer of profile '" + name + "': the participant joined no run");
+  if (scope == Scope::kRun) return run_publisher_;
+  if (!uav_id_) throw std::logic_error("writer of profile '" + name + "': the participant speaks as no UAV");
+  fdds::Publisher*& pub = scope == Scope::kUav ? uav_publisher_ : run_uav_publisher_;
+  if (!pub)
+    pub = publisherIn(participant_, scope == Scope::kUav ? uavStatusPartition(*uav_id_)
+                                                         : uavRunPartition(run_partition_, *uav_id_));
+  return pub;
+}
+
+fdds::Subscriber* Participant::subscriberOf(Scope scope, const std::string& name) {
+  if (scope == Scope::kDomain) return subscriber_;
+  if (scope == Scope::kUav) {
+    if (!uav_subscriber_) uav_subscriber_ = subscriberIn(participant_, {kUavStatusPartitions});
+    return uav_subscriber_;
+  }
+  if (!run_subscriber_) throw std::logic_error("reader of profile '" + name + "': the participant joined no run");
+  return run_subscriber_;
+}
+
+void WriterSpeakers::on_publisher_discovery(fdds::DomainParticipant*,
+                                            eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) {
+  using Status = eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
+  if (info.status != Status::DISCOVERED_WRITER && info.status != Status::CHANGED_QOS_WRITER) return;
+  const std::optional<int> uav = uavOfPartitions(info.info.m_qos.m_partition.getNames());
+  std::lock_guard<std::mutex> lock(m_);
+  uav_of_[info.info.guid()] = uav;
+}
+
+std::string WriterSpeakers::mismatch(const fdds::InstanceHandle_t& publication, int uav_id) const {
+  const auto guid = eprosima::fastrtps::rtps::iHandle2GUID(publication);
+  std::lock_guard<std::mutex> lock(m_);
+  const auto it = uav_of_.find(guid);
+  // Not discovered: this participant's own writer (remote ones are discovered before they match).
+  if (it == uav_of_.end() || !it->second || *it->second == uav_id) return "";
+  return "writer " + handleText(publication) + " of UAV " + std::to_string(*it->second) +
+         "'s partition spoke for UAV " + std::to_string(uav_id);
+}
+
+namespace {
+std::string partitionText(const fdds::PartitionQosPolicy& p) {
+  std::string out;
+  for (const std::string& n : p.names()) out += (out.empty() ? "" : ",") + n;
+  return out.empty() ? "(default)" : out;
+}
+}  // namespace
 
 SenderKey Participant::key() const {
   SenderKey k;
@@ -81,14 +158,16 @@ fdds::DataWriter* Participant::writer(fdds::Topic* topic, const std::string& pro
                                       fdds::DataWriterListener* listener,
                                       const std::function<void(fdds::DataWriterQos&)>& tweak, Scope scope) {
   const std::string name = profile + "_writer";
-  fdds::Publisher* publisher = scope == Scope::kRun ? run_publisher_ : publisher_;
-  if (!publisher) throw std::logic_error("writer of profile '" + name + "': the participant joined no run");
+  fdds::Publisher* publisher = publisherOf(scope, name);
   fdds::DataWriterQos qos;
   if (publisher->get_datawriter_qos_from_profile(name, qos) != ReturnCode_t::RETCODE_OK)
     throw DdsError("QoS profile '" + name + "' not found (--qos file)");
   if (tweak) tweak(qos);
   fdds::DataWriter* w = publisher->create_datawriter(topic, qos, listener);
-  if (!w) throw DdsError("cannot create the DDS writer of profile '" + name + "'");
+  if (!w)
+    throw DdsError("cannot create the DDS writer of profile '" + name + "' on topic " + topic->get_name() +
+                   " in partition " + partitionText(publisher->get_qos().partition()) +
+                   " (under --security: not in this participant's permissions?)");
   return w;
 }
 
@@ -96,14 +175,16 @@ fdds::DataReader* Participant::reader(fdds::Topic* topic, const std::string& pro
                                       fdds::DataReaderListener* listener,
                                       const std::function<void(fdds::DataReaderQos&)>& tweak, Scope scope) {
   const std::string name = profile + "_reader";
-  fdds::Subscriber* subscriber = scope == Scope::kRun ? run_subscriber_ : subscriber_;
-  if (!subscriber) throw std::logic_error("reader of profile '" + name + "': the participant joined no run");
+  fdds::Subscriber* subscriber = subscriberOf(scope, name);
   fdds::DataReaderQos qos;
   if (subscriber->get_datareader_qos_from_profile(name, qos) != ReturnCode_t::RETCODE_OK)
     throw DdsError("QoS profile '" + name + "' not found (--qos file)");
   if (tweak) tweak(qos);
   fdds::DataReader* r = subscriber->create_datareader(topic, qos, listener);
-  if (!r) throw DdsError("cannot create the DDS reader of profile '" + name + "'");
+  if (!r)
+    throw DdsError("cannot create the DDS reader of profile '" + name + "' on topic " + topic->get_name() +
+                   " in partition " + partitionText(subscriber->get_qos().partition()) +
+                   " (under --security: not in this participant's permissions?)");
   return r;
 }
 

@@ -2,9 +2,13 @@
 // The participant (always from the "skein_participant" profile, never Fast DDS's built-in
 // transports), its topics, and endpoints created from the QoS profiles.
 #include <functional>
+#include <map>
+#include <mutex>
+#include <optional>
 #include <string>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
@@ -30,9 +34,24 @@ namespace fdds = eprosima::fastdds::dds;
 // and the reason. Opens nothing (the fuzzers use it).
 fdds::DomainParticipantQos participantQosFromProfile(const std::string& dds_file);
 
-// Where an endpoint lives: domain-wide (the mission, the agents' status) or in the run's
-// partition (runPartition, topics.hpp; joinRun first).
-enum class Scope { kDomain, kRun };
+// Where an endpoint lives: domain-wide (the mission), in the run's partition (runPartition,
+// topics.hpp; joinRun first), or, for what a UAV writes in its own name, in that UAV's partitions
+// (security.hpp; speakAs first): kUav domain-wide (the status), kRunUav in the run. Readers of
+// kRun and kRunUav hear the run's and every UAV's run partition, readers of kUav every UAV's.
+enum class Scope { kDomain, kRun, kUav, kRunUav };
+
+// The UAV each remote writer may speak for, from its partitions as discovery announced them
+// (Fast DDS reports a writer before it matches it, so before any of its samples).
+class WriterSpeakers : public fdds::DomainParticipantListener {
+ public:
+  void on_publisher_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
+  // "" when a writer may publish UAV `uav_id`'s sample, else why not.
+  std::string mismatch(const fdds::InstanceHandle_t& publication, int uav_id) const;
+
+ private:
+  mutable std::mutex m_;
+  std::map<eprosima::fastrtps::rtps::GUID_t, std::optional<int>> uav_of_;
+};
 
 // One DomainParticipant of the "skein_participant" profile with a publisher and a subscriber,
 // and once it joined a run, a second pair in the run's partition.
@@ -40,8 +59,9 @@ enum class Scope { kDomain, kRun };
 class Participant {
  public:
   // The profile files must be loaded. Throws DdsError when the participant cannot be created or
-  // its profile could not find peers (participantQosFromProfile).
-  Participant(int domain_id, const std::string& dds_file);
+  // its profile could not find peers (participantQosFromProfile). With `security_dir`, DDS
+  // Security from its files (security.hpp addSecurity).
+  Participant(int domain_id, const std::string& dds_file, const std::string& security_dir = "");
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
@@ -53,6 +73,13 @@ class Participant {
   }
   // The publisher and subscriber of run `run_id`'s partition (once: a participant flies one run).
   void joinRun(std::uint64_t run_id);
+  // This participant writes Scope::kUav / kRunUav endpoints as UAV `uav_id` (once).
+  void speakAs(int uav_id);
+  // "" when the writer of a received sample may speak for UAV `uav_id`: it has no UAV partition
+  // (the ground station's) or that UAV's; else why not (a sample to drop).
+  std::string speakerMismatch(const fdds::InstanceHandle_t& publication, int uav_id) const {
+    return speakers_.mismatch(publication, uav_id);
+  }
   // "<profile>_writer" / "<profile>_reader" of the QoS file; `tweak` may adjust the QoS.
   fdds::DataWriter* writer(fdds::Topic* topic, const std::string& profile,
                            fdds::DataWriterListener* listener = nullptr,
@@ -69,12 +96,20 @@ class Participant {
 
  private:
   fdds::Topic* createTopic(fdds::TypeSupport& type, const char* name);
+  fdds::Publisher* publisherOf(Scope scope, const std::string& name);
+  fdds::Subscriber* subscriberOf(Scope scope, const std::string& name);
+  WriterSpeakers speakers_;  // before participant_: it is the participant's listener
   int domain_;
+  std::optional<int> uav_id_;
+  std::string run_partition_;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
   fdds::Publisher* run_publisher_ = nullptr;
   fdds::Subscriber* run_subscriber_ = nullptr;
+  fdds::Publisher* uav_publisher_ = nullptr;
+  fdds::Subscriber* uav_subscriber_ = nullptr;
+  fdds::Publisher* run_uav_publisher_ = nullptr;
 };
 
 // The participant that wrote a sample (from its writer's handle).
