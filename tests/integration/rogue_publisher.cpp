@@ -2,7 +2,9 @@
 // publishes, with the run's id, samples that every receiver must drop: plans with a NaN position
 // or the wrong number of points (as UAV <first roster id>), telemetry with a NaN speed, telemetry
 // of the second roster UAV whose plan has a NaN, a reference window with a NaN, an obstacle map (newer revision) with a negative radius.
-// Usage: skein_rogue_publisher --domain D --dds FILE --qos FILE
+// With --speak-as U (and --security DIR: a fleet member's files) it writes instead only valid
+// plans as the first roster UAV, in UAV U's own partition: every one must be dropped for it.
+// Usage: skein_rogue_publisher --domain D --dds FILE --qos FILE [--security DIR] [--speak-as U]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -27,7 +29,8 @@ namespace {
 
 struct Options {
   int domain = 0;
-  std::string dds_file, qos_file;
+  std::string dds_file, qos_file, security_dir;
+  int speak_as = -1;  // >= 0: write as this UAV (its partitions), plans and telemetry only
 };
 
 Options parseOptions(int argc, char** argv) {
@@ -37,6 +40,8 @@ Options parseOptions(int argc, char** argv) {
     if (k == "--domain") o.domain = std::stoi(argv[i + 1]);
     if (k == "--dds") o.dds_file = argv[i + 1];
     if (k == "--qos") o.qos_file = argv[i + 1];
+    if (k == "--security") o.security_dir = argv[i + 1];
+    if (k == "--speak-as") o.speak_as = std::stoi(argv[i + 1]);
   }
   return o;
 }
@@ -44,23 +49,27 @@ Options parseOptions(int argc, char** argv) {
 // The participant with the readers it listens on and the writers of the invalid samples (in the
 // run's partition, which it joins once it has the mission).
 struct Rogue {
-  Rogue(const Options& o, Wakeup& wakeup) : missions(wakeup), ticks(wakeup) {
+  Rogue(const Options& o, Wakeup& wakeup) : missions(wakeup), ticks(wakeup), speak_as(o.speak_as) {
     loadProfileFile(o.dds_file, "--dds");
     loadQosFiles(o.qos_file);
-    dds = std::make_unique<Participant>(o.domain, o.dds_file);
+    dds = std::make_unique<Participant>(o.domain, o.dds_file, o.security_dir);
+    if (speak_as >= 0) dds->speakAs(speak_as);
     dds->reader(dds->topic<msg::MissionPubSubType>(kMissionTopic), kMissionProfile, &missions);
   }
   void join(std::uint64_t run) {
     dds->joinRun(run);
     const Scope r = Scope::kRun;
     dds->reader(dds->topic<msg::StepTickPubSubType>(kTickTopic), kTickProfile, &ticks, {}, r);
-    plan_w = dds->writer(dds->topic<msg::UavPlanPubSubType>(kPlanTopic), kPlanProfile, nullptr, {}, r);
-    tele_w = dds->writer(dds->topic<msg::UavTelemetryPubSubType>(kTelemetryTopic), kTelemetryProfile, nullptr, {}, r);
+    const Scope own = speak_as >= 0 ? Scope::kRunUav : r;
+    plan_w = dds->writer(dds->topic<msg::UavPlanPubSubType>(kPlanTopic), kPlanProfile, nullptr, {}, own);
+    tele_w = dds->writer(dds->topic<msg::UavTelemetryPubSubType>(kTelemetryTopic), kTelemetryProfile, nullptr, {}, own);
+    if (speak_as >= 0) return;
     ref_w = dds->writer(dds->topic<msg::ReferenceWindowPubSubType>(kReferenceTopic), kReferenceProfile, nullptr, {}, r);
     obst_w = dds->writer(dds->topic<msg::ObstacleMapPubSubType>(kObstaclesTopic), kObstaclesProfile, nullptr, {}, r);
   }
   Inbox<msg::Mission> missions;
   Inbox<msg::StepTick> ticks;
+  int speak_as;
   std::unique_ptr<Participant> dds;
   fdds::DataWriter *plan_w = nullptr, *tele_w = nullptr, *ref_w = nullptr, *obst_w = nullptr;
 };
@@ -109,6 +118,11 @@ void sendRound(Rogue& rogue, std::uint64_t run, const MissionInfo& mission, int 
   p.step = 1 + sent % 50;
   p.horizon = N;
   for (int s = 0; s <= N; ++s) p.positions[s] = Position(1000.0 + s, 2000.0);
+  if (rogue.speak_as >= 0) {  // a valid plan: only its writer's partition gives it away
+    msg::UavPlan valid = toPlan(run, p);
+    rogue.plan_w->write(&valid);
+    return;
+  }
   sendBadPlans(rogue, run, p);
   sendBadTelemetry(rogue, run, mission, p);
   std::vector<ReferencePoint> window(static_cast<std::size_t>(N) + 1, ReferencePoint{0, 0, 0, 150, 0});

@@ -97,6 +97,25 @@ TEST_F(DdsSecurity, Uav3CertificateCannotSpeakForUav1) {
   EXPECT_FALSE(tookMission(impostor)) << impostor.output();
 }
 
+// A member of the fleet holding UAV 3's certificate that writes valid plans of UAV 1 in its own
+// partition (the most its permissions allow): every agent drops them for the partition (counted
+// as invalid samples), and the run (direct plans) is still skein-sim's.
+TEST_F(DdsSecurity, Uav3WritersCannotSpeakForUav1) {
+  simulate();
+  Process rogue({SKEIN_ROGUE_BIN, "--domain", "75", "--dds", source("deploy/dds/loopback.xml"), "--qos",
+                 qos("paper_delay"), "--security", sec("uav3"), "--speak-as", "3"},
+                log("rogue"));
+  ASSERT_EQ(run(secureGround(75, "dds", {"--spawn", "--plan-exchange", "direct"}), "ground"), 0);
+  EXPECT_TRUE(rogue.wait(30s).has_value()) << rogue.output();
+  const Log sim = readLog(dir / "sim/log.csv"), dds = readLog(dir / "dds/log.csv");
+  ASSERT_EQ(dds.size(), sim.size());
+  EXPECT_EQ(bitwiseDifferences(sim, dds), 0);
+  const auto status = readJsonFile(dir / "dds/run_status.json");
+  for (const auto& [id, a] : status["agents"].items())
+    if (id != "1") EXPECT_GT(a["invalid_samples"].get<int>(), 0) << "UAV " << id << " took UAV 1's forged plans";
+  EXPECT_NE(output("ground").find("of UAV 3's partition spoke for UAV 1"), std::string::npos) << output("ground");
+}
+
 // A ground station holding UAV 3's certificate publishes no mission, obstacle map or tick the
 // fleet takes: refused its writers with UAV 3's permissions; with ground permissions signed by
 // another CA its mission (heard first by agents that take the first mission) is never taken.
