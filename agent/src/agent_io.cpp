@@ -74,7 +74,7 @@ void Agent::pump() {
     }
     if (plan_reader_)
       for (auto& item : plan_in_.drain()) {
-        // A writer of another UAV's partition: refused before anything else (counted once a sender).
+        // A writer of another UAV's partition: refused before anything else (counted, logged once).
         const std::string speaker = dds_->speakerMismatch(item.publication, item.sample.id());
         if (!speaker.empty())
           session_.invalid("plan", item.sample.id(), speaker);
