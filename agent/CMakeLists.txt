@@ -8,6 +8,7 @@ find_package(fmt REQUIRED)
 
 add_library(skein_agent_session STATIC
   src/session.cpp
+  src/session_origin.cpp
   src/session_schedule.cpp
 )
 add_library(skein::agent_session ALIAS skein_agent_session)

@@ -25,6 +25,8 @@ add_executable(skein_unit_tests
   test_run_monitor_end.cpp
   test_identity_ground.cpp
   test_identity_agent.cpp
+  test_origin_agent.cpp
+  test_origin_ground.cpp
   test_run_monitor_rejoin.cpp
   test_agent_rejoin.cpp
   test_held_plan.cpp

@@ -65,6 +65,7 @@ TEST_F(AgentRejoin, ANeighboursPlansComeFromItsRestartedAgentOnceTheOldOnesStopp
   SessionConfig c = mission();
   c.steps = 100;
   ready(c);
+  ASSERT_TRUE(session.onTick(tick(8), t));  // the run's ticks are out to step 8: no stamp below is ahead
   ASSERT_EQ(session.onPlan(kRun, 2, plan(2, 0), "", key(2)), AgentSession::PlanVerdict::kAccepted);
   // Within a heartbeat timeout (3 s = 6 steps of 0.5 s) of the holder's last plan: refused.
   EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 6), "", key(9)), AgentSession::PlanVerdict::kRefused);
@@ -86,6 +87,7 @@ TEST_F(AgentSessionTest, HeldPlansOfTheGroundStationAreUsedButClaimNoId) {
   c.steps = 100;
   ready(c);
   using V = AgentSession::PlanVerdict;
+  ASSERT_TRUE(session.onTick(tick(7), t));  // the run's ticks are out to step 7: no stamp below is ahead
   ASSERT_EQ(session.onPlan(kRun, 2, plan(2, 0), "", key(2)), V::kAccepted);
   // UAV 2 lost: the ground station holds its slot (its own participant, flagged held).
   EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 1), "", key(50), true), V::kAccepted);

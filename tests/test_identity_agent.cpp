@@ -105,6 +105,7 @@ TEST_F(AgentIdentity, OnceItHasFlownAStepItKeepsItsId) {
 
 TEST_F(AgentIdentity, PlansOfAnIdComeFromOneParticipantOnly) {
   ready();
+  ASSERT_TRUE(session.onTick(tick(2), t));  // ticks out to step 2: no stamp below is ahead
   ASSERT_EQ(session.onPlan(kRun, 2, plan(2, 0), "", key(2)), AgentSession::PlanVerdict::kAccepted);
   EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 1), "", key(9)), AgentSession::PlanVerdict::kRefused);
   EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 2), "", key(9)), AgentSession::PlanVerdict::kRefused);

@@ -179,7 +179,9 @@ TEST_F(RunMonitorLockstep, TelemetryAheadOfTheStepInFlightIsRefused) {
   ready();
   expectTick(0);
   EXPECT_EQ(monitor.onTelemetry(telemetry(2, 1), t), Verdict::kInvalid);
-  EXPECT_EQ(monitor.invalidBySource().at("telemetry:2"), 2u);
+  // Counted per writer among the rejected, not as invalid (they are well-formed).
+  ASSERT_EQ(monitor.rejectedWriters().size(), 1u);
+  EXPECT_EQ(monitor.rejectedWriters()[0].count, 2u);
   // The real samples still count: the ahead one did not shadow them.
   telemetryOf(0);
   expectTick(1);

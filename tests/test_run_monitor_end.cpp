@@ -232,7 +232,8 @@ TEST_F(RunMonitorRealtime, AnObstacleMapGoesOutHalfAPeriodBeforeItsStep) {
   EXPECT_EQ(a[0].update, 0u);
 }
 
-TEST_F(RunMonitorRealtime, TelemetryOfAnyStepIsTakenAndEveryRowEndsTheRun) {
+TEST_F(RunMonitorRealtime, TelemetryOfAnyStepUpToTheClocksIsTakenAndEveryRowEndsTheRun) {
+  advance(1 + 0.05 * 2.5);  // step 2.5 due: up to step 3 may be in
   EXPECT_EQ(monitor.onTelemetry(telemetry(1, 3), t), Verdict::kAccepted);  // no lockstep step in flight
   for (std::int64_t k = 0; k < 3; ++k) telemetryOf(k, {1});
   for (std::int64_t k = 0; k < 4; ++k) telemetryOf(k, {2, 3});
@@ -243,6 +244,7 @@ TEST_F(RunMonitorRealtime, TelemetryOfAnyStepIsTakenAndEveryRowEndsTheRun) {
 // Realtime rows come in any step order: the complete steps are those before the first one that
 // still misses a row.
 TEST_F(RunMonitorRealtime, CompleteStepsWaitForTheSlowestUav) {
+  advance(1 + 0.05 * 2);  // step 2 due
   telemetryOf(0, {1, 2, 3});
   telemetryOf(1, {1, 3});
   telemetryOf(2, {1, 2, 3});
@@ -259,9 +261,10 @@ TEST_F(RunMonitorRealtime, AUavLaggingTheClockByMoreThanTheStepTimeoutIsLost) {
   restart(c);
   ready();
   ASSERT_EQ(next().kind, Kind::kStartClock);
+  advance(1 + 0.5 * 1);  // step 1 due
   telemetryOf(0, {1, 2, 3});
   telemetryOf(1, {1, 3});
-  advance(1 + 0.5 * 4.9);  // step 4.9: UAV 2 is 3.9 steps behind
+  advance(0.5 * 3.9);  // step 4.9: UAV 2 is 3.9 steps behind
   for (const RunDecision& d : answers()) EXPECT_NE(d.kind, Kind::kFail);
   advance(0.5 * 0.2);  // step 5.1: 4.1 steps
   const std::vector<RunDecision> a = answers();
@@ -272,9 +275,10 @@ TEST_F(RunMonitorRealtime, AUavLaggingTheClockByMoreThanTheStepTimeoutIsLost) {
 }
 
 TEST_F(RunMonitorRealtime, RowsStillMissingWellAfterTheLastStepFailTheRun) {
+  advance(1 + 0.05 * 3);  // step 3 due
   for (std::int64_t k = 0; k < 4; ++k) telemetryOf(k, {1, 2});
   for (std::int64_t k = 0; k < 3; ++k) telemetryOf(k, {3});
-  advance(1 + 0.05 * 23.9);  // step 23.9: before the last step (4) plus the lag (20)
+  advance(0.05 * 20.9);  // step 23.9: before the last step (4) plus the lag (20)
   for (const RunDecision& d : answers()) EXPECT_NE(d.kind, Kind::kFail);
   advance(0.05 * 0.3);  // step 24.2
   const std::vector<RunDecision> a = answers();

@@ -208,6 +208,7 @@ TEST_F(RunMonitorRejoin, InRealtimeTheOthersFlyOnAndTheMissedStepsHaveNoRow) {
   advance(0.05);
   ASSERT_EQ(telemetryFrom(3, 30, 9), Verdict::kAccepted);
   EXPECT_EQ(monitor.completeSteps(), 30);
+  advance(0.05 * 9);  // step 39 due
   for (std::int64_t k = 30; k < 40; ++k)
     for (int id : {1, 2, 3})
       if (k > 30 || id != 3) ASSERT_EQ(telemetryFrom(id, k, id == 3 ? 9 : static_cast<std::uint8_t>(id)), Verdict::kAccepted);

@@ -48,6 +48,7 @@ Agent::Agent(const Options& opt, Wakeup& wakeup, SignalWatcher& signals)
       plan_listener_(wakeup),
       telemetry_listener_(wakeup) {
   session_.holdForGround(opt.ground_timeout_s);
+  if (opt.ground) session_.expectGround(*opt.ground);
 }
 
 Agent::~Agent() {

@@ -40,6 +40,7 @@ struct Options {
   std::string qos_file;
   std::optional<std::uint64_t> run_id;  // join only this run (--run-id); else the first mission heard
   double ground_timeout_s = 0;  // --ground-timeout-s: hold this long for a silent ground station (0: none)
+  std::optional<SenderKey> ground;  // --ground: the ground station's participant (GUID prefix)
   bool quiet = false;
 };
 
@@ -68,17 +69,17 @@ class Agent {
   void startMission();
   // Everything that arrived since the last call, into the session.
   void pump();
-  void handleMission(const msg::Mission& m, Now now);
-  void takeObstacleMaps();
+  void handleMission(const msg::Mission& m, const SenderKey& from, Now now);
+  void takeObstacleMaps(Now now);
   void handleTick(const dds::Inbox<msg::StepTick>::Item& item, Now now);
   // Other participants' statuses of this UAV id, until the first step (AgentSession::onClaim).
   void takeClaims();
   // The held state of this agent's UAV (a restart mid-run: AgentSession::onResume).
-  void takeHeldState();
+  void takeHeldState(Now now);
   // A neighbour's plan, from skein_plan (direct) or from a tick (relayed); both stamps are this
   // host's system clock (0: unknown).
   void handlePlan(const msg::UavPlan& m, std::int64_t source_ns, std::int64_t reception_ns,
-                  const SenderKey& from = {});
+                  const SenderKey& from = {}, Now now = {});
   bool relayed() const { return mission_.run.plan_exchange == dds::PlanExchange::kRelayed; }
   Matching matching() const;
   // One control period, with the lockstep bookkeeping.

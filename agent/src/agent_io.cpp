@@ -60,21 +60,22 @@ msg::AgentState toMsg(AgentState s) {
 void Agent::pump() {
   const Now t = now();
   if (const int sig = signals_.stopSignal()) session_.onStopSignal(sig == SIGINT ? "SIGINT" : "SIGTERM");
-  for (auto& item : mission_in_.drain()) handleMission(item.sample, t);
+  for (auto& item : mission_in_.drain()) handleMission(item.sample, senderOf(item.publication), t);
   takeClaims();
-  takeObstacleMaps();
-  takeHeldState();
+  takeObstacleMaps(t);
+  takeHeldState(t);
   if (session_.hasMission()) {
     for (auto& item : tick_in_.drain()) handleTick(item, t);
     for (auto& item : reference_in_.drain()) {
       if (!session_.takesStep(item.sample.run_id(), item.sample.step())) continue;  // past or foreign: not converted
       std::vector<ReferencePoint> window;
       const std::string bad = fromReferenceWindow(item.sample, mission_.controller.horizon, window);
-      session_.onReference(item.sample.run_id(), item.sample.step(), std::move(window), bad);
+      session_.onReference(item.sample.run_id(), item.sample.step(), std::move(window), bad,
+                           senderOf(item.publication), t);
     }
     if (plan_reader_)
       for (auto& item : plan_in_.drain())
-        handlePlan(item.sample, item.source_ns, item.reception_ns, senderOf(item.publication));
+        handlePlan(item.sample, item.source_ns, item.reception_ns, senderOf(item.publication), t);
   }
   for (const LivelinessEvent& e : tick_in_.drainLiveliness()) session_.onGroundLiveliness(e.alive_count, t);
   if (session_.awaitsPeers()) session_.setMatching(matching());
@@ -83,9 +84,9 @@ void Agent::pump() {
   publishDueStatus();
 }
 
-void Agent::handleMission(const msg::Mission& m, Now now) {
+void Agent::handleMission(const msg::Mission& m, const SenderKey& from, Now now) {
   if (session_.hasMission()) {
-    session_.onMissionAgain(m.run_id(), m.mission_id().to_string(), m.start_time_ns());
+    session_.onMissionAgain(m.run_id(), m.mission_id().to_string(), m.start_time_ns(), from, now);
     return;
   }
   MissionInfo info;
@@ -94,7 +95,7 @@ void Agent::handleMission(const msg::Mission& m, Now now) {
     session_.invalid("mission", -1, bad);
     return;
   }
-  if (!session_.onMission(sessionConfig(info), now)) return;
+  if (!session_.onMission(sessionConfig(info), now, from)) return;
   mission_ = std::move(info);
   me_ = mission_.find(opt_.id);
 }
@@ -108,7 +109,6 @@ void Agent::takeClaims() {
   }
   for (auto& item : status_in_.drain()) {
     const msg::AgentStatus& m = item.sample;
-    if (m.id() != opt_.id) continue;
     Claim c;
     c.from = senderOf(item.publication);
     c.run_id = m.run_id();
@@ -116,13 +116,16 @@ void Agent::takeClaims() {
     c.step = m.step();
     c.pid = m.pid();
     c.host = m.host().to_string();
-    session_.onClaim(c);
+    if (m.id() == opt_.id)
+      session_.onClaim(c);
+    else
+      session_.onPeerStatus(m.id(), c);  // whose plans count for that id
   }
   for (const LivelinessEvent& e : status_in_.drainLiveliness())
     if (e.alive_change < 0) session_.onClaimGone(senderOf(e.publication));
 }
 
-void Agent::takeHeldState() {
+void Agent::takeHeldState(Now t) {
   for (auto& item : held_state_in_.drain()) {
     const msg::UavTelemetry& m = item.sample;
     if (m.id() != opt_.id || !session_.ofThisRun(m.run_id()) || session_.nextStep() > 0) continue;
@@ -137,27 +140,28 @@ void Agent::takeHeldState() {
       session_.invalid("held state", m.id(), bad);
       continue;
     }
+    if (!session_.onResume(m.run_id(), record.step, senderOf(item.publication), t)) continue;
     held_state_ = record;
     held_plan_ = held_plan;
-    session_.onResume(m.run_id(), record.step);
   }
 }
 
 // Obstacle maps: each sample on its own (a bad one must not hide a good one). Their reader is
 // created with the mission, in the run's partition: none comes before it.
-void Agent::takeObstacleMaps() {
+void Agent::takeObstacleMaps(Now now) {
   for (auto& item : obstacles_in_.drain()) {
     const msg::ObstacleMap& map = item.sample;
     if (!session_.ofThisRun(map.run_id())) continue;  // another run's: not converted
     std::vector<Obstacle> obstacles;
     const std::string bad = fromObstacleMap(map, obstacles);
-    session_.onObstacleMap(map.run_id(), map.revision(), std::move(obstacles), bad);
+    session_.onObstacleMap(map.run_id(), map.revision(), std::move(obstacles), bad, senderOf(item.publication), now);
   }
 }
 
 void Agent::handleTick(const Inbox<msg::StepTick>::Item& item, Now now) {
   const msg::StepTick& m = item.sample;
   TickSample tick;
+  tick.from = senderOf(item.publication);
   tick.run_id = m.run_id();
   tick.step = m.step();
   tick.stop = m.stop();
@@ -175,16 +179,16 @@ void Agent::handleTick(const Inbox<msg::StepTick>::Item& item, Now now) {
   if (!session_.onTick(std::move(tick), now)) return;
   tick_arrivals_[m.step()] = {item.source_ns, item.reception_ns, item.queued_ns, systemNowNs()};
   // Relayed: every UAV's plan of step k-1, from the moment its UAV sent its telemetry.
-  for (const msg::UavPlan& p : m.plans()) handlePlan(p, p.sent_ns(), item.reception_ns);
+  for (const msg::UavPlan& p : m.plans()) handlePlan(p, p.sent_ns(), item.reception_ns, {}, now);
 }
 
 void Agent::handlePlan(const msg::UavPlan& m, std::int64_t source_ns, std::int64_t reception_ns,
-                       const SenderKey& from) {
+                       const SenderKey& from, Now now) {
   // Another run's or our own (every relayed tick carries it): dropped before it is converted.
   if (!session_.takesPlan(m.run_id(), m.id())) return;
   NeighbourPlan plan;
   const std::string bad = fromPlan(m, mission_.controller.planSteps(), plan);
-  const auto verdict = session_.onPlan(m.run_id(), m.id(), plan, bad, from, m.held());
+  const auto verdict = session_.onPlan(m.run_id(), m.id(), plan, bad, from, m.held(), now);
   if (verdict == AgentSession::PlanVerdict::kIgnored || verdict == AgentSession::PlanVerdict::kRefused) return;
   // Both stamps are this host's system clock (writer and reader on one machine).
   if (source_ns > 0 && reception_ns >= source_ns)
@@ -274,6 +278,7 @@ AgentCounters Agent::counters() const {
   c.missing_plans = s.missing_plans;
   c.late_steps = s.late_steps;
   c.local_references = s.local_references;
+  c.rejected_samples = s.rejected_samples + s.refused_plans;
   if (core_) {
     c.solver_failures = static_cast<std::uint64_t>(core_->counters().solver_failures);
     c.dropped_plans = static_cast<std::uint64_t>(core_->counters().dropped_plans);

@@ -33,8 +33,23 @@ int main(int argc, char** argv) {
                  "tick: a ground station restarted with skein-ground --resume takes the run up. "
                  "Default: the heartbeat timeout (no hold)")
       ->check(CLI::Range(0.5, 86400.0));
+  std::string ground;
+  app.add_option("--ground", ground,
+                 "The ground station's DDS participant (GUID prefix, as skein-ground prints it and writes "
+                 "in run_status.json ground_participant; --spawn passes its own): the run's mission, "
+                 "obstacle map, reference and ticks are taken from it only. Default: from the writer of "
+                 "the first mission taken");
   app.add_flag("--quiet,-q", opt.quiet, "Only print warnings and errors");
   CLI11_PARSE(app, argc, argv);
+  if (!ground.empty()) {
+    opt.ground = skein::SenderKey::parse(ground);
+    if (!opt.ground) {
+      spdlog::error("--ground '{}': not a GUID prefix (12 hex bytes separated by dots, e.g. "
+                    "01.0f.a3.5c.00.00.00.00.01.00.00.00)",
+                    ground);
+      return kExitBadInput;
+    }
+  }
   spdlog::set_pattern(fmt::format("[%H:%M:%S.%e] [%^%l%$] uav {}: %v", opt.id));
   if (opt.quiet) spdlog::set_level(spdlog::level::warn);
 

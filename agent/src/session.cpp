@@ -29,8 +29,12 @@ void AgentSession::invalid(const std::string& topic, int sender, const std::stri
                        topic, sender >= 0 ? fmt::format(" from UAV {}", sender) : std::string(), why));
 }
 
-bool AgentSession::onMission(const SessionConfig& mission, Now now) {
+bool AgentSession::onMission(const SessionConfig& mission, Now now, const SenderKey& from) {
   if (have_mission_ || fatal_) return false;
+  if (expected_ground_ && from.known() && from != *expected_ground_) {
+    reject(from, "mission", fmt::format("the ground station is participant {} (--ground)", expected_ground_->text()));
+    return false;
+  }
   if (wanted_run_ && mission.run_id != *wanted_run_) {
     if (ignored_missions_.insert(mission.run_id).second)
       notice(Notice::Level::kInfo, fmt::format("ignoring mission '{}' (run id {}): this agent was started for run {}",
@@ -51,14 +55,16 @@ bool AgentSession::onMission(const SessionConfig& mission, Now now) {
   }
   mission_ = mission;
   have_mission_ = true;
+  ground_ = from;
   ground_heard_ns_ = now.steady_ns;
   return true;
 }
 
 void AgentSession::onMissionAgain(std::uint64_t run_id, const std::string& mission_id,
-                                  std::int64_t start_time_ns) {
+                                  std::int64_t start_time_ns, const SenderKey& from, Now now) {
   if (!have_mission_) return;
   if (run_id == mission_.run_id) {
+    if (!fromGround(from, "mission", now)) return;
     if (mission_.start_time_ns == 0 && start_time_ns > 0) mission_.start_time_ns = start_time_ns;
   } else if (ignored_missions_.insert(run_id).second) {
     notice(Notice::Level::kWarn,
@@ -67,8 +73,8 @@ void AgentSession::onMissionAgain(std::uint64_t run_id, const std::string& missi
 }
 
 void AgentSession::onObstacleMap(std::uint64_t run_id, std::uint32_t revision, std::vector<Obstacle> obstacles,
-                                 const std::string& bad) {
-  if (!ofThisRun(run_id)) return;
+                                 const std::string& bad, const SenderKey& from, Now now) {
+  if (!ofThisRun(run_id) || !fromGround(from, "obstacle map", now)) return;
   if (!bad.empty()) {
     invalid("obstacles", -1, bad);
     return;
@@ -84,8 +90,8 @@ void AgentSession::onObstacleMap(std::uint64_t run_id, std::uint32_t revision, s
 }
 
 void AgentSession::onReference(std::uint64_t run_id, std::int64_t step, std::vector<ReferencePoint> window,
-                               const std::string& bad) {
-  if (!takesStep(run_id, step)) return;
+                               const std::string& bad, const SenderKey& from, Now now) {
+  if (!takesStep(run_id, step) || !fromGround(from, "reference", now)) return;
   if (!bad.empty()) {
     invalid("reference", -1, bad);
     return;
@@ -94,7 +100,7 @@ void AgentSession::onReference(std::uint64_t run_id, std::int64_t step, std::vec
 }
 
 bool AgentSession::onTick(TickSample t, Now now) {
-  if (!ofThisRun(t.run_id)) return false;
+  if (!ofThisRun(t.run_id) || !fromGround(t.from, t.stop ? "stop tick" : "tick", now)) return false;
   if (ground_silent_noticed_) {
     ground_silent_noticed_ = false;
     notice(Notice::Level::kInfo, fmt::format("the ground station is back after {:.1f} s: continuing at step {}",
@@ -110,6 +116,7 @@ bool AgentSession::onTick(TickSample t, Now now) {
   }
   if (t.step < next_step_ || ticks_.count(t.step) > 0) return false;
   ticks_[t.step] = t.obstacle_revision;
+  newest_tick_ = std::max(newest_tick_, t.step);
   if (t.has_reference) {  // lockstep: the step's reference rides on its tick
     if (t.bad_reference.empty())
       references_[t.step] = std::move(t.reference);
@@ -119,13 +126,17 @@ bool AgentSession::onTick(TickSample t, Now now) {
   return true;
 }
 
-void AgentSession::onResume(std::uint64_t run_id, std::int64_t last_step) {
-  if (!ofThisRun(run_id) || resumed_ || next_step_ > 0 || last_step < 0 || last_step + 1 >= mission_.steps) return;
+bool AgentSession::onResume(std::uint64_t run_id, std::int64_t last_step, const SenderKey& from, Now now) {
+  if (!ofThisRun(run_id) || resumed_ || next_step_ > 0 || last_step < 0 || last_step + 1 >= mission_.steps)
+    return false;
+  if (!fromGround(from, "held state", now)) return false;
   resume_from_ = last_step;
+  return true;
 }
 
 AgentSession::PlanVerdict AgentSession::onPlan(std::uint64_t run_id, int sender, const NeighbourPlan& plan,
-                                               const std::string& bad, const SenderKey& from, bool held) {
+                                               const std::string& bad, const SenderKey& from, bool held,
+                                               Now now) {
   // Another run's, or our own (through our own reader or a tick).
   if (!takesPlan(run_id, sender)) return PlanVerdict::kIgnored;
   std::string why;
@@ -138,6 +149,15 @@ AgentSession::PlanVerdict AgentSession::onPlan(std::uint64_t run_id, int sender,
   if (!why.empty()) {
     invalid("plan", sender, why);
     return PlanVerdict::kInvalid;
+  }
+  // A held plan is the ground station's to write; any other is bounded by the step in flight.
+  if (from.known() && (held ? !fromGround(from, "held plan", now) : !stampInBounds(plan, from, now)))
+    return PlanVerdict::kRefused;
+  // Lockstep: a plan binds its id only once its step was ticked (a status binds it before that).
+  if (from.known() && !held && !mission_.realtime && plan_senders_.count(sender) == 0 && plan.step > newest_tick_) {
+    reject(from, fmt::format("plan of UAV {}", sender),
+           fmt::format("no status of UAV {} seen and step {} not ticked yet", sender, plan.step));
+    return PlanVerdict::kRefused;
   }
   if (from.known() && !held) {
     const auto [holder, first] = plan_senders_.emplace(sender, from);
@@ -174,6 +194,14 @@ void AgentSession::onClaim(const Claim& c) {
     claims_.erase(c.from);  // it flies nothing (any more)
   else
     claims_[c.from] = c;
+}
+
+void AgentSession::onPeerStatus(int id, const Claim& c) {
+  if (!have_mission_ || c.run_id != mission_.run_id || id == my_id_ || !c.from.known() || next_step_ > 0) return;
+  if (c.state == AgentState::kFailed || c.state == AgentState::kDone) return;
+  if (std::find(mission_.uav_ids.begin(), mission_.uav_ids.end(), id) == mission_.uav_ids.end()) return;
+  const auto [holder, first] = plan_senders_.emplace(id, c.from);
+  if (!first && c.from < holder->second) holder->second = c.from;
 }
 
 void AgentSession::onGroundLiveliness(int alive_count, Now now) {

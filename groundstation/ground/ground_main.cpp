@@ -69,6 +69,8 @@ void writeStatus(const std::string& dir, const skein::ground::GroundResult& r, c
   j["ground_outages"] = r.ground_outages;  // --resume
   j["agents"] = r.agents;
   j["refused_claims"] = r.refused_claims;
+  j["rejected_writers"] = r.rejected_writers;
+  j["ground_participant"] = r.ground_participant;
   j["outages"] = r.outages;
   skein::RunStatusFile(dir, nlohmann::json::object(), steps).finish(j, r.completed, r.steps_logged);
 }

@@ -217,10 +217,12 @@ void GroundStation::Impl::spawnAgents() {
   if (access(exe.c_str(), X_OK) != 0)
     throw DdsError("--spawn: cannot execute " + exe + " (skein-agent is expected next to skein-ground)");
   for (const UavSpec& u : sc_.uavs) {
-    // --run-id: they join this run only, whatever else flies on the domain.
+    // --run-id: they join this run only, whatever else flies on the domain; --ground: they take
+    // its control plane from this participant only.
     std::vector<std::string> args = {"--id",  std::to_string(u.id), "--domain", std::to_string(opt_.domain),
                                      "--dds", opt_.dds_file,         "--qos",    opt_.qos_file,
-                                     "--run-id", std::to_string(run_.run_id)};
+                                     "--run-id", std::to_string(run_.run_id),
+                                     "--ground", result_.ground_participant};
     if (opt_.quiet) args.push_back("--quiet");
     children_->spawn(u.id, exe, args);
   }
@@ -249,7 +251,8 @@ void GroundStation::Impl::agentCounters() {
         {"dropped_plans", c.dropped_plans},
         {"missing_plans", c.missing_plans},
         {"late_steps", c.late_steps},
-        {"local_references", c.local_references}};
+        {"local_references", c.local_references},
+        {"rejected_samples", c.rejected_samples}};
     if (!opt_.realtime && (c.missing_plans > 0 || c.local_references > 0))
       spdlog::warn("UAV {} flew {} steps without a neighbour's plan and {} with a locally computed "
                    "reference: this lockstep run is not equivalent to skein-sim",
@@ -306,6 +309,9 @@ GroundResult GroundStation::Impl::run() {
   for (const RefusedClaim& c : monitor_->refusedClaims())
     r.refused_claims.push_back({{"uav_id", c.id}, {"participant", c.who.text()}, {"pid", c.pid}, {"host", c.host},
                                 {"samples_dropped", c.samples}, {"flown_by", c.holder.text()}});
+  for (const RejectedWriter& w : monitor_->rejectedWriters())
+    r.rejected_writers.push_back(
+        {{"participant", w.from.text()}, {"topic", w.topic}, {"count", w.count}, {"reason", w.reason}});
   for (const Outage& o : monitor_->outages())
     r.outages.push_back({{"id", o.id}, {"lost_at_step", o.lost_at_step},
                          {"rejoined_at_step", o.rejoined_at_step < 0 ? nlohmann::json(nullptr)

@@ -88,6 +88,9 @@ struct GroundResult {
   std::map<std::string, std::uint64_t> invalid_by_source;  // of those: per "topic:sender id"
   // Participants refused because another one flies the UAV id they claimed (run_status.json).
   nlohmann::json refused_claims = nlohmann::json::array();
+  // Samples dropped for their writer or step stamp, per participant and topic (RejectedWriter).
+  nlohmann::json rejected_writers = nlohmann::json::array();
+  std::string ground_participant;  // this ground station's GUID prefix (skein-agent --ground)
   // UAVs lost and taken up again by a restarted agent (RunMonitor::outages), in order.
   nlohmann::json outages = nlohmann::json::array();
   std::string run_id;

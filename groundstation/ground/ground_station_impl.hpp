@@ -123,6 +123,7 @@ class GroundStation::Impl {
   std::uint64_t wake_seen_ = 0;
   const Clock::time_point t0_ = Clock::now();
   const Now t0_clocks_ = readClocks();
+  std::int64_t mission_written_ns_ = 0;  // system time of this ground station's first mission
 
   Endpoints io_;
   dds::RunSettings run_;

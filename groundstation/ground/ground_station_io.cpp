@@ -139,12 +139,18 @@ void GroundStation::Impl::setup() {
   openOutputs();
   monitor_ = std::make_unique<RunMonitor>(monitorConfig(), run_.run_id, t0_clocks_);
   io_.create(opt_.domain, opt_.dds_file, run_.run_id, opt_.realtime);  // held plans: realtime only
+  // Who the agents take the run's control plane from (skein-agent --ground; --spawn passes it).
+  result_.ground_participant = io_.participant->key().text();
+  spdlog::info("ground station participant {} (skein-agent --ground {})", result_.ground_participant,
+               result_.ground_participant);
+  status_->set("ground_participant", result_.ground_participant);
   listenForOtherGround();
   if (failed()) return;
   // Before any telemetry is taken (pump): the agents' history of the steps flown meanwhile.
   if (opt_.resume) monitor_->resume(opt_.resume->steps_logged);
   msg::ObstacleMap map = toObstacleMap(run_.run_id, obstacle_revision_, *map_now);
   io_.obstacles_w->write(&map);
+  mission_written_ns_ = readClocks().system_ns;
   io_.mission_w->write(&mission_);
   logMission();
 }
@@ -165,8 +171,10 @@ void GroundStation::Impl::takeMissions() {
   const SenderKey self = io_.participant->key();
   for (auto& item : io_.mission_in.drain()) {
     const SenderKey from = senderOf(item.publication);
+    // Written after ours (source timestamps, one host's clock or synchronised ones): a copy.
+    const bool after_ours = mission_written_ns_ > 0 && item.source_ns > mission_written_ns_;
     if (from != self && item.sample.run_id() == run_.run_id)
-      monitor_->onOtherGround(from, item.sample.mission_id().to_string());
+      monitor_->onOtherGround(from, item.sample.mission_id().to_string(), after_ours);
   }
 }
 

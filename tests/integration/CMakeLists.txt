@@ -1,7 +1,7 @@
 # Integration tests of the distributed system. Built only with SKEIN_WITH_DDS.
 #   skein_dds_tests          conversions, validation and QoS-profile reading (no network)
 #   skein_integration_tests  skein-ground / skein-agent / skein-sim processes over Fast DDS on
-#                            loopback; each test its own DDS domain (11 .. 66)
+#                            loopback; each test its own DDS domain (11 .. 83)
 find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
@@ -14,6 +14,10 @@ gtest_discover_tests(skein_dds_tests DISCOVERY_TIMEOUT 60)
 # A participant that publishes invalid samples into a run (the robustness test).
 add_executable(skein_rogue_publisher rogue_publisher.cpp)
 target_link_libraries(skein_rogue_publisher PRIVATE skein_dds)
+# An outsider writing well-formed samples with the run's id (forger/forger.hpp; --help).
+find_package(CLI11 REQUIRED)
+add_executable(skein_forger forger/forger_main.cpp forger/forger.cpp)
+target_link_libraries(skein_forger PRIVATE skein_dds CLI11::CLI11)
 
 add_executable(skein_integration_tests test_dds_lockstep.cpp test_dds_lifecycle.cpp test_dds_inputs.cpp
   test_dds_obstacle_maps.cpp test_dds_outputs.cpp test_dds_identity.cpp test_dds_validation.cpp test_dds_rejoin.cpp)
@@ -23,10 +27,13 @@ target_link_libraries(skein_integration_tests PRIVATE skein_groundstation skein:
 target_compile_definitions(skein_integration_tests PRIVATE
   SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SKEIN_BIN_DIR="$<TARGET_FILE_DIR:skein-ground>"
-  SKEIN_ROGUE_BIN="$<TARGET_FILE:skein_rogue_publisher>")
+  SKEIN_ROGUE_BIN="$<TARGET_FILE:skein_rogue_publisher>"
+  SKEIN_FORGER_BIN="$<TARGET_FILE:skein_forger>")
 # A ground station killed and restarted with --resume (domains 67 .. 72).
 target_sources(skein_integration_tests PRIVATE test_dds_resume.cpp)
-add_dependencies(skein_integration_tests skein-ground skein-agent skein-sim skein_rogue_publisher)
+# Forgeries by an outsider with DDS Security off (domains 78 .. 83).
+target_sources(skein_integration_tests PRIVATE test_dds_forgery.cpp)
+add_dependencies(skein_integration_tests skein-ground skein-agent skein-sim skein_rogue_publisher skein_forger)
 gtest_discover_tests(skein_integration_tests DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 240 LABELS integration)
 

@@ -178,6 +178,7 @@ msg::UavTelemetry toTelemetry(std::uint64_t run_id, const StepRecord& r, const A
   m.missing_plans(c.missing_plans);
   m.late_steps(c.late_steps);
   m.local_references(c.local_references);
+  m.rejected_samples(c.rejected_samples);
   return m;
 }
 
@@ -241,6 +242,7 @@ std::string fromTelemetry(const msg::UavTelemetry& m, std::int64_t steps, StepRe
   counters.missing_plans = m.missing_plans();
   counters.late_steps = m.late_steps();
   counters.local_references = m.local_references();
+  counters.rejected_samples = m.rejected_samples();
   return {};
 }
 

@@ -4,6 +4,8 @@
 // handle; the cores only compare keys (cheap: no strings on the hot path) and print one when they
 // name a participant. All zero: unknown (a sample whose sender is not told, e.g. a relayed plan).
 #include <array>
+#include <cctype>
+#include <optional>
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -30,6 +32,25 @@ struct SenderKey {
       out += (i ? "." : "") + std::string(hex);
     }
     return out;
+  }
+  // The inverse of text(); nullopt unless it is 12 two-digit hex bytes separated by dots.
+  static std::optional<SenderKey> parse(const std::string& s) {
+    SenderKey k;
+    if (s.size() != 12 * 3 - 1) return std::nullopt;
+    for (std::size_t i = 0; i < k.bytes.size(); ++i) {
+      if (i > 0 && s[i * 3 - 1] != '.') return std::nullopt;
+      unsigned v = 0;
+      for (char c : s.substr(i * 3, 2)) {
+        const int d = std::isdigit(static_cast<unsigned char>(c)) ? c - '0'
+                      : (c >= 'a' && c <= 'f')                   ? c - 'a' + 10
+                      : (c >= 'A' && c <= 'F')                   ? c - 'A' + 10
+                                                                 : -1;
+        if (d < 0) return std::nullopt;
+        v = v * 16 + static_cast<unsigned>(d);
+      }
+      k.bytes[i] = static_cast<std::uint8_t>(v);
+    }
+    return k;
   }
 };
 

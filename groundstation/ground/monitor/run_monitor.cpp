@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 
 namespace skein::ground {
@@ -256,11 +257,14 @@ RunMonitor::TelemetryVerdict RunMonitor::onTelemetry(TelemetrySample s, Now now)
     invalid(s.id, fmt::format("step {} outside [0, {})", k, config_.steps));
     return TelemetryVerdict::kInvalid;
   }
-  // Lockstep: the step in flight is the only one an agent can have flown; a sample for a later
-  // step is not any agent's (and taking it would shadow the real one when it comes). Resumed:
-  // the lost ground station may have ticked one step past its log.
-  if (!config_.realtime && k > (resumed_from_ ? std::max(cur_step_, *resumed_from_ + 1) : cur_step_)) {
-    invalid(s.id, fmt::format("step {} is ahead of the lockstep step {}", k, cur_step_));
+  // The step in flight is the newest one an agent can have flown; a sample for a later step is
+  // not any agent's (taking it would shadow the real one when it comes, or bind the UAV id to
+  // its writer before the agent speaks).
+  if (k > newestStampAllowed(now)) {
+    rejectWriter(s.from, fmt::format("telemetry of UAV {}", s.id),
+                 config_.realtime ? fmt::format("step {} is ahead of the realtime clock's step {}", k,
+                                                newestStampAllowed(now) - 1)
+                                  : fmt::format("step {} is ahead of the lockstep step {}", k, cur_step_));
     return TelemetryVerdict::kInvalid;
   }
   if (!claim(*u, s.from, 0, {})) return TelemetryVerdict::kRefused;
@@ -295,7 +299,30 @@ void RunMonitor::onChildExit(int id, int pid, const std::string& how, bool succe
 
 void RunMonitor::onStopSignal(const std::string& name) { fail(fmt::format("interrupted by {}", name)); }
 
-void RunMonitor::onOtherGround(const SenderKey& who, const std::string& mission_id) {
+void RunMonitor::rejectWriter(const SenderKey& from, const std::string& topic, const std::string& reason) {
+  if (rejected_writers_.add(from, topic, reason))
+    notice(MonitorNotice::Level::kWarn,
+           fmt::format("dropped a sample from participant {} ({}): {} (further ones from this writer are counted, "
+                       "not logged)",
+                       from.text(), topic, reason));
+}
+
+// Lockstep: the tick out (resumed: the lost ground station may have ticked one step past its
+// log). Realtime: the step due by the clock, plus one for the hosts' clocks; none before step 0's
+// time is set.
+std::int64_t RunMonitor::newestStampAllowed(Now now) const {
+  if (!config_.realtime) return resumed_from_ ? std::max(cur_step_, *resumed_from_ + 1) : cur_step_;
+  if (!start_system_ns_) return -1;
+  return static_cast<std::int64_t>(
+             std::floor(static_cast<double>(now.system_ns - *start_system_ns_) * 1e-9 / periodS())) + 1;
+}
+
+void RunMonitor::onOtherGround(const SenderKey& who, const std::string& mission_id, bool after_ours) {
+  if (after_ours) {
+    rejectWriter(who, "mission", fmt::format("a mission of run {} ('{}') written after this ground station's",
+                                             run_id_, mission_id));
+    return;
+  }
   if (std::find(other_grounds_.begin(), other_grounds_.end(), who) != other_grounds_.end()) return;
   other_grounds_.push_back(who);
   if (phase_ != Phase::kStartup) {

@@ -23,6 +23,7 @@
 #include "skein/now.hpp"
 #include "skein/obstacle.hpp"
 #include "skein/reference.hpp"
+#include "skein/rejected_writers.hpp"
 #include "skein/sender_key.hpp"
 
 namespace skein::agent {
@@ -72,7 +73,9 @@ struct SessionCounters {
   std::uint64_t late_steps = 0;
   std::uint64_t local_references = 0;
   std::uint64_t refused_plans = 0;  // valid plans from a participant other than the sender id's holder
+  std::uint64_t rejected_samples = 0;  // control-plane samples not from the run's ground station, future stamps
 };
+
 
 // Why a run ends before its last step.
 enum class EndReason {
@@ -120,6 +123,7 @@ struct Decision {
 
 // A tick as received, its reference window already converted (bad_reference: why it is not).
 struct TickSample {
+  SenderKey from;  // the writer's participant (unknown: not checked)
   std::uint64_t run_id = 0;
   std::int64_t step = 0;
   bool stop = false;
@@ -153,13 +157,26 @@ class AgentSession {
   bool hasMission() const { return have_mission_; }
   // The first valid mission (hasMission() false). False if this agent is not in it (the session
   // then ends with kNotInMission).
-  bool onMission(const SessionConfig& mission, Now now);
+  // `from`: the mission's writer, who is the run's ground station from then on (see expectGround).
+  bool onMission(const SessionConfig& mission, Now now, const SenderKey& from = {});
   // Any mission once one is held: the same run's repeats carry the realtime start time.
-  void onMissionAgain(std::uint64_t run_id, const std::string& mission_id, std::int64_t start_time_ns);
+  void onMissionAgain(std::uint64_t run_id, const std::string& mission_id, std::int64_t start_time_ns,
+                      const SenderKey& from = {}, Now now = {});
   void onObstacleMap(std::uint64_t run_id, std::uint32_t revision, std::vector<Obstacle> obstacles,
-                     const std::string& bad);
+                     const std::string& bad, const SenderKey& from = {}, Now now = {});
   void onReference(std::uint64_t run_id, std::int64_t step, std::vector<ReferencePoint> window,
-                   const std::string& bad);
+                   const std::string& bad, const SenderKey& from = {}, Now now = {});
+  // Where the run's control plane (mission, obstacle map, reference, ticks and stop) comes from.
+  // Without DDS Security anybody on the domain may write it; the agent takes it from one
+  // participant only: the one given (--ground, the ground station's own GUID prefix when it
+  // spawns the agent), else the writer of the mission it took. Samples of the run from any other
+  // participant are dropped, counted per writer and named once, but when the bound ground station
+  // fell silent mid-run (not heard from for half the mission's heartbeat timeout): then the next
+  // participant to speak for the run takes it over (a ground station restarted with --resume).
+  // Unknown senders (all-zero keys) are not checked.
+  void expectGround(const SenderKey& ground) { expected_ground_ = ground; }
+  const SenderKey& ground() const { return ground_; }
+  const std::vector<RejectedWriter>& rejectedWriters() const { return rejected_.list(); }
   // True when the tick is one of a step still to come, and the first of that step (its relayed
   // plans go to onPlan next; a tick repeated for a rejoining agent is taken once).
   bool onTick(TickSample tick, Now now);
@@ -167,7 +184,8 @@ class AgentSession {
   // before its first step the agent takes the UAV up from it (kResume) at step last_step + 1
   // (lockstep: where the barrier waits) or at the step then due (realtime: the steps missed
   // are gone). Until it has it, an agent that finds its run under way does not step.
-  void onResume(std::uint64_t run_id, std::int64_t last_step);
+  // True when taken (the adapter keeps that state); the held state is the ground station's.
+  bool onResume(std::uint64_t run_id, std::int64_t last_step, const SenderKey& from = {}, Now now = {});
   enum class PlanVerdict { kIgnored, kInvalid, kRefused, kAccepted };
   // kIgnored: another run's, or this agent's own. `from` (unknown for relayed plans, which the
   // ground station checked): the first participant whose valid plan comes for an id holds it;
@@ -176,8 +194,11 @@ class AgentSession {
   // one (a restarted agent of that UAV) holds the id from then on.
   // held: the ground station's plan for a lost UAV (held_plan.hpp): used as the UAV's plan, and
   // no claim on its id.
+  // A plan stamped after the step in flight (lockstep: the next step to run or the newest tick;
+  // realtime: the step due at `now` plus one) is nobody's yet: kRefused, counted as rejected, and
+  // it binds no id. (now.system_ns 0: the realtime bound is not checked.)
   PlanVerdict onPlan(std::uint64_t run_id, int sender, const NeighbourPlan& plan, const std::string& bad,
-                     const SenderKey& from = {}, bool held = false);
+                     const SenderKey& from = {}, bool held = false, Now now = {});
   // What the adapter checks on a sample's header before converting it: a sample these reject is
   // one the matching on* call would ignore unread (nothing counted, nothing logged).
   bool ofThisRun(std::uint64_t run_id) const { return have_mission_ && run_id == mission_.run_id; }
@@ -195,6 +216,12 @@ class AgentSession {
   void setSelf(const SenderKey& self) { self_ = self; }
   bool watchesClaims() const { return !fatal_ && next_step_ == 0; }
   void onClaim(const Claim& c);
+  // Another UAV's status in this run, before this agent's first step: its writer's participant
+  // is the one whose plans count for that id (plans bind an id only when no status did; before
+  // step 0 the lower key wins a tie, as the ground station decides; in lockstep a plan binds an id
+  // only once its step was ticked). So an outsider's plan in a neighbour's name, however
+  // plausibly stamped, cannot take the id before the real one's plans.
+  void onPeerStatus(int id, const Claim& c);
   void onClaimGone(const SenderKey& from) { claims_.erase(from); }
   // The ground station's liveliness (alive writers of its tick topic).
   void onGroundLiveliness(int alive_count, Now now);
@@ -250,12 +277,20 @@ class AgentSession {
   void countMissingPlans(std::int64_t k);
   void setState(AgentState s, const std::string& reason = {});
   void notice(Notice::Level level, std::string text);
+  // Origin checks (session_origin.cpp): true when the sample may be taken.
+  bool fromGround(const SenderKey& from, const std::string& topic, Now now);
+  bool stampInBounds(const NeighbourPlan& plan, const SenderKey& from, Now now);
+  void reject(const SenderKey& from, const std::string& topic, const std::string& reason);
   std::int64_t timeoutNs(double s) const { return static_cast<std::int64_t>(s * 1e9); }
   double groundLossS() const { return std::max(mission_.heartbeat_timeout_s, ground_hold_s_); }
 
   int my_id_;
   std::optional<std::uint64_t> wanted_run_;
   SenderKey self_;
+  std::optional<SenderKey> expected_ground_;  // --ground
+  SenderKey ground_;                          // the run's ground station (unknown: not checked)
+  RejectedWriters rejected_;
+  std::int64_t newest_tick_ = -1;             // lockstep: the newest tick's step
   std::map<SenderKey, Claim> claims_;
   std::map<int, SenderKey> plan_senders_;  // per UAV id: the participant whose plans count
   std::map<int, std::int64_t> holder_stamp_;  // per UAV id: the newest stamp of that participant's plans

@@ -18,6 +18,7 @@
 
 #include "skein/metrics.hpp"
 #include "skein/now.hpp"
+#include "skein/rejected_writers.hpp"
 #include "skein/sender_key.hpp"
 
 namespace skein::ground {
@@ -199,8 +200,11 @@ class RunMonitor {
   void onStopSignal(const std::string& name);  // "SIGINT" / "SIGTERM"
   // Another participant's mission for this run id: a second ground station of the run. Before
   // step 0 this one gives way (fails, refused); from step 0 on it keeps the run (the other one
-  // gives way) and warns once.
-  void onOtherGround(const SenderKey& who, const std::string& mission_id);
+  // gives way) and warns once. after_ours: the other mission was written after this ground
+  // station's (its source timestamp): the run is this one's, whose writers the agents are bound
+  // to; the other mission is a copy (an outsider's forgery or a latecomer) and is counted as a
+  // rejected writer.
+  void onOtherGround(const SenderKey& who, const std::string& mission_id, bool after_ours = false);
   // A ground station restarted with --resume: the steps before `steps_logged` are in log.csv
   // (every UAV's row), the agents kept flying. Called before any input. The first tick is that
   // of step steps_logged; the agents' telemetry of the steps they flew meanwhile (their writers'
@@ -241,6 +245,9 @@ class RunMonitor {
   std::uint64_t invalidSamples() const { return invalid_samples_; }
   const std::map<std::string, std::uint64_t>& invalidBySource() const { return invalid_by_source_; }
   const std::vector<RefusedClaim>& refusedClaims() const { return refused_; }
+  // Telemetry stamped ahead of the step in flight (lockstep: the tick out; realtime: the step due
+  // by the clock, plus one), missions of this run written after ours: per writer and topic.
+  const std::vector<RejectedWriter>& rejectedWriters() const { return rejected_writers_.list(); }
   // Every loss in the run, in order, and whether and when its UAV came back.
   const std::vector<Outage>& outages() const { return outages_; }
   // The telemetry records, ordered by step and roster index (takes them).
@@ -271,6 +278,9 @@ class RunMonitor {
   // Binds `from` to u at first contact; false (counted, named once) when another holds it.
   bool claim(UavRecord& u, const SenderKey& from, int pid, const std::string& host);
   RefusedClaim& refusal(const UavRecord& u, const SenderKey& from);
+  void rejectWriter(const SenderKey& from, const std::string& topic, const std::string& reason);
+  // The newest step telemetry may be stamped with now (nullopt: no bound, a resumed start).
+  std::int64_t newestStampAllowed(Now now) const;
   void notice(MonitorNotice::Level level, std::string text);
   UavRecord* find(int id);
   std::int64_t ns(double s) const { return static_cast<std::int64_t>(s * 1e9); }
@@ -306,6 +316,7 @@ class RunMonitor {
   std::uint64_t invalid_samples_ = 0;
   std::map<std::string, std::uint64_t> invalid_by_source_;  // "telemetry:id", "status:id"
   std::vector<RefusedClaim> refused_;
+  RejectedWriters rejected_writers_;
   std::vector<SenderKey> other_grounds_;  // warned about
   std::vector<Outage> outages_;
   std::vector<int> hold_state_;         // kHoldState decisions due

@@ -59,6 +59,7 @@ struct AgentCounters {
   std::uint64_t missing_plans = 0;
   std::uint64_t late_steps = 0;
   std::uint64_t local_references = 0;
+  std::uint64_t rejected_samples = 0;  // dropped for their writer or step stamp
 };
 
 // Throws std::invalid_argument when the scenario does not fit the IDL (e.g. more than 64 UAVs).
