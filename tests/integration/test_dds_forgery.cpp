@@ -1,6 +1,6 @@
 // An outsider on the run's domain (skein_forger) with DDS Security off, writing well-formed
 // samples with the run's id: a forged obstacle map, stop and tick, telemetry of UAV 1 (racing
-// its agent; realtime: every future step at once), a phantom plan in another UAV's name, a forged
+// its agent; realtime: bursts of future steps), a phantom plan in another UAV's name, a forged
 // mission before the agents start. Each is dropped and counted (run_status.json: the agents'
 // rejected_samples, the ground station's rejected_writers), and the run is the clean one: bit for
 // bit skein-sim's in lockstep. Domains 78 .. 83.
@@ -12,7 +12,8 @@ class DdsForgery : public DdsRun {
  protected:
   void SetUp() override {
     DdsRun::SetUp();
-    ASSERT_EQ(run({bin("skein-sim"), "--scenario", kArrow, "--out", (dir / "sim").string(), "--quiet", "--no-plots"},
+    ASSERT_EQ(run({bin("skein-sim"), "--scenario", kArrow, "--qos", qos("ideal"), "--out", (dir / "sim").string(),
+                   "--quiet", "--no-plots"},
                   "sim"),
               0);
     sim = readLog(dir / "sim/log.csv");
@@ -86,7 +87,8 @@ TEST_F(DdsForgery, PhantomPlansInAnotherUavsNameAreDroppedAndCounted) {
   EXPECT_GT(agentsRejected(status), 0) << status.dump();
 }
 
-// Realtime: telemetry of UAV 1 for every future step at once (it replaced every real row).
+// Realtime: telemetry of UAV 1 for future steps, 16 at once, round every future step (all at once
+// replaced every real row).
 TEST_F(DdsForgery, RealtimeTelemetryOfFutureStepsIsDroppedAndCounted) {
   Process f(forger(80, "telemetry", {"--future"}), log("forger"));
   const int code = run(ground(80, "out", {"--spawn", "--quiet", "--clock", "realtime", "--time-scale", "20"}), "ground");
@@ -95,10 +97,13 @@ TEST_F(DdsForgery, RealtimeTelemetryOfFutureStepsIsDroppedAndCounted) {
   ASSERT_EQ(code, 0) << output("ground");
   const Log rows = readLog(dir / "out/log.csv");
   ASSERT_EQ(rows.size(), 2000u);
+  // The forger's rows: UAV 1's start moved 5 km east, at every step.
   const double forged_x = std::stod(cell(sim.at({0, 1}), LogColumn::kX)) + 5000;
+  const double forged_y = std::stod(cell(sim.at({0, 1}), LogColumn::kY));
   int forged_rows = 0;
   for (const auto& [key, row] : rows)
-    forged_rows += key.second == 1 && std::abs(std::stod(cell(row, LogColumn::kX)) - forged_x) < 1;
+    forged_rows += key.second == 1 && std::stod(cell(row, LogColumn::kX)) == forged_x &&
+                   std::stod(cell(row, LogColumn::kY)) == forged_y;
   EXPECT_EQ(forged_rows, 0);
   // Realtime flies close to the simulator's run (plans may come a step late), never 5 km off.
   EXPECT_LT(maxPositionDifference(sim, rows), 1000);

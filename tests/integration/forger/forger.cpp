@@ -51,15 +51,14 @@ void Forger::join() {
   const std::uint64_t run = mission_.run.run_id;
   dds_->joinRun(run);
   const Scope r = Scope::kRun;
-  dds_->reader(dds_->topic<msg::StepTickPubSubType>(kTickTopic), kTickProfile, &ticks_, {}, r);
+  auto* tick_t = dds_->topic<msg::StepTickPubSubType>(kTickTopic);
+  dds_->reader(tick_t, kTickProfile, &ticks_, {}, r);
   switch (o_.forgery) {
     case Forgery::kObstacles:
       obstacles_w_ = dds_->writer(dds_->topic<msg::ObstacleMapPubSubType>(kObstaclesTopic), kObstaclesProfile,
                                   nullptr, {}, r);
       break;
-    case Forgery::kStop: tick_w_ = dds_->writer(dds_->topic<msg::StepTickPubSubType>(kTickTopic), kTickProfile,
-                                                nullptr, {}, r);
-      break;
+    case Forgery::kStop: tick_w_ = dds_->writer(tick_t, kTickProfile, nullptr, {}, r); break;
     case Forgery::kTelemetry:
       telemetry_w_ = dds_->writer(dds_->topic<msg::UavTelemetryPubSubType>(kTelemetryTopic), kTelemetryProfile,
                                   nullptr, {}, r);
@@ -93,12 +92,13 @@ std::int64_t Forger::stepInFlight() const {
 }
 
 void Forger::sendRound(int round) {
+  // One forgery each 0.1 s: a flood faster than the readers take samples would push the real ones
+  // out of their histories (README "Run integrity without DDS Security"), which is no forgery.
+  if (round % 20 != 0) return;
   switch (o_.forgery) {
     case Forgery::kObstacles: forgedObstacles(round); break;
     case Forgery::kStop: forgedTicks(); break;
-    case Forgery::kTelemetry:
-      if (!o_.future || round % 100 == 0) forgedTelemetry();  // every future step: a burst each 0.5 s
-      break;
+    case Forgery::kTelemetry: forgedTelemetry(); break;
     case Forgery::kPlan: forgedPlans(); break;
     case Forgery::kMission:
       if (round == 0) forgedMission();
@@ -140,13 +140,20 @@ void Forger::forgedTicks() {
 }
 
 // UAV 1 (the first roster UAV) 5 km off its start: at the step in flight (racing its agent), or
-// with --future every later step of the mission at once.
+// with --future later steps of the mission, 16 at once (more would push the agent's own samples
+// out of the ground station's reader history, 32 per UAV: a flood, not a forgery), round the
+// future steps burst after burst.
 void Forger::forgedTelemetry() {
   const UavSpec& u = mission_.uavs.front();
   const int n = mission_.controller.planSteps();
   const std::int64_t k = std::max<std::int64_t>(stepInFlight(), 0);
-  const std::int64_t last = o_.future ? mission_.steps - 1 : k;
-  for (std::int64_t s = o_.future ? k + 2 : k; s <= last; ++s) {
+  std::int64_t first = k, last = k;
+  if (o_.future) {
+    const std::int64_t ahead = std::max<std::int64_t>(1, mission_.steps - k - 2);
+    first = std::min<std::int64_t>(k + 2 + (sent_ / 16) % ahead, mission_.steps - 1);
+    last = std::min<std::int64_t>(first + 15, mission_.steps - 1);
+  }
+  for (std::int64_t s = first; s <= last; ++s) {
     StepRecord r;
     r.id = u.id;
     r.step = s;
@@ -173,7 +180,8 @@ void Forger::forgedPlans() {
   const VehicleState& s0 = mission_.uavs.front().initial;
   const int n = mission_.controller.planSteps();
   const std::int64_t k = std::max<std::int64_t>(stepInFlight(), 0);
-  for (std::int64_t stamp = o_.future ? k + 1 : k; stamp <= (o_.future ? k + 20 : k); ++stamp) {
+  const std::int64_t last = std::min<std::int64_t>(o_.future ? k + 20 : k, mission_.steps - 1);
+  for (std::int64_t stamp = o_.future ? k + 1 : k; stamp <= last; ++stamp) {
     NeighbourPlan p;
     p.id = as;
     p.step = stamp;
