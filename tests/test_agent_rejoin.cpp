@@ -96,3 +96,61 @@ TEST_F(AgentSessionTest, HeldPlansOfTheGroundStationAreUsedButClaimNoId) {
 }
 
 }  // namespace
+
+namespace {
+
+using namespace skein;
+using namespace skein::test;
+
+// Lockstep, direct plans: mission time stands still while the barrier waits for a restarted
+// agent, so its plans never look a heartbeat timeout newer than the old holder's. The ground
+// station's release of the id (the held state) or the old holder's lost liveliness frees it;
+// plans the new agent sent before that are taken then.
+TEST_F(AgentSessionTest, ANeighboursRestartedAgentHoldsItsPlansOnceTheOldWritersLivelinessEnds) {
+  SessionConfig c = mission();
+  c.steps = 100;
+  ready(c);
+  using V = AgentSession::PlanVerdict;
+  ASSERT_EQ(session.onPlan(kRun, 2, plan(2, 4), "", key(2)), V::kAccepted);
+  ASSERT_EQ(session.onPlan(kRun, 3, plan(3, 4), "", key(3)), V::kAccepted);
+  // The restarted agent of UAV 2 is quicker than the old one's lease: refused, kept.
+  EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 5), "", key(9)), V::kRefused);
+  session.onPlanWriterGone(key(7));  // nobody's: nothing changes
+  EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 5), "", key(8)), V::kRefused);
+  session.onPlanWriterGone(key(2));
+  EXPECT_TRUE(noticed("UAV 2's plans now come from participant " + key(8).text()));
+  // The newest contender's plan was taken (UAV 2's step 5 is seen), and it holds the id.
+  EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 6), "", key(8)), V::kAccepted);
+  EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 6), "", key(2)), V::kRefused);
+  EXPECT_EQ(session.onPlan(kRun, 3, plan(3, 5), "", key(3)), V::kAccepted);  // UAV 3 kept its holder
+}
+
+TEST_F(AgentSessionTest, AFreedIdGoesToTheFirstValidPlanAfterIt) {
+  SessionConfig c = mission();
+  c.steps = 100;
+  ready(c);
+  using V = AgentSession::PlanVerdict;
+  ASSERT_EQ(session.onPlan(kRun, 2, plan(2, 4), "", key(2)), V::kAccepted);
+  session.onPlanWriterGone(key(2));
+  EXPECT_TRUE(noticed("UAV 2's plan writer (participant " + key(2).text() + ") is gone"));
+  EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 5), "", key(9)), V::kAccepted);
+  EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 6), "", key(2)), V::kRefused);
+}
+
+TEST_F(AgentSessionTest, TheGroundStationsReleaseOfANeighbourFreesItsIdForTheRestartedAgent) {
+  SessionConfig c = mission();
+  c.steps = 100;
+  ready(c);
+  using V = AgentSession::PlanVerdict;
+  ASSERT_EQ(session.onPlan(kRun, 2, plan(2, 4), "", key(2)), V::kAccepted);
+  EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 5), "", key(9)), V::kRefused);  // before the release came
+  session.onUavReleased(kRun + 1, 2);  // another run's: nothing
+  session.onUavReleased(kRun, 1);      // its own id: nothing
+  EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 5), "", key(9)), V::kRefused);
+  session.onUavReleased(kRun, 2);
+  EXPECT_TRUE(noticed("the ground station released UAV 2 (its held state came)"));
+  EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 6), "", key(9)), V::kAccepted);
+  EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 7), "", key(2)), V::kRefused);
+}
+
+}  // namespace

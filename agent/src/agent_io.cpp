@@ -76,6 +76,9 @@ void Agent::pump() {
       for (auto& item : plan_in_.drain())
         handlePlan(item.sample, item.source_ns, item.reception_ns, senderOf(item.publication));
   }
+  // A neighbour's plan writer gone (lease 2 s, deploy/qos/endpoints.xml): its UAV id is free.
+  for (const LivelinessEvent& e : plan_in_.drainLiveliness())
+    if (e.alive_change < 0) session_.onPlanWriterGone(senderOf(e.publication));
   for (const LivelinessEvent& e : tick_in_.drainLiveliness()) session_.onGroundLiveliness(e.alive_count, t);
   if (session_.awaitsPeers()) session_.setMatching(matching());
   session_.advance(t);
@@ -125,7 +128,11 @@ void Agent::takeClaims() {
 void Agent::takeHeldState() {
   for (auto& item : held_state_in_.drain()) {
     const msg::UavTelemetry& m = item.sample;
-    if (m.id() != opt_.id || !session_.ofThisRun(m.run_id()) || session_.nextStep() > 0) continue;
+    if (m.id() != opt_.id) {  // a neighbour lost: its id is free for its restarted agent's plans
+      session_.onUavReleased(m.run_id(), m.id());
+      continue;
+    }
+    if (!session_.ofThisRun(m.run_id()) || session_.nextStep() > 0) continue;
     StepRecord record;
     AgentCounters ignored;
     msg::UavPlan plan;

@@ -152,6 +152,7 @@ AgentSession::PlanVerdict AgentSession::onPlan(std::uint64_t run_id, int sender,
       holder->second = from;
     }
     if (!first && holder->second != from) {
+      keepContender(sender, plan, from);
       if (counters_.refused_plans++ == 0)
         notice(Notice::Level::kWarn,
                fmt::format("refused plans of UAV {} from participant {}: UAV {}'s plans come from participant {} "
@@ -161,11 +162,48 @@ AgentSession::PlanVerdict AgentSession::onPlan(std::uint64_t run_id, int sender,
     }
     std::int64_t& stamp = holder_stamp_.emplace(sender, plan.step).first->second;
     stamp = std::max(stamp, plan.step);
+    if (const auto c = contenders_.find(sender); c != contenders_.end() && c->second.from == from)
+      contenders_.erase(c);
   }
   auto [it, inserted] = seen_.emplace(sender, plan.step);
   if (!inserted) it->second = std::max(it->second, plan.step);
   pending_.push_back(plan);
   return PlanVerdict::kAccepted;
+}
+
+void AgentSession::keepContender(int sender, const NeighbourPlan& plan, const SenderKey& from) {
+  Contender& c = contenders_[sender];
+  if (c.from != from) c = Contender{from, {}};
+  c.plans.push_back(plan);
+  if (c.plans.size() > kContenderPlans) c.plans.erase(c.plans.begin());
+}
+
+void AgentSession::onPlanWriterGone(const SenderKey& from) {
+  if (!have_mission_ || !from.known()) return;
+  std::vector<int> freed;
+  for (const auto& [id, holder] : plan_senders_)
+    if (holder == from) freed.push_back(id);
+  for (int id : freed)
+    releasePlanSender(id, fmt::format("UAV {}'s plan writer (participant {}) is gone", id, from.text()));
+}
+
+void AgentSession::onUavReleased(std::uint64_t run_id, int id) {
+  if (!ofThisRun(run_id) || id == my_id_ || plan_senders_.count(id) == 0) return;
+  releasePlanSender(id, fmt::format("the ground station released UAV {} (its held state came)", id));
+}
+
+void AgentSession::releasePlanSender(int id, const std::string& why) {
+  plan_senders_.erase(id);
+  holder_stamp_.erase(id);
+  notice(Notice::Level::kInfo, why + ": the next participant to send its plans holds them");
+  const auto c = contenders_.find(id);
+  if (c == contenders_.end()) return;
+  const Contender next = c->second;
+  contenders_.erase(c);
+  notice(Notice::Level::kInfo,
+         fmt::format("UAV {}'s plans now come from participant {} ({} of its plans refused before, taken now)", id,
+                     next.from.text(), next.plans.size()));
+  for (const NeighbourPlan& p : next.plans) onPlan(mission_.run_id, id, p, "", next.from);
 }
 
 void AgentSession::onClaim(const Claim& c) {

@@ -45,6 +45,8 @@
                  time_scale in realtime runs, and not at all in lockstep runs
                  (which may run slower than real time), where the controller
                  discards plans older than max_plan_age_steps by their stamp.
+                 AUTOMATIC liveliness, lease 2 s: a neighbour's lost agent
+                 frees its UAV id for the restarted one.
     telemetry_*  UavTelemetry: RELIABLE, KEEP_LAST 32 per UAV, TRANSIENT_LOCAL: a
                  ground station restarted with skein-ground --resume gets the
                  steps the agents flew while it was gone (at most two).
@@ -87,6 +89,17 @@
         <durability>
           <kind>VOLATILE</kind>
         </durability>
+        <!-- Lease 2 s: a neighbour whose agent died frees its UAV id for the
+             restarted one (AgentSession::onPlanWriterGone). -->
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>
+            <sec>2</sec>
+          </lease_duration>
+          <announcement_period>
+            <nanosec>500000000</nanosec>
+          </announcement_period>
+        </liveliness>
         <lifespan>
           <duration>
             <sec>3</sec>
@@ -126,6 +139,12 @@
         <durability>
           <kind>VOLATILE</kind>
         </durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>
+            <sec>2</sec>
+          </lease_duration>
+        </liveliness>
         <lifespan>
           <duration>
             <sec>3</sec>

@@ -43,6 +43,29 @@ class DdsRejoin : public DdsRun {
       agents.push_back(std::make_unique<Process>(agentArgs(domain, id, run_id), log("agent" + std::to_string(id))));
     return agents;
   }
+  // SIGKILLs UAV id's agent and starts it again with the same arguments.
+  std::unique_ptr<Process> killAndRestart(std::vector<std::unique_ptr<Process>>& agents, int domain, int id,
+                                          const std::string& run_id) {
+    agents[static_cast<std::size_t>(id - 1)]->signal(SIGKILL);
+    EXPECT_TRUE(agents[static_cast<std::size_t>(id - 1)]->wait(10s).has_value());
+    return std::make_unique<Process>(agentArgs(domain, id, run_id), log("agent" + std::to_string(id) + "_again"));
+  }
+  // Lockstep, 8000 steps (the kill lands mid-run), run id DOMAIN01: UAV 3's agent killed and
+  // restarted; the ground station and the restarted agent exit 0, one outage recorded.
+  void flyLockstepWithRejoin(int domain, std::vector<std::string> ground_extra) {
+    const std::string run_id = std::to_string(domain) + "01";
+    const auto scenario = longArrow();
+    auto agents = startAgents(domain, run_id);
+    ground_extra.insert(ground_extra.begin(), {"--run-id", run_id});
+    Process g(ground(domain, "out", ground_extra, scenario), log("ground"));
+    ASSERT_TRUE(underWay("out")) << g.output();
+    const auto again = killAndRestart(agents, domain, 3, run_id);
+    ASSERT_EQ(g.wait(150s), std::optional<int>(0)) << g.output() << "\n--- restarted agent:\n" << again->output();
+    EXPECT_EQ(again->wait(30s), std::optional<int>(0)) << again->output();
+    const auto status = readJsonFile(dir / "out/run_status.json");
+    EXPECT_EQ(status["completed"], true) << status.dump();
+    ASSERT_EQ(status["outages"].size(), 1u) << status.dump();
+  }
   // The run is under way: its status file says so, with some steps in log.csv.
   bool underWay(const std::string& out, std::int64_t steps = 20) {
     return waitForJson(dir / out / "run_status.json", [&](const nlohmann::json& j) {
@@ -54,18 +77,8 @@ class DdsRejoin : public DdsRun {
 // Lockstep: UAV 3's agent killed mid-run and started again with the same arguments: the barrier
 // waits for it, it resumes where it was, the run completes with every step of every UAV.
 TEST_F(DdsRejoin, LockstepAgentKilledAndRestartedTakesItsUavUpAgain) {
-  const auto scenario = longArrow();  // 8000 steps: the kill lands mid-run
-  auto agents = startAgents(61, "6101");
-  Process g(ground(61, "out", {"--run-id", "6101"}, scenario), log("ground"));
-  ASSERT_TRUE(underWay("out")) << g.output();
-  agents[2]->signal(SIGKILL);
-  ASSERT_TRUE(agents[2]->wait(10s).has_value());
-  Process again(agentArgs(61, 3, "6101"), log("agent3_again"));
-  ASSERT_EQ(g.wait(150s), std::optional<int>(0)) << g.output() << "\n--- restarted agent:\n" << again.output();
-  EXPECT_EQ(again.wait(30s), std::optional<int>(0)) << again.output();
+  ASSERT_NO_FATAL_FAILURE(flyLockstepWithRejoin(61, {}));
   const auto status = readJsonFile(dir / "out/run_status.json");
-  EXPECT_EQ(status["completed"], true) << status.dump();
-  ASSERT_EQ(status["outages"].size(), 1u) << status.dump();
   const auto summary = readJsonFile(dir / "out/summary.json");
   ASSERT_EQ(summary["outages"].size(), 1u) << summary.dump();
   const nlohmann::json& o = summary["outages"][0];
@@ -79,6 +92,24 @@ TEST_F(DdsRejoin, LockstepAgentKilledAndRestartedTakesItsUavUpAgain) {
   EXPECT_EQ(out.size(), 5u * 8000u);
   for (int id = 1; id <= 5; ++id) EXPECT_EQ(rowsOf(out, id), 8000u) << "UAV " << id;
   EXPECT_TRUE(status["refused_claims"].empty()) << status.dump();  // the restart is no impostor
+}
+
+// Lockstep with direct plans: the neighbours take the restarted agent's plans (the ground
+// station's held state released UAV 3's id; mission time stood still, so its old plans never
+// looked stale). At most one step flies without UAV 3's plan: the killed agent's last one, if it
+// died after its telemetry (written first) and before its plan left; before, the 5 steps after
+// the rejoin did (until its plans were a heartbeat timeout of mission time newer).
+TEST_F(DdsRejoin, LockstepDirectPlansNeighboursTakeTheRestartedAgentsPlans) {
+  ASSERT_NO_FATAL_FAILURE(flyLockstepWithRejoin(84, {"--plan-exchange", "direct"}));
+  const auto status = readJsonFile(dir / "out/run_status.json");
+  EXPECT_EQ(status["outages"][0]["rejoined_at_step"], status["outages"][0]["lost_at_step"]) << status.dump();
+  for (const char* id : {"1", "2", "4", "5"})
+    EXPECT_LE(status["agents"][id]["missing_plans"].get<int>(), 1) << "UAV " << id << " flew without UAV 3's plan\n"
+                                                                   << status.dump();
+  const auto summary = readJsonFile(dir / "out/summary.json");
+  EXPECT_EQ(summary["collisions"], 0);
+  const Log out = readLog(dir / "out/log.csv");
+  for (int id = 1; id <= 5; ++id) EXPECT_EQ(rowsOf(out, id), 8000u) << "UAV " << id;
 }
 
 // Not restarted: the run fails after --rejoin-timeout-s naming the UAV.
@@ -107,9 +138,8 @@ TEST_F(DdsRejoin, RealtimeAgentKilledAndRestartedTakesItsUavUpAgain) {
   auto agents = startAgents(63, "6301");
   Process g(ground(63, "out", {"--run-id", "6301", "--clock", "realtime", "--time-scale", "8"}), log("ground"));
   ASSERT_TRUE(underWay("out", 60)) << g.output();
-  agents[2]->signal(SIGKILL);
-  ASSERT_TRUE(agents[2]->wait(10s).has_value());
-  Process again(agentArgs(63, 3, "6301"), log("agent3_again"));
+  const auto again_p = killAndRestart(agents, 63, 3, "6301");
+  Process& again = *again_p;
   ASSERT_EQ(g.wait(150s), std::optional<int>(0)) << g.output() << "\n--- restarted agent:\n" << again.output();
   again.wait(30s);
   const auto summary = readJsonFile(dir / "out/summary.json");

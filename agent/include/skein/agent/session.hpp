@@ -178,6 +178,15 @@ class AgentSession {
   // no claim on its id.
   PlanVerdict onPlan(std::uint64_t run_id, int sender, const NeighbourPlan& plan, const std::string& bad,
                      const SenderKey& from = {}, bool held = false);
+  // A neighbour's UAV id is free again, and the next valid plan for it binds it: the ground
+  // station released it (onUavReleased: it found the UAV lost and republished its held state),
+  // or the participant holding it lost its plan writer's liveliness (onPlanWriterGone: Fast DDS
+  // reports a SIGKILLed one only at the end of its participant lease). This is how a restarted
+  // agent's plans are taken in lockstep, where mission time stands still while the barrier waits
+  // for it (the stale-holder rule of onPlan never fires). The refused plans of the newest other
+  // participant for such an id (sent before the release came) are taken then.
+  void onUavReleased(std::uint64_t run_id, int id);
+  void onPlanWriterGone(const SenderKey& from);
   // What the adapter checks on a sample's header before converting it: a sample these reject is
   // one the matching on* call would ignore unread (nothing counted, nothing logged).
   bool ofThisRun(std::uint64_t run_id) const { return have_mission_ && run_id == mission_.run_id; }
@@ -235,6 +244,8 @@ class AgentSession {
  private:
   enum class Phase { kWaitingMission, kPreparing, kWaitingStart, kRunning, kFlushing, kFinished, kEnded };
   std::optional<Decision> endDecision();
+  void keepContender(int sender, const NeighbourPlan& plan, const SenderKey& from);
+  void releasePlanSender(int id, const std::string& why);
   std::optional<Decision> idTaken();
   Decision readiness(Now now);
   Decision lockstepStep(Now now);
@@ -259,6 +270,12 @@ class AgentSession {
   std::map<SenderKey, Claim> claims_;
   std::map<int, SenderKey> plan_senders_;  // per UAV id: the participant whose plans count
   std::map<int, std::int64_t> holder_stamp_;  // per UAV id: the newest stamp of that participant's plans
+  struct Contender {
+    SenderKey from;
+    std::vector<NeighbourPlan> plans;  // its newest refused plans, oldest first
+  };
+  static constexpr std::size_t kContenderPlans = 8;  // the plan QoS's depth per UAV
+  std::map<int, Contender> contenders_;  // per UAV id: the newest participant refused for it
   Phase phase_ = Phase::kWaitingMission;
   bool have_mission_ = false;
   SessionConfig mission_;
