@@ -9,6 +9,7 @@
 #include "samples.hpp"
 #include "sample_properties.hpp"
 #include "skein/dds/convert.hpp"
+#include "skein/held_plan.hpp"
 #include "skein/dds/type_support.hpp"
 #include "skeinPubSubTypes.h"
 
@@ -19,6 +20,15 @@ using namespace skein::fuzz;
 namespace msg = skein::msg;
 
 const SampleContext* g_context = nullptr;
+
+// heldState's raw output (the agent clamps speed and roll to the bounds after it): finite.
+void requireFiniteState(const VehicleState& s) {
+  requireFinite(s.x_m, "held state x_m");
+  requireFinite(s.y_m, "held state y_m");
+  requireFinite(s.heading_rad, "held state heading_rad");
+  requireFinite(s.speed_mps, "held state speed_mps");
+  requireFinite(s.roll_rad, "held state roll_rad");
+}
 
 // As the DataReader does with the type support the programs register: false when the bytes
 // are not a sample of this type.
@@ -92,6 +102,11 @@ void fuzzTelemetry(const std::uint8_t* d, std::size_t n) {
   NeighbourPlan plan;
   SKEIN_FUZZ_REQUIRE(dds::fromPlan(relayed, g_context->plan_steps, plan).empty(), "a relayed plan is a valid plan");
   requirePlan(plan, g_context->plan_steps);
+  // As a held state (skein_held_state, the same type): a restarted agent resumes on the plan's
+  // continuation, which must stay finite however long the UAV was away.
+  const ControllerParams& p = g_context->scenario.controller;
+  for (std::int64_t k : {r.step + 1, r.step + 5, r.step + 4000})
+    requireFiniteState(heldState(plan, k, g_context->scenario.dt_s, p.vehicle.gravity_mps2));
 }
 
 void fuzzStatus(const std::uint8_t* d, std::size_t n) {

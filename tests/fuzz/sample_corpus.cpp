@@ -1,5 +1,6 @@
 // Writes the received-sample fuzzer's seed corpus: one valid sample of every message type from
 // paper_arrow, as its writer publishes it (type byte + CDR bytes, samples.hpp). Usage: DIR.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -7,6 +8,7 @@
 
 #include "samples.hpp"
 #include "skein/dds/convert.hpp"
+#include "skein/held_plan.hpp"
 #include "skein/reference.hpp"
 #include "skeinPubSubTypes.h"
 
@@ -55,6 +57,34 @@ StepRecord recordOf(const UavSpec& u, std::int64_t step, double dt_s) {
   return r;
 }
 
+// A lost UAV's slot as the ground station holds it: its plan continued (held_plan.hpp) and
+// flagged held, on skein_plan, in a relayed tick, and its last telemetry on skein_held_state (a
+// UavTelemetry: the telemetry target checks it as the restarted agent does).
+void writeHeld(const std::filesystem::path& dir, const SampleContext& c, std::uint64_t run_id) {
+  const UavSpec& u = c.scenario.uavs.back();
+  const NeighbourPlan last = planOf(c, u, 40);
+  msg::UavPlan held = dds::toPlan(run_id, heldPlan(last, 46), 2'000'000);
+  held.held(true);
+  write<msg::UavPlanPubSubType>(dir, SampleType::kPlan, held, 1);
+  msg::UavPlan far = dds::toPlan(run_id, heldPlan(last, 40 + 4000), 2'000'000);  // long held: far continued
+  far.held(true);
+  write<msg::UavPlanPubSubType>(dir, SampleType::kPlan, far, 2);
+  msg::StepTick tick;
+  tick.run_id(run_id);
+  tick.step(47);
+  tick.obstacle_revision(1);
+  tick.plans().push_back(held);
+  write<msg::StepTickPubSubType>(dir, SampleType::kTick, tick, 2);
+  write<msg::UavTelemetryPubSubType>(dir, SampleType::kTelemetry,
+                                     dds::toTelemetry(run_id, recordOf(u, 40, c.scenario.dt_s), {}, last), 1);
+  StepRecord turning = recordOf(u, 40, c.scenario.dt_s);  // held state in a turn at the roll bound
+  turning.command << c.scenario.controller.bounds.speed_max_mps, c.scenario.controller.bounds.roll_max_rad;
+  NeighbourPlan arc = last;
+  for (int s = 0; s <= arc.horizon; ++s)
+    arc.positions[s] = Position(u.initial.x_m + 300 * std::sin(0.2 * s), u.initial.y_m + 300 * std::cos(0.2 * s));
+  write<msg::UavTelemetryPubSubType>(dir, SampleType::kTelemetry, dds::toTelemetry(run_id, turning, {}, arc), 2);
+}
+
 void writeCorpus(const std::filesystem::path& dir) {
   const SampleContext c = paperContext();
   const Scenario& sc = c.scenario;
@@ -84,6 +114,7 @@ void writeCorpus(const std::filesystem::path& dir) {
   write<msg::StepTickPubSubType>(dir, SampleType::kTick, stop, 1);
   write<msg::UavTelemetryPubSubType>(dir, SampleType::kTelemetry,
                                      dds::toTelemetry(run.run_id, recordOf(u, 3, sc.dt_s), {}, plan));
+  writeHeld(dir, c, run.run_id);
   msg::AgentStatus status;
   status.id(u.id);
   status.run_id(run.run_id);
