@@ -112,6 +112,7 @@ TEST_F(AgentSessionTest, ANeighboursRestartedAgentHoldsItsPlansOnceTheOldWriters
   SessionConfig c = mission();
   c.steps = 100;
   ready(c);
+  ASSERT_TRUE(session.onTick(tick(8), t));  // the run's ticks are out to step 8: no stamp below is ahead
   using V = AgentSession::PlanVerdict;
   ASSERT_EQ(session.onPlan(kRun, 2, plan(2, 4), "", key(2)), V::kAccepted);
   ASSERT_EQ(session.onPlan(kRun, 3, plan(3, 4), "", key(3)), V::kAccepted);
@@ -131,6 +132,7 @@ TEST_F(AgentSessionTest, AFreedIdGoesToTheFirstValidPlanAfterIt) {
   SessionConfig c = mission();
   c.steps = 100;
   ready(c);
+  ASSERT_TRUE(session.onTick(tick(8), t));  // the run's ticks are out to step 8: no stamp below is ahead
   using V = AgentSession::PlanVerdict;
   ASSERT_EQ(session.onPlan(kRun, 2, plan(2, 4), "", key(2)), V::kAccepted);
   session.onPlanWriterGone(key(2));
@@ -143,6 +145,7 @@ TEST_F(AgentSessionTest, TheGroundStationsReleaseOfANeighbourFreesItsIdForTheRes
   SessionConfig c = mission();
   c.steps = 100;
   ready(c);
+  ASSERT_TRUE(session.onTick(tick(8), t));  // the run's ticks are out to step 8: no stamp below is ahead
   using V = AgentSession::PlanVerdict;
   ASSERT_EQ(session.onPlan(kRun, 2, plan(2, 4), "", key(2)), V::kAccepted);
   EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 5), "", key(9)), V::kRefused);  // before the release came
@@ -153,6 +156,27 @@ TEST_F(AgentSessionTest, TheGroundStationsReleaseOfANeighbourFreesItsIdForTheRes
   EXPECT_TRUE(noticed("the ground station released UAV 2 (its held state came)"));
   EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 6), "", key(9)), V::kAccepted);
   EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 7), "", key(2)), V::kRefused);
+}
+
+TEST_F(AgentSessionTest, OnlyTheRunsGroundStationReleasesANeighbour) {
+  // A held state is control plane: one from another participant frees no id (counted, named).
+  SessionConfig c = mission();
+  c.steps = 100;
+  ASSERT_TRUE(session.onMission(c, t, key(50)));
+  ASSERT_EQ(next().kind, Kind::kStartMission);
+  session.onObstacleMap(kRun, 1, {}, "", key(50));
+  session.setMatching(allMatched(2));
+  ASSERT_EQ(next().kind, Kind::kReady);
+  TickSample out_to_8 = tick(8);  // the run's ticks are out to step 8
+  out_to_8.from = key(50);
+  ASSERT_TRUE(session.onTick(out_to_8, t));
+  using V = AgentSession::PlanVerdict;
+  ASSERT_EQ(session.onPlan(kRun, 2, plan(2, 4), "", key(2)), V::kAccepted);
+  session.onUavReleased(kRun, 2, key(9), t);  // the would-be impostor frees it itself: refused
+  EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 5), "", key(9)), V::kRefused);
+  EXPECT_GE(session.counters().rejected_samples, 1);
+  session.onUavReleased(kRun, 2, key(50), t);  // the ground station's
+  EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 6), "", key(9)), V::kAccepted);
 }
 
 }  // namespace
