@@ -94,7 +94,8 @@ json rowOf(const RunResult& r, const fs::path& out, int agents, const std::strin
 // One lockstep run of `scenario` with `agents` agents; `discovery` "simple" or "server";
 // `exchange` "relayed" or "direct".
 DdsRun runOne(const E2eOptions& o, const std::string& scenario, int agents, const std::string& discovery,
-              const std::string& exchange, int domain, const std::string& name) {
+              const std::string& exchange, int domain, const std::string& name,
+              const std::string& keys_dir = "") {
   DdsRun run;
   const fs::path out = fs::path(o.work_dir) / name;
   fs::remove_all(out);
@@ -102,20 +103,23 @@ DdsRun runOne(const E2eOptions& o, const std::string& scenario, int agents, cons
   process::Child server;  // killed with its group on every way out
   if (discovery == "server") server = startDiscoveryServer(o, domain, name, dds);
   const double limit_s = 60 + 3.0 * agents;
-  const RunResult r =
-      runGround({o.bin_dir + "/skein-ground", "--spawn", "--clock", "lockstep", "--scenario", scenario, "--qos",
-                 o.deploy_dir + "/qos/paper_delay.xml", "--dds", dds, "--domain", std::to_string(domain), "--out",
-                 out.string(), "--no-plots", "--quiet", "--timeout-s", std::to_string(30 + agents),
-                 "--plan-exchange", exchange,
-                 // A loaded 2-core machine may starve one of 50 agents for seconds: the
-                 // benchmark measures speed, the default 3 s loss detection is tested elsewhere.
-                 "--heartbeat-timeout-s", "10", "--step-timeout-s", "30"},
-                fs::path(o.work_dir) / (name + ".log"), limit_s);
+  std::vector<std::string> argv = {
+      o.bin_dir + "/skein-ground", "--spawn", "--clock", "lockstep", "--scenario", scenario, "--qos",
+      o.deploy_dir + "/qos/paper_delay.xml", "--dds", dds, "--domain", std::to_string(domain), "--out",
+      out.string(), "--no-plots", "--quiet", "--timeout-s", std::to_string(30 + agents),
+      "--plan-exchange", exchange,
+      // A loaded 2-core machine may starve one of 50 agents for seconds: the
+      // benchmark measures speed, the default 3 s loss detection is tested elsewhere.
+      "--heartbeat-timeout-s", "10", "--step-timeout-s", "30"};
+  // The ground station's own files; --spawn gives each agent its directory beside them.
+  if (!keys_dir.empty()) argv.insert(argv.end(), {"--security", keys_dir + "/ground"});
+  const RunResult r = runGround(argv, fs::path(o.work_dir) / (name + ".log"), limit_s);
   if (server.pid() > 0) {
     server.signalGroup(SIGTERM);
     server.wait();
   }
   run.row = rowOf(r, out, agents, discovery, exchange, run.ok);
+  run.row["security"] = keys_dir.empty() ? "plain" : "secure";
   if (!run.ok)
     spdlog::warn("{}: the run did not complete (exit {}): see {}", name, r.exit_code,
                  (fs::path(o.work_dir) / (name + ".log")).string());
@@ -131,6 +135,21 @@ int runTool(const std::vector<std::string>& argv) {
     spdlog::error("e2e: {}", e.what());
     return 127;
   }
+}
+
+// A fleet's DDS Security files for `scenario` (make_keys.sh), in the work folder; "" when
+// they could not be made (logged: no secure runs then).
+std::string makeKeys(const E2eOptions& o, const std::string& scenario, const std::string& name) {
+  const fs::path dir = fs::path(o.work_dir) / ("keys_" + name);
+  fs::remove_all(dir);
+  const std::vector<std::string> cmd = {o.deploy_dir + "/security/make_keys.sh", scenario, dir.string()};
+  if (runTool(cmd) == 0) return dir.string();
+  spdlog::error("e2e: {} failed: no secure runs of {}", process::commandLine(cmd), name);
+  return "";
+}
+
+bool wants(const std::vector<std::string>& list, const char* item) {
+  return std::find(list.begin(), list.end(), item) != list.end();
 }
 
 // bench.json "dds_by_plan_exchange" of one exchange: the medians of its completed runs.
@@ -167,16 +186,29 @@ json medians(const std::string& ex, const std::vector<json>& runs) {
 // 5 agents, paper_arrow, simple discovery: per plan exchange, the median of the repeats, each
 // one listed. The runs of the exchanges alternate (the VM's speed drifts).
 void runFiveAgents(const E2eOptions& o, const std::string& arrow, int& domain, json& bench) {
-  std::map<std::string, std::vector<json>> runs_by;
+  std::map<std::string, std::vector<json>> runs_by, secure_by;
+  const std::string keys = wants(o.security, "secure") ? makeKeys(o, arrow, "paper_arrow") : "";
   for (int i = 0; i < o.repeats; ++i)
     for (const std::string& ex : o.plan_exchange) {
-      spdlog::info("e2e: paper_arrow, 5 agents, plans {}, run {} of {} (domain {})", ex, i + 1, o.repeats, domain);
-      runs_by[ex].push_back(runOne(o, arrow, 5, "simple", ex, domain, "dds5_" + ex + "_" + std::to_string(i + 1)).row);
-      ++domain;
+      const std::string run = ex + "_" + std::to_string(i + 1);
+      if (wants(o.security, "plain")) {
+        spdlog::info("e2e: paper_arrow, 5 agents, plans {}, run {} of {} (domain {})", ex, i + 1, o.repeats, domain);
+        runs_by[ex].push_back(runOne(o, arrow, 5, "simple", ex, domain++, "dds5_" + run).row);
+      }
+      if (!keys.empty()) {
+        spdlog::info("e2e: paper_arrow, 5 agents, plans {}, secure, run {} of {} (domain {})", ex, i + 1,
+                     o.repeats, domain);
+        secure_by[ex].push_back(runOne(o, arrow, 5, "simple", ex, domain++, "dds5_secure_" + run, keys).row);
+      }
     }
   bench["dds_by_plan_exchange"] = json::object();
-  for (const std::string& ex : o.plan_exchange) bench["dds_by_plan_exchange"][ex] = medians(ex, runs_by[ex]);
-  if (!o.plan_exchange.empty()) bench["dds"] = bench["dds_by_plan_exchange"][o.plan_exchange.front()];
+  bench["dds_secure_by_plan_exchange"] = json::object();
+  for (const std::string& ex : o.plan_exchange) {
+    if (wants(o.security, "plain")) bench["dds_by_plan_exchange"][ex] = medians(ex, runs_by[ex]);
+    if (!keys.empty()) bench["dds_secure_by_plan_exchange"][ex] = medians(ex, secure_by[ex]);
+  }
+  if (!o.plan_exchange.empty() && bench["dds_by_plan_exchange"].contains(o.plan_exchange.front()))
+    bench["dds"] = bench["dds_by_plan_exchange"][o.plan_exchange.front()];
 }
 
 // Scale: N agents from skein-scenario (a V of N slots from paper_arrow), each discovery.
@@ -190,15 +222,23 @@ void runScale(const E2eOptions& o, const std::string& arrow, int& domain, json& 
       spdlog::error("e2e: {} failed: no scale run with {} agents", process::commandLine(gen), n);
       continue;
     }
+    const std::string keys =
+        wants(o.security, "secure") ? makeKeys(o, yaml, "scale_n" + std::to_string(n)) : "";
     for (const std::string& ex : o.plan_exchange)
       for (const std::string& disc : o.discovery) {
         if (disc == "server" && !fs::exists("/usr/bin/fast-discovery-server")) {
           spdlog::warn("e2e: /usr/bin/fast-discovery-server not installed (fastdds-tools): no server runs");
           continue;
         }
-        spdlog::info("e2e: scale N = {}, plans {}, {} discovery (domain {})", n, ex, disc, domain);
-        DdsRun r = runOne(o, yaml, n, disc, ex, domain++, "scale_n" + std::to_string(n) + "_" + ex + "_" + disc);
-        scale.push_back(r.row);
+        const std::string name = "scale_n" + std::to_string(n) + "_" + ex + "_" + disc;
+        if (wants(o.security, "plain")) {
+          spdlog::info("e2e: scale N = {}, plans {}, {} discovery (domain {})", n, ex, disc, domain);
+          scale.push_back(runOne(o, yaml, n, disc, ex, domain++, name).row);
+        }
+        if (!keys.empty() && disc == "simple") {
+          spdlog::info("e2e: scale N = {}, plans {}, {} discovery, secure (domain {})", n, ex, disc, domain);
+          scale.push_back(runOne(o, yaml, n, disc, ex, domain++, name + "_secure", keys).row);
+        }
       }
   }
   bench["scale"] = scale;
@@ -254,27 +294,33 @@ std::string formatE2e(const nlohmann::json& bench) {
   auto num = [](const json& j, const char* k) {
     return j.is_object() && j.contains(k) && j[k].is_number() ? j[k].get<double>() : 0.0;
   };
-  const json by_exchange = bench.value("dds_by_plan_exchange", json::object());  // items() needs an lvalue
+  for (const char* security : {"plain", "secure"}) {
+  const bool secure = std::string(security) == "secure";
+  const json by_exchange =  // items() needs an lvalue
+      bench.value(secure ? "dds_secure_by_plan_exchange" : "dds_by_plan_exchange", json::object());
   for (const auto& [ex, d] : by_exchange.items()) {
     std::snprintf(buf, sizeof buf,
-                  "DDS lockstep paper_arrow, 5 agents, plans %s%s (median of %d completed runs): %.2f s wall, "
+                  "DDS lockstep paper_arrow, 5 agents, plans %s%s%s (median of %d completed runs): %.2f s wall, "
                   "start-up %.2f s, 400 steps %.2f s\n  step latency p50 %.0f us p99 %.0f us; plan delivery "
                   "p50 %.0f us p99 %.0f us; %.2f ms CPU/step; %.1f MB RSS/agent\n",
-                  ex.c_str(), bench.contains("dds") && bench["dds"].value("plan_exchange", "") == ex ? " (\"dds\")" : "",
+                  ex.c_str(), secure ? ", DDS Security" : "",
+                  !secure && bench.contains("dds") && bench["dds"].value("plan_exchange", "") == ex ? " (\"dds\")" : "",
                   d.value("completed_runs", 0), num(d, "wall_s"), num(d, "startup_s"), num(d, "steps_wall_s"),
                   num(d["step_latency_us"], "p50"), num(d["step_latency_us"], "p99"),
                   num(d["delivery_latency_us"], "p50"), num(d["delivery_latency_us"], "p99"),
                   1e3 * num(d, "cpu_s_per_step"), num(d, "rss_mb_per_agent"));
     out += buf;
   }
+  }
   if (bench.contains("scale") && bench["scale"].is_array() && !bench["scale"].empty()) {
-    std::snprintf(buf, sizeof buf, "%5s %-8s %-9s %8s %9s %9s %8s %10s %10s %10s %9s %5s\n", "n", "plans", "discovery",
+    std::snprintf(buf, sizeof buf, "%5s %-8s %-9s %-6s %8s %9s %9s %8s %10s %10s %10s %9s %5s\n", "n", "plans", "discovery", "dds",
                   "wall_s", "startup_s", "steps/s", "lat_p50", "cpu_ms/st", "rss_mb/ag", "rss_max", "collide", "ok");
     out += buf;
     for (const json& r : bench["scale"]) {
-      std::snprintf(buf, sizeof buf, "%5d %-8s %-9s %8.2f %9.2f %9.1f %8.0f %10.2f %10.1f %10.1f %9d %5s\n",
+      std::snprintf(buf, sizeof buf, "%5d %-8s %-9s %-6s %8.2f %9.2f %9.1f %8.0f %10.2f %10.1f %10.1f %9d %5s\n",
                     r.value("n", 0), r.value("plan_exchange", std::string("?")).c_str(),
-                    r.value("discovery", std::string("?")).c_str(), num(r, "wall_s"),
+                    r.value("discovery", std::string("?")).c_str(),
+                    r.value("security", std::string("plain")).c_str(), num(r, "wall_s"),
                     num(r, "startup_s"), num(r, "steps_per_s"), num(r.value("step_latency_us", json::object()), "p50"),
                     1e3 * num(r, "cpu_s_per_step"), num(r, "rss_mb_per_agent"), num(r, "rss_mb_max"),
                     r.value("collisions", -1), r.value("completed", false) ? "yes" : "NO");

@@ -19,6 +19,10 @@ struct E2eOptions {
   std::vector<std::string> discovery{"simple", "server"};  // for every scale run
   // skein-ground --plan-exchange of every run; the first one's 5-agent runs are bench.json "dds".
   std::vector<std::string> plan_exchange{"relayed", "direct"};
+  // "plain" and/or "secure": the runs also flown with DDS Security (`--security`, keys made by
+  // deploy/security/make_keys.sh for each scenario), beside the plain ones. Secure scale rows use
+  // simple discovery only (a discovery server has no identity of its own).
+  std::vector<std::string> security{"plain", "secure"};
   int repeats = 3;           // 5-agent runs (the median is reported)
   int first_domain = 60;     // run i uses domain first_domain + i
   // The scale rows' safety over several seeds (skein-sweep, in process: the lockstep DDS runs
@@ -26,7 +30,8 @@ struct E2eOptions {
   int safety_seeds = 5;
 };
 
-// Sets bench["dds"] (the first plan exchange), bench["dds_by_plan_exchange"] and bench["scale"].
+// Sets bench["dds"] (the first plan exchange), bench["dds_by_plan_exchange"] (plain),
+// bench["dds_secure_by_plan_exchange"] (secure) and bench["scale"] (each row's "security").
 void runE2e(const E2eOptions& options, nlohmann::json& bench);
 
 // The rows of the printed table for "dds" and "scale" (empty when they are absent).

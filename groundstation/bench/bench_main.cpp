@@ -48,6 +48,7 @@ struct Options {
   std::vector<int> scale_n{5, 10, 20, 50};
   int scale_safety_seeds = 5;
   std::vector<std::string> plan_exchange{"relayed", "direct"};
+  std::vector<std::string> security{"plain", "secure"};
   // The seeds with the most steps with binding separation rows of seeds 1..24 in safe mode.
   std::vector<std::uint64_t> random_init{4, 14, 7};
   int generated_uavs = 20;
@@ -81,6 +82,11 @@ void addOptions(CLI::App& app, Options& o) {
   app.add_option("--plan-exchange", o.plan_exchange,
                  "skein-ground --plan-exchange of the DDS runs (the first is bench.json's \"dds\")")
       ->check(CLI::IsMember({"relayed", "direct"}))
+      ->capture_default_str();
+  app.add_option("--security", o.security,
+                 "DDS runs without and/or with DDS Security (skein-ground --security; keys made by "
+                 "deploy/security/make_keys.sh; secure scale rows with simple discovery only)")
+      ->check(CLI::IsMember({"plain", "secure"}))
       ->capture_default_str();
   app.add_option("--only-solver", o.only_solver,
                  "Solve the recorded instances with this one variant only, print its figures and stop "
@@ -240,6 +246,7 @@ void endToEnd(const Options& o, nlohmann::json& bench) {
   dds_opt.scale_n = o.scale_n;
   dds_opt.safety_seeds = o.scale_safety_seeds;
   dds_opt.plan_exchange = o.plan_exchange;
+  dds_opt.security = o.security;
   skein::bench::runE2e(dds_opt, bench);
 }
 
