@@ -3,7 +3,8 @@
 // or the wrong number of points (as UAV <first roster id>), telemetry with a NaN speed, telemetry
 // of the second roster UAV whose plan has a NaN, a reference window with a NaN, an obstacle map (newer revision) with a negative radius.
 // With --speak-as U (and --security DIR: a fleet member's files) it writes instead only valid
-// plans as the first roster UAV, in UAV U's own partition: every one must be dropped for it.
+// plans and telemetry as the first roster UAV, in UAV U's own partitions: every one must be
+// dropped for it.
 // Usage: skein_rogue_publisher --domain D --dds FILE --qos FILE [--security DIR] [--speak-as U]
 #include <chrono>
 #include <cmath>
@@ -118,9 +119,18 @@ void sendRound(Rogue& rogue, std::uint64_t run, const MissionInfo& mission, int 
   p.step = 1 + sent % 50;
   p.horizon = N;
   for (int s = 0; s <= N; ++s) p.positions[s] = Position(1000.0 + s, 2000.0);
-  if (rogue.speak_as >= 0) {  // a valid plan: only its writer's partition gives it away
+  if (rogue.speak_as >= 0) {  // a valid plan and telemetry: only their writer's partition gives them away
     msg::UavPlan valid = toPlan(run, p);
     rogue.plan_w->write(&valid);
+    StepRecord r;
+    r.id = p.id;
+    r.step = p.step;
+    r.state = {1000, 2000, 0, 150, 0};
+    r.command << 150, 0;
+    r.desired_position = Position(1000, 2000);
+    r.priority_rank = 1;
+    msg::UavTelemetry t = toTelemetry(run, r, {}, p);
+    rogue.tele_w->write(&t);
     return;
   }
   sendBadPlans(rogue, run, p);

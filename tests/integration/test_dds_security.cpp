@@ -97,9 +97,10 @@ TEST_F(DdsSecurity, Uav3CertificateCannotSpeakForUav1) {
   EXPECT_FALSE(tookMission(impostor)) << impostor.output();
 }
 
-// A member of the fleet holding UAV 3's certificate that writes valid plans of UAV 1 in its own
-// partition (the most its permissions allow): every agent drops them for the partition (counted
-// as invalid samples), and the run (direct plans) is still skein-sim's.
+// A member of the fleet holding UAV 3's certificate that writes valid plans and telemetry of UAV 1
+// in its own partitions (the most its permissions allow): every agent drops the plans and the
+// ground station the telemetry for the partition (counted as invalid samples), and the run
+// (direct plans) is still skein-sim's.
 TEST_F(DdsSecurity, Uav3WritersCannotSpeakForUav1) {
   simulate();
   Process rogue({SKEIN_ROGUE_BIN, "--domain", "75", "--dds", source("deploy/dds/loopback.xml"), "--qos",
@@ -114,6 +115,8 @@ TEST_F(DdsSecurity, Uav3WritersCannotSpeakForUav1) {
   for (const auto& [id, a] : status["agents"].items())
     if (id != "1") EXPECT_GT(a["invalid_samples"].get<int>(), 0) << "UAV " << id << " took UAV 1's forged plans";
   EXPECT_NE(output("ground").find("of UAV 3's partition spoke for UAV 1"), std::string::npos) << output("ground");
+  // Its valid telemetry of UAV 1 too: dropped by the ground station, never a row of the log.
+  EXPECT_GT(status["ground_invalid_samples"].get<long>(), 0) << status.dump();
 }
 
 // A ground station holding UAV 3's certificate publishes no mission, obstacle map or tick the
