@@ -329,6 +329,15 @@ void Agent::publishDueStatus() {
   if (delivery_.count() > 0) s.plan_delivery_histogram(delivery_.counts());
   s.plan_delivery_count(delivery_.count());
   s.plan_delivery_max_us(delivery_.maxUs());
+  for (const RejectedWriter& w : session_.rejectedWriters()) {
+    if (s.rejected_writers().size() >= static_cast<std::size_t>(msg::MAX_REJECTED_WRITER_REPORTS)) break;
+    msg::RejectedWriterReport r;
+    r.participant(w.from.text().c_str());
+    r.topic(utf8Prefix(w.topic, 64).c_str());
+    r.count(w.count);
+    r.reason(utf8Prefix(w.reason, 160).c_str());
+    s.rejected_writers().push_back(r);
+  }
   status_writer_->write(&s);
 }
 

@@ -314,7 +314,10 @@ GroundResult GroundStation::Impl::run() {
                                 {"samples_dropped", c.samples}, {"flown_by", c.holder.text()}});
   for (const RejectedWriter& w : monitor_->rejectedWriters())
     r.rejected_writers.push_back(
-        {{"participant", w.from.text()}, {"topic", w.topic}, {"count", w.count}, {"reason", w.reason}});
+        {{"participant", w.from.text()}, {"topic", w.topic}, {"count", w.count}, {"reason", w.reason},
+         {"seen_by", "ground"}});
+  for (const auto& [id, seen] : agent_rejected_writers_)
+    for (const nlohmann::json& w : seen) r.rejected_writers.push_back(w);
   for (const Outage& o : monitor_->outages())
     r.outages.push_back({{"id", o.id}, {"lost_at_step", o.lost_at_step},
                          {"rejoined_at_step", o.rejoined_at_step < 0 ? nlohmann::json(nullptr)

@@ -133,6 +133,8 @@ class GroundStation::Impl {
   std::vector<ReferencePoint> window_;
   std::unique_ptr<RunMonitor> monitor_;
   std::map<dds::fdds::InstanceHandle_t, int> status_writers_;  // writer handle -> UAV id
+  // The writers each agent dropped samples of, as its newest accepted status reports them.
+  std::map<int, nlohmann::json> agent_rejected_writers_;
   std::map<int, dds::AgentCounters> counters_;                 // per UAV id: from its latest telemetry
   // Relayed: per (UAV id, step), the plan of its telemetry, until the tick that carries it.
   std::map<std::pair<int, std::int64_t>, msg::UavPlan> relay_plans_;

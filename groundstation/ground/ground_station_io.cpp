@@ -208,7 +208,13 @@ void GroundStation::Impl::takeStatuses(Now t) {
     s.delivery_max_us = m.plan_delivery_max_us();
     s.bad = checkStatus(m);
     if (s.bad.empty()) s.bad = io_.participant->speakerMismatch(item.publication, m.id());
-    if (monitor_->onStatus(s, t)) status_writers_[item.publication] = s.id;
+    if (!monitor_->onStatus(s, t)) continue;
+    status_writers_[item.publication] = s.id;
+    nlohmann::json seen = nlohmann::json::array();
+    for (const msg::RejectedWriterReport& w : m.rejected_writers())
+      seen.push_back({{"participant", w.participant().to_string()}, {"topic", w.topic().to_string()},
+                      {"count", w.count()}, {"reason", w.reason().to_string()}, {"seen_by", s.id}});
+    if (!seen.empty()) agent_rejected_writers_[s.id] = std::move(seen);
   }
   for (const LivelinessEvent& e : io_.status_in.drainLiveliness()) {
     if (e.alive_change >= 0) continue;

@@ -25,6 +25,14 @@ class DdsForgery : public DdsRun {
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   }
+  // The forger's participant as the agents report it: listed per writer, with who saw it.
+  static bool agentsNamed(const nlohmann::json& status, const std::string& topic_part) {
+    for (const auto& w : status.value("rejected_writers", nlohmann::json::array()))
+      if (w.value("seen_by", nlohmann::json()).is_number() && w["count"].get<long>() > 0 &&
+          w["topic"].get<std::string>().find(topic_part) != std::string::npos)
+        return true;
+    return false;
+  }
   static long agentsRejected(const nlohmann::json& status) {
     long n = 0;
     for (const auto& [id, a] : status["agents"].items()) n += a.value("rejected_samples", 0L);
@@ -59,6 +67,7 @@ TEST_F(DdsForgery, AForgedObstacleMapIsDroppedAndCounted) {
   Process f(forger(78, "obstacles"), log("forger"));
   const auto status = cleanRunDespite(78, {&f});
   EXPECT_GT(agentsRejected(status), 0) << status.dump();
+  EXPECT_TRUE(agentsNamed(status, "obstacle")) << status.dump();
 }
 
 // A stop tick blaming UAV 1 (every agent aborted) and ticks of the next step before their time.
@@ -66,6 +75,7 @@ TEST_F(DdsForgery, AForgedStopAndEarlyTicksAreDroppedAndCounted) {
   Process f(forger(79, "stop"), log("forger"));
   const auto status = cleanRunDespite(79, {&f});
   EXPECT_GT(agentsRejected(status), 0) << status.dump();
+  EXPECT_TRUE(agentsNamed(status, "tick")) << status.dump();
 }
 
 // Telemetry of UAV 1 at the step in flight, racing its agent: the ground station logs only the

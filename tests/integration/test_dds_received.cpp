@@ -102,6 +102,17 @@ TEST(DdsReceived, AgentStatusIsCheckedNamingTheField) {
   rejects(s, "reason");
   s.reason("\xc0\xaf overlong");
   rejects(s, "reason");
+  // The writers it dropped samples of: their strings are checked like its own.
+  s = runningStatus();
+  msg::RejectedWriterReport w;
+  w.participant("01.0f.5d.22.8a.41.00.00.01.00.00.00");
+  w.topic("obstacle map");
+  w.count(3);
+  w.reason("the run's ground station is participant 01.0f.5d.22.8a.41.00.00.02.00.00.00");
+  s.rejected_writers().push_back(w);
+  EXPECT_EQ(checkStatus(s), "");
+  s.rejected_writers()[0].reason("cut in the middle of \xc3");
+  rejects(s, "rejected_writers reason");
 }
 
 // Bounded strings are cut at a character, so that an agent's own long reason passes its check.

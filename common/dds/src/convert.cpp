@@ -291,6 +291,11 @@ std::string checkStatus(const msg::AgentStatus& m) {
   c.that(std::isfinite(m.plan_delivery_max_us()) && m.plan_delivery_max_us() >= 0 &&
              (m.plan_delivery_count() > 0 || m.plan_delivery_max_us() == 0),
          "plan_delivery_max_us", m.plan_delivery_max_us(), "finite, >= 0, 0 without samples");
+  for (const msg::RejectedWriterReport& r : m.rejected_writers()) {
+    c.utf8("rejected_writers participant", r.participant().to_string());
+    c.utf8("rejected_writers topic", r.topic().to_string());
+    c.utf8("rejected_writers reason", r.reason().to_string());
+  }
   return c.error();
 }
 
