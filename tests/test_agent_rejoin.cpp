@@ -62,10 +62,7 @@ TEST_F(AgentRejoin, InRealtimeARestartedAgentWaitsForItsStateThenResumesAtTheSte
 }
 
 TEST_F(AgentRejoin, ANeighboursPlansComeFromItsRestartedAgentOnceTheOldOnesStopped) {
-  SessionConfig c = mission();
-  c.steps = 100;
-  ready(c);
-  ASSERT_TRUE(session.onTick(tick(8), t));  // the run's ticks are out to step 8: no stamp below is ahead
+  readyWithTicksTo(8);
   ASSERT_EQ(session.onPlan(kRun, 2, plan(2, 0), "", key(2)), AgentSession::PlanVerdict::kAccepted);
   // Within a heartbeat timeout (3 s = 6 steps of 0.5 s) of the holder's last plan: refused.
   EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 6), "", key(9)), AgentSession::PlanVerdict::kRefused);
@@ -75,19 +72,9 @@ TEST_F(AgentRejoin, ANeighboursPlansComeFromItsRestartedAgentOnceTheOldOnesStopp
   EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 8), "", key(2)), AgentSession::PlanVerdict::kRefused);
 }
 
-}  // namespace
-
-namespace {
-
-using namespace skein;
-using namespace skein::test;
-
 TEST_F(AgentSessionTest, HeldPlansOfTheGroundStationAreUsedButClaimNoId) {
-  SessionConfig c = mission();
-  c.steps = 100;
-  ready(c);
+  readyWithTicksTo(7);
   using V = AgentSession::PlanVerdict;
-  ASSERT_TRUE(session.onTick(tick(7), t));  // the run's ticks are out to step 7: no stamp below is ahead
   ASSERT_EQ(session.onPlan(kRun, 2, plan(2, 0), "", key(2)), V::kAccepted);
   // UAV 2 lost: the ground station holds its slot (its own participant, flagged held).
   EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 1), "", key(50), true), V::kAccepted);
@@ -97,22 +84,12 @@ TEST_F(AgentSessionTest, HeldPlansOfTheGroundStationAreUsedButClaimNoId) {
   EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 7), "", key(9)), V::kAccepted);
 }
 
-}  // namespace
-
-namespace {
-
-using namespace skein;
-using namespace skein::test;
-
 // Lockstep, direct plans: mission time stands still while the barrier waits for a restarted
 // agent, so its plans never look a heartbeat timeout newer than the old holder's. The ground
 // station's release of the id (the held state) or the old holder's lost liveliness frees it;
 // plans the new agent sent before that are taken then.
 TEST_F(AgentSessionTest, ANeighboursRestartedAgentHoldsItsPlansOnceTheOldWritersLivelinessEnds) {
-  SessionConfig c = mission();
-  c.steps = 100;
-  ready(c);
-  ASSERT_TRUE(session.onTick(tick(8), t));  // the run's ticks are out to step 8: no stamp below is ahead
+  readyWithTicksTo(8);
   using V = AgentSession::PlanVerdict;
   ASSERT_EQ(session.onPlan(kRun, 2, plan(2, 4), "", key(2)), V::kAccepted);
   ASSERT_EQ(session.onPlan(kRun, 3, plan(3, 4), "", key(3)), V::kAccepted);
@@ -129,10 +106,7 @@ TEST_F(AgentSessionTest, ANeighboursRestartedAgentHoldsItsPlansOnceTheOldWriters
 }
 
 TEST_F(AgentSessionTest, AFreedIdGoesToTheFirstValidPlanAfterIt) {
-  SessionConfig c = mission();
-  c.steps = 100;
-  ready(c);
-  ASSERT_TRUE(session.onTick(tick(8), t));  // the run's ticks are out to step 8: no stamp below is ahead
+  readyWithTicksTo(8);
   using V = AgentSession::PlanVerdict;
   ASSERT_EQ(session.onPlan(kRun, 2, plan(2, 4), "", key(2)), V::kAccepted);
   session.onPlanWriterGone(key(2));
@@ -142,10 +116,7 @@ TEST_F(AgentSessionTest, AFreedIdGoesToTheFirstValidPlanAfterIt) {
 }
 
 TEST_F(AgentSessionTest, TheGroundStationsReleaseOfANeighbourFreesItsIdForTheRestartedAgent) {
-  SessionConfig c = mission();
-  c.steps = 100;
-  ready(c);
-  ASSERT_TRUE(session.onTick(tick(8), t));  // the run's ticks are out to step 8: no stamp below is ahead
+  readyWithTicksTo(8);
   using V = AgentSession::PlanVerdict;
   ASSERT_EQ(session.onPlan(kRun, 2, plan(2, 4), "", key(2)), V::kAccepted);
   EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 5), "", key(9)), V::kRefused);  // before the release came

@@ -295,22 +295,22 @@ std::string formatE2e(const nlohmann::json& bench) {
     return j.is_object() && j.contains(k) && j[k].is_number() ? j[k].get<double>() : 0.0;
   };
   for (const char* security : {"plain", "secure"}) {
-  const bool secure = std::string(security) == "secure";
-  const json by_exchange =  // items() needs an lvalue
-      bench.value(secure ? "dds_secure_by_plan_exchange" : "dds_by_plan_exchange", json::object());
-  for (const auto& [ex, d] : by_exchange.items()) {
-    std::snprintf(buf, sizeof buf,
-                  "DDS lockstep paper_arrow, 5 agents, plans %s%s%s (median of %d completed runs): %.2f s wall, "
-                  "start-up %.2f s, 400 steps %.2f s\n  step latency p50 %.0f us p99 %.0f us; plan delivery "
-                  "p50 %.0f us p99 %.0f us; %.2f ms CPU/step; %.1f MB RSS/agent\n",
-                  ex.c_str(), secure ? ", DDS Security" : "",
-                  !secure && bench.contains("dds") && bench["dds"].value("plan_exchange", "") == ex ? " (\"dds\")" : "",
-                  d.value("completed_runs", 0), num(d, "wall_s"), num(d, "startup_s"), num(d, "steps_wall_s"),
-                  num(d["step_latency_us"], "p50"), num(d["step_latency_us"], "p99"),
-                  num(d["delivery_latency_us"], "p50"), num(d["delivery_latency_us"], "p99"),
-                  1e3 * num(d, "cpu_s_per_step"), num(d, "rss_mb_per_agent"));
-    out += buf;
-  }
+    const bool secure = std::string(security) == "secure";
+    const json by_exchange =  // items() needs an lvalue
+        bench.value(secure ? "dds_secure_by_plan_exchange" : "dds_by_plan_exchange", json::object());
+    for (const auto& [ex, d] : by_exchange.items()) {
+      std::snprintf(buf, sizeof buf,
+                    "DDS lockstep paper_arrow, 5 agents, plans %s%s%s (median of %d completed runs): %.2f s wall, "
+                    "start-up %.2f s, 400 steps %.2f s\n  step latency p50 %.0f us p99 %.0f us; plan delivery "
+                    "p50 %.0f us p99 %.0f us; %.2f ms CPU/step; %.1f MB RSS/agent\n",
+                    ex.c_str(), secure ? ", DDS Security" : "",
+                    !secure && bench.contains("dds") && bench["dds"].value("plan_exchange", "") == ex ? " (\"dds\")" : "",
+                    d.value("completed_runs", 0), num(d, "wall_s"), num(d, "startup_s"), num(d, "steps_wall_s"),
+                    num(d["step_latency_us"], "p50"), num(d["step_latency_us"], "p99"),
+                    num(d["delivery_latency_us"], "p50"), num(d["delivery_latency_us"], "p99"),
+                    1e3 * num(d, "cpu_s_per_step"), num(d, "rss_mb_per_agent"));
+      out += buf;
+    }
   }
   if (bench.contains("scale") && bench["scale"].is_array() && !bench["scale"].empty()) {
     std::snprintf(buf, sizeof buf, "%5s %-8s %-9s %-6s %8s %9s %9s %8s %10s %10s %10s %9s %5s\n", "n", "plans", "discovery", "dds",

@@ -74,6 +74,14 @@ class AgentSessionTest : public ::testing::Test {
     session.setMatching(allMatched(c.relayed ? 0 : 2));
     ASSERT_EQ(next().kind, Kind::kReady);
   }
+  // A 100-step mission READY, the run's ticks out to step k: no plan stamped up to k is ahead of
+  // the step in flight (plans stamped later are refused).
+  void readyWithTicksTo(std::int64_t k) {
+    SessionConfig c = mission();
+    c.steps = 100;
+    ready(c);
+    ASSERT_TRUE(session.onTick(tick(k), t));
+  }
   void plansOf(std::int64_t step) {
     for (int id : {2, 3}) ASSERT_EQ(session.onPlan(kRun, id, plan(id, step), ""), AgentSession::PlanVerdict::kAccepted);
   }
