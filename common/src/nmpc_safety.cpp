@@ -136,8 +136,9 @@ StateVector NmpcSolver::evaluateHorizonRows(const NmpcProblem& pb, int& r, doubl
       std::fill(du_.begin(), du_.begin() + 2 * n, 0.0);
       du_[2 * (2 * (s - 1))] = 1.0;          // speed command of u(s-1)
       du_[2 * (2 * (s - 1) + 1) + 1] = 1.0;  // roll command of u(s-1)
+      // s(k+s) depends on u(k..k+s-1) only: the later columns stay zero, untouched.
       x = model_.stepTangent(x, u_[s - 1], params_.dt_s, params_.solver.model_substeps,
-                             sens_.data(), n, du_.data());
+                             sens_.data(), 2 * s, du_.data());
     } else {
       x = model_.step(x, u_[s - 1], params_.dt_s, params_.solver.model_substeps);
     }
