@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "skein/controller.hpp"
@@ -72,17 +73,23 @@ TEST_F(SlotMotionTest, MatchesTheDerivativeOfTheSlotPosition) {
 }
 
 // ---------------------------------------------------------------- tangent of the RK4 map
-TEST(VehicleTangentTest, MatchesFiniteDifferences) {
+class VehicleTangentTest : public ::testing::Test {
+ protected:
+  VehicleTangentTest() {
+    s << 100, -50, 1.2, 140, 0.3;
+    u << 170, -0.4;
+    sens[10 + kHeading] = 1.0;
+  }
   const VehicleModel model;
   StateVector s;
-  s << 100, -50, 1.2, 140, 0.3;
   InputVector u;
-  u << 170, -0.4;
   // Columns: 0, 1 the step's own speed and roll commands, 2 a roll command that enters through
   // the state only (its sensitivity starts as d s / d z = e_heading, as a tail's does).
   double sens[15] = {0};
-  sens[10 + kHeading] = 1.0;
   const double du[6] = {1, 0, 0, 1, 0, 0};
+};
+
+TEST_F(VehicleTangentTest, MatchesFiniteDifferences) {
   const StateVector x = model.stepTangent(s, u, 0.5, 2, sens, 3, du);
   EXPECT_EQ((x - model.step(s, u, 0.5, 2)).norm(), 0.0) << "same integration as step()";
   const double h = 1e-5;
@@ -99,6 +106,18 @@ TEST(VehicleTangentTest, MatchesFiniteDifferences) {
     const StateVector fd = (model.step(sp, up, 0.5, 2) - model.step(sm, um, 0.5, 2)) / (2 * h);
     for (int q = 0; q < 5; ++q) EXPECT_NEAR(sens[5 * c + q], fd[q], 1e-5 * (1 + std::abs(fd[q]))) << c << "," << q;
   }
+}
+
+TEST_F(VehicleTangentTest, RecordedStagesGiveTheSameBits) {
+  // The safety rows take the horizon's tangent from the objective's recorded stages.
+  double sens_recorded[15];
+  std::memcpy(sens_recorded, sens, sizeof(sens));
+  const StateVector x = model.stepTangent(s, u, 0.5, 3, sens, 3, du);
+  StageTape tape[12];
+  const StateVector xr = model.stepRecorded(s, u, 0.5, 3, tape);
+  model.tangentRecorded(tape, 0.5, 3, sens_recorded, 3, du);
+  EXPECT_EQ(std::memcmp(x.data(), xr.data(), sizeof(StateVector)), 0);
+  EXPECT_EQ(std::memcmp(sens, sens_recorded, sizeof(sens)), 0);
 }
 
 // ---------------------------------------------------------------- safety rows
@@ -178,6 +197,31 @@ TEST_F(SafetyRowsTest, JacobianMatchesFiniteDifferences) {
   std::vector<double> c2(m);
   solver.evaluateSafetyRows(pb, z, c2.data(), nullptr);
   for (int r = 0; r < m; ++r) EXPECT_EQ(c[r], c2[r]);
+}
+
+TEST_F(SafetyRowsTest, RowsAfterTheObjectiveAreTheSameBits) {
+  // SLSQP evaluates the rows where it has just evaluated the objective: the horizon is taken
+  // from that prediction (with and without its recorded stages), the same bits as integrated.
+  add({SafetyRow::kPlane, 2, LookaheadKind::kNominal, -0.6, 0.8, 10.0, 2});
+  add({SafetyRow::kCircle, 5, LookaheadKind::kEscapeLeft, 900, 400, 200, 0});
+  add({SafetyRow::kPlane, 9, LookaheadKind::kNominal, 0.6, 0.8, 50.0, 2});
+  add({SafetyRow::kCircle, 30, LookaheadKind::kEscapeRight, 3000, -1500, 400, 1});
+  const int m = pb.num_safety_rows, n = 2 * params.horizon;
+  std::vector<double> c(m), jac(static_cast<std::size_t>(m * n));
+  NmpcSolver fresh(params);
+  fresh.evaluateSafetyRows(pb, z, c.data(), jac.data());
+  for (const bool with_gradient : {true, false}) {
+    NmpcSolver reused(params);
+    double grad[2 * kMaxHorizon];
+    InputSequence from_z{};  // the inputs as the solver forms them from z
+    for (int s = 0; s < params.horizon; ++s)
+      from_z[s] << z[2 * s] * reused.scale()[2 * s], z[2 * s + 1] * reused.scale()[2 * s + 1];
+    reused.cost(pb, from_z, with_gradient ? grad : nullptr);
+    std::vector<double> c2(m), jac2(static_cast<std::size_t>(m * n));
+    reused.evaluateSafetyRows(pb, z, c2.data(), jac2.data());
+    EXPECT_EQ(std::memcmp(c.data(), c2.data(), sizeof(double) * m), 0) << with_gradient;
+    EXPECT_EQ(std::memcmp(jac.data(), jac2.data(), sizeof(double) * m * n), 0) << with_gradient;
+  }
 }
 
 TEST_F(SafetyRowsTest, ViolationIsTheWorstRowInMetres) {

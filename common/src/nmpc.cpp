@@ -101,6 +101,7 @@ double NmpcSolver::cost(const NmpcProblem& pb, const InputSequence& u, double* g
   } else {
     predict(pb.state, u, states_);
   }
+  noteHorizonPrediction(pb.state, u, grad != nullptr);
 
   double J = 0;
   for (int s = 1; s <= N; ++s) {

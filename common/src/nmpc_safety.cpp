@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "skein/nmpc.hpp"
@@ -129,6 +130,9 @@ StateVector NmpcSolver::evaluateHorizonRows(const NmpcProblem& pb, int& r, doubl
                                             double* jac) {
   // The horizon, shared by every continuation; leaves d s(k+N) / d u in sens_n_.
   const int N = params_.horizon, n = 2 * N;
+  const int substeps = params_.solver.model_substeps;
+  const bool predicted = horizonPredicted(pb.state, u_);
+  const bool recorded = predicted && horizon_recorded_;
   StateVector x = pb.state;
   if (jac) std::fill(sens_.begin(), sens_.begin() + 5 * n, 0.0);
   for (int s = 1; s <= N; ++s) {
@@ -137,10 +141,16 @@ StateVector NmpcSolver::evaluateHorizonRows(const NmpcProblem& pb, int& r, doubl
       du_[2 * (2 * (s - 1))] = 1.0;          // speed command of u(s-1)
       du_[2 * (2 * (s - 1) + 1) + 1] = 1.0;  // roll command of u(s-1)
       // s(k+s) depends on u(k..k+s-1) only: the later columns stay zero, untouched.
-      x = model_.stepTangent(x, u_[s - 1], params_.dt_s, params_.solver.model_substeps,
-                             sens_.data(), 2 * s, du_.data());
+      if (recorded) {
+        model_.tangentRecorded(&tape_[static_cast<std::size_t>((s - 1) * 4 * substeps)],
+                               params_.dt_s, substeps, sens_.data(), 2 * s, du_.data());
+        x = states_[s];
+      } else {
+        x = model_.stepTangent(x, u_[s - 1], params_.dt_s, substeps, sens_.data(), 2 * s,
+                               du_.data());
+      }
     } else {
-      x = model_.step(x, u_[s - 1], params_.dt_s, params_.solver.model_substeps);
+      x = predicted ? states_[s] : model_.step(x, u_[s - 1], params_.dt_s, substeps);
     }
     evaluateRowsAt(pb, r, s, LookaheadKind::kNominal, x, result, jac);
   }
@@ -148,16 +158,38 @@ StateVector NmpcSolver::evaluateHorizonRows(const NmpcProblem& pb, int& r, doubl
   return x;
 }
 
+void NmpcSolver::noteHorizonPrediction(const StateVector& s0, const InputSequence& u,
+                                       bool recorded) {
+  predicted_from_ = s0;
+  predicted_inputs_ = u;
+  horizon_predicted_ = true;
+  horizon_recorded_ = recorded;
+}
+
+bool NmpcSolver::horizonPredicted(const StateVector& s0, const InputSequence& u) const {
+  const std::size_t inputs = sizeof(InputVector) * static_cast<std::size_t>(params_.horizon);
+  return horizon_predicted_ && std::memcmp(s0.data(), predicted_from_.data(), sizeof(StateVector)) == 0 &&
+         std::memcmp(u.data(), predicted_inputs_.data(), inputs) == 0;
+}
+
 void NmpcSolver::evaluateContinuationRows(const NmpcProblem& pb, int& r, const StateVector& x_n,
                                           double* result, double* jac) {
-  // The group of rows from r on: one continuation beyond N, flown from s(k+N).
-  const int N = params_.horizon, n = 2 * N;
+  // The group of rows from r on: one continuation beyond N, flown from s(k+N). Beyond N the
+  // inputs act only through s(k+N) and u(k+N-1), and x, y do not feed back into (2.1): the
+  // tangent carries 5 columns (d s / d (psi, v, gamma)(k+N), d s / d u(k+N-1)) instead of 2N,
+  // composed with d s(k+N) / d u at the steps that hold rows (composeContinuation).
+  const int N = params_.horizon;
   const LookaheadKind tail = pb.safety_rows[r].tail;
   int last = pb.safety_rows[r].s;
   for (int q = r; q < pb.num_safety_rows && pb.safety_rows[q].tail == tail; ++q)
     last = std::max(last, pb.safety_rows[q].s);
   StateVector x = x_n;
-  if (jac) std::copy(sens_n_.begin(), sens_n_.begin() + 5 * n, sens_.begin());
+  if (jac) {
+    std::fill(basis_.begin(), basis_.end(), 0.0);
+    basis_[5 * kBasisHeading + kHeading] = 1.0;
+    basis_[5 * kBasisSpeed + kSpeed] = 1.0;
+    basis_[5 * kBasisRoll + kRoll] = 1.0;
+  }
   InputVector cmd = u_[N - 1];
   bool follows[2] = {true, true};
   for (int s = N + 1; s <= last; ++s) {
@@ -176,17 +208,35 @@ void NmpcSolver::evaluateContinuationRows(const NmpcProblem& pb, int& r, const S
       ramping[1] = follows[1];
     }
     if (jac) {
-      for (int c = 0; c < n; ++c) {
-        du_[2 * c] = ramping[0] && c == 2 * (N - 1) ? 1.0 : 0.0;
+      for (int c = 0; c < kBasisColumns; ++c) {
+        du_[2 * c] = ramping[0] && c == kBasisSpeedCommand ? 1.0 : 0.0;
         du_[2 * c + 1] = tail == LookaheadKind::kNominal
-                             ? droll * sens_[5 * c + kHeading]
-                             : (ramping[1] && c == 2 * (N - 1) + 1 ? 1.0 : 0.0);
+                             ? droll * basis_[5 * c + kHeading]
+                             : (ramping[1] && c == kBasisRollCommand ? 1.0 : 0.0);
       }
-      x = model_.stepTangent(x, cmd, params_.dt_s, 1, sens_.data(), n, du_.data());
+      x = model_.stepTangent(x, cmd, params_.dt_s, 1, basis_.data(), kBasisColumns, du_.data());
+      if (r < pb.num_safety_rows && pb.safety_rows[r].s == s) composeContinuation();
     } else {
       x = model_.step(x, cmd, params_.dt_s, 1);
     }
     evaluateRowsAt(pb, r, s, tail, x, result, jac);
+  }
+}
+
+void NmpcSolver::composeContinuation() {
+  // d p(k+s) / d u = d p / d s(k+N) . d s(k+N) / d u + d p / d u(k+N-1): the x, y rows of sens_,
+  // all evaluateRowsAt reads.
+  const int n = 2 * params_.horizon;
+  const int speed_cmd = n - 2, roll_cmd = n - 1;  // the columns of u(k+N-1)
+  for (int c = 0; c < n; ++c) {
+    const double* sn = sens_n_.data() + 5 * c;
+    for (int q = kX; q <= kY; ++q) {
+      double v = sn[q] + basis_[5 * kBasisHeading + q] * sn[kHeading] +
+                 basis_[5 * kBasisSpeed + q] * sn[kSpeed] + basis_[5 * kBasisRoll + q] * sn[kRoll];
+      if (c == speed_cmd) v += basis_[5 * kBasisSpeedCommand + q];
+      if (c == roll_cmd) v += basis_[5 * kBasisRollCommand + q];
+      sens_[5 * c + q] = v;
+    }
   }
 }
 

@@ -70,11 +70,8 @@ StateVector VehicleModel::stepRecorded(const StateVector& s, const InputVector& 
 StateVector VehicleModel::stepTangent(const StateVector& s, const InputVector& u, double dt_s,
                                       int substeps, double* sens, int columns,
                                       const double* du) const {
-  // Forward mode of step(): for each column, delta+ = delta + h/6 (d1 + 2 d2 + 2 d3 + d4) with
-  // d_j = A(x_j) delta_j + B delta_u (the sparse Jacobians of (2.1)). x and y never feed back,
-  // so each column needs only its heading, speed and roll components through the stages.
+  // The same operations as step(), in the same order, with the tangent of each sub-step.
   const double h = dt_s / substeps;
-  const double g = params_.gravity_mps2, av = params_.speed_lag_s, ar = params_.roll_lag_s;
   StateVector x = s;
   for (int i = 0; i < substeps; ++i) {
     std::array<StageTape, 4> st;
@@ -83,46 +80,61 @@ StateVector VehicleModel::stepTangent(const StateVector& s, const InputVector& u
     const StateVector k3 = derivative(x + 0.5 * h * k2, u, st[2]);
     const StateVector k4 = derivative(x + h * k3, u, st[3]);
     x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-    // The stages' Jacobian entries, once for every column; each product is grouped as in
-    // (v cos psi) dpsi, (-g tan gamma / v^2) dv, ..., so the result is the same bit for bit.
-    struct StageJacobian {
-      double x_psi, x_v, y_psi, y_v, psi_v, psi_gamma;
-    } a[4];
-    for (int j = 0; j < 4; ++j) {
-      const StageTape& t = st[static_cast<std::size_t>(j)];
-      a[j] = {t.speed_mps * t.cos_heading,
-              t.sin_heading,
-              -t.speed_mps * t.sin_heading,
-              t.cos_heading,
-              -g * t.tan_roll / (t.speed_mps * t.speed_mps),
-              g * (1.0 + t.tan_roll * t.tan_roll) / t.speed_mps};
-    }
-    const double wstage[4] = {1, 2, 2, 1};
-    const double next_step[4] = {0.5 * h, 0.5 * h, h, 0};
-    for (int c = 0; c < columns; ++c) {
-      double* d = sens + 5 * c;
-      const double du_v = du[2 * c] / av;
-      const double du_r = du[2 * c + 1] / ar;
-      double acc[5] = {0, 0, 0, 0, 0};
-      double cur[5] = {d[0], d[1], d[2], d[3], d[4]};
-      for (int j = 0; j < 4; ++j) {
-        const StageJacobian& J = a[j];
-        const double dpsi = cur[kHeading], dv = cur[kSpeed], dg = cur[kRoll];
-        double r[5];
-        r[kX] = J.x_psi * dpsi + J.x_v * dv;
-        r[kY] = J.y_psi * dpsi + J.y_v * dv;
-        r[kHeading] = J.psi_v * dv + J.psi_gamma * dg;
-        r[kSpeed] = -dv / av + du_v;
-        r[kRoll] = -dg / ar + du_r;
-        for (int q = 0; q < 5; ++q) {
-          acc[q] += wstage[j] * r[q];
-          cur[q] = d[q] + next_step[j] * r[q];
-        }
-      }
-      for (int q = 0; q < 5; ++q) d[q] += (h / 6.0) * acc[q];
-    }
+    tangentOfSubstep(st.data(), h, sens, columns, du);
   }
   return x;
+}
+
+void VehicleModel::tangentRecorded(const StageTape* tape, double dt_s, int substeps, double* sens,
+                                   int columns, const double* du) const {
+  const double h = dt_s / substeps;
+  for (int i = 0; i < substeps; ++i) tangentOfSubstep(tape + 4 * i, h, sens, columns, du);
+}
+
+void VehicleModel::tangentOfSubstep(const StageTape* st, double h, double* sens, int columns,
+                                    const double* du) const {
+  // Forward mode of one RK4 sub-step: for each column, delta+ = delta + h/6 (d1 + 2 d2 + 2 d3 +
+  // d4) with d_j = A(x_j) delta_j + B delta_u (the sparse Jacobians of (2.1)). x and y never
+  // feed back, so each column needs only its heading, speed and roll components through the
+  // stages. The stages' Jacobian entries are computed once for every column; each product is
+  // grouped as in (v cos psi) dpsi, (-g tan gamma / v^2) dv, ..., the same bit for bit.
+  const double g = params_.gravity_mps2, av = params_.speed_lag_s, ar = params_.roll_lag_s;
+  struct StageJacobian {
+    double x_psi, x_v, y_psi, y_v, psi_v, psi_gamma;
+  } a[4];
+  for (int j = 0; j < 4; ++j) {
+    const StageTape& t = st[j];
+    a[j] = {t.speed_mps * t.cos_heading,
+            t.sin_heading,
+            -t.speed_mps * t.sin_heading,
+            t.cos_heading,
+            -g * t.tan_roll / (t.speed_mps * t.speed_mps),
+            g * (1.0 + t.tan_roll * t.tan_roll) / t.speed_mps};
+  }
+  const double wstage[4] = {1, 2, 2, 1};
+  const double next_step[4] = {0.5 * h, 0.5 * h, h, 0};
+  for (int c = 0; c < columns; ++c) {
+    double* d = sens + 5 * c;
+    const double du_v = du[2 * c] / av;
+    const double du_r = du[2 * c + 1] / ar;
+    double acc[5] = {0, 0, 0, 0, 0};
+    double cur[5] = {d[0], d[1], d[2], d[3], d[4]};
+    for (int j = 0; j < 4; ++j) {
+      const StageJacobian& J = a[j];
+      const double dpsi = cur[kHeading], dv = cur[kSpeed], dg = cur[kRoll];
+      double r[5];
+      r[kX] = J.x_psi * dpsi + J.x_v * dv;
+      r[kY] = J.y_psi * dpsi + J.y_v * dv;
+      r[kHeading] = J.psi_v * dv + J.psi_gamma * dg;
+      r[kSpeed] = -dv / av + du_v;
+      r[kRoll] = -dg / ar + du_r;
+      for (int q = 0; q < 5; ++q) {
+        acc[q] += wstage[j] * r[q];
+        cur[q] = d[q] + next_step[j] * r[q];
+      }
+    }
+    for (int q = 0; q < 5; ++q) d[q] += (h / 6.0) * acc[q];
+  }
 }
 
 void VehicleModel::vectorJacobian(const StageTape& st, const StateVector& w, StateVector& wA,

@@ -163,6 +163,13 @@ class NmpcSolver {
   StateVector evaluateHorizonRows(const NmpcProblem& problem, int& r, double* result, double* jac);
   void evaluateContinuationRows(const NmpcProblem& problem, int& r, const StateVector& x_n,
                                 double* result, double* jac);
+  void composeContinuation();
+  // The horizon the objective last predicted (states_, and tape_ when `recorded`): SLSQP evaluates
+  // the constraints at the point it has just evaluated the objective at, and the safety rows
+  // take the horizon from there instead of integrating it again (the same operations: the same
+  // bits). Keyed by the start state and the inputs, compared bit for bit.
+  void noteHorizonPrediction(const StateVector& s0, const InputSequence& u, bool recorded);
+  bool horizonPredicted(const StateVector& s0, const InputSequence& u) const;
   double scaledCost(const double* z, double* grad);
   // IPOPT backend (nmpc_ipopt.cpp): solves from z_ in place, fills status and evaluations.
   double solveIpopt(SolveResult& r);
@@ -188,7 +195,16 @@ class NmpcSolver {
   std::array<double, 5 * 2 * kMaxHorizon> sens_{};  // d s / d u of the look-ahead (tangent)
   std::array<double, 2 * 2 * kMaxHorizon> du_{};    // d u / d z of one look-ahead step
   std::array<double, 5 * 2 * kMaxHorizon> sens_n_{};  // d s(k+N) / d u, where the tails start
+  // Tangent columns beyond N (evaluateContinuationRows): d s / d psi, v, gamma at k+N and d s / d u(k+N-1).
+  enum : int {
+    kBasisHeading = 0, kBasisSpeed = 1, kBasisRoll = 2, kBasisSpeedCommand = 3,
+    kBasisRollCommand = 4, kBasisColumns = 5
+  };
+  std::array<double, 5 * kBasisColumns> basis_{};
   std::vector<StageTape> tape_;  // RK4 stages of the last prediction with gradient (N x 4 x substeps)
+  StateVector predicted_from_ = StateVector::Zero();  // noteHorizonPrediction's key
+  InputSequence predicted_inputs_{};
+  bool horizon_predicted_ = false, horizon_recorded_ = false;
 };
 
 }  // namespace skein

@@ -56,10 +56,16 @@ class VehicleModel {
   // column), and du[2c], du[2c + 1] are d u / d z_c of this step's speed and roll commands.
   StateVector stepTangent(const StateVector& s, const InputVector& u, double dt_s, int substeps,
                           double* sens, int columns, const double* du) const;
+  // The tangent part of stepTangent() alone, from the stages stepRecorded() recorded of the same
+  // step: the same sensitivities bit for bit, without the trigonometry.
+  void tangentRecorded(const StageTape* tape, double dt_s, int substeps, double* sens, int columns,
+                       const double* du) const;
 
   const VehicleParams& params() const { return params_; }
 
  private:
+  void tangentOfSubstep(const StageTape* stages, double h, double* sens, int columns,
+                        const double* du) const;
   // f(s, u) that records the stage for the adjoint.
   StateVector derivative(const StateVector& s, const InputVector& u, StageTape& stage) const;
   // v^T df/ds and v^T df/du at a recorded stage, from the sparse structure of (2.1).
