@@ -65,4 +65,29 @@ TEST(HeldPlan, TheHeldStateFliesTheHeldTrajectory) {
   EXPECT_NEAR(t.roll_rad, std::atan(100 * (-0.05 / 0.5) / 9.81), 1e-6);
 }
 
+// A --spawn run resumed from log.csv: the plan is the row's state flown on under its command.
+TEST(HeldPlan, APlanFromAStateFliesItsCommandFromItsPosition) {
+  VehicleState s;
+  s.x_m = 10;
+  s.y_m = 20;
+  s.heading_rad = 0;  // north
+  s.speed_mps = 100;
+  InputVector cmd;
+  cmd << 100, 0;
+  const VehicleModel model;
+  const NeighbourPlan p = planFromState(4, 12, s, cmd, model, 0.5, 8, 5);
+  EXPECT_EQ(p.id, 4);
+  EXPECT_EQ(p.step, 12);
+  EXPECT_EQ(p.horizon, 5);
+  EXPECT_TRUE(checkPlan(p, 5).empty()) << checkPlan(p, 5);
+  EXPECT_EQ(p.positions[0], Position(10, 20));  // exactly the row's position
+  for (int i = 1; i <= 5; ++i) {
+    EXPECT_NEAR(p.positions[static_cast<std::size_t>(i)].x(), 10, 1e-9);
+    EXPECT_NEAR(p.positions[static_cast<std::size_t>(i)].y(), 20 + 50.0 * i, 1e-6);
+  }
+  // The same steps as the plant: point 1 is model.step's position, bit for bit.
+  const StateVector next = model.step(s.vector(), cmd, 0.5, 8);
+  EXPECT_EQ(p.positions[1], Position(next[0], next[1]));
+}
+
 }  // namespace

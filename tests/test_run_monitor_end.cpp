@@ -188,15 +188,6 @@ class RunMonitorRealtime : public RunMonitorTest {
     ASSERT_EQ(d.kind, Kind::kStartClock);
     start_ns = d.start_system_ns;
   }
-  // Answers other than wait until the next wait.
-  std::vector<RunDecision> answers() {
-    std::vector<RunDecision> out;
-    for (RunDecision d = next(); d.kind != Kind::kWait; d = next()) {
-      out.push_back(d);
-      if (d.kind == Kind::kDone || d.kind == Kind::kFail) break;
-    }
-    return out;
-  }
   std::int64_t start_ns = 0;
 };
 

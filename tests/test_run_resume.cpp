@@ -101,6 +101,31 @@ TEST_F(RunResumeTest, RowsOutOfStepOrRosterOrderAreRefusedNamingTheLine) {
   }
 }
 
+// A realtime log: rows lost in outages leave steps with rows missing, or none. A step is taken
+// once a later step's row follows it; the file's last step only whole.
+TEST_F(RunResumeTest, ARealtimeLogsGapsAreTakenAndItsLastStepOnlyWhole) {
+  const std::string through4 = logCsvHeader() + logCsvRow(row(0, 2)) + logCsvRow(row(0, 1)) + logCsvRow(row(1, 2)) +
+                               logCsvRow(row(4, 1));
+  std::ofstream(dir / "log.csv", std::ios::binary) << through4 << logCsvRow(row(5, 2));
+  const LoggedSteps logged = readLoggedSteps(dir, roster, true);
+  EXPECT_EQ(logged.steps, 5);  // step 5 may be cut by the crash: left out
+  EXPECT_EQ(logged.bytes, through4.size());
+  ASSERT_EQ(logged.records.size(), 4u);
+  EXPECT_EQ(logged.records[3].step, 4);
+  EXPECT_EQ(logged.records[3].id, 1);
+  EXPECT_THROW(readLoggedSteps(dir, roster), ResumeError);  // a lockstep log has no gaps
+
+  std::ofstream(dir / "log.csv", std::ios::binary) << through4 << logCsvRow(row(4, 2));  // after UAV 1
+  try {
+    readLoggedSteps(dir, roster, true);
+    FAIL() << "accepted";
+  } catch (const ResumeError& e) {
+    EXPECT_NE(std::string(e.what()).find("log.csv:6: column step: row of step 4, UAV 2: out of step and roster order"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST_F(RunResumeTest, OnlyARunStillGoingCanBeResumed) {
   std::ofstream(dir / "run_status.json") << R"({"state": "failed", "reason": "lost UAV 3"})";
   EXPECT_THROW(readResumableStatus(dir), ResumeError);

@@ -68,4 +68,19 @@ VehicleState heldState(const NeighbourPlan& last, std::int64_t k, double dt_s, d
   return s;
 }
 
+NeighbourPlan planFromState(int id, std::int64_t step, const VehicleState& state, const InputVector& command,
+                            const VehicleModel& model, double dt_s, int substeps, int horizon) {
+  NeighbourPlan out;
+  out.id = id;
+  out.step = step;
+  out.horizon = horizon;
+  StateVector s = state.vector();
+  for (int i = 0; i <= horizon; ++i) {
+    const VehicleState v = VehicleState::fromVector(s);
+    out.positions[static_cast<std::size_t>(i)] = Position(v.x_m, v.y_m);
+    s = model.step(s, command, dt_s, substeps);
+  }
+  return out;
+}
+
 }  // namespace skein

@@ -67,6 +67,7 @@ void writeStatus(const std::string& dir, const skein::ground::GroundResult& r, c
   j["ground_invalid_by_source"] = r.invalid_by_source;
   j["run_id"] = r.run_id;
   j["mission_id"] = r.mission_id;
+  if (r.start_time_ns > 0) j["start_time_ns"] = r.start_time_ns;  // realtime
   j["ground_outages"] = r.ground_outages;  // --resume
   j["agents"] = r.agents;
   j["refused_claims"] = r.refused_claims;
@@ -144,9 +145,10 @@ void addResumeOption(CLI::App& app, Cli& cli) {
       app.add_option("--resume", cli.resume_dir,
                      "DIR: go on with the run of a ground station that was lost (killed) mid-run: DIR is its "
                      "--out; the run's settings come from DIR/run_status.json, its steps so far from "
-                     "DIR/log.csv, and the agents that kept flying (lockstep, started by hand with "
-                     "--ground-timeout-s) resume on this one's ticks. Refused (exit 7) for a run that is "
-                     "complete or ended, of another --run-id, started with --spawn, or realtime");
+                     "DIR/log.csv. Agents started by hand with --ground-timeout-s kept flying (lockstep: "
+                     "they hold; realtime: they fly on by the clock) and resume on this one's ticks; a "
+                     "--spawn run's agents are started again and rejoin from log.csv's last rows. Refused "
+                     "(exit 7) for a run that is complete or ended, or of another --run-id");
   for (const char* name : {"--scenario", "--out", "--clock", "--time-scale", "--qos", "--dds", "--domain", "--spawn",
                            "--step-timeout-s", "--plan-timeout-s", "--heartbeat-timeout-s", "--rejoin-timeout-s",
                            "--plan-exchange",
@@ -275,7 +277,8 @@ std::optional<int> resumeLog(Cli& cli, const skein::Scenario& scenario, const nl
   std::vector<int> roster;
   for (const skein::UavSpec& u : scenario.uavs) roster.push_back(u.id);
   try {
-    skein::LoggedSteps logged = skein::readLoggedSteps(cli.resume_dir, roster);
+    // A realtime log has gaps: rows lost in agents' outages or while no ground station listened.
+    skein::LoggedSteps logged = skein::readLoggedSteps(cli.resume_dir, roster, cli.opt.realtime);
     skein::ground::GroundOptions::Resume r;
     r.mission_id = status.value("mission_id", std::string());
     r.steps_logged = logged.steps;
@@ -283,6 +286,8 @@ std::optional<int> resumeLog(Cli& cli, const skein::Scenario& scenario, const nl
     r.records = std::move(logged.records);
     r.lost_unix_s = logged.last_write_unix_s;
     if (status.contains("ground_outages") && status["ground_outages"].is_array()) r.outages = status["ground_outages"];
+    r.respawn = cli.opt.spawn;
+    if (cli.opt.realtime) r.start_time_ns = status.at("start_time_ns").get<std::int64_t>();  // checked
     spdlog::info("resuming run {} from {}: {} of {} steps in log.csv", status["run_id"].get<std::string>(),
                  cli.resume_dir, r.steps_logged, scenario.steps());
     cli.opt.resume = std::move(r);

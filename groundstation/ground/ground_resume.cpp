@@ -54,14 +54,15 @@ void applyResumeSettings(const nlohmann::json& status, const std::string& dir, G
     throw ResumeError(file + ": the run in " + dir + " is run " + run_id + ", not run " +
                       std::to_string(*opt.run_id) + " (--run-id)");
   try {
-    if (r.at("spawn").get<bool>())
-      throw ResumeError(file + ": the run was started with --spawn: its agents died with its ground station, "
-                               "nothing is left to resume with (start the agents by hand, with "
-                               "--ground-timeout-s, to make a run resumable)");
+    // --spawn: its agents died with their ground station (PR_SET_PDEATHSIG); this one starts
+    // them again, to rejoin from log.csv's last rows.
+    opt.spawn = r.at("spawn").get<bool>();
     clock = r.at("clock").get<std::string>();
-    if (clock != "lockstep")
-      throw ResumeError(file + ": a " + clock + " run: only lockstep runs can be resumed (realtime agents fly "
-                               "on by the clock without the ground station)");
+    if (clock != "lockstep" && clock != "realtime") throw ResumeError(file + ": \"clock\": '" + clock + "'");
+    // Realtime: the agents fly on the lost one's clock; without it, they never started.
+    if (clock == "realtime" && !(status.contains("start_time_ns") && status["start_time_ns"].is_number_integer()))
+      throw ResumeError(file + ": a realtime run without \"start_time_ns\" (step 0's time): it was lost before "
+                               "its clock started, nothing flew yet");
     opt.scenario_path = r.at("scenario").get<std::string>();
     if (fingerprint(opt.scenario_path) != r.at("scenario_fnv1a").get<std::string>())
       throw ResumeError(file + ": the scenario " + opt.scenario_path + " changed since the run started (or is gone)");

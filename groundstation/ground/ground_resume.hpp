@@ -1,8 +1,8 @@
 #pragma once
 // skein-ground --resume DIR: the settings a run was started with, kept in its run_status.json
-// ("resume"), and a restarted ground station's options made from them. Only a lockstep run whose
-// agents were started by hand can be resumed: agents spawned by the lost ground station died
-// with it (nothing left to resume with), and a realtime run's agents fly on without it.
+// ("resume"), and a restarted ground station's options made from them. Agents started by hand
+// kept flying (lockstep: holding; realtime: by the clock); agents spawned by the lost ground
+// station died with it and are spawned again (they rejoin from log.csv's last rows).
 #include <string>
 #include <vector>
 

@@ -12,6 +12,7 @@
 #include "skein/dds/latency.hpp"
 #include "skein/dds/paths.hpp"
 #include "skein/dds/security.hpp"
+#include "skein/held_plan.hpp"
 #include "skein/exit_codes.hpp"
 #include "skein/percentile.hpp"
 #include "skeinPubSubTypes.h"
@@ -40,12 +41,14 @@ void GroundStation::Impl::execute(const RunDecision& d) {
       spdlog::info("all {} UAVs ready in {:.2f} s", sc_.uavs.size(), result_.startup_s);
       t_steps_ = Clock::now();
       if (opt_.resume) recordOutage();
+      running_resumed_ = opt_.resume.has_value();
       lockstep_active_ = !opt_.realtime;
       break;
     case RunDecision::Kind::kStartClock:
       run_.start_time_ns = d.start_system_ns;
       mission_.start_time_ns(run_.start_time_ns);
       io_.mission_w->write(&mission_);
+      status_->set("start_time_ns", run_.start_time_ns);  // a realtime --resume flies on this clock
       break;
     case RunDecision::Kind::kObstacles: publishObstacleUpdate(opt_.obstacle_updates[d.update]); break;
     case RunDecision::Kind::kTick: publishTick(d); break;
@@ -89,13 +92,14 @@ void GroundStation::Impl::openOutputs() {
   log_ = resume ? std::make_unique<RunLogWriter>(opt_.out_dir, roster, resume->steps_logged, resume->log_bytes)
                 : std::make_unique<RunLogWriter>(opt_.out_dir, roster);
   if (resume) result_.ground_outages = resume->outages;
-  const nlohmann::json base = {{"mode", "dds"},
+  nlohmann::json base = {{"mode", "dds"},
                                {"clock", opt_.realtime ? "realtime" : "lockstep"},
                                {"plan_exchange", planExchangeName(run_.plan_exchange)},
                                {"run_id", std::to_string(run_.run_id)},
                                {"mission_id", run_.mission_id},
                                {"resume", opt_.resume_settings},
                                {"ground_outages", result_.ground_outages}};
+  if (resume && resume->start_time_ns) base["start_time_ns"] = *resume->start_time_ns;
   status_ = std::make_unique<RunStatusFile>(opt_.out_dir, base, steps());
   status_->progress("starting", log_->stepsWritten());
 }
@@ -105,19 +109,56 @@ void GroundStation::Impl::recordOutage() {
   const double now_s = static_cast<double>(readClocks().system_ns) * 1e-9;
   result_.ground_outages.push_back({{"from_step", opt_.resume->steps_logged},
                                     {"resumed_at_step", nullptr},
-                                    {"wall_s", std::max(0.0, now_s - opt_.resume->lost_unix_s)}});
+                                    {"wall_s", std::max(0.0, now_s - opt_.resume->lost_unix_s)},
+                                    {"rows_recovered", 0},
+                                    {"rows_lost", 0},
+                                    {"steps_lost", nlohmann::json::array()}});
+  if (opt_.resume->respawn) {  // rejoined from log.csv: what the agents' controllers held is gone
+    nlohmann::json ids = nlohmann::json::array();
+    for (const UavSpec& u : sc_.uavs) ids.push_back(u.id);
+    result_.ground_outages.back()["respawned_ids"] = ids;
+    result_.ground_outages.back()["bitwise"] = false;
+  }
   status_->set("ground_outages", result_.ground_outages);
   spdlog::info("resumed run {} at step {} ({:.1f} s after log.csv's last write)", run_.run_id,
                opt_.resume->steps_logged, result_.ground_outages.back()["wall_s"].get<double>());
 }
 
-// The outage's resumed_at_step, into run_status.json as soon as the monitor knows it (after the
-// tick that finds it: this ground station may be lost in its turn).
+void GroundStation::Impl::heldStatesFromLog() {
+  std::map<int, const StepRecord*> last;  // per UAV id its last row (rows ascend by step)
+  for (const StepRecord& r : opt_.resume->records) last[r.id] = &r;
+  const ControllerParams& c = sc_.controller;
+  const VehicleModel model(c.vehicle);
+  const std::int64_t sent_ns = readClocks().system_ns;
+  for (const auto& [id, r] : last) {
+    NeighbourPlan plan =
+        planFromState(id, r->step, r->state, r->command, model, sc_.dt_s, c.solver.plant_substeps, c.planSteps());
+    plan.distance_error_m = r->distance_error_m;  // the telemetry's plan is the row's
+    plan.obstacle_active = r->obstacle_active;
+    last_telemetry_[id] = toTelemetry(run_.run_id, *r, AgentCounters{}, plan);
+    if (relayed()) relay_plans_[{id, r->step}] = toPlan(run_.run_id, plan, sent_ns);
+  }
+}
+
+// The outage's resumed_at_step, the rows read back from the agents' telemetry history and those
+// lost (realtime), into run_status.json as soon as the monitor knows them (this ground station
+// may be lost in its turn).
 void GroundStation::Impl::noteResumedAt() {
-  if (result_.ground_outages.empty() || !monitor_->resumedAtStep()) return;
-  nlohmann::json& at = result_.ground_outages.back()["resumed_at_step"];
-  if (!at.is_null()) return;
-  at = *monitor_->resumedAtStep();
+  if (result_.ground_outages.empty() || !running_resumed_) return;
+  nlohmann::json& outage = result_.ground_outages.back();
+  nlohmann::json now = outage;
+  if (monitor_->resumedAtStep()) now["resumed_at_step"] = *monitor_->resumedAtStep();
+  now["rows_recovered"] = monitor_->rowsRecovered();
+  std::int64_t rows_lost = 0;
+  nlohmann::json lost = nlohmann::json::array();
+  for (const GroundGap& g : monitor_->groundGaps()) {
+    lost.push_back({{"id", g.id}, {"from_step", g.from_step}, {"to_step", g.to_step}});
+    rows_lost += g.to_step - g.from_step + 1;
+  }
+  now["rows_lost"] = rows_lost;
+  now["steps_lost"] = std::move(lost);
+  if (now == outage) return;
+  outage = std::move(now);
   status_->set("ground_outages", result_.ground_outages);
 }
 
@@ -325,6 +366,7 @@ GroundResult GroundStation::Impl::run() {
                          {"steps_missing", o.steps_missing}, {"outage_s", o.outage_s}, {"cause", o.cause}});
   r.run_id = std::to_string(run_.run_id);
   r.mission_id = run_.mission_id;
+  r.start_time_ns = run_.start_time_ns;
   return r;
 }
 

@@ -60,6 +60,11 @@ struct GroundOptions {
     std::vector<StepRecord> records;  // their rows (the summary covers the whole run)
     nlohmann::json outages = nlohmann::json::array();  // earlier ones (run_status "ground_outages")
     double lost_unix_s = 0;  // log.csv's last write
+    // Realtime: step 0's system time (run_status.json "start_time_ns"): the agents' clock.
+    std::optional<std::int64_t> start_time_ns;
+    // A --spawn run: its agents died with the lost ground station; this one starts them again and
+    // they rejoin from their UAVs' last rows in log.csv (not bitwise the uninterrupted run).
+    bool respawn = false;
   };
   std::optional<Resume> resume;
 };
@@ -96,11 +101,13 @@ struct GroundResult {
   nlohmann::json outages = nlohmann::json::array();
   std::string run_id;
   std::string mission_id;
+  std::int64_t start_time_ns = 0;  // realtime: step 0's system time (0: the clock never started)
   std::string plan_exchange;  // "direct" / "relayed"
   // A result file could not be written ("FILE: REASON"; the run was ended there); empty if none.
   std::string output_error;
   std::int64_t steps_logged = 0;  // the steps whose rows log.csv holds in full
-  // Ground stations lost and resumed (--resume): [{from_step, resumed_at_step, wall_s}].
+  // Ground stations lost and resumed (--resume): [{from_step, resumed_at_step, wall_s,
+  // rows_recovered, rows_lost, steps_lost: [{id, from_step, to_step}]}].
   nlohmann::json ground_outages = nlohmann::json::array();
 };
 

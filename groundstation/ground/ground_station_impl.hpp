@@ -107,6 +107,9 @@ class GroundStation::Impl {
   // ends the run before anything flies), streamed as steps complete; a write error ends the run.
   void openOutputs();
   void recordOutage();
+  // --resume of a --spawn run: every UAV's held state (and, relayed, its plan for the first
+  // tick) from its last row in log.csv, for the agents started again.
+  void heldStatesFromLog();
   void noteResumedAt();
   void streamResults();
   void finishLog();
@@ -149,6 +152,7 @@ class GroundStation::Impl {
   // the next tick itself as soon as the last telemetry of the step is in: no hop to the main
   // thread on the hot path.
   bool lockstep_active_ = false;
+  bool running_resumed_ = false;  // resumed, and its outage recorded (the steps began)
   bool spawned_ = false;  // --spawn: the agents are started (not when the run was refused first)
   ProgressLine* progress_ = nullptr;
   std::unique_ptr<RunLogWriter> log_;

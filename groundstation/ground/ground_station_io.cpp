@@ -134,6 +134,7 @@ void GroundStation::Impl::setup() {
         ++obstacle_revision_;
       }
   run_ = runSettings();
+  if (opt_.resume && opt_.resume->start_time_ns && !opt_.resume->respawn) run_.start_time_ns = *opt_.resume->start_time_ns;
   result_.plan_exchange = planExchangeName(run_.plan_exchange);
   makeMission();
   openOutputs();
@@ -147,7 +148,10 @@ void GroundStation::Impl::setup() {
   listenForOtherGround();
   if (failed()) return;
   // Before any telemetry is taken (pump): the agents' history of the steps flown meanwhile.
-  if (opt_.resume) monitor_->resume(opt_.resume->steps_logged);
+  if (opt_.resume) {
+    monitor_->resume(opt_.resume->steps_logged, opt_.resume->start_time_ns, opt_.resume->respawn);
+    if (opt_.resume->respawn) heldStatesFromLog();
+  }
   msg::ObstacleMap map = toObstacleMap(run_.run_id, obstacle_revision_, *map_now);
   io_.obstacles_w->write(&map);
   mission_written_ns_ = readClocks().system_ns;

@@ -69,6 +69,17 @@ std::string groundOutagesRow(const json& s) {
     const json& o = outages[i];
     text += std::string(i ? ";" : "") + " before step " + integer(o, "from_step") + ", resumed at step " +
             integer(o, "resumed_at_step") + " after " + num(o, "wall_s", "%.1f") + " s";
+    // Realtime: what the agents flew meanwhile, read back from their telemetry history or lost.
+    if (isNum(o, "rows_recovered") && o["rows_recovered"].get<long long>() > 0)
+      text += ", " + integer(o, "rows_recovered") + " rows read back from the agents' history";
+    if (isNum(o, "rows_lost") && o["rows_lost"].get<long long>() > 0) {
+      text += ", " + integer(o, "rows_lost") + " rows lost (";
+      const json& lost = o.contains("steps_lost") && o["steps_lost"].is_array() ? o["steps_lost"] : json::array();
+      for (std::size_t g = 0; g < lost.size(); ++g)
+        text += std::string(g ? ", " : "") + "UAV " + integer(lost[g], "id") + " steps " +
+                integer(lost[g], "from_step") + "-" + integer(lost[g], "to_step");
+      text += ")";
+    }
   }
   return text + " (skein-ground --resume; the wall time is the last ground station's) |\n";
 }

@@ -126,7 +126,7 @@ StepRecord record(const Cells& c) {
 
 }  // namespace
 
-LoggedSteps readLoggedSteps(const fs::path& dir, const std::vector<int>& roster_ids) {
+LoggedSteps readLoggedSteps(const fs::path& dir, const std::vector<int>& roster_ids, bool gaps) {
   const fs::path file = dir / "log.csv";
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ResumeError(file.string() + ": cannot be read");
@@ -140,6 +140,14 @@ LoggedSteps readLoggedSteps(const fs::path& dir, const std::vector<int>& roster_
   LoggedSteps out;
   out.bytes = header.size();
   std::vector<StepRecord> step_rows;  // rows of the step being read
+  std::int64_t step = 0;              // the step being read
+  std::size_t next_slot = 0;          // the roster index its next row may have, at least
+  auto take = [&](std::uint64_t end_bytes) {
+    for (StepRecord& r : step_rows) out.records.push_back(std::move(r));
+    step_rows.clear();
+    out.steps = step + 1;
+    out.bytes = end_bytes;
+  };
   std::size_t at = header.size(), line_no = 1;
   while (at < text.size()) {
     const std::size_t end = text.find('\n', at);
@@ -152,20 +160,34 @@ LoggedSteps readLoggedSteps(const fs::path& dir, const std::vector<int>& roster_
     StepRecord r = record(c);
     const auto slot = index.find(r.id);
     if (slot == index.end()) throw c.error(LogColumn::kId, "UAV " + std::to_string(r.id) + " is not in the scenario");
-    // Rows of a step come in roster order: the row of roster index i is the step's (i + 1)-th.
-    if (r.step != out.steps || slot->second != step_rows.size())
+    // With gaps (realtime), a row of a later step ends the step being read: the writer wrote it
+    // whole (a step goes out once complete, its lost rows named lost), and steps may have no row.
+    if (gaps && r.step > step && !step_rows.empty()) {
+      take(at);
+      step = r.step;
+      next_slot = 0;
+    } else if (gaps && r.step > step) {
+      step = r.step;
+    }
+    // Rows of a step come in roster order; without gaps every roster UAV's, steps from 0 on.
+    const bool in_order = gaps ? r.step == step && slot->second >= next_slot
+                               : r.step == out.steps && slot->second == step_rows.size();
+    if (!in_order)
       throw c.error(LogColumn::kStep, "row of step " + std::to_string(r.step) + ", UAV " + std::to_string(r.id) +
-                                          ": expected step " + std::to_string(out.steps) + ", UAV " +
-                                          std::to_string(roster_ids[step_rows.size()]));
+                                          (gaps ? ": out of step and roster order"
+                                                : ": expected step " + std::to_string(out.steps) + ", UAV " +
+                                                      std::to_string(roster_ids[step_rows.size()])));
+    next_slot = slot->second + 1;
     step_rows.push_back(std::move(r));
     at = end + 1;
     if (step_rows.size() == roster_ids.size()) {
-      for (StepRecord& s : step_rows) out.records.push_back(std::move(s));
-      step_rows.clear();
-      ++out.steps;
-      out.bytes = at;
+      take(at);
+      step = out.steps;
+      next_slot = 0;
     }
   }
+  // The file's last step with rows missing may be cut by the crash: it is left out (its rows
+  // come again from the agents' telemetry history, or are named lost).
   struct stat st {};
   if (::stat(file.c_str(), &st) == 0)
     out.last_write_unix_s = static_cast<double>(st.st_mtim.tv_sec) + 1e-9 * static_cast<double>(st.st_mtim.tv_nsec);

@@ -1,7 +1,7 @@
 # Integration tests of the distributed system. Built only with SKEIN_WITH_DDS.
 #   skein_dds_tests          conversions, validation and QoS-profile reading (no network)
 #   skein_integration_tests  skein-ground / skein-agent / skein-sim processes over Fast DDS on
-#                            loopback; each test its own DDS domain (11 .. 83)
+#                            loopback; each test its own DDS domain (11 .. 94)
 find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
@@ -30,8 +30,8 @@ target_compile_definitions(skein_integration_tests PRIVATE
   SKEIN_BIN_DIR="$<TARGET_FILE_DIR:skein-ground>"
   SKEIN_ROGUE_BIN="$<TARGET_FILE:skein_rogue_publisher>"
   SKEIN_FORGER_BIN="$<TARGET_FILE:skein_forger>")
-# A ground station killed and restarted with --resume (domains 67 .. 72).
-target_sources(skein_integration_tests PRIVATE test_dds_resume.cpp)
+# A ground station killed and restarted with --resume (domains 67 .. 72; realtime and --spawn 90 .. 94).
+target_sources(skein_integration_tests PRIVATE test_dds_resume.cpp test_dds_resume_realtime.cpp test_dds_resume_spawn.cpp)
 # DDS Security: keys made by deploy/security/make_keys.sh at run time (domains 73 .. 77).
 target_sources(skein_integration_tests PRIVATE test_dds_security.cpp)
 # Forgeries by an outsider with DDS Security off (domains 78 .. 83).

@@ -65,6 +65,26 @@ inline Log readLog(const fs::path& path) {
   return out;
 }
 
+// Lines of a file (log.csv: its header and rows); 0 if it is not there.
+inline std::size_t lineCount(const fs::path& path) {
+  std::ifstream in(path);
+  std::size_t n = 0;
+  std::string line;
+  while (std::getline(in, line)) ++n;
+  return n;
+}
+
+// Waits until `path` has `n` lines (a run under way: kill it mid-run); false after `limit`.
+inline bool waitForLineCount(const fs::path& path, std::size_t n,
+                             std::chrono::seconds limit = std::chrono::seconds(90)) {
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (lineCount(path) >= n) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
 // Largest |dx|, |dy| between two logs over the same (step, id) rows.
 inline double maxPositionDifference(const Log& a, const Log& b) {
   double worst = 0;

@@ -9,23 +9,6 @@ namespace {
 
 constexpr int kResumeRefused = 7;  // kExitResumeRefused
 
-std::size_t lines(const fs::path& path) {
-  std::ifstream in(path);
-  std::size_t n = 0;
-  std::string line;
-  while (std::getline(in, line)) ++n;
-  return n;
-}
-
-bool waitForLines(const fs::path& path, std::size_t n, std::chrono::seconds limit = 90s) {
-  const auto deadline = std::chrono::steady_clock::now() + limit;
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (fs::exists(path) && lines(path) >= n) return true;
-    std::this_thread::sleep_for(20ms);
-  }
-  return false;
-}
-
 class GroundResume : public DdsRun {
  protected:
   // Five agents started by hand, a ground station SIGKILLed after 100 steps of 4000 and
@@ -48,16 +31,16 @@ class GroundResume : public DdsRun {
     const std::vector<std::string> resumed = {bin("skein-ground"), "--resume", (dir / "dds").string(), "--quiet",
                                               "--no-plots"};
     for (int loss = 0; loss < losses; ++loss) {
-      const std::size_t before = loss == 0 ? 1 : lines(dir / "dds/log.csv");
+      const std::size_t before = loss == 0 ? 1 : lineCount(dir / "dds/log.csv");
       Process g(loss == 0 ? ground(domain, "dds", g_args, scenario) : resumed, log("ground" + std::to_string(loss)));
-      ASSERT_TRUE(waitForLines(dir / "dds/log.csv", before + 5 * 100)) << g.output();
+      ASSERT_TRUE(waitForLineCount(dir / "dds/log.csv", before + 5 * 100)) << g.output();
       ASSERT_TRUE(g.running()) << "the run ended before it could be killed mid-run:\n" << g.output();
       g.signal(SIGKILL);
       ASSERT_TRUE(g.wait(10s).has_value());
     }
     const auto lost = readJsonFile(dir / "dds/run_status.json");
     ASSERT_EQ(lost["state"], "running");
-    ASSERT_LT(lines(dir / "dds/log.csv"), 1u + 5 * 4000);
+    ASSERT_LT(lineCount(dir / "dds/log.csv"), 1u + 5 * 4000);
     // The agents hold (a lost ground station ends them after 3 s without --ground-timeout-s).
     std::this_thread::sleep_for(4s);
     for (auto& a : agents) ASSERT_TRUE(a->running()) << a->output();
@@ -69,7 +52,7 @@ class GroundResume : public DdsRun {
     sim_args.insert(sim_args.end(), run_extra.begin(), run_extra.end());
     ASSERT_EQ(run(sim_args, "sim"), 0);
     // Every step once (no row twice, none missing), every UAV's state and command bit for bit.
-    EXPECT_EQ(lines(dir / "dds/log.csv"), 1u + 5 * 4000);
+    EXPECT_EQ(lineCount(dir / "dds/log.csv"), 1u + 5 * 4000);
     const Log sim = readLog(dir / "sim/log.csv"), dds = readLog(dir / "dds/log.csv");
     ASSERT_EQ(sim.size(), 5u * 4000);
     EXPECT_EQ(bitwiseDifferences(sim, dds), 0);
@@ -168,7 +151,7 @@ class ResumeRefusal : public DdsRun {
   }
 };
 
-TEST_F(ResumeRefusal, ACompletedRunAnotherRunIdSpawnedAgentsAChangedScenarioAndBadFilesAreRefused) {
+TEST_F(ResumeRefusal, ACompletedRunAnotherRunIdARealtimeRunWithoutItsClockAChangedScenarioAndBadFilesAreRefused) {
   std::string said;
   EXPECT_EQ(resume(lostRun({{"state", "completed"}}), {}, said), kResumeRefused);
   EXPECT_NE(said.find("run_status.json: the run is complete: nothing to resume"), std::string::npos) << said;
@@ -176,11 +159,9 @@ TEST_F(ResumeRefusal, ACompletedRunAnotherRunIdSpawnedAgentsAChangedScenarioAndB
   EXPECT_EQ(resume(lostRun(), {"--run-id", "99"}, said), kResumeRefused);
   EXPECT_NE(said.find("is run 4242, not run 99 (--run-id)"), std::string::npos) << said;
 
-  EXPECT_EQ(resume(lostRun({{"resume", {{"spawn", true}}}}), {}, said), kResumeRefused);
-  EXPECT_NE(said.find("started with --spawn: its agents died with its ground station"), std::string::npos) << said;
-
+  // A realtime run lost before its clock started: nothing flew yet.
   EXPECT_EQ(resume(lostRun({{"resume", {{"clock", "realtime"}}}}), {}, said), kResumeRefused);
-  EXPECT_NE(said.find("only lockstep runs can be resumed"), std::string::npos) << said;
+  EXPECT_NE(said.find("a realtime run without \"start_time_ns\" (step 0's time)"), std::string::npos) << said;
 
   EXPECT_EQ(resume(lostRun({{"resume", {{"scenario_fnv1a", "0123456789abcdef"}}}}), {}, said), kResumeRefused);
   EXPECT_NE(said.find("paper_arrow.yaml changed since the run started"), std::string::npos) << said;

@@ -90,6 +90,15 @@ class RunMonitorTest : public ::testing::Test {
       expectTick(k);
     }
   }
+  // Answers other than wait until the next wait (or the end).
+  std::vector<RunDecision> answers() {
+    std::vector<RunDecision> out;
+    for (RunDecision d = next(); d.kind != Kind::kWait; d = next()) {
+      out.push_back(d);
+      if (d.kind == Kind::kDone || d.kind == Kind::kFail) break;
+    }
+    return out;
+  }
   std::string reason() const { return monitor.failure() ? monitor.failure()->reason : std::string(); }
   bool noticed(const std::string& text) {
     bool found = false;

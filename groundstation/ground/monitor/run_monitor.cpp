@@ -273,6 +273,7 @@ RunMonitor::TelemetryVerdict RunMonitor::onTelemetry(TelemetrySample s, Now now)
   if (resumed_from_ && k < *resumed_from_) return resumedLogged(*u, k);
   char& got = u->got[static_cast<std::size_t>(k)];
   if (got != kNone) return TelemetryVerdict::kDuplicate;
+  if (!resume_wait_.empty()) resumedFirst(*u, k, now);
   if (u->rejoining) backWith(*u, k, now);
   got = kGot;
   ++u->received;

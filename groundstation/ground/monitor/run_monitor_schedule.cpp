@@ -188,6 +188,8 @@ std::optional<RunDecision> RunMonitor::heldPlanDue(double k_now) {
     const UavRecord& u = uavs_[i];
     const bool silent = owes(u) && k - u.last_step > kHoldLagSteps;
     if (!(u.lost || u.rejoining || silent) || u.last_step < 0 || held_plan_step_[i] >= k) continue;
+    if (!u.lost && !u.rejoining && !resume_wait_.empty() && resume_wait_[i] != kCaughtUp)
+      continue;  // resumed: it flies, its history is on the way
     held_plan_step_[i] = k;
     RunDecision d = decision(RunDecision::Kind::kHeldPlan, k);
     d.uav = u.id;
@@ -200,7 +202,8 @@ RunDecision RunMonitor::realtime(Now now) {
   const double period_s = periodS();
   if (!start_system_ns_) {
     const double lead_s = std::max(1.0, kLeadPeriods * period_s);
-    start_system_ns_ = now.system_ns + ns(lead_s);
+    // Respawned (resume): step clock_back_steps_ is the one due after the lead.
+    start_system_ns_ = now.system_ns + ns(lead_s) - ns(period_s * static_cast<double>(clock_back_steps_));
     notice(MonitorNotice::Level::kInfo, fmt::format("realtime x{}: step 0 in {:.2f} s, a step every {:.3f} s",
                                                     config_.time_scale, lead_s, period_s));
     RunDecision d = decision(RunDecision::Kind::kStartClock);
@@ -213,6 +216,7 @@ RunDecision RunMonitor::realtime(Now now) {
   }
   const auto steps = static_cast<double>(config_.steps);
   const double k_now = static_cast<double>(now.system_ns - *start_system_ns_) * 1e-9 / period_s;
+  resumedRealtimeStart(k_now);
   // The reference a few steps ahead, the obstacle map updates half a period ahead.
   if (published_reference_ + 1 < config_.steps && static_cast<double>(published_reference_ + 1) <= k_now + 3)
     return decision(RunDecision::Kind::kReference, ++published_reference_);
@@ -228,7 +232,7 @@ RunDecision RunMonitor::realtime(Now now) {
   const double lag_steps = std::ceil(config_.step_timeout_s / period_s);
   rejoinDeadline(now);  // a lost UAV is not lagging: it has its own time to come back
   for (const UavRecord& u : uavs_) {
-    if (u.lost) continue;
+    if (u.lost || resumedSilence(u, now)) continue;
     if (u.rejoining) {
       if (now.steady_ns - u.back_ns > ns(config_.step_timeout_s))
         fail(fmt::format("UAV {} rejoined but sent no telemetry within {} s", u.id, config_.step_timeout_s), u.id);

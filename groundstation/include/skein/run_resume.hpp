@@ -29,7 +29,7 @@ nlohmann::json readResumableStatus(const std::filesystem::path& dir);
 // DIR/log.csv's whole steps.
 struct LoggedSteps {
   std::vector<StepRecord> records;  // every row of steps [0, steps), in the file's order
-  std::int64_t steps = 0;           // steps 0 .. steps - 1 hold a row of every roster UAV
+  std::int64_t steps = 0;           // steps 0 .. steps - 1 hold a row of every roster UAV (or are gaps)
   std::uint64_t bytes = 0;          // the file's length up to the end of those steps
   double last_write_unix_s = 0;     // its modification time: when the lost ground station last wrote
 };
@@ -37,6 +37,10 @@ struct LoggedSteps {
 // Reads DIR/log.csv as skein-ground writes it (logCsvHeader, logCsvRow): the header exact, every
 // row whole and of a roster UAV, steps ascending from 0 without a gap. A last step with rows
 // missing (cut by a crash) is left out. Throws ResumeError "FILE:LINE: why".
-LoggedSteps readLoggedSteps(const std::filesystem::path& dir, const std::vector<int>& roster_ids);
+// gaps (a realtime run's log): a step may lack rows (an agent's outage, rows lost while no ground
+// station listened) or have none; steps and roster order still ascend. Only the file's last step
+// must be whole to be taken.
+LoggedSteps readLoggedSteps(const std::filesystem::path& dir, const std::vector<int>& roster_ids,
+                            bool gaps = false);
 
 }  // namespace skein

@@ -163,6 +163,15 @@ struct Outage {
   std::string cause;
 };
 
+// Resumed (realtime): rows of UAV `id`, steps from_step..to_step, that no ground station took:
+// flown while none listened and gone from the agent's telemetry history (KEEP_LAST) before the
+// resumed one read it. They will never come: their steps are complete without them.
+struct GroundGap {
+  int id = 0;
+  std::int64_t from_step = 0;
+  std::int64_t to_step = 0;  // inclusive
+};
+
 // A participant refused because another one already flies the UAV id it claims.
 struct RefusedClaim {
   int id = 0;
@@ -212,10 +221,27 @@ class RunMonitor {
   // past its log) is taken as it comes, and a tick an agent already flew it ignores. Telemetry
   // of a step in log.csv is kDuplicate; with relayed plans that of its last step is kept for the
   // plans the first tick carries (the adapter keeps the plan of a duplicate too).
-  void resume(std::int64_t steps_logged);
+  // Realtime (start_system_ns: step 0's time, from run_status.json): the agents flew on by the
+  // clock meanwhile. Their history arrives oldest first, so a UAV's first telemetry after the
+  // resume, of step k, says its rows from the log's end to k - 1 are gone (groundGaps); until it
+  // comes its slot is not held and it is not lagging (it has step_timeout_s from the start).
+  // The references resume at the step due, the obstacle updates due meanwhile go out at once.
+  // respawned (a --spawn run: its agents died with their ground station and are started again):
+  // nobody flew meanwhile. Every UAV's held state (its row of the log's last step) goes out first
+  // (kHoldState), the agents rejoin from it at step steps_logged; relayed, the first tick carries
+  // the held plans of step steps_logged - 1 (the adapter makes them); realtime, the clock starts
+  // again (kStartClock) so that step steps_logged is due after the lead: mission time stood still.
+  void resume(std::int64_t steps_logged, std::optional<std::int64_t> start_system_ns = std::nullopt,
+              bool respawned = false);
   bool resumed() const { return resumed_from_.has_value(); }
   // The first step this ground station ticked that was not flown yet (nullopt: none yet).
+  // Realtime: the step due by the clock when the resumed steps began.
   std::optional<std::int64_t> resumedAtStep() const { return resumed_at_; }
+  // Rows lost while no ground station listened (realtime), in the order they were found.
+  const std::vector<GroundGap>& groundGaps() const { return ground_gaps_; }
+  // Rows of the steps from the log's end to resumedAtStep() taken from the agents' telemetry
+  // history (flown while no ground station listened, recovered).
+  std::int64_t rowsRecovered() const;
   // The adapter could not carry out an answer: the run ends with `why`.
   void abort(const std::string& why) { fail(why); }
   void setMatching(const GroundMatching& m) { matching_ = m; }
@@ -312,6 +338,17 @@ class RunMonitor {
   void resumedTick(std::int64_t k);         // before tick k goes out
   RunDecision awaitRelayPlans(std::int64_t k, Now now);
   TelemetryVerdict resumedLogged(UavRecord& u, std::int64_t k);  // telemetry of a step in log.csv
+  // Realtime, per roster index: no telemetry since the resume yet, its history coming, caught up.
+  static constexpr char kNothingYet = 0, kCatchingUp = 1, kCaughtUp = 2;
+  std::vector<char> resume_wait_;
+  std::vector<GroundGap> ground_gaps_;
+  std::int64_t clock_back_steps_ = 0;  // realtime, respawned: step steps_logged is due after the lead
+  void resumedFirst(UavRecord& u, std::int64_t k, Now now);  // its telemetry of step k
+  // Realtime, resumed: the step due when the steps begin (references from there).
+  void resumedRealtimeStart(double k_now);
+  // True while u has sent nothing since the resume (it is not lagging then); one still silent
+  // step_timeout_s after the steps began fails the run.
+  bool resumedSilence(const UavRecord& u, Now now);
   std::vector<double> round_trip_us_;  // lockstep: tick -> the step's last telemetry
   std::uint64_t invalid_samples_ = 0;
   std::map<std::string, std::uint64_t> invalid_by_source_;  // "telemetry:id", "status:id"
