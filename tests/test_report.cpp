@@ -179,6 +179,17 @@ TEST(GroundOutagesInTheReport, EveryOutageWithItsStepsAndWallTime) {
   EXPECT_FALSE(has(skein::plots::reportMarkdown(d, skein::PlotOptions{}, {}), "ground station lost"));
 }
 
+// Realtime: the rows read back from the agents' history and those lost, per UAV and steps.
+TEST(GroundOutagesInTheReport, ARealtimeOutageNamesTheRowsRecoveredAndLost) {
+  RunData d = sharpTurnRun(0.02, [](int, double) { return 0.0; });
+  d.summary = nlohmann::json::parse(R"({"ground_outages": [
+      {"from_step": 40, "resumed_at_step": 127, "wall_s": 5.47, "rows_recovered": 303, "rows_lost": 52,
+       "steps_lost": [{"id": 2, "from_step": 40, "to_step": 64}, {"id": 1, "from_step": 40, "to_step": 66}]}]})");
+  expectParts(skein::plots::reportMarkdown(d, skein::PlotOptions{}, {}),
+              {"before step 40, resumed at step 127 after 5.5 s, 303 rows read back from the agents' history, "
+               "52 rows lost (UAV 2 steps 40-64, UAV 1 steps 40-66)"});
+}
+
 // After --obstacles-at the report lists every map with its steps, and says what the incursions
 // were judged against.
 TEST(ObstacleMapsInTheReport, EveryMapWithItsStepsAndSource) {
