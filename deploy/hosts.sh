@@ -124,7 +124,7 @@ host_addr() { ip -n "$prefix-h$1" -4 -o addr show dev eth0 | awk '{print $4}' | 
 cmd_list() {
   require_root
   local ns i state
-  for ns in $(namespaces | grep -- "-h[0-9]*$" | sort -t h -k2 -n); do
+  for ns in $(namespaces | grep -- "-h[0-9]*$" | awk -F-h '{print $NF, $0}' | sort -n | cut -d' ' -f2); do
     i="${ns##*-h}"
     state="$(ip -n "$switch_ns" -o link show "p$i" 2>/dev/null | grep -q 'state UP' && echo up || echo cut)"
     echo "h$i $ns $(host_addr "$i") $state"

@@ -12,6 +12,7 @@ packages=(build-essential cmake ninja-build pkg-config
           nlohmann-json3-dev libcli11-dev
           libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
           gnuplot-nox procps coinor-libipopt-dev libpng-dev openssl
+          iproute2 tcpdump  # the test bed of hosts (deploy/hosts.sh) and its packet captures
           clang libclang-rt-14-dev)  # libFuzzer and the sanitizers of Debian 12's clang 14
 missing=()
 for p in "${packages[@]}"; do
