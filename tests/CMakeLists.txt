@@ -29,6 +29,7 @@ add_executable(skein_unit_tests
   test_origin_agent.cpp
   test_origin_ground.cpp
   test_run_monitor_rejoin.cpp
+  test_run_monitor_hosts.cpp
   test_agent_rejoin.cpp
   test_held_plan.cpp
   test_process.cpp

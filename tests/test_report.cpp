@@ -216,3 +216,16 @@ TEST(OutagesInTheReport, EveryOutageWithItsSteps) {
   d.summary = nlohmann::json::object();
   EXPECT_FALSE(has(skein::plots::reportMarkdown(d, skein::PlotOptions{}, {}), "## Outages"));
 }
+
+// A realtime run's held slots (a UAV's telemetry lagged: a link fault) with their steps.
+TEST(HeldSlotsInTheReport, EverySlotWithItsStepsAndWhetherItsUavCameBack) {
+  RunData d = sharpTurnRun(0.05, [](int, double) { return 0.0; });
+  d.summary = nlohmann::json::parse(R"({"held_slots": [
+      {"id": 3, "from_step": 105, "to_step": 140, "back_at_step": 141},
+      {"id": 4, "from_step": 105, "to_step": 399, "back_at_step": null}]})");
+  const std::string report = skein::plots::reportMarkdown(d, skein::PlotOptions{}, {});
+  expectParts(report, {"- UAV 3: held for its neighbours at steps 105 .. 140, heard again at step 141",
+                       "- UAV 4: held for its neighbours at steps 105 .. 399, never heard again"});
+  d.summary = nlohmann::json::object();
+  EXPECT_FALSE(has(skein::plots::reportMarkdown(d, skein::PlotOptions{}, {}), "## Held slots"));
+}

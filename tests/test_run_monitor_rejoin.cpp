@@ -164,13 +164,7 @@ TEST_F(RunMonitorRejoin, WithoutARejoinTimeoutALostUavEndsTheRunAsBefore) {
 }
 
 TEST_F(RunMonitorRejoin, InRealtimeTheOthersFlyOnAndTheMissedStepsHaveNoRow) {
-  MonitorConfig c = config(false, true);
-  c.steps = 40;
-  c.time_scale = 10;  // a step every 0.05 s
-  c.heartbeat_timeout_s = 60;
-  c.step_timeout_s = 0.98;  // 20 steps of lag
-  c.rejoin_timeout_s = 10;
-  restart(c);
+  restart(realtimeConfig(60, 0.98));  // 20 steps of lag
   for (int id : {1, 2, 3})
     ASSERT_TRUE(monitor.onStatus(statusFrom(id, UavState::kReady, static_cast<std::uint8_t>(id)), t));
   monitor.setMatching({3, 3, 3});
@@ -224,13 +218,7 @@ TEST_F(RunMonitorRejoin, InRealtimeTheOthersFlyOnAndTheMissedStepsHaveNoRow) {
 // Before a silent UAV counts as lost (here: a minute of heartbeat timeout), its slot is held once
 // its telemetry lags by more than kHoldLagSteps; the run does not wait for it any longer than today.
 TEST_F(RunMonitorRejoin, InRealtimeASilentUavsSlotIsHeldBeforeItCountsAsLost) {
-  MonitorConfig c = config(false, true);
-  c.steps = 40;
-  c.time_scale = 10;
-  c.heartbeat_timeout_s = 60;
-  c.step_timeout_s = 10;
-  c.rejoin_timeout_s = 10;
-  restart(c);
+  restart(realtimeConfig(60, 10));
   for (int id : {1, 2, 3})
     ASSERT_TRUE(monitor.onStatus(statusFrom(id, UavState::kReady, static_cast<std::uint8_t>(id)), t));
   monitor.setMatching({3, 3, 3});

@@ -73,6 +73,7 @@ void writeStatus(const std::string& dir, const skein::ground::GroundResult& r, c
   j["rejected_writers"] = r.rejected_writers;
   j["ground_participant"] = r.ground_participant;
   j["outages"] = r.outages;
+  j["held_slots"] = r.held_slots;
   skein::RunStatusFile(dir, nlohmann::json::object(), steps).finish(j, r.completed, r.steps_logged);
 }
 
@@ -221,6 +222,7 @@ void writeOutputs(const Cli& cli, const skein::Scenario& scenario, skein::ground
     if (!result.ground_outages.empty()) extra["ground_outages"] = result.ground_outages;  // --resume
     try {
       extra["outages"] = result.outages;  // agents lost and rejoined
+      extra["held_slots"] = result.held_slots;  // realtime: slots held while telemetry lagged
       const auto summary = skein::writeSummary(opt.out_dir, scenario, result.records, info, extra);
       if (result.completed) {
         std::printf("%s", skein::formatResultTable(summary).c_str());

@@ -323,6 +323,10 @@ GroundResult GroundStation::Impl::run() {
                          {"rejoined_at_step", o.rejoined_at_step < 0 ? nlohmann::json(nullptr)
                                                                      : nlohmann::json(o.rejoined_at_step)},
                          {"steps_missing", o.steps_missing}, {"outage_s", o.outage_s}, {"cause", o.cause}});
+  for (const HeldSlot& h : monitor_->heldSlots())
+    r.held_slots.push_back({{"id", h.id}, {"from_step", h.from_step}, {"to_step", h.to_step},
+                            {"back_at_step", h.back_at_step < 0 ? nlohmann::json(nullptr)
+                                                                : nlohmann::json(h.back_at_step)}});
   r.run_id = std::to_string(run_.run_id);
   r.mission_id = run_.mission_id;
   return r;

@@ -94,6 +94,9 @@ struct GroundResult {
   std::string ground_participant;  // this ground station's GUID prefix (skein-agent --ground)
   // UAVs lost and taken up again by a restarted agent (RunMonitor::outages), in order.
   nlohmann::json outages = nlohmann::json::array();
+  // Realtime: UAVs whose slot was held for their neighbours while their telemetry lagged, and
+  // when they were heard again (RunMonitor::heldSlots): [{id, from_step, to_step, back_at_step}].
+  nlohmann::json held_slots = nlohmann::json::array();
   std::string run_id;
   std::string mission_id;
   std::string plan_exchange;  // "direct" / "relayed"

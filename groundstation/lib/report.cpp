@@ -156,6 +156,21 @@ void outagesSection(std::ostringstream& os, const json& s) {
   os << "\n";
 }
 
+// Realtime: the UAVs whose slots were held while their telemetry lagged (a link fault).
+void heldSlotsSection(std::ostringstream& os, const json& s) {
+  if (!s.contains("held_slots") || !s["held_slots"].is_array() || s["held_slots"].empty()) return;
+  os << "## Held slots\n\n";
+  for (const json& h : s["held_slots"]) {
+    os << "- UAV " << integer(h, "id") << ": held for its neighbours at steps " << integer(h, "from_step") << " .. "
+       << integer(h, "to_step") << ", ";
+    if (isNum(h, "back_at_step"))
+      os << "heard again at step " << integer(h, "back_at_step") << "\n";
+    else
+      os << "never heard again\n";
+  }
+  os << "\n";
+}
+
 struct FigureInfo {
   std::string base, title, paper;
 };
@@ -215,6 +230,7 @@ std::string reportMarkdown(const RunData& d, const PlotOptions& o, const FigureR
   perUavTable(os, s);
   safety(os, d, s);
   outagesSection(os, s);
+  heldSlotsSection(os, s);
   figuresSection(os, d, figures);
   notesSection(os, d, figures);
   os << "Data and gnuplot scripts of the figures: plots/data/, plots/gnuplot/ (re-run with "

@@ -38,6 +38,16 @@ class RunMonitorTest : public ::testing::Test {
     c.heartbeat_timeout_s = 3;
     return c;
   }
+  // Realtime x10 (a step every 0.05 s), 40 steps, a lost UAV awaited 10 s.
+  static MonitorConfig realtimeConfig(double heartbeat_timeout_s, double step_timeout_s) {
+    MonitorConfig c = config(false, true);
+    c.steps = 40;
+    c.time_scale = 10;
+    c.heartbeat_timeout_s = heartbeat_timeout_s;
+    c.step_timeout_s = step_timeout_s;
+    c.rejoin_timeout_s = 10;
+    return c;
+  }
   // A fresh monitor of `c`, started now.
   void restart(const MonitorConfig& c) { monitor = RunMonitor(c, kRunId, t); }
   void advance(double s) {

@@ -3,6 +3,7 @@
 #include "skein/ground/run_monitor.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -231,9 +232,19 @@ std::optional<std::int64_t> RunMonitor::rejoinDeadline(Now now) {
       const Outage* o = nullptr;
       for (const Outage& x : outages_)
         if (x.id == u.id) o = &x;
-      fail(fmt::format("UAV {} did not rejoin within {} s ({})", u.id, config_.rejoin_timeout_s,
-                       o ? o->cause : std::string("lost")),
+      // Every UAV still away is named: a host cut off loses all of its UAVs at once.
+      std::vector<int> also;
+      for (const UavRecord& v : uavs_)
+        if (v.lost && v.id != u.id) also.push_back(v.id);
+      const bool first = !failure_;
+      fail(fmt::format("UAV {} did not rejoin within {} s ({}){}", u.id, config_.rejoin_timeout_s,
+                       o ? o->cause : std::string("lost"),
+                       also.empty() ? std::string() : fmt::format("; not back either: UAV {}", fmt::join(also, ", "))),
            u.id);
+      if (first) {
+        failure_->lost_ids.insert(failure_->lost_ids.end(), also.begin(), also.end());
+        std::sort(failure_->lost_ids.begin(), failure_->lost_ids.end());
+      }
       continue;
     }
     earliest = std::min(earliest.value_or(deadline), deadline);
@@ -274,6 +285,7 @@ RunMonitor::TelemetryVerdict RunMonitor::onTelemetry(TelemetrySample s, Now now)
   char& got = u->got[static_cast<std::size_t>(k)];
   if (got != kNone) return TelemetryVerdict::kDuplicate;
   if (u->rejoining) backWith(*u, k, now);
+  heldSlotBack(*u, k);
   got = kGot;
   ++u->received;
   u->last_step = std::max(u->last_step, k);

@@ -189,11 +189,26 @@ std::optional<RunDecision> RunMonitor::heldPlanDue(double k_now) {
     const bool silent = owes(u) && k - u.last_step > kHoldLagSteps;
     if (!(u.lost || u.rejoining || silent) || u.last_step < 0 || held_plan_step_[i] >= k) continue;
     held_plan_step_[i] = k;
+    const auto slot = std::find_if(held_slots_.rbegin(), held_slots_.rend(), [&](const HeldSlot& h) { return h.id == u.id; });
+    if (slot != held_slots_.rend() && slot->back_at_step < 0)
+      slot->to_step = k;
+    else
+      held_slots_.push_back({u.id, k, k, -1});
     RunDecision d = decision(RunDecision::Kind::kHeldPlan, k);
     d.uav = u.id;
     return d;
   }
   return std::nullopt;
+}
+
+void RunMonitor::heldSlotBack(const UavRecord& u, std::int64_t step) {
+  const auto slot = std::find_if(held_slots_.rbegin(), held_slots_.rend(), [&](const HeldSlot& h) { return h.id == u.id; });
+  // Late rows of the held steps (a reliable writer's history after a link fault) do not end it.
+  if (slot == held_slots_.rend() || slot->back_at_step >= 0 || step <= slot->to_step) return;
+  slot->back_at_step = step;
+  notice(MonitorNotice::Level::kInfo,
+         fmt::format("UAV {} is heard again at step {} (its slot was held for steps {} .. {})", u.id, step,
+                     slot->from_step, slot->to_step));
 }
 
 RunDecision RunMonitor::realtime(Now now) {

@@ -163,6 +163,16 @@ struct Outage {
   std::string cause;
 };
 
+// Realtime: steps for which a UAV's slot was held for its neighbours (its last plan continued,
+// kHeldPlan) because its telemetry lagged the clock (a host cut off, an agent stalled) or it
+// was lost, and the step of its first telemetry past them: what a link fault cost.
+struct HeldSlot {
+  int id = 0;
+  std::int64_t from_step = 0;       // the first step flown by its neighbours on its held plan
+  std::int64_t to_step = 0;         // the last one
+  std::int64_t back_at_step = -1;   // its first telemetry of a later step (-1: never back)
+};
+
 // A participant refused because another one already flies the UAV id it claims.
 struct RefusedClaim {
   int id = 0;
@@ -250,6 +260,8 @@ class RunMonitor {
   const std::vector<RejectedWriter>& rejectedWriters() const { return rejected_writers_.list(); }
   // Every loss in the run, in order, and whether and when its UAV came back.
   const std::vector<Outage>& outages() const { return outages_; }
+  // Every held slot of the run (realtime), in order.
+  const std::vector<HeldSlot>& heldSlots() const { return held_slots_; }
   // The telemetry records, ordered by step and roster index (takes them).
   std::vector<StepRecord> takeRecords();
 
@@ -259,6 +271,7 @@ class RunMonitor {
   RunDecision lockstep(Now now);
   RunDecision realtime(Now now);
   std::optional<RunDecision> heldPlanDue(double k_now);
+  void heldSlotBack(const UavRecord& u, std::int64_t step);  // its telemetry of `step` is in
   RunDecision wait(Now now, std::int64_t until_ns) const;
   RunDecision tick(std::int64_t k, Now now);
   std::string notReadyReason() const;
@@ -322,6 +335,7 @@ class RunMonitor {
   std::vector<int> hold_state_;         // kHoldState decisions due
   std::int64_t retick_ns_ = 0;          // lockstep: the last repeat of the tick in flight
   std::vector<std::int64_t> held_plan_step_;  // realtime, per roster index: its last held plan's step
+  std::vector<HeldSlot> held_slots_;
   std::vector<MonitorNotice> notices_;
 };
 
