@@ -16,8 +16,10 @@
   the participant id), so no multicast metatraffic locator is made, and the initial peers replace
   Fast DDS's multicast default.
 
-  The addresses below are those of deploy/hosts.sh's test bed with its default `net 77`
-  (10.77.77.1 .. 10.77.77.8): put your hosts' addresses there.
+  The addresses below are those of deploy/hosts.sh's test bed with its default `net 77` and four
+  hosts (10.77.77.1 .. 10.77.77.4): put your hosts' addresses there, and only those of hosts that
+  are up: announcements to an address nobody answers (no ARP reply) slow discovery down (measured
+  on the test bed: 4 such addresses beside the 4 live ones took start-up from 2.6 s to 9.6 s).
 
   Use: skein-ground/skein-agent --dds deploy/dds/hosts-peers.xml (on every host).
 -->
@@ -66,10 +68,6 @@
             <locator><udpv4><address>10.77.77.2</address></udpv4></locator>
             <locator><udpv4><address>10.77.77.3</address></udpv4></locator>
             <locator><udpv4><address>10.77.77.4</address></udpv4></locator>
-            <locator><udpv4><address>10.77.77.5</address></udpv4></locator>
-            <locator><udpv4><address>10.77.77.6</address></udpv4></locator>
-            <locator><udpv4><address>10.77.77.7</address></udpv4></locator>
-            <locator><udpv4><address>10.77.77.8</address></udpv4></locator>
           </initialPeersList>
         </builtin>
       </rtps>

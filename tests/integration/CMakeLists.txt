@@ -2,6 +2,7 @@
 #   skein_dds_tests          conversions, validation and QoS-profile reading (no network)
 #   skein_integration_tests  skein-ground / skein-agent / skein-sim processes over Fast DDS on
 #                            loopback; each test its own DDS domain (11 .. 83)
+#   skein_hosts_tests        the same across network namespaces (deploy/hosts.sh; root only)
 find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
@@ -39,6 +40,18 @@ target_sources(skein_integration_tests PRIVATE test_dds_forgery.cpp)
 add_dependencies(skein_integration_tests skein-ground skein-agent skein-sim skein_rogue_publisher skein_forger)
 gtest_discover_tests(skein_integration_tests DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 240 LABELS integration)
+
+# Across hosts: network namespaces of deploy/hosts.sh (root only; skip elsewhere saying why),
+# packet captures with tcpdump (domains 95 .. 99).
+add_executable(skein_hosts_tests test_dds_hosts.cpp test_dds_link_faults.cpp)
+target_link_libraries(skein_hosts_tests PRIVATE skein_groundstation skein::common skein::process GTest::gtest_main
+  nlohmann_json::nlohmann_json)
+target_compile_definitions(skein_hosts_tests PRIVATE
+  SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SKEIN_BIN_DIR="$<TARGET_FILE_DIR:skein-ground>")
+add_dependencies(skein_hosts_tests skein-ground skein-agent skein-sim)
+gtest_discover_tests(skein_hosts_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 240 LABELS "integration;hosts")
 
 # The soak's quick mode (deploy/soak.sh --quick: 3 minutes of mission time in realtime x20, one
 # agent killed and restarted, about 20 s): the run completes, no collision, the kill recovered.

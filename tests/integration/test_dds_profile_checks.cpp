@@ -143,7 +143,7 @@ TEST(DdsProfileChecks, AParticipantThatCouldFindNoPeerIsNamedWithTheReason) {
 }
 
 TEST(DdsProfileChecks, EveryShippedParticipantProfilePasses) {
-  for (const char* name : {"loopback", "lan", "discovery-server"}) {
+  for (const char* name : {"loopback", "lan", "discovery-server", "hosts-peers", "hosts-discovery-server"}) {
     const std::string file = (kDeploy / "dds" / (std::string(name) + ".xml")).string();
     SCOPED_TRACE(file);
     EXPECT_EXIT(orExit([&] {
