@@ -6,6 +6,7 @@
 // the test skips.
 #include <net/if.h>
 
+#include <cctype>
 #include <fstream>
 #include <optional>
 #include <string>
@@ -113,8 +114,10 @@ class Capture {
     if (runTool(a, out) != 0) return -1;
     std::ifstream in(out);
     long n = 0;
+    // A packet's line starts with its time stamp (HH:MM:SS.us, IPv4, IPv6 or ARP alike); tcpdump's
+    // own lines ("reading from file ...") do not.
     for (std::string line; std::getline(in, line);)
-      if (line.find(" IP ") != std::string::npos) ++n;  // a packet line (not tcpdump's own)
+      if (line.size() > 8 && std::isdigit(static_cast<unsigned char>(line[0])) && line[2] == ':') ++n;
     return n;
   }
   std::string output() const { return process_.output(); }
