@@ -99,6 +99,9 @@ struct GroundResult {
   std::string ground_participant;  // this ground station's GUID prefix (skein-agent --ground)
   // UAVs lost and taken up again by a restarted agent (RunMonitor::outages), in order.
   nlohmann::json outages = nlohmann::json::array();
+  // Realtime: UAVs whose slot was held for their neighbours while their telemetry lagged, and
+  // when they were heard again (RunMonitor::heldSlots): [{id, from_step, to_step, back_at_step}].
+  nlohmann::json held_slots = nlohmann::json::array();
   std::string run_id;
   std::string mission_id;
   std::int64_t start_time_ns = 0;  // realtime: step 0's system time (0: the clock never started)
