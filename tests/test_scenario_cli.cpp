@@ -52,7 +52,7 @@ TEST(ScenarioCli, HelpGenerateAndBadOptions) {
     std::string expected;
   } bad[] = {
       {{"--base", basePath(), "--uavs", "0", "--out", "/dev/null"}, "--uavs"},
-      {{"--base", basePath(), "--uavs", "65", "--out", "/dev/null"}, "1 to 64"},
+      {{"--base", basePath(), "--uavs", "129", "--out", "/dev/null"}, "1 to 128"},
       {{"--base", basePath(), "--uavs", "5", "--layout", "diamond", "--out", "/dev/null"}, "'v' or 'grid'"},
       {{"--base", basePath(), "--uavs", "5", "--obstacles", "grow", "--out", "/dev/null"}, "'shift' or 'scale'"},
       {{"--base", basePath(), "--uavs", "5", "--spacing-m", "300", "--out", "/dev/null"}, "--spacing-m"},

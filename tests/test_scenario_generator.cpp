@@ -258,8 +258,8 @@ TEST(ScenarioGenerator, BadOptionsAreNamed) {
   };
   o.uavs = 0;
   EXPECT_NE(message(o).find("--uavs"), std::string::npos) << message(o);
-  o.uavs = 65;
-  EXPECT_NE(message(o).find("1 to 64"), std::string::npos) << message(o);
+  o.uavs = 129;
+  EXPECT_NE(message(o).find("1 to 128"), std::string::npos) << message(o);
   o.uavs = 10;
   o.spacing_m = 350;  // below 2 d_D = 400 m
   EXPECT_NE(message(o).find("--spacing-m"), std::string::npos) << message(o);

@@ -159,12 +159,12 @@ TEST_F(ScenarioValidation, OtherRangeChecks) {
 TEST_F(ScenarioValidation, UavCountIsLimited) {
   std::string text = yaml_.substr(0, yaml_.find("uavs:\n")) + "uavs:\n";
   EXPECT_CONTAINS(errorOf(text + "controller: {}\n"), "key 'uavs'");
-  // 65 UAVs on a line, 500 m apart.
-  for (int i = 0; i < 65; ++i) {
+  // 129 UAVs on a line, 500 m apart.
+  for (int i = 0; i < 129; ++i) {
     text += "  - {id: " + std::to_string(i) + ", offset_m: [0, 0], initial: {x_m: " +
             std::to_string(-500 * i) + ", y_m: 0, heading_deg: 90, speed_mps: 150, roll_deg: 0}}\n";
   }
-  EXPECT_CONTAINS(errorOf(text), "expected a list of 1 to 64 UAVs");
+  EXPECT_CONTAINS(errorOf(text), "expected a list of 1 to 128 UAVs");
 }
 
 }  // namespace

@@ -130,7 +130,7 @@ TEST_F(SweepCliTest, BadOptionsExitTwoNamingOptionAndValue) {
       {Args{"--scenario", (dir / "missing.yaml").string(), "--seeds", "1..2"}, "missing.yaml"},
       {seeds + Args{"--generate", "v"}, "--generate v"},
       {seeds + Args{"--generate", "hex", "--uavs", "3"}, "--generate hex"},
-      {seeds + Args{"--generate", "v", "--uavs", "65"}, "--uavs 65"},
+      {seeds + Args{"--generate", "v", "--uavs", "129"}, "--uavs 129"},
       {seeds + Args{"--uavs", "3"}, "--uavs 3"},
       {seeds + Args{"--jobs", "0"}, "--jobs 0"},
       {seeds + Args{"--sim", (dir / "no-sim").string()}, "no-sim"},

@@ -34,7 +34,8 @@
 //   2712 m behind its rear slots, 77 m short of its tip, 2000 m beyond its wings). The box's area
 //   per UAV falls as N grows (paper_arrow 3.5 km^2; 64 UAVs 1.0 km^2 in a V, 0.7 km^2 on a
 //   grid), still far from what UAVs 2 d_D apart fill (a 200 m disc each, 0.13 km^2: 13-17 %),
-//   so the draw succeeds for every N up to 64 (tested: both layouts, seeds 1..20).
+//   so the draw succeeds for every N up to 64 (tested: both layouts, seeds 1..20; N = 100 of the
+//   fleet benchmark rows, seed 1, too).
 //   The earlier law, the base's box times sqrt(N / N_base) on every side (the base's area per
 //   UAV), started N = 50's UAVs up to ~10 km behind their slots, and 13-18 of 50 never formed in
 //   200 s. Start-to-slot distance at t = 0 (km, mean / max over seeds 1..20), earlier -> this:

@@ -35,7 +35,7 @@
   late reader of those must get the one sample at once (without it, an agent flooded by a
   rogue obstacles writer was seen never to get the ground station's map).
 
-  Topics / profiles (keyed topics allow 72 instances: 64 UAVs + margin; the
+  Topics / profiles (keyed topics allow 136 instances: 128 UAVs + margin; the
   Fast DDS default max_instances is only 10):
     plan_*       UavPlan: RELIABLE, KEEP_LAST 8 per UAV (>= d_max + 2),
                  VOLATILE (agents are matched before step 0), lifespan 3 s of
@@ -75,8 +75,8 @@
           <depth>8</depth>
         </historyQos>
         <resourceLimitsQos>
-          <max_samples>576</max_samples>
-          <max_instances>72</max_instances>
+          <max_samples>1088</max_samples>
+          <max_instances>136</max_instances>
           <max_samples_per_instance>8</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
@@ -127,8 +127,8 @@
           <depth>8</depth>
         </historyQos>
         <resourceLimitsQos>
-          <max_samples>576</max_samples>
-          <max_instances>72</max_instances>
+          <max_samples>1088</max_samples>
+          <max_instances>136</max_instances>
           <max_samples_per_instance>8</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
@@ -165,8 +165,8 @@
           <depth>32</depth>
         </historyQos>
         <resourceLimitsQos>
-          <max_samples>2304</max_samples>
-          <max_instances>72</max_instances>
+          <max_samples>4352</max_samples>
+          <max_instances>136</max_instances>
           <max_samples_per_instance>32</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
@@ -201,8 +201,8 @@
           <depth>32</depth>
         </historyQos>
         <resourceLimitsQos>
-          <max_samples>2304</max_samples>
-          <max_instances>72</max_instances>
+          <max_samples>4352</max_samples>
+          <max_instances>136</max_instances>
           <max_samples_per_instance>32</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
@@ -226,8 +226,8 @@
           <depth>1</depth>
         </historyQos>
         <resourceLimitsQos>
-          <max_samples>72</max_samples>
-          <max_instances>72</max_instances>
+          <max_samples>136</max_samples>
+          <max_instances>136</max_instances>
           <max_samples_per_instance>1</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
@@ -271,8 +271,8 @@
           <depth>1</depth>
         </historyQos>
         <resourceLimitsQos>
-          <max_samples>72</max_samples>
-          <max_instances>72</max_instances>
+          <max_samples>136</max_samples>
+          <max_instances>136</max_instances>
           <max_samples_per_instance>1</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>

@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
   bool quiet = false;
   app.add_option("--base", base_path, "Base scenario YAML (e.g. deploy/scenarios/paper_arrow.yaml)")
       ->required();
-  app.add_option("--uavs,-n", uavs, "Number of UAVs, 1 to 64")->required();
+  app.add_option("--uavs,-n", uavs, "Number of UAVs, 1 to 128")->required();
   app.add_option("--layout", layout_name, "Slot layout: v or grid (default v)");
   app.add_option("--obstacles", obstacles_name,
                  "Obstacles for the bigger formation: shift (default) or scale");

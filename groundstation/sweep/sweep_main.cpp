@@ -104,7 +104,7 @@ void addOptions(CLI::App& app, Options& opt, SeedOptions& seeds) {
   app.add_option("--out", opt.out_dir, "Output folder")->required();
   app.add_option("--generate", opt.s.generate,
                  "Generate each seed's scenario from --scenario: layout v or grid (needs --uavs)");
-  app.add_option("--uavs,-n", opt.s.generate_uavs, "With --generate: number of UAVs, 1 to 64");
+  app.add_option("--uavs,-n", opt.s.generate_uavs, "With --generate: number of UAVs, 1 to 128");
   app.add_option("--qos", opt.s.qos_path, "Passed to skein-sim: QoS profile file of the delay model");
   app.add_option("--delay-seed", opt.s.delay_seed, "Passed to skein-sim: seed of the delay model");
   app.add_option("--avoidance", opt.s.avoidance, "Passed to skein-sim: safe or paper (default: the scenario's)")

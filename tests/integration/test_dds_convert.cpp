@@ -275,7 +275,7 @@ TEST(DdsConvert, InvalidSamplesAreRejectedNamingTheField) {
 
 TEST(DdsConvert, ScenarioBeyondTheIdlBoundsIsRefused) {
   Scenario sc = paperArrow();
-  while (sc.uavs.size() <= 64) {
+  while (sc.uavs.size() <= 128) {
     UavSpec u = sc.uavs.back();
     u.id += 100;
     sc.uavs.push_back(u);

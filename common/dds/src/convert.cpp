@@ -157,7 +157,7 @@ msg::UavTelemetry toTelemetry(std::uint64_t run_id, const StepRecord& r, const A
   m.distance_error_m(r.distance_error_m);
   m.priority_rank(r.priority_rank);
   m.obstacle_active(r.obstacle_active);
-  // The IDL bound is MAX_UAVS; the core never produces more (kMaxNeighbours = 64).
+  // The IDL bound is MAX_UAVS; the core never produces more (kMaxNeighbours = 128).
   for (std::size_t i = 0; i < r.avoiding_ids.size() && i < static_cast<std::size_t>(msg::MAX_UAVS); ++i)
     m.avoiding_ids().push_back(r.avoiding_ids[i]);
   for (std::size_t i = 0; i < r.plan_ages_steps.size() && i < static_cast<std::size_t>(msg::MAX_UAVS); ++i)

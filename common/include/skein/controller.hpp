@@ -15,7 +15,7 @@
 
 namespace skein {
 
-constexpr int kMaxNeighbours = 64;
+constexpr int kMaxNeighbours = 128;
 
 struct NeighbourView {  // one neighbour as this UAV sees it at step k
   int id = 0;

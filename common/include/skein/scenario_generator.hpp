@@ -45,7 +45,7 @@ ObstacleScaling parseObstacleScaling(const std::string& name);
 const char* toString(ObstacleScaling mode);
 
 struct GeneratorOptions {
-  int uavs = 5;                      // 1 .. 64 (kMaxNeighbours)
+  int uavs = 5;                      // 1 .. 128 (kMaxNeighbours)
   FormationLayout layout = FormationLayout::kV;
   std::uint64_t seed = 1;            // of drawInitialStates
   double spacing_m = 0;              // slot spacing; 0: the base's smallest slot distance to 10 m
