@@ -40,8 +40,8 @@ add_library(skein_common STATIC
 add_library(skein::common ALIAS skein_common)
 target_include_directories(skein_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(skein_common
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE NLopt::nlopt yaml-cpp)
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json yaml-cpp  # yaml-cpp: skein/yaml_fields.hpp
+  PRIVATE NLopt::nlopt)
 target_compile_options(skein_common PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic>)
 
 # Kraft's SLSQP in NLopt 2.7.1's C translation (BSD, see third_party/nlopt_slsqp/README.md):

@@ -41,6 +41,9 @@ target_compile_definitions(skein_unit_tests PRIVATE
   SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # A ground station restarted with --resume: the agent's hold, the resumed monitor, the files read back.
 target_sources(skein_unit_tests PRIVATE test_agent_session_hold.cpp test_run_monitor_resume.cpp test_run_resume.cpp)
+# skein-fleet's fleet file and command lines (skein_fleet: pure, nothing is started).
+target_sources(skein_unit_tests PRIVATE test_fleet.cpp)
+target_link_libraries(skein_unit_tests PRIVATE skein::fleet)
 gtest_discover_tests(skein_unit_tests DISCOVERY_TIMEOUT 60)
 
 # The LSQ subproblem of SLSQP against NLopt's original (the vendored C core is internal).

@@ -5,7 +5,7 @@
 #include <utility>
 
 #include "skein/scenario.hpp"
-#include "yaml_fields.hpp"
+#include "skein/yaml_fields.hpp"
 
 namespace skein {
 

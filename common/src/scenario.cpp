@@ -21,7 +21,7 @@
 #include "skein/params_table.hpp"
 #include "skein/scenario_ranges.hpp"
 #include "scenario_uavs.hpp"
-#include "yaml_fields.hpp"
+#include "skein/yaml_fields.hpp"
 
 namespace skein {
 
@@ -329,13 +329,7 @@ const std::vector<std::string>& yaml_fields::scenarioKeys() {
 int Scenario::steps() const { return static_cast<int>(std::llround(duration_s / dt_s)); }
 
 Scenario parseScenario(const std::string& yaml_text, const std::string& source) {
-  const Ctx ctx(source);
-  const YAML::Node root = loadDocument(yaml_text, source);
-  try {
-    return parseDocument(ctx, root);
-  } catch (const YAML::Exception& e) {  // not expected: every access is checked first
-    throw ScenarioError(source + ": " + e.what());
-  }
+  return parseDocumentText(yaml_text, source, parseDocument);
 }
 
 Scenario loadScenario(const std::string& path) {

@@ -7,7 +7,7 @@
 #include "skein/obstacle.hpp"
 #include "skein/params.hpp"
 #include "skein/scenario.hpp"
-#include "yaml_fields.hpp"
+#include "skein/yaml_fields.hpp"
 
 namespace skein::scenario_uavs {
 

@@ -1,4 +1,4 @@
-#include "yaml_fields.hpp"
+#include "skein/yaml_fields.hpp"
 
 #include <cctype>
 #include <charconv>

@@ -36,7 +36,11 @@ target_sources(skein_integration_tests PRIVATE test_dds_resume.cpp)
 target_sources(skein_integration_tests PRIVATE test_dds_security.cpp)
 # Forgeries by an outsider with DDS Security off (domains 78 .. 83).
 target_sources(skein_integration_tests PRIVATE test_dds_forgery.cpp)
-add_dependencies(skein_integration_tests skein-ground skein-agent skein-sim skein_rogue_publisher skein_forger)
+# skein-fleet: the launcher's modes, its dry run and its signals; deploy/systemd's units (domains
+# 105 .. 110).
+target_sources(skein_integration_tests PRIVATE test_fleet.cpp test_systemd_units.cpp)
+add_dependencies(skein_integration_tests skein-ground skein-agent skein-sim skein_rogue_publisher skein_forger
+  skein-fleet)
 gtest_discover_tests(skein_integration_tests DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 240 LABELS integration)
 

@@ -1,8 +1,8 @@
 #pragma once
-// Strict reading of YAML documents for the scenario loader: every value carries its full key path
-// and line, so an error names the file, the key, the value as written and what was expected;
-// maps accept only their known keys (with a suggestion for a misspelt one). Internal to
-// skein_common.
+// Strict reading of YAML documents for the scenario loader (and skein-fleet's fleet file): every
+// value carries its full key path and line, so an error names the file, the key, the value as
+// written and what was expected; maps accept only their known keys (with a suggestion for a
+// misspelt one). Errors are ScenarioError (the file named first).
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -166,6 +166,19 @@ class MapView {
 // from text. Both throw ScenarioError naming `source`.
 std::string readDocumentFile(const std::string& path, const std::string& what);
 YAML::Node loadDocument(const std::string& yaml_text, const std::string& source);
+
+// `parse(ctx, root)` of the document `yaml_text`; yaml-cpp's own exceptions (not expected: every
+// access is checked first) become ScenarioError naming `source`.
+template <typename Parse>
+auto parseDocumentText(const std::string& yaml_text, const std::string& source, Parse parse) {
+  const Ctx ctx(source);
+  const YAML::Node root = loadDocument(yaml_text, source);
+  try {
+    return parse(ctx, root);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(source + ": " + e.what());
+  }
+}
 
 // Sections that obstacle map files share with scenarios (scenario.cpp): the top-level keys and
 // the `obstacles:` list (absent: none).
