@@ -1,7 +1,8 @@
-# skein-bench: solver comparison on recorded NMPC instances, allocation count, end-to-end runs.
+# skein-bench: solver comparison on recorded NMPC instances, allocation count, end-to-end runs
+# (the fleet rows start skein-fleet and deploy/hosts.sh).
 # Not a test: deploy/bench.sh runs it; ctest only checks that it runs on a tiny size.
 add_executable(skein-bench bench_main.cpp bench_record.cpp bench_solve.cpp bench_tables.cpp bench_e2e.cpp
-  bench_children.cpp)
+  bench_children.cpp bench_fleet.cpp bench_udp_floor.cpp)
 target_link_libraries(skein-bench PRIVATE skein_groundstation skein_allocation_counter skein::process)
 target_compile_options(skein-bench PRIVATE -Wall -Wextra -Wpedantic)
 
@@ -12,3 +13,4 @@ if(BUILD_TESTING)
                    --out ${CMAKE_CURRENT_BINARY_DIR}/bench_tiny.json)
   set_tests_properties(skein_bench_runs_tiny PROPERTIES TIMEOUT 300)
 endif()
+add_dependencies(skein-bench skein-fleet)  # the fleet rows

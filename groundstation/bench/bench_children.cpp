@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -23,13 +24,14 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-// /proc/<pid>/stat: parent pid and CPU seconds (user + system).
-bool readStat(int pid, int& ppid, double& cpu_s) {
+// /proc/<pid>/stat: the command name, parent pid and CPU seconds (user + system).
+bool readStat(int pid, std::string& comm, int& ppid, double& cpu_s) {
   std::ifstream f("/proc/" + std::to_string(pid) + "/stat");
   std::string text;
   if (!std::getline(f, text)) return false;
-  const auto close = text.rfind(')');  // the command may hold spaces
-  if (close == std::string::npos) return false;
+  const auto open = text.find('('), close = text.rfind(')');  // the command may hold spaces
+  if (open == std::string::npos || close == std::string::npos) return false;
+  comm = text.substr(open + 1, close - open - 1);
   std::istringstream in(text.substr(close + 2));
   std::string field;
   std::vector<std::string> v;
@@ -49,22 +51,42 @@ double peakRssMb(int pid) {
   return 0;
 }
 
-// One 0.25 s sample: the CPU so far of `pid` and its children, and their peak RSS.
-void sample(int pid, double t, RunResult& r) {
-  double cpu = 0;
+struct ProcInfo {
+  std::string comm;
   int ppid = 0;
-  double c = 0;
-  if (readStat(pid, ppid, c)) cpu += c;
-  r.ground_rss_mb = std::max(r.ground_rss_mb, peakRssMb(pid));
+  double cpu_s = 0;
+};
+
+// One 0.25 s sample: the CPU so far of `pid` and all its descendants (skein-ground's agents, or
+// skein-fleet's ground station, agents and discovery server, also inside namespaces), and the
+// peak RSS of each skein-agent and of skein-ground, told by their command names.
+void sample(int pid, double t, RunResult& r) {
+  std::map<int, ProcInfo> procs;
   if (DIR* d = opendir("/proc")) {
     while (dirent* e = readdir(d)) {
       const int p = std::atoi(e->d_name);
-      if (p <= 0 || p == pid || !readStat(p, ppid, c) || ppid != pid) continue;
-      cpu += c;
-      const double rss = peakRssMb(p);
-      if (rss > 0) r.agent_rss_mb[p] = std::max(r.agent_rss_mb[p], rss);
+      ProcInfo info;
+      if (p > 0 && readStat(p, info.comm, info.ppid, info.cpu_s)) procs[p] = info;
     }
     closedir(d);
+  }
+  std::set<int> tree = {pid};
+  for (bool grew = true; grew;) {  // parents before children is not guaranteed by pid order
+    grew = false;
+    for (const auto& [p, info] : procs)
+      if (!tree.count(p) && tree.count(info.ppid)) grew = tree.insert(p).second;
+  }
+  double cpu = 0;
+  for (int p : tree) {
+    const auto it = procs.find(p);
+    if (it == procs.end()) continue;
+    cpu += it->second.cpu_s;
+    if (it->second.comm == "skein-agent") {
+      const double rss = peakRssMb(p);
+      if (rss > 0) r.agent_rss_mb[p] = std::max(r.agent_rss_mb[p], rss);
+    } else if (it->second.comm == "skein-ground") {
+      r.ground_rss_mb = std::max(r.ground_rss_mb, peakRssMb(p));
+    }
   }
   r.cpu_at.emplace_back(t, cpu);
 }

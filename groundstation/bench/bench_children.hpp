@@ -13,12 +13,13 @@ struct RunResult {
   double wall_s = 0;
   double cpu_total_s = 0;                         // the ground station and every agent, whole run
   std::vector<std::pair<double, double>> cpu_at;  // (seconds since launch, CPU seconds so far)
-  std::map<int, double> agent_rss_mb;             // pid -> peak RSS
+  std::map<int, double> agent_rss_mb;             // pid -> peak RSS of each skein-agent
   double ground_rss_mb = 0;
 };
 
-// Runs skein-ground (which spawns the agents) in a process group of its own, sampling the CPU
-// and peak RSS of it and its children every 0.25 s. After `limit_s` the whole group is stopped;
+// Runs skein-ground (which spawns the agents), or skein-fleet (which starts the ground station and
+// the agents), in a process group of its own, sampling the CPU of it and all its descendants and
+// the peak RSS of each skein-agent and skein-ground every 0.25 s. After `limit_s` the whole group is stopped;
 // nothing of the group is left when this returns.
 RunResult runGround(const std::vector<std::string>& argv, const std::filesystem::path& log, double limit_s);
 

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "bench_children.hpp"
+#include "bench_runs.hpp"
 #include "skein/process.hpp"
 #include "skein/run_output.hpp"
 
@@ -29,13 +30,8 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-struct DdsRun {
-  json row;   // what bench.json gets
-  bool ok = false;
-};
+}  // namespace
 
-// A discovery server of the run's own (its port from the domain) and a copy of the profile
-// that points at it, written to `dds`.
 process::Child startDiscoveryServer(const E2eOptions& o, int domain, const std::string& name, std::string& dds) {
   std::ifstream in(o.deploy_dir + "/dds/discovery-server.xml");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -54,7 +50,6 @@ process::Child startDiscoveryServer(const E2eOptions& o, int domain, const std::
   return server;
 }
 
-// bench.json's row of a run, from what it measured and wrote.
 json rowOf(const RunResult& r, const fs::path& out, int agents, const std::string& discovery,
            const std::string& exchange, bool& ok) {
   const json status = readJsonFile(out / "run_status.json");
@@ -91,11 +86,8 @@ json rowOf(const RunResult& r, const fs::path& out, int agents, const std::strin
   return row;
 }
 
-// One lockstep run of `scenario` with `agents` agents; `discovery` "simple" or "server";
-// `exchange` "relayed" or "direct".
 DdsRun runOne(const E2eOptions& o, const std::string& scenario, int agents, const std::string& discovery,
-              const std::string& exchange, int domain, const std::string& name,
-              const std::string& keys_dir = "") {
+              const std::string& exchange, int domain, const std::string& name, const std::string& keys_dir) {
   DdsRun run;
   const fs::path out = fs::path(o.work_dir) / name;
   fs::remove_all(out);
@@ -126,8 +118,6 @@ DdsRun runOne(const E2eOptions& o, const std::string& scenario, int agents, cons
   return run;
 }
 
-// A program of the bench's own, waited for; its output is ours. Its exit code (127 when it
-// could not be started, logged).
 int runTool(const std::vector<std::string>& argv) {
   try {
     return process::spawn(argv).wait().code();
@@ -136,6 +126,17 @@ int runTool(const std::vector<std::string>& argv) {
     return 127;
   }
 }
+
+std::string generateV(const E2eOptions& o, const std::string& base, int n) {
+  const std::string yaml = (fs::path(o.work_dir) / ("scale_n" + std::to_string(n) + ".yaml")).string();
+  const std::vector<std::string> gen = {o.bin_dir + "/skein-scenario", "--base", base, "--uavs",
+                                        std::to_string(n), "--layout", "v", "--out", yaml, "--quiet"};
+  if (runTool(gen) == 0) return yaml;
+  spdlog::error("e2e: {} failed: no scale run with {} agents", process::commandLine(gen), n);
+  return "";
+}
+
+namespace {
 
 // A fleet's DDS Security files for `scenario` (make_keys.sh), in the work folder; "" when
 // they could not be made (logged: no secure runs then).
@@ -215,13 +216,8 @@ void runFiveAgents(const E2eOptions& o, const std::string& arrow, int& domain, j
 void runScale(const E2eOptions& o, const std::string& arrow, int& domain, json& bench) {
   json scale = json::array();
   for (int n : o.scale_n) {
-    const std::string yaml = (fs::path(o.work_dir) / ("scale_n" + std::to_string(n) + ".yaml")).string();
-    const std::vector<std::string> gen = {o.bin_dir + "/skein-scenario", "--base", arrow, "--uavs",
-                                          std::to_string(n), "--layout", "v", "--out", yaml, "--quiet"};
-    if (runTool(gen) != 0) {
-      spdlog::error("e2e: {} failed: no scale run with {} agents", process::commandLine(gen), n);
-      continue;
-    }
+    const std::string yaml = generateV(o, arrow, n);
+    if (yaml.empty()) continue;
     const std::string keys =
         wants(o.security, "secure") ? makeKeys(o, yaml, "scale_n" + std::to_string(n)) : "";
     for (const std::string& ex : o.plan_exchange)
@@ -286,6 +282,7 @@ void runE2e(const E2eOptions& o, nlohmann::json& bench) {
   runFiveAgents(o, arrow, domain, bench);
   runScale(o, arrow, domain, bench);
   runScaleSafety(o, arrow, bench);
+  runFleet(o, arrow, domain, bench);
 }
 
 std::string formatE2e(const nlohmann::json& bench) {

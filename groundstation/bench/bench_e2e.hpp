@@ -28,6 +28,10 @@ struct E2eOptions {
   // The scale rows' safety over several seeds (skein-sweep, in process: the lockstep DDS runs
   // equal skein-sim bit for bit): seeds 1..safety_seeds of each N (0: none).
   int safety_seeds = 5;
+  // Fleet rows (bench_fleet.cpp): N agents with the discovery server on loopback and, with
+  // fleet_hosts > 0, spread over that many deploy/hosts.sh namespace hosts (skein-fleet).
+  std::vector<int> fleet_n;
+  int fleet_hosts = 3;
 };
 
 // Sets bench["dds"] (the first plan exchange), bench["dds_by_plan_exchange"] (plain),
@@ -36,5 +40,10 @@ void runE2e(const E2eOptions& options, nlohmann::json& bench);
 
 // The rows of the printed table for "dds" and "scale" (empty when they are absent).
 std::string formatE2e(const nlohmann::json& bench);
+
+// Sets bench["fleet"]: per N of fleet_n, the loopback row (with "udp_floor", the plain-UDP
+// floor of its fan-out, bench_udp_floor.hpp, and "step_vs_udp_floor") and the namespace row.
+void runFleet(const E2eOptions& options, const std::string& arrow, int& domain, nlohmann::json& bench);
+std::string formatFleet(const nlohmann::json& bench);  // "" without fleet rows
 
 }  // namespace skein::bench

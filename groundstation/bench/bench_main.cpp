@@ -12,7 +12,8 @@
 //     across every control step of the recorded runs after a warm-up (UavAgentCore::step; the
 //     plans received between steps, receivePlan, apart).
 //  4. End to end (--e2e): wall time of skein-sim, of the lockstep DDS run with 5 agents, and
-//     DDS runs with N agents from a generated scenario.
+//     DDS runs with N agents from a generated scenario; the fleet rows (--fleet: N agents with
+//     the discovery server on loopback and over namespace hosts, beside the plain-UDP floor).
 // Timings are noisy: this is a benchmark, never a test. Writes bench.json (--out).
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
@@ -31,6 +32,7 @@
 #include "bench.hpp"
 #include "bench_children.hpp"
 #include "bench_e2e.hpp"
+#include "bench_udp_floor.hpp"
 #include "skein/exit_codes.hpp"
 #include "skein/run_output.hpp"
 
@@ -54,6 +56,11 @@ struct Options {
   int generated_uavs = 20;
   std::uint64_t generated_seed = 1;
   std::string only_solver, only_mode, only_kind;
+  std::vector<int> fleet_n{50, 100};
+  int fleet_hosts = 3;
+  bool only_fleet = false;
+  int udp_echo_port = 0;  // > 0: one process of the UDP floor (bench_udp_floor.hpp), nothing else
+  double udp_spin_us = 0;
 };
 
 void addOptions(CLI::App& app, Options& o) {
@@ -70,12 +77,22 @@ void addOptions(CLI::App& app, Options& o) {
       ->capture_default_str();
   app.add_option("--generated-uavs", o.generated_uavs,
                  "Also record from a generated V of this many UAVs (skein-scenario; 0: none)")
-      ->check(CLI::Range(0, 64))
+      ->check(CLI::Range(0, 128))
       ->capture_default_str();
   app.add_option("--generated-seed", o.generated_seed, "Seed of the generated scenario")->capture_default_str();
   app.add_flag("--tiny", o.tiny, "A tiny size, to check that the benchmark runs (ctest)");
   app.add_flag("--e2e", o.e2e, "Also time skein-sim and the DDS runs (needs the executables beside this one)");
   app.add_option("--scale", o.scale_n, "Agent counts of the DDS scale runs")->capture_default_str();
+  app.add_option("--fleet", o.fleet_n,
+                 "Agent counts of the fleet rows (discovery server, relayed plans; with the UDP floor)")
+      ->capture_default_str();
+  app.add_option("--fleet-hosts", o.fleet_hosts,
+                 "Namespace hosts the fleet rows are also spread over (deploy/hosts.sh, root; 0: none)")
+      ->check(CLI::Range(0, 50))
+      ->capture_default_str();
+  app.add_flag("--only-fleet", o.only_fleet, "Run the fleet rows only (no solver part, no other DDS run)");
+  app.add_option("--udp-echo", o.udp_echo_port, "(internal) one process of the UDP floor");
+  app.add_option("--udp-spin-us", o.udp_spin_us, "(internal) its spin per tick");
   app.add_option("--scale-safety-seeds", o.scale_safety_seeds,
                  "Seeds 1..S of each scale scenario flown in process for its collision count (0: none)")
       ->capture_default_str();
@@ -247,6 +264,13 @@ void endToEnd(const Options& o, nlohmann::json& bench) {
   dds_opt.safety_seeds = o.scale_safety_seeds;
   dds_opt.plan_exchange = o.plan_exchange;
   dds_opt.security = o.security;
+  dds_opt.fleet_n = o.fleet_n;
+  dds_opt.fleet_hosts = o.fleet_hosts;
+  if (o.only_fleet) {
+    int domain = dds_opt.first_domain;
+    skein::bench::runFleet(dds_opt, arrow_yaml, domain, bench);
+    return;
+  }
   skein::bench::runE2e(dds_opt, bench);
 }
 
@@ -257,10 +281,18 @@ int main(int argc, char** argv) {
   Options o;
   addOptions(app, o);
   CLI11_PARSE(app, argc, argv);
+  if (o.udp_echo_port > 0) return runUdpEcho(o.udp_echo_port, o.udp_spin_us);
   if (!settle(o)) return skein::kExitBadInput;
 
   nlohmann::json bench;
   bench["machine"] = machineName();
+  if (o.only_fleet) {
+    endToEnd(o, bench);
+    std::printf("%s", formatFleet(bench).c_str());
+    std::ofstream(o.out) << bench.dump(2) << "\n";
+    spdlog::info("wrote {}", o.out);
+    return skein::kExitOk;
+  }
   Recordings r;
   try {
     r = recordInstances(o, bench);

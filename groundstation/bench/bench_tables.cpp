@@ -118,6 +118,7 @@ void printTables(const nlohmann::json& bench, int alloc_solves) {
                 bench["sim"]["wall_s"].get<double>(),
                 bench["sim"].value("steps_wall_s", 0.0));
   std::printf("%s", formatE2e(bench).c_str());
+  std::printf("%s", formatFleet(bench).c_str());
 }
 
 void writeScaleTable(const nlohmann::json& bench, const std::string& out) {

@@ -1,0 +1,20 @@
+#pragma once
+// The plain-UDP floor of a lockstep step: what the step of N agents would cost with nothing but
+// datagrams on loopback. One coordinator sends a tick (the size of a relayed tick: 160 B per UAV
+// plus 400 B) to N processes one after the other; each spins for the measured solve time and
+// replies 1 kB (a telemetry sample); the step ends with the N-th reply. Fast DDS's lockstep step
+// does the same work plus everything DDS adds (discovery, reliability, serialisation, threads).
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace skein::bench {
+
+// bench.json's "udp_floor" row: {n, spin_us, steps, step_p50_us, step_mean_us, ...}. The
+// processes are skein-bench itself (`self`) in --udp-echo mode; null when they could not be run.
+nlohmann::json measureUdpFloor(const std::string& self, int n, double spin_us, int steps);
+
+// skein-bench --udp-echo PORT --udp-spin-us X: one of the floor's processes (returns its exit code).
+int runUdpEcho(int coordinator_port, double spin_us);
+
+}  // namespace skein::bench
