@@ -76,7 +76,7 @@ int runUdpEcho(int coordinator_port, double spin_us) {
   sendto(s.fd, "hello", 5, 0, reinterpret_cast<sockaddr*>(&to), sizeof to);
   for (;;) {
     const ssize_t n = receive(s.fd, buf, nullptr, 30000);
-    if (n <= 0 || buf[0] == 'q') return n <= 0 ? 1 : 0;
+    if (n <= 1) return n == 1 ? 0 : 1;  // one byte: the end (a tick is at least 400)
     spin(spin_us);
     std::memcpy(reply.data(), buf.data(), sizeof(std::int64_t));  // the step it answers
     sendto(s.fd, reply.data(), reply.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to);
