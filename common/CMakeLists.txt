@@ -21,6 +21,7 @@ add_library(skein_common STATIC
   src/slsqp.cpp
   src/slsqp_lsq.cpp
   src/formup_guide.cpp
+  src/arrival_envelope.cpp
   src/controller.cpp
   src/controller_safety.cpp
   src/escape_side.cpp

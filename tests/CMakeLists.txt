@@ -16,6 +16,7 @@ add_executable(skein_unit_tests
   test_start_feasibility.cpp
   test_safety.cpp
   test_formup_guide.cpp
+  test_arrival_envelope.cpp
   test_escape_side.cpp
   test_metrics.cpp
   test_metrics_text.cpp

@@ -6,25 +6,13 @@
 
 #include "skein/controller.hpp"
 #include "skein/formup_guide.hpp"
+#include "support/eastward_flight.hpp"
 
 using namespace skein;
+using skein::test::eastAt;
+using skein::test::uavAt;
 
 namespace {
-ReferencePoint eastAt(double x_m, double y_m) {
-  ReferencePoint r;
-  r.x_m = x_m;
-  r.y_m = y_m;
-  r.heading_rad = degToRad(90);
-  r.speed_mps = 150;
-  return r;
-}
-
-StateVector uavAt(double x_m, double y_m, double heading_deg, double speed_mps) {
-  StateVector s;
-  s << x_m, y_m, degToRad(heading_deg), speed_mps, 0;
-  return s;
-}
-
 // The guide's manoeuvre flown on the NMPC's grid: the desired states of s = 0..N.
 double northmost(const FormUpPlan& p, int n) {
   double y = -1e18;

@@ -8,7 +8,8 @@ namespace skein {
 
 FormationController::FormationController(int id, FormationOffset slot,
                                          const ControllerParams& params)
-    : id_(id), slot_(slot), params_(params), solver_(params), guide_(params, slot) {
+    : id_(id), slot_(slot), params_(params), solver_(params), guide_(params, slot),
+      arrival_(params) {
   escape_side_.fill(-1);
 }
 
@@ -16,6 +17,7 @@ void FormationController::reset(const InputVector& initial_command) {
   last_command_ = initial_command;
   has_previous_plan_ = false;
   guide_.reset();
+  arrival_.reset();
   steps_flown_ = 0;
 }
 
@@ -98,6 +100,12 @@ void FormationController::buildProblem(const StateVector& state,
   out_.desired_heading_rad = pb.desired[0].heading_rad;
   out_.distance_error_m = (p - out_.desired_position).norm();
   side_goal_ = Position(pb.desired[N].x_m, pb.desired[N].y_m);
+  if (params_.safe() && params_.safety.arrival_envelope &&
+      arrival_.plan(state, window, slot_, pb)) {
+    // Closing on the slot's track too steeply to turn onto it: the envelope's arc instead
+    // (arrival_envelope.hpp). The form-up guide below still takes over round obstacles.
+    side_goal_ = Position(pb.desired[N].x_m, pb.desired[N].y_m);
+  }
   if (params_.safe() && params_.safety.formup_guide) {
     // Far from the slot, the NMPC tracks the form-up guide's manoeuvre instead (formup_guide.hpp).
     const int n = std::min(num_neighbours, kMaxNeighbours);

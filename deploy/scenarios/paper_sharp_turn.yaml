@@ -107,6 +107,9 @@ controller:
     # Far from its slot with an obstacle in the way, a UAV tracks a form-up path planned round
     # it over 60 s (a manoeuvre then pursuit, the one that arrives first) instead of the slot.
     formup_guide: true          # [default]
+    # Heading for its slot's track more steeply than an arc at 18 deg of roll can turn onto it
+    # (it would overshoot by a kilometre at 200 m/s), a UAV tracks that arc instead.
+    arrival_envelope: true      # [default]
   vehicle:                      # (2.1), Table 1
     speed_lag_s: 3.2            # [paper] alpha_v
     roll_lag_s: 0.6             # [paper] alpha_gamma (Table 1: alpha_r)

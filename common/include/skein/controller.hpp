@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "skein/arrival_envelope.hpp"
 #include "skein/formup_guide.hpp"
 #include "skein/neighbour.hpp"
 #include "skein/nmpc.hpp"
@@ -122,6 +123,7 @@ class FormationController {
   ControllerParams params_;
   NmpcSolver solver_;
   FormUpGuide guide_;
+  ArrivalEnvelope arrival_;
   std::array<GuideNeighbour, kMaxNeighbours> guide_neighbours_{};
   std::int64_t steps_flown_ = 0;  // updates since reset()
   Position side_goal_ = Position::Zero();  // safe mode: where the escape side choice aims

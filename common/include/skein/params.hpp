@@ -81,6 +81,9 @@ struct SafetyParams {
   // Far from the slot with an obstacle in the way, the cost tracks a form-up path planned round
   // the obstacles over a minute (formup_guide.hpp) instead of the slot. Shapes the cost only.
   bool formup_guide = true;
+  // Closing on the slot's track at a steeper angle than an arc at 18 deg of roll can turn out
+  // of, the cost tracks that arc instead (arrival_envelope.hpp). Shapes the cost only.
+  bool arrival_envelope = true;
 };
 
 struct ControllerParams {

@@ -41,6 +41,8 @@
     kNoFloor, "hard clearance from every obstacle's edge (safe mode)", kWhyDistance)              \
   G(safety, formup_guide, "controller.safety.formup_guide", "", Range::any(), kNoFloor,           \
     "far from the slot with an obstacle in the way, track a path planned round it (safe mode)", "") \
+  G(safety, arrival_envelope, "controller.safety.arrival_envelope", "", Range::any(), kNoFloor,   \
+    "closing on the slot's track more steeply than an arc at 18 deg of roll turns out of, track that arc (safe mode)", "") \
   G(vehicle, speed_lag_s, "controller.vehicle.speed_lag_s", "s", Range::closed(0.01, 100),        \
     kNoFloor, "alpha_v of (2.1), Table 1", kWhyLag)                                               \
   G(vehicle, roll_lag_s, "controller.vehicle.roll_lag_s", "s", Range::closed(0.01, 100),          \
