@@ -43,7 +43,8 @@ Agent::Agent(const Options& opt, Wakeup& wakeup, SignalWatcher& signals)
       tick_in_(wakeup),
       reference_in_(wakeup),
       plan_in_(wakeup),
-      status_in_(wakeup),
+      claims_in_(wakeup),
+      peer_status_in_(wakeup),
       held_state_in_(wakeup),
       plan_listener_(wakeup),
       telemetry_listener_(wakeup) {
@@ -170,15 +171,20 @@ void Agent::createBaseEntities() {
   dds_->speakAs(opt_.id);
   session_.setSelf(dds_->key());
   auto* mission_t = dds_->topic<msg::MissionPubSubType>(kMissionTopic);
-  auto* status_t = dds_->topic<msg::AgentStatusPubSubType>(kStatusTopic);
+  status_topic_ = dds_->topic<msg::AgentStatusPubSubType>(kStatusTopic);
   obstacles_topic_ = dds_->topic<msg::ObstacleMapPubSubType>(kObstaclesTopic);
   tick_topic_ = dds_->topic<msg::StepTickPubSubType>(kTickTopic);
   reference_topic_ = dds_->topic<msg::ReferenceWindowPubSubType>(kReferenceTopic);
   plan_topic_ = dds_->topic<msg::UavPlanPubSubType>(kPlanTopic);
   telemetry_topic_ = dds_->topic<msg::UavTelemetryPubSubType>(kTelemetryTopic);
-  // The status in this UAV's own partition (what DDS Security permissions grant it).
-  status_writer_ = dds_->writer(status_t, kStatusProfile, nullptr, {}, Scope::kUav);
-  status_reader_ = dds_->reader(status_t, kStatusProfile, &status_in_, {}, Scope::kUav);
+  // The status in this UAV's own partition (what DDS Security permissions grant it), for the
+  // ground station; the same again on this id's claim topic, the only status an agent reads
+  // before its mission (with relayed plans, no endpoints between agents: a star around the
+  // ground station).
+  status_writer_ = dds_->writer(status_topic_, kStatusProfile, nullptr, {}, Scope::kUav);
+  auto* claim_t = dds_->topic<msg::AgentStatusPubSubType>(claimTopic(opt_.id).c_str());
+  claim_writer_ = dds_->writer(claim_t, kStatusProfile, nullptr, {}, Scope::kUav);
+  claim_reader_ = dds_->reader(claim_t, kStatusProfile, &claims_in_, {}, Scope::kUav);
   mission_reader_ = dds_->reader(mission_t, kMissionProfile, &mission_in_);
 }
 
@@ -206,6 +212,8 @@ void Agent::startMission() {
   // Relayed plans come with the ticks: no plan endpoints, so nothing to match between agents
   // (N (N - 1) fewer endpoint pairs at start-up).
   if (!relayed()) {
+    // Whose plans count for which id: the other UAVs' statuses (durable: the current ones now).
+    peer_status_reader_ = dds_->reader(status_topic_, kStatusProfile, &peer_status_in_, {}, Scope::kUav);
     plan_reader_ = dds_->reader(
         plan_topic_, kPlanProfile, &plan_in_, [&](fdds::DataReaderQos& q) { lifespan(q.lifespan().duration); },
         run);

@@ -73,7 +73,8 @@ class Agent {
   void handleMission(const msg::Mission& m, const SenderKey& from, Now now);
   void takeObstacleMaps(Now now);
   void handleTick(const dds::Inbox<msg::StepTick>::Item& item, Now now);
-  // Other participants' statuses of this UAV id, until the first step (AgentSession::onClaim).
+  // Other participants' statuses of this UAV id, until the first step (AgentSession::onClaim),
+  // and with direct plans the other UAVs' (AgentSession::onPeerStatus).
   void takeClaims();
   // The held state of this agent's UAV (a restart mid-run: AgentSession::onResume).
   void takeHeldState(Now now);
@@ -110,7 +111,8 @@ class Agent {
   dds::Inbox<msg::StepTick> tick_in_;
   dds::Inbox<msg::ReferenceWindow> reference_in_;
   dds::Inbox<msg::UavPlan> plan_in_;
-  dds::Inbox<msg::AgentStatus> status_in_;  // who else claims this UAV id
+  dds::Inbox<msg::AgentStatus> claims_in_;       // who else claims this UAV id (claimTopic)
+  dds::Inbox<msg::AgentStatus> peer_status_in_;  // the other UAVs' statuses (direct plans only)
   dds::Inbox<msg::UavTelemetry> held_state_in_;  // the ground station's last state of a lost UAV
   dds::WriterListener plan_listener_;
   dds::WriterListener telemetry_listener_;
@@ -120,8 +122,11 @@ class Agent {
   dds::fdds::Topic* obstacles_topic_ = nullptr;
   dds::fdds::Topic* tick_topic_ = nullptr;
   dds::fdds::Topic* reference_topic_ = nullptr;
+  dds::fdds::Topic* status_topic_ = nullptr;
   dds::fdds::DataWriter* status_writer_ = nullptr;
-  dds::fdds::DataReader* status_reader_ = nullptr;
+  dds::fdds::DataWriter* claim_writer_ = nullptr;
+  dds::fdds::DataReader* claim_reader_ = nullptr;
+  dds::fdds::DataReader* peer_status_reader_ = nullptr;
   dds::fdds::DataWriter* plan_writer_ = nullptr;
   dds::fdds::DataWriter* telemetry_writer_ = nullptr;
   dds::fdds::DataReader* mission_reader_ = nullptr;

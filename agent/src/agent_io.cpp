@@ -109,33 +109,50 @@ void Agent::handleMission(const msg::Mission& m, const SenderKey& from, Now now)
   me_ = mission_.find(opt_.id);
 }
 
+namespace {
+Claim claimOf(const msg::AgentStatus& m, const dds::fdds::InstanceHandle_t& publication) {
+  Claim c;
+  c.from = senderOf(publication);
+  c.run_id = m.run_id();
+  c.state = stateOf(m.state());
+  c.step = m.step();
+  c.pid = m.pid();
+  c.host = m.host().to_string();
+  return c;
+}
+}  // namespace
+
 void Agent::takeClaims() {
   if (!session_.watchesClaims()) {  // flying: the ground station refuses a latecomer
-    status_in_.mute();
-    status_in_.drain();
-    status_in_.drainLiveliness();
+    for (dds::Inbox<msg::AgentStatus>* in : {&claims_in_, &peer_status_in_}) {
+      in->mute();
+      in->drain();
+      in->drainLiveliness();
+    }
     return;
   }
-  for (auto& item : status_in_.drain()) {
+  for (auto& item : claims_in_.drain()) {
+    const msg::AgentStatus& m = item.sample;
+    std::string speaker = dds_->speakerMismatch(item.publication, m.id());
+    if (speaker.empty() && m.id() != opt_.id) speaker = "a claim of UAV " + std::to_string(m.id()) + " on UAV " +
+                                                        std::to_string(opt_.id) + "'s claim topic";
+    if (!speaker.empty()) {
+      session_.invalid("status", m.id(), speaker);
+      continue;
+    }
+    session_.onClaim(claimOf(m, item.publication));
+  }
+  for (const LivelinessEvent& e : claims_in_.drainLiveliness())
+    if (e.alive_change < 0) session_.onClaimGone(senderOf(e.publication));
+  for (auto& item : peer_status_in_.drain()) {
     const msg::AgentStatus& m = item.sample;
     if (const std::string speaker = dds_->speakerMismatch(item.publication, m.id()); !speaker.empty()) {
       session_.invalid("status", m.id(), speaker);
       continue;
     }
-    Claim c;
-    c.from = senderOf(item.publication);
-    c.run_id = m.run_id();
-    c.state = stateOf(m.state());
-    c.step = m.step();
-    c.pid = m.pid();
-    c.host = m.host().to_string();
-    if (m.id() == opt_.id)
-      session_.onClaim(c);
-    else
-      session_.onPeerStatus(m.id(), c);  // whose plans count for that id
+    if (m.id() != opt_.id) session_.onPeerStatus(m.id(), claimOf(m, item.publication));  // whose plans count
   }
-  for (const LivelinessEvent& e : status_in_.drainLiveliness())
-    if (e.alive_change < 0) session_.onClaimGone(senderOf(e.publication));
+  peer_status_in_.drainLiveliness();
 }
 
 void Agent::takeHeldState(Now t) {
@@ -339,6 +356,7 @@ void Agent::publishDueStatus() {
     s.rejected_writers().push_back(r);
   }
   status_writer_->write(&s);
+  claim_writer_->write(&s);
 }
 
 }  // namespace skein::agent

@@ -142,4 +142,27 @@ TEST_F(DdsRun, AgentsStartedForARunIgnoreAnotherRunsMission) {
   EXPECT_EQ(readJsonFile(dir / "run/summary.json")["steps"], 400);
 }
 
+// Who is told of an agent's status: an outsider's status writer (UAV 99's partition) is matched
+// by the ground station alone in a relayed run, by every agent too with direct plans (whose plans
+// count for which id). An agent watches other claims of its own id on that id's claim topic, not
+// here: a discovery server relates participants by topic, so agents reading skein_status were each
+// told of every other agent and kept liveliness with all of them (100 agents never started).
+TEST_F(DdsRun, OnlyTheGroundStationReadsTheAgentsStatusWithRelayedPlans) {
+  for (const std::string exchange : {"relayed", "direct"}) {
+    const std::string out = "out_" + exchange;
+    Process forger({SKEIN_FORGER_BIN, "--domain", "115", "--dds", source("deploy/dds/loopback.xml"), "--qos",
+                    qos("ideal"), "--forge", "status"},
+                   log("forger_" + exchange));
+    EXPECT_EQ(run(ground(115, out, {"--spawn", "--quiet", "--plan-exchange", exchange}), "ground_" + exchange), 0)
+        << output("ground_" + exchange);
+    forger.signal(SIGTERM);
+    ASSERT_TRUE(forger.wait(30s).has_value()) << forger.output();
+    const int readers = exchange == "relayed" ? 1 : 6;  // the ground station (and the 5 agents)
+    EXPECT_NE(forger.output().find("skein_forger: " + std::to_string(readers) + " status readers matched"),
+              std::string::npos)
+        << exchange << ": " << forger.output();
+    EXPECT_EQ(readJsonFile(dir / out / "run_status.json")["completed"], true);
+  }
+}
+
 }  // namespace skein::test

@@ -2,6 +2,7 @@
 // from the step in flight it sees (lockstep: the newest tick; realtime: the mission's clock).
 #include "forger.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -30,6 +31,11 @@ Forger::Forger(const Options& o, Wakeup& wakeup) : o_(o), missions_(wakeup), tic
   auto* mission_t = dds_->topic<msg::MissionPubSubType>(kMissionTopic);
   dds_->reader(mission_t, kMissionProfile, &missions_);
   if (o.forgery == Forgery::kMission) mission_w_ = dds_->writer(mission_t, kMissionProfile);
+  if (o.forgery == Forgery::kStatus) {
+    dds_->speakAs(o.as_id >= 0 ? o.as_id : 99);
+    status_w_ = dds_->writer(dds_->topic<msg::AgentStatusPubSubType>(kStatusTopic), kStatusProfile, nullptr, {},
+                             Scope::kUav);
+  }
 }
 
 bool Forger::awaitMission(const std::function<bool()>& go_on) {
@@ -66,7 +72,8 @@ void Forger::join() {
     case Forgery::kPlan:
       plan_w_ = dds_->writer(dds_->topic<msg::UavPlanPubSubType>(kPlanTopic), kPlanProfile, nullptr, {}, r);
       break;
-    case Forgery::kMission: break;
+    case Forgery::kMission:
+    case Forgery::kStatus: break;
   }
 }
 
@@ -103,6 +110,7 @@ void Forger::sendRound(int round) {
     case Forgery::kMission:
       if (round == 0) forgedMission();
       break;
+    case Forgery::kStatus: status_readers_ = std::max(status_readers_, matchedReaders(status_w_)); break;
   }
   if (round == 0 && !o_.ready_file.empty()) std::ofstream(o_.ready_file) << "forged\n";
 }

@@ -15,14 +15,15 @@
 
 namespace skein::forger {
 
-enum class Forgery { kObstacles, kStop, kTelemetry, kPlan, kMission };
+enum class Forgery { kObstacles, kStop, kTelemetry, kPlan, kMission, kStatus };
 
 struct Options {
   int domain = 0;
   std::string dds_file, qos_file;
   Forgery forgery = Forgery::kObstacles;
   bool future = false;     // telemetry / plan: stamped ahead of the step in flight
-  int as_id = -1;          // plan: the UAV whose name it writes in (default: the second roster UAV)
+  int as_id = -1;          // plan: the UAV whose name it writes in (default: the second roster UAV);
+                           // status: the UAV partition of its writer (default 99)
   std::string ready_file;  // written once the first forgery is out
   double give_up_s = 120;
 };
@@ -38,6 +39,8 @@ class Forger {
   // True once the run's own ground station (not this forger) stopped the run.
   bool runStopped();
   int sent() const { return sent_; }
+  // status: the most readers its status writer had matched at once.
+  int statusReaders() const { return status_readers_; }
 
  private:
   void join();
@@ -58,8 +61,9 @@ class Forger {
   std::int64_t start_time_ns_ = 0;
   bool stopped_ = false;
   int sent_ = 0;
+  int status_readers_ = 0;
   dds::fdds::DataWriter *mission_w_ = nullptr, *obstacles_w_ = nullptr, *tick_w_ = nullptr,
-                        *telemetry_w_ = nullptr, *plan_w_ = nullptr;
+                        *telemetry_w_ = nullptr, *plan_w_ = nullptr, *status_w_ = nullptr;
 };
 
 }  // namespace skein::forger

@@ -17,19 +17,23 @@ int main(int argc, char** argv) {
   Options o;
   const std::map<std::string, Forgery> kinds = {{"obstacles", Forgery::kObstacles}, {"stop", Forgery::kStop},
                                                 {"telemetry", Forgery::kTelemetry}, {"plan", Forgery::kPlan},
-                                                {"mission", Forgery::kMission}};
+                                                {"mission", Forgery::kMission}, {"status", Forgery::kStatus}};
   app.add_option("--domain", o.domain, "DDS domain id")->required();
   app.add_option("--dds", o.dds_file, "Fast DDS participant profile file (the run's loopback profile)")->required();
   app.add_option("--qos", o.qos_file, "QoS profile file (the run's)")->required();
   app.add_option("--forge", o.forgery,
                  "obstacles: a newer obstacle map without obstacles; stop: a stop tick blaming UAV 1 and an "
                  "early tick; telemetry: UAV 1 5 km off at the step in flight; plan: a plan in another UAV's "
-                 "name across UAV 1's path; mission: the run's mission (its id) shortened, published once")
+                 "name across UAV 1's path; mission: the run's mission (its id) shortened, published once; "
+                 "status: a writer of skein_status in UAV --as's partition (default 99) that writes nothing "
+                 "and counts the readers matched (who is told of an agent's status)")
       ->required()
       ->transform(CLI::CheckedTransformer(kinds));
   app.add_flag("--future", o.future,
                "telemetry: every later step at once; plan: stamped up to 20 steps ahead of the step in flight");
-  app.add_option("--as", o.as_id, "plan: the UAV id it writes as (default: the second roster UAV)");
+  app.add_option("--as", o.as_id,
+                 "plan: the UAV id it writes as (default: the second roster UAV); status: whose partition "
+                 "(default 99)");
   app.add_option("--ready-file", o.ready_file, "Written once the first forgery is out");
   app.add_option("--give-up-s", o.give_up_s, "Seconds before it gives up (default 120)");
   CLI11_PARSE(app, argc, argv);
@@ -47,6 +51,8 @@ int main(int argc, char** argv) {
       wakeup.waitFor(seen, std::chrono::milliseconds(5));
     }
     std::printf("skein_forger: %d forged samples\n", forger.sent());
+    if (o.forgery == Forgery::kStatus)
+      std::printf("skein_forger: %d status readers matched\n", forger.statusReaders());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "skein_forger: %s\n", e.what());
     return 2;

@@ -17,6 +17,12 @@ inline constexpr const char* kStatusTopic = "skein_status";
 // UavTelemetry: a lost UAV's last telemetry, republished by the ground station (status QoS:
 // durable, one per UAV id) for the restarted agent of that id to resume from.
 inline constexpr const char* kHeldStateTopic = "skein_held_state";
+// AgentStatus again, on a topic of each UAV id's own: what an agent watches for another one
+// claiming its id. A discovery server relates participants by topic name (not partition), so
+// agents reading skein_status would each be told of every other agent and exchange liveliness
+// with all of them (N^2 datagrams: 100 agents never started); on this topic only agents of the
+// same id meet.
+inline std::string claimTopic(int uav_id) { return "skein_claim_uav" + std::to_string(uav_id); }
 
 // Every topic but the mission and the agents' status lives in its run's own DDS partition: two
 // runs on one domain never match each other's run endpoints (readiness, liveliness and traffic
