@@ -26,6 +26,11 @@
   timeout ... owner died"). Samples go through the transports of the
   participant profile (deploy/dds/*.xml: shared memory and UDP on one host).
 
+  Memory: every endpoint's history is DYNAMIC_REUSABLE (a payload is allocated when a sample
+  first needs it, then reused), not Fast DDS's PREALLOCATED_WITH_REALLOC, which reserves its
+  pools up front at the types' bounded sizes (a tick bounds 128 plans): that took 9 MB of each
+  agent's 33 MB RSS (measured: 32.7 -> 23.6 MB per agent in a 50-agent run, the same step time).
+
   Heartbeats: the per-step writers (plan, telemetry, tick, reference, status) have heartbeat
   piggyback OFF. With it, Fast DDS appends a HEARTBEAT to the DATA it sends and every reader
   answers with an ACKNACK: one more message (and an event-thread wake-up) per sample per
@@ -119,6 +124,7 @@
           <nanosec>0</nanosec>
         </heartbeatPeriod>
       </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
 
     <data_reader profile_name="plan_reader">
@@ -157,6 +163,7 @@
       </qos>
       <!-- No delay model here: it is the one profile of the run's --qos file
            ("delay_model"), so that the models share every endpoint QoS. -->
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
     <!-- ======================================================= telemetry -->
     <data_writer profile_name="telemetry_writer">
@@ -193,6 +200,7 @@
           <nanosec>100000000</nanosec>
         </heartbeatPeriod>
       </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
 
     <data_reader profile_name="telemetry_reader">
@@ -218,6 +226,7 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
     <!-- ========================================================== status -->
     <data_writer profile_name="status_writer">
@@ -263,6 +272,7 @@
           <nanosec>100000000</nanosec>
         </heartbeatPeriod>
       </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
 
     <data_reader profile_name="status_reader">
@@ -297,6 +307,7 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
     <!-- ========================================================= mission -->
     <data_writer profile_name="mission_writer">
@@ -326,6 +337,7 @@
           <nanosec>100000000</nanosec>
         </heartbeatPeriod>
       </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
 
     <data_reader profile_name="mission_reader">
@@ -346,6 +358,7 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
     <!-- ======================================================= obstacles -->
     <data_writer profile_name="obstacles_writer">
@@ -375,6 +388,7 @@
           <nanosec>100000000</nanosec>
         </heartbeatPeriod>
       </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
 
     <data_reader profile_name="obstacles_reader">
@@ -395,6 +409,7 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
     <!-- ======================================================= reference -->
     <data_writer profile_name="reference_writer">
@@ -426,6 +441,7 @@
           <nanosec>100000000</nanosec>
         </heartbeatPeriod>
       </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
 
     <data_reader profile_name="reference_reader">
@@ -446,6 +462,7 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
     <!-- ============================================================ tick -->
     <data_writer profile_name="tick_writer">
@@ -486,6 +503,7 @@
           <nanosec>100000000</nanosec>
         </heartbeatPeriod>
       </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_writer>
 
     <data_reader profile_name="tick_reader">
@@ -515,6 +533,7 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
   </profiles>
 </dds>

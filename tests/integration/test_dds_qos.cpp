@@ -86,6 +86,8 @@ std::string endpointQosDifferences() {
           << "); ";
     if (a.qos.data_sharing.kind() != eprosima::fastdds::dds::OFF) bad << name << " data sharing on; ";
     if (!a.properties.properties().empty()) bad << name << " has properties; ";
+    if (a.historyMemoryPolicy != rtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE)
+      bad << name << " history not DYNAMIC_REUSABLE; ";
     return a;
   };
   reader("plan_reader", rtps::VOLATILE_DURABILITY_QOS, 8);
@@ -99,6 +101,15 @@ std::string endpointQosDifferences() {
     if (a->qos.m_liveliness.kind != rtps::AUTOMATIC_LIVELINESS_QOS ||
         a->qos.m_liveliness.lease_duration.seconds != 2)
       bad << "status/tick reader liveliness not AUTOMATIC 2 s; ";
+  // No pool reserved up front at the types' bounds (endpoints.xml "Memory": 9 MB per agent).
+  for (const char* name : {"plan_writer", "telemetry_writer", "status_writer", "mission_writer", "obstacles_writer",
+                           "reference_writer", "tick_writer"}) {
+    rtps::PublisherAttributes w;
+    if (xml::XMLProfileManager::fillPublisherAttributes(name, w, false) != xml::XMLP_ret::XML_OK)
+      bad << name << " missing; ";
+    else if (w.historyMemoryPolicy != rtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE)
+      bad << name << " history not DYNAMIC_REUSABLE; ";
+  }
   rtps::PublisherAttributes plan;
   xml::XMLProfileManager::fillPublisherAttributes("plan_writer", plan, false);
   if (plan.qos.m_lifespan.duration.seconds != 3) bad << "plan_writer lifespan not 3 s; ";
