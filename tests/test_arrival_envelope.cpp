@@ -35,10 +35,10 @@ class ArrivalEnvelopeTest : public ::testing::Test {
 
 TEST_F(ArrivalEnvelopeTest, AllowedAngleIsTheTangentArcsByHand) {
   // r = v^2 / (g tan 18 deg) = 22500 / (9.81 * 0.3249197) = 7058.9 m at 150 m/s; 1 km off the
-  // track: acos(1 - 1000 / 7058.9) = 30.86 deg; 12549 m at 200 m/s: 23.03 deg.
+  // track: acos(1 - 1000 / 7058.9) = 30.87 deg; 12549 m at 200 m/s: 23.03 deg.
   const ArrivalEnvelope env(params);
-  EXPECT_NEAR(radToDeg(env.allowedAngle_rad(1000, 150)), 30.86, 0.01);
-  EXPECT_NEAR(radToDeg(env.allowedAngle_rad(-1000, 150)), 30.86, 0.01);
+  EXPECT_NEAR(radToDeg(env.allowedAngle_rad(1000, 150)), 30.870, 0.001);
+  EXPECT_NEAR(radToDeg(env.allowedAngle_rad(-1000, 150)), 30.870, 0.001);
   EXPECT_NEAR(radToDeg(env.allowedAngle_rad(1000, 200)), 23.03, 0.01);
   EXPECT_DOUBLE_EQ(env.allowedAngle_rad(0, 150), 0.0);
   EXPECT_DOUBLE_EQ(env.allowedAngle_rad(20000, 150), M_PI);  // beyond 2 r: any angle
@@ -83,6 +83,33 @@ TEST_F(ArrivalEnvelopeTest, EngagesOnlyClosingMoreSteeplyThanTheArcNearTheSlot) 
   EXPECT_FALSE(env.engaged());
 }
 
+TEST_F(ArrivalEnvelopeTest, NeverEngagedAlignedOnTheTrack) {
+  // 5 m off the track, 2.5 deg towards it, 300 m behind the slot: steeper than the arc allows
+  // there (2.2 deg), but aligned within 30 m and 0.05 rad: the slot's pursuit, every step.
+  ArrivalEnvelope env(params);
+  const auto w = eastWindow(params);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_FALSE(env.plan(uavAt(-300, 5, 92.5, 150), w, slot, problem)) << k;
+}
+
+TEST_F(ArrivalEnvelopeTest, SteersOntoTheEnvelopesCourseFromEitherSide) {
+  // Engaged at 45 deg, then at 20 deg: the envelope's course is 90 + 30.9 deg, so it turns right,
+  // towards it (a course on the wrong side of the track, 59 deg, would turn left).
+  ArrivalEnvelope env(params);
+  const auto w = eastWindow(params);
+  ASSERT_TRUE(env.plan(uavAt(400, 1000, 90 + 45, 150), w, slot, problem));
+  ASSERT_TRUE(env.plan(uavAt(400, 1000, 90 + 20, 150), w, slot, problem));
+  EXPECT_GT(problem.desired_input[0][kCmdRoll], 0.0);
+  // The look-ahead goes on along the envelope's course at k+N, between the two.
+  EXPECT_GT(problem.tail.heading_rad, degToRad(90 + 20));
+  EXPECT_LT(problem.tail.heading_rad, degToRad(90 + 31));
+  // Mirrored: 1 km right of the track, the course is 90 - 30.9 deg.
+  ArrivalEnvelope mirrored(params);
+  ASSERT_TRUE(mirrored.plan(uavAt(400, -1000, 90 - 45, 150), w, slot, problem));
+  ASSERT_TRUE(mirrored.plan(uavAt(400, -1000, 90 - 20, 150), w, slot, problem));
+  EXPECT_LT(problem.desired_input[0][kCmdRoll], 0.0);
+}
+
 TEST_F(ArrivalEnvelopeTest, RollOutTurnsTowardsTheArcAtTheSpeedAlongTheTrack) {
   ArrivalEnvelope env(params);
   const StateVector x = uavAt(400, 1000, 90 + 45, 150);
@@ -98,7 +125,6 @@ TEST_F(ArrivalEnvelopeTest, RollOutTurnsTowardsTheArcAtTheSpeedAlongTheTrack) {
     EXPECT_GE(problem.desired_input[s][kCmdSpeed], params.bounds.speed_min_mps) << s;
     EXPECT_LT(problem.desired[s + 1].heading_rad, problem.desired[s].heading_rad) << s;
   }
-  EXPECT_DOUBLE_EQ(problem.tail.heading_rad, problem.desired[params.horizon].heading_rad);
 }
 
 namespace {

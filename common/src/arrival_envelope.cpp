@@ -46,12 +46,15 @@ bool ArrivalEnvelope::plan(const StateVector& state, const std::vector<Reference
   const double dist = std::hypot(now.cross_m, now.along_m);
   const double angle = wrapAngle(state[kHeading] - now.heading_rad);  // > 0: right of the track
   const bool closing = now.cross_m * angle < 0;  // turned towards the track
+  // On the track and aligned: released, and not engaged again (the allowed angle goes to 0 on
+  // the track, so without this a UAV catching up along it would switch every step).
+  const bool aligned =
+      std::abs(now.cross_m) < ep.aligned_cross_m && std::abs(angle) < ep.aligned_heading_rad;
   if (!engaged_) {
-    engaged_ = dist > ep.engage_min_m && closing &&
+    engaged_ = dist > ep.engage_min_m && closing && !aligned &&
                std::abs(angle) > allowedAngle_rad(now.cross_m, state[kSpeed]) &&
                std::abs(alongAtCrossing_m(now, angle, state[kSpeed])) < ep.near_slot_m;
-  } else if (dist < ep.release_m ||
-             (std::abs(now.cross_m) < ep.aligned_cross_m && std::abs(angle) < ep.aligned_heading_rad) ||
+  } else if (dist < ep.release_m || aligned ||
              (!closing && std::abs(now.cross_m) > ep.receding_cross_m)) {
     engaged_ = false;
   }
@@ -66,12 +69,15 @@ bool ArrivalEnvelope::plan(const StateVector& state, const std::vector<Reference
   for (int s = 0; s <= N; ++s) {
     const SlotTrackError t = trackError(window[s], slot, x, y);
     pb.desired[s] = {x, y, psi, v};
-    if (s == N) {
-      pb.tail = {psi, window[s].turn_rate_radps, t.roll_rad};
-      break;
-    }
+    // The envelope's course offset from the track here, towards it.
     const double delta =
         -std::copysign(std::min(allowedAngle_rad(t.cross_m, v), ep.max_offset_rad), t.cross_m);
+    if (s == N) {
+      // The look-ahead (the published plan, the planes) goes on along the envelope's course
+      // at k+N, not the roll-out's last heading, which may still be steeper.
+      pb.tail = {t.heading_rad + delta, window[s].turn_rate_radps, t.roll_rad};
+      break;
+    }
     const double rate =
         ep.heading_gain_ps * wrapAngle(t.heading_rad + delta - psi) + window[s].turn_rate_radps;
     const double roll = std::clamp(std::atan(v * rate / g), -b.roll_max_rad, b.roll_max_rad);

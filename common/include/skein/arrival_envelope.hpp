@@ -54,12 +54,13 @@ class ArrivalEnvelope {
   // speed_mps, meets the track tangentially: acos(1 - |cross_track_m| / r).
   double allowedAngle_rad(double cross_track_m, double speed_mps) const;
   // Where along the track, relative to the slot, the UAV meets it flying straight on at its
-  // heading and speed (> 0: behind the slot); infinite when it does not close on the track.
+  // heading and speed (> 0: behind the slot); infinite when it flies parallel to the track
+  // (meaningful only for a UAV turned towards the track).
   double alongAtCrossing_m(const SlotTrackError& now, double angle_rad, double speed_mps) const;
   SlotTrackError trackError(const ReferencePoint& ref, const FormationOffset& slot, double x_m,
                             double y_m) const;
-  // Decides engagement from the state at k (hysteresis: engage_min_m / release_m, aligned,
-  // receding); when engaged, writes the problem's desired states s = 0..N, desired inputs and
+  // Decides engagement from the state at k (hysteresis: engage_min_m / release_m; never engaged
+  // while aligned on the track; released aligned or receding); when engaged, writes the problem's desired states s = 0..N, desired inputs and
   // look-ahead tail from the envelope's roll-out and returns true.
   bool plan(const StateVector& state, const std::vector<ReferencePoint>& window,
             const FormationOffset& slot, NmpcProblem& problem);
