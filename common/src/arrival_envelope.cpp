@@ -60,15 +60,16 @@ bool ArrivalEnvelope::plan(const StateVector& state, const std::vector<Reference
   }
   if (!engaged_) return false;
 
-  // The roll-out on the NMPC's grid: the vehicle of (2.1) with the roll lag left out (as the
+  // The roll-out on the NMPC's grid: kinematic_point.hpp's vehicle (as the
   // form-up guide's), steering onto the envelope's course at each step's slot.
   const int N = params_.horizon;
   const double g = params_.vehicle.gravity_mps2, dt = params_.dt_s;
   const InputBounds& b = params_.bounds;
-  double x = state[kX], y = state[kY], psi = state[kHeading], v = state[kSpeed];
+  KinematicPoint q{state[kX], state[kY], state[kHeading], state[kSpeed]};
   for (int s = 0; s <= N; ++s) {
-    const SlotTrackError t = trackError(window[s], slot, x, y);
-    pb.desired[s] = {x, y, psi, v};
+    const SlotTrackError t = s == 0 ? now : trackError(window[s], slot, q.x, q.y);
+    const double psi = q.psi, v = q.v;
+    pb.desired[s] = {q.x, q.y, psi, v};
     // The envelope's course offset from the track here, towards it.
     const double delta =
         -std::copysign(std::min(allowedAngle_rad(t.cross_m, v), ep.max_offset_rad), t.cross_m);
@@ -86,12 +87,7 @@ bool ArrivalEnvelope::plan(const StateVector& state, const std::vector<Reference
         std::clamp((t.speed_mps + ep.speed_gain_ps * t.along_m) / std::max(std::cos(delta), 0.5),
                    b.speed_min_mps, b.speed_max_mps);
     pb.desired_input[s] << speed, roll;
-    const double v1 = v + (speed - v) * lag_share_, v_mid = 0.5 * (v + v1);
-    const double psi1 = psi + g * std::tan(roll) / v_mid * dt, psi_mid = 0.5 * (psi + psi1);
-    x += v_mid * dt * std::sin(psi_mid);
-    y += v_mid * dt * std::cos(psi_mid);
-    psi = psi1;
-    v = v1;
+    q = advanceKinematic(q, pb.desired_input[s], dt, lag_share_, g);
   }
   return true;
 }

@@ -85,16 +85,7 @@ InputVector FormUpGuide::command(const Manoeuvre& m, double t_s, const Kinematic
 
 FormUpGuide::Kinematic FormUpGuide::advance(const Kinematic& q, const InputVector& cmd,
                                             double h_s, double lag_share) const {
-  // The vehicle of (2.1) with the roll lag left out: speed lags its command (exactly over h_s:
-  // lag_share = 1 - exp(-h_s / alpha_v)), the roll is flown as commanded.
-  Kinematic n = q;
-  n.v = q.v + (cmd[kCmdSpeed] - q.v) * lag_share;
-  const double v_mid = 0.5 * (q.v + n.v);
-  n.psi = q.psi + params_.vehicle.gravity_mps2 * std::tan(cmd[kCmdRoll]) / v_mid * h_s;
-  const double psi_mid = 0.5 * (q.psi + n.psi);
-  n.x = q.x + v_mid * h_s * std::sin(psi_mid);
-  n.y = q.y + v_mid * h_s * std::cos(psi_mid);
-  return n;
+  return advanceKinematic(q, cmd, h_s, lag_share, params_.vehicle.gravity_mps2);
 }
 
 double FormUpGuide::rollOut(const Manoeuvre& m, const Kinematic& q0,

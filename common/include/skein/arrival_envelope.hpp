@@ -15,6 +15,7 @@
 // the state, the reference window and the slot at step k, with one bit of state (engaged).
 #include <vector>
 
+#include "skein/kinematic_point.hpp"
 #include "skein/nmpc.hpp"
 #include "skein/params.hpp"
 #include "skein/reference.hpp"

@@ -12,6 +12,7 @@
 #include <array>
 #include <vector>
 
+#include "skein/kinematic_point.hpp"
 #include "skein/nmpc.hpp"
 #include "skein/obstacle.hpp"
 #include "skein/params.hpp"
@@ -86,9 +87,7 @@ class FormUpGuide {
   static constexpr int kManoeuvres = 2 * (1 + 2 * 5 * 3);
 
  private:
-  struct Kinematic {
-    double x, y, psi, v;
-  };
+  using Kinematic = KinematicPoint;
   struct Manoeuvre {
     double hold_s, roll_rad, speed_mps;
     int side;  // obstacles passed with them on the right (0) or the left (1) of the UAV, or
