@@ -120,6 +120,48 @@ TEST_F(VehicleTangentTest, RecordedStagesGiveTheSameBits) {
   EXPECT_EQ(std::memcmp(sens, sens_recorded, sizeof(sens)), 0);
 }
 
+TEST_F(VehicleTangentTest, PairedColumnsAreTheBitsOfOneColumnAtATime) {
+  // tangentOfSubstep runs two columns per SSE2 pass (an odd last one alone): every column must
+  // be the bits of the scalar forward mode, written here as the sub-step's formula per column.
+  const VehicleParams& p = model.params();
+  const double h = 0.5 / 3;
+  StageTape tape[12];
+  model.stepRecorded(s, u, 0.5, 3, tape);
+  for (const int columns : {1, 2, 3, 4, 5}) {
+    double d[25], ref[25];
+    double dus[10];
+    for (int i = 0; i < 5 * columns; ++i) d[i] = ref[i] = 0.01 * (i + 1) * (i % 3 == 0 ? -1 : 1);
+    for (int i = 0; i < 2 * columns; ++i) dus[i] = 0.3 * i - 0.7;
+    model.tangentRecorded(tape, 0.5, 3, d, columns, dus);
+    for (int sub = 0; sub < 3; ++sub) {
+      const StageTape* st = tape + 4 * sub;
+      for (int c = 0; c < columns; ++c) {
+        double* col = ref + 5 * c;
+        const double du_v = dus[2 * c] / p.speed_lag_s, du_r = dus[2 * c + 1] / p.roll_lag_s;
+        double acc[5] = {0, 0, 0, 0, 0}, cur[5];
+        std::copy(col, col + 5, cur);
+        const double w[4] = {1, 2, 2, 1}, next[4] = {0.5 * h, 0.5 * h, h, 0};
+        for (int j = 0; j < 4; ++j) {
+          const StageTape& t = st[j];
+          double r[5];
+          r[kX] = (t.speed_mps * t.cos_heading) * cur[kHeading] + t.sin_heading * cur[kSpeed];
+          r[kY] = (-t.speed_mps * t.sin_heading) * cur[kHeading] + t.cos_heading * cur[kSpeed];
+          r[kHeading] = (-p.gravity_mps2 * t.tan_roll / (t.speed_mps * t.speed_mps)) * cur[kSpeed] +
+                        (p.gravity_mps2 * (1.0 + t.tan_roll * t.tan_roll) / t.speed_mps) * cur[kRoll];
+          r[kSpeed] = -cur[kSpeed] / p.speed_lag_s + du_v;
+          r[kRoll] = -cur[kRoll] / p.roll_lag_s + du_r;
+          for (int q = 0; q < 5; ++q) {
+            acc[q] += w[j] * r[q];
+            cur[q] = col[q] + next[j] * r[q];
+          }
+        }
+        for (int q = 0; q < 5; ++q) col[q] += (h / 6.0) * acc[q];
+      }
+    }
+    EXPECT_EQ(std::memcmp(d, ref, sizeof(double) * 5 * columns), 0) << columns << " columns";
+  }
+}
+
 // ---------------------------------------------------------------- safety rows
 class SafetyRowsTest : public ::testing::Test {
  protected:
@@ -134,6 +176,27 @@ class SafetyRowsTest : public ::testing::Test {
     }
   }
   void add(SafetyRow r) { pb.safety_rows[pb.num_safety_rows++] = r; }
+  // The rows and Jacobian at z of a solver that has evaluated nothing before.
+  struct Evaluated {
+    int m = 0, n = 0;
+    std::vector<double> c, jac;
+  };
+  Evaluated freshRowsAndJacobian() const {
+    Evaluated e{pb.num_safety_rows, 2 * params.horizon, {}, {}};
+    e.c.resize(static_cast<std::size_t>(e.m));
+    e.jac.resize(static_cast<std::size_t>(e.m * e.n));
+    NmpcSolver fresh(params);
+    fresh.evaluateSafetyRows(pb, z, e.c.data(), e.jac.data());
+    return e;
+  }
+  // Rows in the horizon and in each of the three continuations beyond it, sorted.
+  void addRowsOfEveryPass() {
+    add({SafetyRow::kPlane, 2, LookaheadKind::kNominal, -0.6, 0.8, 10.0, 2});
+    add({SafetyRow::kCircle, 5, LookaheadKind::kEscapeLeft, 900, 400, 200, 0});
+    add({SafetyRow::kPlane, 9, LookaheadKind::kNominal, 0.6, 0.8, 50.0, 2});
+    add({SafetyRow::kCircle, 14, LookaheadKind::kEscapeLeft, 2000, 900, 400, 0});
+    add({SafetyRow::kCircle, 30, LookaheadKind::kEscapeRight, 3000, -1500, 400, 1});
+  }
 
   ControllerParams params;  // safe mode by default
   NmpcSolver solver;
@@ -202,14 +265,8 @@ TEST_F(SafetyRowsTest, JacobianMatchesFiniteDifferences) {
 TEST_F(SafetyRowsTest, RowsAfterTheObjectiveAreTheSameBits) {
   // SLSQP evaluates the rows where it has just evaluated the objective: the horizon is taken
   // from that prediction (with and without its recorded stages), the same bits as integrated.
-  add({SafetyRow::kPlane, 2, LookaheadKind::kNominal, -0.6, 0.8, 10.0, 2});
-  add({SafetyRow::kCircle, 5, LookaheadKind::kEscapeLeft, 900, 400, 200, 0});
-  add({SafetyRow::kPlane, 9, LookaheadKind::kNominal, 0.6, 0.8, 50.0, 2});
-  add({SafetyRow::kCircle, 30, LookaheadKind::kEscapeRight, 3000, -1500, 400, 1});
-  const int m = pb.num_safety_rows, n = 2 * params.horizon;
-  std::vector<double> c(m), jac(static_cast<std::size_t>(m * n));
-  NmpcSolver fresh(params);
-  fresh.evaluateSafetyRows(pb, z, c.data(), jac.data());
+  addRowsOfEveryPass();
+  const auto [m, n, c, jac] = freshRowsAndJacobian();
   for (const bool with_gradient : {true, false}) {
     NmpcSolver reused(params);
     double grad[2 * kMaxHorizon];
@@ -222,6 +279,35 @@ TEST_F(SafetyRowsTest, RowsAfterTheObjectiveAreTheSameBits) {
     EXPECT_EQ(std::memcmp(c.data(), c2.data(), sizeof(double) * m), 0) << with_gradient;
     EXPECT_EQ(std::memcmp(jac.data(), jac2.data(), sizeof(double) * m * n), 0) << with_gradient;
   }
+}
+
+TEST_F(SafetyRowsTest, ContinuationsFlownAgainAreTheSameBits) {
+  // A line-search point is evaluated without the Jacobian, then with it (and safetyViolation
+  // re-evaluates the solution): the continuations are replayed from their recorded flight. The
+  // replay must give the bits of a fresh solver, and a flight from another point must not be
+  // replayed.
+  addRowsOfEveryPass();
+  const auto [m, n, c, jac] = freshRowsAndJacobian();
+  double other[2 * kMaxHorizon];
+  std::copy(z, z + n, other);
+  other[n - 1] *= 0.5;  // another roll command u(k+N-1): another continuation
+  std::vector<double> c2(m), jac2(static_cast<std::size_t>(m * n)), c_other(m);
+  NmpcSolver reused(params);
+  reused.evaluateSafetyRows(pb, z, c2.data(), nullptr);  // recorded without the Jacobian
+  reused.evaluateSafetyRows(pb, z, c2.data(), jac2.data());  // replayed with it
+  EXPECT_EQ(std::memcmp(c.data(), c2.data(), sizeof(double) * m), 0);
+  EXPECT_EQ(std::memcmp(jac.data(), jac2.data(), sizeof(double) * m * n), 0);
+  reused.evaluateSafetyRows(pb, other, c_other.data(), nullptr);
+  EXPECT_NE(c_other[m - 1], c[m - 1]) << "the other point's continuation is flown, not replayed";
+  reused.evaluateSafetyRows(pb, z, c2.data(), jac2.data());
+  EXPECT_EQ(std::memcmp(c.data(), c2.data(), sizeof(double) * m), 0);
+  EXPECT_EQ(std::memcmp(jac.data(), jac2.data(), sizeof(double) * m * n), 0);
+  // Another tail (the problem of the next step) is not replayed either.
+  pb.tail.heading_rad += 0.2;
+  const Evaluated next = freshRowsAndJacobian();
+  reused.evaluateSafetyRows(pb, z, c2.data(), nullptr);
+  EXPECT_EQ(std::memcmp(next.c.data(), c2.data(), sizeof(double) * m), 0);
+  EXPECT_NE(next.c[2], c[2]) << "the new tail changes the nominal continuation's row";
 }
 
 TEST_F(SafetyRowsTest, ViolationIsTheWorstRowInMetres) {

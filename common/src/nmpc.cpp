@@ -202,10 +202,14 @@ double threadCpuSeconds() {
 }  // namespace
 
 bool NmpcSolver::timeBoundHit() {
-  // The thread's CPU clock is a system call (no vDSO): read it every 4th evaluation, which
-  // bounds a solve to max_time_s plus at most 3 evaluations (tens of microseconds).
-  if ((evaluations_since_clock_++ & 3) == 0 &&
-      threadCpuSeconds() - solve_cpu_start_s_ > params_.solver.max_time_s)
+  // The bound is on the thread's CPU time, whose clock is a system call (no vDSO: ~1.7 us on
+  // the bench's VM, ~4 % of a solve when read every 4th evaluation). A thread's CPU time never
+  // exceeds the wall time since the solve began, so the CPU clock is read only once the wall
+  // clock (vDSO, ~30 ns) has passed the bound.
+  const double bound_s = params_.solver.max_time_s;
+  if (!time_bound_hit_ &&
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - solve_wall_start_).count() > bound_s &&
+      threadCpuSeconds() - solve_cpu_start_s_ > bound_s)
     time_bound_hit_ = true;
   return time_bound_hit_;
 }
@@ -318,7 +322,7 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, const InputSequence& g
   // Hessian, so the gradient at the start is brought to O(1); the optimum does not change.
   objective_scale_ = 1.0;
   time_bound_hit_ = false;
-  evaluations_since_clock_ = 0;
+  solve_wall_start_ = t0;
   solve_cpu_start_s_ = threadCpuSeconds();
   {
     double g0[2 * kMaxHorizon];

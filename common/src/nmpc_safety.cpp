@@ -172,6 +172,13 @@ bool NmpcSolver::horizonPredicted(const StateVector& s0, const InputSequence& u)
          std::memcmp(u.data(), predicted_inputs_.data(), inputs) == 0;
 }
 
+bool NmpcSolver::ContinuationRecord::matches(const StateVector& x_n, const InputVector& u_last,
+                                             const LookaheadTail& t, int needed) const {
+  return valid && steps >= needed && std::memcmp(from.data(), x_n.data(), sizeof(StateVector)) == 0 &&
+         std::memcmp(held.data(), u_last.data(), sizeof(InputVector)) == 0 &&
+         std::memcmp(&tail, &t, sizeof(LookaheadTail)) == 0;
+}
+
 void NmpcSolver::evaluateContinuationRows(const NmpcProblem& pb, int& r, const StateVector& x_n,
                                           double* result, double* jac) {
   // The group of rows from r on: one continuation beyond N, flown from s(k+N). Beyond N the
@@ -183,6 +190,15 @@ void NmpcSolver::evaluateContinuationRows(const NmpcProblem& pb, int& r, const S
   int last = pb.safety_rows[r].s;
   for (int q = r; q < pb.num_safety_rows && pb.safety_rows[q].tail == tail; ++q)
     last = std::max(last, pb.safety_rows[q].s);
+  ContinuationRecord& rec = continuation_[static_cast<std::size_t>(tail)];
+  const bool replay = rec.matches(x_n, u_[N - 1], pb.tail, last - N);
+  if (!replay) {
+    rec.valid = true;
+    rec.from = x_n;
+    rec.held = u_[N - 1];
+    rec.tail = pb.tail;
+    rec.steps = last - N;
+  }
   StateVector x = x_n;
   if (jac) {
     std::fill(basis_.begin(), basis_.end(), 0.0);
@@ -193,31 +209,35 @@ void NmpcSolver::evaluateContinuationRows(const NmpcProblem& pb, int& r, const S
   InputVector cmd = u_[N - 1];
   bool follows[2] = {true, true};
   for (int s = N + 1; s <= last; ++s) {
-    bool ramping[2] = {false, false};
-    double droll = 0;
-    if (tail == LookaheadKind::kNominal) {
-      cmd = tailCommand(pb.tail, u_, x, s - 1, jac ? &droll : nullptr);
-      ramping[0] = true;  // the held speed command of u(k+N-1)
-    } else {
-      // A component follows u(k+N-1) only while it has moved at its rate limit ever since N.
-      bool now[2];
-      cmd = escapeCommand(tail, cmd, now);
-      follows[0] = follows[0] && now[0];
-      follows[1] = follows[1] && now[1];
-      ramping[0] = follows[0];
-      ramping[1] = follows[1];
+    ContinuationStep& st = rec.step[static_cast<std::size_t>(s - N - 1)];
+    if (!replay) {
+      st.ramping[0] = st.ramping[1] = false;
+      st.droll_dheading = 0;
+      if (tail == LookaheadKind::kNominal) {
+        cmd = tailCommand(pb.tail, u_, x, s - 1, &st.droll_dheading);
+        st.ramping[0] = true;  // the held speed command of u(k+N-1)
+      } else {
+        // A component follows u(k+N-1) only while it has moved at its rate limit ever since N.
+        bool now[2];
+        cmd = escapeCommand(tail, cmd, now);
+        follows[0] = follows[0] && now[0];
+        follows[1] = follows[1] && now[1];
+        st.ramping[0] = follows[0];
+        st.ramping[1] = follows[1];
+      }
+      st.command = cmd;
+      st.state = model_.stepRecorded(x, cmd, params_.dt_s, 1, st.stages);
     }
+    x = st.state;
     if (jac) {
       for (int c = 0; c < kBasisColumns; ++c) {
-        du_[2 * c] = ramping[0] && c == kBasisSpeedCommand ? 1.0 : 0.0;
+        du_[2 * c] = st.ramping[0] && c == kBasisSpeedCommand ? 1.0 : 0.0;
         du_[2 * c + 1] = tail == LookaheadKind::kNominal
-                             ? droll * basis_[5 * c + kHeading]
-                             : (ramping[1] && c == kBasisRollCommand ? 1.0 : 0.0);
+                             ? st.droll_dheading * basis_[5 * c + kHeading]
+                             : (st.ramping[1] && c == kBasisRollCommand ? 1.0 : 0.0);
       }
-      x = model_.stepTangent(x, cmd, params_.dt_s, 1, basis_.data(), kBasisColumns, du_.data());
+      model_.tangentRecorded(st.stages, params_.dt_s, 1, basis_.data(), kBasisColumns, du_.data());
       if (r < pb.num_safety_rows && pb.safety_rows[r].s == s) composeContinuation();
-    } else {
-      x = model_.step(x, cmd, params_.dt_s, 1);
     }
     evaluateRowsAt(pb, r, s, tail, x, result, jac);
   }

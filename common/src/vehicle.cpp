@@ -111,29 +111,43 @@ void VehicleModel::tangentOfSubstep(const StageTape* st, double h, double* sens,
             -g * t.tan_roll / (t.speed_mps * t.speed_mps),
             g * (1.0 + t.tan_roll * t.tan_roll) / t.speed_mps};
   }
-  const double wstage[4] = {1, 2, 2, 1};
   const double next_step[4] = {0.5 * h, 0.5 * h, h, 0};
-  for (int c = 0; c < columns; ++c) {
-    double* d = sens + 5 * c;
-    const double du_v = du[2 * c] / av;
-    const double du_r = du[2 * c + 1] / ar;
-    double acc[5] = {0, 0, 0, 0, 0};
-    double cur[5] = {d[0], d[1], d[2], d[3], d[4]};
+  // Two columns per pass in SSE2 lanes: each lane does the scalar operations in the scalar order
+  // (no fused multiply-add on this target), so the bits are those of one column at a time.
+  using Pair = double __attribute__((vector_size(16)));
+  const double hs = h / 6.0;
+  for (int c = 0; c < columns; c += 2) {
+    const bool both = c + 1 < columns;
+    double* d0 = sens + 5 * c;
+    double* d1 = both ? d0 + 5 : d0;  // an odd last column: the second lane repeats the first
+    const Pair du_v = {du[2 * c] / av, du[2 * (c + (both ? 1 : 0))] / av};
+    const Pair du_r = {du[2 * c + 1] / ar, du[2 * (c + (both ? 1 : 0)) + 1] / ar};
+    Pair d[5], acc[5], cur[5];
+    for (int q = 0; q < 5; ++q) {
+      d[q] = Pair{d0[q], d1[q]};
+      acc[q] = Pair{0, 0};
+      cur[q] = d[q];
+    }
     for (int j = 0; j < 4; ++j) {
       const StageJacobian& J = a[j];
-      const double dpsi = cur[kHeading], dv = cur[kSpeed], dg = cur[kRoll];
-      double r[5];
+      const Pair dpsi = cur[kHeading], dv = cur[kSpeed], dg = cur[kRoll];
+      Pair r[5];
       r[kX] = J.x_psi * dpsi + J.x_v * dv;
       r[kY] = J.y_psi * dpsi + J.y_v * dv;
       r[kHeading] = J.psi_v * dv + J.psi_gamma * dg;
       r[kSpeed] = -dv / av + du_v;
       r[kRoll] = -dg / ar + du_r;
+      // acc += w r with w = 1, 2, 2, 1 (times 1 and 2 are exact: the bits of acc += w * r).
       for (int q = 0; q < 5; ++q) {
-        acc[q] += wstage[j] * r[q];
+        acc[q] += (j == 1 || j == 2) ? 2.0 * r[q] : r[q];
         cur[q] = d[q] + next_step[j] * r[q];
       }
     }
-    for (int q = 0; q < 5; ++q) d[q] += (h / 6.0) * acc[q];
+    for (int q = 0; q < 5; ++q) {
+      const Pair out = d[q] + hs * acc[q];
+      d0[q] = out[0];
+      if (both) d1[q] = out[1];
+    }
   }
 }
 

@@ -4,6 +4,7 @@
 // linear rate-limit constraints. All memory is sized at construction (acados style): solve()
 // neither allocates (default backend) nor throws.
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <vector>
 
@@ -183,7 +184,7 @@ class NmpcSolver {
   double objective_scale_ = 1.0;          // set per solve()
   double solve_cpu_start_s_ = 0;          // thread CPU time at the start of solve()
   bool time_bound_hit_ = false;
-  unsigned evaluations_since_clock_ = 0;
+  std::chrono::steady_clock::time_point solve_wall_start_{};  // wall clock at the start of solve()
   // Workspaces, sized once.
   std::array<double, 2 * kMaxHorizon> scale_{};
   std::array<double, 2 * kMaxHorizon> lb_{}, ub_{};  // bounds of z
@@ -202,6 +203,28 @@ class NmpcSolver {
   };
   std::array<double, 5 * kBasisColumns> basis_{};
   std::vector<StageTape> tape_;  // RK4 stages of the last prediction with gradient (N x 4 x substeps)
+  // The last flight of each continuation beyond N (evaluateContinuationRows): SLSQP evaluates a
+  // line-search point without gradients, then, once it accepts it, again with them; the second
+  // pass takes the states and RK4 stages from here instead of integrating again (the same
+  // operations: the same bits). Keyed by what the continuation depends on, compared bit for bit.
+  struct ContinuationStep {
+    InputVector command = InputVector::Zero();
+    StateVector state = StateVector::Zero();  // after the step
+    double droll_dheading = 0;
+    bool ramping[2] = {false, false};
+    StageTape stages[4];
+  };
+  struct ContinuationRecord {
+    bool valid = false;
+    StateVector from = StateVector::Zero();   // s(k+N)
+    InputVector held = InputVector::Zero();   // u(k+N-1)
+    LookaheadTail tail{};
+    int steps = 0;                            // steps N+1 .. N+steps recorded
+    std::array<ContinuationStep, kMaxObstacleLookahead> step{};
+    bool matches(const StateVector& x_n, const InputVector& u_last, const LookaheadTail& t,
+                 int needed) const;
+  };
+  std::array<ContinuationRecord, 3> continuation_{};  // by LookaheadKind
   StateVector predicted_from_ = StateVector::Zero();  // noteHorizonPrediction's key
   InputSequence predicted_inputs_{};
   bool horizon_predicted_ = false, horizon_recorded_ = false;
