@@ -5,6 +5,10 @@
 #include "support/agent_session_fixture.hpp"
 #include "support/sender_keys.hpp"
 
+#include <algorithm>
+#include <utility>
+#include <vector>
+
 namespace {
 
 using namespace skein;
@@ -115,6 +119,36 @@ TEST_F(AgentIdentity, PlansOfAnIdComeFromOneParticipantOnly) {
   EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 1), "", key(2)), AgentSession::PlanVerdict::kAccepted);
   // Relayed plans (no sender key) are the ground station's, already checked.
   EXPECT_EQ(session.onPlan(kRun, 3, plan(3, 0), ""), AgentSession::PlanVerdict::kAccepted);
+}
+
+TEST_F(AgentIdentity, APlanThatOvertakesItsStepsTickIsTakenWhenTheTickComes) {
+  // Direct plans, lockstep: a neighbour that got tick 0 first solved and sent its plan of step 0
+  // before this agent's tick 0 came (seen in DdsRun.LockstepDirectPlansMatchSkeinSim): held, not
+  // dropped, and flown with at step 1 like every other plan of step 0.
+  ready();
+  EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 0), "", key(2)), AgentSession::PlanVerdict::kDeferred);
+  EXPECT_EQ(session.onPlan(kRun, 3, plan(3, 1), "", key(3)), AgentSession::PlanVerdict::kRefused)
+      << "beyond the step in flight: nobody's yet, as before";
+  session.onPeerStatus(2, claim(2, 0, AgentState::kReady));  // came in the plan's batch
+  const std::uint64_t rejected = session.counters().rejected_samples;
+  ASSERT_TRUE(session.onTick(tick(0), t));  // takes UAV 2's plan of step 0
+  EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 0), "", key(9)), AgentSession::PlanVerdict::kRefused)
+      << "the deferred plan bound UAV 2 to its participant";
+  EXPECT_EQ(session.counters().refused_plans, 1u);
+  EXPECT_EQ(session.onPlan(kRun, 3, plan(3, 0), "", key(3)), AgentSession::PlanVerdict::kAccepted);
+  ASSERT_EQ(next().kind, Kind::kStep);
+  session.beginStep(0, t);
+  session.endStep(0);
+  ASSERT_TRUE(session.onTick(tick(1), t));
+  const Decision d = next();
+  ASSERT_EQ(d.kind, Kind::kStep) << d.message;
+  const StepInputs in1 = session.beginStep(1, t);
+  std::vector<std::pair<int, std::int64_t>> got;
+  for (const NeighbourPlan& p : in1.plans) got.emplace_back(p.id, p.step);
+  std::sort(got.begin(), got.end());
+  const std::vector<std::pair<int, std::int64_t>> want = {{2, 0}, {3, 0}};
+  EXPECT_EQ(got, want);
+  EXPECT_EQ(session.counters().rejected_samples, rejected) << "nothing dropped since";
 }
 
 }  // namespace

@@ -108,11 +108,12 @@ TEST_F(AgentOrigin, PlansStampedAheadOfTheStepInFlightAreRefusedAndBindNoId) {
   // Lockstep, before tick 0: nobody can have flown step 1.
   EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 1), "", kForger), AgentSession::PlanVerdict::kRefused);
   EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 3), "", kForger), AgentSession::PlanVerdict::kRefused);
-  // Step 0 is in bounds but not ticked: no plan of it exists yet, and without a status of UAV 2 it
-  // binds nothing.
-  EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 0), "", kForger), AgentSession::PlanVerdict::kRefused);
-  EXPECT_EQ(session.counters().rejected_samples, 3u);
+  // Step 0 is in bounds but not ticked: no plan of it exists yet. It is held for the tick (a real
+  // neighbour's plan can overtake it), and without a status of UAV 2 by then it binds nothing.
+  EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 0), "", kForger), AgentSession::PlanVerdict::kDeferred);
+  EXPECT_EQ(session.counters().rejected_samples, 2u);
   ASSERT_TRUE(session.onTick(from(tick(0), kGround), t));
+  EXPECT_EQ(session.counters().rejected_samples, 3u);
   runStep(0);
   ASSERT_TRUE(session.onTick(from(tick(1), kGround), t));
   EXPECT_EQ(next().kind, Kind::kWait);  // the forged stamps did not stand in for step 0's plans

@@ -223,7 +223,9 @@ void Agent::handlePlan(const msg::UavPlan& m, std::int64_t source_ns, std::int64
   NeighbourPlan plan;
   const std::string bad = fromPlan(m, mission_.controller.planSteps(), plan);
   const auto verdict = session_.onPlan(m.run_id(), m.id(), plan, bad, from, m.held(), now);
-  if (verdict == AgentSession::PlanVerdict::kIgnored || verdict == AgentSession::PlanVerdict::kRefused) return;
+  if (verdict == AgentSession::PlanVerdict::kIgnored || verdict == AgentSession::PlanVerdict::kRefused ||
+      verdict == AgentSession::PlanVerdict::kDeferred)
+    return;
   // Both stamps are this host's system clock (writer and reader on one machine).
   if (source_ns > 0 && reception_ns >= source_ns)
     delivery_.add(static_cast<double>(reception_ns - source_ns) * 1e-3);

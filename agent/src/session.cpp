@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <tuple>
 
 #include "skein/agent/session.hpp"
 
@@ -117,6 +118,7 @@ bool AgentSession::onTick(TickSample t, Now now) {
   if (t.step < next_step_ || ticks_.count(t.step) > 0) return false;
   ticks_[t.step] = t.obstacle_revision;
   newest_tick_ = std::max(newest_tick_, t.step);
+  takeDeferredPlans(now);
   if (t.has_reference) {  // lockstep: the step's reference rides on its tick
     if (t.bad_reference.empty())
       references_[t.step] = std::move(t.reference);
@@ -155,9 +157,17 @@ AgentSession::PlanVerdict AgentSession::onPlan(std::uint64_t run_id, int sender,
     return PlanVerdict::kRefused;
   // Lockstep: a plan binds its id only once its step was ticked (a status binds it before that).
   if (from.known() && !held && !mission_.realtime && plan_senders_.count(sender) == 0 && plan.step > newest_tick_) {
-    reject(from, fmt::format("plan of UAV {}", sender),
-           fmt::format("no status of UAV {} seen and step {} not ticked yet", sender, plan.step));
-    return PlanVerdict::kRefused;
+    const auto key = std::make_pair(sender, from);
+    if (deferred_.count(key) == 0 && deferred_.size() >= kDeferredSenders) {
+      reject(from, fmt::format("plan of UAV {}", sender),
+             fmt::format("no status of UAV {} seen, step {} not ticked yet and {} early senders held already",
+                         sender, plan.step, kDeferredSenders));
+      return PlanVerdict::kRefused;
+    }
+    std::vector<NeighbourPlan>& early = deferred_[key];
+    early.push_back(plan);
+    if (early.size() > kContenderPlans) early.erase(early.begin());
+    return PlanVerdict::kDeferred;
   }
   if (from.known() && !held) {
     const auto [holder, first] = plan_senders_.emplace(sender, from);
@@ -189,6 +199,34 @@ AgentSession::PlanVerdict AgentSession::onPlan(std::uint64_t run_id, int sender,
   if (!inserted) it->second = std::max(it->second, plan.step);
   pending_.push_back(plan);
   return PlanVerdict::kAccepted;
+}
+
+void AgentSession::takeDeferredPlans(Now now) {
+  // The plans of steps ticked now, in the order they came per participant: taken if the
+  // participant's status has bound the id meanwhile (the status and the plan often come in one
+  // batch, the plan handled first), dropped otherwise, as a plan before its tick binds nothing.
+  std::vector<std::tuple<int, SenderKey, NeighbourPlan>> due;
+  for (auto it = deferred_.begin(); it != deferred_.end();) {
+    std::vector<NeighbourPlan>& early = it->second;
+    for (auto p = early.begin(); p != early.end();) {
+      if (p->step > newest_tick_) {
+        ++p;
+        continue;
+      }
+      due.emplace_back(it->first.first, it->first.second, std::move(*p));
+      p = early.erase(p);
+    }
+    it = early.empty() ? deferred_.erase(it) : std::next(it);
+  }
+  for (const auto& [id, from, plan] : due) {
+    const auto holder = plan_senders_.find(id);
+    if (holder == plan_senders_.end() || holder->second != from) {  // nothing says it flies the id
+      reject(from, fmt::format("plan of UAV {}", id),
+             fmt::format("no status of UAV {} from this participant seen when step {} was ticked", id, plan.step));
+      continue;
+    }
+    onPlan(mission_.run_id, id, plan, "", from, false, now);
+  }
 }
 
 void AgentSession::keepContender(int sender, const NeighbourPlan& plan, const SenderKey& from) {

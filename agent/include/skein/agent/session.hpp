@@ -186,7 +186,7 @@ class AgentSession {
   // are gone). Until it has it, an agent that finds its run under way does not step.
   // True when taken (the adapter keeps that state); the held state is the ground station's.
   bool onResume(std::uint64_t run_id, std::int64_t last_step, const SenderKey& from = {}, Now now = {});
-  enum class PlanVerdict { kIgnored, kInvalid, kRefused, kAccepted };
+  enum class PlanVerdict { kIgnored, kInvalid, kRefused, kDeferred, kAccepted };
   // kIgnored: another run's, or this agent's own. `from` (unknown for relayed plans, which the
   // ground station checked): the first participant whose valid plan comes for an id holds it;
   // valid plans for that id from another one are kRefused (counted, named once), unless the
@@ -197,6 +197,11 @@ class AgentSession {
   // A plan stamped after the step in flight (lockstep: the next step to run or the newest tick;
   // realtime: the step due at `now` plus one) is nobody's yet: kRefused, counted as rejected, and
   // it binds no id. (now.system_ns 0: the realtime bound is not checked.)
+  // Lockstep: a plan of a step not ticked yet, from a participant not yet holding the id (its
+  // status not seen either), is kDeferred: held (the newest kContenderPlans per participant and
+  // id) and, when its step's tick comes, taken if the participant's status has bound the id by
+  // then (else rejected: it binds nothing). A neighbour that got the tick first can solve and send
+  // its plan before this agent's tick arrives; dropped, the plan would never come again.
   PlanVerdict onPlan(std::uint64_t run_id, int sender, const NeighbourPlan& plan, const std::string& bad,
                      const SenderKey& from = {}, bool held = false, Now now = {});
   // A neighbour's UAV id is free again, and the next valid plan for it binds it: the ground
@@ -311,6 +316,9 @@ class AgentSession {
   };
   static constexpr std::size_t kContenderPlans = 8;  // the plan QoS's depth per UAV
   std::map<int, Contender> contenders_;  // per UAV id: the newest participant refused for it
+  std::map<std::pair<int, SenderKey>, std::vector<NeighbourPlan>> deferred_;  // per id, participant
+  static constexpr std::size_t kDeferredSenders = 2 * 128;  // bounds deferred_ against a flood
+  void takeDeferredPlans(Now now);
   Phase phase_ = Phase::kWaitingMission;
   bool have_mission_ = false;
   SessionConfig mission_;
