@@ -16,6 +16,13 @@ using namespace skein::test;
 
 class AgentIdentity : public AgentSessionTest {
  protected:
+  // Mission, map and every endpoint, direct plans, no status of another UAV yet.
+  void matchedWithoutPeerStatuses() {
+    ASSERT_TRUE(session.onMission(mission(), t));
+    ASSERT_EQ(next().kind, Kind::kStartMission);
+    session.onObstacleMap(kRun, 1, {}, "");
+    session.setMatching(allMatched());
+  }
   static Claim claim(std::uint8_t who, std::int64_t step, AgentState state = AgentState::kRunning,
                      std::uint64_t run = kRun) {
     Claim c;
@@ -124,8 +131,10 @@ TEST_F(AgentIdentity, PlansOfAnIdComeFromOneParticipantOnly) {
 TEST_F(AgentIdentity, APlanThatOvertakesItsStepsTickIsTakenWhenTheTickComes) {
   // Direct plans, lockstep: a neighbour that got tick 0 first solved and sent its plan of step 0
   // before this agent's tick 0 came (seen in DdsRun.LockstepDirectPlansMatchSkeinSim): held, not
-  // dropped, and flown with at step 1 like every other plan of step 0.
-  ready();
+  // dropped, and flown with at step 1 like every other plan of step 0. (READY without the peers'
+  // statuses: this agent knows no key of its own, so it did not wait for them.)
+  matchedWithoutPeerStatuses();
+  ASSERT_EQ(next().kind, Kind::kReady);
   EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 0), "", key(2)), AgentSession::PlanVerdict::kDeferred);
   EXPECT_EQ(session.onPlan(kRun, 3, plan(3, 1), "", key(3)), AgentSession::PlanVerdict::kRefused)
       << "beyond the step in flight: nobody's yet, as before";
@@ -149,6 +158,35 @@ TEST_F(AgentIdentity, APlanThatOvertakesItsStepsTickIsTakenWhenTheTickComes) {
   const std::vector<std::pair<int, std::int64_t>> want = {{2, 0}, {3, 0}};
   EXPECT_EQ(got, want);
   EXPECT_EQ(session.counters().rejected_samples, rejected) << "nothing dropped since";
+}
+
+TEST_F(AgentIdentity, WithDirectPlansItIsReadyOnceThePeersStatusesBoundTheirIds) {
+  // A phantom plan that came between tick 0 and a neighbour's status bound the neighbour's id to
+  // the forger (DdsForgery.PhantomPlansInAnotherUavsNameAreDroppedAndCounted, 1 run in 4).
+  session.setSelf(key(1));
+  matchedWithoutPeerStatuses();
+  EXPECT_EQ(next().kind, Kind::kWait);
+  const auto status = session.takeStatus(t);
+  ASSERT_TRUE(status);
+  EXPECT_NE(status->reason.find("waiting for: statuses of UAVs 2, 3"), std::string::npos) << status->reason;
+  session.onPeerStatus(2, claim(2, -1, AgentState::kReady));
+  EXPECT_EQ(next().kind, Kind::kWait);
+  session.onPeerStatus(3, claim(3, -1, AgentState::kReady));
+  EXPECT_EQ(next().kind, Kind::kReady);
+  ASSERT_TRUE(session.onTick(tick(0), t));
+  EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 0), "", key(9)), AgentSession::PlanVerdict::kRefused);
+  EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 0), "", key(2)), AgentSession::PlanVerdict::kAccepted);
+}
+
+TEST_F(AgentIdentity, APeerWhoseStatusNeverComesIsWaitedForThePlanTimeoutOnly) {
+  session.setSelf(key(1));
+  matchedWithoutPeerStatuses();
+  session.onPeerStatus(2, claim(2, -1, AgentState::kReady));
+  EXPECT_EQ(next().kind, Kind::kWait);
+  advance(mission().plan_timeout_s - 0.1);
+  EXPECT_EQ(next().kind, Kind::kWait);
+  advance(0.2);
+  EXPECT_EQ(next().kind, Kind::kReady) << "UAV 3's agent may be lost: the run goes on";
 }
 
 }  // namespace

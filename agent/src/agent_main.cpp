@@ -8,6 +8,7 @@
 
 #include <limits>
 
+#include "skein/dds/allocator.hpp"
 #include "agent.hpp"
 #include "skein/dds/paths.hpp"
 #include "skein/dds/profiles.hpp"
@@ -16,6 +17,7 @@
 int main(int argc, char** argv) {
   using namespace skein::agent;
   using namespace skein::dds;
+  keepFreedHeapMemory();  // before the first allocation worth keeping
   CLI::App app{"skein-agent: one UAV of a distributed Skein run (Fast DDS). It waits for the ground "
                "station's mission, then flies it."};
   Options opt;

@@ -110,8 +110,25 @@ Decision AgentSession::readiness(Now now) {
   const int peers = mission_.relayed ? 0 : static_cast<int>(mission_.uav_ids.size()) - 1;
   const Matching& m = matching_;
   const bool map_held = have_obstacles_ && obstacle_revision_ >= mission_.obstacle_revision;
-  const bool ok = map_held && m.plan_readers >= peers && m.plan_writers >= peers && m.tick_writers >= 1 &&
-                  m.reference_writers >= 1 && m.telemetry_readers >= 1;
+  bool ok = map_held && m.plan_readers >= peers && m.plan_writers >= peers && m.tick_writers >= 1 &&
+             m.reference_writers >= 1 && m.telemetry_readers >= 1;
+  // Direct plans: the other UAVs' statuses bind their ids to their participants before step 0
+  // (onPeerStatus), so that no other participant's plan can take an id first (a phantom plan
+  // arriving between tick 0 and the real UAV's status did: DdsForgery.PhantomPlans... failed 1
+  // run in 4). Waited for at most plan_timeout_s once the endpoints are matched: a UAV whose
+  // agent is lost sends none, and its id is then bound by the first plan after its tick, as before.
+  std::string unbound;
+  if (ok && peers > 0 && self_.known()) {
+    for (int id : mission_.uav_ids)
+      if (id != my_id_ && plan_senders_.count(id) == 0) unbound += (unbound.empty() ? "" : ", ") + std::to_string(id);
+    if (unbound.empty() || (statuses_wait_since_ns_ >= 0 &&
+                            now.steady_ns - statuses_wait_since_ns_ >= timeoutNs(mission_.plan_timeout_s))) {
+      unbound.clear();
+    } else {
+      if (statuses_wait_since_ns_ < 0) statuses_wait_since_ns_ = now.steady_ns;
+      ok = false;
+    }
+  }
   if (ok) {
     phase_ = mission_.realtime ? Phase::kWaitingStart : Phase::kRunning;
     setState(AgentState::kReady);
@@ -126,6 +143,7 @@ Decision AgentSession::readiness(Now now) {
   if (m.reference_writers < 1) why += " reference writer";
   if (m.telemetry_readers < 1) why += " telemetry reader";
   if (m.plan_writers < peers || m.plan_readers < peers) why += " plan endpoints";
+  if (!unbound.empty()) why += " statuses of UAVs " + unbound;
   if (!why.empty()) why = "waiting for:" + why;
   if (m.plan_writers != last_plan_writers_ || m.plan_readers != last_plan_readers_ || why != last_waiting_for_) {
     last_plan_writers_ = m.plan_writers;
@@ -255,10 +273,12 @@ StepInputs AgentSession::beginStep(std::int64_t k, Now now) {
     if (k > 0 && !allPlansSeen(k)) countMissingPlans(k);
   }
   StepInputs in;
-  // Plans stamped <= k-1, in a fixed order; the rest wait for a later step.
-  std::vector<NeighbourPlan> later;
-  for (NeighbourPlan& p : pending_) (p.step <= k - 1 ? in.plans : later).push_back(std::move(p));
-  pending_ = std::move(later);
+  // Plans stamped <= k-1, in a fixed order; the rest wait for a later step. The two buffers
+  // swap, so both keep their capacity (a relayed tick brings N - 1 plans of ~0.5 kB each step).
+  in.plans.reserve(pending_.size());
+  later_plans_.clear();
+  for (NeighbourPlan& p : pending_) (p.step <= k - 1 ? in.plans : later_plans_).push_back(std::move(p));
+  pending_.swap(later_plans_);
   std::sort(in.plans.begin(), in.plans.end(), [](const NeighbourPlan& a, const NeighbourPlan& b) {
     return a.id != b.id ? a.id < b.id : a.step < b.step;
   });

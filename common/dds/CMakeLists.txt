@@ -14,6 +14,7 @@ find_package(fastrtps REQUIRED)
 find_package(Threads REQUIRED)
 
 add_library(skein_dds STATIC
+  src/allocator.cpp
   src/convert.cpp
   src/convert_mission.cpp
   src/participant.cpp

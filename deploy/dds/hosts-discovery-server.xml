@@ -1,7 +1,8 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!--
   Skein / Fast DDS 2.9: several machines, discovery through a DISCOVERY SERVER on a host of its
-  own (no multicast at all).
+  own (no multicast discovery; the lockstep ticks go to a multicast group, see propertiesPolicy
+  below: delete it where the LAN carries no multicast, and every tick goes unicast to each agent).
 
   Start the server first, on its host (fastdds-tools), listening on that host's address:
       fast-discovery-server -i 0 -l 10.77.77.5 -p 11811
@@ -37,6 +38,17 @@
         <userTransports>
           <transport_id>skein_udp_hosts</transport_id>
         </userTransports>
+        <!-- Lockstep ticks to a multicast group (Participant::reader, readerMulticastGroups):
+             the ground station sends each tick once to the group, not once per agent; the
+             agents' ACKNACKs stay unicast. Group 239.255.0.2, port 7401 + 250 * domain. -->
+        <propertiesPolicy>
+          <properties>
+            <property>
+              <name>skein.multicast.tick</name>
+              <value>239.255.0.2</value>
+            </property>
+          </properties>
+        </propertiesPolicy>
         <builtin>
           <discovery_config>
             <discoveryProtocol>CLIENT</discoveryProtocol>

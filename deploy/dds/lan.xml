@@ -51,6 +51,17 @@
           <transport_id>skein_shm</transport_id>
           <transport_id>skein_udp_lan</transport_id>
         </userTransports>
+        <!-- Lockstep ticks to a multicast group (Participant::reader, readerMulticastGroups):
+             the ground station sends each tick once to the group, not once per agent; the
+             agents' ACKNACKs stay unicast. Group 239.255.0.2, port 7401 + 250 * domain. -->
+        <propertiesPolicy>
+          <properties>
+            <property>
+              <name>skein.multicast.tick</name>
+              <value>239.255.0.2</value>
+            </property>
+          </properties>
+        </propertiesPolicy>
         <builtin>
           <discovery_config>
             <discoveryProtocol>SIMPLE</discoveryProtocol>

@@ -12,6 +12,7 @@
 #include <limits>
 #include <optional>
 
+#include "skein/dds/allocator.hpp"
 #include "ground_resume.hpp"
 #include "ground_spawn.hpp"
 #include "ground_station.hpp"
@@ -303,6 +304,7 @@ std::optional<int> resumeLog(Cli& cli, const skein::Scenario& scenario, const nl
 }  // namespace
 
 int main(int argc, char** argv) {
+  skein::dds::keepFreedHeapMemory();  // before the first allocation worth keeping
   CLI::App app{"skein-ground: the ground station of a distributed Skein run (Fast DDS)"};
   Cli cli;
   std::string plan_exchange;

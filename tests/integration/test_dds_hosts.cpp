@@ -53,11 +53,17 @@ class DdsHosts : public DdsRun {
     return "udp and src host " + bed.address(1) + " and dst host " + bed.address(h) + " and (udp[2:2] & 1 == 1)";
   }
 
+  // What a profile sends to multicast groups on the bridge.
+  struct Multicast {
+    bool discovery = false;  // SPDP (lan.xml)
+    bool ticks = false;      // the lockstep ticks to skein.multicast.tick's group, 239.255.0.2
+  };
+  static constexpr const char* kTickGroup = "239.255.0.2";
+
   // paper_arrow, lockstep, paper_delay seed 7, across the hosts with `profile`; bitwise
-  // skein-sim's, carried over the bridge (UDP: at least one user-data packet a step from the
-  // ground station to each agent host), nothing outside it. multicast: whether discovery used
-  // it (lan.xml) or none at all may cross the bridge.
-  void flyAcrossHosts(HostsBed& bed, int domain, const std::string& profile, bool multicast) {
+  // skein-sim's, carried over the bridge (UDP: the ticks, at least one user-data packet a step
+  // from the ground station to each agent host, or to the tick group), nothing outside it.
+  void flyAcrossHosts(HostsBed& bed, int domain, const std::string& profile, Multicast multicast) {
     ASSERT_EQ(run({bin("skein-sim"), "--scenario", kArrow, "--qos", qos("paper_delay"), "--delay-seed", "7",
                    "--out", (dir / "sim").string(), "--quiet", "--no-plots"},
                   "sim"),
@@ -76,12 +82,20 @@ class DdsHosts : public DdsRun {
     EXPECT_EQ(bitwiseDifferences(sim, hosts), 0) << "across hosts: bit for bit skein-sim's run";
     expectExact(readJsonFile(dir / "dds/run_status.json"));
     ASSERT_TRUE(bridge.stop()) << bridge.output();
+    const long ticks = bridge.count("udp and src host " + bed.address(1) + " and dst host " + kTickGroup +
+                                    " and (udp[2:2] & 1 == 1)");
     for (int h : {2, 3, 4})
-      EXPECT_GE(bridge.count(userDataFromGroundTo(bed, h)), 400) << "host h" << h << ": the run's data did not "
-                                                                   "cross the bridge (shared memory?)";
-    const long group = bridge.count("dst net 224.0.0.0/4");
-    if (multicast) EXPECT_GT(group, 0) << "multicast discovery";
-    else EXPECT_EQ(group, 0) << "multicast on the bridge with a unicast-only profile";
+      EXPECT_GE(bridge.count(userDataFromGroundTo(bed, h)), multicast.ticks ? 1 : 400)
+          << "host h" << h << ": the run's data did not cross the bridge (shared memory?)";
+    // Nearly a tick a step to the group (398 of 400 measured with the discovery server: the first
+    // ticks may still go to each agent while the readers' group locators are being learned).
+    if (multicast.ticks) EXPECT_GE(ticks, 360) << "the ticks did not go to the group";
+    else EXPECT_EQ(ticks, 0) << "ticks to a group with a profile that names none";
+    // (IGMP: the hosts joining the tick group.)
+    const long discovery =
+        bridge.count(std::string("dst net 224.0.0.0/4 and not igmp and not dst host ") + kTickGroup);
+    if (multicast.discovery) EXPECT_GT(discovery, 0) << "multicast discovery";
+    else EXPECT_EQ(discovery, 0) << "multicast discovery on the bridge with a unicast-discovery profile";
     expectNothingLeftTheBed(root);
   }
 };
@@ -89,28 +103,30 @@ class DdsHosts : public DdsRun {
 #define SKIP_WITHOUT_BED(bed, hosts)                     \
   if (const auto why = (bed).up(hosts)) GTEST_SKIP() << *why
 
-// (a) deploy/dds/lan.xml as shipped: SIMPLE discovery over multicast (inside the bridge only).
+// (a) deploy/dds/lan.xml as shipped: SIMPLE discovery over multicast, the ticks to a group
+// (inside the bridge only).
 TEST_F(DdsHosts, LockstepAcrossHostsWithLanProfileMatchesSkeinSim) {
   HostsBed bed("skt95", 95, dir);
   SKIP_WITHOUT_BED(bed, 4);
-  flyAcrossHosts(bed, 95, source("deploy/dds/lan.xml"), true);
+  flyAcrossHosts(bed, 95, source("deploy/dds/lan.xml"), {true, true});
 }
 
 // (b) deploy/dds/hosts-peers.xml: every host listed as a unicast initial peer, no multicast.
 TEST_F(DdsHosts, LockstepAcrossHostsWithInitialPeersMatchesSkeinSim) {
   HostsBed bed("skt96", 96, dir);
   SKIP_WITHOUT_BED(bed, 4);
-  flyAcrossHosts(bed, 96, bed.profile("hosts-peers.xml"), false);
+  flyAcrossHosts(bed, 96, bed.profile("hosts-peers.xml"), {false, false});
 }
 
-// (c) deploy/dds/hosts-discovery-server.xml: the discovery server on a host of its own (h5).
+// (c) deploy/dds/hosts-discovery-server.xml: the discovery server on a host of its own (h5), the
+// ticks to a group.
 TEST_F(DdsHosts, LockstepAcrossHostsWithDiscoveryServerOnItsOwnHostMatchesSkeinSim) {
   const std::string server = "/usr/bin/fast-discovery-server";
   if (!fs::exists(server)) GTEST_SKIP() << server << " not installed (Debian fastdds-tools)";
   HostsBed bed("skt97", 97, dir);
   SKIP_WITHOUT_BED(bed, 5);
   Process ds(bed.on(5, {server, "-i", "0", "-l", bed.address(5), "-p", "11811"}), log("server"));
-  flyAcrossHosts(bed, 97, bed.profile("hosts-discovery-server.xml"), false);
+  flyAcrossHosts(bed, 97, bed.profile("hosts-discovery-server.xml"), {false, true});
   EXPECT_FALSE(ds.code().has_value()) << "the discovery server ended: " << ds.output();
 }
 

@@ -153,3 +153,53 @@ TEST(DdsProfileChecks, EveryShippedParticipantProfilePasses) {
                 ::testing::ExitedWithCode(0), "");
   }
 }
+
+TEST(DdsProfileChecks, AReaderMulticastGroupIsAnIPv4GroupOffLoopbackOnly) {
+  fdds::DomainParticipantQos qos = udpQos(72, 0);
+  EXPECT_TRUE(readerMulticastGroups(qos).empty());
+  qos.properties().properties().emplace_back("skein.multicast.tick", "239.255.0.2");
+  qos.properties().properties().emplace_back("fastdds.other", "x");
+  const auto groups = readerMulticastGroups(qos);
+  ASSERT_EQ(groups.size(), 1u);
+  EXPECT_EQ(groups.at("tick"), "239.255.0.2");
+  auto refused = [](fdds::DomainParticipantQos q) -> std::string {
+    try {
+      readerMulticastGroups(q);
+    } catch (const DdsError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  for (const char* bad : {"10.77.77.1", "240.0.0.1", "239.255.0", "group"}) {
+    fdds::DomainParticipantQos q = udpQos(72, 0);
+    q.properties().properties().emplace_back("skein.multicast.tick", bad);
+    EXPECT_NE(refused(q).find(std::string("skein.multicast.tick = '") + bad +
+                              "': not an IPv4 multicast group (224.0.0.0/4)"),
+              std::string::npos)
+        << bad;
+  }
+  // On a loopback-only profile it would leave through the host's route to 224.0.0.0/4.
+  fdds::DomainParticipantQos lo = qos;
+  dynamic_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(lo.transport().user_transports[0].get())
+      ->interfaceWhiteList = {"127.0.0.1"};
+  EXPECT_NE(refused(lo).find("every transport is whitelisted to loopback"), std::string::npos);
+}
+
+TEST(DdsProfileChecks, TicksGoToAGroupAcrossHostsAndNeverOnLoopback) {
+  // lan.xml and hosts-discovery-server.xml send the lockstep tick once to a group; loopback.xml,
+  // discovery-server.xml (one machine) and hosts-peers.xml (a LAN without multicast) never.
+  for (const auto& [name, group] : std::vector<std::pair<std::string, std::string>>{
+           {"lan", "239.255.0.2"}, {"hosts-discovery-server", "239.255.0.2"}, {"loopback", ""},
+           {"discovery-server", ""}, {"hosts-peers", ""}}) {
+    const std::string file = (kDeploy / "dds" / (name + ".xml")).string();
+    SCOPED_TRACE(file);
+    EXPECT_EXIT(orExit([&] {
+                  loadProfileFile(file, "--dds");
+                  const auto groups = readerMulticastGroups(participantQosFromProfile(file));
+                  const auto tick = groups.find("tick");
+                  if ((tick == groups.end() ? "" : tick->second) != group || groups.size() > 1)
+                    throw DdsError("groups not as expected");
+                }),
+                ::testing::ExitedWithCode(0), "");
+  }
+}

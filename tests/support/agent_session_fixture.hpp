@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "skein/agent/session.hpp"
+#include "sender_keys.hpp"
 
 namespace skein::test {
 
@@ -66,13 +67,25 @@ class AgentSessionTest : public ::testing::Test {
     p.step = step;
     return p;
   }
-  // Mission, map and endpoints: READY.
+  // Mission, map and endpoints (and with direct plans the other UAVs' statuses, from
+  // participants key(2), key(3)): READY.
   void ready(SessionConfig c = mission()) {
     ASSERT_TRUE(session.onMission(c, t));
     ASSERT_EQ(next().kind, Kind::kStartMission);
     session.onObstacleMap(kRun, 1, {}, "");
+    if (!c.relayed) bindPeers(c);
     session.setMatching(allMatched(c.relayed ? 0 : 2));
     ASSERT_EQ(next().kind, Kind::kReady);
+  }
+  void bindPeers(const SessionConfig& c) {
+    for (int id : c.uav_ids) {
+      if (id == 1) continue;  // the fixture's own UAV
+      Claim status;
+      status.from = key(static_cast<std::uint8_t>(id));
+      status.run_id = c.run_id;
+      status.state = AgentState::kReady;
+      session.onPeerStatus(id, status);
+    }
   }
   // A 100-step mission READY, the run's ticks out to step k: no plan stamped up to k is ahead of
   // the step in flight (plans stamped later are refused).

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastrtps/utils/IPLocator.h>
 
 #include "skein/dds/security.hpp"
 #include "skein/dds/topics.hpp"
@@ -19,6 +20,11 @@ Participant::Participant(int domain_id, const std::string& dds_file, const std::
   // Never Fast DDS's built-in transports (UDP on every interface, multicast discovery), and
   // never a profile that cannot find its peers.
   fdds::DomainParticipantQos qos = participantQosFromProfile(dds_file);
+  try {
+    multicast_groups_ = readerMulticastGroups(qos);
+  } catch (const DdsError& e) {
+    throw DdsError("--dds " + dds_file + ": " + e.what());
+  }
   if (!security_dir.empty()) addSecurity(qos, security_dir);
   // The listener hears only discovery (no status: the endpoints have listeners of their own).
   participant_ = factory->create_participant(domain_id, qos, &speakers_, fdds::StatusMask::none());
@@ -180,6 +186,12 @@ fdds::DataReader* Participant::reader(fdds::Topic* topic, const std::string& pro
   if (subscriber->get_datareader_qos_from_profile(name, qos) != ReturnCode_t::RETCODE_OK)
     throw DdsError("QoS profile '" + name + "' not found (--qos file)");
   if (tweak) tweak(qos);
+  if (const auto g = multicast_groups_.find(profile); g != multicast_groups_.end()) {
+    eprosima::fastrtps::rtps::Locator_t group;
+    eprosima::fastrtps::rtps::IPLocator::createLocator(LOCATOR_KIND_UDPv4, g->second,
+                                                       static_cast<std::uint32_t>(7401 + 250 * domain_), group);
+    qos.endpoint().multicast_locator_list.push_back(group);
+  }
   fdds::DataReader* r = subscriber->create_datareader(topic, qos, listener);
   if (!r)
     throw DdsError("cannot create the DDS reader of profile '" + name + "' on topic " + topic->get_name() +

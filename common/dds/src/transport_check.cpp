@@ -3,6 +3,7 @@
 // appeared.
 #include <algorithm>
 #include <cstdlib>
+#include <map>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/SocketTransportDescriptor.h>
@@ -71,7 +72,31 @@ std::string clientProblem(const fdds::DomainParticipantQos& qos) {
          "peers through";
 }
 
+bool isIPv4Multicast(const std::string& a) {
+  if (!eprosima::fastrtps::rtps::IPLocator::isIPv4(a)) return false;
+  const int first = std::atoi(a.c_str());
+  return first >= 224 && first <= 239;
+}
+
 }  // namespace
+
+std::map<std::string, std::string> readerMulticastGroups(const fdds::DomainParticipantQos& qos) {
+  std::map<std::string, std::string> groups;
+  const std::string prefix = kReaderMulticastProperty;
+  for (const auto& p : qos.properties().properties()) {
+    if (p.name().rfind(prefix, 0) != 0) continue;
+    const std::string profile = p.name().substr(prefix.size());
+    if (profile.empty())
+      throw DdsError("property " + p.name() + ": no reader profile after '" + prefix + "'");
+    if (!isIPv4Multicast(p.value()))
+      throw DdsError("property " + p.name() + " = '" + p.value() + "': not an IPv4 multicast group (224.0.0.0/4)");
+    if (loopbackOnly(qos))
+      throw DdsError("property " + p.name() + " = '" + p.value() +
+                     "': every transport is whitelisted to loopback, where Skein sends no multicast");
+    groups[profile] = p.value();
+  }
+  return groups;
+}
 
 std::string peerDiscoveryProblem(const fdds::DomainParticipantQos& qos) {
   if (std::string why = transportProblem(qos); !why.empty()) return why;

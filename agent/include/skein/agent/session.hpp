@@ -307,6 +307,7 @@ class AgentSession {
   SenderKey ground_;                          // the run's ground station (unknown: not checked)
   RejectedWriters rejected_;
   std::int64_t newest_tick_ = -1;             // lockstep: the newest tick's step
+  std::int64_t statuses_wait_since_ns_ = -1;  // readiness: since when the peers' statuses are awaited
   std::map<SenderKey, Claim> claims_;
   std::map<int, SenderKey> plan_senders_;  // per UAV id: the participant whose plans count
   std::map<int, std::int64_t> holder_stamp_;  // per UAV id: the newest stamp of that participant's plans
@@ -332,6 +333,7 @@ class AgentSession {
   std::map<std::int64_t, std::uint32_t> ticks_;  // lockstep: step -> obstacle revision
   std::map<std::int64_t, std::vector<ReferencePoint>> references_;
   std::vector<NeighbourPlan> pending_;  // received, not yet handed to the controller
+  std::vector<NeighbourPlan> later_plans_;  // beginStep's buffer for those still to wait
   std::map<int, std::int64_t> seen_;    // highest stamp seen per sender
   std::int64_t next_step_ = 0;
   std::optional<std::int64_t> resume_from_;  // the held state's step (onResume)

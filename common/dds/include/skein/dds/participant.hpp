@@ -100,6 +100,7 @@ class Participant {
   fdds::Subscriber* subscriberOf(Scope scope, const std::string& name);
   WriterSpeakers speakers_;  // before participant_: it is the participant's listener
   int domain_;
+  std::map<std::string, std::string> multicast_groups_;  // readerMulticastGroups of the profile
   std::optional<int> uav_id_;
   std::string run_partition_;
   fdds::DomainParticipant* participant_ = nullptr;
@@ -119,6 +120,15 @@ SenderKey senderOf(const fdds::InstanceHandle_t& publication);
 // (maxInitialPeersRange 0), or without initial peers over loopback-only transports (multicast
 // does not travel there); a discovery client without a server.
 std::string peerDiscoveryProblem(const fdds::DomainParticipantQos& qos);
+
+// Readers of a profile that also listen on a multicast group: the participant profile's
+// properties "skein.multicast.<profile>" = IPv4 group (e.g. skein.multicast.tick = 239.255.0.2
+// in deploy/dds/lan.xml). A writer with many such readers then sends a sample once to the group
+// instead of once to each reader (lockstep ticks across hosts). The port is RTPS's default user
+// multicast port of the domain, 7401 + 250 d. Profile -> group; throws DdsError naming the
+// property and value for anything but a 224.0.0.0/4 address, or on loopback-only transports.
+inline constexpr const char* kReaderMulticastProperty = "skein.multicast.";
+std::map<std::string, std::string> readerMulticastGroups(const fdds::DomainParticipantQos& qos);
 
 int matchedReaders(fdds::DataWriter* w);   // current_count of the publication-matched status
 int matchedWriters(fdds::DataReader* r);   // current_count of the subscription-matched status

@@ -1,0 +1,15 @@
+#include "skein/dds/allocator.hpp"
+
+#include <malloc.h>
+
+namespace skein::dds {
+
+void keepFreedHeapMemory() {
+  // Setting any of these ends glibc's dynamic thresholds, so the mmap threshold is set too: to
+  // glibc's largest (32 MB on 64-bit, HEAP_MAX_SIZE / 2; a larger value is refused).
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TOP_PAD, 16 << 20);
+}
+
+}  // namespace skein::dds
