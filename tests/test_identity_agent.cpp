@@ -142,7 +142,7 @@ TEST_F(AgentIdentity, APlanThatOvertakesItsStepsTickIsTakenWhenTheTickComes) {
   const std::uint64_t rejected = session.counters().rejected_samples;
   ASSERT_TRUE(session.onTick(tick(0), t));  // takes UAV 2's plan of step 0
   EXPECT_EQ(session.onPlan(kRun, 2, plan(2, 0), "", key(9)), AgentSession::PlanVerdict::kRefused)
-      << "the deferred plan bound UAV 2 to its participant";
+      << "UAV 2 is its participant's (bound by the status), the deferred plan taken";
   EXPECT_EQ(session.counters().refused_plans, 1u);
   EXPECT_EQ(session.onPlan(kRun, 3, plan(3, 0), "", key(3)), AgentSession::PlanVerdict::kAccepted);
   ASSERT_EQ(next().kind, Kind::kStep);

@@ -17,7 +17,7 @@
 int main(int argc, char** argv) {
   using namespace skein::agent;
   using namespace skein::dds;
-  keepFreedHeapMemory();  // before the first allocation worth keeping
+  const bool heap_kept = keepFreedHeapMemory();  // before the first allocation worth keeping
   CLI::App app{"skein-agent: one UAV of a distributed Skein run (Fast DDS). It waits for the ground "
                "station's mission, then flies it."};
   Options opt;
@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
   }
   spdlog::set_pattern(fmt::format("[%H:%M:%S.%e] [%^%l%$] uav {}: %v", opt.id));
   if (opt.quiet) spdlog::set_level(spdlog::level::warn);
+  if (!heap_kept) spdlog::warn("glibc refused the heap settings (mallopt): freed memory goes back to the kernel every step");
   if (opt.security_dir.empty()) spdlog::warn("{}", kUnsecuredNotice);
 
   Wakeup wakeup;

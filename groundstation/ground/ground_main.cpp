@@ -304,7 +304,7 @@ std::optional<int> resumeLog(Cli& cli, const skein::Scenario& scenario, const nl
 }  // namespace
 
 int main(int argc, char** argv) {
-  skein::dds::keepFreedHeapMemory();  // before the first allocation worth keeping
+  const bool heap_kept = skein::dds::keepFreedHeapMemory();  // before the first allocation worth keeping
   CLI::App app{"skein-ground: the ground station of a distributed Skein run (Fast DDS)"};
   Cli cli;
   std::string plan_exchange;
@@ -317,6 +317,7 @@ int main(int argc, char** argv) {
   skein::ground::GroundOptions& opt = cli.opt;
   opt.realtime = cli.clock == "realtime";
   if (opt.quiet) spdlog::set_level(spdlog::level::warn);
+  if (!heap_kept) spdlog::warn("glibc refused the heap settings (mallopt): freed memory goes back to the kernel every step");
   if (opt.security_dir.empty()) spdlog::warn("{}", skein::dds::kUnsecuredNotice);
   if (plan_exchange.empty()) plan_exchange = opt.realtime ? "direct" : "relayed";
   if (plan_exchange == "relayed" && opt.realtime) {

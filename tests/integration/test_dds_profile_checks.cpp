@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
 #include "skein/dds/participant.hpp"
@@ -178,11 +179,17 @@ TEST(DdsProfileChecks, AReaderMulticastGroupIsAnIPv4GroupOffLoopbackOnly) {
               std::string::npos)
         << bad;
   }
+  fdds::DomainParticipantQos control = udpQos(72, 0);
+  control.properties().properties().emplace_back("skein.multicast.tick", "224.0.0.22");
+  EXPECT_NE(refused(control).find("link-local control block"), std::string::npos);
   // On a loopback-only profile it would leave through the host's route to 224.0.0.0/4.
   fdds::DomainParticipantQos lo = qos;
   dynamic_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(lo.transport().user_transports[0].get())
       ->interfaceWhiteList = {"127.0.0.1"};
-  EXPECT_NE(refused(lo).find("every transport is whitelisted to loopback"), std::string::npos);
+  EXPECT_NE(refused(lo).find("every UDP/TCP transport is whitelisted to loopback"), std::string::npos);
+  // Shared memory beside it carries no multicast: still loopback only (discovery-server.xml's mix).
+  lo.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+  EXPECT_NE(refused(lo).find("every UDP/TCP transport is whitelisted to loopback"), std::string::npos);
 }
 
 TEST(DdsProfileChecks, TicksGoToAGroupAcrossHostsAndNeverOnLoopback) {

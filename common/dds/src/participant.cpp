@@ -187,9 +187,13 @@ fdds::DataReader* Participant::reader(fdds::Topic* topic, const std::string& pro
     throw DdsError("QoS profile '" + name + "' not found (--qos file)");
   if (tweak) tweak(qos);
   if (const auto g = multicast_groups_.find(profile); g != multicast_groups_.end()) {
+    // RTPS's user multicast port of the domain, from the profile's port parameters (PB + DG d + d2:
+    // 7401 + 250 d by default).
+    const auto& port = participant_->get_qos().wire_protocol().port;
     eprosima::fastrtps::rtps::Locator_t group;
-    eprosima::fastrtps::rtps::IPLocator::createLocator(LOCATOR_KIND_UDPv4, g->second,
-                                                       static_cast<std::uint32_t>(7401 + 250 * domain_), group);
+    eprosima::fastrtps::rtps::IPLocator::createLocator(
+        LOCATOR_KIND_UDPv4, g->second,
+        port.portBase + port.domainIDGain * static_cast<std::uint32_t>(domain_) + port.offsetd2, group);
     qos.endpoint().multicast_locator_list.push_back(group);
   }
   fdds::DataReader* r = subscriber->create_datareader(topic, qos, listener);

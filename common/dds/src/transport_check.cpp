@@ -72,6 +72,21 @@ std::string clientProblem(const fdds::DomainParticipantQos& qos) {
          "peers through";
 }
 
+// At least one UDP/TCP socket transport, and every one whitelisted to loopback addresses only
+// (shared memory, which carries no multicast, is left out): nothing may leave the machine.
+bool socketsLoopbackOnly(const fdds::DomainParticipantQos& qos) {
+  bool any = false;
+  for (const auto& t : qos.transport().user_transports) {
+    const auto* socket = dynamic_cast<const eprosima::fastdds::rtps::SocketTransportDescriptor*>(t.get());
+    if (socket == nullptr) continue;
+    any = true;
+    if (socket->interfaceWhiteList.empty()) return false;
+    for (const std::string& a : socket->interfaceWhiteList)
+      if (!isLoopbackAddress(a)) return false;
+  }
+  return any;
+}
+
 bool isIPv4Multicast(const std::string& a) {
   if (!eprosima::fastrtps::rtps::IPLocator::isIPv4(a)) return false;
   const int first = std::atoi(a.c_str());
@@ -90,9 +105,12 @@ std::map<std::string, std::string> readerMulticastGroups(const fdds::DomainParti
       throw DdsError("property " + p.name() + ": no reader profile after '" + prefix + "'");
     if (!isIPv4Multicast(p.value()))
       throw DdsError("property " + p.name() + " = '" + p.value() + "': not an IPv4 multicast group (224.0.0.0/4)");
-    if (loopbackOnly(qos))
+    if (p.value().rfind("224.0.0.", 0) == 0)
       throw DdsError("property " + p.name() + " = '" + p.value() +
-                     "': every transport is whitelisted to loopback, where Skein sends no multicast");
+                     "': a group of the link-local control block 224.0.0.0/24 (routers' protocols)");
+    if (socketsLoopbackOnly(qos))
+      throw DdsError("property " + p.name() + " = '" + p.value() +
+                     "': every UDP/TCP transport is whitelisted to loopback, where Skein sends no multicast");
     groups[profile] = p.value();
   }
   return groups;

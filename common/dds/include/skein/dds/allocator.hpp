@@ -11,7 +11,7 @@ namespace skein::dds {
 // 2 cores half the CPU of a run went to page faults (perf: clear_page, set_pte, unmap). A trim
 // threshold of 64 MB, an mmap threshold of 32 MB and a top pad of 16 MB end that; the resident size of an agent
 // is what it was (23.9 MB at 100 agents), since the same memory is reused step after step.
-// Call once, first thing in main().
-void keepFreedHeapMemory();
+// Call once, first thing in main(). False if glibc refused a setting (the caller warns).
+bool keepFreedHeapMemory();
 
 }  // namespace skein::dds
