@@ -225,7 +225,6 @@ void NmpcSolver::evaluateContinuationRows(const NmpcProblem& pb, int& r, const S
         st.ramping[0] = follows[0];
         st.ramping[1] = follows[1];
       }
-      st.command = cmd;
       st.state = model_.stepRecorded(x, cmd, params_.dt_s, 1, st.stages);
     }
     x = st.state;

@@ -203,12 +203,12 @@ class NmpcSolver {
   };
   std::array<double, 5 * kBasisColumns> basis_{};
   std::vector<StageTape> tape_;  // RK4 stages of the last prediction with gradient (N x 4 x substeps)
-  // The last flight of each continuation beyond N (evaluateContinuationRows): SLSQP evaluates a
-  // line-search point without gradients, then, once it accepts it, again with them; the second
-  // pass takes the states and RK4 stages from here instead of integrating again (the same
-  // operations: the same bits). Keyed by what the continuation depends on, compared bit for bit.
+  // The last flight of each continuation beyond N (evaluateContinuationRows): a pass at a point
+  // already flown (safetyViolation at the solution; SLSQP's gradient after a line-search value,
+  // ~2 % of its evaluations) takes the states and RK4 stages from here instead of integrating
+  // again (the same operations: the same bits). Keyed by what the continuation depends on,
+  // compared bit for bit.
   struct ContinuationStep {
-    InputVector command = InputVector::Zero();
     StateVector state = StateVector::Zero();  // after the step
     double droll_dheading = 0;
     bool ramping[2] = {false, false};
