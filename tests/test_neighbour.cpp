@@ -1,8 +1,10 @@
 // Neighbour plans: storage, the seeded delay model, alignment and extrapolation (3.8).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "skein/neighbour.hpp"
 
@@ -58,6 +60,52 @@ TEST_F(NeighbourPlanTest, StoreReturnsNewestAtOrBeforeAStamp) {
   store.insert(plan(6));  // depth 4: stamp 1 falls out
   EXPECT_EQ(store.newestAtOrBefore(2, 1), nullptr);
   EXPECT_EQ(store.senders(), std::vector<int>{2});
+}
+
+// The store is a ring per sender; what it holds must be what a KEEP_LAST history ordered by
+// stamp holds (the vector this store was before): the newest `depth` plans, a late older plan
+// kept only while there is room, a re-sent stamp replacing its plan.
+TEST_F(NeighbourPlanTest, StoreHoldsWhatAStampOrderedKeepLastHistoryHolds) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 400; ++trial) {
+    const int depth = 1 + trial % 6;
+    NeighbourPlanStore store(depth);
+    std::vector<std::pair<std::int64_t, double>> model;  // (stamp, marker), ascending stamp
+    std::int64_t newest = 0;
+    for (int n = 0; n < 60; ++n) {
+      // Mostly the next stamp; sometimes a late one, a re-send or a jump.
+      const int r = static_cast<int>(rng() % 10);
+      const std::int64_t k = r < 6 ? ++newest : r < 8 ? std::max<std::int64_t>(0, newest - static_cast<int>(rng() % 9))
+                                             : r < 9 ? newest : (newest += 1 + static_cast<int>(rng() % 4));
+      NeighbourPlan p = plan(k);
+      p.distance_error_m = static_cast<double>(n);  // which insertion a held plan came from
+      store.insert(p);
+      auto it = std::lower_bound(model.begin(), model.end(), k,
+                                 [](const auto& e, std::int64_t s) { return e.first < s; });
+      if (it != model.end() && it->first == k) {
+        it->second = p.distance_error_m;
+      } else if (static_cast<int>(model.size()) < depth) {
+        model.insert(it, {k, p.distance_error_m});
+      } else if (it != model.begin()) {
+        model.erase(model.begin());
+        it = std::lower_bound(model.begin(), model.end(), k,
+                              [](const auto& e, std::int64_t s) { return e.first < s; });
+        model.insert(it, {k, p.distance_error_m});
+      }
+      for (std::int64_t q = 0; q <= newest + 1; ++q) {
+        const NeighbourPlan* got = store.newestAtOrBefore(2, q);
+        const auto want = std::upper_bound(model.begin(), model.end(), q,
+                                           [](std::int64_t s, const auto& e) { return s < e.first; });
+        if (want == model.begin()) {
+          ASSERT_EQ(got, nullptr) << "trial " << trial << " insertion " << n << " query " << q;
+        } else {
+          ASSERT_NE(got, nullptr) << "trial " << trial << " insertion " << n << " query " << q;
+          EXPECT_EQ(got->step, std::prev(want)->first);
+          EXPECT_EQ(got->distance_error_m, std::prev(want)->second);
+        }
+      }
+    }
+  }
 }
 
 TEST_F(NeighbourPlanTest, DelayModelIsSeededAndWithinRange) {

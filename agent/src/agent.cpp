@@ -168,6 +168,7 @@ int Agent::finish() {
 // Domain-wide: the mission and the status (the run's own endpoints come with its mission).
 void Agent::createBaseEntities() {
   dds_ = std::make_unique<Participant>(opt_.domain, opt_.dds_file, opt_.security_dir);
+  for (const std::string& shortfall : dds_->bufferShortfalls()) spdlog::warn("{}", shortfall);
   dds_->speakAs(opt_.id);
   session_.setSelf(dds_->key());
   auto* mission_t = dds_->topic<msg::MissionPubSubType>(kMissionTopic);

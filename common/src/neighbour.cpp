@@ -68,28 +68,34 @@ double maxPlanStep(const NeighbourPlan& plan) {
 }
 
 void NeighbourPlanStore::insert(const NeighbourPlan& plan) {
-  auto& ring = plans_[plan.id];
-  auto before = [](const StoredPlan& p, std::int64_t s) { return p.plan.step < s; };
-  auto it = std::lower_bound(ring.begin(), ring.end(), plan.step, before);
-  if (it != ring.end() && it->plan.step == plan.step) {
-    *it = {plan, maxPlanStep(plan)};  // a re-send of the same stamp replaces it
+  Ring& ring = plans_[plan.id];
+  if (ring.slots.empty()) ring.slots.resize(static_cast<std::size_t>(depth_));
+  // First held plan stamped at or after the new one (lower bound by stamp, newest first: the
+  // new plan is nearly always the newest).
+  int pos = ring.size;
+  while (pos > 0 && ring.at(pos - 1).plan.step >= plan.step) --pos;
+  if (pos < ring.size && ring.at(pos).plan.step == plan.step) {
+    ring.at(pos) = {plan, maxPlanStep(plan)};  // a re-send of the same stamp replaces it
     return;
   }
-  if (static_cast<int>(ring.size()) >= depth_) {
-    if (it == ring.begin()) return;  // older than everything held: like KEEP_LAST, not kept
-    ring.erase(ring.begin());
-    it = std::lower_bound(ring.begin(), ring.end(), plan.step, before);
+  if (ring.size >= depth_) {
+    if (pos == 0) return;  // older than everything held: like KEEP_LAST, not kept
+    ring.head = (ring.head + 1) % depth_;  // the oldest goes
+    --ring.size;
+    --pos;
   }
-  ring.insert(it, StoredPlan{plan, maxPlanStep(plan)});
+  for (int i = ring.size; i > pos; --i) ring.at(i) = ring.at(i - 1);  // a late, older plan only
+  ring.at(pos) = {plan, maxPlanStep(plan)};
+  ++ring.size;
 }
 
 const StoredPlan* NeighbourPlanStore::newestStoredAtOrBefore(int sender,
                                                              std::int64_t latest_step) const {
   const auto found = plans_.find(sender);
   if (found == plans_.end()) return nullptr;
-  const auto& ring = found->second;
-  for (auto it = ring.rbegin(); it != ring.rend(); ++it)
-    if (it->plan.step <= latest_step) return &*it;
+  const Ring& ring = found->second;
+  for (int i = ring.size - 1; i >= 0; --i)
+    if (ring.at(i).plan.step <= latest_step) return &ring.at(i);
   return nullptr;
 }
 

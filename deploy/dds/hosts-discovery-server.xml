@@ -28,6 +28,14 @@
       <transport_descriptor>
         <transport_id>skein_udp_hosts</transport_id>
         <type>UDPv4</type>
+        <!-- 4 MB socket buffers (the kernel's default is 208 kB): a step's telemetry of 100
+             agents arrives at the ground station at once, and what its socket cannot hold is
+             dropped and repaired only by the next heartbeat, 100 ms later (measured over the
+             namespace hosts: 100 agents 62-71 s without, 38 s with). Linux grants at most
+             net.core.rmem_max / wmem_max (deploy/systemd/90-skein-udp.conf; skein-agent and
+             skein-ground warn when it is lower). -->
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
     </transport_descriptors>
 

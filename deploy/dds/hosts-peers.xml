@@ -29,6 +29,9 @@
       <transport_descriptor>
         <transport_id>skein_udp_hosts</transport_id>
         <type>UDPv4</type>
+        <!-- 4 MB socket buffers: see hosts-discovery-server.xml. -->
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
         <maxInitialPeersRange>16</maxInitialPeersRange>
       </transport_descriptor>
     </transport_descriptors>

@@ -34,6 +34,9 @@
       <transport_descriptor>
         <transport_id>skein_udp_lan</transport_id>
         <type>UDPv4</type>
+        <!-- 4 MB socket buffers: see hosts-discovery-server.xml. -->
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
         <!-- Only used for port-less initial peers (see above). -->
         <maxInitialPeersRange>72</maxInitialPeersRange>
       </transport_descriptor>

@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include <fstream>
+#include <stdexcept>
 #include <regex>
 #include <sstream>
 
@@ -51,16 +52,16 @@ double medianSolveUs(const fs::path& log) {
   return v[v.size() / 2];
 }
 
-// deploy/dds/discovery-server.xml pointed at a server on another host, as its comments say: the
-// server's address and port, no loopback whitelist, no loopback locator of the client's own.
+// deploy/dds/hosts-discovery-server.xml, the profile shipped for a fleet over several hosts
+// (UDP only, ticks to a multicast group), pointed at this bed's server as its comments say.
 std::string crossHostServerProfile(const E2eOptions& o, const std::string& address, int port, const fs::path& file) {
-  std::ifstream in(o.deploy_dir + "/dds/discovery-server.xml");
+  std::ifstream in(o.deploy_dir + "/dds/hosts-discovery-server.xml");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  text = std::regex_replace(text, std::regex("<interfaceWhiteList>[\\s\\S]*?</interfaceWhiteList>"), "");
-  text = std::regex_replace(
-      text, std::regex("<!-- The client's own discovery locator[\\s\\S]*?</metatrafficUnicastLocatorList>"), "");
-  text = std::regex_replace(text, std::regex("127\\.0\\.0\\.1"), address);
-  text = std::regex_replace(text, std::regex("<port>11811</port>"), "<port>" + std::to_string(port) + "</port>");
+  const std::string server = "<address>10.77.77.5</address>", server_port = "<port>11811</port>";
+  if (text.find(server) == std::string::npos || text.find(server_port) == std::string::npos)
+    throw std::runtime_error(o.deploy_dir + "/dds/hosts-discovery-server.xml: no " + server + " or " + server_port);
+  text = std::regex_replace(text, std::regex(server), "<address>" + address + "</address>");
+  text = std::regex_replace(text, std::regex(server_port), "<port>" + std::to_string(port) + "</port>");
   std::ofstream(file) << text;
   return file.string();
 }

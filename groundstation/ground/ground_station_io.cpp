@@ -49,6 +49,7 @@ GroundStation::Impl::Endpoints::Endpoints(Wakeup& w)
 void GroundStation::Impl::Endpoints::create(int domain, const std::string& dds_file,
                                             const std::string& security_dir, std::uint64_t run_id, bool held_plans) {
   participant = std::make_unique<Participant>(domain, dds_file, security_dir);
+  for (const std::string& shortfall : participant->bufferShortfalls()) spdlog::warn("{}", shortfall);
   Participant& p = *participant;
   p.joinRun(run_id);
   const Scope run = Scope::kRun;

@@ -210,3 +210,47 @@ TEST(DdsProfileChecks, TicksGoToAGroupAcrossHostsAndNeverOnLoopback) {
                 ::testing::ExitedWithCode(0), "");
   }
 }
+
+TEST(DdsProfileChecks, SocketBuffersTheKernelCapsLowerAreNamed) {
+  fdds::DomainParticipantQos qos;
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->receiveBufferSize = 4194304;
+  udp->sendBufferSize = 1048576;
+  qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+  qos.transport().user_transports.push_back(udp);
+  EXPECT_TRUE(socketBufferShortfalls(qos, 4194304, 4194304).empty());
+  EXPECT_TRUE(socketBufferShortfalls(qos, -1, -1).empty());  // limits unknown: nothing said
+  const auto both = socketBufferShortfalls(qos, 212992, 212992);
+  ASSERT_EQ(both.size(), 2u);
+  EXPECT_NE(both[0].find("transport #2 receiveBufferSize 4194304 B exceeds net.core.rmem_max = 212992 B"),
+            std::string::npos)
+      << both[0];
+  EXPECT_NE(both[1].find("sendBufferSize 1048576 B exceeds net.core.wmem_max = 212992 B"), std::string::npos)
+      << both[1];
+  const auto receive = socketBufferShortfalls(qos, 212992, 1048576);
+  ASSERT_EQ(receive.size(), 1u);
+  EXPECT_NE(receive[0].find("sysctl -w net.core.rmem_max=4194304"), std::string::npos) << receive[0];
+}
+
+TEST(DdsProfileChecks, UdpProfilesAcrossHostsAskForFourMegabyteBuffers) {
+  // The host profiles carry the fleet's UDP traffic: 4 MB each way (a step's telemetry of 100
+  // agents in the ground station's socket); the one-machine profiles keep the kernel's default.
+  for (const auto& [name, bytes] : std::vector<std::pair<std::string, std::uint32_t>>{
+           {"lan", 4194304}, {"hosts-peers", 4194304}, {"hosts-discovery-server", 4194304}, {"loopback", 0},
+           {"discovery-server", 0}}) {
+    const std::string file = (kDeploy / "dds" / (name + ".xml")).string();
+    SCOPED_TRACE(file);
+    const std::uint32_t want = bytes;
+    EXPECT_EXIT(orExit([&] {
+                  loadProfileFile(file, "--dds");
+                  const fdds::DomainParticipantQos qos = participantQosFromProfile(file);
+                  for (const auto& t : qos.transport().user_transports) {
+                    const auto* udp = dynamic_cast<const eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(t.get());
+                    if (udp && (udp->receiveBufferSize != want || udp->sendBufferSize != want))
+                      throw DdsError("buffers " + std::to_string(udp->receiveBufferSize) + "/" +
+                                     std::to_string(udp->sendBufferSize));
+                  }
+                }),
+                ::testing::ExitedWithCode(0), "");
+  }
+}

@@ -25,6 +25,9 @@ Participant::Participant(int domain_id, const std::string& dds_file, const std::
   } catch (const DdsError& e) {
     throw DdsError("--dds " + dds_file + ": " + e.what());
   }
+  for (const std::string& shortfall :
+       socketBufferShortfalls(qos, kernelSocketBufferMax("rmem_max"), kernelSocketBufferMax("wmem_max")))
+    buffer_shortfalls_.push_back("--dds " + dds_file + ": " + shortfall);
   if (!security_dir.empty()) addSecurity(qos, security_dir);
   // The listener hears only discovery (no status: the endpoints have listeners of their own).
   participant_ = factory->create_participant(domain_id, qos, &speakers_, fdds::StatusMask::none());

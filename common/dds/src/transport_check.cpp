@@ -3,6 +3,7 @@
 // appeared.
 #include <algorithm>
 #include <cstdlib>
+#include <fstream>
 #include <map>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -124,6 +125,34 @@ std::string peerDiscoveryProblem(const fdds::DomainParticipantQos& qos) {
     case DiscoveryProtocol_t::SUPER_CLIENT: return clientProblem(qos);
     default: return {};
   }
+}
+
+std::vector<std::string> socketBufferShortfalls(const fdds::DomainParticipantQos& qos, long rmem_max_bytes,
+                                                long wmem_max_bytes) {
+  std::vector<std::string> out;
+  auto check = [&out](const std::string& transport, const char* field, std::uint32_t asked, long limit,
+                      const char* sysctl) {
+    if (limit <= 0 || asked <= static_cast<std::uint64_t>(limit)) return;
+    out.push_back("transport " + transport + " " + field + " " + std::to_string(asked) + " B exceeds " + sysctl +
+                  " = " + std::to_string(limit) + " B: the kernel grants " + std::to_string(limit) +
+                  " B (raise it: sysctl -w " + sysctl + "=" + std::to_string(asked) +
+                  ", or install deploy/systemd/90-skein-udp.conf)");
+  };
+  const auto& transports = qos.transport().user_transports;
+  for (std::size_t i = 0; i < transports.size(); ++i) {
+    const auto* socket = dynamic_cast<const eprosima::fastdds::rtps::SocketTransportDescriptor*>(transports[i].get());
+    if (socket == nullptr) continue;
+    const std::string name = "#" + std::to_string(i + 1);
+    check(name, "receiveBufferSize", socket->receiveBufferSize, rmem_max_bytes, "net.core.rmem_max");
+    check(name, "sendBufferSize", socket->sendBufferSize, wmem_max_bytes, "net.core.wmem_max");
+  }
+  return out;
+}
+
+long kernelSocketBufferMax(const char* which) {
+  std::ifstream in(std::string("/proc/sys/net/core/") + which);
+  long v = -1;
+  return (in >> v) ? v : -1;
 }
 
 fdds::DomainParticipantQos participantQosFromProfile(const std::string& dds_file) {

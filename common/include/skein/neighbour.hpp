@@ -1,6 +1,7 @@
 #pragma once
 // Neighbours' predicted trajectories: storage by sender and step, the seeded delay model
 // (age 1 + d, d in min..max steps), and alignment with linear extrapolation (3.8).
+#include <algorithm>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -62,7 +63,7 @@ struct StoredPlan {
 // Holds the last few plans of each sender (ring of `depth`, like a KEEP_LAST history).
 class NeighbourPlanStore {
  public:
-  explicit NeighbourPlanStore(int depth = 8) : depth_(depth) {}
+  explicit NeighbourPlanStore(int depth = 8) : depth_(std::max(1, depth)) {}
   // Keeps the plan unless one with the same or a newer stamp is already held... older plans
   // that arrive late are still kept if there is room (history is ordered by stamp).
   void insert(const NeighbourPlan& plan);
@@ -78,8 +79,20 @@ class NeighbourPlanStore {
   void clear() { plans_.clear(); }
 
  private:
+  // One sender's plans, ascending stamp, in a circular buffer: the usual insertion (a newer
+  // stamp when full) drops the oldest by moving `head`, not the ~0.5 kB plans behind it (at
+  // 100 UAVs every agent inserts 99 plans a step).
+  struct Ring {
+    std::vector<StoredPlan> slots;  // depth_ of them once the first plan came
+    int head = 0;                   // slot of the oldest plan
+    int size = 0;
+    StoredPlan& at(int i) { return slots[static_cast<std::size_t>((head + i) % static_cast<int>(slots.size()))]; }
+    const StoredPlan& at(int i) const {
+      return slots[static_cast<std::size_t>((head + i) % static_cast<int>(slots.size()))];
+    }
+  };
   int depth_;
-  std::map<int, std::vector<StoredPlan>> plans_;  // per sender, ascending stamp
+  std::map<int, Ring> plans_;  // per sender
 };
 
 // Interaction-range test: false only when the neighbour's aligned trajectory

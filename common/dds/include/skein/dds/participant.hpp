@@ -6,6 +6,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
@@ -93,6 +94,9 @@ class Participant {
   // This participant's GUID prefix (what SenderKey holds).
   SenderKey key() const;
   int domain() const { return domain_; }
+  // The profile's socket buffers this host's kernel caps lower (socketBufferShortfalls), each
+  // naming the --dds file: for the program to warn of (this glue does not log).
+  const std::vector<std::string>& bufferShortfalls() const { return buffer_shortfalls_; }
 
  private:
   fdds::Topic* createTopic(fdds::TypeSupport& type, const char* name);
@@ -101,6 +105,7 @@ class Participant {
   WriterSpeakers speakers_;  // before participant_: it is the participant's listener
   int domain_;
   std::map<std::string, std::string> multicast_groups_;  // readerMulticastGroups of the profile
+  std::vector<std::string> buffer_shortfalls_;           // socketBufferShortfalls on this host
   std::optional<int> uav_id_;
   std::string run_partition_;
   fdds::DomainParticipant* participant_ = nullptr;
@@ -129,6 +134,16 @@ std::string peerDiscoveryProblem(const fdds::DomainParticipantQos& qos);
 // property and value for anything but a 224.0.0.0/4 address, or on loopback-only transports.
 inline constexpr const char* kReaderMulticastProperty = "skein.multicast.";
 std::map<std::string, std::string> readerMulticastGroups(const fdds::DomainParticipantQos& qos);
+
+// Socket buffers a profile's UDP/TCP transports ask for (sendBufferSize, receiveBufferSize) that
+// the kernel caps lower: Linux grants at most net.core.wmem_max / rmem_max (bytes) without a word,
+// and a buffer too small for a step's burst (100 telemetries at the ground station) drops
+// datagrams that only the next heartbeat repairs. One line per such buffer, naming transport,
+// value and limit; empty when all fit. Limits <= 0: unknown, nothing checked.
+std::vector<std::string> socketBufferShortfalls(const fdds::DomainParticipantQos& qos, long rmem_max_bytes,
+                                                long wmem_max_bytes);
+// /proc/sys/net/core/{r,w}mem_max of this host, -1 where unreadable.
+long kernelSocketBufferMax(const char* which);
 
 int matchedReaders(fdds::DataWriter* w);   // current_count of the publication-matched status
 int matchedWriters(fdds::DataReader* r);   // current_count of the subscription-matched status
