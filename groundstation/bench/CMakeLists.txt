@@ -4,6 +4,11 @@
 add_executable(skein-bench bench_main.cpp bench_record.cpp bench_solve.cpp bench_tables.cpp bench_e2e.cpp
   bench_children.cpp bench_fleet.cpp bench_udp_floor.cpp)
 target_link_libraries(skein-bench PRIVATE skein_groundstation skein_allocation_counter skein::process)
+if(SKEIN_WITH_DDS)  # the Fast DDS floor of the fleet rows
+  target_sources(skein-bench PRIVATE bench_dds_floor.cpp)
+  target_link_libraries(skein-bench PRIVATE skein_dds)
+  target_compile_definitions(skein-bench PRIVATE SKEIN_BENCH_DDS_FLOOR=1)
+endif()
 target_compile_options(skein-bench PRIVATE -Wall -Wextra -Wpedantic)
 
 if(BUILD_TESTING)

@@ -4,11 +4,13 @@
 // floor of the same fan-out.
 #include <spdlog/spdlog.h>
 
+#include <csignal>
 #include <fstream>
 #include <stdexcept>
 #include <regex>
 #include <sstream>
 
+#include "bench_dds_floor.hpp"
 #include "bench_runs.hpp"
 #include "bench_udp_floor.hpp"
 #include "skein/log_columns.hpp"
@@ -141,6 +143,29 @@ void runFleet(const E2eOptions& o, const std::string& arrow, int& domain, json& 
       one.row["step_us"] = step_us;
       one.row["step_vs_udp_floor"] = step_us / floor["step_p50_us"].get<double>();
     }
+#ifdef SKEIN_BENCH_DDS_FLOOR
+    // The Fast DDS floor of the same fan-out (the run's profiles, a server of its own): what of the
+    // step is the middleware's.
+    {
+      DdsFloorSetup setup;
+      setup.self = o.bin_dir + "/skein-bench";
+      setup.qos_file = o.deploy_dir + "/qos/paper_delay.xml";
+      setup.domain = domain++;
+      setup.horizon = loadScenario(yaml).controller.planSteps();
+      setup.n = n;
+      process::Child server = startDiscoveryServer(o, setup.domain, name + "_dds_floor", setup.dds_file);
+      const json dds_floor = measureDdsFloor(setup, n, solve_us, 400);
+      server.signalGroup(SIGTERM);
+      server.wait();
+      one.row["dds_floor"] = dds_floor;
+      if (dds_floor.is_object() && one.row.contains("step_us")) {
+        one.row["step_vs_dds_floor"] = one.row["step_us"].get<double>() / dds_floor["step_p50_us"].get<double>();
+        if (floor.is_object())
+          one.row["dds_floor_vs_udp_floor"] =
+              dds_floor["step_p50_us"].get<double>() / floor["step_p50_us"].get<double>();
+      }
+    }
+#endif
     rows.push_back(one.row);
     if (o.fleet_hosts <= 0) continue;
     json spread = runNetns(o, yaml, n, domain++);
@@ -156,16 +181,19 @@ std::string formatFleet(const json& bench) {
   if (!bench.contains("fleet") || !bench["fleet"].is_array() || bench["fleet"].empty()) return "";
   std::string out = "fleet rows (lockstep, relayed plans, discovery server):\n";
   char buf[400];
-  std::snprintf(buf, sizeof buf, "%5s %5s %8s %9s %10s %10s %10s %9s %12s %9s %4s\n", "n", "hosts", "wall_s",
-                "startup_s", "step_us", "cpu_ms/st", "rss_mb/ag", "collide", "udp_floor_us", "x_floor", "ok");
+  std::snprintf(buf, sizeof buf, "%5s %5s %8s %9s %10s %10s %10s %9s %12s %9s %12s %9s %4s\n", "n", "hosts",
+                "wall_s", "startup_s", "step_us", "cpu_ms/st", "rss_mb/ag", "collide", "udp_floor_us", "x_floor",
+                "dds_floor_us", "x_dds", "ok");
   out += buf;
   for (const json& r : bench["fleet"]) {
-    const json floor = r.value("udp_floor", json());
-    std::snprintf(buf, sizeof buf, "%5d %5d %8.2f %9.2f %10.0f %10.2f %10.1f %9d %12.0f %9.2f %4s\n", r.value("n", 0),
+    const json floor = r.value("udp_floor", json()), dds_floor = r.value("dds_floor", json());
+    std::snprintf(buf, sizeof buf, "%5d %5d %8.2f %9.2f %10.0f %10.2f %10.1f %9d %12.0f %9.2f %12.0f %9.2f %4s\n",
+                  r.value("n", 0),
                   r.value("hosts", 1), r.value("wall_s", 0.0), r.value("startup_s", 0.0),
                   r.value("steps", 0) > 0 ? 1e6 * r.value("steps_wall_s", 0.0) / r.value("steps", 1) : 0.0,
                   1e3 * r.value("cpu_s_per_step", 0.0), r.value("rss_mb_per_agent", 0.0), r.value("collisions", -1),
                   floor.is_object() ? floor.value("step_p50_us", 0.0) : 0.0, r.value("step_vs_udp_floor", 0.0),
+                  dds_floor.is_object() ? dds_floor.value("step_p50_us", 0.0) : 0.0, r.value("step_vs_dds_floor", 0.0),
                   r.value("completed", false) ? "yes" : "NO");
     out += buf;
   }

@@ -32,6 +32,7 @@
 #include "bench.hpp"
 #include "bench_children.hpp"
 #include "bench_e2e.hpp"
+#include "bench_dds_floor.hpp"
 #include "bench_udp_floor.hpp"
 #include "skein/exit_codes.hpp"
 #include "skein/run_output.hpp"
@@ -61,6 +62,8 @@ struct Options {
   bool only_fleet = false;
   int udp_echo_port = 0;  // > 0: one process of the UDP floor (bench_udp_floor.hpp), nothing else
   double udp_spin_us = 0;
+  int dds_echo_id = 0;  // > 0: one process of the Fast DDS floor (bench_dds_floor.hpp), nothing else
+  skein::bench::DdsFloorSetup dds_echo;
 };
 
 void addOptions(CLI::App& app, Options& o) {
@@ -93,6 +96,11 @@ void addOptions(CLI::App& app, Options& o) {
   app.add_flag("--only-fleet", o.only_fleet, "Run the fleet rows only (no solver part, no other DDS run)");
   app.add_option("--udp-echo", o.udp_echo_port, "(internal) one process of the UDP floor");
   app.add_option("--udp-spin-us", o.udp_spin_us, "(internal) its spin per tick");
+  app.add_option("--dds-echo", o.dds_echo_id, "(internal) one process of the Fast DDS floor, as UAV ID");
+  app.add_option("--dds-echo-of", o.dds_echo.n, "(internal) its fan-out");
+  app.add_option("--dds", o.dds_echo.dds_file, "(internal) its participant profile");
+  app.add_option("--qos", o.dds_echo.qos_file, "(internal) its QoS file");
+  app.add_option("--domain", o.dds_echo.domain, "(internal) its DDS domain");
   app.add_option("--scale-safety-seeds", o.scale_safety_seeds,
                  "Seeds 1..S of each scale scenario flown in process for its collision count (0: none)")
       ->capture_default_str();
@@ -282,6 +290,9 @@ int main(int argc, char** argv) {
   addOptions(app, o);
   CLI11_PARSE(app, argc, argv);
   if (o.udp_echo_port > 0) return runUdpEcho(o.udp_echo_port, o.udp_spin_us);
+#ifdef SKEIN_BENCH_DDS_FLOOR
+  if (o.dds_echo_id > 0) return skein::bench::runDdsEcho(o.dds_echo, o.dds_echo_id, o.udp_spin_us);
+#endif
   if (!settle(o)) return skein::kExitBadInput;
 
   nlohmann::json bench;

@@ -49,12 +49,6 @@ ssize_t receive(int fd, std::vector<char>& buf, sockaddr_in* from, int timeout_m
   return recvfrom(fd, buf.data(), buf.size(), 0, reinterpret_cast<sockaddr*>(from), from ? &len : nullptr);
 }
 
-void spin(double us) {
-  const auto until = Clock::now() + std::chrono::nanoseconds(static_cast<long>(us * 1000));
-  while (Clock::now() < until) {
-  }
-}
-
 struct Fd {
   int fd = -1;
   ~Fd() {
@@ -63,6 +57,25 @@ struct Fd {
 };
 
 }  // namespace
+
+void spin(double us) {
+  const auto until = Clock::now() + std::chrono::nanoseconds(static_cast<long>(us * 1000));
+  while (Clock::now() < until) {
+  }
+}
+
+nlohmann::json floorRow(int n, double spin_us, int steps, const std::vector<double>& step_us) {
+  std::vector<double> sorted = step_us;
+  std::sort(sorted.begin(), sorted.end());
+  double mean = 0;
+  for (double v : step_us) mean += v / static_cast<double>(step_us.size());
+  return {{"n", n},
+          {"spin_us", spin_us},
+          {"steps", steps},
+          {"step_p50_us", sorted.empty() ? 0.0 : sorted[sorted.size() / 2]},
+          {"step_p99_us", sorted.empty() ? 0.0 : sorted[std::min(sorted.size() - 1, sorted.size() * 99 / 100)]},
+          {"step_mean_us", mean}};
+}
 
 int runUdpEcho(int coordinator_port, double spin_us) {
   int port = 0;
@@ -118,16 +131,10 @@ nlohmann::json measureUdpFloor(const std::string& self, int n, double spin_us, i
   }
   for (const sockaddr_in& p : peers) sendto(s.fd, "q", 1, 0, reinterpret_cast<const sockaddr*>(&p), sizeof p);
   for (process::Child& e : echoes) e.waitFor(std::chrono::milliseconds(2000));
-  std::vector<double> sorted = step_us;
-  std::sort(sorted.begin(), sorted.end());
-  double mean = 0;
-  for (double v : step_us) mean += v / static_cast<double>(step_us.size());
-  return {{"n", n},          {"spin_us", spin_us},
-          {"steps", steps},  {"tick_bytes", tick_bytes},
-          {"reply_bytes", kReplyBytes},
-          {"step_p50_us", sorted[sorted.size() / 2]},
-          {"step_p99_us", sorted[std::min(sorted.size() - 1, sorted.size() * 99 / 100)]},
-          {"step_mean_us", mean}};
+  nlohmann::json row = floorRow(n, spin_us, steps, step_us);
+  row["tick_bytes"] = tick_bytes;
+  row["reply_bytes"] = kReplyBytes;
+  return row;
 }
 
 }  // namespace skein::bench

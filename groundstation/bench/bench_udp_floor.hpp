@@ -5,6 +5,7 @@
 // replies 1 kB (a telemetry sample); the step ends with the N-th reply. Fast DDS's lockstep step
 // does the same work plus everything DDS adds (discovery, reliability, serialisation, threads).
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -13,6 +14,12 @@ namespace skein::bench {
 // bench.json's "udp_floor" row: {n, spin_us, steps, step_p50_us, step_mean_us, ...}. The
 // processes are skein-bench itself (`self`) in --udp-echo mode; null when they could not be run.
 nlohmann::json measureUdpFloor(const std::string& self, int n, double spin_us, int steps);
+
+// A floor's row from its step times: {n, spin_us, steps, step_p50_us, step_p99_us, step_mean_us}.
+nlohmann::json floorRow(int n, double spin_us, int steps, const std::vector<double>& step_us);
+
+// Busy-waits `us` microseconds: a floor process's stand-in for the solve.
+void spin(double us);
 
 // skein-bench --udp-echo PORT --udp-spin-us X: one of the floor's processes (returns its exit code).
 int runUdpEcho(int coordinator_port, double spin_us);
