@@ -166,6 +166,7 @@ int runDdsEcho(const DdsFloorSetup& s, int id, double spin_us) {
 
 nlohmann::json measureDdsFloor(const DdsFloorSetup& s, int n, double spin_us, int steps) {
   try {
+    dds::forgetProfileFiles();  // an earlier row's server profile defines the same names
     dds::loadProfileFile(s.dds_file, "--dds");
     dds::loadQosFiles(s.qos_file);
     dds::Participant p(s.domain, s.dds_file);
@@ -176,8 +177,9 @@ nlohmann::json measureDdsFloor(const DdsFloorSetup& s, int n, double spin_us, in
     std::vector<process::Child> echoes;  // killed and reaped on every way out
     for (int i = 0; i < n; ++i)
       echoes.push_back(process::spawn({s.self, "--dds-echo", std::to_string(i + 1), "--dds-echo-of",
-                                       std::to_string(n), "--dds", s.dds_file, "--qos", s.qos_file, "--domain",
-                                       std::to_string(s.domain), "--udp-spin-us", std::to_string(spin_us)}));
+                                       std::to_string(n), "--dds-echo-horizon", std::to_string(s.horizon), "--dds",
+                                       s.dds_file, "--qos", s.qos_file, "--domain", std::to_string(s.domain),
+                                       "--udp-spin-us", std::to_string(spin_us)}));
     const auto matched_by = Clock::now() + std::chrono::seconds(60);
     while (dds::matchedReaders(w) < n || subscriptionsMatched(r) < n) {
       if (Clock::now() > matched_by) {

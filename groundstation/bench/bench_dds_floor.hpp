@@ -25,8 +25,9 @@ struct DdsFloorSetup {
 // the processes could not be started or a step was not answered within 10 s (logged).
 nlohmann::json measureDdsFloor(const DdsFloorSetup& s, int n, double spin_us, int steps);
 
-// skein-bench --dds-echo ID (with --dds-echo-of, --dds, --qos, --domain, --udp-spin-us): one of the floor's
-// processes; returns its exit code once the coordinator's stop tick came (or 30 s of silence).
+// skein-bench --dds-echo ID (with --dds-echo-of, --dds-echo-horizon, --dds, --qos, --domain,
+// --udp-spin-us): one of the floor's processes; returns its exit code once the coordinator's stop
+// tick came (or 30 s of silence).
 int runDdsEcho(const DdsFloorSetup& s, int id, double spin_us);
 
 }  // namespace skein::bench
