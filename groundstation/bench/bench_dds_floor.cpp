@@ -37,12 +37,12 @@ std::vector<msg::Position2> planPoints(int horizon) {
   return p;
 }
 
-// The relayed tick of step k: the reference window and one plan per UAV.
-msg::StepTick tickOf(std::int64_t k, int n, int horizon) {
+// The relayed tick of step k: the reference window (N + 1 points) and one plan per UAV.
+msg::StepTick tickOf(std::int64_t k, int n, int reference_steps, int horizon) {
   msg::StepTick t;
   t.run_id(kRunId);
   t.step(k);
-  t.reference(std::vector<msg::ReferencePoint>(static_cast<std::size_t>(horizon) + 1));
+  t.reference(std::vector<msg::ReferencePoint>(static_cast<std::size_t>(reference_steps) + 1));
   std::vector<msg::UavPlan> plans(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     msg::UavPlan& p = plans[static_cast<std::size_t>(i)];
@@ -105,6 +105,7 @@ class Echo : public fdds::DataReaderListener {
       {
         std::lock_guard<std::mutex> lock(m_);
         last_ = Clock::now();
+        ticked_ = true;
         stop_ = stop_ || tick_.stop();
       }
       if (tick_.stop()) {
@@ -116,12 +117,13 @@ class Echo : public fdds::DataReaderListener {
       if (writer_) writer_->write(&reply_);
     }
   }
-  // True once the stop tick came; false after `silence` without a tick.
-  bool waitForStop(std::chrono::seconds silence) {
+  // True once the stop tick came; false after `silence` without a tick, or `first` without any
+  // (the coordinator waits up to 60 s for all echoes to match).
+  bool waitForStop(std::chrono::seconds first, std::chrono::seconds silence) {
     std::unique_lock<std::mutex> lock(m_);
     for (;;) {
       if (stop_) return true;
-      if (Clock::now() - last_ > silence) return false;
+      if (Clock::now() - last_ > (ticked_ ? silence : first)) return false;
       cv_.wait_for(lock, std::chrono::milliseconds(500));
     }
   }
@@ -134,6 +136,7 @@ class Echo : public fdds::DataReaderListener {
   std::mutex m_;
   std::condition_variable cv_;
   Clock::time_point last_ = Clock::now();
+  bool ticked_ = false;
   bool stop_ = false;
 };
 
@@ -149,13 +152,13 @@ int runDdsEcho(const DdsFloorSetup& s, int id, double spin_us) {
   try {
     dds::loadProfileFile(s.dds_file, "--dds");
     dds::loadQosFiles(s.qos_file);
+    Echo echo(id, s.n, s.horizon, spin_us);  // before the participant: destroyed after it
     dds::Participant p(s.domain, s.dds_file);
-    Echo echo(id, s.n, s.horizon, spin_us);
     fdds::DataWriter* w =
         p.writer(p.topic<msg::UavTelemetryPubSubType>(dds::kTelemetryTopic), dds::kTelemetryProfile);
     echo.setWriter(w);
     fdds::DataReader* r = p.reader(p.topic<msg::StepTickPubSubType>(dds::kTickTopic), dds::kTickProfile, &echo);
-    const bool stopped = echo.waitForStop(std::chrono::seconds(30));
+    const bool stopped = echo.waitForStop(std::chrono::seconds(90), std::chrono::seconds(30));
     r->set_listener(nullptr);
     return stopped ? 0 : 1;
   } catch (const std::exception& e) {
@@ -169,8 +172,8 @@ nlohmann::json measureDdsFloor(const DdsFloorSetup& s, int n, double spin_us, in
     dds::forgetProfileFiles();  // an earlier row's server profile defines the same names
     dds::loadProfileFile(s.dds_file, "--dds");
     dds::loadQosFiles(s.qos_file);
+    Replies replies;  // before the participant: destroyed after it (Fast DDS may still call it)
     dds::Participant p(s.domain, s.dds_file);
-    Replies replies;
     fdds::DataReader* r =
         p.reader(p.topic<msg::UavTelemetryPubSubType>(dds::kTelemetryTopic), dds::kTelemetryProfile, &replies);
     fdds::DataWriter* w = p.writer(p.topic<msg::StepTickPubSubType>(dds::kTickTopic), dds::kTickProfile);
@@ -192,7 +195,7 @@ nlohmann::json measureDdsFloor(const DdsFloorSetup& s, int n, double spin_us, in
     }
     std::vector<double> step_us;
     for (std::int64_t k = 0; k < steps + kWarmupSteps; ++k) {
-      msg::StepTick tick = tickOf(k, n, s.horizon);
+      msg::StepTick tick = tickOf(k, n, s.reference_steps, s.horizon);
       const auto t0 = Clock::now();
       replies.expect(k);
       w->write(&tick);
@@ -208,7 +211,7 @@ nlohmann::json measureDdsFloor(const DdsFloorSetup& s, int n, double spin_us, in
     stop.step(steps + kWarmupSteps);
     stop.stop(true);
     w->write(&stop);
-    for (process::Child& e : echoes) e.waitFor(std::chrono::milliseconds(5000));
+    waitAll(echoes, std::chrono::seconds(5));
     r->set_listener(nullptr);
     return floorRow(n, spin_us, steps, step_us);
   } catch (const std::exception& e) {

@@ -17,7 +17,8 @@ struct DdsFloorSetup {
   std::string dds_file;    // --dds profile (the fleet row's, pointed at its server)
   std::string qos_file;    // --qos file (its endpoints.xml gives tick_* and telemetry_*)
   int domain = 0;
-  int horizon = 20;        // points per plan - 1
+  int horizon = 20;        // points per plan - 1 (the run's planSteps)
+  int reference_steps = 5; // the tick's reference window: points - 1 (the run's horizon N)
   int n = 0;               // the fan-out (an echo's telemetry names n - 1 plan ages, as an agent's)
 };
 

@@ -151,7 +151,9 @@ void runFleet(const E2eOptions& o, const std::string& arrow, int& domain, json& 
       setup.self = o.bin_dir + "/skein-bench";
       setup.qos_file = o.deploy_dir + "/qos/paper_delay.xml";
       setup.domain = domain++;
-      setup.horizon = loadScenario(yaml).controller.planSteps();
+      const ControllerParams controller = loadScenario(yaml).controller;
+      setup.horizon = controller.planSteps();
+      setup.reference_steps = controller.horizon;
       setup.n = n;
       process::Child server = startDiscoveryServer(o, setup.domain, name + "_dds_floor", setup.dds_file);
       const json dds_floor = measureDdsFloor(setup, n, solve_us, 400);

@@ -64,6 +64,13 @@ void spin(double us) {
   }
 }
 
+void waitAll(std::vector<process::Child>& children, std::chrono::milliseconds within) {
+  const auto until = Clock::now() + within;
+  for (process::Child& c : children)
+    c.waitFor(std::max(std::chrono::milliseconds(0),
+                       std::chrono::duration_cast<std::chrono::milliseconds>(until - Clock::now())));
+}
+
 nlohmann::json floorRow(int n, double spin_us, int steps, const std::vector<double>& step_us) {
   std::vector<double> sorted = step_us;
   std::sort(sorted.begin(), sorted.end());
@@ -130,7 +137,7 @@ nlohmann::json measureUdpFloor(const std::string& self, int n, double spin_us, i
     if (k >= kWarmupSteps) step_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
   }
   for (const sockaddr_in& p : peers) sendto(s.fd, "q", 1, 0, reinterpret_cast<const sockaddr*>(&p), sizeof p);
-  for (process::Child& e : echoes) e.waitFor(std::chrono::milliseconds(2000));
+  waitAll(echoes, std::chrono::seconds(2));
   nlohmann::json row = floorRow(n, spin_us, steps, step_us);
   row["tick_bytes"] = tick_bytes;
   row["reply_bytes"] = kReplyBytes;

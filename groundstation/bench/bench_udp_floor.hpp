@@ -1,13 +1,17 @@
 #pragma once
 // The plain-UDP floor of a lockstep step: what the step of N agents would cost with nothing but
-// datagrams on loopback. One coordinator sends a tick (the size of a relayed tick: 160 B per UAV
-// plus 400 B) to N processes one after the other; each spins for the measured solve time and
-// replies 1 kB (a telemetry sample); the step ends with the N-th reply. Fast DDS's lockstep step
-// does the same work plus everything DDS adds (discovery, reliability, serialisation, threads).
+// datagrams on loopback. One coordinator sends a tick (160 B per UAV plus 400 B: smaller than
+// today's relayed tick of ~0.4 kB per UAV, which bench_dds_floor carries) to N processes one
+// after the other; each spins for the measured solve time and replies 1 kB (a telemetry
+// sample); the step ends with the N-th reply. Fast DDS's lockstep step does the same work plus
+// everything DDS adds (discovery, reliability, serialisation, threads).
+#include <chrono>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "skein/process.hpp"
 
 namespace skein::bench {
 
@@ -20,6 +24,10 @@ nlohmann::json floorRow(int n, double spin_us, int steps, const std::vector<doub
 
 // Busy-waits `us` microseconds: a floor process's stand-in for the solve.
 void spin(double us);
+
+// Waits for the floor's processes to exit, all within `within` (the rest are killed and reaped by
+// their destructors).
+void waitAll(std::vector<process::Child>& children, std::chrono::milliseconds within);
 
 // skein-bench --udp-echo PORT --udp-spin-us X: one of the floor's processes (returns its exit code).
 int runUdpEcho(int coordinator_port, double spin_us);

@@ -222,7 +222,7 @@ TEST(DdsProfileChecks, SocketBuffersTheKernelCapsLowerAreNamed) {
   EXPECT_TRUE(socketBufferShortfalls(qos, -1, -1).empty());  // limits unknown: nothing said
   const auto both = socketBufferShortfalls(qos, 212992, 212992);
   ASSERT_EQ(both.size(), 2u);
-  EXPECT_NE(both[0].find("transport #2 receiveBufferSize 4194304 B exceeds net.core.rmem_max = 212992 B"),
+  EXPECT_NE(both[0].find("transport #2 (UDP) receiveBufferSize 4194304 B exceeds net.core.rmem_max = 212992 B"),
             std::string::npos)
       << both[0];
   EXPECT_NE(both[1].find("sendBufferSize 1048576 B exceeds net.core.wmem_max = 212992 B"), std::string::npos)
@@ -234,7 +234,8 @@ TEST(DdsProfileChecks, SocketBuffersTheKernelCapsLowerAreNamed) {
 
 TEST(DdsProfileChecks, UdpProfilesAcrossHostsAskForFourMegabyteBuffers) {
   // The host profiles carry the fleet's UDP traffic: 4 MB each way (a step's telemetry of 100
-  // agents in the ground station's socket); the one-machine profiles keep the kernel's default.
+  // agents in the ground station's socket). The one-machine profiles keep the kernel's default:
+  // discovery-server.xml's user data takes shared memory, loopback.xml flies small fleets.
   for (const auto& [name, bytes] : std::vector<std::pair<std::string, std::uint32_t>>{
            {"lan", 4194304}, {"hosts-peers", 4194304}, {"hosts-discovery-server", 4194304}, {"loopback", 0},
            {"discovery-server", 0}}) {
@@ -244,12 +245,16 @@ TEST(DdsProfileChecks, UdpProfilesAcrossHostsAskForFourMegabyteBuffers) {
     EXPECT_EXIT(orExit([&] {
                   loadProfileFile(file, "--dds");
                   const fdds::DomainParticipantQos qos = participantQosFromProfile(file);
+                  int udp_transports = 0;
                   for (const auto& t : qos.transport().user_transports) {
                     const auto* udp = dynamic_cast<const eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(t.get());
-                    if (udp && (udp->receiveBufferSize != want || udp->sendBufferSize != want))
+                    if (!udp) continue;
+                    ++udp_transports;
+                    if (udp->receiveBufferSize != want || udp->sendBufferSize != want)
                       throw DdsError("buffers " + std::to_string(udp->receiveBufferSize) + "/" +
                                      std::to_string(udp->sendBufferSize));
                   }
+                  if (udp_transports == 0) throw DdsError("no UDPv4 transport");
                 }),
                 ::testing::ExitedWithCode(0), "");
   }

@@ -8,6 +8,7 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/SocketTransportDescriptor.h>
+#include <fastdds/rtps/transport/UDPTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
 #include "skein/dds/participant.hpp"
@@ -134,15 +135,16 @@ std::vector<std::string> socketBufferShortfalls(const fdds::DomainParticipantQos
                       const char* sysctl) {
     if (limit <= 0 || asked <= static_cast<std::uint64_t>(limit)) return;
     out.push_back("transport " + transport + " " + field + " " + std::to_string(asked) + " B exceeds " + sysctl +
-                  " = " + std::to_string(limit) + " B: the kernel grants " + std::to_string(limit) +
-                  " B (raise it: sysctl -w " + sysctl + "=" + std::to_string(asked) +
-                  ", or install deploy/systemd/90-skein-udp.conf)");
+                  " = " + std::to_string(limit) + " B, which the kernel caps it to (raise it: sysctl -w " + sysctl +
+                  "=" + std::to_string(asked) + ", or install deploy/systemd/90-skein-udp.conf)");
   };
   const auto& transports = qos.transport().user_transports;
   for (std::size_t i = 0; i < transports.size(); ++i) {
     const auto* socket = dynamic_cast<const eprosima::fastdds::rtps::SocketTransportDescriptor*>(transports[i].get());
     if (socket == nullptr) continue;
-    const std::string name = "#" + std::to_string(i + 1);
+    // The XML transport_id is not kept in the descriptor: its place in userTransports and kind.
+    const bool udp = dynamic_cast<const eprosima::fastdds::rtps::UDPTransportDescriptor*>(socket) != nullptr;
+    const std::string name = "#" + std::to_string(i + 1) + (udp ? " (UDP)" : " (TCP)");
     check(name, "receiveBufferSize", socket->receiveBufferSize, rmem_max_bytes, "net.core.rmem_max");
     check(name, "sendBufferSize", socket->sendBufferSize, wmem_max_bytes, "net.core.wmem_max");
   }
