@@ -222,8 +222,14 @@ void Agent::startMission() {
         plan_topic_, kPlanProfile, &plan_listener_,
         [&](fdds::DataWriterQos& q) { lifespan(q.lifespan().duration); }, Scope::kRunUav);
   }
-  telemetry_writer_ =
-      dds_->writer(telemetry_topic_, kTelemetryProfile, &telemetry_listener_, {}, Scope::kRunUav);
+  telemetry_writer_ = dds_->writer(
+      telemetry_topic_, kTelemetryProfile, &telemetry_listener_,
+      [&](fdds::DataWriterQos& q) {
+        setHistoryDepth(q, telemetryHistoryDepth(q.history().depth, mission_.run.realtime,
+                                                 mission_.run.heartbeat_timeout_s, mission_.run.time_scale,
+                                                 mission_.controller.dt_s));
+      },
+      Scope::kRunUav);
   held_state_reader_ = dds_->reader(dds_->topic<msg::UavTelemetryPubSubType>(kHeldStateTopic), kStatusProfile,
                                     &held_state_in_, {}, run);
 

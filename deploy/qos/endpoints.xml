@@ -55,7 +55,9 @@
     telemetry_*  UavTelemetry: RELIABLE, KEEP_LAST 32 per UAV, TRANSIENT_LOCAL: a
                  ground station restarted with skein-ground --resume gets the
                  steps the agents flew while it was gone (lockstep: at most two;
-                 realtime: the last 32, the older ones are named lost).
+                 realtime: the last 32 or, if more, one heartbeat
+                 timeout of steps and 8: skein::dds::telemetryHistoryDepth, set
+                 per run; the older ones are named lost).
     status_*     AgentStatus: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1 per UAV,
                  AUTOMATIC liveliness, lease 2 s: the ground station names a
                  killed agent within the lease.

@@ -42,7 +42,8 @@ class GroundStation::Impl {
   struct Endpoints {
     explicit Endpoints(dds::Wakeup& w);
     void create(int domain, const std::string& dds_file, const std::string& security_dir, std::uint64_t run_id,
-                bool held_plans);
+                bool held_plans,
+                const MonitorConfig& config);
     GroundMatching matching();
 
     dds::Inbox<msg::UavTelemetry> telemetry_in;

@@ -47,14 +47,20 @@ GroundStation::Impl::Endpoints::Endpoints(Wakeup& w)
 
 // The mission and the status domain-wide, the rest in the run's partition (topics.hpp).
 void GroundStation::Impl::Endpoints::create(int domain, const std::string& dds_file,
-                                            const std::string& security_dir, std::uint64_t run_id, bool held_plans) {
+                                            const std::string& security_dir, std::uint64_t run_id, bool held_plans,
+                                            const MonitorConfig& config) {
   participant = std::make_unique<Participant>(domain, dds_file, security_dir);
   for (const std::string& shortfall : participant->bufferShortfalls()) spdlog::warn("{}", shortfall);
   Participant& p = *participant;
   p.joinRun(run_id);
   const Scope run = Scope::kRun;
-  telemetry_r =
-      p.reader(p.topic<msg::UavTelemetryPubSubType>(kTelemetryTopic), kTelemetryProfile, &telemetry_in, {}, run);
+  telemetry_r = p.reader(
+      p.topic<msg::UavTelemetryPubSubType>(kTelemetryTopic), kTelemetryProfile, &telemetry_in,
+      [&](fdds::DataReaderQos& q) {
+        setHistoryDepth(q, telemetryHistoryDepth(q.history().depth, config.realtime, config.heartbeat_timeout_s,
+                                                 config.time_scale, config.dt_s));
+      },
+      run);
   status_r = p.reader(p.topic<msg::AgentStatusPubSubType>(kStatusTopic), kStatusProfile, &status_in, {}, Scope::kUav);
   obstacles_w =
       p.writer(p.topic<msg::ObstacleMapPubSubType>(kObstaclesTopic), kObstaclesProfile, &obstacles_l, {}, run);
@@ -140,7 +146,8 @@ void GroundStation::Impl::setup() {
   makeMission();
   openOutputs();
   monitor_ = std::make_unique<RunMonitor>(monitorConfig(), run_.run_id, t0_clocks_);
-  io_.create(opt_.domain, opt_.dds_file, opt_.security_dir, run_.run_id, opt_.realtime);  // held plans: realtime only
+  io_.create(opt_.domain, opt_.dds_file, opt_.security_dir, run_.run_id, opt_.realtime,  // held plans: realtime only
+             monitorConfig());
   // Who the agents take the run's control plane from (skein-agent --ground; --spawn passes it).
   result_.ground_participant = io_.participant->key().text();
   spdlog::info("ground station participant {} (skein-agent --ground {})", result_.ground_participant,

@@ -19,7 +19,9 @@
 #include <fastrtps/attributes/SubscriberAttributes.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
+#include "skein/dds/participant.hpp"
 #include "skein/dds/profiles.hpp"
+#include "skein/dds/topics.hpp"
 
 using namespace skein;
 using namespace skein::dds;
@@ -219,3 +221,22 @@ TEST_F(QosFiles, AFileOfTheSharedProfilesIsRefusedAsAModelNamingTheSharedFile) {
 }
 
 }  // namespace
+
+// Realtime: the telemetry history holds one heartbeat timeout of steps and 8 more, so the rows of
+// a link outage the ground station rides out (the UAV not lost) all come back; lockstep keeps the
+// profile's depth (a step waits for every row anyway).
+TEST(TelemetryHistory, RealtimeDepthCoversTheHeartbeatTimeout) {
+  EXPECT_EQ(telemetryHistoryDepth(32, false, 3, 10, 0.5), 32);
+  EXPECT_EQ(telemetryHistoryDepth(32, true, 3, 10, 0.5), 68);   // 60 steps in 3 s at x10
+  EXPECT_EQ(telemetryHistoryDepth(32, true, 3, 1, 0.5), 32);    // 6 steps: the profile's is more
+  EXPECT_EQ(telemetryHistoryDepth(32, true, 3, 8, 0.5), 56);
+  EXPECT_EQ(telemetryHistoryDepth(32, true, 3.01, 10, 0.5), 69);  // a part step counts whole
+  EXPECT_EQ(telemetryHistoryDepth(32, true, 1e9, 10, 0.5), 4096);
+  EXPECT_EQ(telemetryHistoryDepth(32, true, 3, 0, 0.5), 32);    // nonsense: the profile's
+  fdds::DataWriterQos q;
+  q.resource_limits().max_instances = 136;
+  setHistoryDepth(q, 68);
+  EXPECT_EQ(q.history().depth, 68);
+  EXPECT_EQ(q.resource_limits().max_samples_per_instance, 68);
+  EXPECT_EQ(q.resource_limits().max_samples, 68 * 136);
+}

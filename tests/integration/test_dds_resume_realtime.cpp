@@ -28,8 +28,9 @@ TEST_F(GroundResumeRealtime, TheAgentsFlyOnAndTheResumedRunNamesTheRowsLostAndRe
   const auto lost = readJsonFile(dir / "dds/run_status.json");
   ASSERT_EQ(lost["state"], "running");
   ASSERT_TRUE(lost.contains("start_time_ns")) << lost.dump(2);
-  // 3 s without a ground station: 48 steps at x8, more than the 32 of the telemetry history.
-  std::this_thread::sleep_for(3s);
+  // 5 s without a ground station: 80 steps at x8, more than the 56 of the realtime telemetry
+  // history (telemetryHistoryDepth: the 3 s heartbeat timeout's 48 steps and 8).
+  std::this_thread::sleep_for(5s);
   for (auto& a : agents) ASSERT_TRUE(a->running()) << a->output();
 
   EXPECT_EQ(run({bin("skein-ground"), "--resume", (dir / "dds").string(), "--quiet", "--no-plots"}, "resumed"), 0);
@@ -42,7 +43,7 @@ TEST_F(GroundResumeRealtime, TheAgentsFlyOnAndTheResumedRunNamesTheRowsLostAndRe
   const auto& outage = status["ground_outages"][0];
   const long from = outage["from_step"].get<long>();
   const long resumed_at = outage["resumed_at_step"].get<long>();
-  EXPECT_GE(resumed_at, from + 48) << outage.dump(2);  // the clock went on
+  EXPECT_GE(resumed_at, from + 80) << outage.dump(2);  // the clock went on
   EXPECT_GT(outage["rows_recovered"].get<long>(), 0) << outage.dump(2);
   // Every UAV's rows past its history are named: one range each, from the log's end on.
   ASSERT_EQ(outage["steps_lost"].size(), 5u) << outage.dump(2);

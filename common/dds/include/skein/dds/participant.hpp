@@ -145,6 +145,15 @@ std::vector<std::string> socketBufferShortfalls(const fdds::DomainParticipantQos
 // /proc/sys/net/core/{r,w}mem_max of this host, -1 where unreadable.
 long kernelSocketBufferMax(const char* which);
 
+// Sets a KEEP_LAST endpoint's depth and the per-instance and total sample limits with it
+// (max_instances unchanged).
+template <typename Qos>
+void setHistoryDepth(Qos& q, int depth) {
+  q.history().depth = depth;
+  q.resource_limits().max_samples_per_instance = depth;
+  q.resource_limits().max_samples = depth * q.resource_limits().max_instances;
+}
+
 int matchedReaders(fdds::DataWriter* w);   // current_count of the publication-matched status
 int matchedWriters(fdds::DataReader* r);   // current_count of the subscription-matched status
 

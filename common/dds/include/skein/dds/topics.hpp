@@ -36,6 +36,17 @@ inline constexpr const char* kObstaclesProfile = "obstacles";
 inline constexpr const char* kTickProfile = "tick";
 inline constexpr const char* kPlanProfile = "plan";
 inline constexpr const char* kTelemetryProfile = "telemetry";
+// KEEP_LAST depth of the telemetry endpoints (writer and reader) for a run: the profile's (32) in
+// lockstep; in realtime at least the steps of one heartbeat timeout plus 8, so that the rows an
+// agent flew while its link was down come back when it returns before the ground station loses
+// the UAV (a longer silence loses it, and its rejoin names the rows missed). Capped at 4096.
+inline int telemetryHistoryDepth(int profile_depth, bool realtime, double heartbeat_timeout_s, double time_scale,
+                                 double dt_s) {
+  if (!realtime || !(dt_s > 0) || !(time_scale > 0) || !(heartbeat_timeout_s > 0)) return profile_depth;
+  const double steps = heartbeat_timeout_s * time_scale / dt_s;
+  const int needed = steps >= 4088 ? 4096 : static_cast<int>(steps + 0.999999) + 8;
+  return needed > profile_depth ? needed : profile_depth;
+}
 inline constexpr const char* kStatusProfile = "status";
 
 // The endpoint profiles above are in this file (endpointsFileFor), shared by every communication
