@@ -50,6 +50,12 @@ process::Child startDiscoveryServer(const E2eOptions& o, int domain, const std::
   return server;
 }
 
+void stopDiscoveryServer(process::Child& server) {
+  if (server.pid() <= 0) return;
+  server.signalGroup(SIGINT);
+  server.waitFor(std::chrono::milliseconds(5000));  // then killed and reaped by its destructor
+}
+
 json rowOf(const RunResult& r, const fs::path& out, int agents, const std::string& discovery,
            const std::string& exchange, bool& ok) {
   const json status = readJsonFile(out / "run_status.json");
@@ -106,10 +112,7 @@ DdsRun runOne(const E2eOptions& o, const std::string& scenario, int agents, cons
   // The ground station's own files; --spawn gives each agent its directory beside them.
   if (!keys_dir.empty()) argv.insert(argv.end(), {"--security", keys_dir + "/ground"});
   const RunResult r = runGround(argv, fs::path(o.work_dir) / (name + ".log"), limit_s);
-  if (server.pid() > 0) {
-    server.signalGroup(SIGTERM);
-    server.wait();
-  }
+  stopDiscoveryServer(server);
   run.row = rowOf(r, out, agents, discovery, exchange, run.ok);
   run.row["security"] = keys_dir.empty() ? "plain" : "secure";
   if (!run.ok)

@@ -6,9 +6,8 @@
 
 #include <csignal>
 #include <fstream>
-#include <stdexcept>
-#include <regex>
 #include <sstream>
+#include <stdexcept>
 
 #include "bench_dds_floor.hpp"
 #include "bench_runs.hpp"
@@ -62,8 +61,8 @@ std::string crossHostServerProfile(const E2eOptions& o, const std::string& addre
   const std::string server = "<address>10.77.77.5</address>", server_port = "<port>11811</port>";
   if (text.find(server) == std::string::npos || text.find(server_port) == std::string::npos)
     throw std::runtime_error(o.deploy_dir + "/dds/hosts-discovery-server.xml: no " + server + " or " + server_port);
-  text = std::regex_replace(text, std::regex(server), "<address>" + address + "</address>");
-  text = std::regex_replace(text, std::regex(server_port), "<port>" + std::to_string(port) + "</port>");
+  text.replace(text.find(server), server.size(), "<address>" + address + "</address>");
+  text.replace(text.find(server_port), server_port.size(), "<port>" + std::to_string(port) + "</port>");
   std::ofstream(file) << text;
   return file.string();
 }
@@ -157,8 +156,7 @@ void runFleet(const E2eOptions& o, const std::string& arrow, int& domain, json& 
       setup.n = n;
       process::Child server = startDiscoveryServer(o, setup.domain, name + "_dds_floor", setup.dds_file);
       const json dds_floor = measureDdsFloor(setup, n, solve_us, 400);
-      server.signalGroup(SIGTERM);
-      server.wait();
+      stopDiscoveryServer(server);
       one.row["dds_floor"] = dds_floor;
       if (dds_floor.is_object() && one.row.contains("step_us")) {
         one.row["step_vs_dds_floor"] = one.row["step_us"].get<double>() / dds_floor["step_p50_us"].get<double>();

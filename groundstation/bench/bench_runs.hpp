@@ -21,6 +21,9 @@ struct DdsRun {
 // A discovery server of the run's own (its port from the domain) and a copy of the profile
 // that points at it, written to `dds`.
 process::Child startDiscoveryServer(const E2eOptions& o, int domain, const std::string& name, std::string& dds);
+// Ends it with SIGINT, the signal on which fast-discovery-server removes its shared-memory segments
+// (SIGTERM leaves them in /dev/shm), and reaps it.
+void stopDiscoveryServer(process::Child& server);
 
 // bench.json's row of a run, from what it measured and wrote (`ok`: it completed).
 nlohmann::json rowOf(const RunResult& r, const std::filesystem::path& out, int agents, const std::string& discovery,

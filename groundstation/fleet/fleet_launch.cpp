@@ -45,10 +45,11 @@ void reapEnded(std::vector<Running>& all) {
   }
 }
 
-// Every child still running: SIGTERM to its group, SIGKILL after 2 s.
+// Every child still running: SIGTERM to its group (SIGINT to the discovery server, which removes
+// its shared-memory segments only then: SIGTERM leaves ~0.5 MB in /dev/shm per run), SIGKILL after 2 s.
 void stopAll(std::vector<Running>& all) {
   for (Running& r : all)
-    if (!r.exit && r.child.running()) r.child.signalGroup(SIGTERM);
+    if (!r.exit && r.child.running()) r.child.signalGroup(r.command->role == "discovery-server" ? SIGINT : SIGTERM);
   for (Running& r : all)
     if (!r.exit) {
       r.exit = r.child.terminate(milliseconds(2000));

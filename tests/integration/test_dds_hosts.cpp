@@ -128,6 +128,8 @@ TEST_F(DdsHosts, LockstepAcrossHostsWithDiscoveryServerOnItsOwnHostMatchesSkeinS
   Process ds(bed.on(5, {server, "-i", "0", "-l", bed.address(5), "-p", "11811"}), log("server"));
   flyAcrossHosts(bed, 97, bed.profile("hosts-discovery-server.xml"), {false, true});
   EXPECT_FALSE(ds.code().has_value()) << "the discovery server ended: " << ds.output();
+  ds.signal(SIGINT);  // fast-discovery-server removes its /dev/shm segments on SIGINT only
+  ds.wait(5s);
 }
 
 }  // namespace

@@ -54,6 +54,8 @@ TEST_F(DdsRun, DiscoveryServerProfileRunsThePaperArrow) {
   ASSERT_EQ(run(ground(28, "out", {"--spawn", "--quiet", "--dds", profile, "--plan-exchange", "direct"}), "ground"),
             0);
   EXPECT_EQ(readJsonFile(dir / "out/summary.json")["steps"], 400);
+  ds.signal(SIGINT);  // fast-discovery-server removes its /dev/shm segments on SIGINT only
+  ds.wait(5s);
 }
 
 // Samples with non-finite or out-of-range fields (from another participant, with the run's id)

@@ -146,12 +146,13 @@ std::vector<std::string> socketBufferShortfalls(const fdds::DomainParticipantQos
 long kernelSocketBufferMax(const char* which);
 
 // Sets a KEEP_LAST endpoint's depth and the per-instance and total sample limits with it
-// (max_instances unchanged).
+// (max_instances unchanged; unlimited instances, <= 0, leave the total unlimited too).
 template <typename Qos>
 void setHistoryDepth(Qos& q, int depth) {
   q.history().depth = depth;
   q.resource_limits().max_samples_per_instance = depth;
-  q.resource_limits().max_samples = depth * q.resource_limits().max_instances;
+  const int instances = q.resource_limits().max_instances;
+  q.resource_limits().max_samples = instances > 0 ? depth * instances : -1;
 }
 
 int matchedReaders(fdds::DataWriter* w);   // current_count of the publication-matched status

@@ -1,5 +1,7 @@
 #pragma once
 // Topic and QoS-profile names shared by skein-agent and skein-ground (deploy/qos/).
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -43,9 +45,9 @@ inline constexpr const char* kTelemetryProfile = "telemetry";
 inline int telemetryHistoryDepth(int profile_depth, bool realtime, double heartbeat_timeout_s, double time_scale,
                                  double dt_s) {
   if (!realtime || !(dt_s > 0) || !(time_scale > 0) || !(heartbeat_timeout_s > 0)) return profile_depth;
-  const double steps = heartbeat_timeout_s * time_scale / dt_s;
-  const int needed = steps >= 4088 ? 4096 : static_cast<int>(steps + 0.999999) + 8;
-  return needed > profile_depth ? needed : profile_depth;
+  const double steps = std::ceil(heartbeat_timeout_s * time_scale / dt_s);
+  const int needed = steps >= 4088 ? 4096 : static_cast<int>(steps) + 8;
+  return std::max(needed, profile_depth);
 }
 inline constexpr const char* kStatusProfile = "status";
 
