@@ -32,12 +32,13 @@ if(SKEIN_FUZZ)
 endif()
 
 add_subdirectory(common)
-add_subdirectory(groundstation)
 if(SKEIN_WITH_DDS)
   add_subdirectory(idl)
   add_subdirectory(common/dds)  # skein_dds: the DDS glue above the pure core
 endif()
 add_subdirectory(agent)  # its protocol core is pure: built (and unit-tested) without DDS too
+add_subdirectory(groundstation)
+add_subdirectory(tools)
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()

@@ -2,89 +2,93 @@ find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
 
+# support/: the fixtures the tests of every folder share.
+add_library(skein_test_support INTERFACE)
+target_include_directories(skein_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+
 add_executable(skein_unit_tests
-  test_vehicle.cpp
-  test_reference.cpp
-  test_penalties.cpp
-  test_neighbour.cpp
-  test_nmpc.cpp
-  test_scenario.cpp
-  test_scenario_validation.cpp
-  test_initial_states.cpp
-  test_params_table.cpp
-  test_scenario_ranges.cpp
-  test_start_feasibility.cpp
-  test_safety.cpp
-  test_formup_guide.cpp
-  test_arrival_envelope.cpp
-  test_escape_side.cpp
-  test_metrics.cpp
-  test_metrics_text.cpp
-  test_obstacle_schedule.cpp
-  test_agent_session.cpp
-  test_agent_session_end.cpp
-  test_run_monitor.cpp
-  test_run_monitor_end.cpp
-  test_identity_ground.cpp
-  test_identity_agent.cpp
-  test_origin_agent.cpp
-  test_origin_ground.cpp
-  test_run_monitor_rejoin.cpp
-  test_run_monitor_hosts.cpp
-  test_agent_rejoin.cpp
-  test_held_plan.cpp
-  test_process.cpp
-  test_run_files.cpp
+  model/test_vehicle.cpp
+  model/test_reference.cpp
+  controller/test_penalties.cpp
+  controller/test_neighbour.cpp
+  controller/test_nmpc.cpp
+  scenario/test_scenario.cpp
+  scenario/test_scenario_validation.cpp
+  scenario/test_initial_states.cpp
+  controller/test_params_table.cpp
+  scenario/test_scenario_ranges.cpp
+  safety/test_start_feasibility.cpp
+  safety/test_safety.cpp
+  controller/test_formup_guide.cpp
+  controller/test_arrival_envelope.cpp
+  controller/test_escape_side.cpp
+  eval/test_metrics.cpp
+  eval/test_metrics_text.cpp
+  scenario/test_obstacle_schedule.cpp
+  agent/test_agent_session.cpp
+  agent/test_agent_session_end.cpp
+  groundstation/test_run_monitor.cpp
+  groundstation/test_run_monitor_end.cpp
+  groundstation/test_identity_ground.cpp
+  agent/test_identity_agent.cpp
+  agent/test_origin_agent.cpp
+  groundstation/test_origin_ground.cpp
+  groundstation/test_run_monitor_rejoin.cpp
+  groundstation/test_run_monitor_hosts.cpp
+  agent/test_agent_rejoin.cpp
+  uav/test_held_plan.cpp
+  groundstation/test_process.cpp
+  groundstation/test_run_files.cpp
 )
-# skein_groundstation: the run's files (run_files.hpp), streamed and replaced atomically.
-target_link_libraries(skein_unit_tests PRIVATE skein::common skein::agent_session skein::run_monitor
-                      skein::process skein_groundstation GTest::gtest_main)
+# skein_results: the run's files (run_files.hpp), streamed and replaced atomically.
+target_link_libraries(skein_unit_tests PRIVATE skein::common skein::agent_session skein::monitor
+                      skein::process skein_results skein_test_support GTest::gtest_main)
 target_compile_definitions(skein_unit_tests PRIVATE
   SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # A ground station restarted with --resume: the agent's hold, the resumed monitor, the files read back.
-target_sources(skein_unit_tests PRIVATE test_agent_session_hold.cpp test_run_monitor_resume.cpp
-               test_run_monitor_resume_realtime.cpp test_run_resume.cpp)
+target_sources(skein_unit_tests PRIVATE agent/test_agent_session_hold.cpp groundstation/test_run_monitor_resume.cpp
+               groundstation/test_run_monitor_resume_realtime.cpp groundstation/test_run_resume.cpp)
 # skein-fleet's fleet file and command lines (skein_fleet: pure, nothing is started).
-target_sources(skein_unit_tests PRIVATE test_fleet.cpp)
+target_sources(skein_unit_tests PRIVATE tools/test_fleet.cpp)
 target_link_libraries(skein_unit_tests PRIVATE skein::fleet)
 gtest_discover_tests(skein_unit_tests DISCOVERY_TIMEOUT 60)
 
 # The LSQ subproblem of SLSQP against NLopt's original (the vendored C core is internal).
-add_executable(skein_slsqp_tests test_slsqp.cpp)
-target_link_libraries(skein_slsqp_tests PRIVATE skein::common skein_slsqp_core GTest::gtest_main)
+add_executable(skein_slsqp_tests controller/test_slsqp.cpp)
+target_link_libraries(skein_slsqp_tests PRIVATE skein::common skein_slsqp_core skein_test_support GTest::gtest_main)
 gtest_discover_tests(skein_slsqp_tests DISCOVERY_TIMEOUT 60)
 
 # Heap allocations while solving (the allocator is interposed in this executable only).
-add_executable(skein_allocation_tests test_allocations.cpp)
-target_link_libraries(skein_allocation_tests PRIVATE skein::common skein_allocation_counter GTest::gtest_main)
+add_executable(skein_allocation_tests eval/test_allocations.cpp)
+target_link_libraries(skein_allocation_tests PRIVATE skein::common skein_allocation_counter skein_test_support GTest::gtest_main)
 # The scenarios' folder: __FILE__ is relative under a compiler cache's base_dir, so not a way to it.
 target_compile_definitions(skein_allocation_tests PRIVATE SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(skein_allocation_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(skein_scenario_tests test_scenarios.cpp)
-target_link_libraries(skein_scenario_tests PRIVATE skein::common GTest::gtest_main)
+add_executable(skein_scenario_tests eval/test_scenarios.cpp)
+target_link_libraries(skein_scenario_tests PRIVATE skein::common skein_test_support GTest::gtest_main)
 target_compile_definitions(skein_scenario_tests PRIVATE SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(skein_scenario_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # The scenario generator of N UAVs (scale runs), the interaction filter on its scenarios, and
 # skein-scenario. The CLI tests start the programs through skein::process (support/run_command.hpp).
-add_executable(skein_generator_tests test_scenario_generator.cpp test_interaction_filter.cpp test_scenario_cli.cpp)
-target_link_libraries(skein_generator_tests PRIVATE skein::common skein::process GTest::gtest_main)
+add_executable(skein_generator_tests scenario/test_scenario_generator.cpp eval/test_interaction_filter.cpp tools/test_scenario_cli.cpp)
+target_link_libraries(skein_generator_tests PRIVATE skein::common skein::process skein_test_support GTest::gtest_main)
 target_compile_definitions(skein_generator_tests PRIVATE SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SKEIN_SCENARIO_BIN="$<TARGET_FILE:skein-scenario>")
 add_dependencies(skein_generator_tests skein-scenario)
 gtest_discover_tests(skein_generator_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(skein_cli_tests test_cli.cpp)
-target_link_libraries(skein_cli_tests PRIVATE skein::common skein::process GTest::gtest_main
+add_executable(skein_cli_tests tools/test_cli.cpp)
+target_link_libraries(skein_cli_tests PRIVATE skein::common skein::process skein_test_support GTest::gtest_main
                       nlohmann_json::nlohmann_json)  # log_columns.hpp
 target_compile_definitions(skein_cli_tests PRIVATE SKEIN_SIM_BIN="$<TARGET_FILE:skein-sim>")
 add_dependencies(skein_cli_tests skein-sim)
 gtest_discover_tests(skein_cli_tests DISCOVERY_TIMEOUT 60)
 
 # skein-sweep (Monte-Carlo campaigns) over skein-sim runs of paper_arrow.
-add_executable(skein_sweep_tests test_sweep.cpp)
-target_link_libraries(skein_sweep_tests PRIVATE skein_groundstation skein::process GTest::gtest_main
+add_executable(skein_sweep_tests tools/test_sweep.cpp)
+target_link_libraries(skein_sweep_tests PRIVATE skein_results skein::process skein_test_support GTest::gtest_main
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(skein_sweep_tests PRIVATE SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SKEIN_SWEEP_BIN="$<TARGET_FILE:skein-sweep>" SKEIN_SIM_BIN="$<TARGET_FILE:skein-sim>")
@@ -92,11 +96,11 @@ add_dependencies(skein_sweep_tests skein-sweep skein-sim)
 gtest_discover_tests(skein_sweep_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
 # Figures (drawn by gnuplot, read back with libpng) and the run report's verdicts on synthetic run
-# data (test_report.cpp reaches the report's internals, plot_internal.hpp).
+# data (groundstation/test_report.cpp reaches the report's internals, plot_internal.hpp).
 find_package(PNG REQUIRED)
-add_executable(skein_plot_tests test_plots.cpp test_report.cpp)
-target_include_directories(skein_plot_tests PRIVATE ${PROJECT_SOURCE_DIR}/groundstation/lib)
-target_link_libraries(skein_plot_tests PRIVATE skein_groundstation skein::process PNG::PNG GTest::gtest_main)
+add_executable(skein_plot_tests groundstation/test_plots.cpp groundstation/test_report.cpp)
+target_include_directories(skein_plot_tests PRIVATE ${PROJECT_SOURCE_DIR}/groundstation/results/src)
+target_link_libraries(skein_plot_tests PRIVATE skein_results skein::process PNG::PNG skein_test_support GTest::gtest_main)
 target_compile_options(skein_plot_tests PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(skein_plot_tests PRIVATE
   SKEIN_SIM_BIN="$<TARGET_FILE:skein-sim>"

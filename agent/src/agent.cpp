@@ -9,7 +9,7 @@
 #include "skein/dds/paths.hpp"
 #include "skein/dds/profiles.hpp"
 #include "skein/dds/topics.hpp"
-#include "skein/percentile.hpp"
+#include "skein/model/percentile.hpp"
 #include "skeinPubSubTypes.h"
 
 namespace skein::agent {

@@ -22,7 +22,7 @@
 #include "skein/dds/signals.hpp"
 #include "skein/dds/convert.hpp"
 #include "skein/dds/latency.hpp"
-#include "skein/uav.hpp"
+#include "skein/uav/uav.hpp"
 
 namespace skein::agent {
 

@@ -9,7 +9,7 @@
 #include "samples.hpp"
 #include "sample_properties.hpp"
 #include "skein/dds/convert.hpp"
-#include "skein/held_plan.hpp"
+#include "skein/uav/held_plan.hpp"
 #include "skein/dds/type_support.hpp"
 #include "skeinPubSubTypes.h"
 

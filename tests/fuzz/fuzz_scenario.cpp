@@ -6,8 +6,8 @@
 #include <string>
 
 #include "fuzz_support.hpp"
-#include "skein/params_table.hpp"
-#include "skein/scenario.hpp"
+#include "skein/controller/params_table.hpp"
+#include "skein/scenario/scenario.hpp"
 
 namespace {
 

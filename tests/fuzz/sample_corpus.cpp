@@ -8,8 +8,8 @@
 
 #include "samples.hpp"
 #include "skein/dds/convert.hpp"
-#include "skein/held_plan.hpp"
-#include "skein/reference.hpp"
+#include "skein/uav/held_plan.hpp"
+#include "skein/model/reference.hpp"
 #include "skeinPubSubTypes.h"
 
 namespace {

@@ -6,7 +6,7 @@
 
 #include "fuzz_support.hpp"
 #include "skein/dds/convert.hpp"
-#include "skein/params_table.hpp"
+#include "skein/controller/params_table.hpp"
 #include "skein.h"
 #include <nlohmann/json.hpp>
 

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "fuzz_support.hpp"
-#include "skein/scenario.hpp"
+#include "skein/scenario/scenario.hpp"
 
 namespace skein::fuzz {
 

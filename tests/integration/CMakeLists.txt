@@ -23,9 +23,9 @@ target_link_libraries(skein_forger PRIVATE skein_dds CLI11::CLI11)
 
 add_executable(skein_integration_tests test_dds_lockstep.cpp test_dds_lifecycle.cpp test_dds_inputs.cpp
   test_dds_obstacle_maps.cpp test_dds_outputs.cpp test_dds_identity.cpp test_dds_validation.cpp test_dds_rejoin.cpp)
-# skein::common for the names of the log.csv columns (log_columns.hpp); skein_groundstation for
+# skein::common for the names of the log.csv columns (log_columns.hpp); skein_results for
 # readJsonFile: the tests drive the programs from outside.
-target_link_libraries(skein_integration_tests PRIVATE skein_groundstation skein::common skein::process GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(skein_integration_tests PRIVATE skein_results skein::common skein::process GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(skein_integration_tests PRIVATE
   SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SKEIN_BIN_DIR="$<TARGET_FILE_DIR:skein-ground>"
@@ -48,7 +48,7 @@ gtest_discover_tests(skein_integration_tests DISCOVERY_TIMEOUT 60
 # Across hosts: network namespaces of deploy/hosts.sh (root only; skip elsewhere saying why),
 # packet captures with tcpdump (domains 95 .. 99).
 add_executable(skein_hosts_tests test_dds_hosts.cpp test_dds_link_faults.cpp)
-target_link_libraries(skein_hosts_tests PRIVATE skein_groundstation skein::common skein::process GTest::gtest_main
+target_link_libraries(skein_hosts_tests PRIVATE skein_results skein::common skein::process GTest::gtest_main
   nlohmann_json::nlohmann_json)
 target_compile_definitions(skein_hosts_tests PRIVATE
   SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

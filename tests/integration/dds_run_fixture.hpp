@@ -17,8 +17,8 @@
 #include <nlohmann/json.hpp>
 
 #include "process.hpp"
-#include "skein/log_columns.hpp"
-#include "skein/run_output.hpp"
+#include "skein/eval/log_columns.hpp"
+#include "skein/results/run_output.hpp"
 
 namespace skein::test {
 

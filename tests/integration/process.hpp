@@ -17,7 +17,7 @@
 #include <thread>
 #include <vector>
 
-#include "skein/process.hpp"
+#include "skein/process/process.hpp"
 
 namespace skein::test {
 

@@ -11,8 +11,8 @@
 
 #include "skein/dds/profiles.hpp"
 #include "skein/dds/convert.hpp"
-#include "skein/params_table.hpp"
-#include "skein/simulation.hpp"
+#include "skein/controller/params_table.hpp"
+#include "skein/eval/simulation.hpp"
 #include "skeinPubSubTypes.h"
 
 using namespace skein;

@@ -2,8 +2,8 @@
 // against the map in force at its step, and skein-sim flies the same updates, bit for bit the
 // lockstep distributed run.
 #include "dds_run_fixture.hpp"
-#include "skein/obstacle.hpp"
-#include "skein/scenario.hpp"
+#include "skein/model/obstacle.hpp"
+#include "skein/scenario/scenario.hpp"
 
 namespace skein::test {
 namespace {

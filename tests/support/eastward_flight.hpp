@@ -1,8 +1,8 @@
 #pragma once
 // Hand-made geometries of the safe mode's form-up tests: the reference point flying east at
 // 150 m/s, and a UAV's state from its position, heading and speed.
-#include "skein/reference.hpp"
-#include "skein/types.hpp"
+#include "skein/model/reference.hpp"
+#include "skein/model/types.hpp"
 
 namespace skein::test {
 

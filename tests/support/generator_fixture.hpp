@@ -6,7 +6,7 @@
 #include <sstream>
 #include <string>
 
-#include "skein/scenario_generator.hpp"
+#include "skein/scenario/scenario_generator.hpp"
 
 namespace skein::test {
 

@@ -8,8 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "skein/metrics.hpp"
-#include "skein/scenario.hpp"
+#include "skein/eval/metrics.hpp"
+#include "skein/scenario/scenario.hpp"
 
 namespace skein::test {
 

@@ -3,7 +3,7 @@
 // slot a few hundred metres off, optionally with obstacles ahead and a neighbour to avoid.
 #include <random>
 
-#include "skein/nmpc.hpp"
+#include "skein/controller/nmpc.hpp"
 
 namespace skein::testing_support {
 

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "skein/process.hpp"
+#include "skein/process/process.hpp"
 
 namespace skein::test {
 

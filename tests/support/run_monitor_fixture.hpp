@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "skein/ground/run_monitor.hpp"
+#include "skein/monitor/run_monitor.hpp"
 
 namespace skein::test {
 

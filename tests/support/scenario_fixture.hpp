@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "skein/scenario.hpp"
+#include "skein/scenario/scenario.hpp"
 
 namespace skein::test {
 

@@ -2,7 +2,7 @@
 // Participants for the identity tests: key(n) is participant n (keys order as n does).
 #include <cstdint>
 
-#include "skein/sender_key.hpp"
+#include "skein/protocol/sender_key.hpp"
 
 namespace skein::test {
 

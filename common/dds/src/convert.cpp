@@ -8,7 +8,7 @@
 #include <type_traits>
 
 #include "skein/dds/topics.hpp"
-#include "skein/params_table.hpp"
+#include "skein/controller/params_table.hpp"
 #include "convert_checks.hpp"
 
 namespace skein::dds {

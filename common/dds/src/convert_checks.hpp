@@ -10,8 +10,8 @@
 #include <type_traits>
 
 #include "skein/dds/convert.hpp"
-#include "skein/scenario_ranges.hpp"  // isValidUtf8: what the JSON writers accept
-#include "skein/types.hpp"
+#include "skein/scenario/scenario_ranges.hpp"  // isValidUtf8: what the JSON writers accept
+#include "skein/model/types.hpp"
 #include "skein.h"
 
 namespace skein::dds::detail {

@@ -17,7 +17,7 @@
 
 #include "skein/dds/paths.hpp"
 #include "skein/dds/topics.hpp"
-#include "skein/scenario_ranges.hpp"
+#include "skein/scenario/scenario_ranges.hpp"
 
 namespace skein::dds {
 

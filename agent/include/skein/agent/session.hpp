@@ -19,12 +19,12 @@
 #include <string>
 #include <vector>
 
-#include "skein/neighbour.hpp"
-#include "skein/now.hpp"
-#include "skein/obstacle.hpp"
-#include "skein/reference.hpp"
-#include "skein/rejected_writers.hpp"
-#include "skein/sender_key.hpp"
+#include "skein/controller/neighbour.hpp"
+#include "skein/model/now.hpp"
+#include "skein/model/obstacle.hpp"
+#include "skein/model/reference.hpp"
+#include "skein/protocol/rejected_writers.hpp"
+#include "skein/protocol/sender_key.hpp"
 
 namespace skein::agent {
 

@@ -8,12 +8,12 @@
 #include <vector>
 
 #include "skein.h"
-#include "skein/metrics.hpp"
-#include "skein/neighbour.hpp"
-#include "skein/obstacle.hpp"
-#include "skein/reference.hpp"
-#include "skein/scenario.hpp"
-#include "skein/uav.hpp"
+#include "skein/eval/metrics.hpp"
+#include "skein/controller/neighbour.hpp"
+#include "skein/model/obstacle.hpp"
+#include "skein/model/reference.hpp"
+#include "skein/scenario/scenario.hpp"
+#include "skein/uav/uav.hpp"
 
 namespace skein::dds {
 

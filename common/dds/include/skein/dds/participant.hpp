@@ -23,7 +23,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "skein/dds/error.hpp"
-#include "skein/sender_key.hpp"
+#include "skein/protocol/sender_key.hpp"
 #include "skein/dds/type_support.hpp"
 
 namespace skein::dds {

@@ -6,7 +6,7 @@
 #include <fastdds/rtps/attributes/PropertyPolicy.h>
 
 #include "skein/dds/error.hpp"
-#include "skein/neighbour.hpp"
+#include "skein/controller/neighbour.hpp"
 
 namespace skein::dds {
 

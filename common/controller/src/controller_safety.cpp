@@ -1,0 +1,168 @@
+// Safe mode's hard rows of one UAV's problem (SafetyRow): the separating planes with each
+// neighbour, and the clearance of each near obstacle along an escape turn away from it, with the
+// choice of that turn's side.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "skein/controller/controller.hpp"
+#include "skein/controller/escape_side.hpp"
+
+namespace skein {
+
+namespace {
+// Obstacle rows are sampled: every step of the horizon, every second beyond (and the last);
+// 1 s of flight is at most 200 m, whose chord cuts into a circle of radius R by 200^2 / 8R
+// (12 m at R = 400 m), inside the margin.
+bool sampledStep(int s, int N, int L_esc) { return s <= N || s % 2 == 0 || s == L_esc; }
+}  // namespace
+
+void FormationController::addSafetyRows(const std::vector<Obstacle>& obstacles,
+                                        const NeighbourView* neighbours, int num_neighbours,
+                                        const InputSequence& guess) {
+  // Only rows that could bind are added (safetyReach_m, from the warm start), then sorted as
+  // evaluateSafetyRows walks them: rows at s <= N, then each continuation beyond N, by step.
+  NmpcProblem& pb = problem_;
+  EscapeTurns turns;
+  turns.start = solver_.project(last_command_, guess);
+  pb.num_safety_rows = 0;
+  out_.safety_rows_truncated = false;
+  out_.hemmed = false;
+  committed_escape_ = -1;
+  addPlaneRows(neighbours, num_neighbours, turns.start);
+  turns.num_planes = pb.num_safety_rows;
+  addObstacleRows(obstacles, turns);
+  sortSafetyRows();
+  out_.safety_rows = pb.num_safety_rows;
+}
+
+void FormationController::addSafetyRow(const SafetyRow& row) {
+  NmpcProblem& pb = problem_;
+  if (pb.num_safety_rows < kMaxSafetyRows) pb.safety_rows[pb.num_safety_rows++] = row;
+  else out_.safety_rows_truncated = true;
+}
+
+void FormationController::addPlaneRows(const NeighbourView* neighbours, int num_neighbours,
+                                       const InputSequence& start) {
+  // Neighbours, on the nominal look-ahead (what both UAVs publish).
+  const NmpcProblem& pb = problem_;
+  const SafetyParams& sp = params_.safety;
+  const int L = sp.lookahead_steps;
+  const double dt = params_.dt_s;
+  if (num_neighbours > 0) solver_.predictLookahead(pb.state, start, pb.tail, L, lookahead_);
+  for (int j = 0; j < num_neighbours; ++j) {
+    const NeighbourView& nb = neighbours[j];
+    // The share of the separation this UAV keeps: half, but a UAV hemmed in by an obstacle (one
+    // side left to turn away to: ControlOutput::hemmed, published as the plan's obstacle mode)
+    // keeps a fifth and the other four fifths, as the paper's priority favours a UAV in obstacle
+    // mode. Both UAVs read the flags from the same two plans of stamp k', so their shares add up
+    // to the whole separation.
+    const bool mine_hemmed = nb.has_own && nb.own_obstacle_active;
+    const bool other_hemmed = nb.priority.obstacle_active;
+    const double share = mine_hemmed == other_hemmed ? 0.5 : (mine_hemmed ? 0.2 : 0.8);
+    for (int s = 1; s <= L; ++s) {
+      // The plane through the midpoint of the two plans of stamp k', normal from the
+      // neighbour's towards this UAV's: both UAVs keeping separation / 2 on their side keeps
+      // the pair separation apart whatever each of them plans now (Buffered Voronoi Cells in
+      // time, Zhou et al. 2017; MADER's separating planes).
+      const Position mine = nb.has_own ? nb.own_aligned[s] : lookahead_[s].head<2>();
+      const Position other = nb.aligned[s];
+      const Position d = mine - other;
+      const double dist = d.norm();
+      if (!(dist < sp.separation_m + 2 * safetyReach_m(params_, (s + nb.age_steps) * dt)))
+        continue;
+      if (dist < 1e-6) continue;  // no direction: the penalty and the next step separate them
+      const Position n = d / dist;
+      const Position mid = 0.5 * (mine + other);
+      addSafetyRow({SafetyRow::kPlane, s, LookaheadKind::kNominal, n.x(), n.y(),
+                    n.dot(mid) + share * sp.separation_m, nb.id});
+      if ((out_.num_avoiding == 0 || out_.avoiding_ids[out_.num_avoiding - 1] != nb.id) &&
+          out_.num_avoiding < kMaxAvoidedNeighbours)
+        out_.avoiding_ids[out_.num_avoiding++] = nb.id;
+    }
+  }
+}
+
+const LookaheadStates& FormationController::escapeTurn(int side, EscapeTurns& turns) {
+  // side 0: left, 1: right; predicted once per step, when an obstacle first asks for it.
+  const NmpcProblem& pb = problem_;
+  LookaheadStates& x = side == 0 ? escape_left_ : escape_right_;
+  if (!turns.predicted[side]) {
+    solver_.predictEscape(pb.state, turns.start,
+                          side == 0 ? LookaheadKind::kEscapeLeft : LookaheadKind::kEscapeRight,
+                          params_.safety.obstacle_lookahead_steps, x);
+    turns.predicted[side] = true;
+    double v = 0;
+    for (int r = 0; r < turns.num_planes; ++r) {
+      const SafetyRow& row = pb.safety_rows[r];
+      v = std::max(v, row.bound_m - (row.ax * x[row.s][kX] + row.ay * x[row.s][kY]));
+    }
+    turns.plane_violation[side] = v;
+  }
+  return x;
+}
+
+void FormationController::addObstacleRows(const std::vector<Obstacle>& obstacles,
+                                          EscapeTurns& turns) {
+  // Obstacles, on an escape turn away from each (SafetyRow), sampled (sampledStep).
+  const NmpcProblem& pb = problem_;
+  const SafetyParams& sp = params_.safety;
+  const int N = params_.horizon, L_esc = sp.obstacle_lookahead_steps;
+  const double dt = params_.dt_s;
+  const int num_obstacles = std::min<int>(static_cast<int>(obstacles.size()), kMaxActiveObstacles);
+  double tightest = std::numeric_limits<double>::infinity();
+  for (int o = 0; o < num_obstacles; ++o) {
+    const Obstacle& ob = obstacles[static_cast<std::size_t>(o)];
+    const double bound = ob.radius_m + sp.obstacle_margin_m;
+    // Beyond any reach of the look-ahead: no rows, and the side is chosen afresh next time.
+    const double reach = L_esc * dt * params_.bounds.speed_max_mps;
+    if ((pb.state.head<2>() - ob.centre()).norm() - bound > reach) {
+      escape_side_[o] = -1;
+      continue;
+    }
+    double clear[2], slack[2];  // least clearance of each side's escape, and beyond the reach
+    for (int side = 0; side < 2; ++side) {
+      const LookaheadStates& x = escapeTurn(side, turns);
+      clear[side] = slack[side] = std::numeric_limits<double>::infinity();
+      for (int s = 1; s <= L_esc; ++s) {
+        if (!sampledStep(s, N, L_esc)) continue;
+        const double c = (x[s].head<2>() - ob.centre()).norm() - bound;
+        clear[side] = std::min(clear[side], c);
+        slack[side] = std::min(slack[side], c - 2 * safetyReach_m(params_, s * dt));
+      }
+    }
+    const int side = chooseEscapeSide(
+        {escape_side_[o], {clear[0], clear[1]},
+         {turns.plane_violation[0], turns.plane_violation[1]},
+         slotSideOf(pb.state.head<2>(), ob.centre(), side_goal_)});
+    escape_side_[o] = side;
+    if (slack[side] >= 0) continue;  // cannot bind
+    if (clear[1 - side] < 0) out_.hemmed = true;
+    if (clear[side] < tightest) {  // the escape the flown plan continues into (committedPlan)
+      tightest = clear[side];
+      committed_escape_ = side;
+    }
+    const LookaheadKind tail = side == 0 ? LookaheadKind::kEscapeLeft : LookaheadKind::kEscapeRight;
+    for (int s = 1; s <= L_esc; ++s)
+      if (sampledStep(s, N, L_esc))
+        addSafetyRow({SafetyRow::kCircle, s, tail, ob.x_m, ob.y_m, bound, o});
+  }
+}
+
+void FormationController::sortSafetyRows() {
+  // Insertion sort (stable, no allocation) by group, then step.
+  NmpcProblem& pb = problem_;
+  const int N = params_.horizon;
+  auto key = [&](const SafetyRow& r) {
+    return (r.s <= N ? 0 : 1 + static_cast<int>(r.tail)) * (kMaxObstacleLookahead + 1) + r.s;
+  };
+  for (int i = 1; i < pb.num_safety_rows; ++i) {
+    const SafetyRow row = pb.safety_rows[i];
+    const int k = key(row);
+    int j = i - 1;
+    for (; j >= 0 && key(pb.safety_rows[j]) > k; --j) pb.safety_rows[j + 1] = pb.safety_rows[j];
+    pb.safety_rows[j + 1] = row;
+  }
+}
+
+}  // namespace skein

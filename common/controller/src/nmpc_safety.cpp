@@ -1,0 +1,276 @@
+// Safe mode's part of the NMPC: the look-ahead beyond the horizon (nominal tail, escape turns)
+// and the hard separation and clearance rows evaluated on it, with their Jacobian.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "skein/controller/nmpc.hpp"
+
+namespace skein {
+
+namespace {
+constexpr double kSafetyRowScale_m = 100;  // safety rows enter SLSQP in units of 100 m
+}  // namespace
+
+InputVector NmpcSolver::tailCommand(const LookaheadTail& tail, const InputSequence& u,
+                                    const StateVector& x, int s, double* droll_dheading) const {
+  const int N = params_.horizon;
+  const double target = tail.heading_rad + tail.turn_rate_radps * (s - N) * params_.dt_s;
+  const double raw = tail.roll_rad + kTailHeadingGain * wrapAngle(target - x[kHeading]);
+  const double lim = params_.bounds.roll_max_rad;
+  InputVector cmd;
+  cmd << u[N - 1][kCmdSpeed], std::clamp(raw, -lim, lim);
+  if (droll_dheading) *droll_dheading = std::abs(raw) < lim ? -kTailHeadingGain : 0.0;
+  return cmd;
+}
+
+void NmpcSolver::predictLookahead(const StateVector& s0, const InputSequence& u,
+                                  const LookaheadTail& tail, int steps,
+                                  LookaheadStates& states) const {
+  const int N = params_.horizon;
+  states[0] = s0;
+  for (int s = 0; s < steps; ++s) {
+    if (s < N)
+      states[s + 1] = model_.step(states[s], u[s], params_.dt_s, params_.solver.model_substeps);
+    else
+      states[s + 1] = model_.step(states[s], tailCommand(tail, u, states[s], s, nullptr),
+                                  params_.dt_s, 1);
+  }
+}
+
+InputVector NmpcSolver::escapeCommand(LookaheadKind kind, const InputVector& previous,
+                                      bool ramping[2]) const {
+  const double target[2] = {params_.bounds.speed_min_mps,
+                            kind == LookaheadKind::kEscapeLeft ? -params_.bounds.roll_max_rad
+                                                               : params_.bounds.roll_max_rad};
+  const double step[2] = {params_.speedStepMax(), params_.rollStepMax()};
+  InputVector cmd;
+  for (int i = 0; i < 2; ++i) {
+    const double d = target[i] - previous[i];
+    ramping[i] = std::abs(d) > step[i];
+    cmd[i] = ramping[i] ? previous[i] + (d > 0 ? step[i] : -step[i]) : target[i];
+  }
+  return cmd;
+}
+
+void NmpcSolver::predictEscape(const StateVector& s0, const InputSequence& u, LookaheadKind kind,
+                               int steps, LookaheadStates& states) const {
+  const int N = params_.horizon;
+  states[0] = s0;
+  InputVector cmd = u[N - 1];
+  bool ramping[2];
+  for (int s = 0; s < steps; ++s) {
+    if (s < N) {
+      states[s + 1] = model_.step(states[s], u[s], params_.dt_s, params_.solver.model_substeps);
+    } else {
+      cmd = escapeCommand(kind, cmd, ramping);
+      states[s + 1] = model_.step(states[s], cmd, params_.dt_s, 1);
+    }
+  }
+}
+
+namespace {
+// d value / d p of a row at position x, and its value.
+double rowValue(const SafetyRow& row, const StateVector& x, double& gx, double& gy) {
+  if (row.kind == SafetyRow::kPlane) {
+    gx = row.ax;
+    gy = row.ay;
+    return row.ax * x[kX] + row.ay * x[kY];
+  }
+  const double dx = x[kX] - row.ax, dy = x[kY] - row.ay;
+  const double d = std::hypot(dx, dy);
+  gx = d > 1e-9 ? dx / d : 0.0;
+  gy = d > 1e-9 ? dy / d : 0.0;
+  return d;
+}
+}  // namespace
+
+void NmpcSolver::evaluateSafetyRows(const NmpcProblem& pb, const double* z, double* result,
+                                    double* jac) {
+  // Safe mode's hard constraints on positions of the look-ahead, c(z) <= 0 in units
+  // of kSafetyRowScale_m, with d s / d z carried forward (tangent RK4). Rows come grouped as
+  // buildProblem sorts them: every row at s <= N first (one pass over the horizon), then the
+  // rows beyond N of each continuation (one pass each, from s(k+N)), each group by step.
+  const int N = params_.horizon;
+  for (int s = 0; s < N; ++s) {
+    u_[s][0] = z[2 * s] * scale_[2 * s];
+    u_[s][1] = z[2 * s + 1] * scale_[2 * s + 1];
+  }
+  int r = 0;
+  const StateVector x_n = evaluateHorizonRows(pb, r, result, jac);
+  while (r < pb.num_safety_rows) {
+    const int start = r;
+    evaluateContinuationRows(pb, r, x_n, result, jac);
+    if (r == start) ++r;  // malformed group (cannot happen: rows are sorted): skip it
+  }
+}
+
+void NmpcSolver::evaluateRowsAt(const NmpcProblem& pb, int& r, int s, LookaheadKind tail,
+                                const StateVector& x, double* result, double* jac) const {
+  // The rows from r on that sit at step s of this pass (at s <= N every continuation shares it).
+  const int n = 2 * params_.horizon;
+  for (; r < pb.num_safety_rows && pb.safety_rows[r].s == s &&
+         (s <= params_.horizon || pb.safety_rows[r].tail == tail);
+       ++r) {
+    const SafetyRow& row = pb.safety_rows[r];
+    double gx = 0, gy = 0;
+    const double value = rowValue(row, x, gx, gy);
+    result[r] = (row.bound_m - value) / kSafetyRowScale_m;
+    if (jac) {
+      double* g = jac + static_cast<std::ptrdiff_t>(r) * n;
+      for (int c = 0; c < n; ++c)
+        g[c] = -(gx * sens_[5 * c + kX] + gy * sens_[5 * c + kY]) * scale_[c] / kSafetyRowScale_m;
+    }
+  }
+}
+
+StateVector NmpcSolver::evaluateHorizonRows(const NmpcProblem& pb, int& r, double* result,
+                                            double* jac) {
+  // The horizon, shared by every continuation; leaves d s(k+N) / d u in sens_n_.
+  const int N = params_.horizon, n = 2 * N;
+  const int substeps = params_.solver.model_substeps;
+  const bool predicted = horizonPredicted(pb.state, u_);
+  const bool recorded = predicted && horizon_recorded_;
+  StateVector x = pb.state;
+  if (jac) std::fill(sens_.begin(), sens_.begin() + 5 * n, 0.0);
+  for (int s = 1; s <= N; ++s) {
+    if (jac) {
+      std::fill(du_.begin(), du_.begin() + 2 * n, 0.0);
+      du_[2 * (2 * (s - 1))] = 1.0;          // speed command of u(s-1)
+      du_[2 * (2 * (s - 1) + 1) + 1] = 1.0;  // roll command of u(s-1)
+      // s(k+s) depends on u(k..k+s-1) only: the later columns stay zero, untouched.
+      if (recorded) {
+        model_.tangentRecorded(&tape_[static_cast<std::size_t>((s - 1) * 4 * substeps)],
+                               params_.dt_s, substeps, sens_.data(), 2 * s, du_.data());
+        x = states_[s];
+      } else {
+        x = model_.stepTangent(x, u_[s - 1], params_.dt_s, substeps, sens_.data(), 2 * s,
+                               du_.data());
+      }
+    } else {
+      x = predicted ? states_[s] : model_.step(x, u_[s - 1], params_.dt_s, substeps);
+    }
+    evaluateRowsAt(pb, r, s, LookaheadKind::kNominal, x, result, jac);
+  }
+  if (jac) std::copy(sens_.begin(), sens_.begin() + 5 * n, sens_n_.begin());
+  return x;
+}
+
+void NmpcSolver::noteHorizonPrediction(const StateVector& s0, const InputSequence& u,
+                                       bool recorded) {
+  predicted_from_ = s0;
+  predicted_inputs_ = u;
+  horizon_predicted_ = true;
+  horizon_recorded_ = recorded;
+}
+
+bool NmpcSolver::horizonPredicted(const StateVector& s0, const InputSequence& u) const {
+  const std::size_t inputs = sizeof(InputVector) * static_cast<std::size_t>(params_.horizon);
+  return horizon_predicted_ && std::memcmp(s0.data(), predicted_from_.data(), sizeof(StateVector)) == 0 &&
+         std::memcmp(u.data(), predicted_inputs_.data(), inputs) == 0;
+}
+
+bool NmpcSolver::ContinuationRecord::matches(const StateVector& x_n, const InputVector& u_last,
+                                             const LookaheadTail& t, int needed) const {
+  return valid && steps >= needed && std::memcmp(from.data(), x_n.data(), sizeof(StateVector)) == 0 &&
+         std::memcmp(held.data(), u_last.data(), sizeof(InputVector)) == 0 &&
+         std::memcmp(&tail, &t, sizeof(LookaheadTail)) == 0;
+}
+
+void NmpcSolver::evaluateContinuationRows(const NmpcProblem& pb, int& r, const StateVector& x_n,
+                                          double* result, double* jac) {
+  // The group of rows from r on: one continuation beyond N, flown from s(k+N). Beyond N the
+  // inputs act only through s(k+N) and u(k+N-1), and x, y do not feed back into (2.1): the
+  // tangent carries 5 columns (d s / d (psi, v, gamma)(k+N), d s / d u(k+N-1)) instead of 2N,
+  // composed with d s(k+N) / d u at the steps that hold rows (composeContinuation).
+  const int N = params_.horizon;
+  const LookaheadKind tail = pb.safety_rows[r].tail;
+  int last = pb.safety_rows[r].s;
+  for (int q = r; q < pb.num_safety_rows && pb.safety_rows[q].tail == tail; ++q)
+    last = std::max(last, pb.safety_rows[q].s);
+  ContinuationRecord& rec = continuation_[static_cast<std::size_t>(tail)];
+  const bool replay = rec.matches(x_n, u_[N - 1], pb.tail, last - N);
+  if (!replay) {
+    rec.valid = true;
+    rec.from = x_n;
+    rec.held = u_[N - 1];
+    rec.tail = pb.tail;
+    rec.steps = last - N;
+  }
+  StateVector x = x_n;
+  if (jac) {
+    std::fill(basis_.begin(), basis_.end(), 0.0);
+    basis_[5 * kBasisHeading + kHeading] = 1.0;
+    basis_[5 * kBasisSpeed + kSpeed] = 1.0;
+    basis_[5 * kBasisRoll + kRoll] = 1.0;
+  }
+  InputVector cmd = u_[N - 1];
+  bool follows[2] = {true, true};
+  for (int s = N + 1; s <= last; ++s) {
+    ContinuationStep& st = rec.step[static_cast<std::size_t>(s - N - 1)];
+    if (!replay) {
+      st.ramping[0] = st.ramping[1] = false;
+      st.droll_dheading = 0;
+      if (tail == LookaheadKind::kNominal) {
+        cmd = tailCommand(pb.tail, u_, x, s - 1, &st.droll_dheading);
+        st.ramping[0] = true;  // the held speed command of u(k+N-1)
+      } else {
+        // A component follows u(k+N-1) only while it has moved at its rate limit ever since N.
+        bool now[2];
+        cmd = escapeCommand(tail, cmd, now);
+        follows[0] = follows[0] && now[0];
+        follows[1] = follows[1] && now[1];
+        st.ramping[0] = follows[0];
+        st.ramping[1] = follows[1];
+      }
+      st.state = model_.stepRecorded(x, cmd, params_.dt_s, 1, st.stages);
+    }
+    x = st.state;
+    if (jac) {
+      for (int c = 0; c < kBasisColumns; ++c) {
+        du_[2 * c] = st.ramping[0] && c == kBasisSpeedCommand ? 1.0 : 0.0;
+        du_[2 * c + 1] = tail == LookaheadKind::kNominal
+                             ? st.droll_dheading * basis_[5 * c + kHeading]
+                             : (st.ramping[1] && c == kBasisRollCommand ? 1.0 : 0.0);
+      }
+      model_.tangentRecorded(st.stages, params_.dt_s, 1, basis_.data(), kBasisColumns, du_.data());
+      if (r < pb.num_safety_rows && pb.safety_rows[r].s == s) composeContinuation();
+    }
+    evaluateRowsAt(pb, r, s, tail, x, result, jac);
+  }
+}
+
+void NmpcSolver::composeContinuation() {
+  // d p(k+s) / d u = d p / d s(k+N) . d s(k+N) / d u + d p / d u(k+N-1): the x, y rows of sens_,
+  // all evaluateRowsAt reads.
+  const int n = 2 * params_.horizon;
+  const int speed_cmd = n - 2, roll_cmd = n - 1;  // the columns of u(k+N-1)
+  for (int c = 0; c < n; ++c) {
+    const double* sn = sens_n_.data() + 5 * c;
+    for (int q = kX; q <= kY; ++q) {
+      double v = sn[q] + basis_[5 * kBasisHeading + q] * sn[kHeading] +
+                 basis_[5 * kBasisSpeed + q] * sn[kSpeed] + basis_[5 * kBasisRoll + q] * sn[kRoll];
+      if (c == speed_cmd) v += basis_[5 * kBasisSpeedCommand + q];
+      if (c == roll_cmd) v += basis_[5 * kBasisRollCommand + q];
+      sens_[5 * c + q] = v;
+    }
+  }
+}
+
+double NmpcSolver::safetyViolation(const NmpcProblem& pb, const InputSequence& u) {
+  if (pb.num_safety_rows == 0) return -std::numeric_limits<double>::infinity();
+  std::array<double, 2 * kMaxHorizon> z{};
+  for (int s = 0; s < params_.horizon; ++s) {
+    z[2 * s] = u[s][0] / scale_[2 * s];
+    z[2 * s + 1] = u[s][1] / scale_[2 * s + 1];
+  }
+  std::array<double, kMaxSafetyRows> rows{};
+  evaluateSafetyRows(pb, z.data(), rows.data(), nullptr);
+  double worst = -std::numeric_limits<double>::infinity();
+  for (int r = 0; r < pb.num_safety_rows; ++r) worst = std::max(worst, rows[r] * kSafetyRowScale_m);
+  return worst;
+}
+
+}  // namespace skein

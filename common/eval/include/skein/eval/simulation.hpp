@@ -1,0 +1,44 @@
+#pragma once
+// The in-process simulator: every UAV its own UavAgentCore, plans exchanged only through each
+// receiver's delay model, exactly as the distributed system does it, in lockstep.
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "skein/scenario/obstacle_schedule.hpp"
+#include "skein/scenario/scenario.hpp"
+#include "skein/uav/uav.hpp"
+
+namespace skein {
+
+// The UAVs of a scenario, each with its controller, vehicle and delay model, as the in-process
+// run flies them (the benchmark and the allocation tests fly them step by step themselves).
+std::vector<std::unique_ptr<UavAgentCore>> makeUavs(const Scenario& scenario,
+                                                    const DelayModelParams& delay);
+
+class InProcessSimulation {
+ public:
+  // `obstacle_updates`: maps replacing the scenario's from their step on (--obstacles-at), flown
+  // from exactly that step, as a lockstep distributed run does.
+  InProcessSimulation(const Scenario& scenario, const DelayModelParams& delay,
+                      std::vector<ObstacleUpdate> obstacle_updates = {});
+  bool done() const { return k_ >= steps_; }
+  std::int64_t currentStep() const { return k_; }
+  int steps() const { return steps_; }
+  // Advances every UAV by one period and delivers their plans to each other.
+  void step();
+  const std::vector<StepRecord>& records() const { return records_; }
+  const std::vector<std::unique_ptr<UavAgentCore>>& uavs() const { return uavs_; }
+
+ private:
+  Scenario scenario_;
+  ReferenceTrajectory reference_;
+  ObstacleSchedule obstacles_;
+  std::vector<std::unique_ptr<UavAgentCore>> uavs_;
+  std::vector<ReferencePoint> window_;
+  std::vector<StepRecord> records_;
+  std::int64_t k_ = 0;
+  int steps_ = 0;
+};
+
+}  // namespace skein

@@ -1,0 +1,38 @@
+#include "skein/eval/simulation.hpp"
+
+#include <utility>
+
+namespace skein {
+
+std::vector<std::unique_ptr<UavAgentCore>> makeUavs(const Scenario& scenario,
+                                                    const DelayModelParams& delay) {
+  std::vector<std::unique_ptr<UavAgentCore>> uavs;
+  for (const UavSpec& u : scenario.uavs)
+    uavs.push_back(std::make_unique<UavAgentCore>(u.id, u.offset, u.initial, scenario.controller,
+                                                  DelayModel(delay)));
+  return uavs;
+}
+
+InProcessSimulation::InProcessSimulation(const Scenario& scenario, const DelayModelParams& delay,
+                                         std::vector<ObstacleUpdate> obstacle_updates)
+    : scenario_(scenario),
+      reference_(scenario.reference),
+      obstacles_(scenario.obstacles, std::move(obstacle_updates)),
+      uavs_(makeUavs(scenario, delay)),
+      steps_(scenario.steps()) {
+  records_.reserve(static_cast<std::size_t>(steps_) * uavs_.size());
+}
+
+void InProcessSimulation::step() {
+  if (done()) return;
+  reference_.window(k_, scenario_.horizon, scenario_.dt_s, window_);
+  // Every UAV solves step k from plans stamped k-1 or older, as they would in parallel...
+  for (auto& uav : uavs_) records_.push_back(uav->step(k_, window_, obstacles_.at(k_)));
+  // ...then the plans of step k reach everybody (each receiver's delay model decides the rest).
+  for (auto& sender : uavs_)
+    for (auto& receiver : uavs_)
+      if (receiver != sender) receiver->receivePlan(sender->plan());
+  ++k_;
+}
+
+}  // namespace skein

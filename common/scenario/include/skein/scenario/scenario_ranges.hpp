@@ -1,0 +1,121 @@
+#pragma once
+// The range of every scenario key outside the controller's table (params_table.hpp), and why.
+// The loader reads each value against its entry here, the --qos reader reads the delay model's
+// skein.delay.* properties against the same delay entries, and the README's table of scenario
+// ranges is printed from this list (ScenarioRanges.ReadmeListsTheTable).
+#include <cstddef>
+#include <string>
+
+#include "skein/model/range.hpp"
+
+namespace skein {
+
+struct ScenarioKeyRange {
+  const char* key;   // "uavs[].initial.x_m": [] stands for every element of the list
+  const char* unit;
+  Range range;       // in the file's unit
+  const char* rule;  // when the range depends on other keys: the README's text for it, else null
+  const char* why;
+};
+
+// Positions, offsets and distances of a scenario: within 1000 km of the origin.
+inline constexpr double kMaxCoordinateM = 1e6;
+// Two UAVs closer than this many collision radii (2 d_M, the summary's collision distance) collide.
+inline constexpr double kCollisionRadii = 2;
+// A scenario name travels in the Mission's string<64> (idl/skein.idl) and into summary.json.
+inline constexpr std::size_t kMaxNameBytes = 64;
+
+namespace scenario_ranges_detail {
+inline constexpr Range kCoordinate = Range::closed(-kMaxCoordinateM, kMaxCoordinateM);
+inline constexpr Range kHeading = Range::closed(-360, 360);
+inline constexpr const char* kWhyCoordinate =
+    "a flat local frame (2.2): 1000 km out, the Earth's curvature is 78 km off it; 1e300 flew `inf`";
+inline constexpr const char* kWhyHeading = "a bearing: more than one turn either way is a typo";
+inline constexpr const char* kWhyExtent = "within one scenario's extent";
+inline constexpr const char* kWhyTime = "longer than any run can be (duration_s)";
+inline constexpr const char* kWhyDelay =
+    "the plan reader keeps max_steps + 2 plans; the same bounds hold in the --qos file";
+}  // namespace scenario_ranges_detail
+
+inline constexpr ScenarioKeyRange kScenarioRanges[] = {
+    {"name", "", Range::any(), "UTF-8, 1 to 64 bytes",
+     "it travels in the Mission's string<64> and into summary.json"},
+    {"seed", "", Range::any(), "[0, 18446744073709551615]", "any 64-bit seed"},
+    {"duration_s", "s", Range::positive(), "> 0, whole periods of dt_s, periods × UAVs ≤ 2000000",
+     "every record of a run is held until it ends"},
+    {"reference.x_m", "m", scenario_ranges_detail::kCoordinate, nullptr,
+     scenario_ranges_detail::kWhyCoordinate},
+    {"reference.y_m", "m", scenario_ranges_detail::kCoordinate, nullptr,
+     scenario_ranges_detail::kWhyCoordinate},
+    {"reference.heading_deg", "deg", scenario_ranges_detail::kHeading, nullptr,
+     scenario_ranges_detail::kWhyHeading},
+    {"reference.speed_mps", "m/s", Range::positive(), "[speed_min_mps, speed_max_mps]",
+     "the controller's speed bounds"},
+    {"reference.turns[].from_s", "s", Range::closed(0, 1e8), nullptr, scenario_ranges_detail::kWhyTime},
+    {"reference.turns[].to_s", "s", Range::atMost(1e8), "(from_s, 100000000]; turns do not overlap",
+     scenario_ranges_detail::kWhyTime},
+    {"reference.turns[].rate_radps", "rad/s", Range::closed(-1, 1), nullptr,
+     "1 rad/s at 100 m/s is a 10 g turn: no UAV follows a faster reference"},
+    {"obstacles[].x_m", "m", scenario_ranges_detail::kCoordinate, nullptr,
+     scenario_ranges_detail::kWhyCoordinate},
+    {"obstacles[].y_m", "m", scenario_ranges_detail::kCoordinate, nullptr,
+     scenario_ranges_detail::kWhyCoordinate},
+    {"obstacles[].radius_m", "m", Range::leftOpen(0, 1e5), nullptr, scenario_ranges_detail::kWhyExtent},
+    {"uavs[].id", "", Range::nonNegative(), "≥ 0 (an int), unique", "the UAV's name on every topic"},
+    {"uavs[].offset_m", "m", scenario_ranges_detail::kCoordinate,
+     "each of [right, forward] in [-1000000, 1000000]; slots ≥ 2 collision_radius_m apart",
+     "two UAVs in slots closer than 2 d_M collide once in formation"},
+    {"uavs[].initial.x_m", "m", scenario_ranges_detail::kCoordinate,
+     "[-1000000, 1000000]; starts ≥ 2 collision_radius_m apart, outside every obstacle",
+     "closer is a collision at step 0"},
+    {"uavs[].initial.y_m", "m", scenario_ranges_detail::kCoordinate, nullptr,
+     scenario_ranges_detail::kWhyCoordinate},
+    {"uavs[].initial.heading_deg", "deg", scenario_ranges_detail::kHeading, nullptr,
+     scenario_ranges_detail::kWhyHeading},
+    {"uavs[].initial.speed_mps", "m/s", Range::positive(), "[speed_min_mps, speed_max_mps]",
+     "the controller's speed bounds"},
+    {"uavs[].initial.roll_deg", "deg", Range::any(), "[-roll_max_deg, roll_max_deg]",
+     "the controller's roll bound"},
+    {"delay.max_steps", "steps", Range::closed(0, 20), nullptr, scenario_ranges_detail::kWhyDelay},
+    {"delay.min_steps", "steps", Range::closed(0, 20), "[0, max_steps]", scenario_ranges_detail::kWhyDelay},
+    {"delay.drop_probability", "", Range::closed(0, 1), nullptr, "a probability"},
+    {"delay.seed", "", Range::any(), "[0, 18446744073709551615]", "any 64-bit seed"},
+    {"formation_tolerance_m", "m", Range::leftOpen(0, 1e4), nullptr, scenario_ranges_detail::kWhyExtent},
+    {"formation_hold_s", "s", Range::leftOpen(0, 1e8), nullptr, scenario_ranges_detail::kWhyTime},
+    {"random_init.behind_m", "m", scenario_ranges_detail::kCoordinate, nullptr,
+     scenario_ranges_detail::kWhyCoordinate},
+    {"random_init.ahead_m", "m", scenario_ranges_detail::kCoordinate, "[-behind_m, 1000000]",
+     scenario_ranges_detail::kWhyCoordinate},
+    {"random_init.half_width_m", "m", Range::closed(0, kMaxCoordinateM), nullptr,
+     scenario_ranges_detail::kWhyCoordinate},
+    {"random_init.heading_spread_deg", "deg", Range::closed(0, 180), nullptr,
+     "a spread around the reference heading: 180 is every heading"},
+    {"random_init.speed_min_mps", "m/s", Range::leftOpen(0, 500), nullptr,
+     "as controller.bounds.speed_min_mps"},
+    {"random_init.speed_max_mps", "m/s", Range::atMost(500), "[speed_min_mps, 500]",
+     "as controller.bounds.speed_max_mps"},
+    {"random_init.min_obstacle_clearance_m", "m", Range::closed(0, kMaxCoordinateM), nullptr,
+     scenario_ranges_detail::kWhyExtent},
+    {"random_init.max_attempts", "", Range::closed(1, 1e8), nullptr, "a bound that still ends the draw"},
+};
+
+// The upper bound of `key`'s range, at compile time (static_asserts against other constants).
+constexpr double scenarioRangeHi(const char* key) {
+  for (const ScenarioKeyRange& k : kScenarioRanges) {
+    std::size_t i = 0;
+    while (k.key[i] != '\0' && k.key[i] == key[i]) ++i;
+    if (k.key[i] == '\0' && key[i] == '\0') return k.range.hi;
+  }
+  return 0;
+}
+
+// The range of `key` (as listed, "uavs[].initial.x_m"); std::logic_error for a key not listed.
+const Range& scenarioRange(const char* key);
+
+// The README's table of the scenario keys' ranges (markdown rows with a header).
+std::string scenarioRangeTable();
+
+// Whether `text` is well-formed UTF-8 (no overlong forms, no surrogates, at most U+10FFFF).
+bool isValidUtf8(const std::string& text);
+
+}  // namespace skein

@@ -1,0 +1,338 @@
+// Scenario generator for N UAVs: slots (V or grid), obstacles scaled to the formation, a start
+// box about the formation with the base's margins, seeded initial states. See
+// scenario_generator.hpp.
+//
+// Why this geometry:
+// - Slot spacing. paper_arrow's slots are 500 m apart (2.5 d_D): formed neighbours sit outside
+//   each other's 2 d_D zone, so the inter-UAV penalty is off in formation. The generator keeps
+//   that spacing and refuses one at or below 2 d_D.
+// - Why a wedge and not two ever longer arms. The slots must be flyable in the base's turn: a
+//   slot x metres to the side of the reference point flies at about v_r (1 + x w_r / v_r), and
+//   one y metres ahead or behind adds w_r y across. With paper_arrow's w_r = 0.02 rad/s and
+//   100 <= v <= 200 m/s, |x| must stay well below 2.5 km. A V with N = 50 UAVs on two arms would
+//   be 12 km wide; the wedge of the same 50 UAVs is 4.5 km wide and 3.9 km deep, and its extent
+//   grows like sqrt(N) like the grid's.
+// - Obstacles moved about the reference path, not about a point: the formation meets each
+//   obstacle at the same time into the mission as in the base (form-up, before the turn), and
+//   the gap it flies through (paper_arrow: between O1 and O3) widens with it. Scaling about the
+//   reference start instead would move O3 of paper_arrow 16 km down the path for N = 50, into
+//   the turn.
+// - Radii kept by default ("shift"): what decides whether a UAV gets round an obstacle is in
+//   absolute metres (turn radius ~4 km at 150 m/s and 30 deg, l_D = 2 km, l_M = 100 m), not
+//   relative to the formation. With radii scaled ("scale", kept as an option) the generated
+//   N = 10..50 runs had 14..88 incursion rows: a UAV skirting a 1.5..4.5 km obstacle leaves
+//   obstacle mode as soon as its heading line clears the edge by l_M and turns back in. Moving
+//   each obstacle out by the growth of the half-width on its side keeps the base's gaps between
+//   the outer slots' tracks and the obstacles' edges.
+// - Obstacles never move inwards (shift >= 0, scale >= 1): fewer UAVs than the base's fly the
+//   base's obstacles; scale ratios within 1 % of 1 are taken as 1, so the base's own formation,
+//   rounded to 0.1 m, keeps the base's obstacles exactly.
+// - Start box: the formation's footprint grown by the base's margins. What decides how long a
+//   UAV takes to form is its distance to its slot, so the box is kept about the formation, not
+//   scaled: its edges are the formation's rearmost, foremost and outermost slots (reference
+//   frame, t = 0) plus how far the base's box reaches beyond the base's formation (paper_arrow:
+//   2712 m behind its rear slots, 77 m short of its tip, 2000 m beyond its wings). The box's area
+//   per UAV falls as N grows (paper_arrow 3.5 km^2; 64 UAVs 1.0 km^2 in a V, 0.7 km^2 on a
+//   grid), still far from what UAVs 2 d_D apart fill (a 200 m disc each, 0.13 km^2: 13-17 %),
+//   so the draw succeeds for every N up to 64 (tested: both layouts, seeds 1..20; N = 100 of the
+//   fleet benchmark rows, seed 1, too).
+//   The earlier law, the base's box times sqrt(N / N_base) on every side (the base's area per
+//   UAV), started N = 50's UAVs up to ~10 km behind their slots, and 13-18 of 50 never formed in
+//   200 s. Start-to-slot distance at t = 0 (km, mean / max over seeds 1..20), earlier -> this:
+//     N =  5   v 1.9 / 3.3 -> 1.9 / 3.3    grid 1.9 / 3.5 -> 1.9 / 3.4
+//     N = 10   v 2.6 / 4.6 -> 1.8 / 3.3    grid 2.7 / 4.9 -> 2.0 / 3.7
+//     N = 20   v 3.7 / 6.3 -> 1.8 / 3.4    grid 3.6 / 6.4 -> 1.9 / 3.7
+//     N = 50   v 5.8 / 9.7 -> 1.8 / 3.8    grid 5.8 / 10.2 -> 2.0 / 4.2
+//   The draw itself is drawInitialStates: at least 2 d_D apart, at least
+//   min_obstacle_clearance_m outside every obstacle, not in obstacle mode at t = 0, and no UAV
+//   in unavoidable conflict (start_feasibility.hpp), then assigned to the slots so that the
+//   straight ways to them do not cross.
+//
+// What skein-sim made of the earlier, scaled boxes (paper_arrow base, paper_delay's d_max = 2,
+// the paper-mode controller): at N = 50 most seeds had some collision steps (v seeds
+// 1..7: 0, 6, 4, 12, 3, 21, 0; grid: 3, 8, 19, 16, 12, 7, 1) and 31-32 of 50 UAVs formed in
+// 200 s: UAVs still kilometres from their slots met at 200 m/s during form-up, and most of the
+// far ones did not reach their slots in 200 s. Neither a 5 deg heading spread, a box centred on
+// the reference start, a deeper narrower box of the same area nor 650 m slot spacing removed
+// them (tried on seeds 1..3).
+
+#include "skein/scenario/scenario_generator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "scenario_document.hpp"
+#include "skein/controller/controller.hpp"  // kMaxNeighbours
+
+namespace skein {
+
+namespace {
+
+constexpr int kMaxGeneratedUavs = kMaxNeighbours;
+using scenario_document::rounded;
+
+[[noreturn]] void badOption(const std::string& option, const std::string& value,
+                            const std::string& expected) {
+  throw std::invalid_argument("option " + option + ": value '" + value + "': expected " +
+                              expected);
+}
+
+double extentOf(const std::vector<FormationOffset>& slots) {
+  double e = 0;
+  for (const FormationOffset& o : slots) e = std::max(e, std::hypot(o.right_m, o.forward_m));
+  return e;
+}
+
+// How far a formation reaches behind, ahead of and to the side of the reference point.
+struct Footprint {
+  double rear_m = 0, front_m = 0, half_width_m = 0;  // max of -forward, forward, |right|
+};
+Footprint footprintOf(const std::vector<FormationOffset>& slots) {
+  Footprint f;
+  f.rear_m = f.front_m = -std::numeric_limits<double>::infinity();
+  for (const FormationOffset& o : slots) {
+    f.rear_m = std::max(f.rear_m, -o.forward_m);
+    f.front_m = std::max(f.front_m, o.forward_m);
+    f.half_width_m = std::max(f.half_width_m, std::abs(o.right_m));
+  }
+  return f;
+}
+
+// Smallest distance between two slots of the base, or 0 for a single UAV.
+double smallestSlotDistance(const std::vector<UavSpec>& uavs) {
+  double best = 0;
+  for (std::size_t i = 0; i < uavs.size(); ++i)
+    for (std::size_t j = i + 1; j < uavs.size(); ++j) {
+      const double d = std::hypot(uavs[i].offset.right_m - uavs[j].offset.right_m,
+                                  uavs[i].offset.forward_m - uavs[j].offset.forward_m);
+      if (best == 0 || d < best) best = d;
+    }
+  return best;
+}
+
+// The reference path as a polyline: a long straight run-up behind the start (obstacles behind
+// the start, like paper_arrow's O2, project onto it) and the reference point every second.
+std::vector<Position> referencePolyline(const Scenario& base) {
+  ReferenceTrajectory ref(base.reference);
+  std::vector<Position> pts;
+  const ReferencePoint start = ref.at(0.0);
+  const Position h0(std::sin(start.heading_rad), std::cos(start.heading_rad));
+  pts.push_back(Position(start.x_m, start.y_m) - 1e6 * h0);
+  const int n = std::max(1, static_cast<int>(std::ceil(base.duration_s)));
+  for (int i = 0; i <= n; ++i) {
+    const ReferencePoint p = ref.at(base.duration_s * i / n);
+    pts.emplace_back(p.x_m, p.y_m);
+  }
+  return pts;
+}
+
+Position nearestOnPolyline(const std::vector<Position>& pts, const Position& c,
+                           Position* tangent = nullptr) {
+  Position best = pts.front();
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+    const Position a = pts[i], ab = pts[i + 1] - pts[i];
+    const double len2 = ab.squaredNorm();
+    const double t = len2 > 0 ? std::clamp((c - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    const Position q = a + t * ab;
+    const double d2 = (c - q).squaredNorm();
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best = q;
+      if (tangent && len2 > 0) *tangent = ab / std::sqrt(len2);
+    }
+  }
+  return best;
+}
+
+double distanceToPolyline(const std::vector<Position>& pts, const Position& c) {
+  return (c - nearestOnPolyline(pts, c)).norm();
+}
+
+}  // namespace
+
+FormationLayout parseFormationLayout(const std::string& name) {
+  if (name == "v") return FormationLayout::kV;
+  if (name == "grid") return FormationLayout::kGrid;
+  badOption("--layout", name, "'v' or 'grid'");
+}
+
+ObstacleScaling parseObstacleScaling(const std::string& name) {
+  if (name == "shift") return ObstacleScaling::kShift;
+  if (name == "scale") return ObstacleScaling::kScale;
+  badOption("--obstacles", name, "'shift' or 'scale'");
+}
+
+std::vector<FormationOffset> formationSlots(int n, FormationLayout layout, double spacing_m) {
+  if (n < 1) badOption("--uavs", std::to_string(n), "at least 1");
+  if (!(std::isfinite(spacing_m) && spacing_m > 0))
+    badOption("--spacing-m", rounded(spacing_m, 1e-9), "a positive number");
+  std::vector<FormationOffset> out;
+  out.reserve(static_cast<std::size_t>(n));
+  if (layout == FormationLayout::kV) {
+    // Triangular lattice: row r holds r + 1 slots, spacing apart, row_step behind row r - 1.
+    const double row_step = spacing_m * std::sqrt(3.0) / 2.0;
+    int last_row = 0;
+    while ((last_row + 1) * (last_row + 2) / 2 < n) ++last_row;
+    // The reference point at the centroid of the full wedge (the paper's arrow: tip 577 m ahead).
+    const double tip = 2.0 / 3.0 * last_row * row_step;
+    for (int r = 0; static_cast<int>(out.size()) < n; ++r) {
+      // Ends first, then inwards: left, right, second from left, second from right, ...
+      for (int lo = 0, hi = r; lo <= hi && static_cast<int>(out.size()) < n; ++lo, --hi) {
+        out.push_back({(lo - r / 2.0) * spacing_m, tip - r * row_step});
+        if (hi != lo && static_cast<int>(out.size()) < n)
+          out.push_back({(hi - r / 2.0) * spacing_m, tip - r * row_step});
+      }
+    }
+  } else {
+    const int cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n)) - 1e-12));
+    const int rows = (n + cols - 1) / cols;
+    for (int q = 0; q < rows; ++q) {
+      const int count = std::min(cols, n - q * cols);
+      const double forward = ((rows - 1) / 2.0 - q) * spacing_m;
+      for (int j = 0; j < count; ++j) out.push_back({(j - (count - 1) / 2.0) * spacing_m, forward});
+    }
+  }
+  // Rounded to 0.1 m, as a scenario file holds them.
+  for (FormationOffset& o : out) {
+    o.right_m = std::round(o.right_m * 10) / 10 + 0.0;
+    o.forward_m = std::round(o.forward_m * 10) / 10 + 0.0;
+  }
+  return out;
+}
+
+namespace {
+
+// The slot spacing: the option's, or the base's smallest slot distance to 10 m (paper_arrow's
+// offsets are rounded to 1 m: its 500 m lattice measures 499.1 m); above 2 d_D.
+double slotSpacing(const Scenario& base, const GeneratorOptions& opt) {
+  const double d_d = base.controller.inter_uav.protection_radius_m;
+  double spacing = opt.spacing_m > 0 ? opt.spacing_m
+                                     : std::round(smallestSlotDistance(base.uavs) / 10) * 10;
+  if (spacing == 0) spacing = 2.5 * d_d;  // a one-UAV base: the paper's 2.5 d_D
+  if (!(spacing > 2 * d_d)) {
+    badOption(opt.spacing_m > 0 ? "--spacing-m" : "--base", rounded(spacing, 0.1),
+              "a slot spacing above 2 d_D = " + rounded(2 * d_d, 0.1) +
+                  " m (formed neighbours would sit inside each other's protection zones)");
+  }
+  return spacing;
+}
+
+// The base's obstacle i moved for the formation (see the top of this file), rounded to 0.1 m.
+Obstacle movedObstacle(const Scenario& base, const std::string& base_source, std::size_t i,
+                       const std::vector<Position>& path, const GeneratorOptions& opt,
+                       double scale, double shift_left, double shift_right) {
+  const Obstacle& o = base.obstacles[i];
+  const Position c = o.centre();
+  Position tangent;
+  const Position q = nearestOnPolyline(path, c, &tangent);
+  const Position d = c - q;  // from the path out to the centre
+  Position nc = c;
+  double radius = o.radius_m;
+  if (opt.obstacles == ObstacleScaling::kScale) {
+    nc = q + scale * d;
+    radius = scale * o.radius_m;
+  } else if (d.norm() > 0) {
+    const Position right(tangent.y(), -tangent.x());
+    const double shift = d.dot(right) >= 0 ? shift_right : shift_left;
+    nc = q + d * ((d.norm() + shift) / d.norm());
+  }
+  Obstacle n;
+  n.x_m = std::round(nc.x() * 10) / 10;
+  n.y_m = std::round(nc.y() * 10) / 10;
+  n.radius_m = std::round(radius * 10) / 10;
+  // An obstacle over the reference path itself would make the mission unflyable.
+  if (distanceToPolyline(path, n.centre()) <= n.radius_m &&
+      distanceToPolyline(path, c) > o.radius_m) {
+    throw std::invalid_argument(
+        base_source + ": obstacles[" + std::to_string(i) +
+        "] moved for the formation covers the reference path; use fewer UAVs or a smaller "
+        "--spacing-m");
+  }
+  return n;
+}
+
+// The base's obstacles moved for `slots`; fills g's obstacle scale and shifts.
+std::vector<Obstacle> movedObstacles(const Scenario& base, const std::string& base_source,
+                                     const GeneratorOptions& opt,
+                                     const std::vector<FormationOffset>& slots,
+                                     const std::vector<FormationOffset>& base_slots,
+                                     GeneratedScenario& g) {
+  const double base_extent = extentOf(base_slots);
+  double scale = base_extent > 0 ? g.extent_m / base_extent : 1.0;
+  if (scale < 1.01) scale = 1.0;
+  // Half-widths of the formation on each side of the reference point, generated and base.
+  auto halfWidth = [](const std::vector<FormationOffset>& v, double side) {
+    double w = 0;
+    for (const FormationOffset& o : v) w = std::max(w, side * o.right_m);
+    return w;
+  };
+  const double shift_right = std::max(0.0, halfWidth(slots, 1) - halfWidth(base_slots, 1));
+  const double shift_left = std::max(0.0, halfWidth(slots, -1) - halfWidth(base_slots, -1));
+  const std::vector<Position> path = referencePolyline(base);
+  std::vector<Obstacle> out;
+  for (std::size_t i = 0; i < base.obstacles.size(); ++i)
+    out.push_back(movedObstacle(base, base_source, i, path, opt, scale, shift_left, shift_right));
+  g.obstacle_scale = opt.obstacles == ObstacleScaling::kScale ? scale : 1.0;
+  g.obstacle_shift_left_m = opt.obstacles == ObstacleScaling::kScale ? 0.0 : shift_left;
+  g.obstacle_shift_right_m = opt.obstacles == ObstacleScaling::kScale ? 0.0 : shift_right;
+  return out;
+}
+
+// The start box: this formation's footprint with the base's margins around it (see the top).
+RandomInitParams startBox(const Scenario& base, const std::vector<FormationOffset>& slots,
+                          const std::vector<FormationOffset>& base_slots, GeneratedScenario& g) {
+  const Footprint fp = footprintOf(slots), base_fp = footprintOf(base_slots);
+  g.box_margin_behind_m = base.random_init.behind_m - base_fp.rear_m;
+  g.box_margin_ahead_m = base.random_init.ahead_m - base_fp.front_m;
+  g.box_margin_side_m = base.random_init.half_width_m - base_fp.half_width_m;
+  RandomInitParams ri = base.random_init;
+  ri.behind_m = std::round(fp.rear_m + g.box_margin_behind_m);
+  ri.ahead_m = std::round(fp.front_m + g.box_margin_ahead_m);
+  ri.half_width_m = std::max(0.0, std::round(fp.half_width_m + g.box_margin_side_m));
+  if (ri.ahead_m < -ri.behind_m) ri.ahead_m = -ri.behind_m;
+  return ri;
+}
+
+}  // namespace
+
+GeneratedScenario generateScenario(const std::string& base_yaml, const std::string& base_source,
+                                   const GeneratorOptions& opt) {
+  if (opt.uavs < 1 || opt.uavs > kMaxGeneratedUavs)
+    badOption("--uavs", std::to_string(opt.uavs),
+              "an integer from 1 to " + std::to_string(kMaxGeneratedUavs));
+  if (!(std::isfinite(opt.spacing_m) && opt.spacing_m >= 0))
+    badOption("--spacing-m", rounded(opt.spacing_m, 1e-9), "a positive number (0: the base's)");
+
+  const Scenario base = parseScenario(base_yaml, base_source);  // validates the base
+  GeneratedScenario g;
+  g.spacing_m = slotSpacing(base, opt);
+  const std::vector<FormationOffset> slots = formationSlots(opt.uavs, opt.layout, g.spacing_m);
+  std::vector<FormationOffset> base_slots;
+  for (const UavSpec& u : base.uavs) base_slots.push_back(u.offset);
+  g.extent_m = extentOf(slots);
+
+  // The scenario as drawInitialStates needs it.
+  Scenario sc = base;
+  sc.uavs.clear();
+  for (int i = 0; i < opt.uavs; ++i) {
+    UavSpec u;
+    u.id = i + 1;
+    u.offset = slots[static_cast<std::size_t>(i)];
+    sc.uavs.push_back(u);
+  }
+  sc.obstacles = movedObstacles(base, base_source, opt, slots, base_slots, g);
+  sc.random_init = startBox(base, slots, base_slots, g);
+  const std::vector<VehicleState> init = drawInitialStates(sc, opt.seed);
+
+  sc.name = !opt.name.empty() ? opt.name
+                              : base.name + "_" + toString(opt.layout) + "_n" +
+                                    std::to_string(opt.uavs) + "_s" + std::to_string(opt.seed);
+  g.yaml = scenario_document::text(base_yaml, base_source, opt, g, sc, init);
+  g.scenario = parseScenario(g.yaml, opt.name.empty() ? sc.name + ".yaml" : opt.name + ".yaml");
+  return g;
+}
+
+}  // namespace skein

@@ -1,0 +1,168 @@
+#include "skein/uav/uav.hpp"
+
+#include <algorithm>
+
+#include "skein/uav/held_plan.hpp"
+
+namespace skein {
+
+UavAgentCore::UavAgentCore(int id, FormationOffset slot, const VehicleState& initial,
+                           const ControllerParams& params, const DelayModel& delay)
+    : id_(id),
+      params_(params),
+      delay_(delay),
+      plant_(params.vehicle),
+      state_(initial.vector()),
+      controller_(id, slot, params),
+      store_(std::max(8, delay.params().max_steps + 2)),
+      own_plans_(std::max(8, params.max_plan_age_steps + 2)) {
+  // Before the run the autopilot holds the vehicle's own speed and roll.
+  InputVector held;
+  held << initial.speed_mps, initial.roll_rad;
+  controller_.reset(held);
+  views_.reserve(kMaxNeighbours);
+  out_of_range_.reserve(kMaxNeighbours);
+  record_.avoiding_ids.reserve(kMaxAvoidedNeighbours);
+  record_.plan_ages_steps.reserve(kMaxNeighbours);
+  plan_.id = id;
+  plan_.horizon = params.planSteps();
+  // Interaction range: paper mode, the penalty's 2 d_D; safe mode also every pair whose
+  // separating planes could bind over the look-ahead of a plan of the oldest usable age.
+  interaction_range_m_ = 2.0 * params.inter_uav.protection_radius_m;
+  if (params.safe()) {
+    const double t = (params.safety.lookahead_steps + params.max_plan_age_steps) * params.dt_s;
+    interaction_range_m_ = std::max(interaction_range_m_,
+                                    params.safety.separation_m + 2 * safetyReach_m(params, t));
+  }
+}
+
+void UavAgentCore::resume(const StepRecord& last, const NeighbourPlan& last_plan, std::int64_t k) {
+  if (k == last.step + 1) {
+    state_ = plant_.step(last.state.vector(), last.command, params_.dt_s, params_.solver.plant_substeps);
+    controller_.reset(last.command);
+    return;
+  }
+  VehicleState s = heldState(last_plan, k, params_.dt_s, params_.vehicle.gravity_mps2);
+  s.speed_mps = std::clamp(s.speed_mps, params_.bounds.speed_min_mps, params_.bounds.speed_max_mps);
+  s.roll_rad = std::clamp(s.roll_rad, -params_.bounds.roll_max_rad, params_.bounds.roll_max_rad);
+  state_ = s.vector();
+  InputVector held;
+  held << s.speed_mps, s.roll_rad;
+  controller_.reset(held);
+}
+
+PlanReceipt UavAgentCore::receivePlan(const NeighbourPlan& plan, std::string* why) {
+  if (plan.id == id_) return PlanReceipt::kOwn;
+  const std::string problem = checkPlan(plan, params_.planSteps());
+  if (!problem.empty()) {
+    ++counters_.invalid_plans;
+    if (why) *why = problem;
+    return PlanReceipt::kInvalid;
+  }
+  if (delay_.dropped(id_, plan.id, plan.step)) {
+    ++counters_.dropped_plans;
+    return PlanReceipt::kDropped;
+  }
+  store_.insert(plan);
+  return PlanReceipt::kAccepted;
+}
+
+const StepRecord& UavAgentCore::step(std::int64_t k, const std::vector<ReferencePoint>& window,
+                                     const std::vector<Obstacle>& obstacles) {
+  gatherNeighbours(k);
+  const ControlOutput& out = controller_.update(
+      k, state_, window, obstacles, views_.data(), static_cast<int>(views_.size()),
+      out_of_range_.data(), static_cast<int>(out_of_range_.size()));
+  if (out.fallback_used && !out.safety_fallback) ++counters_.solver_failures;
+  if (out.safety_fallback) ++counters_.safety_fallbacks;
+  record(k, out);
+  publish(k, out);
+
+  // The simulated vehicle flies the first input for one period (zero-order hold).
+  state_ = plant_.step(state_, out.command, params_.dt_s, params_.solver.plant_substeps);
+  return record_;
+}
+
+void UavAgentCore::gatherNeighbours(std::int64_t k) {
+  const int L = params_.planSteps();
+  // Neighbour plans: the freshest usable one is stamped k-1; the delay model adds d steps.
+  views_.clear();
+  out_of_range_.clear();
+  record_.plan_ages_steps.clear();
+  // Interaction range: the pair must be able to come within 2 d_D over the horizon. This UAV
+  // moves at most N dt max(v, v_max) (the speed lags towards commands within the bounds); the
+  // factor covers the RK4 stages' rounding.
+  const Position own(state_[kX], state_[kY]);
+  const double own_reach = L * params_.dt_s *
+                           std::max(state_[kSpeed], params_.bounds.speed_max_mps) * (1 + 1e-6);
+  const double range = interaction_range_m_;
+  store_.forEachSender([&](int sender) {  // ascending id: a fixed order of summation
+    if (static_cast<int>(views_.size() + out_of_range_.size()) >= kMaxNeighbours) return;
+    const int d = delay_.extraDelaySteps(id_, sender, k);
+    const StoredPlan* held = store_.newestStoredAtOrBefore(sender, k - 1 - d);
+    if (!held) return;
+    const NeighbourPlan* plan = &held->plan;
+    const int age = static_cast<int>(k - plan->step);
+    if (age > params_.max_plan_age_steps) return;  // expired (the topic's lifespan)
+    record_.plan_ages_steps.push_back(age);
+    const PriorityKey priority{plan->obstacle_active, plan->distance_error_m, sender};
+    if (filter_ && !mayInteract(own, own_reach, *plan, held->max_step_m, k, L, range)) {
+      out_of_range_.push_back(priority);
+      return;
+    }
+    views_.emplace_back();
+    NeighbourView& v = views_.back();
+    v.id = sender;
+    v.age_steps = age;
+    v.aligned = alignPlan(*plan, k, L);
+    v.has_own = false;
+    v.own_obstacle_active = false;
+    if (params_.safe()) {
+      // This UAV's own plan of the neighbour's stamp (the pair's common data, see NeighbourView).
+      if (const NeighbourPlan* mine = own_plans_.newestAtOrBefore(id_, plan->step)) {
+        v.own_aligned = alignPlan(*mine, k, L);
+        v.own_obstacle_active = mine->obstacle_active;
+        v.has_own = true;
+      }
+    }
+    v.priority = priority;
+  });
+  record_.neighbours_known = static_cast<int>(record_.plan_ages_steps.size());
+  record_.neighbours_considered = static_cast<int>(views_.size());
+  counters_.neighbours_known += record_.neighbours_known;
+  counters_.neighbours_considered += record_.neighbours_considered;
+}
+
+void UavAgentCore::record(std::int64_t k, const ControlOutput& out) {
+  record_.step = k;
+  record_.t_s = static_cast<double>(k) * params_.dt_s;
+  record_.id = id_;
+  record_.state = VehicleState::fromVector(state_);
+  record_.command = out.command;
+  record_.desired_position = out.desired_position;
+  record_.desired_heading_rad = out.desired_heading_rad;
+  record_.distance_error_m = out.distance_error_m;
+  record_.priority_rank = out.priority_rank;
+  record_.obstacle_active = out.obstacle_active;
+  record_.avoiding_ids.assign(out.avoiding_ids.begin(), out.avoiding_ids.begin() + out.num_avoiding);
+  record_.solve_us = out.solve.solve_us;
+  record_.iterations = out.solve.evaluations;
+  record_.solver_status = out.solve.status;
+  record_.fallback_used = out.fallback_used;
+  record_.cost = out.solve.cost;
+  record_.safety_rows = out.safety_rows;
+  record_.safety_violation_m = out.safety_violation_m;
+  record_.safety_fallback = out.safety_fallback;
+}
+
+void UavAgentCore::publish(std::int64_t k, const ControlOutput& out) {
+  // The plan published for step k: p_i(k+s | k), s = 0..N (safe mode: 0..L).
+  const int L = params_.planSteps();
+  plan_.step = k;
+  for (int s = 0; s <= L; ++s) plan_.positions[s] = out.plan_positions[s];
+  plan_.distance_error_m = out.distance_error_m;
+  plan_.obstacle_active = params_.safe() ? out.hemmed : out.obstacle_active;
+  if (params_.safe()) own_plans_.insert(plan_);
+}
+
+}  // namespace skein

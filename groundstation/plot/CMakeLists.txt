@@ -1,4 +1,0 @@
-# Figures and the run report of a finished run directory (the drawing lives in skein_groundstation).
-add_executable(skein-plot plot_main.cpp)
-target_link_libraries(skein-plot PRIVATE skein_groundstation)
-target_compile_options(skein-plot PRIVATE -Wall -Wextra -Wpedantic)

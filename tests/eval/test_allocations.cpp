@@ -1,0 +1,183 @@
+// No heap allocation while solving (acados-style workspaces) nor per control step: counted with
+// the interposed allocator of skein_allocation_counter, across 1000 steady-state solves and
+// across steady-state steps of whole formations.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "skein/allocation_counter.hpp"
+#include "skein/controller/nmpc.hpp"
+#include "skein/model/reference.hpp"
+#include "skein/scenario/scenario.hpp"
+#include "skein/scenario/scenario_generator.hpp"
+#include "skein/eval/simulation.hpp"
+#include "skein/uav/uav.hpp"
+#include "support/random_problems.hpp"
+
+using namespace skein;
+
+class SolverAllocationTest : public ::testing::Test {
+ protected:
+  ControllerParams params;
+  std::vector<NmpcProblem> problems;
+  std::vector<InputSequence> guesses;
+
+  void SetUp() override {
+    testing_support::RandomProblems random(params, 7);
+    for (int i = 0; i < 20; ++i) {  // straight, obstacle, neighbour and both
+      problems.push_back(random.problem(i % 2 == 1, i % 4 >= 2));
+      guesses.push_back(random.inputs());
+    }
+  }
+
+  long allocationsOver(NmpcSolver& solver, int solves) {
+    for (size_t i = 0; i < problems.size(); ++i) solver.solve(problems[i], guesses[i]);  // warm-up
+    const AllocationCount count;
+    for (int i = 0; i < solves; ++i) {
+      const size_t k = static_cast<size_t>(i) % problems.size();
+      const SolveResult r = solver.solve(problems[k], guesses[k]);
+      if (isFailure(r.status)) ADD_FAILURE() << "solve " << i << ": " << toString(r.status);
+    }
+    return count.count();
+  }
+};
+
+TEST_F(SolverAllocationTest, DefaultSolverDoesNotAllocateIn1000Solves) {
+  NmpcSolver solver(params);
+  EXPECT_EQ(allocationsOver(solver, 1000), 0);
+}
+
+TEST_F(SolverAllocationTest, CounterSeesTheLibraryBackendsMallocPerSolve) {
+  // The same algorithm through Debian's libnlopt mallocs its work arrays in every solve: this
+  // is what the vendored driver removes, and it shows that the counter counts.
+  ControllerParams p = params;
+  p.solver.backend = SolverBackend::kNlopt;
+  NmpcSolver solver(p);
+  EXPECT_GE(allocationsOver(solver, 100), 100);
+}
+
+// No heap allocation per control step either: UavAgentCore::step (neighbour plans picked by the
+// delay model, the interaction filter, the problem with its safety rows, the solve, the safe
+// fallback's checks, the published plan, the plant) across many steady-state steps of whole
+// formations, the neighbours' plans received between steps as InProcessSimulation delivers
+// them (receivePlan is not part of the step; its allocations are counted apart).
+namespace {
+
+// The repository: SKEIN_SOURCE_DIR (__FILE__ is relative when a compiler cache rewrites the
+// paths under its base folder), else from this file's path.
+std::string scenarioPath(const std::string& name) {
+#ifdef SKEIN_SOURCE_DIR
+  const std::filesystem::path root = SKEIN_SOURCE_DIR;
+#else
+  const std::filesystem::path root = std::filesystem::path(__FILE__).parent_path().parent_path();
+#endif
+  return (root / "deploy" / "scenarios" / (name + ".yaml")).string();
+}
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+struct StepAllocations {
+  long steps = 0, step_allocations = 0;  // counted control steps and their allocations
+  long plans = 0, plan_allocations = 0;  // receivePlan calls in the counted steps and theirs
+  long warmup_allocations = 0;          // steps and receivePlan before `warmup` (rings filling)
+  long steps_with_plane_rows = 0, steps_with_circle_rows = 0;
+  std::vector<std::string> first_allocating;  // "step k, UAV i: n" of the first few
+};
+
+// Flies `steps` steps of the scenario in `mode`; counts from step `warmup` on.
+StepAllocations flyCounting(Scenario sc, AvoidanceMode mode, int steps, int warmup) {
+  sc.controller.avoidance = mode;
+  EXPECT_EQ(validate(sc.controller), "");
+  std::vector<std::unique_ptr<UavAgentCore>> uavs = makeUavs(sc, sc.delay);
+  const ReferenceTrajectory reference(sc.reference);
+  std::vector<ReferencePoint> window;
+  StepAllocations a;
+  for (int k = 0; k < std::min(steps, sc.steps()); ++k) {
+    reference.window(k, sc.horizon, sc.dt_s, window);
+    const bool counted = k >= warmup;
+    for (auto& uav : uavs) {
+      long n = 0;
+      {
+        const AllocationCount count;
+        uav->step(k, window, sc.obstacles);
+        n = count.count();
+      }
+      if (!counted) {
+        a.warmup_allocations += n;
+        continue;
+      }
+      ++a.steps;
+      a.step_allocations += n;
+      if (n > 0 && a.first_allocating.size() < 5)
+        a.first_allocating.push_back("step " + std::to_string(k) + ", UAV " +
+                                     std::to_string(uav->id()) + ": " + std::to_string(n));
+      const NmpcProblem& pb = uav->controller().lastProblem();
+      bool plane = false, circle = false;
+      for (int r = 0; r < pb.num_safety_rows; ++r)
+        (pb.safety_rows[r].kind == SafetyRow::kPlane ? plane : circle) = true;
+      a.steps_with_plane_rows += plane;
+      a.steps_with_circle_rows += circle;
+    }
+    exchangePlansCounting(uavs, [&](long n) {
+      if (counted) {
+        ++a.plans;
+        a.plan_allocations += n;
+      } else {
+        a.warmup_allocations += n;
+      }
+    });
+  }
+  return a;
+}
+
+void expectNoAllocationPerStep(const StepAllocations& a) {
+  // The plan stores fill during the warm-up (a ring per sender): the counter sees that.
+  EXPECT_GT(a.warmup_allocations, 0);
+  EXPECT_EQ(a.step_allocations, 0) << "over " << a.steps << " control steps; first: "
+                                   << (a.first_allocating.empty() ? "" : a.first_allocating[0]);
+  for (const std::string& s : a.first_allocating) ADD_FAILURE() << "allocated at " << s;
+  EXPECT_EQ(a.plan_allocations, 0) << "over " << a.plans << " receivePlan calls";
+}
+
+}  // namespace
+
+TEST(StepAllocationTest, SafeModeStepDoesNotAllocate) {
+  // paper_arrow in safe mode (separating planes with every neighbour in reach, clearance rows
+  // while passing O1..O3): steps 20..240 of every UAV.
+  const StepAllocations a = flyCounting(loadScenario(scenarioPath("paper_arrow")), AvoidanceMode::kSafe, 240, 20);
+  EXPECT_EQ(a.steps, 5 * 220);
+  EXPECT_GT(a.steps_with_plane_rows, 100) << "the run must exercise separation rows";
+  EXPECT_GT(a.steps_with_circle_rows, 10) << "the run must exercise clearance rows";
+  expectNoAllocationPerStep(a);
+}
+
+TEST(StepAllocationTest, SafeModeStepDoesNotAllocateWith20Uavs) {
+  // A generated V of 20 UAVs (more neighbours in range, more rows): steps 20..80.
+  GeneratorOptions opt;
+  opt.uavs = 20;
+  opt.seed = 1;
+  const std::string base = scenarioPath("paper_arrow");
+  const Scenario sc = generateScenario(readText(base), base, opt).scenario;
+  const StepAllocations a = flyCounting(sc, AvoidanceMode::kSafe, 80, 20);
+  EXPECT_EQ(a.steps, 20 * 60);
+  EXPECT_GT(a.steps_with_plane_rows, 100);
+  expectNoAllocationPerStep(a);
+}
+
+TEST(StepAllocationTest, PaperModeStepDoesNotAllocate) {
+  const StepAllocations a = flyCounting(loadScenario(scenarioPath("paper_arrow")), AvoidanceMode::kPaper, 240, 20);
+  EXPECT_EQ(a.steps, 5 * 220);
+  EXPECT_EQ(a.steps_with_plane_rows + a.steps_with_circle_rows, 0);
+  expectNoAllocationPerStep(a);
+}

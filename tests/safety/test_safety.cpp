@@ -1,0 +1,434 @@
+// Safe mode: slot kinematics, the tangent of the RK4 map, the safety rows and their
+// gradients, the separating planes of a pair, and the controller's choice between a new plan
+// and the committed one. Hand-computed cases and finite differences.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "skein/controller/controller.hpp"
+#include "skein/controller/nmpc.hpp"
+#include "skein/model/reference.hpp"
+#include "skein/scenario/scenario.hpp"
+#include "skein/eval/simulation.hpp"
+#include "skein/model/vehicle.hpp"
+
+using namespace skein;
+
+namespace {
+ReferencePoint refAt(double heading_deg, double speed, double w) {
+  ReferencePoint r;
+  r.x_m = 1000;
+  r.y_m = 2000;
+  r.heading_rad = degToRad(heading_deg);
+  r.speed_mps = speed;
+  r.turn_rate_radps = w;
+  return r;
+}
+}  // namespace
+
+// ---------------------------------------------------------------- slot kinematics
+class SlotMotionTest : public ::testing::Test {};
+
+TEST_F(SlotMotionTest, StraightFlightIsTheReferencesMotion) {
+  const SlotMotion m = slotMotion(refAt(90, 150, 0), {-500, -288}, 9.81);
+  EXPECT_NEAR(m.heading_rad, degToRad(90), 1e-12);
+  EXPECT_NEAR(m.speed_mps, 150, 1e-12);
+  EXPECT_NEAR(m.roll_rad, 0, 1e-12);
+}
+
+TEST_F(SlotMotionTest, HandComputedTurn) {
+  // Slot 577 m ahead, w_r = 0.02 rad/s: velocity (150 along, 0.02 * 577 = 11.54 across, right).
+  const SlotMotion tip = slotMotion(refAt(90, 150, 0.02), {0, 577}, 9.81);
+  EXPECT_NEAR(tip.speed_mps, std::hypot(150.0, 11.54), 1e-9);
+  EXPECT_NEAR(tip.heading_rad, degToRad(90) + std::atan(11.54 / 150.0), 1e-12);
+  EXPECT_NEAR(tip.roll_rad, std::atan(std::hypot(150.0, 11.54) * 0.02 / 9.81), 1e-12);
+  // Slot 500 m to the right, on the inside of a right turn: 150 - 0.02 * 500 = 140 m/s.
+  const SlotMotion inner = slotMotion(refAt(90, 150, 0.02), {500, 0}, 9.81);
+  EXPECT_NEAR(inner.speed_mps, 140, 1e-9);
+  EXPECT_NEAR(inner.heading_rad, degToRad(90), 1e-12);
+  // The outside slot of a left turn flies faster.
+  EXPECT_NEAR(slotMotion(refAt(0, 150, -0.02), {500, 0}, 9.81).speed_mps, 160, 1e-9);
+}
+
+TEST_F(SlotMotionTest, MatchesTheDerivativeOfTheSlotPosition) {
+  // (2.4) along the reference's own arc, differentiated numerically.
+  ReferenceDefinition def;
+  def.x_m = 3000;
+  def.y_m = 4000;
+  def.heading_rad = degToRad(90);
+  def.speed_mps = 150;
+  def.turns = {{0, 100, 0.02}};
+  const ReferenceTrajectory ref(def);
+  const FormationOffset slot{-500, -288};
+  const double t = 40, h = 1e-3;
+  const Position a = slotPosition(ref.at(t - h), slot), b = slotPosition(ref.at(t + h), slot);
+  const Position v = (b - a) / (2 * h);
+  ReferencePoint p = ref.at(t);
+  p.turn_rate_radps = 0.02;
+  const SlotMotion m = slotMotion(p, slot, 9.81);
+  EXPECT_NEAR(m.speed_mps, v.norm(), 1e-5);
+  EXPECT_NEAR(m.heading_rad, std::atan2(v.x(), v.y()), 1e-7);
+}
+
+// ---------------------------------------------------------------- tangent of the RK4 map
+class VehicleTangentTest : public ::testing::Test {
+ protected:
+  VehicleTangentTest() {
+    s << 100, -50, 1.2, 140, 0.3;
+    u << 170, -0.4;
+    sens[10 + kHeading] = 1.0;
+  }
+  const VehicleModel model;
+  StateVector s;
+  InputVector u;
+  // Columns: 0, 1 the step's own speed and roll commands, 2 a roll command that enters through
+  // the state only (its sensitivity starts as d s / d z = e_heading, as a tail's does).
+  double sens[15] = {0};
+  const double du[6] = {1, 0, 0, 1, 0, 0};
+};
+
+TEST_F(VehicleTangentTest, MatchesFiniteDifferences) {
+  const StateVector x = model.stepTangent(s, u, 0.5, 2, sens, 3, du);
+  EXPECT_EQ((x - model.step(s, u, 0.5, 2)).norm(), 0.0) << "same integration as step()";
+  const double h = 1e-5;
+  for (int c = 0; c < 3; ++c) {
+    StateVector sp = s, sm = s;
+    InputVector up = u, um = u;
+    if (c < 2) {
+      up[c] += h;
+      um[c] -= h;
+    } else {
+      sp[kHeading] += h;
+      sm[kHeading] -= h;
+    }
+    const StateVector fd = (model.step(sp, up, 0.5, 2) - model.step(sm, um, 0.5, 2)) / (2 * h);
+    for (int q = 0; q < 5; ++q) EXPECT_NEAR(sens[5 * c + q], fd[q], 1e-5 * (1 + std::abs(fd[q]))) << c << "," << q;
+  }
+}
+
+TEST_F(VehicleTangentTest, RecordedStagesGiveTheSameBits) {
+  // The safety rows take the horizon's tangent from the objective's recorded stages.
+  double sens_recorded[15];
+  std::memcpy(sens_recorded, sens, sizeof(sens));
+  const StateVector x = model.stepTangent(s, u, 0.5, 3, sens, 3, du);
+  StageTape tape[12];
+  const StateVector xr = model.stepRecorded(s, u, 0.5, 3, tape);
+  model.tangentRecorded(tape, 0.5, 3, sens_recorded, 3, du);
+  EXPECT_EQ(std::memcmp(x.data(), xr.data(), sizeof(StateVector)), 0);
+  EXPECT_EQ(std::memcmp(sens, sens_recorded, sizeof(sens)), 0);
+}
+
+TEST_F(VehicleTangentTest, PairedColumnsAreTheBitsOfOneColumnAtATime) {
+  // tangentOfSubstep runs two columns per SSE2 pass (an odd last one alone): every column must
+  // be the bits of the scalar forward mode, written here as the sub-step's formula per column.
+  const VehicleParams& p = model.params();
+  const double h = 0.5 / 3;
+  StageTape tape[12];
+  model.stepRecorded(s, u, 0.5, 3, tape);
+  for (const int columns : {1, 2, 3, 4, 5}) {
+    double d[25], ref[25];
+    double dus[10];
+    for (int i = 0; i < 5 * columns; ++i) d[i] = ref[i] = 0.01 * (i + 1) * (i % 3 == 0 ? -1 : 1);
+    for (int i = 0; i < 2 * columns; ++i) dus[i] = 0.3 * i - 0.7;
+    model.tangentRecorded(tape, 0.5, 3, d, columns, dus);
+    for (int sub = 0; sub < 3; ++sub) {
+      const StageTape* st = tape + 4 * sub;
+      for (int c = 0; c < columns; ++c) {
+        double* col = ref + 5 * c;
+        const double du_v = dus[2 * c] / p.speed_lag_s, du_r = dus[2 * c + 1] / p.roll_lag_s;
+        double acc[5] = {0, 0, 0, 0, 0}, cur[5];
+        std::copy(col, col + 5, cur);
+        const double w[4] = {1, 2, 2, 1}, next[4] = {0.5 * h, 0.5 * h, h, 0};
+        for (int j = 0; j < 4; ++j) {
+          const StageTape& t = st[j];
+          double r[5];
+          r[kX] = (t.speed_mps * t.cos_heading) * cur[kHeading] + t.sin_heading * cur[kSpeed];
+          r[kY] = (-t.speed_mps * t.sin_heading) * cur[kHeading] + t.cos_heading * cur[kSpeed];
+          r[kHeading] = (-p.gravity_mps2 * t.tan_roll / (t.speed_mps * t.speed_mps)) * cur[kSpeed] +
+                        (p.gravity_mps2 * (1.0 + t.tan_roll * t.tan_roll) / t.speed_mps) * cur[kRoll];
+          r[kSpeed] = -cur[kSpeed] / p.speed_lag_s + du_v;
+          r[kRoll] = -cur[kRoll] / p.roll_lag_s + du_r;
+          for (int q = 0; q < 5; ++q) {
+            acc[q] += w[j] * r[q];
+            cur[q] = col[q] + next[j] * r[q];
+          }
+        }
+        for (int q = 0; q < 5; ++q) col[q] += (h / 6.0) * acc[q];
+      }
+    }
+    EXPECT_EQ(std::memcmp(d, ref, sizeof(double) * 5 * columns), 0) << columns << " columns";
+  }
+}
+
+// ---------------------------------------------------------------- safety rows
+class SafetyRowsTest : public ::testing::Test {
+ protected:
+  SafetyRowsTest() : solver(params) {
+    pb.state << 0, 0, degToRad(90), 150, 0;
+    pb.last_command << 150, 0;
+    pb.tail = {degToRad(80), 0.01, std::atan(150 * 0.01 / 9.81)};
+    for (int s = 0; s < params.horizon; ++s) {
+      u[s] << 150 + 8 * s, 0.1 - 0.05 * s;
+      z[2 * s] = u[s][0] / solver.scale()[2 * s];
+      z[2 * s + 1] = u[s][1] / solver.scale()[2 * s + 1];
+    }
+  }
+  void add(SafetyRow r) { pb.safety_rows[pb.num_safety_rows++] = r; }
+  // The rows and Jacobian at z of a solver that has evaluated nothing before.
+  struct Evaluated {
+    int m = 0, n = 0;
+    std::vector<double> c, jac;
+  };
+  Evaluated freshRowsAndJacobian() const {
+    Evaluated e{pb.num_safety_rows, 2 * params.horizon, {}, {}};
+    e.c.resize(static_cast<std::size_t>(e.m));
+    e.jac.resize(static_cast<std::size_t>(e.m * e.n));
+    NmpcSolver fresh(params);
+    fresh.evaluateSafetyRows(pb, z, e.c.data(), e.jac.data());
+    return e;
+  }
+  // Rows in the horizon and in each of the three continuations beyond it, sorted.
+  void addRowsOfEveryPass() {
+    add({SafetyRow::kPlane, 2, LookaheadKind::kNominal, -0.6, 0.8, 10.0, 2});
+    add({SafetyRow::kCircle, 5, LookaheadKind::kEscapeLeft, 900, 400, 200, 0});
+    add({SafetyRow::kPlane, 9, LookaheadKind::kNominal, 0.6, 0.8, 50.0, 2});
+    add({SafetyRow::kCircle, 14, LookaheadKind::kEscapeLeft, 2000, 900, 400, 0});
+    add({SafetyRow::kCircle, 30, LookaheadKind::kEscapeRight, 3000, -1500, 400, 1});
+  }
+
+  ControllerParams params;  // safe mode by default
+  NmpcSolver solver;
+  NmpcProblem pb;
+  InputSequence u{};
+  double z[2 * kMaxHorizon] = {0};
+};
+
+TEST_F(SafetyRowsTest, DefaultsAreSafeMode) {
+  EXPECT_TRUE(params.safe());
+  EXPECT_EQ(params.planSteps(), params.safety.lookahead_steps);
+  EXPECT_EQ(validate(params), "");
+}
+
+TEST_F(SafetyRowsTest, ValuesAreTheGeometryOfThePredictedPositions) {
+  add({SafetyRow::kPlane, 3, LookaheadKind::kNominal, 0.6, 0.8, 50.0, 2});
+  add({SafetyRow::kCircle, 12, LookaheadKind::kNominal, 2000, 300, 400, 0});
+  add({SafetyRow::kCircle, 20, LookaheadKind::kEscapeRight, 2500, -200, 300, 1});
+  double c[3];
+  solver.evaluateSafetyRows(pb, z, c, nullptr);
+  LookaheadStates nominal, escape;
+  solver.predictLookahead(pb.state, u, pb.tail, 20, nominal);
+  solver.predictEscape(pb.state, u, LookaheadKind::kEscapeRight, 20, escape);
+  EXPECT_NEAR(c[0] * 100, 50.0 - (0.6 * nominal[3][kX] + 0.8 * nominal[3][kY]), 1e-9);
+  EXPECT_NEAR(c[1] * 100, 400 - std::hypot(nominal[12][kX] - 2000, nominal[12][kY] - 300), 1e-9);
+  EXPECT_NEAR(c[2] * 100, 300 - std::hypot(escape[20][kX] - 2500, escape[20][kY] + 200), 1e-9);
+  // The escape turn goes right (heading grows) at the roll bound, slowing towards speed_min.
+  EXPECT_GT(escape[20][kHeading], nominal[20][kHeading] + 0.2);
+  EXPECT_LT(escape[20][kSpeed], nominal[20][kSpeed] - 10);
+  EXPECT_NEAR(escape[20][kRoll], params.bounds.roll_max_rad, 0.01);
+}
+
+TEST_F(SafetyRowsTest, JacobianMatchesFiniteDifferences) {
+  // Rows in the order buildProblem sorts them: s <= N, then each continuation by step.
+  add({SafetyRow::kPlane, 2, LookaheadKind::kNominal, -0.6, 0.8, 10.0, 2});
+  add({SafetyRow::kCircle, 5, LookaheadKind::kEscapeLeft, 900, 400, 200, 0});
+  add({SafetyRow::kPlane, 9, LookaheadKind::kNominal, 0.6, 0.8, 50.0, 2});
+  add({SafetyRow::kPlane, 20, LookaheadKind::kNominal, 0.0, -1.0, -30.0, 3});
+  add({SafetyRow::kCircle, 14, LookaheadKind::kEscapeLeft, 2000, 900, 400, 0});
+  add({SafetyRow::kCircle, 40, LookaheadKind::kEscapeLeft, 4000, 1500, 400, 0});
+  add({SafetyRow::kCircle, 30, LookaheadKind::kEscapeRight, 3000, -1500, 400, 1});
+  const int m = pb.num_safety_rows, n = 2 * params.horizon;
+  std::vector<double> c(m), jac(static_cast<std::size_t>(m * n)), cp(m), cm(m);
+  solver.evaluateSafetyRows(pb, z, c.data(), jac.data());
+  const double h = 1e-6;
+  for (int i = 0; i < n; ++i) {
+    double zp[2 * kMaxHorizon], zm[2 * kMaxHorizon];
+    std::copy(z, z + n, zp);
+    std::copy(z, z + n, zm);
+    zp[i] += h;
+    zm[i] -= h;
+    solver.evaluateSafetyRows(pb, zp, cp.data(), nullptr);
+    solver.evaluateSafetyRows(pb, zm, cm.data(), nullptr);
+    for (int r = 0; r < m; ++r) {
+      const double fd = (cp[r] - cm[r]) / (2 * h);
+      EXPECT_NEAR(jac[static_cast<std::size_t>(r * n + i)], fd, 1e-5 * (1 + std::abs(fd)))
+          << "row " << r << " variable " << i;
+    }
+  }
+  // Values with and without the Jacobian are the same.
+  std::vector<double> c2(m);
+  solver.evaluateSafetyRows(pb, z, c2.data(), nullptr);
+  for (int r = 0; r < m; ++r) EXPECT_EQ(c[r], c2[r]);
+}
+
+TEST_F(SafetyRowsTest, RowsAfterTheObjectiveAreTheSameBits) {
+  // SLSQP evaluates the rows where it has just evaluated the objective: the horizon is taken
+  // from that prediction (with and without its recorded stages), the same bits as integrated.
+  addRowsOfEveryPass();
+  const auto [m, n, c, jac] = freshRowsAndJacobian();
+  for (const bool with_gradient : {true, false}) {
+    NmpcSolver reused(params);
+    double grad[2 * kMaxHorizon];
+    InputSequence from_z{};  // the inputs as the solver forms them from z
+    for (int s = 0; s < params.horizon; ++s)
+      from_z[s] << z[2 * s] * reused.scale()[2 * s], z[2 * s + 1] * reused.scale()[2 * s + 1];
+    reused.cost(pb, from_z, with_gradient ? grad : nullptr);
+    std::vector<double> c2(m), jac2(static_cast<std::size_t>(m * n));
+    reused.evaluateSafetyRows(pb, z, c2.data(), jac2.data());
+    EXPECT_EQ(std::memcmp(c.data(), c2.data(), sizeof(double) * m), 0) << with_gradient;
+    EXPECT_EQ(std::memcmp(jac.data(), jac2.data(), sizeof(double) * m * n), 0) << with_gradient;
+  }
+}
+
+TEST_F(SafetyRowsTest, ContinuationsFlownAgainAreTheSameBits) {
+  // A line-search point is evaluated without the Jacobian, then with it (and safetyViolation
+  // re-evaluates the solution): the continuations are replayed from their recorded flight. The
+  // replay must give the bits of a fresh solver, and a flight from another point must not be
+  // replayed.
+  addRowsOfEveryPass();
+  const auto [m, n, c, jac] = freshRowsAndJacobian();
+  double other[2 * kMaxHorizon];
+  std::copy(z, z + n, other);
+  other[n - 1] *= 0.5;  // another roll command u(k+N-1): another continuation
+  std::vector<double> c2(m), jac2(static_cast<std::size_t>(m * n)), c_other(m);
+  NmpcSolver reused(params);
+  reused.evaluateSafetyRows(pb, z, c2.data(), nullptr);  // recorded without the Jacobian
+  reused.evaluateSafetyRows(pb, z, c2.data(), jac2.data());  // replayed with it
+  EXPECT_EQ(std::memcmp(c.data(), c2.data(), sizeof(double) * m), 0);
+  EXPECT_EQ(std::memcmp(jac.data(), jac2.data(), sizeof(double) * m * n), 0);
+  reused.evaluateSafetyRows(pb, other, c_other.data(), nullptr);
+  EXPECT_NE(c_other[m - 1], c[m - 1]) << "the other point's continuation is flown, not replayed";
+  reused.evaluateSafetyRows(pb, z, c2.data(), jac2.data());
+  EXPECT_EQ(std::memcmp(c.data(), c2.data(), sizeof(double) * m), 0);
+  EXPECT_EQ(std::memcmp(jac.data(), jac2.data(), sizeof(double) * m * n), 0);
+  // Another tail (the problem of the next step) is not replayed either.
+  pb.tail.heading_rad += 0.2;
+  const Evaluated next = freshRowsAndJacobian();
+  reused.evaluateSafetyRows(pb, z, c2.data(), nullptr);
+  EXPECT_EQ(std::memcmp(next.c.data(), c2.data(), sizeof(double) * m), 0);
+  EXPECT_NE(next.c[2], c[2]) << "the new tail changes the nominal continuation's row";
+}
+
+TEST_F(SafetyRowsTest, ViolationIsTheWorstRowInMetres) {
+  EXPECT_EQ(solver.safetyViolation(pb, u), -std::numeric_limits<double>::infinity());
+  LookaheadStates nominal;
+  solver.predictLookahead(pb.state, u, pb.tail, 10, nominal);
+  // A plane 30 m beyond the predicted point at s = 10.
+  add({SafetyRow::kPlane, 10, LookaheadKind::kNominal, 1.0, 0.0, nominal[10][kX] + 30.0, 2});
+  EXPECT_NEAR(solver.safetyViolation(pb, u), 30.0, 1e-6);
+}
+
+TEST_F(SafetyRowsTest, SolverKeepsARowTheUnconstrainedOptimumViolates) {
+  // Straight east at the slot's speed is optimal; a plane 10 m north of the straight path at
+  // s = 8 forces the plan north.
+  for (int s = 0; s <= params.horizon; ++s) {
+    pb.desired[s] = {150.0 * 0.5 * s, 0.0, degToRad(90), 150};
+    if (s < params.horizon) pb.desired_input[s] << 150, 0;
+  }
+  pb.tail = {degToRad(90), 0, 0};
+  InputSequence guess{};
+  for (int s = 0; s < params.horizon; ++s) guess[s] << 150, 0;
+  const SolveResult free = solver.solve(pb, guess);
+  ASSERT_FALSE(isFailure(free.status));
+  LookaheadStates x;
+  solver.predictLookahead(pb.state, free.inputs, pb.tail, 8, x);
+  EXPECT_NEAR(x[8][kY], 0.0, 1.0);
+  add({SafetyRow::kPlane, 8, LookaheadKind::kNominal, 0.0, 1.0, 10.0, 2});  // y(k+8) >= 10
+  const SolveResult held = solver.solve(pb, guess);
+  ASSERT_FALSE(isFailure(held.status)) << toString(held.status);
+  EXPECT_LE(solver.safetyViolation(pb, held.inputs), 1e-3);
+  EXPECT_TRUE(solver.feasible(pb.last_command, held.inputs, 1e-9));
+}
+
+// ---------------------------------------------------------------- a pair and the planes
+namespace {
+// Two UAVs 3 km apart, head-on at 150 m/s, each with its slot behind the other: the paper's
+// penalty lets only the lower-priority one avoid; safe mode keeps both apart.
+Scenario headOn(AvoidanceMode mode, double lateral_m) {
+  Scenario sc = parseScenario(
+      "name: head_on\nduration_s: 40\ndt_s: 0.5\nhorizon: 5\nreference: {x_m: 0, y_m: 0, heading_deg: 90, speed_mps: 150}\n"
+      "uavs:\n"
+      "  - {id: 1, offset_m: [0, 3000], initial: {x_m: 0, y_m: 0, heading_deg: 90, speed_mps: 150, roll_deg: 0}}\n"
+      "  - {id: 2, offset_m: [0, -3000], initial: {x_m: 3000, y_m: 0, heading_deg: 270, speed_mps: 150, roll_deg: 0}}\n",
+      "head_on.yaml");
+  sc.uavs[1].initial.y_m = lateral_m;
+  sc.controller.avoidance = mode;
+  return sc;
+}
+double minSeparation(const Scenario& sc, double* at_t = nullptr) {
+  InProcessSimulation sim(sc, sc.delay);
+  double best = std::numeric_limits<double>::infinity();
+  while (!sim.done()) {
+    sim.step();
+    const auto& a = sim.uavs()[0]->state();
+    const auto& b = sim.uavs()[1]->state();
+    const double d = std::hypot(a.x_m - b.x_m, a.y_m - b.y_m);
+    if (d < best) {
+      best = d;
+      if (at_t) *at_t = sim.currentStep() * sc.dt_s;
+    }
+  }
+  return best;
+}
+}  // namespace
+
+TEST(SeparatingPlanesTest, HeadOnPairKeepsTheSeparation) {
+  for (double lateral : {0.0, 15.0, -60.0}) {
+    const Scenario sc = headOn(AvoidanceMode::kSafe, lateral);
+    double t = 0;
+    const double d = minSeparation(sc, &t);
+    // The planes hold at the steps of the plan; between two steps the pair may close a little.
+    EXPECT_GE(d, 0.9 * sc.controller.safety.separation_m) << "lateral " << lateral << " at t " << t;
+  }
+}
+
+TEST(SeparatingPlanesTest, BothUavsOfAPairTakeThePlanes) {
+  // At step k both UAVs hold the other's plan of k - 1 (no delay): their planes are the same
+  // plane with opposite normals.
+  const Scenario sc = headOn(AvoidanceMode::kSafe, 0.0);
+  InProcessSimulation sim(sc, sc.delay);
+  for (int k = 0; k < 12; ++k) sim.step();
+  const NmpcProblem& a = sim.uavs()[0]->controller().lastProblem();
+  const NmpcProblem& b = sim.uavs()[1]->controller().lastProblem();
+  int matched = 0;
+  for (int i = 0; i < a.num_safety_rows; ++i) {
+    const SafetyRow& ra = a.safety_rows[i];
+    if (ra.kind != SafetyRow::kPlane) continue;
+    for (int j = 0; j < b.num_safety_rows; ++j) {
+      const SafetyRow& rb = b.safety_rows[j];
+      if (rb.kind != SafetyRow::kPlane || rb.s != ra.s) continue;
+      EXPECT_NEAR(ra.ax, -rb.ax, 1e-9);
+      EXPECT_NEAR(ra.ay, -rb.ay, 1e-9);
+      // n.p >= n.m + r/2 and -n.p >= -n.m + r/2: the offsets sum to the separation.
+      EXPECT_NEAR(ra.bound_m + rb.bound_m, sc.controller.safety.separation_m, 1e-6);
+      ++matched;
+    }
+  }
+  EXPECT_GT(matched, 0);
+}
+
+// ---------------------------------------------------------------- the flown plan
+TEST(SafeFallbackTest, CommittedPlanFlownWhenTheNewOneViolatesMore) {
+  ControllerParams params;
+  FormationController c(1, {0, 0}, params);
+  InputVector held;
+  held << 150, 0;
+  c.reset(held);
+  ReferenceTrajectory ref(ReferenceDefinition{0, 0, degToRad(90), 150, {}});
+  StateVector s;
+  s << 0, 0, degToRad(90), 150, 0;
+  const auto window = ref.window(0, params.horizon, params.dt_s);
+  const ControlOutput& first = c.update(0, s, window, {}, nullptr, 0);
+  EXPECT_FALSE(first.fallback_used);
+  EXPECT_EQ(first.safety_rows, 0);
+  // An obstacle straight ahead that no plan can clear within the horizon: the solver's best
+  // point and the committed plan both violate; whichever violates least is flown, and the
+  // applied command keeps every bound.
+  const std::vector<Obstacle> wall = {{1200, 0, 1000}};
+  const ControlOutput& out = c.update(1, s, window, wall, nullptr, 0);
+  EXPECT_GT(out.safety_rows, 0);
+  EXPECT_GT(out.safety_violation_m, 0.0);
+  EXPECT_LE(std::abs(out.command[kCmdRoll]), params.bounds.roll_max_rad + 1e-12);
+  EXPECT_LE(std::abs(out.command[kCmdRoll] - first.command[kCmdRoll]), params.rollStepMax() + 1e-12);
+}

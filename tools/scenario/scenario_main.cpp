@@ -1,0 +1,120 @@
+// skein-scenario: generates a scenario of N UAVs (V or grid of slots, the base's obstacles scaled
+// to the formation, a start box around the formation with the base's margins, seeded initial
+// states) from a base scenario such as deploy/scenarios/paper_arrow.yaml. The output loads with
+// loadScenario.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+#include "skein/process/cli.hpp"
+#include "skein/protocol/exit_codes.hpp"
+#include "skein/scenario/scenario.hpp"
+#include "skein/scenario/scenario_generator.hpp"
+
+namespace {
+
+// To `out_path` ('-': standard output); the exit code.
+int writeScenario(const std::string& out_path, const std::string& yaml) {
+  if (out_path == "-") {
+    std::cout << yaml;
+    std::cout.flush();
+    if (!std::cout) {
+      std::fprintf(stderr, "skein-scenario: error: cannot write to standard output\n");
+      return skein::kExitRunFailed;
+    }
+  } else {
+    // Written next to the target and renamed, so a reader never sees half a file.
+    const std::string tmp = out_path + ".tmp";
+    {
+      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+      out << yaml;
+      out.close();
+      if (!out) {
+        std::fprintf(stderr, "skein-scenario: error: %s: cannot write\n", tmp.c_str());
+        std::remove(tmp.c_str());
+        return skein::kExitBadInput;
+      }
+    }
+    if (std::rename(tmp.c_str(), out_path.c_str()) != 0) {
+      std::fprintf(stderr, "skein-scenario: error: %s: cannot write\n", out_path.c_str());
+      std::remove(tmp.c_str());
+      return skein::kExitBadInput;
+    }
+  }
+  return skein::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "skein-scenario: generate a scenario of N UAVs from a base scenario.\n"
+      "Slots: --layout v extends the base's arrow row by row (a wedge on the triangular lattice of "
+      "the base's slot spacing; N = 5 is paper_arrow's arrow), --layout grid a square grid. "
+      "Obstacles (--obstacles shift, default): the base's radii, moved out from the reference path by "
+      "the growth of the formation's half-width on their side; --obstacles scale multiplies their "
+      "offsets from the path and radii by max(1, formation extent / the base's). Start box (random_init): "
+      "the formation's footprint grown by the base's margins around its own formation, so the "
+      "distances from the starts to the slots stay the base's at any N. Initial states: "
+      "drawInitialStates(--seed), at least 2 d_D apart, clear of every obstacle and in no "
+      "unavoidable conflict. Every other key of the base is kept. Exit code 0 on success, 2 for "
+      "bad input."};
+  std::string base_path, out_path, layout_name = "v", obstacles_name = "shift", name;
+  int uavs = 0;
+  std::uint64_t seed = 1;
+  double spacing_m = 0;
+  bool quiet = false;
+  app.add_option("--base", base_path, "Base scenario YAML (e.g. deploy/scenarios/paper_arrow.yaml)")
+      ->required();
+  app.add_option("--uavs,-n", uavs, "Number of UAVs, 1 to 128")->required();
+  app.add_option("--layout", layout_name, "Slot layout: v or grid (default v)");
+  app.add_option("--obstacles", obstacles_name,
+                 "Obstacles for the bigger formation: shift (default) or scale");
+  app.add_option("--seed", seed, "Seed of the initial-state draw (default 1)");
+  app.add_option("--spacing-m", spacing_m,
+                 "Slot spacing in m (default: the base's smallest slot distance; must exceed 2 d_D)");
+  app.add_option("--name", name, "Scenario name (default <base>_<layout>_n<N>_s<seed>)");
+  app.add_option("--out,-o", out_path, "Output YAML file ('-' for standard output)")->required();
+  app.add_flag("--quiet,-q", quiet, "Print only errors");
+  if (const auto rc = skein::parseCommandLine(app, argc, argv)) return *rc;
+
+  skein::GeneratedScenario g;
+  try {
+    skein::GeneratorOptions opt;
+    opt.uavs = uavs;
+    opt.layout = skein::parseFormationLayout(layout_name);
+    opt.obstacles = skein::parseObstacleScaling(obstacles_name);
+    opt.seed = seed;
+    opt.spacing_m = spacing_m;
+    opt.name = name;
+    std::ifstream in(base_path, std::ios::binary);
+    if (!in) throw skein::ScenarioError(base_path + ": cannot open scenario file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    g = skein::generateScenario(text.str(), base_path, opt);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "skein-scenario: error: %s\n", e.what());
+    return skein::kExitBadInput;
+  }
+
+  if (const int rc = writeScenario(out_path, g.yaml); rc != skein::kExitOk) return rc;
+  if (!quiet) {
+    std::fprintf(stderr,
+                 "skein-scenario: %s: %d UAVs, layout %s, seed %llu, spacing %.1f m, extent %.1f m, "
+                 "obstacles %s (x%.4f, out left %.1f m, right %.1f m), start box: the formation "
+                 "+ %.0f m behind, %.0f m ahead, %.0f m to each side\n",
+                 out_path == "-" ? "(stdout)" : out_path.c_str(), uavs, layout_name.c_str(),
+                 static_cast<unsigned long long>(seed), g.spacing_m, g.extent_m, obstacles_name.c_str(), g.obstacle_scale,
+                 g.obstacle_shift_left_m, g.obstacle_shift_right_m,
+                 g.box_margin_behind_m, g.box_margin_ahead_m, g.box_margin_side_m);
+  }
+  // The loader's warnings on the file as written (drawn starts pass the feasibility test with
+  // margins that cover the rounding, so there should be none).
+  for (const std::string& w : g.scenario.warnings)
+    std::fprintf(stderr, "skein-scenario: warning: %s\n", w.c_str());
+  return skein::kExitOk;
+}

@@ -1,0 +1,277 @@
+// skein-sweep: a Monte-Carlo campaign. Runs skein-sim once per seed (as child processes, at most
+// --jobs at a time), each with its initial states drawn by --random-init SEED or on a scenario
+// generated for that seed, and gathers the runs' summaries into DIR/sweep.csv, DIR/sweep.json,
+// DIR/report.md and DIR/plots/.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "skein/process/cli.hpp"
+#include "skein/protocol/exit_codes.hpp"
+#include "skein/scenario/scenario.hpp"
+#include "skein/scenario/scenario_generator.hpp"
+#include "sweep.hpp"
+#include "sweep_run.hpp"
+
+namespace fs = std::filesystem;
+using skein::sweep::Options;
+using skein::sweep::RunRow;
+
+namespace {
+
+using skein::kExitBadInput;
+using skein::kExitOk;
+using skein::kExitRunFailed;
+constexpr int kExitUnsafe = 3, kExitNotFormed = 4, kExitInterrupted = 130;
+
+// Thrown for bad input: the message names the option and the value.
+struct BadInput : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::uint64_t parseSeed(const std::string& text, const std::string& option, const std::string& value) {
+  std::uint64_t v = 0;
+  const char* end = text.data() + text.size();
+  const auto res = std::from_chars(text.data(), end, v);
+  if (text.empty() || res.ec != std::errc() || res.ptr != end)
+    throw BadInput(option + " " + value + ": '" + text + "' is not a seed (a whole number from 0 to " +
+                   std::to_string(UINT64_MAX) + ")");
+  return v;
+}
+
+// "A..B" or "A".
+std::pair<std::uint64_t, std::uint64_t> parseSeedRange(const std::string& text) {
+  const auto dots = text.find("..");
+  if (dots == std::string::npos) {
+    const std::uint64_t a = parseSeed(text, "--seeds", text);
+    return {a, a};
+  }
+  return {parseSeed(text.substr(0, dots), "--seeds", text), parseSeed(text.substr(dots + 2), "--seeds", text)};
+}
+
+
+std::string shellWord(const std::string& w) {
+  if (!w.empty() && w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=:,+") ==
+                        std::string::npos)
+    return w;
+  std::string out = "'";
+  for (char c : w) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+fs::path defaultSim() {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::path("skein-sim") : self.parent_path() / "skein-sim";
+}
+
+// The seed options as given.
+struct SeedOptions {
+  std::string text;
+  std::optional<std::uint64_t> from, to;
+};
+
+const char* kDescription =
+    "skein-sweep: a Monte-Carlo campaign of skein-sim runs, one per seed.\n"
+    "Each seed S runs 'skein-sim --scenario FILE --random-init S --out DIR/runs/S --no-plots --quiet' "
+    "(with --generate: on the scenario generated from FILE for seed S, written to "
+    "DIR/runs/S/scenario.yaml, as skein-scenario --base FILE --layout L --uavs N --seed S makes it), "
+    "at most --jobs at a time. Outputs: DIR/sweep.csv (a row per run, written as runs end, sorted by "
+    "seed at the end), DIR/sweep.json (totals), DIR/report.md, DIR/plots/{min_separation_cdf,"
+    "formation_time_cdf}.png. A run's folder is deleted once its summary is read, unless --keep-runs, "
+    "the run failed, or it had a collision or an obstacle incursion.\n"
+    "Exit codes: 0 every run completed; 1 some run failed (skein-sim exited non-zero or left no "
+    "readable summary.json); 2 bad input; 3 with --require-safe, every run completed but some had a "
+    "collision or incursion; 4 with --require-formed P, fewer than P % of the runs had every UAV in "
+    "formation by --formed-by; 130 interrupted (SIGINT/SIGTERM: the finished runs are written).";
+
+void addOptions(CLI::App& app, Options& opt, SeedOptions& seeds) {
+  app.add_option("--scenario", opt.s.scenario_path,
+                 "Scenario YAML (with --generate: the base scenario)")->required();
+  app.add_option("--seeds", seeds.text, "Seeds A..B (inclusive), or a single seed A");
+  app.add_option("--seed-from", seeds.from, "First seed (with --seed-to; instead of --seeds)");
+  app.add_option("--seed-to", seeds.to, "Last seed, inclusive");
+  app.add_option("--jobs,-j", opt.s.jobs, "Runs at a time (default 1, at most 64)");
+  app.add_option("--out", opt.out_dir, "Output folder")->required();
+  app.add_option("--generate", opt.s.generate,
+                 "Generate each seed's scenario from --scenario: layout v or grid (needs --uavs)");
+  app.add_option("--uavs,-n", opt.s.generate_uavs, "With --generate: number of UAVs, 1 to 128");
+  app.add_option("--qos", opt.s.qos_path, "Passed to skein-sim: QoS profile file of the delay model");
+  app.add_option("--delay-seed", opt.s.delay_seed, "Passed to skein-sim: seed of the delay model");
+  app.add_option("--avoidance", opt.s.avoidance, "Passed to skein-sim: safe or paper (default: the scenario's)")
+      ->check(CLI::IsMember({"safe", "paper"}));
+  app.add_option("--formed-by", opt.formed_by_s,
+                 "Count the runs in which every UAV formed by this time, in s (default: the duration)");
+  app.add_option("--sim", opt.s.sim_path, "The skein-sim to run (default: the one next to skein-sweep)");
+  app.add_flag("--keep-runs", opt.keep_runs, "Keep every run's folder (default: only failed and unsafe ones)");
+  app.add_flag("--no-plots", opt.no_plots, "Skip the figures");
+  app.add_flag("--require-safe", opt.require_safe,
+               "Exit 3 when a run had a collision or an obstacle incursion");
+  app.add_option("--require-formed", opt.require_formed_pct,
+                 "Exit 4 when fewer than this percentage of the runs had every UAV formed by --formed-by")
+      ->check(CLI::Range(0.0, 100.0));
+  app.add_flag("--quiet,-q", opt.quiet, "Print only errors");
+}
+
+// The seeds, --jobs and --formed-by.
+void checkSeeds(Options& opt, const SeedOptions& seeds, CLI::App& app) {
+  if (!seeds.text.empty() && (seeds.from || seeds.to))
+    throw BadInput("--seeds " + seeds.text + ": give either --seeds or --seed-from/--seed-to, not both");
+  if (!seeds.text.empty()) {
+    std::tie(opt.s.seed_from, opt.s.seed_to) = parseSeedRange(seeds.text);
+    if (opt.s.seed_from > opt.s.seed_to)
+      throw BadInput("--seeds " + seeds.text + ": the first seed is larger than the last");
+  } else {
+    if (!seeds.from || !seeds.to)
+      throw BadInput(seeds.from ? "--seed-from " + std::to_string(*seeds.from) + ": needs --seed-to"
+                     : seeds.to ? "--seed-to " + std::to_string(*seeds.to) + ": needs --seed-from"
+                               : std::string("no seeds: give --seeds A..B or --seed-from A --seed-to B"));
+    opt.s.seed_from = *seeds.from;
+    opt.s.seed_to = *seeds.to;
+    if (opt.s.seed_from > opt.s.seed_to)
+      throw BadInput("--seed-from " + std::to_string(opt.s.seed_from) + " --seed-to " +
+                     std::to_string(opt.s.seed_to) + ": the first seed is larger than the last");
+  }
+  if (opt.s.seed_to - opt.s.seed_from >= 1000000)
+    throw BadInput("seeds " + std::to_string(opt.s.seed_from) + ".." + std::to_string(opt.s.seed_to) +
+                   ": more than 1000000 runs");
+  if (opt.s.jobs < 1 || opt.s.jobs > 64)
+    throw BadInput("--jobs " + std::to_string(opt.s.jobs) + ": expected 1 to 64");
+  if (opt.formed_by_s && !(std::isfinite(*opt.formed_by_s) && *opt.formed_by_s >= 0))
+    throw BadInput("--formed-by " + app["--formed-by"]->as<std::string>() + ": expected a time >= 0 in s");
+}
+
+// The scenario (and, with --generate, a trial of the generator for the first seed), the
+// skein-sim to run and the output folder; returns the base scenario's text with --generate.
+std::string checkScenario(Options& opt, const CLI::App& app) {
+  std::string base_yaml;
+  if (!fs::is_regular_file(opt.s.scenario_path))
+    throw BadInput("--scenario " + opt.s.scenario_path + ": no such file");
+  if (!opt.s.qos_path.empty() && !fs::is_regular_file(opt.s.qos_path))
+    throw BadInput("--qos " + opt.s.qos_path + ": no such file");
+  const skein::Scenario scenario = skein::loadScenario(opt.s.scenario_path);
+  if (opt.s.generate.empty() && opt.s.generate_uavs != 0)
+    throw BadInput("--uavs " + std::to_string(opt.s.generate_uavs) + ": goes with --generate v|grid");
+  if (!opt.s.generate.empty()) {
+    if (opt.s.generate != "v" && opt.s.generate != "grid")
+      throw BadInput("--generate " + opt.s.generate + ": expected v or grid");
+    if (opt.s.generate_uavs == 0) throw BadInput("--generate " + opt.s.generate + ": needs --uavs N");
+    base_yaml = skein::sweep::slurp(opt.s.scenario_path);
+    skein::GeneratorOptions g;
+    g.uavs = opt.s.generate_uavs;
+    g.layout = skein::parseFormationLayout(opt.s.generate);
+    g.seed = opt.s.seed_from;
+    try {
+      skein::generateScenario(base_yaml, opt.s.scenario_path, g);
+    } catch (const std::exception& e) {
+      throw BadInput("--generate " + opt.s.generate + " --uavs " + std::to_string(opt.s.generate_uavs) + ": " + e.what());
+    }
+  }
+
+  // skein-sim.
+  if (opt.s.sim_path.empty()) opt.s.sim_path = defaultSim().string();
+  if (access(opt.s.sim_path.c_str(), X_OK) != 0)
+    throw BadInput("--sim " + opt.s.sim_path + ": not an executable file" +
+                   (app.count("--sim") ? "" : " (the default: skein-sim next to skein-sweep)"));
+
+  std::error_code ec;
+  fs::create_directories(fs::path(opt.out_dir) / "runs", ec);
+  if (ec) throw BadInput("--out " + opt.out_dir + ": cannot create the folder: " + ec.message());
+
+  opt.s.scenario_name = scenario.name;
+  opt.s.duration_s = scenario.duration_s;
+  opt.s.formed_by_s = opt.formed_by_s.value_or(scenario.duration_s);
+  opt.s.collision_distance_m = 2 * scenario.controller.inter_uav.collision_radius_m;
+  return base_yaml;
+}
+
+// Prints the summary line (unless --quiet) and returns the exit code of a sweep with `totals`.
+int exitCode(const Options& opt, const nlohmann::json& totals, bool finished, std::size_t rows) {
+  const std::size_t failed = totals["failed_runs"].get<std::size_t>();
+  const std::size_t unsafe = totals["unsafe_runs"].get<std::size_t>();
+  if (!opt.quiet) std::printf("%s", skein::sweep::summaryLine(opt.s, totals, opt.out_dir).c_str());
+  if (!finished) {
+    std::fprintf(stderr, "skein-sweep: interrupted after %zu of %llu runs\n", rows,
+                 static_cast<unsigned long long>(opt.s.seed_to - opt.s.seed_from + 1));
+    return kExitInterrupted;
+  }
+  if (failed > 0) return kExitRunFailed;
+  if (opt.require_safe && unsafe > 0) return kExitUnsafe;
+  if (opt.require_formed_pct) {
+    const double runs = static_cast<double>(totals["runs"].get<std::size_t>());
+    const double formed = static_cast<double>(totals["runs_all_formed_by"].get<std::size_t>());
+    if (runs > 0 && 100.0 * formed / runs < *opt.require_formed_pct) {
+      std::fprintf(stderr, "skein-sweep: %.0f of %.0f runs had every UAV formed by %g s (%.1f %%, required %g %%)\n",
+                   formed, runs, totals["formed_by_s"].get<double>(), 100.0 * formed / runs, *opt.require_formed_pct);
+      return kExitNotFormed;
+    }
+  }
+  return kExitOk;
+}
+
+int runSweep(const Options& opt, const std::string& base_yaml) {
+  const fs::path out = opt.out_dir;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    skein::sweep::Sweep sweep(opt, base_yaml);
+    const bool finished = sweep.run();
+    sweep.rewriteCsvSorted();
+    const std::vector<RunRow>& rows = sweep.rows();
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const nlohmann::json totals = skein::sweep::totalsJson(opt.s, rows, wall_s, !finished);
+    skein::sweep::writeAtomically(out / "sweep.json", totals.dump(2) + "\n");
+
+    std::vector<std::string> figures, figure_notes;
+    std::error_code ec;
+    if (opt.no_plots) {
+      for (const char* f : {"min_separation_cdf.png", "min_separation_cdf.svg", "formation_time_cdf.png",
+                            "formation_time_cdf.svg"})
+        fs::remove(out / "plots" / f, ec);  // no figures of an earlier sweep next to this report
+    } else {
+      try {
+        figures = skein::sweep::drawFigures(out, opt.s, rows, opt.gnuplot, figure_notes);
+      } catch (const std::exception& e) {
+        figure_notes.push_back(e.what());
+      }
+      for (const std::string& n : figure_notes) std::fprintf(stderr, "skein-sweep: figure: %s\n", n.c_str());
+    }
+    skein::sweep::writeAtomically(out / "report.md",
+                                  skein::sweep::reportMarkdown(opt.s, totals, rows, figures, figure_notes));
+    if (fs::is_empty(out / "runs", ec)) fs::remove(out / "runs", ec);
+    return exitCode(opt, totals, finished, rows.size());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "skein-sweep: error: %s\n", e.what());
+    return kExitRunFailed;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{kDescription};
+  Options opt;
+  SeedOptions seeds;
+  addOptions(app, opt, seeds);
+  if (const auto rc = skein::parseCommandLine(app, argc, argv)) return *rc;
+
+  std::string base_yaml;
+  try {
+    checkSeeds(opt, seeds, app);
+    base_yaml = checkScenario(opt, app);
+    for (int i = 0; i < argc; ++i) opt.s.command_line += (i ? " " : "") + shellWord(argv[i]);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "skein-sweep: error: %s\n", e.what());
+    return kExitBadInput;
+  }
+  skein::sweep::installStopHandlers();
+  return runSweep(opt, base_yaml);
+}
