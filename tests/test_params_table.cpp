@@ -8,7 +8,7 @@
 #include "skein/params_table.hpp"
 #include "skein/scenario.hpp"
 #include "support/expect_contains.hpp"
-#include "support/readme_section.hpp"
+#include "support/doc_section.hpp"
 
 namespace skein {
 namespace {
@@ -140,8 +140,8 @@ TEST_F(ParamsTableTest, LookaheadIsAtLeastTheHorizon) {
 }
 
 TEST_F(ParamsTableTest, ReadmeListsTheTable) {
-  EXPECT_EQ(test::readmeSection("controller parameters"), controllerParameterTable())
-      << "README.md between the markers should read:\n" << controllerParameterTable();
+  EXPECT_EQ(test::docSection("docs/scenarios.md", "controller parameters"), controllerParameterTable())
+      << "docs/scenarios.md between the markers should read:\n" << controllerParameterTable();
 }
 
 }  // namespace

@@ -9,7 +9,7 @@
 
 #include "skein/scenario_ranges.hpp"
 #include "support/expect_contains.hpp"
-#include "support/readme_section.hpp"
+#include "support/doc_section.hpp"
 #include "support/scenario_fixture.hpp"
 
 namespace skein::test {
@@ -97,8 +97,8 @@ TEST_F(ScenarioRanges, TwoUavsStartingOnTopOfEachOtherAreRefusedNamingBoth) {
 }
 
 TEST(ScenarioRangeTable, ReadmeListsTheTable) {
-  EXPECT_EQ(readmeSection("scenario ranges"), scenarioRangeTable())
-      << "README.md between the markers should read:\n" << scenarioRangeTable();
+  EXPECT_EQ(docSection("docs/scenarios.md", "scenario ranges"), scenarioRangeTable())
+      << "docs/scenarios.md between the markers should read:\n" << scenarioRangeTable();
 }
 
 TEST(ScenarioRangeTable, EveryShippedScenarioStillLoads) {

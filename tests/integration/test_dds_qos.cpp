@@ -44,7 +44,7 @@ std::string readText(const fs::path& p) {
 // its words: d "0", "2 always" or "uniform 0..2[, seeded]"; loss "none" or "20 % of plans".
 std::map<std::string, DelayModelParams> readmeModels() {
   std::map<std::string, DelayModelParams> out;
-  std::istringstream readme(readText(fs::path(SKEIN_SOURCE_DIR) / "README.md"));
+  std::istringstream readme(readText(fs::path(SKEIN_SOURCE_DIR) / "docs" / "distributed.md"));
   const std::regex row(R"(^\| `deploy/qos/(\w+)\.xml` \| ([^|]+) \| ([^|]+) \|)");
   const std::regex uniform(R"(uniform (\d+)\.\.(\d+).*)"), fixed(R"((\d+)( always)?)");
   const std::regex loss(R"((\d+) % of plans)");
@@ -60,12 +60,12 @@ std::map<std::string, DelayModelParams> readmeModels() {
     } else if (std::regex_match(delay, v, fixed)) {
       d.min_steps = d.max_steps = std::stoi(v[1]);
     } else {
-      ADD_FAILURE() << "README: cannot read the delay '" << delay << "' of " << m[1];
+      ADD_FAILURE() << "docs/distributed.md: cannot read the delay '" << delay << "' of " << m[1];
     }
     if (std::regex_match(drop, v, loss))
       d.drop_probability = std::stoi(v[1]) / 100.0;
     else if (drop != "none")
-      ADD_FAILURE() << "README: cannot read the loss '" << drop << "' of " << m[1];
+      ADD_FAILURE() << "docs/distributed.md: cannot read the loss '" << drop << "' of " << m[1];
     out[m[1]] = d;
   }
   return out;
@@ -157,7 +157,7 @@ TEST_F(QosFiles, EveryModelIsTheReadmesOnTheSharedEndpointQos) {
       files.insert(e.path().stem().string());
   std::set<std::string> names;
   for (const auto& [name, model] : documented) names.insert(name);
-  EXPECT_EQ(files, names) << "every model file of deploy/qos/ is a row of the README's table";
+  EXPECT_EQ(files, names) << "every model file of deploy/qos/ is a row of docs/distributed.md's table";
   ASSERT_EQ(documented.size(), 4u);
   for (const auto& [name, expected] : documented) {
     const std::string path = (kQosDir / (name + ".xml")).string();
@@ -170,7 +170,7 @@ TEST_F(QosFiles, EveryModelIsTheReadmesOnTheSharedEndpointQos) {
           if (d.min_steps != expected.min_steps || d.max_steps != expected.max_steps ||
               d.drop_probability != expected.drop_probability)
             bad += "delay model d " + std::to_string(d.min_steps) + ".." + std::to_string(d.max_steps) +
-                   " drop " + std::to_string(d.drop_probability) + ", the README says d " +
+                   " drop " + std::to_string(d.drop_probability) + ", docs/distributed.md says d " +
                    std::to_string(expected.min_steps) + ".." + std::to_string(expected.max_steps) +
                    " drop " + std::to_string(expected.drop_probability);
           std::cerr << bad << std::endl;
