@@ -16,7 +16,8 @@ done
 "$here/deploy/setup.sh"
 build_dir="${BUILD_DIR:-build}"
 "$build_dir/bin/skein-bench" --e2e --scenarios deploy/scenarios --out "$out" "${args[@]}"
-# The steps-per-second curve against N (README), when gnuplot is there.
+# The steps-per-second curve against N (docs/performance.md; its copy is docs/figures/bench_scale.png),
+# when gnuplot is there.
 dat="${out%.json}_scale.dat"
 if command -v gnuplot > /dev/null && [ -s "$dat" ]; then
   gnuplot -e "datafile='$dat'; outfile='${out%.json}_scale.png'" "$here/deploy/bench_scale.gnuplot" &&

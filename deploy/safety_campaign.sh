@@ -2,7 +2,8 @@
 # The safety campaign: skein-sweep over
 #   --random-init seeds 1..1000 on paper_arrow and paper_sharp_turn, and
 #   skein-scenario V and grid layouts, N = 10, 20, 50, seeds 1..20 each,
-# in safe mode (the default), and a table of the results (campaign.md).
+# in safe mode (the default), and a table of the results (campaign.md). The latest table is
+# docs/campaigns.md's (and docs/figures/safety_campaign.md, with the CDFs copied to docs/figures/).
 # Usage: deploy/safety_campaign.sh [--out DIR] [--jobs J] [--seeds A..B] [--gen-seeds A..B]
 #        [--avoidance safe|paper] [--only random|generated]
 # Environment: BUILD_DIR (default build). Takes ~45 min on 2 cores.
@@ -18,7 +19,7 @@ while [ $# -gt 0 ]; do
     --gen-seeds) gen_seeds="$2"; shift 2 ;;
     --avoidance) avoidance="$2"; shift 2 ;;
     --only) only="$2"; shift 2 ;;
-    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
     *) echo "safety_campaign.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done

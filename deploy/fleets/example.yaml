@@ -1,4 +1,4 @@
-# A fleet file for skein-fleet (README, "Launching a fleet"): the ground station on `gs`, the five
+# A fleet file for skein-fleet (docs/distributed.md): the ground station on `gs`, the five
 # UAVs of paper_arrow on two machines, a discovery server beside the ground station. Paths are
 # on the hosts. Check it with: build/bin/skein-fleet --fleet deploy/fleets/example.yaml --mode ssh --dry-run
 scenario: /opt/skein/deploy/scenarios/paper_arrow.yaml

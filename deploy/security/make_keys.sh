@@ -14,7 +14,7 @@
 # its own, OUTDIR/ground and OUTDIR/uav<id>, which is what `--security DIR` takes:
 #   identity_ca.pem permissions_ca.pem cert.pem key.pem governance.p7s permissions.p7s [crl.pem]
 # skein-ground --spawn passes each agent the directory beside its own (DIR/../uav<id>).
-# The permission model (README "Security"): only the ground station writes the mission, the
+# The permission model (docs/security.md): only the ground station writes the mission, the
 # reference, the obstacle map, the ticks and held states and plans; UAV i writes telemetry and plans only
 # in its own partitions (skein-run-<run>.uav<i>) and its status only in skein-uav<i>.
 set -euo pipefail
