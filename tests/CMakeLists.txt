@@ -134,3 +134,14 @@ add_test(NAME SafetySweep.v_n20_seeds_1_6
                  --generate v --uavs 20 --seeds 1..6 --jobs 2 --require-safe --require-formed 100
                  --no-plots --quiet --out ${SKEIN_SWEEP_OUT}/v_n20)
 set_tests_properties(SafetySweep.v_n20_seeds_1_6 PROPERTIES TIMEOUT 900 PROCESSORS 2)
+
+# The house rules (tools/check_layers.py: include layers, file and function sizes) over the
+# tree, and that the checker finds a breach of each on a tiny tree of its own.
+set(check_layers python3 ${PROJECT_SOURCE_DIR}/tools/check_layers.py)
+add_test(NAME HouseRules.Layers COMMAND ${check_layers} layers)
+add_test(NAME HouseRules.FileSizes COMMAND ${check_layers} sizes)
+add_test(NAME HouseRules.FunctionSizes COMMAND ${check_layers} functions)
+add_test(NAME HouseRules.CheckerFindsBreaches
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_check_layers.py)
+set_tests_properties(HouseRules.Layers HouseRules.FileSizes HouseRules.FunctionSizes
+                     HouseRules.CheckerFindsBreaches PROPERTIES TIMEOUT 60)

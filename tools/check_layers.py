@@ -5,7 +5,8 @@
              (the DAG below), and no two modules of one component include each other
              (a module: x.hpp with its x.cpp)
   sizes      no source file over MAX_FILE_LINES lines
-  functions  no function over MAX_FUNCTION_LINES lines (universal-ctags finds them)
+  functions  no function over MAX_FUNCTION_LINES lines (universal-ctags finds them), but for
+             the few in LONG_FUNCTIONS
 
 Usage: tools/check_layers.py [--root DIR] [layers|sizes|functions ...]
 Exit codes: 0 all hold, 1 a rule is broken (each breach printed), 2 bad usage or no ctags.
@@ -48,6 +49,13 @@ HEADER_DIRS = {
 SOURCE_EXT = (".cpp", ".hpp", ".h", ".c", ".py", ".sh", ".idl")
 EXCLUDED = ("common/third_party/", "tests/fuzz/corpus/", "tests/data/")
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
+# Functions allowed over MAX_FUNCTION_LINES, (path, name) -> why: the ports of the vendored SLSQP
+# (common/third_party/) keep the shape of the C they port, to be read against it line by line.
+LONG_FUNCTIONS = {
+    ("common/controller/src/slsqp.cpp", "minimize"): "port of NLopt's nlopt_slsqp() loop",
+    ("common/controller/src/slsqp_lsq.cpp", "nnls"): "port of slsqp.c's nnls_ (Lawson & Hanson)",
+    ("common/controller/src/slsqp_lsq.cpp", "skein_lsq"): "port of slsqp.c's LSQ -> LDP chain (Kraft)",
+}
 
 
 def closure():
@@ -145,18 +153,25 @@ def check_functions(root, files):
         if tag.get("_type") != "tag" or "end" not in tag:
             continue
         n = tag["end"] - tag["line"] + 1
-        if n > MAX_FUNCTION_LINES:
+        if n > MAX_FUNCTION_LINES and (tag["path"], tag["name"]) not in LONG_FUNCTIONS:
             breaches.append(f"{tag['path']}:{tag['line']}: {tag['name']} is {n} lines "
                             f"(at most {MAX_FUNCTION_LINES})")
     return breaches
 
 
+RULES = ("layers", "sizes", "functions")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--root", default=os.path.join(os.path.dirname(__file__), ".."))
-    parser.add_argument("rules", nargs="*", default=["layers", "sizes", "functions"],
-                        choices=["layers", "sizes", "functions"])
+    # Checked here, not by choices=: argparse tests an empty or default list against them as one value.
+    parser.add_argument("rules", nargs="*", metavar="{layers,sizes,functions}")
     args = parser.parse_args()
+    args.rules = args.rules or list(RULES)
+    for rule in args.rules:
+        if rule not in RULES:
+            parser.error(f"no rule {rule!r} (choose from {', '.join(RULES)})")
     root = os.path.abspath(args.root)
     files = tracked(root)
     checks = {"layers": check_layers, "sizes": check_sizes, "functions": check_functions}
