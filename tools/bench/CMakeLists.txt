@@ -2,7 +2,7 @@
 # (the fleet rows start skein-fleet and deploy/hosts.sh).
 # Not a test: deploy/bench.sh runs it; ctest only checks that it runs on a tiny size.
 add_executable(skein-bench bench_main.cpp bench_record.cpp bench_solve.cpp bench_tables.cpp bench_e2e.cpp
-  bench_children.cpp bench_fleet.cpp bench_udp_floor.cpp)
+  bench_runs.cpp bench_children.cpp bench_fleet.cpp bench_udp_floor.cpp)
 target_link_libraries(skein-bench PRIVATE skein_results skein_allocation_counter skein::process)
 if(SKEIN_WITH_DDS)  # the Fast DDS floor of the fleet rows
   target_sources(skein-bench PRIVATE bench_dds_floor.cpp)

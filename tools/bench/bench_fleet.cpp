@@ -2,6 +2,8 @@
 // (skein-ground --spawn) and spread over deploy/hosts.sh namespace hosts (skein-fleet --mode
 // netns: the ground station and the server on h1, the agents on h2..), beside the plain-UDP
 // floor of the same fan-out.
+#include "bench_fleet.hpp"
+
 #include <spdlog/spdlog.h>
 
 #include <csignal>

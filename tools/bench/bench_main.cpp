@@ -31,8 +31,9 @@
 
 #include "bench.hpp"
 #include "bench_children.hpp"
-#include "bench_e2e.hpp"
 #include "bench_dds_floor.hpp"
+#include "bench_e2e.hpp"
+#include "bench_fleet.hpp"
 #include "bench_udp_floor.hpp"
 #include "skein/protocol/exit_codes.hpp"
 #include "skein/results/run_output.hpp"

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench_children.hpp"
-#include "bench_e2e.hpp"
+#include "bench_e2e_options.hpp"
 #include "skein/process/process.hpp"
 
 namespace skein::bench {

@@ -11,6 +11,7 @@
 
 #include "bench.hpp"
 #include "bench_e2e.hpp"
+#include "bench_fleet.hpp"
 
 namespace fs = std::filesystem;
 
