@@ -97,24 +97,8 @@ std::string trackingPanels(const std::string& f, const InputRanges& x) {
   return os.str();
 }
 
-}  // namespace
-
-std::string trajectoriesBody(const RunData& d, const PlotOptions& o, const Layout& lay) {
-  std::ostringstream os;
-  const double span = std::max(lay.xmax - lay.xmin, lay.ymax - lay.ymin);
-  const double arrow_km = 0.03 * span;
-  os << "set title " << q("Trajectories, " + d.name + ": arrows mark position and heading every " +
-                           fmt("%g", o.marker_interval_s) + " s" +
-                           (lay.have_reference ? " (times at the reference point)" : ""))
-     << "\n"
-     << "set xlabel 'x (east) [km]'\nset ylabel 'y (north) [km]'\n"
-     << "set size ratio -1\nset bmargin at screen 0.19\nset tmargin at screen 0.93\n"
-     << "set xrange [" << g(lay.xmin) << ":" << g(lay.xmax) << "]\n"
-     << "set yrange [" << g(lay.ymin) << ":" << g(lay.ymax) << "]\n"
-     << "set grid lc rgb '#dddddd'\nset xtics out nomirror\nset ytics out nomirror\n"
-     << "set key at screen 0.5,0.015 center bottom horizontal box samplen 2.5 spacing 1.1 width 1\n"
-     << "set style textbox opaque fc rgb 'white' noborder margins 1,1\n"
-     << "set style fill transparent solid 0.35 border lc rgb '#555555'\n";
+// Every obstacle's name and radius: inside its circle where there is room, else under it.
+void obstacleLabels(std::ostringstream& os, const RunData& d, double span) {
   for (std::size_t i = 0; i < d.obstacles.size(); ++i) {
     const Obstacle& ob = d.obstacles[i];
     const std::string name = "O" + std::to_string(i + 1);
@@ -129,6 +113,11 @@ std::string trajectoriesBody(const RunData& d, const PlotOptions& o, const Layou
       os << "set label " << q(name + ", " + radius) << " at " << g(ob.x_m / 1000) << ","
          << g((ob.y_m - ob.radius_m) / 1000) << " center front offset 0,-0.8 font ',12' tc rgb '#333333'\n";
   }
+}
+
+// The trajectories' curves: obstacles, the reference point, every UAV's track with its arrows,
+// then the time labels and the key's entries.
+std::vector<std::string> trajectoryCurves(const RunData& d, const Layout& lay, double arrow_km) {
   std::vector<std::string> c;
   if (!d.obstacles.empty())
     c.push_back("'data/obstacles.dat' using 1:2:3 with circles lc rgb '#8a8a8a' notitle");
@@ -162,7 +151,29 @@ std::string trajectoriesBody(const RunData& d, const PlotOptions& o, const Layou
     c.push_back("NaN with boxes fs transparent solid 0.35 border lc rgb '#555555' fc rgb '#8a8a8a' "
                 "title 'obstacle (true scale)'");
   c.push_back("NaN with lines lw 6 lc rgb '#666666' title 'obstacle mode (thick)'");
-  os << plotCommand(c);
+  return c;
+}
+
+}  // namespace
+
+std::string trajectoriesBody(const RunData& d, const PlotOptions& o, const Layout& lay) {
+  std::ostringstream os;
+  const double span = std::max(lay.xmax - lay.xmin, lay.ymax - lay.ymin);
+  const double arrow_km = 0.03 * span;
+  os << "set title " << q("Trajectories, " + d.name + ": arrows mark position and heading every " +
+                           fmt("%g", o.marker_interval_s) + " s" +
+                           (lay.have_reference ? " (times at the reference point)" : ""))
+     << "\n"
+     << "set xlabel 'x (east) [km]'\nset ylabel 'y (north) [km]'\n"
+     << "set size ratio -1\nset bmargin at screen 0.19\nset tmargin at screen 0.93\n"
+     << "set xrange [" << g(lay.xmin) << ":" << g(lay.xmax) << "]\n"
+     << "set yrange [" << g(lay.ymin) << ":" << g(lay.ymax) << "]\n"
+     << "set grid lc rgb '#dddddd'\nset xtics out nomirror\nset ytics out nomirror\n"
+     << "set key at screen 0.5,0.015 center bottom horizontal box samplen 2.5 spacing 1.1 width 1\n"
+     << "set style textbox opaque fc rgb 'white' noborder margins 1,1\n"
+     << "set style fill transparent solid 0.35 border lc rgb '#555555'\n";
+  obstacleLabels(os, d, span);
+  os << plotCommand(trajectoryCurves(d, lay, arrow_km));
   return os.str();
 }
 

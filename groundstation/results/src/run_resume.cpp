@@ -124,31 +124,89 @@ StepRecord record(const Cells& c) {
   return r;
 }
 
+// log.csv's text, its header checked.
+std::string readLogText(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ResumeError(file.string() + ": cannot be read");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string header = logCsvHeader();
+  if (text.compare(0, header.size(), header) != 0)
+    throw ResumeError(file.string() + ":1: not the log.csv header of this skein-ground");
+  return text;
+}
+
+// Gathers log.csv's rows, in the file's order, into whole steps: a step (its rows and the bytes
+// up to its end) is taken once it is complete.
+class StepReader {
+ public:
+  StepReader(const std::vector<int>& roster_ids, bool gaps, std::uint64_t header_bytes)
+      : roster_ids_(roster_ids), gaps_(gaps) {
+    for (std::size_t i = 0; i < roster_ids.size(); ++i) index_[roster_ids[i]] = i;
+    out_.bytes = header_bytes;
+  }
+
+  // The row of `c`, whose line starts at byte `at` of the file and the next line at `next`.
+  void add(const Cells& c, std::uint64_t at, std::uint64_t next) {
+    StepRecord r = record(c);
+    const auto slot = index_.find(r.id);
+    if (slot == index_.end()) throw c.error(LogColumn::kId, "UAV " + std::to_string(r.id) + " is not in the scenario");
+    // With gaps (realtime), a row of a later step ends the step being read: the writer wrote it
+    // whole (a step goes out once complete, its lost rows named lost), and steps may have no row.
+    if (gaps_ && r.step > step_ && !step_rows_.empty()) {
+      take(at);
+      step_ = r.step;
+      next_slot_ = 0;
+    } else if (gaps_ && r.step > step_) {
+      step_ = r.step;
+    }
+    checkOrder(c, r, slot->second);
+    next_slot_ = slot->second + 1;
+    step_rows_.push_back(std::move(r));
+    if (step_rows_.size() == roster_ids_.size()) {
+      take(next);
+      step_ = out_.steps;
+      next_slot_ = 0;
+    }
+  }
+
+  LoggedSteps& steps() { return out_; }
+
+ private:
+  // Rows of a step come in roster order; without gaps every roster UAV's, steps from 0 on.
+  void checkOrder(const Cells& c, const StepRecord& r, std::size_t slot) const {
+    const bool in_order = gaps_ ? r.step == step_ && slot >= next_slot_
+                                : r.step == out_.steps && slot == step_rows_.size();
+    if (!in_order)
+      throw c.error(LogColumn::kStep, "row of step " + std::to_string(r.step) + ", UAV " + std::to_string(r.id) +
+                                          (gaps_ ? ": out of step and roster order"
+                                                 : ": expected step " + std::to_string(out_.steps) + ", UAV " +
+                                                       std::to_string(roster_ids_[step_rows_.size()])));
+  }
+
+  void take(std::uint64_t end_bytes) {
+    for (StepRecord& r : step_rows_) out_.records.push_back(std::move(r));
+    step_rows_.clear();
+    out_.steps = step_ + 1;
+    out_.bytes = end_bytes;
+  }
+
+  const std::vector<int>& roster_ids_;
+  const bool gaps_;
+  std::map<int, std::size_t> index_;  // UAV id -> its roster index
+  LoggedSteps out_;
+  std::vector<StepRecord> step_rows_;  // rows of the step being read
+  std::int64_t step_ = 0;              // the step being read
+  std::size_t next_slot_ = 0;          // the roster index its next row may have, at least
+};
+
 }  // namespace
 
 LoggedSteps readLoggedSteps(const fs::path& dir, const std::vector<int>& roster_ids, bool gaps) {
   const fs::path file = dir / "log.csv";
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw ResumeError(file.string() + ": cannot be read");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string header = logCsvHeader();
-  if (text.compare(0, header.size(), header) != 0)
-    throw ResumeError(file.string() + ":1: not the log.csv header of this skein-ground");
-  std::map<int, std::size_t> index;
-  for (std::size_t i = 0; i < roster_ids.size(); ++i) index[roster_ids[i]] = i;
-
-  LoggedSteps out;
-  out.bytes = header.size();
-  std::vector<StepRecord> step_rows;  // rows of the step being read
-  std::int64_t step = 0;              // the step being read
-  std::size_t next_slot = 0;          // the roster index its next row may have, at least
-  auto take = [&](std::uint64_t end_bytes) {
-    for (StepRecord& r : step_rows) out.records.push_back(std::move(r));
-    step_rows.clear();
-    out.steps = step + 1;
-    out.bytes = end_bytes;
-  };
-  std::size_t at = header.size(), line_no = 1;
+  const std::string text = readLogText(file);
+  const std::size_t header_bytes = logCsvHeader().size();
+  StepReader reader(roster_ids, gaps, header_bytes);
+  std::size_t at = header_bytes, line_no = 1;
   while (at < text.size()) {
     const std::size_t end = text.find('\n', at);
     if (end == std::string::npos) break;  // a row cut by the crash: not a whole one
@@ -157,37 +215,12 @@ LoggedSteps readLoggedSteps(const fs::path& dir, const std::vector<int>& roster_
     if (c.cells.size() != kLogColumnCount)
       throw ResumeError(file.string() + ":" + std::to_string(line_no) + ": " + std::to_string(c.cells.size()) +
                         " columns, expected " + std::to_string(kLogColumnCount));
-    StepRecord r = record(c);
-    const auto slot = index.find(r.id);
-    if (slot == index.end()) throw c.error(LogColumn::kId, "UAV " + std::to_string(r.id) + " is not in the scenario");
-    // With gaps (realtime), a row of a later step ends the step being read: the writer wrote it
-    // whole (a step goes out once complete, its lost rows named lost), and steps may have no row.
-    if (gaps && r.step > step && !step_rows.empty()) {
-      take(at);
-      step = r.step;
-      next_slot = 0;
-    } else if (gaps && r.step > step) {
-      step = r.step;
-    }
-    // Rows of a step come in roster order; without gaps every roster UAV's, steps from 0 on.
-    const bool in_order = gaps ? r.step == step && slot->second >= next_slot
-                               : r.step == out.steps && slot->second == step_rows.size();
-    if (!in_order)
-      throw c.error(LogColumn::kStep, "row of step " + std::to_string(r.step) + ", UAV " + std::to_string(r.id) +
-                                          (gaps ? ": out of step and roster order"
-                                                : ": expected step " + std::to_string(out.steps) + ", UAV " +
-                                                      std::to_string(roster_ids[step_rows.size()])));
-    next_slot = slot->second + 1;
-    step_rows.push_back(std::move(r));
+    reader.add(c, at, end + 1);
     at = end + 1;
-    if (step_rows.size() == roster_ids.size()) {
-      take(at);
-      step = out.steps;
-      next_slot = 0;
-    }
   }
   // The file's last step with rows missing may be cut by the crash: it is left out (its rows
   // come again from the agents' telemetry history, or are named lost).
+  LoggedSteps out = std::move(reader.steps());
   struct stat st {};
   if (::stat(file.c_str(), &st) == 0)
     out.last_write_unix_s = static_cast<double>(st.st_mtim.tv_sec) + 1e-9 * static_cast<double>(st.st_mtim.tv_nsec);
