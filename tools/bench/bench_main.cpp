@@ -67,7 +67,8 @@ struct Options {
   skein::bench::DdsFloorSetup dds_echo;
 };
 
-void addOptions(CLI::App& app, Options& o) {
+// The solver part: the recorded instances, where they come from, how often each is solved.
+void addRecordOptions(CLI::App& app, Options& o) {
   app.add_option("--scenarios", o.scenarios_dir, "Folder with paper_arrow.yaml and paper_sharp_turn.yaml")
       ->capture_default_str();
   app.add_option("--out", o.out, "Where to write bench.json")->capture_default_str();
@@ -85,6 +86,10 @@ void addOptions(CLI::App& app, Options& o) {
       ->capture_default_str();
   app.add_option("--generated-seed", o.generated_seed, "Seed of the generated scenario")->capture_default_str();
   app.add_flag("--tiny", o.tiny, "A tiny size, to check that the benchmark runs (ctest)");
+}
+
+// The end-to-end part: which DDS runs of how many agents.
+void addE2eOptions(CLI::App& app, Options& o) {
   app.add_flag("--e2e", o.e2e, "Also time skein-sim and the DDS runs (needs the executables beside this one)");
   app.add_option("--scale", o.scale_n, "Agent counts of the DDS scale runs")->capture_default_str();
   app.add_option("--fleet", o.fleet_n,
@@ -95,6 +100,11 @@ void addOptions(CLI::App& app, Options& o) {
       ->check(CLI::Range(0, 50))
       ->capture_default_str();
   app.add_flag("--only-fleet", o.only_fleet, "Run the fleet rows only (no solver part, no other DDS run)");
+}
+
+// One process of the UDP or Fast DDS floor (bench_udp_floor.hpp, bench_dds_floor.hpp), as the
+// bench itself starts it.
+void addFloorProcessOptions(CLI::App& app, Options& o) {
   app.add_option("--udp-echo", o.udp_echo_port, "(internal) one process of the UDP floor");
   app.add_option("--udp-spin-us", o.udp_spin_us, "(internal) its spin per tick");
   app.add_option("--dds-echo", o.dds_echo_id, "(internal) one process of the Fast DDS floor, as UAV ID");
@@ -103,6 +113,10 @@ void addOptions(CLI::App& app, Options& o) {
   app.add_option("--dds", o.dds_echo.dds_file, "(internal) its participant profile");
   app.add_option("--qos", o.dds_echo.qos_file, "(internal) its QoS file");
   app.add_option("--domain", o.dds_echo.domain, "(internal) its DDS domain");
+}
+
+// How the DDS runs fly, and the scale rows' safety seeds.
+void addE2eRunOptions(CLI::App& app, Options& o) {
   app.add_option("--scale-safety-seeds", o.scale_safety_seeds,
                  "Seeds 1..S of each scale scenario flown in process for its collision count (0: none)")
       ->capture_default_str();
@@ -115,6 +129,10 @@ void addOptions(CLI::App& app, Options& o) {
                  "deploy/security/make_keys.sh; secure scale rows with simple discovery only)")
       ->check(CLI::IsMember({"plain", "secure"}))
       ->capture_default_str();
+}
+
+// --only-solver: one solver variant on the recorded instances, for a profiler.
+void addOnlySolverOptions(CLI::App& app, Options& o) {
   app.add_option("--only-solver", o.only_solver,
                  "Solve the recorded instances with this one variant only, print its figures and stop "
                  "(for a profiler: callgrind --toggle-collect='*solveAll*')")
@@ -127,6 +145,15 @@ void addOptions(CLI::App& app, Options& o) {
   all_kinds.insert(all_kinds.end(), kPaperKinds.begin(), kPaperKinds.end());
   app.add_option("--kind", o.only_kind, "With --only-solver: the instances of this kind only")
       ->check(CLI::IsMember(all_kinds));
+}
+
+// In the order --help lists them.
+void addOptions(CLI::App& app, Options& o) {
+  addRecordOptions(app, o);
+  addE2eOptions(app, o);
+  addFloorProcessOptions(app, o);
+  addE2eRunOptions(app, o);
+  addOnlySolverOptions(app, o);
 }
 
 // --tiny and --only-solver's defaults; false (logged) when the options do not go together.

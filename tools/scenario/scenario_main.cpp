@@ -48,70 +48,89 @@ int writeScenario(const std::string& out_path, const std::string& yaml) {
   return skein::kExitOk;
 }
 
-}  // namespace
+// --help's description.
+const char* const kDescription =
+    "skein-scenario: generate a scenario of N UAVs from a base scenario.\n"
+    "Slots: --layout v extends the base's arrow row by row (a wedge on the triangular lattice of "
+    "the base's slot spacing; N = 5 is paper_arrow's arrow), --layout grid a square grid. "
+    "Obstacles (--obstacles shift, default): the base's radii, moved out from the reference path by "
+    "the growth of the formation's half-width on their side; --obstacles scale multiplies their "
+    "offsets from the path and radii by max(1, formation extent / the base's). Start box (random_init): "
+    "the formation's footprint grown by the base's margins around its own formation, so the "
+    "distances from the starts to the slots stay the base's at any N. Initial states: "
+    "drawInitialStates(--seed), at least 2 d_D apart, clear of every obstacle and in no "
+    "unavoidable conflict. Every other key of the base is kept. Exit code 0 on success, 2 for "
+    "bad input.";
 
-int main(int argc, char** argv) {
-  CLI::App app{
-      "skein-scenario: generate a scenario of N UAVs from a base scenario.\n"
-      "Slots: --layout v extends the base's arrow row by row (a wedge on the triangular lattice of "
-      "the base's slot spacing; N = 5 is paper_arrow's arrow), --layout grid a square grid. "
-      "Obstacles (--obstacles shift, default): the base's radii, moved out from the reference path by "
-      "the growth of the formation's half-width on their side; --obstacles scale multiplies their "
-      "offsets from the path and radii by max(1, formation extent / the base's). Start box (random_init): "
-      "the formation's footprint grown by the base's margins around its own formation, so the "
-      "distances from the starts to the slots stay the base's at any N. Initial states: "
-      "drawInitialStates(--seed), at least 2 d_D apart, clear of every obstacle and in no "
-      "unavoidable conflict. Every other key of the base is kept. Exit code 0 on success, 2 for "
-      "bad input."};
+// The command line.
+struct Command {
   std::string base_path, out_path, layout_name = "v", obstacles_name = "shift", name;
   int uavs = 0;
   std::uint64_t seed = 1;
   double spacing_m = 0;
   bool quiet = false;
-  app.add_option("--base", base_path, "Base scenario YAML (e.g. deploy/scenarios/paper_arrow.yaml)")
+};
+
+void addOptions(CLI::App& app, Command& c) {
+  app.add_option("--base", c.base_path, "Base scenario YAML (e.g. deploy/scenarios/paper_arrow.yaml)")
       ->required();
-  app.add_option("--uavs,-n", uavs, "Number of UAVs, 1 to 128")->required();
-  app.add_option("--layout", layout_name, "Slot layout: v or grid (default v)");
-  app.add_option("--obstacles", obstacles_name,
+  app.add_option("--uavs,-n", c.uavs, "Number of UAVs, 1 to 128")->required();
+  app.add_option("--layout", c.layout_name, "Slot layout: v or grid (default v)");
+  app.add_option("--obstacles", c.obstacles_name,
                  "Obstacles for the bigger formation: shift (default) or scale");
-  app.add_option("--seed", seed, "Seed of the initial-state draw (default 1)");
-  app.add_option("--spacing-m", spacing_m,
+  app.add_option("--seed", c.seed, "Seed of the initial-state draw (default 1)");
+  app.add_option("--spacing-m", c.spacing_m,
                  "Slot spacing in m (default: the base's smallest slot distance; must exceed 2 d_D)");
-  app.add_option("--name", name, "Scenario name (default <base>_<layout>_n<N>_s<seed>)");
-  app.add_option("--out,-o", out_path, "Output YAML file ('-' for standard output)")->required();
-  app.add_flag("--quiet,-q", quiet, "Print only errors");
+  app.add_option("--name", c.name, "Scenario name (default <base>_<layout>_n<N>_s<seed>)");
+  app.add_option("--out,-o", c.out_path, "Output YAML file ('-' for standard output)")->required();
+  app.add_flag("--quiet,-q", c.quiet, "Print only errors");
+}
+
+// The scenario of the command line; throws on bad input.
+skein::GeneratedScenario generate(const Command& c) {
+  skein::GeneratorOptions opt;
+  opt.uavs = c.uavs;
+  opt.layout = skein::parseFormationLayout(c.layout_name);
+  opt.obstacles = skein::parseObstacleScaling(c.obstacles_name);
+  opt.seed = c.seed;
+  opt.spacing_m = c.spacing_m;
+  opt.name = c.name;
+  std::ifstream in(c.base_path, std::ios::binary);
+  if (!in) throw skein::ScenarioError(c.base_path + ": cannot open scenario file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return skein::generateScenario(text.str(), c.base_path, opt);
+}
+
+void printSummary(const Command& c, const skein::GeneratedScenario& g) {
+  std::fprintf(stderr,
+               "skein-scenario: %s: %d UAVs, layout %s, seed %llu, spacing %.1f m, extent %.1f m, "
+               "obstacles %s (x%.4f, out left %.1f m, right %.1f m), start box: the formation "
+               "+ %.0f m behind, %.0f m ahead, %.0f m to each side\n",
+               c.out_path == "-" ? "(stdout)" : c.out_path.c_str(), c.uavs, c.layout_name.c_str(),
+               static_cast<unsigned long long>(c.seed), g.spacing_m, g.extent_m, c.obstacles_name.c_str(),
+               g.obstacle_scale, g.obstacle_shift_left_m, g.obstacle_shift_right_m, g.box_margin_behind_m,
+               g.box_margin_ahead_m, g.box_margin_side_m);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{kDescription};
+  Command c;
+  addOptions(app, c);
   if (const auto rc = skein::parseCommandLine(app, argc, argv)) return *rc;
 
   skein::GeneratedScenario g;
   try {
-    skein::GeneratorOptions opt;
-    opt.uavs = uavs;
-    opt.layout = skein::parseFormationLayout(layout_name);
-    opt.obstacles = skein::parseObstacleScaling(obstacles_name);
-    opt.seed = seed;
-    opt.spacing_m = spacing_m;
-    opt.name = name;
-    std::ifstream in(base_path, std::ios::binary);
-    if (!in) throw skein::ScenarioError(base_path + ": cannot open scenario file");
-    std::ostringstream text;
-    text << in.rdbuf();
-    g = skein::generateScenario(text.str(), base_path, opt);
+    g = generate(c);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "skein-scenario: error: %s\n", e.what());
     return skein::kExitBadInput;
   }
 
-  if (const int rc = writeScenario(out_path, g.yaml); rc != skein::kExitOk) return rc;
-  if (!quiet) {
-    std::fprintf(stderr,
-                 "skein-scenario: %s: %d UAVs, layout %s, seed %llu, spacing %.1f m, extent %.1f m, "
-                 "obstacles %s (x%.4f, out left %.1f m, right %.1f m), start box: the formation "
-                 "+ %.0f m behind, %.0f m ahead, %.0f m to each side\n",
-                 out_path == "-" ? "(stdout)" : out_path.c_str(), uavs, layout_name.c_str(),
-                 static_cast<unsigned long long>(seed), g.spacing_m, g.extent_m, obstacles_name.c_str(), g.obstacle_scale,
-                 g.obstacle_shift_left_m, g.obstacle_shift_right_m,
-                 g.box_margin_behind_m, g.box_margin_ahead_m, g.box_margin_side_m);
-  }
+  if (const int rc = writeScenario(c.out_path, g.yaml); rc != skein::kExitOk) return rc;
+  if (!c.quiet) printSummary(c, g);
   // The loader's warnings on the file as written (drawn starts pass the feasibility test with
   // margins that cover the rounding, so there should be none).
   for (const std::string& w : g.scenario.warnings)
