@@ -14,17 +14,8 @@
 namespace skein::test {
 namespace {
 
-TEST_F(ScenarioTest, ValidScenarioParsesWithUnitsAndDefaults) {
-  const Scenario s = parseScenario(yaml_, "test.yaml");
-  const ControllerParams defaults;
-  EXPECT_EQ(s.name, "unit_test");
-  EXPECT_EQ(s.source_file, "test.yaml");
-  EXPECT_DOUBLE_EQ(s.duration_s, 20);
-  EXPECT_DOUBLE_EQ(s.dt_s, 0.5);
-  EXPECT_EQ(s.steps(), 40);
-  EXPECT_EQ(s.horizon, 5);
-  EXPECT_EQ(s.seed, 7u);
-
+// The reference, obstacles and UAVs of the fixture's scenario (yaml_), in SI units.
+void expectUnitTestGeometry(const Scenario& s) {
   EXPECT_DOUBLE_EQ(s.reference.x_m, 3000);
   EXPECT_DOUBLE_EQ(s.reference.y_m, 4000);
   EXPECT_DOUBLE_EQ(s.reference.heading_rad, kPi / 2);  // degrees in the file, radians inside
@@ -53,35 +44,10 @@ TEST_F(ScenarioTest, ValidScenarioParsesWithUnitsAndDefaults) {
   EXPECT_DOUBLE_EQ(s.uavs[1].initial.roll_rad, degToRad(10));
   EXPECT_DOUBLE_EQ(s.uavs[2].initial.heading_rad, degToRad(-30));
   EXPECT_DOUBLE_EQ(s.uavs[2].initial.roll_rad, degToRad(-5));
-
-  // Controller: top-level horizon and dt copied in, given keys converted, the rest defaults.
-  EXPECT_EQ(s.controller.horizon, 5);
-  EXPECT_DOUBLE_EQ(s.controller.dt_s, 0.5);
-  EXPECT_DOUBLE_EQ(s.controller.bounds.roll_max_rad, degToRad(25));
-  EXPECT_DOUBLE_EQ(s.controller.bounds.speed_min_mps, defaults.bounds.speed_min_mps);
-  EXPECT_DOUBLE_EQ(s.controller.bounds.roll_rate_max_radps, defaults.bounds.roll_rate_max_radps);
-  EXPECT_DOUBLE_EQ(s.controller.weights.q_heading, 0.7);
-  EXPECT_DOUBLE_EQ(s.controller.weights.q_position, defaults.weights.q_position);
-  EXPECT_DOUBLE_EQ(s.controller.vehicle.speed_lag_s, defaults.vehicle.speed_lag_s);
-  EXPECT_DOUBLE_EQ(s.controller.inter_uav.protection_radius_m,
-                   defaults.inter_uav.protection_radius_m);
-  EXPECT_EQ(s.controller.solver.max_iterations, defaults.solver.max_iterations);
-  EXPECT_EQ(s.controller.solver.analytic_gradients, defaults.solver.analytic_gradients);
-  EXPECT_EQ(s.controller.max_plan_age_steps, defaults.max_plan_age_steps);
-
-  // Optional sections.
-  EXPECT_EQ(s.delay.max_steps, 2);
-  EXPECT_EQ(s.delay.min_steps, 0);
-  EXPECT_DOUBLE_EQ(s.delay.drop_probability, 0);
-  EXPECT_EQ(s.delay.seed, 7u);  // defaults to the top-level seed
-  EXPECT_DOUBLE_EQ(s.formation_tolerance_m, 50);
-  EXPECT_DOUBLE_EQ(s.formation_hold_s, 20);
-  EXPECT_DOUBLE_EQ(s.random_init.behind_m, RandomInitParams{}.behind_m);
-  EXPECT_EQ(s.random_init.max_attempts, RandomInitParams{}.max_attempts);
 }
 
-TEST_F(ScenarioTest, EveryOptionalKeyIsRead) {
-  const std::string text = with("controller:\n  bounds: {roll_max_deg: 25}\n  weights: {q_heading: 0.7}\ndelay: {max_steps: 2}\n", R"(
+// Every optional key of a scenario file, none at its default.
+const char* const kEveryOptionalKey = R"(
 formation_tolerance_m: 30
 formation_hold_s: 10
 delay: {min_steps: 1, max_steps: 3, drop_probability: 0.25, seed: 99}
@@ -105,23 +71,10 @@ controller:
   solver: {max_iterations: 50, max_time_s: 0.1, ftol_rel: 1e-6, xtol_rel: 1e-5,
            model_substeps: 3, plant_substeps: 6, analytic_gradients: false, warm_start: false}
   max_plan_age_steps: 4
-)");
-  const Scenario s = parseScenario(text, "test.yaml");
-  EXPECT_DOUBLE_EQ(s.formation_tolerance_m, 30);
-  EXPECT_DOUBLE_EQ(s.formation_hold_s, 10);
-  EXPECT_EQ(s.delay.min_steps, 1);
-  EXPECT_EQ(s.delay.max_steps, 3);
-  EXPECT_DOUBLE_EQ(s.delay.drop_probability, 0.25);
-  EXPECT_EQ(s.delay.seed, 99u);
-  EXPECT_DOUBLE_EQ(s.random_init.behind_m, 1000);
-  EXPECT_DOUBLE_EQ(s.random_init.ahead_m, 200);
-  EXPECT_DOUBLE_EQ(s.random_init.half_width_m, 900);
-  EXPECT_DOUBLE_EQ(s.random_init.heading_spread_deg, 10);  // stays in degrees, as in the header
-  EXPECT_DOUBLE_EQ(s.random_init.speed_min_mps, 140);
-  EXPECT_DOUBLE_EQ(s.random_init.speed_max_mps, 160);
-  EXPECT_DOUBLE_EQ(s.random_init.min_obstacle_clearance_m, 50);
-  EXPECT_EQ(s.random_init.max_attempts, 500);
-  const ControllerParams& c = s.controller;
+)";
+
+// The controller: section of kEveryOptionalKey, read.
+void expectEveryControllerKey(const ControllerParams& c) {
   EXPECT_DOUBLE_EQ(c.vehicle.speed_lag_s, 3.0);
   EXPECT_DOUBLE_EQ(c.vehicle.roll_lag_s, 0.5);
   EXPECT_DOUBLE_EQ(c.vehicle.gravity_mps2, 9.8);
@@ -153,6 +106,67 @@ controller:
   EXPECT_FALSE(c.solver.analytic_gradients);
   EXPECT_FALSE(c.solver.warm_start);
   EXPECT_EQ(c.max_plan_age_steps, 4);
+}
+
+TEST_F(ScenarioTest, ValidScenarioParsesWithUnitsAndDefaults) {
+  const Scenario s = parseScenario(yaml_, "test.yaml");
+  const ControllerParams defaults;
+  EXPECT_EQ(s.name, "unit_test");
+  EXPECT_EQ(s.source_file, "test.yaml");
+  EXPECT_DOUBLE_EQ(s.duration_s, 20);
+  EXPECT_DOUBLE_EQ(s.dt_s, 0.5);
+  EXPECT_EQ(s.steps(), 40);
+  EXPECT_EQ(s.horizon, 5);
+  EXPECT_EQ(s.seed, 7u);
+
+  ASSERT_NO_FATAL_FAILURE(expectUnitTestGeometry(s));
+
+  // Controller: top-level horizon and dt copied in, given keys converted, the rest defaults.
+  EXPECT_EQ(s.controller.horizon, 5);
+  EXPECT_DOUBLE_EQ(s.controller.dt_s, 0.5);
+  EXPECT_DOUBLE_EQ(s.controller.bounds.roll_max_rad, degToRad(25));
+  EXPECT_DOUBLE_EQ(s.controller.bounds.speed_min_mps, defaults.bounds.speed_min_mps);
+  EXPECT_DOUBLE_EQ(s.controller.bounds.roll_rate_max_radps, defaults.bounds.roll_rate_max_radps);
+  EXPECT_DOUBLE_EQ(s.controller.weights.q_heading, 0.7);
+  EXPECT_DOUBLE_EQ(s.controller.weights.q_position, defaults.weights.q_position);
+  EXPECT_DOUBLE_EQ(s.controller.vehicle.speed_lag_s, defaults.vehicle.speed_lag_s);
+  EXPECT_DOUBLE_EQ(s.controller.inter_uav.protection_radius_m,
+                   defaults.inter_uav.protection_radius_m);
+  EXPECT_EQ(s.controller.solver.max_iterations, defaults.solver.max_iterations);
+  EXPECT_EQ(s.controller.solver.analytic_gradients, defaults.solver.analytic_gradients);
+  EXPECT_EQ(s.controller.max_plan_age_steps, defaults.max_plan_age_steps);
+
+  // Optional sections.
+  EXPECT_EQ(s.delay.max_steps, 2);
+  EXPECT_EQ(s.delay.min_steps, 0);
+  EXPECT_DOUBLE_EQ(s.delay.drop_probability, 0);
+  EXPECT_EQ(s.delay.seed, 7u);  // defaults to the top-level seed
+  EXPECT_DOUBLE_EQ(s.formation_tolerance_m, 50);
+  EXPECT_DOUBLE_EQ(s.formation_hold_s, 20);
+  EXPECT_DOUBLE_EQ(s.random_init.behind_m, RandomInitParams{}.behind_m);
+  EXPECT_EQ(s.random_init.max_attempts, RandomInitParams{}.max_attempts);
+}
+
+TEST_F(ScenarioTest, EveryOptionalKeyIsRead) {
+  const std::string text = with("controller:\n  bounds: {roll_max_deg: 25}\n  weights: {q_heading: 0.7}\n"
+                                "delay: {max_steps: 2}\n",
+                                kEveryOptionalKey);
+  const Scenario s = parseScenario(text, "test.yaml");
+  EXPECT_DOUBLE_EQ(s.formation_tolerance_m, 30);
+  EXPECT_DOUBLE_EQ(s.formation_hold_s, 10);
+  EXPECT_EQ(s.delay.min_steps, 1);
+  EXPECT_EQ(s.delay.max_steps, 3);
+  EXPECT_DOUBLE_EQ(s.delay.drop_probability, 0.25);
+  EXPECT_EQ(s.delay.seed, 99u);
+  EXPECT_DOUBLE_EQ(s.random_init.behind_m, 1000);
+  EXPECT_DOUBLE_EQ(s.random_init.ahead_m, 200);
+  EXPECT_DOUBLE_EQ(s.random_init.half_width_m, 900);
+  EXPECT_DOUBLE_EQ(s.random_init.heading_spread_deg, 10);  // stays in degrees, as in the header
+  EXPECT_DOUBLE_EQ(s.random_init.speed_min_mps, 140);
+  EXPECT_DOUBLE_EQ(s.random_init.speed_max_mps, 160);
+  EXPECT_DOUBLE_EQ(s.random_init.min_obstacle_clearance_m, 50);
+  EXPECT_EQ(s.random_init.max_attempts, 500);
+  expectEveryControllerKey(s.controller);
 }
 
 TEST_F(ScenarioTest, EmptyOptionalSectionsMeanDefaults) {

@@ -42,29 +42,21 @@ std::vector<double> startToSlot(const Scenario& sc) {
     d.push_back((Position(u.initial.x_m, u.initial.y_m) - slotPosition(r0, u.offset)).norm());
   return d;
 }
-}  // namespace
 
-class ScenarioGeneratorTest : public ::testing::TestWithParam<std::tuple<int, FormationLayout>> {};
-
-TEST_P(ScenarioGeneratorTest, LoadsStrictlyKeepsTheBaseAndStartsSafe) {
-  const auto [n, layout] = GetParam();
-  const Scenario base = loadScenario(basePath());
-  const GeneratedScenario g = gen(n, layout, 3);
-
-  // Through the file loader, as skein-sim and skein-ground read it.
+// g written to a file and read back through the file loader, as skein-sim and skein-ground read it.
+void loadWritten(const GeneratedScenario& g, int n, FormationLayout layout, Scenario& sc) {
   const std::string path = ::testing::TempDir() + "gen_" + std::to_string(::getpid()) + "_" +
                            toString(layout) + std::to_string(n) + ".yaml";
   {
     std::ofstream out(path, std::ios::binary);
     out << g.yaml;
   }
-  Scenario sc;
   ASSERT_NO_THROW(sc = loadScenario(path)) << g.yaml;
   std::remove(path.c_str());
+}
 
-  ASSERT_EQ(static_cast<int>(sc.uavs.size()), n);
-  for (int i = 0; i < n; ++i) EXPECT_EQ(sc.uavs[i].id, i + 1);
-  // The base's other keys.
+// The base's other keys, kept; its obstacles' radii too (the default --obstacles shift).
+void expectTheBasesKeys(const Scenario& sc, const Scenario& base, const GeneratedScenario& g) {
   EXPECT_EQ(sc.duration_s, base.duration_s);
   EXPECT_EQ(sc.dt_s, base.dt_s);
   EXPECT_EQ(sc.horizon, base.horizon);
@@ -87,8 +79,10 @@ TEST_P(ScenarioGeneratorTest, LoadsStrictlyKeepsTheBaseAndStartsSafe) {
   EXPECT_GE(g.obstacle_shift_right_m, 0.0);
   for (std::size_t i = 0; i < sc.obstacles.size(); ++i)
     EXPECT_EQ(sc.obstacles[i].radius_m, base.obstacles[i].radius_m);
+}
 
-  // Slots: at least the spacing apart (so formed UAVs are outside each other's 2 d_D zone).
+// Slots: at least the spacing apart (so formed UAVs are outside each other's 2 d_D zone).
+void expectSafeSlotsAndStarts(const Scenario& sc, const GeneratedScenario& g, int n) {
   const double d_d = sc.controller.inter_uav.protection_radius_m;
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j) {
@@ -110,6 +104,22 @@ TEST_P(ScenarioGeneratorTest, LoadsStrictlyKeepsTheBaseAndStartsSafe) {
     EXPECT_GE(a.speed_mps, sc.controller.bounds.speed_min_mps);
     EXPECT_LE(a.speed_mps, sc.controller.bounds.speed_max_mps);
   }
+}
+}  // namespace
+
+class ScenarioGeneratorTest : public ::testing::TestWithParam<std::tuple<int, FormationLayout>> {};
+
+TEST_P(ScenarioGeneratorTest, LoadsStrictlyKeepsTheBaseAndStartsSafe) {
+  const auto [n, layout] = GetParam();
+  const Scenario base = loadScenario(basePath());
+  const GeneratedScenario g = gen(n, layout, 3);
+  Scenario sc;
+  ASSERT_NO_FATAL_FAILURE(loadWritten(g, n, layout, sc));
+
+  ASSERT_EQ(static_cast<int>(sc.uavs.size()), n);
+  for (int i = 0; i < n; ++i) EXPECT_EQ(sc.uavs[i].id, i + 1);
+  ASSERT_NO_FATAL_FAILURE(expectTheBasesKeys(sc, base, g));
+  expectSafeSlotsAndStarts(sc, g, n);
   // The start box is the formation's footprint with the base's margins around it.
   const Footprint fb = footprint(base), fs = footprint(sc);
   EXPECT_NEAR(sc.random_init.behind_m, fs.rear + (base.random_init.behind_m - fb.rear), 0.51);
