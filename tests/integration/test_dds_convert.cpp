@@ -204,23 +204,10 @@ TEST(DdsConvert, PlanAndTelemetryRoundTrip) {
     EXPECT_TRUE(sameBits(q.positions[s].x(), p.positions[s].x()) && sameBits(q.positions[s].y(), p.positions[s].y()));
 }
 
-TEST(DdsConvert, InvalidSamplesAreRejectedNamingTheField) {
-  NeighbourPlan p;
-  p.id = 2;
-  p.step = 5;
-  p.horizon = 5;
-  for (int s = 0; s <= 5; ++s) p.positions[s] = Position(100.0 * s, 0);  // Eigen does not zero them
-  msg::UavPlan m = toPlan(1, p);
-  NeighbourPlan out;
-  m.positions()[3].y_m(std::numeric_limits<double>::quiet_NaN());
-  EXPECT_NE(fromPlan(m, 5, out).find("positions[3]"), std::string::npos) << fromPlan(m, 5, out);
-  m = toPlan(1, p);
-  m.positions().resize(40);  // beyond the IDL bound
-  EXPECT_NE(fromPlan(m, 5, out).find("positions length 40"), std::string::npos);
-  m = toPlan(1, p);
-  m.distance_error_m(std::numeric_limits<double>::infinity());
-  EXPECT_NE(fromPlan(m, 5, out).find("distance_error_m"), std::string::npos);
+namespace {
 
+// A telemetry sample of the step that made p, with one bad field at a time, and the plan it carries.
+void expectInvalidTelemetryRejected(const NeighbourPlan& p) {
   StepRecord r;
   r.id = p.id;  // the record of the step that made p
   r.step = p.step;
@@ -243,7 +230,10 @@ TEST(DdsConvert, InvalidSamplesAreRejectedNamingTheField) {
       << planOfTelemetry(t, 5, 0, relayed);
   t = toTelemetry(1, r, {}, p);
   EXPECT_NE(planOfTelemetry(t, 7, 0, relayed).find("positions length 6"), std::string::npos);
+}
 
+// A mission with one bad field at a time, and the clock and plan exchange that do not go together.
+void expectInvalidMissionRejected() {
   msg::Mission mission = toMission(paperArrow(), settings());
   MissionInfo info;
   mission.controller().weights().q_heading(-1);
@@ -266,6 +256,29 @@ TEST(DdsConvert, InvalidSamplesAreRejectedNamingTheField) {
   realtime_relayed.realtime = true;
   realtime_relayed.plan_exchange = PlanExchange::kRelayed;
   EXPECT_THROW(toMission(paperArrow(), realtime_relayed), std::invalid_argument);
+}
+
+}  // namespace
+
+TEST(DdsConvert, InvalidSamplesAreRejectedNamingTheField) {
+  NeighbourPlan p;
+  p.id = 2;
+  p.step = 5;
+  p.horizon = 5;
+  for (int s = 0; s <= 5; ++s) p.positions[s] = Position(100.0 * s, 0);  // Eigen does not zero them
+  msg::UavPlan m = toPlan(1, p);
+  NeighbourPlan out;
+  m.positions()[3].y_m(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_NE(fromPlan(m, 5, out).find("positions[3]"), std::string::npos) << fromPlan(m, 5, out);
+  m = toPlan(1, p);
+  m.positions().resize(40);  // beyond the IDL bound
+  EXPECT_NE(fromPlan(m, 5, out).find("positions length 40"), std::string::npos);
+  m = toPlan(1, p);
+  m.distance_error_m(std::numeric_limits<double>::infinity());
+  EXPECT_NE(fromPlan(m, 5, out).find("distance_error_m"), std::string::npos);
+
+  expectInvalidTelemetryRejected(p);
+  expectInvalidMissionRejected();
 
   msg::ObstacleMap map = toObstacleMap(1, 1, {{0, 0, 100}});
   map.obstacles()[0].radius_m(-1);

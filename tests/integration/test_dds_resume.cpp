@@ -60,6 +60,12 @@ class GroundResume : public DdsRun {
       ASSERT_EQ(cell(row, LogColumn::kPlanAgeSteps), cell(dds.at(key), LogColumn::kPlanAgeSteps))
           << key.first << "/" << key.second;
 
+    expectTheResumedRunsFiles(lost, losses);
+  }
+
+  // run_status.json and summary.json of a run resumed after `losses` losses: the lost run's
+  // (`lost`, its last status), complete, every outage listed.
+  void expectTheResumedRunsFiles(const nlohmann::json& lost, int losses) {
     const auto status = readJsonFile(dir / "dds/run_status.json");
     EXPECT_EQ(status["completed"], true);
     EXPECT_EQ(status["run_id"], lost["run_id"]);

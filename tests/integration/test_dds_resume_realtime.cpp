@@ -9,6 +9,19 @@ namespace {
 
 using GroundResumeRealtime = DdsRun;
 
+// The ranges of an outage's "steps_lost" (a UAV each, from step `from` on, ended before
+// `resumed_at`): how many rows they name and which (step, UAV).
+void expectLostRowsNamed(const nlohmann::json& outage, long from, long resumed_at, long& named,
+                         std::set<std::pair<long, int>>& lost_rows) {
+  ASSERT_EQ(outage["steps_lost"].size(), 5u) << outage.dump(2);
+  for (const auto& gap : outage["steps_lost"]) {
+    EXPECT_EQ(gap["from_step"].get<long>(), from) << gap.dump();
+    EXPECT_LT(gap["to_step"].get<long>(), resumed_at) << gap.dump();
+    for (long k = gap["from_step"]; k <= gap["to_step"].get<long>(); ++k) lost_rows.insert({k, gap["id"].get<int>()});
+    named += gap["to_step"].get<long>() - gap["from_step"].get<long>() + 1;
+  }
+}
+
 TEST_F(GroundResumeRealtime, TheAgentsFlyOnAndTheResumedRunNamesTheRowsLostAndReadsBackTheRest) {
   constexpr int kDomain = 90;
   constexpr long kSteps = 240;  // 120 s at x8: 15 s of wall time
@@ -46,15 +59,9 @@ TEST_F(GroundResumeRealtime, TheAgentsFlyOnAndTheResumedRunNamesTheRowsLostAndRe
   EXPECT_GE(resumed_at, from + 80) << outage.dump(2);  // the clock went on
   EXPECT_GT(outage["rows_recovered"].get<long>(), 0) << outage.dump(2);
   // Every UAV's rows past its history are named: one range each, from the log's end on.
-  ASSERT_EQ(outage["steps_lost"].size(), 5u) << outage.dump(2);
   long named = 0;
   std::set<std::pair<long, int>> lost_rows;
-  for (const auto& gap : outage["steps_lost"]) {
-    EXPECT_EQ(gap["from_step"].get<long>(), from) << gap.dump();
-    EXPECT_LT(gap["to_step"].get<long>(), resumed_at) << gap.dump();
-    for (long k = gap["from_step"]; k <= gap["to_step"].get<long>(); ++k) lost_rows.insert({k, gap["id"].get<int>()});
-    named += gap["to_step"].get<long>() - gap["from_step"].get<long>() + 1;
-  }
+  ASSERT_NO_FATAL_FAILURE(expectLostRowsNamed(outage, from, resumed_at, named, lost_rows));
   EXPECT_EQ(outage["rows_lost"], named);
   // log.csv: every row but the named ones, once.
   const Log dds = readLog(dir / "dds/log.csv");
