@@ -1,4 +1,4 @@
-# paper_arrow: the arrow formation of the paper's section 4 (Figs. 4-7), as SPEC.md reads it.
+# paper_arrow: the paper's arrow formation of section 4 (Figs. 4-7), as docs/paper.md reads it.
 #
 # Units are in the key names: metres, seconds, m/s, rad/s; degrees only where a key ends in
 # _deg / _degps. Frame: x east, y north; headings from north, clockwise (90 = east).
@@ -124,12 +124,12 @@ controller:
   #   cycles of +-400 m around the slot (q_heading 0.5: one UAV never formed). A strong heading
   #   weight acts as a look-ahead: at equilibrium the UAV steers about e_lat / L towards the
   #   slot line with L ~ 600 m, which damps the approach (every UAV formed in every run).
-  # - The price is a steady error in turns: the desired heading is psi_r (SPEC.md), but a slot
-  #   577 m ahead of the reference point flies 4.4 deg off psi_r at w_r = 0.02 rad/s, so UAV 1
-  #   holds ~48 m behind its slot in the gentle turn (UAVs 4/5: ~33 m, 2/3: ~16 m). Lower
-  #   heading weights cut that error but brought back overshoots and collisions in the random
-  #   runs; 4x the position weights cut it to 10 m but made the form-up aggressive (13/20 runs
-  #   formed, 8 collisions).
+  # - The price is a steady error in turns: the desired heading is psi_r (2.4, docs/paper.md), but a
+  #   slot 577 m ahead of the reference point flies 4.4 deg off psi_r at w_r = 0.02 rad/s, so UAV 1
+  #   holds ~48 m behind its slot in the gentle turn (UAVs 4/5: ~33 m, 2/3: ~16 m). Lower heading
+  #   weights cut that error but brought back overshoots and collisions in the random runs; 4x the
+  #   position weights cut it to 10 m but made the form-up aggressive (13/20 runs formed, 8
+  #   collisions).
   # - q_speed and p_speed are small: the speed needed to close an along-track gap must not be
   #   fought; p_roll only damps the roll command around the turn's roll.
   weights:

@@ -1,7 +1,7 @@
-# paper_sharp_turn: the paper's second case (Figs. 8-11), as SPEC.md reads it: paper_arrow with
-# a sharp left turn w_r = -0.03 rad/s on (100, 150] s instead of the gentle one. The paper shows
-# that the formation cannot be held through it: the roll of UAV 4 saturates at roll_max_deg and
-# the distance errors grow, then recover after the turn. Everything else is kept identical to
+# paper_sharp_turn: the paper's second case (Figs. 8-11), as docs/paper.md reads it: paper_arrow
+# with a sharp left turn w_r = -0.03 rad/s on (100, 150] s instead of the gentle one. The paper
+# shows that the formation cannot be held through it: the roll of UAV 4 saturates at roll_max_deg
+# and the distance errors grow, then recover after the turn. Everything else is kept identical to
 # paper_arrow.yaml (same initial states, weights and seeds), so the two runs differ only in the
 # turn.
 #
@@ -128,12 +128,12 @@ controller:
   #   cycles of +-400 m around the slot (q_heading 0.5: one UAV never formed). A strong heading
   #   weight acts as a look-ahead: at equilibrium the UAV steers about e_lat / L towards the
   #   slot line with L ~ 600 m, which damps the approach (every UAV formed in every run).
-  # - The price is a steady error in turns: the desired heading is psi_r (SPEC.md), but a slot
-  #   577 m ahead of the reference point flies 4.4 deg off psi_r at w_r = 0.02 rad/s, so UAV 1
-  #   holds ~48 m behind its slot in the gentle turn (UAVs 4/5: ~33 m, 2/3: ~16 m). Lower
-  #   heading weights cut that error but brought back overshoots and collisions in the random
-  #   runs; 4x the position weights cut it to 10 m but made the form-up aggressive (13/20 runs
-  #   formed, 8 collisions).
+  # - The price is a steady error in turns: the desired heading is psi_r (2.4, docs/paper.md), but a
+  #   slot 577 m ahead of the reference point flies 4.4 deg off psi_r at w_r = 0.02 rad/s, so UAV 1
+  #   holds ~48 m behind its slot in the gentle turn (UAVs 4/5: ~33 m, 2/3: ~16 m). Lower heading
+  #   weights cut that error but brought back overshoots and collisions in the random runs; 4x the
+  #   position weights cut it to 10 m but made the form-up aggressive (13/20 runs formed, 8
+  #   collisions).
   # - q_speed and p_speed are small: the speed needed to close an along-track gap must not be
   #   fought; p_roll only damps the roll command around the turn's roll.
   weights:

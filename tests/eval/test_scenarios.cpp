@@ -51,8 +51,8 @@ TEST_P(PaperScenarioTest, ArrowConvergesAvoidsAndStaysInBounds) {
     ASSERT_FALSE(u["formation_time_s"].is_null());
     EXPECT_LE(u["formation_time_s"].get<double>(), 110.0);
     EXPECT_LE(u["final_distance_error_m"].get<double>(), 10.0);
-    // Paper mode lags its slot in the gentle turn (the desired heading is psi_r, SPEC.md): UAV 1
-    // by up to ~51 m; safe mode's slot kinematics hold it within the 50 m tolerance.
+    // Paper mode lags its slot in the gentle turn (the desired heading is psi_r, 2.4,
+    // docs/paper.md): UAV 1 by up to ~51 m; safe mode's slot kinematics hold it within the 50 m tolerance.
     EXPECT_LE(u["max_distance_error_after_formation_m"].get<double>(),
               GetParam() == AvoidanceMode::kPaper ? 55.0 : 50.0);
     EXPECT_EQ(u["solver_failures"], 0);

@@ -193,7 +193,7 @@ TEST_F(ScenarioTest, EveryShippedScenarioLoads) {
       const Scenario s = loadScenario(path);
       EXPECT_EQ(s.source_file, path);
       EXPECT_GE(s.steps(), 1);
-      // Committed initial states follow the same rules as drawn ones (SPEC: 2 d_D apart).
+      // Committed initial states follow the same rules as drawn ones (docs/paper.md: 2 d_D apart).
       for (std::size_t i = 0; i < s.uavs.size(); ++i) {
         for (std::size_t j = 0; j < i; ++j) {
           const VehicleState& a = s.uavs[i].initial;

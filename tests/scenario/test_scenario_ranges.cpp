@@ -1,7 +1,7 @@
 // The physical ranges of the scenario keys (scenario_ranges.hpp, params_table.hpp): values that
-// used to load and fly `inf` rows are refused when loaded, naming the file, key, value and range;
-// names are UTF-8; two UAVs may not share a slot or start on top of each other; the README lists
-// the ranges; every shipped scenario still loads.
+// would load and fly `inf` rows are refused when loaded, naming the file, key, value and range;
+// names are UTF-8; two UAVs may not share a slot or start on top of each other;
+// docs/scenarios.md lists the ranges; every shipped scenario still loads.
 #include <gtest/gtest.h>
 
 #include <filesystem>

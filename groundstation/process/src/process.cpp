@@ -164,9 +164,9 @@ Child spawn(const std::vector<std::string>& argv_in, const SpawnOptions& o) {
   sigemptyset(&l.child_mask);
 
   // vfork, as glibc's posix_spawn does (clone with CLONE_VM | CLONE_VFORK): no copy of a large,
-  // multi-threaded parent's page tables (fork of the DDS-sized ground station cost ~50 ms each on
-  // a paravirtualised VM: seconds for 50 agents). posix_spawn itself cannot set
-  // PR_SET_PDEATHSIG. Our signals stay blocked until the child has reset its handlers.
+  // multi-threaded parent's page tables for every agent the ground station spawns. posix_spawn
+  // itself cannot set PR_SET_PDEATHSIG. Our signals stay blocked until the child has reset its
+  // handlers.
   sigset_t all, ours;
   sigfillset(&all);
   ::pthread_sigmask(SIG_SETMASK, &all, &ours);

@@ -1,8 +1,8 @@
 #pragma once
 // The range of every scenario key outside the controller's table (params_table.hpp), and why.
 // The loader reads each value against its entry here, the --qos reader reads the delay model's
-// skein.delay.* properties against the same delay entries, and the README's table of scenario
-// ranges is printed from this list (ScenarioRanges.ReadmeListsTheTable).
+// skein.delay.* properties against the same delay entries, and docs/scenarios.md's table of
+// scenario ranges is printed from this list (ScenarioRanges.ReadmeListsTheTable).
 #include <cstddef>
 #include <string>
 
@@ -14,7 +14,7 @@ struct ScenarioKeyRange {
   const char* key;   // "uavs[].initial.x_m": [] stands for every element of the list
   const char* unit;
   Range range;       // in the file's unit
-  const char* rule;  // when the range depends on other keys: the README's text for it, else null
+  const char* rule;  // when the range depends on other keys: docs/scenarios.md's text for it, else null
   const char* why;
 };
 
@@ -112,7 +112,7 @@ constexpr double scenarioRangeHi(const char* key) {
 // The range of `key` (as listed, "uavs[].initial.x_m"); std::logic_error for a key not listed.
 const Range& scenarioRange(const char* key);
 
-// The README's table of the scenario keys' ranges (markdown rows with a header).
+// docs/scenarios.md's table of the scenario keys' ranges (markdown rows with a header).
 std::string scenarioRangeTable();
 
 // Whether `text` is well-formed UTF-8 (no overlong forms, no surrogates, at most U+10FFFF).
