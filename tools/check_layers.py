@@ -54,7 +54,7 @@ INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
 LONG_FUNCTIONS = {
     ("common/controller/src/slsqp.cpp", "minimize"): "port of NLopt's nlopt_slsqp() loop",
     ("common/controller/src/slsqp_lsq.cpp", "nnls"): "port of slsqp.c's nnls_ (Lawson & Hanson)",
-    ("common/controller/src/slsqp_lsq.cpp", "skein_lsq"): "port of slsqp.c's LSQ -> LDP chain (Kraft)",
+    ("common/controller/src/slsqp_lsq.cpp", "skein_lsq"): "port of slsqp.c's LSQ -> LDP chain",
 }
 
 
@@ -165,7 +165,8 @@ RULES = ("layers", "sizes", "functions")
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--root", default=os.path.join(os.path.dirname(__file__), ".."))
-    # Checked here, not by choices=: argparse tests an empty or default list against them as one value.
+    # Checked here, not by choices=: argparse tests an empty or default list against them as
+    # one value.
     parser.add_argument("rules", nargs="*", metavar="{layers,sizes,functions}")
     args = parser.parse_args()
     args.rules = args.rules or list(RULES)
