@@ -118,9 +118,9 @@ add_subdirectory(fuzz)
 
 # Safety campaigns in small, safe mode: skein-sweep over a seed range; every run must
 # be free of collisions and obstacle incursions (--require-safe, exit 3 otherwise). The generated
-# formation must also be formed by the end of every run (the issue's figure for it). The paper
-# scenarios' formation figure (>= 99 % of runs formed by 150 s) is not met today (97 % / ~90 %,
-# README): it is measured by deploy/safety_campaign.sh, not asserted here. Outcomes, not times.
+# formation must also be formed by the end of every run. The paper scenarios' formation figure
+# (runs formed by 150 s) is measured by deploy/safety_campaign.sh (docs/campaigns.md), not
+# asserted here. Outcomes, not times.
 set(SKEIN_SWEEP_OUT ${CMAKE_CURRENT_BINARY_DIR}/safety_sweeps)
 foreach(sc paper_arrow paper_sharp_turn)
   add_test(NAME SafetySweep.${sc}_seeds_1_50
@@ -134,3 +134,14 @@ add_test(NAME SafetySweep.v_n20_seeds_1_6
                  --generate v --uavs 20 --seeds 1..6 --jobs 2 --require-safe --require-formed 100
                  --no-plots --quiet --out ${SKEIN_SWEEP_OUT}/v_n20)
 set_tests_properties(SafetySweep.v_n20_seeds_1_6 PROPERTIES TIMEOUT 900 PROCESSORS 2)
+
+# The house rules (tools/check_layers.py: include layers, file and function sizes) over the
+# tree, and that the checker finds a breach of each on a tiny tree of its own.
+set(check_layers python3 ${PROJECT_SOURCE_DIR}/tools/check_layers.py)
+add_test(NAME HouseRules.Layers COMMAND ${check_layers} layers)
+add_test(NAME HouseRules.FileSizes COMMAND ${check_layers} sizes)
+add_test(NAME HouseRules.FunctionSizes COMMAND ${check_layers} functions)
+add_test(NAME HouseRules.CheckerFindsBreaches
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_check_layers.py)
+set_tests_properties(HouseRules.Layers HouseRules.FileSizes HouseRules.FunctionSizes
+                     HouseRules.CheckerFindsBreaches PROPERTIES TIMEOUT 60)
