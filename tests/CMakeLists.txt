@@ -145,3 +145,12 @@ add_test(NAME HouseRules.CheckerFindsBreaches
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_check_layers.py)
 set_tests_properties(HouseRules.Layers HouseRules.FileSizes HouseRules.FunctionSizes
                      HouseRules.CheckerFindsBreaches PROPERTIES TIMEOUT 60)
+
+# The measurement tables of docs/ are the result files in docs/figures/, not numbers typed by hand.
+add_test(NAME DocsTables.AreTheirResultFiles
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/docs_tables.py --check
+                 --root ${PROJECT_SOURCE_DIR})
+add_test(NAME DocsTables.CheckFindsANumberTypedByHand
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_docs_tables.py)
+set_tests_properties(DocsTables.AreTheirResultFiles DocsTables.CheckFindsANumberTypedByHand
+                     PROPERTIES TIMEOUT 60)
