@@ -79,6 +79,7 @@ void FormationController::buildProblem(const StateVector& state,
   NmpcProblem& pb = problem_;
   pb.state = state;
   pb.last_command = last_command_;
+  pb.weigh_last_input = params_.safe();  // safe mode holds u(k+N-1) beyond the horizon
   for (int s = 0; s <= N; ++s) {
     const ReferencePoint& ref = window[s];
     const Position slot = slotPosition(ref, slot_);  // (2.4)

@@ -85,89 +85,6 @@ void NmpcSolver::predict(const StateVector& s0, const InputSequence& u,
     states[s + 1] = model_.step(states[s], u[s], params_.dt_s, params_.solver.model_substeps);
 }
 
-double NmpcSolver::cost(const NmpcProblem& pb, const InputSequence& u, double* grad) {
-  const int N = params_.horizon;
-  const auto& w = params_.weights;
-  const double a = params_.obstacle.weight_per_m, l_m = params_.obstacle.min_clearance_m;
-  const double b = params_.inter_uav.weight_per_m;
-  const double two_dd = 2.0 * params_.inter_uav.protection_radius_m;
-
-  const int substeps = params_.solver.model_substeps;
-  const int stages = 4 * substeps;
-  if (grad) {  // record the RK4 stages for the adjoint sweep below
-    states_[0] = pb.state;
-    for (int s = 0; s < N; ++s)
-      states_[s + 1] = model_.stepRecorded(states_[s], u[s], params_.dt_s, substeps, &tape_[s * stages]);
-  } else {
-    predict(pb.state, u, states_);
-  }
-  noteHorizonPrediction(pb.state, u, grad != nullptr);
-
-  double J = 0;
-  for (int s = 1; s <= N; ++s) {
-    const StateVector& x = states_[s];
-    const DesiredState& d = pb.desired[s];
-    const bool terminal = (s == N);
-    const double qp = terminal ? w.qn_position : w.q_position;
-    const double qh = terminal ? w.qn_heading : w.q_heading;
-    const double qv = terminal ? w.qn_speed : w.q_speed;
-    // x_e of (2.6) over [x, y, psi, v]; gamma carries no error term (SPEC.md).
-    const double ex = x[kX] - d.x_m, ey = x[kY] - d.y_m;
-    const double eh = wrapAngle(x[kHeading] - d.heading_rad), ev = x[kSpeed] - d.speed_mps;
-    J += qp * (ex * ex + ey * ey) + qh * eh * eh + qv * ev * ev;  // (3.2)
-    StateVector& g = dcost_ds_[s];
-    g.setZero();
-    g[kX] = 2 * qp * ex;
-    g[kY] = 2 * qp * ey;
-    g[kHeading] = 2 * qh * eh;
-    g[kSpeed] = 2 * qv * ev;
-
-    const Position p(x[kX], x[kY]);
-    for (int o = 0; o < pb.num_obstacles; ++o) {  // L_o of (3.3), active ones only
-      const Obstacle& ob = pb.obstacles[o];
-      const Position rel = p - ob.centre();
-      const double dist = rel.norm();
-      J += -a * (dist - ob.radius_m - l_m);
-      if (dist > 1e-9) {
-        g[kX] += -a * rel.x() / dist;
-        g[kY] += -a * rel.y() / dist;
-      }
-    }
-    for (int j = 0; j < pb.num_avoided; ++j) {  // L_p of (3.6), lower-priority side only
-      const Position rel = p - pb.avoided[j][s];
-      const double dist = rel.norm();
-      J += -b * (dist - two_dd);
-      if (dist > 1e-9) {
-        g[kX] += -b * rel.x() / dist;
-        g[kY] += -b * rel.y() / dist;
-      }
-    }
-  }
-  // (3.2): P weighs u(k) .. u(k+N-2); u(k+N-1) enters through x(k+N) and Q_N alone. Safe mode
-  // also weighs u(k+N-1): its speed command is held beyond the horizon (the look-ahead).
-  const int penalised_inputs = params_.safe() ? N : N - 1;
-  for (int s = 0; s < penalised_inputs; ++s) {
-    const InputVector e = u[s] - pb.desired_input[s];
-    J += w.p_speed * e[0] * e[0] + w.p_roll * e[1] * e[1];
-  }
-  if (!grad) return J;
-
-  // Adjoint sweep: mu_s = dJ/ds_s = dl_s/ds_s + (ds_{s+1}/ds_s)^T mu_{s+1} and
-  // dJ/du_s = dl/du_s + (ds_{s+1}/du_s)^T mu_{s+1}, through the RK4 stages (discrete adjoint).
-  StateVector mu = dcost_ds_[N];
-  for (int s = N - 1; s >= 0; --s) {
-    const InputVector e = u[s] - pb.desired_input[s];
-    StateVector mu_prev = s > 0 ? dcost_ds_[s] : StateVector::Zero();
-    InputVector gu = InputVector::Zero();
-    model_.stepAdjointRecorded(&tape_[s * stages], params_.dt_s, substeps, mu, mu_prev, gu);
-    const double penalised = s < penalised_inputs ? 1.0 : 0.0;
-    grad[2 * s] = penalised * 2 * w.p_speed * e[0] + gu[0];
-    grad[2 * s + 1] = penalised * 2 * w.p_roll * e[1] + gu[1];
-    mu = mu_prev;
-  }
-  return J;
-}
-
 double NmpcSolver::scaledCost(const double* z, double* grad) {
   const int N = params_.horizon;
   for (int s = 0; s < N; ++s) {
@@ -318,49 +235,14 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, const InputSequence& g
     z_[2 * s] = start[s][0] / scale_[2 * s];
     z_[2 * s + 1] = start[s][1] / scale_[2 * s + 1];
   }
-  // Objective scaling (as IPOPT's gradient-based scaling): SLSQP starts from an identity
-  // Hessian, so the gradient at the start is brought to O(1); the optimum does not change.
-  objective_scale_ = 1.0;
   time_bound_hit_ = false;
   solve_wall_start_ = t0;
   solve_cpu_start_s_ = threadCpuSeconds();
-  {
-    double g0[2 * kMaxHorizon];
-    scaledCost(z_.data(), g0);
-    double gmax = 0;
-    for (int i = 0; i < 2 * N; ++i) gmax = std::max(gmax, std::abs(g0[i]));
-    objective_scale_ = (std::isfinite(gmax) && gmax > 1.0) ? 1.0 / gmax : 1.0;
-  }
+  scaleObjective();
   double f = 0;
-  if (params_.solver.backend == SolverBackend::kIpopt) {
-    f = solveIpopt(r);
-  } else if (params_.solver.backend == SolverBackend::kSlsqp) {
-    SlsqpSettings st;
-    st.ftol_rel = params_.solver.ftol_rel;
-    st.xtol_rel = params_.solver.xtol_rel;
-    st.max_evaluations = params_.solver.max_iterations;
-    st.constraint_tol = kConstraintTol;
-    st.constraints = 4 * N + problem.num_safety_rows;
-    const SlsqpResult code = slsqp_.minimize(&NmpcSolver::slsqpObjective, &NmpcSolver::slsqpConstraints,
-                                             this, lb_.data(), ub_.data(), z_.data(), &f, st);
-    r.nlopt_result = static_cast<int>(code);
-    r.evaluations = slsqp_.evaluations();
-    if (code == SlsqpResult::kMaxEvalReached) r.status = SolverStatus::kMaxIterations;
-    else if (code == SlsqpResult::kForcedStop && time_bound_hit_) r.status = SolverStatus::kMaxTime;
-    else if (code == SlsqpResult::kRoundoffLimited) r.status = SolverStatus::kRoundoffLimited;
-    else if (static_cast<int>(code) > 0) r.status = SolverStatus::kConverged;
-    else r.status = SolverStatus::kFailed;
-  } else {
-    const nlopt_result code = nlopt_optimize(opt_, z_.data(), &f);
-    r.nlopt_result = static_cast<int>(code);
-    r.evaluations = nlopt_get_numevals(opt_);
-    if (code == NLOPT_MAXEVAL_REACHED) r.status = SolverStatus::kMaxIterations;
-    else if (code == NLOPT_MAXTIME_REACHED || (code == NLOPT_FORCED_STOP && time_bound_hit_))
-      r.status = SolverStatus::kMaxTime;  // the point reached so far, if feasible, is flown
-    else if (code == NLOPT_ROUNDOFF_LIMITED) r.status = SolverStatus::kRoundoffLimited;
-    else if (code > 0) r.status = SolverStatus::kConverged;
-    else r.status = SolverStatus::kFailed;
-  }
+  if (params_.solver.backend == SolverBackend::kIpopt) f = solveIpopt(r);
+  else if (params_.solver.backend == SolverBackend::kSlsqp) f = solveSlsqp(problem, r);
+  else f = solveNlopt(r);
   for (int s = 0; s < N; ++s) {
     r.inputs[s][0] = z_[2 * s] * scale_[2 * s];
     r.inputs[s][1] = z_[2 * s + 1] * scale_[2 * s + 1];
@@ -382,6 +264,51 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, const InputSequence& g
   problem_ = nullptr;
   r.solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   return r;
+}
+
+void NmpcSolver::scaleObjective() {
+  // Objective scaling (as IPOPT's gradient-based scaling): SLSQP starts from an identity
+  // Hessian, so the gradient at the start is brought to O(1); the optimum does not change.
+  objective_scale_ = 1.0;
+  double g0[2 * kMaxHorizon];
+  scaledCost(z_.data(), g0);
+  double gmax = 0;
+  for (int i = 0; i < 2 * params_.horizon; ++i) gmax = std::max(gmax, std::abs(g0[i]));
+  objective_scale_ = (std::isfinite(gmax) && gmax > 1.0) ? 1.0 / gmax : 1.0;
+}
+
+double NmpcSolver::solveSlsqp(const NmpcProblem& problem, SolveResult& r) {
+  SlsqpSettings st;
+  st.ftol_rel = params_.solver.ftol_rel;
+  st.xtol_rel = params_.solver.xtol_rel;
+  st.max_evaluations = params_.solver.max_iterations;
+  st.constraint_tol = kConstraintTol;
+  st.constraints = 4 * params_.horizon + problem.num_safety_rows;
+  double f = 0;
+  const SlsqpResult code = slsqp_.minimize(&NmpcSolver::slsqpObjective, &NmpcSolver::slsqpConstraints,
+                                           this, lb_.data(), ub_.data(), z_.data(), &f, st);
+  r.nlopt_result = static_cast<int>(code);
+  r.evaluations = slsqp_.evaluations();
+  if (code == SlsqpResult::kMaxEvalReached) r.status = SolverStatus::kMaxIterations;
+  else if (code == SlsqpResult::kForcedStop && time_bound_hit_) r.status = SolverStatus::kMaxTime;
+  else if (code == SlsqpResult::kRoundoffLimited) r.status = SolverStatus::kRoundoffLimited;
+  else if (static_cast<int>(code) > 0) r.status = SolverStatus::kConverged;
+  else r.status = SolverStatus::kFailed;
+  return f;
+}
+
+double NmpcSolver::solveNlopt(SolveResult& r) {
+  double f = 0;
+  const nlopt_result code = nlopt_optimize(opt_, z_.data(), &f);
+  r.nlopt_result = static_cast<int>(code);
+  r.evaluations = nlopt_get_numevals(opt_);
+  if (code == NLOPT_MAXEVAL_REACHED) r.status = SolverStatus::kMaxIterations;
+  else if (code == NLOPT_MAXTIME_REACHED || (code == NLOPT_FORCED_STOP && time_bound_hit_))
+    r.status = SolverStatus::kMaxTime;  // the point reached so far, if feasible, is flown
+  else if (code == NLOPT_ROUNDOFF_LIMITED) r.status = SolverStatus::kRoundoffLimited;
+  else if (code > 0) r.status = SolverStatus::kConverged;
+  else r.status = SolverStatus::kFailed;
+  return f;
 }
 
 }  // namespace skein

@@ -75,6 +75,8 @@ struct NmpcProblem {
   int num_avoided = 0;  // higher-priority neighbours inside 2 d_D, aligned to k..k+N
   std::array<PositionTrajectory, kMaxAvoidedNeighbours> avoided{};
   LookaheadTail tail;  // safe mode: how the look-ahead goes on beyond the horizon
+  // (3.2) weighs u(k+N-1) only through x(k+N); true: also by P (safe mode holds it beyond N).
+  bool weigh_last_input = false;
   int num_safety_rows = 0;  // safe mode's hard constraints (none in paper mode)
   std::array<SafetyRow, kMaxSafetyRows> safety_rows{};
 };
@@ -158,6 +160,14 @@ class NmpcSolver {
   static void slsqpConstraints(const double* z, double* result, double* jac, void* self);
 
   bool timeBoundHit();
+  // solve()'s parts: the objective's scale from the gradient at the start, and the backends,
+  // each from z_ in place (filling status and evaluations) returning the final objective.
+  void scaleObjective();
+  double solveSlsqp(const NmpcProblem& problem, SolveResult& r);
+  double solveNlopt(SolveResult& r);
+  // cost()'s gradient by the adjoint sweep over the RK4 stages the prediction recorded.
+  void costGradient(const NmpcProblem& problem, const InputSequence& u, int penalised_inputs,
+                    double* grad);
   // evaluateSafetyRows' passes; r is the next row to evaluate, advanced past those evaluated.
   void evaluateRowsAt(const NmpcProblem& problem, int& r, int s, LookaheadKind tail,
                       const StateVector& x, double* result, double* jac) const;

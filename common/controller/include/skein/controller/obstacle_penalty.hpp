@@ -1,5 +1,5 @@
 #pragma once
-// The obstacle penalty's activation rule (3.3).
+// The obstacle penalty L_o of (3.3): its activation rule and its value.
 #include "skein/controller/params.hpp"
 #include "skein/model/obstacle.hpp"
 #include "skein/model/types.hpp"
@@ -9,5 +9,10 @@ namespace skein {
 // (3.3): active iff l^s(k) < l_D and l^sp(k) < l_M, decided from the state at step k.
 bool obstaclePenaltyActive(const Position& p, double heading_rad, const Obstacle& o,
                            const ObstaclePenaltyParams& params);
+
+// L_o of (3.3) at p(k+s) over the obstacles active at k: adds -a (l^s - l_M) to J and its
+// derivative in x, y to g, obstacle by obstacle.
+void addObstaclePenalty(const Position& p, const Obstacle* obstacles, int num_obstacles,
+                        const ObstaclePenaltyParams& params, double& J, StateVector& g);
 
 }  // namespace skein

@@ -1,3 +1,4 @@
+// validate() and the names of params.hpp's choices, both driven by the parameter table.
 #include "skein/controller/params.hpp"
 
 #include <cmath>
