@@ -19,9 +19,10 @@ add_executable(skein_unit_tests
   scenario/test_scenario_ranges.cpp
   safety/test_start_feasibility.cpp
   safety/test_safety.cpp
-  controller/test_formup_guide.cpp
-  controller/test_arrival_envelope.cpp
-  controller/test_escape_side.cpp
+  safety/test_safe_controller.cpp
+  safety/test_formup_guide.cpp
+  safety/test_arrival_envelope.cpp
+  safety/test_escape_side.cpp
   eval/test_metrics.cpp
   eval/test_metrics_text.cpp
   scenario/test_obstacle_schedule.cpp

@@ -1,3 +1,7 @@
-# Safe mode beyond the paper: the start-feasibility test.
-skein_core_library(skein_safety src/start_feasibility.cpp)
+# Safe mode beyond the paper (docs/safe-mode.md): the safe controller (its shaping, hard rows
+# and choice of the flown plan), the form-up guide, the arrival envelope, the escape side, and
+# the start-feasibility test.
+skein_core_library(skein_safety
+  src/safe_controller.cpp src/safe_controller_rows.cpp src/escape_side.cpp
+  src/formup_guide.cpp src/arrival_envelope.cpp src/start_feasibility.cpp)
 target_link_libraries(skein_safety PUBLIC skein::controller)

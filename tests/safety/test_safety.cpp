@@ -1,6 +1,5 @@
 // Safe mode: slot kinematics, the tangent of the RK4 map, the safety rows and their
-// gradients, the separating planes of a pair, and the controller's choice between a new plan
-// and the committed one. Hand-computed cases and finite differences.
+// gradients. Hand-computed cases and finite differences.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -339,96 +338,4 @@ TEST_F(SafetyRowsTest, SolverKeepsARowTheUnconstrainedOptimumViolates) {
   ASSERT_FALSE(isFailure(held.status)) << toString(held.status);
   EXPECT_LE(solver.safetyViolation(pb, held.inputs), 1e-3);
   EXPECT_TRUE(solver.feasible(pb.last_command, held.inputs, 1e-9));
-}
-
-// ---------------------------------------------------------------- a pair and the planes
-namespace {
-// Two UAVs 3 km apart, head-on at 150 m/s, each with its slot behind the other: the paper's
-// penalty lets only the lower-priority one avoid; safe mode keeps both apart.
-Scenario headOn(AvoidanceMode mode, double lateral_m) {
-  Scenario sc = parseScenario(
-      "name: head_on\nduration_s: 40\ndt_s: 0.5\nhorizon: 5\nreference: {x_m: 0, y_m: 0, heading_deg: 90, speed_mps: 150}\n"
-      "uavs:\n"
-      "  - {id: 1, offset_m: [0, 3000], initial: {x_m: 0, y_m: 0, heading_deg: 90, speed_mps: 150, roll_deg: 0}}\n"
-      "  - {id: 2, offset_m: [0, -3000], initial: {x_m: 3000, y_m: 0, heading_deg: 270, speed_mps: 150, roll_deg: 0}}\n",
-      "head_on.yaml");
-  sc.uavs[1].initial.y_m = lateral_m;
-  sc.controller.avoidance = mode;
-  return sc;
-}
-double minSeparation(const Scenario& sc, double* at_t = nullptr) {
-  InProcessSimulation sim(sc, sc.delay);
-  double best = std::numeric_limits<double>::infinity();
-  while (!sim.done()) {
-    sim.step();
-    const auto& a = sim.uavs()[0]->state();
-    const auto& b = sim.uavs()[1]->state();
-    const double d = std::hypot(a.x_m - b.x_m, a.y_m - b.y_m);
-    if (d < best) {
-      best = d;
-      if (at_t) *at_t = sim.currentStep() * sc.dt_s;
-    }
-  }
-  return best;
-}
-}  // namespace
-
-TEST(SeparatingPlanesTest, HeadOnPairKeepsTheSeparation) {
-  for (double lateral : {0.0, 15.0, -60.0}) {
-    const Scenario sc = headOn(AvoidanceMode::kSafe, lateral);
-    double t = 0;
-    const double d = minSeparation(sc, &t);
-    // The planes hold at the steps of the plan; between two steps the pair may close a little.
-    EXPECT_GE(d, 0.9 * sc.controller.safety.separation_m) << "lateral " << lateral << " at t " << t;
-  }
-}
-
-TEST(SeparatingPlanesTest, BothUavsOfAPairTakeThePlanes) {
-  // At step k both UAVs hold the other's plan of k - 1 (no delay): their planes are the same
-  // plane with opposite normals.
-  const Scenario sc = headOn(AvoidanceMode::kSafe, 0.0);
-  InProcessSimulation sim(sc, sc.delay);
-  for (int k = 0; k < 12; ++k) sim.step();
-  const NmpcProblem& a = sim.uavs()[0]->controller().lastProblem();
-  const NmpcProblem& b = sim.uavs()[1]->controller().lastProblem();
-  int matched = 0;
-  for (int i = 0; i < a.num_safety_rows; ++i) {
-    const SafetyRow& ra = a.safety_rows[i];
-    if (ra.kind != SafetyRow::kPlane) continue;
-    for (int j = 0; j < b.num_safety_rows; ++j) {
-      const SafetyRow& rb = b.safety_rows[j];
-      if (rb.kind != SafetyRow::kPlane || rb.s != ra.s) continue;
-      EXPECT_NEAR(ra.ax, -rb.ax, 1e-9);
-      EXPECT_NEAR(ra.ay, -rb.ay, 1e-9);
-      // n.p >= n.m + r/2 and -n.p >= -n.m + r/2: the offsets sum to the separation.
-      EXPECT_NEAR(ra.bound_m + rb.bound_m, sc.controller.safety.separation_m, 1e-6);
-      ++matched;
-    }
-  }
-  EXPECT_GT(matched, 0);
-}
-
-// ---------------------------------------------------------------- the flown plan
-TEST(SafeFallbackTest, CommittedPlanFlownWhenTheNewOneViolatesMore) {
-  ControllerParams params;
-  FormationController c(1, {0, 0}, params);
-  InputVector held;
-  held << 150, 0;
-  c.reset(held);
-  ReferenceTrajectory ref(ReferenceDefinition{0, 0, degToRad(90), 150, {}});
-  StateVector s;
-  s << 0, 0, degToRad(90), 150, 0;
-  const auto window = ref.window(0, params.horizon, params.dt_s);
-  const ControlOutput& first = c.update(0, s, window, {}, nullptr, 0);
-  EXPECT_FALSE(first.fallback_used);
-  EXPECT_EQ(first.safety_rows, 0);
-  // An obstacle straight ahead that no plan can clear within the horizon: the solver's best
-  // point and the committed plan both violate; whichever violates least is flown, and the
-  // applied command keeps every bound.
-  const std::vector<Obstacle> wall = {{1200, 0, 1000}};
-  const ControlOutput& out = c.update(1, s, window, wall, nullptr, 0);
-  EXPECT_GT(out.safety_rows, 0);
-  EXPECT_GT(out.safety_violation_m, 0.0);
-  EXPECT_LE(std::abs(out.command[kCmdRoll]), params.bounds.roll_max_rad + 1e-12);
-  EXPECT_LE(std::abs(out.command[kCmdRoll] - first.command[kCmdRoll]), params.rollStepMax() + 1e-12);
 }

@@ -2,9 +2,19 @@
 
 #include <algorithm>
 
+#include "skein/safety/safe_controller.hpp"
 #include "skein/uav/held_plan.hpp"
 
 namespace skein {
+
+namespace {
+// The controller is chosen once, here: safe mode's (common/safety) or the paper's.
+std::unique_ptr<FormationController> makeController(int id, FormationOffset slot,
+                                                    const ControllerParams& params) {
+  if (params.safe()) return std::make_unique<SafeFormationController>(id, slot, params);
+  return std::make_unique<FormationController>(id, slot, params);
+}
+}  // namespace
 
 UavAgentCore::UavAgentCore(int id, FormationOffset slot, const VehicleState& initial,
                            const ControllerParams& params, const DelayModel& delay)
@@ -13,13 +23,13 @@ UavAgentCore::UavAgentCore(int id, FormationOffset slot, const VehicleState& ini
       delay_(delay),
       plant_(params.vehicle),
       state_(initial.vector()),
-      controller_(id, slot, params),
+      controller_(makeController(id, slot, params)),
       store_(std::max(8, delay.params().max_steps + 2)),
       own_plans_(std::max(8, params.max_plan_age_steps + 2)) {
   // Before the run the autopilot holds the vehicle's own speed and roll.
   InputVector held;
   held << initial.speed_mps, initial.roll_rad;
-  controller_.reset(held);
+  controller_->reset(held);
   views_.reserve(kMaxNeighbours);
   out_of_range_.reserve(kMaxNeighbours);
   record_.avoiding_ids.reserve(kMaxAvoidedNeighbours);
@@ -39,7 +49,7 @@ UavAgentCore::UavAgentCore(int id, FormationOffset slot, const VehicleState& ini
 void UavAgentCore::resume(const StepRecord& last, const NeighbourPlan& last_plan, std::int64_t k) {
   if (k == last.step + 1) {
     state_ = plant_.step(last.state.vector(), last.command, params_.dt_s, params_.solver.plant_substeps);
-    controller_.reset(last.command);
+    controller_->reset(last.command);
     return;
   }
   VehicleState s = heldState(last_plan, k, params_.dt_s, params_.vehicle.gravity_mps2);
@@ -48,7 +58,7 @@ void UavAgentCore::resume(const StepRecord& last, const NeighbourPlan& last_plan
   state_ = s.vector();
   InputVector held;
   held << s.speed_mps, s.roll_rad;
-  controller_.reset(held);
+  controller_->reset(held);
 }
 
 PlanReceipt UavAgentCore::receivePlan(const NeighbourPlan& plan, std::string* why) {
@@ -70,7 +80,7 @@ PlanReceipt UavAgentCore::receivePlan(const NeighbourPlan& plan, std::string* wh
 const StepRecord& UavAgentCore::step(std::int64_t k, const std::vector<ReferencePoint>& window,
                                      const std::vector<Obstacle>& obstacles) {
   gatherNeighbours(k);
-  const ControlOutput& out = controller_.update(
+  const ControlOutput& out = controller_->update(
       k, state_, window, obstacles, views_.data(), static_cast<int>(views_.size()),
       out_of_range_.data(), static_cast<int>(out_of_range_.size()));
   if (out.fallback_used && !out.safety_fallback) ++counters_.solver_failures;

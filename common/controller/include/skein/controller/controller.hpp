@@ -3,12 +3,13 @@
 // state, the reference window, the obstacles and the neighbours' aligned plans, applies the
 // activation and priority rules, solves, and falls back to a safe plan on failure.
 // Pure: no IO, no clock but the solver's own timing, time enters as the step index.
+// update() is a fixed sequence of steps; the protected hooks between them are where safe mode
+// (common/safety, SafeFormationController) adds its shaping and hard constraints. This class
+// is the paper's controller: each hook leaves the paper's problem as it is.
 #include <array>
 #include <cstdint>
 #include <vector>
 
-#include "skein/controller/arrival_envelope.hpp"
-#include "skein/controller/formup_guide.hpp"
 #include "skein/controller/neighbour.hpp"
 #include "skein/controller/nmpc.hpp"
 #include "skein/controller/priority.hpp"
@@ -55,19 +56,15 @@ struct ControlOutput {
   bool hemmed = false;
 };
 
-// Safe mode: how far a new plan may put p(k+s) from a plan made `t_s` seconds earlier, used to
-// leave out rows that cannot bind: half the lateral acceleration of the roll bound times t^2,
-// plus 30 m for the speed command. A row it leaves out by error is seen, and kept, one step
-// later (the warm start then comes near it).
-double safetyReach_m(const ControllerParams& params, double t_s);
-
 class FormationController {
  public:
   FormationController(int id, FormationOffset slot, const ControllerParams& params);
-  // (escape_side_ starts at -1: no side chosen for any obstacle yet)
+  virtual ~FormationController() = default;
+  FormationController(const FormationController&) = delete;
+  FormationController& operator=(const FormationController&) = delete;
 
   // Sets the command the autopilot holds before the first step (rate limits start from it).
-  void reset(const InputVector& initial_command);
+  virtual void reset(const InputVector& initial_command);
 
   // One control period at step k. `window` holds the reference at k..k+N. `neighbours` are the
   // neighbours in interaction range (their aligned plans); `out_of_range` the priorities of
@@ -92,51 +89,52 @@ class FormationController {
   const NmpcProblem& lastProblem() const { return problem_; }
   const InputSequence& lastGuess() const { return last_guess_; }
 
- private:
-  void buildProblem(const StateVector& state, const std::vector<ReferencePoint>& window,
-                    const std::vector<Obstacle>& obstacles, const NeighbourView* neighbours,
-                    int num_neighbours, const PriorityKey* out_of_range, int num_out_of_range);
-  // Safe mode: the separation and clearance rows, on demand, from the warm start's look-ahead.
-  void addSafetyRows(const std::vector<Obstacle>& obstacles, const NeighbourView* neighbours,
-                     int num_neighbours, const InputSequence& guess);
-  // addSafetyRows' state within one step: the warm start projected onto the bounds, the escape
-  // turns predicted so far, and how far each violates the neighbours' planes (m).
-  struct EscapeTurns {
-    InputSequence start{};
-    int num_planes = 0;  // the plane rows come first
-    bool predicted[2] = {false, false};
-    double plane_violation[2] = {0, 0};
+ protected:
+  // What update() was given at step k, for the hooks.
+  struct StepInputs {
+    const StateVector& state;
+    const std::vector<ReferencePoint>& window;
+    const std::vector<Obstacle>& obstacles;
+    const NeighbourView* neighbours;
+    int num_neighbours;
   };
-  void addSafetyRow(const SafetyRow& row);  // counted as truncated when the rows are full
-  void addPlaneRows(const NeighbourView* neighbours, int num_neighbours,
-                    const InputSequence& start);
-  const LookaheadStates& escapeTurn(int side, EscapeTurns& turns);  // 0 left, 1 right
-  // The escape side for obstacle o from each side's least clearance and plane violation.
-  void addObstacleRows(const std::vector<Obstacle>& obstacles, EscapeTurns& turns);
-  void sortSafetyRows();  // as evaluateSafetyRows walks them
-  InputSequence committedPlan() const;  // the shifted previous plan (or the held command)
-  InputSequence escapeNow(LookaheadKind side) const;  // safe mode: an escape turn from now
-  InputSequence warmStart() const;
+  // The hooks, in update()'s order. The paper's controller leaves each as it is.
+  // After the paper's x^d, u^d (2.4) and the distance error: reshape the desired states.
+  virtual void shapeDesired(const StepInputs&) {}
+  // After the priority rule (3.6): reshape the inter-UAV penalty's neighbours.
+  virtual void shapeAvoidance() {}
+  // The solver's initial guess and the plan flown when the solve fails (the previous plan
+  // shifted by one period, or the held command).
+  virtual InputSequence warmStart() const;
+  virtual InputSequence committedPlan() const;
+  // Before the solve: hard constraints added to the problem.
+  virtual void addConstraints(const StepInputs&, const InputSequence& /*guess*/) {}
+  // After the solve: choose the flown plan among the candidates (false: the paper's choice,
+  // the solver's point or, on failure, the committed plan).
+  virtual bool chooseFlown(const InputSequence& /*committed*/, InputSequence& /*flown*/) {
+    return false;
+  }
+  // The positions this UAV publishes, p(k+s): the paper's, s = 0..N of the prediction.
+  virtual void planPositions(const StateVector& state, const InputSequence& flown);
 
   int id_;
   FormationOffset slot_;
   ControllerParams params_;
   NmpcSolver solver_;
-  FormUpGuide guide_;
-  ArrivalEnvelope arrival_;
-  std::array<GuideNeighbour, kMaxNeighbours> guide_neighbours_{};
   std::int64_t steps_flown_ = 0;  // updates since reset()
-  Position side_goal_ = Position::Zero();  // safe mode: where the escape side choice aims
   NmpcProblem problem_;
   ControlOutput out_;
   InputVector last_command_ = InputVector::Zero();
   InputSequence previous_plan_{};
-  InputSequence last_guess_{};
-  LookaheadStates lookahead_{};  // workspace of the warm start's and the flown plan's look-ahead
-  LookaheadStates escape_left_{}, escape_right_{};  // the warm start's escape turns
-  std::array<int, kMaxActiveObstacles> escape_side_{};  // per obstacle: 0 left, 1 right, -1 none
-  int committed_escape_ = -1;  // the escape side of the tightest obstacle rows (-1: none)
   bool has_previous_plan_ = false;
+
+ private:
+  void buildProblem(const StepInputs& in, const PriorityKey* out_of_range, int num_out_of_range);
+  void applyPriority(const Position& p, const NeighbourView* neighbours, int num_neighbours,
+                     const PriorityKey* out_of_range, int num_out_of_range);
+  InputSequence solveOrFallBack(const InputSequence& guess, const InputSequence& committed);
+
+  InputSequence last_guess_{};
   bool inject_failure_ = false;
 };
 

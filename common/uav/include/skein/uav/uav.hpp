@@ -4,6 +4,7 @@
 // that decides which of them it may use. Inputs arrive as arguments; nothing here does IO.
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -81,7 +82,7 @@ class UavAgentCore {
   VehicleState state() const { return VehicleState::fromVector(state_); }
   const UavCounters& counters() const { return counters_; }
   int id() const { return id_; }
-  FormationController& controller() { return controller_; }
+  FormationController& controller() { return *controller_; }
 
   // The interaction-range filter (default on). It is conservative: a neighbour it leaves out
   // could not have entered the NMPC problem, so runs are bitwise identical with it off, which
@@ -101,7 +102,7 @@ class UavAgentCore {
   DelayModel delay_;
   VehicleModel plant_;
   StateVector state_;
-  FormationController controller_;
+  std::unique_ptr<FormationController> controller_;  // SafeFormationController in safe mode
   NeighbourPlanStore store_;
   NeighbourPlanStore own_plans_;  // safe mode: this UAV's own recent plans, by stamp
   double interaction_range_m_ = 0;

@@ -2,7 +2,7 @@
 // predicted clearances and plane violations. Hand-made cases.
 #include <gtest/gtest.h>
 
-#include "skein/controller/escape_side.hpp"
+#include "skein/safety/escape_side.hpp"
 
 using namespace skein;
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "skein/controller/arrival_envelope.hpp"
+#include "skein/safety/arrival_envelope.hpp"
 #include "skein/scenario/scenario.hpp"
 #include "skein/eval/simulation.hpp"
 #include "support/eastward_flight.hpp"

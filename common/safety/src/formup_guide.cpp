@@ -1,4 +1,4 @@
-#include "skein/controller/formup_guide.hpp"
+#include "skein/safety/formup_guide.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "skein/controller/arrival_envelope.hpp"
+#include "skein/safety/arrival_envelope.hpp"
 
 #include <algorithm>
 #include <cmath>

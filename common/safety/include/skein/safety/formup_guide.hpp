@@ -12,7 +12,7 @@
 #include <array>
 #include <vector>
 
-#include "skein/controller/kinematic_point.hpp"
+#include "skein/safety/kinematic_point.hpp"
 #include "skein/controller/nmpc.hpp"
 #include "skein/model/obstacle.hpp"
 #include "skein/controller/params.hpp"

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "skein/controller/controller.hpp"
-#include "skein/controller/formup_guide.hpp"
+#include "skein/safety/safe_controller.hpp"
+#include "skein/safety/formup_guide.hpp"
 #include "support/eastward_flight.hpp"
 
 using namespace skein;
@@ -114,7 +114,7 @@ TEST_F(FormUpGuideTest, StaysOutOfANeighboursLane) {
 TEST_F(FormUpGuideTest, ControllerReportsTheSlotsErrorWhileTheGuideSteers) {
   // The guide shapes the cost only: the logged desired position and distance error stay the
   // slot's (what the summary judges formation by).
-  FormationController controller(1, slot, params);
+  SafeFormationController controller(1, slot, params);
   controller.reset(InputVector(150, 0));
   const StateVector x = uavAt(-3000, 500, 90, 150);
   std::vector<ReferencePoint> window;

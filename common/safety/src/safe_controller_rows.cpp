@@ -5,8 +5,8 @@
 #include <cmath>
 #include <limits>
 
-#include "skein/controller/controller.hpp"
-#include "skein/controller/escape_side.hpp"
+#include "skein/safety/escape_side.hpp"
+#include "skein/safety/safe_controller.hpp"
 
 namespace skein {
 
@@ -17,9 +17,7 @@ namespace {
 bool sampledStep(int s, int N, int L_esc) { return s <= N || s % 2 == 0 || s == L_esc; }
 }  // namespace
 
-void FormationController::addSafetyRows(const std::vector<Obstacle>& obstacles,
-                                        const NeighbourView* neighbours, int num_neighbours,
-                                        const InputSequence& guess) {
+void SafeFormationController::addConstraints(const StepInputs& in, const InputSequence& guess) {
   // Only rows that could bind are added (safetyReach_m, from the warm start), then sorted as
   // evaluateSafetyRows walks them: rows at s <= N, then each continuation beyond N, by step.
   NmpcProblem& pb = problem_;
@@ -29,20 +27,20 @@ void FormationController::addSafetyRows(const std::vector<Obstacle>& obstacles,
   out_.safety_rows_truncated = false;
   out_.hemmed = false;
   committed_escape_ = -1;
-  addPlaneRows(neighbours, num_neighbours, turns.start);
+  addPlaneRows(in.neighbours, in.num_neighbours, turns.start);
   turns.num_planes = pb.num_safety_rows;
-  addObstacleRows(obstacles, turns);
+  addObstacleRows(in.obstacles, turns);
   sortSafetyRows();
   out_.safety_rows = pb.num_safety_rows;
 }
 
-void FormationController::addSafetyRow(const SafetyRow& row) {
+void SafeFormationController::addSafetyRow(const SafetyRow& row) {
   NmpcProblem& pb = problem_;
   if (pb.num_safety_rows < kMaxSafetyRows) pb.safety_rows[pb.num_safety_rows++] = row;
   else out_.safety_rows_truncated = true;
 }
 
-void FormationController::addPlaneRows(const NeighbourView* neighbours, int num_neighbours,
+void SafeFormationController::addPlaneRows(const NeighbourView* neighbours, int num_neighbours,
                                        const InputSequence& start) {
   // Neighbours, on the nominal look-ahead (what both UAVs publish).
   const NmpcProblem& pb = problem_;
@@ -83,7 +81,7 @@ void FormationController::addPlaneRows(const NeighbourView* neighbours, int num_
   }
 }
 
-const LookaheadStates& FormationController::escapeTurn(int side, EscapeTurns& turns) {
+const LookaheadStates& SafeFormationController::escapeTurn(int side, EscapeTurns& turns) {
   // side 0: left, 1: right; predicted once per step, when an obstacle first asks for it.
   const NmpcProblem& pb = problem_;
   LookaheadStates& x = side == 0 ? escape_left_ : escape_right_;
@@ -102,7 +100,7 @@ const LookaheadStates& FormationController::escapeTurn(int side, EscapeTurns& tu
   return x;
 }
 
-void FormationController::addObstacleRows(const std::vector<Obstacle>& obstacles,
+void SafeFormationController::addObstacleRows(const std::vector<Obstacle>& obstacles,
                                           EscapeTurns& turns) {
   // Obstacles, on an escape turn away from each (SafetyRow), sampled (sampledStep).
   const NmpcProblem& pb = problem_;
@@ -149,7 +147,7 @@ void FormationController::addObstacleRows(const std::vector<Obstacle>& obstacles
   }
 }
 
-void FormationController::sortSafetyRows() {
+void SafeFormationController::sortSafetyRows() {
   // Insertion sort (stable, no allocation) by group, then step.
   NmpcProblem& pb = problem_;
   const int N = params_.horizon;

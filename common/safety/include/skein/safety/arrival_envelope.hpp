@@ -15,7 +15,7 @@
 // the state, the reference window and the slot at step k, with one bit of state (engaged).
 #include <vector>
 
-#include "skein/controller/kinematic_point.hpp"
+#include "skein/safety/kinematic_point.hpp"
 #include "skein/controller/nmpc.hpp"
 #include "skein/controller/params.hpp"
 #include "skein/model/reference.hpp"

@@ -1,4 +1,4 @@
-#include "skein/controller/escape_side.hpp"
+#include "skein/safety/escape_side.hpp"
 
 #include <cmath>
 

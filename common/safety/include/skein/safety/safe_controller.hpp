@@ -1,0 +1,65 @@
+#pragma once
+// Safe mode's formation controller (docs/safe-mode.md): the paper's FormationController with
+// its hooks filled in. It shapes the desired states (the slot's own motion, the arrival
+// envelope, the form-up guide), drops the inter-UAV penalty for separating planes, warm-starts
+// from the committed plan, adds the hard separation and clearance rows (safe_controller_rows.cpp),
+// flies the candidate that violates them least and publishes the look-ahead beyond N.
+#include <array>
+
+#include "skein/controller/controller.hpp"
+#include "skein/safety/arrival_envelope.hpp"
+#include "skein/safety/formup_guide.hpp"
+
+namespace skein {
+
+// How far a new plan may put p(k+s) from a plan made `t_s` seconds earlier, used to leave out
+// rows that cannot bind: half the lateral acceleration of the roll bound times t^2, plus 30 m
+// for the speed command. A row it leaves out by error is seen, and kept, one step later (the
+// warm start then comes near it).
+double safetyReach_m(const ControllerParams& params, double t_s);
+
+class SafeFormationController : public FormationController {
+ public:
+  SafeFormationController(int id, FormationOffset slot, const ControllerParams& params);
+  void reset(const InputVector& initial_command) override;
+
+ protected:
+  void shapeDesired(const StepInputs& in) override;
+  void shapeAvoidance() override;
+  InputSequence warmStart() const override;
+  InputSequence committedPlan() const override;
+  void addConstraints(const StepInputs& in, const InputSequence& guess) override;
+  bool chooseFlown(const InputSequence& committed, InputSequence& flown) override;
+  void planPositions(const StateVector& state, const InputSequence& flown) override;
+
+ private:
+  // addConstraints' state within one step: the warm start projected onto the bounds, the
+  // escape turns predicted so far, and how far each violates the neighbours' planes (m).
+  struct EscapeTurns {
+    InputSequence start{};
+    int num_planes = 0;  // the plane rows come first
+    bool predicted[2] = {false, false};
+    double plane_violation[2] = {0, 0};
+  };
+  void addSafetyRow(const SafetyRow& row);  // counted as truncated when the rows are full
+  void addPlaneRows(const NeighbourView* neighbours, int num_neighbours,
+                    const InputSequence& start);
+  const LookaheadStates& escapeTurn(int side, EscapeTurns& turns);  // 0 left, 1 right
+  // The escape side for obstacle o from each side's least clearance and plane violation.
+  void addObstacleRows(const std::vector<Obstacle>& obstacles, EscapeTurns& turns);
+  void sortSafetyRows();  // as evaluateSafetyRows walks them
+  InputSequence escapeNow(LookaheadKind side) const;  // an escape turn from now
+  // chooseFlown's alternatives when the new plan violates the rows: the least violating.
+  InputSequence leastViolating(const InputSequence& committed, double& violation);
+
+  FormUpGuide guide_;
+  ArrivalEnvelope arrival_;
+  std::array<GuideNeighbour, kMaxNeighbours> guide_neighbours_{};
+  Position side_goal_ = Position::Zero();  // where the escape side choice aims
+  LookaheadStates lookahead_{};  // workspace of the warm start's and the flown plan's look-ahead
+  LookaheadStates escape_left_{}, escape_right_{};  // the warm start's escape turns
+  std::array<int, kMaxActiveObstacles> escape_side_{};  // per obstacle: 0 left, 1 right, -1 none
+  int committed_escape_ = -1;  // the escape side of the tightest obstacle rows (-1: none)
+};
+
+}  // namespace skein
