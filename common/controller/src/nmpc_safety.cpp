@@ -179,6 +179,25 @@ bool NmpcSolver::ContinuationRecord::matches(const StateVector& x_n, const Input
          std::memcmp(&tail, &t, sizeof(LookaheadTail)) == 0;
 }
 
+NmpcSolver::ContinuationRecord& NmpcSolver::continuationRecord(const NmpcProblem& pb,
+                                                               LookaheadKind tail,
+                                                               const StateVector& x_n, int steps,
+                                                               bool& replay) {
+  // The record of this continuation: replayed when it was flown from the same s(k+N), u(k+N-1)
+  // and tail for at least `steps` steps, else started afresh.
+  const int N = params_.horizon;
+  ContinuationRecord& rec = continuation_[static_cast<std::size_t>(tail)];
+  replay = rec.matches(x_n, u_[N - 1], pb.tail, steps);
+  if (!replay) {
+    rec.valid = true;
+    rec.from = x_n;
+    rec.held = u_[N - 1];
+    rec.tail = pb.tail;
+    rec.steps = steps;
+  }
+  return rec;
+}
+
 void NmpcSolver::evaluateContinuationRows(const NmpcProblem& pb, int& r, const StateVector& x_n,
                                           double* result, double* jac) {
   // The group of rows from r on: one continuation beyond N, flown from s(k+N). Beyond N the
@@ -190,15 +209,8 @@ void NmpcSolver::evaluateContinuationRows(const NmpcProblem& pb, int& r, const S
   int last = pb.safety_rows[r].s;
   for (int q = r; q < pb.num_safety_rows && pb.safety_rows[q].tail == tail; ++q)
     last = std::max(last, pb.safety_rows[q].s);
-  ContinuationRecord& rec = continuation_[static_cast<std::size_t>(tail)];
-  const bool replay = rec.matches(x_n, u_[N - 1], pb.tail, last - N);
-  if (!replay) {
-    rec.valid = true;
-    rec.from = x_n;
-    rec.held = u_[N - 1];
-    rec.tail = pb.tail;
-    rec.steps = last - N;
-  }
+  bool replay = false;
+  ContinuationRecord& rec = continuationRecord(pb, tail, x_n, last - N, replay);
   StateVector x = x_n;
   if (jac) {
     std::fill(basis_.begin(), basis_.end(), 0.0);

@@ -1,12 +1,11 @@
 // Start feasibility: the escape family flown with the real model, and the obstacle and pair
-// tests on it. See start_feasibility.hpp for the definition and what it does and does not prove.
+// tests on it (docs/safe-mode.md: what it does and does not prove). Their words:
+// start_feasibility_text.cpp.
 #include "skein/safety/start_feasibility.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <locale>
-#include <sstream>
 #include <utility>
 
 namespace skein {
@@ -24,14 +23,6 @@ constexpr double kSettledRollRad = 1e-9;
 // g tan(roll) 1e-3 alpha_v / v^2 < 2e-6 rad (under 2 cm sideways over 113 s).
 constexpr double kSettledSpeedMps = 1e-3;
 
-std::string fmt(double v, int decimals) {
-  std::ostringstream os;
-  os.imbue(std::locale::classic());
-  os.setf(std::ios::fixed);
-  os.precision(decimals);
-  os << (std::abs(v) < 0.5 * std::pow(10.0, -decimals) ? 0.0 : v);
-  return os.str();
-}
 
 // Smallest s in [0, 1] with |a + s (b - a) - c| <= r, or -1 when the segment stays farther.
 double firstWithin(const Position& a, const Position& b, const Position& c, double r) {
@@ -126,39 +117,7 @@ void fly(const VehicleModel& model, const ControllerParams& p, int substeps, int
   if (trace != nullptr) (*trace)[static_cast<std::size_t>(steps)] = {s, u, steps};
 }
 
-std::string speedWords(EscapeManoeuvre::Speed s) {
-  switch (s) {
-    case EscapeManoeuvre::Speed::kMin: return "at min speed";
-    case EscapeManoeuvre::Speed::kMax: return "at max speed";
-    case EscapeManoeuvre::Speed::kHold: break;
-  }
-  return "at the held speed";
-}
-
-std::string uavName(const std::vector<int>& ids, int index) {
-  const int id = index < static_cast<int>(ids.size()) ? ids[static_cast<std::size_t>(index)]
-                                                      : index + 1;
-  return "UAV " + std::to_string(id);
-}
-
-std::string obstacleName(const std::vector<Obstacle>& obstacles, int j) {
-  std::string s = "obstacles[" + std::to_string(j) + "]";
-  if (j >= 0 && j < static_cast<int>(obstacles.size())) {
-    const Obstacle& o = obstacles[static_cast<std::size_t>(j)];
-    s += " (centre (" + fmt(o.x_m, 1) + ", " + fmt(o.y_m, 1) + "), radius " + fmt(o.radius_m, 1) +
-         " m)";
-  }
-  return s;
-}
-
 }  // namespace
-
-std::string EscapeManoeuvre::describe() const {
-  if (turn == 0) return "level " + speedWords(speed);
-  std::string s = std::string("hard ") + (turn < 0 ? "left" : "right") + " turn";
-  s += std::isfinite(turn_s) ? " for " + fmt(turn_s, 0) + " s, then level," : " throughout";
-  return s + " " + speedWords(speed);
-}
 
 const std::vector<EscapeManoeuvre>& escapeFamily() {
   static const std::vector<EscapeManoeuvre> family = [] {
@@ -236,8 +195,15 @@ EscapeSet StartFeasibility::escapes(const VehicleState& start) const {
       }
       fly(model_, params_, substeps_, steps_, man, v_target, from, out, trace);
     }
+  measureEscapes(p0, e);
+  return e;
+}
+
+void StartFeasibility::measureEscapes(const Position& p0, EscapeSet& e) const {
+  // Each manoeuvre's reach from the start and its first entry into an obstacle.
+  const int n = static_cast<int>(e.entry_s.size());
   for (int m = 0; m < n; ++m) {
-    const Position* out = row(m);
+    const Position* out = &e.positions[static_cast<std::size_t>(m * (steps_ + 1))];
     for (int k = 0; k <= steps_; ++k) e.reach_m = std::max(e.reach_m, (out[k] - p0).norm());
     // First entry into any obstacle (grown by the margin), continuously along the chords.
     for (int k = 0; k < steps_ && e.entry_obstacle[static_cast<std::size_t>(m)] < 0; ++k) {
@@ -258,7 +224,6 @@ EscapeSet StartFeasibility::escapes(const VehicleState& start) const {
       }
     }
   }
-  return e;
 }
 
 bool StartFeasibility::obstacleConflict(const EscapeSet& e, ObstacleConflict* out) const {
@@ -364,38 +329,6 @@ StartFeasibilityReport checkStartFeasibility(const std::vector<VehicleState>& st
       }
     }
   return r;
-}
-
-std::vector<std::string> describeConflicts(const StartFeasibilityReport& r,
-                                           const std::vector<int>& ids,
-                                           const std::vector<Obstacle>& obstacles) {
-  const std::vector<EscapeManoeuvre>& family = escapeFamily();
-  auto man = [&](int m) { return family[static_cast<std::size_t>(m)].describe(); };
-  const std::string over = " over " + fmt(r.horizon_s, 1) + " s";
-  std::vector<std::string> out;
-  for (const ObstacleConflict& c : r.obstacle_conflicts) {
-    std::string names;
-    for (std::size_t k = 0; k < c.obstacles.size(); ++k)
-      names += (k == 0 ? "" : ", ") + obstacleName(obstacles, c.obstacles[k]);
-    const bool one = c.obstacles.size() == 1;
-    out.push_back(uavName(ids, c.uav) + " and " + names + ": every escape manoeuvre" + over +
-                  " enters " + (one ? "it" : "one of them") + " (or comes within " +
-                  fmt(r.clearance_margin_m, 1) + " m of its edge) within " + fmt(c.within_s, 1) +
-                  " s (the one that stays out longest: " + man(c.best_manoeuvre) +
-                  (one ? "" : ", into obstacles[" + std::to_string(c.best_obstacle) + "]") + ")");
-  }
-  for (const PairConflict& c : r.pair_conflicts) {
-    const std::string a = uavName(ids, c.a), b = uavName(ids, c.b);
-    out.push_back(a + " and " + b + ": every combination of their escape manoeuvres" + over +
-                  (c.apart_only_through_obstacles ? " that keeps both clear of the obstacles" : "") +
-                  " brings them closer than " + fmt(r.separation_m, 1) + " m within " +
-                  fmt(c.within_s, 1) + " s (the one that keeps them apart longest: " + a + " " +
-                  man(c.best_a) + ", " + b + " " + man(c.best_b) + ")" +
-                  (c.apart_only_through_obstacles
-                       ? "; only flying into an obstacle keeps them apart"
-                       : ""));
-  }
-  return out;
 }
 
 }  // namespace skein

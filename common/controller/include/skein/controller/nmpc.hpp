@@ -235,6 +235,8 @@ class NmpcSolver {
                  int needed) const;
   };
   std::array<ContinuationRecord, 3> continuation_{};  // by LookaheadKind
+  ContinuationRecord& continuationRecord(const NmpcProblem& problem, LookaheadKind tail,
+                                         const StateVector& x_n, int steps, bool& replay);
   StateVector predicted_from_ = StateVector::Zero();  // noteHorizonPrediction's key
   InputSequence predicted_inputs_{};
   bool horizon_predicted_ = false, horizon_recorded_ = false;

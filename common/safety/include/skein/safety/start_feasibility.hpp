@@ -1,55 +1,14 @@
 #pragma once
-// Start feasibility: can a start still be made safe, or is some UAV already in an
-// unavoidable conflict with an obstacle or with another UAV? Pure: no IO, no global state.
-//
-// The test. Every UAV is flown, with the real discrete model (VehicleModel, RK4 with the
-// prediction model's sub-steps, commands held over dt_s), through a fixed family of escape
-// manoeuvres from its initial state, over a horizon T. (Once a manoeuvre's commands are constant
-// for good and the state has settled on them, the rest is the closed-form line or circle: within
-// 1.5 cm of the RK4 positions over T, as the plant's 8 sub-steps instead of 2 are within 3 cm.)
-// - speed: the speed command ramped at the rate limit to speed_min_mps, held at the initial
-//   speed, or ramped to speed_max_mps;
-// - roll: level (the roll command ramped at the rate limit to 0), or a hard left or right turn
-//   (ramped at the rate limit to the roll bound) held for 2, 4, 8, 16, 32 or 64 s, or for the
-//   whole horizon, then ramped back to 0 and held level;
-// - the first command is within one rate step of the held command (speed, roll) of t = 0, as the
-//   controller's first command is (UavAgentCore holds the initial speed and roll).
-// That is 3 x (1 + 2 x 7) = 45 manoeuvres per UAV, "straight and hold" first. T is by default
-// the time of a 180 degree turn at speed_max_mps and the roll bound, plus the roll-in (ramp and
-// lag): 113 s with Table 1's bounds, so every manoeuvre may reverse the UAV's course.
-//
-// - Obstacles: UAV i is in unavoidable conflict with the obstacles unless at least one manoeuvre
-//   keeps it at least clearance_margin_m outside every obstacle over [0, T].
-// - Pairs: UAVs i and j are in unavoidable conflict unless some pair of their manoeuvres keeps
-//   them at least 2 d_M + separation_margin_m apart over [0, T]. Only manoeuvres that are clear of
-//   the obstacles take part (all of them, for a UAV that has none: its obstacle conflict is
-//   reported on its own), so a pair that can part only by flying into an obstacle is in conflict.
-//   Pairs whose starts are farther apart than the two UAVs' largest excursions over T plus the
-//   separation cannot meet under any manoeuvre of the family and are passed without the pairing.
-// Distances are checked continuously: between the samples at dt_s the positions (and the pair's
-// relative position) are interpolated linearly, whose error is the chord's sagitta, below 0.3 m
-// per UAV at 200 m/s and a 4 km turn radius (the default margins of 1 m cover it).
-//
-// What "conservative" means here, and which side errs. A conflict the test does NOT report is
-// avoidable: it exhibits a witness, a real trajectory of the model within every bound that keeps
-// the UAV clear (or the pair apart) over T with the margin. A conflict it DOES report is
-// unavoidable within the family: the test errs on the side of reporting a conflict, never of
-// hiding one, as far as each UAV alone and each pair alone are concerned. Its limits, stated so
-// that a pass is not read as more than it is:
-// - a reported conflict could be avoidable by a manoeuvre outside the family (a weave, a speed
-//   change in the middle of a turn); the family holds the extreme ones (hardest turn each way at
-//   the rate limits, slowest and fastest speed, and when to roll out), which is what decides a
-//   conflict seconds ahead, so this matters only at the border;
-// - it is pairwise: it does not look for one manoeuvre per UAV that clears every pair and every
-//   obstacle at once (three UAVs may each be separable pairwise and not all together);
-// - it looks T ahead: a conflict later than T is not one.
-// So a start that fails it cannot be flown safely by any controller that keeps the bounds (up to
-// the family's border); a start that passes it is one a controller may be asked to fly safely.
-// The generators (drawInitialStates, skein-scenario) never draw a start that fails it; the test
-// is their only rule about conflicts (the others are as before: 2 d_D apart, clear of the
-// obstacles, not in obstacle mode at t = 0), so every start they draw counts. Measured: in
-// --random-init 1..1000 on paper_arrow and skein-scenario N = 10..64, both layouts, seeds 1..100,
-// no candidate that passed those rules failed the test (it redraws nothing there).
+// Start feasibility (docs/safe-mode.md#start-feasibility): can a start still be made safe, or
+// is some UAV already in an unavoidable conflict with an obstacle or with another UAV? Every UAV
+// flies, with the real discrete model and every bound and rate limit, a fixed family of 45
+// escape manoeuvres (escapeFamily) over a horizon T (defaultEscapeHorizon: a half turn at the
+// fastest speed). A UAV is in conflict with the obstacles when every manoeuvre comes within
+// clearance_margin_m of one; a pair, when every combination of their obstacle-clear manoeuvres
+// comes within 2 d_M + separation_margin_m. Distances are checked continuously along the chords
+// between samples. It errs towards reporting a conflict: a pass exhibits an escape, a failure
+// means none of the family escapes; it is pairwise and looks T ahead.
+// Pure: no IO, no global state.
 #include <string>
 #include <vector>
 
@@ -133,6 +92,8 @@ class StartFeasibility {
   bool pairConflict(const EscapeSet& a, const EscapeSet& b, PairConflict* out = nullptr) const;
 
  private:
+  // escapes()' second half: reach_m, entry_s and entry_obstacle from the flown positions.
+  void measureEscapes(const Position& p0, EscapeSet& e) const;
   // First time (s) at which combination (i, j) is closer than the separation, +inf if never
   // within T.
   double firstConflict(const EscapeSet& a, int i, const EscapeSet& b, int j) const;
