@@ -17,6 +17,7 @@
 #include "skein/scenario/scenario.hpp"
 #include "skein/scenario/scenario_generator.hpp"
 #include "skein/eval/simulation.hpp"
+#include "skein/safety/safe_controller.hpp"
 #include "skein/uav/uav.hpp"
 #include "support/random_problems.hpp"
 
@@ -122,10 +123,12 @@ StepAllocations flyCounting(Scenario sc, AvoidanceMode mode, int steps, int warm
       if (n > 0 && a.first_allocating.size() < 5)
         a.first_allocating.push_back("step " + std::to_string(k) + ", UAV " +
                                      std::to_string(uav->id()) + ": " + std::to_string(n));
-      const NmpcProblem& pb = uav->controller().lastProblem();
       bool plane = false, circle = false;
-      for (int r = 0; r < pb.num_safety_rows; ++r)
-        (pb.safety_rows[r].kind == SafetyRow::kPlane ? plane : circle) = true;
+      if (const auto* safe = dynamic_cast<const SafeFormationController*>(&uav->controller())) {
+        const SafetyProblem& sp = safe->lastSafetyProblem();
+        for (int r = 0; r < sp.num_rows; ++r)
+          (sp.rows[r].kind == SafetyRow::kPlane ? plane : circle) = true;
+      }
       a.steps_with_plane_rows += plane;
       a.steps_with_circle_rows += circle;
     }

@@ -31,6 +31,7 @@ class ArrivalEnvelopeTest : public ::testing::Test {
   ControllerParams params;  // roll bound 30 deg: the envelope's arcs at 18 deg
   FormationOffset slot{0, 0};
   NmpcProblem problem;
+  LookaheadTail tail;
 };
 
 TEST_F(ArrivalEnvelopeTest, AllowedAngleIsTheTangentArcsByHand) {
@@ -67,18 +68,18 @@ TEST_F(ArrivalEnvelopeTest, EngagesOnlyClosingMoreSteeplyThanTheArcNearTheSlot) 
   const auto w = eastWindow(params);
   // 1 km left of the track, 400 m ahead of the slot: the arc allows 30.9 deg at 150 m/s.
   ArrivalEnvelope env(params);
-  EXPECT_FALSE(env.plan(uavAt(400, 1000, 90 + 25, 150), w, slot, problem));  // 25 deg: flyable
-  EXPECT_FALSE(env.plan(uavAt(400, 1000, 90 - 45, 150), w, slot, problem));  // turned away
+  EXPECT_FALSE(env.plan(uavAt(400, 1000, 90 + 25, 150), w, slot, problem, tail));  // 25 deg: flyable
+  EXPECT_FALSE(env.plan(uavAt(400, 1000, 90 - 45, 150), w, slot, problem, tail));  // turned away
   // 45 deg, but it meets the track 3.4 km behind the slot: catching up turns it onto it.
-  EXPECT_FALSE(env.plan(uavAt(-3000, 1000, 90 + 45, 150), w, slot, problem));
-  EXPECT_TRUE(env.plan(uavAt(400, 1000, 90 + 45, 150), w, slot, problem));   // too steep, near
-  EXPECT_TRUE(env.plan(uavAt(400, 1000, 90 + 25, 150), w, slot, problem));   // held
-  EXPECT_FALSE(env.plan(uavAt(-50, 60, 90 + 25, 150), w, slot, problem));    // < 100 m: released
-  EXPECT_FALSE(env.plan(uavAt(400, 1000, 90 + 25, 150), w, slot, problem));  // not again
+  EXPECT_FALSE(env.plan(uavAt(-3000, 1000, 90 + 45, 150), w, slot, problem, tail));
+  EXPECT_TRUE(env.plan(uavAt(400, 1000, 90 + 45, 150), w, slot, problem, tail));   // too steep, near
+  EXPECT_TRUE(env.plan(uavAt(400, 1000, 90 + 25, 150), w, slot, problem, tail));   // held
+  EXPECT_FALSE(env.plan(uavAt(-50, 60, 90 + 25, 150), w, slot, problem, tail));    // < 100 m: released
+  EXPECT_FALSE(env.plan(uavAt(400, 1000, 90 + 25, 150), w, slot, problem, tail));  // not again
   // Close to the slot it never engages, however steep: formation keeping is the slot's.
-  EXPECT_FALSE(env.plan(uavAt(-100, 80, 90 + 80, 150), w, slot, problem));
+  EXPECT_FALSE(env.plan(uavAt(-100, 80, 90 + 80, 150), w, slot, problem, tail));
   // Faster, the arc is wider: 25 deg is too steep at 200 m/s (allowed 23.03 deg).
-  EXPECT_TRUE(env.plan(uavAt(0, 1000, 90 + 25, 200), w, slot, problem));
+  EXPECT_TRUE(env.plan(uavAt(0, 1000, 90 + 25, 200), w, slot, problem, tail));
   env.reset();
   EXPECT_FALSE(env.engaged());
 }
@@ -89,7 +90,7 @@ TEST_F(ArrivalEnvelopeTest, NeverEngagedAlignedOnTheTrack) {
   ArrivalEnvelope env(params);
   const auto w = eastWindow(params);
   for (int k = 0; k < 3; ++k)
-    EXPECT_FALSE(env.plan(uavAt(-300, 5, 92.5, 150), w, slot, problem)) << k;
+    EXPECT_FALSE(env.plan(uavAt(-300, 5, 92.5, 150), w, slot, problem, tail)) << k;
 }
 
 TEST_F(ArrivalEnvelopeTest, SteersOntoTheEnvelopesCourseFromEitherSide) {
@@ -97,23 +98,23 @@ TEST_F(ArrivalEnvelopeTest, SteersOntoTheEnvelopesCourseFromEitherSide) {
   // towards it (a course on the wrong side of the track, 59 deg, would turn left).
   ArrivalEnvelope env(params);
   const auto w = eastWindow(params);
-  ASSERT_TRUE(env.plan(uavAt(400, 1000, 90 + 45, 150), w, slot, problem));
-  ASSERT_TRUE(env.plan(uavAt(400, 1000, 90 + 20, 150), w, slot, problem));
+  ASSERT_TRUE(env.plan(uavAt(400, 1000, 90 + 45, 150), w, slot, problem, tail));
+  ASSERT_TRUE(env.plan(uavAt(400, 1000, 90 + 20, 150), w, slot, problem, tail));
   EXPECT_GT(problem.desired_input[0][kCmdRoll], 0.0);
   // The look-ahead goes on along the envelope's course at k+N, between the two.
-  EXPECT_GT(problem.tail.heading_rad, degToRad(90 + 20));
-  EXPECT_LT(problem.tail.heading_rad, degToRad(90 + 31));
+  EXPECT_GT(tail.heading_rad, degToRad(90 + 20));
+  EXPECT_LT(tail.heading_rad, degToRad(90 + 31));
   // Mirrored: 1 km right of the track, the course is 90 - 30.9 deg.
   ArrivalEnvelope mirrored(params);
-  ASSERT_TRUE(mirrored.plan(uavAt(400, -1000, 90 - 45, 150), w, slot, problem));
-  ASSERT_TRUE(mirrored.plan(uavAt(400, -1000, 90 - 20, 150), w, slot, problem));
+  ASSERT_TRUE(mirrored.plan(uavAt(400, -1000, 90 - 45, 150), w, slot, problem, tail));
+  ASSERT_TRUE(mirrored.plan(uavAt(400, -1000, 90 - 20, 150), w, slot, problem, tail));
   EXPECT_LT(problem.desired_input[0][kCmdRoll], 0.0);
 }
 
 TEST_F(ArrivalEnvelopeTest, RollOutTurnsTowardsTheArcAtTheSpeedAlongTheTrack) {
   ArrivalEnvelope env(params);
   const StateVector x = uavAt(400, 1000, 90 + 45, 150);
-  ASSERT_TRUE(env.plan(x, eastWindow(params), slot, problem));
+  ASSERT_TRUE(env.plan(x, eastWindow(params), slot, problem, tail));
   EXPECT_DOUBLE_EQ(problem.desired[0].x_m, x[kX]);
   EXPECT_DOUBLE_EQ(problem.desired[0].heading_rad, x[kHeading]);
   // The slot 400 m behind: (150 - 0.1 * 400) / cos 30.86 deg = 128.2 m/s.

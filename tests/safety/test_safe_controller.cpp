@@ -10,6 +10,7 @@
 #include "skein/eval/simulation.hpp"
 #include "skein/model/reference.hpp"
 #include "skein/safety/safe_controller.hpp"
+#include "skein/safety/safety_rows.hpp"
 #include "skein/scenario/scenario.hpp"
 
 using namespace skein;
@@ -36,38 +37,43 @@ struct SeamCase {
 
 TEST(ControllerSeamTest, PaperControllerFliesThePapersProblem) {
   // Even given safe mode's parameters, the paper's controller adds no hard rows and no shaping:
-  // x^d is the slot at the reference's heading and speed, u^d its coordinated-turn roll (2.4),
-  // u(k+N-1) is weighed through x(k+N) alone, and the published plan is the prediction.
+  // x^d is the slot at the reference's heading and speed (2.4), u(k+N-1) is weighed through
+  // x(k+N) alone, the plan flown is the solver's for that problem alone, and the published plan
+  // is the prediction over N.
   const SeamCase sc;
   FormationController c(1, sc.slot, sc.params);
   const ControlOutput& out = sc.fly(c);
   const NmpcProblem& pb = c.lastProblem();
   const auto window = sc.ref.window(0, sc.params.horizon, sc.params.dt_s);
-  EXPECT_EQ(pb.num_safety_rows, 0);
   EXPECT_EQ(out.safety_rows, 0);
   EXPECT_FALSE(pb.weigh_last_input);
   for (int s = 0; s <= sc.params.horizon; ++s) {
     EXPECT_EQ(pb.desired[s].heading_rad, window[s].heading_rad);
     EXPECT_EQ(pb.desired[s].speed_mps, window[s].speed_mps);
   }
+  NmpcSolver alone(sc.params);
+  const SolveResult r = alone.solve(pb, c.lastGuess());
+  ASSERT_FALSE(out.fallback_used);
+  for (int s = 0; s < sc.params.horizon; ++s) EXPECT_EQ(out.solve.inputs[s], r.inputs[s]) << s;
   EXPECT_EQ(out.plan_positions[sc.params.horizon], out.predicted[sc.params.horizon].head<2>());
 }
 
 TEST(ControllerSeamTest, SafeControllersRowsReachTheSolver) {
   // The same step in safe mode: the slot's own motion is tracked, and the clearance rows the
-  // safety layer adds are in the problem the solver solved and judge the flown plan.
+  // safety layer adds are in the problem the solver solved: the paper's plan for the same step
+  // violates them more than the plan flown.
   const SeamCase sc;
   SafeFormationController safe(1, sc.slot, sc.params);
   FormationController paper(1, sc.slot, sc.params);
   const ControlOutput& out = sc.fly(safe);
-  const NmpcProblem& pb = safe.lastProblem();
   EXPECT_GT(out.safety_rows, 0);
-  EXPECT_EQ(pb.num_safety_rows, out.safety_rows);
-  EXPECT_TRUE(pb.weigh_last_input);
-  EXPECT_NE(pb.desired[0].heading_rad, sc.ref.window(0, 1, sc.params.dt_s)[0].heading_rad);
+  EXPECT_EQ(safe.lastSafetyProblem().num_rows, out.safety_rows);
+  EXPECT_TRUE(safe.lastProblem().weigh_last_input);
+  EXPECT_NE(safe.lastProblem().desired[0].heading_rad,
+            sc.ref.window(0, 1, sc.params.dt_s)[0].heading_rad);
   const InputSequence flown_paper = sc.fly(paper).solve.inputs;
-  EXPECT_LT(safe.solver().safetyViolation(pb, out.solve.inputs),
-            safe.solver().safetyViolation(pb, flown_paper));
+  EXPECT_LT(safe.safetyRows().violation(out.solve.inputs),
+            safe.safetyRows().violation(flown_paper));
 }
 
 // ---------------------------------------------------------------- a pair and the planes
@@ -118,14 +124,16 @@ TEST(SeparatingPlanesTest, BothUavsOfAPairTakeThePlanes) {
   const Scenario sc = headOn(AvoidanceMode::kSafe, 0.0);
   InProcessSimulation sim(sc, sc.delay);
   for (int k = 0; k < 12; ++k) sim.step();
-  const NmpcProblem& a = sim.uavs()[0]->controller().lastProblem();
-  const NmpcProblem& b = sim.uavs()[1]->controller().lastProblem();
+  const SafetyProblem& a =
+      dynamic_cast<SafeFormationController&>(sim.uavs()[0]->controller()).lastSafetyProblem();
+  const SafetyProblem& b =
+      dynamic_cast<SafeFormationController&>(sim.uavs()[1]->controller()).lastSafetyProblem();
   int matched = 0;
-  for (int i = 0; i < a.num_safety_rows; ++i) {
-    const SafetyRow& ra = a.safety_rows[i];
+  for (int i = 0; i < a.num_rows; ++i) {
+    const SafetyRow& ra = a.rows[i];
     if (ra.kind != SafetyRow::kPlane) continue;
-    for (int j = 0; j < b.num_safety_rows; ++j) {
-      const SafetyRow& rb = b.safety_rows[j];
+    for (int j = 0; j < b.num_rows; ++j) {
+      const SafetyRow& rb = b.rows[j];
       if (rb.kind != SafetyRow::kPlane || rb.s != ra.s) continue;
       EXPECT_NEAR(ra.ax, -rb.ax, 1e-9);
       EXPECT_NEAR(ra.ay, -rb.ay, 1e-9);

@@ -8,9 +8,8 @@
 
 #include "skein/controller/controller.hpp"
 #include "skein/controller/nmpc.hpp"
+#include "skein/safety/safety_rows.hpp"
 #include "skein/model/reference.hpp"
-#include "skein/scenario/scenario.hpp"
-#include "skein/eval/simulation.hpp"
 #include "skein/model/vehicle.hpp"
 
 using namespace skein;
@@ -164,28 +163,30 @@ TEST_F(VehicleTangentTest, PairedColumnsAreTheBitsOfOneColumnAtATime) {
 // ---------------------------------------------------------------- safety rows
 class SafetyRowsTest : public ::testing::Test {
  protected:
-  SafetyRowsTest() : solver(params) {
+  SafetyRowsTest() : solver(params, kMaxSafetyRows), rows(solver) {
+    rows.bind(pb, sp);
     pb.state << 0, 0, degToRad(90), 150, 0;
     pb.last_command << 150, 0;
-    pb.tail = {degToRad(80), 0.01, std::atan(150 * 0.01 / 9.81)};
+    sp.tail = {degToRad(80), 0.01, std::atan(150 * 0.01 / 9.81)};
     for (int s = 0; s < params.horizon; ++s) {
       u[s] << 150 + 8 * s, 0.1 - 0.05 * s;
       z[2 * s] = u[s][0] / solver.scale()[2 * s];
       z[2 * s + 1] = u[s][1] / solver.scale()[2 * s + 1];
     }
   }
-  void add(SafetyRow r) { pb.safety_rows[pb.num_safety_rows++] = r; }
+  void add(SafetyRow r) { sp.rows[sp.num_rows++] = r; }
   // The rows and Jacobian at z of a solver that has evaluated nothing before.
   struct Evaluated {
     int m = 0, n = 0;
     std::vector<double> c, jac;
   };
   Evaluated freshRowsAndJacobian() const {
-    Evaluated e{pb.num_safety_rows, 2 * params.horizon, {}, {}};
+    Evaluated e{sp.num_rows, 2 * params.horizon, {}, {}};
     e.c.resize(static_cast<std::size_t>(e.m));
     e.jac.resize(static_cast<std::size_t>(e.m * e.n));
-    NmpcSolver fresh(params);
-    fresh.evaluateSafetyRows(pb, z, e.c.data(), e.jac.data());
+    NmpcSolver fresh(params, kMaxSafetyRows);
+    SafetyRows fresh_rows(fresh);
+    fresh_rows.bind(pb, sp).evaluate(z, e.c.data(), e.jac.data());
     return e;
   }
   // Rows in the horizon and in each of the three continuations beyond it, sorted.
@@ -199,7 +200,9 @@ class SafetyRowsTest : public ::testing::Test {
 
   ControllerParams params;  // safe mode by default
   NmpcSolver solver;
+  SafetyRows rows;  // sp on pb, for solver
   NmpcProblem pb;
+  SafetyProblem sp;
   InputSequence u{};
   double z[2 * kMaxHorizon] = {0};
 };
@@ -215,10 +218,10 @@ TEST_F(SafetyRowsTest, ValuesAreTheGeometryOfThePredictedPositions) {
   add({SafetyRow::kCircle, 12, LookaheadKind::kNominal, 2000, 300, 400, 0});
   add({SafetyRow::kCircle, 20, LookaheadKind::kEscapeRight, 2500, -200, 300, 1});
   double c[3];
-  solver.evaluateSafetyRows(pb, z, c, nullptr);
+  rows.evaluate(z, c, nullptr);
   LookaheadStates nominal, escape;
-  solver.predictLookahead(pb.state, u, pb.tail, 20, nominal);
-  solver.predictEscape(pb.state, u, LookaheadKind::kEscapeRight, 20, escape);
+  rows.predictLookahead(pb.state, u, sp.tail, 20, nominal);
+  rows.predictEscape(pb.state, u, LookaheadKind::kEscapeRight, 20, escape);
   EXPECT_NEAR(c[0] * 100, 50.0 - (0.6 * nominal[3][kX] + 0.8 * nominal[3][kY]), 1e-9);
   EXPECT_NEAR(c[1] * 100, 400 - std::hypot(nominal[12][kX] - 2000, nominal[12][kY] - 300), 1e-9);
   EXPECT_NEAR(c[2] * 100, 300 - std::hypot(escape[20][kX] - 2500, escape[20][kY] + 200), 1e-9);
@@ -229,7 +232,7 @@ TEST_F(SafetyRowsTest, ValuesAreTheGeometryOfThePredictedPositions) {
 }
 
 TEST_F(SafetyRowsTest, JacobianMatchesFiniteDifferences) {
-  // Rows in the order buildProblem sorts them: s <= N, then each continuation by step.
+  // Rows in the order SafeFormationController sorts them: s <= N, then each continuation by step.
   add({SafetyRow::kPlane, 2, LookaheadKind::kNominal, -0.6, 0.8, 10.0, 2});
   add({SafetyRow::kCircle, 5, LookaheadKind::kEscapeLeft, 900, 400, 200, 0});
   add({SafetyRow::kPlane, 9, LookaheadKind::kNominal, 0.6, 0.8, 50.0, 2});
@@ -237,9 +240,9 @@ TEST_F(SafetyRowsTest, JacobianMatchesFiniteDifferences) {
   add({SafetyRow::kCircle, 14, LookaheadKind::kEscapeLeft, 2000, 900, 400, 0});
   add({SafetyRow::kCircle, 40, LookaheadKind::kEscapeLeft, 4000, 1500, 400, 0});
   add({SafetyRow::kCircle, 30, LookaheadKind::kEscapeRight, 3000, -1500, 400, 1});
-  const int m = pb.num_safety_rows, n = 2 * params.horizon;
+  const int m = sp.num_rows, n = 2 * params.horizon;
   std::vector<double> c(m), jac(static_cast<std::size_t>(m * n)), cp(m), cm(m);
-  solver.evaluateSafetyRows(pb, z, c.data(), jac.data());
+  rows.evaluate(z, c.data(), jac.data());
   const double h = 1e-6;
   for (int i = 0; i < n; ++i) {
     double zp[2 * kMaxHorizon], zm[2 * kMaxHorizon];
@@ -247,8 +250,8 @@ TEST_F(SafetyRowsTest, JacobianMatchesFiniteDifferences) {
     std::copy(z, z + n, zm);
     zp[i] += h;
     zm[i] -= h;
-    solver.evaluateSafetyRows(pb, zp, cp.data(), nullptr);
-    solver.evaluateSafetyRows(pb, zm, cm.data(), nullptr);
+    rows.evaluate(zp, cp.data(), nullptr);
+    rows.evaluate(zm, cm.data(), nullptr);
     for (int r = 0; r < m; ++r) {
       const double fd = (cp[r] - cm[r]) / (2 * h);
       EXPECT_NEAR(jac[static_cast<std::size_t>(r * n + i)], fd, 1e-5 * (1 + std::abs(fd)))
@@ -257,7 +260,7 @@ TEST_F(SafetyRowsTest, JacobianMatchesFiniteDifferences) {
   }
   // Values with and without the Jacobian are the same.
   std::vector<double> c2(m);
-  solver.evaluateSafetyRows(pb, z, c2.data(), nullptr);
+  rows.evaluate(z, c2.data(), nullptr);
   for (int r = 0; r < m; ++r) EXPECT_EQ(c[r], c2[r]);
 }
 
@@ -267,21 +270,23 @@ TEST_F(SafetyRowsTest, RowsAfterTheObjectiveAreTheSameBits) {
   addRowsOfEveryPass();
   const auto [m, n, c, jac] = freshRowsAndJacobian();
   for (const bool with_gradient : {true, false}) {
-    NmpcSolver reused(params);
+    NmpcSolver reused(params, kMaxSafetyRows);
+    SafetyRows reused_rows(reused);
+    reused_rows.bind(pb, sp);
     double grad[2 * kMaxHorizon];
     InputSequence from_z{};  // the inputs as the solver forms them from z
     for (int s = 0; s < params.horizon; ++s)
       from_z[s] << z[2 * s] * reused.scale()[2 * s], z[2 * s + 1] * reused.scale()[2 * s + 1];
     reused.cost(pb, from_z, with_gradient ? grad : nullptr);
     std::vector<double> c2(m), jac2(static_cast<std::size_t>(m * n));
-    reused.evaluateSafetyRows(pb, z, c2.data(), jac2.data());
+    reused_rows.evaluate(z, c2.data(), jac2.data());
     EXPECT_EQ(std::memcmp(c.data(), c2.data(), sizeof(double) * m), 0) << with_gradient;
     EXPECT_EQ(std::memcmp(jac.data(), jac2.data(), sizeof(double) * m * n), 0) << with_gradient;
   }
 }
 
 TEST_F(SafetyRowsTest, ContinuationsFlownAgainAreTheSameBits) {
-  // A line-search point is evaluated without the Jacobian, then with it (and safetyViolation
+  // A line-search point is evaluated without the Jacobian, then with it (and violation()
   // re-evaluates the solution): the continuations are replayed from their recorded flight. The
   // replay must give the bits of a fresh solver, and a flight from another point must not be
   // replayed.
@@ -291,31 +296,33 @@ TEST_F(SafetyRowsTest, ContinuationsFlownAgainAreTheSameBits) {
   std::copy(z, z + n, other);
   other[n - 1] *= 0.5;  // another roll command u(k+N-1): another continuation
   std::vector<double> c2(m), jac2(static_cast<std::size_t>(m * n)), c_other(m);
-  NmpcSolver reused(params);
-  reused.evaluateSafetyRows(pb, z, c2.data(), nullptr);  // recorded without the Jacobian
-  reused.evaluateSafetyRows(pb, z, c2.data(), jac2.data());  // replayed with it
+  NmpcSolver reused(params, kMaxSafetyRows);
+  SafetyRows reused_rows(reused);
+  reused_rows.bind(pb, sp);
+  reused_rows.evaluate(z, c2.data(), nullptr);  // recorded without the Jacobian
+  reused_rows.evaluate(z, c2.data(), jac2.data());  // replayed with it
   EXPECT_EQ(std::memcmp(c.data(), c2.data(), sizeof(double) * m), 0);
   EXPECT_EQ(std::memcmp(jac.data(), jac2.data(), sizeof(double) * m * n), 0);
-  reused.evaluateSafetyRows(pb, other, c_other.data(), nullptr);
+  reused_rows.evaluate(other, c_other.data(), nullptr);
   EXPECT_NE(c_other[m - 1], c[m - 1]) << "the other point's continuation is flown, not replayed";
-  reused.evaluateSafetyRows(pb, z, c2.data(), jac2.data());
+  reused_rows.evaluate(z, c2.data(), jac2.data());
   EXPECT_EQ(std::memcmp(c.data(), c2.data(), sizeof(double) * m), 0);
   EXPECT_EQ(std::memcmp(jac.data(), jac2.data(), sizeof(double) * m * n), 0);
   // Another tail (the problem of the next step) is not replayed either.
-  pb.tail.heading_rad += 0.2;
+  sp.tail.heading_rad += 0.2;
   const Evaluated next = freshRowsAndJacobian();
-  reused.evaluateSafetyRows(pb, z, c2.data(), nullptr);
+  reused_rows.evaluate(z, c2.data(), nullptr);
   EXPECT_EQ(std::memcmp(next.c.data(), c2.data(), sizeof(double) * m), 0);
   EXPECT_NE(next.c[2], c[2]) << "the new tail changes the nominal continuation's row";
 }
 
 TEST_F(SafetyRowsTest, ViolationIsTheWorstRowInMetres) {
-  EXPECT_EQ(solver.safetyViolation(pb, u), -std::numeric_limits<double>::infinity());
+  EXPECT_EQ(rows.violation(u), -std::numeric_limits<double>::infinity());
   LookaheadStates nominal;
-  solver.predictLookahead(pb.state, u, pb.tail, 10, nominal);
+  rows.predictLookahead(pb.state, u, sp.tail, 10, nominal);
   // A plane 30 m beyond the predicted point at s = 10.
   add({SafetyRow::kPlane, 10, LookaheadKind::kNominal, 1.0, 0.0, nominal[10][kX] + 30.0, 2});
-  EXPECT_NEAR(solver.safetyViolation(pb, u), 30.0, 1e-6);
+  EXPECT_NEAR(rows.violation(u), 30.0, 1e-6);
 }
 
 TEST_F(SafetyRowsTest, SolverKeepsARowTheUnconstrainedOptimumViolates) {
@@ -325,17 +332,17 @@ TEST_F(SafetyRowsTest, SolverKeepsARowTheUnconstrainedOptimumViolates) {
     pb.desired[s] = {150.0 * 0.5 * s, 0.0, degToRad(90), 150};
     if (s < params.horizon) pb.desired_input[s] << 150, 0;
   }
-  pb.tail = {degToRad(90), 0, 0};
+  sp.tail = {degToRad(90), 0, 0};
   InputSequence guess{};
   for (int s = 0; s < params.horizon; ++s) guess[s] << 150, 0;
-  const SolveResult free = solver.solve(pb, guess);
+  const SolveResult free = solver.solve(pb, guess, &rows);
   ASSERT_FALSE(isFailure(free.status));
   LookaheadStates x;
-  solver.predictLookahead(pb.state, free.inputs, pb.tail, 8, x);
+  rows.predictLookahead(pb.state, free.inputs, sp.tail, 8, x);
   EXPECT_NEAR(x[8][kY], 0.0, 1.0);
   add({SafetyRow::kPlane, 8, LookaheadKind::kNominal, 0.0, 1.0, 10.0, 2});  // y(k+8) >= 10
-  const SolveResult held = solver.solve(pb, guess);
+  const SolveResult held = solver.solve(pb, guess, &rows);
   ASSERT_FALSE(isFailure(held.status)) << toString(held.status);
-  EXPECT_LE(solver.safetyViolation(pb, held.inputs), 1e-3);
+  EXPECT_LE(rows.violation(held.inputs), 1e-3);
   EXPECT_TRUE(solver.feasible(pb.last_command, held.inputs, 1e-9));
 }

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "skein/safety/safety_rows.hpp"
 #include "skein/scenario/scenario.hpp"
 #include "skein/uav/uav.hpp"
 
@@ -30,6 +31,7 @@ struct Instance {
   std::string source;  // Source::name of the run it was recorded from
   ControllerParams params;
   NmpcProblem problem;
+  SafetyProblem safety;  // safe mode's rows (none in paper mode)
   InputSequence warm{};
   InputSequence cold{};
   // Safe mode: the problem's rows, and those that bind at the default solve's solution.

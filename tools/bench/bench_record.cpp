@@ -11,6 +11,7 @@
 #include "bench.hpp"
 #include "skein/allocation_counter.hpp"
 #include "skein/model/reference.hpp"
+#include "skein/safety/safe_controller.hpp"
 #include "skein/scenario/scenario_generator.hpp"
 #include "skein/eval/simulation.hpp"
 
@@ -18,7 +19,7 @@ namespace skein::bench {
 
 namespace {
 
-// evaluateSafetyRows' unit (nmpc.hpp: "in units of 100 m").
+// SafetyRows::evaluate's unit (safety_rows.hpp: "in units of 100 m").
 constexpr double kSafetyRowUnit_m = 100;
 // The sample of every UAV step (of any kind) holds this many times --per-kind.
 constexpr int kEveryStepSample = 4;
@@ -53,20 +54,20 @@ class Reservoir {
 
 // Counts the rows of a safe-mode problem and those that bind at the solution of `solver` from
 // the warm start.
-void countRows(NmpcSolver& solver, Instance& in) {
-  const NmpcProblem& pb = in.problem;
-  for (int r = 0; r < pb.num_safety_rows; ++r)
-    ++(pb.safety_rows[r].kind == SafetyRow::kPlane ? in.plane_rows : in.circle_rows);
-  if (pb.num_safety_rows == 0) return;
-  const SolveResult res = solver.solve(pb, in.warm);
+void countRows(NmpcSolver& solver, SafetyRows& rows, Instance& in) {
+  const SafetyProblem& sp = in.safety;
+  for (int r = 0; r < sp.num_rows; ++r)
+    ++(sp.rows[r].kind == SafetyRow::kPlane ? in.plane_rows : in.circle_rows);
+  if (sp.num_rows == 0) return;
+  const SolveResult res = solver.solve(in.problem, in.warm, &rows.bind(in.problem, sp));
   if (isFailure(res.status)) return;
   std::array<double, 2 * kMaxHorizon> z{};
   for (int i = 0; i < 2 * solver.horizon(); ++i) z[i] = res.inputs[i / 2][i % 2] / solver.scale()[i];
   std::array<double, kMaxSafetyRows> c{};
-  solver.evaluateSafetyRows(pb, z.data(), c.data(), nullptr);
-  for (int r = 0; r < pb.num_safety_rows; ++r)
+  rows.evaluate(z.data(), c.data(), nullptr);
+  for (int r = 0; r < sp.num_rows; ++r)
     if (c[r] * kSafetyRowUnit_m >= -kActiveRow_m)
-      ++(pb.safety_rows[r].kind == SafetyRow::kPlane ? in.active_plane_rows : in.active_circle_rows);
+      ++(sp.rows[r].kind == SafetyRow::kPlane ? in.active_plane_rows : in.active_circle_rows);
 }
 
 // The kind of UAV `c`'s problem at time t, or "" when it is none of its mode's kinds. Safe mode:
@@ -103,7 +104,8 @@ void record(const Source& src, AvoidanceMode mode, std::map<std::string, Reservo
   std::vector<std::unique_ptr<UavAgentCore>> uavs = makeUavs(sc, sc.delay);
   const ReferenceTrajectory ref(sc.reference);
   std::vector<ReferencePoint> window;
-  NmpcSolver checker(sc.controller);
+  NmpcSolver checker(sc.controller, sc.controller.safe() ? kMaxSafetyRows : 0);
+  SafetyRows checker_rows(checker);
   Instance in;
   in.source = src.name;
   in.params = sc.controller;
@@ -124,9 +126,11 @@ void record(const Source& src, AvoidanceMode mode, std::map<std::string, Reservo
       }
       const FormationController& c = uav->controller();
       in.problem = c.lastProblem();
+      const auto* safe = dynamic_cast<const SafeFormationController*>(&c);
+      in.safety = safe ? safe->lastSafetyProblem() : SafetyProblem{};
       in.warm = c.lastGuess();
       in.plane_rows = in.circle_rows = in.active_plane_rows = in.active_circle_rows = 0;
-      if (mode == AvoidanceMode::kSafe) countRows(checker, in);
+      if (mode == AvoidanceMode::kSafe) countRows(checker, checker_rows, in);
       in.kind = kindOf(src, in, c, ref.turnRateAt(t), t);
       for (int s = 0; s < sc.controller.horizon; ++s) in.cold[s] = in.problem.last_command;
       if (Instance* slot = every.offer(src.name)) {

@@ -46,19 +46,23 @@ std::vector<std::vector<Timed>> solveAll(const std::vector<Instance>& instances,
   for (std::size_t i = 0; i < instances.size(); ++i) {
     const Instance& in = instances[i];
     std::vector<std::unique_ptr<NmpcSolver>> solvers;
+    std::vector<std::unique_ptr<SafetyRows>> rows;  // in.safety for each solver
     for (const Variant& v : variants) {
       ControllerParams p = in.params;
       p.solver.analytic_gradients = v.analytic;
       p.solver.backend = v.backend;
       if (v.backend == SolverBackend::kIpopt) p.solver.max_time_s = 1.0;
-      solvers.push_back(std::make_unique<NmpcSolver>(p));
+      solvers.push_back(std::make_unique<NmpcSolver>(p, p.safe() ? kMaxSafetyRows : 0));
+      rows.push_back(std::make_unique<SafetyRows>(*solvers.back()));
+      rows.back()->bind(in.problem, in.safety);
     }
     std::vector<double> t_best(nv, 1e300);
     for (std::size_t k = 0; k < nv; ++k) best[k][i].cpu_us = 1e300;
     for (int r = 0; r < repeats; ++r)
       for (std::size_t k = 0; k < nv; ++k) {
         const double cpu0 = threadCpuUs();
-        const SolveResult res = solvers[k]->solve(in.problem, variants[k].warm ? in.warm : in.cold);
+        const SolveResult res =
+            solvers[k]->solve(in.problem, variants[k].warm ? in.warm : in.cold, rows[k].get());
         best[k][i].cpu_us = std::min(best[k][i].cpu_us, threadCpuUs() - cpu0);
         if (res.solve_us < t_best[k]) {
           t_best[k] = res.solve_us;
@@ -162,12 +166,17 @@ nlohmann::json allocationFigures(const StepAllocations& a) {
 
 long countAllocations(const std::vector<Instance>& instances, int solves) {
   // Steady state: one solver per controller, sized once, then `solves` solves.
-  NmpcSolver solver(instances.front().params);
-  for (int i = 0; i < 50; ++i) solver.solve(instances[i % instances.size()].problem, instances[i % instances.size()].warm);
+  const ControllerParams& p = instances.front().params;
+  NmpcSolver solver(p, p.safe() ? kMaxSafetyRows : 0);
+  SafetyRows rows(solver);
+  for (int i = 0; i < 50; ++i) {
+    const Instance& in = instances[i % instances.size()];
+    solver.solve(in.problem, in.warm, &rows.bind(in.problem, in.safety));
+  }
   const AllocationCount allocations;
   for (int i = 0; i < solves; ++i) {
     const Instance& in = instances[i % instances.size()];
-    solver.solve(in.problem, in.warm);
+    solver.solve(in.problem, in.warm, &rows.bind(in.problem, in.safety));
   }
   return allocations.count();
 }

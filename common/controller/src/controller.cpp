@@ -9,8 +9,8 @@
 namespace skein {
 
 FormationController::FormationController(int id, FormationOffset slot,
-                                         const ControllerParams& params)
-    : id_(id), slot_(slot), params_(params), solver_(params) {}
+                                         const ControllerParams& params, int max_extra_rows)
+    : id_(id), slot_(slot), params_(params), solver_(params, max_extra_rows) {}
 
 void FormationController::reset(const InputVector& initial_command) {
   last_command_ = initial_command;
@@ -74,7 +74,6 @@ void FormationController::buildProblem(const StepInputs& in, const PriorityKey* 
   }
   out_.obstacle_active = pb.num_obstacles > 0;
   applyPriority(p, in.neighbours, in.num_neighbours, out_of_range, num_out_of_range);
-  pb.num_safety_rows = 0;
 }
 
 void FormationController::applyPriority(const Position& p, const NeighbourView* neighbours,
@@ -135,7 +134,7 @@ InputSequence FormationController::solveOrFallBack(const InputSequence& guess,
     out_.solve = SolveResult{};
     out_.solve.status = SolverStatus::kForcedFallback;
   } else {
-    out_.solve = solver_.solve(problem_, guess);
+    out_.solve = solver_.solve(problem_, guess, constraints());
   }
   out_.fallback_used = isFailure(out_.solve.status);
   InputSequence flown;

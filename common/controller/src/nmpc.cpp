@@ -6,6 +6,7 @@
 #include <chrono>
 #include <ctime>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace skein {
@@ -29,10 +30,10 @@ constexpr double kFeasibilityTol = 1e-7;  // on rates, in SI units
 constexpr double kConstraintTol = 1e-10;  // SLSQP's feasibility test of c(z) <= 0 (scaled)
 }
 
-NmpcSolver::NmpcSolver(const ControllerParams& params)
+NmpcSolver::NmpcSolver(const ControllerParams& params, int max_extra_rows)
     : params_(params),
       model_(params.vehicle),
-      slsqp_(2 * params.horizon, 4 * params.horizon + (params.safe() ? kMaxSafetyRows : 0)) {
+      slsqp_(2 * params.horizon, 4 * params.horizon + max_extra_rows) {
   const int n = 2 * params_.horizon;
   // Decision variables are scaled to O(1): z = u / scale (speed by its half range, roll by its
   // bound), so SLSQP's initial identity Hessian fits both inputs.
@@ -110,6 +111,20 @@ double NmpcSolver::scaledCost(const double* z, double* grad) {
   return fs * J;
 }
 
+void NmpcSolver::noteHorizonPrediction(const StateVector& s0, const InputSequence& u,
+                                       bool recorded) {
+  predicted_from_ = s0;
+  predicted_inputs_ = u;
+  horizon_predicted_ = true;
+  horizon_recorded_ = recorded;
+}
+
+bool NmpcSolver::horizonPredicted(const StateVector& s0, const InputSequence& u) const {
+  const std::size_t inputs = sizeof(InputVector) * static_cast<std::size_t>(params_.horizon);
+  return horizon_predicted_ && std::memcmp(s0.data(), predicted_from_.data(), sizeof(StateVector)) == 0 &&
+         std::memcmp(u.data(), predicted_inputs_.data(), inputs) == 0;
+}
+
 namespace {
 double threadCpuSeconds() {
   timespec ts{};
@@ -146,9 +161,9 @@ double NmpcSolver::slsqpObjective(const double* z, double* grad, void* self_ptr)
 void NmpcSolver::slsqpConstraints(const double* z, double* result, double* jac, void* self_ptr) {
   auto* self = static_cast<NmpcSolver*>(self_ptr);
   self->evaluateRateConstraints(self->problem_->last_command, z, result, jac);
-  if (self->problem_->num_safety_rows > 0) {
+  if (self->extra_ != nullptr && self->extra_->rows() > 0) {
     const int rate_rows = 4 * self->params_.horizon, n = 2 * self->params_.horizon;
-    self->evaluateSafetyRows(*self->problem_, z, result + rate_rows, jac ? jac + rate_rows * n : nullptr);
+    self->extra_->evaluate(z, result + rate_rows, jac ? jac + rate_rows * n : nullptr);
   }
 }
 
@@ -225,10 +240,12 @@ InputSequence NmpcSolver::project(const InputVector& last, const InputSequence& 
   return out;
 }
 
-SolveResult NmpcSolver::solve(const NmpcProblem& problem, const InputSequence& guess) {
+SolveResult NmpcSolver::solve(const NmpcProblem& problem, const InputSequence& guess,
+                              NmpcConstraints* extra) {
   const auto t0 = std::chrono::steady_clock::now();
   const int N = params_.horizon;
   problem_ = &problem;
+  extra_ = extra;
   SolveResult r;
   const InputSequence start = project(problem.last_command, guess);
   for (int s = 0; s < N; ++s) {
@@ -241,7 +258,7 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, const InputSequence& g
   scaleObjective();
   double f = 0;
   if (params_.solver.backend == SolverBackend::kIpopt) f = solveIpopt(r);
-  else if (params_.solver.backend == SolverBackend::kSlsqp) f = solveSlsqp(problem, r);
+  else if (params_.solver.backend == SolverBackend::kSlsqp) f = solveSlsqp(r);
   else f = solveNlopt(r);
   for (int s = 0; s < N; ++s) {
     r.inputs[s][0] = z_[2 * s] * scale_[2 * s];
@@ -262,6 +279,7 @@ SolveResult NmpcSolver::solve(const NmpcProblem& problem, const InputSequence& g
     }
   }
   problem_ = nullptr;
+  extra_ = nullptr;
   r.solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
@@ -277,13 +295,13 @@ void NmpcSolver::scaleObjective() {
   objective_scale_ = (std::isfinite(gmax) && gmax > 1.0) ? 1.0 / gmax : 1.0;
 }
 
-double NmpcSolver::solveSlsqp(const NmpcProblem& problem, SolveResult& r) {
+double NmpcSolver::solveSlsqp(SolveResult& r) {
   SlsqpSettings st;
   st.ftol_rel = params_.solver.ftol_rel;
   st.xtol_rel = params_.solver.xtol_rel;
   st.max_evaluations = params_.solver.max_iterations;
   st.constraint_tol = kConstraintTol;
-  st.constraints = 4 * params_.horizon + problem.num_safety_rows;
+  st.constraints = 4 * params_.horizon + (extra_ != nullptr ? extra_->rows() : 0);
   double f = 0;
   const SlsqpResult code = slsqp_.minimize(&NmpcSolver::slsqpObjective, &NmpcSolver::slsqpConstraints,
                                            this, lb_.data(), ub_.data(), z_.data(), &f, st);

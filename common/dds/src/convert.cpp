@@ -9,6 +9,7 @@
 
 #include "skein/dds/topics.hpp"
 #include "skein/controller/params_table.hpp"
+#include "skein/safety/safety_rows.hpp"
 #include "convert_checks.hpp"
 
 namespace skein::dds {

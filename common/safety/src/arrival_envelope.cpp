@@ -40,7 +40,8 @@ SlotTrackError ArrivalEnvelope::trackError(const ReferencePoint& ref, const Form
 }
 
 bool ArrivalEnvelope::plan(const StateVector& state, const std::vector<ReferencePoint>& window,
-                           const FormationOffset& slot, NmpcProblem& pb) {
+                           const FormationOffset& slot, NmpcProblem& pb,
+                           LookaheadTail& tail) {
   const ArrivalEnvelopeParams& ep = envelope_;
   const SlotTrackError now = trackError(window[0], slot, state[kX], state[kY]);
   const double dist = std::hypot(now.cross_m, now.along_m);
@@ -76,7 +77,7 @@ bool ArrivalEnvelope::plan(const StateVector& state, const std::vector<Reference
     if (s == N) {
       // The look-ahead (the published plan, the planes) goes on along the envelope's course
       // at k+N, not the roll-out's last heading, which may still be steeper.
-      pb.tail = {t.heading_rad + delta, window[s].turn_rate_radps, t.roll_rad};
+      tail = {t.heading_rad + delta, window[s].turn_rate_radps, t.roll_rad};
       break;
     }
     const double rate =

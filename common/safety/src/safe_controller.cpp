@@ -10,8 +10,10 @@ namespace skein {
 
 SafeFormationController::SafeFormationController(int id, FormationOffset slot,
                                                  const ControllerParams& params)
-    : FormationController(id, slot, params), guide_(params, slot), arrival_(params) {
+    : FormationController(id, slot, params, kMaxSafetyRows), guide_(params, slot),
+      arrival_(params), rows_(solver_) {
   escape_side_.fill(-1);  // no side chosen for any obstacle yet
+  rows_.bind(problem_, safety_);  // both members: bound once
 }
 
 void SafeFormationController::reset(const InputVector& initial_command) {
@@ -37,11 +39,11 @@ void SafeFormationController::shapeDesired(const StepInputs& in) {
     const SlotMotion m = slotMotion(ref, slot_, params_.vehicle.gravity_mps2);
     pb.desired[s] = {slot.x(), slot.y(), m.heading_rad, m.speed_mps};
     if (s < N) pb.desired_input[s] << m.speed_mps, m.roll_rad;
-    if (s == N) pb.tail = {m.heading_rad, ref.turn_rate_radps, m.roll_rad};
+    if (s == N) safety_.tail = {m.heading_rad, ref.turn_rate_radps, m.roll_rad};
   }
   out_.desired_heading_rad = pb.desired[0].heading_rad;
   side_goal_ = Position(pb.desired[N].x_m, pb.desired[N].y_m);
-  if (params_.safety.arrival_envelope && arrival_.plan(in.state, in.window, slot_, pb)) {
+  if (params_.safety.arrival_envelope && arrival_.plan(in.state, in.window, slot_, pb, safety_.tail)) {
     // Closing on the slot's track too steeply to turn onto it: the envelope's arc instead
     // (arrival_envelope.hpp). The form-up guide below still takes over round obstacles.
     side_goal_ = Position(pb.desired[N].x_m, pb.desired[N].y_m);
@@ -77,7 +79,7 @@ InputSequence SafeFormationController::committedPlan() const {
   const int N = params_.horizon;
   if (has_previous_plan_ && committed_escape_ >= 0) {
     bool ramping[2];
-    plan[N - 1] = solver_.escapeCommand(
+    plan[N - 1] = rows_.escapeCommand(
         committed_escape_ == 0 ? LookaheadKind::kEscapeLeft : LookaheadKind::kEscapeRight,
         previous_plan_[N - 1], ramping);
   }
@@ -96,7 +98,7 @@ InputSequence SafeFormationController::escapeNow(LookaheadKind side) const {
   InputSequence plan{};
   InputVector cmd = last_command_;
   bool ramping[2];
-  for (int s = 0; s < params_.horizon; ++s) plan[s] = cmd = solver_.escapeCommand(side, cmd, ramping);
+  for (int s = 0; s < params_.horizon; ++s) plan[s] = cmd = rows_.escapeCommand(side, cmd, ramping);
   return solver_.project(last_command_, plan);
 }
 
@@ -110,7 +112,7 @@ InputSequence SafeFormationController::leastViolating(const InputSequence& commi
                                        escapeNow(LookaheadKind::kEscapeLeft),
                                        escapeNow(LookaheadKind::kEscapeRight)};
   for (const InputSequence& c : candidates) {
-    const double v = solver_.safetyViolation(problem_, c);
+    const double v = rows_.violation(c);
     if (v < violation) {
       violation = v;
       best = c;
@@ -125,11 +127,11 @@ bool SafeFormationController::chooseFlown(const InputSequence& committed, InputS
   // the bounds and rate limits: with an unavoidable violation, the least one is the escape.
   out_.safety_fallback = false;
   out_.safety_violation_m = 0;
-  if (problem_.num_safety_rows == 0) return false;
+  if (safety_.num_rows == 0) return false;
   constexpr double kViolationTol_m = 0.01;
   const bool usable = out_.solve.status != SolverStatus::kForcedFallback &&
                       solver_.feasible(last_command_, out_.solve.inputs, 1e-7);
-  const double v_new = usable ? solver_.safetyViolation(problem_, out_.solve.inputs)
+  const double v_new = usable ? rows_.violation(out_.solve.inputs)
                               : std::numeric_limits<double>::infinity();
   bool fly_solver_point = !out_.fallback_used;
   InputSequence fallback{};
@@ -156,7 +158,7 @@ bool SafeFormationController::chooseFlown(const InputSequence& committed, InputS
 void SafeFormationController::planPositions(const StateVector& state, const InputSequence& flown) {
   // The published plan goes on beyond N along the look-ahead (LookaheadTail), s = 0..L.
   const int plan_steps = params_.planSteps();
-  solver_.predictLookahead(state, flown, problem_.tail, plan_steps, lookahead_);
+  rows_.predictLookahead(state, flown, safety_.tail, plan_steps, lookahead_);
   for (int s = 0; s <= plan_steps; ++s) out_.plan_positions[s] = lookahead_[s].head<2>();
 }
 

@@ -19,24 +19,22 @@ bool sampledStep(int s, int N, int L_esc) { return s <= N || s % 2 == 0 || s == 
 
 void SafeFormationController::addConstraints(const StepInputs& in, const InputSequence& guess) {
   // Only rows that could bind are added (safetyReach_m, from the warm start), then sorted as
-  // evaluateSafetyRows walks them: rows at s <= N, then each continuation beyond N, by step.
-  NmpcProblem& pb = problem_;
+  // SafetyRows::evaluate walks them: rows at s <= N, then each continuation beyond N, by step.
   EscapeTurns turns;
   turns.start = solver_.project(last_command_, guess);
-  pb.num_safety_rows = 0;
+  safety_.num_rows = 0;
   out_.safety_rows_truncated = false;
   out_.hemmed = false;
   committed_escape_ = -1;
   addPlaneRows(in.neighbours, in.num_neighbours, turns.start);
-  turns.num_planes = pb.num_safety_rows;
+  turns.num_planes = safety_.num_rows;
   addObstacleRows(in.obstacles, turns);
   sortSafetyRows();
-  out_.safety_rows = pb.num_safety_rows;
+  out_.safety_rows = safety_.num_rows;
 }
 
 void SafeFormationController::addSafetyRow(const SafetyRow& row) {
-  NmpcProblem& pb = problem_;
-  if (pb.num_safety_rows < kMaxSafetyRows) pb.safety_rows[pb.num_safety_rows++] = row;
+  if (safety_.num_rows < kMaxSafetyRows) safety_.rows[safety_.num_rows++] = row;
   else out_.safety_rows_truncated = true;
 }
 
@@ -47,7 +45,7 @@ void SafeFormationController::addPlaneRows(const NeighbourView* neighbours, int 
   const SafetyParams& sp = params_.safety;
   const int L = sp.lookahead_steps;
   const double dt = params_.dt_s;
-  if (num_neighbours > 0) solver_.predictLookahead(pb.state, start, pb.tail, L, lookahead_);
+  if (num_neighbours > 0) rows_.predictLookahead(pb.state, start, safety_.tail, L, lookahead_);
   for (int j = 0; j < num_neighbours; ++j) {
     const NeighbourView& nb = neighbours[j];
     // The share of the separation this UAV keeps: half, but a UAV hemmed in by an obstacle (one
@@ -86,13 +84,13 @@ const LookaheadStates& SafeFormationController::escapeTurn(int side, EscapeTurns
   const NmpcProblem& pb = problem_;
   LookaheadStates& x = side == 0 ? escape_left_ : escape_right_;
   if (!turns.predicted[side]) {
-    solver_.predictEscape(pb.state, turns.start,
+    rows_.predictEscape(pb.state, turns.start,
                           side == 0 ? LookaheadKind::kEscapeLeft : LookaheadKind::kEscapeRight,
                           params_.safety.obstacle_lookahead_steps, x);
     turns.predicted[side] = true;
     double v = 0;
     for (int r = 0; r < turns.num_planes; ++r) {
-      const SafetyRow& row = pb.safety_rows[r];
+      const SafetyRow& row = safety_.rows[r];
       v = std::max(v, row.bound_m - (row.ax * x[row.s][kX] + row.ay * x[row.s][kY]));
     }
     turns.plane_violation[side] = v;
@@ -149,17 +147,16 @@ void SafeFormationController::addObstacleRows(const std::vector<Obstacle>& obsta
 
 void SafeFormationController::sortSafetyRows() {
   // Insertion sort (stable, no allocation) by group, then step.
-  NmpcProblem& pb = problem_;
   const int N = params_.horizon;
   auto key = [&](const SafetyRow& r) {
     return (r.s <= N ? 0 : 1 + static_cast<int>(r.tail)) * (kMaxObstacleLookahead + 1) + r.s;
   };
-  for (int i = 1; i < pb.num_safety_rows; ++i) {
-    const SafetyRow row = pb.safety_rows[i];
+  for (int i = 1; i < safety_.num_rows; ++i) {
+    const SafetyRow row = safety_.rows[i];
     const int k = key(row);
     int j = i - 1;
-    for (; j >= 0 && key(pb.safety_rows[j]) > k; --j) pb.safety_rows[j + 1] = pb.safety_rows[j];
-    pb.safety_rows[j + 1] = row;
+    for (; j >= 0 && key(safety_.rows[j]) > k; --j) safety_.rows[j + 1] = safety_.rows[j];
+    safety_.rows[j + 1] = row;
   }
 }
 

@@ -58,7 +58,9 @@ struct ControlOutput {
 
 class FormationController {
  public:
-  FormationController(int id, FormationOffset slot, const ControllerParams& params);
+  // max_extra_rows: the most hard rows a subclass adds to one problem (addConstraints).
+  FormationController(int id, FormationOffset slot, const ControllerParams& params,
+                      int max_extra_rows = 0);
   virtual ~FormationController() = default;
   FormationController(const FormationController&) = delete;
   FormationController& operator=(const FormationController&) = delete;
@@ -107,8 +109,9 @@ class FormationController {
   // shifted by one period, or the held command).
   virtual InputSequence warmStart() const;
   virtual InputSequence committedPlan() const;
-  // Before the solve: hard constraints added to the problem.
+  // Before the solve: hard constraints added to the problem, and the solver's view of them.
   virtual void addConstraints(const StepInputs&, const InputSequence& /*guess*/) {}
+  virtual NmpcConstraints* constraints() { return nullptr; }
   // After the solve: choose the flown plan among the candidates (false: the paper's choice,
   // the solver's point or, on failure, the committed plan).
   virtual bool chooseFlown(const InputSequence& /*committed*/, InputSequence& /*flown*/) {

@@ -21,49 +21,12 @@ namespace skein {
 constexpr int kMaxActiveObstacles = 32;
 constexpr int kMaxAvoidedNeighbours = 32;
 
-constexpr int kMaxSafetyRows = 256;  // safe mode: separation and clearance rows per solve
-
 using InputSequence = std::array<InputVector, kMaxHorizon>;
 using StateSequence = std::array<StateVector, kMaxHorizon + 1>;
-// States over safe mode's look-ahead, s = 0..L_obs: u(k+N-1) is held beyond the horizon.
-using LookaheadStates = std::array<StateVector, kMaxObstacleLookahead + 1>;
-
-// A hard constraint of safe mode on the position p(k+s), in metres:
-//   kPlane:  normal . p(k+s) >= bound_m       (stay on this UAV's side of a separating plane)
-//   kCircle: |p(k+s) - centre| >= bound_m     (stay outside an obstacle plus its margin)
-// Beyond the horizon (s > N) a row is taken on one of three continuations of the plan: the
-// nominal look-ahead (LookaheadTail: what is published, for separating planes) or an escape
-// turn to the left or right (obstacles: roll commanded to the bound away from the obstacle and
-// speed to its minimum, both at the rate limits). An obstacle row on the escape turn keeps the
-// UAV where it can still turn away from that obstacle: a safe set of fixed-wing practice, which
-// sees a conflict as early as it becomes hard to avoid, not 2.5 s before.
-enum class LookaheadKind : int { kNominal = 0, kEscapeLeft = 1, kEscapeRight = 2 };
-
-struct SafetyRow {
-  enum Kind : int { kPlane = 0, kCircle = 1 };
-  Kind kind = kPlane;
-  int s = 1;            // step of the look-ahead, 1..L_obs
-  LookaheadKind tail = LookaheadKind::kNominal;  // continuation beyond N
-  double ax = 0, ay = 0;  // kPlane: unit normal; kCircle: the centre
-  double bound_m = 0;
-  int source = 0;       // the neighbour's id (kPlane) or the obstacle's index (kCircle)
-};
 
 struct DesiredState {  // x^d of (2.6): [x^d, y^d, psi_r, v_r]
   double x_m = 0, y_m = 0, heading_rad = 0, speed_mps = 0;
 };
-
-// Safe mode's look-ahead beyond the horizon, s > N: the speed command u(k+N-1) held and the roll
-// commanded by a heading-hold law towards the slot's heading (which turns with the formation):
-// gamma^c = sat(roll_rad + kTailHeadingGain wrap(heading_rad + turn_rate_radps (s - N) Ts - psi)).
-// A UAV that approaches its slot at an angle is predicted to turn parallel to the formation,
-// not to fly on straight across it.
-struct LookaheadTail {
-  double heading_rad = 0;      // the slot's heading at k+N
-  double turn_rate_radps = 0;  // the reference's turn rate at k+N
-  double roll_rad = 0;         // the slot's coordinated-turn roll at k+N
-};
-constexpr double kTailHeadingGain = 1.5;  // rad of roll per rad of heading error (~10 s to align)
 
 struct NmpcProblem {
   StateVector state = StateVector::Zero();         // s(k)
@@ -74,11 +37,18 @@ struct NmpcProblem {
   std::array<Obstacle, kMaxActiveObstacles> obstacles{};
   int num_avoided = 0;  // higher-priority neighbours inside 2 d_D, aligned to k..k+N
   std::array<PositionTrajectory, kMaxAvoidedNeighbours> avoided{};
-  LookaheadTail tail;  // safe mode: how the look-ahead goes on beyond the horizon
   // (3.2) weighs u(k+N-1) only through x(k+N); true: also by P (safe mode holds it beyond N).
   bool weigh_last_input = false;
-  int num_safety_rows = 0;  // safe mode's hard constraints (none in paper mode)
-  std::array<SafetyRow, kMaxSafetyRows> safety_rows{};
+};
+
+// Inequality constraints c(z) <= 0 added to the problem (3.9)-(3.10) beside the rate limits,
+// in the solver's scaled variables z = u / scale (safe mode's hard rows, common/safety).
+class NmpcConstraints {
+ public:
+  virtual ~NmpcConstraints() = default;
+  virtual int rows() const = 0;  // at most the solver's max_extra_rows
+  // c(z) into result[rows()], and the Jacobian (row-major, rows() x 2N) when jac != nullptr.
+  virtual void evaluate(const double* z, double* result, double* jac) = 0;
 };
 
 enum class SolverStatus : int {
@@ -105,35 +75,21 @@ struct SolveResult {
 
 class NmpcSolver {
  public:
-  explicit NmpcSolver(const ControllerParams& params);
+  // max_extra_rows: the most rows of NmpcConstraints any solve will be given.
+  explicit NmpcSolver(const ControllerParams& params, int max_extra_rows = 0);
   ~NmpcSolver();
   NmpcSolver(const NmpcSolver&) = delete;
   NmpcSolver& operator=(const NmpcSolver&) = delete;
 
-  // Solves from `guess` (projected onto the constraints first). Never throws; the status says
-  // whether the returned inputs may be flown.
-  SolveResult solve(const NmpcProblem& problem, const InputSequence& guess);
+  // Solves from `guess` (projected onto the constraints first), with `extra`'s rows beside the
+  // rate limits. Never throws; the status says whether the returned inputs may be flown.
+  SolveResult solve(const NmpcProblem& problem, const InputSequence& guess,
+                    NmpcConstraints* extra = nullptr);
 
   // J_N + L_o + L_p at inputs u (SI units); fills grad[2N] when grad != nullptr.
   double cost(const NmpcProblem& problem, const InputSequence& u, double* grad);
   // Predicted states s(k..k+N) under inputs u.
   void predict(const StateVector& s0, const InputSequence& u, StateSequence& states) const;
-  // Predicted states s(k..k+steps) of safe mode's look-ahead (beyond N: LookaheadTail): the
-  // same integration as predict() for s <= N, one RK4 step per period beyond.
-  void predictLookahead(const StateVector& s0, const InputSequence& u, const LookaheadTail& tail,
-                        int steps, LookaheadStates& states) const;
-  // Predicted states of an escape turn (LookaheadKind) beyond N, s = 0..steps.
-  void predictEscape(const StateVector& s0, const InputSequence& u, LookaheadKind kind, int steps,
-                     LookaheadStates& states) const;
-  // The command of look-ahead step s >= N from state x; *droll_dheading receives its derivative
-  // in the heading (0 when saturated).
-  InputVector tailCommand(const LookaheadTail& tail, const InputSequence& u, const StateVector& x,
-                          int s, double* droll_dheading) const;
-  // The command of escape step s >= N given the previous command; *ramping[i] says whether
-  // component i still moves at its rate limit (then it follows u(k+N-1)'s, else it is constant).
-  InputVector escapeCommand(LookaheadKind kind, const InputVector& previous, bool ramping[2]) const;
-  // The largest violation, in metres, of the problem's safety rows by inputs u (<= 0: none).
-  double safetyViolation(const NmpcProblem& problem, const InputSequence& u);
   // True when u is finite and satisfies the bounds and rate limits within tol.
   bool feasible(const InputVector& last_command, const InputSequence& u, double tol) const;
   // Closest sequence to u (componentwise, forward in s) that satisfies every bound and rate.
@@ -144,10 +100,17 @@ class NmpcSolver {
   void evaluateRateConstraints(const InputVector& last_command, const double* z, double* result,
                                double* grad) const;
   const double* scale() const { return scale_.data(); }
-  // Safe mode's rows of `problem` c(z) <= 0 (in units of 100 m, scaled variables z), with their
-  // Jacobian (row-major, rows x 2N) when jac != nullptr.
-  void evaluateSafetyRows(const NmpcProblem& problem, const double* z, double* result, double* jac);
-
+  // Read-only, for constraints evaluated beside the objective: the prediction model, and the
+  // horizon the objective last predicted (its states, and its RK4 stages when recorded, i.e.
+  // with the gradient). SLSQP evaluates the constraints at the point it has just evaluated the
+  // objective at, so rows on the horizon take it from here instead of integrating it again
+  // (the same operations: the same bits). Keyed by the start state and the inputs, compared
+  // bit for bit.
+  const VehicleModel& model() const { return model_; }
+  bool horizonPredicted(const StateVector& s0, const InputSequence& u) const;
+  bool horizonRecorded() const { return horizon_recorded_; }
+  const StateSequence& horizonStates() const { return states_; }
+  const StageTape* horizonTape() const { return tape_.data(); }
   const ControllerParams& params() const { return params_; }
   int horizon() const { return params_.horizon; }
 
@@ -163,24 +126,12 @@ class NmpcSolver {
   // solve()'s parts: the objective's scale from the gradient at the start, and the backends,
   // each from z_ in place (filling status and evaluations) returning the final objective.
   void scaleObjective();
-  double solveSlsqp(const NmpcProblem& problem, SolveResult& r);
+  double solveSlsqp(SolveResult& r);
   double solveNlopt(SolveResult& r);
   // cost()'s gradient by the adjoint sweep over the RK4 stages the prediction recorded.
   void costGradient(const NmpcProblem& problem, const InputSequence& u, int penalised_inputs,
                     double* grad);
-  // evaluateSafetyRows' passes; r is the next row to evaluate, advanced past those evaluated.
-  void evaluateRowsAt(const NmpcProblem& problem, int& r, int s, LookaheadKind tail,
-                      const StateVector& x, double* result, double* jac) const;
-  StateVector evaluateHorizonRows(const NmpcProblem& problem, int& r, double* result, double* jac);
-  void evaluateContinuationRows(const NmpcProblem& problem, int& r, const StateVector& x_n,
-                                double* result, double* jac);
-  void composeContinuation();
-  // The horizon the objective last predicted (states_, and tape_ when `recorded`): SLSQP evaluates
-  // the constraints at the point it has just evaluated the objective at, and the safety rows
-  // take the horizon from there instead of integrating it again (the same operations: the same
-  // bits). Keyed by the start state and the inputs, compared bit for bit.
   void noteHorizonPrediction(const StateVector& s0, const InputSequence& u, bool recorded);
-  bool horizonPredicted(const StateVector& s0, const InputSequence& u) const;
   double scaledCost(const double* z, double* grad);
   // IPOPT backend (nmpc_ipopt.cpp): solves from z_ in place, fills status and evaluations.
   double solveIpopt(SolveResult& r);
@@ -191,6 +142,7 @@ class NmpcSolver {
   SlsqpSolver slsqp_;               // the default backend
   nlopt_opt_s* opt_ = nullptr;      // backend kNlopt: Debian's libnlopt, for comparison
   const NmpcProblem* problem_ = nullptr;  // valid during solve()
+  NmpcConstraints* extra_ = nullptr;      // valid during solve()
   double objective_scale_ = 1.0;          // set per solve()
   double solve_cpu_start_s_ = 0;          // thread CPU time at the start of solve()
   bool time_bound_hit_ = false;
@@ -203,40 +155,7 @@ class NmpcSolver {
   InputSequence u_{};
   StateSequence states_{};
   std::array<StateVector, kMaxHorizon + 1> dcost_ds_{};
-  std::array<double, 5 * 2 * kMaxHorizon> sens_{};  // d s / d u of the look-ahead (tangent)
-  std::array<double, 2 * 2 * kMaxHorizon> du_{};    // d u / d z of one look-ahead step
-  std::array<double, 5 * 2 * kMaxHorizon> sens_n_{};  // d s(k+N) / d u, where the tails start
-  // Tangent columns beyond N (evaluateContinuationRows): d s / d psi, v, gamma at k+N and d s / d u(k+N-1).
-  enum : int {
-    kBasisHeading = 0, kBasisSpeed = 1, kBasisRoll = 2, kBasisSpeedCommand = 3,
-    kBasisRollCommand = 4, kBasisColumns = 5
-  };
-  std::array<double, 5 * kBasisColumns> basis_{};
   std::vector<StageTape> tape_;  // RK4 stages of the last prediction with gradient (N x 4 x substeps)
-  // The last flight of each continuation beyond N (evaluateContinuationRows): a pass at a point
-  // already flown (safetyViolation at the solution; SLSQP's gradient after a line-search value,
-  // ~2 % of its evaluations) takes the states and RK4 stages from here instead of integrating
-  // again (the same operations: the same bits). Keyed by what the continuation depends on,
-  // compared bit for bit.
-  struct ContinuationStep {
-    StateVector state = StateVector::Zero();  // after the step
-    double droll_dheading = 0;
-    bool ramping[2] = {false, false};
-    StageTape stages[4];
-  };
-  struct ContinuationRecord {
-    bool valid = false;
-    StateVector from = StateVector::Zero();   // s(k+N)
-    InputVector held = InputVector::Zero();   // u(k+N-1)
-    LookaheadTail tail{};
-    int steps = 0;                            // steps N+1 .. N+steps recorded
-    std::array<ContinuationStep, kMaxObstacleLookahead> step{};
-    bool matches(const StateVector& x_n, const InputVector& u_last, const LookaheadTail& t,
-                 int needed) const;
-  };
-  std::array<ContinuationRecord, 3> continuation_{};  // by LookaheadKind
-  ContinuationRecord& continuationRecord(const NmpcProblem& problem, LookaheadKind tail,
-                                         const StateVector& x_n, int steps, bool& replay);
   StateVector predicted_from_ = StateVector::Zero();  // noteHorizonPrediction's key
   InputSequence predicted_inputs_{};
   bool horizon_predicted_ = false, horizon_recorded_ = false;

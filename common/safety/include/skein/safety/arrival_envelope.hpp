@@ -17,6 +17,7 @@
 
 #include "skein/safety/kinematic_point.hpp"
 #include "skein/controller/nmpc.hpp"
+#include "skein/safety/safety_rows.hpp"
 #include "skein/controller/params.hpp"
 #include "skein/model/reference.hpp"
 
@@ -61,10 +62,11 @@ class ArrivalEnvelope {
   SlotTrackError trackError(const ReferencePoint& ref, const FormationOffset& slot, double x_m,
                             double y_m) const;
   // Decides engagement from the state at k (hysteresis: engage_min_m / release_m; never engaged
-  // while aligned on the track; released aligned or receding); when engaged, writes the problem's desired states s = 0..N, desired inputs and
-  // look-ahead tail from the envelope's roll-out and returns true.
+  // while aligned on the track; released aligned or receding); when engaged, writes the
+  // problem's desired states s = 0..N, desired inputs and the look-ahead's tail from the
+  // envelope's roll-out and returns true.
   bool plan(const StateVector& state, const std::vector<ReferencePoint>& window,
-            const FormationOffset& slot, NmpcProblem& problem);
+            const FormationOffset& slot, NmpcProblem& problem, LookaheadTail& tail);
   bool engaged() const { return engaged_; }
   void reset() { engaged_ = false; }
 

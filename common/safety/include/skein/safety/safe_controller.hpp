@@ -9,6 +9,7 @@
 #include "skein/controller/controller.hpp"
 #include "skein/safety/arrival_envelope.hpp"
 #include "skein/safety/formup_guide.hpp"
+#include "skein/safety/safety_rows.hpp"
 
 namespace skein {
 
@@ -22,6 +23,10 @@ class SafeFormationController : public FormationController {
  public:
   SafeFormationController(int id, FormationOffset slot, const ControllerParams& params);
   void reset(const InputVector& initial_command) override;
+  // Safe mode's part of the last update's problem (benchmarks and tests read it), and the
+  // rows as the solver sees them (the look-ahead too).
+  const SafetyProblem& lastSafetyProblem() const { return safety_; }
+  SafetyRows& safetyRows() { return rows_; }
 
  protected:
   void shapeDesired(const StepInputs& in) override;
@@ -29,6 +34,7 @@ class SafeFormationController : public FormationController {
   InputSequence warmStart() const override;
   InputSequence committedPlan() const override;
   void addConstraints(const StepInputs& in, const InputSequence& guess) override;
+  NmpcConstraints* constraints() override { return &rows_; }
   bool chooseFlown(const InputSequence& committed, InputSequence& flown) override;
   void planPositions(const StateVector& state, const InputSequence& flown) override;
 
@@ -47,13 +53,15 @@ class SafeFormationController : public FormationController {
   const LookaheadStates& escapeTurn(int side, EscapeTurns& turns);  // 0 left, 1 right
   // The escape side for obstacle o from each side's least clearance and plane violation.
   void addObstacleRows(const std::vector<Obstacle>& obstacles, EscapeTurns& turns);
-  void sortSafetyRows();  // as evaluateSafetyRows walks them
+  void sortSafetyRows();  // as SafetyRows::evaluate walks them
   InputSequence escapeNow(LookaheadKind side) const;  // an escape turn from now
   // chooseFlown's alternatives when the new plan violates the rows: the least violating.
   InputSequence leastViolating(const InputSequence& committed, double& violation);
 
   FormUpGuide guide_;
   ArrivalEnvelope arrival_;
+  SafetyProblem safety_;
+  SafetyRows rows_;  // safety_ on problem_, for solver_
   std::array<GuideNeighbour, kMaxNeighbours> guide_neighbours_{};
   Position side_goal_ = Position::Zero();  // where the escape side choice aims
   LookaheadStates lookahead_{};  // workspace of the warm start's and the flown plan's look-ahead

@@ -1,12 +1,12 @@
-// Safe mode's part of the NMPC: the look-ahead beyond the horizon (nominal tail, escape turns)
-// and the hard separation and clearance rows evaluated on it, with their Jacobian.
+// Safe mode's rows beside the NMPC: the look-ahead beyond the horizon (nominal tail, escape
+// turns) and the hard separation and clearance rows evaluated on it, with their Jacobian.
+#include "skein/safety/safety_rows.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
-
-#include "skein/controller/nmpc.hpp"
 
 namespace skein {
 
@@ -14,7 +14,16 @@ namespace {
 constexpr double kSafetyRowScale_m = 100;  // safety rows enter SLSQP in units of 100 m
 }  // namespace
 
-InputVector NmpcSolver::tailCommand(const LookaheadTail& tail, const InputSequence& u,
+SafetyRows::SafetyRows(const NmpcSolver& solver)
+    : solver_(solver), params_(solver.params()), model_(solver.model()) {}
+
+SafetyRows& SafetyRows::bind(const NmpcProblem& problem, const SafetyProblem& safety) {
+  problem_ = &problem;
+  safety_ = &safety;
+  return *this;
+}
+
+InputVector SafetyRows::tailCommand(const LookaheadTail& tail, const InputSequence& u,
                                     const StateVector& x, int s, double* droll_dheading) const {
   const int N = params_.horizon;
   const double target = tail.heading_rad + tail.turn_rate_radps * (s - N) * params_.dt_s;
@@ -26,7 +35,7 @@ InputVector NmpcSolver::tailCommand(const LookaheadTail& tail, const InputSequen
   return cmd;
 }
 
-void NmpcSolver::predictLookahead(const StateVector& s0, const InputSequence& u,
+void SafetyRows::predictLookahead(const StateVector& s0, const InputSequence& u,
                                   const LookaheadTail& tail, int steps,
                                   LookaheadStates& states) const {
   const int N = params_.horizon;
@@ -40,7 +49,7 @@ void NmpcSolver::predictLookahead(const StateVector& s0, const InputSequence& u,
   }
 }
 
-InputVector NmpcSolver::escapeCommand(LookaheadKind kind, const InputVector& previous,
+InputVector SafetyRows::escapeCommand(LookaheadKind kind, const InputVector& previous,
                                       bool ramping[2]) const {
   const double target[2] = {params_.bounds.speed_min_mps,
                             kind == LookaheadKind::kEscapeLeft ? -params_.bounds.roll_max_rad
@@ -55,7 +64,7 @@ InputVector NmpcSolver::escapeCommand(LookaheadKind kind, const InputVector& pre
   return cmd;
 }
 
-void NmpcSolver::predictEscape(const StateVector& s0, const InputSequence& u, LookaheadKind kind,
+void SafetyRows::predictEscape(const StateVector& s0, const InputSequence& u, LookaheadKind kind,
                                int steps, LookaheadStates& states) const {
   const int N = params_.horizon;
   states[0] = s0;
@@ -87,52 +96,55 @@ double rowValue(const SafetyRow& row, const StateVector& x, double& gx, double& 
 }
 }  // namespace
 
-void NmpcSolver::evaluateSafetyRows(const NmpcProblem& pb, const double* z, double* result,
-                                    double* jac) {
+void SafetyRows::evaluate(const double* z, double* result, double* jac) {
   // Safe mode's hard constraints on positions of the look-ahead, c(z) <= 0 in units
   // of kSafetyRowScale_m, with d s / d z carried forward (tangent RK4). Rows come grouped as
-  // buildProblem sorts them: every row at s <= N first (one pass over the horizon), then the
+  // SafeFormationController sorts them: every row at s <= N first (one pass over the horizon), then the
   // rows beyond N of each continuation (one pass each, from s(k+N)), each group by step.
   const int N = params_.horizon;
+  const double* scale = solver_.scale();
   for (int s = 0; s < N; ++s) {
-    u_[s][0] = z[2 * s] * scale_[2 * s];
-    u_[s][1] = z[2 * s + 1] * scale_[2 * s + 1];
+    u_[s][0] = z[2 * s] * scale[2 * s];
+    u_[s][1] = z[2 * s + 1] * scale[2 * s + 1];
   }
   int r = 0;
-  const StateVector x_n = evaluateHorizonRows(pb, r, result, jac);
-  while (r < pb.num_safety_rows) {
+  const StateVector x_n = evaluateHorizonRows(r, result, jac);
+  while (r < safety_->num_rows) {
     const int start = r;
-    evaluateContinuationRows(pb, r, x_n, result, jac);
+    evaluateContinuationRows(r, x_n, result, jac);
     if (r == start) ++r;  // malformed group (cannot happen: rows are sorted): skip it
   }
 }
 
-void NmpcSolver::evaluateRowsAt(const NmpcProblem& pb, int& r, int s, LookaheadKind tail,
-                                const StateVector& x, double* result, double* jac) const {
+void SafetyRows::evaluateRowsAt(int& r, int s, LookaheadKind tail, const StateVector& x,
+                                double* result, double* jac) const {
   // The rows from r on that sit at step s of this pass (at s <= N every continuation shares it).
   const int n = 2 * params_.horizon;
-  for (; r < pb.num_safety_rows && pb.safety_rows[r].s == s &&
-         (s <= params_.horizon || pb.safety_rows[r].tail == tail);
+  const SafetyProblem& sp = *safety_;
+  const double* scale = solver_.scale();
+  for (; r < sp.num_rows && sp.rows[r].s == s && (s <= params_.horizon || sp.rows[r].tail == tail);
        ++r) {
-    const SafetyRow& row = pb.safety_rows[r];
+    const SafetyRow& row = sp.rows[r];
     double gx = 0, gy = 0;
     const double value = rowValue(row, x, gx, gy);
     result[r] = (row.bound_m - value) / kSafetyRowScale_m;
     if (jac) {
       double* g = jac + static_cast<std::ptrdiff_t>(r) * n;
       for (int c = 0; c < n; ++c)
-        g[c] = -(gx * sens_[5 * c + kX] + gy * sens_[5 * c + kY]) * scale_[c] / kSafetyRowScale_m;
+        g[c] = -(gx * sens_[5 * c + kX] + gy * sens_[5 * c + kY]) * scale[c] / kSafetyRowScale_m;
     }
   }
 }
 
-StateVector NmpcSolver::evaluateHorizonRows(const NmpcProblem& pb, int& r, double* result,
-                                            double* jac) {
+StateVector SafetyRows::evaluateHorizonRows(int& r, double* result, double* jac) {
   // The horizon, shared by every continuation; leaves d s(k+N) / d u in sens_n_.
   const int N = params_.horizon, n = 2 * N;
   const int substeps = params_.solver.model_substeps;
-  const bool predicted = horizonPredicted(pb.state, u_);
-  const bool recorded = predicted && horizon_recorded_;
+  const NmpcProblem& pb = *problem_;
+  const bool predicted = solver_.horizonPredicted(pb.state, u_);
+  const bool recorded = predicted && solver_.horizonRecorded();
+  const StageTape* tape = solver_.horizonTape();
+  const StateSequence& states = solver_.horizonStates();
   StateVector x = pb.state;
   if (jac) std::fill(sens_.begin(), sens_.begin() + 5 * n, 0.0);
   for (int s = 1; s <= N; ++s) {
@@ -142,75 +154,61 @@ StateVector NmpcSolver::evaluateHorizonRows(const NmpcProblem& pb, int& r, doubl
       du_[2 * (2 * (s - 1) + 1) + 1] = 1.0;  // roll command of u(s-1)
       // s(k+s) depends on u(k..k+s-1) only: the later columns stay zero, untouched.
       if (recorded) {
-        model_.tangentRecorded(&tape_[static_cast<std::size_t>((s - 1) * 4 * substeps)],
+        model_.tangentRecorded(&tape[static_cast<std::size_t>((s - 1) * 4 * substeps)],
                                params_.dt_s, substeps, sens_.data(), 2 * s, du_.data());
-        x = states_[s];
+        x = states[s];
       } else {
         x = model_.stepTangent(x, u_[s - 1], params_.dt_s, substeps, sens_.data(), 2 * s,
                                du_.data());
       }
     } else {
-      x = predicted ? states_[s] : model_.step(x, u_[s - 1], params_.dt_s, substeps);
+      x = predicted ? states[s] : model_.step(x, u_[s - 1], params_.dt_s, substeps);
     }
-    evaluateRowsAt(pb, r, s, LookaheadKind::kNominal, x, result, jac);
+    evaluateRowsAt(r, s, LookaheadKind::kNominal, x, result, jac);
   }
   if (jac) std::copy(sens_.begin(), sens_.begin() + 5 * n, sens_n_.begin());
   return x;
 }
 
-void NmpcSolver::noteHorizonPrediction(const StateVector& s0, const InputSequence& u,
-                                       bool recorded) {
-  predicted_from_ = s0;
-  predicted_inputs_ = u;
-  horizon_predicted_ = true;
-  horizon_recorded_ = recorded;
-}
-
-bool NmpcSolver::horizonPredicted(const StateVector& s0, const InputSequence& u) const {
-  const std::size_t inputs = sizeof(InputVector) * static_cast<std::size_t>(params_.horizon);
-  return horizon_predicted_ && std::memcmp(s0.data(), predicted_from_.data(), sizeof(StateVector)) == 0 &&
-         std::memcmp(u.data(), predicted_inputs_.data(), inputs) == 0;
-}
-
-bool NmpcSolver::ContinuationRecord::matches(const StateVector& x_n, const InputVector& u_last,
+bool SafetyRows::ContinuationRecord::matches(const StateVector& x_n, const InputVector& u_last,
                                              const LookaheadTail& t, int needed) const {
   return valid && steps >= needed && std::memcmp(from.data(), x_n.data(), sizeof(StateVector)) == 0 &&
          std::memcmp(held.data(), u_last.data(), sizeof(InputVector)) == 0 &&
          std::memcmp(&tail, &t, sizeof(LookaheadTail)) == 0;
 }
 
-NmpcSolver::ContinuationRecord& NmpcSolver::continuationRecord(const NmpcProblem& pb,
-                                                               LookaheadKind tail,
-                                                               const StateVector& x_n, int steps,
-                                                               bool& replay) {
+SafetyRows::ContinuationRecord& SafetyRows::continuationRecord(LookaheadKind tail,
+                                                              const StateVector& x_n, int steps,
+                                                              bool& replay) {
   // The record of this continuation: replayed when it was flown from the same s(k+N), u(k+N-1)
   // and tail for at least `steps` steps, else started afresh.
   const int N = params_.horizon;
+  const LookaheadTail& t = safety_->tail;
   ContinuationRecord& rec = continuation_[static_cast<std::size_t>(tail)];
-  replay = rec.matches(x_n, u_[N - 1], pb.tail, steps);
+  replay = rec.matches(x_n, u_[N - 1], t, steps);
   if (!replay) {
     rec.valid = true;
     rec.from = x_n;
     rec.held = u_[N - 1];
-    rec.tail = pb.tail;
+    rec.tail = t;
     rec.steps = steps;
   }
   return rec;
 }
 
-void NmpcSolver::evaluateContinuationRows(const NmpcProblem& pb, int& r, const StateVector& x_n,
-                                          double* result, double* jac) {
+void SafetyRows::evaluateContinuationRows(int& r, const StateVector& x_n, double* result,
+                                          double* jac) {
   // The group of rows from r on: one continuation beyond N, flown from s(k+N). Beyond N the
   // inputs act only through s(k+N) and u(k+N-1), and x, y do not feed back into (2.1): the
   // tangent carries 5 columns (d s / d (psi, v, gamma)(k+N), d s / d u(k+N-1)) instead of 2N,
   // composed with d s(k+N) / d u at the steps that hold rows (composeContinuation).
   const int N = params_.horizon;
-  const LookaheadKind tail = pb.safety_rows[r].tail;
-  int last = pb.safety_rows[r].s;
-  for (int q = r; q < pb.num_safety_rows && pb.safety_rows[q].tail == tail; ++q)
-    last = std::max(last, pb.safety_rows[q].s);
+  const SafetyProblem& sp = *safety_;
+  const LookaheadKind tail = sp.rows[r].tail;
+  int last = sp.rows[r].s;
+  for (int q = r; q < sp.num_rows && sp.rows[q].tail == tail; ++q) last = std::max(last, sp.rows[q].s);
   bool replay = false;
-  ContinuationRecord& rec = continuationRecord(pb, tail, x_n, last - N, replay);
+  ContinuationRecord& rec = continuationRecord(tail, x_n, last - N, replay);
   StateVector x = x_n;
   if (jac) {
     std::fill(basis_.begin(), basis_.end(), 0.0);
@@ -226,7 +224,7 @@ void NmpcSolver::evaluateContinuationRows(const NmpcProblem& pb, int& r, const S
       st.ramping[0] = st.ramping[1] = false;
       st.droll_dheading = 0;
       if (tail == LookaheadKind::kNominal) {
-        cmd = tailCommand(pb.tail, u_, x, s - 1, &st.droll_dheading);
+        cmd = tailCommand(sp.tail, u_, x, s - 1, &st.droll_dheading);
         st.ramping[0] = true;  // the held speed command of u(k+N-1)
       } else {
         // A component follows u(k+N-1) only while it has moved at its rate limit ever since N.
@@ -248,13 +246,13 @@ void NmpcSolver::evaluateContinuationRows(const NmpcProblem& pb, int& r, const S
                              : (st.ramping[1] && c == kBasisRollCommand ? 1.0 : 0.0);
       }
       model_.tangentRecorded(st.stages, params_.dt_s, 1, basis_.data(), kBasisColumns, du_.data());
-      if (r < pb.num_safety_rows && pb.safety_rows[r].s == s) composeContinuation();
+      if (r < sp.num_rows && sp.rows[r].s == s) composeContinuation();
     }
-    evaluateRowsAt(pb, r, s, tail, x, result, jac);
+    evaluateRowsAt(r, s, tail, x, result, jac);
   }
 }
 
-void NmpcSolver::composeContinuation() {
+void SafetyRows::composeContinuation() {
   // d p(k+s) / d u = d p / d s(k+N) . d s(k+N) / d u + d p / d u(k+N-1): the x, y rows of sens_,
   // all evaluateRowsAt reads.
   const int n = 2 * params_.horizon;
@@ -271,17 +269,19 @@ void NmpcSolver::composeContinuation() {
   }
 }
 
-double NmpcSolver::safetyViolation(const NmpcProblem& pb, const InputSequence& u) {
-  if (pb.num_safety_rows == 0) return -std::numeric_limits<double>::infinity();
+double SafetyRows::violation(const InputSequence& u) {
+  const SafetyProblem& sp = *safety_;
+  if (sp.num_rows == 0) return -std::numeric_limits<double>::infinity();
+  const double* scale = solver_.scale();
   std::array<double, 2 * kMaxHorizon> z{};
   for (int s = 0; s < params_.horizon; ++s) {
-    z[2 * s] = u[s][0] / scale_[2 * s];
-    z[2 * s + 1] = u[s][1] / scale_[2 * s + 1];
+    z[2 * s] = u[s][0] / scale[2 * s];
+    z[2 * s + 1] = u[s][1] / scale[2 * s + 1];
   }
   std::array<double, kMaxSafetyRows> rows{};
-  evaluateSafetyRows(pb, z.data(), rows.data(), nullptr);
+  evaluate(z.data(), rows.data(), nullptr);
   double worst = -std::numeric_limits<double>::infinity();
-  for (int r = 0; r < pb.num_safety_rows; ++r) worst = std::max(worst, rows[r] * kSafetyRowScale_m);
+  for (int r = 0; r < sp.num_rows; ++r) worst = std::max(worst, rows[r] * kSafetyRowScale_m);
   return worst;
 }
 
