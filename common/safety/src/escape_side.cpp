@@ -25,8 +25,7 @@ int chooseEscapeSide(const EscapeSideInputs& in) {
   int side = in.previous;
   // A side taken away from the slot (a neighbour was in the way when it was chosen) is given
   // up for the slot's side once that turn clears by 50 m and keeps the planes: kept, it would
-  // lead the UAV round the far side of the obstacle (paper_sharp_turn --random-init 323: UAV 1
-  // passed obstacle 0 on the far side after UAV 4 had crossed it, 40 s and 3 km lost).
+  // lead the UAV round the far side of the obstacle, long after the neighbour has passed.
   const bool to_goal = goal >= 0 && side == 1 - goal && in.clear_m[goal] >= 50.0 && !crosses(goal);
   const bool keep = side >= 0 && clears(side) && !to_goal &&
                     !(crosses(side) && clears(1 - side) &&

@@ -1,5 +1,5 @@
 #pragma once
-// The priority rule of (3.6) as SPEC.md reads it.
+// The priority rule of (3.6), (3.8) as docs/paper.md reads it.
 namespace skein {
 
 struct PriorityKey {

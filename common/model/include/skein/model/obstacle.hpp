@@ -16,7 +16,7 @@ struct Obstacle {
 double obstacleClearance(const Position& p, const Obstacle& o);
 
 // l^sp: perpendicular distance from the obstacle's centre to the heading line through p, minus
-// R_o, when the obstacle is ahead; +inf when it is behind (SPEC.md replaces the cot form).
+// R_o, when the obstacle is ahead; +inf when it is behind (docs/paper.md replaces the cot form).
 double headingLineClearance(const Position& p, double heading_rad, const Obstacle& o);
 
 }  // namespace skein

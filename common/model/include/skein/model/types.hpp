@@ -6,7 +6,7 @@
 
 namespace skein {
 
-constexpr int kStateDim = 5;  // s = [x, y, psi, v, gamma] (SPEC.md "Vehicle")
+constexpr int kStateDim = 5;  // s = [x, y, psi, v, gamma] (docs/paper.md, "The vehicle")
 constexpr int kInputDim = 2;  // u = [v^c, gamma^c]
 constexpr int kMaxHorizon = 20;
 constexpr int kMaxLookahead = 31;           // steps of a plan (safe mode's L): L + 1 <= 32 points (the IDL's MAX_HORIZON)
@@ -28,7 +28,7 @@ constexpr double kPi = 3.14159265358979323846;
 inline constexpr double degToRad(double deg) { return deg * kPi / 180.0; }
 inline constexpr double radToDeg(double rad) { return rad * 180.0 / kPi; }
 
-// Wraps an angle difference to (-pi, pi] (SPEC.md "Frames").
+// Wraps an angle difference to (-pi, pi] (docs/paper.md, "Frames, units and conventions").
 double wrapAngle(double angle_rad);
 
 }  // namespace skein

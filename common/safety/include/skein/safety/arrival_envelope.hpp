@@ -4,10 +4,8 @@
 // track at an angle delta to it, it needs a cross-track distance of r (1 - cos delta) to turn
 // onto the track, and overshoots by what it lacks. The tracking cost of (3.2) over the 2.5 s
 // horizon cannot see that coming: at equilibrium it steers about e / 600 m towards the track
-// (the heading weight's look-ahead), 24 deg at 250 m, so UAVs from kilometres away arrived 38-48
-// deg off at up to 200 m/s and overshot by a kilometre into their neighbours' slots (V of 50
-// UAVs seed 3: UAV 5 held a kilometre off by its neighbours' planes for 100 s, UAV 29 formed at
-// 164.5 s). A UAV closing on the track faster than the envelope allows, delta > acos(1 - |e| / r)
+// (the heading weight's look-ahead), so UAVs from kilometres away arrive steeply and overshoot
+// into their neighbours' slots (docs/safe-mode.md). A UAV closing on the track faster than the envelope allows, delta > acos(1 - |e| / r)
 // at a share of the roll bound, flies the envelope instead: its cost tracks a roll-out of the
 // course "the track's heading plus the envelope's angle" with the speed that keeps its progress
 // along the track, which meets the track tangentially on an arc it can fly. The envelope only
@@ -32,9 +30,8 @@ struct ArrivalEnvelopeParams {
   double receding_cross_m = 300;  // or turned away from the track this far from it
   // Only an arrival that meets the track (straight on at its heading and speed) within this of
   // the slot along it: the overshoot then carries the UAV into its neighbours' slots. Farther
-  // behind, the slot tracking turns it onto the track while it catches up (paper_sharp_turn
-  // --random-init 194: UAV 3, 2 km behind at 200 m/s, formed at 154.5 s on the envelope, 84 s
-  // without it). The form-up guide's engage_m: "far from the slot".
+  // behind, the slot tracking turns it onto the track while it catches up, sooner than the
+  // envelope would. The form-up guide's engage_m: "far from the slot".
   double near_slot_m = 600;
   double heading_gain_ps = 0.25;  // roll-out: commanded turn rate per rad of course error
   double speed_gain_ps = 0.1;     // roll-out: speed above the slot's per m the slot is ahead

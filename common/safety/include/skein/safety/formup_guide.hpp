@@ -34,16 +34,14 @@ struct FormUpGuideParams {
   // dense formation's lanes more steeply than the slot tracking does). Held this long after.
   double hold_s = 10;
   // Not in a UAV's first seconds: the neighbours' first plans are not in yet, so the guide would
-  // steer blind of them, and the separating planes start from those first plans (paper_arrow
-  // --random-init 942: two guided UAVs' first plans crossed, the planes could not be kept, 25.8 m).
+  // steer blind of them, and the separating planes start from those first plans (two guided
+  // UAVs' first plans may cross, and then the planes cannot be kept).
   double start_after_s = 2;
   // Neighbours: a manoeuvre that comes within this of a neighbour's published plan (continued
   // at its last velocity) within traffic_s counts traffic_penalty_s more. Without it the
   // tangents round one obstacle funnel the UAVs that take them into one lane. The penalty is
-  // about the time a lane change costs, not a ban: at 200 s a shared lane was never taken, and
-  // a UAV went round the far side of a 1 km obstacle to avoid a plan that would have turned
-  // away (paper_sharp_turn --random-init 340: 137 s by the far side against 72.5 s by the
-  // slot's; of the 21 runs of 1..1000 late by 150 s, 15 stay late at 200 s, 9 at 60 s).
+  // about the time a lane change costs, not a ban: a larger one sends UAVs round the far side of
+  // an obstacle to avoid a plan that would have turned away.
   double traffic_m = 240;
   double traffic_s = 20;
   double traffic_penalty_s = 60;

@@ -22,7 +22,7 @@ namespace skein {
 struct EscapeManoeuvre {
   enum class Speed { kMin, kHold, kMax };
   Speed speed = Speed::kHold;
-  int turn = 0;       // -1 left, 0 level, +1 right (positive roll turns right, SPEC.md)
+  int turn = 0;       // -1 left, 0 level, +1 right (positive roll turns right, docs/paper.md)
   double turn_s = 0;  // the turn's roll command is aimed at for commands issued before turn_s
   // "hard right turn for 8 s, then level, at max speed", "level at the held speed", ...
   std::string describe() const;
