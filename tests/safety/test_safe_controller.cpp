@@ -169,3 +169,21 @@ TEST(SafeFallbackTest, CommittedPlanFlownWhenTheNewOneViolatesMore) {
   EXPECT_LE(std::abs(out.command[kCmdRoll]), params.bounds.roll_max_rad + 1e-12);
   EXPECT_LE(std::abs(out.command[kCmdRoll] - first.command[kCmdRoll]), params.rollStepMax() + 1e-12);
 }
+
+TEST(SafeFallbackTest, ForcedFailureFliesAnAdmissibleCommand) {
+  // A failed solve with hard rows in the problem: the least violating candidate is flown, and
+  // its first command keeps the bounds and rate limits.
+  const SeamCase sc;
+  SafeFormationController c(1, sc.slot, sc.params);
+  const ControlOutput& first = sc.fly(c);
+  const InputVector before = first.command;
+  c.injectSolverFailure();
+  const ControlOutput& out = c.update(1, sc.state(), sc.ref.window(1, sc.params.horizon, sc.params.dt_s),
+                                      sc.obstacles, nullptr, 0);
+  EXPECT_EQ(out.solve.status, SolverStatus::kForcedFallback);
+  EXPECT_TRUE(out.fallback_used);
+  EXPECT_GT(out.safety_rows, 0);
+  EXPECT_LE(std::abs(out.command[kCmdRoll]), sc.params.bounds.roll_max_rad + 1e-12);
+  EXPECT_LE(std::abs(out.command[kCmdRoll] - before[kCmdRoll]), sc.params.rollStepMax() + 1e-12);
+  EXPECT_LE(std::abs(out.command[kCmdSpeed] - before[kCmdSpeed]), sc.params.speedStepMax() + 1e-12);
+}
