@@ -138,18 +138,18 @@ int Agent::end(const Decision& d) {
       return kExitOk;
     case EndReason::kStoppedByGround:
       spdlog::warn("{}", d.message);
-      return kExitAborted;
+      return kExitAgentStopped;
     case EndReason::kGroundLost:
       spdlog::error("{}", d.message);
-      return kExitGroundLost;
+      return kExitAgentGroundLost;
     case EndReason::kNotInMission:
       spdlog::error("{}", d.message);
       return kExitBadInput;
     case EndReason::kIdTaken:
       spdlog::error("{}", d.message);
-      return kExitIdTaken;
+      return kExitIdentityTaken;
   }
-  return kExitFailed;
+  return kExitRunFailed;
 }
 
 int Agent::finish() {
@@ -232,7 +232,10 @@ void Agent::startMission() {
       Scope::kRunUav);
   held_state_reader_ = dds_->reader(dds_->topic<msg::UavTelemetryPubSubType>(kHeldStateTopic), kStatusProfile,
                                     &held_state_in_, {}, run);
+  startController();
+}
 
+void Agent::startController() {
   // The emulated communication model of the --qos file, read as skein-ground and skein-sim read it.
   DelayModelParams delay = delayModelFromQosFile(opt_.qos_file);
   if (mission_.run.delay_seed_override) delay.seed = mission_.run.delay.seed;
@@ -249,7 +252,7 @@ void Agent::startMission() {
   spdlog::info("mission {} ({}): {} UAVs, {} steps of {} s, {} clock{}, plans {}, delay d {}..{} drop {} seed {}",
                mission_.run.mission_id, mission_.scenario, mission_.uavs.size(), mission_.steps,
                mission_.controller.dt_s, mission_.run.realtime ? "realtime" : "lockstep",
-               mission_.run.realtime ? fmt::format(" x{}", scale) : std::string(),
+               mission_.run.realtime ? fmt::format(" x{}", mission_.run.time_scale) : std::string(),
                planExchangeName(mission_.run.plan_exchange), delay.min_steps,
                delay.max_steps, delay.drop_probability, delay.seed);
 }

@@ -22,16 +22,10 @@
 #include "skein/dds/signals.hpp"
 #include "skein/dds/convert.hpp"
 #include "skein/dds/latency.hpp"
+#include "skein/protocol/exit_codes.hpp"
 #include "skein/uav/uav.hpp"
 
 namespace skein::agent {
-
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailed = 1;
-inline constexpr int kExitBadInput = 2;
-inline constexpr int kExitAborted = 3;  // the ground station stopped the run before its end
-inline constexpr int kExitGroundLost = 4;
-inline constexpr int kExitIdTaken = 6;  // another participant flies this UAV id in the run (skein::kExitIdentityTaken)
 
 struct Options {
   int id = -1;
@@ -68,6 +62,7 @@ class Agent {
   Now now() const;
   void createBaseEntities();
   void startMission();
+  void startController();  // the delay model, the controller and the reference
   // Everything that arrived since the last call, into the session.
   void pump();
   void handleMission(const msg::Mission& m, const SenderKey& from, Now now);

@@ -14,13 +14,13 @@
 #include "skein/dds/profiles.hpp"
 #include "skein/dds/security.hpp"
 
-int main(int argc, char** argv) {
-  using namespace skein::agent;
-  using namespace skein::dds;
-  const bool heap_kept = keepFreedHeapMemory();  // before the first allocation worth keeping
-  CLI::App app{"skein-agent: one UAV of a distributed Skein run (Fast DDS). It waits for the ground "
-               "station's mission, then flies it."};
-  Options opt;
+namespace {
+
+using skein::kExitBadInput;
+using skein::kExitRunFailed;
+using skein::agent::Options;
+
+void addOptions(CLI::App& app, Options& opt, std::string& ground) {
   app.add_option("--id", opt.id, "This UAV's id (as in the scenario's uavs)")->required()->check(CLI::NonNegativeNumber);
   app.add_option("--domain", opt.domain, "DDS domain id (default 0)")->check(CLI::Range(0, 231));
   app.add_option("--dds", opt.dds_file, "Fast DDS participant profile file (default deploy/dds/loopback.xml)");
@@ -40,13 +40,42 @@ int main(int argc, char** argv) {
                  "tick: a ground station restarted with skein-ground --resume takes the run up. "
                  "Default: the heartbeat timeout (no hold)")
       ->check(CLI::Range(0.5, 86400.0));
-  std::string ground;
   app.add_option("--ground", ground,
                  "The ground station's DDS participant (GUID prefix, as skein-ground prints it and writes "
                  "in run_status.json ground_participant; --spawn passes its own): the run's mission, "
                  "obstacle map, reference and ticks are taken from it only. Default: from the writer of "
                  "the first mission taken");
   app.add_flag("--quiet,-q", opt.quiet, "Only print warnings and errors");
+}
+
+// The DDS and QoS profiles (defaults from deploy/); false (logged) when one is unusable.
+bool loadProfiles(Options& opt) {
+  using namespace skein::dds;
+  try {
+    if (opt.dds_file.empty()) opt.dds_file = findDeployFile("dds/loopback.xml");
+    if (opt.qos_file.empty()) opt.qos_file = findDeployFile("qos/ideal.xml");
+    loadProfileFile(opt.dds_file, "--dds");
+    loadQosFiles(opt.qos_file);
+    checkQosProfiles(opt.qos_file);
+    delayModelFromQosFile(opt.qos_file);  // the profile's delay model is valid
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace skein::agent;
+  using namespace skein::dds;
+  const bool heap_kept = keepFreedHeapMemory();  // before the first allocation worth keeping
+  CLI::App app{"skein-agent: one UAV of a distributed Skein run (Fast DDS). It waits for the ground "
+               "station's mission, then flies it."};
+  Options opt;
+  std::string ground;
+  addOptions(app, opt, ground);
   CLI11_PARSE(app, argc, argv);
   if (!ground.empty()) {
     opt.ground = skein::SenderKey::parse(ground);
@@ -64,17 +93,7 @@ int main(int argc, char** argv) {
 
   Wakeup wakeup;
   SignalWatcher signals(wakeup, false);  // before any other thread
-  try {
-    if (opt.dds_file.empty()) opt.dds_file = findDeployFile("dds/loopback.xml");
-    if (opt.qos_file.empty()) opt.qos_file = findDeployFile("qos/ideal.xml");
-    loadProfileFile(opt.dds_file, "--dds");
-    loadQosFiles(opt.qos_file);
-    checkQosProfiles(opt.qos_file);
-    delayModelFromQosFile(opt.qos_file);  // the profile's delay model is valid
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return kExitBadInput;
-  }
+  if (!loadProfiles(opt)) return kExitBadInput;
   try {
     Agent agent(opt, wakeup, signals);
     return agent.run();
@@ -83,6 +102,6 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
-    return kExitFailed;
+    return kExitRunFailed;
   }
 }

@@ -1,7 +1,7 @@
 #pragma once
-// The exit codes the programs share (scripts, skein-sweep and the tests read them). A program
-// with more outcomes numbers them 3 and 4 itself (skein-sweep, skein-agent); the shared ones
-// after that are taken by none of them.
+// Every program's exit codes, in one place: scripts, skein-sweep and the tests read them. The
+// shared ones first; 3 and 4 mean different things to skein-agent and skein-sweep, so theirs
+// carry the program's name.
 namespace skein {
 
 inline constexpr int kExitOk = 0;
@@ -16,5 +16,14 @@ inline constexpr int kExitIdentityTaken = 6;
 // skein-ground --resume DIR refused: DIR's run is complete or ended, its files do not parse, it
 // is another --run-id's, or it cannot be resumed (--spawn, realtime); the message says which.
 inline constexpr int kExitResumeRefused = 7;
+
+// skein-agent.
+inline constexpr int kExitAgentStopped = 3;     // the ground station stopped the run before its end
+inline constexpr int kExitAgentGroundLost = 4;  // the ground station was lost (silence or liveliness)
+
+// skein-sweep.
+inline constexpr int kExitSweepUnsafe = 3;     // --require-safe: some run had a collision or incursion
+inline constexpr int kExitSweepNotFormed = 4;  // --require-formed: too few runs formed in time
+inline constexpr int kExitInterrupted = 130;   // SIGINT/SIGTERM (skein-sweep: finished runs written)
 
 }  // namespace skein
