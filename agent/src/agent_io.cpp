@@ -324,10 +324,11 @@ AgentCounters Agent::counters() const {
 
 void Agent::logNotices() {
   for (const Notice& n : session_.takeNotices()) {
-    if (n.level == Notice::Level::kWarn)
-      spdlog::warn("{}", n.text);
-    else
-      spdlog::info("{}", n.text);
+    switch (n.level) {
+      case Notice::Level::kInfo: spdlog::info("{}", n.text); break;
+      case Notice::Level::kWarn: spdlog::warn("{}", n.text); break;
+      case Notice::Level::kError: spdlog::error("{}", n.text); break;
+    }
   }
 }
 

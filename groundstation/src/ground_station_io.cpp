@@ -19,16 +19,16 @@ using namespace skein::dds;
 
 namespace {
 
-UavState stateOf(msg::AgentState s) {
+AgentState stateOf(msg::AgentState s) {
   switch (s) {
-    case msg::AGENT_WAITING_MISSION: return UavState::kWaitingMission;
-    case msg::AGENT_PREPARING: return UavState::kPreparing;
-    case msg::AGENT_READY: return UavState::kReady;
-    case msg::AGENT_RUNNING: return UavState::kRunning;
-    case msg::AGENT_DONE: return UavState::kDone;
-    case msg::AGENT_FAILED: return UavState::kFailed;
+    case msg::AGENT_WAITING_MISSION: return AgentState::kWaitingMission;
+    case msg::AGENT_PREPARING: return AgentState::kPreparing;
+    case msg::AGENT_READY: return AgentState::kReady;
+    case msg::AGENT_RUNNING: return AgentState::kRunning;
+    case msg::AGENT_DONE: return AgentState::kDone;
+    case msg::AGENT_FAILED: return AgentState::kFailed;
   }
-  return UavState::kFailed;
+  return AgentState::kFailed;
 }
 
 std::uint64_t newRunId() {
@@ -293,11 +293,11 @@ void GroundStation::Impl::pump() {
 }
 
 void GroundStation::Impl::logNotices() {
-  for (const MonitorNotice& n : monitor_->takeNotices()) {
+  for (const Notice& n : monitor_->takeNotices()) {
     switch (n.level) {
-      case MonitorNotice::Level::kInfo: spdlog::info("{}", n.text); break;
-      case MonitorNotice::Level::kWarn: spdlog::warn("{}", n.text); break;
-      case MonitorNotice::Level::kError: spdlog::error("{}", n.text); break;
+      case Notice::Level::kInfo: spdlog::info("{}", n.text); break;
+      case Notice::Level::kWarn: spdlog::warn("{}", n.text); break;
+      case Notice::Level::kError: spdlog::error("{}", n.text); break;
     }
   }
 }

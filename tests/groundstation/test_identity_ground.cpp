@@ -12,7 +12,7 @@ using namespace skein::test;
 
 class GroundIdentity : public RunMonitorTest {
  protected:
-  StatusSample statusFrom(int id, UavState state, std::uint8_t who, int pid) {
+  StatusSample statusFrom(int id, AgentState state, std::uint8_t who, int pid) {
     StatusSample s = status(id, state);
     s.from = key(who);
     s.pid = pid;
@@ -26,7 +26,7 @@ class GroundIdentity : public RunMonitorTest {
   // UAVs 1, 2, 3 held by participants 1, 2, 3 and ready: step 0 ticked.
   void runningWithHolders() {
     for (int id : {1, 2, 3})
-      ASSERT_TRUE(monitor.onStatus(statusFrom(id, UavState::kReady, static_cast<std::uint8_t>(id), 100 + id), t));
+      ASSERT_TRUE(monitor.onStatus(statusFrom(id, AgentState::kReady, static_cast<std::uint8_t>(id), 100 + id), t));
     monitor.setMatching({3, 3, 3});
     ASSERT_EQ(next().kind, Kind::kReady);
     expectTick(0);
@@ -38,7 +38,7 @@ TEST_F(GroundIdentity, ASecondParticipantClaimingAFlyingIdIsRefusedCountedAndNam
   for (int id : {1, 2, 3}) ASSERT_EQ(monitor.onTelemetry(telemetryFrom(id, 0, id), t), Verdict::kAccepted);
   expectTick(1);
   // The impostor: its status and its telemetry of the step in flight are refused.
-  EXPECT_FALSE(monitor.onStatus(statusFrom(3, UavState::kPreparing, 9, 999), t));
+  EXPECT_FALSE(monitor.onStatus(statusFrom(3, AgentState::kPreparing, 9, 999), t));
   EXPECT_EQ(monitor.onTelemetry(telemetryFrom(3, 1, 9), t), Verdict::kRefused);
   EXPECT_EQ(monitor.onTelemetry(telemetryFrom(3, 1, 9), t), Verdict::kRefused);
   ASSERT_EQ(monitor.refusedClaims().size(), 1u);
@@ -50,7 +50,7 @@ TEST_F(GroundIdentity, ASecondParticipantClaimingAFlyingIdIsRefusedCountedAndNam
   EXPECT_EQ(r.samples, 3u);
   // Named once, both participants in it.
   int named = 0;
-  for (const MonitorNotice& n : monitor.takeNotices())
+  for (const Notice& n : monitor.takeNotices())
     if (n.text.find("refused participant " + key(9).text()) != std::string::npos) {
       ++named;
       EXPECT_NE(n.text.find(key(3).text()), std::string::npos) << n.text;
@@ -61,7 +61,7 @@ TEST_F(GroundIdentity, ASecondParticipantClaimingAFlyingIdIsRefusedCountedAndNam
   EXPECT_EQ(monitor.onTelemetry(telemetryFrom(3, 1, 3), t), Verdict::kAccepted);
   EXPECT_EQ(monitor.uavs()[2].pid, 103);
   // The impostor's failed status or lost liveliness changes nothing.
-  EXPECT_FALSE(monitor.onStatus(statusFrom(3, UavState::kFailed, 9, 999), t));
+  EXPECT_FALSE(monitor.onStatus(statusFrom(3, AgentState::kFailed, 9, 999), t));
   monitor.onLivelinessLost(3, key(9), t);
   EXPECT_FALSE(monitor.failure());
 }
@@ -75,9 +75,9 @@ TEST_F(GroundIdentity, InvalidSamplesOfAnotherParticipantAreCountedAsInvalidNotA
 }
 
 TEST_F(GroundIdentity, BeforeStepZeroTheLowerKeyKeepsTheIdAsTheAgentsDecide) {
-  ASSERT_TRUE(monitor.onStatus(statusFrom(2, UavState::kPreparing, 8, 208), t));
-  ASSERT_TRUE(monitor.onStatus(statusFrom(2, UavState::kPreparing, 4, 204), t));  // lower: takes it
-  EXPECT_FALSE(monitor.onStatus(statusFrom(2, UavState::kFailed, 8, 208), t));    // the other gave way
+  ASSERT_TRUE(monitor.onStatus(statusFrom(2, AgentState::kPreparing, 8, 208), t));
+  ASSERT_TRUE(monitor.onStatus(statusFrom(2, AgentState::kPreparing, 4, 204), t));  // lower: takes it
+  EXPECT_FALSE(monitor.onStatus(statusFrom(2, AgentState::kFailed, 8, 208), t));    // the other gave way
   EXPECT_EQ(monitor.uavs()[1].holder, key(4));
   EXPECT_EQ(monitor.uavs()[1].pid, 204);
   ASSERT_EQ(monitor.refusedClaims().size(), 1u);
@@ -93,7 +93,7 @@ TEST_F(GroundIdentity, TheHoldersLostLivelinessReleasesTheIdForARejoin) {
 }
 
 TEST_F(GroundIdentity, StatusesWithoutAMissionDoNotBindAndAreNotWatched) {
-  StatusSample waiting = status(1, UavState::kWaitingMission, 0);
+  StatusSample waiting = status(1, AgentState::kWaitingMission, 0);
   waiting.from = key(5);
   EXPECT_FALSE(monitor.onStatus(waiting, t));
   EXPECT_TRUE(monitor.uavs()[0].appeared);
@@ -114,7 +114,7 @@ TEST_F(GroundIdentity, AGroundStationAlreadyFlyingKeepsItsRun) {
   monitor.onOtherGround(key(7), "arrow-otherhost-4242");
   EXPECT_FALSE(monitor.failure());
   int warned = 0;
-  for (const MonitorNotice& n : monitor.takeNotices()) warned += n.text.find("arrow-otherhost-4242") != std::string::npos;
+  for (const Notice& n : monitor.takeNotices()) warned += n.text.find("arrow-otherhost-4242") != std::string::npos;
   EXPECT_EQ(warned, 1);
 }
 

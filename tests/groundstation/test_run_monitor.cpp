@@ -25,7 +25,7 @@ TEST_F(RunMonitorStartup, WaitsInPollsUntilTheStartupDeadline) {
 TEST_F(RunMonitorStartup, AgentsAppearingLateAreWaitedFor) {
   advance(20);
   EXPECT_EQ(next().kind, Kind::kWait);
-  ASSERT_TRUE(monitor.onStatus(status(1, UavState::kPreparing), t));
+  ASSERT_TRUE(monitor.onStatus(status(1, AgentState::kPreparing), t));
   EXPECT_TRUE(noticed("UAV 1 appeared (pid 101 on host)"));
   advance(5);
   ready();
@@ -33,7 +33,7 @@ TEST_F(RunMonitorStartup, AgentsAppearingLateAreWaitedFor) {
 }
 
 TEST_F(RunMonitorStartup, ReadyAgentsWaitForEveryEndpointToMatch) {
-  statusOfAll(UavState::kReady);
+  statusOfAll(AgentState::kReady);
   monitor.setMatching({3, 2, 3});  // one agent's reference reader not matched yet
   EXPECT_EQ(next().kind, Kind::kWait);
   monitor.setMatching({3, 3, 3});
@@ -41,8 +41,8 @@ TEST_F(RunMonitorStartup, ReadyAgentsWaitForEveryEndpointToMatch) {
 }
 
 TEST_F(RunMonitorStartup, TimeoutNamesTheMissingAndTheUnreadyUavs) {
-  ASSERT_TRUE(monitor.onStatus(status(1, UavState::kReady), t));
-  StatusSample two = status(2, UavState::kPreparing);
+  ASSERT_TRUE(monitor.onStatus(status(1, AgentState::kReady), t));
+  StatusSample two = status(2, AgentState::kPreparing);
   two.plan_writers = 1;
   two.reason = "waiting for the obstacle map";
   ASSERT_TRUE(monitor.onStatus(two, t));
@@ -58,16 +58,16 @@ TEST_F(RunMonitorStartup, TimeoutNamesTheMissingAndTheUnreadyUavs) {
 
 TEST_F(RunMonitorStartup, RelayedAgentsHaveNoPlanEndpointsToReport) {
   restart(config(true));
-  ASSERT_TRUE(monitor.onStatus(status(1, UavState::kWaitingMission), t));
-  ASSERT_TRUE(monitor.onStatus(status(2, UavState::kReady), t));
-  ASSERT_TRUE(monitor.onStatus(status(3, UavState::kReady), t));
+  ASSERT_TRUE(monitor.onStatus(status(1, AgentState::kWaitingMission), t));
+  ASSERT_TRUE(monitor.onStatus(status(2, AgentState::kReady), t));
+  ASSERT_TRUE(monitor.onStatus(status(3, AgentState::kReady), t));
   advance(30);
   EXPECT_EQ(next().kind, Kind::kFail);
   EXPECT_EQ(reason(), "not ready: UAV 1 waiting for the mission");
 }
 
 TEST_F(RunMonitorStartup, TimeoutWithOnlyEndpointsUnmatched) {
-  statusOfAll(UavState::kReady);
+  statusOfAll(AgentState::kReady);
   monitor.setMatching({3, 3, 2});
   advance(30);
   EXPECT_EQ(next().kind, Kind::kFail);
@@ -75,18 +75,18 @@ TEST_F(RunMonitorStartup, TimeoutWithOnlyEndpointsUnmatched) {
 }
 
 TEST_F(RunMonitorStartup, AnotherRunsAgentIsIgnoredAndOneWithoutAMissionOnlyAppears) {
-  EXPECT_FALSE(monitor.onStatus(status(1, UavState::kReady, 99), t));
-  EXPECT_FALSE(monitor.onStatus(status(9, UavState::kReady), t));  // not in the roster
+  EXPECT_FALSE(monitor.onStatus(status(1, AgentState::kReady, 99), t));
+  EXPECT_FALSE(monitor.onStatus(status(9, AgentState::kReady), t));  // not in the roster
   EXPECT_FALSE(monitor.uavs()[0].appeared);
   // It appears, but claims nothing (it holds no mission yet): its liveliness is not watched.
-  EXPECT_FALSE(monitor.onStatus(status(1, UavState::kReady, 0), t));
+  EXPECT_FALSE(monitor.onStatus(status(1, AgentState::kReady, 0), t));
   EXPECT_TRUE(monitor.uavs()[0].appeared);
   EXPECT_FALSE(monitor.uavs()[0].held);
-  EXPECT_EQ(monitor.uavs()[0].state, UavState::kWaitingMission);  // a state of no run yet
+  EXPECT_EQ(monitor.uavs()[0].state, AgentState::kWaitingMission);  // a state of no run yet
 }
 
 TEST_F(RunMonitorStartup, AnAgentFailingBeforeTheStartFailsTheRun) {
-  StatusSample s = status(2, UavState::kFailed);
+  StatusSample s = status(2, AgentState::kFailed);
   s.reason = "no plan writer";
   ASSERT_TRUE(monitor.onStatus(s, t));
   EXPECT_EQ(next().kind, Kind::kFail);
@@ -160,7 +160,7 @@ TEST_F(RunMonitorLockstep, NoTelemetryWithinTheStepTimeoutLosesTheLateUavs) {
   telemetryOf(1, {1});
   for (int s = 1; s < 10; ++s) {
     advance(1);
-    statusOfAll(UavState::kRunning);
+    statusOfAll(AgentState::kRunning);
     EXPECT_EQ(next().kind, Kind::kWait) << s;
   }
   advance(0.95);
@@ -215,9 +215,9 @@ TEST_F(RunMonitorLockstep, InvalidSamplesAreCountedPerSenderAndLoggedOnce) {
   EXPECT_EQ(monitor.invalidSamples(), 3u);
   EXPECT_EQ(monitor.invalidBySource(),
             (std::map<std::string, std::uint64_t>{{"telemetry:2", 2}, {"telemetry:9", 1}}));
-  const std::vector<MonitorNotice> notices = monitor.takeNotices();
+  const std::vector<Notice> notices = monitor.takeNotices();
   ASSERT_EQ(notices.size(), 2u);
-  EXPECT_EQ(notices[0].level, MonitorNotice::Level::kWarn);
+  EXPECT_EQ(notices[0].level, Notice::Level::kWarn);
   EXPECT_EQ(notices[0].text, "dropped an invalid telemetry sample from UAV 2: " + bad.bad +
                                  " (further ones from this sender are counted, not logged)");
   EXPECT_NE(notices[1].text.find("UAV 9 is not in the mission"), std::string::npos);
@@ -229,13 +229,13 @@ TEST_F(RunMonitorLockstep, InvalidSamplesAreCountedPerSenderAndLoggedOnce) {
 // A status that fails its check (dds::checkStatus) is counted under "status:id" and dropped: it
 // neither makes its UAV appear nor counts as a sign of life, nor does its text reach the result.
 TEST_F(RunMonitorLockstep, InvalidStatusIsCountedAndDropped) {
-  StatusSample bad = status(2, UavState::kFailed);
+  StatusSample bad = status(2, AgentState::kFailed);
   bad.reason = "not UTF-8";
   bad.bad = "status of UAV 2: host: (9 bytes) (expected UTF-8 text)";
   EXPECT_FALSE(monitor.onStatus(bad, t));
   EXPECT_FALSE(monitor.uavs()[1].appeared);
   EXPECT_EQ(monitor.invalidBySource(), (std::map<std::string, std::uint64_t>{{"status:2", 1}}));
-  const std::vector<MonitorNotice> notices = monitor.takeNotices();
+  const std::vector<Notice> notices = monitor.takeNotices();
   ASSERT_EQ(notices.size(), 1u);
   EXPECT_EQ(notices[0].text, "dropped an invalid status sample from UAV 2: " + bad.bad +
                                  " (further ones from this sender are counted, not logged)");

@@ -14,8 +14,8 @@ TEST_F(RunMonitorLoss, AUavSilentForLongerThanTheHeartbeatTimeoutIsLost) {
   flyTo(1);
   for (int s = 0; s < 3; ++s) {
     advance(1);
-    ASSERT_TRUE(monitor.onStatus(status(1, UavState::kRunning), t));
-    ASSERT_TRUE(monitor.onStatus(status(3, UavState::kRunning), t));
+    ASSERT_TRUE(monitor.onStatus(status(1, AgentState::kRunning), t));
+    ASSERT_TRUE(monitor.onStatus(status(3, AgentState::kRunning), t));
     EXPECT_EQ(next().kind, Kind::kWait) << s;  // exactly 3 s of silence is not yet too long
   }
   advance(0.001);
@@ -25,7 +25,7 @@ TEST_F(RunMonitorLoss, AUavSilentForLongerThanTheHeartbeatTimeoutIsLost) {
 }
 
 TEST_F(RunMonitorLoss, SilenceDuringTheStartupDoesNotCount) {
-  statusOfAll(UavState::kReady);
+  statusOfAll(AgentState::kReady);
   monitor.setMatching({3, 3, 2});
   advance(20);
   EXPECT_EQ(next().kind, Kind::kWait);  // 20 s without a status: still starting up
@@ -70,15 +70,15 @@ TEST_F(RunMonitorLoss, AnAgentFailingAfterItsLastStepIsOnlyAWarning) {
   monitor.takeNotices();
   monitor.onChildExit(2, 4242, "exited with status 1", false, t);
   EXPECT_FALSE(monitor.failure());
-  const std::vector<MonitorNotice> notices = monitor.takeNotices();
+  const std::vector<Notice> notices = monitor.takeNotices();
   ASSERT_EQ(notices.size(), 1u);
-  EXPECT_EQ(notices[0].level, MonitorNotice::Level::kWarn);
+  EXPECT_EQ(notices[0].level, Notice::Level::kWarn);
   EXPECT_EQ(notices[0].text, "UAV 2 (pid 4242) exited with status 1 after its last step");
 }
 
 TEST_F(RunMonitorLoss, AnAgentReportingFailedMidRunIsLost) {
   flyTo(2);
-  StatusSample s = status(1, UavState::kFailed);
+  StatusSample s = status(1, AgentState::kFailed);
   s.step = 1;
   s.reason = "solver diverged";
   ASSERT_TRUE(monitor.onStatus(s, t));
@@ -95,7 +95,7 @@ TEST_F(RunMonitorLoss, TheFirstProblemIsTheReasonAndTheOnlyLostUav) {
   EXPECT_EQ(reason(), "lost UAV 2 (pid 102 on host): its DDS liveliness ended at step 1");
   EXPECT_EQ(monitor.failure()->lost_ids, std::vector<int>({2}));
   std::size_t errors = 0;
-  for (const MonitorNotice& n : monitor.takeNotices()) errors += n.level == MonitorNotice::Level::kError;
+  for (const Notice& n : monitor.takeNotices()) errors += n.level == Notice::Level::kError;
   EXPECT_EQ(errors, 1u);
 }
 
@@ -154,10 +154,10 @@ TEST_F(RunMonitorEnd, FinalStatusesAreInOnceEveryAgentSaysDoneOrFailed) {
   telemetryOf(3);
   ASSERT_EQ(next().kind, Kind::kDone);
   EXPECT_FALSE(monitor.finalStatusesIn());
-  ASSERT_TRUE(monitor.onStatus(status(1, UavState::kDone), t));
-  ASSERT_TRUE(monitor.onStatus(status(2, UavState::kFailed), t));
+  ASSERT_TRUE(monitor.onStatus(status(1, AgentState::kDone), t));
+  ASSERT_TRUE(monitor.onStatus(status(2, AgentState::kFailed), t));
   EXPECT_FALSE(monitor.finalStatusesIn());
-  StatusSample last = status(3, UavState::kDone);
+  StatusSample last = status(3, AgentState::kDone);
   last.delivery_counts = {0, 4, 2};
   last.delivery_count = 6;
   last.delivery_max_us = 900;

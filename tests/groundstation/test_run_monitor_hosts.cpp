@@ -15,7 +15,7 @@ class RunMonitorHosts : public RunMonitorTest {
   void passHearingOnlyUav1(double s) {
     for (; s > 1e-9; s -= std::min(s, 0.5)) {
       advance(std::min(s, 0.5));
-      ASSERT_TRUE(monitor.onStatus(status(1, UavState::kRunning), t));
+      ASSERT_TRUE(monitor.onStatus(status(1, AgentState::kRunning), t));
     }
   }
   // Realtime x10 (a step every 0.05 s), 40 steps, started: step 0 due now.

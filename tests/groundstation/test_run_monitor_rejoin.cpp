@@ -19,7 +19,7 @@ class RunMonitorRejoin : public RunMonitorTest {
     c.rejoin_timeout_s = 10;
     restart(c);
   }
-  StatusSample statusFrom(int id, UavState state, std::uint8_t who) {
+  StatusSample statusFrom(int id, AgentState state, std::uint8_t who) {
     StatusSample s = status(id, state);
     s.from = key(who);
     s.pid = 100 * who + id;
@@ -33,7 +33,7 @@ class RunMonitorRejoin : public RunMonitorTest {
   // UAVs 1, 2, 3 held by participants 1, 2, 3: every step's telemetry in up to the tick of `last`.
   void flyWithHoldersTo(std::int64_t last) {
     for (int id : {1, 2, 3})
-      ASSERT_TRUE(monitor.onStatus(statusFrom(id, UavState::kReady, static_cast<std::uint8_t>(id)), t));
+      ASSERT_TRUE(monitor.onStatus(statusFrom(id, AgentState::kReady, static_cast<std::uint8_t>(id)), t));
     monitor.setMatching({3, 3, 3});
     ASSERT_EQ(next().kind, Kind::kReady);
     expectTick(0);
@@ -47,7 +47,7 @@ class RunMonitorRejoin : public RunMonitorTest {
     for (; s > 1e-9; s -= std::min(s, 1.0)) {
       advance(std::min(s, 1.0));
       for (int id : {1, 2})
-        ASSERT_TRUE(monitor.onStatus(statusFrom(id, UavState::kRunning, static_cast<std::uint8_t>(id)), t));
+        ASSERT_TRUE(monitor.onStatus(statusFrom(id, AgentState::kRunning, static_cast<std::uint8_t>(id)), t));
     }
   }
   // UAV 3's holder is lost at step 2 (its telemetry of step 1 was the last): its state goes out.
@@ -69,7 +69,7 @@ TEST_F(RunMonitorRejoin, TheBarrierWaitsForALostUavThatRejoinsAndTheRunGoesOn) {
   EXPECT_EQ(next().kind, Kind::kWait);
   EXPECT_EQ(monitor.stepInFlight(), 2);
   // The restarted agent: a new participant, bound at once (the id was released).
-  ASSERT_TRUE(monitor.onStatus(statusFrom(3, UavState::kReady, 9), t));
+  ASSERT_TRUE(monitor.onStatus(statusFrom(3, AgentState::kReady, 9), t));
   EXPECT_TRUE(noticed("UAV 3 rejoins (pid 903 on host"));
   EXPECT_EQ(monitor.uavs()[2].holder, key(9));
   EXPECT_EQ(next().kind, Kind::kRetick);  // the tick in flight again, for the agent that missed it
@@ -110,10 +110,10 @@ TEST_F(RunMonitorRejoin, ALostUavNotBackInTimeFailsTheRunNamingIt) {
 TEST_F(RunMonitorRejoin, ARejoinedAgentThatSendsNothingFailsAtTheStepTimeout) {
   loseUav3AtStep2();
   pass(5);
-  ASSERT_TRUE(monitor.onStatus(statusFrom(3, UavState::kReady, 9), t));
+  ASSERT_TRUE(monitor.onStatus(statusFrom(3, AgentState::kReady, 9), t));
   for (int i = 0; i < 120; ++i) {
     pass(0.1);
-    ASSERT_TRUE(monitor.onStatus(statusFrom(3, UavState::kReady, 9), t));
+    ASSERT_TRUE(monitor.onStatus(statusFrom(3, AgentState::kReady, 9), t));
     if (next().kind == Kind::kFail) break;
   }
   EXPECT_EQ(reason(), "no telemetry for step 2 within 10 s from UAV 3");
@@ -121,19 +121,19 @@ TEST_F(RunMonitorRejoin, ARejoinedAgentThatSendsNothingFailsAtTheStepTimeout) {
 
 TEST_F(RunMonitorRejoin, ASecondLossIsASecondOutage) {
   loseUav3AtStep2();
-  ASSERT_TRUE(monitor.onStatus(statusFrom(3, UavState::kReady, 9), t));
+  ASSERT_TRUE(monitor.onStatus(statusFrom(3, AgentState::kReady, 9), t));
   ASSERT_EQ(next().kind, Kind::kRetick);
   ASSERT_EQ(telemetryFrom(3, 2, 9), Verdict::kAccepted);
   expectTick(3);
   // Lost again, by its silence this time; a third participant takes it up.
   for (int id : {1, 2}) ASSERT_EQ(telemetryFrom(id, 3, static_cast<std::uint8_t>(id)), Verdict::kAccepted);
   advance(2);
-  for (int id : {1, 2}) ASSERT_TRUE(monitor.onStatus(statusFrom(id, UavState::kRunning, static_cast<std::uint8_t>(id)), t));
+  for (int id : {1, 2}) ASSERT_TRUE(monitor.onStatus(statusFrom(id, AgentState::kRunning, static_cast<std::uint8_t>(id)), t));
   advance(1.001);
   const RunDecision hold = next();
   ASSERT_EQ(hold.kind, Kind::kHoldState);
   EXPECT_EQ(hold.uav, 3);
-  ASSERT_TRUE(monitor.onStatus(statusFrom(3, UavState::kReady, 8), t));
+  ASSERT_TRUE(monitor.onStatus(statusFrom(3, AgentState::kReady, 8), t));
   ASSERT_EQ(next().kind, Kind::kRetick);
   ASSERT_EQ(telemetryFrom(3, 3, 8), Verdict::kAccepted);
   EXPECT_EQ(next().kind, Kind::kDone);
@@ -145,7 +145,7 @@ TEST_F(RunMonitorRejoin, ASecondLossIsASecondOutage) {
 
 TEST_F(RunMonitorRejoin, TheOldHoldersLateLivelinessLossDoesNotLoseTheRejoinedUav) {
   loseUav3AtStep2();
-  ASSERT_TRUE(monitor.onStatus(statusFrom(3, UavState::kReady, 9), t));
+  ASSERT_TRUE(monitor.onStatus(statusFrom(3, AgentState::kReady, 9), t));
   monitor.onLivelinessLost(3, key(3), t);  // the dead participant's lease, reported late
   monitor.onChildExit(3, 303, "killed by signal 9 (Killed)", false, t);
   EXPECT_EQ(next().kind, Kind::kRetick);
@@ -166,7 +166,7 @@ TEST_F(RunMonitorRejoin, WithoutARejoinTimeoutALostUavEndsTheRunAsBefore) {
 TEST_F(RunMonitorRejoin, InRealtimeTheOthersFlyOnAndTheMissedStepsHaveNoRow) {
   restart(realtimeConfig(60, 0.98));  // 20 steps of lag
   for (int id : {1, 2, 3})
-    ASSERT_TRUE(monitor.onStatus(statusFrom(id, UavState::kReady, static_cast<std::uint8_t>(id)), t));
+    ASSERT_TRUE(monitor.onStatus(statusFrom(id, AgentState::kReady, static_cast<std::uint8_t>(id)), t));
   monitor.setMatching({3, 3, 3});
   ASSERT_EQ(next().kind, Kind::kReady);
   ASSERT_EQ(next().kind, Kind::kStartClock);
@@ -220,7 +220,7 @@ TEST_F(RunMonitorRejoin, InRealtimeTheOthersFlyOnAndTheMissedStepsHaveNoRow) {
 TEST_F(RunMonitorRejoin, InRealtimeASilentUavsSlotIsHeldBeforeItCountsAsLost) {
   restart(realtimeConfig(60, 10));
   for (int id : {1, 2, 3})
-    ASSERT_TRUE(monitor.onStatus(statusFrom(id, UavState::kReady, static_cast<std::uint8_t>(id)), t));
+    ASSERT_TRUE(monitor.onStatus(statusFrom(id, AgentState::kReady, static_cast<std::uint8_t>(id)), t));
   monitor.setMatching({3, 3, 3});
   ASSERT_EQ(next().kind, Kind::kReady);
   ASSERT_EQ(next().kind, Kind::kStartClock);

@@ -12,7 +12,7 @@ class RunMonitorResume : public RunMonitorTest {
   void resumeAt(std::int64_t logged, MonitorConfig c) {
     restart(c);
     monitor.resume(logged);
-    statusOfAll(UavState::kRunning);
+    statusOfAll(AgentState::kRunning);
     monitor.setMatching({3, 3, 3});
   }
   Verdict telemetryAt(int id, std::int64_t k) { return monitor.onTelemetry(telemetry(id, k), t); }
@@ -61,8 +61,8 @@ TEST_F(RunMonitorResume, PlansThatNeverComeFailTheRunAfterTheStepTimeout) {
   for (int id : {1, 2}) EXPECT_EQ(telemetryAt(id, 1), Verdict::kDuplicate);
   ASSERT_EQ(next().kind, Kind::kReady);
   for (int s = 0; s < 10; ++s) {
-    ASSERT_TRUE(monitor.onStatus(status(3, UavState::kRunning), t));
-    for (int id : {1, 2}) ASSERT_TRUE(monitor.onStatus(status(id, UavState::kRunning), t));
+    ASSERT_TRUE(monitor.onStatus(status(3, AgentState::kRunning), t));
+    for (int id : {1, 2}) ASSERT_TRUE(monitor.onStatus(status(id, AgentState::kRunning), t));
     EXPECT_EQ(next().kind, Kind::kWait);
     advance(1);
   }

@@ -19,7 +19,7 @@ class RunMonitorResumeRealtime : public RunMonitorTest {
     c.obstacle_update_steps = std::move(updates);
     restart(c);
     monitor.resume(logged, t.system_ns - nsOf(ago_s));
-    statusOfAll(UavState::kRunning);
+    statusOfAll(AgentState::kRunning);
     monitor.setMatching({3, 3, 3});
   }
   Verdict telemetryAt(int id, std::int64_t k) { return monitor.onTelemetry(telemetry(id, k), t); }
@@ -97,7 +97,7 @@ TEST_F(RunMonitorResumeRealtime, AUavSilentAfterTheResumeFailsTheRunAfterTheStep
 // Lockstep resumes name no gap: the barrier waited for every row.
 TEST_F(RunMonitorResumeRealtime, ALockstepResumeHasNoGroundGaps) {
   monitor.resume(1);
-  statusOfAll(UavState::kRunning);
+  statusOfAll(AgentState::kRunning);
   monitor.setMatching({3, 3, 3});
   ASSERT_EQ(next().kind, Kind::kReady);
   telemetryOf(1);

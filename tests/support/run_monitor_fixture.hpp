@@ -56,7 +56,7 @@ class RunMonitorTest : public ::testing::Test {
   }
   RunDecision next() { return monitor.next(t); }
 
-  static StatusSample status(int id, UavState state, std::uint64_t run = kRunId) {
+  static StatusSample status(int id, AgentState state, std::uint64_t run = kRunId) {
     StatusSample s;
     s.id = id;
     s.run_id = run;
@@ -65,12 +65,12 @@ class RunMonitorTest : public ::testing::Test {
     s.host = "host";
     return s;
   }
-  void statusOfAll(UavState state) {
+  void statusOfAll(AgentState state) {
     for (int id : {1, 2, 3}) ASSERT_TRUE(monitor.onStatus(status(id, state), t));
   }
   // Every agent ready and every endpoint matched: the steps begin.
   void ready() {
-    statusOfAll(UavState::kReady);
+    statusOfAll(AgentState::kReady);
     monitor.setMatching({3, 3, 3});
     ASSERT_EQ(next().kind, Kind::kReady);
   }
@@ -112,7 +112,7 @@ class RunMonitorTest : public ::testing::Test {
   std::string reason() const { return monitor.failure() ? monitor.failure()->reason : std::string(); }
   bool noticed(const std::string& text) {
     bool found = false;
-    for (const MonitorNotice& n : monitor.takeNotices()) found = found || n.text.find(text) != std::string::npos;
+    for (const Notice& n : monitor.takeNotices()) found = found || n.text.find(text) != std::string::npos;
     return found;
   }
 };

@@ -11,18 +11,6 @@
 
 namespace skein::ground {
 
-const char* uavStateName(UavState s) {
-  switch (s) {
-    case UavState::kWaitingMission: return "waiting for the mission";
-    case UavState::kPreparing: return "matching its peers";
-    case UavState::kReady: return "ready";
-    case UavState::kRunning: return "running";
-    case UavState::kDone: return "done";
-    case UavState::kFailed: return "failed";
-  }
-  return "?";
-}
-
 RunMonitor::RunMonitor(MonitorConfig config, std::uint64_t run_id, Now now)
     : config_(std::move(config)),
       run_id_(run_id),
@@ -44,12 +32,12 @@ UavRecord* RunMonitor::find(int id) {
   return nullptr;
 }
 
-void RunMonitor::notice(MonitorNotice::Level level, std::string text) {
+void RunMonitor::notice(Notice::Level level, std::string text) {
   notices_.push_back({level, std::move(text)});
 }
 
-std::vector<MonitorNotice> RunMonitor::takeNotices() {
-  std::vector<MonitorNotice> out;
+std::vector<Notice> RunMonitor::takeNotices() {
+  std::vector<Notice> out;
   out.swap(notices_);
   return out;
 }
@@ -58,13 +46,13 @@ void RunMonitor::fail(const std::string& why, int lost_id) {
   if (failure_) return;  // the first problem is the reason; what follows is its consequence
   failure_ = RunFailure{why, false, {}, {}};
   if (lost_id >= 0) failure_->lost_ids.push_back(lost_id);
-  notice(MonitorNotice::Level::kError, why);
+  notice(Notice::Level::kError, why);
 }
 
 void RunMonitor::invalid(int sender, const std::string& why, const char* kind) {
   ++invalid_samples_;
   if (++invalid_by_source_[fmt::format("{}:{}", kind, sender)] == 1)
-    notice(MonitorNotice::Level::kWarn,
+    notice(Notice::Level::kWarn,
            fmt::format("dropped an invalid {} sample{}: {} (further ones from this sender are "
                        "counted, not logged)",
                        kind, sender >= 0 ? fmt::format(" from UAV {}", sender) : std::string(), why));
@@ -95,7 +83,7 @@ bool RunMonitor::claim(UavRecord& u, const SenderKey& from, int pid, const std::
     old.pid = u.pid;
     old.host = u.host;
     old.holder = from;
-    notice(MonitorNotice::Level::kWarn,
+    notice(Notice::Level::kWarn,
            fmt::format("UAV {}: participant {} (pid {} on {}) and participant {} both claim it before step 0; "
                        "the lower key, {}, keeps it",
                        u.id, u.holder.text(), u.pid, u.host, from.text(), from.text()));
@@ -108,7 +96,7 @@ bool RunMonitor::claim(UavRecord& u, const SenderKey& from, int pid, const std::
     r.host = host;
   }
   if (r.samples++ == 0)
-    notice(MonitorNotice::Level::kWarn,
+    notice(Notice::Level::kWarn,
            fmt::format("refused participant {}{} claiming UAV {}: it is flown by participant {} (pid {} on {}); "
                        "its samples are dropped (counted, not logged)",
                        from.text(), pid != 0 ? fmt::format(" (pid {} on {})", pid, host) : std::string(), u.id,
@@ -127,12 +115,12 @@ bool RunMonitor::onStatus(const StatusSample& s, Now now) {
   // Without a mission yet an agent claims nothing; once the id is held, only its holder speaks.
   if (s.run_id == 0 && u->held && u->holder != s.from) return false;
   if (s.run_id == run_id_ && !claim(*u, s.from, s.pid, s.host)) return false;
-  if (s.run_id == run_id_ && u->lost && s.state != UavState::kFailed && s.state != UavState::kDone) {
+  if (s.run_id == run_id_ && u->lost && s.state != AgentState::kFailed && s.state != AgentState::kDone) {
     u->pid = s.pid;
     u->host = s.host;
     rejoined(*u, now);
   }
-  if (!u->appeared) notice(MonitorNotice::Level::kInfo, fmt::format("UAV {} appeared (pid {} on {})", u->id, s.pid, s.host));
+  if (!u->appeared) notice(Notice::Level::kInfo, fmt::format("UAV {} appeared (pid {} on {})", u->id, s.pid, s.host));
   u->appeared = true;
   u->heard_ns = now.steady_ns;
   u->pid = s.pid;
@@ -147,7 +135,7 @@ bool RunMonitor::onStatus(const StatusSample& s, Now now) {
   if (s.run_id != run_id_) return false;
   u->state = s.state;
   u->reason = s.reason;
-  if (u->state == UavState::kFailed && owes(*u))
+  if (u->state == AgentState::kFailed && owes(*u))
     fail(fmt::format("UAV {} failed at step {}: {}", u->id, s.step + 1, u->reason), u->id);
   return true;
 }
@@ -180,7 +168,7 @@ void RunMonitor::lose(UavRecord& u, const std::string& why, Now now) {
     outages_.push_back({u.id, u.last_step + 1, -1, 0, 0, why});
     if (u.last_step >= 0) hold_state_.push_back(u.id);
   }
-  notice(MonitorNotice::Level::kWarn,
+  notice(Notice::Level::kWarn,
          fmt::format("{}: waiting up to {} s for it to rejoin", why, config_.rejoin_timeout_s));
 }
 
@@ -191,7 +179,7 @@ void RunMonitor::rejoined(UavRecord& u, Now now) {
   u.back_ns = now.steady_ns;
   tick_ns_ = now.steady_ns;  // lockstep: the step timeout counts from its return
   retick_ns_ = 0;            // repeat the tick in flight at once
-  notice(MonitorNotice::Level::kInfo,
+  notice(Notice::Level::kInfo,
          fmt::format("UAV {} rejoins (pid {} on {}, participant {})", u.id, u.pid, u.host, u.holder.text()));
 }
 
@@ -210,7 +198,7 @@ void RunMonitor::backWith(UavRecord& u, std::int64_t step, Now now) {
     }
     it->rejoined_at_step = step;
     it->outage_s = static_cast<double>(now.steady_ns - u.silent_ns) * 1e-9;
-    notice(MonitorNotice::Level::kInfo,
+    notice(Notice::Level::kInfo,
            fmt::format("UAV {} is back at step {} (lost at step {}, {} steps without it)", u.id, step,
                        it->lost_at_step, it->steps_missing));
     break;
@@ -307,14 +295,14 @@ void RunMonitor::onChildExit(int id, int pid, const std::string& how, bool succe
   if (owes(*u))
     lose(*u, fmt::format("lost UAV {} (pid {}): the agent {} at step {}", id, pid, how, u->last_step + 1), now);
   else if (!success)
-    notice(MonitorNotice::Level::kWarn, fmt::format("UAV {} (pid {}) {} after its last step", id, pid, how));
+    notice(Notice::Level::kWarn, fmt::format("UAV {} (pid {}) {} after its last step", id, pid, how));
 }
 
 void RunMonitor::onStopSignal(const std::string& name) { fail(fmt::format("interrupted by {}", name)); }
 
 void RunMonitor::rejectWriter(const SenderKey& from, const std::string& topic, const std::string& reason) {
   if (rejected_writers_.add(from, topic, reason))
-    notice(MonitorNotice::Level::kWarn,
+    notice(Notice::Level::kWarn,
            fmt::format("dropped a sample from participant {} ({}): {} (further ones from this writer are counted, "
                        "not logged)",
                        from.text(), topic, reason));
@@ -339,7 +327,7 @@ void RunMonitor::onOtherGround(const SenderKey& who, const std::string& mission_
   if (std::find(other_grounds_.begin(), other_grounds_.end(), who) != other_grounds_.end()) return;
   other_grounds_.push_back(who);
   if (phase_ != Phase::kStartup) {
-    notice(MonitorNotice::Level::kWarn,
+    notice(Notice::Level::kWarn,
            fmt::format("another ground station (participant {}, mission '{}') claims run {}: this one already "
                        "flies it and keeps it",
                        who.text(), mission_id, run_id_));
@@ -375,7 +363,7 @@ bool RunMonitor::finalStatusesIn() const {
   for (const UavRecord& u : uavs_) {
     const bool lost = failure_ && std::find(failure_->lost_ids.begin(), failure_->lost_ids.end(), u.id) !=
                                       failure_->lost_ids.end();
-    if (u.appeared && u.state != UavState::kDone && u.state != UavState::kFailed && !lost && !u.lost) return false;
+    if (u.appeared && u.state != AgentState::kDone && u.state != AgentState::kFailed && !lost && !u.lost) return false;
   }
   return true;
 }

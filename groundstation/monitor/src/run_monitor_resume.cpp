@@ -92,7 +92,7 @@ void RunMonitor::resumedFirst(UavRecord& u, std::int64_t k, Now now) {
   }
   if (first < 0) return;
   ground_gaps_.push_back({u.id, first, k - 1});
-  notice(MonitorNotice::Level::kWarn,
+  notice(Notice::Level::kWarn,
          fmt::format("UAV {}: its telemetry of steps {}..{} was flown while no ground station listened and is gone "
                      "from its history: no rows ({} steps)",
                      u.id, first, k - 1, k - first));
@@ -104,7 +104,7 @@ void RunMonitor::resumedRealtimeStart(double k_now) {
   resumed_at_ = std::clamp(due, *resumed_from_, config_.steps);
   // Past steps' references are of no use: the agents flew them with their own.
   published_reference_ = std::max(published_reference_, *resumed_at_ - 1);
-  notice(MonitorNotice::Level::kInfo, fmt::format("resumed at step {} of the realtime clock ({} steps after "
+  notice(Notice::Level::kInfo, fmt::format("resumed at step {} of the realtime clock ({} steps after "
                                                   "log.csv's end)",
                                                   *resumed_at_, *resumed_at_ - *resumed_from_));
 }

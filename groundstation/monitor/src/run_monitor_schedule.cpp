@@ -24,7 +24,7 @@ RunDecision decision(RunDecision::Kind kind, std::int64_t step = -1) {
   return d;
 }
 
-bool readyState(UavState s) { return s == UavState::kReady || s == UavState::kRunning; }
+bool readyState(AgentState s) { return s == AgentState::kReady || s == AgentState::kRunning; }
 
 }  // namespace
 
@@ -101,7 +101,7 @@ std::string RunMonitor::notReadyReason() const {
                         : fmt::format("plan writers matched {}, readers {} of {}", u.plan_writers, u.plan_readers,
                                       uavs_.size() - 1);
     const std::string detail = matched + (!matched.empty() && !u.reason.empty() ? "; " : "") + u.reason;
-    not_ready += fmt::format("{}UAV {} {}{}", not_ready.empty() ? "" : "; ", u.id, uavStateName(u.state),
+    not_ready += fmt::format("{}UAV {} {}{}", not_ready.empty() ? "" : "; ", u.id, agentStateName(u.state),
                              detail.empty() ? std::string() : " (" + detail + ")");
   }
   return not_ready;
@@ -208,7 +208,7 @@ void RunMonitor::heldSlotBack(const UavRecord& u, std::int64_t step) {
   // Late rows of the held steps (a reliable writer's history after a link fault) do not end it.
   if (slot == held_slots_.rend() || slot->back_at_step >= 0 || step <= slot->to_step) return;
   slot->back_at_step = step;
-  notice(MonitorNotice::Level::kInfo,
+  notice(Notice::Level::kInfo,
          fmt::format("UAV {} is heard again at step {} (its slot was held for steps {} .. {})", u.id, step,
                      slot->from_step, slot->to_step));
 }
@@ -219,7 +219,7 @@ RunDecision RunMonitor::realtime(Now now) {
     const double lead_s = std::max(1.0, kLeadPeriods * period_s);
     // Respawned (resume): step clock_back_steps_ is the one due after the lead.
     start_system_ns_ = now.system_ns + ns(lead_s) - ns(period_s * static_cast<double>(clock_back_steps_));
-    notice(MonitorNotice::Level::kInfo, fmt::format("realtime x{}: step 0 in {:.2f} s, a step every {:.3f} s",
+    notice(Notice::Level::kInfo, fmt::format("realtime x{}: step 0 in {:.2f} s, a step every {:.3f} s",
                                                     config_.time_scale, lead_s, period_s));
     RunDecision d = decision(RunDecision::Kind::kStartClock);
     d.start_system_ns = *start_system_ns_;

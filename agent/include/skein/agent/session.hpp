@@ -23,6 +23,8 @@
 #include "skein/model/now.hpp"
 #include "skein/model/obstacle.hpp"
 #include "skein/model/reference.hpp"
+#include "skein/protocol/agent_state.hpp"
+#include "skein/protocol/notice.hpp"
 #include "skein/protocol/rejected_writers.hpp"
 #include "skein/protocol/sender_key.hpp"
 
@@ -44,18 +46,9 @@ struct SessionConfig {
   std::uint32_t obstacle_revision = 1;  // the map revision the mission starts with
 };
 
-// The states the agent reports in its status (msg::AgentState).
-enum class AgentState { kWaitingMission, kPreparing, kReady, kRunning, kDone, kFailed };
-
 struct StatusUpdate {
   AgentState state;
   std::string reason;
-};
-
-// A line for the log: the adapter prints it as it is.
-struct Notice {
-  enum class Level { kInfo, kWarn } level;
-  std::string text;
 };
 
 // Endpoints of other participants matched with this agent's (readiness).

@@ -18,6 +18,8 @@
 
 #include "skein/eval/metrics.hpp"
 #include "skein/model/now.hpp"
+#include "skein/protocol/agent_state.hpp"
+#include "skein/protocol/notice.hpp"
 #include "skein/protocol/rejected_writers.hpp"
 #include "skein/protocol/sender_key.hpp"
 
@@ -39,16 +41,12 @@ struct MonitorConfig {
   std::vector<std::int64_t> obstacle_update_steps;  // ascending: each map applies from its step
 };
 
-// The agents' states as their status reports them (msg::AgentState).
-enum class UavState { kWaitingMission, kPreparing, kReady, kRunning, kDone, kFailed };
-const char* uavStateName(UavState s);  // "matching its peers", ...
-
 // An AgentStatus as received.
 struct StatusSample {
   SenderKey from;  // the participant that wrote it
   int id = 0;
   std::uint64_t run_id = 0;  // 0: the agent holds no mission yet
-  UavState state = UavState::kWaitingMission;
+  AgentState state = AgentState::kWaitingMission;
   std::string reason;
   std::int64_t step = -1;
   int pid = 0;
@@ -83,11 +81,6 @@ struct GroundMatching {
   int tick_readers = 0;
   int reference_readers = 0;
   int telemetry_writers = 0;
-};
-
-struct MonitorNotice {
-  enum class Level { kInfo, kWarn, kError } level;
-  std::string text;
 };
 
 struct RunDecision {
@@ -126,7 +119,7 @@ struct RunFailure {
 struct UavRecord {
   int id = 0;
   bool appeared = false;
-  UavState state = UavState::kWaitingMission;
+  AgentState state = AgentState::kWaitingMission;
   std::string reason;
   int pid = 0;
   std::string host;
@@ -262,7 +255,7 @@ class RunMonitor {
   RunDecision next(Now now);
   // Our heartbeat is due (no tick went out for a sixth of the heartbeat timeout); marks it sent.
   bool takeHeartbeat(Now now);
-  std::vector<MonitorNotice> takeNotices();
+  std::vector<Notice> takeNotices();
 
   const std::optional<RunFailure>& failure() const { return failure_; }
   bool running() const { return phase_ != Phase::kStartup; }
@@ -320,7 +313,7 @@ class RunMonitor {
   void rejectWriter(const SenderKey& from, const std::string& topic, const std::string& reason);
   // The newest step telemetry may be stamped with now (nullopt: no bound, a resumed start).
   std::int64_t newestStampAllowed(Now now) const;
-  void notice(MonitorNotice::Level level, std::string text);
+  void notice(Notice::Level level, std::string text);
   UavRecord* find(int id);
   std::int64_t ns(double s) const { return static_cast<std::int64_t>(s * 1e9); }
   double periodS() const { return config_.dt_s / config_.time_scale; }
@@ -373,7 +366,7 @@ class RunMonitor {
   std::int64_t retick_ns_ = 0;          // lockstep: the last repeat of the tick in flight
   std::vector<std::int64_t> held_plan_step_;  // realtime, per roster index: its last held plan's step
   std::vector<HeldSlot> held_slots_;
-  std::vector<MonitorNotice> notices_;
+  std::vector<Notice> notices_;
 };
 
 }  // namespace skein::ground
