@@ -11,14 +11,15 @@ namespace skein::agent {
 
 AgentSession::AgentSession(int my_id, std::optional<std::uint64_t> run_id) : my_id_(my_id), wanted_run_(run_id) {}
 
-void AgentSession::notice(Notice::Level level, std::string text) {
-  notices_.push_back({level, std::move(text)});
-}
+void AgentSession::notice(Notice::Level level, std::string text) { notices_.add(level, std::move(text)); }
 
-std::vector<Notice> AgentSession::takeNotices() {
-  std::vector<Notice> out;
-  out.swap(notices_);
-  return out;
+std::vector<Notice> AgentSession::takeNotices() { return notices_.take(); }
+
+SessionCounters AgentSession::counters() const {
+  SessionCounters c = counters_;
+  c.refused_plans = plan_senders_.refused();
+  c.rejected_samples = origins_.rejected().total();
+  return c;
 }
 
 void AgentSession::invalid(const std::string& topic, int sender, const std::string& why) {
@@ -32,10 +33,7 @@ void AgentSession::invalid(const std::string& topic, int sender, const std::stri
 
 bool AgentSession::onMission(const SessionConfig& mission, Now now, const SenderKey& from) {
   if (have_mission_ || fatal_) return false;
-  if (expected_ground_ && from.known() && from != *expected_ground_) {
-    reject(from, "mission", fmt::format("the ground station is participant {} (--ground)", expected_ground_->text()));
-    return false;
-  }
+  if (!origins_.missionFrom(from, notices_)) return false;
   if (wanted_run_ && mission.run_id != *wanted_run_) {
     if (ignored_missions_.insert(mission.run_id).second)
       notice(Notice::Level::kInfo, fmt::format("ignoring mission '{}' (run id {}): this agent was started for run {}",
@@ -56,7 +54,7 @@ bool AgentSession::onMission(const SessionConfig& mission, Now now, const Sender
   }
   mission_ = mission;
   have_mission_ = true;
-  ground_ = from;
+  origins_.bindGround(from);
   ground_heard_ns_ = now.steady_ns;
   return true;
 }
@@ -136,65 +134,40 @@ bool AgentSession::onResume(std::uint64_t run_id, std::int64_t last_step, const 
   return true;
 }
 
+std::string AgentSession::planFault(int sender, const NeighbourPlan& plan, const std::string& bad) const {
+  if (std::find(mission_.uav_ids.begin(), mission_.uav_ids.end(), sender) == mission_.uav_ids.end())
+    return fmt::format("UAV {} is not in the mission", sender);
+  if (!bad.empty()) return bad;
+  if (plan.step >= mission_.steps) return fmt::format("step {} beyond the mission's {} steps", plan.step, mission_.steps);
+  return {};
+}
+
 AgentSession::PlanVerdict AgentSession::onPlan(std::uint64_t run_id, int sender, const NeighbourPlan& plan,
                                                const std::string& bad, const SenderKey& from, bool held,
                                                Now now) {
   // Another run's, or our own (through our own reader or a tick).
   if (!takesPlan(run_id, sender)) return PlanVerdict::kIgnored;
-  std::string why;
-  if (std::find(mission_.uav_ids.begin(), mission_.uav_ids.end(), sender) == mission_.uav_ids.end())
-    why = fmt::format("UAV {} is not in the mission", sender);
-  else if (!bad.empty())
-    why = bad;
-  else if (plan.step >= mission_.steps)
-    why = fmt::format("step {} beyond the mission's {} steps", plan.step, mission_.steps);
-  if (!why.empty()) {
+  if (const std::string why = planFault(sender, plan, bad); !why.empty()) {
     invalid("plan", sender, why);
     return PlanVerdict::kInvalid;
   }
-  // A held plan is the ground station's to write; any other is bounded by the step in flight.
-  if (from.known() && (held ? !fromGround(from, "held plan", now) : !stampInBounds(plan, from, now)))
-    return PlanVerdict::kRefused;
-  // Lockstep: a plan binds its id only once its step was ticked (a status binds it before that).
-  if (from.known() && !held && !mission_.realtime && plan_senders_.count(sender) == 0 && plan.step > newest_tick_) {
-    const auto key = std::make_pair(sender, from);
-    if (deferred_.count(key) == 0 && deferred_.size() >= kDeferredSenders) {
-      reject(from, fmt::format("plan of UAV {}", sender),
-             fmt::format("no status of UAV {} seen, step {} not ticked yet and {} early senders held already",
-                         sender, plan.step, kDeferredSenders));
-      return PlanVerdict::kRefused;
-    }
-    std::vector<NeighbourPlan>& early = deferred_[key];
-    early.push_back(plan);
-    if (early.size() > kContenderPlans) early.erase(early.begin());
-    return PlanVerdict::kDeferred;
+  if (!from.known()) return accept(sender, plan);  // relayed: the ground station checked it
+  // A held plan is the ground station's to write and binds no id; any other is bounded by the
+  // step in flight, and its sender must hold the id (PlanSenders).
+  if (held) return fromGround(from, "held plan", now) ? accept(sender, plan) : PlanVerdict::kRefused;
+  if (!stampInBounds(plan, from, now)) return PlanVerdict::kRefused;
+  const bool early = !mission_.realtime && plan.step > newest_tick_;  // a plan binds only once ticked
+  const double stale_steps =
+      mission_.heartbeat_timeout_s * (mission_.realtime ? mission_.time_scale : 1) / mission_.dt_s;
+  switch (plan_senders_.admit(sender, plan, from, early, stale_steps, origins_, notices_)) {
+    case PlanAdmission::kDeferred: return PlanVerdict::kDeferred;
+    case PlanAdmission::kRefused: return PlanVerdict::kRefused;
+    case PlanAdmission::kAccepted: break;
   }
-  if (from.known() && !held) {
-    const auto [holder, first] = plan_senders_.emplace(sender, from);
-    const double beat_steps = mission_.heartbeat_timeout_s * (mission_.realtime ? mission_.time_scale : 1) /
-                              mission_.dt_s;
-    const auto newest = holder_stamp_.find(sender);
-    if (!first && holder->second != from && newest != holder_stamp_.end() &&
-        static_cast<double>(plan.step - newest->second) > beat_steps) {
-      notice(Notice::Level::kInfo,
-             fmt::format("UAV {}'s plans now come from participant {} (participant {} sent none since step {})",
-                         sender, from.text(), holder->second.text(), newest->second));
-      holder->second = from;
-    }
-    if (!first && holder->second != from) {
-      keepContender(sender, plan, from);
-      if (counters_.refused_plans++ == 0)
-        notice(Notice::Level::kWarn,
-               fmt::format("refused plans of UAV {} from participant {}: UAV {}'s plans come from participant {} "
-                           "(further ones are counted, not logged)",
-                           sender, from.text(), sender, holder->second.text()));
-      return PlanVerdict::kRefused;
-    }
-    std::int64_t& stamp = holder_stamp_.emplace(sender, plan.step).first->second;
-    stamp = std::max(stamp, plan.step);
-    if (const auto c = contenders_.find(sender); c != contenders_.end() && c->second.from == from)
-      contenders_.erase(c);
-  }
+  return accept(sender, plan);
+}
+
+AgentSession::PlanVerdict AgentSession::accept(int sender, const NeighbourPlan& plan) {
   auto [it, inserted] = seen_.emplace(sender, plan.step);
   if (!inserted) it->second = std::max(it->second, plan.step);
   pending_.push_back(plan);
@@ -202,83 +175,34 @@ AgentSession::PlanVerdict AgentSession::onPlan(std::uint64_t run_id, int sender,
 }
 
 void AgentSession::takeDeferredPlans(Now now) {
-  // The plans of steps ticked now, in the order they came per participant: taken if the
-  // participant's status has bound the id meanwhile (the status and the plan often come in one
-  // batch, the plan handled first), dropped otherwise, as a plan before its tick binds nothing.
-  std::vector<std::tuple<int, SenderKey, NeighbourPlan>> due;
-  for (auto it = deferred_.begin(); it != deferred_.end();) {
-    std::vector<NeighbourPlan>& early = it->second;
-    for (auto p = early.begin(); p != early.end();) {
-      if (p->step > newest_tick_) {
-        ++p;
-        continue;
-      }
-      due.emplace_back(it->first.first, it->first.second, std::move(*p));
-      p = early.erase(p);
-    }
-    it = early.empty() ? deferred_.erase(it) : std::next(it);
-  }
-  for (const auto& [id, from, plan] : due) {
-    const auto holder = plan_senders_.find(id);
-    if (holder == plan_senders_.end() || holder->second != from) {  // nothing says it flies the id
-      reject(from, fmt::format("plan of UAV {}", id),
-             fmt::format("no status of UAV {} from this participant seen when step {} was ticked", id, plan.step));
-      continue;
-    }
-    onPlan(mission_.run_id, id, plan, "", from, false, now);
-  }
-}
-
-void AgentSession::keepContender(int sender, const NeighbourPlan& plan, const SenderKey& from) {
-  Contender& c = contenders_[sender];
-  if (c.from != from) c = Contender{from, {}};
-  c.plans.push_back(plan);
-  if (c.plans.size() > kContenderPlans) c.plans.erase(c.plans.begin());
+  plan_senders_.takeDue(newest_tick_, origins_, notices_, [&](int id, const SenderKey& from, const NeighbourPlan& p) {
+    onPlan(mission_.run_id, id, p, "", from, false, now);
+  });
 }
 
 void AgentSession::onPlanWriterGone(const SenderKey& from) {
   if (!have_mission_ || !from.known()) return;
-  std::vector<int> freed;
-  for (const auto& [id, holder] : plan_senders_)
-    if (holder == from) freed.push_back(id);
-  for (int id : freed)
+  for (int id : plan_senders_.heldBy(from))
     releasePlanSender(id, fmt::format("UAV {}'s plan writer (participant {}) is gone", id, from.text()));
 }
 
 void AgentSession::onUavReleased(std::uint64_t run_id, int id, const SenderKey& from, Now now) {
-  if (!ofThisRun(run_id) || id == my_id_ || plan_senders_.count(id) == 0) return;
+  if (!ofThisRun(run_id) || id == my_id_ || !plan_senders_.bound(id)) return;
   if (!fromGround(from, "held state", now)) return;  // only the run's ground station frees an id
   releasePlanSender(id, fmt::format("the ground station released UAV {} (its held state came)", id));
 }
 
 void AgentSession::releasePlanSender(int id, const std::string& why) {
-  plan_senders_.erase(id);
-  holder_stamp_.erase(id);
-  notice(Notice::Level::kInfo, why + ": the next participant to send its plans holds them");
-  const auto c = contenders_.find(id);
-  if (c == contenders_.end()) return;
-  const Contender next = c->second;
-  contenders_.erase(c);
-  notice(Notice::Level::kInfo,
-         fmt::format("UAV {}'s plans now come from participant {} ({} of its plans refused before, taken now)", id,
-                     next.from.text(), next.plans.size()));
-  for (const NeighbourPlan& p : next.plans) onPlan(mission_.run_id, id, p, "", next.from);
-}
-
-void AgentSession::onClaim(const Claim& c) {
-  if (c.from == self_) return;
-  if (c.state == AgentState::kFailed || c.state == AgentState::kDone || c.run_id == 0)
-    claims_.erase(c.from);  // it flies nothing (any more)
-  else
-    claims_[c.from] = c;
+  plan_senders_.release(id, why, notices_, [&](int uav, const SenderKey& from, const NeighbourPlan& p) {
+    onPlan(mission_.run_id, uav, p, "", from);
+  });
 }
 
 void AgentSession::onPeerStatus(int id, const Claim& c) {
   if (!have_mission_ || c.run_id != mission_.run_id || id == my_id_ || !c.from.known() || next_step_ > 0) return;
   if (c.state == AgentState::kFailed || c.state == AgentState::kDone) return;
   if (std::find(mission_.uav_ids.begin(), mission_.uav_ids.end(), id) == mission_.uav_ids.end()) return;
-  const auto [holder, first] = plan_senders_.emplace(id, c.from);
-  if (!first && c.from < holder->second) holder->second = c.from;
+  plan_senders_.bindByStatus(id, c.from);
 }
 
 void AgentSession::onGroundLiveliness(int alive_count, Now now) {

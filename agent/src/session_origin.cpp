@@ -1,7 +1,7 @@
-// AgentSession's origin checks (session.hpp, expectGround): which participant may speak for the
-// run's control plane, and how far ahead of the step in flight a neighbour's plan may be stamped.
-// Without DDS Security these are defence in depth against an outsider that writes well-formed
-// samples; they do not stop one that spoofs a GUID prefix (see README "Run integrity").
+// AgentSession's origin checks (session.hpp, expectGround): what the session knows of time for
+// the identity rules (AgentOrigins): the ground station's silence, and how far ahead of the step
+// in flight a neighbour's plan may be stamped. Defence in depth without DDS Security; a spoofed
+// GUID prefix is not stopped (docs/security.md, run integrity).
 #include <fmt/format.h>
 
 #include <cmath>
@@ -10,30 +10,16 @@
 
 namespace skein::agent {
 
-void AgentSession::reject(const SenderKey& from, const std::string& topic, const std::string& reason) {
-  ++counters_.rejected_samples;
-  if (!rejected_.add(from, topic, reason)) return;
-  notice(Notice::Level::kWarn, fmt::format("dropped a sample from participant {} ({}): {} (further ones from this "
-                                           "writer are counted, not logged)",
-                                           from.text(), topic, reason));
+std::optional<double> AgentSession::groundSilentS(Now now) const {
+  // Three heartbeats missed (a --resume takes 2 s to speak); not before the run's heartbeats
+  // count: a slow start-up is no silence.
+  const std::int64_t silence_ns = timeoutNs(mission_.heartbeat_timeout_s / 2);
+  if (!ground_heartbeats_ || now.steady_ns <= 0 || now.steady_ns - ground_heard_ns_ <= silence_ns) return std::nullopt;
+  return static_cast<double>(now.steady_ns - ground_heard_ns_) * 1e-9;
 }
 
 bool AgentSession::fromGround(const SenderKey& from, const std::string& topic, Now now) {
-  if (!from.known() || !ground_.known() || from == ground_) return true;
-  // A ground station that fell silent mid-run (three heartbeats missed; a --resume takes 2 s to
-  // speak) is gone: the next one to speak for the run takes it up. Not before the run's
-  // heartbeats count: a slow start-up is no silence.
-  const std::int64_t silence_ns = timeoutNs(mission_.heartbeat_timeout_s / 2);
-  if (ground_heartbeats_ && now.steady_ns > 0 && now.steady_ns - ground_heard_ns_ > silence_ns) {
-    notice(Notice::Level::kInfo,
-           fmt::format("the run's control plane now comes from participant {} (participant {} was silent for "
-                       "{:.1f} s)",
-                       from.text(), ground_.text(), static_cast<double>(now.steady_ns - ground_heard_ns_) * 1e-9));
-    ground_ = from;
-    return true;
-  }
-  reject(from, topic, fmt::format("the run's ground station is participant {}", ground_.text()));
-  return false;
+  return origins_.fromGround(from, topic, groundSilentS(now), notices_);
 }
 
 bool AgentSession::stampInBounds(const NeighbourPlan& plan, const SenderKey& from, Now now) {

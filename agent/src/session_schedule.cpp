@@ -20,18 +20,16 @@ Decision AgentSession::wait(Now now, std::optional<std::int64_t> deadline_ns) co
 // lower key, keeps the id (session.hpp).
 std::optional<Decision> AgentSession::idTaken() {
   if (!have_mission_ || next_step_ > 0) return std::nullopt;
-  for (const auto& [key, c] : claims_) {
-    if (c.run_id != mission_.run_id || !(c.step >= 0 || key < self_)) continue;
-    Decision d = Decision::of(Decision::Kind::kEnd);
-    d.end = EndReason::kIdTaken;
-    d.message = fmt::format("UAV id {} is already flown in mission '{}' (run id {}) by participant {} (pid {} on "
-                            "{}){}: refusing to fly it twice",
-                            my_id_, mission_.mission_id, mission_.run_id, key.text(), c.pid, c.host,
-                            c.step >= 0 ? fmt::format(", at step {}", c.step) : std::string());
-    setState(AgentState::kFailed, fmt::format("UAV id {} already flown by pid {} on {}", my_id_, c.pid, c.host));
-    return d;
-  }
-  return std::nullopt;
+  const Claim* c = origins_.idTakenBy(mission_.run_id);
+  if (!c) return std::nullopt;
+  Decision d = Decision::of(Decision::Kind::kEnd);
+  d.end = EndReason::kIdTaken;
+  d.message = fmt::format("UAV id {} is already flown in mission '{}' (run id {}) by participant {} (pid {} on "
+                          "{}){}: refusing to fly it twice",
+                          my_id_, mission_.mission_id, mission_.run_id, c->from.text(), c->pid, c->host,
+                          c->step >= 0 ? fmt::format(", at step {}", c->step) : std::string());
+  setState(AgentState::kFailed, fmt::format("UAV id {} already flown by pid {} on {}", my_id_, c->pid, c->host));
+  return d;
 }
 
 std::optional<Decision> AgentSession::endDecision() {
@@ -118,9 +116,9 @@ Decision AgentSession::readiness(Now now) {
   // run in 4). Waited for at most plan_timeout_s once the endpoints are matched: a UAV whose
   // agent is lost sends none, and its id is then bound by the first plan after its tick, as before.
   std::string unbound;
-  if (ok && peers > 0 && self_.known()) {
+  if (ok && peers > 0 && origins_.self().known()) {
     for (int id : mission_.uav_ids)
-      if (id != my_id_ && plan_senders_.count(id) == 0) unbound += (unbound.empty() ? "" : ", ") + std::to_string(id);
+      if (id != my_id_ && !plan_senders_.bound(id)) unbound += (unbound.empty() ? "" : ", ") + std::to_string(id);
     if (unbound.empty() || (statuses_wait_since_ns_ >= 0 &&
                             now.steady_ns - statuses_wait_since_ns_ >= timeoutNs(mission_.plan_timeout_s))) {
       unbound.clear();

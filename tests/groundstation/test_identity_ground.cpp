@@ -78,7 +78,7 @@ TEST_F(GroundIdentity, BeforeStepZeroTheLowerKeyKeepsTheIdAsTheAgentsDecide) {
   ASSERT_TRUE(monitor.onStatus(statusFrom(2, AgentState::kPreparing, 8, 208), t));
   ASSERT_TRUE(monitor.onStatus(statusFrom(2, AgentState::kPreparing, 4, 204), t));  // lower: takes it
   EXPECT_FALSE(monitor.onStatus(statusFrom(2, AgentState::kFailed, 8, 208), t));    // the other gave way
-  EXPECT_EQ(monitor.uavs()[1].holder, key(4));
+  EXPECT_EQ(monitor.origins().holder(2), key(4));
   EXPECT_EQ(monitor.uavs()[1].pid, 204);
   ASSERT_EQ(monitor.refusedClaims().size(), 1u);
   EXPECT_EQ(monitor.refusedClaims()[0].who, key(8));
@@ -89,7 +89,7 @@ TEST_F(GroundIdentity, TheHoldersLostLivelinessReleasesTheIdForARejoin) {
   runningWithHolders();
   monitor.onLivelinessLost(2, key(2), t);
   ASSERT_TRUE(monitor.failure());  // a lost UAV still ends the run
-  EXPECT_FALSE(monitor.uavs()[1].held);
+  EXPECT_FALSE(monitor.origins().held(2));
 }
 
 TEST_F(GroundIdentity, StatusesWithoutAMissionDoNotBindAndAreNotWatched) {
@@ -97,7 +97,7 @@ TEST_F(GroundIdentity, StatusesWithoutAMissionDoNotBindAndAreNotWatched) {
   waiting.from = key(5);
   EXPECT_FALSE(monitor.onStatus(waiting, t));
   EXPECT_TRUE(monitor.uavs()[0].appeared);
-  EXPECT_FALSE(monitor.uavs()[0].held);
+  EXPECT_FALSE(monitor.origins().held(1));
 }
 
 TEST_F(GroundIdentity, ASecondGroundStationOfTheRunGivesWayBeforeStepZero) {

@@ -27,7 +27,7 @@ TEST_F(GroundOrigin, LockstepTelemetryAheadOfTheTickIsDroppedAndBindsNoId) {
   ready();
   expectTick(0);
   EXPECT_EQ(monitor.onTelemetry(forged(1, 3), t), Verdict::kInvalid);
-  EXPECT_NE(monitor.uavs()[0].holder, kForger);
+  EXPECT_NE(monitor.origins().holder(1), kForger);
   telemetryOf(0);  // the real agents' (no key) are taken
   ASSERT_EQ(monitor.rejectedWriters().size(), 1u);
   const RejectedWriter& w = monitor.rejectedWriters()[0];

@@ -81,7 +81,7 @@ TEST_F(RunMonitorStartup, AnotherRunsAgentIsIgnoredAndOneWithoutAMissionOnlyAppe
   // It appears, but claims nothing (it holds no mission yet): its liveliness is not watched.
   EXPECT_FALSE(monitor.onStatus(status(1, AgentState::kReady, 0), t));
   EXPECT_TRUE(monitor.uavs()[0].appeared);
-  EXPECT_FALSE(monitor.uavs()[0].held);
+  EXPECT_FALSE(monitor.origins().held(1));
   EXPECT_EQ(monitor.uavs()[0].state, AgentState::kWaitingMission);  // a state of no run yet
 }
 

@@ -71,7 +71,7 @@ TEST_F(RunMonitorRejoin, TheBarrierWaitsForALostUavThatRejoinsAndTheRunGoesOn) {
   // The restarted agent: a new participant, bound at once (the id was released).
   ASSERT_TRUE(monitor.onStatus(statusFrom(3, AgentState::kReady, 9), t));
   EXPECT_TRUE(noticed("UAV 3 rejoins (pid 903 on host"));
-  EXPECT_EQ(monitor.uavs()[2].holder, key(9));
+  EXPECT_EQ(monitor.origins().holder(3), key(9));
   EXPECT_EQ(next().kind, Kind::kRetick);  // the tick in flight again, for the agent that missed it
   EXPECT_EQ(next().kind, Kind::kWait);
   pass(0.6);

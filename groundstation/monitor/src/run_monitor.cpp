@@ -32,15 +32,7 @@ UavRecord* RunMonitor::find(int id) {
   return nullptr;
 }
 
-void RunMonitor::notice(Notice::Level level, std::string text) {
-  notices_.push_back({level, std::move(text)});
-}
-
-std::vector<Notice> RunMonitor::takeNotices() {
-  std::vector<Notice> out;
-  out.swap(notices_);
-  return out;
-}
+std::vector<Notice> RunMonitor::takeNotices() { return notices_.take(); }
 
 void RunMonitor::fail(const std::string& why, int lost_id) {
   if (failure_) return;  // the first problem is the reason; what follows is its consequence
@@ -58,50 +50,10 @@ void RunMonitor::invalid(int sender, const std::string& why, const char* kind) {
                        kind, sender >= 0 ? fmt::format(" from UAV {}", sender) : std::string(), why));
 }
 
-RefusedClaim& RunMonitor::refusal(const UavRecord& u, const SenderKey& from) {
-  for (RefusedClaim& r : refused_)
-    if (r.id == u.id && r.who == from) return r;
-  refused_.push_back({u.id, from, 0, {}, u.holder, 0});
-  return refused_.back();
-}
-
-// The first participant of this run to speak for a UAV holds it. Before step 0 two claimants
-// settle as the agents do among themselves (AgentSession): the lower key keeps the id, so that
-// ground station and agents agree on who flies it. From step 0 on the holder stays.
+// The first participant of this run to speak for a UAV holds it (GroundOrigins); before step 0
+// a lower key takes it over, as the agents settle it among themselves.
 bool RunMonitor::claim(UavRecord& u, const SenderKey& from, int pid, const std::string& host) {
-  if (!u.held || u.holder == from) {
-    if (!u.held)  // a participant refused while the id was held, now its holder (a rejoin)
-      refused_.erase(std::remove_if(refused_.begin(), refused_.end(),
-                                    [&](const RefusedClaim& r) { return r.id == u.id && r.who == from; }),
-                     refused_.end());
-    u.held = true;
-    u.holder = from;
-    return true;
-  }
-  if (phase_ == Phase::kStartup && from < u.holder) {
-    RefusedClaim& old = refusal(u, u.holder);
-    old.pid = u.pid;
-    old.host = u.host;
-    old.holder = from;
-    notice(Notice::Level::kWarn,
-           fmt::format("UAV {}: participant {} (pid {} on {}) and participant {} both claim it before step 0; "
-                       "the lower key, {}, keeps it",
-                       u.id, u.holder.text(), u.pid, u.host, from.text(), from.text()));
-    u.holder = from;
-    return true;
-  }
-  RefusedClaim& r = refusal(u, from);
-  if (pid != 0) {
-    r.pid = pid;
-    r.host = host;
-  }
-  if (r.samples++ == 0)
-    notice(Notice::Level::kWarn,
-           fmt::format("refused participant {}{} claiming UAV {}: it is flown by participant {} (pid {} on {}); "
-                       "its samples are dropped (counted, not logged)",
-                       from.text(), pid != 0 ? fmt::format(" (pid {} on {})", pid, host) : std::string(), u.id,
-                       u.holder.text(), u.pid, u.host));
-  return false;
+  return origins_.claim(u.id, from, {pid, host}, {u.pid, u.host}, phase_ == Phase::kStartup, notices_);
 }
 
 bool RunMonitor::onStatus(const StatusSample& s, Now now) {
@@ -113,7 +65,7 @@ bool RunMonitor::onStatus(const StatusSample& s, Now now) {
     return false;
   }
   // Without a mission yet an agent claims nothing; once the id is held, only its holder speaks.
-  if (s.run_id == 0 && u->held && u->holder != s.from) return false;
+  if (s.run_id == 0 && !origins_.speaksFor(u->id, s.from)) return false;
   if (s.run_id == run_id_ && !claim(*u, s.from, s.pid, s.host)) return false;
   if (s.run_id == run_id_ && u->lost && s.state != AgentState::kFailed && s.state != AgentState::kDone) {
     u->pid = s.pid;
@@ -142,9 +94,9 @@ bool RunMonitor::onStatus(const StatusSample& s, Now now) {
 
 void RunMonitor::onLivelinessLost(int id, const SenderKey& from, Now now) {
   UavRecord* u = find(id);
-  if (!u || (u->held && u->holder != from)) return;  // a refused claimant's loss changes nothing
+  if (!u || !origins_.speaksFor(id, from)) return;  // a refused claimant's loss changes nothing
   if (u->lost) return;                                // lost already (its silence)
-  u->held = false;
+  origins_.release(id);
   if (owes(*u))
     lose(*u,
          fmt::format("lost UAV {} (pid {} on {}): its DDS liveliness ended at step {}", u->id, u->pid, u->host,
@@ -153,7 +105,7 @@ void RunMonitor::onLivelinessLost(int id, const SenderKey& from, Now now) {
 }
 
 void RunMonitor::lose(UavRecord& u, const std::string& why, Now now) {
-  u.held = false;  // the way back in: a restarted agent binds the id again
+  origins_.release(u.id);  // the way back in: a restarted agent binds the id again
   if (config_.rejoin_timeout_s <= 0 || phase_ != Phase::kSteps) {
     fail(why, u.id);
     return;
@@ -180,7 +132,7 @@ void RunMonitor::rejoined(UavRecord& u, Now now) {
   tick_ns_ = now.steady_ns;  // lockstep: the step timeout counts from its return
   retick_ns_ = 0;            // repeat the tick in flight at once
   notice(Notice::Level::kInfo,
-         fmt::format("UAV {} rejoins (pid {} on {}, participant {})", u.id, u.pid, u.host, u.holder.text()));
+         fmt::format("UAV {} rejoins (pid {} on {}, participant {})", u.id, u.pid, u.host, origins_.holder(u.id).text()));
 }
 
 // Its first telemetry after an outage: the outage ends; the steps it skipped have no row.
@@ -260,10 +212,11 @@ RunMonitor::TelemetryVerdict RunMonitor::onTelemetry(TelemetrySample s, Now now)
   // not any agent's (taking it would shadow the real one when it comes, or bind the UAV id to
   // its writer before the agent speaks).
   if (k > newestStampAllowed(now)) {
-    rejectWriter(s.from, fmt::format("telemetry of UAV {}", s.id),
+    origins_.reject(s.from, fmt::format("telemetry of UAV {}", s.id),
                  config_.realtime ? fmt::format("step {} is ahead of the realtime clock's step {}", k,
                                                 newestStampAllowed(now) - 1)
-                                  : fmt::format("step {} is ahead of the lockstep step {}", k, cur_step_));
+                                  : fmt::format("step {} is ahead of the lockstep step {}", k, cur_step_),
+                     notices_);
     return TelemetryVerdict::kInvalid;
   }
   if (!claim(*u, s.from, 0, {})) return TelemetryVerdict::kRefused;
@@ -300,14 +253,6 @@ void RunMonitor::onChildExit(int id, int pid, const std::string& how, bool succe
 
 void RunMonitor::onStopSignal(const std::string& name) { fail(fmt::format("interrupted by {}", name)); }
 
-void RunMonitor::rejectWriter(const SenderKey& from, const std::string& topic, const std::string& reason) {
-  if (rejected_writers_.add(from, topic, reason))
-    notice(Notice::Level::kWarn,
-           fmt::format("dropped a sample from participant {} ({}): {} (further ones from this writer are counted, "
-                       "not logged)",
-                       from.text(), topic, reason));
-}
-
 // Lockstep: the tick out (resumed: the lost ground station may have ticked one step past its
 // log). Realtime: the step due by the clock, plus one for the hosts' clocks; none before step 0's
 // time is set.
@@ -320,12 +265,12 @@ std::int64_t RunMonitor::newestStampAllowed(Now now) const {
 
 void RunMonitor::onOtherGround(const SenderKey& who, const std::string& mission_id, bool after_ours) {
   if (after_ours) {
-    rejectWriter(who, "mission", fmt::format("a mission of run {} ('{}') written after this ground station's",
-                                             run_id_, mission_id));
+    origins_.reject(who, "mission",
+                     fmt::format("a mission of run {} ('{}') written after this ground station's", run_id_, mission_id),
+                     notices_);
     return;
   }
-  if (std::find(other_grounds_.begin(), other_grounds_.end(), who) != other_grounds_.end()) return;
-  other_grounds_.push_back(who);
+  if (!origins_.newOtherGround(who)) return;
   if (phase_ != Phase::kStartup) {
     notice(Notice::Level::kWarn,
            fmt::format("another ground station (participant {}, mission '{}') claims run {}: this one already "

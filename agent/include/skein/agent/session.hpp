@@ -23,6 +23,7 @@
 #include "skein/model/now.hpp"
 #include "skein/model/obstacle.hpp"
 #include "skein/model/reference.hpp"
+#include "skein/protocol/agent_identity.hpp"
 #include "skein/protocol/agent_state.hpp"
 #include "skein/protocol/notice.hpp"
 #include "skein/protocol/rejected_writers.hpp"
@@ -77,16 +78,6 @@ enum class EndReason {
   kGroundLost,       // the ground station's silence or lost liveliness
   kNotInMission,     // this agent's id is not in the mission
   kIdTaken,          // another participant already flies this agent's UAV id in its run
-};
-
-// Another participant's AgentStatus for this agent's own UAV id: someone else claims it.
-struct Claim {
-  SenderKey from;
-  std::uint64_t run_id = 0;
-  AgentState state = AgentState::kWaitingMission;
-  std::int64_t step = -1;  // its last step flown
-  int pid = 0;
-  std::string host;
 };
 
 struct Decision {
@@ -167,9 +158,9 @@ class AgentSession {
   // fell silent mid-run (not heard from for half the mission's heartbeat timeout): then the next
   // participant to speak for the run takes it over (a ground station restarted with --resume).
   // Unknown senders (all-zero keys) are not checked.
-  void expectGround(const SenderKey& ground) { expected_ground_ = ground; }
-  const SenderKey& ground() const { return ground_; }
-  const std::vector<RejectedWriter>& rejectedWriters() const { return rejected_.list(); }
+  void expectGround(const SenderKey& ground) { origins_.expectGround(ground); }
+  const SenderKey& ground() const { return origins_.ground(); }
+  const std::vector<RejectedWriter>& rejectedWriters() const { return origins_.rejected().list(); }
   // True when the tick is one of a step still to come, and the first of that step (its relayed
   // plans go to onPlan next; a tick repeated for a rejoining agent is taken once).
   bool onTick(TickSample tick, Now now);
@@ -220,16 +211,16 @@ class AgentSession {
   // is lower (the ground station settles such a start-up tie alike). After its first step it
   // keeps the id; the ground station refuses the other. The adapter passes its own key, the
   // claims (statuses of its id from other participants) and the loss of a claimant's writer.
-  void setSelf(const SenderKey& self) { self_ = self; }
+  void setSelf(const SenderKey& self) { origins_.setSelf(self); }
   bool watchesClaims() const { return !fatal_ && next_step_ == 0; }
-  void onClaim(const Claim& c);
+  void onClaim(const Claim& c) { origins_.onClaim(c); }
   // Another UAV's status in this run, before this agent's first step: its writer's participant
   // is the one whose plans count for that id (plans bind an id only when no status did; before
   // step 0 the lower key wins a tie, as the ground station decides; in lockstep a plan binds an id
   // only once its step was ticked). So an outsider's plan in a neighbour's name, however
   // plausibly stamped, cannot take the id before the real one's plans.
   void onPeerStatus(int id, const Claim& c);
-  void onClaimGone(const SenderKey& from) { claims_.erase(from); }
+  void onClaimGone(const SenderKey& from) { origins_.onClaimGone(from); }
   // The ground station's liveliness (alive writers of its tick topic).
   void onGroundLiveliness(int alive_count, Now now);
   // Hold window (--ground-timeout-s): a silent ground station is lost only after this long (at
@@ -262,15 +253,22 @@ class AgentSession {
   const SessionConfig& mission() const { return mission_; }
   std::int64_t nextStep() const { return next_step_; }
   bool stopReceived() const { return stop_reason_.has_value(); }
-  const SessionCounters& counters() const { return counters_; }
+  SessionCounters counters() const;
   const std::vector<Obstacle>& obstacles() const { return obstacles_; }
   AgentState state() const { return state_; }
 
  private:
   enum class Phase { kWaitingMission, kPreparing, kWaitingStart, kRunning, kFlushing, kFinished, kEnded };
   std::optional<Decision> endDecision();
-  void keepContender(int sender, const NeighbourPlan& plan, const SenderKey& from);
   void releasePlanSender(int id, const std::string& why);
+  // onPlan's parts: what is wrong with a plan (empty: nothing), and a plan taken.
+  std::string planFault(int sender, const NeighbourPlan& plan, const std::string& bad) const;
+  PlanVerdict accept(int sender, const NeighbourPlan& plan);
+  // Lockstep: the deferred plans of the steps ticked up to now.
+  void takeDeferredPlans(Now now);
+  // How long the run's ground station has been silent mid-run, if long enough for another one
+  // to take the run over (fromGround).
+  std::optional<double> groundSilentS(Now now) const;
   std::optional<Decision> idTaken();
   Decision readiness(Now now);
   Decision lockstepStep(Now now);
@@ -289,30 +287,20 @@ class AgentSession {
   // Origin checks (session_origin.cpp): true when the sample may be taken.
   bool fromGround(const SenderKey& from, const std::string& topic, Now now);
   bool stampInBounds(const NeighbourPlan& plan, const SenderKey& from, Now now);
-  void reject(const SenderKey& from, const std::string& topic, const std::string& reason);
+  void reject(const SenderKey& from, const std::string& topic, const std::string& reason) {
+    origins_.reject(from, topic, reason, notices_);
+  }
   std::int64_t timeoutNs(double s) const { return static_cast<std::int64_t>(s * 1e9); }
   double groundLossS() const { return std::max(mission_.heartbeat_timeout_s, ground_hold_s_); }
 
   int my_id_;
   std::optional<std::uint64_t> wanted_run_;
-  SenderKey self_;
-  std::optional<SenderKey> expected_ground_;  // --ground
-  SenderKey ground_;                          // the run's ground station (unknown: not checked)
-  RejectedWriters rejected_;
+  // Identity (common/protocol): the control plane's participant, the claims of this id, whose
+  // plans count for the others.
+  AgentOrigins origins_;
+  PlanSenders<NeighbourPlan> plan_senders_;
   std::int64_t newest_tick_ = -1;             // lockstep: the newest tick's step
   std::int64_t statuses_wait_since_ns_ = -1;  // readiness: since when the peers' statuses are awaited
-  std::map<SenderKey, Claim> claims_;
-  std::map<int, SenderKey> plan_senders_;  // per UAV id: the participant whose plans count
-  std::map<int, std::int64_t> holder_stamp_;  // per UAV id: the newest stamp of that participant's plans
-  struct Contender {
-    SenderKey from;
-    std::vector<NeighbourPlan> plans;  // its newest refused plans, oldest first
-  };
-  static constexpr std::size_t kContenderPlans = 8;  // the plan QoS's depth per UAV
-  std::map<int, Contender> contenders_;  // per UAV id: the newest participant refused for it
-  std::map<std::pair<int, SenderKey>, std::vector<NeighbourPlan>> deferred_;  // per id, participant
-  static constexpr std::size_t kDeferredSenders = 2 * 128;  // bounds deferred_ against a flood
-  void takeDeferredPlans(Now now);
   Phase phase_ = Phase::kWaitingMission;
   bool have_mission_ = false;
   SessionConfig mission_;
@@ -360,7 +348,7 @@ class AgentSession {
   SessionCounters counters_;
   std::set<std::string> logged_;  // "topic:sender" already logged as invalid
   std::set<std::uint64_t> ignored_missions_;
-  std::vector<Notice> notices_;
+  Notices notices_;
 };
 
 }  // namespace skein::agent

@@ -19,6 +19,7 @@
 #include "skein/eval/metrics.hpp"
 #include "skein/model/now.hpp"
 #include "skein/protocol/agent_state.hpp"
+#include "skein/protocol/ground_identity.hpp"
 #include "skein/protocol/notice.hpp"
 #include "skein/protocol/rejected_writers.hpp"
 #include "skein/protocol/sender_key.hpp"
@@ -132,10 +133,6 @@ struct UavRecord {
   std::vector<std::uint32_t> delivery_counts;
   std::uint64_t delivery_count = 0;
   double delivery_max_us = 0;
-  // The participant that flies this UAV in this run: bound at first contact (its first status
-  // or telemetry of this run), then the only one whose samples count for the id.
-  bool held = false;
-  SenderKey holder;
   // Lost and awaited back (rejoin_timeout_s > 0): since lost_ns; rejoining once a new holder
   // speaks for it, until its first telemetry.
   bool lost = false;
@@ -173,16 +170,6 @@ struct HeldSlot {
   std::int64_t from_step = 0;       // the first step flown by its neighbours on its held plan
   std::int64_t to_step = 0;         // the last one
   std::int64_t back_at_step = -1;   // its first telemetry of a later step (-1: never back)
-};
-
-// A participant refused because another one already flies the UAV id it claims.
-struct RefusedClaim {
-  int id = 0;
-  SenderKey who;
-  int pid = 0;  // from its status (0: only its telemetry was seen)
-  std::string host;
-  SenderKey holder;  // the one flying the id when it was refused
-  std::uint64_t samples = 0;  // its statuses and telemetry dropped
 };
 
 class RunMonitor {
@@ -273,10 +260,13 @@ class RunMonitor {
   const std::vector<double>& stepLatenciesUs() const { return round_trip_us_; }
   std::uint64_t invalidSamples() const { return invalid_samples_; }
   const std::map<std::string, std::uint64_t>& invalidBySource() const { return invalid_by_source_; }
-  const std::vector<RefusedClaim>& refusedClaims() const { return refused_; }
+  const std::vector<RefusedClaim>& refusedClaims() const { return origins_.refused(); }
+  // Who flies which UAV id: the participant bound at first contact (its first status or
+  // telemetry of this run), then the only one whose samples count for the id.
+  const GroundOrigins& origins() const { return origins_; }
   // Telemetry stamped ahead of the step in flight (lockstep: the tick out; realtime: the step due
   // by the clock, plus one), missions of this run written after ours: per writer and topic.
-  const std::vector<RejectedWriter>& rejectedWriters() const { return rejected_writers_.list(); }
+  const std::vector<RejectedWriter>& rejectedWriters() const { return origins_.rejected().list(); }
   // Every loss in the run, in order, and whether and when its UAV came back.
   const std::vector<Outage>& outages() const { return outages_; }
   // Every held slot of the run (realtime), in order.
@@ -309,11 +299,9 @@ class RunMonitor {
   void invalid(int sender, const std::string& why, const char* kind = "telemetry");
   // Binds `from` to u at first contact; false (counted, named once) when another holds it.
   bool claim(UavRecord& u, const SenderKey& from, int pid, const std::string& host);
-  RefusedClaim& refusal(const UavRecord& u, const SenderKey& from);
-  void rejectWriter(const SenderKey& from, const std::string& topic, const std::string& reason);
   // The newest step telemetry may be stamped with now (nullopt: no bound, a resumed start).
   std::int64_t newestStampAllowed(Now now) const;
-  void notice(Notice::Level level, std::string text);
+  void notice(Notice::Level level, std::string text) { notices_.add(level, std::move(text)); }
   UavRecord* find(int id);
   std::int64_t ns(double s) const { return static_cast<std::int64_t>(s * 1e9); }
   double periodS() const { return config_.dt_s / config_.time_scale; }
@@ -358,15 +346,13 @@ class RunMonitor {
   std::vector<double> round_trip_us_;  // lockstep: tick -> the step's last telemetry
   std::uint64_t invalid_samples_ = 0;
   std::map<std::string, std::uint64_t> invalid_by_source_;  // "telemetry:id", "status:id"
-  std::vector<RefusedClaim> refused_;
-  RejectedWriters rejected_writers_;
-  std::vector<SenderKey> other_grounds_;  // warned about
+  GroundOrigins origins_;
   std::vector<Outage> outages_;
   std::vector<int> hold_state_;         // kHoldState decisions due
   std::int64_t retick_ns_ = 0;          // lockstep: the last repeat of the tick in flight
   std::vector<std::int64_t> held_plan_step_;  // realtime, per roster index: its last held plan's step
   std::vector<HeldSlot> held_slots_;
-  std::vector<Notice> notices_;
+  Notices notices_;
 };
 
 }  // namespace skein::ground
