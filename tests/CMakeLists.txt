@@ -36,6 +36,7 @@ add_executable(skein_unit_tests
   groundstation/test_run_monitor_rejoin.cpp
   groundstation/test_run_monitor_hosts.cpp
   agent/test_agent_rejoin.cpp
+  protocol/test_identity.cpp
   uav/test_held_plan.cpp
   groundstation/test_process.cpp
   groundstation/test_run_files.cpp
