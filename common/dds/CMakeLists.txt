@@ -9,6 +9,7 @@
 #   signals      SIGINT/SIGTERM/SIGCHLD on a thread of their own
 #   paths        deploy/ files, the host name
 #   convert      skein::msg <-> common types, with validation of everything received
+#   text         utf8Prefix: what fits in a bounded string field
 #   topics, latency  topic and profile names; the plan-latency histogram of AgentStatus
 find_package(fastrtps REQUIRED)
 find_package(Threads REQUIRED)
@@ -22,6 +23,7 @@ add_library(skein_dds STATIC
   src/profiles.cpp
   src/security.cpp
   src/signals.cpp
+  src/text.cpp
   src/transport_check.cpp
   src/wakeup.cpp
 )

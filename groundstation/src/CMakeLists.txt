@@ -2,8 +2,8 @@ if(SKEIN_WITH_DDS)
   # The ground station (and, with --spawn, the local harness) of a distributed run.
   add_executable(skein-ground
     ground_main.cpp
-    ground_station.cpp
-    ground_station_io.cpp
+    ground_run.cpp
+    ground_run_io.cpp
     ground_spawn.cpp
     ground_resume.cpp
   )

@@ -1,7 +1,7 @@
 #pragma once
 // skein-ground's run: publishes the mission, the obstacle map, the reference every step and (in
 // lockstep) the tick; collects every UAV's telemetry; notices agents that never appear or are
-// lost. What it waits for and when the run ends is RunMonitor's (skein/ground/run_monitor.hpp);
+// lost. What it waits for and when the run ends is RunMonitor's (skein/monitor/run_monitor.hpp);
 // the math stays in common/ (ReferenceTrajectory, buildSummary, writeRunOutputs).
 #include <cstdint>
 #include <map>

@@ -182,8 +182,10 @@ msg::UavTelemetry toTelemetry(std::uint64_t run_id, const StepRecord& r, const A
   return m;
 }
 
-std::string fromTelemetry(const msg::UavTelemetry& m, std::int64_t steps, StepRecord& out,
-                          AgentCounters& counters) {
+namespace {
+
+// The first bad field of a telemetry sample (empty: none).
+std::string checkTelemetry(const msg::UavTelemetry& m, std::int64_t steps) {
   Check c("telemetry of UAV " + std::to_string(m.id()) + ": ");
   c.that(m.step() >= 0 && m.step() < steps, "step", m.step(),
          ("in [0, " + std::to_string(steps) + ")").c_str());
@@ -212,8 +214,10 @@ std::string fromTelemetry(const msg::UavTelemetry& m, std::int64_t steps, StepRe
          ("in [0, " + std::to_string(kMaxSafetyRows) + "]").c_str());
   c.that(std::isfinite(m.safety_violation_m()) && m.safety_violation_m() >= 0, "safety_violation_m",
          m.safety_violation_m(), "finite, >= 0");
-  if (!c.ok()) return c.error();
+  return c.error();
+}
 
+StepRecord recordOf(const msg::UavTelemetry& m) {
   StepRecord r;
   r.step = m.step();
   r.t_s = m.t_s();
@@ -235,7 +239,15 @@ std::string fromTelemetry(const msg::UavTelemetry& m, std::int64_t steps, StepRe
   r.safety_rows = m.safety_rows();
   r.safety_violation_m = m.safety_violation_m();
   r.safety_fallback = m.safety_fallback();
-  out = std::move(r);
+  return r;
+}
+
+}  // namespace
+
+std::string fromTelemetry(const msg::UavTelemetry& m, std::int64_t steps, StepRecord& out,
+                          AgentCounters& counters) {
+  if (std::string bad = checkTelemetry(m, steps); !bad.empty()) return bad;
+  out = recordOf(m);
   counters.solver_failures = m.solver_failures();
   counters.invalid_samples = m.invalid_samples();
   counters.dropped_plans = m.dropped_plans();
@@ -260,14 +272,6 @@ std::string planOfTelemetry(const msg::UavTelemetry& m, int horizon, std::int64_
   if (!bad.empty()) return "telemetry of UAV " + std::to_string(m.id()) + ": " + bad;
   out = std::move(p);
   return {};
-}
-
-std::string utf8Prefix(const std::string& text, std::size_t max_bytes) {
-  if (text.size() <= max_bytes) return text;
-  std::size_t n = max_bytes;
-  // Back to the first byte of the character that the cut would split (continuations: 10xxxxxx).
-  while (n > 0 && (static_cast<unsigned char>(text[n]) & 0xC0) == 0x80) --n;
-  return text.substr(0, n);
 }
 
 std::string checkStatus(const msg::AgentStatus& m) {

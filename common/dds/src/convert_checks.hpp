@@ -9,7 +9,7 @@
 #include <string>
 #include <type_traits>
 
-#include "skein/dds/convert.hpp"
+#include "skein/dds/text.hpp"
 #include "skein/scenario/scenario_ranges.hpp"  // isValidUtf8: what the JSON writers accept
 #include "skein/model/types.hpp"
 #include "skein.h"

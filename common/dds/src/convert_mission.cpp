@@ -53,7 +53,10 @@ std::string MissionInfo::rosterText() const {
   return s;
 }
 
-msg::Mission toMission(const Scenario& sc, const RunSettings& run) {
+namespace {
+
+// What a DDS mission cannot carry of the scenario and the run (std::invalid_argument).
+void checkMissionFits(const Scenario& sc, const RunSettings& run) {
   auto fail = [&](const std::string& what) {
     throw std::invalid_argument(sc.source_file + ": " + what);
   };
@@ -69,7 +72,12 @@ msg::Mission toMission(const Scenario& sc, const RunSettings& run) {
   if (sc.controller.horizon != sc.horizon || !sameBits(sc.controller.dt_s, sc.dt_s))
     fail("controller horizon/dt_s differ from the top-level horizon/dt_s");
   if (run.run_id == 0) throw std::invalid_argument("run_id must not be 0");
+}
 
+}  // namespace
+
+msg::Mission toMission(const Scenario& sc, const RunSettings& run) {
+  checkMissionFits(sc, run);
   msg::Mission m;
   m.run_id(run.run_id);
   setString(m.mission_id(), run.mission_id);

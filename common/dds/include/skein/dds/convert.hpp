@@ -14,6 +14,7 @@
 #include "skein/model/reference.hpp"
 #include "skein/scenario/scenario.hpp"
 #include "skein/uav/uav.hpp"
+#include "skein/dds/text.hpp"  // utf8Prefix, for the writers of bounded strings
 
 namespace skein::dds {
 
@@ -95,10 +96,6 @@ std::string planOfTelemetry(const msg::UavTelemetry& m, int horizon, std::int64_
 // latency histogram the summary (so must be the one layout, its counts adding up, its largest
 // latency finite).
 std::string checkStatus(const msg::AgentStatus& m);
-// The longest start of `text` of at most max_bytes that does not cut a UTF-8 character: what a
-// writer puts in a bounded string field (string<64>, string<128>), so that checkStatus and the
-// JSON writers take it.
-std::string utf8Prefix(const std::string& text, std::size_t max_bytes);
 
 // Every parameter of the table (params_table.hpp), exactly.
 msg::ControllerParams toController(const ControllerParams& p);

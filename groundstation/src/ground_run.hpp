@@ -2,7 +2,7 @@
 // skein-ground's DDS adapter (GroundStation::Impl): the entities of the run, every sample read
 // converted into a RunMonitor input, and the monitor's answers carried out (ticks, references,
 // obstacle maps, the stop). What is waited for and when the run ends is the monitor's.
-// ground_station_io.cpp: the entities, the samples in, the samples out; ground_station.cpp: the run.
+// ground_run_io.cpp: the entities, the samples in, the samples out; ground_run.cpp: the run.
 #include <chrono>
 #include <map>
 #include <memory>
@@ -66,7 +66,7 @@ class GroundStation::Impl {
   bool failed() const { return monitor_ && monitor_->failure().has_value(); }
   bool relayed() const { return run_.plan_exchange == dds::PlanExchange::kRelayed; }
 
-  // Set-up (ground_station_io.cpp): the run's settings, the mission (checked), the monitor, the
+  // Set-up (ground_run_io.cpp): the run's settings, the mission (checked), the monitor, the
   // entities, the first obstacle map and mission out.
   MonitorConfig monitorConfig() const;
   dds::RunSettings runSettings() const;
@@ -94,7 +94,7 @@ class GroundStation::Impl {
   void publishHeldState(int id);
   void publishHeldPlan(int id, std::int64_t k);
 
-  // The run (ground_station.cpp).
+  // The run (ground_run.cpp).
   // Carries out one of the monitor's answers other than wait / done / fail.
   void execute(const RunDecision& d);
   // In a reader listener, with the work lock. True when the main thread must look.

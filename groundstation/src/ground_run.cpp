@@ -1,4 +1,4 @@
-// skein-ground's run (ground_station_impl.hpp): the RunMonitor asked what to do next and its
+// skein-ground's run (ground_run.hpp): the RunMonitor asked what to do next and its
 // answers carried out, on the main thread or (lockstep) in the telemetry listener; then the stop,
 // the agents' final statuses and the result.
 #include "ground_station.hpp"
@@ -8,7 +8,7 @@
 
 #include <algorithm>
 
-#include "ground_station_impl.hpp"
+#include "ground_run.hpp"
 #include "skein/dds/latency.hpp"
 #include "skein/dds/paths.hpp"
 #include "skein/dds/security.hpp"

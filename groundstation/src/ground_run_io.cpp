@@ -1,4 +1,4 @@
-// skein-ground's DDS entities and samples (ground_station_impl.hpp): the set-up, the samples read,
+// skein-ground's DDS entities and samples (ground_run.hpp): the set-up, the samples read,
 // converted into RunMonitor inputs; the mission, obstacle maps, references, ticks and stop written.
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -6,7 +6,7 @@
 #include <csignal>
 #include <random>
 
-#include "ground_station_impl.hpp"
+#include "ground_run.hpp"
 #include "skein/dds/paths.hpp"
 #include "skein/dds/profiles.hpp"
 #include "skein/dds/topics.hpp"
