@@ -220,8 +220,8 @@ void AgentSession::onStopSignal(const std::string& name) {
 
 // Once the ground station's heartbeats count, only their silence decides: a DDS lease also
 // "ends" when this agent itself was paused or starved, and that is not a lost ground station.
-// Before that, lost liveliness counts only if it is not regained within heartbeat_timeout_s (50
-// agents starting on 2 cores starve the ground station's announcements for seconds).
+// Before that, lost liveliness counts only if it is not regained within heartbeat_timeout_s (a
+// loaded start-up can starve the ground station's announcements for seconds).
 // With a hold window (holdForGround) both limits are the window.
 void AgentSession::advance(Now now) {
   if (!have_mission_ || ground_lost_) return;

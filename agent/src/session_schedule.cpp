@@ -110,11 +110,9 @@ Decision AgentSession::readiness(Now now) {
   const bool map_held = have_obstacles_ && obstacle_revision_ >= mission_.obstacle_revision;
   bool ok = map_held && m.plan_readers >= peers && m.plan_writers >= peers && m.tick_writers >= 1 &&
              m.reference_writers >= 1 && m.telemetry_readers >= 1;
-  // Direct plans: the other UAVs' statuses bind their ids to their participants before step 0
-  // (onPeerStatus), so that no other participant's plan can take an id first (a phantom plan
-  // arriving between tick 0 and the real UAV's status did: DdsForgery.PhantomPlans... failed 1
-  // run in 4). Waited for at most plan_timeout_s once the endpoints are matched: a UAV whose
-  // agent is lost sends none, and its id is then bound by the first plan after its tick, as before.
+  // Direct plans: the other UAVs' statuses bind their ids before step 0 (onPeerStatus), so that
+  // no outsider's plan can take an id first. Waited for at most plan_timeout_s once matched: a
+  // lost agent sends none, and its id is then bound by the first plan after its tick.
   std::string unbound;
   if (ok && peers > 0 && origins_.self().known()) {
     for (int id : mission_.uav_ids)
@@ -272,7 +270,7 @@ StepInputs AgentSession::beginStep(std::int64_t k, Now now) {
   }
   StepInputs in;
   // Plans stamped <= k-1, in a fixed order; the rest wait for a later step. The two buffers
-  // swap, so both keep their capacity (a relayed tick brings N - 1 plans of ~0.5 kB each step).
+  // swap, so both keep their capacity (no allocation per step).
   in.plans.reserve(pending_.size());
   later_plans_.clear();
   for (NeighbourPlan& p : pending_) (p.step <= k - 1 ? in.plans : later_plans_).push_back(std::move(p));

@@ -182,7 +182,7 @@ class AgentSession {
   // realtime: the step due at `now` plus one) is nobody's yet: kRefused, counted as rejected, and
   // it binds no id. (now.system_ns 0: the realtime bound is not checked.)
   // Lockstep: a plan of a step not ticked yet, from a participant not yet holding the id (its
-  // status not seen either), is kDeferred: held (the newest kContenderPlans per participant and
+  // status not seen either), is kDeferred: held (the newest PlanSenders::kContenderPlans per participant and
   // id) and, when its step's tick comes, taken if the participant's status has bound the id by
   // then (else rejected: it binds nothing). A neighbour that got the tick first can solve and send
   // its plan before this agent's tick arrives; dropped, the plan would never come again.

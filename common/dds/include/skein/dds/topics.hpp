@@ -22,8 +22,7 @@ inline constexpr const char* kHeldStateTopic = "skein_held_state";
 // AgentStatus again, on a topic of each UAV id's own: what an agent watches for another one
 // claiming its id. A discovery server relates participants by topic name (not partition), so
 // agents reading skein_status would each be told of every other agent and exchange liveliness
-// with all of them (N^2 datagrams: 100 agents never started); on this topic only agents of the
-// same id meet.
+// with all of them (N^2 datagrams); on this topic only agents of the same id meet.
 inline std::string claimTopic(int uav_id) { return "skein_claim_uav" + std::to_string(uav_id); }
 
 // Every topic but the mission and the agents' status lives in its run's own DDS partition: two

@@ -11,7 +11,7 @@ namespace skein::dds {
 // The main thread sleeps on this; listeners, the signal thread and child watchers wake it.
 //
 // Inline work (lockstep's hot path): waking the main thread from Fast DDS's receive thread costs
-// a thread switch per sample (~0.3 ms on a loaded 2-core VM), so a reader listener may do the
+// a thread switch per sample, so a reader listener may do the
 // main thread's work itself. The work lock makes that safe: the main thread holds it (holdWork)
 // except while it sleeps in waitUntil, and a listener only try-locks it, runs the inline handler
 // and wakes the main thread only when the handler says so. A listener never blocks on the work
