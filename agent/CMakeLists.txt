@@ -10,6 +10,7 @@ add_library(skein_agent_session STATIC
   src/session.cpp
   src/session_origin.cpp
   src/session_schedule.cpp
+  src/ground_watch.cpp
 )
 add_library(skein::agent_session ALIAS skein_agent_session)
 target_include_directories(skein_agent_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

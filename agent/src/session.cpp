@@ -55,7 +55,7 @@ bool AgentSession::onMission(const SessionConfig& mission, Now now, const Sender
   mission_ = mission;
   have_mission_ = true;
   origins_.bindGround(from);
-  ground_heard_ns_ = now.steady_ns;
+  ground_watch_.start(mission.heartbeat_timeout_s, mission.realtime, now);
   return true;
 }
 
@@ -100,15 +100,8 @@ void AgentSession::onReference(std::uint64_t run_id, std::int64_t step, std::vec
 
 bool AgentSession::onTick(TickSample t, Now now) {
   if (!ofThisRun(t.run_id) || !fromGround(t.from, t.stop ? "stop tick" : "tick", now)) return false;
-  if (ground_silent_noticed_) {
-    ground_silent_noticed_ = false;
-    notice(Notice::Level::kInfo, fmt::format("the ground station is back after {:.1f} s: continuing at step {}",
-                                             static_cast<double>(now.steady_ns - ground_heard_ns_) * 1e-9,
-                                             next_step_));
-  }
-  ground_heard_ns_ = now.steady_ns;  // every tick is a sign of life (step -1: only that)
-  // Before READY the ground station may still be matching: its silence counts from then on.
-  if (state_ == AgentState::kRunning || state_ == AgentState::kReady) ground_heartbeats_ = true;
+  // Every tick is a sign of life (step -1: only that); its silence counts from READY on.
+  ground_watch_.onTick(now, state_ == AgentState::kRunning || state_ == AgentState::kReady, next_step_, notices_);
   if (t.stop) {
     if (!stop_reason_) stop_reason_ = t.stop_reason;
     return false;
@@ -205,47 +198,18 @@ void AgentSession::onPeerStatus(int id, const Claim& c) {
   plan_senders_.bindByStatus(id, c.from);
 }
 
-void AgentSession::onGroundLiveliness(int alive_count, Now now) {
-  if (alive_count > 0) {
-    ground_alive_seen_ = true;
-    ground_unalive_since_ns_.reset();
-  } else if (ground_alive_seen_ && !ground_unalive_since_ns_) {
-    ground_unalive_since_ns_ = now.steady_ns;
-  }
-}
+void AgentSession::onGroundLiveliness(int alive_count, Now now) { ground_watch_.onLiveliness(alive_count, now); }
 
 void AgentSession::onStopSignal(const std::string& name) {
   if (!stop_signal_) stop_signal_ = name;
 }
 
-// Once the ground station's heartbeats count, only their silence decides: a DDS lease also
-// "ends" when this agent itself was paused or starved, and that is not a lost ground station.
-// Before that, lost liveliness counts only if it is not regained within heartbeat_timeout_s (a
-// loaded start-up can starve the ground station's announcements for seconds).
-// With a hold window (holdForGround) both limits are the window.
 void AgentSession::advance(Now now) {
-  if (!have_mission_ || ground_lost_) return;
-  const std::int64_t timeout = timeoutNs(groundLossS());
-  if (ground_unalive_since_ns_ && !ground_heartbeats_ && now.steady_ns - *ground_unalive_since_ns_ > timeout) {
-    ground_lost_ = true;
-    lost_why_ = "its DDS liveliness ended";
-  } else if (ground_heartbeats_ && now.steady_ns - ground_heard_ns_ > timeout) {
-    ground_lost_ = true;
-    lost_why_ = fmt::format("not heard from for {} s", groundLossS());
-  } else if (ground_heartbeats_ && !ground_silent_noticed_ && ground_hold_s_ > mission_.heartbeat_timeout_s &&
-             now.steady_ns - ground_heard_ns_ > timeoutNs(mission_.heartbeat_timeout_s)) {
-    ground_silent_noticed_ = true;
-    const std::string what = mission_.realtime ? fmt::format("flying on by the clock from step {}", next_step_)
-                                               : fmt::format("holding at step {}", next_step_);
-    notice(Notice::Level::kWarn,
-           fmt::format("the ground station is silent for {} s: {} for up to {} s (--ground-timeout-s) for it "
-                       "or a ground station resuming the run",
-                       mission_.heartbeat_timeout_s, what, ground_hold_s_));
-  }
+  if (have_mission_) ground_watch_.advance(now, next_step_, notices_);
 }
 
 bool AgentSession::mustEnd() const {
-  return fatal_.has_value() || stop_signal_.has_value() || stop_reason_.has_value() || ground_lost_;
+  return fatal_.has_value() || stop_signal_.has_value() || stop_reason_.has_value() || ground_watch_.lost();
 }
 
 void AgentSession::setState(AgentState s, const std::string& reason) {

@@ -10,16 +10,8 @@
 
 namespace skein::agent {
 
-std::optional<double> AgentSession::groundSilentS(Now now) const {
-  // Three heartbeats missed (a --resume takes 2 s to speak); not before the run's heartbeats
-  // count: a slow start-up is no silence.
-  const std::int64_t silence_ns = timeoutNs(mission_.heartbeat_timeout_s / 2);
-  if (!ground_heartbeats_ || now.steady_ns <= 0 || now.steady_ns - ground_heard_ns_ <= silence_ns) return std::nullopt;
-  return static_cast<double>(now.steady_ns - ground_heard_ns_) * 1e-9;
-}
-
 bool AgentSession::fromGround(const SenderKey& from, const std::string& topic, Now now) {
-  return origins_.fromGround(from, topic, groundSilentS(now), notices_);
+  return origins_.fromGround(from, topic, ground_watch_.silentS(now), notices_);
 }
 
 bool AgentSession::stampInBounds(const NeighbourPlan& plan, const SenderKey& from, Now now) {

@@ -48,9 +48,9 @@ std::optional<Decision> AgentSession::endDecision() {
     if (allStepsRun()) return std::nullopt;
     d.end = EndReason::kStoppedByGround;
     d.message = fmt::format("the ground station stopped the run at step {}: {}", next_step_, *stop_reason_);
-  } else if (ground_lost_) {
+  } else if (ground_watch_.lost()) {
     d.end = EndReason::kGroundLost;
-    d.message = fmt::format("lost the ground station ({}) at step {}", lost_why_, next_step_);
+    d.message = fmt::format("lost the ground station ({}) at step {}", ground_watch_.lostWhy(), next_step_);
     setState(AgentState::kFailed, "ground station lost");
   } else {
     return std::nullopt;
@@ -74,7 +74,7 @@ Decision AgentSession::next(Now now) {
     phase_ = Phase::kFlushing;
     // A ground station lost after the last telemetry may be resumed within the hold window:
     // its stop is waited for that long (a lost one ends the wait, mustEnd()).
-    flush_deadline_ns_ = now.steady_ns + std::max(kFlushWaitNs, timeoutNs(ground_hold_s_));
+    flush_deadline_ns_ = now.steady_ns + std::max(kFlushWaitNs, timeoutNs(ground_watch_.holdS()));
     return Decision::of(Decision::Kind::kStepsDone);
   }
   if (auto end = endDecision()) {

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "skein/agent/ground_watch.hpp"
 #include "skein/controller/neighbour.hpp"
 #include "skein/model/now.hpp"
 #include "skein/model/obstacle.hpp"
@@ -226,7 +227,7 @@ class AgentSession {
   // Hold window (--ground-timeout-s): a silent ground station is lost only after this long (at
   // least the mission's heartbeat_timeout_s). Meanwhile a lockstep agent just waits for the next
   // tick, from whichever ground station sends it: one restarted with --resume takes the run up.
-  void holdForGround(double s) { ground_hold_s_ = s; }
+  void holdForGround(double s) { ground_watch_.hold(s); }
   void onStopSignal(const std::string& name);  // "SIGINT" / "SIGTERM"
   bool awaitsPeers() const { return phase_ == Phase::kPreparing; }
   void setMatching(const Matching& m) { matching_ = m; }
@@ -266,9 +267,6 @@ class AgentSession {
   PlanVerdict accept(int sender, const NeighbourPlan& plan);
   // Lockstep: the deferred plans of the steps ticked up to now.
   void takeDeferredPlans(Now now);
-  // How long the run's ground station has been silent mid-run, if long enough for another one
-  // to take the run over (fromGround).
-  std::optional<double> groundSilentS(Now now) const;
   std::optional<Decision> idTaken();
   Decision readiness(Now now);
   Decision lockstepStep(Now now);
@@ -291,7 +289,6 @@ class AgentSession {
     origins_.reject(from, topic, reason, notices_);
   }
   std::int64_t timeoutNs(double s) const { return static_cast<std::int64_t>(s * 1e9); }
-  double groundLossS() const { return std::max(mission_.heartbeat_timeout_s, ground_hold_s_); }
 
   int my_id_;
   std::optional<std::uint64_t> wanted_run_;
@@ -331,14 +328,7 @@ class AgentSession {
   std::string last_waiting_for_;
 
   // The ground station's liveliness and heartbeats (advance()).
-  bool ground_alive_seen_ = false;
-  std::optional<std::int64_t> ground_unalive_since_ns_;
-  bool ground_heartbeats_ = false;
-  std::int64_t ground_heard_ns_ = 0;
-  bool ground_lost_ = false;
-  std::string lost_why_;
-  double ground_hold_s_ = 0;            // holdForGround()
-  bool ground_silent_noticed_ = false;  // "holding" logged: the ground's return is logged too
+  GroundWatch ground_watch_;
 
   AgentState state_ = AgentState::kWaitingMission;
   std::string state_reason_;
