@@ -17,18 +17,14 @@ std::vector<Notice> AgentSession::takeNotices() { return notices_.take(); }
 
 SessionCounters AgentSession::counters() const {
   SessionCounters c = counters_;
+  c.invalid_samples = invalid_.total();
   c.refused_plans = plan_senders_.refused();
   c.rejected_samples = origins_.rejected().total();
   return c;
 }
 
 void AgentSession::invalid(const std::string& topic, int sender, const std::string& why) {
-  ++counters_.invalid_samples;
-  if (logged_.insert(topic + ":" + std::to_string(sender)).second)
-    notice(Notice::Level::kWarn,
-           fmt::format("dropped an invalid {} sample{}: {} (further ones from this sender are counted, "
-                       "not logged)",
-                       topic, sender >= 0 ? fmt::format(" from UAV {}", sender) : std::string(), why));
+  invalid_.add(topic, sender, why, notices_);
 }
 
 bool AgentSession::onMission(const SessionConfig& mission, Now now, const SenderKey& from) {

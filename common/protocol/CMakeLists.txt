@@ -6,6 +6,7 @@ add_library(skein_protocol STATIC
   src/rejected_writers.cpp
   src/agent_identity.cpp
   src/ground_identity.cpp
+  src/invalid_samples.cpp
 )
 add_library(skein::protocol ALIAS skein_protocol)
 target_include_directories(skein_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

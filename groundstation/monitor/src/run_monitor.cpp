@@ -42,12 +42,7 @@ void RunMonitor::fail(const std::string& why, int lost_id) {
 }
 
 void RunMonitor::invalid(int sender, const std::string& why, const char* kind) {
-  ++invalid_samples_;
-  if (++invalid_by_source_[fmt::format("{}:{}", kind, sender)] == 1)
-    notice(Notice::Level::kWarn,
-           fmt::format("dropped an invalid {} sample{}: {} (further ones from this sender are "
-                       "counted, not logged)",
-                       kind, sender >= 0 ? fmt::format(" from UAV {}", sender) : std::string(), why));
+  invalid_.add(kind, sender, why, notices_);
 }
 
 // The first participant of this run to speak for a UAV holds it (GroundOrigins); before step 0

@@ -26,6 +26,7 @@
 #include "skein/model/reference.hpp"
 #include "skein/protocol/agent_identity.hpp"
 #include "skein/protocol/agent_state.hpp"
+#include "skein/protocol/invalid_samples.hpp"
 #include "skein/protocol/notice.hpp"
 #include "skein/protocol/rejected_writers.hpp"
 #include "skein/protocol/sender_key.hpp"
@@ -336,7 +337,7 @@ class AgentSession {
   std::int64_t status_sent_ns_ = 0;
 
   SessionCounters counters_;
-  std::set<std::string> logged_;  // "topic:sender" already logged as invalid
+  InvalidSamples invalid_;
   std::set<std::uint64_t> ignored_missions_;
   Notices notices_;
 };

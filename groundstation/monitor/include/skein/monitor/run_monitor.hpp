@@ -20,6 +20,7 @@
 #include "skein/model/now.hpp"
 #include "skein/protocol/agent_state.hpp"
 #include "skein/protocol/ground_identity.hpp"
+#include "skein/protocol/invalid_samples.hpp"
 #include "skein/protocol/notice.hpp"
 #include "skein/protocol/rejected_writers.hpp"
 #include "skein/protocol/sender_key.hpp"
@@ -258,8 +259,8 @@ class RunMonitor {
   bool finalStatusesIn() const;
   const std::vector<UavRecord>& uavs() const { return uavs_; }
   const std::vector<double>& stepLatenciesUs() const { return round_trip_us_; }
-  std::uint64_t invalidSamples() const { return invalid_samples_; }
-  const std::map<std::string, std::uint64_t>& invalidBySource() const { return invalid_by_source_; }
+  std::uint64_t invalidSamples() const { return invalid_.total(); }
+  const std::map<std::string, std::uint64_t>& invalidBySource() const { return invalid_.bySource(); }
   const std::vector<RefusedClaim>& refusedClaims() const { return origins_.refused(); }
   // Who flies which UAV id: the participant bound at first contact (its first status or
   // telemetry of this run), then the only one whose samples count for the id.
@@ -344,8 +345,7 @@ class RunMonitor {
   // step_timeout_s after the steps began fails the run.
   bool resumedSilence(const UavRecord& u, Now now);
   std::vector<double> round_trip_us_;  // lockstep: tick -> the step's last telemetry
-  std::uint64_t invalid_samples_ = 0;
-  std::map<std::string, std::uint64_t> invalid_by_source_;  // "telemetry:id", "status:id"
+  InvalidSamples invalid_;
   GroundOrigins origins_;
   std::vector<Outage> outages_;
   std::vector<int> hold_state_;         // kHoldState decisions due
