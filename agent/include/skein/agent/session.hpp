@@ -152,14 +152,9 @@ class AgentSession {
                      const std::string& bad, const SenderKey& from = {}, Now now = {});
   void onReference(std::uint64_t run_id, std::int64_t step, std::vector<ReferencePoint> window,
                    const std::string& bad, const SenderKey& from = {}, Now now = {});
-  // Where the run's control plane (mission, obstacle map, reference, ticks and stop) comes from.
-  // Without DDS Security anybody on the domain may write it; the agent takes it from one
-  // participant only: the one given (--ground, the ground station's own GUID prefix when it
-  // spawns the agent), else the writer of the mission it took. Samples of the run from any other
-  // participant are dropped, counted per writer and named once, but when the bound ground station
-  // fell silent mid-run (not heard from for half the mission's heartbeat timeout): then the next
-  // participant to speak for the run takes it over (a ground station restarted with --resume).
-  // Unknown senders (all-zero keys) are not checked.
+  // The run's control plane (mission, obstacle map, reference, ticks, stop) is taken from one
+  // participant only: --ground, else the mission's writer; after half a heartbeat timeout of its
+  // silence mid-run, from the next one to speak (a --resume). AgentOrigins holds the rule.
   void expectGround(const SenderKey& ground) { origins_.expectGround(ground); }
   const SenderKey& ground() const { return origins_.ground(); }
   const std::vector<RejectedWriter>& rejectedWriters() const { return origins_.rejected().list(); }
@@ -173,30 +168,19 @@ class AgentSession {
   // True when taken (the adapter keeps that state); the held state is the ground station's.
   bool onResume(std::uint64_t run_id, std::int64_t last_step, const SenderKey& from = {}, Now now = {});
   enum class PlanVerdict { kIgnored, kInvalid, kRefused, kDeferred, kAccepted };
-  // kIgnored: another run's, or this agent's own. `from` (unknown for relayed plans, which the
-  // ground station checked): the first participant whose valid plan comes for an id holds it;
-  // valid plans for that id from another one are kRefused (counted, named once), unless the
-  // holder's newest plan is a heartbeat timeout of mission time older: it is gone, and the new
-  // one (a restarted agent of that UAV) holds the id from then on.
-  // held: the ground station's plan for a lost UAV (held_plan.hpp): used as the UAV's plan, and
-  // no claim on its id.
-  // A plan stamped after the step in flight (lockstep: the next step to run or the newest tick;
-  // realtime: the step due at `now` plus one) is nobody's yet: kRefused, counted as rejected, and
-  // it binds no id. (now.system_ns 0: the realtime bound is not checked.)
-  // Lockstep: a plan of a step not ticked yet, from a participant not yet holding the id (its
-  // status not seen either), is kDeferred: held (the newest PlanSenders::kContenderPlans per participant and
-  // id) and, when its step's tick comes, taken if the participant's status has bound the id by
-  // then (else rejected: it binds nothing). A neighbour that got the tick first can solve and send
-  // its plan before this agent's tick arrives; dropped, the plan would never come again.
+  // kIgnored: another run's, or this agent's own. `from`: unknown for relayed plans (the ground
+  // station checked them). held: the ground station's plan for a lost UAV (held_plan.hpp), no
+  // claim on its id. A plan stamped after the step in flight (lockstep: the next step or the
+  // newest tick; realtime: the step due at `now` plus one, unless now.system_ns is 0) is
+  // kRefused and binds nothing. Whose plans count, kRefused and kDeferred: PlanSenders
+  // (agent_identity.hpp); deferred, since a neighbour that got a tick first may send its plan
+  // before this agent's tick comes, and it would never come again.
   PlanVerdict onPlan(std::uint64_t run_id, int sender, const NeighbourPlan& plan, const std::string& bad,
                      const SenderKey& from = {}, bool held = false, Now now = {});
-  // A neighbour's UAV id is free again, and the next valid plan for it binds it: the ground
-  // station released it (onUavReleased: it found the UAV lost and republished its held state),
-  // or the participant holding it lost its plan writer's liveliness (onPlanWriterGone: Fast DDS
-  // reports a SIGKILLed one only at the end of its participant lease). This is how a restarted
-  // agent's plans are taken in lockstep, where mission time stands still while the barrier waits
-  // for it (the stale-holder rule of onPlan never fires). The refused plans of the newest other
-  // participant for such an id (sent before the release came) are taken then.
+  // A neighbour's UAV id is free again (the ground station released it with its held state, or
+  // its holder's plan writer is gone): the newest contender's refused plans are taken, and the
+  // next valid plan binds it. In lockstep mission time stands still while the barrier waits, so
+  // this, not the stale-holder rule, is how a restarted agent's plans are taken.
   void onUavReleased(std::uint64_t run_id, int id, const SenderKey& from = {}, Now now = {});
   void onPlanWriterGone(const SenderKey& from);
   // What the adapter checks on a sample's header before converting it: a sample these reject is
@@ -208,19 +192,14 @@ class AgentSession {
   bool takesPlan(std::uint64_t run_id, int sender) const { return ofThisRun(run_id) && sender != my_id_; }
   // The run id this agent's status carries: its mission's, else the one it was started for, else 0.
   std::uint64_t statusRunId() const { return have_mission_ ? mission_.run_id : wanted_run_.value_or(0); }
-  // Who flies which UAV id. Before its first step an agent gives its id up (kIdTaken) to a live
-  // participant claiming it in the same run that has flown a step, or, if neither has, whose key
-  // is lower (the ground station settles such a start-up tie alike). After its first step it
-  // keeps the id; the ground station refuses the other. The adapter passes its own key, the
-  // claims (statuses of its id from other participants) and the loss of a claimant's writer.
+  // Before its first step an agent gives its id up (kIdTaken) to a live claimant in its run that
+  // has flown a step or has the lower key (AgentOrigins::idTakenBy); after it, it keeps the id
+  // and the ground station refuses the other. The adapter passes its key, the claims and their loss.
   void setSelf(const SenderKey& self) { origins_.setSelf(self); }
   bool watchesClaims() const { return !fatal_ && next_step_ == 0; }
   void onClaim(const Claim& c) { origins_.onClaim(c); }
-  // Another UAV's status in this run, before this agent's first step: its writer's participant
-  // is the one whose plans count for that id (plans bind an id only when no status did; before
-  // step 0 the lower key wins a tie, as the ground station decides; in lockstep a plan binds an id
-  // only once its step was ticked). So an outsider's plan in a neighbour's name, however
-  // plausibly stamped, cannot take the id before the real one's plans.
+  // Another UAV's status in this run, before this agent's first step, binds its id to the
+  // writer (the lower key wins a tie), so that an outsider's plan in its name cannot take it first.
   void onPeerStatus(int id, const Claim& c);
   void onClaimGone(const SenderKey& from) { origins_.onClaimGone(from); }
   // The ground station's liveliness (alive writers of its tick topic).
