@@ -71,7 +71,7 @@ TEST_F(DdsRun, ASecondAgentClaimingAFlyingIdIsRefusedAndNamed) {
   Process impostor(agent(46, 3, {}, false), log("impostor"));
   const auto code = impostor.wait(60s);
   ASSERT_TRUE(code.has_value()) << impostor.output();
-  EXPECT_EQ(*code, 6) << impostor.output();  // kExitIdTaken
+  EXPECT_EQ(*code, 6) << impostor.output();  // kExitIdentityTaken
   EXPECT_NE(impostor.output().find("UAV id 3 is already flown"), std::string::npos) << impostor.output();
   EXPECT_TRUE(g.running()) << "the run ended before the impostor was refused: make it longer\n" << g.output();
   EXPECT_EQ(g.wait(150s), std::optional<int>(0)) << g.output();

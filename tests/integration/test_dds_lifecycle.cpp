@@ -120,7 +120,7 @@ TEST_F(DdsRun, AgentsNoticeALostGroundStation) {
   for (auto& a : agents) {
     const auto c = a->wait(30s);
     ASSERT_TRUE(c.has_value()) << a->output();
-    EXPECT_EQ(*c, 4) << a->output();  // kExitGroundLost
+    EXPECT_EQ(*c, 4) << a->output();  // kExitAgentGroundLost
   }
 }
 
