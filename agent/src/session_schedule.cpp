@@ -20,18 +20,16 @@ Decision AgentSession::wait(Now now, std::optional<std::int64_t> deadline_ns) co
 // lower key, keeps the id (session.hpp).
 std::optional<Decision> AgentSession::idTaken() {
   if (!have_mission_ || next_step_ > 0) return std::nullopt;
-  for (const auto& [key, c] : claims_) {
-    if (c.run_id != mission_.run_id || !(c.step >= 0 || key < self_)) continue;
-    Decision d = Decision::of(Decision::Kind::kEnd);
-    d.end = EndReason::kIdTaken;
-    d.message = fmt::format("UAV id {} is already flown in mission '{}' (run id {}) by participant {} (pid {} on "
-                            "{}){}: refusing to fly it twice",
-                            my_id_, mission_.mission_id, mission_.run_id, key.text(), c.pid, c.host,
-                            c.step >= 0 ? fmt::format(", at step {}", c.step) : std::string());
-    setState(AgentState::kFailed, fmt::format("UAV id {} already flown by pid {} on {}", my_id_, c.pid, c.host));
-    return d;
-  }
-  return std::nullopt;
+  const Claim* c = origins_.idTakenBy(mission_.run_id);
+  if (!c) return std::nullopt;
+  Decision d = Decision::of(Decision::Kind::kEnd);
+  d.end = EndReason::kIdTaken;
+  d.message = fmt::format("UAV id {} is already flown in mission '{}' (run id {}) by participant {} (pid {} on "
+                          "{}){}: refusing to fly it twice",
+                          my_id_, mission_.mission_id, mission_.run_id, c->from.text(), c->pid, c->host,
+                          c->step >= 0 ? fmt::format(", at step {}", c->step) : std::string());
+  setState(AgentState::kFailed, fmt::format("UAV id {} already flown by pid {} on {}", my_id_, c->pid, c->host));
+  return d;
 }
 
 std::optional<Decision> AgentSession::endDecision() {
@@ -50,9 +48,9 @@ std::optional<Decision> AgentSession::endDecision() {
     if (allStepsRun()) return std::nullopt;
     d.end = EndReason::kStoppedByGround;
     d.message = fmt::format("the ground station stopped the run at step {}: {}", next_step_, *stop_reason_);
-  } else if (ground_lost_) {
+  } else if (ground_watch_.lost()) {
     d.end = EndReason::kGroundLost;
-    d.message = fmt::format("lost the ground station ({}) at step {}", lost_why_, next_step_);
+    d.message = fmt::format("lost the ground station ({}) at step {}", ground_watch_.lostWhy(), next_step_);
     setState(AgentState::kFailed, "ground station lost");
   } else {
     return std::nullopt;
@@ -76,7 +74,7 @@ Decision AgentSession::next(Now now) {
     phase_ = Phase::kFlushing;
     // A ground station lost after the last telemetry may be resumed within the hold window:
     // its stop is waited for that long (a lost one ends the wait, mustEnd()).
-    flush_deadline_ns_ = now.steady_ns + std::max(kFlushWaitNs, timeoutNs(ground_hold_s_));
+    flush_deadline_ns_ = now.steady_ns + std::max(kFlushWaitNs, timeoutNs(ground_watch_.holdS()));
     return Decision::of(Decision::Kind::kStepsDone);
   }
   if (auto end = endDecision()) {
@@ -112,15 +110,13 @@ Decision AgentSession::readiness(Now now) {
   const bool map_held = have_obstacles_ && obstacle_revision_ >= mission_.obstacle_revision;
   bool ok = map_held && m.plan_readers >= peers && m.plan_writers >= peers && m.tick_writers >= 1 &&
              m.reference_writers >= 1 && m.telemetry_readers >= 1;
-  // Direct plans: the other UAVs' statuses bind their ids to their participants before step 0
-  // (onPeerStatus), so that no other participant's plan can take an id first (a phantom plan
-  // arriving between tick 0 and the real UAV's status did: DdsForgery.PhantomPlans... failed 1
-  // run in 4). Waited for at most plan_timeout_s once the endpoints are matched: a UAV whose
-  // agent is lost sends none, and its id is then bound by the first plan after its tick, as before.
+  // Direct plans: the other UAVs' statuses bind their ids before step 0 (onPeerStatus), so that
+  // no outsider's plan can take an id first. Waited for at most plan_timeout_s once matched: a
+  // lost agent sends none, and its id is then bound by the first plan after its tick.
   std::string unbound;
-  if (ok && peers > 0 && self_.known()) {
+  if (ok && peers > 0 && origins_.self().known()) {
     for (int id : mission_.uav_ids)
-      if (id != my_id_ && plan_senders_.count(id) == 0) unbound += (unbound.empty() ? "" : ", ") + std::to_string(id);
+      if (id != my_id_ && !plan_senders_.bound(id)) unbound += (unbound.empty() ? "" : ", ") + std::to_string(id);
     if (unbound.empty() || (statuses_wait_since_ns_ >= 0 &&
                             now.steady_ns - statuses_wait_since_ns_ >= timeoutNs(mission_.plan_timeout_s))) {
       unbound.clear();
@@ -274,7 +270,7 @@ StepInputs AgentSession::beginStep(std::int64_t k, Now now) {
   }
   StepInputs in;
   // Plans stamped <= k-1, in a fixed order; the rest wait for a later step. The two buffers
-  // swap, so both keep their capacity (a relayed tick brings N - 1 plans of ~0.5 kB each step).
+  // swap, so both keep their capacity (no allocation per step).
   in.plans.reserve(pending_.size());
   later_plans_.clear();
   for (NeighbourPlan& p : pending_) (p.step <= k - 1 ? in.plans : later_plans_).push_back(std::move(p));

@@ -19,10 +19,15 @@
 #include <string>
 #include <vector>
 
+#include "skein/agent/ground_watch.hpp"
 #include "skein/controller/neighbour.hpp"
 #include "skein/model/now.hpp"
 #include "skein/model/obstacle.hpp"
 #include "skein/model/reference.hpp"
+#include "skein/protocol/agent_identity.hpp"
+#include "skein/protocol/agent_state.hpp"
+#include "skein/protocol/invalid_samples.hpp"
+#include "skein/protocol/notice.hpp"
 #include "skein/protocol/rejected_writers.hpp"
 #include "skein/protocol/sender_key.hpp"
 
@@ -44,18 +49,9 @@ struct SessionConfig {
   std::uint32_t obstacle_revision = 1;  // the map revision the mission starts with
 };
 
-// The states the agent reports in its status (msg::AgentState).
-enum class AgentState { kWaitingMission, kPreparing, kReady, kRunning, kDone, kFailed };
-
 struct StatusUpdate {
   AgentState state;
   std::string reason;
-};
-
-// A line for the log: the adapter prints it as it is.
-struct Notice {
-  enum class Level { kInfo, kWarn } level;
-  std::string text;
 };
 
 // Endpoints of other participants matched with this agent's (readiness).
@@ -84,16 +80,6 @@ enum class EndReason {
   kGroundLost,       // the ground station's silence or lost liveliness
   kNotInMission,     // this agent's id is not in the mission
   kIdTaken,          // another participant already flies this agent's UAV id in its run
-};
-
-// Another participant's AgentStatus for this agent's own UAV id: someone else claims it.
-struct Claim {
-  SenderKey from;
-  std::uint64_t run_id = 0;
-  AgentState state = AgentState::kWaitingMission;
-  std::int64_t step = -1;  // its last step flown
-  int pid = 0;
-  std::string host;
 };
 
 struct Decision {
@@ -166,17 +152,12 @@ class AgentSession {
                      const std::string& bad, const SenderKey& from = {}, Now now = {});
   void onReference(std::uint64_t run_id, std::int64_t step, std::vector<ReferencePoint> window,
                    const std::string& bad, const SenderKey& from = {}, Now now = {});
-  // Where the run's control plane (mission, obstacle map, reference, ticks and stop) comes from.
-  // Without DDS Security anybody on the domain may write it; the agent takes it from one
-  // participant only: the one given (--ground, the ground station's own GUID prefix when it
-  // spawns the agent), else the writer of the mission it took. Samples of the run from any other
-  // participant are dropped, counted per writer and named once, but when the bound ground station
-  // fell silent mid-run (not heard from for half the mission's heartbeat timeout): then the next
-  // participant to speak for the run takes it over (a ground station restarted with --resume).
-  // Unknown senders (all-zero keys) are not checked.
-  void expectGround(const SenderKey& ground) { expected_ground_ = ground; }
-  const SenderKey& ground() const { return ground_; }
-  const std::vector<RejectedWriter>& rejectedWriters() const { return rejected_.list(); }
+  // The run's control plane (mission, obstacle map, reference, ticks, stop) is taken from one
+  // participant only: --ground, else the mission's writer; after half a heartbeat timeout of its
+  // silence mid-run, from the next one to speak (a --resume). AgentOrigins holds the rule.
+  void expectGround(const SenderKey& ground) { origins_.expectGround(ground); }
+  const SenderKey& ground() const { return origins_.ground(); }
+  const std::vector<RejectedWriter>& rejectedWriters() const { return origins_.rejected().list(); }
   // True when the tick is one of a step still to come, and the first of that step (its relayed
   // plans go to onPlan next; a tick repeated for a rejoining agent is taken once).
   bool onTick(TickSample tick, Now now);
@@ -187,30 +168,19 @@ class AgentSession {
   // True when taken (the adapter keeps that state); the held state is the ground station's.
   bool onResume(std::uint64_t run_id, std::int64_t last_step, const SenderKey& from = {}, Now now = {});
   enum class PlanVerdict { kIgnored, kInvalid, kRefused, kDeferred, kAccepted };
-  // kIgnored: another run's, or this agent's own. `from` (unknown for relayed plans, which the
-  // ground station checked): the first participant whose valid plan comes for an id holds it;
-  // valid plans for that id from another one are kRefused (counted, named once), unless the
-  // holder's newest plan is a heartbeat timeout of mission time older: it is gone, and the new
-  // one (a restarted agent of that UAV) holds the id from then on.
-  // held: the ground station's plan for a lost UAV (held_plan.hpp): used as the UAV's plan, and
-  // no claim on its id.
-  // A plan stamped after the step in flight (lockstep: the next step to run or the newest tick;
-  // realtime: the step due at `now` plus one) is nobody's yet: kRefused, counted as rejected, and
-  // it binds no id. (now.system_ns 0: the realtime bound is not checked.)
-  // Lockstep: a plan of a step not ticked yet, from a participant not yet holding the id (its
-  // status not seen either), is kDeferred: held (the newest kContenderPlans per participant and
-  // id) and, when its step's tick comes, taken if the participant's status has bound the id by
-  // then (else rejected: it binds nothing). A neighbour that got the tick first can solve and send
-  // its plan before this agent's tick arrives; dropped, the plan would never come again.
+  // kIgnored: another run's, or this agent's own. `from`: unknown for relayed plans (the ground
+  // station checked them). held: the ground station's plan for a lost UAV (held_plan.hpp), no
+  // claim on its id. A plan stamped after the step in flight (lockstep: the next step or the
+  // newest tick; realtime: the step due at `now` plus one, unless now.system_ns is 0) is
+  // kRefused and binds nothing. Whose plans count, kRefused and kDeferred: PlanSenders
+  // (agent_identity.hpp); deferred, since a neighbour that got a tick first may send its plan
+  // before this agent's tick comes, and it would never come again.
   PlanVerdict onPlan(std::uint64_t run_id, int sender, const NeighbourPlan& plan, const std::string& bad,
                      const SenderKey& from = {}, bool held = false, Now now = {});
-  // A neighbour's UAV id is free again, and the next valid plan for it binds it: the ground
-  // station released it (onUavReleased: it found the UAV lost and republished its held state),
-  // or the participant holding it lost its plan writer's liveliness (onPlanWriterGone: Fast DDS
-  // reports a SIGKILLed one only at the end of its participant lease). This is how a restarted
-  // agent's plans are taken in lockstep, where mission time stands still while the barrier waits
-  // for it (the stale-holder rule of onPlan never fires). The refused plans of the newest other
-  // participant for such an id (sent before the release came) are taken then.
+  // A neighbour's UAV id is free again (the ground station released it with its held state, or
+  // its holder's plan writer is gone): the newest contender's refused plans are taken, and the
+  // next valid plan binds it. In lockstep mission time stands still while the barrier waits, so
+  // this, not the stale-holder rule, is how a restarted agent's plans are taken.
   void onUavReleased(std::uint64_t run_id, int id, const SenderKey& from = {}, Now now = {});
   void onPlanWriterGone(const SenderKey& from);
   // What the adapter checks on a sample's header before converting it: a sample these reject is
@@ -222,27 +192,22 @@ class AgentSession {
   bool takesPlan(std::uint64_t run_id, int sender) const { return ofThisRun(run_id) && sender != my_id_; }
   // The run id this agent's status carries: its mission's, else the one it was started for, else 0.
   std::uint64_t statusRunId() const { return have_mission_ ? mission_.run_id : wanted_run_.value_or(0); }
-  // Who flies which UAV id. Before its first step an agent gives its id up (kIdTaken) to a live
-  // participant claiming it in the same run that has flown a step, or, if neither has, whose key
-  // is lower (the ground station settles such a start-up tie alike). After its first step it
-  // keeps the id; the ground station refuses the other. The adapter passes its own key, the
-  // claims (statuses of its id from other participants) and the loss of a claimant's writer.
-  void setSelf(const SenderKey& self) { self_ = self; }
+  // Before its first step an agent gives its id up (kIdTaken) to a live claimant in its run that
+  // has flown a step or has the lower key (AgentOrigins::idTakenBy); after it, it keeps the id
+  // and the ground station refuses the other. The adapter passes its key, the claims and their loss.
+  void setSelf(const SenderKey& self) { origins_.setSelf(self); }
   bool watchesClaims() const { return !fatal_ && next_step_ == 0; }
-  void onClaim(const Claim& c);
-  // Another UAV's status in this run, before this agent's first step: its writer's participant
-  // is the one whose plans count for that id (plans bind an id only when no status did; before
-  // step 0 the lower key wins a tie, as the ground station decides; in lockstep a plan binds an id
-  // only once its step was ticked). So an outsider's plan in a neighbour's name, however
-  // plausibly stamped, cannot take the id before the real one's plans.
+  void onClaim(const Claim& c) { origins_.onClaim(c); }
+  // Another UAV's status in this run, before this agent's first step, binds its id to the
+  // writer (the lower key wins a tie), so that an outsider's plan in its name cannot take it first.
   void onPeerStatus(int id, const Claim& c);
-  void onClaimGone(const SenderKey& from) { claims_.erase(from); }
+  void onClaimGone(const SenderKey& from) { origins_.onClaimGone(from); }
   // The ground station's liveliness (alive writers of its tick topic).
   void onGroundLiveliness(int alive_count, Now now);
   // Hold window (--ground-timeout-s): a silent ground station is lost only after this long (at
   // least the mission's heartbeat_timeout_s). Meanwhile a lockstep agent just waits for the next
   // tick, from whichever ground station sends it: one restarted with --resume takes the run up.
-  void holdForGround(double s) { ground_hold_s_ = s; }
+  void holdForGround(double s) { ground_watch_.hold(s); }
   void onStopSignal(const std::string& name);  // "SIGINT" / "SIGTERM"
   bool awaitsPeers() const { return phase_ == Phase::kPreparing; }
   void setMatching(const Matching& m) { matching_ = m; }
@@ -269,15 +234,19 @@ class AgentSession {
   const SessionConfig& mission() const { return mission_; }
   std::int64_t nextStep() const { return next_step_; }
   bool stopReceived() const { return stop_reason_.has_value(); }
-  const SessionCounters& counters() const { return counters_; }
+  SessionCounters counters() const;
   const std::vector<Obstacle>& obstacles() const { return obstacles_; }
   AgentState state() const { return state_; }
 
  private:
   enum class Phase { kWaitingMission, kPreparing, kWaitingStart, kRunning, kFlushing, kFinished, kEnded };
   std::optional<Decision> endDecision();
-  void keepContender(int sender, const NeighbourPlan& plan, const SenderKey& from);
   void releasePlanSender(int id, const std::string& why);
+  // onPlan's parts: what is wrong with a plan (empty: nothing), and a plan taken.
+  std::string planFault(int sender, const NeighbourPlan& plan, const std::string& bad) const;
+  PlanVerdict accept(int sender, const NeighbourPlan& plan);
+  // Lockstep: the deferred plans of the steps ticked up to now.
+  void takeDeferredPlans(Now now);
   std::optional<Decision> idTaken();
   Decision readiness(Now now);
   Decision lockstepStep(Now now);
@@ -296,30 +265,19 @@ class AgentSession {
   // Origin checks (session_origin.cpp): true when the sample may be taken.
   bool fromGround(const SenderKey& from, const std::string& topic, Now now);
   bool stampInBounds(const NeighbourPlan& plan, const SenderKey& from, Now now);
-  void reject(const SenderKey& from, const std::string& topic, const std::string& reason);
+  void reject(const SenderKey& from, const std::string& topic, const std::string& reason) {
+    origins_.reject(from, topic, reason, notices_);
+  }
   std::int64_t timeoutNs(double s) const { return static_cast<std::int64_t>(s * 1e9); }
-  double groundLossS() const { return std::max(mission_.heartbeat_timeout_s, ground_hold_s_); }
 
   int my_id_;
   std::optional<std::uint64_t> wanted_run_;
-  SenderKey self_;
-  std::optional<SenderKey> expected_ground_;  // --ground
-  SenderKey ground_;                          // the run's ground station (unknown: not checked)
-  RejectedWriters rejected_;
+  // Identity (common/protocol): the control plane's participant, the claims of this id, whose
+  // plans count for the others.
+  AgentOrigins origins_;
+  PlanSenders<NeighbourPlan> plan_senders_;
   std::int64_t newest_tick_ = -1;             // lockstep: the newest tick's step
   std::int64_t statuses_wait_since_ns_ = -1;  // readiness: since when the peers' statuses are awaited
-  std::map<SenderKey, Claim> claims_;
-  std::map<int, SenderKey> plan_senders_;  // per UAV id: the participant whose plans count
-  std::map<int, std::int64_t> holder_stamp_;  // per UAV id: the newest stamp of that participant's plans
-  struct Contender {
-    SenderKey from;
-    std::vector<NeighbourPlan> plans;  // its newest refused plans, oldest first
-  };
-  static constexpr std::size_t kContenderPlans = 8;  // the plan QoS's depth per UAV
-  std::map<int, Contender> contenders_;  // per UAV id: the newest participant refused for it
-  std::map<std::pair<int, SenderKey>, std::vector<NeighbourPlan>> deferred_;  // per id, participant
-  static constexpr std::size_t kDeferredSenders = 2 * 128;  // bounds deferred_ against a flood
-  void takeDeferredPlans(Now now);
   Phase phase_ = Phase::kWaitingMission;
   bool have_mission_ = false;
   SessionConfig mission_;
@@ -350,14 +308,7 @@ class AgentSession {
   std::string last_waiting_for_;
 
   // The ground station's liveliness and heartbeats (advance()).
-  bool ground_alive_seen_ = false;
-  std::optional<std::int64_t> ground_unalive_since_ns_;
-  bool ground_heartbeats_ = false;
-  std::int64_t ground_heard_ns_ = 0;
-  bool ground_lost_ = false;
-  std::string lost_why_;
-  double ground_hold_s_ = 0;            // holdForGround()
-  bool ground_silent_noticed_ = false;  // "holding" logged: the ground's return is logged too
+  GroundWatch ground_watch_;
 
   AgentState state_ = AgentState::kWaitingMission;
   std::string state_reason_;
@@ -365,9 +316,9 @@ class AgentSession {
   std::int64_t status_sent_ns_ = 0;
 
   SessionCounters counters_;
-  std::set<std::string> logged_;  // "topic:sender" already logged as invalid
+  InvalidSamples invalid_;
   std::set<std::uint64_t> ignored_missions_;
-  std::vector<Notice> notices_;
+  Notices notices_;
 };
 
 }  // namespace skein::agent

@@ -18,6 +18,10 @@
 
 #include "skein/eval/metrics.hpp"
 #include "skein/model/now.hpp"
+#include "skein/protocol/agent_state.hpp"
+#include "skein/protocol/ground_identity.hpp"
+#include "skein/protocol/invalid_samples.hpp"
+#include "skein/protocol/notice.hpp"
 #include "skein/protocol/rejected_writers.hpp"
 #include "skein/protocol/sender_key.hpp"
 
@@ -39,16 +43,12 @@ struct MonitorConfig {
   std::vector<std::int64_t> obstacle_update_steps;  // ascending: each map applies from its step
 };
 
-// The agents' states as their status reports them (msg::AgentState).
-enum class UavState { kWaitingMission, kPreparing, kReady, kRunning, kDone, kFailed };
-const char* uavStateName(UavState s);  // "matching its peers", ...
-
 // An AgentStatus as received.
 struct StatusSample {
   SenderKey from;  // the participant that wrote it
   int id = 0;
   std::uint64_t run_id = 0;  // 0: the agent holds no mission yet
-  UavState state = UavState::kWaitingMission;
+  AgentState state = AgentState::kWaitingMission;
   std::string reason;
   std::int64_t step = -1;
   int pid = 0;
@@ -83,11 +83,6 @@ struct GroundMatching {
   int tick_readers = 0;
   int reference_readers = 0;
   int telemetry_writers = 0;
-};
-
-struct MonitorNotice {
-  enum class Level { kInfo, kWarn, kError } level;
-  std::string text;
 };
 
 struct RunDecision {
@@ -126,7 +121,7 @@ struct RunFailure {
 struct UavRecord {
   int id = 0;
   bool appeared = false;
-  UavState state = UavState::kWaitingMission;
+  AgentState state = AgentState::kWaitingMission;
   std::string reason;
   int pid = 0;
   std::string host;
@@ -139,10 +134,6 @@ struct UavRecord {
   std::vector<std::uint32_t> delivery_counts;
   std::uint64_t delivery_count = 0;
   double delivery_max_us = 0;
-  // The participant that flies this UAV in this run: bound at first contact (its first status
-  // or telemetry of this run), then the only one whose samples count for the id.
-  bool held = false;
-  SenderKey holder;
   // Lost and awaited back (rejoin_timeout_s > 0): since lost_ns; rejoining once a new holder
   // speaks for it, until its first telemetry.
   bool lost = false;
@@ -180,16 +171,6 @@ struct HeldSlot {
   std::int64_t from_step = 0;       // the first step flown by its neighbours on its held plan
   std::int64_t to_step = 0;         // the last one
   std::int64_t back_at_step = -1;   // its first telemetry of a later step (-1: never back)
-};
-
-// A participant refused because another one already flies the UAV id it claims.
-struct RefusedClaim {
-  int id = 0;
-  SenderKey who;
-  int pid = 0;  // from its status (0: only its telemetry was seen)
-  std::string host;
-  SenderKey holder;  // the one flying the id when it was refused
-  std::uint64_t samples = 0;  // its statuses and telemetry dropped
 };
 
 class RunMonitor {
@@ -262,7 +243,7 @@ class RunMonitor {
   RunDecision next(Now now);
   // Our heartbeat is due (no tick went out for a sixth of the heartbeat timeout); marks it sent.
   bool takeHeartbeat(Now now);
-  std::vector<MonitorNotice> takeNotices();
+  std::vector<Notice> takeNotices();
 
   const std::optional<RunFailure>& failure() const { return failure_; }
   bool running() const { return phase_ != Phase::kStartup; }
@@ -278,12 +259,15 @@ class RunMonitor {
   bool finalStatusesIn() const;
   const std::vector<UavRecord>& uavs() const { return uavs_; }
   const std::vector<double>& stepLatenciesUs() const { return round_trip_us_; }
-  std::uint64_t invalidSamples() const { return invalid_samples_; }
-  const std::map<std::string, std::uint64_t>& invalidBySource() const { return invalid_by_source_; }
-  const std::vector<RefusedClaim>& refusedClaims() const { return refused_; }
+  std::uint64_t invalidSamples() const { return invalid_.total(); }
+  const std::map<std::string, std::uint64_t>& invalidBySource() const { return invalid_.bySource(); }
+  const std::vector<RefusedClaim>& refusedClaims() const { return origins_.refused(); }
+  // Who flies which UAV id: the participant bound at first contact (its first status or
+  // telemetry of this run), then the only one whose samples count for the id.
+  const GroundOrigins& origins() const { return origins_; }
   // Telemetry stamped ahead of the step in flight (lockstep: the tick out; realtime: the step due
   // by the clock, plus one), missions of this run written after ours: per writer and topic.
-  const std::vector<RejectedWriter>& rejectedWriters() const { return rejected_writers_.list(); }
+  const std::vector<RejectedWriter>& rejectedWriters() const { return origins_.rejected().list(); }
   // Every loss in the run, in order, and whether and when its UAV came back.
   const std::vector<Outage>& outages() const { return outages_; }
   // Every held slot of the run (realtime), in order.
@@ -316,11 +300,9 @@ class RunMonitor {
   void invalid(int sender, const std::string& why, const char* kind = "telemetry");
   // Binds `from` to u at first contact; false (counted, named once) when another holds it.
   bool claim(UavRecord& u, const SenderKey& from, int pid, const std::string& host);
-  RefusedClaim& refusal(const UavRecord& u, const SenderKey& from);
-  void rejectWriter(const SenderKey& from, const std::string& topic, const std::string& reason);
   // The newest step telemetry may be stamped with now (nullopt: no bound, a resumed start).
   std::int64_t newestStampAllowed(Now now) const;
-  void notice(MonitorNotice::Level level, std::string text);
+  void notice(Notice::Level level, std::string text) { notices_.add(level, std::move(text)); }
   UavRecord* find(int id);
   std::int64_t ns(double s) const { return static_cast<std::int64_t>(s * 1e9); }
   double periodS() const { return config_.dt_s / config_.time_scale; }
@@ -363,17 +345,14 @@ class RunMonitor {
   // step_timeout_s after the steps began fails the run.
   bool resumedSilence(const UavRecord& u, Now now);
   std::vector<double> round_trip_us_;  // lockstep: tick -> the step's last telemetry
-  std::uint64_t invalid_samples_ = 0;
-  std::map<std::string, std::uint64_t> invalid_by_source_;  // "telemetry:id", "status:id"
-  std::vector<RefusedClaim> refused_;
-  RejectedWriters rejected_writers_;
-  std::vector<SenderKey> other_grounds_;  // warned about
+  InvalidSamples invalid_;
+  GroundOrigins origins_;
   std::vector<Outage> outages_;
   std::vector<int> hold_state_;         // kHoldState decisions due
   std::int64_t retick_ns_ = 0;          // lockstep: the last repeat of the tick in flight
   std::vector<std::int64_t> held_plan_step_;  // realtime, per roster index: its last held plan's step
   std::vector<HeldSlot> held_slots_;
-  std::vector<MonitorNotice> notices_;
+  Notices notices_;
 };
 
 }  // namespace skein::ground
