@@ -168,8 +168,8 @@ void Agent::takeHeldState(Now t) {
     msg::UavPlan plan;
     NeighbourPlan held_plan;
     std::string bad = fromTelemetry(m, mission_.steps, record, ignored);
-    if (bad.empty()) bad = planOfTelemetry(m, mission_.controller.planSteps(), 0, plan);
-    if (bad.empty()) bad = fromPlan(plan, mission_.controller.planSteps(), held_plan);
+    if (bad.empty()) bad = planOfTelemetry(m, mission_.controller.planLength(), 0, plan);
+    if (bad.empty()) bad = fromPlan(plan, mission_.controller.planLength(), held_plan);
     if (!bad.empty()) {
       session_.invalid("held state", m.id(), bad);
       continue;
@@ -221,7 +221,7 @@ void Agent::handlePlan(const msg::UavPlan& m, std::int64_t source_ns, std::int64
   // Another run's or our own (every relayed tick carries it): dropped before it is converted.
   if (!session_.takesPlan(m.run_id(), m.id())) return;
   NeighbourPlan plan;
-  const std::string bad = fromPlan(m, mission_.controller.planSteps(), plan);
+  const std::string bad = fromPlan(m, mission_.controller.planLength(), plan);
   const auto verdict = session_.onPlan(m.run_id(), m.id(), plan, bad, from, m.held(), now);
   if (verdict == AgentSession::PlanVerdict::kIgnored || verdict == AgentSession::PlanVerdict::kRefused ||
       verdict == AgentSession::PlanVerdict::kDeferred)

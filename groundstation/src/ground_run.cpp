@@ -132,7 +132,7 @@ void GroundStation::Impl::heldStatesFromLog() {
   const std::int64_t sent_ns = readClocks().system_ns;
   for (const auto& [id, r] : last) {
     NeighbourPlan plan =
-        planFromState(id, r->step, r->state, r->command, model, sc_.dt_s, c.solver.plant_substeps, c.planSteps());
+        planFromState(id, r->step, r->state, r->command, model, sc_.dt_s, c.solver.plant_substeps, c.planLength());
     plan.distance_error_m = r->distance_error_m;  // the telemetry's plan is the row's
     plan.obstacle_active = r->obstacle_active;
     last_telemetry_[id] = toTelemetry(run_.run_id, *r, AgentCounters{}, plan);

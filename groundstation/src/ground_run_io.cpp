@@ -236,7 +236,7 @@ void GroundStation::Impl::takeStatuses(Now t) {
 }
 
 void GroundStation::Impl::takeTelemetry(Now t) {
-  const int horizon = sc_.controller.planSteps();
+  const int plan_length = sc_.controller.planLength();
   for (auto& item : io_.telemetry_in.drain()) {
     const msg::UavTelemetry& m = item.sample;
     if (m.run_id() != run_.run_id) continue;  // another run's (the monitor would ignore it too)
@@ -248,7 +248,7 @@ void GroundStation::Impl::takeTelemetry(Now t) {
     s.bad = fromTelemetry(m, steps(), s.record, c);
     // The plan it carries is checked in every run (a sample with a bad plan is a bad sample).
     msg::UavPlan plan;
-    if (s.bad.empty()) s.bad = planOfTelemetry(m, horizon, item.source_ns, plan);
+    if (s.bad.empty()) s.bad = planOfTelemetry(m, plan_length, item.source_ns, plan);
     if (s.bad.empty()) s.bad = io_.participant->speakerMismatch(item.publication, m.id());
     // A duplicate's plan too: resumed, the first tick relays the plans of a step in log.csv.
     const RunMonitor::TelemetryVerdict v = monitor_->onTelemetry(std::move(s), t);
@@ -311,14 +311,14 @@ void GroundStation::Impl::publishObstacleUpdate(const ObstacleUpdate& up) {
 }
 
 void GroundStation::Impl::publishReference(std::int64_t k) {
-  reference_.window(k, sc_.horizon, sc_.dt_s, window_);
+  reference_.window(k, sc_.controller.horizon, sc_.dt_s, window_);
   msg::ReferenceWindow w = toReferenceWindow(run_.run_id, k, window_);
   io_.reference_w->write(&w);
 }
 
 // Lockstep step k: the tick, which carries the reference and (relayed) the plans of step k - 1.
 void GroundStation::Impl::publishTick(const RunDecision& d) {
-  reference_.window(d.step, sc_.horizon, sc_.dt_s, window_);
+  reference_.window(d.step, sc_.controller.horizon, sc_.dt_s, window_);
   msg::StepTick tick;
   tick.run_id(run_.run_id);
   tick.step(d.step);
@@ -351,10 +351,10 @@ void GroundStation::Impl::publishHeldState(int id) {
 void GroundStation::Impl::publishHeldPlan(int id, std::int64_t k) {
   const auto it = last_telemetry_.find(id);
   if (!io_.plan_w || it == last_telemetry_.end()) return;
-  const int horizon = sc_.controller.planSteps();
+  const int plan_length = sc_.controller.planLength();
   msg::UavPlan last;
   NeighbourPlan plan;
-  if (!planOfTelemetry(it->second, horizon, 0, last).empty() || !fromPlan(last, horizon, plan).empty()) return;
+  if (!planOfTelemetry(it->second, plan_length, 0, last).empty() || !fromPlan(last, plan_length, plan).empty()) return;
   const auto now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                           std::chrono::system_clock::now().time_since_epoch()).count();
   msg::UavPlan held = toPlan(run_.run_id, heldPlan(plan, k), now_ns);

@@ -18,7 +18,7 @@ class NeighbourPlanTest : public ::testing::Test {
     NeighbourPlan p;
     p.id = id;
     p.step = stamp;
-    p.horizon = kN;
+    p.plan_length = kN;
     for (int s = 0; s <= kN; ++s) {
       const double t = static_cast<double>(stamp + s);
       p.positions[s] = Position(75.0 * t, s > 3 ? 10.0 * (s - 3) : 0.0);
@@ -146,7 +146,7 @@ TEST_F(NeighbourPlanTest, CheckPlanRejectsNonFiniteAndOutOfRange) {
   bad = plan(3);
   bad.positions[0].y() = 1e12;
   EXPECT_NE(checkPlan(bad, kN), "");
-  EXPECT_NE(checkPlan(plan(3), 7), "");  // wrong horizon
+  EXPECT_NE(checkPlan(plan(3), 7), "");  // wrong plan length
 }
 
 // The interaction-range filter: mayInteract on a clear fixture.
@@ -160,7 +160,7 @@ class InteractionRangeTest : public ::testing::Test {
     NeighbourPlan p;
     p.id = 2;
     p.step = stamp;
-    p.horizon = kN;
+    p.plan_length = kN;
     for (int s = 0; s <= kN; ++s) p.positions[s] = Position(75.0 * static_cast<double>(stamp + s), 0);
     return p;
   }
@@ -216,7 +216,7 @@ TEST_F(InteractionRangeTest, ExcludedNeighboursNeverComeWithinRangeOverTheHorizo
   for (int trial = 0; trial < 20000; ++trial) {
     NeighbourPlan p;
     p.id = 3;
-    p.horizon = kN;
+    p.plan_length = kN;
     p.step = 100;
     Position x(0, 0);
     for (int s = 0; s <= kN; ++s) {

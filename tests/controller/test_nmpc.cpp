@@ -285,8 +285,8 @@ TEST(UavAgentCoreTest, InvalidPlansAreDroppedAndCounted) {
   NeighbourPlan p;
   p.id = 2;
   p.step = 0;
-  p.horizon = params.planSteps();
-  for (int s = 0; s <= params.planSteps(); ++s) p.positions[s] = Position(100.0 * s, 500);
+  p.plan_length = params.planLength();
+  for (int s = 0; s <= params.planLength(); ++s) p.positions[s] = Position(100.0 * s, 500);
   EXPECT_EQ(uav.receivePlan(p), PlanReceipt::kAccepted);
   p.step = 1;
   p.positions[3].x() = std::numeric_limits<double>::infinity();

@@ -105,7 +105,7 @@ StepAllocations flyCounting(Scenario sc, AvoidanceMode mode, int steps, int warm
   std::vector<ReferencePoint> window;
   StepAllocations a;
   for (int k = 0; k < std::min(steps, sc.steps()); ++k) {
-    reference.window(k, sc.horizon, sc.dt_s, window);
+    reference.window(k, sc.controller.horizon, sc.dt_s, window);
     const bool counted = k >= warmup;
     for (auto& uav : uavs) {
       long n = 0;

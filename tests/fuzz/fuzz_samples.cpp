@@ -67,9 +67,9 @@ void fuzzObstacles(const std::uint8_t* d, std::size_t n) {
 void fuzzPlan(const std::uint8_t* d, std::size_t n) {
   msg::UavPlan m;
   NeighbourPlan plan;
-  if (!deserialize<msg::UavPlanPubSubType>(d, n, m) || !dds::fromPlan(m, g_context->plan_steps, plan).empty())
+  if (!deserialize<msg::UavPlanPubSubType>(d, n, m) || !dds::fromPlan(m, g_context->plan_length, plan).empty())
     return;
-  requirePlan(plan, g_context->plan_steps);
+  requirePlan(plan, g_context->plan_length);
 }
 
 // As the agent takes a tick: its reference window and every relayed plan.
@@ -85,7 +85,7 @@ void fuzzTick(const std::uint8_t* d, std::size_t n) {
     requireWindow(window, g_context->horizon);
   for (const msg::UavPlan& p : m.plans()) {
     NeighbourPlan plan;
-    if (dds::fromPlan(p, g_context->plan_steps, plan).empty()) requirePlan(plan, g_context->plan_steps);
+    if (dds::fromPlan(p, g_context->plan_length, plan).empty()) requirePlan(plan, g_context->plan_length);
   }
 }
 
@@ -98,10 +98,10 @@ void fuzzTelemetry(const std::uint8_t* d, std::size_t n) {
     return;
   requireRecord(r, g_context->steps);
   msg::UavPlan relayed;
-  if (!dds::planOfTelemetry(m, g_context->plan_steps, 0, relayed).empty()) return;
+  if (!dds::planOfTelemetry(m, g_context->plan_length, 0, relayed).empty()) return;
   NeighbourPlan plan;
-  SKEIN_FUZZ_REQUIRE(dds::fromPlan(relayed, g_context->plan_steps, plan).empty(), "a relayed plan is a valid plan");
-  requirePlan(plan, g_context->plan_steps);
+  SKEIN_FUZZ_REQUIRE(dds::fromPlan(relayed, g_context->plan_length, plan).empty(), "a relayed plan is a valid plan");
+  requirePlan(plan, g_context->plan_length);
   // As a held state (skein_held_state, the same type): a restarted agent resumes on the plan's
   // continuation, which must stay finite however long the UAV was away.
   const ControllerParams& p = g_context->scenario.controller;

@@ -54,7 +54,6 @@ void requireAccepted(const skein::Scenario& sc) {
   requireFinite(sc.delay.drop_probability, "delay drop_probability");
   SKEIN_FUZZ_REQUIRE(sc.delay.min_steps >= 0 && sc.delay.min_steps <= sc.delay.max_steps, "delay steps ordered");
   for (const skein::ParamSpec& p : skein::kControllerParams) requireFinite(p.get(sc.controller), p.key);
-  SKEIN_FUZZ_REQUIRE(sc.controller.horizon == sc.horizon, "controller horizon is the top-level one");
 }
 
 }  // namespace

@@ -33,8 +33,8 @@ NeighbourPlan planOf(const SampleContext& c, const UavSpec& u, std::int64_t step
   NeighbourPlan p;
   p.id = u.id;
   p.step = step;
-  p.horizon = c.plan_steps;
-  for (int s = 0; s <= p.horizon; ++s)
+  p.plan_length = c.plan_length;
+  for (int s = 0; s <= p.plan_length; ++s)
     p.positions[s] = Position(u.initial.x_m + s * 10.0, u.initial.y_m + s * 70.0);
   p.distance_error_m = 12.5;
   return p;
@@ -80,7 +80,7 @@ void writeHeld(const std::filesystem::path& dir, const SampleContext& c, std::ui
   StepRecord turning = recordOf(u, 40, c.scenario.dt_s);  // held state in a turn at the roll bound
   turning.command << c.scenario.controller.bounds.speed_max_mps, c.scenario.controller.bounds.roll_max_rad;
   NeighbourPlan arc = last;
-  for (int s = 0; s <= arc.horizon; ++s)
+  for (int s = 0; s <= arc.plan_length; ++s)
     arc.positions[s] = Position(u.initial.x_m + 300 * std::sin(0.2 * s), u.initial.y_m + 300 * std::cos(0.2 * s));
   write<msg::UavTelemetryPubSubType>(dir, SampleType::kTelemetry, dds::toTelemetry(run_id, turning, {}, arc), 2);
 }

@@ -80,9 +80,9 @@ inline void requireObstacles(const std::vector<Obstacle>& obstacles) {
   }
 }
 
-inline void requirePlan(const NeighbourPlan& p, int plan_steps) {
-  SKEIN_FUZZ_REQUIRE(p.horizon == plan_steps, "plan horizon");
-  for (int s = 0; s <= p.horizon; ++s) {
+inline void requirePlan(const NeighbourPlan& p, int plan_length) {
+  SKEIN_FUZZ_REQUIRE(p.plan_length == plan_length, "plan length");
+  for (int s = 0; s <= p.plan_length; ++s) {
     requireCoordinate(p.positions[s].x(), "plan x_m");
     requireCoordinate(p.positions[s].y(), "plan y_m");
   }

@@ -22,7 +22,7 @@ inline const char* sampleTypeName(SampleType t) {
 struct SampleContext {
   Scenario scenario;
   int horizon = 0;         // N: reference windows hold N + 1 points
-  int plan_steps = 0;      // plans hold plan_steps + 1 positions
+  int plan_length = 0;      // plans hold plan_length + 1 positions
   std::int64_t steps = 0;  // telemetry steps are in [0, steps)
 };
 
@@ -30,7 +30,7 @@ inline SampleContext paperContext() {
   SampleContext c;
   c.scenario = loadScenario((sourceDir() / "deploy" / "scenarios" / "paper_arrow.yaml").string());
   c.horizon = c.scenario.controller.horizon;
-  c.plan_steps = c.scenario.controller.planSteps();
+  c.plan_length = c.scenario.controller.planLength();
   c.steps = c.scenario.steps();
   return c;
 }

@@ -113,11 +113,11 @@ void sendBadTelemetry(Rogue& rogue, std::uint64_t run, const MissionInfo& missio
 
 // One round of every kind of invalid sample; `sent` rounds went before it.
 void sendRound(Rogue& rogue, std::uint64_t run, const MissionInfo& mission, int sent) {
-  const int N = mission.controller.planSteps();
+  const int N = mission.controller.planLength();
   NeighbourPlan p;
   p.id = mission.uavs.front().id;
   p.step = 1 + sent % 50;
-  p.horizon = N;
+  p.plan_length = N;
   for (int s = 0; s <= N; ++s) p.positions[s] = Position(1000.0 + s, 2000.0);
   if (rogue.speak_as >= 0) {  // a valid plan and telemetry: only their writer's partition gives them away
     msg::UavPlan valid = toPlan(run, p);

@@ -127,10 +127,10 @@ TEST(DdsConvert, AgentFromMissionFliesBitwiseLikeTheSimulator) {
   UavAgentCore b(info.uavs[3].id, info.uavs[3].offset, info.uavs[3].initial, info.controller, DelayModel{});
   std::vector<ReferencePoint> wa, wb;
   for (int k = 0; k < 30; ++k) {
-    ref_sim.window(k, sc.horizon, sc.dt_s, wa);
+    ref_sim.window(k, sc.controller.horizon, sc.dt_s, wa);
     std::vector<ReferencePoint> published;
     ASSERT_EQ(fromReferenceWindow(wire<msg::ReferenceWindowPubSubType>(toReferenceWindow(1, k, wa)),
-                                  sc.horizon, published),
+                                  sc.controller.horizon, published),
               "");
     ref_agent.window(k, info.controller.horizon, info.controller.dt_s, wb);
     for (std::size_t s = 0; s < wa.size(); ++s) {
@@ -150,7 +150,7 @@ TEST(DdsConvert, PlanAndTelemetryRoundTrip) {
   NeighbourPlan p;
   p.id = 4;
   p.step = 17;
-  p.horizon = 5;
+  p.plan_length = 5;
   for (int s = 0; s <= 5; ++s) p.positions[s] = Position(1000.0 / 3 + s, -2000.0 / 7 - s);
   p.distance_error_m = 12.5;
   p.obstacle_active = true;
@@ -264,7 +264,7 @@ TEST(DdsConvert, InvalidSamplesAreRejectedNamingTheField) {
   NeighbourPlan p;
   p.id = 2;
   p.step = 5;
-  p.horizon = 5;
+  p.plan_length = 5;
   for (int s = 0; s <= 5; ++s) p.positions[s] = Position(100.0 * s, 0);  // Eigen does not zero them
   msg::UavPlan m = toPlan(1, p);
   NeighbourPlan out;

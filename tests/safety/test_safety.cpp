@@ -209,7 +209,7 @@ class SafetyRowsTest : public ::testing::Test {
 
 TEST_F(SafetyRowsTest, DefaultsAreSafeMode) {
   EXPECT_TRUE(params.safe());
-  EXPECT_EQ(params.planSteps(), params.safety.lookahead_steps);
+  EXPECT_EQ(params.planLength(), params.safety.lookahead_steps);
   EXPECT_EQ(validate(params), "");
 }
 

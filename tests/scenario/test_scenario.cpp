@@ -116,7 +116,7 @@ TEST_F(ScenarioTest, ValidScenarioParsesWithUnitsAndDefaults) {
   EXPECT_DOUBLE_EQ(s.duration_s, 20);
   EXPECT_DOUBLE_EQ(s.dt_s, 0.5);
   EXPECT_EQ(s.steps(), 40);
-  EXPECT_EQ(s.horizon, 5);
+  EXPECT_EQ(s.controller.horizon, 5);
   EXPECT_EQ(s.seed, 7u);
 
   ASSERT_NO_FATAL_FAILURE(expectUnitTestGeometry(s));

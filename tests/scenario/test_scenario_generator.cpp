@@ -59,7 +59,7 @@ void loadWritten(const GeneratedScenario& g, int n, FormationLayout layout, Scen
 void expectTheBasesKeys(const Scenario& sc, const Scenario& base, const GeneratedScenario& g) {
   EXPECT_EQ(sc.duration_s, base.duration_s);
   EXPECT_EQ(sc.dt_s, base.dt_s);
-  EXPECT_EQ(sc.horizon, base.horizon);
+  EXPECT_EQ(sc.controller.horizon, base.controller.horizon);
   EXPECT_EQ(sc.seed, base.seed);
   EXPECT_EQ(sc.reference.x_m, base.reference.x_m);
   EXPECT_EQ(sc.reference.heading_rad, base.reference.heading_rad);

@@ -15,7 +15,7 @@ NeighbourPlan turningPlan(double turn_rad) {
   NeighbourPlan p;
   p.id = 3;
   p.step = 10;
-  p.horizon = 4;
+  p.plan_length = 4;
   double angle = M_PI / 2;
   Position at(0, 0);
   p.positions[0] = at;
@@ -78,7 +78,7 @@ TEST(HeldPlan, APlanFromAStateFliesItsCommandFromItsPosition) {
   const NeighbourPlan p = planFromState(4, 12, s, cmd, model, 0.5, 8, 5);
   EXPECT_EQ(p.id, 4);
   EXPECT_EQ(p.step, 12);
-  EXPECT_EQ(p.horizon, 5);
+  EXPECT_EQ(p.plan_length, 5);
   EXPECT_TRUE(checkPlan(p, 5).empty()) << checkPlan(p, 5);
   EXPECT_EQ(p.positions[0], Position(10, 20));  // exactly the row's position
   for (int i = 1; i <= 5; ++i) {

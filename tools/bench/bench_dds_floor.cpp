@@ -28,8 +28,8 @@ namespace fdds = eprosima::fastdds::dds;
 constexpr int kWarmupSteps = 20;
 constexpr std::uint64_t kRunId = 1;
 
-std::vector<msg::Position2> planPoints(int horizon) {
-  std::vector<msg::Position2> p(static_cast<std::size_t>(horizon) + 1);
+std::vector<msg::Position2> planPoints(int plan_length) {
+  std::vector<msg::Position2> p(static_cast<std::size_t>(plan_length) + 1);
   for (std::size_t s = 0; s < p.size(); ++s) {
     p[s].x_m(100.0 * static_cast<double>(s));
     p[s].y_m(-3.0 * static_cast<double>(s));
@@ -38,7 +38,7 @@ std::vector<msg::Position2> planPoints(int horizon) {
 }
 
 // The relayed tick of step k: the reference window (N + 1 points) and one plan per UAV.
-msg::StepTick tickOf(std::int64_t k, int n, int reference_steps, int horizon) {
+msg::StepTick tickOf(std::int64_t k, int n, int reference_steps, int plan_length) {
   msg::StepTick t;
   t.run_id(kRunId);
   t.step(k);
@@ -49,7 +49,7 @@ msg::StepTick tickOf(std::int64_t k, int n, int reference_steps, int horizon) {
     p.id(i + 1);
     p.run_id(kRunId);
     p.step(k - 1);
-    p.positions(planPoints(horizon));
+    p.positions(planPoints(plan_length));
   }
   t.plans(std::move(plans));
   return t;
@@ -91,10 +91,10 @@ class Replies : public fdds::DataReaderListener {
 // An echo's tick reader: spins and answers in Fast DDS's receive thread, as an agent steps.
 class Echo : public fdds::DataReaderListener {
  public:
-  Echo(int id, int n, int horizon, double spin_us) : spin_us_(spin_us) {
+  Echo(int id, int n, int plan_length, double spin_us) : spin_us_(spin_us) {
     reply_.id(id);
     reply_.run_id(kRunId);
-    reply_.plan_positions(planPoints(horizon));
+    reply_.plan_positions(planPoints(plan_length));
     reply_.plan_ages_steps(std::vector<std::int32_t>(static_cast<std::size_t>(std::max(0, n - 1)), 1));
   }
   void setWriter(fdds::DataWriter* w) { writer_ = w; }
@@ -152,7 +152,7 @@ int runDdsEcho(const DdsFloorSetup& s, int id, double spin_us) {
   try {
     dds::loadProfileFile(s.dds_file, "--dds");
     dds::loadQosFiles(s.qos_file);
-    Echo echo(id, s.n, s.horizon, spin_us);  // before the participant: destroyed after it
+    Echo echo(id, s.n, s.plan_length, spin_us);  // before the participant: destroyed after it
     dds::Participant p(s.domain, s.dds_file);
     fdds::DataWriter* w =
         p.writer(p.topic<msg::UavTelemetryPubSubType>(dds::kTelemetryTopic), dds::kTelemetryProfile);
@@ -180,7 +180,7 @@ nlohmann::json measureDdsFloor(const DdsFloorSetup& s, int n, double spin_us, in
     std::vector<process::Child> echoes;  // killed and reaped on every way out
     for (int i = 0; i < n; ++i)
       echoes.push_back(process::spawn({s.self, "--dds-echo", std::to_string(i + 1), "--dds-echo-of",
-                                       std::to_string(n), "--dds-echo-horizon", std::to_string(s.horizon), "--dds",
+                                       std::to_string(n), "--dds-echo-plan-length", std::to_string(s.plan_length), "--dds",
                                        s.dds_file, "--qos", s.qos_file, "--domain", std::to_string(s.domain),
                                        "--udp-spin-us", std::to_string(spin_us)}));
     const auto matched_by = Clock::now() + std::chrono::seconds(60);
@@ -195,7 +195,7 @@ nlohmann::json measureDdsFloor(const DdsFloorSetup& s, int n, double spin_us, in
     }
     std::vector<double> step_us;
     for (std::int64_t k = 0; k < steps + kWarmupSteps; ++k) {
-      msg::StepTick tick = tickOf(k, n, s.reference_steps, s.horizon);
+      msg::StepTick tick = tickOf(k, n, s.reference_steps, s.plan_length);
       const auto t0 = Clock::now();
       replies.expect(k);
       w->write(&tick);

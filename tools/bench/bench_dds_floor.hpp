@@ -17,7 +17,7 @@ struct DdsFloorSetup {
   std::string dds_file;    // --dds profile (the fleet row's, pointed at its server)
   std::string qos_file;    // --qos file (its endpoints.xml gives tick_* and telemetry_*)
   int domain = 0;
-  int horizon = 20;        // points per plan - 1 (the run's planSteps)
+  int plan_length = 20;    // points per plan - 1 (the run's planLength())
   int reference_steps = 5; // the tick's reference window: points - 1 (the run's horizon N)
   int n = 0;               // the fan-out (an echo's telemetry names n - 1 plan ages, as an agent's)
 };
@@ -26,7 +26,7 @@ struct DdsFloorSetup {
 // the processes could not be started or a step was not answered within 10 s (logged).
 nlohmann::json measureDdsFloor(const DdsFloorSetup& s, int n, double spin_us, int steps);
 
-// skein-bench --dds-echo ID (with --dds-echo-of, --dds-echo-horizon, --dds, --qos, --domain,
+// skein-bench --dds-echo ID (with --dds-echo-of, --dds-echo-plan-length, --dds, --qos, --domain,
 // --udp-spin-us): one of the floor's processes; returns its exit code once the coordinator's stop
 // tick came (or 30 s of silence).
 int runDdsEcho(const DdsFloorSetup& s, int id, double spin_us);

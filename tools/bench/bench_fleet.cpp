@@ -153,7 +153,7 @@ void runFleet(const E2eOptions& o, const std::string& arrow, int& domain, json& 
       setup.qos_file = o.deploy_dir + "/qos/paper_delay.xml";
       setup.domain = domain++;
       const ControllerParams controller = loadScenario(yaml).controller;
-      setup.horizon = controller.planSteps();
+      setup.plan_length = controller.planLength();
       setup.reference_steps = controller.horizon;
       setup.n = n;
       process::Child server = startDiscoveryServer(o, setup.domain, name + "_dds_floor", setup.dds_file);

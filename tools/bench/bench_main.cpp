@@ -109,7 +109,7 @@ void addFloorProcessOptions(CLI::App& app, Options& o) {
   app.add_option("--udp-spin-us", o.udp_spin_us, "(internal) its spin per tick");
   app.add_option("--dds-echo", o.dds_echo_id, "(internal) one process of the Fast DDS floor, as UAV ID");
   app.add_option("--dds-echo-of", o.dds_echo.n, "(internal) its fan-out");
-  app.add_option("--dds-echo-horizon", o.dds_echo.horizon, "(internal) its plans' points - 1");
+  app.add_option("--dds-echo-plan-length", o.dds_echo.plan_length, "(internal) its plans' points - 1");
   app.add_option("--dds", o.dds_echo.dds_file, "(internal) its participant profile");
   app.add_option("--qos", o.dds_echo.qos_file, "(internal) its QoS file");
   app.add_option("--domain", o.dds_echo.domain, "(internal) its DDS domain");

@@ -112,7 +112,7 @@ void record(const Source& src, AvoidanceMode mode, std::map<std::string, Reservo
   for (int k = 0; k < sc.steps(); ++k) {
     const double t = static_cast<double>(k) * sc.dt_s;
     const bool counted = k >= kWarmupSteps;
-    ref.window(k, sc.horizon, sc.dt_s, window);
+    ref.window(k, sc.controller.horizon, sc.dt_s, window);
     for (auto& uav : uavs) {
       long n = 0;
       {

@@ -31,7 +31,9 @@ namespace {
 using skein::kExitBadInput;
 using skein::kExitOk;
 using skein::kExitRunFailed;
-constexpr int kExitUnsafe = 3, kExitNotFormed = 4, kExitInterrupted = 130;
+using skein::kExitInterrupted;
+using skein::kExitSweepNotFormed;
+using skein::kExitSweepUnsafe;
 
 // Thrown for bad input: the message names the option and the value.
 struct BadInput : std::runtime_error {
@@ -205,14 +207,14 @@ int exitCode(const Options& opt, const nlohmann::json& totals, bool finished, st
     return kExitInterrupted;
   }
   if (failed > 0) return kExitRunFailed;
-  if (opt.require_safe && unsafe > 0) return kExitUnsafe;
+  if (opt.require_safe && unsafe > 0) return kExitSweepUnsafe;
   if (opt.require_formed_pct) {
     const double runs = static_cast<double>(totals["runs"].get<std::size_t>());
     const double formed = static_cast<double>(totals["runs_all_formed_by"].get<std::size_t>());
     if (runs > 0 && 100.0 * formed / runs < *opt.require_formed_pct) {
       std::fprintf(stderr, "skein-sweep: %.0f of %.0f runs had every UAV formed by %g s (%.1f %%, required %g %%)\n",
                    formed, runs, totals["formed_by_s"].get<double>(), 100.0 * formed / runs, *opt.require_formed_pct);
-      return kExitNotFormed;
+      return kExitSweepNotFormed;
     }
   }
   return kExitOk;

@@ -23,7 +23,7 @@ std::uint64_t hash4(std::uint64_t seed, std::uint64_t tag, int a, int b, std::in
 constexpr double kPositionLimitM = 1e8;  // anything farther is garbage, not a UAV
 }  // namespace
 
-std::string checkPlan(const NeighbourPlan& plan, int expected_horizon) {
+std::string checkPlan(const NeighbourPlan& plan, int expected_plan_length) {
   // Every receiver checks every plan each step (N^2 per step in skein-sim): the message stream
   // is built only for a bad plan.
   auto say = [](auto&&... parts) {
@@ -31,12 +31,12 @@ std::string checkPlan(const NeighbourPlan& plan, int expected_horizon) {
     (os << ... << parts);
     return os.str();
   };
-  if (plan.horizon != expected_horizon)
-    return say("horizon ", plan.horizon, " (expected ", expected_horizon, ")");
+  if (plan.plan_length != expected_plan_length)
+    return say("plan length ", plan.plan_length, " (expected ", expected_plan_length, ")");
   if (plan.step < 0) return say("step ", plan.step, " (expected >= 0)");
   if (!std::isfinite(plan.distance_error_m) || plan.distance_error_m < 0)
     return say("distance_error_m ", plan.distance_error_m, " (expected finite, >= 0)");
-  for (int s = 0; s <= plan.horizon; ++s) {
+  for (int s = 0; s <= plan.plan_length; ++s) {
     const Position& p = plan.positions[s];
     if (!p.allFinite() || std::abs(p.x()) > kPositionLimitM || std::abs(p.y()) > kPositionLimitM) {
       return say("positions[", s, "] (", p.x(), ", ", p.y(),
@@ -62,7 +62,7 @@ bool DelayModel::dropped(int receiver, int sender, std::int64_t plan_step) const
 
 double maxPlanStep(const NeighbourPlan& plan) {
   double m = 0;
-  for (int s = 0; s < plan.horizon; ++s)
+  for (int s = 0; s < plan.plan_length; ++s)
     m = std::max(m, (plan.positions[s + 1] - plan.positions[s]).norm());
   return m;
 }
@@ -106,11 +106,11 @@ const NeighbourPlan* NeighbourPlanStore::newestAtOrBefore(int sender,
 }
 
 bool mayInteract(const Position& own_position, double own_reach_m, const NeighbourPlan& plan,
-                 double plan_max_step_m, std::int64_t k, int horizon, double distance_m) {
+                 double plan_max_step_m, std::int64_t k, int length, double distance_m) {
   const std::int64_t age = k - plan.step;
-  if (age < 0 || plan.horizon < 1) return true;  // not a plan alignPlan takes: keep it
-  const std::int64_t m0 = std::min<std::int64_t>(age, plan.horizon);
-  const double reach = static_cast<double>(age + horizon - m0) * plan_max_step_m;
+  if (age < 0 || plan.plan_length < 1) return true;  // not a plan alignPlan takes: keep it
+  const std::int64_t m0 = std::min<std::int64_t>(age, plan.plan_length);
+  const double reach = static_cast<double>(age + length - m0) * plan_max_step_m;
   const double d = (own_position - plan.positions[static_cast<std::size_t>(m0)]).norm();
   const double slack = 1.0 + 1e-9 * d;
   return !(d > distance_m + own_reach_m + reach + slack);  // NaN: kept
@@ -123,20 +123,20 @@ std::vector<int> NeighbourPlanStore::senders() const {
   return ids;
 }
 
-PositionTrajectory alignPlan(const NeighbourPlan& plan, std::int64_t k, int horizon) {
+PositionTrajectory alignPlan(const NeighbourPlan& plan, std::int64_t k, int length) {
   PositionTrajectory out{};
   const std::int64_t offset = k - plan.step;  // the plan's index of step k
-  for (int s = 0; s <= horizon; ++s) {
+  for (int s = 0; s <= length; ++s) {
     const std::int64_t idx = offset + s;
-    if (idx <= plan.horizon) {
+    if (idx <= plan.plan_length) {
       out[s] = plan.positions[static_cast<std::size_t>(idx)];
     } else if (s >= 2) {
       out[s] = 2.0 * out[s - 1] - out[s - 2];  // (3.8)
     } else {
       // Step k itself lies beyond the plan: extrapolate from the plan's last two points.
-      const Position& last = plan.positions[plan.horizon];
-      const Position step = last - plan.positions[plan.horizon - 1];
-      out[s] = last + static_cast<double>(idx - plan.horizon) * step;
+      const Position& last = plan.positions[plan.plan_length];
+      const Position step = last - plan.positions[plan.plan_length - 1];
+      out[s] = last + static_cast<double>(idx - plan.plan_length) * step;
     }
   }
   return out;

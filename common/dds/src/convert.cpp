@@ -98,13 +98,13 @@ std::string fromObstacleMap(const msg::ObstacleMap& m, std::vector<Obstacle>& ou
 const char* planExchangeName(PlanExchange e) { return e == PlanExchange::kRelayed ? "relayed" : "direct"; }
 
 msg::UavPlan toPlan(std::uint64_t run_id, const NeighbourPlan& plan, std::int64_t sent_ns) {
-  if (plan.horizon < 1 || plan.horizon > kMaxLookahead)
-    throw std::invalid_argument("plan horizon " + std::to_string(plan.horizon));
+  if (plan.plan_length < 1 || plan.plan_length > kMaxLookahead)
+    throw std::invalid_argument("plan length " + std::to_string(plan.plan_length));
   msg::UavPlan m;
   m.id(plan.id);
   m.run_id(run_id);
   m.step(plan.step);
-  for (int s = 0; s <= plan.horizon; ++s) {
+  for (int s = 0; s <= plan.plan_length; ++s) {
     msg::Position2 p;
     p.x_m(plan.positions[s].x());
     p.y_m(plan.positions[s].y());
@@ -116,20 +116,20 @@ msg::UavPlan toPlan(std::uint64_t run_id, const NeighbourPlan& plan, std::int64_
   return m;
 }
 
-std::string fromPlan(const msg::UavPlan& m, int horizon, NeighbourPlan& out) {
-  if (m.positions().size() != static_cast<std::size_t>(horizon) + 1)
+std::string fromPlan(const msg::UavPlan& m, int plan_length, NeighbourPlan& out) {
+  if (m.positions().size() != static_cast<std::size_t>(plan_length) + 1)
     return "plan of UAV " + std::to_string(m.id()) + ": positions length " +
-           std::to_string(m.positions().size()) + " (expected horizon + 1 = " +
-           std::to_string(horizon + 1) + ")";
+           std::to_string(m.positions().size()) + " (expected plan length + 1 = " +
+           std::to_string(plan_length + 1) + ")";
   NeighbourPlan p;
   p.id = m.id();
   p.step = m.step();
-  p.horizon = horizon;
-  for (int s = 0; s <= horizon; ++s)
+  p.plan_length = plan_length;
+  for (int s = 0; s <= plan_length; ++s)
     p.positions[s] = Position(m.positions()[s].x_m(), m.positions()[s].y_m());
   p.distance_error_m = m.distance_error_m();
   p.obstacle_active = m.obstacle_active();
-  const std::string bad = checkPlan(p, horizon);
+  const std::string bad = checkPlan(p, plan_length);
   if (!bad.empty()) return "plan of UAV " + std::to_string(m.id()) + " step " + std::to_string(m.step()) + ": " + bad;
   out = p;
   return {};
@@ -172,7 +172,7 @@ msg::UavTelemetry toTelemetry(std::uint64_t run_id, const StepRecord& r, const A
   m.safety_violation_m(r.safety_violation_m);
   m.safety_fallback(r.safety_fallback);
   m.plan_obstacle_active(plan.obstacle_active);
-  m.plan_positions(toPlan(run_id, plan).positions());  // checks the horizon too
+  m.plan_positions(toPlan(run_id, plan).positions());  // checks the plan length too
   m.solver_failures(c.solver_failures);
   m.invalid_samples(c.invalid_samples);
   m.dropped_plans(c.dropped_plans);
@@ -259,7 +259,7 @@ std::string fromTelemetry(const msg::UavTelemetry& m, std::int64_t steps, StepRe
   return {};
 }
 
-std::string planOfTelemetry(const msg::UavTelemetry& m, int horizon, std::int64_t sent_ns, msg::UavPlan& out) {
+std::string planOfTelemetry(const msg::UavTelemetry& m, int plan_length, std::int64_t sent_ns, msg::UavPlan& out) {
   msg::UavPlan p;
   p.id(m.id());
   p.run_id(m.run_id());
@@ -269,7 +269,7 @@ std::string planOfTelemetry(const msg::UavTelemetry& m, int horizon, std::int64_
   p.obstacle_active(m.plan_obstacle_active());
   p.sent_ns(sent_ns);
   NeighbourPlan checked;
-  const std::string bad = fromPlan(p, horizon, checked);
+  const std::string bad = fromPlan(p, plan_length, checked);
   if (!bad.empty()) return "telemetry of UAV " + std::to_string(m.id()) + ": " + bad;
   out = std::move(p);
   return {};

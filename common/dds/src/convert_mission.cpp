@@ -69,8 +69,8 @@ void checkMissionFits(const Scenario& sc, const RunSettings& run) {
   if (sc.obstacles.size() > static_cast<std::size_t>(msg::MAX_OBSTACLES))
     fail("obstacles: " + std::to_string(sc.obstacles.size()) +
          " obstacles (the DDS obstacle map holds at most " + std::to_string(msg::MAX_OBSTACLES) + ")");
-  if (sc.controller.horizon != sc.horizon || !sameBits(sc.controller.dt_s, sc.dt_s))
-    fail("controller horizon/dt_s differ from the top-level horizon/dt_s");
+  if (!sameBits(sc.controller.dt_s, sc.dt_s))
+    fail("controller dt_s differs from the top-level dt_s");
   if (run.run_id == 0) throw std::invalid_argument("run_id must not be 0");
 }
 

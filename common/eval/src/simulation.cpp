@@ -25,7 +25,7 @@ InProcessSimulation::InProcessSimulation(const Scenario& scenario, const DelayMo
 
 void InProcessSimulation::step() {
   if (done()) return;
-  reference_.window(k_, scenario_.horizon, scenario_.dt_s, window_);
+  reference_.window(k_, scenario_.controller.horizon, scenario_.dt_s, window_);
   // Every UAV solves step k from plans stamped k-1 or older, as they would in parallel...
   for (auto& uav : uavs_) records_.push_back(uav->step(k_, window_, obstacles_.at(k_)));
   // ...then the plans of step k reach everybody (each receiver's delay model decides the rest).

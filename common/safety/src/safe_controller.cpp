@@ -51,7 +51,7 @@ void SafeFormationController::shapeDesired(const StepInputs& in) {
   if (params_.safety.formup_guide) {
     // Far from the slot, the NMPC tracks the form-up guide's manoeuvre instead (formup_guide.hpp).
     const int n = std::min(in.num_neighbours, kMaxNeighbours);
-    for (int j = 0; j < n; ++j) guide_neighbours_[j] = {&in.neighbours[j].aligned, params_.planSteps()};
+    for (int j = 0; j < n; ++j) guide_neighbours_[j] = {&in.neighbours[j].aligned, params_.planLength()};
     const FormUpPlan& g = guide_.plan(in.state, in.window[0], in.obstacles, guide_neighbours_.data(), n,
                                       static_cast<double>(steps_flown_) * params_.dt_s);
     if (g.active) {
@@ -157,9 +157,9 @@ bool SafeFormationController::chooseFlown(const InputSequence& committed, InputS
 
 void SafeFormationController::planPositions(const StateVector& state, const InputSequence& flown) {
   // The published plan goes on beyond N along the look-ahead (LookaheadTail), s = 0..L.
-  const int plan_steps = params_.planSteps();
-  rows_.predictLookahead(state, flown, safety_.tail, plan_steps, lookahead_);
-  for (int s = 0; s <= plan_steps; ++s) out_.plan_positions[s] = lookahead_[s].head<2>();
+  const int plan_length = params_.planLength();
+  rows_.predictLookahead(state, flown, safety_.tail, plan_length, lookahead_);
+  for (int s = 0; s <= plan_length; ++s) out_.plan_positions[s] = lookahead_[s].head<2>();
 }
 
 }  // namespace skein

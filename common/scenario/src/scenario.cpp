@@ -282,7 +282,6 @@ Scenario parseDocument(const Ctx& ctx, const YAML::Node& root) {
                                      " bytes (it travels in the Mission's string<64>)");
   sc.duration_s = top.number("duration_s", scenarioRange("duration_s"));
   parseController(top, sc.controller);  // with the top-level horizon and dt_s
-  sc.horizon = sc.controller.horizon;
   sc.dt_s = sc.controller.dt_s;
   const double periods = sc.duration_s / sc.dt_s;
   if (!(periods <= static_cast<double>(std::numeric_limits<int>::max() / 2))) {

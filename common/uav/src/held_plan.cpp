@@ -17,7 +17,7 @@ struct Continuation {
 
 Continuation continuation(const NeighbourPlan& p) {
   Continuation c;
-  const int L = p.horizon;
+  const int L = p.plan_length;
   c.end = p.positions[static_cast<std::size_t>(L)];
   if (L < 1) return c;
   const Position last = c.end - p.positions[static_cast<std::size_t>(L - 1)];
@@ -35,10 +35,10 @@ Continuation continuation(const NeighbourPlan& p) {
 
 Position heldPosition(const NeighbourPlan& last, std::int64_t k) {
   const std::int64_t s = std::max<std::int64_t>(0, k - last.step);
-  if (s <= last.horizon) return last.positions[static_cast<std::size_t>(s)];
+  if (s <= last.plan_length) return last.positions[static_cast<std::size_t>(s)];
   Continuation c = continuation(last);
   Position p = c.end;
-  for (std::int64_t i = last.horizon; i < s; ++i) {
+  for (std::int64_t i = last.plan_length; i < s; ++i) {
     c.angle_rad += c.turn_rad;
     p += c.step_m * Position(std::cos(c.angle_rad), std::sin(c.angle_rad));
   }
@@ -48,7 +48,7 @@ Position heldPosition(const NeighbourPlan& last, std::int64_t k) {
 NeighbourPlan heldPlan(const NeighbourPlan& last, std::int64_t k) {
   NeighbourPlan out = last;
   out.step = k;
-  for (int s = 0; s <= last.horizon; ++s) out.positions[static_cast<std::size_t>(s)] = heldPosition(last, k + s);
+  for (int s = 0; s <= last.plan_length; ++s) out.positions[static_cast<std::size_t>(s)] = heldPosition(last, k + s);
   return out;
 }
 
@@ -69,13 +69,13 @@ VehicleState heldState(const NeighbourPlan& last, std::int64_t k, double dt_s, d
 }
 
 NeighbourPlan planFromState(int id, std::int64_t step, const VehicleState& state, const InputVector& command,
-                            const VehicleModel& model, double dt_s, int substeps, int horizon) {
+                            const VehicleModel& model, double dt_s, int substeps, int plan_length) {
   NeighbourPlan out;
   out.id = id;
   out.step = step;
-  out.horizon = horizon;
+  out.plan_length = plan_length;
   StateVector s = state.vector();
-  for (int i = 0; i <= horizon; ++i) {
+  for (int i = 0; i <= plan_length; ++i) {
     const VehicleState v = VehicleState::fromVector(s);
     out.positions[static_cast<std::size_t>(i)] = Position(v.x_m, v.y_m);
     s = model.step(s, command, dt_s, substeps);

@@ -35,7 +35,7 @@ UavAgentCore::UavAgentCore(int id, FormationOffset slot, const VehicleState& ini
   record_.avoiding_ids.reserve(kMaxAvoidedNeighbours);
   record_.plan_ages_steps.reserve(kMaxNeighbours);
   plan_.id = id;
-  plan_.horizon = params.planSteps();
+  plan_.plan_length = params.planLength();
   // Interaction range: paper mode, the penalty's 2 d_D; safe mode also every pair whose
   // separating planes could bind over the look-ahead of a plan of the oldest usable age.
   interaction_range_m_ = 2.0 * params.inter_uav.protection_radius_m;
@@ -63,7 +63,7 @@ void UavAgentCore::resume(const StepRecord& last, const NeighbourPlan& last_plan
 
 PlanReceipt UavAgentCore::receivePlan(const NeighbourPlan& plan, std::string* why) {
   if (plan.id == id_) return PlanReceipt::kOwn;
-  const std::string problem = checkPlan(plan, params_.planSteps());
+  const std::string problem = checkPlan(plan, params_.planLength());
   if (!problem.empty()) {
     ++counters_.invalid_plans;
     if (why) *why = problem;
@@ -94,7 +94,7 @@ const StepRecord& UavAgentCore::step(std::int64_t k, const std::vector<Reference
 }
 
 void UavAgentCore::gatherNeighbours(std::int64_t k) {
-  const int L = params_.planSteps();
+  const int L = params_.planLength();
   // Neighbour plans: the freshest usable one is stamped k-1; the delay model adds d steps.
   views_.clear();
   out_of_range_.clear();
@@ -167,7 +167,7 @@ void UavAgentCore::record(std::int64_t k, const ControlOutput& out) {
 
 void UavAgentCore::publish(std::int64_t k, const ControlOutput& out) {
   // The plan published for step k: p_i(k+s | k), s = 0..N (safe mode: 0..L).
-  const int L = params_.planSteps();
+  const int L = params_.planLength();
   plan_.step = k;
   for (int s = 0; s <= L; ++s) plan_.positions[s] = out.plan_positions[s];
   plan_.distance_error_m = out.distance_error_m;

@@ -153,7 +153,7 @@ void Forger::forgedTicks() {
 // future steps burst after burst.
 void Forger::forgedTelemetry() {
   const UavSpec& u = mission_.uavs.front();
-  const int n = mission_.controller.planSteps();
+  const int n = mission_.controller.planLength();
   const std::int64_t k = std::max<std::int64_t>(stepInFlight(), 0);
   std::int64_t first = k, last = k;
   if (o_.future) {
@@ -173,7 +173,7 @@ void Forger::forgedTelemetry() {
     NeighbourPlan p;
     p.id = u.id;
     p.step = s;
-    p.horizon = n;
+    p.plan_length = n;
     for (int i = 0; i <= n; ++i) p.positions[i] = Position(r.state.x_m, r.state.y_m);
     msg::UavTelemetry t = toTelemetry(mission_.run.run_id, r, {}, p);
     telemetry_w_->write(&t);
@@ -186,14 +186,14 @@ void Forger::forgedTelemetry() {
 void Forger::forgedPlans() {
   const int as = o_.as_id >= 0 ? o_.as_id : mission_.uavs.at(mission_.uavs.size() > 1 ? 1 : 0).id;
   const VehicleState& s0 = mission_.uavs.front().initial;
-  const int n = mission_.controller.planSteps();
+  const int n = mission_.controller.planLength();
   const std::int64_t k = std::max<std::int64_t>(stepInFlight(), 0);
   const std::int64_t last = std::min<std::int64_t>(o_.future ? k + 20 : k, mission_.steps - 1);
   for (std::int64_t stamp = o_.future ? k + 1 : k; stamp <= last; ++stamp) {
     NeighbourPlan p;
     p.id = as;
     p.step = stamp;
-    p.horizon = n;
+    p.plan_length = n;
     for (int i = 0; i <= n; ++i) {
       const double along_m = s0.speed_mps * mission_.controller.dt_s * static_cast<double>(stamp + i);
       p.positions[i] = Position(s0.x_m + along_m * std::sin(s0.heading_rad), s0.y_m + along_m * std::cos(s0.heading_rad));

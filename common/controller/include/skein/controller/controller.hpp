@@ -44,7 +44,7 @@ struct ControlOutput {
   int num_avoiding = 0;
   std::array<int, kMaxAvoidedNeighbours> avoiding_ids{};
   StateSequence predicted{};  // s(k..k+N) under the flown plan
-  PositionTrajectory plan_positions{};  // p(k+s), s = 0..planSteps(): what this UAV publishes
+  PositionTrajectory plan_positions{};  // p(k+s), s = 0..planLength(): what this UAV publishes
   // Safe mode (zero in paper mode).
   int safety_rows = 0;              // hard separation / clearance rows in the problem
   bool safety_rows_truncated = false;  // more rows than kMaxSafetyRows were asked for

@@ -12,18 +12,19 @@
 
 namespace skein {
 
-// What UAV j publishes at its step k': p_j(k'+s | k'), s = 0..N.
+// What UAV j publishes at its step k': p_j(k'+s | k'), s = 0..L (L = plan_length: the
+// published plan's steps, ControllerParams::planLength()).
 struct NeighbourPlan {
   int id = 0;
   std::int64_t step = 0;
-  int horizon = 0;
+  int plan_length = 0;
   PositionTrajectory positions{};
   double distance_error_m = 0;
   bool obstacle_active = false;
 };
 
 // Empty when the plan is usable, otherwise what is wrong with it (non-finite or out of range).
-std::string checkPlan(const NeighbourPlan& plan, int expected_horizon);
+std::string checkPlan(const NeighbourPlan& plan, int expected_plan_length);
 
 // Longest plan delay d_max, for the scenario file, the QoS profiles' plan_reader properties and
 // the received Mission alike, so a delay skein-sim runs is one the DDS agents run too; small, as
@@ -96,20 +97,20 @@ class NeighbourPlanStore {
 };
 
 // Interaction-range test: false only when the neighbour's aligned trajectory
-// p_j(k+s | k'), s = 0..horizon (alignPlan of `plan` at step k), cannot come within
+// p_j(k+s | k'), s = 0..length (alignPlan of `plan` at step k), cannot come within
 // `distance_m` of this UAV at any s, given that this UAV is at `own_position` at step k and
-// moves at most `own_reach_m` over the horizon. O(1), before any alignment: with a =
-// k - k' and m0 = min(a, N_plan), every aligned point lies within (a + horizon - m0) *
+// moves at most `own_reach_m` over those steps. O(1), before any alignment: with a =
+// k - k' and m0 = min(a, L_plan), every aligned point lies within (a + length - m0) *
 // max_step_m of the plan's point m0 (its points and the extrapolation advance at most
 // max_step_m per step), so the pair stays farther apart than
-// |own - p_j(m0)| - own_reach_m - (a + horizon - m0) * max_step_m. A 1 m slack covers rounding.
+// |own - p_j(m0)| - own_reach_m - (a + length - m0) * max_step_m. A 1 m slack covers rounding.
 // With distance_m = 2 d_D an excluded neighbour contributes no inter-UAV penalty term: the
 // penalty (3.6) is taken only for pairs inside 2 d_D at s = 0.
 bool mayInteract(const Position& own_position, double own_reach_m, const NeighbourPlan& plan,
-                 double plan_max_step_m, std::int64_t k, int horizon, double distance_m);
+                 double plan_max_step_m, std::int64_t k, int length, double distance_m);
 
-// p_j(k+s), s = 0..N from a plan stamped k' <= k: the plan's points where k+s <= k'+N,
-// extrapolated linearly beyond, (3.8).
-PositionTrajectory alignPlan(const NeighbourPlan& plan, std::int64_t k, int horizon);
+// p_j(k+s), s = 0..length from a plan stamped k' <= k: the plan's points where k+s <= k'+L,
+// extrapolated linearly beyond, (3.8). `length`: N in paper mode, L in safe mode (planLength()).
+PositionTrajectory alignPlan(const NeighbourPlan& plan, std::int64_t k, int length);
 
 }  // namespace skein

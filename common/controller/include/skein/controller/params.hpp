@@ -103,7 +103,7 @@ struct ControllerParams {
   double rollStepMax() const { return bounds.roll_rate_max_radps * dt_s; }
   bool safe() const { return avoidance == AvoidanceMode::kSafe; }
   // Steps of the published plan: L in safe mode, N in paper mode.
-  int planSteps() const { return safe() ? safety.lookahead_steps : horizon; }
+  int planLength() const { return safe() ? safety.lookahead_steps : horizon; }
   // Steps the solver predicts: the obstacle look-ahead in safe mode, N in paper mode.
   int predictionSteps() const { return safe() ? safety.obstacle_lookahead_steps : horizon; }
 };

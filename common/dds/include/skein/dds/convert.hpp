@@ -80,7 +80,7 @@ std::string fromObstacleMap(const msg::ObstacleMap& m, std::vector<Obstacle>& ou
 // sent_ns: the system-clock time the plan is published (UavPlan.sent_ns).
 msg::UavPlan toPlan(std::uint64_t run_id, const NeighbourPlan& plan, std::int64_t sent_ns = 0);
 // Checks the structure and, with checkPlan, every value.
-std::string fromPlan(const msg::UavPlan& m, int horizon, NeighbourPlan& out);
+std::string fromPlan(const msg::UavPlan& m, int plan_length, NeighbourPlan& out);
 
 // `plan` is the plan made at the record's step (UavAgentCore::plan()).
 msg::UavTelemetry toTelemetry(std::uint64_t run_id, const StepRecord& r, const AgentCounters& c,
@@ -89,7 +89,8 @@ std::string fromTelemetry(const msg::UavTelemetry& m, std::int64_t steps, StepRe
                           AgentCounters& counters);
 // The plan a telemetry sample carries, as the UavPlan the ground station relays (sent_ns: the
 // telemetry's source timestamp); checked as fromPlan checks a received plan.
-std::string planOfTelemetry(const msg::UavTelemetry& m, int horizon, std::int64_t sent_ns, msg::UavPlan& out);
+std::string planOfTelemetry(const msg::UavTelemetry& m, int plan_length, std::int64_t sent_ns,
+                            msg::UavPlan& out);
 
 // An agent's status (AgentStatus) as the ground station takes it: empty when it is valid,
 // otherwise its first bad field. Its text reaches run_status.json (so must be UTF-8) and its

@@ -39,7 +39,6 @@ struct Scenario {
   std::string source_file;
   double duration_s = 200;
   double dt_s = 0.5;
-  int horizon = 5;
   std::uint64_t seed = 1;
   ReferenceDefinition reference;
   std::vector<Obstacle> obstacles;
@@ -48,7 +47,7 @@ struct Scenario {
   double formation_tolerance_m = 50;
   double formation_hold_s = 20;
   RandomInitParams random_init;
-  ControllerParams controller;  // horizon and dt_s copied in from the top level
+  ControllerParams controller;  // its horizon N and dt_s are the top-level keys
   // What the loader found questionable but not wrong: today, UAVs whose hand-written initial
   // states are in unavoidable conflict (checkStartFeasibility, start_feasibility.hpp), one
   // sentence each naming the file and the UAVs. common/ does not log: programs print them.

@@ -14,15 +14,15 @@ namespace skein {
 
 // The held position at step k >= last.step.
 Position heldPosition(const NeighbourPlan& last, std::int64_t k);
-// The held plan stamped k: points k..k + last.horizon.
+// The held plan stamped k: points k..k + last.plan_length.
 NeighbourPlan heldPlan(const NeighbourPlan& last, std::int64_t k);
 // The state on the held trajectory at step k: its position, the heading and speed of its next
 // segment, and the roll of a coordinated turn at its turn rate (g tan(roll) / v = turn rate).
 VehicleState heldState(const NeighbourPlan& last, std::int64_t k, double dt_s, double gravity_mps2);
 // A plan made from a state alone, for a UAV whose agent's plans are all gone (a --spawn run
 // resumed from log.csv, whose agents died with their ground station): `state` at step `step`
-// flown on under `command` held, points p(step + s), s = 0..horizon.
+// flown on under `command` held, points p(step + s), s = 0..plan_length.
 NeighbourPlan planFromState(int id, std::int64_t step, const VehicleState& state, const InputVector& command,
-                            const VehicleModel& model, double dt_s, int substeps, int horizon);
+                            const VehicleModel& model, double dt_s, int substeps, int plan_length);
 
 }  // namespace skein
