@@ -31,7 +31,7 @@ reference:
 
 # Formation slots in the reference frame: offset_m = [right, forward] (x^dr, y^dr of (2.4)).
 # initial: the state at t = 0; speed within the speed bounds, |roll| within roll_max_deg, and
-# outside every obstacle. SPEC.md: "random" in the paper, committed here as numbers, all at
+# outside every obstacle. docs/paper.md: "random" in the paper, committed here as numbers, all at
 # least 2 d_D = 400 m apart.
 # [drawn] drawInitialStates(scenario, seed 17) with the random_init box below, i.e. what
 # `skein-sim --random-init 17` flies, rounded to 0.1 m, 0.1 deg, 0.1 m/s. Chosen among seeds

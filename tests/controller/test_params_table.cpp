@@ -1,6 +1,6 @@
 // The table of controller parameters (params_table.hpp) against what it drives: the scenario
-// loader and validate() enforce one range per parameter, the ranges that used to disagree are
-// the ones the system honours, and the README lists the table.
+// loader and validate() enforce one range per parameter, the ranges are the ones the
+// system honours, and docs/scenarios.md lists the table.
 #include <gtest/gtest.h>
 
 #include <string>

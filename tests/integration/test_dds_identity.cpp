@@ -85,8 +85,7 @@ TEST_F(DdsRun, ASecondAgentClaimingAFlyingIdIsRefusedAndNamed) {
   EXPECT_EQ(bitwiseDifferences(sim, readLog(dir / "out/log.csv")), 0);
 }
 
-// The same in realtime, where the impostor's telemetry used to be logged as UAV 3's: no row of
-// it in log.csv (UAV 3's track has no jump), and it is named.
+// The same in realtime: no row of the impostor's telemetry in log.csv (UAV 3's track has no jump), and it is named.
 TEST_F(DdsRun, ASecondAgentInARealtimeRunLeavesNoRowsAndIsNamed) {
   Process g(ground(47, "out", {"--spawn", "--clock", "realtime", "--time-scale", "8"}), log("ground"));
   ASSERT_TRUE(waitForLogs({&g}, "UAVs ready in")) << g.output();

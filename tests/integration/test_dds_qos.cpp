@@ -1,5 +1,5 @@
-// The QoS files: every communication model of deploy/qos/ is the delay model the README's table
-// documents, on top of the one set of endpoint profiles all models share (endpoints.xml), and a
+// The QoS files: every communication model of deploy/qos/ is the delay model docs/distributed.md's
+// table documents, on top of the one set of endpoint profiles all models share (endpoints.xml), and a
 // model file finds those profiles beside it or else in deploy/qos/.
 //
 // Fast DDS keeps loaded profiles in a process-wide manager that cannot unload them, and every
@@ -40,9 +40,9 @@ std::string readText(const fs::path& p) {
   return s.str();
 }
 
-// The models of the README's table "| `deploy/qos/NAME.xml` | d | loss | use |", parsed from
+// The models of docs/distributed.md's table "| `deploy/qos/NAME.xml` | d | loss | use |", parsed from
 // its words: d "0", "2 always" or "uniform 0..2[, seeded]"; loss "none" or "20 % of plans".
-std::map<std::string, DelayModelParams> readmeModels() {
+std::map<std::string, DelayModelParams> documentedModels() {
   std::map<std::string, DelayModelParams> out;
   std::istringstream readme(readText(fs::path(SKEIN_SOURCE_DIR) / "docs" / "distributed.md"));
   const std::regex row(R"(^\| `deploy/qos/(\w+)\.xml` \| ([^|]+) \| ([^|]+) \|)");
@@ -150,7 +150,7 @@ class QosFiles : public ::testing::Test {
 };
 
 TEST_F(QosFiles, EveryModelIsTheReadmesOnTheSharedEndpointQos) {
-  const auto documented = readmeModels();
+  const auto documented = documentedModels();
   std::set<std::string> files;
   for (const auto& e : fs::directory_iterator(kQosDir))
     if (e.path().extension() == ".xml" && e.path().filename() != "endpoints.xml")

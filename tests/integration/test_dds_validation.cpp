@@ -1,6 +1,6 @@
-// Input that used to be accepted and then fly nonsense, or fail long after start-up, is refused
-// by skein-ground, skein-sim and skein-agent at once: exit 2 with a message naming the file, the
-// key and the value, before any output is written. Domains 53 .. 57.
+// Input that would fly nonsense, or fail long after start-up, is refused by skein-ground,
+// skein-sim and skein-agent at once: exit 2 with a message naming the file, the key and the
+// value, before any output is written. Domains 53 .. 57.
 #include "dds_run_fixture.hpp"
 
 namespace skein::test {

@@ -18,9 +18,9 @@ using namespace detail;
 
 msg::ReferenceWindow toReferenceWindow(std::uint64_t run_id, std::int64_t step,
                                        const std::vector<ReferencePoint>& window) {
-  if (window.size() > static_cast<std::size_t>(msg::MAX_HORIZON))
+  if (window.size() > static_cast<std::size_t>(msg::MAX_TRAJECTORY_POINTS))
     throw std::invalid_argument("reference window of " + std::to_string(window.size()) +
-                                " points (at most " + std::to_string(msg::MAX_HORIZON) + ")");
+                                " points (at most " + std::to_string(msg::MAX_TRAJECTORY_POINTS) + ")");
   msg::ReferenceWindow m;
   m.run_id(run_id);
   m.step(step);

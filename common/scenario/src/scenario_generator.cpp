@@ -1,60 +1,7 @@
-// Scenario generator for N UAVs: slots (V or grid), obstacles scaled to the formation, a start
-// box about the formation with the base's margins, seeded initial states. See
-// scenario_generator.hpp.
-//
-// Why this geometry:
-// - Slot spacing. paper_arrow's slots are 500 m apart (2.5 d_D): formed neighbours sit outside
-//   each other's 2 d_D zone, so the inter-UAV penalty is off in formation. The generator keeps
-//   that spacing and refuses one at or below 2 d_D.
-// - Why a wedge and not two ever longer arms. The slots must be flyable in the base's turn: a
-//   slot x metres to the side of the reference point flies at about v_r (1 + x w_r / v_r), and
-//   one y metres ahead or behind adds w_r y across. With paper_arrow's w_r = 0.02 rad/s and
-//   100 <= v <= 200 m/s, |x| must stay well below 2.5 km. A V with N = 50 UAVs on two arms would
-//   be 12 km wide; the wedge of the same 50 UAVs is 4.5 km wide and 3.9 km deep, and its extent
-//   grows like sqrt(N) like the grid's.
-// - Obstacles moved about the reference path, not about a point: the formation meets each
-//   obstacle at the same time into the mission as in the base (form-up, before the turn), and
-//   the gap it flies through (paper_arrow: between O1 and O3) widens with it. Scaling about the
-//   reference start instead would move O3 of paper_arrow 16 km down the path for N = 50, into
-//   the turn.
-// - Radii kept by default ("shift"): what decides whether a UAV gets round an obstacle is in
-//   absolute metres (turn radius ~4 km at 150 m/s and 30 deg, l_D = 2 km, l_M = 100 m), not
-//   relative to the formation. With radii scaled ("scale", kept as an option) the generated
-//   N = 10..50 runs had 14..88 incursion rows: a UAV skirting a 1.5..4.5 km obstacle leaves
-//   obstacle mode as soon as its heading line clears the edge by l_M and turns back in. Moving
-//   each obstacle out by the growth of the half-width on its side keeps the base's gaps between
-//   the outer slots' tracks and the obstacles' edges.
-// - Obstacles never move inwards (shift >= 0, scale >= 1): fewer UAVs than the base's fly the
-//   base's obstacles; scale ratios within 1 % of 1 are taken as 1, so the base's own formation,
-//   rounded to 0.1 m, keeps the base's obstacles exactly.
-// - Start box: the formation's footprint grown by the base's margins. What decides how long a
-//   UAV takes to form is its distance to its slot, so the box is kept about the formation, not
-//   scaled: its edges are the formation's rearmost, foremost and outermost slots (reference
-//   frame, t = 0) plus how far the base's box reaches beyond the base's formation (paper_arrow:
-//   2712 m behind its rear slots, 77 m short of its tip, 2000 m beyond its wings). The box's area
-//   per UAV falls as N grows (paper_arrow 3.5 km^2; 64 UAVs 1.0 km^2 in a V, 0.7 km^2 on a
-//   grid), still far from what UAVs 2 d_D apart fill (a 200 m disc each, 0.13 km^2: 13-17 %),
-//   so the draw succeeds for every N up to 64 (tested: both layouts, seeds 1..20; N = 100 of the
-//   fleet benchmark rows, seed 1, too).
-//   The earlier law, the base's box times sqrt(N / N_base) on every side (the base's area per
-//   UAV), started N = 50's UAVs up to ~10 km behind their slots, and 13-18 of 50 never formed in
-//   200 s. Start-to-slot distance at t = 0 (km, mean / max over seeds 1..20), earlier -> this:
-//     N =  5   v 1.9 / 3.3 -> 1.9 / 3.3    grid 1.9 / 3.5 -> 1.9 / 3.4
-//     N = 10   v 2.6 / 4.6 -> 1.8 / 3.3    grid 2.7 / 4.9 -> 2.0 / 3.7
-//     N = 20   v 3.7 / 6.3 -> 1.8 / 3.4    grid 3.6 / 6.4 -> 1.9 / 3.7
-//     N = 50   v 5.8 / 9.7 -> 1.8 / 3.8    grid 5.8 / 10.2 -> 2.0 / 4.2
-//   The draw itself is drawInitialStates: at least 2 d_D apart, at least
-//   min_obstacle_clearance_m outside every obstacle, not in obstacle mode at t = 0, and no UAV
-//   in unavoidable conflict (start_feasibility.hpp), then assigned to the slots so that the
-//   straight ways to them do not cross.
-//
-// What skein-sim made of the earlier, scaled boxes (paper_arrow base, paper_delay's d_max = 2,
-// the paper-mode controller): at N = 50 most seeds had some collision steps (v seeds
-// 1..7: 0, 6, 4, 12, 3, 21, 0; grid: 3, 8, 19, 16, 12, 7, 1) and 31-32 of 50 UAVs formed in
-// 200 s: UAVs still kilometres from their slots met at 200 m/s during form-up, and most of the
-// far ones did not reach their slots in 200 s. Neither a 5 deg heading spread, a box centred on
-// the reference start, a deeper narrower box of the same area nor 650 m slot spacing removed
-// them (tried on seeds 1..3).
+// Scenario generator for N UAVs: slots (V or grid), obstacles moved with the formation, a start
+// box about the formation with the base's margins, seeded initial states. Why this geometry
+// (wedge, obstacles moved about the reference path, radii kept, the box about the footprint):
+// docs/scenarios.md, "Generated scenarios".
 
 #include "skein/scenario/scenario_generator.hpp"
 

@@ -100,7 +100,7 @@ std::int64_t Forger::stepInFlight() const {
 
 void Forger::sendRound(int round) {
   // One forgery each 0.1 s: a flood faster than the readers take samples would push the real ones
-  // out of their histories (README "Run integrity without DDS Security"), which is no forgery.
+  // out of their histories (docs/security.md, run integrity without DDS Security), which is no forgery.
   if (round % 20 != 0) return;
   switch (o_.forgery) {
     case Forgery::kObstacles: forgedObstacles(round); break;

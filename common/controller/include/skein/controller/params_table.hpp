@@ -1,7 +1,7 @@
 #pragma once
 // Every controller parameter once: its scenario key, its member of ControllerParams, its unit,
 // its range and what it means. The scenario loader, validate(), the DDS conversion and its
-// bitwise comparison, and the README's parameter table are all driven by this list, so a new
+// bitwise comparison, and docs/scenarios.md's parameter table are all driven by this list, so a new
 // parameter is one line here, beside its member in params.hpp (whose initialiser is the default)
 // and its field in idl/skein.idl (the IDL mirrors the groups and members by name).
 #include <cstddef>
@@ -12,13 +12,13 @@
 #include "skein/controller/params.hpp"
 #include "skein/model/range.hpp"
 
-// SKEIN_CONTROLLER_PARAMETERS(G, T) calls, in the order of the README's table,
+// SKEIN_CONTROLLER_PARAMETERS(G, T) calls, in the order of docs/scenarios.md's table,
 //   G(group, member, key, unit, range, floor, meaning, why)  for p.group.member, and
 //   T(member, key, unit, range, floor, meaning, why)         for a member of ControllerParams.
 // `range` is in the file's unit: a unit starting with "deg" is degrees in the file and radians in
 // the member. `floor` is another parameter this one may not be below (ParamFloor). A key outside
 // "controller." is a required top-level scenario key (horizon, dt_s). `why` says where the range
-// comes from (the README's table prints it); the shared reasons are the kWhy* below.
+// comes from (docs/scenarios.md's table prints it); the shared reasons are the kWhy* below.
 #define SKEIN_CONTROLLER_PARAMETERS(G, T)                                                         \
   T(horizon, "horizon", "steps", Range::closed(1, kMaxHorizon), kNoFloor,                        \
     "N, the prediction horizon", "the plan's fixed capacity")                                     \
@@ -129,7 +129,7 @@ struct ParamFloor {
 };
 inline constexpr ParamFloor kNoFloor{};
 
-// Reasons shared by several ranges (the README's table prints them).
+// Reasons shared by several ranges (docs/scenarios.md's table prints them).
 inline constexpr const char* kWhyLag =
     "also dt_s / model_substeps <= 2.5 lag: RK4 on a first-order lag is stable only for steps "
     "up to 2.785 lags, and a 1e-300 s lag flew `inf`";
@@ -258,7 +258,7 @@ const ParamSpec* findParam(const std::string& key);
 // The last part of a key ("speed_min_mps"), for messages that name a sibling.
 const char* shortKey(const char* key);
 
-// The README's table of controller parameters (markdown rows with a header), from this list.
+// docs/scenarios.md's table of controller parameters (markdown rows with a header), from this list.
 std::string controllerParameterTable();
 
 }  // namespace skein

@@ -1,5 +1,5 @@
 #pragma once
-// An interval of admissible values and how error messages and the README describe it.
+// An interval of admissible values and how error messages and docs/scenarios.md describe it.
 #include <limits>
 #include <string>
 
@@ -57,7 +57,7 @@ struct Range {
 
   // "expected a number in [100, 200]", "expected an integer >= 0", ... (`what`: "a number").
   std::string describe(const char* what) const;
-  // The README's form: "(0, 80)", "[1, 20]", "> 0", "≤ 500", "[model_substeps, 200]", "any".
+  // The form of docs/scenarios.md's tables: "(0, 80)", "[1, 20]", "> 0", "≤ 500", "[model_substeps, 200]", "any".
   std::string text() const;
 };
 

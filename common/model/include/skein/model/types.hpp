@@ -9,7 +9,8 @@ namespace skein {
 constexpr int kStateDim = 5;  // s = [x, y, psi, v, gamma] (docs/paper.md, "The vehicle")
 constexpr int kInputDim = 2;  // u = [v^c, gamma^c]
 constexpr int kMaxHorizon = 20;
-constexpr int kMaxLookahead = 31;           // steps of a plan (safe mode's L): L + 1 <= 32 points (the IDL's MAX_HORIZON)
+// Steps of a plan (safe mode's L): L + 1 <= 32 points, the IDL's MAX_TRAJECTORY_POINTS.
+constexpr int kMaxLookahead = 31;
 constexpr int kMaxObstacleLookahead = 120;  // steps of the obstacle look-ahead (safe mode)
 
 using StateVector = Eigen::Matrix<double, kStateDim, 1>;

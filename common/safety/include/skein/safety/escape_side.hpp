@@ -1,6 +1,6 @@
 #pragma once
 // Safe mode: which way a UAV turns away from a near obstacle on its escape turn (the turn its
-// clearance rows are checked on, controller_safety.cpp). Pure: geometry and the two turns'
+// clearance rows are checked on, safe_controller_rows.cpp). Pure: geometry and the two turns'
 // predicted clearances and plane violations in, a side out.
 #include "skein/model/types.hpp"
 

@@ -5,7 +5,7 @@
 // base's margins, and initial states drawn (seeded) by drawInitialStates. Every other key of the base
 // (controller, reference, delay, tolerances...) is kept verbatim. Pure: no IO.
 //
-// Geometry (see scenario_generator.cpp for the reasons):
+// Geometry (why: docs/scenarios.md, "Generated scenarios"):
 // - Slots lie on the triangular lattice of the base's slot spacing (paper_arrow: 500 m = 2.5 d_D,
 //   its smallest slot-to-slot distance), or on a square grid of that spacing.
 // - V: rows r = 0, 1, 2, ... of r + 1 slots behind the tip, each row filled from its two ends
