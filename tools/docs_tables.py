@@ -6,6 +6,7 @@ and is rendered from the JSON (or campaign.md) a benchmark or campaign script wr
 number in a table is typed by hand:
 
   paper-solve, safe-solve, e2e, scale, fleet   docs/performance.md, from skein-bench's JSON
+  security                                     docs/security.md, from skein-bench's JSON
   campaign                                     docs/campaigns.md, from safety_campaign.sh's table
 
 Usage:
@@ -99,11 +100,40 @@ def e2e(bench):
 
 
 def scale(bench):
-    rows = [[r["n"], r["plan_exchange"], r["discovery"], fmt(r["wall_s"]), fmt(r["startup_s"]),
-             f"{r['steps_per_s']:.0f}", fmt(r["cpu_s_per_step"] * 1e3), fmt(r["rss_mb_per_agent"]),
-             r["collisions"]] for r in bench["scale"]]
-    return table(["N", "plans", "discovery", "wall s", "start-up s", "steps/s", "CPU ms/step",
-                  "RSS MB/agent", "collisions"], rows)
+    rows = []
+    for r in bench["scale"]:
+        key = [r["n"], r["plan_exchange"], r["discovery"], r.get("security", "plain")]
+        if not r.get("completed"):
+            rows.append(key + [f"did not complete (exit {r.get('exit_code')})"] + [""] * 5)
+            continue
+        rows.append(key + [fmt(r["wall_s"]), fmt(r["startup_s"]), f"{r['steps_per_s']:.0f}",
+                           fmt(r["cpu_s_per_step"] * 1e3), fmt(r["rss_mb_per_agent"]),
+                           r["collisions"]])
+    return table(["N", "plans", "discovery", "DDS Security", "wall s", "start-up s", "steps/s",
+                  "CPU ms/step", "RSS MB/agent", "collisions"], rows)
+
+
+def security(bench):
+    rows = []
+    for secure, key in ((False, "dds_by_plan_exchange"), (True, "dds_secure_by_plan_exchange")):
+        r = bench.get(key, {}).get("relayed")
+        if r:
+            rows.append([f"{r['agents']} agents, {'`--security`' if secure else 'plain'} (median of "
+                         f"{r['completed_runs']})", f"{r['startup_s']:.2f} s",
+                         f"{r['step_latency_us']['p50'] / 1e3:.2f} / "
+                         f"{r['step_latency_us']['p99'] / 1e3:.2f} ms",
+                         f"{r['steps_wall_s']:.2f} s", fmt(r["cpu_s_per_step"] * 1e3, 2),
+                         fmt(r["rss_mb_per_agent"])])
+    for r in bench.get("scale", []):
+        if (r["plan_exchange"] == "relayed" and r["discovery"] == "simple" and r["n"] > 5 and
+                r.get("completed")):
+            rows.append([f"{r['n']} agents (V), "
+                         f"{'`--security`' if r.get('security') == 'secure' else 'plain'}",
+                         f"{r['startup_s']:.2f} s", f"{r['step_latency_us']['p50'] / 1e3:.2f} ms (p50)",
+                         f"{r['steps_wall_s']:.2f} s", fmt(r["cpu_s_per_step"] * 1e3, 2),
+                         fmt(r["rss_mb_per_agent"])])
+    return table(["skein-bench, lockstep, relayed", "start-up", "step latency p50 / p99",
+                  "400 steps", "CPU ms/step", "RSS MB/agent"], rows)
 
 
 def fleet(bench):
@@ -138,6 +168,7 @@ TABLES = [  # (name, page, data kind, render)
     ("e2e", "docs/performance.md", "bench", e2e),
     ("scale", "docs/performance.md", "bench", scale),
     ("fleet", "docs/performance.md", "fleet", fleet),
+    ("security", "docs/security.md", "bench", security),
     ("campaign", "docs/campaigns.md", "campaign", campaign),
 ]
 
