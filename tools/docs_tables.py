@@ -14,7 +14,7 @@ Usage:
                                                   exit 1 if a page differs from its data)
   tools/docs_tables.py [--root DIR] --import KIND FILE
                                                   copy a new result into docs/figures/ first
-                                                  (KIND: bench, safe-solve, fleet, campaign)
+                                                  (KIND: bench, fleet, campaign)
 Exit codes: 0 done (or up to date), 1 a page differs (--check), 2 bad usage or data missing.
 """
 import argparse
@@ -26,7 +26,7 @@ import sys
 
 FIGURES = "docs/figures"
 DATA = {  # KIND -> the file in docs/figures/ that holds the latest result
-    "bench": "bench.json", "safe-solve": "bench_safe_solve.json", "fleet": "bench_fleet.json",
+    "bench": "bench.json", "fleet": "bench_fleet.json",
     "campaign": "safety_campaign.md",
 }
 
@@ -164,7 +164,7 @@ def campaign(text):
 
 TABLES = [  # (name, page, data kind, render)
     ("paper-solve", "docs/performance.md", "bench", paper_solve),
-    ("safe-solve", "docs/performance.md", "safe-solve", safe_solve),
+    ("safe-solve", "docs/performance.md", "bench", safe_solve),
     ("e2e", "docs/performance.md", "bench", e2e),
     ("scale", "docs/performance.md", "bench", scale),
     ("fleet", "docs/performance.md", "fleet", fleet),
