@@ -25,6 +25,7 @@ add_executable(skein_unit_tests
   safety/test_escape_side.cpp
   eval/test_metrics.cpp
   eval/test_metrics_text.cpp
+  eval/test_metrics_continuous.cpp
   scenario/test_obstacle_schedule.cpp
   agent/test_agent_session.cpp
   agent/test_agent_session_end.cpp

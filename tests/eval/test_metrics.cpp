@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <string>
 #include <vector>
@@ -96,6 +97,8 @@ TEST_F(MetricsTest, FormationTimeNeedsTheWholeHoldInsideTheRun) {
   EXPECT_DOUBLE_EQ(uav(s, 2)["max_distance_error_after_formation_m"].get<double>(), 1.0);
 }
 
+// The teleporting rows of these tests count at the samples (the *_sampled figures); between them
+// the chords of the jumps would sweep across the others (test_metrics_continuous.cpp).
 TEST_F(MetricsTest, CollisionsCountedPerStep) {
   auto rs = quietRun(10);
   auto place = [&rs](std::int64_t step, int id, double x, double y) {
@@ -113,16 +116,19 @@ TEST_F(MetricsTest, CollisionsCountedPerStep) {
   place(5, 1, 5000, 375);  // exactly 2 d_M = 40 m: not a collision
   place(5, 2, 5040, 375);
   const auto s = summary(rs);
-  EXPECT_EQ(s["collisions"].get<int>(), 2);
-  EXPECT_DOUBLE_EQ(s["min_separation_m"].get<double>(), 10.0);
-  EXPECT_EQ(s["min_separation_pair"], nlohmann::json::array({2, 3}));
-  EXPECT_DOUBLE_EQ(s["min_separation_t_s"].get<double>(), 2.0);
+  EXPECT_EQ(s["collisions_sampled"].get<int>(), 2);
+  EXPECT_DOUBLE_EQ(s["min_separation_sampled_m"].get<double>(), 10.0);
+  EXPECT_EQ(s["min_separation_sampled_pair"], nlohmann::json::array({2, 3}));
+  EXPECT_DOUBLE_EQ(s["min_separation_sampled_t_s"].get<double>(), 2.0);
 }
 
 TEST_F(MetricsTest, NoCollisionsWhenFarApart) {
   const auto s = summary(quietRun(10));
   EXPECT_EQ(s["collisions"].get<int>(), 0);
-  EXPECT_DOUBLE_EQ(s["min_separation_m"].get<double>(), 2000.0);
+  EXPECT_DOUBLE_EQ(s["min_separation_sampled_m"].get<double>(), 2000.0);
+  // In continuous time, 2000 m less the two bounds D = g tan(30 deg) Ts^2 / 8 of parallel chords.
+  const double d = 9.81 * std::tan(degToRad(30)) * 0.25 / 8;
+  EXPECT_NEAR(s["min_separation_m"].get<double>(), 2000.0 - 2 * d, 1e-9);
 }
 
 TEST_F(MetricsTest, MinSeparationPairListsLowerIdFirst) {
@@ -132,9 +138,9 @@ TEST_F(MetricsTest, MinSeparationPairListsLowerIdFirst) {
   }
   std::reverse(rs.begin(), rs.end());  // UAV 3's row comes before UAV 1's
   const auto s = summary(rs);
-  EXPECT_DOUBLE_EQ(s["min_separation_m"].get<double>(), 150.0);
-  EXPECT_EQ(s["min_separation_pair"], nlohmann::json::array({1, 3}));
-  EXPECT_DOUBLE_EQ(s["min_separation_t_s"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(s["min_separation_sampled_m"].get<double>(), 150.0);
+  EXPECT_EQ(s["min_separation_sampled_pair"], nlohmann::json::array({1, 3}));
+  EXPECT_DOUBLE_EQ(s["min_separation_sampled_t_s"].get<double>(), 1.0);
 }
 
 TEST_F(MetricsTest, MinSeparationNullWithOneUav) {
@@ -157,8 +163,8 @@ TEST_F(MetricsTest, ObstacleIncursionsAndMinClearance) {
     if (r.id == 2 && r.step == 4) r.obstacle_active = true;
   }
   const auto s = summary(rs);
-  EXPECT_EQ(s["obstacle_incursions"].get<int>(), 2);
-  EXPECT_NEAR(s["min_obstacle_clearance_m"].get<double>(), -100.0, 1e-9);
+  EXPECT_EQ(s["obstacle_incursions_sampled"].get<int>(), 2);
+  EXPECT_NEAR(s["min_obstacle_clearance_sampled_m"].get<double>(), -100.0, 1e-9);
   EXPECT_EQ(uav(s, 2)["obstacle_active_steps"].get<int>(), 1);
   EXPECT_EQ(uav(s, 1)["obstacle_active_steps"].get<int>(), 0);
 
@@ -166,8 +172,8 @@ TEST_F(MetricsTest, ObstacleIncursionsAndMinClearance) {
   for (auto& r : rs)
     if (r.id == 2) r = row(r.step, 2);
   const auto s2 = summary(rs);
-  EXPECT_EQ(s2["obstacle_incursions"].get<int>(), 0);
-  EXPECT_NEAR(s2["min_obstacle_clearance_m"].get<double>(), 100.0, 1e-9);
+  EXPECT_EQ(s2["obstacle_incursions_sampled"].get<int>(), 0);
+  EXPECT_NEAR(s2["min_obstacle_clearance_sampled_m"].get<double>(), 100.0, 1e-9);
 }
 
 TEST_F(MetricsTest, ObstacleClearanceNullWithoutObstacles) {

@@ -113,7 +113,8 @@ TEST(ObstacleSchedule, TheMapInForceIsTheLastUpdateDueByTheStep) {
 
 // Hand-computed: obstacle A (centre (0, 5000), R 500) is the scenario's; from step 5 the map is
 // only B (centre (7000, 300), R 200). Rows inside A before step 5 count, rows inside A after it
-// do not; a row inside B before step 5 does not, one after it does.
+// do not; a row inside B before step 5 does not, one after it does. At the samples (*_sampled):
+// the rows jump, and the chords of the jumps would cross A and B in continuous time.
 TEST_F(MetricsTest, EachRowIsJudgedAgainstTheMapInForceAtItsStep) {
   scenario_.obstacles = {kA};
   auto rs = quietRun(10);
@@ -127,13 +128,13 @@ TEST_F(MetricsTest, EachRowIsJudgedAgainstTheMapInForceAtItsStep) {
   put(3, 3, 7000, 300);   // B not yet in force: no incursion
   put(6, 3, 7000, 350);   // B in force: -150 m, an incursion
   const auto before = summary(rs);  // the scenario's map throughout
-  EXPECT_EQ(before["obstacle_incursions"].get<int>(), 3);
-  EXPECT_NEAR(before["min_obstacle_clearance_m"].get<double>(), -500.0, 1e-9);
+  EXPECT_EQ(before["obstacle_incursions_sampled"].get<int>(), 3);
+  EXPECT_NEAR(before["min_obstacle_clearance_sampled_m"].get<double>(), -500.0, 1e-9);
 
   info_.obstacle_updates = {{5, "b.yaml", {kB}}};
   const auto s = summary(rs);
-  EXPECT_EQ(s["obstacle_incursions"].get<int>(), 2);
-  EXPECT_NEAR(s["min_obstacle_clearance_m"].get<double>(), -150.0, 1e-9);
+  EXPECT_EQ(s["obstacle_incursions_sampled"].get<int>(), 2);
+  EXPECT_NEAR(s["min_obstacle_clearance_sampled_m"].get<double>(), -150.0, 1e-9);
   EXPECT_EQ(s["obstacle_count"].get<int>(), 1);  // the scenario's
   const auto& maps = s["obstacle_maps"];
   ASSERT_EQ(maps.size(), 2u);
@@ -141,13 +142,13 @@ TEST_F(MetricsTest, EachRowIsJudgedAgainstTheMapInForceAtItsStep) {
   EXPECT_EQ(maps[0]["from_step"], 0);
   EXPECT_EQ(maps[0]["to_step"], 5);
   EXPECT_EQ(maps[0]["obstacle_count"], 1);
-  EXPECT_EQ(maps[0]["obstacle_incursions"], 1);
-  EXPECT_NEAR(maps[0]["min_obstacle_clearance_m"].get<double>(), -100.0, 1e-9);
+  EXPECT_EQ(maps[0]["obstacle_incursions_sampled"], 1);
+  EXPECT_NEAR(maps[0]["min_obstacle_clearance_sampled_m"].get<double>(), -100.0, 1e-9);
   EXPECT_EQ(maps[1]["source"], "b.yaml");
   EXPECT_EQ(maps[1]["from_step"], 5);
   EXPECT_EQ(maps[1]["to_step"], scenario_.steps());
-  EXPECT_EQ(maps[1]["obstacle_incursions"], 1);
-  EXPECT_NEAR(maps[1]["min_obstacle_clearance_m"].get<double>(), -150.0, 1e-9);
+  EXPECT_EQ(maps[1]["obstacle_incursions_sampled"], 1);
+  EXPECT_NEAR(maps[1]["min_obstacle_clearance_sampled_m"].get<double>(), -150.0, 1e-9);
   EXPECT_EQ(maps[1]["obstacles"], nlohmann::json::parse(R"([{"x_m": 7000.0, "y_m": 300.0, "radius_m": 200.0}])"));
 }
 

@@ -98,40 +98,6 @@ void appendCell(std::string& s, const StepRecord& r, LogColumn c) {
 using metrics::RowsByStep;
 using RowsOfUav = std::vector<const StepRecord*>;  // ascending step
 
-// Separations between every pair present at a step (ids ascending, so the pair is ordered).
-void addSeparations(nlohmann::json& out, const Scenario& scenario, const RowsByStep& by_step) {
-  const double collision_distance = 2.0 * scenario.controller.inter_uav.collision_radius_m;
-  bool has_sep = false;
-  double min_sep = std::numeric_limits<double>::infinity();
-  int min_a = 0, min_b = 0;
-  double min_sep_t = 0;
-  int collisions = 0;
-  for (const auto& [step, rows] : by_step) {
-    bool collided = false;
-    for (auto a = rows.begin(); a != rows.end(); ++a) {
-      for (auto b = std::next(a); b != rows.end(); ++b) {
-        const double dx = a->second->state.x_m - b->second->state.x_m;
-        const double dy = a->second->state.y_m - b->second->state.y_m;
-        const double d = std::hypot(dx, dy);
-        if (d < collision_distance) collided = true;
-        if (!has_sep || d < min_sep) {
-          has_sep = true;
-          min_sep = d;
-          min_a = a->first;
-          min_b = b->first;
-          min_sep_t = a->second->t_s;
-        }
-      }
-    }
-    if (collided) ++collisions;
-  }
-  out["min_separation_m"] = optionalNumber(has_sep, min_sep);
-  out["min_separation_pair"] =
-      has_sep ? nlohmann::json::array({min_a, min_b}) : nlohmann::json(nullptr);
-  out["min_separation_t_s"] = optionalNumber(has_sep, min_sep_t);
-  out["collisions"] = collisions;
-}
-
 // Commands outside Table 1's box, or that moved more than one step's rate from the last one.
 int boundViolations(const Scenario& scenario, const std::map<int, RowsOfUav>& by_uav) {
   const InputBounds& bounds = scenario.controller.bounds;
@@ -248,6 +214,39 @@ void cell(std::ostringstream& os, const std::string& text, int width) {
   os << text;
 }
 
+// The safety lines of formatResultTable: the continuous-time figures, with the sampled ones
+// (at the log's rows) in brackets.
+void safetyLines(std::ostringstream& os, const nlohmann::json& summary) {
+  auto label = [&os](const char* text) {
+    const std::string t(text);
+    os << t << std::string(t.size() < 24 ? 24 - t.size() : 1, ' ');
+  };
+  auto metres = [&summary](const char* key) {
+    const std::string v = num(summary, key, 2);
+    return v == "-" ? v : v + " m";
+  };
+  label("min separation");
+  if (summary.contains("min_separation_m") && summary["min_separation_m"].is_number()) {
+    os << metres("min_separation_m");
+    const auto& pair = summary["min_separation_pair"];
+    if (pair.is_array() && pair.size() == 2 && pair[0].is_number() && pair[1].is_number())
+      os << "  (UAV " << pair[0].get<int>() << " - UAV " << pair[1].get<int>() << ")";
+    os << "  at t = " << num(summary, "min_separation_t_s", 1) << " s";
+  } else {
+    os << "-";
+  }
+  os << "  [sampled " << metres("min_separation_sampled_m") << "]\n";
+  label("collisions");
+  os << integer(summary, "collisions") << " steps  [sampled "
+     << integer(summary, "collisions_sampled") << "]\n";
+  label("min obstacle clearance");
+  os << metres("min_obstacle_clearance_m") << "  [sampled "
+     << metres("min_obstacle_clearance_sampled_m") << "]\n";
+  label("obstacle incursions");
+  os << integer(summary, "obstacle_incursions") << " rows  [sampled "
+     << integer(summary, "obstacle_incursions_sampled") << "]\n";
+}
+
 }  // namespace
 
 std::string logCsvHeader() {
@@ -294,9 +293,12 @@ nlohmann::json buildSummary(const Scenario& scenario, const std::vector<StepReco
   out["steps"] = by_step.size();
   out["wall_s"] = info.wall_s;
   out["formation_tolerance_m"] = scenario.formation_tolerance_m;
-  addSeparations(out, scenario, by_step);
+  // The safety figures in continuous time, over each step's segment (metrics_continuous.cpp),
+  // and at the samples beside them (*_sampled).
+  const metrics::SegmentsByStep segments = metrics::segmentsOf(by_step, scenario.controller);
+  metrics::addSeparations(out, scenario, by_step, segments);
   metrics::addClearances(out, ObstacleSchedule(scenario.obstacles, info.obstacle_updates), by_step,
-                         scenario.steps());
+                         segments, scenario.steps());
   out["bound_violations"] = boundViolations(scenario, by_uav);
 
   const RowsOfUav none;  // a scenario's UAV without rows
@@ -349,24 +351,7 @@ std::string formatResultTable(const nlohmann::json& summary) {
     const std::string t(text);
     os << t << std::string(t.size() < 24 ? 24 - t.size() : 1, ' ');
   };
-  label("min separation");
-  if (summary.contains("min_separation_m") && summary["min_separation_m"].is_number()) {
-    os << num(summary, "min_separation_m", 2) << " m";
-    const auto& pair = summary["min_separation_pair"];
-    if (pair.is_array() && pair.size() == 2 && pair[0].is_number() && pair[1].is_number())
-      os << "  (UAV " << pair[0].get<int>() << " - UAV " << pair[1].get<int>() << ")";
-    os << "  at t = " << num(summary, "min_separation_t_s", 1) << " s";
-  } else {
-    os << "-";
-  }
-  os << '\n';
-  label("collisions");
-  os << integer(summary, "collisions") << " steps\n";
-  label("min obstacle clearance");
-  const std::string clearance = num(summary, "min_obstacle_clearance_m", 2);
-  os << clearance << (clearance == "-" ? "" : " m") << '\n';
-  label("obstacle incursions");
-  os << integer(summary, "obstacle_incursions") << " rows\n";
+  safetyLines(os, summary);
   label("bound violations");
   os << integer(summary, "bound_violations") << " rows\n";
   label("wall time");
