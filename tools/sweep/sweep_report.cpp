@@ -64,15 +64,15 @@ void reportTotals(std::ostringstream& os, const SweepSettings& s, const json& t)
   os << "## Totals\n\n| | |\n|---|---|\n";
   os << "| runs | " << t["runs"].get<std::size_t>() << " (" << t["completed_runs"].get<std::size_t>()
      << " completed, " << t["failed_runs"].get<std::size_t>() << " failed" << ") |\n";
-  os << "| runs with collisions (separation < 2 d_M = " << plots::fmt("%g", s.collision_distance_m)
+  os << "| runs with collisions (continuous-time separation < 2 d_M = " << plots::fmt("%g", s.collision_distance_m)
      << " m) | " << t["runs_with_collisions"].get<std::size_t>() << " |\n";
   os << "| runs with obstacle incursions | " << t["runs_with_incursions"].get<std::size_t>() << " |\n";
   os << "| runs in which every UAV formed by " << plots::fmt("%g", s.formed_by_s) << " s | "
      << t["runs_all_formed_by"].get<std::size_t>() << " |\n";
   os << "| runs in which some UAV never formed | " << t["runs_not_formed"].get<std::size_t>() << " |\n";
-  os << "| worst min separation | " << valueAndSeed(t["worst_min_separation"], "min_separation_m", "%.2f", "m")
+  os << "| worst min separation (continuous time) | " << valueAndSeed(t["worst_min_separation"], "min_separation_m", "%.2f", "m")
      << " |\n";
-  os << "| worst min obstacle clearance | "
+  os << "| worst min obstacle clearance (continuous time) | "
      << valueAndSeed(t["worst_min_clearance"], "min_clearance_m", "%.2f", "m") << " |\n";
   const json& ft = t["formation_time_s"];
   os << "| formation time p50 / p99 / max (the last UAV's, over the " << ft["runs"].get<std::size_t>()

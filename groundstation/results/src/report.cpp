@@ -148,7 +148,16 @@ void safety(std::ostringstream& os, const RunData& d, const json& s) {
      << "- Collisions: " << integer(s, "collisions") << " steps\n"
      << "- Obstacle incursions: " << integer(s, "obstacle_incursions") << " rows"
      << (obstacleMapsText(s).empty() ? "" : " (each row against the map in force at its step)") << "\n"
-     << "- Bound violations: " << integer(s, "bound_violations") << " rows\n\n";
+     << "- Bound violations: " << integer(s, "bound_violations") << " rows\n";
+  // The figures above are of the flown path between the samples (a lower bound, summary.json);
+  // those of the samples alone follow, named as such.
+  if (s.contains("min_separation_sampled_m") || s.contains("collisions_sampled"))
+    os << "- Separation, collisions, clearance and incursions above are in continuous time (the "
+          "flown path between the samples, a proven lower bound); at the samples of log.csv only: "
+       << num(s, "min_separation_sampled_m", "%.2f") << " m, " << integer(s, "collisions_sampled")
+       << " steps, " << num(s, "min_obstacle_clearance_sampled_m", "%.2f") << " m, "
+       << integer(s, "obstacle_incursions_sampled") << " rows\n";
+  os << "\n";
 }
 
 // UAVs lost and taken up again by a restarted agent (a distributed run's "outages").

@@ -96,7 +96,7 @@ void obstaclesAvoided(std::ostringstream& os, const RunData& d, const json& s, c
                       fmt("%.1f", u["obstacle_active_steps"].get<int>() * d.dt_s) + " s");
   os << "- " << verdict(inc == 0) << " Obstacles avoided (paper: UAV 4 goes around obstacles "
      << "while forming up): " << (inc >= 0 ? std::to_string(inc) : "-")
-     << " rows inside an obstacle, min clearance " << num(s, "min_obstacle_clearance_m")
+     << " rows whose flown segment may enter an obstacle, min clearance (continuous time) " << num(s, "min_obstacle_clearance_m")
      << " m; in obstacle mode: " << (goers.empty() ? "none" : "") ;
   for (std::size_t i = 0; i < goers.size(); ++i) os << (i ? ", " : "") << goers[i];
   os << ".\n";
