@@ -20,7 +20,9 @@ TEST_F(MetricsTest, SummaryHasEveryKey) {
        {"scenario", "mode", "clock", "qos_profile", "dt_s", "steps", "wall_s",
         "formation_tolerance_m", "min_separation_m", "min_separation_pair", "min_separation_t_s",
         "collisions", "min_obstacle_clearance_m", "obstacle_incursions", "bound_violations", "uavs",
-        "uav_count", "obstacle_count", "source_file"})
+        "uav_count", "obstacle_count", "source_file", "min_separation_sampled_m",
+        "min_separation_sampled_pair", "min_separation_sampled_t_s", "collisions_sampled",
+        "min_obstacle_clearance_sampled_m", "obstacle_incursions_sampled"})
     EXPECT_TRUE(s.contains(key)) << key;
   EXPECT_EQ(s["scenario"], "metrics_test");
   EXPECT_EQ(s["mode"], "inprocess");

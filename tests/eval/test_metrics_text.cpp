@@ -123,6 +123,9 @@ TEST_F(MetricsText, ResultTableShowsEveryUavAndTheSafetyLines) {
                            "obstacle incursions", "bound violations", "wall time"})
     EXPECT_NE(table.find(text), std::string::npos) << text;
   EXPECT_NE(table.find("(UAV 1 - UAV 2)"), std::string::npos);
+  // The continuous-time figures, the sampled ones beside them in brackets.
+  EXPECT_NE(table.find("[sampled 2000.00 m]"), std::string::npos);
+  EXPECT_NE(table.find("0 steps  [sampled 0]"), std::string::npos);
   // Tolerates an empty summary.
   EXPECT_NO_THROW(formatResultTable(nlohmann::json::object()));
   if (std::getenv("SKEIN_PRINT_TABLE") != nullptr) std::cout << table;
