@@ -19,7 +19,8 @@
 // Two UAVs: min over t of |p_a - p_b| >= min over t of |q_a - q_b| - D_a - D_b, and the right
 // side is the closest approach of two points moving linearly, in closed form. An obstacle:
 // |p - c| - R >= |q - c| - R - D, with the closest approach of the chord to the centre. Both are
-// true lower bounds in continuous time, at most D_a + D_b (resp. D) below the exact figure; with
+// true lower bounds in continuous time, at most 2 (D_a + D_b) (resp. 2 D) below the exact figure
+// (the chords are within D of the path, and D is taken off once more); with
 // Table 1's bounds and Ts = 0.5 s, D <= 0.18 m in steady flight and <= 1 m at full speed change.
 #include <algorithm>
 #include <cmath>
