@@ -31,30 +31,6 @@ SessionConfig sessionConfig(const MissionInfo& m) {
   return c;
 }
 
-AgentState stateOf(msg::AgentState s) {
-  switch (s) {
-    case msg::AGENT_WAITING_MISSION: return AgentState::kWaitingMission;
-    case msg::AGENT_PREPARING: return AgentState::kPreparing;
-    case msg::AGENT_READY: return AgentState::kReady;
-    case msg::AGENT_RUNNING: return AgentState::kRunning;
-    case msg::AGENT_DONE: return AgentState::kDone;
-    case msg::AGENT_FAILED: break;
-  }
-  return AgentState::kFailed;
-}
-
-msg::AgentState toMsg(AgentState s) {
-  switch (s) {
-    case AgentState::kWaitingMission: return msg::AGENT_WAITING_MISSION;
-    case AgentState::kPreparing: return msg::AGENT_PREPARING;
-    case AgentState::kReady: return msg::AGENT_READY;
-    case AgentState::kRunning: return msg::AGENT_RUNNING;
-    case AgentState::kDone: return msg::AGENT_DONE;
-    case AgentState::kFailed: break;
-  }
-  return msg::AGENT_FAILED;
-}
-
 }  // namespace
 
 void Agent::pump() {
@@ -114,7 +90,7 @@ Claim claimOf(const msg::AgentStatus& m, const dds::fdds::InstanceHandle_t& publ
   Claim c;
   c.from = senderOf(publication);
   c.run_id = m.run_id();
-  c.state = stateOf(m.state());
+  c.state = agentStateOf(m.state());
   c.step = m.step();
   c.pid = m.pid();
   c.host = m.host().to_string();
@@ -339,7 +315,7 @@ void Agent::publishDueStatus() {
   msg::AgentStatus s;
   s.id(opt_.id);
   s.run_id(session_.statusRunId());
-  s.state(toMsg(due->state));
+  s.state(toWire(due->state));
   s.step(session_.nextStep() - 1);
   s.pid(static_cast<std::int32_t>(getpid()));
   s.host(utf8Prefix(host_, 64).c_str());

@@ -19,18 +19,6 @@ using namespace skein::dds;
 
 namespace {
 
-AgentState stateOf(msg::AgentState s) {
-  switch (s) {
-    case msg::AGENT_WAITING_MISSION: return AgentState::kWaitingMission;
-    case msg::AGENT_PREPARING: return AgentState::kPreparing;
-    case msg::AGENT_READY: return AgentState::kReady;
-    case msg::AGENT_RUNNING: return AgentState::kRunning;
-    case msg::AGENT_DONE: return AgentState::kDone;
-    case msg::AGENT_FAILED: return AgentState::kFailed;
-  }
-  return AgentState::kFailed;
-}
-
 std::uint64_t newRunId() {
   std::random_device rd;
   std::uint64_t id = (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
@@ -208,7 +196,7 @@ void GroundStation::Impl::takeStatuses(Now t) {
     s.from = senderOf(item.publication);
     s.id = m.id();
     s.run_id = m.run_id();
-    s.state = stateOf(m.state());
+    s.state = agentStateOf(m.state());
     s.reason = m.reason().to_string();
     s.step = m.step();
     s.pid = m.pid();

@@ -97,6 +97,30 @@ std::string fromObstacleMap(const msg::ObstacleMap& m, std::vector<Obstacle>& ou
 
 const char* planExchangeName(PlanExchange e) { return e == PlanExchange::kRelayed ? "relayed" : "direct"; }
 
+AgentState agentStateOf(msg::AgentState s) {
+  switch (s) {
+    case msg::AGENT_WAITING_MISSION: return AgentState::kWaitingMission;
+    case msg::AGENT_PREPARING: return AgentState::kPreparing;
+    case msg::AGENT_READY: return AgentState::kReady;
+    case msg::AGENT_RUNNING: return AgentState::kRunning;
+    case msg::AGENT_DONE: return AgentState::kDone;
+    case msg::AGENT_FAILED: break;
+  }
+  return AgentState::kFailed;
+}
+
+msg::AgentState toWire(AgentState s) {
+  switch (s) {
+    case AgentState::kWaitingMission: return msg::AGENT_WAITING_MISSION;
+    case AgentState::kPreparing: return msg::AGENT_PREPARING;
+    case AgentState::kReady: return msg::AGENT_READY;
+    case AgentState::kRunning: return msg::AGENT_RUNNING;
+    case AgentState::kDone: return msg::AGENT_DONE;
+    case AgentState::kFailed: break;
+  }
+  return msg::AGENT_FAILED;
+}
+
 msg::UavPlan toPlan(std::uint64_t run_id, const NeighbourPlan& plan, std::int64_t sent_ns) {
   if (plan.plan_length < 1 || plan.plan_length > kMaxLookahead)
     throw std::invalid_argument("plan length " + std::to_string(plan.plan_length));

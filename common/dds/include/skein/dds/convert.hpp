@@ -12,6 +12,7 @@
 #include "skein/controller/neighbour.hpp"
 #include "skein/model/obstacle.hpp"
 #include "skein/model/reference.hpp"
+#include "skein/protocol/agent_state.hpp"
 #include "skein/scenario/scenario.hpp"
 #include "skein/uav/uav.hpp"
 #include "skein/dds/text.hpp"  // utf8Prefix, for the writers of bounded strings
@@ -76,6 +77,10 @@ std::string fromReferenceWindow(const msg::ReferenceWindow& m, int horizon,
 msg::ObstacleMap toObstacleMap(std::uint64_t run_id, std::uint32_t revision,
                                const std::vector<Obstacle>& obstacles);
 std::string fromObstacleMap(const msg::ObstacleMap& m, std::vector<Obstacle>& out);
+
+// An agent's state on the wire (AgentStatus.state) and back; a value of no state reads as failed.
+AgentState agentStateOf(msg::AgentState s);
+msg::AgentState toWire(AgentState s);
 
 // sent_ns: the system-clock time the plan is published (UavPlan.sent_ns).
 msg::UavPlan toPlan(std::uint64_t run_id, const NeighbourPlan& plan, std::int64_t sent_ns = 0);
