@@ -1,5 +1,6 @@
 #pragma once
-// Static circular obstacles and their clearances l^s, l^sp (3.4).
+// Circular obstacles, static or moving at a constant velocity, and their clearances l^s, l^sp
+// (3.4).
 #include <limits>
 #include <vector>
 
@@ -7,9 +8,15 @@
 
 namespace skein {
 
+// (x_m, y_m) is the centre at mission time t = 0; a moving obstacle (other traffic, a weather
+// cell) goes on at (vx_mps, vy_mps), so its centre at time t is centreAt(t). A static one has
+// zero velocity and centreAt(t) == centre() bit for bit.
 struct Obstacle {
   double x_m = 0, y_m = 0, radius_m = 0;
+  double vx_mps = 0, vy_mps = 0;
   Position centre() const { return {x_m, y_m}; }
+  Position centreAt(double t_s) const { return {x_m + vx_mps * t_s, y_m + vy_mps * t_s}; }
+  bool moving() const { return vx_mps != 0 || vy_mps != 0; }
 };
 
 // l^s: distance from the obstacle's boundary (negative inside).
