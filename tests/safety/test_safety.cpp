@@ -231,6 +231,24 @@ TEST_F(SafetyRowsTest, ValuesAreTheGeometryOfThePredictedPositions) {
   EXPECT_NEAR(escape[20][kRoll], params.bounds.roll_max_rad, 0.01);
 }
 
+TEST_F(SafetyRowsTest, TheEscapeDiscHoldsTheRestOfTheTurn) {
+  // The osculating disc at s: every later point of the escape turn (roll at its bound, speed
+  // falling) lies inside it, so its clearance from an obstacle bounds theirs (Tait-Kneser).
+  LookaheadStates escape;
+  rows.predictEscape(pb.state, u, LookaheadKind::kEscapeRight, kMaxObstacleLookahead, escape);
+  const int s0 = 30;
+  const EscapeDisc disc = escapeDisc(escape[s0], LookaheadKind::kEscapeRight, 9.81);
+  EXPECT_GT(disc.radius_m, 1000.0);
+  for (int s = s0 + 1; s <= kMaxObstacleLookahead; ++s)
+    EXPECT_LE((escape[s].head<2>() - disc.centre).norm(), disc.radius_m + 0.5) << "step " << s;
+  // Its value: the centre's distance from the obstacle less the radius, on the turn's side.
+  const Position far_left(escape[s0][kX] - 9000, escape[s0][kY]);
+  const double v = escapeDiscClearance(escape[s0], LookaheadKind::kEscapeRight, 9.81, far_left);
+  EXPECT_NEAR(v, (disc.centre - far_left).norm() - disc.radius_m, 1e-9);
+  const EscapeDisc left = escapeDisc(escape[s0], LookaheadKind::kEscapeLeft, 9.81);
+  EXPECT_GT(left.radius_m, 10 * disc.radius_m);  // rolled right: a left loiter is far off
+}
+
 TEST_F(SafetyRowsTest, JacobianMatchesFiniteDifferences) {
   // Rows in the order SafeFormationController sorts them: s <= N, then each continuation by step.
   add({SafetyRow::kPlane, 2, LookaheadKind::kNominal, -0.6, 0.8, 10.0, 2});
@@ -239,7 +257,9 @@ TEST_F(SafetyRowsTest, JacobianMatchesFiniteDifferences) {
   add({SafetyRow::kPlane, 20, LookaheadKind::kNominal, 0.0, -1.0, -30.0, 3});
   add({SafetyRow::kCircle, 14, LookaheadKind::kEscapeLeft, 2000, 900, 400, 0});
   add({SafetyRow::kCircle, 40, LookaheadKind::kEscapeLeft, 4000, 1500, 400, 0});
+  add({SafetyRow::kDisc, 40, LookaheadKind::kEscapeLeft, 4000, 1500, 400, 0});
   add({SafetyRow::kCircle, 30, LookaheadKind::kEscapeRight, 3000, -1500, 400, 1});
+  add({SafetyRow::kDisc, 30, LookaheadKind::kEscapeRight, 3000, -1500, 400, 1});
   const int m = sp.num_rows, n = 2 * params.horizon;
   std::vector<double> c(m), jac(static_cast<std::size_t>(m * n)), cp(m), cm(m);
   rows.evaluate(z, c.data(), jac.data());

@@ -15,6 +15,9 @@ namespace {
 // 1 s of flight is at most 200 m, whose chord cuts into a circle of radius R by 200^2 / 8R
 // (12 m at R = 400 m), inside the margin.
 bool sampledStep(int s, int N, int L_esc) { return s <= N || s % 2 == 0 || s == L_esc; }
+LookaheadKind escapeKind(int side) {
+  return side == 0 ? LookaheadKind::kEscapeLeft : LookaheadKind::kEscapeRight;
+}
 }  // namespace
 
 void SafeFormationController::addConstraints(const StepInputs& in, const InputSequence& guess) {
@@ -98,51 +101,82 @@ const LookaheadStates& SafeFormationController::escapeTurn(int side, EscapeTurns
   return x;
 }
 
-void SafeFormationController::addObstacleRows(const std::vector<Obstacle>& obstacles,
-                                          EscapeTurns& turns) {
-  // Obstacles, on an escape turn away from each (SafetyRow), sampled (sampledStep).
+void SafeFormationController::measureEscapes(const std::vector<Obstacle>& obstacles,
+                                             EscapeTurns& turns) {
+  // Each obstacle the look-ahead could reach, with each escape turn's least clearance from it
+  // over the look-ahead and of its disc at the end (kDisc).
   const NmpcProblem& pb = problem_;
   const SafetyParams& sp = params_.safety;
   const int N = params_.horizon, L_esc = sp.obstacle_lookahead_steps;
-  const double dt = params_.dt_s;
+  const double dt = params_.dt_s, g = params_.vehicle.gravity_mps2;
+  // Beyond the look-ahead's reach and that of the largest disc beyond it: no rows.
+  const double max_disc_m = params_.bounds.speed_max_mps * params_.bounds.speed_max_mps /
+                            (g * std::tan(params_.bounds.roll_max_rad));
+  const double reach = L_esc * dt * params_.bounds.speed_max_mps + 2 * max_disc_m;
   const int num_obstacles = std::min<int>(static_cast<int>(obstacles.size()), kMaxActiveObstacles);
-  double tightest = std::numeric_limits<double>::infinity();
+  turns.num_near = 0;
   for (int o = 0; o < num_obstacles; ++o) {
     const Obstacle& ob = obstacles[static_cast<std::size_t>(o)];
-    const double bound = ob.radius_m + sp.obstacle_margin_m;
-    // Beyond any reach of the look-ahead: no rows, and the side is chosen afresh next time.
-    const double reach = L_esc * dt * params_.bounds.speed_max_mps;
-    if ((pb.state.head<2>() - ob.centre()).norm() - bound > reach) {
-      escape_side_[o] = -1;
-      continue;
-    }
-    double clear[2], slack[2];  // least clearance of each side's escape, and beyond the reach
+    NearObstacle& near = turns.near[turns.num_near];
+    near = NearObstacle{};
+    near.index = o;
+    near.bound_m = ob.radius_m + sp.obstacle_margin_m;
+    if ((pb.state.head<2>() - ob.centre()).norm() - near.bound_m > reach) continue;
+    ++turns.num_near;
     for (int side = 0; side < 2; ++side) {
       const LookaheadStates& x = escapeTurn(side, turns);
-      clear[side] = slack[side] = std::numeric_limits<double>::infinity();
+      near.path_m[side] = near.slack_m[side] = std::numeric_limits<double>::infinity();
       for (int s = 1; s <= L_esc; ++s) {
         if (!sampledStep(s, N, L_esc)) continue;
-        const double c = (x[s].head<2>() - ob.centre()).norm() - bound;
-        clear[side] = std::min(clear[side], c);
-        slack[side] = std::min(slack[side], c - 2 * safetyReach_m(params_, s * dt));
+        const double c = (x[s].head<2>() - ob.centre()).norm() - near.bound_m;
+        near.path_m[side] = std::min(near.path_m[side], c);
+        near.slack_m[side] = std::min(near.slack_m[side], c - 2 * safetyReach_m(params_, s * dt));
       }
+      near.end_m[side] = L_esc > N ? escapeDiscClearance(x[L_esc], escapeKind(side), g,
+                                                         ob.centre()) - near.bound_m
+                                   : near.path_m[side];
     }
-    const int side = chooseEscapeSide(
-        {escape_side_[o], {clear[0], clear[1]},
-         {turns.plane_violation[0], turns.plane_violation[1]},
-         slotSideOf(pb.state.head<2>(), ob.centre(), side_goal_)});
-    escape_side_[o] = side;
-    if (slack[side] >= 0) continue;  // cannot bind
-    if (clear[1 - side] < 0) out_.hemmed = true;
+  }
+}
+
+void SafeFormationController::addObstacleRows(const std::vector<Obstacle>& obstacles,
+                                              EscapeTurns& turns) {
+  // Each near obstacle, on an escape turn away from it and the loiter in that turn's disc
+  // beyond (SafetyRow), sampled (sampledStep). The side is chosen per obstacle: a loiter disc
+  // (1.8 km of radius at the slowest speed) clear of every obstacle of the paper's map exists
+  // nowhere near its start, so one escape for all would bind everywhere.
+  const SafetyParams& sp = params_.safety;
+  const int N = params_.horizon, L_esc = sp.obstacle_lookahead_steps;
+  const double end_reach = 2 * safetyReach_m(params_, L_esc * params_.dt_s);
+  measureEscapes(obstacles, turns);
+  std::array<bool, kMaxActiveObstacles> near_now{};
+  double tightest = std::numeric_limits<double>::infinity();
+  for (int q = 0; q < turns.num_near; ++q) {
+    const NearObstacle& near = turns.near[q];
+    const Obstacle& ob = obstacles[static_cast<std::size_t>(near.index)];
+    near_now[static_cast<std::size_t>(near.index)] = true;
+    const double clear[2] = {std::min(near.path_m[0], near.end_m[0]),
+                             std::min(near.path_m[1], near.end_m[1])};
+    int& side = escape_side_[static_cast<std::size_t>(near.index)];
+    side = chooseEscapeSide({side, {clear[0], clear[1]},
+                             {turns.plane_violation[0], turns.plane_violation[1]},
+                             slotSideOf(problem_.state.head<2>(), ob.centre(), side_goal_)});
+    const bool end_binds = L_esc > N && near.end_m[side] < end_reach;
+    if (near.slack_m[side] >= 0 && !end_binds) continue;  // cannot bind
+    if (near.path_m[1 - side] < 0) out_.hemmed = true;
     if (clear[side] < tightest) {  // the escape the flown plan continues into (committedPlan)
       tightest = clear[side];
       committed_escape_ = side;
     }
-    const LookaheadKind tail = side == 0 ? LookaheadKind::kEscapeLeft : LookaheadKind::kEscapeRight;
+    const LookaheadKind tail = escapeKind(side);
     for (int s = 1; s <= L_esc; ++s)
       if (sampledStep(s, N, L_esc))
-        addSafetyRow({SafetyRow::kCircle, s, tail, ob.x_m, ob.y_m, bound, o});
+        addSafetyRow({SafetyRow::kCircle, s, tail, ob.x_m, ob.y_m, near.bound_m, near.index});
+    if (L_esc > N) addSafetyRow({SafetyRow::kDisc, L_esc, tail, ob.x_m, ob.y_m, near.bound_m, near.index});
   }
+  // Beyond reach: the side is chosen afresh when the obstacle comes near again.
+  for (std::size_t o = 0; o < escape_side_.size(); ++o)
+    if (!near_now[o]) escape_side_[o] = -1;
 }
 
 void SafeFormationController::sortSafetyRows() {

@@ -81,6 +81,44 @@ void SafetyRows::predictEscape(const StateVector& s0, const InputSequence& u, Lo
 }
 
 namespace {
+// The smallest roll the disc is drawn with (rad): below it the disc's radius would grow without
+// bound (and its gradient with it); 2 degrees of roll at 200 m/s is a 117 km disc.
+constexpr double kDiscMinRoll_rad = 0.035;
+}  // namespace
+
+EscapeDisc escapeDisc(const StateVector& x, LookaheadKind side, double g) {
+  const double sigma = side == LookaheadKind::kEscapeLeft ? -1.0 : 1.0;
+  const double roll = std::max(sigma * x[kRoll], kDiscMinRoll_rad);
+  const double radius = x[kSpeed] * x[kSpeed] / (g * std::tan(roll));
+  // Headings clockwise from north: the right normal of (sin psi, cos psi) is (cos psi, -sin psi).
+  const Position n(sigma * std::cos(x[kHeading]), -sigma * std::sin(x[kHeading]));
+  return {x.head<2>() + radius * n, radius};
+}
+
+double escapeDiscClearance(const StateVector& x, LookaheadKind side, double g,
+                           const Position& obstacle_centre, double* grad) {
+  const EscapeDisc disc = escapeDisc(x, side, g);
+  const Position d = disc.centre - obstacle_centre;
+  const double dist = d.norm();
+  if (grad) {
+    const double sigma = side == LookaheadKind::kEscapeLeft ? -1.0 : 1.0;
+    const Position e = dist > 1e-9 ? Position(d / dist) : Position(0, 0);
+    const double c = std::cos(x[kHeading]), s = std::sin(x[kHeading]);
+    const double roll = sigma * x[kRoll];
+    const bool floored = roll < kDiscMinRoll_rad;
+    const double t = std::tan(floored ? kDiscMinRoll_rad : roll);
+    // d value / d radius: the centre moves along n, the disc grows.
+    const double d_radius = sigma * (e.x() * c - e.y() * s) - 1.0;
+    grad[kX] = e.x();
+    grad[kY] = e.y();
+    grad[kHeading] = disc.radius_m * sigma * (-e.x() * s - e.y() * c);
+    grad[kSpeed] = d_radius * 2 * x[kSpeed] / (g * t);
+    grad[kRoll] = floored ? 0.0 : d_radius * (-sigma * disc.radius_m * (1 + t * t) / t);
+  }
+  return dist - disc.radius_m;
+}
+
+namespace {
 // d value / d p of a row at position x, and its value.
 double rowValue(const SafetyRow& row, const StateVector& x, double& gx, double& gy) {
   if (row.kind == SafetyRow::kPlane) {
@@ -125,6 +163,21 @@ void SafetyRows::evaluateRowsAt(int& r, int s, LookaheadKind tail, const StateVe
   for (; r < sp.num_rows && sp.rows[r].s == s && (s <= params_.horizon || sp.rows[r].tail == tail);
        ++r) {
     const SafetyRow& row = sp.rows[r];
+    if (row.kind == SafetyRow::kDisc) {
+      double g[5];
+      const double value = escapeDiscClearance(x, row.tail, params_.vehicle.gravity_mps2,
+                                               Position(row.ax, row.ay), jac ? g : nullptr);
+      result[r] = (row.bound_m - value) / kSafetyRowScale_m;
+      if (jac) {
+        double* out = jac + static_cast<std::ptrdiff_t>(r) * n;
+        for (int c = 0; c < n; ++c) {
+          double v = 0;
+          for (int q = 0; q < 5; ++q) v += g[q] * sens_[5 * c + q];
+          out[c] = -v * scale[c] / kSafetyRowScale_m;
+        }
+      }
+      continue;
+    }
     double gx = 0, gy = 0;
     const double value = rowValue(row, x, gx, gy);
     result[r] = (row.bound_m - value) / kSafetyRowScale_m;
@@ -253,14 +306,16 @@ void SafetyRows::evaluateContinuationRows(int& r, const StateVector& x_n, double
 }
 
 void SafetyRows::composeContinuation() {
-  // d p(k+s) / d u = d p / d s(k+N) . d s(k+N) / d u + d p / d u(k+N-1): the x, y rows of sens_,
-  // all evaluateRowsAt reads.
+  // d s(k+s) / d u = d s / d s(k+N) . d s(k+N) / d u + d s / d u(k+N-1), the rows of sens_
+  // evaluateRowsAt reads. x, y do not feed back into (2.1): d p(k+s) / d p(k+N) is the
+  // identity (the sn[q] term), while psi, v, gamma carry theirs in the basis columns.
   const int n = 2 * params_.horizon;
   const int speed_cmd = n - 2, roll_cmd = n - 1;  // the columns of u(k+N-1)
   for (int c = 0; c < n; ++c) {
     const double* sn = sens_n_.data() + 5 * c;
-    for (int q = kX; q <= kY; ++q) {
-      double v = sn[q] + basis_[5 * kBasisHeading + q] * sn[kHeading] +
+    for (int q = kX; q <= kRoll; ++q) {
+      const double identity = q <= kY ? sn[q] : 0.0;
+      double v = identity + basis_[5 * kBasisHeading + q] * sn[kHeading] +
                  basis_[5 * kBasisSpeed + q] * sn[kSpeed] + basis_[5 * kBasisRoll + q] * sn[kRoll];
       if (c == speed_cmd) v += basis_[5 * kBasisSpeedCommand + q];
       if (c == roll_cmd) v += basis_[5 * kBasisRollCommand + q];

@@ -41,17 +41,31 @@ class SafeFormationController : public FormationController {
  private:
   // addConstraints' state within one step: the warm start projected onto the bounds, the
   // escape turns predicted so far, and how far each violates the neighbours' planes (m).
+  // An obstacle the look-ahead could reach, and how each escape turn (0 left, 1 right) passes
+  // it: least clearance from its margin over the look-ahead, that less the reach of a new plan
+  // (< 0: its rows could bind), and of the loiter disc at its end (kDisc).
+  struct NearObstacle {
+    int index = 0;
+    double bound_m = 0;  // radius + margin
+    double path_m[2] = {0, 0};
+    double slack_m[2] = {0, 0};
+    double end_m[2] = {0, 0};
+  };
   struct EscapeTurns {
     InputSequence start{};
     int num_planes = 0;  // the plane rows come first
     bool predicted[2] = {false, false};
     double plane_violation[2] = {0, 0};
+    int num_near = 0;
+    std::array<NearObstacle, kMaxActiveObstacles> near{};
   };
   void addSafetyRow(const SafetyRow& row);  // counted as truncated when the rows are full
   void addPlaneRows(const NeighbourView* neighbours, int num_neighbours,
                     const InputSequence& start);
   const LookaheadStates& escapeTurn(int side, EscapeTurns& turns);  // 0 left, 1 right
-  // The escape side for obstacle o from each side's least clearance and plane violation.
+  void measureEscapes(const std::vector<Obstacle>& obstacles, EscapeTurns& turns);
+  // The escape side for each near obstacle, from each side's least clearance and plane
+  // violation, and its rows.
   void addObstacleRows(const std::vector<Obstacle>& obstacles, EscapeTurns& turns);
   void sortSafetyRows();  // as SafetyRows::evaluate walks them
   InputSequence escapeNow(LookaheadKind side) const;  // an escape turn from now

@@ -25,8 +25,14 @@ using LookaheadStates = std::array<StateVector, kMaxObstacleLookahead + 1>;
 // becomes hard to avoid.
 enum class LookaheadKind : int { kNominal = 0, kEscapeLeft = 1, kEscapeRight = 2 };
 
+//   kDisc:   on an escape turn only: the turn's osculating disc at s (centre p + rho n, rho =
+//            v^2 / (g tan gamma), n the turn side's normal) stays bound_m outside the centre:
+//            |c_disc - centre| - rho >= bound_m. Beyond s the escape's curvature only grows
+//            (roll held at its bound, speed falling to its minimum), so the rest of the turn
+//            stays inside that disc (Tait-Kneser): the UAV can loiter clear of the obstacle
+//            forever, a backup that does not end when the look-ahead does.
 struct SafetyRow {
-  enum Kind : int { kPlane = 0, kCircle = 1 };
+  enum Kind : int { kPlane = 0, kCircle = 1, kDisc = 2 };
   Kind kind = kPlane;
   int s = 1;            // step of the look-ahead, 1..L_obs
   LookaheadKind tail = LookaheadKind::kNominal;  // continuation beyond N
@@ -34,6 +40,18 @@ struct SafetyRow {
   double bound_m = 0;
   int source = 0;       // the neighbour's id (kPlane) or the obstacle's index (kCircle)
 };
+
+// The osculating disc of an escape turn (kDisc) at state x: its centre and radius, and the
+// row's value |centre - obstacle| - radius with its gradient in the state (x, y, psi, v,
+// gamma) when grad != nullptr. A roll not yet on the turn's side counts as a small one (a
+// very large disc): the row then asks for the turn to be under way.
+struct EscapeDisc {
+  Position centre = Position::Zero();
+  double radius_m = 0;
+};
+EscapeDisc escapeDisc(const StateVector& x, LookaheadKind side, double gravity_mps2);
+double escapeDiscClearance(const StateVector& x, LookaheadKind side, double gravity_mps2,
+                           const Position& obstacle_centre, double* grad = nullptr);
 
 // The look-ahead beyond the horizon, s > N: the speed command u(k+N-1) held and the roll
 // commanded by a heading-hold law towards the slot's heading (which turns with the formation):
