@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -13,6 +14,7 @@
 #include "skein/process/cli.hpp"
 #include "skein/protocol/exit_codes.hpp"
 #include "skein/scenario/scenario.hpp"
+#include "skein/scenario/scenario_families.hpp"
 #include "skein/scenario/scenario_generator.hpp"
 
 namespace {
@@ -59,12 +61,17 @@ const char* const kDescription =
     "the formation's footprint grown by the base's margins around its own formation, so the "
     "distances from the starts to the slots stay the base's at any N. Initial states: "
     "drawInitialStates(--seed), at least 2 d_D apart, clear of every obstacle and in no "
-    "unavoidable conflict. Every other key of the base is kept. Exit code 0 on success, 2 for "
-    "bad input.";
+    "unavoidable conflict. Every other key of the base is kept.\n"
+    "--family NAME instead draws a sweep family's world for --seed from the base (no --uavs): "
+    "large_obstacles, obstacle_field, popup, moving or tight_start (ranges: skein-sweep --help and "
+    "docs/campaigns.md); its starts are not screened by the start-feasibility test (the loader's "
+    "warnings name the conflicts). popup also writes its map update, obstacles_at_STEP.yaml, in the "
+    "folder of --out (the current folder with '-'), for skein-sim --obstacles-at STEP:FILE.\n"
+    "Exit code 0 on success, 2 for bad input.";
 
 // The command line.
 struct Command {
-  std::string base_path, out_path, layout_name = "v", obstacles_name = "shift", name;
+  std::string base_path, out_path, layout_name = "v", obstacles_name = "shift", name, family;
   int uavs = 0;
   std::uint64_t seed = 1;
   double spacing_m = 0;
@@ -74,7 +81,8 @@ struct Command {
 void addOptions(CLI::App& app, Command& c) {
   app.add_option("--base", c.base_path, "Base scenario YAML (e.g. deploy/scenarios/paper_arrow.yaml)")
       ->required();
-  app.add_option("--uavs,-n", c.uavs, "Number of UAVs, 1 to 128")->required();
+  app.add_option("--uavs,-n", c.uavs, "Number of UAVs, 1 to 128 (required unless --family)");
+  app.add_option("--family", c.family, "A sweep family's world instead (see above)");
   app.add_option("--layout", c.layout_name, "Slot layout: v or grid (default v)");
   app.add_option("--obstacles", c.obstacles_name,
                  "Obstacles for the bigger formation: shift (default) or scale");
@@ -84,6 +92,43 @@ void addOptions(CLI::App& app, Command& c) {
   app.add_option("--name", c.name, "Scenario name (default <base>_<layout>_n<N>_s<seed>)");
   app.add_option("--out,-o", c.out_path, "Output YAML file ('-' for standard output)")->required();
   app.add_flag("--quiet,-q", c.quiet, "Print only errors");
+}
+
+std::string slurpBase(const Command& c) {
+  std::ifstream in(c.base_path, std::ios::binary);
+  if (!in) throw skein::ScenarioError(c.base_path + ": cannot open scenario file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// --family: the scenario to --out and the map update beside it; the exit code.
+int writeFamily(const Command& c) {
+  std::string yaml, map_path, map_yaml;
+  skein::Scenario written;
+  try {
+    if (c.uavs != 0) throw std::invalid_argument("--uavs " + std::to_string(c.uavs) + ": not with --family");
+    const std::string base = slurpBase(c);
+    const skein::FamilyDraw d =
+        skein::drawFamily(skein::parseScenario(base, c.base_path), skein::parseFamily(c.family), c.seed);
+    yaml = skein::familyScenarioYaml(base, c.base_path, d);
+    written = skein::parseScenario(yaml, c.out_path);  // loads back (warnings: its conflicts)
+    if (d.map_update) {
+      const std::string dir = c.out_path == "-" ? "." : std::filesystem::path(c.out_path).parent_path().string();
+      map_path = (dir.empty() ? std::string(".") : dir) + "/obstacles_at_" + std::to_string(d.map_update->step) + ".yaml";
+      map_yaml = skein::familyMapYaml(d);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "skein-scenario: error: --family %s: %s\n", c.family.c_str(), e.what());
+    return skein::kExitBadInput;
+  }
+  if (const int rc = writeScenario(c.out_path, yaml); rc != skein::kExitOk) return rc;
+  if (!map_path.empty()) {
+    if (const int rc = writeScenario(map_path, map_yaml); rc != skein::kExitOk) return rc;
+    if (!c.quiet) std::fprintf(stderr, "skein-scenario: map update: %s\n", map_path.c_str());
+  }
+  for (const std::string& w : written.warnings) std::fprintf(stderr, "skein-scenario: warning: %s\n", w.c_str());
+  return skein::kExitOk;
 }
 
 // The scenario of the command line; throws on bad input.
@@ -120,6 +165,7 @@ int main(int argc, char** argv) {
   Command c;
   addOptions(app, c);
   if (const auto rc = skein::parseCommandLine(app, argc, argv)) return *rc;
+  if (!c.family.empty()) return writeFamily(c);
 
   skein::GeneratedScenario g;
   try {

@@ -21,6 +21,12 @@ struct RunRow {
   std::string error;        // why not completed ("" when completed)
   std::int64_t collisions = 0, incursions = 0, bound_violations = 0, solver_failures = 0;
   std::optional<double> min_separation_m, min_clearance_m;  // unset: no pair / no obstacle
+  // The same figures at the 0.5 s samples only (the ones above are in continuous time).
+  std::int64_t collisions_sampled = 0, incursions_sampled = 0;
+  std::optional<double> min_separation_sampled_m, min_clearance_sampled_m;
+  // summary.json's feasibility.feasible: the start-feasibility test passed the start and every
+  // map change (unset: the summary has no verdict).
+  std::optional<bool> feasible;
   std::optional<double> formation_time_s;  // the last UAV's; unset when some UAV never formed
   int uavs_formed = 0, uavs = 0;
   std::optional<double> solve_p99_us;      // the largest over the UAVs
@@ -28,6 +34,7 @@ struct RunRow {
   bool kept = false;                        // runs/SEED/ left on disk
 
   bool unsafe() const { return completed && (collisions > 0 || incursions > 0); }
+  bool passedTest() const { return completed && feasible.value_or(false); }
   bool allFormed() const { return completed && uavs > 0 && uavs_formed == uavs; }
 };
 
@@ -58,6 +65,7 @@ std::string csvRow(const RunRow& row);  // with the trailing newline
 struct SweepSettings {
   std::string scenario_path, scenario_name;
   std::string generate;  // "" (--random-init runs), "v" or "grid"
+  std::string family;    // "" or a sweep family (scenario_families.hpp): drawn per seed
   int generate_uavs = 0;
   std::uint64_t seed_from = 0, seed_to = 0;
   int jobs = 1;

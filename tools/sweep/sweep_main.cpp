@@ -18,6 +18,7 @@
 #include "skein/process/cli.hpp"
 #include "skein/protocol/exit_codes.hpp"
 #include "skein/scenario/scenario.hpp"
+#include "skein/scenario/scenario_families.hpp"
 #include "skein/scenario/scenario_generator.hpp"
 #include "sweep.hpp"
 #include "sweep_run.hpp"
@@ -34,6 +35,7 @@ using skein::kExitRunFailed;
 using skein::kExitInterrupted;
 using skein::kExitSweepNotFormed;
 using skein::kExitSweepUnsafe;
+using skein::kExitSweepUnsafeFeasible;
 
 // Thrown for bad input: the message names the option and the value.
 struct BadInput : std::runtime_error {
@@ -87,14 +89,31 @@ const char* kDescription =
     "Each seed S runs 'skein-sim --scenario FILE --random-init S --out DIR/runs/S --no-plots --quiet' "
     "(with --generate: on the scenario generated from FILE for seed S, written to "
     "DIR/runs/S/scenario.yaml, as skein-scenario --base FILE --layout L --uavs N --seed S makes it), "
-    "at most --jobs at a time. Outputs: DIR/sweep.csv (a row per run, written as runs end, sorted by "
-    "seed at the end), DIR/sweep.json (totals), DIR/report.md, DIR/plots/{min_separation_cdf,"
+    "at most --jobs at a time. With --family NAME the scenario of seed S is drawn from FILE "
+    "(skein-scenario --base FILE --family NAME --seed S), written to DIR/runs/S/scenario.yaml, with a "
+    "map update beside it (obstacles_at_STEP.yaml, flown with --obstacles-at) when the family has one. "
+    "Families (ranges in docs/campaigns.md): large_obstacles (the box's starts, 1-4 obstacles of "
+    "radius 0.3-5 km 0-25 km along the reference path, half of them on it, none within "
+    "min_obstacle_clearance_m of a start); obstacle_field (4-8 obstacles of radius 0.3-1.5 km "
+    "200-800 m apart edge to edge, about the path 8-20 km ahead); popup (the base's start and "
+    "obstacles; at a step in 60-150 s a map adds one of radius 0.3-2 km 3-5 km ahead of the reference "
+    "point within +-1 km, or in a third of the seeds inside the formation's footprint); moving (the "
+    "box's starts, the base's obstacles and 1-3 of radius 0.3-1.5 km at 20-100 m/s crossing the path "
+    "at 20-150 s within +-2 km of the reference point); tight_start (a square of side 2 d_D "
+    "ceil(sqrt N) 1.2 about the reference start, 2 d_D apart, any heading). No family rejects a start "
+    "by the start-feasibility test: each summary.json carries its verdict (`feasibility`). "
+    "Outputs: DIR/sweep.csv (a row per run, written as runs end, sorted by "
+    "seed at the end; collisions, incursions, min_separation_m, min_clearance_m are continuous time, "
+    "the *_sampled columns the same at the samples only, feasible 1/0 the test's verdict), "
+    "DIR/sweep.json (totals, with the share of runs the test rejected and the collisions and "
+    "incursions over the runs it passed and over all), DIR/report.md, DIR/plots/{min_separation_cdf,"
     "formation_time_cdf}.png. A run's folder is deleted once its summary is read, unless --keep-runs, "
     "the run failed, or it had a collision or an obstacle incursion.\n"
     "Exit codes: 0 every run completed; 1 some run failed (skein-sim exited non-zero or left no "
     "readable summary.json); 2 bad input; 3 with --require-safe, every run completed but some had a "
     "collision or incursion; 4 with --require-formed P, fewer than P % of the runs had every UAV in "
-    "formation by --formed-by; 130 interrupted (SIGINT/SIGTERM: the finished runs are written).";
+    "formation by --formed-by; 8 with --require-safe-feasible, some run whose start and map changes "
+    "passed the start-feasibility test had a collision or incursion; 130 interrupted (SIGINT/SIGTERM: the finished runs are written).";
 
 void addOptions(CLI::App& app, Options& opt, SeedOptions& seeds) {
   app.add_option("--scenario", opt.s.scenario_path,
@@ -107,6 +126,9 @@ void addOptions(CLI::App& app, Options& opt, SeedOptions& seeds) {
   app.add_option("--generate", opt.s.generate,
                  "Generate each seed's scenario from --scenario: layout v or grid (needs --uavs)");
   app.add_option("--uavs,-n", opt.s.generate_uavs, "With --generate: number of UAVs, 1 to 128");
+  app.add_option("--family", opt.s.family,
+                 "Draw each seed's world from --scenario: large_obstacles, obstacle_field, popup, moving "
+                 "or tight_start (see above)");
   app.add_option("--qos", opt.s.qos_path, "Passed to skein-sim: QoS profile file of the delay model");
   app.add_option("--delay-seed", opt.s.delay_seed, "Passed to skein-sim: seed of the delay model");
   app.add_option("--avoidance", opt.s.avoidance, "Passed to skein-sim: safe or paper (default: the scenario's)")
@@ -118,6 +140,9 @@ void addOptions(CLI::App& app, Options& opt, SeedOptions& seeds) {
   app.add_flag("--no-plots", opt.no_plots, "Skip the figures");
   app.add_flag("--require-safe", opt.require_safe,
                "Exit 3 when a run had a collision or an obstacle incursion");
+  app.add_flag("--require-safe-feasible", opt.require_safe_feasible,
+               "Exit 8 when a run whose start (and every map change) passed the start-feasibility test "
+               "had a collision or an obstacle incursion (the runs it rejected are not judged)");
   app.add_option("--require-formed", opt.require_formed_pct,
                  "Exit 4 when fewer than this percentage of the runs had every UAV formed by --formed-by")
       ->check(CLI::Range(0.0, 100.0));
@@ -152,6 +177,19 @@ void checkSeeds(Options& opt, const SeedOptions& seeds, CLI::App& app) {
     throw BadInput("--formed-by " + app["--formed-by"]->as<std::string>() + ": expected a time >= 0 in s");
 }
 
+// --family: a known name, not with --generate, and a trial draw for the first seed.
+void checkFamily(const Options& opt, std::string& base_yaml) {
+  if (!opt.s.generate.empty())
+    throw BadInput("--family " + opt.s.family + ": give either --family or --generate, not both");
+  base_yaml = skein::sweep::slurp(opt.s.scenario_path);
+  try {
+    skein::drawFamily(skein::parseScenario(base_yaml, opt.s.scenario_path), skein::parseFamily(opt.s.family),
+                      opt.s.seed_from);
+  } catch (const std::exception& e) {
+    throw BadInput("--family " + opt.s.family + ": " + e.what());
+  }
+}
+
 // The scenario (and, with --generate, a trial of the generator for the first seed), the
 // skein-sim to run and the output folder; returns the base scenario's text with --generate.
 std::string checkScenario(Options& opt, const CLI::App& app) {
@@ -163,6 +201,7 @@ std::string checkScenario(Options& opt, const CLI::App& app) {
   const skein::Scenario scenario = skein::loadScenario(opt.s.scenario_path);
   if (opt.s.generate.empty() && opt.s.generate_uavs != 0)
     throw BadInput("--uavs " + std::to_string(opt.s.generate_uavs) + ": goes with --generate v|grid");
+  if (!opt.s.family.empty()) checkFamily(opt, base_yaml);
   if (!opt.s.generate.empty()) {
     if (opt.s.generate != "v" && opt.s.generate != "grid")
       throw BadInput("--generate " + opt.s.generate + ": expected v or grid");
@@ -208,6 +247,12 @@ int exitCode(const Options& opt, const nlohmann::json& totals, bool finished, st
   }
   if (failed > 0) return kExitRunFailed;
   if (opt.require_safe && unsafe > 0) return kExitSweepUnsafe;
+  if (opt.require_safe_feasible && totals["feasibility"]["passed"]["runs_with_collisions"].get<std::size_t>() +
+                                           totals["feasibility"]["passed"]["runs_with_incursions"].get<std::size_t>() >
+                                       0) {
+    std::fprintf(stderr, "skein-sweep: some run the start-feasibility test passed had a collision or incursion\n");
+    return kExitSweepUnsafeFeasible;
+  }
   if (opt.require_formed_pct) {
     const double runs = static_cast<double>(totals["runs"].get<std::size_t>());
     const double formed = static_cast<double>(totals["runs_all_formed_by"].get<std::size_t>());

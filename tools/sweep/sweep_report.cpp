@@ -42,7 +42,11 @@ void reportIntro(std::ostringstream& os, const SweepSettings& s, const json& t) 
   const std::string seeds = std::to_string(s.seed_from) + ".." + std::to_string(s.seed_to);
   os << "# Sweep of " << s.scenario_name << ", seeds " << seeds << "\n\n"
      << "```\n" << s.command_line << "\n```\n\n";
-  if (s.generate.empty())
+  if (!s.family.empty())
+    os << "Every run: the world of family `" << s.family << "` drawn from `" << s.scenario_path
+       << "` for the seed (as `skein-scenario --base " << s.scenario_path << " --family " << s.family
+       << " --seed SEED` makes it), flown by `skein-sim` with its map update if it has one.";
+  else if (s.generate.empty())
     os << "Every run: `skein-sim --scenario " << s.scenario_path
        << " --random-init SEED`: the initial states drawn from the scenario's `random_init` box.";
   else
@@ -89,6 +93,35 @@ void reportTotals(std::ostringstream& os, const SweepSettings& s, const json& t)
   if (!t["incursion_seeds"].empty()) os << "Seeds with incursions: " << seedList(t["incursion_seeds"]) << ".\n\n";
 }
 
+std::string worstEntry(const json& w, const char* count, const char* figure) {
+  if (w.is_null()) return "-";
+  return "seed " + std::to_string(w["seed"].get<std::uint64_t>()) + " (" +
+         std::to_string(w[count].get<std::int64_t>()) + " " + count + ", " + numOr(w, figure, "%.2f") + " m)";
+}
+
+// The start-feasibility test beside the outcomes: what it rejected, the runs it passed, all runs.
+void reportFeasibility(std::ostringstream& os, const json& t) {
+  const json& f = t["feasibility"];
+  os << "## Start feasibility\n\nThe test (checkStartFeasibility, summary.json's `feasibility`) on "
+     << "each run's start and at each map change: it rejected " << f["runs_rejected"].get<std::size_t>()
+     << " of " << f["runs_judged"].get<std::size_t>() << " runs ("
+     << (f["rejected_share"].is_number() ? plots::fmt("%.1f", 100 * f["rejected_share"].get<double>()) : "-")
+     << " %)" << (f["rejected_seeds"].empty() ? "" : ": seeds " + seedList(f["rejected_seeds"])) << ".\n\n"
+     << "| runs | count | with collisions | with incursions | worst by collisions | worst by incursions |\n"
+     << "|---|---:|---:|---:|---|---|\n";
+  for (const char* which : {"passed", "all"}) {
+    const json& g = f[which];
+    os << "| " << (std::string(which) == "passed" ? "the test passed" : "all") << " | "
+       << g["runs"].get<std::size_t>() << " | " << g["runs_with_collisions"].get<std::size_t>() << " | "
+       << g["runs_with_incursions"].get<std::size_t>() << " | "
+       << worstEntry(g["worst_collisions"], "collisions", "min_separation_m") << " | "
+       << worstEntry(g["worst_incursions"], "incursions", "min_clearance_m") << " |\n";
+  }
+  os << "\nColumns of sweep.csv: collisions, incursions, min_separation_m and min_clearance_m are in "
+     << "continuous time (between the samples too); the *_sampled columns are the same figures at "
+     << "the 0.5 s samples only; feasible is the test's verdict (1 passed, 0 rejected).\n\n";
+}
+
 void reportFailedRuns(std::ostringstream& os, const std::vector<RunRow>& rows) {
   bool any_failed = false;
   for (const RunRow& r : rows) {
@@ -130,7 +163,11 @@ void reportRerun(std::ostringstream& os, const SweepSettings& s) {
                                   (s.delay_seed ? " --delay-seed " + std::to_string(*s.delay_seed) : "") +
                                   (s.avoidance.empty() ? "" : " --avoidance " + s.avoidance);
   os << "\nTo fly one seed again with its figures: ";
-  if (s.generate.empty())
+  if (!s.family.empty())
+    os << "`skein-scenario --base " << s.scenario_path << " --family " << s.family
+       << " --seed SEED --out DIR/scenario.yaml` (it names the map update it writes), then `skein-sim "
+       << "--scenario DIR/scenario.yaml" << sim_options << " [--obstacles-at STEP:MAP] --out DIR`.\n";
+  else if (s.generate.empty())
     os << "`skein-sim --scenario " << s.scenario_path << " --random-init SEED" << sim_options
        << " --out DIR`.\n";
   else
@@ -147,6 +184,7 @@ std::string reportMarkdown(const SweepSettings& s, const json& t, const std::vec
   std::ostringstream os;
   reportIntro(os, s, t);
   reportTotals(os, s, t);
+  reportFeasibility(os, t);
   reportFailedRuns(os, rows);
   reportWorstSeeds(os, rows);
   reportRerun(os, s);

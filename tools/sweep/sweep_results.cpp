@@ -65,7 +65,8 @@ std::vector<std::uint64_t> seedsWhere(const std::vector<RunRow>& rows, bool (*pr
 void putSettings(json& out, const SweepSettings& s, double wall_s, bool interrupted) {
   out["scenario"] = s.scenario_path;
   out["scenario_name"] = s.scenario_name;
-  out["mode"] = s.generate.empty() ? "random-init" : "generate";
+  out["mode"] = !s.family.empty() ? "family" : s.generate.empty() ? "random-init" : "generate";
+  out["family"] = s.family.empty() ? json(nullptr) : json(s.family);
   out["generate"] = s.generate.empty() ? json(nullptr)
                                        : json{{"layout", s.generate}, {"uavs", s.generate_uavs}};
   out["seeds"] = {{"from", s.seed_from}, {"to", s.seed_to}};
@@ -155,6 +156,52 @@ void putExtremes(json& out, const std::vector<RunRow>& rows) {
   out["worst_by_formation_time"] = worst_formed;
 }
 
+// Collisions and incursions over `rows` passing `pred`: runs with each, their seeds and the worst
+// run of each (most collision steps / incursion rows, then the lowest figure, by seed).
+json safetyOver(const std::vector<RunRow>& rows, bool (*pred)(const RunRow&)) {
+  json out;
+  std::size_t runs = 0;
+  const RunRow *worst_c = nullptr, *worst_i = nullptr;
+  std::vector<std::uint64_t> cs, is;
+  for (const RunRow& r : rows) {
+    if (!pred(r)) continue;
+    ++runs;
+    if (r.collisions > 0) cs.push_back(r.seed);
+    if (r.incursions > 0) is.push_back(r.seed);
+    if (r.collisions > 0 && (!worst_c || r.collisions > worst_c->collisions)) worst_c = &r;
+    if (r.incursions > 0 && (!worst_i || r.incursions > worst_i->incursions)) worst_i = &r;
+  }
+  out["runs"] = runs;
+  out["runs_with_collisions"] = cs.size();
+  out["collision_seeds"] = cs;
+  out["runs_with_incursions"] = is.size();
+  out["incursion_seeds"] = is;
+  out["worst_collisions"] = worst_c ? json{{"seed", worst_c->seed}, {"collisions", worst_c->collisions},
+                                           {"min_separation_m", optionalJson(worst_c->min_separation_m)}}
+                                    : json(nullptr);
+  out["worst_incursions"] = worst_i ? json{{"seed", worst_i->seed}, {"incursions", worst_i->incursions},
+                                           {"min_clearance_m", optionalJson(worst_i->min_clearance_m)}}
+                                    : json(nullptr);
+  return out;
+}
+
+// The start-feasibility test beside the outcomes: the share of runs it rejected, and the
+// collisions and incursions over the runs it passed and over all.
+void putFeasibility(json& out, const std::vector<RunRow>& rows) {
+  std::size_t judged = 0, rejected = 0;
+  for (const RunRow& r : rows) {
+    judged += r.completed && r.feasible.has_value();
+    rejected += r.completed && r.feasible.has_value() && !*r.feasible;
+  }
+  out["feasibility"] = {
+      {"runs_judged", judged},
+      {"runs_rejected", rejected},
+      {"rejected_share", judged > 0 ? json(static_cast<double>(rejected) / judged) : json(nullptr)},
+      {"rejected_seeds", seedsWhere(rows, [](const RunRow& r) { return r.completed && r.feasible && !*r.feasible; })},
+      {"passed", safetyOver(rows, [](const RunRow& r) { return r.passedTest(); })},
+      {"all", safetyOver(rows, [](const RunRow& r) { return r.completed; })}};
+}
+
 }  // namespace
 
 std::vector<const RunRow*> byFormationTime(const std::vector<RunRow>& rows) {
@@ -177,6 +224,16 @@ void readSummary(const json& summary, RunRow& row) {
   row.bound_violations = count(summary, "bound_violations", "");
   row.min_separation_m = optionalNumber(summary, "min_separation_m", "");
   row.min_clearance_m = optionalNumber(summary, "min_obstacle_clearance_m", "");
+  row.collisions_sampled = count(summary, "collisions_sampled", "");
+  row.incursions_sampled = count(summary, "obstacle_incursions_sampled", "");
+  row.min_separation_sampled_m = optionalNumber(summary, "min_separation_sampled_m", "");
+  row.min_clearance_sampled_m = optionalNumber(summary, "min_obstacle_clearance_sampled_m", "");
+  row.feasible.reset();
+  if (summary.contains("feasibility")) {
+    const json& f = field(field(summary, "feasibility", ""), "feasible", "feasibility.");
+    if (!f.is_boolean()) throw std::runtime_error("summary.json: \"feasibility.feasible\" is not a boolean");
+    row.feasible = f.get<bool>();
+  }
   const json& uavs = field(summary, "uavs", "");
   if (!uavs.is_array()) throw std::runtime_error("summary.json: \"uavs\" is not an array");
   row.uavs = static_cast<int>(uavs.size());
@@ -203,7 +260,8 @@ void readSummary(const json& summary, RunRow& row) {
 
 std::string csvHeader() {
   return "seed,exit_code,collisions,incursions,min_separation_m,min_clearance_m,formation_time_s,"
-         "uavs_formed,uavs,solver_failures,solve_p99_us,bound_violations,wall_s,status\n";
+         "uavs_formed,uavs,solver_failures,solve_p99_us,bound_violations,wall_s,status,feasible,"
+         "collisions_sampled,incursions_sampled,min_separation_sampled_m,min_clearance_sampled_m\n";
 }
 
 std::string csvRow(const RunRow& r) {
@@ -216,7 +274,14 @@ std::string csvRow(const RunRow& r) {
        << optionalText(r.solve_p99_us) << ',' << r.bound_violations << ',';
   else
     os << ",,,,,,,,,,";
-  os << plots::fmt("%.3f", r.wall_s) << ',' << statusOf(r) << '\n';
+  os << plots::fmt("%.3f", r.wall_s) << ',' << statusOf(r) << ',';
+  if (r.completed)  // new columns at the end: scripts reading the old ones by position still work
+    os << (r.feasible ? (*r.feasible ? "1" : "0") : "") << ',' << r.collisions_sampled << ','
+       << r.incursions_sampled << ',' << optionalText(r.min_separation_sampled_m) << ','
+       << optionalText(r.min_clearance_sampled_m);
+  else
+    os << ",,,,";
+  os << '\n';
   return os.str();
 }
 
@@ -226,6 +291,7 @@ json totalsJson(const SweepSettings& s, const std::vector<RunRow>& rows, double 
   putSettings(out, s, wall_s, interrupted);
   putCounts(out, s, rows);
   putExtremes(out, rows);
+  putFeasibility(out, rows);
   return out;
 }
 

@@ -11,6 +11,8 @@
 #include <stdexcept>
 
 #include "skein/protocol/exit_codes.hpp"
+#include "skein/scenario/scenario.hpp"
+#include "skein/scenario/scenario_families.hpp"
 #include "skein/scenario/scenario_generator.hpp"
 
 namespace fs = std::filesystem;
@@ -128,12 +130,28 @@ void Sweep::record(RunRow row, const fs::path& dir) {
   progress_.update(static_cast<std::int64_t>(rows_.size()), static_cast<std::int64_t>(total_), note());
 }
 
+void Sweep::familyArgs(std::uint64_t seed, const fs::path& dir, std::vector<std::string>& args) {
+  const FamilyDraw d =
+      drawFamily(parseScenario(base_yaml_, opt_.s.scenario_path), parseFamily(opt_.s.family), seed);
+  writeAtomically(dir / "scenario.yaml", familyScenarioYaml(base_yaml_, opt_.s.scenario_path, d));
+  args.push_back((dir / "scenario.yaml").string());
+  if (d.map_update) {
+    const std::string map = "obstacles_at_" + std::to_string(d.map_update->step) + ".yaml";
+    writeAtomically(dir / map, familyMapYaml(d));
+    args.insert(args.end(), {"--obstacles-at", std::to_string(d.map_update->step) + ":" + (dir / map).string()});
+  }
+}
+
 bool Sweep::scenarioArgs(std::uint64_t seed, const fs::path& dir, std::vector<std::string>& args) {
-  if (opt_.s.generate.empty()) {
+  if (opt_.s.generate.empty() && opt_.s.family.empty()) {
     args.insert(args.end(), {opt_.s.scenario_path, "--random-init", std::to_string(seed)});
     return true;
   }
   try {
+    if (!opt_.s.family.empty()) {
+      familyArgs(seed, dir, args);
+      return true;
+    }
     GeneratorOptions g;
     g.uavs = opt_.s.generate_uavs;
     g.layout = parseFormationLayout(opt_.s.generate);

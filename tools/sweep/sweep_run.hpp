@@ -23,6 +23,7 @@ struct Options {
   std::string out_dir, gnuplot = "gnuplot";
   std::optional<double> formed_by_s;
   bool keep_runs = false, no_plots = false, require_safe = false, quiet = false;
+  bool require_safe_feasible = false;  // exit 8: a run the feasibility test passed was unsafe
   std::optional<double> require_formed_pct;  // exit 4 below this share of runs all formed by formed_by
 };
 
@@ -58,6 +59,8 @@ class Sweep {
   // skein-sim's --scenario arguments for `seed`; false (the row recorded) when the scenario
   // could not be generated.
   bool scenarioArgs(std::uint64_t seed, const std::filesystem::path& dir, std::vector<std::string>& args);
+  // --family: the seed's scenario.yaml (and map update file) in `dir`, their skein-sim arguments.
+  void familyArgs(std::uint64_t seed, const std::filesystem::path& dir, std::vector<std::string>& args);
   void finish(const Run& run, int exit_code);
 
   const Options& opt_;

@@ -1,5 +1,7 @@
 #include "skein/eval/metrics.hpp"
 
+#include "skein/eval/feasibility_verdict.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -10,6 +12,7 @@
 #include <sstream>
 #include <utility>
 
+#include "skein/eval/feasibility_verdict.hpp"
 #include "skein/eval/log_columns.hpp"
 #include "skein/controller/nmpc.hpp"
 #include "metrics_parts.hpp"
@@ -300,6 +303,8 @@ nlohmann::json buildSummary(const Scenario& scenario, const std::vector<StepReco
   metrics::addClearances(out, ObstacleSchedule(scenario.obstacles, info.obstacle_updates), by_step,
                          segments, scenario.steps());
   out["bound_violations"] = boundViolations(scenario, by_uav);
+  // Whether the test passed the start and each map change: judged beside the outcome.
+  out["feasibility"] = feasibilityVerdict(scenario, records, info.obstacle_updates);
 
   const RowsOfUav none;  // a scenario's UAV without rows
   json uavs = json::array();

@@ -10,15 +10,15 @@
 #include "skein/model/range.hpp"
 #include "skein/scenario/scenario.hpp"
 #include "skein/safety/start_feasibility.hpp"
+#include "uniform_draw.hpp"
 
 namespace skein {
 
 namespace {
 
-// Uniform in [0, 1) from the top 53 bits: the same numbers on every platform (unlike
-// std::uniform_real_distribution, whose algorithm is implementation-defined).
-double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-double uniform(std::mt19937_64& rng, double a, double b) { return a + (b - a) * uniform01(rng); }
+using uniform_draw::uniform;
+
+}  // namespace
 
 // The UAVs are identical, so which drawn state flies to which slot is a choice: pairwise swaps
 // until no swap lowers the sum of squared distances to the slots at t = 0. For that optimum no
@@ -42,6 +42,8 @@ void assignToSlots(const Scenario& scenario, std::vector<VehicleState>& states) 
         }
   }
 }
+
+namespace {
 
 // One attempt's candidate. Always four draws, in this order, so a seed gives one sequence.
 VehicleState drawCandidate(const Scenario& scenario, std::mt19937_64& rng) {
@@ -113,7 +115,7 @@ FeasibilityOptions drawFeasibilityOptions() {
 }
 
 std::vector<VehicleState> drawInitialStates(const Scenario& scenario, std::uint64_t seed,
-                                            InitialStateDraw* stats) {
+                                            InitialStateDraw* stats, StartScreening screening) {
   InitialStateDraw st;
   const RandomInitParams& ri = scenario.random_init;
   const StartFeasibility feasibility(scenario.obstacles, scenario.controller,
@@ -132,7 +134,7 @@ std::vector<VehicleState> drawInitialStates(const Scenario& scenario, std::uint6
       bool ok = passesCheapChecks(scenario, s, out, min_sep, st);
       // Last, as it is the costly one: no unavoidable conflict with an obstacle or with a UAV
       // placed before (a candidate that fails is redrawn, from the same sequence of draws).
-      if (ok) {
+      if (ok && screening == StartScreening::kFeasibilityTest) {
         EscapeSet e = feasibility.escapes(s);
         ok = !feasibility.obstacleConflict(e);
         for (std::size_t j = 0; ok && j < escapes.size(); ++j)

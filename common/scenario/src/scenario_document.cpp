@@ -46,11 +46,17 @@ YAML::Node obstacleNodes(const std::vector<Obstacle>& obstacles) {
     n["x_m"] = scalar(rounded(o.x_m, 0.1));
     n["y_m"] = scalar(rounded(o.y_m, 0.1));
     n["radius_m"] = scalar(rounded(o.radius_m, 0.1));
+    if (o.moving()) {  // only then: a static obstacle's entry stays as the loader always read it
+      n["vx_mps"] = scalar(rounded(o.vx_mps, 0.01));
+      n["vy_mps"] = scalar(rounded(o.vy_mps, 0.01));
+    }
     n.SetStyle(YAML::EmitterStyle::Flow);
     out.push_back(n);
   }
   return out;
 }
+
+}  // namespace
 
 // The base's keys in the base's order, verbatim, but for these four.
 std::string mergedYaml(const std::string& base_yaml, const Scenario& sc,
@@ -85,7 +91,15 @@ std::string mergedYaml(const std::string& base_yaml, const Scenario& sc,
   return e.c_str();
 }
 
-}  // namespace
+std::string obstaclesYaml(const std::vector<Obstacle>& obstacles) {
+  YAML::Node out(YAML::NodeType::Map);
+  out["obstacles"] = obstacleNodes(obstacles);
+  YAML::Emitter e;
+  e.SetIndent(2);
+  e << out;
+  if (!e.good()) throw std::runtime_error("obstacle map: YAML emitter: " + e.GetLastError());
+  return std::string(e.c_str()) + "\n";
+}
 
 std::string rounded(double v, double quantum) {
   double r = std::round(v / quantum) * quantum;

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "skein/model/obstacle.hpp"
 #include "skein/model/vehicle.hpp"
 #include "skein/scenario/generated_scenario.hpp"
 
@@ -19,5 +20,13 @@ std::string rounded(double v, double quantum);
 std::string text(const std::string& base_yaml, const std::string& base_source,
                  const GeneratorOptions& options, const GeneratedScenario& generated,
                  const Scenario& scenario, const std::vector<VehicleState>& initial);
+
+// The base's keys in the base's order, verbatim, but for name, uavs (initial states `initial`),
+// obstacles (moving ones with vx_mps, vy_mps) and the random_init box, which are `scenario`'s.
+std::string mergedYaml(const std::string& base_yaml, const Scenario& scenario,
+                       const std::vector<VehicleState>& initial);
+
+// An obstacle map file: `obstacles:` and the list, as a scenario file writes it.
+std::string obstaclesYaml(const std::vector<Obstacle>& obstacles);
 
 }  // namespace skein::scenario_document

@@ -24,6 +24,9 @@ inline constexpr int kExitAgentGroundLost = 4;  // the ground station was lost (
 // skein-sweep.
 inline constexpr int kExitSweepUnsafe = 3;     // --require-safe: some run had a collision or incursion
 inline constexpr int kExitSweepNotFormed = 4;  // --require-formed: too few runs formed in time
+// --require-safe-feasible: a run whose start (and every map change) passed the start-feasibility
+// test had a collision or incursion.
+inline constexpr int kExitSweepUnsafeFeasible = 8;
 inline constexpr int kExitInterrupted = 130;   // SIGINT/SIGTERM (skein-sweep: finished runs written)
 
 }  // namespace skein

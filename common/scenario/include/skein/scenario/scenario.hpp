@@ -33,7 +33,16 @@ struct InitialStateDraw {
   int rejected_obstacle = 0;    // too close to an obstacle, or in obstacle mode at t = 0
   int rejected_infeasible = 0;  // in unavoidable conflict (the start-feasibility test)
 };
-std::vector<VehicleState> drawInitialStates(const Scenario& scenario, std::uint64_t seed,
-                                            InitialStateDraw* stats = nullptr);
+// kCheapChecksOnly draws as kFeasibilityTest but keeps a candidate that fails the test (the
+// sweep families: the test is to judge their starts, not to pick them); the same seed gives the
+// same states as kFeasibilityTest wherever that rejected none.
+enum class StartScreening { kFeasibilityTest, kCheapChecksOnly };
+std::vector<VehicleState> drawInitialStates(
+    const Scenario& scenario, std::uint64_t seed, InitialStateDraw* stats = nullptr,
+    StartScreening screening = StartScreening::kFeasibilityTest);
+
+// Which state flies to which slot (the UAVs are identical): pairwise swaps of `states` until no
+// swap lowers the sum of squared distances to the slots at t = 0, as drawInitialStates does.
+void assignToSlots(const Scenario& scenario, std::vector<VehicleState>& states);
 
 }  // namespace skein
