@@ -27,6 +27,8 @@ add_executable(skein_unit_tests
   eval/test_metrics_text.cpp
   eval/test_metrics_continuous.cpp
   scenario/test_obstacle_schedule.cpp
+  scenario/test_scenario_families.cpp
+  eval/test_feasibility_verdict.cpp
   agent/test_agent_session.cpp
   agent/test_agent_session_end.cpp
   groundstation/test_run_monitor.cpp
@@ -90,12 +92,13 @@ add_dependencies(skein_cli_tests skein-sim)
 gtest_discover_tests(skein_cli_tests DISCOVERY_TIMEOUT 60)
 
 # skein-sweep (Monte-Carlo campaigns) over skein-sim runs of paper_arrow.
-add_executable(skein_sweep_tests tools/test_sweep.cpp)
+add_executable(skein_sweep_tests tools/test_sweep.cpp tools/test_sweep_families.cpp)
 target_link_libraries(skein_sweep_tests PRIVATE skein_results skein::process skein_test_support GTest::gtest_main
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(skein_sweep_tests PRIVATE SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  SKEIN_SWEEP_BIN="$<TARGET_FILE:skein-sweep>" SKEIN_SIM_BIN="$<TARGET_FILE:skein-sim>")
-add_dependencies(skein_sweep_tests skein-sweep skein-sim)
+  SKEIN_SWEEP_BIN="$<TARGET_FILE:skein-sweep>" SKEIN_SIM_BIN="$<TARGET_FILE:skein-sim>"
+  SKEIN_SCENARIO_BIN="$<TARGET_FILE:skein-scenario>")
+add_dependencies(skein_sweep_tests skein-sweep skein-sim skein-scenario)
 gtest_discover_tests(skein_sweep_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
 # Figures (drawn by gnuplot, read back with libpng) and the run report's verdicts on synthetic run

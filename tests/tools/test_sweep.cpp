@@ -98,7 +98,9 @@ case "$seed" in
 esac
 cat > "$out/summary.json" <<EOF
 {"collisions": $coll, "obstacle_incursions": 0, "min_separation_m": 12.5,
- "min_obstacle_clearance_m": null, "bound_violations": 0,
+ "min_obstacle_clearance_m": null, "bound_violations": 0, "collisions_sampled": 0,
+ "obstacle_incursions_sampled": 0, "min_separation_sampled_m": 13, "min_obstacle_clearance_sampled_m": null,
+ "feasibility": {"feasible": true},
  "uavs": [{"formation_time_s": 10.5, "solver_failures": 1, "solve_us": {"p99": 7}},
           {"formation_time_s": null, "solver_failures": 2, "solve_us": {"p99": 9.5}}]}
 EOF
