@@ -139,44 +139,96 @@ void SafeFormationController::measureEscapes(const std::vector<Obstacle>& obstac
   }
 }
 
+void SafeFormationController::groupNearObstacles(const std::vector<Obstacle>& obstacles,
+                                                 EscapeTurns& turns) const {
+  // Near obstacles with no passage between their margins escape as one: a turn that clears one
+  // of them into the other is no escape. (Grouping those with gaps up to 1 km as well, which
+  // a UAV has no room to turn in, cut obstacle_field's incursion runs from 4 to 2 in 60 but
+  // raised its collision runs from 2 to 8.) Union by a label, smallest wins.
+  const double gap_m = 2 * params_.safety.obstacle_margin_m;
+  for (int q = 0; q < turns.num_near; ++q) turns.near[q].group = q;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int a = 0; a < turns.num_near; ++a)
+      for (int b = a + 1; b < turns.num_near; ++b) {
+        NearObstacle& na = turns.near[a];
+        NearObstacle& nb = turns.near[b];
+        if (na.group == nb.group) continue;
+        const Obstacle& oa = obstacles[static_cast<std::size_t>(na.index)];
+        const Obstacle& ob = obstacles[static_cast<std::size_t>(nb.index)];
+        if ((oa.centre() - ob.centre()).norm() - oa.radius_m - ob.radius_m >= gap_m) continue;
+        na.group = nb.group = std::min(na.group, nb.group);
+        changed = true;
+      }
+  }
+}
+
 void SafeFormationController::addObstacleRows(const std::vector<Obstacle>& obstacles,
                                               EscapeTurns& turns) {
-  // Each near obstacle, on an escape turn away from it and the loiter in that turn's disc
-  // beyond (SafetyRow), sampled (sampledStep). The side is chosen per obstacle: a loiter disc
-  // (1.8 km of radius at the slowest speed) clear of every obstacle of the paper's map exists
-  // nowhere near its start, so one escape for all would bind everywhere.
-  const SafetyParams& sp = params_.safety;
-  const int N = params_.horizon, L_esc = sp.obstacle_lookahead_steps;
-  const double end_reach = 2 * safetyReach_m(params_, L_esc * params_.dt_s);
+  // Each near obstacle (or group of obstacles with no passage between them), on an escape turn
+  // away from it and the loiter in that turn's disc beyond (SafetyRow), sampled (sampledStep).
+  // The side is chosen per group: a loiter disc (1.8 km of radius at the slowest speed) clear of
+  // every obstacle of the paper's map exists nowhere near its start, so one escape from all
+  // obstacles would bind everywhere; UAVs pass between obstacles apart from each other.
+  const double end_reach =
+      2 * safetyReach_m(params_, params_.safety.obstacle_lookahead_steps * params_.dt_s);
   measureEscapes(obstacles, turns);
+  groupNearObstacles(obstacles, turns);
   std::array<bool, kMaxActiveObstacles> near_now{};
   double tightest = std::numeric_limits<double>::infinity();
   for (int q = 0; q < turns.num_near; ++q) {
-    const NearObstacle& near = turns.near[q];
-    const Obstacle& ob = obstacles[static_cast<std::size_t>(near.index)];
-    near_now[static_cast<std::size_t>(near.index)] = true;
-    const double clear[2] = {std::min(near.path_m[0], near.end_m[0]),
-                             std::min(near.path_m[1], near.end_m[1])};
-    int& side = escape_side_[static_cast<std::size_t>(near.index)];
-    side = chooseEscapeSide({side, {clear[0], clear[1]},
-                             {turns.plane_violation[0], turns.plane_violation[1]},
-                             slotSideOf(problem_.state.head<2>(), ob.centre(), side_goal_)});
-    const bool end_binds = L_esc > N && near.end_m[side] < end_reach;
-    if (near.slack_m[side] >= 0 && !end_binds) continue;  // cannot bind
-    if (near.path_m[1 - side] < 0) out_.hemmed = true;
+    const NearObstacle& first = turns.near[q];
+    near_now[static_cast<std::size_t>(first.index)] = true;
+    if (first.group != q) continue;  // chosen with its group's first member
+    double clear[2] = {std::numeric_limits<double>::infinity(),
+                       std::numeric_limits<double>::infinity()};
+    const NearObstacle* least = &first;  // the member that leaves the least room
+    double least_m = std::numeric_limits<double>::infinity();
+    for (int m = q; m < turns.num_near; ++m) {
+      const NearObstacle& near = turns.near[m];
+      if (near.group != q) continue;
+      double best = -std::numeric_limits<double>::infinity();
+      for (int side = 0; side < 2; ++side) {
+        const double c = std::min(near.path_m[side], near.end_m[side]);
+        clear[side] = std::min(clear[side], c);
+        best = std::max(best, c);
+      }
+      if (best < least_m) {
+        least_m = best;
+        least = &near;
+      }
+    }
+    int& kept = escape_side_[static_cast<std::size_t>(first.index)];
+    const Position centre = obstacles[static_cast<std::size_t>(least->index)].centre();
+    const int side = chooseEscapeSide({kept, {clear[0], clear[1]},
+                                       {turns.plane_violation[0], turns.plane_violation[1]},
+                                       slotSideOf(problem_.state.head<2>(), centre, side_goal_)});
+    kept = side;
     if (clear[side] < tightest) {  // the escape the flown plan continues into (committedPlan)
       tightest = clear[side];
       committed_escape_ = side;
     }
-    const LookaheadKind tail = escapeKind(side);
-    for (int s = 1; s <= L_esc; ++s)
-      if (sampledStep(s, N, L_esc))
-        addSafetyRow({SafetyRow::kCircle, s, tail, ob.x_m, ob.y_m, near.bound_m, near.index});
-    if (L_esc > N) addSafetyRow({SafetyRow::kDisc, L_esc, tail, ob.x_m, ob.y_m, near.bound_m, near.index});
+    for (int m = q; m < turns.num_near; ++m)
+      if (turns.near[m].group == q) addEscapeRows(obstacles, turns.near[m], side, end_reach);
   }
   // Beyond reach: the side is chosen afresh when the obstacle comes near again.
   for (std::size_t o = 0; o < escape_side_.size(); ++o)
     if (!near_now[o]) escape_side_[o] = -1;
+}
+
+void SafeFormationController::addEscapeRows(const std::vector<Obstacle>& obstacles,
+                                            const NearObstacle& near, int side, double end_reach) {
+  const int N = params_.horizon, L_esc = params_.safety.obstacle_lookahead_steps;
+  const Obstacle& ob = obstacles[static_cast<std::size_t>(near.index)];
+  const bool end_binds = L_esc > N && near.end_m[side] < end_reach;
+  if (near.slack_m[side] >= 0 && !end_binds) return;  // cannot bind
+  if (near.path_m[1 - side] < 0) out_.hemmed = true;
+  const LookaheadKind tail = escapeKind(side);
+  for (int s = 1; s <= L_esc; ++s)
+    if (sampledStep(s, N, L_esc))
+      addSafetyRow({SafetyRow::kCircle, s, tail, ob.x_m, ob.y_m, near.bound_m, near.index});
+  if (L_esc > N)
+    addSafetyRow({SafetyRow::kDisc, L_esc, tail, ob.x_m, ob.y_m, near.bound_m, near.index});
 }
 
 void SafeFormationController::sortSafetyRows() {

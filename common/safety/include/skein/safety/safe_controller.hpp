@@ -50,6 +50,7 @@ class SafeFormationController : public FormationController {
     double path_m[2] = {0, 0};
     double slack_m[2] = {0, 0};
     double end_m[2] = {0, 0};
+    int group = 0;  // the first near obstacle of its group (groupNearObstacles)
   };
   struct EscapeTurns {
     InputSequence start{};
@@ -64,8 +65,11 @@ class SafeFormationController : public FormationController {
                     const InputSequence& start);
   const LookaheadStates& escapeTurn(int side, EscapeTurns& turns);  // 0 left, 1 right
   void measureEscapes(const std::vector<Obstacle>& obstacles, EscapeTurns& turns);
-  // The escape side for each near obstacle, from each side's least clearance and plane
-  // violation, and its rows.
+  void groupNearObstacles(const std::vector<Obstacle>& obstacles, EscapeTurns& turns) const;
+  void addEscapeRows(const std::vector<Obstacle>& obstacles, const NearObstacle& near, int side,
+                     double end_reach);
+  // The escape side for each near obstacle or group, from each side's least clearance and
+  // plane violation, and its rows.
   void addObstacleRows(const std::vector<Obstacle>& obstacles, EscapeTurns& turns);
   void sortSafetyRows();  // as SafetyRows::evaluate walks them
   InputSequence escapeNow(LookaheadKind side) const;  // an escape turn from now
