@@ -12,6 +12,7 @@ add_executable(skein_unit_tests
   controller/test_penalties.cpp
   controller/test_neighbour.cpp
   controller/test_nmpc.cpp
+  controller/test_moving_obstacle.cpp
   scenario/test_scenario.cpp
   scenario/test_scenario_validation.cpp
   scenario/test_initial_states.cpp
@@ -82,10 +83,11 @@ target_compile_definitions(skein_generator_tests PRIVATE SKEIN_SOURCE_DIR="${PRO
 add_dependencies(skein_generator_tests skein-scenario)
 gtest_discover_tests(skein_generator_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(skein_cli_tests tools/test_cli.cpp)
+add_executable(skein_cli_tests tools/test_cli.cpp tools/test_sim_moving_obstacle.cpp)
 target_link_libraries(skein_cli_tests PRIVATE skein::common skein::process skein_test_support GTest::gtest_main
                       nlohmann_json::nlohmann_json)  # log_columns.hpp
-target_compile_definitions(skein_cli_tests PRIVATE SKEIN_SIM_BIN="$<TARGET_FILE:skein-sim>")
+target_compile_definitions(skein_cli_tests PRIVATE SKEIN_SIM_BIN="$<TARGET_FILE:skein-sim>"
+  SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(skein_cli_tests skein-sim)
 gtest_discover_tests(skein_cli_tests DISCOVERY_TIMEOUT 60)
 

@@ -32,6 +32,16 @@ class ContinuousMetricsTest : public MetricsTest {
     return r;
   }
 
+  // UAV 1 east along `y` from x = -150 at 100 m a step, UAV 2 the same 5 km north, out of reach.
+  std::vector<StepRecord> eastAlong(double y, int steps) const {
+    std::vector<StepRecord> rs;
+    for (int k = 0; k < steps; ++k) {
+      rs.push_back(at(k, 1, -150.0 + 100.0 * k, y));
+      rs.push_back(at(k, 2, -150.0 + 100.0 * k, y + 5000));
+    }
+    return rs;
+  }
+
   // The bound D = A h^2 / 8 of a level, constant-speed segment: A = g tan(roll_max).
   double steadyDeviation() const {
     const double a = scenario_.controller.vehicle.gravity_mps2 *
@@ -82,11 +92,7 @@ TEST_F(ContinuousMetricsTest, CrossingAtAnAngleMatchesTheHandComputedApproach) {
 // without the obstacle: the segment from step 1 is judged against the map of step 1.
 TEST_F(ContinuousMetricsTest, AChordThroughAnObstacleIsAnIncursion) {
   scenario_.obstacles = {Obstacle{0, 0, 30}};
-  std::vector<StepRecord> rs;
-  for (int k = 0; k < 4; ++k) {
-    rs.push_back(at(k, 1, -150.0 + 100.0 * k, 10));
-    rs.push_back(at(k, 2, -150.0 + 100.0 * k, 5000));
-  }
+  const std::vector<StepRecord> rs = eastAlong(10, 4);
   auto s = summary(rs);
   EXPECT_EQ(s["obstacle_incursions_sampled"].get<int>(), 0);
   EXPECT_NEAR(s["min_obstacle_clearance_sampled_m"].get<double>(), std::hypot(50.0, 10.0) - 30, 1e-9);
@@ -104,6 +110,47 @@ TEST_F(ContinuousMetricsTest, AChordThroughAnObstacleIsAnIncursion) {
   // Step 0's segment, under the first map, ends 21 m outside.
   EXPECT_NEAR(s["min_obstacle_clearance_m"].get<double>(), std::hypot(50.0, 10.0) - 30 - steadyDeviation(),
               1e-9);
+}
+
+// UAV 1 east along y = 0 at 200 m/s (x = -150 + 200 t); an obstacle of R 20 m moves north
+// across its path at 100 m/s, its centre at (30, -75 + 100 t). Over step 1's segment (t in
+// [0.5, 1]) the chord relative to the centre is r = (-80, 25) + tau (100, -50): least at
+// tau = 9250 / 12500 = 0.74 (t = 0.87 s), r = (-6, -12), |r| = sqrt(180) = 13.42 m, 6.6 m inside.
+// The samples see it at t = 1 s, (50, 0) against (30, 25): 32.0 m from the centre, 12 m clear.
+// Left where it was at t = 0, the same obstacle would be 45 m from the chord: never entered.
+TEST_F(ContinuousMetricsTest, AMovingObstacleCrossingBetweenSamplesIsAnIncursion) {
+  scenario_.obstacles = {Obstacle{30, -75, 20, 0, 100}};
+  const std::vector<StepRecord> rs = eastAlong(0, 4);
+  auto s = summary(rs);
+  EXPECT_EQ(s["obstacle_incursions_sampled"].get<int>(), 0);
+  EXPECT_NEAR(s["min_obstacle_clearance_sampled_m"].get<double>(), std::hypot(20.0, 25.0) - 20, 1e-9);
+  EXPECT_EQ(s["obstacle_incursions"].get<int>(), 1);
+  EXPECT_NEAR(s["min_obstacle_clearance_m"].get<double>(), std::sqrt(180.0) - 20 - steadyDeviation(), 1e-9);
+  // The summary's map lists the velocity beside the centre at t = 0.
+  const auto& listed = s["obstacle_maps"][0]["obstacles"][0];
+  EXPECT_EQ(listed["x_m"].get<double>(), 30);
+  EXPECT_EQ(listed["y_m"].get<double>(), -75);
+  EXPECT_EQ(listed["vx_mps"].get<double>(), 0);
+  EXPECT_EQ(listed["vy_mps"].get<double>(), 100);
+
+  scenario_.obstacles = {Obstacle{30, -75, 20}};  // static: the same entry without velocity
+  s = summary(rs);
+  EXPECT_EQ(s["obstacle_incursions"].get<int>(), 0);
+  EXPECT_NEAR(s["min_obstacle_clearance_m"].get<double>(), 75 - 20 - steadyDeviation(), 1e-9);
+  EXPECT_EQ(s["obstacle_maps"][0]["obstacles"][0].size(), 3u);  // x_m, y_m, radius_m only
+}
+
+// Head on: the obstacle (R 10 m) comes west at 100 m/s along the UAV's line, the UAV east at
+// 200 m/s; the relative motion closes 150 m a step: centre at (235 - 100 t, 0), UAV at
+// (-150 + 200 t, 0): r = -385 + 300 t, zero at t = 1.2833 s, between the samples 1 and 1.5 s
+// where |r| is 85 and 65 m.
+TEST_F(ContinuousMetricsTest, AMovingObstacleHeadOnMeetsTheUavBetweenSamples) {
+  scenario_.obstacles = {Obstacle{235, 0, 10, -100, 0}};
+  const std::vector<StepRecord> rs = eastAlong(0, 4);
+  const auto s = summary(rs);
+  EXPECT_NEAR(s["min_obstacle_clearance_sampled_m"].get<double>(), 65 - 10, 1e-9);
+  EXPECT_NEAR(s["min_obstacle_clearance_m"].get<double>(), 0 - 10 - steadyDeviation(), 1e-9);
+  EXPECT_EQ(s["obstacle_incursions"].get<int>(), 1);
 }
 
 // UAV 1 turns at the roll bound (a circle of radius v^2 / (g tan 30 deg) = 3.97 km at 150 m/s),

@@ -7,7 +7,7 @@ find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
 
-add_executable(skein_dds_tests test_dds_convert.cpp test_dds_qos.cpp test_dds_profile_checks.cpp test_dds_received.cpp
+add_executable(skein_dds_tests test_dds_convert.cpp test_dds_convert_obstacles.cpp test_dds_qos.cpp test_dds_profile_checks.cpp test_dds_received.cpp
   test_dds_security_files.cpp test_dds_allocator.cpp)
 target_link_libraries(skein_dds_tests PRIVATE skein_dds GTest::gtest_main)
 target_compile_definitions(skein_dds_tests PRIVATE SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

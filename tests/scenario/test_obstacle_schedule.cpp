@@ -62,6 +62,23 @@ TEST(ObstacleMapFile, RefusesWhatAScenarioRefusesNamingFileKeyAndValue) {
   expectContains(mapError("obstacles: [\n"), {"map.yaml", "YAML syntax error"});
 }
 
+// A map's entry gives the centre at mission time t = 0 and the velocity, checked as in a scenario.
+TEST(ObstacleMapFile, ReadsAndChecksAMovingObstaclesVelocity) {
+  const auto map = parseObstacleMap("obstacles:\n  - {x_m: 1, y_m: 2, radius_m: 3, vx_mps: 100, vy_mps: -50}\n",
+                                    "map.yaml");
+  ASSERT_EQ(map.size(), 1u);
+  EXPECT_EQ(map[0].vx_mps, 100);
+  EXPECT_EQ(map[0].vy_mps, -50);
+  EXPECT_EQ(map[0].centreAt(2.0).x(), 201);
+  EXPECT_EQ(map[0].centreAt(2.0).y(), -98);
+  expectContains(mapError("obstacles:\n  - {x_m: 1, y_m: 2, radius_m: 3, vx_mps: 400}\n"),
+                 {"map.yaml", "obstacles[0].vx_mps", "400"});
+  expectContains(mapError("obstacles:\n  - {x_m: 1, y_m: 2, radius_m: 3, vy_mps: -.inf}\n"),
+                 {"map.yaml", "obstacles[0].vy_mps", "-.inf"});
+  expectContains(mapError("obstacles:\n  - {x_m: 1, y_m: 2, radius_m: 3, vx_mps: -290, vy_mps: 100}\n"),
+                 {"map.yaml", "obstacles[0].vy_mps", "hypot(vx_mps, vy_mps) <= 300"});
+}
+
 TEST(ObstacleUpdateSpec, ReadsStepAndFile) {
   const std::string path = tempFile("one.yaml", "obstacles:\n  - {x_m: 1, y_m: 2, radius_m: 3}\n");
   const ObstacleUpdate up = parseObstacleUpdate("7:" + path, 10);

@@ -59,6 +59,39 @@ TEST_F(ScenarioValidation, WrongTypeIsAnError) {
   EXPECT_CONTAINS(msg, "unknown key 'controller2'");
 }
 
+// vx_mps, vy_mps: optional (0), finite, each within 300 m/s and so the speed.
+TEST_F(ScenarioValidation, ObstacleVelocityIsReadAndChecked) {
+  const std::string entry = "{x_m: 3000, y_m: 2000, radius_m: 500}";
+  EXPECT_FALSE(parseScenario(yaml_, "test.yaml").obstacles[1].moving());
+  const Scenario s = parseScenario(with(entry, "{x_m: 3000, y_m: 2000, radius_m: 500, vx_mps: -100, vy_mps: 12.5}"),
+                                   "test.yaml");
+  EXPECT_EQ(s.obstacles[1].x_m, 3000);  // the centre at t = 0
+  EXPECT_EQ(s.obstacles[1].vx_mps, -100);
+  EXPECT_EQ(s.obstacles[1].vy_mps, 12.5);
+  EXPECT_EQ(s.obstacles[0].vx_mps, 0);
+  EXPECT_EQ(parseScenario(with(entry, "{x_m: 3000, y_m: 2000, radius_m: 500, vy_mps: 300}"), "test.yaml")
+                .obstacles[1].vy_mps, 300);
+  struct Case {
+    const char* entry;
+    const char* expected;
+  };
+  const Case cases[] = {
+      {"{x_m: 3000, y_m: 2000, radius_m: 500, vx_mps: 301}", "key 'obstacles[1].vx_mps': value '301'"},
+      {"{x_m: 3000, y_m: 2000, radius_m: 500, vy_mps: -1e9}", "key 'obstacles[1].vy_mps': value '-1e9'"},
+      {"{x_m: 3000, y_m: 2000, radius_m: 500, vx_mps: .nan}", "key 'obstacles[1].vx_mps': value '.nan'"},
+      {"{x_m: 3000, y_m: 2000, radius_m: 500, vy_mps: .inf}", "key 'obstacles[1].vy_mps': value '.inf'"},
+      {"{x_m: 3000, y_m: 2000, radius_m: 500, vx_mps: fast}", "key 'obstacles[1].vx_mps': value 'fast'"},
+      {"{x_m: 3000, y_m: 2000, radius_m: 500, vx_mps: 250, vy_mps: 250}",
+       "key 'obstacles[1].vy_mps': value '250': expected a speed hypot(vx_mps, vy_mps) <= 300 m/s"},
+      {"{x_m: 3000, y_m: 2000, radius_m: 500, v_mps: 3}", "unknown key 'obstacles[1].v_mps'"},
+  };
+  for (const Case& c : cases) {
+    const std::string msg = errorOf(with(entry, c.entry));
+    EXPECT_CONTAINS(msg, "test.yaml: ");
+    EXPECT_CONTAINS(msg, c.expected);
+  }
+}
+
 TEST_F(ScenarioValidation, NegativeRadiusNamesKeyAndValue) {
   const std::string msg = errorOf(with("radius_m: 1000", "radius_m: -3"));
   EXPECT_CONTAINS(msg, "test.yaml: key 'obstacles[0].radius_m': value '-3'");

@@ -64,13 +64,14 @@ void FormationController::buildProblem(const StepInputs& in, const PriorityKey* 
   out_.distance_error_m = (p - out_.desired_position).norm();
   shapeDesired(in);
 
-  // (3.3): activation decided once from the state at k, held over the horizon. It is also the
-  // obstacle mode of the priority rule (3.8).
+  // (3.3): activation decided once from the state at k and each obstacle where it stands at k,
+  // held over the horizon. It is also the obstacle mode of the priority rule (3.8).
+  const double t_k = static_cast<double>(pb.step) * params_.dt_s;
   pb.num_obstacles = 0;
   for (const Obstacle& o : in.obstacles) {
     if (pb.num_obstacles < kMaxActiveObstacles &&
-        obstaclePenaltyActive(p, state[kHeading], o, params_.obstacle))
-      pb.obstacles[pb.num_obstacles++] = o;
+        obstaclePenaltyActive(p, state[kHeading], obstacleAt(o, t_k), params_.obstacle))
+      pb.obstacles[pb.num_obstacles++] = o;  // with its velocity: cost.cpp moves it over k+s
   }
   out_.obstacle_active = pb.num_obstacles > 0;
   applyPriority(p, in.neighbours, in.num_neighbours, out_of_range, num_out_of_range);
@@ -102,7 +103,7 @@ void FormationController::applyPriority(const Position& p, const NeighbourView* 
     if (outranks(out_of_range[j], mine)) ++out_.priority_rank;
 }
 
-const ControlOutput& FormationController::update(std::int64_t, const StateVector& state,
+const ControlOutput& FormationController::update(std::int64_t k, const StateVector& state,
                                                  const std::vector<ReferencePoint>& window,
                                                  const std::vector<Obstacle>& obstacles,
                                                  const NeighbourView* neighbours,
@@ -110,6 +111,7 @@ const ControlOutput& FormationController::update(std::int64_t, const StateVector
                                                  const PriorityKey* out_of_range,
                                                  int num_out_of_range) {
   const StepInputs in{state, window, obstacles, neighbours, num_neighbours};
+  problem_.step = k;  // mission step: where moving obstacles stand (3.3)
   buildProblem(in, out_of_range, num_out_of_range);
   const InputSequence guess = warmStart();
   last_guess_ = guess;

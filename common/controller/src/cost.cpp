@@ -46,7 +46,8 @@ double NmpcSolver::cost(const NmpcProblem& pb, const InputSequence& u, double* g
                      terminal ? w.qn_heading : w.q_heading, terminal ? w.qn_speed : w.q_speed,
                      J, g);
     const Position p(x[kX], x[kY]);
-    addObstaclePenalty(p, pb.obstacles.data(), pb.num_obstacles, params_.obstacle, J, g);
+    const double t_s = static_cast<double>(pb.step + s) * params_.dt_s;  // time of k+s
+    addObstaclePenalty(p, t_s, pb.obstacles.data(), pb.num_obstacles, params_.obstacle, J, g);
     addInterUavPenalty(p, s, pb.avoided.data(), pb.num_avoided, params_.inter_uav, J, g);
   }
   // (3.2): P weighs u(k) .. u(k+N-2); u(k+N-1) enters through x(k+N) and Q_N alone, unless the

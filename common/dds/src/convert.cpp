@@ -10,6 +10,7 @@
 #include "skein/dds/topics.hpp"
 #include "skein/controller/params_table.hpp"
 #include "skein/safety/safety_rows.hpp"
+#include "skein/scenario/scenario_ranges.hpp"
 #include "convert_checks.hpp"
 
 namespace skein::dds {
@@ -73,6 +74,8 @@ msg::ObstacleMap toObstacleMap(std::uint64_t run_id, std::uint32_t revision,
     mo.x_m(o.x_m);
     mo.y_m(o.y_m);
     mo.radius_m(o.radius_m);
+    mo.vx_mps(o.vx_mps);
+    mo.vy_mps(o.vy_mps);
     m.obstacles().push_back(mo);
   }
   return m;
@@ -88,10 +91,18 @@ std::string fromObstacleMap(const msg::ObstacleMap& m, std::vector<Obstacle>& ou
     c.coordinate(key + ".y_m", o.y_m());
     c.that(std::isfinite(o.radius_m()) && o.radius_m() > 0 && o.radius_m() <= 1e7, key + ".radius_m",
            o.radius_m(), "in (0, 1e7] m");
+    // The scenario file's bound (kMaxObstacleSpeedMps), so a map read back obeys its rules.
+    c.that(std::isfinite(o.vx_mps()) && std::abs(o.vx_mps()) <= kMaxObstacleSpeedMps,
+           key + ".vx_mps", o.vx_mps(), "finite, |.| <= 300 m/s");
+    c.that(std::isfinite(o.vy_mps()) && std::abs(o.vy_mps()) <= kMaxObstacleSpeedMps,
+           key + ".vy_mps", o.vy_mps(), "finite, |.| <= 300 m/s");
+    c.that(std::hypot(o.vx_mps(), o.vy_mps()) <= kMaxObstacleSpeedMps, key + ".speed",
+           std::hypot(o.vx_mps(), o.vy_mps()), "hypot(vx_mps, vy_mps) <= 300 m/s");
   }
   if (!c.ok()) return c.error();
   out.clear();
-  for (const auto& o : m.obstacles()) out.push_back({o.x_m(), o.y_m(), o.radius_m()});
+  for (const auto& o : m.obstacles())
+    out.push_back({o.x_m(), o.y_m(), o.radius_m(), o.vx_mps(), o.vy_mps()});
   return {};
 }
 

@@ -16,10 +16,11 @@ struct Clearance {
   double min_m = std::numeric_limits<double>::infinity();
   int incursions = 0;
 
-  void add(const Position& p, const std::vector<Obstacle>& obstacles) {
+  // A sample at mission time t_s: each obstacle where it stands then.
+  void add(const Position& p, double t_s, const std::vector<Obstacle>& obstacles) {
     bool inside = false;
     for (const Obstacle& o : obstacles) {
-      const double c = obstacleClearance(p, o);
+      const double c = obstacleClearance(p, obstacleAt(o, t_s));
       if (c < 0) inside = true;
       if (!has || c < min_m) {
         has = true;
@@ -50,7 +51,14 @@ struct Clearance {
 
 nlohmann::json obstaclesJson(const std::vector<Obstacle>& obstacles) {
   nlohmann::json list = nlohmann::json::array();
-  for (const Obstacle& o : obstacles) list.push_back({{"x_m", o.x_m}, {"y_m", o.y_m}, {"radius_m", o.radius_m}});
+  for (const Obstacle& o : obstacles) {
+    nlohmann::json e = {{"x_m", o.x_m}, {"y_m", o.y_m}, {"radius_m", o.radius_m}};
+    if (o.moving()) {  // static entries keep their three keys; (x_m, y_m) is the centre at t = 0
+      e["vx_mps"] = o.vx_mps;
+      e["vy_mps"] = o.vy_mps;
+    }
+    list.push_back(std::move(e));
+  }
   return list;
 }
 
@@ -69,7 +77,7 @@ void addClearances(nlohmann::json& out, const ObstacleSchedule& maps, const Rows
     const std::size_t i = static_cast<std::size_t>(std::distance(spans.begin(), after)) - 1;
     const auto& segs = segments.at(step);
     for (const auto& [id, rec] : rows) {
-      sampled[i].add(Position(rec->state.x_m, rec->state.y_m), *spans[i].obstacles);
+      sampled[i].add(Position(rec->state.x_m, rec->state.y_m), rec->t_s, *spans[i].obstacles);
       per_map[i].add(segs.at(id), *spans[i].obstacles);
     }
   }

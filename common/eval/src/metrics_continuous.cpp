@@ -22,6 +22,7 @@
 // true lower bounds in continuous time, at most 2 (D_a + D_b) (resp. 2 D) below the exact figure
 // (the chords are within D of the path, and D is taken off once more); with
 // Table 1's bounds and Ts = 0.5 s, D <= 0.18 m in steady flight and <= 1 m at full speed change.
+// A moving obstacle (constant velocity) is the same closed form on the chord relative to it.
 #include <algorithm>
 #include <cmath>
 #include <iterator>
@@ -51,6 +52,19 @@ double accelerationBound(const StepRecord& a, const StepRecord& b, const Control
   const double longitudinal = dv / c.vehicle.speed_lag_s;
   const double acc = std::hypot(lateral, longitudinal);
   return std::isfinite(acc) ? acc : std::numeric_limits<double>::infinity();
+}
+
+// A moving obstacle: its centre c(t) moves linearly too, so the chord's point relative to it,
+// r(t) = q(t) - c(t), is linear over [t0, t1] and its closest approach to 0 is closed form; c(t)
+// is exact, so |p - c| - R >= |r| - R - D as for a static obstacle.
+double movingClearanceLowerBound(const Segment& s, const Obstacle& o) {
+  const Position r0 = s.p0 - o.centreAt(s.t0);
+  if (!(s.t1 > s.t0)) return r0.norm() - o.radius_m;  // no flight known: the sample itself
+  const Position dr = (s.p1 - o.centreAt(s.t1)) - r0;
+  double tau = 0;
+  const double dr2 = dr.squaredNorm();
+  if (dr2 > 0) tau = std::clamp(-r0.dot(dr) / dr2, 0.0, 1.0);
+  return (r0 + tau * dr).norm() - o.radius_m - s.deviation_m;
 }
 
 }  // namespace
@@ -106,6 +120,7 @@ Approach closestApproach(const Segment& a, const Segment& b) {
 }
 
 double clearanceLowerBound(const Segment& s, const Obstacle& o) {
+  if (o.moving()) return movingClearanceLowerBound(s, o);
   const Position c = o.centre();
   const Position d = s.p1 - s.p0;
   double tau = 0;

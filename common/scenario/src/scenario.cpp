@@ -203,11 +203,18 @@ void yaml_fields::parseObstacles(const MapView& top, std::vector<Obstacle>& out)
   const Field* f = top.find("obstacles");
   if (f == nullptr) return;
   for (const Field& el : parseList(top.ctx(), *f, true)) {
-    const MapView o(top.ctx(), el, {"x_m", "y_m", "radius_m"}, false);
-    Obstacle ob;
+    const MapView o(top.ctx(), el, {"x_m", "y_m", "radius_m", "vx_mps", "vy_mps"}, false);
+    Obstacle ob;  // (x_m, y_m) is the centre at mission time t = 0, even in a later map
     ob.x_m = o.number("x_m", scenarioRange("obstacles[].x_m"));
     ob.y_m = o.number("y_m", scenarioRange("obstacles[].y_m"));
     ob.radius_m = o.number("radius_m", scenarioRange("obstacles[].radius_m"));
+    o.number("vx_mps", ob.vx_mps, scenarioRange("obstacles[].vx_mps"));
+    o.number("vy_mps", ob.vy_mps, scenarioRange("obstacles[].vy_mps"));
+    if (!(std::hypot(ob.vx_mps, ob.vy_mps) <= kMaxObstacleSpeedMps)) {
+      o.ctx().bad(*(o.find("vy_mps") != nullptr ? o.find("vy_mps") : o.find("vx_mps")),
+                  "expected a speed hypot(vx_mps, vy_mps) <= " + fmt(kMaxObstacleSpeedMps) +
+                      " m/s, got " + fmt(std::hypot(ob.vx_mps, ob.vy_mps)));
+    }
     out.push_back(ob);
   }
 }

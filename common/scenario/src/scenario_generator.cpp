@@ -190,6 +190,9 @@ Obstacle movedObstacle(const Scenario& base, const std::string& base_source, std
   n.x_m = std::round(nc.x() * 10) / 10;
   n.y_m = std::round(nc.y() * 10) / 10;
   n.radius_m = std::round(radius * 10) / 10;
+  // A moving obstacle keeps its velocity (what moved is its centre at t = 0).
+  n.vx_mps = o.vx_mps;
+  n.vy_mps = o.vy_mps;
   // An obstacle over the reference path itself would make the mission unflyable.
   if (distanceToPolyline(path, n.centre()) <= n.radius_m &&
       distanceToPolyline(path, c) > o.radius_m) {

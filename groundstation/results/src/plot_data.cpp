@@ -277,7 +277,8 @@ void loadScenarioFor(RunData& data, const PlotOptions& options) {
 }
 
 bool sameObstacle(const Obstacle& a, const Obstacle& b) {
-  return a.x_m == b.x_m && a.y_m == b.y_m && a.radius_m == b.radius_m;
+  return a.x_m == b.x_m && a.y_m == b.y_m && a.radius_m == b.radius_m && a.vx_mps == b.vx_mps &&
+         a.vy_mps == b.vy_mps;
 }
 
 // The summary's obstacle_maps (buildSummary), when it has them: every obstacle that was in force
@@ -285,6 +286,7 @@ bool sameObstacle(const Obstacle& a, const Obstacle& b) {
 void useObstacleMaps(RunData& data) {
   using json = nlohmann::json;
   const json& maps = data.summary.contains("obstacle_maps") ? data.summary["obstacle_maps"] : json();
+  data.obstacle_span_s.assign(data.obstacles.size(), {0.0, data.t_end_s});
   if (!maps.is_array() || maps.empty()) {
     data.obstacle_in_force.assign(data.obstacles.size(), "");
     return;
@@ -300,7 +302,9 @@ void useObstacleMaps(RunData& data) {
     if (to_s <= from_s) continue;  // replaced before it flew
     end_s = std::max(end_s, to_s);
     for (const json& o : m["obstacles"]) {
-      const Obstacle ob{o.value("x_m", 0.0), o.value("y_m", 0.0), o.value("radius_m", 0.0)};
+      // vx_mps, vy_mps only for a moving obstacle (metrics_clearance.cpp)
+      const Obstacle ob{o.value("x_m", 0.0), o.value("y_m", 0.0), o.value("radius_m", 0.0),
+                        o.value("vx_mps", 0.0), o.value("vy_mps", 0.0)};
       std::size_t i = 0;
       while (i < all.size() && !sameObstacle(all[i], ob)) ++i;
       if (i == all.size()) {
@@ -316,7 +320,9 @@ void useObstacleMaps(RunData& data) {
   if (end_s == 0) return;
   data.obstacles = all;
   data.obstacle_in_force.clear();
+  data.obstacle_span_s.clear();
   for (const auto& w : when) {
+    data.obstacle_span_s.emplace_back(w.front().first, w.back().second);
     const bool throughout = w.size() == 1 && w[0].first == 0 && w[0].second == end_s;
     std::string text;
     for (const auto& [from, to] : w)

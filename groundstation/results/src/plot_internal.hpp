@@ -52,6 +52,9 @@ struct RunData {
   // Per obstacle: when it was in force ("" throughout the run, else "t 0-2.5 s"), from the
   // summary's obstacle_maps (--obstacles-at).
   std::vector<std::string> obstacle_in_force;
+  // Per obstacle: the first and last instant it was in force [s]; a moving one's track is drawn
+  // over it (centreAt(t), (x_m, y_m) being its centre at t = 0).
+  std::vector<std::pair<double, double>> obstacle_span_s;
   std::optional<ReferenceDefinition> reference;
   std::vector<TurnSegment> turns;
   InputBounds bounds;
@@ -66,6 +69,12 @@ struct RunData {
   int uav_id = 4;  // of the inputs figure
   std::vector<std::string> warnings;
 };
+
+// The instants at which obstacle i's circle is drawn: t = 0 for a static one; the start, the
+// middle and the end of its span for a moving one.
+std::vector<double> obstacleInstants(const RunData& d, std::size_t i);
+// "moves at 100 m/s towards 90°" for a moving obstacle, "" for a static one.
+std::string obstacleMotionText(const Obstacle& o);
 
 // Reads DIR/log.csv, DIR/summary.json and the scenario. Throws PlotError.
 RunData loadRunData(const std::filesystem::path& dir, const PlotOptions& options);

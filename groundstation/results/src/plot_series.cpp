@@ -14,6 +14,21 @@ namespace fs = std::filesystem;
 
 namespace skein::plots {
 
+std::vector<double> obstacleInstants(const RunData& d, std::size_t i) {
+  if (!d.obstacles[i].moving()) return {0.0};
+  const auto [from, to] = i < d.obstacle_span_s.size() ? d.obstacle_span_s[i]
+                                                        : std::pair<double, double>(0, d.t_end_s);
+  return {from, (from + to) / 2, to};
+}
+
+std::string obstacleMotionText(const Obstacle& o) {
+  if (!o.moving()) return "";
+  double bearing = std::atan2(o.vx_mps, o.vy_mps) * 180 / kPi;  // from north, clockwise
+  if (bearing < 0) bearing += 360;
+  return "moves at " + fmt("%g", std::hypot(o.vx_mps, o.vy_mps)) + " m/s towards " +
+         fmt("%.0f", bearing) + "°";
+}
+
 namespace {
 
 // The extent of what the trajectories figure shows, in km.
@@ -86,8 +101,8 @@ std::pair<double, double> labelPlace(const RunData& d, const ReferencePoint& p, 
     for (double side : {1.0, -1.0}) {
       const double lx = p.x_m + side * dist * rx, ly = p.y_m + side * dist * ry;
       double score = std::numeric_limits<double>::infinity();
-      for (const Obstacle& o : d.obstacles)
-        score = std::min(score, std::hypot(lx - o.x_m, ly - o.y_m) - o.radius_m);
+      for (const Obstacle& o : d.obstacles)  // a moving one where it is at t
+        score = std::min(score, obstacleClearance(Position(lx, ly), obstacleAt(o, t)));
       for (const auto& [id, rows] : d.by_uav) {
         const auto it = std::lower_bound(rows.begin(), rows.end(), t,
                                          [](const LogRow& r, double at) { return r.t_s < at; });
@@ -136,15 +151,31 @@ void writeReferenceFiles(const RunData& d, const PlotOptions& opt, const fs::pat
   writeFile(data_dir / "marks_reference.dat", ms.str());
 }
 
-// obstacles.dat and pair_A_B.dat (the distance of each pair over time).
+// obstacles.dat (every circle drawn: a moving obstacle's at obstacleInstants),
+// obstacle_tracks.dat (a moving obstacle's centre from the start to the end of its span, one
+// block per obstacle) and pair_A_B.dat (the distance of each pair over time).
 void writeObstacleAndPairFiles(const RunData& d, const fs::path& data_dir, Extent& ext) {
-  std::ostringstream ob;
-  ob << "# obstacles: x_km y_km radius_km\n";
-  for (const Obstacle& o : d.obstacles) {
-    ob << g(o.x_m / 1000) << ' ' << g(o.y_m / 1000) << ' ' << g(o.radius_m / 1000) << '\n';
-    ext.extend(o.x_m / 1000, o.y_m / 1000, o.radius_m / 1000);
+  std::ostringstream ob, tracks;
+  ob << "# obstacles: x_km y_km radius_km t_s\n";
+  tracks << "# moving obstacles' centres: x_km y_km t_s, one block per obstacle\n";
+  for (std::size_t i = 0; i < d.obstacles.size(); ++i) {
+    const Obstacle& o = d.obstacles[i];
+    const std::vector<double> instants = obstacleInstants(d, i);
+    for (const double t : instants) {
+      const Obstacle at = obstacleAt(o, t);
+      ob << g(at.x_m / 1000) << ' ' << g(at.y_m / 1000) << ' ' << g(at.radius_m / 1000) << ' '
+         << g(t) << '\n';
+      ext.extend(at.x_m / 1000, at.y_m / 1000, at.radius_m / 1000);
+    }
+    if (!o.moving()) continue;
+    for (const double t : {instants.front(), instants.back()}) {
+      const Position c = o.centreAt(t);
+      tracks << g(c.x() / 1000) << ' ' << g(c.y() / 1000) << ' ' << g(t) << '\n';
+    }
+    tracks << "\n\n";
   }
   writeFile(data_dir / "obstacles.dat", ob.str());
+  writeFile(data_dir / "obstacle_tracks.dat", tracks.str());
 
   for (const PairSeries& p : d.pairs) {
     std::ostringstream os;

@@ -97,14 +97,38 @@ std::string trackingPanels(const std::string& f, const InputRanges& x) {
   return os.str();
 }
 
+bool anyMoving(const RunData& d) {
+  return std::any_of(d.obstacles.begin(), d.obstacles.end(), [](const Obstacle& o) { return o.moving(); });
+}
+
+// A moving obstacle: each circle's time beside it, its name, radius and motion beside its last
+// circle (where it has left the formation's path).
+void movingObstacleLabels(std::ostringstream& os, const RunData& d, std::size_t i, const std::string& when) {
+  const std::vector<double> instants = obstacleInstants(d, i);
+  for (const double t : instants) {
+    const Obstacle at = obstacleAt(d.obstacles[i], t);
+    os << "set label " << q("t " + fmt("%g", t) + " s") << " at " << g((at.x_m + at.radius_m) / 1000) << ","
+       << g(at.y_m / 1000) << " left front offset 0.5,0 font ',11' tc rgb '#333333'\n";
+  }
+  const Obstacle last = obstacleAt(d.obstacles[i], instants.back());
+  std::string text = "O" + std::to_string(i + 1) + ", R " + fmt("%g", last.radius_m / 1000) + " km\n" +
+                     obstacleMotionText(d.obstacles[i]) + (when.empty() ? "" : "\n" + when);
+  os << "set label " << q(text) << " at " << g((last.x_m + last.radius_m) / 1000) << ","
+     << g(last.y_m / 1000) << " left front offset 0.5,-1.4 font ',12' tc rgb '#333333'\n";
+}
+
 // Every obstacle's name and radius: inside its circle where there is room, else under it.
 void obstacleLabels(std::ostringstream& os, const RunData& d, double span) {
   for (std::size_t i = 0; i < d.obstacles.size(); ++i) {
     const Obstacle& ob = d.obstacles[i];
-    const std::string name = "O" + std::to_string(i + 1);
-    std::string radius = "R " + fmt("%g", ob.radius_m / 1000) + " km";
     // An obstacle of a map that was not in force the whole run (--obstacles-at) says when it was.
     const std::string when = i < d.obstacle_in_force.size() ? d.obstacle_in_force[i] : "";
+    if (ob.moving()) {
+      movingObstacleLabels(os, d, i, when);
+      continue;
+    }
+    const std::string name = "O" + std::to_string(i + 1);
+    std::string radius = "R " + fmt("%g", ob.radius_m / 1000) + " km";
     if (!when.empty()) radius += "\n" + when;
     if (2 * ob.radius_m / 1000 >= 0.06 * span)  // room inside the circle
       os << "set label " << q(name + "\n" + radius) << " at " << g(ob.x_m / 1000) << ","
@@ -121,6 +145,9 @@ std::vector<std::string> trajectoryCurves(const RunData& d, const Layout& lay, d
   std::vector<std::string> c;
   if (!d.obstacles.empty())
     c.push_back("'data/obstacles.dat' using 1:2:3 with circles lc rgb '#8a8a8a' notitle");
+  if (anyMoving(d))
+    c.push_back("'data/obstacle_tracks.dat' using 1:2 with linespoints dt 3 lw 2 pt 7 ps 0.6 "
+                "lc rgb '#555555' notitle");
   if (lay.have_reference) {
     c.push_back("'data/reference.dat' using 2:3 with lines dt 2 lw 2 lc rgb '#000000' notitle");
     c.push_back("'data/marks_reference.dat' using 2:3:(" + g(arrow_km) + "*sin($4)):(" +
@@ -150,6 +177,8 @@ std::vector<std::string> trajectoryCurves(const RunData& d, const Layout& lay, d
   if (!d.obstacles.empty())
     c.push_back("NaN with boxes fs transparent solid 0.35 border lc rgb '#555555' fc rgb '#8a8a8a' "
                 "title 'obstacle (true scale)'");
+  if (anyMoving(d))
+    c.push_back("NaN with lines dt 3 lw 2 lc rgb '#555555' title 'moving obstacle (centre)'");
   c.push_back("NaN with lines lw 6 lc rgb '#666666' title 'obstacle mode (thick)'");
   return c;
 }

@@ -33,6 +33,7 @@ struct NmpcProblem {
   InputVector last_command = InputVector::Zero();  // u applied at k-1 (rate limits hold against it)
   std::array<DesiredState, kMaxHorizon + 1> desired{};  // s = 0..N
   std::array<InputVector, kMaxHorizon> desired_input{};  // u^d, s = 0..N-1
+  std::int64_t step = 0;  // k: a moving obstacle's centre at k+s is centreAt((k+s) dt)
   int num_obstacles = 0;  // obstacles whose penalty is active at k (held over the horizon)
   std::array<Obstacle, kMaxActiveObstacles> obstacles{};
   int num_avoided = 0;  // higher-priority neighbours inside 2 d_D, aligned to k..k+N

@@ -19,6 +19,14 @@ struct Obstacle {
   bool moving() const { return vx_mps != 0 || vy_mps != 0; }
 };
 
+// The obstacle frozen where it stands at mission time t_s (zero velocity, centred at
+// centreAt(t_s)); a static obstacle comes back as it is, bit for bit, whatever t_s.
+inline Obstacle obstacleAt(const Obstacle& o, double t_s) {
+  if (!o.moving()) return o;
+  const Position c = o.centreAt(t_s);
+  return {c.x(), c.y(), o.radius_m, 0, 0};
+}
+
 // l^s: distance from the obstacle's boundary (negative inside).
 double obstacleClearance(const Position& p, const Obstacle& o);
 

@@ -22,6 +22,8 @@ struct ScenarioKeyRange {
 inline constexpr double kMaxCoordinateM = 1e6;
 // Two UAVs closer than this many collision radii (2 d_M, the summary's collision distance) collide.
 inline constexpr double kCollisionRadii = 2;
+// A moving obstacle's speed bound: fast traffic, well above any UAV's speed bound.
+inline constexpr double kMaxObstacleSpeedMps = 300;
 // A scenario name travels in the Mission's string<64> (idl/skein.idl) and into summary.json.
 inline constexpr std::size_t kMaxNameBytes = 64;
 
@@ -33,6 +35,8 @@ inline constexpr const char* kWhyCoordinate =
 inline constexpr const char* kWhyHeading = "a bearing: more than one turn either way is a typo";
 inline constexpr const char* kWhyExtent = "within one scenario's extent";
 inline constexpr const char* kWhyTime = "longer than any run can be (duration_s)";
+inline constexpr const char* kWhyObstacleSpeed =
+    "other traffic or a weather cell at constant velocity; above 300 m/s no UAV can keep clear";
 inline constexpr const char* kWhyDelay =
     "the plan reader keeps max_steps + 2 plans; the same bounds hold in the --qos file";
 }  // namespace scenario_ranges_detail
@@ -61,6 +65,10 @@ inline constexpr ScenarioKeyRange kScenarioRanges[] = {
     {"obstacles[].y_m", "m", scenario_ranges_detail::kCoordinate, nullptr,
      scenario_ranges_detail::kWhyCoordinate},
     {"obstacles[].radius_m", "m", Range::leftOpen(0, 1e5), nullptr, scenario_ranges_detail::kWhyExtent},
+    {"obstacles[].vx_mps", "m/s", Range::closed(-kMaxObstacleSpeedMps, kMaxObstacleSpeedMps),
+     "[-300, 300], default 0; speed hypot(vx_mps, vy_mps) ≤ 300", scenario_ranges_detail::kWhyObstacleSpeed},
+    {"obstacles[].vy_mps", "m/s", Range::closed(-kMaxObstacleSpeedMps, kMaxObstacleSpeedMps),
+     "[-300, 300], default 0; speed hypot(vx_mps, vy_mps) ≤ 300", scenario_ranges_detail::kWhyObstacleSpeed},
     {"uavs[].id", "", Range::nonNegative(), "≥ 0 (an int), unique", "the UAV's name on every topic"},
     {"uavs[].offset_m", "m", scenario_ranges_detail::kCoordinate,
      "each of [right, forward] in [-1000000, 1000000]; slots ≥ 2 collision_radius_m apart",
