@@ -60,11 +60,15 @@ TEST_F(DdsRun, SummaryJudgesClearanceAgainstTheMapInForce) {
   EXPECT_NE(script.find("t 0-2.5 s"), std::string::npos) << script;
 }
 
-// An obstacle added in the formation's way at step 100 (50 s), under paper_delay: skein-sim
-// with the same --obstacles-at flies the lockstep distributed run bit for bit, and both
-// summaries judge it from step 100 on.
+// An obstacle added in the formation's way at step 100 (50 s), and one moving north at 100 m/s
+// across its path (its centre at t = 0 is (13000, -2500): 1.5 km south of the path when the map
+// comes, on it at 65 s), under paper_delay: skein-sim with the same --obstacles-at flies the
+// lockstep distributed run bit for bit (the velocity goes over the wire), and both summaries
+// judge it from step 100 on.
 TEST_F(DdsRun, SkeinSimFliesTheSameObstacleUpdateBitwise) {
-  const auto ahead = write("ahead.yaml", "obstacles:\n  - {x_m: 14000, y_m: 4300, radius_m: 300}\n").string();
+  const auto ahead = write("ahead.yaml", "obstacles:\n  - {x_m: 14000, y_m: 4300, radius_m: 300}\n"
+                                         "  - {x_m: 13000, y_m: -2500, radius_m: 300, vy_mps: 100}\n")
+                         .string();
   const std::vector<std::string> update = {"--obstacles-at", "100:" + ahead};
   std::vector<std::string> sim = {bin("skein-sim"), "--scenario", kArrow, "--qos", qos("paper_delay"), "--out",
                                   (dir / "sim").string(), "--quiet", "--no-plots"};
@@ -85,6 +89,7 @@ TEST_F(DdsRun, SkeinSimFliesTheSameObstacleUpdateBitwise) {
   ASSERT_EQ(sa["obstacle_maps"].size(), 2u);
   EXPECT_EQ(sa["obstacle_maps"][1]["from_step"], 100);
   EXPECT_EQ(sa["obstacle_maps"], sb["obstacle_maps"]);
+  EXPECT_EQ(sb["obstacle_maps"][1]["obstacles"][1]["vy_mps"], 100.0);
   EXPECT_EQ(sa["obstacle_incursions"], sb["obstacle_incursions"]);
 }
 

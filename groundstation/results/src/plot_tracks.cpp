@@ -98,21 +98,25 @@ std::string trackingPanels(const std::string& f, const InputRanges& x) {
 }
 
 bool anyMoving(const RunData& d) {
-  return std::any_of(d.obstacles.begin(), d.obstacles.end(), [](const Obstacle& o) { return o.moving(); });
+  return std::any_of(d.obstacles.begin(), d.obstacles.end(),
+                     [](const Obstacle& o) { return o.moving(); });
 }
 
 // A moving obstacle: each circle's time beside it, its name, radius and motion beside its last
 // circle (where it has left the formation's path).
-void movingObstacleLabels(std::ostringstream& os, const RunData& d, std::size_t i, const std::string& when) {
+void movingObstacleLabels(std::ostringstream& os, const RunData& d, std::size_t i,
+                          const std::string& when) {
   const std::vector<double> instants = obstacleInstants(d, i);
   for (const double t : instants) {
     const Obstacle at = obstacleAt(d.obstacles[i], t);
-    os << "set label " << q("t " + fmt("%g", t) + " s") << " at " << g((at.x_m + at.radius_m) / 1000) << ","
-       << g(at.y_m / 1000) << " left front offset 0.5,0 font ',11' tc rgb '#333333'\n";
+    os << "set label " << q("t " + fmt("%g", t) + " s") << " at "
+       << g((at.x_m + at.radius_m) / 1000) << "," << g(at.y_m / 1000)
+       << " left front offset 0.5,0 font ',11' tc rgb '#333333'\n";
   }
   const Obstacle last = obstacleAt(d.obstacles[i], instants.back());
-  std::string text = "O" + std::to_string(i + 1) + ", R " + fmt("%g", last.radius_m / 1000) + " km\n" +
-                     obstacleMotionText(d.obstacles[i]) + (when.empty() ? "" : "\n" + when);
+  const std::string text = "O" + std::to_string(i + 1) + ", R " +
+                           fmt("%g", last.radius_m / 1000) + " km\n" +
+                           obstacleMotionText(d.obstacles[i]) + (when.empty() ? "" : "\n" + when);
   os << "set label " << q(text) << " at " << g((last.x_m + last.radius_m) / 1000) << ","
      << g(last.y_m / 1000) << " left front offset 0.5,-1.4 font ',12' tc rgb '#333333'\n";
 }

@@ -65,7 +65,8 @@ std::string movingObstaclesText(const RunData& d) {
   std::string text;
   for (std::size_t i = 0; i < d.obstacles.size(); ++i) {
     const std::string motion = obstacleMotionText(d.obstacles[i]);
-    if (!motion.empty()) text += (text.empty() ? "; " : ", ") + ("O" + std::to_string(i + 1)) + " " + motion;
+    if (!motion.empty())
+      text += (text.empty() ? "; " : ", ") + ("O" + std::to_string(i + 1)) + " " + motion;
   }
   return text.empty() ? text : text + " (its centre at t = 0 plus velocity × t)";
 }
@@ -113,7 +114,8 @@ void runTable(std::ostringstream& os, const RunData& d, const json& s) {
      << (isNum(s, "steps") ? fmt("%g", s["steps"].get<double>() * d.dt_s) : std::string("-"))
      << " s |\n"
      << "| UAVs | " << d.ids.size() << " |\n"
-     << "| obstacles | " << integer(s, "obstacle_count") << obstacleMapsText(s) << movingObstaclesText(d) << " |\n"
+     << "| obstacles | " << integer(s, "obstacle_count") << obstacleMapsText(s)
+     << movingObstaclesText(d) << " |\n"
      << "| formation tolerance | " << fmt("%g", d.formation_tolerance_m) << " m |\n"
      << "| wall time | " << num(s, "wall_s", "%.2f") << " s |\n"
      << groundOutagesRow(s) << "\n";
