@@ -55,6 +55,55 @@ double chordClearance(const Row& a, const Row& b, const skein::Obstacle& o) {
   const double tau = dr.squaredNorm() > 0 ? std::clamp(-r0.dot(dr) / dr.squaredNorm(), 0.0, 1.0) : 0.0;
   return (r0 + tau * dr).norm() - o.radius_m;
 }
+// Its centre at t = 0 is (10000, -700): on the reference path (y = 4 km) at t = 47 s.
+const skein::Obstacle kCrossing{10000, -700, 300, 0, 100};
+
+// DIR/moving.yaml: paper_arrow, 60 s, with kCrossing as its fourth obstacle.
+fs::path movingArrow(const fs::path& dir) {
+  std::ifstream base(std::string(SKEIN_SOURCE_DIR) + "/deploy/scenarios/paper_arrow.yaml");
+  std::stringstream text;
+  text << base.rdbuf();
+  std::string yaml = text.str();
+  yaml.replace(yaml.find("duration_s: 200"), 15, "duration_s: 60 ");
+  const std::string after = "  - {x_m: 6500, y_m: 3000, radius_m: 400}";
+  EXPECT_NE(yaml.find(after), std::string::npos);
+  yaml.insert(yaml.find('\n', yaml.find(after)) + 1,
+              "  - {x_m: 10000, y_m: -700, radius_m: 300, vx_mps: 0, vy_mps: 100}\n");
+  std::ofstream(dir / "moving.yaml") << yaml;
+  return dir / "moving.yaml";
+}
+
+// The clearances recomputed from the log: at the samples, over the chords (all obstacles), over
+// the chords from the moving one, and from it left where it was at t = 0.
+struct Minima {
+  double sampled = std::numeric_limits<double>::infinity(), chords = sampled, moving = sampled,
+         frozen = sampled;
+};
+
+Minima minimaOf(const fs::path& log, const std::vector<skein::Obstacle>& obstacles) {
+  Minima m;
+  for (const auto& [id, rows] : readRows(log)) {
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      for (const skein::Obstacle& o : obstacles) {
+        const skein::Position c = o.centreAt(rows[i].t_s);
+        m.sampled = std::min(m.sampled, std::hypot(rows[i].x_m - c.x(), rows[i].y_m - c.y()) - o.radius_m);
+        if (i + 1 == rows.size()) continue;
+        m.chords = std::min(m.chords, chordClearance(rows[i], rows[i + 1], o));
+        if (!o.moving()) continue;
+        m.moving = std::min(m.moving, chordClearance(rows[i], rows[i + 1], o));
+        m.frozen = std::min(m.frozen, chordClearance(rows[i], rows[i + 1], {o.x_m, o.y_m, o.radius_m}));
+      }
+    }
+  }
+  return m;
+}
+
+std::string textOf(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
 
 }  // namespace
 
@@ -62,54 +111,32 @@ TEST(SimMovingObstacle, SummaryClearanceIsTheContinuousMinimumOfTheMovingObstacl
   const fs::path dir = fs::temp_directory_path() / ("skein_moving_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
-  std::ifstream base(std::string(SKEIN_SOURCE_DIR) + "/deploy/scenarios/paper_arrow.yaml");
-  std::stringstream text;
-  text << base.rdbuf();
-  std::string yaml = text.str();
-  yaml.replace(yaml.find("duration_s: 200"), 15, "duration_s: 60 ");
-  // Its centre at t = 0 is (10000, -700): on the reference path (y = 4 km) at t = 47 s.
-  const skein::Obstacle crossing{10000, -700, 300, 0, 100};
-  const std::string after = "  - {x_m: 6500, y_m: 3000, radius_m: 400}";
-  ASSERT_NE(yaml.find(after), std::string::npos);
-  yaml.insert(yaml.find('\n', yaml.find(after)) + 1,
-              "  - {x_m: 10000, y_m: -700, radius_m: 300, vx_mps: 0, vy_mps: 100}\n");
-  std::ofstream(dir / "moving.yaml") << yaml;
-  const auto r = skein::test::runCommand({SKEIN_SIM_BIN, "--quiet", "--no-plots", "--scenario",
-                                          (dir / "moving.yaml").string(), "--out", (dir / "out").string()});
+  const auto r = skein::test::runCommand({SKEIN_SIM_BIN, "--quiet", "--scenario", movingArrow(dir).string(),
+                                          "--out", (dir / "out").string()});
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  std::ifstream js(dir / "out" / "summary.json");
-  const auto s = nlohmann::json::parse(js);
+  const auto s = nlohmann::json::parse(textOf(dir / "out" / "summary.json"));
   const auto& listed = s["obstacle_maps"][0]["obstacles"];
   ASSERT_EQ(listed.size(), 4u);
   EXPECT_EQ(listed[3]["vy_mps"].get<double>(), 100);
   EXPECT_EQ(listed[0].size(), 3u);  // a static obstacle's entry keeps its keys
 
-  const std::vector<skein::Obstacle> obstacles = {
-      {5000, 6000, 1000}, {3000, 2000, 500}, {6500, 3000, 400}, crossing};
-  double sampled = std::numeric_limits<double>::infinity(), chords = sampled, moving = sampled,
-         frozen = sampled;
-  for (const auto& [id, rows] : readRows(dir / "out" / "log.csv")) {
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      for (const skein::Obstacle& o : obstacles) {
-        const skein::Position c = o.centreAt(rows[i].t_s);
-        sampled = std::min(sampled, std::hypot(rows[i].x_m - c.x(), rows[i].y_m - c.y()) - o.radius_m);
-        if (i + 1 == rows.size()) continue;
-        chords = std::min(chords, chordClearance(rows[i], rows[i + 1], o));
-        if (o.moving()) {
-          moving = std::min(moving, chordClearance(rows[i], rows[i + 1], o));
-          frozen = std::min(frozen, chordClearance(rows[i], rows[i + 1], skein::Obstacle{o.x_m, o.y_m, o.radius_m}));
-        }
-      }
-    }
-  }
+  const Minima m = minimaOf(dir / "out" / "log.csv", {{5000, 6000, 1000}, {3000, 2000, 500}, {6500, 3000, 400}, kCrossing});
   // The moving obstacle is the closest one, and where it was at t = 0 it would be far.
-  EXPECT_EQ(moving, chords);
-  EXPECT_LT(moving, 1000) << "the obstacle passes the formation";
-  EXPECT_GT(frozen, 3000);
-  EXPECT_NEAR(s["min_obstacle_clearance_sampled_m"].get<double>(), sampled, 1e-3);
+  EXPECT_EQ(m.moving, m.chords);
+  EXPECT_LT(m.moving, 1000) << "the obstacle passes the formation";
+  EXPECT_GT(m.frozen, 3000);
+  EXPECT_NEAR(s["min_obstacle_clearance_sampled_m"].get<double>(), m.sampled, 1e-3);
   const double continuous = s["min_obstacle_clearance_m"].get<double>();
-  EXPECT_LE(continuous, chords + 1e-3);
-  EXPECT_GE(continuous, chords - 1.0);
+  EXPECT_LE(continuous, m.chords + 1e-3);
+  EXPECT_GE(continuous, m.chords - 1.0);
   EXPECT_LE(continuous, s["min_obstacle_clearance_sampled_m"].get<double>());
+
+  // The figure draws its track (centre at 0 and 60 s) and its circle at 0, 30 and 60 s; the
+  // report says it moves.
+  const std::string script = textOf(dir / "out/plots/gnuplot/trajectories.gp");
+  for (const char* part : {"'data/obstacle_tracks.dat'", "\"t 30 s\"", "moves at 100 m/s towards 0°"})
+    EXPECT_NE(script.find(part), std::string::npos) << part;
+  EXPECT_NE(textOf(dir / "out/plots/data/obstacle_tracks.dat").find("10 -0.7 0\n10 5.3 60\n"), std::string::npos);
+  EXPECT_NE(textOf(dir / "out/report.md").find("O4 moves at 100 m/s towards 0°"), std::string::npos);
   fs::remove_all(dir);
 }
