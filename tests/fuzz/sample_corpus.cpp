@@ -96,6 +96,10 @@ void writeCorpus(const std::filesystem::path& dir) {
   const auto window = ReferenceTrajectory(sc.reference).window(3, c.horizon, sc.dt_s);
   write<msg::ReferenceWindowPubSubType>(dir, SampleType::kReference, dds::toReferenceWindow(run.run_id, 3, window));
   write<msg::ObstacleMapPubSubType>(dir, SampleType::kObstacles, dds::toObstacleMap(run.run_id, 1, sc.obstacles));
+  // A map with a moving obstacle: the fuzzer starts from valid velocities too.
+  std::vector<Obstacle> moving = sc.obstacles;
+  moving.push_back({10000, -700, 300, -20, 100});
+  write<msg::ObstacleMapPubSubType>(dir, SampleType::kObstacles, dds::toObstacleMap(run.run_id, 2, moving), 1);
   const UavSpec& u = sc.uavs.front();
   const NeighbourPlan plan = planOf(c, u, 3);
   write<msg::UavPlanPubSubType>(dir, SampleType::kPlan, dds::toPlan(run.run_id, plan, 1'000'000));
