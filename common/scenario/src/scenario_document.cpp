@@ -46,9 +46,9 @@ YAML::Node obstacleNodes(const std::vector<Obstacle>& obstacles) {
     n["x_m"] = scalar(rounded(o.x_m, 0.1));
     n["y_m"] = scalar(rounded(o.y_m, 0.1));
     n["radius_m"] = scalar(rounded(o.radius_m, 0.1));
-    if (o.moving()) {  // a static obstacle's entry keeps its three keys
-      n["vx_mps"] = scalar(rounded(o.vx_mps, 0.001));
-      n["vy_mps"] = scalar(rounded(o.vy_mps, 0.001));
+    if (o.moving()) {  // only then: a static obstacle's entry stays as the loader always read it
+      n["vx_mps"] = scalar(rounded(o.vx_mps, 0.01));
+      n["vy_mps"] = scalar(rounded(o.vy_mps, 0.01));
     }
     n.SetStyle(YAML::EmitterStyle::Flow);
     out.push_back(n);
