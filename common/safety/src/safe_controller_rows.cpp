@@ -14,7 +14,10 @@ namespace {
 // Obstacle rows are sampled: every step of the horizon, every second beyond (and the last);
 // 1 s of flight is at most 200 m, whose chord cuts into a circle of radius R by 200^2 / 8R
 // (12 m at R = 400 m), inside the margin.
-bool sampledStep(int s, int N, int L_esc) { return s <= N || s % 2 == 0 || s == L_esc; }
+// A moving obstacle is checked at every step: the chord relative to it is up to 1.5 times longer.
+bool sampledStep(int s, int N, int L_esc, const Obstacle& ob) {
+  return s <= N || s % 2 == 0 || s == L_esc || ob.moving();
+}
 LookaheadKind escapeKind(int side) {
   return side == 0 ? LookaheadKind::kEscapeLeft : LookaheadKind::kEscapeRight;
 }
@@ -101,6 +104,12 @@ const LookaheadStates& SafeFormationController::escapeTurn(int side, EscapeTurns
   return x;
 }
 
+Position SafeFormationController::centreAtStep(const Obstacle& ob, int s) const {
+  // Static obstacles take no time arithmetic at all (their rows stay bit for bit).
+  if (!ob.moving()) return ob.centre();
+  return ob.centreAt(static_cast<double>(problem_.step + s) * params_.dt_s);
+}
+
 void SafeFormationController::measureEscapes(const std::vector<Obstacle>& obstacles,
                                              EscapeTurns& turns) {
   // Each obstacle the look-ahead could reach, with each escape turn's least clearance from it
@@ -121,20 +130,24 @@ void SafeFormationController::measureEscapes(const std::vector<Obstacle>& obstac
     near = NearObstacle{};
     near.index = o;
     near.bound_m = ob.radius_m + sp.obstacle_margin_m;
-    if ((pb.state.head<2>() - ob.centre()).norm() - near.bound_m > reach) continue;
+    // A moving obstacle is met where it will be: its reach grows by its own travel.
+    const double travel = std::hypot(ob.vx_mps, ob.vy_mps) * L_esc * dt;
+    if ((pb.state.head<2>() - centreAtStep(ob, 0)).norm() - near.bound_m > reach + travel) continue;
     ++turns.num_near;
     for (int side = 0; side < 2; ++side) {
       const LookaheadStates& x = escapeTurn(side, turns);
       near.path_m[side] = near.slack_m[side] = std::numeric_limits<double>::infinity();
       for (int s = 1; s <= L_esc; ++s) {
-        if (!sampledStep(s, N, L_esc)) continue;
-        const double c = (x[s].head<2>() - ob.centre()).norm() - near.bound_m;
+        if (!sampledStep(s, N, L_esc, ob)) continue;
+        const double c = (x[s].head<2>() - centreAtStep(ob, s)).norm() - near.bound_m;
         near.path_m[side] = std::min(near.path_m[side], c);
         near.slack_m[side] = std::min(near.slack_m[side], c - 2 * safetyReach_m(params_, s * dt));
       }
-      near.end_m[side] = L_esc > N ? escapeDiscClearance(x[L_esc], escapeKind(side), g,
-                                                         ob.centre()) - near.bound_m
-                                   : near.path_m[side];
+      // A loiter proves nothing against an obstacle that moves on into it: no disc then.
+      near.end_m[side] = L_esc > N && !ob.moving()
+                             ? escapeDiscClearance(x[L_esc], escapeKind(side), g, ob.centre()) -
+                                   near.bound_m
+                             : near.path_m[side];
     }
   }
 }
@@ -156,7 +169,9 @@ void SafeFormationController::groupNearObstacles(const std::vector<Obstacle>& ob
         if (na.group == nb.group) continue;
         const Obstacle& oa = obstacles[static_cast<std::size_t>(na.index)];
         const Obstacle& ob = obstacles[static_cast<std::size_t>(nb.index)];
-        if ((oa.centre() - ob.centre()).norm() - oa.radius_m - ob.radius_m >= gap_m) continue;
+        const double gap = (centreAtStep(oa, 0) - centreAtStep(ob, 0)).norm() - oa.radius_m -
+                           ob.radius_m;
+        if (gap >= gap_m) continue;
         na.group = nb.group = std::min(na.group, nb.group);
         changed = true;
       }
@@ -199,7 +214,7 @@ void SafeFormationController::addObstacleRows(const std::vector<Obstacle>& obsta
       }
     }
     int& kept = escape_side_[static_cast<std::size_t>(first.index)];
-    const Position centre = obstacles[static_cast<std::size_t>(least->index)].centre();
+    const Position centre = centreAtStep(obstacles[static_cast<std::size_t>(least->index)], 0);
     const int side = chooseEscapeSide({kept, {clear[0], clear[1]},
                                        {turns.plane_violation[0], turns.plane_violation[1]},
                                        slotSideOf(problem_.state.head<2>(), centre, side_goal_)});
@@ -220,14 +235,16 @@ void SafeFormationController::addEscapeRows(const std::vector<Obstacle>& obstacl
                                             const NearObstacle& near, int side, double end_reach) {
   const int N = params_.horizon, L_esc = params_.safety.obstacle_lookahead_steps;
   const Obstacle& ob = obstacles[static_cast<std::size_t>(near.index)];
-  const bool end_binds = L_esc > N && near.end_m[side] < end_reach;
+  const bool end_binds = L_esc > N && !ob.moving() && near.end_m[side] < end_reach;
   if (near.slack_m[side] >= 0 && !end_binds) return;  // cannot bind
   if (near.path_m[1 - side] < 0) out_.hemmed = true;
   const LookaheadKind tail = escapeKind(side);
-  for (int s = 1; s <= L_esc; ++s)
-    if (sampledStep(s, N, L_esc))
-      addSafetyRow({SafetyRow::kCircle, s, tail, ob.x_m, ob.y_m, near.bound_m, near.index});
-  if (L_esc > N)
+  for (int s = 1; s <= L_esc; ++s) {
+    if (!sampledStep(s, N, L_esc, ob)) continue;
+    const Position c = centreAtStep(ob, s);  // where a moving obstacle is at k+s
+    addSafetyRow({SafetyRow::kCircle, s, tail, c.x(), c.y(), near.bound_m, near.index});
+  }
+  if (L_esc > N && !ob.moving())
     addSafetyRow({SafetyRow::kDisc, L_esc, tail, ob.x_m, ob.y_m, near.bound_m, near.index});
 }
 

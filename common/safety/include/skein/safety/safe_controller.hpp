@@ -64,6 +64,7 @@ class SafeFormationController : public FormationController {
   void addPlaneRows(const NeighbourView* neighbours, int num_neighbours,
                     const InputSequence& start);
   const LookaheadStates& escapeTurn(int side, EscapeTurns& turns);  // 0 left, 1 right
+  Position centreAtStep(const Obstacle& ob, int s) const;  // the centre at k+s
   void measureEscapes(const std::vector<Obstacle>& obstacles, EscapeTurns& turns);
   void groupNearObstacles(const std::vector<Obstacle>& obstacles, EscapeTurns& turns) const;
   void addEscapeRows(const std::vector<Obstacle>& obstacles, const NearObstacle& near, int side,
