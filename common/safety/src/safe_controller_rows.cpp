@@ -178,6 +178,10 @@ void SafeFormationController::groupNearObstacles(const std::vector<Obstacle>& ob
   }
 }
 
+namespace {
+constexpr double kCommitEscape_m = 50;  // clearance below which the committed plan escapes
+}  // namespace
+
 void SafeFormationController::addObstacleRows(const std::vector<Obstacle>& obstacles,
                                               EscapeTurns& turns) {
   // Each near obstacle (or group of obstacles with no passage between them), on an escape turn
@@ -219,7 +223,10 @@ void SafeFormationController::addObstacleRows(const std::vector<Obstacle>& obsta
                                        {turns.plane_violation[0], turns.plane_violation[1]},
                                        slotSideOf(problem_.state.head<2>(), centre, side_goal_)});
     kept = side;
-    if (clear[side] < tightest) {  // the escape the flown plan continues into (committedPlan)
+    // The escape the next committed plan continues into (committedPlan): that of the tightest
+    // group, once its rows are about to bind (a warm start turned into an escape far from
+    // binding doubled the solver's evaluations over paper_arrow).
+    if (clear[side] < tightest && clear[side] < kCommitEscape_m) {
       tightest = clear[side];
       committed_escape_ = side;
     }
