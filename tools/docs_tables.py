@@ -8,13 +8,14 @@ number in a table is typed by hand:
   paper-solve, safe-solve, e2e, scale, fleet   docs/performance.md, from skein-bench's JSON
   security                                     docs/security.md, from skein-bench's JSON
   campaign                                     docs/campaigns.md, from safety_campaign.sh's table
+  families                                     docs/campaigns.md, from family_campaign.sh's JSON
 
 Usage:
   tools/docs_tables.py [--root DIR] [--check]     render every table (--check: change nothing,
                                                   exit 1 if a page differs from its data)
   tools/docs_tables.py [--root DIR] --import KIND FILE
                                                   copy a new result into docs/figures/ first
-                                                  (KIND: bench, fleet, campaign)
+                                                  (KIND: bench, fleet, campaign, families)
 Exit codes: 0 done (or up to date), 1 a page differs (--check), 2 bad usage or data missing.
 """
 import argparse
@@ -27,7 +28,7 @@ import sys
 FIGURES = "docs/figures"
 DATA = {  # KIND -> the file in docs/figures/ that holds the latest result
     "bench": "bench.json", "fleet": "bench_fleet.json",
-    "campaign": "safety_campaign.md",
+    "campaign": "safety_campaign.md", "families": "families.json",
 }
 
 
@@ -162,6 +163,30 @@ def campaign(text):
     return "\n".join([title + ":", ""] + body + ([""] + notes if notes else []))
 
 
+def families(data):
+    def seeds(s):
+        return ", ".join(str(x) for x in s[:8]) + (f" (+{len(s) - 8})" if len(s) > 8 else "") if s else "0"
+    def worst(w):
+        return f"{fmt(w['value'])} (seed {w['seed']})" if w else "-"
+    rows = []
+    for r in data["families"]:
+        p = r["passed"]
+        judged = r["runs"] - r["failed"]
+        rows.append([f"`{r['family']}`", r["mode"], r["runs"],
+                     f"{r['rejected']} ({100 * r['rejected'] / max(judged, 1):.0f} %)",
+                     seeds(p["collision_seeds"]), seeds(p["incursion_seeds"]),
+                     worst(p["worst_separation_m"]), worst(p["worst_clearance_m"]),
+                     f"{r['all']['collision_runs']} / {r['all']['incursion_runs']}",
+                     f"{r['formed_runs']} / {judged}"])
+    seeds_run = data["families"][0]["seeds"] if data["families"] else ""
+    return (table(["family", "mode", "runs", "rejected by the test",
+                   "passed: collision runs (seeds)", "passed: incursion runs (seeds)",
+                   "passed: worst separation m", "passed: worst clearance m",
+                   "all runs: collision / incursion runs", "every UAV formed"], rows) +
+            f"\n\nSeeds {seeds_run}; continuous time: separation below 2 d_M = 40 m is a collision, "
+            "clearance below 0 an incursion (the hard margin is 60 m).")
+
+
 TABLES = [  # (name, page, data kind, render)
     ("paper-solve", "docs/performance.md", "bench", paper_solve),
     ("safe-solve", "docs/performance.md", "bench", safe_solve),
@@ -170,6 +195,7 @@ TABLES = [  # (name, page, data kind, render)
     ("fleet", "docs/performance.md", "fleet", fleet),
     ("security", "docs/security.md", "bench", security),
     ("campaign", "docs/campaigns.md", "campaign", campaign),
+    ("families", "docs/campaigns.md", "families", families),
 ]
 
 

@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# The hard-world campaign (issue 27): skein-sweep --family over large_obstacles, obstacle_field,
+# popup, moving and tight_start, seeds 1..200 each, in safe mode and in paper mode, and
+# DIR/families.json, the table's data: per family and mode the runs, the share of starts (and
+# map-change states) the start-feasibility test rejected, the collisions and incursions among the
+# runs it passed and among all runs, and the worst separation and clearance of the passed runs by
+# seed, all in continuous time. tools/docs_tables.py --import families DIR/families.json puts it
+# into docs/campaigns.md.
+# Usage: deploy/family_campaign.sh [--out DIR] [--jobs J] [--seeds A..B] [--modes "safe paper"]
+#        [--families "NAME ..."]
+# Environment: BUILD_DIR (default build). Takes ~25 min on 2 cores (both modes, 200 seeds).
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+bin="$here/${BUILD_DIR:-build}/bin"
+out=results/family_campaign jobs=2 seeds=1..200 modes="safe paper"
+families="large_obstacles obstacle_field popup moving tight_start"
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --out) out="$2"; shift 2 ;;
+    --jobs) jobs="$2"; shift 2 ;;
+    --seeds) seeds="$2"; shift 2 ;;
+    --modes) modes="$2"; shift 2 ;;
+    --families) families="$2"; shift 2 ;;
+    -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
+    *) echo "family_campaign.sh: unknown option $1" >&2; exit 2 ;;
+  esac
+done
+[ -x "$bin/skein-sweep" ] || { echo "family_campaign.sh: $bin/skein-sweep missing (run deploy/setup.sh)" >&2; exit 2; }
+mkdir -p "$out"
+for mode in $modes; do
+  for f in $families; do
+    echo "== $f ($mode)"
+    rc=0
+    "$bin/skein-sweep" --scenario "$here/deploy/scenarios/paper_arrow.yaml" --family "$f" \
+      --avoidance "$mode" --seeds "$seeds" --jobs "$jobs" --out "$out/${mode}_$f" --quiet || rc=$?
+    # 3 / 8: unsafe runs, reported in the table; anything else but 0 is a failure.
+    [ "$rc" -eq 0 ] || [ "$rc" -eq 3 ] || [ "$rc" -eq 8 ] || { echo "family_campaign.sh: $f ($mode) exited $rc" >&2; exit 1; }
+  done
+done
+python3 - "$out" "$seeds" $modes -- $families <<'PY'
+import csv, json, sys
+out, seeds = sys.argv[1], sys.argv[2]
+rest = sys.argv[3:]
+modes, families = rest[:rest.index("--")], rest[rest.index("--") + 1:]
+rows = []
+for mode in modes:
+    for f in families:
+        d = f"{out}/{mode}_{f}"
+        runs = list(csv.DictReader(open(f"{d}/sweep.csv")))
+        done = [r for r in runs if r["status"] != "failed"]
+        passed = [r for r in done if r["feasible"] == "1"]
+        def seeds_with(rs, key): return [int(r["seed"]) for r in rs if int(r[key] or 0) > 0]
+        def worst(rs, key):
+            if not rs: return None
+            r = min(rs, key=lambda r: float(r[key]))
+            return {"value": float(r[key]), "seed": int(r["seed"])}
+        formed = [r for r in done if r["uavs_formed"] == r["uavs"]]
+        rows.append({
+            "family": f, "mode": mode, "seeds": seeds, "runs": len(runs), "failed": len(runs) - len(done),
+            "rejected": len(done) - len(passed),
+            "passed": {"runs": len(passed), "collision_seeds": seeds_with(passed, "collisions"),
+                       "incursion_seeds": seeds_with(passed, "incursions"),
+                       "worst_separation_m": worst(passed, "min_separation_m"),
+                       "worst_clearance_m": worst(passed, "min_clearance_m")},
+            "all": {"collision_runs": len(seeds_with(done, "collisions")),
+                    "incursion_runs": len(seeds_with(done, "incursions"))},
+            "formed_runs": len(formed)})
+json.dump({"families": rows}, open(f"{out}/families.json", "w"), indent=1)
+print(f"family_campaign.sh: {out}/families.json")
+PY
