@@ -96,6 +96,49 @@ TEST(StartFeasibility, TheSameUavHeadingAwayPasses) {
   EXPECT_TRUE(r.feasible());
 }
 
+// A UAV heading north at min speed 300 m from the edge of an obstacle of radius 3 km whose
+// centre is due east (3300, 0): static, flying level north keeps it 300 m clear, so it passes.
+// Crossing its path westwards at 100 m/s, the obstacle covers the UAV's track |y| < 3 km: flying
+// north or south it is at most about 750 m from y = 0 by t = 5 s, when the edge there is at
+// x = 3300 - 500 - sqrt(3000^2 - 750^2) < 0; turning west it gains speed westwards from 0 while
+// the edge comes at 100 m/s (a quarter turn at 100 m/s, radius 1766 m, takes 28 s, by when the
+// edge at y = 1766 m is at x = -1895 m, past it). Every escape is caught.
+TEST(StartFeasibility, AStaticObstacleBesideTheTrackPasses) {
+  const std::vector<Obstacle> obstacles{{3300, 0, 3000}};
+  EXPECT_TRUE(checkStartFeasibility({uav(0, 0, 0, 100)}, obstacles, kTable1).feasible());
+}
+
+TEST(StartFeasibility, TheSameObstacleCrossingThePathAt100mpsCatchesEveryEscape) {
+  const std::vector<Obstacle> obstacles{{3300, 0, 3000, -100, 0}};
+  const StartFeasibilityReport r =
+      checkStartFeasibility({uav(0, 0, 0, 100)}, obstacles, kTable1);
+  ASSERT_EQ(r.obstacle_conflicts.size(), 1u);
+  const ObstacleConflict& c = r.obstacle_conflicts[0];
+  EXPECT_EQ(c.obstacles, std::vector<int>{0});
+  // Not before the edge, 300 m away and closing at 100 m/s, could reach the UAV flying level.
+  EXPECT_GE(c.within_s, 299.0 / 100 - 0.01);
+  EXPECT_LT(c.within_s, r.horizon_s);
+  const std::string msg = joined(describeConflicts(r, {5}, obstacles));
+  EXPECT_TRUE(contains(msg, "UAV 5 and obstacles[0] (centre (3300.0, 0.0), radius 3000.0 m, "
+                            "moving at (-100.0, 0.0) m/s): every escape manoeuvre")) << msg;
+}
+
+TEST(StartFeasibility, TheSameObstacleMovingAwayPasses) {
+  const std::vector<Obstacle> obstacles{{3300, 0, 3000, 100, 0}};
+  EXPECT_TRUE(checkStartFeasibility({uav(0, 0, 0, 100)}, obstacles, kTable1).feasible());
+}
+
+// Entry is judged along the chords relative to the moving centre: a 5 m obstacle 1025 m ahead
+// coming head-on at 100 m/s closes at 200 m/s, 100 m a period, so the samples (25 m short at
+// 5 s, 75 m past at 5.5 s) miss it and a chord against the centre where it stood at the chord's
+// start would enter at 5.19 s; the relative chord enters at (1025 - 6) / 200 = 5.095 s.
+TEST(StartFeasibility, AMovingObstacleIsCheckedAlongTheRelativeChords) {
+  const StartFeasibility test({{0, 1025, 5, 0, -100}}, kTable1);
+  const EscapeSet e = test.escapes(uav(0, 0, 0, 100));
+  ASSERT_FALSE(e.clearOfObstacles(0));  // level at the held speed
+  EXPECT_NEAR(e.entry_s[0], (1025.0 - 6) / 200, 1e-6);
+}
+
 // Head-on at 170 m/s each, 400 m apart: they close at 340 m/s and are within 41 m after
 // (400 - 41) / 340 = 1.06 s flying straight; in that time neither can move a metre sideways.
 TEST(StartFeasibility, TwoUavsHeadOn400mApartFail) {

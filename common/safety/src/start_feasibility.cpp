@@ -205,14 +205,21 @@ void StartFeasibility::measureEscapes(const Position& p0, EscapeSet& e) const {
   for (int m = 0; m < n; ++m) {
     const Position* out = &e.positions[static_cast<std::size_t>(m * (steps_ + 1))];
     for (int k = 0; k <= steps_; ++k) e.reach_m = std::max(e.reach_m, (out[k] - p0).norm());
-    // First entry into any obstacle (grown by the margin), continuously along the chords.
+    // First entry into any obstacle (grown by the margin), continuously along the chords. A
+    // moving obstacle's centre is centreAt(t) with t from the test's start (x_m, y_m is where it
+    // stands then); over a chord both move linearly, so the UAV's chord relative to the centre
+    // is a straight segment too, tested against the centre's place at the chord's start.
     for (int k = 0; k < steps_ && e.entry_obstacle[static_cast<std::size_t>(m)] < 0; ++k) {
       double first = kInf;
       int which = -1;
       for (std::size_t j = 0; j < obstacles_.size(); ++j) {
         const Obstacle& o = obstacles_[j];
+        const double r = o.radius_m + options_.clearance_margin_m;
         const double s =
-            firstWithin(out[k], out[k + 1], o.centre(), o.radius_m + options_.clearance_margin_m);
+            o.moving() ? firstWithin(out[k] - o.centreAt(k * params_.dt_s),
+                                     out[k + 1] - o.centreAt((k + 1) * params_.dt_s),
+                                     Position(0, 0), r)
+                       : firstWithin(out[k], out[k + 1], o.centre(), r);
         if (s >= 0 && s < first) {
           first = s;
           which = static_cast<int>(j);

@@ -41,7 +41,10 @@ std::string obstacleName(const std::vector<Obstacle>& obstacles, int j) {
   if (j >= 0 && j < static_cast<int>(obstacles.size())) {
     const Obstacle& o = obstacles[static_cast<std::size_t>(j)];
     s += " (centre (" + fmt(o.x_m, 1) + ", " + fmt(o.y_m, 1) + "), radius " + fmt(o.radius_m, 1) +
-         " m)";
+         " m";
+    // A moving one: its centre is where it stands at the test's start, and it goes on at this.
+    if (o.moving()) s += ", moving at (" + fmt(o.vx_mps, 1) + ", " + fmt(o.vy_mps, 1) + ") m/s";
+    s += ")";
   }
   return s;
 }
