@@ -13,6 +13,12 @@ int slotSideOf(const Position& uav, const Position& obstacle_centre, const Posit
   return cross > 0 ? 0 : 1;
 }
 
+int splitSideOf(const Position& uav, const Position& obstacle_centre, double heading_rad) {
+  // (p - c) . (the right normal of the heading (sin psi, cos psi))
+  const Position d = uav - obstacle_centre;
+  return d.x() * std::cos(heading_rad) - d.y() * std::sin(heading_rad) < 0 ? 0 : 1;
+}
+
 int chooseEscapeSide(const EscapeSideInputs& in) {
   // Of the turns that clear the obstacle, the one that does not turn into a neighbour (its
   // planes: two UAVs heading for the same obstacle must not escape towards each other), then the
@@ -28,7 +34,7 @@ int chooseEscapeSide(const EscapeSideInputs& in) {
   // lead the UAV round the far side of the obstacle, long after the neighbour has passed.
   const bool to_goal = goal >= 0 && side == 1 - goal && in.clear_m[goal] >= 50.0 && !crosses(goal);
   const bool keep = side >= 0 && clears(side) && !to_goal &&
-                    !(crosses(side) && clears(1 - side) &&
+                    !(side != goal && crosses(side) && clears(1 - side) &&
                       in.plane_violation_m[1 - side] + 50.0 < in.plane_violation_m[side]);
   if (keep) return side;
   if (side >= 0 && !clears(side) && !(in.clear_m[1 - side] > in.clear_m[side] + 50.0))
@@ -36,9 +42,9 @@ int chooseEscapeSide(const EscapeSideInputs& in) {
   auto better = [&](int a, int b) {  // is side a a better choice than b?
     if (clears(a) != clears(b)) return clears(a);
     if (!clears(a)) return in.clear_m[a] > in.clear_m[b];
+    if (goal >= 0) return a == goal;
     if (std::abs(in.plane_violation_m[a] - in.plane_violation_m[b]) > 10.0)
       return in.plane_violation_m[a] < in.plane_violation_m[b];
-    if (goal >= 0) return a == goal;
     return in.clear_m[a] > in.clear_m[b];
   };
   return better(1, 0) ? 1 : 0;

@@ -221,7 +221,8 @@ void SafeFormationController::addObstacleRows(const std::vector<Obstacle>& obsta
     const Position centre = centreAtStep(obstacles[static_cast<std::size_t>(least->index)], 0);
     const int side = chooseEscapeSide({kept, {clear[0], clear[1]},
                                        {turns.plane_violation[0], turns.plane_violation[1]},
-                                       slotSideOf(problem_.state.head<2>(), centre, side_goal_)});
+                                       splitSideOf(problem_.state.head<2>(), centre,
+                                                   safety_.tail.heading_rad)});
     kept = side;
     // The escape the next committed plan continues into (committedPlan): that of the tightest
     // group, once its rows are about to bind (a warm start turned into an escape far from

@@ -18,6 +18,11 @@ struct EscapeSideInputs {
 // is not beyond the obstacle.
 int slotSideOf(const Position& uav, const Position& obstacle_centre, const Position& goal);
 
+// The side of the line through the obstacle's centre along the formation's heading that the UAV
+// is on: 0 (escape left) left of it, 1 right. The obstacle splits the formation along that
+// line, so two UAVs side by side never escape across each other's way.
+int splitSideOf(const Position& uav, const Position& obstacle_centre, double heading_rad);
+
 int chooseEscapeSide(const EscapeSideInputs& in);
 
 }  // namespace skein
