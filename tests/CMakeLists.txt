@@ -142,6 +142,17 @@ add_test(NAME SafetySweep.v_n20_seeds_1_6
                  --generate v --uavs 20 --seeds 1..6 --jobs 2 --require-safe --require-formed 100
                  --no-plots --quiet --out ${SKEIN_SWEEP_OUT}/v_n20)
 set_tests_properties(SafetySweep.v_n20_seeds_1_6 PROPERTIES TIMEOUT 900 PROCESSORS 2)
+# The hard-world families (issue 27) where safe mode holds: every run whose start and map-change
+# states pass the start-feasibility test is free of collisions and incursions
+# (--require-safe-feasible, exit 8 otherwise). obstacle_field, moving and tight_start do not hold
+# yet (docs/campaigns.md) and are measured by deploy/family_campaign.sh, not asserted here.
+foreach(family large_obstacles popup)
+  add_test(NAME SafetySweep.${family}_seeds_1_30
+           COMMAND skein-sweep --scenario ${PROJECT_SOURCE_DIR}/deploy/scenarios/paper_arrow.yaml
+                   --family ${family} --seeds 1..30 --jobs 2 --require-safe-feasible
+                   --no-plots --quiet --out ${SKEIN_SWEEP_OUT}/${family})
+  set_tests_properties(SafetySweep.${family}_seeds_1_30 PROPERTIES TIMEOUT 900 PROCESSORS 2)
+endforeach()
 
 # The house rules (tools/check_layers.py: include layers, file and function sizes) over the
 # tree, and that the checker finds a breach of each on a tiny tree of its own.

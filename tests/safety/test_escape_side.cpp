@@ -1,6 +1,8 @@
 // Safe mode's escape side: which way a UAV turns away from a near obstacle, from the two turns'
-// predicted clearances and plane violations. Hand-made cases.
+// predicted clearances and plane violations and the side of the split. Hand-made cases.
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "skein/safety/escape_side.hpp"
 
@@ -22,15 +24,18 @@ EscapeSideInputs turns(int previous, double clear_left, double clear_right, int 
 }
 }  // namespace
 
-TEST(SlotSideTest, GoalLeftOrRightOfTheObstacle) {
-  // Flying north (+y) at the origin, the obstacle 2 km ahead.
-  const Position uav(0, 0), obstacle(0, 2000);
-  EXPECT_EQ(slotSideOf(uav, obstacle, Position(-500, 3000)), kLeft);
-  EXPECT_EQ(slotSideOf(uav, obstacle, Position(500, 3000)), kRight);
-  EXPECT_EQ(slotSideOf(uav, obstacle, Position(500, -100)), -1);  // not beyond the obstacle
+TEST(SplitSideTest, TheSideOfTheLineThroughTheObstacleAlongTheHeading) {
+  // The formation flies north (heading 0); the obstacle's centre at (0, 2000).
+  const Position obstacle(0, 2000);
+  EXPECT_EQ(splitSideOf(Position(-100, 0), obstacle, 0.0), kLeft);
+  EXPECT_EQ(splitSideOf(Position(100, 0), obstacle, 0.0), kRight);
+  EXPECT_EQ(splitSideOf(Position(100, 5000), obstacle, 0.0), kRight);  // past it: the same side
+  // Flying east (heading 90 deg): north of the line is left.
+  EXPECT_EQ(splitSideOf(Position(-3000, 2100), obstacle, M_PI / 2), kLeft);
+  EXPECT_EQ(splitSideOf(Position(-3000, 1900), obstacle, M_PI / 2), kRight);
 }
 
-TEST(EscapeSideTest, FirstChoiceIsTheSlotsSideWhenBothClear) {
+TEST(EscapeSideTest, FirstChoiceIsTheSplitSideWhenBothClear) {
   EXPECT_EQ(chooseEscapeSide(turns(-1, 300, 200, kRight)), kRight);
   EXPECT_EQ(chooseEscapeSide(turns(-1, 200, 300, kLeft)), kLeft);
   // No goal side: the one that clears more.
@@ -38,22 +43,26 @@ TEST(EscapeSideTest, FirstChoiceIsTheSlotsSideWhenBothClear) {
 }
 
 TEST(EscapeSideTest, FirstChoiceAvoidsTurningIntoANeighbour) {
-  EXPECT_EQ(chooseEscapeSide(turns(-1, 300, 300, kRight, 0, 40)), kLeft);
+  EXPECT_EQ(chooseEscapeSide(turns(-1, 300, 300, -1, 0, 40)), kLeft);
+  // But not across the line the obstacle splits the formation on: the neighbours on this side
+  // escape this way too (large_obstacles seed 111: turning away from a plane into a neighbour
+  // that escaped the other way).
+  EXPECT_EQ(chooseEscapeSide(turns(-1, 300, 300, kRight, 0, 40)), kRight);
 }
 
-TEST(EscapeSideTest, ASideAwayFromTheSlotIsGivenUpOnceTheSlotsSideClears) {
-  // Left was taken (a neighbour crossed on the right); now the right turn clears by 120 m and
-  // crosses no plane: the UAV passes the obstacle on its slot's side.
+TEST(EscapeSideTest, ASideAwayFromTheSplitSideIsGivenUpOnceThatSideClears) {
+  // Left was taken (the right turn did not clear); now the right turn clears by 120 m and
+  // crosses no plane: the UAV passes the obstacle on its own side of the split.
   EXPECT_EQ(chooseEscapeSide(turns(kLeft, 400, 120, kRight)), kRight);
 }
 
-TEST(EscapeSideTest, ASideAwayFromTheSlotIsKeptWhileTheSlotsSideIsTight) {
+TEST(EscapeSideTest, ASideAwayFromTheSplitSideIsKeptWhileThatSideIsTight) {
   EXPECT_EQ(chooseEscapeSide(turns(kLeft, 400, 30, kRight)), kLeft);      // clears by < 50 m
   EXPECT_EQ(chooseEscapeSide(turns(kLeft, 400, 120, kRight, 0, 25)), kLeft);  // crosses a plane
   EXPECT_EQ(chooseEscapeSide(turns(kLeft, 400, 120, -1)), kLeft);          // no slot side
 }
 
-TEST(EscapeSideTest, TheSlotsSideIsKeptWhileItClears) {
+TEST(EscapeSideTest, TheSplitSideIsKeptWhileItClears) {
   EXPECT_EQ(chooseEscapeSide(turns(kRight, 600, 0, kRight)), kRight);
   EXPECT_EQ(chooseEscapeSide(turns(kRight, 600, -4, -1)), kRight);  // within the 5 m slack
 }
@@ -64,6 +73,7 @@ TEST(EscapeSideTest, ASideThatNoLongerClearsIsChangedOnlyForClearlyBetter) {
 }
 
 TEST(EscapeSideTest, ASideCrossingPlanesGivesWayToOneThatCrossesClearlyLess) {
-  EXPECT_EQ(chooseEscapeSide(turns(kRight, 200, 200, kRight, 0, 80)), kLeft);
-  EXPECT_EQ(chooseEscapeSide(turns(kRight, 200, 200, kRight, 40, 80)), kRight);  // < 50 m less
+  EXPECT_EQ(chooseEscapeSide(turns(kRight, 200, 200, -1, 0, 80)), kLeft);
+  EXPECT_EQ(chooseEscapeSide(turns(kRight, 200, 200, -1, 40, 80)), kRight);  // < 50 m less
+  EXPECT_EQ(chooseEscapeSide(turns(kRight, 200, 200, kRight, 0, 80)), kRight);  // the split side
 }

@@ -215,7 +215,7 @@ std::string formatE2e(const nlohmann::json& bench) {
   if (bench.contains("scale_safety") && bench["scale_safety"].is_array() && !bench["scale_safety"].empty()) {
     out += "scale scenarios over seeds (skein-sweep, in process):\n";
     for (const json& r : bench["scale_safety"]) {
-      std::snprintf(buf, sizeof buf, "  N = %d seeds %s: %d runs, %d with collisions, %d with incursions, %d not all formed, worst separation %.1f m\n",
+      std::snprintf(buf, sizeof buf, "  N = %d seeds %s: %d runs, %d with collisions, %d with incursions, %d not all formed, worst separation %.1f m (continuous time)\n",
                     r.value("n", 0), r.value("seeds", std::string("?")).c_str(), r.value("runs", 0),
                     r.value("runs_with_collisions", -1), r.value("runs_with_incursions", -1),
                     r.value("runs_not_formed", -1), num(r, "worst_min_separation_m"));

@@ -4,15 +4,6 @@
 
 namespace skein {
 
-int slotSideOf(const Position& uav, const Position& obstacle_centre, const Position& goal) {
-  const Position to_obstacle = obstacle_centre - uav;
-  const Position to_goal = goal - uav;
-  if (to_goal.dot(to_obstacle) <= 0) return -1;
-  // Headings are clockwise from y: the goal left of the obstacle has a positive cross product.
-  const double cross = to_obstacle.x() * to_goal.y() - to_obstacle.y() * to_goal.x();
-  return cross > 0 ? 0 : 1;
-}
-
 int splitSideOf(const Position& uav, const Position& obstacle_centre, double heading_rad) {
   // (p - c) . (the right normal of the heading (sin psi, cos psi))
   const Position d = uav - obstacle_centre;
@@ -20,18 +11,19 @@ int splitSideOf(const Position& uav, const Position& obstacle_centre, double hea
 }
 
 int chooseEscapeSide(const EscapeSideInputs& in) {
-  // Of the turns that clear the obstacle, the one that does not turn into a neighbour (its
-  // planes: two UAVs heading for the same obstacle must not escape towards each other), then the
-  // one towards the slot (passing the obstacle on the slot's side), then the one that clears
-  // more. Kept while its turn clears (a plan that keeps its rows sits on them: lost only by more
-  // than 5 m) and keeps the planes; changed when the other side does clearly better (50 m).
+  // Of the turns that clear the obstacle, the one on this UAV's side of the split (its
+  // neighbours on that side turn the same way, those across it the other: two UAVs side by side
+  // never escape across each other's way), then the one that does not turn into a neighbour's
+  // planes, then the one that clears more. Kept while its turn clears (a plan that keeps its
+  // rows sits on them: lost only by more than 5 m) and, unless it is the split's side, keeps
+  // the planes; changed when the other side does clearly better (50 m).
   const auto clears = [&](int side) { return in.clear_m[side] >= -5.0; };
   const auto crosses = [&](int side) { return in.plane_violation_m[side] > 10.0; };
   const int goal = in.goal;
   int side = in.previous;
-  // A side taken away from the slot (a neighbour was in the way when it was chosen) is given
-  // up for the slot's side once that turn clears by 50 m and keeps the planes: kept, it would
-  // lead the UAV round the far side of the obstacle, long after the neighbour has passed.
+  // A side taken away from the split's (that turn did not clear, or a plane was in the way) is
+  // given up for the split's once that turn clears by 50 m and keeps the planes: kept, it would
+  // lead the UAV round the far side of the obstacle, across its neighbours' way.
   const bool to_goal = goal >= 0 && side == 1 - goal && in.clear_m[goal] >= 50.0 && !crosses(goal);
   const bool keep = side >= 0 && clears(side) && !to_goal &&
                     !(side != goal && crosses(side) && clears(1 - side) &&

@@ -10,13 +10,8 @@ struct EscapeSideInputs {
   int previous = -1;                     // the side taken at k - 1: 0 left, 1 right, -1 none
   double clear_m[2] = {0, 0};            // least clearance of the left / right turn from the margin
   double plane_violation_m[2] = {0, 0};  // how far each turn crosses a neighbour's plane
-  int goal = -1;                         // the slot's side of the obstacle (slotSideOf), -1 none
+  int goal = -1;                         // the side of the split (splitSideOf), -1 none
 };
-
-// The turn that passes the obstacle on the slot's side: 0 (escape left, obstacle on the
-// right) when the goal lies left of the line to the obstacle, 1 when right, -1 when the goal
-// is not beyond the obstacle.
-int slotSideOf(const Position& uav, const Position& obstacle_centre, const Position& goal);
 
 // The side of the line through the obstacle's centre along the formation's heading that the UAV
 // is on: 0 (escape left) left of it, 1 right. The obstacle splits the formation along that
