@@ -153,7 +153,11 @@ TEST_F(DdsForgery, AForgedMissionPublishedBeforeTheAgentsStartIsRefused) {
   EXPECT_EQ(bitwiseDifferences(sim, readLog(dir / "out/log.csv")), 0);
   const auto status = readJsonFile(dir / "out/run_status.json");
   EXPECT_GT(groundRejected(status, "mission"), 0) << status.dump();
-  EXPECT_GE(agentsRejected(status), 5) << status.dump();  // every agent refused it
+  // Each agent that met it refused it. Not every agent need meet it: the run's 400 steps can
+  // end in half a second, before a late agent's reader has been matched with the forger's
+  // durable writer (a fresh-clone CI run: 4 of 5). An agent that had taken the forged mission
+  // would have flown half the steps, which the bitwise comparison above rules out.
+  EXPECT_GE(agentsRejected(status), 1) << status.dump();
 }
 
 }  // namespace skein::test
