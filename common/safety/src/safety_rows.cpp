@@ -299,21 +299,29 @@ void SafetyRows::evaluateContinuationRows(int& r, const StateVector& x_n, double
                              : (st.ramping[1] && c == kBasisRollCommand ? 1.0 : 0.0);
       }
       model_.tangentRecorded(st.stages, params_.dt_s, 1, basis_.data(), kBasisColumns, du_.data());
-      if (r < sp.num_rows && sp.rows[r].s == s) composeContinuation();
+      if (r < sp.num_rows && sp.rows[r].s == s) composeContinuation(discRowAt(r, s));
     }
     evaluateRowsAt(r, s, tail, x, result, jac);
   }
 }
 
-void SafetyRows::composeContinuation() {
+bool SafetyRows::discRowAt(int r, int s) const {
+  const SafetyProblem& sp = *safety_;
+  for (; r < sp.num_rows && sp.rows[r].s == s; ++r)
+    if (sp.rows[r].kind == SafetyRow::kDisc) return true;
+  return false;
+}
+
+void SafetyRows::composeContinuation(bool full_state) {
   // d s(k+s) / d u = d s / d s(k+N) . d s(k+N) / d u + d s / d u(k+N-1), the rows of sens_
-  // evaluateRowsAt reads. x, y do not feed back into (2.1): d p(k+s) / d p(k+N) is the
-  // identity (the sn[q] term), while psi, v, gamma carry theirs in the basis columns.
+  // evaluateRowsAt reads: x, y, and psi, v, gamma too for a step with a kDisc row. x, y do not
+  // feed back into (2.1): d p(k+s) / d p(k+N) is the identity (the sn[q] term), while psi, v,
+  // gamma carry theirs in the basis columns.
   const int n = 2 * params_.horizon;
   const int speed_cmd = n - 2, roll_cmd = n - 1;  // the columns of u(k+N-1)
   for (int c = 0; c < n; ++c) {
     const double* sn = sens_n_.data() + 5 * c;
-    for (int q = kX; q <= kRoll; ++q) {
+    for (int q = kX; q <= (full_state ? kRoll : kY); ++q) {
       const double identity = q <= kY ? sn[q] : 0.0;
       double v = identity + basis_[5 * kBasisHeading + q] * sn[kHeading] +
                  basis_[5 * kBasisSpeed + q] * sn[kSpeed] + basis_[5 * kBasisRoll + q] * sn[kRoll];

@@ -50,7 +50,7 @@ PathPoint referenceAt(const Scenario& sc, double t_s) {
 }
 
 // Rounded as the scenario file writes it, so that the file loads back to the same obstacle.
-Obstacle obstacleAt(const Position& c, double radius_m, const Position& v = Position::Zero()) {
+Obstacle roundedObstacle(const Position& c, double radius_m, const Position& v = Position::Zero()) {
   Obstacle o;
   o.x_m = std::round(c.x() * 10) / 10;
   o.y_m = std::round(c.y() * 10) / 10;
@@ -104,7 +104,7 @@ void drawLargeObstacles(FamilyDraw& d, std::mt19937_64& rng) {
       const double along = uniform(rng, 0, 25000);
       const double lateral = on_path ? uniform(rng, -r, r) : side * (r + uniform(rng, 0, 2000));
       const PathPoint pp = referenceAt(d.scenario, along / v_r);
-      const Obstacle o = obstacleAt(pp.p + lateral * pp.right, r);
+      const Obstacle o = roundedObstacle(pp.p + lateral * pp.right, r);
       if (coversAStart(o, starts, clearance)) continue;
       d.scenario.obstacles.push_back(o);
       d.notes.push_back("obstacles[" + std::to_string(i) + "]: " + describe(o) + ", " +
@@ -125,11 +125,11 @@ double gapM(const Obstacle& a, const Obstacle& b) {
 Obstacle fieldCandidate(const FamilyDraw& d, std::mt19937_64& rng, double r, int j) {
   if (j < 0) {
     const PathPoint pp = referenceAt(d.scenario, uniform(rng, 8000, 20000) / d.scenario.reference.speed_mps);
-    return obstacleAt(pp.p + uniform(rng, -1000, 1000) * pp.right, r);
+    return roundedObstacle(pp.p + uniform(rng, -1000, 1000) * pp.right, r);
   }
   const Obstacle& o = d.scenario.obstacles[static_cast<std::size_t>(j)];
   const double angle = uniform(rng, 0, 2 * kPi), gap = uniform(rng, 200, 800);
-  return obstacleAt(o.centre() + (o.radius_m + r + gap) * Position(std::sin(angle), std::cos(angle)), r);
+  return roundedObstacle(o.centre() + (o.radius_m + r + gap) * Position(std::sin(angle), std::cos(angle)), r);
 }
 
 void drawObstacleField(FamilyDraw& d, std::mt19937_64& rng) {
@@ -181,7 +181,7 @@ void drawPopup(FamilyDraw& d, std::mt19937_64& rng) {
     forward = uniform(rng, 3000, 5000);
     right = uniform(rng, -1000, 1000);
   }
-  const Obstacle o = obstacleAt(pp.p + forward * pp.forward + right * pp.right, r);
+  const Obstacle o = roundedObstacle(pp.p + forward * pp.forward + right * pp.right, r);
   ObstacleUpdate u;
   u.step = step;
   u.obstacles = sc.obstacles;
@@ -208,7 +208,7 @@ void drawMoving(FamilyDraw& d, std::mt19937_64& rng) {
       const double angle = side * uniform(rng, 30, 150) * kPi / 180;
       const PathPoint pp = referenceAt(d.scenario, t_cross + along / v_r);  // on the path
       const Position dir = std::cos(angle) * pp.forward + std::sin(angle) * pp.right;
-      const Obstacle o = obstacleAt(pp.p - speed * t_cross * dir, r, speed * dir);
+      const Obstacle o = roundedObstacle(pp.p - speed * t_cross * dir, r, speed * dir);
       if (coversAStart(o, starts, clearance)) continue;
       d.scenario.obstacles.push_back(o);
       d.notes.push_back("obstacles[" + std::to_string(d.scenario.obstacles.size() - 1) + "]: " +

@@ -110,7 +110,8 @@ class SafetyRows : public NmpcConstraints {
                       double* jac) const;
   StateVector evaluateHorizonRows(int& r, double* result, double* jac);
   void evaluateContinuationRows(int& r, const StateVector& x_n, double* result, double* jac);
-  void composeContinuation();
+  void composeContinuation(bool full_state);  // full_state: psi, v, gamma as well as x, y
+  bool discRowAt(int r, int s) const;          // a kDisc row among those from r at step s
 
   // The last flight of each continuation beyond N: a pass at a point already flown
   // (violation() at the solution; SLSQP's gradient after a line-search value) takes the states
