@@ -20,6 +20,7 @@ add_executable(skein_unit_tests
   scenario/test_scenario_ranges.cpp
   safety/test_start_feasibility.cpp
   safety/test_safety.cpp
+  safety/test_moving_escapes.cpp
   safety/test_safe_controller.cpp
   safety/test_formup_guide.cpp
   safety/test_arrival_envelope.cpp

@@ -98,6 +98,7 @@ controller:
   safety:                       # safe mode only
     lookahead_steps: 20         # [default] L: points of the published plan (10 s)
     obstacle_lookahead_steps: 40  # [default] steps of the escape turns checked (20 s)
+    moving_lookahead_steps: 80  # [default] the same, and fast and level escapes too, against moving obstacles (40 s)
     separation_m: 120           # [default] hard pair separation, > 2 d_M = 40 m (3x, for delays and sampling)
     obstacle_margin_m: 60       # [default] hard clearance from an obstacle's edge
     # Far from its slot with an obstacle in the way, a UAV tracks a form-up path planned round

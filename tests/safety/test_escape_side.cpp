@@ -2,7 +2,9 @@
 // predicted clearances and plane violations and the side of the split. Hand-made cases.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <initializer_list>
 
 #include "skein/safety/escape_side.hpp"
 
@@ -77,3 +79,38 @@ TEST(EscapeSideTest, ASideCrossingPlanesGivesWayToOneThatCrossesClearlyLess) {
   EXPECT_EQ(chooseEscapeSide(turns(kRight, 200, 200, -1, 40, 80)), kRight);  // < 50 m less
   EXPECT_EQ(chooseEscapeSide(turns(kRight, 200, 200, kRight, 0, 80)), kRight);  // the split side
 }
+
+namespace {
+// Escapes e of chooseMovingEscape: 0/1 slow left/right, 2/3 fast left/right, 4/5 level slow/fast.
+MovingEscapeInputs escapes(int previous, std::initializer_list<double> clear,
+                           std::initializer_list<double> planes = {0, 0, 0, 0, 0, 0}) {
+  MovingEscapeInputs in;
+  in.previous = previous;
+  std::copy(clear.begin(), clear.end(), in.clear_m);
+  std::copy(planes.begin(), planes.end(), in.plane_violation_m);
+  return in;
+}
+}  // namespace
+
+TEST(MovingEscapeTest, TheEscapeThatClearsAChasingObstacle) {
+  // Only the fast level flight outruns it.
+  EXPECT_EQ(chooseMovingEscape(escapes(-1, {-300, -250, -40, -80, -500, 120})), 5);
+  // None clears: the one that comes least close.
+  EXPECT_EQ(chooseMovingEscape(escapes(-1, {-300, -250, -40, -80, -500, -60})), 2);
+}
+
+TEST(MovingEscapeTest, AnEscapeCrossingNoPlaneComesFirst) {
+  EXPECT_EQ(chooseMovingEscape(escapes(-1, {400, 300, 0, 0, 0, 0}, {80, 0, 0, 0, 0, 0})), 1);
+  // Both cross: the one that crosses clearly less.
+  EXPECT_EQ(chooseMovingEscape(escapes(-1, {400, 300, -90, -90, -90, -90}, {80, 30, 0, 0, 0, 0})), 1);
+}
+
+TEST(MovingEscapeTest, TheEscapeTakenIsKeptUnlessAnotherClearsBy50MetresMore) {
+  EXPECT_EQ(chooseMovingEscape(escapes(3, {100, 140, 0, 120, 0, 0})), 3);
+  EXPECT_EQ(chooseMovingEscape(escapes(3, {100, 180, 0, 120, 0, 0})), 1);
+  // One that no longer clears is given up for one that does.
+  EXPECT_EQ(chooseMovingEscape(escapes(3, {-100, 20, 0, -20, 0, 0})), 1);
+  // One that crosses a plane is given up for one that does not.
+  EXPECT_EQ(chooseMovingEscape(escapes(3, {-100, 20, 0, 200, 0, 0}, {0, 0, 0, 40, 0, 0})), 1);
+}
+

@@ -11,8 +11,8 @@ static_assert(sizeof(VehicleParams) == 3 * sizeof(double) &&
                   sizeof(TrackingWeights) == 8 * sizeof(double) &&
                   sizeof(ObstaclePenaltyParams) == 3 * sizeof(double) &&
                   sizeof(InterUavPenaltyParams) == 3 * sizeof(double) &&
-                  sizeof(SafetyParams) == 2 * sizeof(int) + 3 * sizeof(double) &&  // + a bool, padded
-                  sizeof(SolverOptions) == 48 && sizeof(ControllerParams) == 288,
+                  sizeof(SafetyParams) == 4 * sizeof(int) + 3 * sizeof(double) &&  // three ints, two bools, padded
+                  sizeof(SolverOptions) == 48 && sizeof(ControllerParams) == 296,
               "a controller parameter was added: list it in SKEIN_CONTROLLER_PARAMETERS");
 
 bool ParamSpec::required() const { return std::strncmp(key, "controller.", 11) != 0; }

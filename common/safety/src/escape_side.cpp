@@ -42,4 +42,26 @@ int chooseEscapeSide(const EscapeSideInputs& in) {
   return better(1, 0) ? 1 : 0;
 }
 
+int chooseMovingEscape(const MovingEscapeInputs& in) {
+  const auto clears = [&](int e) { return in.clear_m[e] >= -5.0; };
+  const auto crosses = [&](int e) { return in.plane_violation_m[e] > 10.0; };
+  auto better = [&](int a, int b) {  // is escape a a better choice than b?
+    if (clears(a) != clears(b)) return clears(a);
+    if (clears(a) && crosses(a) != crosses(b)) return !crosses(a);
+    if (clears(a) && crosses(a) && std::abs(in.plane_violation_m[a] - in.plane_violation_m[b]) > 10.0)
+      return in.plane_violation_m[a] < in.plane_violation_m[b];
+    return in.clear_m[a] > in.clear_m[b];
+  };
+  int best = 0;
+  for (int e = 1; e < kMovingEscapes; ++e)
+    if (better(e, best)) best = e;
+  const int prev = in.previous;
+  if (prev >= 0 && prev < kMovingEscapes && prev != best) {
+    const bool as_good = clears(prev) == clears(best) && crosses(prev) == crosses(best) &&
+                         in.clear_m[prev] + 50.0 >= in.clear_m[best];
+    if (as_good) return prev;
+  }
+  return best;
+}
+
 }  // namespace skein

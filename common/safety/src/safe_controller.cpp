@@ -79,9 +79,7 @@ InputSequence SafeFormationController::committedPlan() const {
   const int N = params_.horizon;
   if (has_previous_plan_ && committed_escape_ >= 0) {
     bool ramping[2];
-    plan[N - 1] = rows_.escapeCommand(
-        committed_escape_ == 0 ? LookaheadKind::kEscapeLeft : LookaheadKind::kEscapeRight,
-        previous_plan_[N - 1], ramping);
+    plan[N - 1] = rows_.escapeCommand(escapeKind(committed_escape_), previous_plan_[N - 1], ramping);
   }
   return plan;
 }
@@ -108,14 +106,14 @@ InputSequence SafeFormationController::leastViolating(const InputSequence& commi
   // keep possible from k+N, begun N steps earlier).
   InputSequence best{};
   violation = std::numeric_limits<double>::infinity();
-  const InputSequence candidates[3] = {solver_.project(last_command_, committed),
-                                       escapeNow(LookaheadKind::kEscapeLeft),
-                                       escapeNow(LookaheadKind::kEscapeRight)};
-  for (const InputSequence& c : candidates) {
-    const double v = rows_.violation(c);
+  // With a moving obstacle near, every escape of this step (the fast and level ones too).
+  for (int c = -1; c < num_escapes_; ++c) {
+    const InputSequence candidate =
+        c < 0 ? solver_.project(last_command_, committed) : escapeNow(escapeKind(c));
+    const double v = rows_.violation(candidate);
     if (v < violation) {
       violation = v;
-      best = c;
+      best = candidate;
     }
   }
   return best;

@@ -13,13 +13,16 @@ namespace skein {
 namespace {
 // Obstacle rows are sampled: every step of the horizon, every second beyond (and the last);
 // 1 s of flight is at most 200 m, whose chord cuts into a circle of radius R by 200^2 / 8R
-// (12 m at R = 400 m), inside the margin.
-// A moving obstacle is checked at every step: the chord relative to it is up to 1.5 times longer.
-bool sampledStep(int s, int N, int L_esc, const Obstacle& ob) {
-  return s <= N || s % 2 == 0 || s == L_esc || ob.moving();
+// (12 m at R = 400 m), inside the margin; relative to an obstacle at up to 100 m/s, 300 m,
+// 31 m into the smallest moving one (R = 300 m and the margin).
+// Beyond L_esc (the moving look-ahead, L), every 2 s: rows that far only keep the escape
+// possible, and are sampled every second once they come within L_esc.
+bool sampledStep(int s, int N, int L_esc, int L) {
+  if (s > L_esc) return s % 4 == 0 || s == L;
+  return s <= N || s % 2 == 0 || s == L_esc;
 }
-LookaheadKind escapeKind(int side) {
-  return side == 0 ? LookaheadKind::kEscapeLeft : LookaheadKind::kEscapeRight;
+int movingLookahead(const SafetyParams& sp) {
+  return std::max(sp.obstacle_lookahead_steps, sp.moving_lookahead_steps);
 }
 }  // namespace
 
@@ -85,23 +88,27 @@ void SafeFormationController::addPlaneRows(const NeighbourView* neighbours, int 
   }
 }
 
-const LookaheadStates& SafeFormationController::escapeTurn(int side, EscapeTurns& turns) {
-  // side 0: left, 1: right; predicted once per step, when an obstacle first asks for it.
+const LookaheadStates& SafeFormationController::escapeTurn(int e, EscapeTurns& turns) {
+  // Predicted once per step, when an obstacle first asks for it, over turns.steps.
   const NmpcProblem& pb = problem_;
-  LookaheadStates& x = side == 0 ? escape_left_ : escape_right_;
-  if (!turns.predicted[side]) {
-    rows_.predictEscape(pb.state, turns.start,
-                          side == 0 ? LookaheadKind::kEscapeLeft : LookaheadKind::kEscapeRight,
-                          params_.safety.obstacle_lookahead_steps, x);
-    turns.predicted[side] = true;
+  LookaheadStates& x = escapes_[static_cast<std::size_t>(e)];
+  if (!turns.predicted[e]) {
+    rows_.predictEscape(pb.state, turns.start, escapeKind(e), turns.steps, x);
+    turns.predicted[e] = true;
     double v = 0;
     for (int r = 0; r < turns.num_planes; ++r) {
       const SafetyRow& row = safety_.rows[r];
       v = std::max(v, row.bound_m - (row.ax * x[row.s][kX] + row.ay * x[row.s][kY]));
     }
-    turns.plane_violation[side] = v;
+    turns.plane_violation[e] = v;
   }
   return x;
+}
+
+int SafeFormationController::escapeLookahead(const Obstacle& ob, int e) const {
+  // A slow turn by a static obstacle ends in its loiter disc; any other escape is only as good
+  // as its path, checked over the moving look-ahead.
+  return ob.moving() || e >= 2 ? movingLookahead(params_.safety) : params_.safety.obstacle_lookahead_steps;
 }
 
 Position SafeFormationController::centreAtStep(const Obstacle& ob, int s) const {
@@ -124,30 +131,49 @@ void SafeFormationController::measureEscapes(const std::vector<Obstacle>& obstac
   const double reach = L_esc * dt * params_.bounds.speed_max_mps + 2 * max_disc_m;
   const int num_obstacles = std::min<int>(static_cast<int>(obstacles.size()), kMaxActiveObstacles);
   turns.num_near = 0;
+  turns.num_escapes = 2;
+  turns.steps = L_esc;
   for (int o = 0; o < num_obstacles; ++o) {
     const Obstacle& ob = obstacles[static_cast<std::size_t>(o)];
     NearObstacle& near = turns.near[turns.num_near];
     near = NearObstacle{};
     near.index = o;
+    near.moving = ob.moving();
     near.bound_m = ob.radius_m + sp.obstacle_margin_m;
-    // A moving obstacle is met where it will be: its reach grows by its own travel.
-    const double travel = std::hypot(ob.vx_mps, ob.vy_mps) * L_esc * dt;
-    if ((pb.state.head<2>() - centreAtStep(ob, 0)).norm() - near.bound_m > reach + travel) continue;
+    // A moving obstacle is met where it will be: its reach grows by its own travel, over its own
+    // look-ahead.
+    const int L = near.moving ? movingLookahead(sp) : L_esc;
+    const double travel = std::hypot(ob.vx_mps, ob.vy_mps) * L * dt;
+    const double reach_ob = near.moving ? L * dt * params_.bounds.speed_max_mps : reach;
+    if ((pb.state.head<2>() - centreAtStep(ob, 0)).norm() - near.bound_m > reach_ob + travel) continue;
     ++turns.num_near;
-    for (int side = 0; side < 2; ++side) {
-      const LookaheadStates& x = escapeTurn(side, turns);
-      near.path_m[side] = near.slack_m[side] = std::numeric_limits<double>::infinity();
-      for (int s = 1; s <= L_esc; ++s) {
-        if (!sampledStep(s, N, L_esc, ob)) continue;
+    if (near.moving) {
+      turns.num_escapes = kNumEscapes;
+      turns.steps = std::max(turns.steps, L);
+    }
+  }
+  num_escapes_ = turns.num_escapes;
+  for (int q = 0; q < turns.num_near; ++q) {
+    NearObstacle& near = turns.near[q];
+    const Obstacle& ob = obstacles[static_cast<std::size_t>(near.index)];
+    for (int e = 0; e < kNumEscapes; ++e)
+      near.path_m[e] = near.slack_m[e] = -std::numeric_limits<double>::infinity();
+    for (int e = 0; e < turns.num_escapes; ++e) {
+      const int L = escapeLookahead(ob, e);
+      const LookaheadStates& x = escapeTurn(e, turns);
+      near.path_m[e] = near.slack_m[e] = std::numeric_limits<double>::infinity();
+      for (int s = 1; s <= L; ++s) {
+        if (!sampledStep(s, N, L_esc, L)) continue;
         const double c = (x[s].head<2>() - centreAtStep(ob, s)).norm() - near.bound_m;
-        near.path_m[side] = std::min(near.path_m[side], c);
-        near.slack_m[side] = std::min(near.slack_m[side], c - 2 * safetyReach_m(params_, s * dt));
+        near.path_m[e] = std::min(near.path_m[e], c);
+        near.slack_m[e] = std::min(near.slack_m[e], c - 2 * safetyReach_m(params_, s * dt));
       }
       // A loiter proves nothing against an obstacle that moves on into it: no disc then.
-      near.end_m[side] = L_esc > N && !ob.moving()
-                             ? escapeDiscClearance(x[L_esc], escapeKind(side), g, ob.centre()) -
-                                   near.bound_m
-                             : near.path_m[side];
+      if (e < 2)
+        near.end_m[e] = L_esc > N && !ob.moving()
+                            ? escapeDiscClearance(x[L_esc], escapeKind(e), g, ob.centre()) -
+                                  near.bound_m
+                            : near.path_m[e];
     }
   }
 }
@@ -160,6 +186,12 @@ void SafeFormationController::groupNearObstacles(const std::vector<Obstacle>& ob
   // raised its collision runs from 2 to 8.) Union by a label, smallest wins.
   const double gap_m = 2 * params_.safety.obstacle_margin_m;
   for (int q = 0; q < turns.num_near; ++q) turns.near[q].group = q;
+  if (turns.num_escapes > 2) {
+    // With a moving obstacle near, one escape from all of them: escapes chosen apart, one per
+    // obstacle, led into each other's obstacles (moving seed 9: three crossing at once, 330 m in).
+    for (int q = 0; q < turns.num_near; ++q) turns.near[q].group = 0;
+    return;
+  }
   for (bool changed = true; changed;) {
     changed = false;
     for (int a = 0; a < turns.num_near; ++a)
@@ -182,6 +214,58 @@ namespace {
 constexpr double kCommitEscape_m = 50;  // clearance below which the committed plan escapes
 }  // namespace
 
+int SafeFormationController::chooseGroupEscape(const std::vector<Obstacle>& obstacles,
+                                               const EscapeTurns& turns, int q,
+                                               double& side_clear) {
+  // The escape of the group whose first member is near[q], from its members' least clearances
+  // (and that escape's, into side_clear); kept in escape_side_ for the next step.
+  double clear[2] = {std::numeric_limits<double>::infinity(),
+                     std::numeric_limits<double>::infinity()};
+  const NearObstacle* least = &turns.near[q];  // the member that leaves the least room
+  double least_m = std::numeric_limits<double>::infinity();
+  bool group_moving = false;
+  MovingEscapeInputs moving{};
+  for (int e = 0; e < kMovingEscapes; ++e) {
+    moving.clear_m[e] = std::numeric_limits<double>::infinity();
+    moving.plane_violation_m[e] = turns.plane_violation[e];
+  }
+  for (int m = q; m < turns.num_near; ++m) {
+    const NearObstacle& near = turns.near[m];
+    if (near.group != q) continue;
+    group_moving = group_moving || near.moving;
+    double best = -std::numeric_limits<double>::infinity();
+    for (int side = 0; side < 2; ++side) {
+      const double c = std::min(near.path_m[side], near.end_m[side]);
+      clear[side] = std::min(clear[side], c);
+      best = std::max(best, c);
+    }
+    if (best < least_m) {
+      least_m = best;
+      least = &near;
+    }
+    for (int e = 0; e < kMovingEscapes; ++e)
+      moving.clear_m[e] = std::min(moving.clear_m[e], e < 2 ? std::min(near.path_m[e], near.end_m[e])
+                                                            : near.path_m[e]);
+  }
+  int& kept = escape_side_[static_cast<std::size_t>(turns.near[q].index)];
+  int side = 0;
+  if (group_moving) {
+    // A moving obstacle crosses the formation's way: no split to follow, and the slow turns
+    // are no escape from one that chases the UAV (chooseMovingEscape).
+    moving.previous = kept;
+    side = chooseMovingEscape(moving);
+  } else {
+    const Position centre = centreAtStep(obstacles[static_cast<std::size_t>(least->index)], 0);
+    side = chooseEscapeSide({kept < 2 ? kept : -1, {clear[0], clear[1]},
+                             {turns.plane_violation[0], turns.plane_violation[1]},
+                             splitSideOf(problem_.state.head<2>(), centre,
+                                         safety_.tail.heading_rad)});
+  }
+  kept = side;
+  side_clear = group_moving ? moving.clear_m[side] : clear[side];
+  return side;
+}
+
 void SafeFormationController::addObstacleRows(const std::vector<Obstacle>& obstacles,
                                               EscapeTurns& turns) {
   // Each near obstacle (or group of obstacles with no passage between them), on an escape turn
@@ -199,40 +283,17 @@ void SafeFormationController::addObstacleRows(const std::vector<Obstacle>& obsta
     const NearObstacle& first = turns.near[q];
     near_now[static_cast<std::size_t>(first.index)] = true;
     if (first.group != q) continue;  // chosen with its group's first member
-    double clear[2] = {std::numeric_limits<double>::infinity(),
-                       std::numeric_limits<double>::infinity()};
-    const NearObstacle* least = &first;  // the member that leaves the least room
-    double least_m = std::numeric_limits<double>::infinity();
-    for (int m = q; m < turns.num_near; ++m) {
-      const NearObstacle& near = turns.near[m];
-      if (near.group != q) continue;
-      double best = -std::numeric_limits<double>::infinity();
-      for (int side = 0; side < 2; ++side) {
-        const double c = std::min(near.path_m[side], near.end_m[side]);
-        clear[side] = std::min(clear[side], c);
-        best = std::max(best, c);
-      }
-      if (best < least_m) {
-        least_m = best;
-        least = &near;
-      }
-    }
-    int& kept = escape_side_[static_cast<std::size_t>(first.index)];
-    const Position centre = centreAtStep(obstacles[static_cast<std::size_t>(least->index)], 0);
-    const int side = chooseEscapeSide({kept, {clear[0], clear[1]},
-                                       {turns.plane_violation[0], turns.plane_violation[1]},
-                                       splitSideOf(problem_.state.head<2>(), centre,
-                                                   safety_.tail.heading_rad)});
-    kept = side;
+    double side_clear = 0;
+    const int side = chooseGroupEscape(obstacles, turns, q, side_clear);
     // The escape the next committed plan continues into (committedPlan): that of the tightest
     // group, once its rows are about to bind (a warm start turned into an escape far from
     // binding doubled the solver's evaluations over paper_arrow).
-    if (clear[side] < tightest && clear[side] < kCommitEscape_m) {
-      tightest = clear[side];
+    if (side_clear < tightest && side_clear < kCommitEscape_m) {
+      tightest = side_clear;
       committed_escape_ = side;
     }
     for (int m = q; m < turns.num_near; ++m)
-      if (turns.near[m].group == q) addEscapeRows(obstacles, turns.near[m], side, end_reach);
+      if (turns.near[m].group == q) addEscapeRows(obstacles, turns.near[m], side, end_reach, turns);
   }
   // Beyond reach: the side is chosen afresh when the obstacle comes near again.
   for (std::size_t o = 0; o < escape_side_.size(); ++o)
@@ -240,20 +301,30 @@ void SafeFormationController::addObstacleRows(const std::vector<Obstacle>& obsta
 }
 
 void SafeFormationController::addEscapeRows(const std::vector<Obstacle>& obstacles,
-                                            const NearObstacle& near, int side, double end_reach) {
+                                            const NearObstacle& near, int e, double end_reach,
+                                            const EscapeTurns& turns) {
+  // The rows of escape e (LookaheadKind 1 + e) by one obstacle; the loiter disc only on a slow
+  // turn by a static obstacle.
   const int N = params_.horizon, L_esc = params_.safety.obstacle_lookahead_steps;
   const Obstacle& ob = obstacles[static_cast<std::size_t>(near.index)];
-  const bool end_binds = L_esc > N && !ob.moving() && near.end_m[side] < end_reach;
-  if (near.slack_m[side] >= 0 && !end_binds) return;  // cannot bind
-  if (near.path_m[1 - side] < 0) out_.hemmed = true;
-  const LookaheadKind tail = escapeKind(side);
-  for (int s = 1; s <= L_esc; ++s) {
-    if (!sampledStep(s, N, L_esc, ob)) continue;
+  const int L = escapeLookahead(ob, e);
+  const bool disc = L_esc > N && !ob.moving() && e < 2;
+  const bool end_binds = disc && near.end_m[e] < end_reach;
+  if (near.slack_m[e] >= 0 && !end_binds) return;  // cannot bind
+  if (e < 2 && !near.moving) {
+    if (near.path_m[1 - e] < 0) out_.hemmed = true;
+  } else {
+    bool other_clear = false;  // hemmed: no other escape clears it
+    for (int o = 0; o < turns.num_escapes; ++o) other_clear = other_clear || (o != e && near.path_m[o] >= 0);
+    if (!other_clear) out_.hemmed = true;
+  }
+  const LookaheadKind tail = escapeKind(e);
+  for (int s = 1; s <= L; ++s) {
+    if (!sampledStep(s, N, L_esc, L)) continue;
     const Position c = centreAtStep(ob, s);  // where a moving obstacle is at k+s
     addSafetyRow({SafetyRow::kCircle, s, tail, c.x(), c.y(), near.bound_m, near.index});
   }
-  if (L_esc > N && !ob.moving())
-    addSafetyRow({SafetyRow::kDisc, L_esc, tail, ob.x_m, ob.y_m, near.bound_m, near.index});
+  if (disc) addSafetyRow({SafetyRow::kDisc, L_esc, tail, ob.x_m, ob.y_m, near.bound_m, near.index});
 }
 
 void SafeFormationController::sortSafetyRows() {

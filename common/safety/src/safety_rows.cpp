@@ -51,9 +51,13 @@ void SafetyRows::predictLookahead(const StateVector& s0, const InputSequence& u,
 
 InputVector SafetyRows::escapeCommand(LookaheadKind kind, const InputVector& previous,
                                       bool ramping[2]) const {
-  const double target[2] = {params_.bounds.speed_min_mps,
-                            kind == LookaheadKind::kEscapeLeft ? -params_.bounds.roll_max_rad
-                                                               : params_.bounds.roll_max_rad};
+  const InputBounds& b = params_.bounds;
+  const bool fast = kind == LookaheadKind::kEscapeLeftFast || kind == LookaheadKind::kEscapeRightFast ||
+                    kind == LookaheadKind::kEscapeLevelFast;
+  const bool left = kind == LookaheadKind::kEscapeLeft || kind == LookaheadKind::kEscapeLeftFast;
+  const bool level = kind == LookaheadKind::kEscapeLevelSlow || kind == LookaheadKind::kEscapeLevelFast;
+  const double target[2] = {fast ? b.speed_max_mps : b.speed_min_mps,
+                            level ? 0.0 : (left ? -b.roll_max_rad : b.roll_max_rad)};
   const double step[2] = {params_.speedStepMax(), params_.rollStepMax()};
   InputVector cmd;
   for (int i = 0; i < 2; ++i) {

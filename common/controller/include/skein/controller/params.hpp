@@ -76,6 +76,9 @@ const char* toString(AvoidanceMode m);
 struct SafetyParams {
   int lookahead_steps = 20;           // L >= N: points s = 0..L of the published plan
   int obstacle_lookahead_steps = 40;  // >= L: steps of the escape turns checked against obstacles
+  // >= obstacle_lookahead_steps: the same against moving obstacles, which can come from far
+  // beyond what the UAV reaches in obstacle_lookahead_steps (100 m/s: 4 km in 40 s).
+  int moving_lookahead_steps = 80;
   double separation_m = 120;          // hard separation of any pair (> 2 d_M)
   double obstacle_margin_m = 60;      // hard clearance from every obstacle's edge
   // Far from the slot with an obstacle in the way, the cost tracks a form-up path planned round

@@ -34,6 +34,9 @@
   G(safety, obstacle_lookahead_steps, "controller.safety.obstacle_lookahead_steps", "steps",      \
     Range::closed(1, kMaxObstacleLookahead), ParamFloor{"controller.safety.lookahead_steps"},     \
     "steps of the escape turns checked against obstacles (safe mode)", "the look-ahead's fixed capacity") \
+  G(safety, moving_lookahead_steps, "controller.safety.moving_lookahead_steps", "steps",          \
+    Range::closed(1, kMaxObstacleLookahead), ParamFloor{"controller.safety.obstacle_lookahead_steps"}, \
+    "steps of the escapes checked against moving obstacles (safe mode)", "the look-ahead's fixed capacity") \
   G(safety, separation_m, "controller.safety.separation_m", "m", Range::leftOpen(0, 2e4), kNoFloor, \
     "hard separation of any pair, between 2 d_M and 2 d_D (safe mode)",                           \
     "between 2 collision_radius_m and 2 protection_radius_m")                                     \

@@ -20,4 +20,17 @@ int splitSideOf(const Position& uav, const Position& obstacle_centre, double hea
 
 int chooseEscapeSide(const EscapeSideInputs& in);
 
+// Against a group with a moving obstacle: which of the escapes (LookaheadKind 1 + e, e <
+// kMovingEscapes) the rows are checked on. There is no split to follow (the obstacle crosses the
+// formation's way); of the escapes that clear it, one that crosses no neighbour's plane, then
+// the one that clears most. The escape taken at k - 1 is kept while it clears and crosses no
+// plane, unless another clears by 50 m more.
+constexpr int kMovingEscapes = 6;
+struct MovingEscapeInputs {
+  int previous = -1;  // the escape taken at k - 1, -1 none
+  double clear_m[kMovingEscapes] = {};
+  double plane_violation_m[kMovingEscapes] = {};
+};
+int chooseMovingEscape(const MovingEscapeInputs& in);
+
 }  // namespace skein

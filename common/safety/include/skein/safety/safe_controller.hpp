@@ -41,37 +41,45 @@ class SafeFormationController : public FormationController {
  private:
   // addConstraints' state within one step: the warm start projected onto the bounds, the
   // escape turns predicted so far, and how far each violates the neighbours' planes (m).
-  // An obstacle the look-ahead could reach, and how each escape turn (0 left, 1 right) passes
-  // it: least clearance from its margin over the look-ahead, that less the reach of a new plan
-  // (< 0: its rows could bind), and of the loiter disc at its end (kDisc).
+  // An obstacle the look-ahead could reach, and how each escape e (LookaheadKind 1 + e: 0 left,
+  // 1 right at the slowest speed; with a moving obstacle near, the fast turns and level flight
+  // too) passes it: least clearance from its margin over the look-ahead, that less the reach of
+  // a new plan (< 0: its rows could bind), and of the loiter disc at its end (kDisc, the slow
+  // turns by a static obstacle).
   struct NearObstacle {
     int index = 0;
+    bool moving = false;
     double bound_m = 0;  // radius + margin
-    double path_m[2] = {0, 0};
-    double slack_m[2] = {0, 0};
+    double path_m[kNumEscapes] = {};
+    double slack_m[kNumEscapes] = {};
     double end_m[2] = {0, 0};
     int group = 0;  // the first near obstacle of its group (groupNearObstacles)
   };
   struct EscapeTurns {
     InputSequence start{};
     int num_planes = 0;  // the plane rows come first
-    bool predicted[2] = {false, false};
-    double plane_violation[2] = {0, 0};
+    int num_escapes = 2;  // the escapes measured: all kNumEscapes with a moving obstacle near
+    int steps = 0;        // steps they are predicted over
+    bool predicted[kNumEscapes] = {};
+    double plane_violation[kNumEscapes] = {};
     int num_near = 0;
     std::array<NearObstacle, kMaxActiveObstacles> near{};
   };
   void addSafetyRow(const SafetyRow& row);  // counted as truncated when the rows are full
   void addPlaneRows(const NeighbourView* neighbours, int num_neighbours,
                     const InputSequence& start);
-  const LookaheadStates& escapeTurn(int side, EscapeTurns& turns);  // 0 left, 1 right
+  const LookaheadStates& escapeTurn(int e, EscapeTurns& turns);  // escape LookaheadKind(1 + e)
   Position centreAtStep(const Obstacle& ob, int s) const;  // the centre at k+s
+  int escapeLookahead(const Obstacle& ob, int e) const;    // steps escape e is checked on
   void measureEscapes(const std::vector<Obstacle>& obstacles, EscapeTurns& turns);
   void groupNearObstacles(const std::vector<Obstacle>& obstacles, EscapeTurns& turns) const;
-  void addEscapeRows(const std::vector<Obstacle>& obstacles, const NearObstacle& near, int side,
-                     double end_reach);
+  void addEscapeRows(const std::vector<Obstacle>& obstacles, const NearObstacle& near, int e,
+                     double end_reach, const EscapeTurns& turns);
   // The escape side for each near obstacle or group, from each side's least clearance and
   // plane violation, and its rows.
   void addObstacleRows(const std::vector<Obstacle>& obstacles, EscapeTurns& turns);
+  int chooseGroupEscape(const std::vector<Obstacle>& obstacles, const EscapeTurns& turns, int q,
+                        double& side_clear);
   void sortSafetyRows();  // as SafetyRows::evaluate walks them
   InputSequence escapeNow(LookaheadKind side) const;  // an escape turn from now
   // chooseFlown's alternatives when the new plan violates the rows: the least violating.
@@ -84,9 +92,10 @@ class SafeFormationController : public FormationController {
   std::array<GuideNeighbour, kMaxNeighbours> guide_neighbours_{};
   Position side_goal_ = Position::Zero();  // where the escape side choice aims
   LookaheadStates lookahead_{};  // workspace of the warm start's and the flown plan's look-ahead
-  LookaheadStates escape_left_{}, escape_right_{};  // the warm start's escape turns
-  std::array<int, kMaxActiveObstacles> escape_side_{};  // per obstacle: 0 left, 1 right, -1 none
-  int committed_escape_ = -1;  // the escape side of the tightest obstacle rows (-1: none)
+  std::array<LookaheadStates, kNumEscapes> escapes_{};  // the warm start's escapes
+  std::array<int, kMaxActiveObstacles> escape_side_{};  // per obstacle: its escape e, -1 none
+  int committed_escape_ = -1;  // the escape of the tightest obstacle rows (-1: none)
+  int num_escapes_ = 2;        // the escapes of this step (EscapeTurns::num_escapes)
 };
 
 }  // namespace skein

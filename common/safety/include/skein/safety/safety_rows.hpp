@@ -23,7 +23,21 @@ using LookaheadStates = std::array<StateVector, kMaxObstacleLookahead + 1>;
 // speed to its minimum, both at the rate limits). An obstacle row on the escape turn keeps the
 // UAV where it can still turn away from that obstacle: a conflict is seen as early as it
 // becomes hard to avoid.
-enum class LookaheadKind : int { kNominal = 0, kEscapeLeft = 1, kEscapeRight = 2 };
+// Against a moving obstacle a turn at the slowest speed is no escape when the obstacle chases
+// the UAV: there the escapes are also the turns at the fastest speed and level flight at
+// either speed (roll to zero), and the one that clears it is chosen (escape_side.hpp).
+enum class LookaheadKind : int {
+  kNominal = 0,
+  kEscapeLeft = 1,   // roll to -bound, speed to its minimum
+  kEscapeRight = 2,  // roll to +bound, speed to its minimum
+  kEscapeLeftFast = 3,
+  kEscapeRightFast = 4,
+  kEscapeLevelSlow = 5,
+  kEscapeLevelFast = 6,
+};
+constexpr int kNumLookaheadKinds = 7;
+constexpr int kNumEscapes = kNumLookaheadKinds - 1;  // escape e is LookaheadKind(1 + e)
+constexpr LookaheadKind escapeKind(int e) { return static_cast<LookaheadKind>(1 + e); }
 
 //   kDisc:   on an escape turn only: the turn's osculating disc at s (centre p + rho n, rho =
 //            v^2 / (g tan gamma), n the turn side's normal) stays bound_m outside the centre:
@@ -151,7 +165,7 @@ class SafetyRows : public NmpcConstraints {
     kBasisRollCommand = 4, kBasisColumns = 5
   };
   std::array<double, 5 * kBasisColumns> basis_{};
-  std::array<ContinuationRecord, 3> continuation_{};  // by LookaheadKind
+  std::array<ContinuationRecord, kNumLookaheadKinds> continuation_{};  // by LookaheadKind
 };
 
 }  // namespace skein
