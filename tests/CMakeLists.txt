@@ -21,6 +21,7 @@ add_executable(skein_unit_tests
   safety/test_start_feasibility.cpp
   safety/test_safety.cpp
   safety/test_moving_escapes.cpp
+  safety/test_start_manoeuvre.cpp
   safety/test_safe_controller.cpp
   safety/test_formup_guide.cpp
   safety/test_arrival_envelope.cpp
@@ -145,9 +146,9 @@ add_test(NAME SafetySweep.v_n20_seeds_1_6
 set_tests_properties(SafetySweep.v_n20_seeds_1_6 PROPERTIES TIMEOUT 900 PROCESSORS 2)
 # The hard-world families (issue 27) where safe mode holds: every run whose start and map-change
 # states pass the start-feasibility test is free of collisions and incursions
-# (--require-safe-feasible, exit 8 otherwise). obstacle_field, moving and tight_start do not hold
-# yet (docs/campaigns.md) and are measured by deploy/family_campaign.sh, not asserted here.
-foreach(family large_obstacles popup)
+# (--require-safe-feasible, exit 8 otherwise). obstacle_field and moving do not hold yet
+# (docs/campaigns.md) and are measured by deploy/family_campaign.sh, not asserted here.
+foreach(family large_obstacles popup tight_start)
   add_test(NAME SafetySweep.${family}_seeds_1_30
            COMMAND skein-sweep --scenario ${PROJECT_SOURCE_DIR}/deploy/scenarios/paper_arrow.yaml
                    --family ${family} --seeds 1..30 --jobs 2 --require-safe-feasible

@@ -248,6 +248,9 @@ void Agent::startController() {
                  mission_.run.qos_profile, g.min_steps, g.max_steps, g.drop_probability, g.seed);
   core_ = std::make_unique<UavAgentCore>(me_->id, me_->offset, me_->initial, mission_.controller,
                                          DelayModel(delay));
+  std::vector<std::pair<int, VehicleState>> starts;
+  for (const auto& u : mission_.uavs) starts.emplace_back(u.id, u.initial);
+  core_->setFleetStarts(std::move(starts));
   reference_ = std::make_unique<ReferenceTrajectory>(mission_.reference);
   spdlog::info("mission {} ({}): {} UAVs, {} steps of {} s, {} clock{}, plans {}, delay d {}..{} drop {} seed {}",
                mission_.run.mission_id, mission_.scenario, mission_.uavs.size(), mission_.steps,

@@ -4,5 +4,5 @@
 skein_core_library(skein_safety
   src/safety_rows.cpp src/safe_controller.cpp src/safe_controller_rows.cpp src/escape_side.cpp
   src/formup_guide.cpp src/arrival_envelope.cpp src/start_feasibility.cpp
-  src/start_feasibility_text.cpp)
+  src/start_feasibility_text.cpp src/start_manoeuvre.cpp)
 target_link_libraries(skein_safety PUBLIC skein::controller)

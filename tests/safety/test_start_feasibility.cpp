@@ -8,20 +8,14 @@
 
 #include "skein/scenario/scenario.hpp"
 #include "skein/safety/start_feasibility.hpp"
+#include "support/vehicle_states.hpp"
 
 namespace skein {
 namespace {
 
 const std::string kScenarioDir = std::string(SKEIN_SOURCE_DIR) + "/deploy/scenarios";
 
-VehicleState uav(double x, double y, double heading_deg, double speed) {
-  VehicleState s;
-  s.x_m = x;
-  s.y_m = y;
-  s.heading_rad = degToRad(heading_deg);
-  s.speed_mps = speed;
-  return s;
-}
+using test::levelUav;
 
 bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
@@ -49,7 +43,7 @@ TEST(StartFeasibility, TheFamilyIsFlownWithTheModelAndTheRateLimits) {
   EXPECT_EQ(family[0].turn, 0);
   EXPECT_EQ(family[0].speed, EscapeManoeuvre::Speed::kHold);
   const StartFeasibility test({}, kTable1);
-  const EscapeSet e = test.escapes(uav(0, 0, 90, 150));  // east at 150 m/s
+  const EscapeSet e = test.escapes(levelUav(0, 0, 90, 150));  // east at 150 m/s
   // Level at the held speed: 75 m east per period.
   EXPECT_NEAR(e.at(0, 10).x(), 750, 1e-6);
   EXPECT_NEAR(e.at(0, 10).y(), 0, 1e-9);
@@ -77,7 +71,7 @@ TEST(StartFeasibility, TheFamilyIsFlownWithTheModelAndTheRateLimits) {
 TEST(StartFeasibility, HeadingStraightAtAnObstacle300mAwayFails) {
   const std::vector<Obstacle> obstacles{{0, 1300, 1000}};
   const StartFeasibilityReport r =
-      checkStartFeasibility({uav(0, 0, 0, 170)}, obstacles, kTable1);
+      checkStartFeasibility({levelUav(0, 0, 0, 170)}, obstacles, kTable1);
   ASSERT_EQ(r.obstacle_conflicts.size(), 1u);
   EXPECT_FALSE(r.feasible());
   const ObstacleConflict& c = r.obstacle_conflicts[0];
@@ -92,7 +86,7 @@ TEST(StartFeasibility, HeadingStraightAtAnObstacle300mAwayFails) {
 
 TEST(StartFeasibility, TheSameUavHeadingAwayPasses) {
   const StartFeasibilityReport r =
-      checkStartFeasibility({uav(0, 0, 180, 170)}, {{0, 1300, 1000}}, kTable1);
+      checkStartFeasibility({levelUav(0, 0, 180, 170)}, {{0, 1300, 1000}}, kTable1);
   EXPECT_TRUE(r.feasible());
 }
 
@@ -105,13 +99,13 @@ TEST(StartFeasibility, TheSameUavHeadingAwayPasses) {
 // edge at y = 1766 m is at x = -1895 m, past it). Every escape is caught.
 TEST(StartFeasibility, AStaticObstacleBesideTheTrackPasses) {
   const std::vector<Obstacle> obstacles{{3300, 0, 3000}};
-  EXPECT_TRUE(checkStartFeasibility({uav(0, 0, 0, 100)}, obstacles, kTable1).feasible());
+  EXPECT_TRUE(checkStartFeasibility({levelUav(0, 0, 0, 100)}, obstacles, kTable1).feasible());
 }
 
 TEST(StartFeasibility, TheSameObstacleCrossingThePathAt100mpsCatchesEveryEscape) {
   const std::vector<Obstacle> obstacles{{3300, 0, 3000, -100, 0}};
   const StartFeasibilityReport r =
-      checkStartFeasibility({uav(0, 0, 0, 100)}, obstacles, kTable1);
+      checkStartFeasibility({levelUav(0, 0, 0, 100)}, obstacles, kTable1);
   ASSERT_EQ(r.obstacle_conflicts.size(), 1u);
   const ObstacleConflict& c = r.obstacle_conflicts[0];
   EXPECT_EQ(c.obstacles, std::vector<int>{0});
@@ -125,7 +119,7 @@ TEST(StartFeasibility, TheSameObstacleCrossingThePathAt100mpsCatchesEveryEscape)
 
 TEST(StartFeasibility, TheSameObstacleMovingAwayPasses) {
   const std::vector<Obstacle> obstacles{{3300, 0, 3000, 100, 0}};
-  EXPECT_TRUE(checkStartFeasibility({uav(0, 0, 0, 100)}, obstacles, kTable1).feasible());
+  EXPECT_TRUE(checkStartFeasibility({levelUav(0, 0, 0, 100)}, obstacles, kTable1).feasible());
 }
 
 // Entry is judged along the chords relative to the moving centre: a 5 m obstacle 1025 m ahead
@@ -134,7 +128,7 @@ TEST(StartFeasibility, TheSameObstacleMovingAwayPasses) {
 // start would enter at 5.19 s; the relative chord enters at (1025 - 6) / 200 = 5.095 s.
 TEST(StartFeasibility, AMovingObstacleIsCheckedAlongTheRelativeChords) {
   const StartFeasibility test({{0, 1025, 5, 0, -100}}, kTable1);
-  const EscapeSet e = test.escapes(uav(0, 0, 0, 100));
+  const EscapeSet e = test.escapes(levelUav(0, 0, 0, 100));
   ASSERT_FALSE(e.clearOfObstacles(0));  // level at the held speed
   EXPECT_NEAR(e.entry_s[0], (1025.0 - 6) / 200, 1e-6);
 }
@@ -143,7 +137,7 @@ TEST(StartFeasibility, AMovingObstacleIsCheckedAlongTheRelativeChords) {
 // (400 - 41) / 340 = 1.06 s flying straight; in that time neither can move a metre sideways.
 TEST(StartFeasibility, TwoUavsHeadOn400mApartFail) {
   const StartFeasibilityReport r =
-      checkStartFeasibility({uav(0, 0, 0, 170), uav(0, 400, 180, 170)}, {}, kTable1);
+      checkStartFeasibility({levelUav(0, 0, 0, 170), levelUav(0, 400, 180, 170)}, {}, kTable1);
   ASSERT_EQ(r.pair_conflicts.size(), 1u);
   const PairConflict& c = r.pair_conflicts[0];
   EXPECT_EQ(c.a, 0);
@@ -161,12 +155,12 @@ TEST(StartFeasibility, TwoUavsHeadOn400mApartFail) {
 // about 1/2 5.7 6.8^2 = 130 m sideways: far more than the 20.5 m each needs.
 TEST(StartFeasibility, TwoUavsHeadOn3kmApartPass) {
   EXPECT_TRUE(
-      checkStartFeasibility({uav(0, 0, 0, 170), uav(0, 3000, 180, 170)}, {}, kTable1).feasible());
+      checkStartFeasibility({levelUav(0, 0, 0, 170), levelUav(0, 3000, 180, 170)}, {}, kTable1).feasible());
 }
 
 TEST(StartFeasibility, SideBySideParallel400mApartPass) {
   EXPECT_TRUE(
-      checkStartFeasibility({uav(0, 0, 0, 170), uav(400, 0, 0, 170)}, {}, kTable1).feasible());
+      checkStartFeasibility({levelUav(0, 0, 0, 170), levelUav(400, 0, 0, 170)}, {}, kTable1).feasible());
 }
 
 // Head-on 3 km apart (avoidable in the open, above), but in a corridor 20 m wide where they meet:
@@ -176,7 +170,7 @@ TEST(StartFeasibility, SideBySideParallel400mApartPass) {
 TEST(StartFeasibility, APairThatPartsOnlyThroughAnObstacleFails) {
   const std::vector<Obstacle> walls{{-5010, 1500, 5000}, {5010, 1500, 5000}};
   const StartFeasibilityReport r =
-      checkStartFeasibility({uav(0, 0, 0, 170), uav(0, 3000, 180, 170)}, walls, kTable1);
+      checkStartFeasibility({levelUav(0, 0, 0, 170), levelUav(0, 3000, 180, 170)}, walls, kTable1);
   EXPECT_TRUE(r.obstacle_conflicts.empty());
   ASSERT_EQ(r.pair_conflicts.size(), 1u);
   EXPECT_TRUE(r.pair_conflicts[0].apart_only_through_obstacles);

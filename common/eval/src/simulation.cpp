@@ -7,9 +7,13 @@ namespace skein {
 std::vector<std::unique_ptr<UavAgentCore>> makeUavs(const Scenario& scenario,
                                                     const DelayModelParams& delay) {
   std::vector<std::unique_ptr<UavAgentCore>> uavs;
-  for (const UavSpec& u : scenario.uavs)
+  std::vector<std::pair<int, VehicleState>> starts;
+  for (const UavSpec& u : scenario.uavs) starts.emplace_back(u.id, u.initial);
+  for (const UavSpec& u : scenario.uavs) {
     uavs.push_back(std::make_unique<UavAgentCore>(u.id, u.offset, u.initial, scenario.controller,
                                                   DelayModel(delay)));
+    uavs.back()->setFleetStarts(starts);
+  }
   return uavs;
 }
 

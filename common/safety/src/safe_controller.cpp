@@ -119,7 +119,32 @@ InputSequence SafeFormationController::leastViolating(const InputSequence& commi
   return best;
 }
 
+void SafeFormationController::setStartManoeuvre(const EscapeManoeuvre& m, double v_target_mps,
+                                                std::int64_t handover_step) {
+  start_ = m;
+  start_v_target_mps_ = v_target_mps;
+  start_until_ = handover_step;
+}
+
+InputSequence SafeFormationController::startCommands(int steps) const {
+  // The start manoeuvre's commands from this step's, as the start-feasibility test flies it.
+  InputSequence plan{};
+  InputVector cmd = last_command_;
+  for (int s = 0; s < steps; ++s)
+    plan[s] = cmd = escapeManoeuvreCommand(start_, params_, start_v_target_mps_,
+                                           static_cast<int>(problem_.step) + s, cmd);
+  return plan;
+}
+
 bool SafeFormationController::chooseFlown(const InputSequence& committed, InputSequence& flown) {
+  if (inStartManoeuvre()) {
+    // The start manoeuvre is flown whatever the solver found (counted as a safety fallback).
+    flown = out_.solve.inputs = startCommands(params_.horizon);
+    out_.solve.cost = solver_.cost(problem_, flown, nullptr);
+    out_.fallback_used = out_.safety_fallback = true;
+    out_.safety_violation_m = 0;
+    return true;
+  }
   // Of the new plan and the alternatives, fly the one that violates the hard rows least. A
   // failed solve (e.g. rows that cannot all hold) still offers its best point when it keeps
   // the bounds and rate limits: with an unavoidable violation, the least one is the escape.
@@ -156,6 +181,19 @@ bool SafeFormationController::chooseFlown(const InputSequence& committed, InputS
 void SafeFormationController::planPositions(const StateVector& state, const InputSequence& flown) {
   // The published plan goes on beyond N along the look-ahead (LookaheadTail), s = 0..L.
   const int plan_length = params_.planLength();
+  if (inStartManoeuvre()) {
+    // The start manoeuvre over the whole look-ahead: what this UAV will fly until it hands over.
+    InputVector cmd = last_command_;
+    lookahead_[0] = state;
+    for (int s = 0; s < plan_length; ++s) {
+      cmd = escapeManoeuvreCommand(start_, params_, start_v_target_mps_,
+                                   static_cast<int>(problem_.step) + s, cmd);
+      lookahead_[s + 1] = solver_.model().step(lookahead_[s], cmd, params_.dt_s,
+                                               params_.solver.model_substeps);
+    }
+    for (int s = 0; s <= plan_length; ++s) out_.plan_positions[s] = lookahead_[s].head<2>();
+    return;
+  }
   rows_.predictLookahead(state, flown, safety_.tail, plan_length, lookahead_);
   for (int s = 0; s <= plan_length; ++s) out_.plan_positions[s] = lookahead_[s].head<2>();
 }

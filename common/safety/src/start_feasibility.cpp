@@ -37,15 +37,6 @@ double firstWithin(const Position& a, const Position& b, const Position& c, doub
   return s <= 1 ? s : -1;
 }
 
-double speedTarget(EscapeManoeuvre::Speed speed, const InputBounds& b, double initial_mps) {
-  switch (speed) {
-    case EscapeManoeuvre::Speed::kMin: return b.speed_min_mps;
-    case EscapeManoeuvre::Speed::kMax: return b.speed_max_mps;
-    case EscapeManoeuvre::Speed::kHold: break;
-  }
-  return std::clamp(initial_mps, b.speed_min_mps, b.speed_max_mps);
-}
-
 // One rate-limited step of a command towards `to` (exactly `to` once within reach).
 double stepTowards(double from, double to, double max_step) {
   if (std::abs(to - from) <= max_step) return to;
@@ -71,10 +62,7 @@ void fly(const VehicleModel& model, const ControllerParams& p, int substeps, int
   for (int k = f.k; k < steps; ++k) {
     if (trace != nullptr) (*trace)[static_cast<std::size_t>(k)] = {s, u, k};
     const double roll_target = (m.turn != 0 && k * dt < m.turn_s) ? m.turn * b.roll_max_rad : 0.0;
-    u[kCmdSpeed] = std::clamp(stepTowards(u[kCmdSpeed], v_target, p.speedStepMax()),
-                              b.speed_min_mps, b.speed_max_mps);
-    u[kCmdRoll] = std::clamp(stepTowards(u[kCmdRoll], roll_target, p.rollStepMax()),
-                             -b.roll_max_rad, b.roll_max_rad);
+    u = escapeManoeuvreCommand(m, p, v_target, k, u);
     // Once the commands are constant for good and the state has settled on them, the rest is
     // closed-form: this saves most of the RK4 steps of the family.
     const bool for_good = m.turn == 0 || k * dt >= m.turn_s || !std::isfinite(m.turn_s);
@@ -118,6 +106,27 @@ void fly(const VehicleModel& model, const ControllerParams& p, int substeps, int
 }
 
 }  // namespace
+
+double escapeSpeedTarget(const EscapeManoeuvre& m, const InputBounds& b, double start_speed_mps) {
+  switch (m.speed) {
+    case EscapeManoeuvre::Speed::kMin: return b.speed_min_mps;
+    case EscapeManoeuvre::Speed::kMax: return b.speed_max_mps;
+    case EscapeManoeuvre::Speed::kHold: break;
+  }
+  return std::clamp(start_speed_mps, b.speed_min_mps, b.speed_max_mps);
+}
+
+InputVector escapeManoeuvreCommand(const EscapeManoeuvre& m, const ControllerParams& p,
+                                   double v_target_mps, int k, const InputVector& previous) {
+  const InputBounds& b = p.bounds;
+  const double roll_target = (m.turn != 0 && k * p.dt_s < m.turn_s) ? m.turn * b.roll_max_rad : 0.0;
+  InputVector u;
+  u[kCmdSpeed] = std::clamp(stepTowards(previous[kCmdSpeed], v_target_mps, p.speedStepMax()),
+                            b.speed_min_mps, b.speed_max_mps);
+  u[kCmdRoll] = std::clamp(stepTowards(previous[kCmdRoll], roll_target, p.rollStepMax()),
+                           -b.roll_max_rad, b.roll_max_rad);
+  return u;
+}
 
 const std::vector<EscapeManoeuvre>& escapeFamily() {
   static const std::vector<EscapeManoeuvre> family = [] {
@@ -172,7 +181,7 @@ EscapeSet StartFeasibility::escapes(const VehicleState& start) const {
       const EscapeManoeuvre& man = family[static_cast<std::size_t>(m)];
       const bool throughout = man.turn != 0 && !std::isfinite(man.turn_s);
       if (throughout != (pass == 0)) continue;
-      const double v_target = speedTarget(man.speed, params_.bounds, start.speed_mps);
+      const double v_target = escapeSpeedTarget(man, params_.bounds, start.speed_mps);
       Position* out = row(m);
       Flight from = origin;
       if (man.turn != 0 && !throughout) {

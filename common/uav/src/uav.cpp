@@ -1,6 +1,7 @@
 #include "skein/uav/uav.hpp"
 
 #include <algorithm>
+#include <utility>
 
 #include "skein/safety/safe_controller.hpp"
 #include "skein/uav/held_plan.hpp"
@@ -77,8 +78,51 @@ PlanReceipt UavAgentCore::receivePlan(const NeighbourPlan& plan, std::string* wh
   return PlanReceipt::kAccepted;
 }
 
+void UavAgentCore::setFleetStarts(std::vector<std::pair<int, VehicleState>> starts) {
+  std::sort(starts.begin(), starts.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  fleet_starts_ = std::move(starts);
+}
+
+void UavAgentCore::planStartManoeuvre(const std::vector<Obstacle>& obstacles) {
+  // The start-feasibility test's options as the scenario loader's verdict takes them.
+  std::vector<VehicleState> states;
+  int me = -1;
+  for (const auto& [id, s] : fleet_starts_) {
+    if (id == id_) me = static_cast<int>(states.size());
+    states.push_back(s);
+  }
+  start_ = me >= 0 ? planStartManoeuvres(states, obstacles, params_, FeasibilityOptions{})
+                   : StartManoeuvres{};
+  auto* safe = dynamic_cast<SafeFormationController*>(controller_.get());
+  if (me < 0 || safe == nullptr) return;
+  if (start_.paths.size() == states.size()) {
+    // The plans of stamp -1, every UAV's (this one's among its own): the start manoeuvres as
+    // committed before step 0, so the planes of step 0 are drawn between trajectories the
+    // separation apart rather than between first plans made blind of each other.
+    const int L = params_.planLength();
+    for (std::size_t u = 0; u < states.size(); ++u) {
+      NeighbourPlan p;
+      p.id = fleet_starts_[u].first;
+      p.step = -1;
+      p.plan_length = L;
+      const VehicleState& s = states[u];
+      const Position back(std::sin(s.heading_rad), std::cos(s.heading_rad));
+      p.positions[0] = start_.paths[u][0] - s.speed_mps * params_.dt_s * back;  // at t = -dt_s
+      for (int q = 1; q <= L; ++q) p.positions[q] = start_.paths[u][static_cast<std::size_t>(q - 1)];
+      if (static_cast<int>(u) == me) own_plans_.insert(p);
+      else store_.insert(p);
+    }
+  }
+  if (!start_.found) return;
+  const EscapeManoeuvre& m = escapeFamily()[static_cast<std::size_t>(start_.manoeuvre[me])];
+  const VehicleState& s0 = states[static_cast<std::size_t>(me)];
+  safe->setStartManoeuvre(m, escapeSpeedTarget(m, params_.bounds, s0.speed_mps), start_.handover_step);
+}
+
 const StepRecord& UavAgentCore::step(std::int64_t k, const std::vector<ReferencePoint>& window,
                                      const std::vector<Obstacle>& obstacles) {
+  if (k == 0 && !fleet_starts_.empty()) planStartManoeuvre(obstacles);
   gatherNeighbours(k);
   const ControlOutput& out = controller_->update(
       k, state_, window, obstacles, views_.data(), static_cast<int>(views_.size()),

@@ -10,6 +10,7 @@
 #include "skein/safety/arrival_envelope.hpp"
 #include "skein/safety/formup_guide.hpp"
 #include "skein/safety/safety_rows.hpp"
+#include "skein/safety/start_feasibility.hpp"
 
 namespace skein {
 
@@ -27,6 +28,9 @@ class SafeFormationController : public FormationController {
   // rows as the solver sees them (the look-ahead too).
   const SafetyProblem& lastSafetyProblem() const { return safety_; }
   SafetyRows& safetyRows() { return rows_; }
+  // Fly manoeuvre m of the escape family (start_manoeuvre.hpp) from step 0 up to step
+  // `handover_step`, publishing it as the plan; v_target_mps: escapeSpeedTarget at the start.
+  void setStartManoeuvre(const EscapeManoeuvre& m, double v_target_mps, std::int64_t handover_step);
 
  protected:
   void shapeDesired(const StepInputs& in) override;
@@ -96,6 +100,12 @@ class SafeFormationController : public FormationController {
   std::array<int, kMaxActiveObstacles> escape_side_{};  // per obstacle: its escape e, -1 none
   int committed_escape_ = -1;  // the escape of the tightest obstacle rows (-1: none)
   int num_escapes_ = 2;        // the escapes of this step (EscapeTurns::num_escapes)
+  // The start manoeuvre (setStartManoeuvre) and its commands for the horizon of this step.
+  EscapeManoeuvre start_{};
+  double start_v_target_mps_ = 0;
+  std::int64_t start_until_ = 0;
+  bool inStartManoeuvre() const { return problem_.step < start_until_; }
+  InputSequence startCommands(int steps) const;
 };
 
 }  // namespace skein

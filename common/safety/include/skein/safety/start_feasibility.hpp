@@ -9,6 +9,7 @@
 // between samples. It errs towards reporting a conflict: a pass exhibits an escape, a failure
 // means none of the family escapes; it is pairwise and looks T ahead.
 // Pure: no IO, no global state.
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,13 @@ struct EscapeManoeuvre {
 
 // The family described above, "level at the held speed" first.
 const std::vector<EscapeManoeuvre>& escapeFamily();
+
+// Manoeuvre m's command for period k (k = 0 at its start) after `previous`: speed towards
+// v_target_mps and roll towards the turn's bound (level from turn_s on), at the rate limits.
+// v_target_mps: escapeSpeedTarget of the start's speed.
+InputVector escapeManoeuvreCommand(const EscapeManoeuvre& m, const ControllerParams& p,
+                                   double v_target_mps, int k, const InputVector& previous);
+double escapeSpeedTarget(const EscapeManoeuvre& m, const InputBounds& b, double start_speed_mps);
 
 struct FeasibilityOptions {
   double horizon_s = 0;             // T; 0: defaultEscapeHorizon(params)
@@ -90,6 +98,10 @@ class StartFeasibility {
   bool obstacleConflict(const EscapeSet& e, ObstacleConflict* out = nullptr) const;
   // True (and *out filled, a = 0, b = 1) when no combination keeps the two apart over T.
   bool pairConflict(const EscapeSet& a, const EscapeSet& b, PairConflict* out = nullptr) const;
+  // True when manoeuvres i of a and j of b stay the separation apart over T.
+  bool pairsApart(const EscapeSet& a, int i, const EscapeSet& b, int j) const {
+    return !std::isfinite(firstConflict(a, i, b, j));
+  }
 
  private:
   // escapes()' second half: reach_m, entry_s and entry_obstacle from the flown positions.

@@ -6,11 +6,13 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "skein/controller/controller.hpp"
 #include "skein/controller/neighbour.hpp"
 #include "skein/model/vehicle.hpp"
+#include "skein/safety/start_manoeuvre.hpp"
 
 namespace skein {
 
@@ -78,6 +80,12 @@ class UavAgentCore {
   // agent is known (its neighbours' plans, its warm start).
   void resume(const StepRecord& last, const NeighbourPlan& last_plan, std::int64_t k);
 
+  // The whole fleet's initial states (the mission's, every UAV's, this one's too) for the start
+  // manoeuvres (start_manoeuvre.hpp), planned at step 0 with the map of that step. Every UAV
+  // plans the same from the same data: the states are taken in ascending id.
+  void setFleetStarts(std::vector<std::pair<int, VehicleState>> starts);
+  bool startManoeuvre() const { return start_.found; }  // flying one from step 0
+
   const NeighbourPlan& plan() const { return plan_; }  // published after step()
   VehicleState state() const { return VehicleState::fromVector(state_); }
   const UavCounters& counters() const { return counters_; }
@@ -109,6 +117,9 @@ class UavAgentCore {
   std::vector<NeighbourView> views_;
   std::vector<PriorityKey> out_of_range_;
   bool filter_ = true;
+  std::vector<std::pair<int, VehicleState>> fleet_starts_;
+  StartManoeuvres start_;
+  void planStartManoeuvre(const std::vector<Obstacle>& obstacles);
   NeighbourPlan plan_;
   StepRecord record_;
   UavCounters counters_;
