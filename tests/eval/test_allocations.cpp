@@ -15,6 +15,7 @@
 #include "skein/controller/nmpc.hpp"
 #include "skein/model/reference.hpp"
 #include "skein/scenario/scenario.hpp"
+#include "skein/scenario/scenario_families.hpp"
 #include "skein/scenario/scenario_generator.hpp"
 #include "skein/eval/simulation.hpp"
 #include "skein/safety/safe_controller.hpp"
@@ -93,6 +94,8 @@ struct StepAllocations {
   long plans = 0, plan_allocations = 0;  // receivePlan calls in the counted steps and theirs
   long warmup_allocations = 0;          // steps and receivePlan before `warmup` (rings filling)
   long steps_with_plane_rows = 0, steps_with_circle_rows = 0;
+  long steps_with_moving_escape_rows = 0;  // rows on a fast or level escape (moving obstacles)
+  long start_manoeuvre_uavs = 0;
   std::vector<std::string> first_allocating;  // "step k, UAV i: n" of the first few
 };
 
@@ -126,9 +129,14 @@ StepAllocations flyCounting(Scenario sc, AvoidanceMode mode, int steps, int warm
       bool plane = false, circle = false;
       if (const auto* safe = dynamic_cast<const SafeFormationController*>(&uav->controller())) {
         const SafetyProblem& sp = safe->lastSafetyProblem();
-        for (int r = 0; r < sp.num_rows; ++r)
+        bool moving_escape = false;
+        for (int r = 0; r < sp.num_rows; ++r) {
           (sp.rows[r].kind == SafetyRow::kPlane ? plane : circle) = true;
+          moving_escape = moving_escape || static_cast<int>(sp.rows[r].tail) >= 3;
+        }
+        a.steps_with_moving_escape_rows += moving_escape;
       }
+      if (k == warmup) a.start_manoeuvre_uavs += uav->startManoeuvre();
       a.steps_with_plane_rows += plane;
       a.steps_with_circle_rows += circle;
     }
@@ -184,3 +192,19 @@ TEST(StepAllocationTest, PaperModeStepDoesNotAllocate) {
   EXPECT_EQ(a.steps_with_plane_rows + a.steps_with_circle_rows, 0);
   expectNoAllocationPerStep(a);
 }
+
+TEST(StepAllocationTest, SafeModeStepDoesNotAllocateAgainstMovingObstaclesOrInAStartManoeuvre) {
+  // The moving family (seed 9: three obstacles crossing at once; the fast and level escapes)
+  // from step 20, and a tight start (seed 48: a start manoeuvre flown) from step 1: the
+  // manoeuvres are planned at step 0, the warm-up.
+  const Scenario base = loadScenario(scenarioPath("paper_arrow"));
+  const StepAllocations moving =
+      flyCounting(drawFamily(base, Family::kMoving, 9).scenario, AvoidanceMode::kSafe, 200, 20);
+  EXPECT_GT(moving.steps_with_moving_escape_rows, 10);
+  expectNoAllocationPerStep(moving);
+  const StepAllocations tight =
+      flyCounting(drawFamily(base, Family::kTightStart, 48).scenario, AvoidanceMode::kSafe, 60, 1);
+  EXPECT_EQ(tight.start_manoeuvre_uavs, 5);
+  expectNoAllocationPerStep(tight);
+}
+
