@@ -56,11 +56,37 @@ for name in sorted(os.listdir(out)):
     rows.append((name, t["runs"], t["failed_runs"], t["runs_with_collisions"], t["runs_with_incursions"],
                  t["runs_all_formed_by"], t["formed_by_s"], t["runs_not_formed"],
                  ws.get("min_separation_m"), ws.get("seed"), t["solver_failures"]))
+# The notes under the table, from each sweep's sweep.csv: when the last UAV formed, the late and
+# never-formed seeds, the least obstacle clearance (all continuous-time figures).
+import csv, datetime
+def runs_of(name):
+    return list(csv.DictReader(open(os.path.join(out, name, "sweep.csv"))))
+notes = []
+names = [r[0] for r in rows]
+random = [n for n in names if n.startswith("paper_")]
+generated = [n for n in names if not n.startswith("paper_")]
+def formed_by_end(name):
+    rs = runs_of(name)
+    return [float(r["formation_time_s"]) for r in rs if r["formation_time_s"]], rs
+for n in random:
+    times, rs = formed_by_end(n)
+    never = [r["seed"] for r in rs if not r["formation_time_s"]]
+    late = [r["seed"] for r in rs if r["formation_time_s"] and float(r["formation_time_s"]) > 150]
+    notes.append("%s: %d formed by the end%s%s." % (n, len(times),
+                 ", never " + ", ".join(never) if never else "",
+                 ", late by 150 s " + ", ".join(late) if late else ""))
+if generated:
+    last = ["%s %g s" % (n, max(formed_by_end(n)[0])) for n in generated if formed_by_end(n)[0]]
+    notes.append("Last UAV formed (generated, latest run): " + ", ".join(last) + ".")
+clear = min((float(r["min_clearance_m"]), n, r["seed"]) for n in names for r in runs_of(n) if r["min_clearance_m"])
+notes.append("Least obstacle clearance %.1f m (%s seed %s). Continuous time throughout." % clear)
 with open(os.path.join(out, "campaign.md"), "w") as f:
+    f.write("# Safety campaign: deploy/safety_campaign.sh, safe mode, %s\n\n" % datetime.date.today().isoformat())
     f.write("| campaign | runs | failed | with collisions | with incursions | all formed by | never all formed | worst min separation (seed) | solver failures |\n")
     f.write("|---|---|---|---|---|---|---|---|---|\n")
     for r in rows:
         sep = "-" if r[8] is None else "%.1f m (%s)" % (r[8], r[9])
         f.write("| %s | %d | %d | %d | %d | %d (%g s) | %d | %s | %d |\n" % (r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], sep, r[10]))
+    f.write("\n" + " ".join(notes) + "\n")
 print(open(os.path.join(out, "campaign.md")).read())
 EOF
