@@ -43,7 +43,8 @@ TEST_F(StartManoeuvreTest, HeadOnPairIsPartedAndHandedOverOnceApart) {
   ASSERT_TRUE(m.found);
   EXPECT_GT(m.handover_step, 0);
   EXPECT_LE(m.handover_step, 2 * params.safety.lookahead_steps);
-  EXPECT_GE(m.min_separation_m, test.separationM());
+  // Wider than the test's 2 d_M + 1 m: a wider tier than the last is kept (120 m is not possible).
+  EXPECT_GT(m.min_separation_m, test.separationM() + 10);
   // The two manoeuvres, flown by the test, stay apart over its horizon (continuously)...
   const EscapeSet a = test.escapes(starts[0]), b = test.escapes(starts[1]);
   EXPECT_TRUE(test.pairsApart(a, m.manoeuvre[0], b, m.manoeuvre[1]));
@@ -72,4 +73,14 @@ TEST_F(StartManoeuvreTest, PaperModeNeverFliesThem) {
       planStartManoeuvres({levelUav(0, 0, 0, 150), levelUav(20, 1000, 180, 150)}, {}, params, options);
   EXPECT_FALSE(m.needed);
   EXPECT_TRUE(m.paths.empty());
+}
+
+TEST_F(StartManoeuvreTest, ThePlanesSeparationIsKeptWhereThereIsRoom) {
+  // Head on, 2.5 km apart (8 s): level flight meets within the first look-ahead, but turns part
+  // the pair by the planes' separation over the whole horizon.
+  const StartManoeuvres m =
+      planStartManoeuvres({levelUav(0, 0, 0, 150), levelUav(20, 2500, 180, 150)}, {}, params, options);
+  ASSERT_TRUE(m.needed);
+  ASSERT_TRUE(m.found);
+  EXPECT_GE(m.min_separation_m, params.safety.separation_m);
 }

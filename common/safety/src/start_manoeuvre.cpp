@@ -109,21 +109,31 @@ StartManoeuvres planStartManoeuvres(const std::vector<VehicleState>& starts,
       if (sets[static_cast<std::size_t>(u)].clearOfObstacles(m)) search.candidates[u].push_back(m);
   search.chosen.assign(starts.size(), 0);
   if (search.max_handover < 0) return out;
-  // The planes' separation over the whole horizon first, then the test's.
-  FeasibilityOptions wide = options;
-  wide.separation_margin_m = std::max(options.separation_margin_m, r - 2 * params.inter_uav.collision_radius_m);
-  const StartFeasibility wide_test(obstacles, params, wide);
-  Search first = search;
-  first.test = &wide_test;
-  first.budget = budget / 5;
-  const bool wide_found = first.assign(0, 0);
-  if (!wide_found && !search.assign(0, 0)) return out;
-  const Search& found = wide_found ? first : search;
+  // The widest separation over the whole horizon that some assignment keeps: the planes' first,
+  // then 2 / 3, 1 / 3 and 1 / 6 of the way from the test's to it, then the test's (2 d_M + its margin).
+  const double narrow_m = test.separationM();
+  const Search* found = nullptr;
+  std::vector<Search> tiers;
+  tiers.reserve(5);
+  for (const double f : {1.0, 2.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0, 0.0}) {
+    FeasibilityOptions tier = options;
+    tier.separation_margin_m += f * std::max(0.0, r - narrow_m);
+    tiers.push_back(search);
+    tiers.back().budget = f > 0 ? budget / 8 : budget / 2;
+    const StartFeasibility tier_test(obstacles, params, tier);
+    tiers.back().test = &tier_test;
+    if (tiers.back().assign(0, 0)) {
+      tiers.back().test = nullptr;  // tier_test ends here; the result is what is kept
+      found = &tiers.back();
+      break;
+    }
+  }
+  if (found == nullptr) return out;
   out.found = true;
-  out.manoeuvre = found.chosen;
+  out.manoeuvre = found->chosen;
   // At least step 0: the NMPC then starts from the manoeuvre as its committed plan (its warm
   // start), not from a guess that may not reach the planes' side in time.
-  out.handover_step = std::max(1, found.handover[0]);
+  out.handover_step = std::max(1, found->handover[0]);
   pathsOf(out.manoeuvre);
   out.min_separation_m = kInf;
   for (int a = 0; a < n; ++a)
