@@ -65,6 +65,41 @@ struct Search {
   }
 };
 
+// Some pair, both level at the held speed (manoeuvre 0), within r over the first look-ahead.
+// (Asking only for pairs too close in time for the planes to part them, by the lateral reach of
+// a turn at the roll bound, let tight_start seed 12 meet at 20 m.)
+bool levelFlightConflict(const std::vector<EscapeSet>& sets, int lookahead, double r) {
+  const int n = static_cast<int>(sets.size());
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b)
+      if ((sets[a].at(0, 0) - sets[b].at(0, 0)).norm() < r + sets[a].reach_m + sets[b].reach_m &&
+          leastDistance(sets[a], 0, sets[b], 0, 0, std::min(lookahead, sets[a].steps)) < r)
+        return true;
+  return false;
+}
+
+// The widest separation over the whole horizon that some assignment keeps: the planes' r first,
+// then 2 / 3, 1 / 3 and 1 / 6 of the way from the test's to it, then the test's (2 d_M + its
+// margin). True with search.chosen and search.handover set to the first found.
+bool searchWidest(Search& search, const std::vector<Obstacle>& obstacles,
+                  const ControllerParams& params, const FeasibilityOptions& options, long budget) {
+  const double narrow_m = search.test->separationM(), r = search.separation_m;
+  for (const double f : {1.0, 2.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0, 0.0}) {
+    FeasibilityOptions tier = options;
+    tier.separation_margin_m += f * std::max(0.0, r - narrow_m);
+    const StartFeasibility tier_test(obstacles, params, tier);
+    Search attempt = search;
+    attempt.test = &tier_test;
+    attempt.budget = f > 0 ? budget / 8 : budget / 2;
+    if (attempt.assign(0, 0)) {
+      search.chosen = attempt.chosen;
+      search.handover = attempt.handover;
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 StartManoeuvres planStartManoeuvres(const std::vector<VehicleState>& starts,
@@ -80,14 +115,7 @@ StartManoeuvres planStartManoeuvres(const std::vector<VehicleState>& starts,
   std::vector<EscapeSet> sets;
   sets.reserve(starts.size());
   for (const VehicleState& s : starts) sets.push_back(test.escapes(s));
-  // Needed: some pair, both level at the held speed (manoeuvre 0), within r over the first
-  // look-ahead. (Only those too close in time for the planes to part them, judged by the lateral
-  // reach of a turn at the roll bound: tight_start seed 12 met at 20 m.)
-  for (int a = 0; a < n && !out.needed; ++a)
-    for (int b = a + 1; b < n && !out.needed; ++b)
-      if ((sets[a].at(0, 0) - sets[b].at(0, 0)).norm() < r + sets[a].reach_m + sets[b].reach_m &&
-          leastDistance(sets[a], 0, sets[b], 0, 0, std::min(L, test.steps())) < r)
-        out.needed = true;
+  out.needed = levelFlightConflict(sets, L, r);
   auto pathsOf = [&](const std::vector<int>& manoeuvre) {
     out.paths.resize(starts.size());
     for (int u = 0; u < n; ++u) {
@@ -108,32 +136,12 @@ StartManoeuvres planStartManoeuvres(const std::vector<VehicleState>& starts,
     for (int m = 0; m < family; ++m)
       if (sets[static_cast<std::size_t>(u)].clearOfObstacles(m)) search.candidates[u].push_back(m);
   search.chosen.assign(starts.size(), 0);
-  if (search.max_handover < 0) return out;
-  // The widest separation over the whole horizon that some assignment keeps: the planes' first,
-  // then 2 / 3, 1 / 3 and 1 / 6 of the way from the test's to it, then the test's (2 d_M + its margin).
-  const double narrow_m = test.separationM();
-  const Search* found = nullptr;
-  std::vector<Search> tiers;
-  tiers.reserve(5);
-  for (const double f : {1.0, 2.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0, 0.0}) {
-    FeasibilityOptions tier = options;
-    tier.separation_margin_m += f * std::max(0.0, r - narrow_m);
-    tiers.push_back(search);
-    tiers.back().budget = f > 0 ? budget / 8 : budget / 2;
-    const StartFeasibility tier_test(obstacles, params, tier);
-    tiers.back().test = &tier_test;
-    if (tiers.back().assign(0, 0)) {
-      tiers.back().test = nullptr;  // tier_test ends here; the result is what is kept
-      found = &tiers.back();
-      break;
-    }
-  }
-  if (found == nullptr) return out;
+  if (search.max_handover < 0 || !searchWidest(search, obstacles, params, options, budget)) return out;
   out.found = true;
-  out.manoeuvre = found->chosen;
+  out.manoeuvre = search.chosen;
   // At least step 0: the NMPC then starts from the manoeuvre as its committed plan (its warm
   // start), not from a guess that may not reach the planes' side in time.
-  out.handover_step = std::max(1, found->handover[0]);
+  out.handover_step = std::max(1, search.handover[0]);
   pathsOf(out.manoeuvre);
   out.min_separation_m = kInf;
   for (int a = 0; a < n; ++a)
