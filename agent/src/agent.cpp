@@ -250,7 +250,7 @@ void Agent::startController() {
                                          DelayModel(delay));
   std::vector<std::pair<int, VehicleState>> starts;
   for (const auto& u : mission_.uavs) starts.emplace_back(u.id, u.initial);
-  core_->setFleetStarts(std::move(starts));
+  core_->setFleetStart(std::make_shared<FleetStart>(std::move(starts), mission_.controller));
   reference_ = std::make_unique<ReferenceTrajectory>(mission_.reference);
   spdlog::info("mission {} ({}): {} UAVs, {} steps of {} s, {} clock{}, plans {}, delay d {}..{} drop {} seed {}",
                mission_.run.mission_id, mission_.scenario, mission_.uavs.size(), mission_.steps,

@@ -9,10 +9,12 @@ std::vector<std::unique_ptr<UavAgentCore>> makeUavs(const Scenario& scenario,
   std::vector<std::unique_ptr<UavAgentCore>> uavs;
   std::vector<std::pair<int, VehicleState>> starts;
   for (const UavSpec& u : scenario.uavs) starts.emplace_back(u.id, u.initial);
+  // One start plan for all: every UAV would make the same.
+  const auto fleet = std::make_shared<FleetStart>(std::move(starts), scenario.controller);
   for (const UavSpec& u : scenario.uavs) {
     uavs.push_back(std::make_unique<UavAgentCore>(u.id, u.offset, u.initial, scenario.controller,
                                                   DelayModel(delay)));
-    uavs.back()->setFleetStarts(starts);
+    uavs.back()->setFleetStart(fleet);
   }
   return uavs;
 }

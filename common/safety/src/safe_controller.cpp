@@ -126,13 +126,17 @@ void SafeFormationController::setStartManoeuvre(const EscapeManoeuvre& m, double
   start_until_ = handover_step;
 }
 
+InputVector SafeFormationController::startCommandAt(int s, const InputVector& previous) const {
+  // The start manoeuvre's command for step k+s after `previous`, as the start-feasibility test
+  // flies it.
+  return escapeManoeuvreCommand(start_, params_, start_v_target_mps_,
+                                static_cast<int>(problem_.step) + s, previous);
+}
+
 InputSequence SafeFormationController::startCommands(int steps) const {
-  // The start manoeuvre's commands from this step's, as the start-feasibility test flies it.
   InputSequence plan{};
   InputVector cmd = last_command_;
-  for (int s = 0; s < steps; ++s)
-    plan[s] = cmd = escapeManoeuvreCommand(start_, params_, start_v_target_mps_,
-                                           static_cast<int>(problem_.step) + s, cmd);
+  for (int s = 0; s < steps; ++s) plan[s] = cmd = startCommandAt(s, cmd);
   return plan;
 }
 
@@ -186,8 +190,7 @@ void SafeFormationController::planPositions(const StateVector& state, const Inpu
     InputVector cmd = last_command_;
     lookahead_[0] = state;
     for (int s = 0; s < plan_length; ++s) {
-      cmd = escapeManoeuvreCommand(start_, params_, start_v_target_mps_,
-                                   static_cast<int>(problem_.step) + s, cmd);
+      cmd = startCommandAt(s, cmd);
       lookahead_[s + 1] = solver_.model().step(lookahead_[s], cmd, params_.dt_s,
                                                params_.solver.model_substeps);
     }

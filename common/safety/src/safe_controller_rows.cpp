@@ -212,6 +212,7 @@ void SafeFormationController::groupNearObstacles(const std::vector<Obstacle>& ob
 
 namespace {
 constexpr double kCommitEscape_m = 50;  // clearance below which the committed plan escapes
+static_assert(kMovingEscapes == kNumEscapes, "chooseMovingEscape picks among every escape");
 }  // namespace
 
 int SafeFormationController::chooseGroupEscape(const std::vector<Obstacle>& obstacles,
@@ -311,13 +312,11 @@ void SafeFormationController::addEscapeRows(const std::vector<Obstacle>& obstacl
   const bool disc = L_esc > N && !ob.moving() && e < 2;
   const bool end_binds = disc && near.end_m[e] < end_reach;
   if (near.slack_m[e] >= 0 && !end_binds) return;  // cannot bind
-  if (e < 2 && !near.moving) {
-    if (near.path_m[1 - e] < 0) out_.hemmed = true;
-  } else {
-    bool other_clear = false;  // hemmed: no other escape clears it
-    for (int o = 0; o < turns.num_escapes; ++o) other_clear = other_clear || (o != e && near.path_m[o] >= 0);
-    if (!other_clear) out_.hemmed = true;
-  }
+  // Hemmed: no other escape clears it (of the two slow turns only, by a static obstacle).
+  const int others = e < 2 && !near.moving ? 2 : turns.num_escapes;
+  bool other_clear = false;
+  for (int o = 0; o < others; ++o) other_clear = other_clear || (o != e && near.path_m[o] >= 0);
+  if (!other_clear) out_.hemmed = true;
   const LookaheadKind tail = escapeKind(e);
   for (int s = 1; s <= L; ++s) {
     if (!sampledStep(s, N, L_esc, L)) continue;

@@ -1,6 +1,7 @@
 #include "skein/uav/uav.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include "skein/safety/safe_controller.hpp"
@@ -78,51 +79,65 @@ PlanReceipt UavAgentCore::receivePlan(const NeighbourPlan& plan, std::string* wh
   return PlanReceipt::kAccepted;
 }
 
-void UavAgentCore::setFleetStarts(std::vector<std::pair<int, VehicleState>> starts) {
-  std::sort(starts.begin(), starts.end(),
+FleetStart::FleetStart(std::vector<std::pair<int, VehicleState>> starts,
+                       const ControllerParams& params)
+    : starts_(std::move(starts)), params_(params) {
+  std::sort(starts_.begin(), starts_.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });
-  fleet_starts_ = std::move(starts);
 }
 
-void UavAgentCore::planStartManoeuvre(const std::vector<Obstacle>& obstacles) {
-  // The start-feasibility test's options as the scenario loader's verdict takes them.
+const StartManoeuvres& FleetStart::plan(const std::vector<Obstacle>& map) {
+  const auto same = [](const Obstacle& a, const Obstacle& b) {
+    return a.x_m == b.x_m && a.y_m == b.y_m && a.radius_m == b.radius_m && a.vx_mps == b.vx_mps &&
+           a.vy_mps == b.vy_mps;
+  };
+  if (planned_ && std::equal(map.begin(), map.end(), map_.begin(), map_.end(), same)) return plan_;
   std::vector<VehicleState> states;
-  int me = -1;
-  for (const auto& [id, s] : fleet_starts_) {
-    if (id == id_) me = static_cast<int>(states.size());
-    states.push_back(s);
-  }
-  start_ = me >= 0 ? planStartManoeuvres(states, obstacles, params_, FeasibilityOptions{})
-                   : StartManoeuvres{};
+  states.reserve(starts_.size());
+  for (const auto& [id, s] : starts_) states.push_back(s);
+  // The start-feasibility test's options as the scenario loader's verdict takes them.
+  plan_ = planStartManoeuvres(states, map, params_, FeasibilityOptions{});
+  map_ = map;
+  planned_ = true;
+  return plan_;
+}
+
+void UavAgentCore::takeStartManoeuvre(const std::vector<Obstacle>& obstacles) {
+  const auto& starts = fleet_->starts();
+  const auto mine = std::find_if(starts.begin(), starts.end(),
+                                 [&](const auto& s) { return s.first == id_; });
   auto* safe = dynamic_cast<SafeFormationController*>(controller_.get());
-  if (me < 0 || safe == nullptr) return;
-  if (start_.paths.size() == states.size()) {
+  if (mine == starts.end() || safe == nullptr) return;
+  const std::size_t me = static_cast<std::size_t>(mine - starts.begin());
+  const StartManoeuvres& start = fleet_->plan(obstacles);
+  if (start.paths.size() == starts.size()) {
     // The plans of stamp -1, every UAV's (this one's among its own): the start manoeuvres as
     // committed before step 0, so the planes of step 0 are drawn between trajectories the
     // separation apart rather than between first plans made blind of each other.
     const int L = params_.planLength();
-    for (std::size_t u = 0; u < states.size(); ++u) {
+    for (std::size_t u = 0; u < starts.size(); ++u) {
       NeighbourPlan p;
-      p.id = fleet_starts_[u].first;
+      p.id = starts[u].first;
       p.step = -1;
       p.plan_length = L;
-      const VehicleState& s = states[u];
-      const Position back(std::sin(s.heading_rad), std::cos(s.heading_rad));
-      p.positions[0] = start_.paths[u][0] - s.speed_mps * params_.dt_s * back;  // at t = -dt_s
-      for (int q = 1; q <= L; ++q) p.positions[q] = start_.paths[u][static_cast<std::size_t>(q - 1)];
-      if (static_cast<int>(u) == me) own_plans_.insert(p);
+      const VehicleState& s = starts[u].second;
+      const Position forward(std::sin(s.heading_rad), std::cos(s.heading_rad));
+      p.positions[0] = start.paths[u][0] - s.speed_mps * params_.dt_s * forward;  // at t = -dt_s
+      for (int q = 1; q <= L; ++q) p.positions[q] = start.paths[u][static_cast<std::size_t>(q - 1)];
+      if (u == me) own_plans_.insert(p);
       else store_.insert(p);
     }
   }
-  if (!start_.found) return;
-  const EscapeManoeuvre& m = escapeFamily()[static_cast<std::size_t>(start_.manoeuvre[me])];
-  const VehicleState& s0 = states[static_cast<std::size_t>(me)];
-  safe->setStartManoeuvre(m, escapeSpeedTarget(m, params_.bounds, s0.speed_mps), start_.handover_step);
+  start_manoeuvre_ = start.found;
+  if (!start.found) return;
+  const EscapeManoeuvre& m = escapeFamily()[static_cast<std::size_t>(start.manoeuvre[me])];
+  safe->setStartManoeuvre(m, escapeSpeedTarget(m, params_.bounds, mine->second.speed_mps),
+                          start.handover_step);
 }
 
 const StepRecord& UavAgentCore::step(std::int64_t k, const std::vector<ReferencePoint>& window,
                                      const std::vector<Obstacle>& obstacles) {
-  if (k == 0 && !fleet_starts_.empty()) planStartManoeuvre(obstacles);
+  if (k == 0 && fleet_) takeStartManoeuvre(obstacles);
   gatherNeighbours(k);
   const ControlOutput& out = controller_->update(
       k, state_, window, obstacles, views_.data(), static_cast<int>(views_.size()),

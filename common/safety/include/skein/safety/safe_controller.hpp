@@ -105,6 +105,7 @@ class SafeFormationController : public FormationController {
   double start_v_target_mps_ = 0;
   std::int64_t start_until_ = 0;
   bool inStartManoeuvre() const { return problem_.step < start_until_; }
+  InputVector startCommandAt(int s, const InputVector& previous) const;
   InputSequence startCommands(int steps) const;
 };
 

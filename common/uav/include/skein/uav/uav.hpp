@@ -58,6 +58,25 @@ struct UavCounters {
   std::int64_t neighbours_considered = 0;
 };
 
+// The fleet's start manoeuvres (start_manoeuvre.hpp): its initial states (the mission's, every
+// UAV's) in ascending id, planned once per map. The cores of one process (skein-sim) share one,
+// so the plan is made once rather than once per UAV; each agent has its own, and plans the same
+// from the same data.
+class FleetStart {
+ public:
+  FleetStart(std::vector<std::pair<int, VehicleState>> starts, const ControllerParams& params);
+  const std::vector<std::pair<int, VehicleState>>& starts() const { return starts_; }
+  // The plan for the map of step 0 (made on the first call with that map).
+  const StartManoeuvres& plan(const std::vector<Obstacle>& map);
+
+ private:
+  std::vector<std::pair<int, VehicleState>> starts_;
+  ControllerParams params_;
+  bool planned_ = false;
+  std::vector<Obstacle> map_;  // the map the plan was made with
+  StartManoeuvres plan_;
+};
+
 class UavAgentCore {
  public:
   UavAgentCore(int id, FormationOffset slot, const VehicleState& initial,
@@ -80,11 +99,9 @@ class UavAgentCore {
   // agent is known (its neighbours' plans, its warm start).
   void resume(const StepRecord& last, const NeighbourPlan& last_plan, std::int64_t k);
 
-  // The whole fleet's initial states (the mission's, every UAV's, this one's too) for the start
-  // manoeuvres (start_manoeuvre.hpp), planned at step 0 with the map of that step. Every UAV
-  // plans the same from the same data: the states are taken in ascending id.
-  void setFleetStarts(std::vector<std::pair<int, VehicleState>> starts);
-  bool startManoeuvre() const { return start_.found; }  // flying one from step 0
+  // The fleet whose start manoeuvres this UAV takes at step 0, with the map of that step.
+  void setFleetStart(std::shared_ptr<FleetStart> fleet) { fleet_ = std::move(fleet); }
+  bool startManoeuvre() const { return start_manoeuvre_; }  // flying one from step 0
 
   const NeighbourPlan& plan() const { return plan_; }  // published after step()
   VehicleState state() const { return VehicleState::fromVector(state_); }
@@ -117,9 +134,9 @@ class UavAgentCore {
   std::vector<NeighbourView> views_;
   std::vector<PriorityKey> out_of_range_;
   bool filter_ = true;
-  std::vector<std::pair<int, VehicleState>> fleet_starts_;
-  StartManoeuvres start_;
-  void planStartManoeuvre(const std::vector<Obstacle>& obstacles);
+  std::shared_ptr<FleetStart> fleet_;
+  bool start_manoeuvre_ = false;
+  void takeStartManoeuvre(const std::vector<Obstacle>& obstacles);
   NeighbourPlan plan_;
   StepRecord record_;
   UavCounters counters_;
