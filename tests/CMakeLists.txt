@@ -148,7 +148,7 @@ set_tests_properties(SafetySweep.v_n20_seeds_1_6 PROPERTIES TIMEOUT 900 PROCESSO
 # states pass the start-feasibility test is free of collisions and incursions
 # (--require-safe-feasible, exit 8 otherwise). obstacle_field and moving do not hold yet
 # (docs/campaigns.md) and are measured by deploy/family_campaign.sh, not asserted here.
-foreach(family large_obstacles popup tight_start)
+foreach(family large_obstacles popup tight_start head_on)
   add_test(NAME SafetySweep.${family}_seeds_1_30
            COMMAND skein-sweep --scenario ${PROJECT_SOURCE_DIR}/deploy/scenarios/paper_arrow.yaml
                    --family ${family} --seeds 1..30 --jobs 2 --require-safe-feasible

@@ -251,7 +251,8 @@ void Agent::startController() {
   std::vector<std::pair<int, VehicleState>> starts;
   for (const auto& u : mission_.uavs) starts.emplace_back(u.id, u.initial);
   core_->setFleetStart(std::make_shared<FleetStart>(std::move(starts), mission_.controller));
-  reference_ = std::make_unique<ReferenceTrajectory>(mission_.reference);
+  // Its own formation's reference (the ticks carry group 0's window only).
+  reference_ = std::make_unique<ReferenceTrajectory>(mission_.referenceOf(me_->group));
   spdlog::info("mission {} ({}): {} UAVs, {} steps of {} s, {} clock{}, plans {}, delay d {}..{} drop {} seed {}",
                mission_.run.mission_id, mission_.scenario, mission_.uavs.size(), mission_.steps,
                mission_.controller.dt_s, mission_.run.realtime ? "realtime" : "lockstep",

@@ -240,7 +240,7 @@ void Agent::step(std::int64_t k, const StepInputs& in) {
     if (core_->receivePlan(p, &why) == PlanReceipt::kInvalid) session_.invalid("plan", p.id, why);
   }
   logNotices();
-  if (in.reference)
+  if (in.reference && me_->group == 0)  // the ground station's window is group 0's
     window_ = *in.reference;
   else
     reference_->window(k, mission_.controller.horizon, mission_.controller.dt_s, window_);

@@ -132,6 +132,22 @@ inline std::string paperModeArrow() {
 // Four UAVs that start inside each other's protection zones (2 d_D = 400 m), each pair abreast
 // with its slots swapped, so that they cross to reach them: their plans matter (safe mode's
 // separating planes), and nobody collides.
+// Two formations (groups) of two UAVs head on, their slots 100 m apart as they pass at t = 40 s:
+// group 1's agents fly a reference the ticks do not carry (the mission's group_references).
+inline std::string headOnGroupsScenario() {
+  return "name: head_on_groups\nduration_s: 60\ndt_s: 0.5\nhorizon: 5\nseed: 3\n"
+         "reference: {x_m: 0, y_m: 0, heading_deg: 90, speed_mps: 150}\n"
+         "groups:\n"
+         "  - reference: {x_m: 12000, y_m: 100, heading_deg: 270, speed_mps: 150}\n"
+         "uavs:\n"
+         "  - {id: 1, offset_m: [-250, 0], initial: {x_m: 0, y_m: 250, heading_deg: 90, speed_mps: 150, roll_deg: 0}}\n"
+         "  - {id: 2, offset_m: [250, 0], initial: {x_m: 0, y_m: -250, heading_deg: 90, speed_mps: 150, roll_deg: 0}}\n"
+         "  - {id: 3, group: 1, offset_m: [-250, 0],\n"
+         "     initial: {x_m: 12000, y_m: -150, heading_deg: 270, speed_mps: 150, roll_deg: 0}}\n"
+         "  - {id: 4, group: 1, offset_m: [250, 0],\n"
+         "     initial: {x_m: 12000, y_m: 350, heading_deg: 270, speed_mps: 150, roll_deg: 0}}\n";
+}
+
 inline std::string interactingScenario() {
   return "name: interacting\nduration_s: 60\ndt_s: 0.5\nhorizon: 5\nseed: 3\n"
          "reference: {x_m: 0, y_m: 0, heading_deg: 90, speed_mps: 150}\n"

@@ -286,6 +286,31 @@ TEST(DdsConvert, InvalidSamplesAreRejectedNamingTheField) {
   EXPECT_NE(fromObstacleMap(map, obstacles).find("obstacles[0].radius_m"), std::string::npos);
 }
 
+// A second formation's reference and each UAV's group travel; a group the mission does not
+// define is refused naming the field.
+TEST(DdsConvert, FormationGroupsTravelAndAnUndefinedGroupIsRefused) {
+  Scenario sc = paperArrow();
+  ReferenceDefinition b = sc.reference;
+  b.x_m = 20000.0 / 3.0;
+  b.heading_rad = -M_PI / 2;
+  sc.group_references.push_back(b);
+  sc.uavs[2].group = 1;
+  msg::Mission m = wire<msg::MissionPubSubType>(toMission(sc, settings()));
+  MissionInfo info;
+  ASSERT_EQ(fromMission(m, info), "");
+  ASSERT_EQ(info.group_references.size(), 1u);
+  EXPECT_TRUE(sameBits(info.referenceOf(1).x_m, b.x_m));
+  EXPECT_TRUE(sameBits(info.referenceOf(1).heading_rad, b.heading_rad));
+  ASSERT_EQ(info.referenceOf(1).turns.size(), b.turns.size());
+  EXPECT_EQ(info.uavs[2].group, 1);
+  EXPECT_EQ(info.uavs[1].group, 0);
+  m.uavs()[3].group(2);
+  EXPECT_NE(fromMission(m, info).find("uavs[3].group"), std::string::npos) << fromMission(m, info);
+  m = toMission(sc, settings());
+  m.group_references()[0].speed_mps(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_NE(fromMission(m, info).find("group_references[0].speed_mps"), std::string::npos);
+}
+
 TEST(DdsConvert, ScenarioBeyondTheIdlBoundsIsRefused) {
   Scenario sc = paperArrow();
   while (sc.uavs.size() <= 128) {

@@ -134,6 +134,31 @@ TEST_F(DdsRun, LockstepInteractingUavsMatchSkeinSim) {
   }
 }
 
+// Two formations head on (the head_on family's shape): each agent flies its own group's reference
+// (group 1's from the mission, not the ticks) and the run is skein-sim's bit for bit.
+TEST_F(DdsRun, LockstepHeadOnGroupsMatchSkeinSim) {
+  const auto scenario = write("head_on.yaml", headOnGroupsScenario()).string();
+  ASSERT_EQ(run({bin("skein-sim"), "--scenario", scenario, "--qos", qos("paper_delay"), "--delay-seed", "5",
+                 "--out", (dir / "sim").string(), "--quiet", "--no-plots"},
+                "sim"),
+            0);
+  ASSERT_EQ(run(ground(36, "dds", {"--spawn", "--quiet", "--qos", qos("paper_delay"), "--delay-seed", "5"},
+                       scenario),
+                "ground"),
+            0);
+  const Log sim = readLog(dir / "sim/log.csv"), dds = readLog(dir / "dds/log.csv");
+  ASSERT_EQ(sim.size(), 4u * 120u);
+  EXPECT_EQ(bitwiseDifferences(sim, dds), 0);
+  const auto summary = readJsonFile(dir / "dds/summary.json");
+  EXPECT_EQ(summary["collisions"], 0);
+  for (const auto& u : summary["uavs"]) {  // each holds its own slot: formed from the start,
+    EXPECT_EQ(u["formation_time_s"], 0.0) << u["id"];  // leaves it to pass, and comes back
+    EXPECT_GT(u["max_distance_error_after_formation_m"].get<double>(), 1.0) << u["id"];
+    EXPECT_LT(u["final_distance_error_m"].get<double>(), 1.0) << u["id"];
+  }
+  expectExact(readJsonFile(dir / "dds/run_status.json"));
+}
+
 // Lockstep slower than real time: one agent is stopped (SIGSTOP) for 4 s mid-run, longer than the
 // plans' 3 s lifespan (direct plans: those have one). Nothing expires silently: the run is still
 // the simulator's, step by step.

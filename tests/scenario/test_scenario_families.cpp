@@ -44,11 +44,11 @@ double minStartClearance(const Scenario& sc, const Obstacle& o) {
 TEST(ScenarioFamilies, NamesRoundTripAndABadNameIsNamed) {
   for (Family f : allFamilies()) EXPECT_EQ(parseFamily(toString(f)), f);
   try {
-    parseFamily("head_on");
+    parseFamily("head-on");
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("'head_on'"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("tight_start"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'head-on'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("head_on"), std::string::npos) << e.what();
   }
 }
 
@@ -186,6 +186,50 @@ TEST(ScenarioFamilies, TightStartsAre2dDApartInTheSmallestSquareAnyHeading) {
   }
   EXPECT_LT(lo, 30);  // headings all round
   EXPECT_GT(hi, 330);
+}
+
+// Two formations of the base's slots meet head on: group 1's reference passes the base's
+// reference point within 500 m at a time in 40-130 s, flying within 20 deg of the reverse
+// heading; each group starts in its own box, and the file loads back to the same two references.
+TEST(ScenarioFamilies, HeadOnGroupsMeetWithin500mAt40To130sNearlyReversed) {
+  const std::size_t n = arrow().uavs.size();
+  const ReferenceTrajectory a(arrow().reference);
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    const FamilyDraw d = drawFamily(arrow(), Family::kHeadOn, seed);
+    const Scenario& sc = d.scenario;
+    ASSERT_EQ(sc.groups(), 2);
+    ASSERT_EQ(sc.uavs.size(), 2 * n);
+    EXPECT_TRUE(sc.obstacles.empty());
+    const ReferenceTrajectory b(sc.group_references[0]);
+    double closest = INFINITY, t_closest = 0;
+    for (double t = 0; t <= 200; t += 0.05) {
+      const ReferencePoint pa = a.at(t), pb = b.at(t);
+      const double dist = std::hypot(pa.x_m - pb.x_m, pa.y_m - pb.y_m);
+      if (dist < closest) closest = dist, t_closest = t;
+    }
+    EXPECT_LE(closest, 500 + 1);
+    EXPECT_GE(t_closest, 40 - 2);
+    EXPECT_LE(t_closest, 130 + 2);
+    const double rel = std::remainder(b.at(t_closest).heading_rad - a.at(t_closest).heading_rad, 2 * M_PI);
+    EXPECT_GE(std::abs(rel), (180 - 20.1) * M_PI / 180) << "seed " << seed;
+    for (std::size_t i = 0; i < n; ++i) {
+      const UavSpec& u = sc.uavs[n + i];
+      EXPECT_EQ(u.group, 1);
+      EXPECT_EQ(u.id, arrow().uavs.back().id + 1 + static_cast<int>(i));
+      EXPECT_EQ(u.offset.right_m, arrow().uavs[i].offset.right_m);
+      // Started in group 1's box: at most behind_m + half_width_m from its reference start.
+      const ReferenceDefinition& r = sc.group_references[0];
+      EXPECT_LE(std::hypot(u.initial.x_m - r.x_m, u.initial.y_m - r.y_m), 3000 + 2500 + 1);
+    }
+  }
+  const FamilyDraw d = drawFamily(arrow(), Family::kHeadOn, 4);
+  const Scenario back = parseScenario(familyScenarioYaml(arrowText(), kArrow, d), "family.yaml");
+  ASSERT_EQ(back.group_references.size(), 1u);
+  EXPECT_EQ(back.group_references[0].x_m, d.scenario.group_references[0].x_m);
+  EXPECT_EQ(back.group_references[0].heading_rad, d.scenario.group_references[0].heading_rad);
+  ASSERT_EQ(back.uavs.size(), d.scenario.uavs.size());
+  EXPECT_EQ(back.uavs.back().group, 1);
+  EXPECT_EQ(back.uavs.front().group, 0);
 }
 
 TEST(ScenarioFamilies, StaticFamiliesLoadBackAsDrawnAndThePopupMapParses) {

@@ -106,6 +106,31 @@ TEST_F(ScenarioValidation, TwoUavsWithOneIdIsAnError) {
               "key 'uavs[2].id': value '-1': expected an integer >= 0");
 }
 
+// Further formations: `groups` entries each with a reference (read like `reference`), and a
+// UAV's `group` naming one of them; slots of two groups are in two frames, so they may coincide.
+TEST_F(ScenarioValidation, FormationGroupsAreReadAndAGroupOutOfRangeIsNamed) {
+  const std::string groups =
+      "groups:\n  - reference: {x_m: 20000, y_m: 4000, heading_deg: 270, speed_mps: 150}\nuavs:\n";
+  const std::string two = with("uavs:\n", groups);
+  const Scenario sc = parseScenario(with(two, "  - id: 3\n    offset_m: [250, 144]\n",
+                                         "  - id: 3\n    group: 1\n    offset_m: [0, 577]\n"),
+                                    "test.yaml");
+  ASSERT_EQ(sc.groups(), 2);
+  EXPECT_DOUBLE_EQ(sc.referenceOf(1).x_m, 20000);
+  EXPECT_DOUBLE_EQ(sc.referenceOf(1).heading_rad, 3 * kPi / 2);
+  EXPECT_EQ(sc.uavs[2].group, 1);
+  EXPECT_EQ(sc.uavs[0].group, 0);  // the default
+  EXPECT_CONTAINS(errorOf(with(two, "  - id: 3\n", "  - id: 3\n    group: 2\n")),
+                  "key 'uavs[2].group': value '2': expected an integer in [0, 1]");
+  EXPECT_CONTAINS(errorOf(with("  - id: 3\n", "  - id: 3\n    group: 1\n")),
+                  "key 'uavs[2].group': value '1': expected an integer in [0, 0]");
+  EXPECT_CONTAINS(errorOf(with(two, "heading_deg: 270, speed_mps: 150", "heading_deg: 270")),
+                  "missing key 'groups[0].reference.speed_mps'");
+  EXPECT_CONTAINS(errorOf(with(two, "  - reference:", "  - referense:")), "unknown key 'groups[0].referense'");
+  // One group's slots must still be apart.
+  EXPECT_CONTAINS(errorOf(with("offset_m: [250, 144]", "offset_m: [0, 577]")), "key 'uavs[2].offset_m'");
+}
+
 TEST_F(ScenarioValidation, UnknownKeyIsAnError) {
   std::string msg = errorOf(with("obstacles:\n", "obstacels:\n"));
   EXPECT_CONTAINS(msg, "test.yaml: unknown key 'obstacels'");

@@ -63,7 +63,7 @@ const char* const kDescription =
     "drawInitialStates(--seed), at least 2 d_D apart, clear of every obstacle and in no "
     "unavoidable conflict. Every other key of the base is kept.\n"
     "--family NAME instead draws a sweep family's world for --seed from the base (no --uavs): "
-    "large_obstacles, obstacle_field, popup, moving or tight_start (ranges: skein-sweep --help and "
+    "large_obstacles, obstacle_field, popup, moving, tight_start or head_on (ranges: skein-sweep --help and "
     "docs/campaigns.md); its starts are not screened by the start-feasibility test (the loader's "
     "warnings name the conflicts). popup also writes its map update, obstacles_at_STEP.yaml, in the "
     "folder of --out (the current folder with '-'), for skein-sim --obstacles-at STEP:FILE.\n"

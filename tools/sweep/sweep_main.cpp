@@ -100,7 +100,9 @@ const char* kDescription =
     "point within +-1 km, or in a third of the seeds inside the formation's footprint); moving (the "
     "box's starts, the base's obstacles and 1-3 of radius 0.3-1.5 km at 20-100 m/s crossing the path "
     "at 20-150 s within +-2 km of the reference point); tight_start (a square of side 2 d_D "
-    "ceil(sqrt N) 1.2 about the reference start, 2 d_D apart, any heading). No family rejects a start "
+    "ceil(sqrt N) 1.2 about the reference start, 2 d_D apart, any heading); head_on (no obstacles; a "
+    "second formation of the base's slots on a straight reference that meets the base's reference "
+    "point at 40-130 s, 0-500 m aside, within 20 deg of head on). No family rejects a start "
     "by the start-feasibility test: each summary.json carries its verdict (`feasibility`). "
     "Outputs: DIR/sweep.csv (a row per run, written as runs end, sorted by "
     "seed at the end; collisions, incursions, min_separation_m, min_clearance_m are continuous time, "
@@ -127,8 +129,8 @@ void addOptions(CLI::App& app, Options& opt, SeedOptions& seeds) {
                  "Generate each seed's scenario from --scenario: layout v or grid (needs --uavs)");
   app.add_option("--uavs,-n", opt.s.generate_uavs, "With --generate: number of UAVs, 1 to 128");
   app.add_option("--family", opt.s.family,
-                 "Draw each seed's world from --scenario: large_obstacles, obstacle_field, popup, moving "
-                 "or tight_start (see above)");
+                 "Draw each seed's world from --scenario: large_obstacles, obstacle_field, popup, moving, "
+                 "tight_start or head_on (see above)");
   app.add_option("--qos", opt.s.qos_path, "Passed to skein-sim: QoS profile file of the delay model");
   app.add_option("--delay-seed", opt.s.delay_seed, "Passed to skein-sim: seed of the delay model");
   app.add_option("--avoidance", opt.s.avoidance, "Passed to skein-sim: safe or paper (default: the scenario's)")

@@ -63,15 +63,38 @@ void checkMissionFits(const Scenario& sc, const RunSettings& run) {
   if (sc.uavs.empty() || sc.uavs.size() > static_cast<std::size_t>(msg::MAX_UAVS))
     fail("uavs: " + std::to_string(sc.uavs.size()) + " UAVs (the DDS mission holds 1 .. " +
          std::to_string(msg::MAX_UAVS) + ")");
-  if (sc.reference.turns.size() > static_cast<std::size_t>(msg::MAX_TURN_SEGMENTS))
-    fail("reference.turns: " + std::to_string(sc.reference.turns.size()) +
-         " segments (the DDS mission holds at most " + std::to_string(msg::MAX_TURN_SEGMENTS) + ")");
+  for (int g = 0; g < sc.groups(); ++g) {
+    const std::size_t turns = sc.referenceOf(g).turns.size();
+    if (turns > static_cast<std::size_t>(msg::MAX_TURN_SEGMENTS))
+      fail((g == 0 ? std::string("reference") : "groups[" + std::to_string(g - 1) + "].reference") +
+           ".turns: " + std::to_string(turns) + " segments (the DDS mission holds at most " +
+           std::to_string(msg::MAX_TURN_SEGMENTS) + ")");
+  }
+  if (sc.groups() > msg::MAX_GROUPS)
+    fail("groups: " + std::to_string(sc.groups() - 1) + " groups (the DDS mission holds at most " +
+         std::to_string(msg::MAX_GROUPS - 1) + ")");
   if (sc.obstacles.size() > static_cast<std::size_t>(msg::MAX_OBSTACLES))
     fail("obstacles: " + std::to_string(sc.obstacles.size()) +
          " obstacles (the DDS obstacle map holds at most " + std::to_string(msg::MAX_OBSTACLES) + ")");
   if (!sameBits(sc.controller.dt_s, sc.dt_s))
     fail("controller dt_s differs from the top-level dt_s");
   if (run.run_id == 0) throw std::invalid_argument("run_id must not be 0");
+}
+
+msg::ReferenceDefinition toReference(const ReferenceDefinition& r) {
+  msg::ReferenceDefinition ref;
+  ref.x_m(r.x_m);
+  ref.y_m(r.y_m);
+  ref.heading_rad(r.heading_rad);
+  ref.speed_mps(r.speed_mps);
+  for (const TurnSegment& t : r.turns) {
+    msg::TurnSegment s;
+    s.from_s(t.from_s);
+    s.to_s(t.to_s);
+    s.rate_radps(t.rate_radps);
+    ref.turns().push_back(s);
+  }
+  return ref;
 }
 
 }  // namespace
@@ -90,21 +113,12 @@ msg::Mission toMission(const Scenario& sc, const RunSettings& run) {
   m.heartbeat_timeout_s(run.heartbeat_timeout_s);
   m.formation_tolerance_m(sc.formation_tolerance_m);
   m.controller(toController(sc.controller));
-  auto& ref = m.reference();
-  ref.x_m(sc.reference.x_m);
-  ref.y_m(sc.reference.y_m);
-  ref.heading_rad(sc.reference.heading_rad);
-  ref.speed_mps(sc.reference.speed_mps);
-  for (const TurnSegment& t : sc.reference.turns) {
-    msg::TurnSegment s;
-    s.from_s(t.from_s);
-    s.to_s(t.to_s);
-    s.rate_radps(t.rate_radps);
-    ref.turns().push_back(s);
-  }
+  m.reference(toReference(sc.reference));
+  for (const ReferenceDefinition& r : sc.group_references) m.group_references().push_back(toReference(r));
   for (const UavSpec& u : sc.uavs) {
     msg::UavSlot s;
     s.id(u.id);
+    s.group(u.group);
     s.right_m(u.offset.right_m);
     s.forward_m(u.offset.forward_m);
     s.initial(toState(u.initial));
@@ -158,17 +172,16 @@ void checkControllerEnums(Check& c, const msg::Mission& m) {
          "0 (SLSQP), 1 (IPOPT) or 2 (libnlopt SLSQP)");
 }
 
-void checkReference(Check& c, const msg::Mission& m) {
-  const auto& ref = m.reference();
-  c.coordinate("reference.x_m", ref.x_m());
-  c.coordinate("reference.y_m", ref.y_m());
+void checkReference(Check& c, const msg::ReferenceDefinition& ref, const std::string& name) {
+  c.coordinate(name + ".x_m", ref.x_m());
+  c.coordinate(name + ".y_m", ref.y_m());
   c.that(std::isfinite(ref.heading_rad()) && std::abs(ref.heading_rad()) <= 1e3,
-         "reference.heading_rad", ref.heading_rad(), "finite, |.| <= 1000 rad");
-  c.speed("reference.speed_mps", ref.speed_mps());
-  c.size("reference.turns", ref.turns().size(), msg::MAX_TURN_SEGMENTS);
+         name + ".heading_rad", ref.heading_rad(), "finite, |.| <= 1000 rad");
+  c.speed(name + ".speed_mps", ref.speed_mps());
+  c.size(name + ".turns", ref.turns().size(), msg::MAX_TURN_SEGMENTS);
   for (std::size_t i = 0; c.ok() && i < ref.turns().size(); ++i) {
     const auto& t = ref.turns()[i];
-    const std::string key = "reference.turns[" + std::to_string(i) + "]";
+    const std::string key = name + ".turns[" + std::to_string(i) + "]";
     c.that(std::isfinite(t.from_s()) && t.from_s() >= 0, key + ".from_s", t.from_s(), "finite, >= 0");
     c.that(std::isfinite(t.to_s()) && t.to_s() > t.from_s(), key + ".to_s", t.to_s(), "finite, > from_s");
     c.that(std::isfinite(t.rate_radps()) && std::abs(t.rate_radps()) <= 10, key + ".rate_radps",
@@ -185,6 +198,8 @@ void checkUavs(Check& c, const msg::Mission& m) {
     const std::string key = "uavs[" + std::to_string(i) + "]";
     c.that(u.id() >= 0, key + ".id", u.id(), ">= 0");
     c.that(ids.insert(u.id()).second, key + ".id", u.id(), "unique");
+    c.that(u.group() >= 0 && u.group() <= static_cast<std::int32_t>(m.group_references().size()),
+           key + ".group", u.group(), "in [0, group_references length]");
     c.that(std::isfinite(u.right_m()) && std::abs(u.right_m()) <= 1e6, key + ".right_m", u.right_m(),
            "finite, |.| <= 1e6 m");
     c.that(std::isfinite(u.forward_m()) && std::abs(u.forward_m()) <= 1e6, key + ".forward_m",
@@ -224,8 +239,7 @@ RunSettings runOf(const msg::Mission& m) {
   return r;
 }
 
-ReferenceDefinition referenceOf(const msg::Mission& m) {
-  const auto& ref = m.reference();
+ReferenceDefinition referenceOf(const msg::ReferenceDefinition& ref) {
   ReferenceDefinition r;
   r.x_m = ref.x_m();
   r.y_m = ref.y_m();
@@ -240,6 +254,7 @@ std::vector<UavSpec> uavsOf(const msg::Mission& m) {
   for (const auto& u : m.uavs()) {
     UavSpec s;
     s.id = u.id();
+    s.group = u.group();
     s.offset.right_m = u.right_m();
     s.offset.forward_m = u.forward_m();
     s.initial = fromState(u.initial());
@@ -259,7 +274,10 @@ std::string fromMission(const msg::Mission& m, MissionInfo& out) {
     const std::string bad = validate(params);
     if (!bad.empty()) return "mission.controller: " + bad;
   }
-  checkReference(c, m);
+  checkReference(c, m.reference(), "reference");
+  c.size("group_references", m.group_references().size(), msg::MAX_GROUPS - 1);
+  for (std::size_t g = 0; c.ok() && g < m.group_references().size(); ++g)
+    checkReference(c, m.group_references()[g], "group_references[" + std::to_string(g) + "]");
   checkUavs(c, m);
   checkDelay(c, m);
   if (!c.ok()) return c.error();
@@ -270,7 +288,8 @@ std::string fromMission(const msg::Mission& m, MissionInfo& out) {
   info.steps = m.steps();
   info.formation_tolerance_m = m.formation_tolerance_m();
   info.controller = params;
-  info.reference = referenceOf(m);
+  info.reference = referenceOf(m.reference());
+  for (const auto& r : m.group_references()) info.group_references.push_back(referenceOf(r));
   info.uavs = uavsOf(m);
   out = std::move(info);
   return {};

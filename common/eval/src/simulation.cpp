@@ -22,18 +22,23 @@ std::vector<std::unique_ptr<UavAgentCore>> makeUavs(const Scenario& scenario,
 InProcessSimulation::InProcessSimulation(const Scenario& scenario, const DelayModelParams& delay,
                                          std::vector<ObstacleUpdate> obstacle_updates)
     : scenario_(scenario),
-      reference_(scenario.reference),
       obstacles_(scenario.obstacles, std::move(obstacle_updates)),
       uavs_(makeUavs(scenario, delay)),
       steps_(scenario.steps()) {
   records_.reserve(static_cast<std::size_t>(steps_) * uavs_.size());
+  for (int g = 0; g < scenario.groups(); ++g) references_.emplace_back(scenario.referenceOf(g));
+  windows_.resize(references_.size());
 }
 
 void InProcessSimulation::step() {
   if (done()) return;
-  reference_.window(k_, scenario_.controller.horizon, scenario_.dt_s, window_);
+  for (std::size_t g = 0; g < references_.size(); ++g)
+    references_[g].window(k_, scenario_.controller.horizon, scenario_.dt_s, windows_[g]);
   // Every UAV solves step k from plans stamped k-1 or older, as they would in parallel...
-  for (auto& uav : uavs_) records_.push_back(uav->step(k_, window_, obstacles_.at(k_)));
+  for (std::size_t i = 0; i < uavs_.size(); ++i) {
+    const auto& window = windows_[static_cast<std::size_t>(scenario_.uavs[i].group)];
+    records_.push_back(uavs_[i]->step(k_, window, obstacles_.at(k_)));
+  }
   // ...then the plans of step k reach everybody (each receiver's delay model decides the rest).
   for (auto& sender : uavs_)
     for (auto& receiver : uavs_)

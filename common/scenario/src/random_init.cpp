@@ -25,10 +25,9 @@ using uniform_draw::uniform;
 // two straight ways to the slots cross, so form-up does not start with head-on conflicts that
 // a 400 m protection zone (2 d_D) cannot resolve at 200 m/s.
 void assignToSlots(const Scenario& scenario, std::vector<VehicleState>& states) {
-  ReferenceTrajectory ref(scenario.reference);
-  const ReferencePoint start = ref.at(0.0);
-  std::vector<Position> slots;
-  for (const UavSpec& u : scenario.uavs) slots.push_back(slotPosition(start, u.offset));
+  std::vector<Position> slots;  // each in its group's frame at t = 0
+  for (const UavSpec& u : scenario.uavs)
+    slots.push_back(slotPosition(ReferenceTrajectory(scenario.referenceOf(u.group)).at(0.0), u.offset));
   auto d2 = [&](std::size_t state, std::size_t slot) {
     return (Position(states[state].x_m, states[state].y_m) - slots[slot]).squaredNorm();
   };
@@ -36,7 +35,8 @@ void assignToSlots(const Scenario& scenario, std::vector<VehicleState>& states) 
     improved = false;
     for (std::size_t i = 0; i < states.size(); ++i)
       for (std::size_t j = i + 1; j < states.size(); ++j)
-        if (d2(j, i) + d2(i, j) < d2(i, i) + d2(j, j) - 1e-6) {
+        if (scenario.uavs[i].group == scenario.uavs[j].group &&  // a state drawn in its group's box
+            d2(j, i) + d2(i, j) < d2(i, i) + d2(j, j) - 1e-6) {
           std::swap(states[i], states[j]);
           improved = true;
         }
@@ -45,11 +45,12 @@ void assignToSlots(const Scenario& scenario, std::vector<VehicleState>& states) 
 
 namespace {
 
-// One attempt's candidate. Always four draws, in this order, so a seed gives one sequence.
-VehicleState drawCandidate(const Scenario& scenario, std::mt19937_64& rng) {
+// One attempt's candidate, in the box about `ref`'s start (the UAV's group's). Always four
+// draws, in this order, so a seed gives one sequence.
+VehicleState drawCandidate(const Scenario& scenario, const ReferenceDefinition& ref,
+                           std::mt19937_64& rng) {
   const RandomInitParams& ri = scenario.random_init;
   const InputBounds& b = scenario.controller.bounds;
-  const ReferenceDefinition& ref = scenario.reference;
   const double fx = std::sin(ref.heading_rad), fy = std::cos(ref.heading_rad);  // forward
   const double rx = std::cos(ref.heading_rad), ry = -std::sin(ref.heading_rad);  // right
   const double spread = degToRad(ri.heading_spread_deg);
@@ -130,7 +131,7 @@ std::vector<VehicleState> drawInitialStates(const Scenario& scenario, std::uint6
   for (std::size_t i = 0; i < scenario.uavs.size(); ++i) {
     bool placed = false;
     for (int attempt = 0; attempt < ri.max_attempts && !placed; ++attempt) {
-      const VehicleState s = drawCandidate(scenario, rng);
+      const VehicleState s = drawCandidate(scenario, scenario.referenceOf(scenario.uavs[i].group), rng);
       bool ok = passesCheapChecks(scenario, s, out, min_sep, st);
       // Last, as it is the costly one: no unavoidable conflict with an obstacle or with a UAV
       // placed before (a candidate that fails is redrawn, from the same sequence of draws).

@@ -20,6 +20,7 @@
 
 #include "skein/controller/params_table.hpp"
 #include "skein/scenario/scenario_ranges.hpp"
+#include "scenario_reference.hpp"
 #include "scenario_uavs.hpp"
 #include "skein/scenario/yaml_fields.hpp"
 
@@ -146,54 +147,6 @@ void parseController(const MapView& top, ControllerParams& c) {
   }
   checkFloors(ctx, written, c);
 }
-void parseReference(const MapView& top, const ControllerParams& c, ReferenceDefinition& ref) {
-  const Ctx& ctx = top.ctx();
-  const MapView m = top.map("reference", {"x_m", "y_m", "heading_deg", "speed_mps", "turns"});
-  ref.x_m = m.number("x_m", scenarioRange("reference.x_m"));
-  ref.y_m = m.number("y_m", scenarioRange("reference.y_m"));
-  ref.heading_rad = m.degrees("heading_deg", scenarioRange("reference.heading_deg"));
-  ref.speed_mps = m.number("speed_mps", scenarioRange("reference.speed_mps"));
-  if (ref.speed_mps < c.bounds.speed_min_mps || ref.speed_mps > c.bounds.speed_max_mps) {
-    ctx.bad(m.require("speed_mps"),
-            Range::closed(c.bounds.speed_min_mps, c.bounds.speed_max_mps).describe("a number") +
-                " (the controller's speed bounds)");
-  }
-
-  struct Turn {
-    TurnSegment seg;
-    std::string path;
-    Field from;
-  };
-  std::vector<Turn> turns;
-  ref.turns.clear();
-  if (const Field* tf = m.find("turns")) {
-    for (const Field& el : parseList(ctx, *tf, true)) {
-      const MapView t(ctx, el, {"from_s", "to_s", "rate_radps"}, false);
-      TurnSegment s;
-      s.from_s = t.number("from_s", scenarioRange("reference.turns[].from_s"));
-      Range to_range = scenarioRange("reference.turns[].to_s");
-      to_range.lo = s.from_s;
-      to_range.lo_open = true;
-      to_range.lo_name = "from_s";
-      s.to_s = t.number("to_s", to_range);
-      s.rate_radps = t.number("rate_radps", scenarioRange("reference.turns[].rate_radps"));
-      turns.push_back({s, el.path, t.require("from_s")});
-    }
-  }
-  // Segments are (from, to]; they may touch but not overlap. Stored in time order.
-  std::stable_sort(turns.begin(), turns.end(),
-                   [](const Turn& a, const Turn& b) { return a.seg.from_s < b.seg.from_s; });
-  for (std::size_t i = 1; i < turns.size(); ++i) {
-    const Turn& prev = turns[i - 1];
-    const Turn& cur = turns[i];
-    if (cur.seg.from_s < prev.seg.to_s) {
-      ctx.bad(cur.from, "expected turns that do not overlap: (" + fmt(cur.seg.from_s) + ", " +
-                            fmt(cur.seg.to_s) + "] overlaps " + prev.path + " (" +
-                            fmt(prev.seg.from_s) + ", " + fmt(prev.seg.to_s) + "]");
-    }
-  }
-  for (const Turn& t : turns) ref.turns.push_back(t.seg);
-}
 
 }  // namespace
 
@@ -305,9 +258,9 @@ Scenario parseDocument(const Ctx& ctx, const YAML::Node& root) {
   const std::string invalid = validate(sc.controller);
   if (!invalid.empty()) ctx.fail(invalid);  // "key: value: expected ..." from params.cpp
 
-  parseReference(top, sc.controller, sc.reference);
+  scenario_reference::parseReferences(top, sc.controller, sc);
   parseObstacles(top, sc.obstacles);
-  scenario_uavs::parseUavs(top, sc.controller, sc.obstacles, sc.uavs);
+  scenario_uavs::parseUavs(top, sc.controller, sc.obstacles, sc.groups(), sc.uavs);
   if (whole * static_cast<double>(sc.uavs.size()) > kMaxUavSteps) {
     ctx.bad(top.require("duration_s"),
             "expected at most " + fmt(kMaxUavSteps) + " UAV-steps in a run: " + fmt(whole) +
@@ -328,7 +281,7 @@ Scenario parseDocument(const Ctx& ctx, const YAML::Node& root) {
 const std::vector<std::string>& yaml_fields::scenarioKeys() {
   static const std::vector<std::string> keys = {
       "name",      "duration_s", "dt_s",  "horizon", "seed", "reference", "uavs", "obstacles",
-      "delay",     "formation_tolerance_m", "formation_hold_s", "random_init", "controller"};
+      "groups", "delay", "formation_tolerance_m", "formation_hold_s", "random_init", "controller"};
   return keys;
 }
 

@@ -21,6 +21,7 @@ YAML::Node uavNodes(const Scenario& sc, const std::vector<VehicleState>& init) {
     const VehicleState& st = init[i];
     YAML::Node n;
     n["id"] = u.id;
+    if (u.group != 0) n["group"] = u.group;  // only then: a one-formation file reads as always
     YAML::Node off(YAML::NodeType::Sequence);
     off.push_back(scalar(rounded(u.offset.right_m, 0.1)));
     off.push_back(scalar(rounded(u.offset.forward_m, 0.1)));
@@ -56,9 +57,40 @@ YAML::Node obstacleNodes(const std::vector<Obstacle>& obstacles) {
   return out;
 }
 
+// A reference section as the loader reads it (heading to 0.1 deg: draw it so rounded).
+YAML::Node referenceNode(const ReferenceDefinition& r) {
+  YAML::Node n;
+  n["x_m"] = scalar(rounded(r.x_m, 0.1));
+  n["y_m"] = scalar(rounded(r.y_m, 0.1));
+  n["heading_deg"] = scalar(rounded(radToDeg(r.heading_rad), 0.1));
+  n["speed_mps"] = scalar(rounded(r.speed_mps, 0.1));
+  YAML::Node turns(YAML::NodeType::Sequence);
+  for (const TurnSegment& t : r.turns) {
+    YAML::Node tn;
+    tn["from_s"] = scalar(rounded(t.from_s, 0.1));
+    tn["to_s"] = scalar(rounded(t.to_s, 0.1));
+    tn["rate_radps"] = scalar(rounded(t.rate_radps, 1e-6));
+    tn.SetStyle(YAML::EmitterStyle::Flow);
+    turns.push_back(tn);
+  }
+  if (!r.turns.empty()) n["turns"] = turns;
+  return n;
+}
+
+YAML::Node groupNodes(const Scenario& sc) {
+  YAML::Node out(YAML::NodeType::Sequence);
+  for (const ReferenceDefinition& r : sc.group_references) {
+    YAML::Node g;
+    g["reference"] = referenceNode(r);
+    out.push_back(g);
+  }
+  return out;
+}
+
 }  // namespace
 
-// The base's keys in the base's order, verbatim, but for these four.
+// The base's keys in the base's order, verbatim, but for these four (and `groups`, written
+// after `reference` when the scenario has further formations).
 std::string mergedYaml(const std::string& base_yaml, const Scenario& sc,
                        const std::vector<VehicleState>& init) {
   const YAML::Node root = YAML::Load(base_yaml);
@@ -79,7 +111,9 @@ std::string mergedYaml(const std::string& base_yaml, const Scenario& sc,
     else if (key == "uavs") out["uavs"] = uavs;
     else if (key == "obstacles") { out["obstacles"] = obstacles; has_obstacles = true; }
     else if (key == "random_init") { out["random_init"] = box; has_box = true; }
+    else if (key == "groups") continue;  // the scenario's own, below
     else out[key] = YAML::Clone(kv.second);
+    if (key == "reference" && !sc.group_references.empty()) out["groups"] = groupNodes(sc);
   }
   if (!has_obstacles && !sc.obstacles.empty()) out["obstacles"] = obstacles;
   if (!has_box) out["random_init"] = box;

@@ -32,7 +32,8 @@ constexpr NamedFamily kFamilies[] = {{Family::kLargeObstacles, "large_obstacles"
                                      {Family::kObstacleField, "obstacle_field"},
                                      {Family::kPopup, "popup"},
                                      {Family::kMoving, "moving"},
-                                     {Family::kTightStart, "tight_start"}};
+                                     {Family::kTightStart, "tight_start"},
+                                     {Family::kHeadOn, "head_on"}};
 
 [[noreturn]] void cannotDraw(const FamilyDraw& d, const std::string& what) {
   throw ScenarioError(d.scenario.source_file + ": family " + toString(d.family) + ", seed " +
@@ -253,11 +254,53 @@ void drawTightStart(FamilyDraw& d, std::mt19937_64& rng) {
                     rounded(min_sep, 0.1) + " m (2 d_D) apart, any heading");
 }
 
+// A second formation, the base's slots about a straight reference that meets the base's
+// reference point head on: at t_c it passes within `lateral` of it, on a heading off the
+// reverse of the base's there by `off`. Ids follow the base's.
+void drawHeadOn(FamilyDraw& d, std::mt19937_64& rng) {
+  Scenario& sc = d.scenario;
+  sc.obstacles.clear();  // the family is of traffic: each reference clear to fly
+  const double t_c = uniform(rng, 40, 130);
+  const double off_deg = uniform(rng, -20, 20);
+  const double lateral = uniform(rng, -500, 500);
+  const PathPoint meet = referenceAt(sc, t_c);
+  const double psi_a = std::atan2(meet.forward.x(), meet.forward.y());
+  // Rounded as the file writes it (0.1 deg, 0.1 m), so that the file loads to this reference.
+  const double heading_deg =
+      std::round(std::fmod(radToDeg(psi_a) + 180 + off_deg + 360, 360) * 10) / 10;
+  ReferenceDefinition b;
+  b.heading_rad = degToRad(heading_deg);
+  b.speed_mps = sc.reference.speed_mps;
+  const Position fb(std::sin(b.heading_rad), std::cos(b.heading_rad));
+  const Position start = meet.p + lateral * meet.right - b.speed_mps * t_c * fb;
+  b.x_m = std::round(start.x() * 10) / 10;
+  b.y_m = std::round(start.y() * 10) / 10;
+  sc.group_references = {b};
+  int next_id = 0;
+  for (const UavSpec& u : sc.uavs) next_id = std::max(next_id, u.id + 1);
+  const std::size_t n = sc.uavs.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    UavSpec u = sc.uavs[i];
+    u.id = next_id + static_cast<int>(i);
+    u.group = 1;
+    sc.uavs.push_back(u);
+  }
+  drawBoxStarts(d, {});
+  d.notes.push_back("group 1: uavs " + std::to_string(next_id) + ".." +
+                    std::to_string(next_id + static_cast<int>(n) - 1) +
+                    " in the base's slots about a straight reference from (" + rounded(b.x_m, 0.1) +
+                    ", " + rounded(b.y_m, 0.1) + ") m at heading " + rounded(heading_deg, 0.1) +
+                    " deg, meeting the base's reference point at t = " + rounded(t_c, 0.1) + " s, " +
+                    rounded(lateral, 0.1) + " m to its right, " + rounded(off_deg, 0.1) +
+                    " deg off head-on; no obstacles");
+}
+
 }  // namespace
 
 const std::vector<Family>& allFamilies() {
   static const std::vector<Family> all = {Family::kLargeObstacles, Family::kObstacleField,
-                                          Family::kPopup, Family::kMoving, Family::kTightStart};
+                                          Family::kPopup,          Family::kMoving,
+                                          Family::kTightStart,     Family::kHeadOn};
   return all;
 }
 
@@ -294,6 +337,7 @@ FamilyDraw drawFamily(const Scenario& base, Family family, std::uint64_t seed) {
     case Family::kPopup: drawPopup(d, rng); break;
     case Family::kMoving: drawMoving(d, rng); break;
     case Family::kTightStart: drawTightStart(d, rng); break;
+    case Family::kHeadOn: drawHeadOn(d, rng); break;
   }
   return d;
 }

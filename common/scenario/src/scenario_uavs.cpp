@@ -74,7 +74,7 @@ void checkPairs(const Ctx& ctx, const ControllerParams& c, const std::vector<Uav
                                ") and UAV " + std::to_string(a.id) + " (" + written[i].path + ")";
       const double slots_m =
           std::hypot(a.offset.right_m - b.offset.right_m, a.offset.forward_m - b.offset.forward_m);
-      if (slots_m < min_m) {
+      if (a.group == b.group && slots_m < min_m) {  // slots of two groups are in two frames
         ctx.bad(written[j].offset, "expected a slot at least" + rule + " from every other slot: " +
                                        pair + " have slots " + fmt(slots_m) + " m apart");
       }
@@ -91,7 +91,7 @@ void checkPairs(const Ctx& ctx, const ControllerParams& c, const std::vector<Uav
 }  // namespace
 
 void parseUavs(const MapView& top, const ControllerParams& c,
-               const std::vector<Obstacle>& obstacles, std::vector<UavSpec>& out) {
+               const std::vector<Obstacle>& obstacles, int groups, std::vector<UavSpec>& out) {
   const Ctx& ctx = top.ctx();
   const Field& lf = top.require("uavs");
   const std::vector<Field> list = parseList(ctx, lf, false);
@@ -102,7 +102,7 @@ void parseUavs(const MapView& top, const ControllerParams& c,
   std::vector<Written> written;
   std::map<int, std::string> ids;  // id -> path of the UAV that has it
   for (const Field& el : list) {
-    const MapView u(ctx, el, {"id", "offset_m", "initial"}, false);
+    const MapView u(ctx, el, {"id", "group", "offset_m", "initial"}, false);
     UavSpec spec;
     spec.id = u.integer("id", scenarioRange("uavs[].id"));
     const auto seen = ids.find(spec.id);
@@ -112,6 +112,9 @@ void parseUavs(const MapView& top, const ControllerParams& c,
                                    el.path + ")");
     }
     ids.emplace(spec.id, el.path);
+    Range group_range = scenarioRange("uavs[].group");
+    group_range.hi = groups - 1;  // 0 and one per entry of `groups`
+    u.integer("group", spec.group, group_range);
     parseOffset(ctx, u, spec);
     parseInitial(ctx, u, c, obstacles, spec.initial);
     out.push_back(spec);

@@ -198,6 +198,7 @@ void useScenario(const Scenario& sc, RunData& data) {
   data.have_scenario = true;
   data.obstacles = sc.obstacles;
   data.reference = sc.reference;
+  data.group_references = sc.group_references;
   data.turns = sc.reference.turns;
   data.bounds = sc.controller.bounds;
   data.collision_radius_m = sc.controller.inter_uav.collision_radius_m;
@@ -208,7 +209,7 @@ void useScenario(const Scenario& sc, RunData& data) {
   if (data.name.empty()) data.name = sc.name;
   for (const UavSpec& u : sc.uavs) {
     data.formation_right_extent_m = std::max(data.formation_right_extent_m, std::abs(u.offset.right_m));
-    data.offsets[u.id] = u.offset;
+    if (u.group == 0) data.offsets[u.id] = u.offset;  // the turn's analysis is of group 0
   }
   data.gravity_mps2 = sc.controller.vehicle.gravity_mps2;
   data.solver_max_time_s = sc.controller.solver.max_time_s;

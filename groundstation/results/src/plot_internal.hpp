@@ -55,14 +55,15 @@ struct RunData {
   // Per obstacle: the first and last instant it was in force [s]; a moving one's track is drawn
   // over it (centreAt(t), (x_m, y_m) being its centre at t = 0).
   std::vector<std::pair<double, double>> obstacle_span_s;
-  std::optional<ReferenceDefinition> reference;
+  std::optional<ReferenceDefinition> reference;        // group 0's
+  std::vector<ReferenceDefinition> group_references;  // the scenario's further formations
   std::vector<TurnSegment> turns;
   InputBounds bounds;
   double collision_radius_m = 20, protection_radius_m = 200;
   double obstacle_min_clearance_m = 100;
   double formation_tolerance_m = 50;
   double formation_right_extent_m = 0;  // largest |x^dr| of the slots (0 without scenario)
-  std::map<int, FormationOffset> offsets;  // every UAV's slot (empty without scenario)
+  std::map<int, FormationOffset> offsets;  // every group-0 UAV's slot (empty without scenario)
   double gravity_mps2 = 9.81;
   double solver_max_time_s = 0;         // the solve's wall-clock bound (0 without scenario)
 

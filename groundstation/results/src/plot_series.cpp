@@ -149,6 +149,19 @@ void writeReferenceFiles(const RunData& d, const PlotOptions& opt, const fs::pat
        << g(p.heading_rad) << ' ' << g(label_x / 1000) << ' ' << g(label_y / 1000) << '\n';
   }
   writeFile(data_dir / "marks_reference.dat", ms.str());
+  if (d.group_references.empty()) return;
+  std::ostringstream gs;  // one block per further group, a blank line between
+  gs << "# the further groups' reference points: t_s x_km y_km\n";
+  for (const ReferenceDefinition& def : d.group_references) {
+    const ReferenceTrajectory gr(def);
+    for (std::size_t i = 0; i < ts.size(); ++i) {
+      const ReferencePoint p = gr.at(ts[i]);
+      gs << g(ts[i]) << ' ' << g(p.x_m / 1000) << ' ' << g(p.y_m / 1000) << '\n';
+      ext.extend(p.x_m / 1000, p.y_m / 1000, 0);
+    }
+    gs << '\n';
+  }
+  writeFile(data_dir / "reference_groups.dat", gs.str());
 }
 
 // obstacles.dat (every circle drawn: a moving obstacle's at obstacleInstants),

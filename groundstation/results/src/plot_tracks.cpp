@@ -152,6 +152,8 @@ std::vector<std::string> trajectoryCurves(const RunData& d, const Layout& lay, d
   if (anyMoving(d))
     c.push_back("'data/obstacle_tracks.dat' using 1:2 with linespoints dt 3 lw 2 pt 7 ps 0.6 "
                 "lc rgb '#555555' notitle");
+  if (lay.have_reference && !d.group_references.empty())
+    c.push_back("'data/reference_groups.dat' using 2:3 with lines dt 4 lw 2 lc rgb '#444444' notitle");
   if (lay.have_reference) {
     c.push_back("'data/reference.dat' using 2:3 with lines dt 2 lw 2 lc rgb '#000000' notitle");
     c.push_back("'data/marks_reference.dat' using 2:3:(" + g(arrow_km) + "*sin($4)):(" +
@@ -178,6 +180,8 @@ std::vector<std::string> trajectoryCurves(const RunData& d, const Layout& lay, d
                 "font ',11' tc rgb '#000000' notitle");
   if (lay.have_reference)
     c.push_back("NaN with lines dt 2 lw 2 lc rgb '#000000' title 'reference point'");
+  if (lay.have_reference && !d.group_references.empty())
+    c.push_back("NaN with lines dt 4 lw 2 lc rgb '#444444' title 'reference point of another group'");
   if (!d.obstacles.empty())
     c.push_back("NaN with boxes fs transparent solid 0.35 border lc rgb '#555555' fc rgb '#8a8a8a' "
                 "title 'obstacle (true scale)'");

@@ -47,9 +47,13 @@ struct MissionInfo {
   std::int64_t steps = 0;
   double formation_tolerance_m = 0;
   ControllerParams controller;
-  ReferenceDefinition reference;
+  ReferenceDefinition reference;                      // group 0's
+  std::vector<ReferenceDefinition> group_references;  // groups 1..
   std::vector<UavSpec> uavs;
   const UavSpec* find(int id) const;
+  const ReferenceDefinition& referenceOf(int group) const {
+    return group == 0 ? reference : group_references.at(static_cast<std::size_t>(group - 1));
+  }
   std::string rosterText() const;  // "1, 2, 3"
 };
 

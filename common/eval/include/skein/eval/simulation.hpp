@@ -32,10 +32,10 @@ class InProcessSimulation {
 
  private:
   Scenario scenario_;
-  ReferenceTrajectory reference_;
+  std::vector<ReferenceTrajectory> references_;  // one per formation group
   ObstacleSchedule obstacles_;
   std::vector<std::unique_ptr<UavAgentCore>> uavs_;
-  std::vector<ReferencePoint> window_;
+  std::vector<std::vector<ReferencePoint>> windows_;  // of each group, this step
   std::vector<StepRecord> records_;
   std::int64_t k_ = 0;
   int steps_ = 0;

@@ -28,6 +28,11 @@
 //   (sides along and across its heading) of side 2 d_D ceil(sqrt N) 1.2, at least 2 d_D apart
 //   and min_obstacle_clearance_m outside every obstacle, headings uniform in [0, 360) deg, speeds
 //   in random_init's range (within the bounds), roll 0; assigned to slots as drawInitialStates.
+// - head_on: two formations (groups) flying at each other, no obstacles: the base's UAVs, and as
+//   many more in the base's slots (group 1, ids after the base's) about a straight reference at
+//   the base's speed that passes the base's reference point at a time t_c drawn in 40-130 s,
+//   0-500 m to either side, on a heading within +-20 deg of the reverse of the base's there; all
+//   starts drawn as random_init's box about each group's reference start (2 d_D apart).
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -38,7 +43,7 @@
 
 namespace skein {
 
-enum class Family { kLargeObstacles, kObstacleField, kPopup, kMoving, kTightStart };
+enum class Family { kLargeObstacles, kObstacleField, kPopup, kMoving, kTightStart, kHeadOn };
 
 const std::vector<Family>& allFamilies();
 const char* toString(Family family);  // "large_obstacles", ...

@@ -24,6 +24,9 @@ inline constexpr double kMaxCoordinateM = 1e6;
 inline constexpr double kCollisionRadii = 2;
 // A moving obstacle's speed bound: fast traffic, well above any UAV's speed bound.
 inline constexpr double kMaxObstacleSpeedMps = 300;
+// Formations flown at once, each about its own reference (the head-on groups): the scenario's
+// `reference` is group 0's, each entry of `groups` adds one (the Mission's MAX_GROUPS).
+inline constexpr int kMaxFormationGroups = 8;
 // A scenario name travels in the Mission's string<64> (idl/skein.idl) and into summary.json.
 inline constexpr std::size_t kMaxNameBytes = 64;
 
@@ -70,6 +73,9 @@ inline constexpr ScenarioKeyRange kScenarioRanges[] = {
     {"obstacles[].vy_mps", "m/s", Range::closed(-kMaxObstacleSpeedMps, kMaxObstacleSpeedMps),
      "[-300, 300], default 0; speed hypot(vx_mps, vy_mps) ≤ 300", scenario_ranges_detail::kWhyObstacleSpeed},
     {"uavs[].id", "", Range::nonNegative(), "≥ 0 (an int), unique", "the UAV's name on every topic"},
+    {"uavs[].group", "", Range::closed(0, kMaxFormationGroups - 1),
+     "0 (default: `reference`) to the number of `groups` entries (at most 7)",
+     "the formation whose reference the slot is in; slots of one group ≥ 2 collision_radius_m apart"},
     {"uavs[].offset_m", "m", scenario_ranges_detail::kCoordinate,
      "each of [right, forward] in [-1000000, 1000000]; slots ≥ 2 collision_radius_m apart",
      "two UAVs in slots closer than 2 d_M collide once in formation"},

@@ -14,6 +14,7 @@ namespace skein {
 
 struct UavSpec {
   int id = 0;
+  int group = 0;  // which formation's reference its slot is in: 0 `reference`, g `groups[g-1]`
   FormationOffset offset;
   VehicleState initial;
 };
@@ -40,7 +41,8 @@ struct Scenario {
   double duration_s = 200;
   double dt_s = 0.5;
   std::uint64_t seed = 1;
-  ReferenceDefinition reference;
+  ReferenceDefinition reference;  // group 0's
+  std::vector<ReferenceDefinition> group_references;  // groups 1.. (key `groups`), often none
   std::vector<Obstacle> obstacles;
   std::vector<UavSpec> uavs;
   DelayModelParams delay;
@@ -54,6 +56,11 @@ struct Scenario {
   std::vector<std::string> warnings;
 
   int steps() const;
+  int groups() const { return 1 + static_cast<int>(group_references.size()); }
+  // The reference of `group` (0 .. groups() - 1).
+  const ReferenceDefinition& referenceOf(int group) const {
+    return group == 0 ? reference : group_references.at(static_cast<std::size_t>(group - 1));
+  }
 };
 
 }  // namespace skein
