@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The hard-world campaign (issue 27): skein-sweep --family over large_obstacles, obstacle_field,
-# popup, moving and tight_start, seeds 1..200 each, in safe mode and in paper mode, and
+# popup, moving, tight_start and head_on, seeds 1..200 each, in safe mode and in paper mode, and
 # DIR/families.json, the table's data: per family and mode the runs, the share of starts (and
 # map-change states) the start-feasibility test rejected, the collisions and incursions among the
 # runs it passed and among all runs, and the worst separation and clearance of the passed runs by
@@ -13,7 +13,7 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="$here/${BUILD_DIR:-build}/bin"
 out=results/family_campaign jobs=2 seeds=1..200 modes="safe paper"
-families="large_obstacles obstacle_field popup moving tight_start"
+families="large_obstacles obstacle_field popup moving tight_start head_on"
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) out="$2"; shift 2 ;;
@@ -51,6 +51,7 @@ for mode in modes:
         passed = [r for r in done if r["feasible"] == "1"]
         def seeds_with(rs, key): return [int(r["seed"]) for r in rs if int(r[key] or 0) > 0]
         def worst(rs, key):
+            rs = [r for r in rs if r[key] != ""]  # no clearance without obstacles (head_on)
             if not rs: return None
             r = min(rs, key=lambda r: float(r[key]))
             return {"value": float(r[key]), "seed": int(r["seed"])}
@@ -64,7 +65,10 @@ for mode in modes:
                        "worst_clearance_m": worst(passed, "min_clearance_m")},
             "all": {"collision_runs": len(seeds_with(done, "collisions")),
                     "incursion_runs": len(seeds_with(done, "incursions"))},
-            "formed_runs": len(formed)})
+            "formed_runs": len(formed),
+            # Solves the CPU time bound (max_time_s) stopped: where a result could depend on load.
+            "time_bound_runs": sum(1 for r in done if int(r.get("time_bound_hits") or 0) > 0),
+            "time_bound_hits": sum(int(r.get("time_bound_hits") or 0) for r in done)})
 json.dump({"families": rows}, open(f"{out}/families.json", "w"), indent=1)
 print(f"family_campaign.sh: {out}/families.json")
 PY

@@ -29,6 +29,7 @@ FIGURES = "docs/figures"
 DATA = {  # KIND -> the file in docs/figures/ that holds the latest result
     "bench": "bench.json", "fleet": "bench_fleet.json",
     "campaign": "safety_campaign.md", "families": "families.json",
+    "bench_families": "bench_families.json",
 }
 
 
@@ -80,6 +81,23 @@ def safe_solve(bench):
             f"{safe['targets']['p99_us']:.0f} µs: {'met' if safe['targets']['met'] else 'not met'}."
             f" Heap allocations per solve {safe['allocations_per_solve']:.3f}; per control step: "
             f"{per_step}. Machine: {bench['machine']}.")
+
+
+def safe_solve_families(bench):
+    fams = bench["safe"]["families"]
+    rows = []
+    for name, f in fams.items():
+        s, a = f["solve_every_step"], f["allocations_per_step"]
+        rows.append([f"`{name}`", ", ".join(f["sources"]), s["instances"], fmt(s["p50_us"]),
+                     fmt(s["p99_us"]), fmt(s["max_us"]), s["time_bound_hits"], s["failures"],
+                     f"{a['per_step']:.3f} ({a['steps']} steps)"])
+    met = bench["safe"]["targets"].get("met_families")
+    return (table(["family (safe mode, every step)", "worlds", "instances", "p50 µs", "p99 µs",
+                   "max µs", "stopped by the CPU time bound", "solver failures",
+                   "heap allocations per control step"], rows) +
+            f"\n\nTargets p50 ≤ {bench['safe']['targets']['p50_us']:.0f} µs, p99 ≤ "
+            f"{bench['safe']['targets']['p99_us']:.0f} µs on every family: "
+            f"{'met' if met else 'not met'}. Machine: {bench['machine']}.")
 
 
 def e2e(bench):
@@ -177,12 +195,14 @@ def families(data):
                      seeds(p["collision_seeds"]), seeds(p["incursion_seeds"]),
                      worst(p["worst_separation_m"]), worst(p["worst_clearance_m"]),
                      f"{r['all']['collision_runs']} / {r['all']['incursion_runs']}",
-                     f"{r['formed_runs']} / {judged}"])
+                     f"{r['formed_runs']} / {judged}",
+                     f"{r['time_bound_hits']} in {r['time_bound_runs']} runs" if "time_bound_runs" in r else "-"])
     seeds_run = data["families"][0]["seeds"] if data["families"] else ""
     return (table(["family", "mode", "runs", "rejected by the test",
                    "passed: collision runs (seeds)", "passed: incursion runs (seeds)",
                    "passed: worst separation m", "passed: worst clearance m",
-                   "all runs: collision / incursion runs", "every UAV formed"], rows) +
+                   "all runs: collision / incursion runs", "every UAV formed",
+                   "solves stopped by the CPU time bound"], rows) +
             f"\n\nSeeds {seeds_run}; continuous time: separation below 2 d_M = 40 m is a collision, "
             "clearance below 0 an incursion (the hard margin is 60 m).")
 
@@ -196,6 +216,7 @@ TABLES = [  # (name, page, data kind, render)
     ("security", "docs/security.md", "bench", security),
     ("campaign", "docs/campaigns.md", "campaign", campaign),
     ("families", "docs/campaigns.md", "families", families),
+    ("safe-solve-families", "docs/performance.md", "bench_families", safe_solve_families),
 ]
 
 

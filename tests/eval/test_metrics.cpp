@@ -38,7 +38,7 @@ TEST_F(MetricsTest, SummaryHasEveryKey) {
   for (const char* key : {"id", "formation_time_s", "final_distance_error_m",
                           "max_distance_error_after_formation_m", "max_abs_cmd_roll_deg",
                           "obstacle_active_steps", "avoidance_steps", "solver_failures",
-                          "iterations_p50", "solve_us", "plan_age_steps"})
+                          "time_bound_hits", "iterations_p50", "solve_us", "plan_age_steps"})
     EXPECT_TRUE(s["uavs"][0].contains(key)) << key;
   for (const char* key : {"p50", "p99", "max"}) EXPECT_TRUE(s["uavs"][0]["solve_us"].contains(key));
 
@@ -263,10 +263,14 @@ TEST_F(MetricsTest, AvoidanceAndFailureCounts) {
       r.fallback_used = true;
       r.solver_status = SolverStatus::kFailed;
     }
+    // Stopped by the CPU time bound, its feasible point flown: counted apart, not a failure.
+    if (r.id == 3 && (r.step == 1 || r.step == 3)) r.solver_status = SolverStatus::kMaxTime;
   }
   const auto s = summary(rs);
   EXPECT_EQ(uav(s, 3)["avoidance_steps"].get<int>(), 4);
   EXPECT_EQ(uav(s, 3)["solver_failures"].get<int>(), 1);
+  EXPECT_EQ(uav(s, 3)["time_bound_hits"].get<int>(), 2);
+  EXPECT_EQ(uav(s, 1)["time_bound_hits"].get<int>(), 0);
   EXPECT_EQ(uav(s, 1)["avoidance_steps"].get<int>(), 0);
   EXPECT_EQ(uav(s, 1)["solver_failures"].get<int>(), 0);
 }

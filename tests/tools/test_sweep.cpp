@@ -168,7 +168,7 @@ TEST_F(SweepCliTest, ThreeSeedsOfPaperArrowAreTheirRunsSummaries) {
     expectNumber(row.at("min_separation_m"), s["min_separation_m"], "min_separation_m of seed " + seed);
     expectNumber(row.at("min_clearance_m"), s["min_obstacle_clearance_m"], "min_clearance_m of seed " + seed);
     int formed = 0;
-    long long failures = 0;
+    long long failures = 0, time_bound = 0;
     double last_formed = 0, p99 = 0;
     for (const json& u : s["uavs"]) {
       if (!u["formation_time_s"].is_null()) {
@@ -176,6 +176,7 @@ TEST_F(SweepCliTest, ThreeSeedsOfPaperArrowAreTheirRunsSummaries) {
         last_formed = std::max(last_formed, u["formation_time_s"].get<double>());
       }
       failures += u["solver_failures"].get<long long>();
+      time_bound += u["time_bound_hits"].get<long long>();
       p99 = std::max(p99, u["solve_us"]["p99"].get<double>());
     }
     EXPECT_EQ(row.at("uavs"), std::to_string(s["uavs"].size()));
@@ -184,6 +185,7 @@ TEST_F(SweepCliTest, ThreeSeedsOfPaperArrowAreTheirRunsSummaries) {
                  formed == static_cast<int>(s["uavs"].size()) ? json(last_formed) : json(nullptr),
                  "formation_time_s of seed " + seed);
     EXPECT_EQ(row.at("solver_failures"), std::to_string(failures));
+    EXPECT_EQ(row.at("time_bound_hits"), std::to_string(time_bound));
     EXPECT_EQ(std::stod(row.at("solve_p99_us")), p99);
     EXPECT_GT(std::stod(row.at("wall_s")), 0);
   }

@@ -16,6 +16,15 @@ if(BUILD_TESTING)
   add_test(NAME skein_bench_runs_tiny
            COMMAND skein-bench --tiny --scenarios ${PROJECT_SOURCE_DIR}/deploy/scenarios
                    --out ${CMAKE_CURRENT_BINARY_DIR}/bench_tiny.json)
-  set_tests_properties(skein_bench_runs_tiny PROPERTIES TIMEOUT 300)
+  set_tests_properties(skein_bench_runs_tiny PROPERTIES TIMEOUT 300 FIXTURES_SETUP bench_tiny)
+  # Every sweep family's worlds are solved in safe mode, with no heap allocation in a control step.
+  add_test(NAME skein_bench_tiny_solves_every_family
+           COMMAND python3 -c "import json,sys; f=json.load(open(sys.argv[1]))['safe']['families']; \
+want={'large_obstacles','obstacle_field','popup','moving','tight_start','head_on'}; \
+assert set(f)==want, sorted(f); \
+assert all(v['solve_every_step']['instances']>0 and v['allocations_per_step']['steps']>0 and \
+v['allocations_per_step']['allocations']==0 for v in f.values()), f"
+                   ${CMAKE_CURRENT_BINARY_DIR}/bench_tiny.json)
+  set_tests_properties(skein_bench_tiny_solves_every_family PROPERTIES TIMEOUT 60 FIXTURES_REQUIRED bench_tiny)
 endif()
 add_dependencies(skein-bench skein-fleet)  # the fleet rows

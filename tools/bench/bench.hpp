@@ -10,7 +10,9 @@
 #include <nlohmann/json.hpp>
 
 #include "skein/safety/safety_rows.hpp"
+#include "skein/scenario/obstacle_schedule.hpp"
 #include "skein/scenario/scenario.hpp"
+#include "skein/scenario/scenario_families.hpp"
 #include "skein/uav/uav.hpp"
 
 namespace skein::bench {
@@ -40,9 +42,10 @@ struct Instance {
 
 // A run the instances are recorded from (in each mode).
 struct Source {
-  std::string name;  // paper_arrow, paper_sharp_turn, paper_arrow_r<seed>, v<N>_s<seed>
+  std::string name;  // paper_arrow, paper_sharp_turn, paper_arrow_r<seed>, v<N>_s<seed>, <family>_s<seed>
   Scenario scenario;
   bool sharp = false;  // the sharp turn's kinds (saturated steps) rather than the arrow's
+  std::vector<ObstacleUpdate> obstacle_updates;  // a family's map change (popup), as flown
 };
 
 // Allocations of the control steps counted (after kWarmupSteps) of one mode's runs.
@@ -67,6 +70,14 @@ Recording recordAll(const std::vector<Source>& sources, AvoidanceMode mode, int 
 // --random-init, and a generated V of `generated_uavs` (0: none) with `generated_seed`.
 std::vector<Source> loadSources(const std::string& dir, const std::vector<std::uint64_t>& seeds,
                                 int generated_uavs, std::uint64_t generated_seed, bool tiny);
+// The worlds of one sweep family (scenario_families.hpp) drawn from paper_arrow for `seeds`.
+std::vector<Source> familySources(const std::string& dir, Family family,
+                                  const std::vector<std::uint64_t>& seeds, bool tiny);
+// Safe mode on the families' worlds: per family the default solver over a uniform sample of
+// every UAV step of its sources, and the allocations of their control steps (bench.json's
+// safe.families).
+void describeFamilies(const std::string& dir, const std::vector<std::uint64_t>& seeds, int per_kind,
+                      int repeats, bool tiny, nlohmann::json& out);
 
 struct Variant {
   std::string name;

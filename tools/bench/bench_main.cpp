@@ -5,6 +5,7 @@
 //     only inactive plane rows, with obstacle-clearance rows, and without rows; in paper mode
 //     straight flight, obstacle mode, inter-UAV penalty and the sharp turn's saturated steps.
 //     A uniform sample of each kind over all runs (Reservoir) is kept.
+//     In safe mode also from the sweep families' worlds (--family-seeds), each family apart.
 //  2. Solves each: safe mode with the default solver (SLSQP, analytic gradients, warm start);
 //     paper mode with the default, SLSQP with finite differences, SLSQP without warm start and
 //     IPOPT (which has no safety rows): solve time p50/p99, evaluations, cost against the default.
@@ -57,6 +58,7 @@ struct Options {
   std::vector<std::uint64_t> random_init{4, 14, 7};
   int generated_uavs = 20;
   std::uint64_t generated_seed = 1;
+  std::vector<std::uint64_t> family_seeds{1, 2};
   std::string only_solver, only_mode, only_kind;
   std::vector<int> fleet_n{50, 100};
   int fleet_hosts = 3;
@@ -85,6 +87,10 @@ void addRecordOptions(CLI::App& app, Options& o) {
       ->check(CLI::Range(0, 128))
       ->capture_default_str();
   app.add_option("--generated-seed", o.generated_seed, "Seed of the generated scenario")->capture_default_str();
+  app.add_option("--family-seeds", o.family_seeds,
+                 "Seeds of each sweep family's worlds recorded in safe mode (bench.json safe.families; "
+                 "none: no family)")
+      ->capture_default_str();
   app.add_flag("--tiny", o.tiny, "A tiny size, to check that the benchmark runs (ctest)");
 }
 
@@ -163,6 +169,7 @@ bool settle(Options& o) {
     o.repeats = 1;
     o.alloc_solves = 50;
     o.random_init.resize(std::min<std::size_t>(o.random_init.size(), 1));
+    o.family_seeds.resize(std::min<std::size_t>(o.family_seeds.size(), 1));
   }
   if (o.only_mode.empty()) o.only_mode = o.only_solver == "default" ? "safe" : "paper";
   if (o.only_solver == "ipopt" && o.only_mode == "safe") {
@@ -258,6 +265,8 @@ void solveSafe(const Options& o, const Recording& safe_run, nlohmann::json& benc
   sb["solve"] = summarise(safe, safe_results, nullptr);
   describeKinds(safe, safe_results, AvoidanceMode::kSafe, sb);
   describeEveryStep(safe_run, repeats, sb);
+  if (!o.family_seeds.empty())
+    describeFamilies(o.scenarios_dir, o.family_seeds, o.per_kind, repeats, o.tiny, sb["families"]);
   sb["active_row_m"] = kActiveRow_m;
   // Safe mode's solve-time figures, on the kinds as recorded ("solve") and on every step.
   auto met = [](const nlohmann::json& s) {
@@ -267,6 +276,11 @@ void solveSafe(const Options& o, const Recording& safe_run, nlohmann::json& benc
                    {"p99_us", 2000.0},
                    {"met", met(sb["solve"])},
                    {"met_every_step", met(sb["solve_every_step"])}};
+  if (sb.contains("families")) {
+    bool all = true;
+    for (const auto& [name, f] : sb["families"].items()) all = all && met(f["solve_every_step"]);
+    sb["targets"]["met_families"] = all;
+  }
 }
 
 void countAllAllocations(const Options& o, const Recordings& r, nlohmann::json& bench) {

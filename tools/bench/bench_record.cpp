@@ -103,7 +103,10 @@ void record(const Source& src, AvoidanceMode mode, std::map<std::string, Reservo
   if (!bad.empty()) throw std::invalid_argument(src.name + ": " + bad);
   std::vector<std::unique_ptr<UavAgentCore>> uavs = makeUavs(sc, sc.delay);
   const ReferenceTrajectory ref(sc.reference);
-  std::vector<ReferencePoint> window;
+  std::vector<ReferenceTrajectory> group_refs;  // as InProcessSimulation: each group its window
+  for (int g = 0; g < sc.groups(); ++g) group_refs.emplace_back(sc.referenceOf(g));
+  std::vector<std::vector<ReferencePoint>> windows(group_refs.size());
+  const ObstacleSchedule obstacles(sc.obstacles, src.obstacle_updates);
   NmpcSolver checker(sc.controller, sc.controller.safe() ? kMaxSafetyRows : 0);
   SafetyRows checker_rows(checker);
   Instance in;
@@ -112,12 +115,15 @@ void record(const Source& src, AvoidanceMode mode, std::map<std::string, Reservo
   for (int k = 0; k < sc.steps(); ++k) {
     const double t = static_cast<double>(k) * sc.dt_s;
     const bool counted = k >= kWarmupSteps;
-    ref.window(k, sc.controller.horizon, sc.dt_s, window);
-    for (auto& uav : uavs) {
+    for (std::size_t g = 0; g < group_refs.size(); ++g)
+      group_refs[g].window(k, sc.controller.horizon, sc.dt_s, windows[g]);
+    for (std::size_t i = 0; i < uavs.size(); ++i) {
+      UavAgentCore* uav = uavs[i].get();
+      const auto& window = windows[static_cast<std::size_t>(sc.uavs[i].group)];
       long n = 0;
       {
         const AllocationCount count;
-        uav->step(k, window, sc.obstacles);
+        uav->step(k, window, obstacles.at(k));
         n = count.count();
       }
       if (counted) {
@@ -193,6 +199,20 @@ std::vector<Source> loadSources(const std::string& dir, const std::vector<std::u
   }
   if (tiny)
     for (Source& s : out) s.scenario.duration_s = s.sharp ? 120 : 60;
+  return out;
+}
+
+std::vector<Source> familySources(const std::string& dir, Family family,
+                                  const std::vector<std::uint64_t>& seeds, bool tiny) {
+  const Scenario arrow = loadScenario(dir + "/paper_arrow.yaml");
+  std::vector<Source> out;
+  for (const std::uint64_t seed : seeds) {
+    FamilyDraw d = drawFamily(arrow, family, seed);
+    Source s{std::string(toString(family)) + "_s" + std::to_string(seed), std::move(d.scenario), false, {}};
+    if (d.map_update) s.obstacle_updates.push_back(*d.map_update);
+    if (tiny) s.scenario.duration_s = 60;
+    out.push_back(std::move(s));
+  }
   return out;
 }
 

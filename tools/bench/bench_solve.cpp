@@ -85,12 +85,13 @@ std::vector<double> costsOf(const std::vector<Timed>& results) {
 nlohmann::json summarise(const std::vector<Instance>& instances, const std::vector<Timed>& results,
                          const std::vector<double>* reference_costs, const std::string& kind) {
   std::vector<double> times, cpu, evals;
-  int failures = 0;
+  int failures = 0, time_bound = 0;
   double worst_rel = 0;
   for (std::size_t i = 0; i < instances.size(); ++i) {
     if (!kind.empty() && instances[i].kind != kind) continue;
     const SolveResult& r = results[i].result;
     failures += isFailure(r.status);
+    time_bound += r.status == SolverStatus::kMaxTime;
     times.push_back(r.solve_us);
     cpu.push_back(results[i].cpu_us);
     evals.push_back(r.evaluations);
@@ -111,6 +112,7 @@ nlohmann::json summarise(const std::vector<Instance>& instances, const std::vect
           {"cost_rel_diff", worst_rel},
           {"same_optimum", worst_rel <= 1e-3},
           {"failures", failures},
+          {"time_bound_hits", time_bound},  // stopped by max_time_s (CPU), its point kept
           {"instances", static_cast<int>(times.size())}};
 }
 
@@ -179,6 +181,26 @@ long countAllocations(const std::vector<Instance>& instances, int solves) {
     solver.solve(in.problem, in.warm, &rows.bind(in.problem, in.safety));
   }
   return allocations.count();
+}
+
+}  // namespace skein::bench
+
+namespace skein::bench {
+
+void describeFamilies(const std::string& dir, const std::vector<std::uint64_t>& seeds, int per_kind,
+                      int repeats, bool tiny, nlohmann::json& out) {
+  for (const Family f : allFamilies()) {
+    const std::vector<Source> sources = familySources(dir, f, seeds, tiny);
+    const Recording rec = recordAll(sources, AvoidanceMode::kSafe, per_kind);
+    const std::vector<Timed> results = solveAll(rec.every_step, {variant("default")}, repeats)[0];
+    nlohmann::json& j = out[toString(f)];
+    j["solve_every_step"] = summarise(rec.every_step, results, nullptr);
+    std::map<std::string, int> kinds;
+    for (const Instance& in : rec.every_step) ++kinds[in.kind];
+    j["every_step_kinds"] = kinds;
+    j["allocations_per_step"] = allocationFigures(rec.allocations);
+    for (const Source& s : sources) j["sources"].push_back(s.name);
+  }
 }
 
 }  // namespace skein::bench

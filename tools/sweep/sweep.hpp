@@ -20,6 +20,7 @@ struct RunRow {
   bool completed = false;   // exit 0 and summary.json read
   std::string error;        // why not completed ("" when completed)
   std::int64_t collisions = 0, incursions = 0, bound_violations = 0, solver_failures = 0;
+  std::int64_t time_bound_hits = 0;  // solves the CPU time bound stopped, over the UAVs
   std::optional<double> min_separation_m, min_clearance_m;  // unset: no pair / no obstacle
   // The same figures at the 0.5 s samples only (the ones above are in continuous time).
   std::int64_t collisions_sampled = 0, incursions_sampled = 0;

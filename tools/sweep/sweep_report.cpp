@@ -86,6 +86,9 @@ void reportTotals(std::ostringstream& os, const SweepSettings& s, const json& t)
   os << " |\n";
   os << "| solver failures | " << t["solver_failures"].get<std::int64_t>() << " in "
      << t["runs_with_solver_failures"].get<std::size_t>() << " runs |\n";
+  os << "| solves stopped by the CPU time bound (max_time_s) | "
+     << t["time_bound_hits"].get<std::int64_t>() << " in "
+     << t["runs_with_time_bound_hits"].get<std::size_t>() << " runs |\n";
   os << "| largest solve-time p99 | " << valueAndSeed(t["largest_solve_p99"], "solve_p99_us", "%.1f", "us")
      << " |\n";
   os << "| runs with bound violations | " << t["runs_with_bound_violations"].get<std::size_t>() << " |\n\n";

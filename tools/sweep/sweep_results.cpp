@@ -101,17 +101,22 @@ void putCounts(json& out, const SweepSettings& s, const std::vector<RunRow>& row
   out["runs_not_formed"] = out["not_formed_seeds"].size();
   std::size_t formed_by = 0;
   std::int64_t failures = 0;
-  std::size_t runs_failures = 0, runs_bounds = 0;
+  std::size_t runs_failures = 0, runs_bounds = 0, runs_time_bound = 0;
+  std::int64_t time_bound = 0;
   for (const RunRow& r : rows) {
     if (r.allFormed() && *r.formation_time_s <= s.formed_by_s + 1e-9) ++formed_by;
     failures += r.solver_failures;
     runs_failures += r.solver_failures > 0;
     runs_bounds += r.bound_violations > 0;
+    time_bound += r.time_bound_hits;
+    runs_time_bound += r.time_bound_hits > 0;
   }
   out["runs_all_formed_by"] = formed_by;
   out["solver_failures"] = failures;
   out["runs_with_solver_failures"] = runs_failures;
   out["runs_with_bound_violations"] = runs_bounds;
+  out["time_bound_hits"] = time_bound;
+  out["runs_with_time_bound_hits"] = runs_time_bound;
 }
 
 // The extreme runs: the worst separation and clearance, the largest solve time, the formation
@@ -239,6 +244,7 @@ void readSummary(const json& summary, RunRow& row) {
   row.uavs = static_cast<int>(uavs.size());
   row.uavs_formed = 0;
   row.solver_failures = 0;
+  row.time_bound_hits = 0;
   row.solve_p99_us.reset();
   double last_formed = 0;
   for (std::size_t i = 0; i < uavs.size(); ++i) {
@@ -249,6 +255,7 @@ void readSummary(const json& summary, RunRow& row) {
       last_formed = std::max(last_formed, *t);
     }
     row.solver_failures += count(u, "solver_failures", where);
+    if (u.contains("time_bound_hits")) row.time_bound_hits += count(u, "time_bound_hits", where);
     if (const auto p99 = optionalNumber(field(u, "solve_us", where), "p99", where + "solve_us."))
       row.solve_p99_us = std::max(row.solve_p99_us.value_or(*p99), *p99);
   }
@@ -261,7 +268,8 @@ void readSummary(const json& summary, RunRow& row) {
 std::string csvHeader() {
   return "seed,exit_code,collisions,incursions,min_separation_m,min_clearance_m,formation_time_s,"
          "uavs_formed,uavs,solver_failures,solve_p99_us,bound_violations,wall_s,status,feasible,"
-         "collisions_sampled,incursions_sampled,min_separation_sampled_m,min_clearance_sampled_m\n";
+         "collisions_sampled,incursions_sampled,min_separation_sampled_m,min_clearance_sampled_m,"
+         "time_bound_hits\n";
 }
 
 std::string csvRow(const RunRow& r) {
@@ -278,9 +286,9 @@ std::string csvRow(const RunRow& r) {
   if (r.completed)  // new columns at the end: scripts reading the old ones by position still work
     os << (r.feasible ? (*r.feasible ? "1" : "0") : "") << ',' << r.collisions_sampled << ','
        << r.incursions_sampled << ',' << optionalText(r.min_separation_sampled_m) << ','
-       << optionalText(r.min_clearance_sampled_m);
+       << optionalText(r.min_clearance_sampled_m) << ',' << r.time_bound_hits;
   else
-    os << ",,,,";
+    os << ",,,,,";
   os << '\n';
   return os.str();
 }

@@ -163,7 +163,7 @@ nlohmann::json uavSummary(int id, const RowsOfUav& rows, const Scenario& scenari
       rows.empty() ? json(nullptr) : json(rows.back()->distance_error_m);
 
   double max_after = 0, max_roll = 0;
-  int obstacle_steps = 0, avoidance_steps = 0, failures = 0, safety_fallbacks = 0;
+  int obstacle_steps = 0, avoidance_steps = 0, failures = 0, safety_fallbacks = 0, time_bound = 0;
   double max_violation = 0;
   std::vector<int> iterations;
   std::vector<double> solve_us;
@@ -176,6 +176,7 @@ nlohmann::json uavSummary(int id, const RowsOfUav& rows, const Scenario& scenari
     if (!rec->avoiding_ids.empty()) ++avoidance_steps;
     if (rec->fallback_used && !rec->safety_fallback) ++failures;
     if (rec->safety_fallback) ++safety_fallbacks;
+    if (rec->solver_status == SolverStatus::kMaxTime) ++time_bound;
     if (rec->safety_violation_m > max_violation) max_violation = rec->safety_violation_m;
     iterations.push_back(rec->iterations);
     solve_us.push_back(rec->solve_us);
@@ -187,6 +188,9 @@ nlohmann::json uavSummary(int id, const RowsOfUav& rows, const Scenario& scenari
   u["avoidance_steps"] = avoidance_steps;
   u["solver_failures"] = failures;
   u["safety_fallbacks"] = safety_fallbacks;
+  // Solves stopped by the CPU time bound (max_time_s), their point flown: where results could
+  // depend on the machine's load.
+  u["time_bound_hits"] = time_bound;
   u["max_safety_violation_m"] = max_violation;
   u["iterations_p50"] = nearestRank(iterations, 50);
   u["solve_us"] = {{"p50", nearestRank(solve_us, 50)},
