@@ -1,22 +1,24 @@
 #!/usr/bin/env bash
 # The safety campaign: skein-sweep over
 #   --random-init seeds 1..1000 on paper_arrow and paper_sharp_turn, and
-#   skein-scenario V and grid layouts, N = 10, 20, 50, seeds 1..20 each,
+#   skein-scenario V and grid layouts, N = 10, 20, 50 (--gen-n), seeds 1..20 each,
 # in safe mode (the default), and a table of the results (campaign.md). The latest table is
 # docs/campaigns.md's (and docs/figures/safety_campaign.md, with the CDFs copied to docs/figures/).
 # Usage: deploy/safety_campaign.sh [--out DIR] [--jobs J] [--seeds A..B] [--gen-seeds A..B]
-#        [--avoidance safe|paper] [--only random|generated]
+#        [--gen-n "N ..."] [--avoidance safe|paper] [--only random|generated]
 # Environment: BUILD_DIR (default build). Takes ~45 min on 2 cores.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="$here/${BUILD_DIR:-build}/bin"
-out=results/safety_campaign jobs=2 seeds=1..1000 gen_seeds=1..20 avoidance=safe only=
+out=results/safety_campaign jobs=2 seeds=1..1000 gen_seeds=1..20 gen_n="10 20 50" avoidance=safe only=
+args="$*"
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) out="$2"; shift 2 ;;
     --jobs) jobs="$2"; shift 2 ;;
     --seeds) seeds="$2"; shift 2 ;;
     --gen-seeds) gen_seeds="$2"; shift 2 ;;
+    --gen-n) gen_n="$2"; shift 2 ;;
     --avoidance) avoidance="$2"; shift 2 ;;
     --only) only="$2"; shift 2 ;;
     -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
@@ -37,15 +39,15 @@ if [ "$only" != generated ]; then
 fi
 if [ "$only" != random ]; then
   for layout in v grid; do
-    for n in 10 20 50; do
+    for n in $gen_n; do
       sweep "${layout}_n$n" --scenario "$here/deploy/scenarios/paper_arrow.yaml" --generate "$layout" \
         --uavs "$n" --seeds "$gen_seeds"
     done
   done
 fi
-python3 - "$out" <<'EOF'
+python3 - "$out" "$avoidance" "$args" <<'EOF'
 import json, os, sys
-out = sys.argv[1]
+out, avoidance, args = sys.argv[1], sys.argv[2], sys.argv[3]
 rows = []
 for name in sorted(os.listdir(out)):
     f = os.path.join(out, name, "sweep.json")
@@ -55,7 +57,8 @@ for name in sorted(os.listdir(out)):
     ws = t["worst_by_min_separation"][0] if t["worst_by_min_separation"] else {}
     rows.append((name, t["runs"], t["failed_runs"], t["runs_with_collisions"], t["runs_with_incursions"],
                  t["runs_all_formed_by"], t["formed_by_s"], t["runs_not_formed"],
-                 ws.get("min_separation_m"), ws.get("seed"), t["solver_failures"]))
+                 ws.get("min_separation_m"), ws.get("seed"), t["solver_failures"],
+                 t.get("time_bound_hits")))
 # The notes under the table, from each sweep's sweep.csv: when the last UAV formed, the late and
 # never-formed seeds, the least obstacle clearance (all continuous-time figures).
 import csv, datetime
@@ -78,15 +81,22 @@ for n in random:
 if generated:
     last = ["%s %g s" % (n, max(formed_by_end(n)[0])) for n in generated if formed_by_end(n)[0]]
     notes.append("Last UAV formed (generated, latest run): " + ", ".join(last) + ".")
+    for n in generated:
+        never = [r["seed"] for r in runs_of(n) if not r["formation_time_s"]]
+        if never:
+            notes.append("%s: not all formed by the end in %d runs (seeds %s%s)." % (
+                n, len(never), ", ".join(never[:10]), ", ..." if len(never) > 10 else ""))
 clear = min((float(r["min_clearance_m"]), n, r["seed"]) for n in names for r in runs_of(n) if r["min_clearance_m"])
 notes.append("Least obstacle clearance %.1f m (%s seed %s). Continuous time throughout." % clear)
 with open(os.path.join(out, "campaign.md"), "w") as f:
-    f.write("# Safety campaign: deploy/safety_campaign.sh, safe mode, %s\n\n" % datetime.date.today().isoformat())
-    f.write("| campaign | runs | failed | with collisions | with incursions | all formed by | never all formed | worst min separation (seed) | solver failures |\n")
-    f.write("|---|---|---|---|---|---|---|---|---|\n")
+    f.write("# Safety campaign: deploy/safety_campaign.sh%s, %s mode, %s\n\n"
+            % ((" " + args) if args else "", avoidance, datetime.date.today().isoformat()))
+    f.write("| campaign | runs | failed | with collisions | with incursions | all formed by | never all formed | worst min separation (seed) | solver failures | solves stopped by the CPU time bound |\n")
+    f.write("|---|---|---|---|---|---|---|---|---|---|\n")
     for r in rows:
         sep = "-" if r[8] is None else "%.1f m (%s)" % (r[8], r[9])
-        f.write("| %s | %d | %d | %d | %d | %d (%g s) | %d | %s | %d |\n" % (r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], sep, r[10]))
+        tb = "-" if r[11] is None else str(r[11])
+        f.write("| %s | %d | %d | %d | %d | %d (%g s) | %d | %s | %d | %s |\n" % (r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], sep, r[10], tb))
     f.write("\n" + " ".join(notes) + "\n")
 print(open(os.path.join(out, "campaign.md")).read())
 EOF

@@ -31,6 +31,7 @@ add_executable(skein_unit_tests
   eval/test_metrics_continuous.cpp
   scenario/test_obstacle_schedule.cpp
   scenario/test_scenario_families.cpp
+  scenario/test_formation_groups.cpp
   eval/test_feasibility_verdict.cpp
   agent/test_agent_session.cpp
   agent/test_agent_session_end.cpp

@@ -164,6 +164,7 @@ bool loadInputs(Cli& cli, skein::Scenario& scenario) {
   try {
     scenario = skein::loadScenario(opt.scenario_path);
     for (const std::string& w : scenario.warnings) spdlog::warn("{}", w);
+    for (const std::string& w : scenario.formation_warnings) spdlog::warn("{}", w);
     for (const std::string& u : cli.updates) opt.obstacle_updates.push_back(skein::parseObstacleUpdate(u, scenario.steps()));
     std::stable_sort(opt.obstacle_updates.begin(), opt.obstacle_updates.end(),
                      [](const auto& a, const auto& b) { return a.step < b.step; });

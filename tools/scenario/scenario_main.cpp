@@ -128,6 +128,8 @@ int writeFamily(const Command& c) {
     if (!c.quiet) std::fprintf(stderr, "skein-scenario: map update: %s\n", map_path.c_str());
   }
   for (const std::string& w : written.warnings) std::fprintf(stderr, "skein-scenario: warning: %s\n", w.c_str());
+  for (const std::string& w : written.formation_warnings)
+    std::fprintf(stderr, "skein-scenario: warning: %s\n", w.c_str());
   return skein::kExitOk;
 }
 
@@ -180,6 +182,8 @@ int main(int argc, char** argv) {
   // The loader's warnings on the file as written (drawn starts pass the feasibility test with
   // margins that cover the rounding, so there should be none).
   for (const std::string& w : g.scenario.warnings)
+    std::fprintf(stderr, "skein-scenario: warning: %s\n", w.c_str());
+  for (const std::string& w : g.scenario.formation_warnings)  // a big formation in the base's turn
     std::fprintf(stderr, "skein-scenario: warning: %s\n", w.c_str());
   return skein::kExitOk;
 }

@@ -37,6 +37,7 @@ skein::Scenario loadScenario(const std::string& path, const std::string& avoidan
   } else {
     for (const std::string& w : scenario.warnings) spdlog::warn("{}", w);  // the file's start
   }
+  for (const std::string& w : scenario.formation_warnings) spdlog::warn("{}", w);
   return scenario;
 }
 

@@ -15,6 +15,7 @@
 #include "skein/eval/feasibility_verdict.hpp"
 #include "skein/eval/log_columns.hpp"
 #include "skein/controller/nmpc.hpp"
+#include "skein/scenario/slot_flyability.hpp"
 #include "metrics_parts.hpp"
 
 namespace skein {
@@ -309,6 +310,15 @@ nlohmann::json buildSummary(const Scenario& scenario, const std::vector<StepReco
   out["bound_violations"] = boundViolations(scenario, by_uav);
   // Whether the test passed the start and each map change: judged beside the outcome.
   out["feasibility"] = feasibilityVerdict(scenario, records, info.obstacle_updates);
+  // Whether every slot can be held through the reference turns (slot_flyability.hpp): where not,
+  // a UAV's distance error in the turn is the mission's, not the controller's.
+  json unflyable = json::array();
+  for (const UnflyableSlot& s : unflyableSlots(scenario))
+    unflyable.push_back({{"id", s.uav_id}, {"group", s.group}, {"from_s", s.turn.from_s},
+                         {"to_s", s.turn.to_s}, {"speed_mps", s.speed_mps},
+                         {"roll_deg", radToDeg(s.roll_rad)}});
+  out["formation_possible"] = unflyable.empty();
+  out["unflyable_slots"] = std::move(unflyable);
 
   const RowsOfUav none;  // a scenario's UAV without rows
   json uavs = json::array();

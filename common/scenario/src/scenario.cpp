@@ -20,6 +20,7 @@
 
 #include "skein/controller/params_table.hpp"
 #include "skein/scenario/scenario_ranges.hpp"
+#include "skein/scenario/slot_flyability.hpp"
 #include "scenario_reference.hpp"
 #include "scenario_uavs.hpp"
 #include "skein/scenario/yaml_fields.hpp"
@@ -273,6 +274,7 @@ Scenario parseDocument(const Ctx& ctx, const YAML::Node& root) {
   top.number("formation_hold_s", sc.formation_hold_s, scenarioRange("formation_hold_s"));
   parseRandomInit(top, sc.random_init);
   sc.warnings = startWarnings(sc);
+  sc.formation_warnings = describeUnflyableSlots(sc, unflyableSlots(sc));
   return sc;
 }
 

@@ -54,6 +54,9 @@ struct Scenario {
   // states are in unavoidable conflict (checkStartFeasibility, start_feasibility.hpp), one
   // sentence each naming the file and the UAVs. common/ does not log: programs print them.
   std::vector<std::string> warnings;
+  // Slots no UAV can hold through a reference turn within the bounds (slot_flyability.hpp), one
+  // sentence per turn: formation is not possible there. Printed like `warnings`.
+  std::vector<std::string> formation_warnings;
 
   int steps() const;
   int groups() const { return 1 + static_cast<int>(group_references.size()); }
