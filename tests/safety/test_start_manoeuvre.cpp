@@ -64,7 +64,11 @@ TEST_F(StartManoeuvreTest, NotFoundWhenNoManoeuvrePartsThePair) {
       planStartManoeuvres({levelUav(0, 0, 0, 150), levelUav(0, 200, 180, 150)}, {}, params, options);
   EXPECT_TRUE(m.needed);
   EXPECT_FALSE(m.found);
-  EXPECT_TRUE(m.paths.empty());
+  // The paths are still each UAV's level flight: the planes of step 0 see the pair meet.
+  ASSERT_EQ(m.paths.size(), 2u);
+  const StartFeasibility test({}, params, options);
+  EXPECT_EQ(m.paths[1][3], test.escapes(levelUav(0, 200, 180, 150)).at(0, 3));
+  EXPECT_LT((m.paths[0][1] - m.paths[1][1]).norm(), 200.0);
 }
 
 TEST_F(StartManoeuvreTest, PaperModeNeverFliesThem) {

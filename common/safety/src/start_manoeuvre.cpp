@@ -136,7 +136,13 @@ StartManoeuvres planStartManoeuvres(const std::vector<VehicleState>& starts,
     for (int m = 0; m < family; ++m)
       if (sets[static_cast<std::size_t>(u)].clearOfObstacles(m)) search.candidates[u].push_back(m);
   search.chosen.assign(starts.size(), 0);
-  if (search.max_handover < 0 || !searchWidest(search, obstacles, params, options, budget)) return out;
+  if (search.max_handover < 0 || !searchWidest(search, obstacles, params, options, budget)) {
+    // No joint assignment (or none within the budget): the plans of stamp -1 are still where
+    // each would fly level, so that the planes of step 0 see the conflict instead of being
+    // drawn blind (generated V of 30, seed 88: two UAVs 421 m apart met at 19 m at 3.2 s).
+    pathsOf(std::vector<int>(starts.size(), 0));
+    return out;
+  }
   out.found = true;
   out.manoeuvre = search.chosen;
   // At least step 0: the NMPC then starts from the manoeuvre as its committed plan (its warm

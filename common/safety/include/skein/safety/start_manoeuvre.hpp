@@ -23,8 +23,8 @@ struct StartManoeuvres {
   int handover_step = 0;          // the NMPC flies from this step on
   double min_separation_m = 0;    // the assignment's least pair distance over the test's horizon
   // Per UAV, its manoeuvre's positions at t = s dt_s, s = 0..lookahead_steps (level at the held
-  // speed when not needed): what every UAV takes as the others' plans before the first ones come
-  // in (UavAgentCore), unless needed and not found (then empty).
+  // speed when not needed or not found): what every UAV takes as the others' plans before the
+  // first ones come in (UavAgentCore).
   std::vector<std::vector<Position>> paths;
 };
 
