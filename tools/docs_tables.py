@@ -30,6 +30,7 @@ DATA = {  # KIND -> the file in docs/figures/ that holds the latest result
     "bench": "bench.json", "fleet": "bench_fleet.json",
     "campaign": "safety_campaign.md", "families": "families.json",
     "bench_families": "bench_families.json",
+    "fleets_n30": "fleet_campaign_n30.md", "fleets_large": "fleet_campaign_large.md",
 }
 
 
@@ -217,6 +218,8 @@ TABLES = [  # (name, page, data kind, render)
     ("campaign", "docs/campaigns.md", "campaign", campaign),
     ("families", "docs/campaigns.md", "families", families),
     ("safe-solve-families", "docs/performance.md", "bench_families", safe_solve_families),
+    ("fleets-n30", "docs/campaigns.md", "fleets_n30", campaign),
+    ("fleets-large", "docs/campaigns.md", "fleets_large", campaign),
 ]
 
 

@@ -306,6 +306,12 @@ TEST(DdsConvert, FormationGroupsTravelAndAnUndefinedGroupIsRefused) {
   EXPECT_EQ(info.uavs[1].group, 0);
   m.uavs()[3].group(2);
   EXPECT_NE(fromMission(m, info).find("uavs[3].group"), std::string::npos) << fromMission(m, info);
+  m.uavs()[3].group(-1);
+  EXPECT_NE(fromMission(m, info).find("uavs[3].group"), std::string::npos);
+  // More groups than the mission carries are refused when it is made.
+  Scenario many = sc;
+  many.group_references.assign(8, b);
+  EXPECT_THROW(toMission(many, settings()), std::invalid_argument);
   m = toMission(sc, settings());
   m.group_references()[0].speed_mps(std::numeric_limits<double>::quiet_NaN());
   EXPECT_NE(fromMission(m, info).find("group_references[0].speed_mps"), std::string::npos);

@@ -15,10 +15,11 @@ namespace {
 
 using FormationGroups = ScenarioTest;
 
-// Group 1 (UAV 3) flies west from 20 km east: its start is drawn in the box about its own
-// reference start, behind it (east of it), never swapped with group 0's.
+// Group 1 (UAV 3) flies west from group 0's start, so the two boxes overlap: its start is drawn
+// in the box about its own reference start, behind it (east), heading west, and never swapped
+// with a group-0 state (which would head east), even where a swap would bring both nearer.
 TEST_F(FormationGroups, RandomStartsAreDrawnInEachGroupsBoxAndAssignedWithinIt) {
-  std::string text = with("uavs:\n", "groups:\n  - reference: {x_m: 20000, y_m: 4000, heading_deg: 270, "
+  std::string text = with("uavs:\n", "groups:\n  - reference: {x_m: 3000, y_m: 4000, heading_deg: 270, "
                                      "speed_mps: 150}\nuavs:\n");
   text = with(text, "  - id: 3\n    offset_m: [250, 144]\n", "  - id: 3\n    group: 1\n    offset_m: [0, 577]\n");
   text = with(text, "obstacles:\n  - {x_m: 5000, y_m: 6000, radius_m: 1000}\n  - {x_m: 3000, y_m: 2000, radius_m: 500}\n",
@@ -34,14 +35,14 @@ TEST_F(FormationGroups, RandomStartsAreDrawnInEachGroupsBoxAndAssignedWithinIt) 
       EXPECT_LE(s[i].x_m, 3000 + 500 + 1e-6);
       EXPECT_NEAR(s[i].heading_rad, kPi / 2, degToRad(30) + 1e-9);
     }
-    EXPECT_GE(s[2].x_m, 20000 - 500 - 1e-6);  // group 1 heads west: behind it is east
-    EXPECT_LE(s[2].x_m, 20000 + 3000 + 1e-6);
+    EXPECT_GE(s[2].x_m, 3000 - 500 - 1e-6);  // group 1 heads west: behind it is east
+    EXPECT_LE(s[2].x_m, 3000 + 3000 + 1e-6);
     EXPECT_NEAR(s[2].heading_rad, 3 * kPi / 2, degToRad(30) + 1e-9);
   }
 }
 
 // paper_arrow's slots hold in its 0.02 rad/s turn; a V of 100's wing tip 3250 m out does not
-// (150 + 0.02 * 3250 = 215 m/s on the outside, 85 m/s on the inside).
+// (hypot(150 +- 0.02 * 3250, 0.02 * 1876): 218 m/s on the outside, 93 m/s on the inside).
 TEST_F(FormationGroups, SlotsOutsideTheBoundsInATurnAreNamed) {
   const Scenario arrow = loadScenario(kPaperArrow);
   EXPECT_TRUE(unflyableSlots(arrow).empty());

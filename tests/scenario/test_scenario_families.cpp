@@ -222,14 +222,28 @@ TEST(ScenarioFamilies, HeadOnGroupsMeetWithin500mAt40To130sNearlyReversed) {
       EXPECT_LE(std::hypot(u.initial.x_m - r.x_m, u.initial.y_m - r.y_m), 3000 + 2500 + 1);
     }
   }
-  const FamilyDraw d = drawFamily(arrow(), Family::kHeadOn, 4);
-  const Scenario back = parseScenario(familyScenarioYaml(arrowText(), kArrow, d), "family.yaml");
-  ASSERT_EQ(back.group_references.size(), 1u);
-  EXPECT_EQ(back.group_references[0].x_m, d.scenario.group_references[0].x_m);
-  EXPECT_EQ(back.group_references[0].heading_rad, d.scenario.group_references[0].heading_rad);
-  ASSERT_EQ(back.uavs.size(), d.scenario.uavs.size());
-  EXPECT_EQ(back.uavs.back().group, 1);
-  EXPECT_EQ(back.uavs.front().group, 0);
+  for (int seed = 1; seed <= 5; ++seed) {  // the file loads back to the drawn references
+    const FamilyDraw d = drawFamily(arrow(), Family::kHeadOn, seed);
+    const Scenario back = parseScenario(familyScenarioYaml(arrowText(), kArrow, d), "family.yaml");
+    ASSERT_EQ(back.group_references.size(), 1u);
+    const ReferenceDefinition &got = back.group_references[0], &drawn = d.scenario.group_references[0];
+    EXPECT_EQ(got.x_m, drawn.x_m);
+    EXPECT_EQ(got.y_m, drawn.y_m);
+    EXPECT_EQ(got.heading_rad, drawn.heading_rad);
+    EXPECT_EQ(got.speed_mps, drawn.speed_mps);
+    EXPECT_TRUE(got.turns.empty());
+    ASSERT_EQ(back.uavs.size(), d.scenario.uavs.size());
+    for (std::size_t i = 0; i < back.uavs.size(); ++i) {
+      EXPECT_EQ(back.uavs[i].group, d.scenario.uavs[i].group);
+      EXPECT_EQ(back.uavs[i].id, d.scenario.uavs[i].id);
+      EXPECT_NEAR(back.uavs[i].initial.x_m, d.scenario.uavs[i].initial.x_m, 0.051);
+    }
+  }
+  // A base that already flies groups, or one too big to double, is refused naming the family.
+  Scenario grouped = arrow();
+  grouped.group_references.push_back(grouped.reference);
+  EXPECT_THROW(drawFamily(grouped, Family::kHeadOn, 1), ScenarioError);
+  EXPECT_THROW(drawFamily(grouped, Family::kTightStart, 1), ScenarioError);
 }
 
 TEST(ScenarioFamilies, StaticFamiliesLoadBackAsDrawnAndThePopupMapParses) {

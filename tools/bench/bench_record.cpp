@@ -102,7 +102,6 @@ void record(const Source& src, AvoidanceMode mode, std::map<std::string, Reservo
   const std::string bad = validate(sc.controller);
   if (!bad.empty()) throw std::invalid_argument(src.name + ": " + bad);
   std::vector<std::unique_ptr<UavAgentCore>> uavs = makeUavs(sc, sc.delay);
-  const ReferenceTrajectory ref(sc.reference);
   std::vector<ReferenceTrajectory> group_refs;  // as InProcessSimulation: each group its window
   for (int g = 0; g < sc.groups(); ++g) group_refs.emplace_back(sc.referenceOf(g));
   std::vector<std::vector<ReferencePoint>> windows(group_refs.size());
@@ -137,7 +136,7 @@ void record(const Source& src, AvoidanceMode mode, std::map<std::string, Reservo
       in.warm = c.lastGuess();
       in.plane_rows = in.circle_rows = in.active_plane_rows = in.active_circle_rows = 0;
       if (mode == AvoidanceMode::kSafe) countRows(checker, checker_rows, in);
-      in.kind = kindOf(src, in, c, ref.turnRateAt(t), t);
+      in.kind = kindOf(src, in, c, group_refs[static_cast<std::size_t>(sc.uavs[i].group)].turnRateAt(t), t);
       for (int s = 0; s < sc.controller.horizon; ++s) in.cold[s] = in.problem.last_command;
       if (Instance* slot = every.offer(src.name)) {
         *slot = in;
@@ -204,11 +203,17 @@ std::vector<Source> loadSources(const std::string& dir, const std::vector<std::u
 
 std::vector<Source> familySources(const std::string& dir, Family family,
                                   const std::vector<std::uint64_t>& seeds, bool tiny) {
-  const Scenario arrow = loadScenario(dir + "/paper_arrow.yaml");
+  const std::string path = dir + "/paper_arrow.yaml";
+  const Scenario arrow = loadScenario(path);
+  std::ifstream f(path);
+  std::stringstream text;
+  text << f.rdbuf();
   std::vector<Source> out;
   for (const std::uint64_t seed : seeds) {
-    FamilyDraw d = drawFamily(arrow, family, seed);
-    Source s{std::string(toString(family)) + "_s" + std::to_string(seed), std::move(d.scenario), false, {}};
+    const FamilyDraw d = drawFamily(arrow, family, seed);
+    // The file skein-sweep flies (the starts rounded as written), read back.
+    const std::string name = std::string(toString(family)) + "_s" + std::to_string(seed);
+    Source s{name, parseScenario(familyScenarioYaml(text.str(), path, d), name + ".yaml"), false, {}};
     if (d.map_update) s.obstacle_updates.push_back(*d.map_update);
     if (tiny) s.scenario.duration_s = 60;
     out.push_back(std::move(s));

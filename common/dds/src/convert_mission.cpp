@@ -70,9 +70,9 @@ void checkMissionFits(const Scenario& sc, const RunSettings& run) {
            ".turns: " + std::to_string(turns) + " segments (the DDS mission holds at most " +
            std::to_string(msg::MAX_TURN_SEGMENTS) + ")");
   }
-  if (sc.groups() > msg::MAX_GROUPS)
-    fail("groups: " + std::to_string(sc.groups() - 1) + " groups (the DDS mission holds at most " +
-         std::to_string(msg::MAX_GROUPS - 1) + ")");
+  if (sc.group_references.size() > static_cast<std::size_t>(msg::MAX_GROUP_REFERENCES))
+    fail("groups: " + std::to_string(sc.group_references.size()) +
+         " groups (the DDS mission holds at most " + std::to_string(msg::MAX_GROUP_REFERENCES) + ")");
   if (sc.obstacles.size() > static_cast<std::size_t>(msg::MAX_OBSTACLES))
     fail("obstacles: " + std::to_string(sc.obstacles.size()) +
          " obstacles (the DDS obstacle map holds at most " + std::to_string(msg::MAX_OBSTACLES) + ")");
@@ -275,7 +275,7 @@ std::string fromMission(const msg::Mission& m, MissionInfo& out) {
     if (!bad.empty()) return "mission.controller: " + bad;
   }
   checkReference(c, m.reference(), "reference");
-  c.size("group_references", m.group_references().size(), msg::MAX_GROUPS - 1);
+  c.size("group_references", m.group_references().size(), msg::MAX_GROUP_REFERENCES);
   for (std::size_t g = 0; c.ok() && g < m.group_references().size(); ++g)
     checkReference(c, m.group_references()[g], "group_references[" + std::to_string(g) + "]");
   checkUavs(c, m);

@@ -90,7 +90,7 @@ YAML::Node groupNodes(const Scenario& sc) {
 }  // namespace
 
 // The base's keys in the base's order, verbatim, but for these four (and `groups`, written
-// after `reference` when the scenario has further formations).
+// after `reference` when the draw added further formations to a base without them).
 std::string mergedYaml(const std::string& base_yaml, const Scenario& sc,
                        const std::vector<VehicleState>& init) {
   const YAML::Node root = YAML::Load(base_yaml);
@@ -111,9 +111,9 @@ std::string mergedYaml(const std::string& base_yaml, const Scenario& sc,
     else if (key == "uavs") out["uavs"] = uavs;
     else if (key == "obstacles") { out["obstacles"] = obstacles; has_obstacles = true; }
     else if (key == "random_init") { out["random_init"] = box; has_box = true; }
-    else if (key == "groups") continue;  // the scenario's own, below
-    else out[key] = YAML::Clone(kv.second);
-    if (key == "reference" && !sc.group_references.empty()) out["groups"] = groupNodes(sc);
+    else out[key] = YAML::Clone(kv.second);  // a base's `groups` too (the draws refuse one)
+    if (key == "reference" && !root["groups"] && !sc.group_references.empty())
+      out["groups"] = groupNodes(sc);  // drawn (head_on): after `reference`
   }
   if (!has_obstacles && !sc.obstacles.empty()) out["obstacles"] = obstacles;
   if (!has_box) out["random_init"] = box;

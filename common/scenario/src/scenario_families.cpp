@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "scenario_document.hpp"
+#include "skein/controller/controller.hpp"  // kMaxNeighbours: the most UAVs of a scenario
 #include "skein/model/reference.hpp"
 #include "skein/scenario/reference_path.hpp"
 #include "skein/scenario/scenario.hpp"
@@ -326,6 +327,12 @@ FamilyDraw drawFamily(const Scenario& base, Family family, std::uint64_t seed) {
   d.scenario = base;
   d.scenario.name = base.name + "_" + toString(family) + "_s" + std::to_string(seed);
   d.scenario.warnings.clear();
+  if (base.groups() > 1) cannotDraw(d, "groups: the families draw about one formation's reference");
+  if (family == Family::kHeadOn && 2 * base.uavs.size() > static_cast<std::size_t>(kMaxNeighbours))
+    cannotDraw(d, "head_on doubles the base's " + std::to_string(base.uavs.size()) +
+                      " UAVs: at most " + std::to_string(kMaxNeighbours / 2));
+  if (family == Family::kHeadOn && 2.0 * static_cast<double>(base.uavs.size()) * base.steps() > kMaxUavSteps)
+    cannotDraw(d, "head_on doubles the base's UAV-steps beyond " + rounded(kMaxUavSteps, 1));
   // Its own stream, apart from drawInitialStates' mt19937_64(seed): seed_seq is specified
   // exactly by the standard, so the worlds are the same on every platform.
   std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),

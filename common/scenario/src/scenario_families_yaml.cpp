@@ -17,7 +17,7 @@ std::string familyScenarioYaml(const std::string& base_yaml, const std::string& 
   for (const std::string& n : d.notes) doc << "#   " << n << "\n";
   doc << "# Initial states not screened by the start-feasibility test (skein-sim's summary.json\n"
       << "#   judges them: `feasibility`), rounded to 0.1 m, 0.1 deg, 0.1 m/s. Every other key is\n"
-      << "#   the base's, verbatim (its comments are not copied).\n";
+      << "#   the base's, verbatim (its comments are not copied), but head_on's `groups`.\n";
   std::vector<VehicleState> init;
   for (const UavSpec& u : d.scenario.uavs) init.push_back(u.initial);
   doc << scenario_document::mergedYaml(base_yaml, d.scenario, init) << "\n";

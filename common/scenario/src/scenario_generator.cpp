@@ -219,6 +219,9 @@ GeneratedScenario generateScenario(const std::string& base_yaml, const std::stri
     badOption("--spacing-m", rounded(opt.spacing_m, 1e-9), "a positive number (0: the base's)");
 
   const Scenario base = parseScenario(base_yaml, base_source);  // validates the base
+  if (base.groups() > 1)
+    throw ScenarioError(base_source + ": groups: the generator lays out one formation; a base with " +
+                        std::to_string(base.groups() - 1) + " further group(s) is not supported");
   GeneratedScenario g;
   g.spacing_m = slotSpacing(base, opt);
   const std::vector<FormationOffset> slots = formationSlots(opt.uavs, opt.layout, g.spacing_m);

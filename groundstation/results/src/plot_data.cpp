@@ -208,8 +208,9 @@ void useScenario(const Scenario& sc, RunData& data) {
     data.formation_tolerance_m = sc.formation_tolerance_m;
   if (data.name.empty()) data.name = sc.name;
   for (const UavSpec& u : sc.uavs) {
+    if (u.group != 0) continue;  // the turn's analysis and the labels beside the reference: group 0's
     data.formation_right_extent_m = std::max(data.formation_right_extent_m, std::abs(u.offset.right_m));
-    if (u.group == 0) data.offsets[u.id] = u.offset;  // the turn's analysis is of group 0
+    data.offsets[u.id] = u.offset;
   }
   data.gravity_mps2 = sc.controller.vehicle.gravity_mps2;
   data.solver_max_time_s = sc.controller.solver.max_time_s;
