@@ -11,7 +11,7 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="$here/${BUILD_DIR:-build}/bin"
 out=results/safety_campaign jobs=2 seeds=1..1000 gen_seeds=1..20 gen_n="10 20 50" avoidance=safe only=
-args="$*"
+args="$(printf '%s ' "$@" | sed -E 's/--out [^ ]+ ?//; s/ $//')"  # the title's: what chose the runs
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) out="$2"; shift 2 ;;

@@ -93,6 +93,13 @@ void writeCorpus(const std::filesystem::path& dir) {
   run.mission_id = "paper_arrow-fuzz-1";
   run.qos_profile = "paper_delay";
   write<msg::MissionPubSubType>(dir, SampleType::kMission, dds::toMission(sc, run));
+  Scenario grouped = sc;  // two formations (head_on): group_references and UavSlot.group
+  ReferenceDefinition other = sc.reference;
+  other.x_m += 20000;
+  other.heading_rad += kPi;
+  grouped.group_references.push_back(other);
+  grouped.uavs.back().group = 1;
+  write<msg::MissionPubSubType>(dir, SampleType::kMission, dds::toMission(grouped, run), 1);
   const auto window = ReferenceTrajectory(sc.reference).window(3, c.horizon, sc.dt_s);
   write<msg::ReferenceWindowPubSubType>(dir, SampleType::kReference, dds::toReferenceWindow(run.run_id, 3, window));
   write<msg::ObstacleMapPubSubType>(dir, SampleType::kObstacles, dds::toObstacleMap(run.run_id, 1, sc.obstacles));

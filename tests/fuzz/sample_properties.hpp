@@ -52,8 +52,15 @@ inline void requireMission(const dds::MissionInfo& m) {
     SKEIN_FUZZ_REQUIRE(std::isfinite(t.rate_radps) && std::abs(t.rate_radps) <= 10, "turn rate");
   }
   SKEIN_FUZZ_REQUIRE(!m.uavs.empty() && m.uavs.size() <= static_cast<std::size_t>(msg::MAX_UAVS), "mission uavs");
+  for (const ReferenceDefinition& r : m.group_references) {
+    requireCoordinate(r.x_m, "mission group reference x_m");
+    requireCoordinate(r.y_m, "mission group reference y_m");
+    requireFinite(r.heading_rad, "mission group reference heading_rad");
+    requireSpeed(r.speed_mps, "mission group reference speed_mps");
+  }
   for (const UavSpec& u : m.uavs) {
     SKEIN_FUZZ_REQUIRE(u.id >= 0, "uav id");
+    SKEIN_FUZZ_REQUIRE(u.group >= 0 && u.group <= static_cast<int>(m.group_references.size()), "uav group");
     requireFinite(u.offset.right_m, "uav right_m");
     requireFinite(u.offset.forward_m, "uav forward_m");
     requireVehicle(u.initial);
