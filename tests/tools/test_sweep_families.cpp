@@ -77,9 +77,9 @@ INSTANTIATE_TEST_SUITE_P(Families, SweepFamilyTest,
 
 TEST(SweepFamilyCli, ABadFamilyOrOneWithGenerateExitsTwoNamingIt) {
   const fs::path out = fs::temp_directory_path() / ("skein_sweep_family_bad_" + std::to_string(::getpid()));
-  auto r = runCommand({SKEIN_SWEEP_BIN, "--scenario", kArrow, "--family", "head_on", "--seeds", "1", "--out", out.string()});
+  auto r = runCommand({SKEIN_SWEEP_BIN, "--scenario", kArrow, "--family", "head-on", "--seeds", "1", "--out", out.string()});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("--family head_on"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--family head-on"), std::string::npos) << r.output;
   r = runCommand({SKEIN_SWEEP_BIN, "--scenario", kArrow, "--family", "popup", "--generate", "v", "--uavs", "3", "--seeds",
                   "1", "--out", out.string()});
   EXPECT_EQ(r.exit_code, 2);

@@ -140,12 +140,13 @@ void writeScaleTable(const nlohmann::json& bench, const std::string& out) {
   for (const char* k : keys) d << " steps_per_s_" << k;
   for (const char* k : keys) d << " cpu_s_per_step_" << k;
   d << "\n";
-  for (const auto& [n, by] : rows) {
+  for (const auto& row : rows) {
+    const auto& by = row.second;  // not a structured binding: C++17 lambdas cannot capture one
     auto get = [&](const char* k, bool cpu) {
       const auto it = by.find(k);
       return it == by.end() ? std::nan("") : (cpu ? it->second.second : it->second.first);
     };
-    d << n;
+    d << row.first;
     for (const bool cpu : {false, true})
       for (const char* k : keys) d << " " << get(k, cpu);
     d << "\n";

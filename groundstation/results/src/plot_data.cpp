@@ -208,7 +208,10 @@ void useScenario(const Scenario& sc, RunData& data) {
     data.formation_tolerance_m = sc.formation_tolerance_m;
   if (data.name.empty()) data.name = sc.name;
   for (const UavSpec& u : sc.uavs) {
-    if (u.group != 0) continue;  // the turn's analysis and the labels beside the reference: group 0's
+    if (u.group != 0) {  // the turn's analysis and the labels beside the reference: group 0's
+      data.other_group_ids.insert(u.id);
+      continue;
+    }
     data.formation_right_extent_m = std::max(data.formation_right_extent_m, std::abs(u.offset.right_m));
     data.offsets[u.id] = u.offset;
   }

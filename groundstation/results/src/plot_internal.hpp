@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <optional>
 #include <string>
 #include <utility>
@@ -64,6 +65,7 @@ struct RunData {
   double formation_tolerance_m = 50;
   double formation_right_extent_m = 0;  // largest |x^dr| of the slots (0 without scenario)
   std::map<int, FormationOffset> offsets;  // every group-0 UAV's slot (empty without scenario)
+  std::set<int> other_group_ids;           // UAVs of the scenario's further groups
   double gravity_mps2 = 9.81;
   double solver_max_time_s = 0;         // the solve's wall-clock bound (0 without scenario)
 

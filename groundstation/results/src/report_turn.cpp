@@ -43,9 +43,8 @@ struct TurnStats {
 TurnStats turnStats(const RunData& d, double from, double to) {
   TurnStats s;
   for (const auto& [id, rows] : d.by_uav) {
-    // The turn is group 0's reference's: another group's UAVs fly their own (d.offsets holds
-    // group 0's slots; without the scenario, every UAV).
-    if (!d.offsets.empty() && d.offsets.count(id) == 0) continue;
+    // The turn is group 0's reference's: another group's UAVs fly their own.
+    if (d.other_group_ids.count(id) != 0) continue;
     TurnRoll& roll = s.roll[id];
     for (const LogRow& r : rows) {
       if (r.t_s > from && r.t_s <= to) {
