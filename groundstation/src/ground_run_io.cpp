@@ -116,6 +116,8 @@ void GroundStation::Impl::makeMission() {
   const std::string differs = compareBitwise(back.controller, sc_.controller);
   if (!differs.empty())
     throw std::logic_error("the mission does not carry controller." + differs + " exactly");
+  const std::string moved = compareGeometry(back, sc_);  // every group's reference and slot too
+  if (!moved.empty()) throw std::logic_error("the mission does not carry " + moved + " exactly");
 }
 
 void GroundStation::Impl::setup() {

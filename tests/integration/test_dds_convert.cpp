@@ -304,6 +304,13 @@ TEST(DdsConvert, FormationGroupsTravelAndAnUndefinedGroupIsRefused) {
   ASSERT_EQ(info.referenceOf(1).turns.size(), b.turns.size());
   EXPECT_EQ(info.uavs[2].group, 1);
   EXPECT_EQ(info.uavs[1].group, 0);
+  EXPECT_EQ(compareGeometry(info, sc), "");  // the ground station's self-check
+  MissionInfo moved = info;
+  moved.group_references[0].y_m = std::nextafter(moved.group_references[0].y_m, 1e9);
+  EXPECT_EQ(compareGeometry(moved, sc), "group_references[0].y_m");
+  moved = info;
+  moved.uavs[2].group = 0;
+  EXPECT_EQ(compareGeometry(moved, sc), "uavs[2].group");
   m.uavs()[3].group(2);
   EXPECT_NE(fromMission(m, info).find("uavs[3].group"), std::string::npos) << fromMission(m, info);
   m.uavs()[3].group(-1);

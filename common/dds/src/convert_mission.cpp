@@ -302,4 +302,48 @@ std::string compareBitwise(const ControllerParams& a, const ControllerParams& b)
   return {};
 }
 
+namespace {
+
+std::string compareReference(const ReferenceDefinition& a, const ReferenceDefinition& b,
+                             const std::string& name) {
+  if (!sameBits(a.x_m, b.x_m)) return name + ".x_m";
+  if (!sameBits(a.y_m, b.y_m)) return name + ".y_m";
+  if (!sameBits(a.heading_rad, b.heading_rad)) return name + ".heading_rad";
+  if (!sameBits(a.speed_mps, b.speed_mps)) return name + ".speed_mps";
+  if (a.turns.size() != b.turns.size()) return name + ".turns";
+  for (std::size_t i = 0; i < a.turns.size(); ++i)
+    if (!sameBits(a.turns[i].from_s, b.turns[i].from_s) || !sameBits(a.turns[i].to_s, b.turns[i].to_s) ||
+        !sameBits(a.turns[i].rate_radps, b.turns[i].rate_radps))
+      return name + ".turns[" + std::to_string(i) + "]";
+  return {};
+}
+
+std::string compareUav(const UavSpec& a, const UavSpec& b, const std::string& name) {
+  if (a.id != b.id) return name + ".id";
+  if (a.group != b.group) return name + ".group";
+  if (!sameBits(a.offset.right_m, b.offset.right_m) || !sameBits(a.offset.forward_m, b.offset.forward_m))
+    return name + ".offset";
+  const VehicleState &s = a.initial, &t = b.initial;
+  if (!sameBits(s.x_m, t.x_m) || !sameBits(s.y_m, t.y_m) || !sameBits(s.heading_rad, t.heading_rad) ||
+      !sameBits(s.speed_mps, t.speed_mps) || !sameBits(s.roll_rad, t.roll_rad))
+    return name + ".initial";
+  return {};
+}
+
+}  // namespace
+
+std::string compareGeometry(const MissionInfo& m, const Scenario& sc) {
+  std::string d = compareReference(m.reference, sc.reference, "reference");
+  if (!d.empty()) return d;
+  if (m.group_references.size() != sc.group_references.size()) return "group_references";
+  for (std::size_t g = 0; g < m.group_references.size(); ++g)
+    if (!(d = compareReference(m.group_references[g], sc.group_references[g],
+                               "group_references[" + std::to_string(g) + "]")).empty())
+      return d;
+  if (m.uavs.size() != sc.uavs.size()) return "uavs";
+  for (std::size_t i = 0; i < m.uavs.size(); ++i)
+    if (!(d = compareUav(m.uavs[i], sc.uavs[i], "uavs[" + std::to_string(i) + "]")).empty()) return d;
+  return {};
+}
+
 }  // namespace skein::dds

@@ -114,5 +114,8 @@ ControllerParams fromController(const msg::ControllerParams& m);
 // The mission's ControllerParams and the scenario's must be bitwise equal; empty when they are,
 // otherwise the first key that differs (used by tests and by skein-ground as a self-check).
 std::string compareBitwise(const ControllerParams& a, const ControllerParams& b);
+// The first of the mission's references (every group's) and UAV slots (id, group, offset,
+// initial state) that is not bitwise the scenario's, named ("group_references[0].x_m"), or "".
+std::string compareGeometry(const MissionInfo& m, const Scenario& sc);
 
 }  // namespace skein::dds
