@@ -102,9 +102,7 @@ void record(const Source& src, AvoidanceMode mode, std::map<std::string, Reservo
   const std::string bad = validate(sc.controller);
   if (!bad.empty()) throw std::invalid_argument(src.name + ": " + bad);
   std::vector<std::unique_ptr<UavAgentCore>> uavs = makeUavs(sc, sc.delay);
-  std::vector<ReferenceTrajectory> group_refs;  // as InProcessSimulation: each group its window
-  for (int g = 0; g < sc.groups(); ++g) group_refs.emplace_back(sc.referenceOf(g));
-  std::vector<std::vector<ReferencePoint>> windows(group_refs.size());
+  GroupReferences references(sc);  // as InProcessSimulation: each group its window
   const ObstacleSchedule obstacles(sc.obstacles, src.obstacle_updates);
   NmpcSolver checker(sc.controller, sc.controller.safe() ? kMaxSafetyRows : 0);
   SafetyRows checker_rows(checker);
@@ -114,15 +112,14 @@ void record(const Source& src, AvoidanceMode mode, std::map<std::string, Reservo
   for (int k = 0; k < sc.steps(); ++k) {
     const double t = static_cast<double>(k) * sc.dt_s;
     const bool counted = k >= kWarmupSteps;
-    for (std::size_t g = 0; g < group_refs.size(); ++g)
-      group_refs[g].window(k, sc.controller.horizon, sc.dt_s, windows[g]);
+    references.atStep(k);
     for (std::size_t i = 0; i < uavs.size(); ++i) {
       UavAgentCore* uav = uavs[i].get();
-      const auto& window = windows[static_cast<std::size_t>(sc.uavs[i].group)];
+      const int group = sc.uavs[i].group;
       long n = 0;
       {
         const AllocationCount count;
-        uav->step(k, window, obstacles.at(k));
+        uav->step(k, references.window(group), obstacles.at(k));
         n = count.count();
       }
       if (counted) {
@@ -136,7 +133,7 @@ void record(const Source& src, AvoidanceMode mode, std::map<std::string, Reservo
       in.warm = c.lastGuess();
       in.plane_rows = in.circle_rows = in.active_plane_rows = in.active_circle_rows = 0;
       if (mode == AvoidanceMode::kSafe) countRows(checker, checker_rows, in);
-      in.kind = kindOf(src, in, c, group_refs[static_cast<std::size_t>(sc.uavs[i].group)].turnRateAt(t), t);
+      in.kind = kindOf(src, in, c, references.reference(group).turnRateAt(t), t);
       for (int s = 0; s < sc.controller.horizon; ++s) in.cold[s] = in.problem.last_command;
       if (Instance* slot = every.offer(src.name)) {
         *slot = in;
@@ -151,6 +148,13 @@ void record(const Source& src, AvoidanceMode mode, std::map<std::string, Reservo
       allocations.plan_allocations += n;
     });
   }
+}
+
+std::string fileText(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream text;
+  text << f.rdbuf();
+  return text.str();
 }
 
 }  // namespace
@@ -187,14 +191,11 @@ std::vector<Source> loadSources(const std::string& dir, const std::vector<std::u
     out.push_back(std::move(s));
   }
   if (generated_uavs > 0) {
-    std::ifstream f(arrow_path);
-    std::stringstream text;
-    text << f.rdbuf();
     GeneratorOptions opt;
     opt.uavs = generated_uavs;
     opt.seed = generated_seed;
     out.push_back({"v" + std::to_string(generated_uavs) + "_s" + std::to_string(generated_seed),
-                   generateScenario(text.str(), arrow_path, opt).scenario, false});
+                   generateScenario(fileText(arrow_path), arrow_path, opt).scenario, false});
   }
   if (tiny)
     for (Source& s : out) s.scenario.duration_s = s.sharp ? 120 : 60;
@@ -205,15 +206,13 @@ std::vector<Source> familySources(const std::string& dir, Family family,
                                   const std::vector<std::uint64_t>& seeds, bool tiny) {
   const std::string path = dir + "/paper_arrow.yaml";
   const Scenario arrow = loadScenario(path);
-  std::ifstream f(path);
-  std::stringstream text;
-  text << f.rdbuf();
+  const std::string text = fileText(path);
   std::vector<Source> out;
   for (const std::uint64_t seed : seeds) {
     const FamilyDraw d = drawFamily(arrow, family, seed);
     // The file skein-sweep flies (the starts rounded as written), read back.
     const std::string name = std::string(toString(family)) + "_s" + std::to_string(seed);
-    Source s{name, parseScenario(familyScenarioYaml(text.str(), path, d), name + ".yaml"), false, {}};
+    Source s{name, parseScenario(familyScenarioYaml(text, path, d), name + ".yaml"), false, {}};
     if (d.map_update) s.obstacle_updates.push_back(*d.map_update);
     if (tiny) s.scenario.duration_s = 60;
     out.push_back(std::move(s));

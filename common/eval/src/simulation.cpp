@@ -19,26 +19,32 @@ std::vector<std::unique_ptr<UavAgentCore>> makeUavs(const Scenario& scenario,
   return uavs;
 }
 
-InProcessSimulation::InProcessSimulation(const Scenario& scenario, const DelayModelParams& delay,
-                                         std::vector<ObstacleUpdate> obstacle_updates)
-    : scenario_(scenario),
-      obstacles_(scenario.obstacles, std::move(obstacle_updates)),
-      uavs_(makeUavs(scenario, delay)),
-      steps_(scenario.steps()) {
-  records_.reserve(static_cast<std::size_t>(steps_) * uavs_.size());
+GroupReferences::GroupReferences(const Scenario& scenario)
+    : horizon_(scenario.controller.horizon), dt_s_(scenario.dt_s) {
   for (int g = 0; g < scenario.groups(); ++g) references_.emplace_back(scenario.referenceOf(g));
   windows_.resize(references_.size());
 }
 
+void GroupReferences::atStep(std::int64_t k) {
+  for (std::size_t g = 0; g < references_.size(); ++g) references_[g].window(k, horizon_, dt_s_, windows_[g]);
+}
+
+InProcessSimulation::InProcessSimulation(const Scenario& scenario, const DelayModelParams& delay,
+                                         std::vector<ObstacleUpdate> obstacle_updates)
+    : scenario_(scenario),
+      references_(scenario),
+      obstacles_(scenario.obstacles, std::move(obstacle_updates)),
+      uavs_(makeUavs(scenario, delay)),
+      steps_(scenario.steps()) {
+  records_.reserve(static_cast<std::size_t>(steps_) * uavs_.size());
+}
+
 void InProcessSimulation::step() {
   if (done()) return;
-  for (std::size_t g = 0; g < references_.size(); ++g)
-    references_[g].window(k_, scenario_.controller.horizon, scenario_.dt_s, windows_[g]);
+  references_.atStep(k_);
   // Every UAV solves step k from plans stamped k-1 or older, as they would in parallel...
-  for (std::size_t i = 0; i < uavs_.size(); ++i) {
-    const auto& window = windows_[static_cast<std::size_t>(scenario_.uavs[i].group)];
-    records_.push_back(uavs_[i]->step(k_, window, obstacles_.at(k_)));
-  }
+  for (std::size_t i = 0; i < uavs_.size(); ++i)
+    records_.push_back(uavs_[i]->step(k_, references_.window(scenario_.uavs[i].group), obstacles_.at(k_)));
   // ...then the plans of step k reach everybody (each receiver's delay model decides the rest).
   for (auto& sender : uavs_)
     for (auto& receiver : uavs_)

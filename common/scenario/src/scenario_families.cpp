@@ -260,6 +260,11 @@ void drawTightStart(FamilyDraw& d, std::mt19937_64& rng) {
 // reverse of the base's there by `off`. Ids follow the base's.
 void drawHeadOn(FamilyDraw& d, std::mt19937_64& rng) {
   Scenario& sc = d.scenario;
+  if (2 * sc.uavs.size() > static_cast<std::size_t>(kMaxNeighbours))
+    cannotDraw(d, "head_on doubles the base's " + std::to_string(sc.uavs.size()) + " UAVs: at most " +
+                      std::to_string(kMaxNeighbours / 2));
+  if (2.0 * static_cast<double>(sc.uavs.size()) * sc.steps() > kMaxUavSteps)
+    cannotDraw(d, "head_on doubles the base's UAV-steps beyond " + rounded(kMaxUavSteps, 1));
   sc.obstacles.clear();  // the family is of traffic: each reference clear to fly
   const double t_c = uniform(rng, 40, 130);
   const double off_deg = uniform(rng, -20, 20);
@@ -328,11 +333,6 @@ FamilyDraw drawFamily(const Scenario& base, Family family, std::uint64_t seed) {
   d.scenario.name = base.name + "_" + toString(family) + "_s" + std::to_string(seed);
   d.scenario.warnings.clear();
   if (base.groups() > 1) cannotDraw(d, "groups: the families draw about one formation's reference");
-  if (family == Family::kHeadOn && 2 * base.uavs.size() > static_cast<std::size_t>(kMaxNeighbours))
-    cannotDraw(d, "head_on doubles the base's " + std::to_string(base.uavs.size()) +
-                      " UAVs: at most " + std::to_string(kMaxNeighbours / 2));
-  if (family == Family::kHeadOn && 2.0 * static_cast<double>(base.uavs.size()) * base.steps() > kMaxUavSteps)
-    cannotDraw(d, "head_on doubles the base's UAV-steps beyond " + rounded(kMaxUavSteps, 1));
   // Its own stream, apart from drawInitialStates' mt19937_64(seed): seed_seq is specified
   // exactly by the standard, so the worlds are the same on every platform.
   std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),

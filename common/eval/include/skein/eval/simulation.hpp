@@ -16,6 +16,24 @@ namespace skein {
 std::vector<std::unique_ptr<UavAgentCore>> makeUavs(const Scenario& scenario,
                                                     const DelayModelParams& delay);
 
+// Every formation group's reference and its window at one step, as a UAV of that group is
+// given it (skein-sim, and the benchmark that flies the same runs step by step).
+class GroupReferences {
+ public:
+  explicit GroupReferences(const Scenario& scenario);
+  void atStep(std::int64_t k);  // each group's window of steps k..k+N
+  const std::vector<ReferencePoint>& window(int group) const {
+    return windows_[static_cast<std::size_t>(group)];
+  }
+  const ReferenceTrajectory& reference(int group) const { return references_[static_cast<std::size_t>(group)]; }
+
+ private:
+  std::vector<ReferenceTrajectory> references_;
+  std::vector<std::vector<ReferencePoint>> windows_;
+  int horizon_ = 0;
+  double dt_s_ = 0;
+};
+
 class InProcessSimulation {
  public:
   // `obstacle_updates`: maps replacing the scenario's from their step on (--obstacles-at), flown
@@ -32,10 +50,9 @@ class InProcessSimulation {
 
  private:
   Scenario scenario_;
-  std::vector<ReferenceTrajectory> references_;  // one per formation group
+  GroupReferences references_;
   ObstacleSchedule obstacles_;
   std::vector<std::unique_ptr<UavAgentCore>> uavs_;
-  std::vector<std::vector<ReferencePoint>> windows_;  // of each group, this step
   std::vector<StepRecord> records_;
   std::int64_t k_ = 0;
   int steps_ = 0;
