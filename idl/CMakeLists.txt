@@ -16,13 +16,18 @@ if(NOT FASTDDSGEN_EXECUTABLE)
   message(FATAL_ERROR "fastddsgen not found (Debian: apt-get install fastddsgen)")
 endif()
 
-set(SKEIN_IDL_FILE ${CMAKE_CURRENT_SOURCE_DIR}/skein.idl)
+set(SKEIN_IDL_FILE ${CMAKE_CURRENT_SOURCE_DIR}/skein.idl)  # includes skein_params.idl
+set(SKEIN_IDL_INCLUDED ${CMAKE_CURRENT_SOURCE_DIR}/skein_params.idl)
 set(SKEIN_IDL_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set(SKEIN_IDL_GENERATED
   ${SKEIN_IDL_GEN_DIR}/skein.h
   ${SKEIN_IDL_GEN_DIR}/skein.cxx
   ${SKEIN_IDL_GEN_DIR}/skeinPubSubTypes.h
-  ${SKEIN_IDL_GEN_DIR}/skeinPubSubTypes.cxx)
+  ${SKEIN_IDL_GEN_DIR}/skeinPubSubTypes.cxx
+  ${SKEIN_IDL_GEN_DIR}/skein_params.h
+  ${SKEIN_IDL_GEN_DIR}/skein_params.cxx
+  ${SKEIN_IDL_GEN_DIR}/skein_paramsPubSubTypes.h
+  ${SKEIN_IDL_GEN_DIR}/skein_paramsPubSubTypes.cxx)
 
 # fastddsgen runs the C preprocessor and may write temporaries next to its
 # input; -t keeps them in the build tree so the source tree stays untouched.
@@ -33,8 +38,9 @@ add_custom_command(
   COMMAND ${FASTDDSGEN_EXECUTABLE} -replace
           -d ${SKEIN_IDL_GEN_DIR}
           -t ${CMAKE_CURRENT_BINARY_DIR}/fastddsgen_tmp
+          -I ${CMAKE_CURRENT_SOURCE_DIR}
           ${SKEIN_IDL_FILE}
-  DEPENDS ${SKEIN_IDL_FILE}
+  DEPENDS ${SKEIN_IDL_FILE} ${SKEIN_IDL_INCLUDED}
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
   COMMENT "fastddsgen: generating C++ types from skein.idl"
   VERBATIM)

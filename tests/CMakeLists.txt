@@ -46,6 +46,7 @@ add_executable(skein_unit_tests
   agent/test_agent_rejoin.cpp
   protocol/test_identity.cpp
   uav/test_held_plan.cpp
+  uav/test_disturbed_plant.cpp
   groundstation/test_process.cpp
   groundstation/test_run_files.cpp
 )

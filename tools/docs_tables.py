@@ -31,6 +31,7 @@ DATA = {  # KIND -> the file in docs/figures/ that holds the latest result
     "campaign": "safety_campaign.md", "families": "families.json",
     "bench_families": "bench_families.json",
     "fleets_n30": "fleet_campaign_n30.md", "fleets_large": "fleet_campaign_large.md",
+    "wind": "wind.json",
 }
 
 
@@ -208,6 +209,24 @@ def families(data):
             "clearance below 0 an incursion (the hard margin is 60 m).")
 
 
+def wind(data):
+    def worst(w):
+        return f"{fmt(w['value'])} (seed {w['seed']})"
+    def err(e):
+        return f"{fmt(e['median_m'])} / {fmt(e['worst_m'])}" if e else "-"
+    rows = [[r["world"], f"`{r['disturbance']}`", r["mode"], r["runs"], r["collision_runs"],
+             r["incursion_runs"], worst(r["worst_separation_m"]), worst(r["worst_clearance_m"]),
+             f"{r['formed_runs']} / {r['runs']}", err(r["formation_error_rms"]["straight"]),
+             err(r["formation_error_rms"]["turn"])] for r in data["worlds"]]
+    seeds_run = data["worlds"][0]["seeds"] if data["worlds"] else ""
+    return (table(["world", "disturbance", "mode", "runs", "collision runs", "incursion runs",
+                   "worst separation m", "worst clearance m", "every UAV formed",
+                   "formation error RMS, straight 180-200 s: median / worst run, m",
+                   "in the turn 130-175 s, m"], rows) +
+            f"\n\npaper_arrow `--random-init` seeds {seeds_run} (deploy/wind_campaign.sh); continuous "
+            "time: separation below 2 d_M = 40 m is a collision, clearance below 0 an incursion.")
+
+
 TABLES = [  # (name, page, data kind, render)
     ("paper-solve", "docs/performance.md", "bench", paper_solve),
     ("safe-solve", "docs/performance.md", "bench", safe_solve),
@@ -220,6 +239,7 @@ TABLES = [  # (name, page, data kind, render)
     ("safe-solve-families", "docs/performance.md", "bench_families", safe_solve_families),
     ("fleets-n30", "docs/campaigns.md", "fleets_n30", campaign),
     ("fleets-large", "docs/campaigns.md", "fleets_large", campaign),
+    ("wind", "docs/campaigns.md", "wind", wind),
 ]
 
 

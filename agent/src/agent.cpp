@@ -143,6 +143,7 @@ int Agent::end(const Decision& d) {
       spdlog::error("{}", d.message);
       return kExitAgentGroundLost;
     case EndReason::kNotInMission:
+    case EndReason::kMissionRefused:
       spdlog::error("{}", d.message);
       return kExitBadInput;
     case EndReason::kIdTaken:
@@ -236,21 +237,15 @@ void Agent::startMission() {
 }
 
 void Agent::startController() {
-  // The emulated communication model of the --qos file, read as skein-ground and skein-sim read it.
+  // The --qos file's model, which handleMission checked is the mission's (the ground station's).
   DelayModelParams delay = delayModelFromQosFile(opt_.qos_file);
   if (mission_.run.delay_seed_override) delay.seed = mission_.run.delay.seed;
-  const DelayModelParams& g = mission_.run.delay;
-  if (delay.min_steps != g.min_steps || delay.max_steps != g.max_steps ||
-      delay.drop_probability != g.drop_probability || delay.seed != g.seed)
-    spdlog::warn("this agent's delay model (--qos {}: d {}..{}, drop {}, seed {}) differs from the "
-                 "ground station's ({}: d {}..{}, drop {}, seed {})",
-                 opt_.qos_file, delay.min_steps, delay.max_steps, delay.drop_probability, delay.seed,
-                 mission_.run.qos_profile, g.min_steps, g.max_steps, g.drop_probability, g.seed);
   core_ = std::make_unique<UavAgentCore>(me_->id, me_->offset, me_->initial, mission_.controller,
                                          DelayModel(delay));
   std::vector<std::pair<int, VehicleState>> starts;
   for (const auto& u : mission_.uavs) starts.emplace_back(u.id, u.initial);
   core_->setFleetStart(std::make_shared<FleetStart>(std::move(starts), mission_.controller));
+  core_->setDisturbance(mission_.disturbance);
   // Its own formation's reference (the ticks carry group 0's window only).
   reference_ = std::make_unique<ReferenceTrajectory>(mission_.referenceOf(me_->group));
   spdlog::info("mission {} ({}): {} UAVs, {} steps of {} s, {} clock{}, plans {}, delay d {}..{} drop {} seed {}",

@@ -65,6 +65,7 @@ class Agent {
   void startController();  // the delay model, the controller and the reference
   // Everything that arrived since the last call, into the session.
   void pump();
+  std::string delayRefusal(const dds::MissionInfo& info) const;  // "" when --qos models the mission's
   void handleMission(const msg::Mission& m, const SenderKey& from, Now now);
   void takeObstacleMaps(Now now);
   void handleTick(const dds::Inbox<msg::StepTick>::Item& item, Now now);

@@ -7,6 +7,7 @@
 #include <csignal>
 
 #include "agent.hpp"
+#include "skein/dds/profiles.hpp"
 
 namespace skein::agent {
 
@@ -69,6 +70,21 @@ void Agent::pump() {
   publishDueStatus();
 }
 
+std::string Agent::delayRefusal(const dds::MissionInfo& info) const {
+  // One communication model per run: the ground station's, carried in the mission. An agent
+  // whose --qos file models another refuses to fly (the results would be labelled with the
+  // ground station's profile while the plans aged by this one's).
+  DelayModelParams mine = delayModelFromQosFile(opt_.qos_file);
+  const DelayModelParams& g = info.run.delay;
+  if (info.run.delay_seed_override) mine.seed = g.seed;
+  if (mine.min_steps == g.min_steps && mine.max_steps == g.max_steps &&
+      mine.drop_probability == g.drop_probability && mine.seed == g.seed)
+    return {};
+  return fmt::format("--qos {} (d {}..{}, drop {}, seed {}) is not the mission's {} (d {}..{}, drop {}, seed {})",
+                     profileName(opt_.qos_file), mine.min_steps, mine.max_steps, mine.drop_probability,
+                     mine.seed, info.run.qos_profile, g.min_steps, g.max_steps, g.drop_probability, g.seed);
+}
+
 void Agent::handleMission(const msg::Mission& m, const SenderKey& from, Now now) {
   if (session_.hasMission()) {
     session_.onMissionAgain(m.run_id(), m.mission_id().to_string(), m.start_time_ns(), from, now);
@@ -80,7 +96,9 @@ void Agent::handleMission(const msg::Mission& m, const SenderKey& from, Now now)
     session_.invalid("mission", -1, bad);
     return;
   }
-  if (!session_.onMission(sessionConfig(info), now, from)) return;
+  SessionConfig config = sessionConfig(info);
+  config.refusal = delayRefusal(info);
+  if (!session_.onMission(config, now, from)) return;
   mission_ = std::move(info);
   me_ = mission_.find(opt_.id);
 }

@@ -51,6 +51,14 @@ bool AgentSession::onMission(const SessionConfig& mission, Now now, const Sender
   mission_ = mission;
   have_mission_ = true;
   origins_.bindGround(from);
+  if (!mission.refusal.empty()) {
+    setState(AgentState::kFailed, mission.refusal);
+    Decision d = Decision::of(Decision::Kind::kEnd);
+    d.end = EndReason::kMissionRefused;
+    d.message = mission.refusal;
+    fatal_ = d;
+    return false;
+  }
   ground_watch_.start(mission.heartbeat_timeout_s, mission.realtime, now);
   return true;
 }

@@ -18,6 +18,7 @@ add_library(skein_dds STATIC
   src/allocator.cpp
   src/convert.cpp
   src/convert_mission.cpp
+  src/convert_disturbance.cpp
   src/participant.cpp
   src/paths.cpp
   src/profiles.cpp

@@ -82,6 +82,21 @@ TEST_F(SessionStartUp, AnIdNotInTheMissionEndsTheRunSayingSo) {
   EXPECT_FALSE(stranger.onMission(mission(), t));  // no second chance
 }
 
+TEST_F(SessionStartUp, AMissionWithAnotherCommunicationModelIsRefusedInItsRun) {
+  // One model per run (issue 28): an agent whose --qos models another delay fails in the
+  // mission's run, saying why, so that the ground station ends the run instead of labelling it.
+  SessionConfig m = mission();
+  m.refusal = "--qos ideal (d 0..0, drop 0, seed 1) is not the mission's paper_delay (d 0..2, drop 0, seed 1)";
+  EXPECT_FALSE(session.onMission(m, t));
+  EXPECT_EQ(session.statusRunId(), kRun);  // FAILED in that run: the ground station hears it
+  const Decision d = session.next(t);
+  EXPECT_EQ(d.kind, Kind::kEnd);
+  EXPECT_EQ(d.end, EndReason::kMissionRefused);
+  EXPECT_EQ(d.message, m.refusal);
+  expectFailedStatus(session, t, m.refusal);
+  EXPECT_EQ(session.next(t).kind, Kind::kEnd);  // nothing flies
+}
+
 TEST_F(SessionStartUp, AnotherRunsMissionIsIgnoredAndNamedOnce) {
   ready();
   session.onMissionAgain(kRun + 1, "other", 0);

@@ -100,6 +100,9 @@ void writeCorpus(const std::filesystem::path& dir) {
   grouped.group_references.push_back(other);
   grouped.uavs.back().group = 1;
   write<msg::MissionPubSubType>(dir, SampleType::kMission, dds::toMission(grouped, run), 1);
+  Scenario disturbed = sc;  // a disturbance the fuzzer starts from (issue 28)
+  disturbed.disturbance = {15, 270, Turbulence::kModerate, 2, 0.5, 0.5, 4, 0.8, 9};
+  write<msg::MissionPubSubType>(dir, SampleType::kMission, dds::toMission(disturbed, run), 2);
   const auto window = ReferenceTrajectory(sc.reference).window(3, c.horizon, sc.dt_s);
   write<msg::ReferenceWindowPubSubType>(dir, SampleType::kReference, dds::toReferenceWindow(run.run_id, 3, window));
   write<msg::ObstacleMapPubSubType>(dir, SampleType::kObstacles, dds::toObstacleMap(run.run_id, 1, sc.obstacles));

@@ -65,6 +65,15 @@ inline void requireMission(const dds::MissionInfo& m) {
     requireFinite(u.offset.forward_m, "uav forward_m");
     requireVehicle(u.initial);
   }
+  // The disturbance every vehicle flies in: within the scenario loader's ranges.
+  const DisturbanceParams& d = m.disturbance;
+  for (const double v : {d.wind_mps, d.wind_from_deg, d.position_noise_m, d.heading_noise_deg,
+                         d.speed_noise_mps, d.tau_v_s, d.tau_gamma_s})
+    SKEIN_FUZZ_REQUIRE(std::isfinite(v) && v >= 0 && v <= 360, "mission disturbance value");
+  SKEIN_FUZZ_REQUIRE(d.wind_mps <= 50 && d.tau_v_s <= 60 && d.tau_gamma_s <= 10,
+                     "mission disturbance range");
+  SKEIN_FUZZ_REQUIRE(d.turbulence >= Turbulence::kNone && d.turbulence <= Turbulence::kSevere,
+                     "mission disturbance turbulence");
 }
 
 inline void requireWindow(const std::vector<ReferencePoint>& w, int horizon) {

@@ -245,6 +245,19 @@ class DdsRun : public ::testing::Test {
   }
   // Runs to completion; a run still going after `limit` (below ctest's TIMEOUT, so that this
   // says why) fails the test with the stacks of the process and its children when gdb is there.
+  // skein-sim and a spawned lockstep DDS run of `scenario` on `domain` (paper_delay, delay seed
+  // 5), into dir/sim and dir/dds: whether both exited 0.
+  ::testing::AssertionResult simAndGroundOf(const std::string& scenario, int domain) {
+    const int sim = run({bin("skein-sim"), "--scenario", scenario, "--qos", qos("paper_delay"), "--delay-seed",
+                         "5", "--out", (dir / "sim").string(), "--quiet", "--no-plots"},
+                        "sim");
+    if (sim != 0) return ::testing::AssertionFailure() << "skein-sim exited " << sim;
+    const int g = run(ground(domain, "dds", {"--spawn", "--quiet", "--qos", qos("paper_delay"), "--delay-seed", "5"},
+                             scenario),
+                      "ground");
+    if (g != 0) return ::testing::AssertionFailure() << "skein-ground exited " << g;
+    return ::testing::AssertionSuccess();
+  }
   int run(const std::vector<std::string>& argv, const std::string& name, std::chrono::seconds limit = 150s) {
     Process p(argv, log(name));
     const auto code = p.wait(limit);

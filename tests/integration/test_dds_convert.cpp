@@ -14,6 +14,7 @@
 #include "skein/controller/params_table.hpp"
 #include "skein/eval/simulation.hpp"
 #include "skeinPubSubTypes.h"
+#include "skein_paramsPubSubTypes.h"
 
 using namespace skein;
 using namespace skein::dds;

@@ -102,6 +102,24 @@ TEST_F(DdsRun, AgentWhoseIdIsNotInTheMissionSaysSo) {
   EXPECT_NE(a.output().find("UAV id 9 is not in mission"), std::string::npos) << a.output();
 }
 
+// One communication model per run (issue 28): an agent started with another --qos than the
+// ground station refuses the mission, naming both, and the ground station ends the run with its
+// reason instead of writing results labelled with its own profile.
+TEST_F(DdsRun, AgentWithAnotherCommunicationModelRefusesTheMission) {
+  std::vector<std::unique_ptr<Process>> agents;
+  for (int id = 1; id <= 5; ++id)
+    agents.push_back(std::make_unique<Process>(
+        agent(38, id, {"--qos", qos(id == 3 ? "ideal" : "paper_delay")}), log("agent" + std::to_string(id))));
+  const int code = run(ground(38, "out", {"--qos", qos("paper_delay"), "--timeout-s", "20"}), "ground");
+  EXPECT_NE(code, 0);
+  EXPECT_EQ(agents[2]->wait(20s), std::optional<int>(2));
+  EXPECT_NE(agents[2]->output().find("--qos ideal (d 0..0, drop 0, seed"), std::string::npos)
+      << agents[2]->output();
+  EXPECT_NE(agents[2]->output().find("is not the mission's paper_delay (d 0..2"), std::string::npos);
+  EXPECT_NE(output("ground").find("UAV 3 failed"), std::string::npos) << output("ground");
+  EXPECT_FALSE(fs::exists(dir / "out/summary.json")) << "no results labelled with one model";
+}
+
 TEST_F(DdsRun, BadProfileFilesAreRefusedNamingFileKeyAndValue) {
   std::ifstream in(qos("paper_delay"));
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

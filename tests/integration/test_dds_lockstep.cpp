@@ -137,15 +137,7 @@ TEST_F(DdsRun, LockstepInteractingUavsMatchSkeinSim) {
 // Two formations head on (the head_on family's shape): each agent flies its own group's reference
 // (group 1's from the mission, not the ticks) and the run is skein-sim's bit for bit.
 TEST_F(DdsRun, LockstepHeadOnGroupsMatchSkeinSim) {
-  const auto scenario = write("head_on.yaml", headOnGroupsScenario()).string();
-  ASSERT_EQ(run({bin("skein-sim"), "--scenario", scenario, "--qos", qos("paper_delay"), "--delay-seed", "5",
-                 "--out", (dir / "sim").string(), "--quiet", "--no-plots"},
-                "sim"),
-            0);
-  ASSERT_EQ(run(ground(36, "dds", {"--spawn", "--quiet", "--qos", qos("paper_delay"), "--delay-seed", "5"},
-                       scenario),
-                "ground"),
-            0);
+  ASSERT_TRUE(simAndGroundOf(write("head_on.yaml", headOnGroupsScenario()).string(), 36));
   const Log sim = readLog(dir / "sim/log.csv"), dds = readLog(dir / "dds/log.csv");
   ASSERT_EQ(sim.size(), 4u * 120u);
   EXPECT_EQ(bitwiseDifferences(sim, dds), 0);
@@ -155,6 +147,32 @@ TEST_F(DdsRun, LockstepHeadOnGroupsMatchSkeinSim) {
     EXPECT_EQ(u["formation_time_s"], 0.0) << u["id"];  // leaves it to pass, and comes back
     EXPECT_GT(u["max_distance_error_after_formation_m"].get<double>(), 1.0) << u["id"];
     EXPECT_LT(u["final_distance_error_m"].get<double>(), 1.0) << u["id"];
+  }
+  expectExact(readJsonFile(dir / "dds/run_status.json"));
+}
+
+// A disturbed world (issue 28: wind, Dryden gusts, measurement noise, plant lags): every agent's
+// vehicle flies the Mission's disturbance, seeded by its id, so the run is skein-sim's bit for
+// bit and both label it.
+TEST_F(DdsRun, LockstepDisturbedWorldMatchesSkeinSim) {
+  std::ifstream in(kArrow);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const auto scenario =
+      write("disturbed.yaml", ss.str() + "\ndisturbance: {wind_mps: 12, wind_from_deg: 200, "
+                                         "turbulence: moderate, position_noise_m: 3, "
+                                         "heading_noise_deg: 0.5, speed_noise_mps: 0.5, "
+                                         "tau_v_s: 4, tau_gamma_s: 0.8, seed: 11}\n")
+          .string();
+  ASSERT_TRUE(simAndGroundOf(scenario, 37));
+  const Log sim = readLog(dir / "sim/log.csv"), dds = readLog(dir / "dds/log.csv");
+  ASSERT_EQ(sim.size(), 2000u);
+  EXPECT_EQ(bitwiseDifferences(sim, dds), 0);
+  for (const char* which : {"sim", "dds"}) {
+    const auto d = readJsonFile(dir / which / "summary.json")["disturbance"];
+    EXPECT_EQ(d["wind_mps"], 12.0) << which;
+    EXPECT_EQ(d["turbulence"], "moderate") << which;
+    EXPECT_EQ(d["seed"], 11) << which;
   }
   expectExact(readJsonFile(dir / "dds/run_status.json"));
 }

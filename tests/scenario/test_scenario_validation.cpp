@@ -92,6 +92,40 @@ TEST_F(ScenarioValidation, ObstacleVelocityIsReadAndChecked) {
   }
 }
 
+TEST_F(ScenarioValidation, DisturbanceIsReadAndChecked) {
+  EXPECT_FALSE(parseScenario(yaml_, "test.yaml").disturbance.any());
+  const Scenario s = parseScenario(
+      yaml_ + "disturbance: {wind_mps: 15, wind_from_deg: 270, turbulence: moderate, "
+              "position_noise_m: 2, heading_noise_deg: 0.5, speed_noise_mps: 0.3, tau_v_s: 4, "
+              "tau_gamma_s: 0.9}\n",
+      "test.yaml");
+  const DisturbanceParams& d = s.disturbance;
+  EXPECT_EQ(d.wind_mps, 15);
+  EXPECT_EQ(d.wind_from_deg, 270);
+  EXPECT_EQ(d.turbulence, Turbulence::kModerate);
+  EXPECT_EQ(d.position_noise_m, 2);
+  EXPECT_EQ(d.tau_gamma_s, 0.9);
+  EXPECT_EQ(d.seed, s.seed);  // the scenario's seed unless given
+  struct Case {
+    const char* section;
+    const char* expected;
+  };
+  const Case cases[] = {
+      {"{turbulence: gusty}",
+       "key 'disturbance.turbulence': value 'gusty': expected one of none, light, moderate, severe"},
+      {"{wind_mps: 80}", "key 'disturbance.wind_mps': value '80'"},
+      {"{wind_mps: .nan}", "key 'disturbance.wind_mps': value '.nan'"},
+      {"{position_noise_m: -1}", "key 'disturbance.position_noise_m': value '-1'"},
+      {"{tau_v_s: 100}", "key 'disturbance.tau_v_s': value '100'"},
+      {"{gusts: 3}", "unknown key 'disturbance.gusts'"},
+  };
+  for (const Case& c : cases) {
+    const std::string msg = errorOf(yaml_ + "disturbance: " + c.section + "\n");
+    EXPECT_CONTAINS(msg, "test.yaml: ");
+    EXPECT_CONTAINS(msg, c.expected);
+  }
+}
+
 TEST_F(ScenarioValidation, NegativeRadiusNamesKeyAndValue) {
   const std::string msg = errorOf(with("radius_m: 1000", "radius_m: -3"));
   EXPECT_CONTAINS(msg, "test.yaml: key 'obstacles[0].radius_m': value '-3'");

@@ -23,8 +23,11 @@ namespace {
 
 // The scenario with --avoidance and --random-init applied. Throws on a bad file or override.
 skein::Scenario loadScenario(const std::string& path, const std::string& avoidance,
-                             const std::optional<std::uint64_t>& random_init) {
+                             const std::optional<std::uint64_t>& random_init,
+                             const std::string& disturbance) {
   skein::Scenario scenario = skein::loadScenario(path);
+  if (!disturbance.empty())
+    scenario.disturbance = skein::parseDisturbanceSection(disturbance, scenario.seed, "--disturbance");
   if (!avoidance.empty()) {
     scenario.controller.avoidance = avoidance == "paper" ? skein::AvoidanceMode::kPaper : skein::AvoidanceMode::kSafe;
     const std::string bad = skein::validate(scenario.controller);
@@ -129,6 +132,10 @@ int main(int argc, char** argv) {
                  "Override the scenario's controller.avoidance: safe (hard separation and clearance, "
                  "the default) or paper (the paper's soft penalties, (3.3)-(3.8))")
       ->check(CLI::IsMember({"safe", "paper"}));
+  std::string disturbance;
+  app.add_option("--disturbance", disturbance,
+                 "Replace the scenario's disturbance section by this YAML flow map, e.g. "
+                 "'{wind_mps: 15, wind_from_deg: 270, turbulence: light}' (docs/scenarios.md)");
   app.add_option("--delay-seed", delay_seed, "Seed of the delay model (default: the scenario's delay.seed)");
   app.add_option("--qos", qos_file,
                  "QoS profile file of the communication model (its delay_model properties), read "
@@ -145,7 +152,7 @@ int main(int argc, char** argv) {
   skein::Scenario scenario;
   skein::RunInfo info;
   try {
-    scenario = loadScenario(scenario_path, avoidance, random_init);
+    scenario = loadScenario(scenario_path, avoidance, random_init, disturbance);
     for (const std::string& u : updates)
       info.obstacle_updates.push_back(skein::parseObstacleUpdate(u, scenario.steps()));
   } catch (const std::exception& e) {

@@ -72,6 +72,7 @@ struct SweepSettings {
   int jobs = 1;
   std::string sim_path, qos_path;
   std::string avoidance;  // passed to skein-sim --avoidance (empty: the scenario's)
+  std::string disturbance;  // passed to skein-sim --disturbance (empty: the scenario's)
   std::optional<std::uint64_t> delay_seed;
   double duration_s = 0;
   double formed_by_s = 0;

@@ -135,6 +135,9 @@ void addOptions(CLI::App& app, Options& opt, SeedOptions& seeds) {
   app.add_option("--delay-seed", opt.s.delay_seed, "Passed to skein-sim: seed of the delay model");
   app.add_option("--avoidance", opt.s.avoidance, "Passed to skein-sim: safe or paper (default: the scenario's)")
       ->check(CLI::IsMember({"safe", "paper"}));
+  app.add_option("--disturbance", opt.s.disturbance,
+                 "Passed to skein-sim: a disturbance section as a YAML flow map, e.g. "
+                 "'{wind_mps: 15, turbulence: light}' (default: the scenario's)");
   app.add_option("--formed-by", opt.formed_by_s,
                  "Count the runs in which every UAV formed by this time, in s (default: the duration)");
   app.add_option("--sim", opt.s.sim_path, "The skein-sim to run (default: the one next to skein-sweep)");

@@ -56,6 +56,7 @@ void reportIntro(std::ostringstream& os, const SweepSettings& s, const json& t) 
   os << " Delay model: " << (s.qos_path.empty() ? "the scenario's" : "`" + s.qos_path + "`");
   if (s.delay_seed) os << ", seed " << *s.delay_seed;
   os << ". Avoidance: " << (s.avoidance.empty() ? "the scenario's" : "`" + s.avoidance + "`");
+  if (!s.disturbance.empty()) os << ". Disturbance: `" << s.disturbance << "`";
   os << ". " << s.jobs << " at a time, " << plots::fmt("%.1f", t["wall_s"].get<double>()) << " s in all.";
   if (t["interrupted"].get<bool>())
     os << " **Interrupted**: " << t["runs"].get<std::size_t>() << " of "
@@ -164,7 +165,8 @@ void reportWorstSeeds(std::ostringstream& os, const std::vector<RunRow>& rows) {
 void reportRerun(std::ostringstream& os, const SweepSettings& s) {
   const std::string sim_options = (s.qos_path.empty() ? "" : " --qos " + s.qos_path) +
                                   (s.delay_seed ? " --delay-seed " + std::to_string(*s.delay_seed) : "") +
-                                  (s.avoidance.empty() ? "" : " --avoidance " + s.avoidance);
+                                  (s.avoidance.empty() ? "" : " --avoidance " + s.avoidance) +
+                                  (s.disturbance.empty() ? "" : " --disturbance '" + s.disturbance + "'");
   os << "\nTo fly one seed again with its figures: ";
   if (!s.family.empty())
     os << "`skein-scenario --base " << s.scenario_path << " --family " << s.family

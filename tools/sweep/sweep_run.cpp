@@ -183,6 +183,7 @@ void Sweep::launch(std::uint64_t seed) {
   args.insert(args.end(), {"--out", dir.string(), "--no-plots", "--quiet"});
   if (!opt_.s.qos_path.empty()) args.insert(args.end(), {"--qos", opt_.s.qos_path});
   if (!opt_.s.avoidance.empty()) args.insert(args.end(), {"--avoidance", opt_.s.avoidance});
+  if (!opt_.s.disturbance.empty()) args.insert(args.end(), {"--disturbance", opt_.s.disturbance});
   if (opt_.s.delay_seed) args.insert(args.end(), {"--delay-seed", std::to_string(*opt_.s.delay_seed)});
 
   process::SpawnOptions o;

@@ -130,6 +130,7 @@ msg::Mission toMission(const Scenario& sc, const RunSettings& run) {
   m.delay().drop_probability(run.delay.drop_probability);
   m.delay().seed(run.delay.seed);
   m.delay_seed_override(run.delay_seed_override);
+  m.disturbance(toDisturbance(sc.disturbance));
   setString(m.qos_profile(), run.qos_profile);
   if (run.plan_exchange == PlanExchange::kRelayed && run.realtime)
     throw std::invalid_argument("plan exchange 'relayed' needs the lockstep clock (the ground station's ticks carry the plans)");
@@ -281,6 +282,9 @@ std::string fromMission(const msg::Mission& m, MissionInfo& out) {
   checkUavs(c, m);
   checkDelay(c, m);
   if (!c.ok()) return c.error();
+  DisturbanceParams disturbance;
+  const std::string bad_disturbance = fromDisturbance(m.disturbance(), disturbance);
+  if (!bad_disturbance.empty()) return bad_disturbance;
 
   MissionInfo info;
   info.run = runOf(m);
@@ -291,6 +295,7 @@ std::string fromMission(const msg::Mission& m, MissionInfo& out) {
   info.reference = referenceOf(m.reference());
   for (const auto& r : m.group_references()) info.group_references.push_back(referenceOf(r));
   info.uavs = uavsOf(m);
+  info.disturbance = disturbance;
   out = std::move(info);
   return {};
 }

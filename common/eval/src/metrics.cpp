@@ -277,6 +277,18 @@ std::string logCsvRow(const StepRecord& r) {
   return s;
 }
 
+nlohmann::json disturbanceJson(const DisturbanceParams& d) {
+  return {{"wind_mps", d.wind_mps},
+          {"wind_from_deg", d.wind_from_deg},
+          {"turbulence", turbulenceName(d.turbulence)},
+          {"position_noise_m", d.position_noise_m},
+          {"heading_noise_deg", d.heading_noise_deg},
+          {"speed_noise_mps", d.speed_noise_mps},
+          {"tau_v_s", d.tau_v_s},
+          {"tau_gamma_s", d.tau_gamma_s},
+          {"seed", d.seed}};
+}
+
 nlohmann::json buildSummary(const Scenario& scenario, const std::vector<StepRecord>& records,
                             const RunInfo& info) {
   using nlohmann::json;
@@ -297,6 +309,7 @@ nlohmann::json buildSummary(const Scenario& scenario, const std::vector<StepReco
   out["mode"] = info.mode;
   out["clock"] = info.clock;
   out["qos_profile"] = info.qos_profile ? json(*info.qos_profile) : json(nullptr);
+  out["disturbance"] = disturbanceJson(scenario.disturbance);  // what the vehicles flew in
   out["dt_s"] = scenario.dt_s;
   out["steps"] = by_step.size();
   out["wall_s"] = info.wall_s;

@@ -15,6 +15,7 @@ std::vector<std::unique_ptr<UavAgentCore>> makeUavs(const Scenario& scenario,
     uavs.push_back(std::make_unique<UavAgentCore>(u.id, u.offset, u.initial, scenario.controller,
                                                   DelayModel(delay)));
     uavs.back()->setFleetStart(fleet);
+    uavs.back()->setDisturbance(scenario.disturbance);
   }
   return uavs;
 }

@@ -189,6 +189,27 @@ void parseDelay(const MapView& top, std::uint64_t default_seed, DelayModelParams
   m.uint64("seed", d.seed);
 }
 
+void parseDisturbance(const MapView& top, std::uint64_t default_seed, DisturbanceParams& d) {
+  const MapView m = top.optionalMap(
+      "disturbance", {"wind_mps", "wind_from_deg", "turbulence", "position_noise_m",
+                      "heading_noise_deg", "speed_noise_mps", "tau_v_s", "tau_gamma_s", "seed"});
+  d = DisturbanceParams{};
+  d.seed = default_seed;
+  m.number("wind_mps", d.wind_mps, scenarioRange("disturbance.wind_mps"));
+  m.number("wind_from_deg", d.wind_from_deg, scenarioRange("disturbance.wind_from_deg"));
+  if (const Field* f = m.find("turbulence")) {
+    const std::string name = parseString(m.ctx(), *f);
+    if (!parseTurbulence(name, d.turbulence))
+      m.ctx().bad(*f, "expected one of none, light, moderate, severe, got '" + name + "'");
+  }
+  m.number("position_noise_m", d.position_noise_m, scenarioRange("disturbance.position_noise_m"));
+  m.number("heading_noise_deg", d.heading_noise_deg, scenarioRange("disturbance.heading_noise_deg"));
+  m.number("speed_noise_mps", d.speed_noise_mps, scenarioRange("disturbance.speed_noise_mps"));
+  m.number("tau_v_s", d.tau_v_s, scenarioRange("disturbance.tau_v_s"));
+  m.number("tau_gamma_s", d.tau_gamma_s, scenarioRange("disturbance.tau_gamma_s"));
+  m.uint64("seed", d.seed);
+}
+
 void parseRandomInit(const MapView& top, RandomInitParams& r) {
   const MapView m = top.optionalMap(
       "random_init", {"behind_m", "ahead_m", "half_width_m", "heading_spread_deg",
@@ -269,6 +290,7 @@ Scenario parseDocument(const Ctx& ctx, const YAML::Node& root) {
                 " UAVs");
   }
   parseDelay(top, sc.seed, sc.delay);
+  parseDisturbance(top, sc.seed, sc.disturbance);
   top.number("formation_tolerance_m", sc.formation_tolerance_m,
              scenarioRange("formation_tolerance_m"));
   top.number("formation_hold_s", sc.formation_hold_s, scenarioRange("formation_hold_s"));
@@ -283,11 +305,23 @@ Scenario parseDocument(const Ctx& ctx, const YAML::Node& root) {
 const std::vector<std::string>& yaml_fields::scenarioKeys() {
   static const std::vector<std::string> keys = {
       "name",      "duration_s", "dt_s",  "horizon", "seed", "reference", "uavs", "obstacles",
-      "groups", "delay", "formation_tolerance_m", "formation_hold_s", "random_init", "controller"};
+      "groups", "delay", "disturbance", "formation_tolerance_m", "formation_hold_s", "random_init", "controller"};
   return keys;
 }
 
 int Scenario::steps() const { return static_cast<int>(std::llround(duration_s / dt_s)); }
+
+DisturbanceParams parseDisturbanceSection(const std::string& flow_map, std::uint64_t default_seed,
+                                          const std::string& source) {
+  return parseDocumentText("disturbance: " + flow_map, source,
+                           [&](const Ctx& ctx, const YAML::Node& root) {
+                             const MapView top(ctx, Field{root, root.Mark(), ""}, {"disturbance"},
+                                               false);
+                             DisturbanceParams d;
+                             parseDisturbance(top, default_seed, d);
+                             return d;
+                           });
+}
 
 Scenario parseScenario(const std::string& yaml_text, const std::string& source) {
   return parseDocumentText(yaml_text, source, parseDocument);

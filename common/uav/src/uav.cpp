@@ -18,13 +18,27 @@ std::unique_ptr<FormationController> makeController(int id, FormationOffset slot
 }
 }  // namespace
 
+namespace {
+// The airspeed the gust field is crossed at: the middle of the speed bounds (the formation's).
+double gustAirspeed_mps(const ControllerParams& p) {
+  return 0.5 * (p.bounds.speed_min_mps + p.bounds.speed_max_mps);
+}
+}  // namespace
+
+void UavAgentCore::setDisturbance(const DisturbanceParams& d) {
+  plant_ = DisturbedPlant(params_.vehicle, d, id_, params_.dt_s, params_.solver.plant_substeps,
+                          gustAirspeed_mps(params_));
+}
+
 UavAgentCore::UavAgentCore(int id, FormationOffset slot, const VehicleState& initial,
                            const ControllerParams& params, const DelayModel& delay)
     : id_(id),
       params_(params),
       delay_(delay),
-      plant_(params.vehicle),
+      plant_(params.vehicle, DisturbanceParams{}, id, params.dt_s, params.solver.plant_substeps,
+             gustAirspeed_mps(params)),
       state_(initial.vector()),
+      measured_(initial.vector()),
       controller_(makeController(id, slot, params)),
       store_(std::max(8, delay.params().max_steps + 2)),
       own_plans_(std::max(8, params.max_plan_age_steps + 2)) {
@@ -50,7 +64,7 @@ UavAgentCore::UavAgentCore(int id, FormationOffset slot, const VehicleState& ini
 
 void UavAgentCore::resume(const StepRecord& last, const NeighbourPlan& last_plan, std::int64_t k) {
   if (k == last.step + 1) {
-    state_ = plant_.step(last.state.vector(), last.command, params_.dt_s, params_.solver.plant_substeps);
+    state_ = plant_.step(last.state.vector(), last.command, last.step);
     controller_->reset(last.command);
     return;
   }
@@ -138,9 +152,10 @@ void UavAgentCore::takeStartManoeuvre(const std::vector<Obstacle>& obstacles) {
 const StepRecord& UavAgentCore::step(std::int64_t k, const std::vector<ReferencePoint>& window,
                                      const std::vector<Obstacle>& obstacles) {
   if (k == 0 && fleet_) takeStartManoeuvre(obstacles);
+  measured_ = plant_.measure(state_, k);
   gatherNeighbours(k);
   const ControlOutput& out = controller_->update(
-      k, state_, window, obstacles, views_.data(), static_cast<int>(views_.size()),
+      k, measured_, window, obstacles, views_.data(), static_cast<int>(views_.size()),
       out_of_range_.data(), static_cast<int>(out_of_range_.size()));
   if (out.fallback_used && !out.safety_fallback) ++counters_.solver_failures;
   if (out.safety_fallback) ++counters_.safety_fallbacks;
@@ -148,7 +163,7 @@ const StepRecord& UavAgentCore::step(std::int64_t k, const std::vector<Reference
   publish(k, out);
 
   // The simulated vehicle flies the first input for one period (zero-order hold).
-  state_ = plant_.step(state_, out.command, params_.dt_s, params_.solver.plant_substeps);
+  state_ = plant_.step(state_, out.command, k);
   return record_;
 }
 
@@ -161,9 +176,9 @@ void UavAgentCore::gatherNeighbours(std::int64_t k) {
   // Interaction range: the pair must be able to come within 2 d_D over the horizon. This UAV
   // moves at most N dt max(v, v_max) (the speed lags towards commands within the bounds); the
   // factor covers the RK4 stages' rounding.
-  const Position own(state_[kX], state_[kY]);
+  const Position own(measured_[kX], measured_[kY]);
   const double own_reach = L * params_.dt_s *
-                           std::max(state_[kSpeed], params_.bounds.speed_max_mps) * (1 + 1e-6);
+                           std::max(measured_[kSpeed], params_.bounds.speed_max_mps) * (1 + 1e-6);
   const double range = interaction_range_m_;
   store_.forEachSender([&](int sender) {  // ascending id: a fixed order of summation
     if (static_cast<int>(views_.size() + out_of_range_.size()) >= kMaxNeighbours) return;

@@ -95,6 +95,25 @@ std::string groundOutagesRow(const json& s) {
   return text + " (skein-ground --resume; the wall time is the last ground station's) |\n";
 }
 
+// The disturbance the simulated vehicles flew in (summary.json's `disturbance`), for people.
+std::string disturbanceText(const json& s) {
+  if (!s.contains("disturbance") || !s["disturbance"].is_object()) return "-";
+  const json& d = s["disturbance"];
+  std::string out;
+  const auto add = [&](const std::string& part) { out += (out.empty() ? "" : "; ") + part; };
+  if (num(d, "wind_mps", "%g") != "0")
+    add("wind " + num(d, "wind_mps", "%g") + " m/s from " + num(d, "wind_from_deg", "%g") + "°");
+  if (str(d, "turbulence", "none") != "none") add(str(d, "turbulence") + " turbulence (Dryden)");
+  if (num(d, "position_noise_m", "%g") != "0" || num(d, "heading_noise_deg", "%g") != "0" ||
+      num(d, "speed_noise_mps", "%g") != "0")
+    add("measurement noise σ " + num(d, "position_noise_m", "%g") + " m, " +
+        num(d, "heading_noise_deg", "%g") + "°, " + num(d, "speed_noise_mps", "%g") + " m/s");
+  if (num(d, "tau_v_s", "%g") != "0" || num(d, "tau_gamma_s", "%g") != "0")
+    add("plant lags τ_v " + num(d, "tau_v_s", "%g") + " s, τ_γ " + num(d, "tau_gamma_s", "%g") +
+        " s (0: the model's)");
+  return out.empty() ? "none (the model's perfect plant)" : out;
+}
+
 // The table of what was run.
 void runTable(std::ostringstream& os, const RunData& d, const json& s) {
   os << "| | |\n|---|---|\n"
@@ -107,6 +126,7 @@ void runTable(std::ostringstream& os, const RunData& d, const json& s) {
      << "| mode | " << str(s, "mode") << " |\n"
      << "| clock | " << str(s, "clock") << " |\n"
      << "| QoS profile | " << str(s, "qos_profile", "none") << " |\n"
+     << "| disturbance | " << disturbanceText(s) << " |\n"
      << (s.contains("dds") && s["dds"].is_object() && s["dds"].contains("plan_exchange")
              ? "| plan exchange | " + str(s["dds"], "plan_exchange") + " |\n"
              : std::string())

@@ -47,6 +47,10 @@ struct SessionConfig {
   double plan_timeout_s = 2;        // lockstep: longest wait for a step's inputs
   double heartbeat_timeout_s = 3;   // the ground station not heard from for this long is lost
   std::uint32_t obstacle_revision = 1;  // the map revision the mission starts with
+  // Non-empty: why this agent cannot fly the mission as given (its --qos communication model is
+  // not the ground station's): the session then fails with it (kMissionRefused), so that no run
+  // is flown, and labelled, with models that differ.
+  std::string refusal;
 };
 
 struct StatusUpdate {
@@ -80,6 +84,7 @@ enum class EndReason {
   kGroundLost,       // the ground station's silence or lost liveliness
   kNotInMission,     // this agent's id is not in the mission
   kIdTaken,          // another participant already flies this agent's UAV id in its run
+  kMissionRefused,   // the mission's communication model is not this agent's (SessionConfig::refusal)
 };
 
 struct Decision {
@@ -142,7 +147,8 @@ class AgentSession {
   // found wrong with a sample: it is counted and logged once per topic and sender.
   bool hasMission() const { return have_mission_; }
   // The first valid mission (hasMission() false). False if this agent is not in it (the session
-  // then ends with kNotInMission).
+  // then ends with kNotInMission) or refuses it (kMissionRefused: FAILED in the mission's run,
+  // with the refusal as its reason, so that the ground station ends the run with it).
   // `from`: the mission's writer, who is the run's ground station from then on (see expectGround).
   bool onMission(const SessionConfig& mission, Now now, const SenderKey& from = {});
   // Any mission once one is held: the same run's repeats carry the realtime start time.

@@ -50,6 +50,7 @@ struct MissionInfo {
   ReferenceDefinition reference;                      // group 0's
   std::vector<ReferenceDefinition> group_references;  // groups 1..
   std::vector<UavSpec> uavs;
+  DisturbanceParams disturbance;  // what every UAV's simulated vehicle flies in
   const UavSpec* find(int id) const;
   const ReferenceDefinition& referenceOf(int group) const {
     return group == 0 ? reference : group_references.at(static_cast<std::size_t>(group - 1));
@@ -72,6 +73,9 @@ struct AgentCounters {
 msg::Mission toMission(const Scenario& scenario, const RunSettings& run);
 // Each from* returns an empty string when the sample is valid, otherwise what is wrong with it.
 std::string fromMission(const msg::Mission& m, MissionInfo& out);
+// The Mission's disturbance; fromDisturbance checks every value (an error names it, "" if good).
+msg::DisturbanceModel toDisturbance(const DisturbanceParams& d);
+std::string fromDisturbance(const msg::DisturbanceModel& m, DisturbanceParams& out);
 
 msg::ReferenceWindow toReferenceWindow(std::uint64_t run_id, std::int64_t step,
                                        const std::vector<ReferencePoint>& window);

@@ -34,6 +34,9 @@ nlohmann::json nearestRank(std::vector<T> values, double p) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
 
+// summary.json's `disturbance`: the section the simulated vehicles flew in (scenarios.md).
+nlohmann::json disturbanceJson(const DisturbanceParams& d);
+
 // log.csv: the header and one row per record, in the columns of log_columns.hpp.
 std::string logCsvHeader();
 std::string logCsvRow(const StepRecord& r);

@@ -11,6 +11,10 @@
 namespace skein {
 
 Scenario loadScenario(const std::string& path);
+// A `disturbance:` section given as a YAML flow map ("{wind_mps: 15, turbulence: light}"), read
+// and checked as the loader reads the scenario's (errors name `source`, e.g. "--disturbance").
+DisturbanceParams parseDisturbanceSection(const std::string& flow_map, std::uint64_t default_seed,
+                                          const std::string& source);
 // `source` names the text in error messages (a file name).
 Scenario parseScenario(const std::string& yaml_text, const std::string& source);
 

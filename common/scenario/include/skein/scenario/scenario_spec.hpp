@@ -1,5 +1,6 @@
 #pragma once
 // A scenario as loaded: the mission, the UAVs and their slots, the controller's parameters.
+#include "skein/model/disturbance.hpp"
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -46,6 +47,7 @@ struct Scenario {
   std::vector<Obstacle> obstacles;
   std::vector<UavSpec> uavs;
   DelayModelParams delay;
+  DisturbanceParams disturbance;  // the simulated vehicles' world (none: the perfect plant)
   double formation_tolerance_m = 50;
   double formation_hold_s = 20;
   RandomInitParams random_init;

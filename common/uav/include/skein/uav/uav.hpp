@@ -13,6 +13,7 @@
 #include "skein/controller/neighbour.hpp"
 #include "skein/model/vehicle.hpp"
 #include "skein/safety/start_manoeuvre.hpp"
+#include "skein/uav/disturbed_plant.hpp"
 
 namespace skein {
 
@@ -99,6 +100,11 @@ class UavAgentCore {
   // agent is known (its neighbours' plans, its warm start).
   void resume(const StepRecord& last, const NeighbourPlan& last_plan, std::int64_t k);
 
+  // What the simulated vehicle meets that the model does not (default: nothing, the paper's
+  // perfect plant). Set before the first step.
+  void setDisturbance(const DisturbanceParams& d);
+  const DisturbedPlant& plant() const { return plant_; }
+
   // The fleet whose start manoeuvres this UAV takes at step 0, with the map of that step.
   void setFleetStart(std::shared_ptr<FleetStart> fleet) { fleet_ = std::move(fleet); }
   bool startManoeuvre() const { return start_manoeuvre_; }  // flying one from step 0
@@ -125,8 +131,9 @@ class UavAgentCore {
   int id_;
   ControllerParams params_;
   DelayModel delay_;
-  VehicleModel plant_;
-  StateVector state_;
+  DisturbedPlant plant_;
+  StateVector state_;     // the truth (what log.csv and the metrics hold)
+  StateVector measured_;  // what the UAV measures of itself at this step (its controller's)
   std::unique_ptr<FormationController> controller_;  // SafeFormationController in safe mode
   NeighbourPlanStore store_;
   NeighbourPlanStore own_plans_;  // safe mode: this UAV's own recent plans, by stamp
