@@ -47,6 +47,7 @@ add_executable(skein_unit_tests
   protocol/test_identity.cpp
   uav/test_held_plan.cpp
   uav/test_disturbed_plant.cpp
+  uav/test_wind_estimate.cpp
   groundstation/test_process.cpp
   groundstation/test_run_files.cpp
 )

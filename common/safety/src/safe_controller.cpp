@@ -43,7 +43,9 @@ void SafeFormationController::shapeDesired(const StepInputs& in) {
   }
   out_.desired_heading_rad = pb.desired[0].heading_rad;
   side_goal_ = Position(pb.desired[N].x_m, pb.desired[N].y_m);
+  bool rolled_out = false;  // the envelope or the guide set the desired states
   if (params_.safety.arrival_envelope && arrival_.plan(in.state, in.window, slot_, pb, safety_.tail)) {
+    rolled_out = true;
     // Closing on the slot's track too steeply to turn onto it: the envelope's arc instead
     // (arrival_envelope.hpp). The form-up guide below still takes over round obstacles.
     side_goal_ = Position(pb.desired[N].x_m, pb.desired[N].y_m);
@@ -55,11 +57,33 @@ void SafeFormationController::shapeDesired(const StepInputs& in) {
     const FormUpPlan& g = guide_.plan(in.state, in.window[0], in.obstacles, guide_neighbours_.data(), n,
                                       static_cast<double>(steps_flown_) * params_.dt_s);
     if (g.active) {
+      rolled_out = true;
       for (int s = 1; s <= N; ++s) pb.desired[s] = g.desired[s];
       for (int s = 0; s < N; ++s) pb.desired_input[s] = g.desired_input[s];
       side_goal_ = g.aim;
     }
   }
+  // The envelope's and the guide's roll-outs are the model's, without wind: far from its slot
+  // the UAV follows them as they are, and tracks its slot in the air mass once near it.
+  if (!wind_.isZero() && !rolled_out) desiredInAirMass();
+}
+
+void SafeFormationController::desiredInAirMass() {
+  // A slot at d(k+s) over the ground is, in the air mass moving with the wind, at
+  // d(k+s) - wind s dt, and its ground velocity less the wind is the airspeed vector to fly
+  // (headings clockwise from north: (sin psi, cos psi)).
+  NmpcProblem& pb = problem_;
+  const int N = params_.horizon;
+  for (int s = 0; s <= N; ++s) {
+    DesiredState& d = pb.desired[s];
+    d.x_m -= wind_.x() * s * params_.dt_s;
+    d.y_m -= wind_.y() * s * params_.dt_s;
+    const Position air = d.speed_mps * Position(std::sin(d.heading_rad), std::cos(d.heading_rad)) - wind_;
+    d.heading_rad = std::atan2(air.x(), air.y());
+    d.speed_mps = air.norm();
+    if (s < N) pb.desired_input[s][0] = d.speed_mps;
+  }
+  safety_.tail.heading_rad = pb.desired[N].heading_rad;
 }
 
 void SafeFormationController::shapeAvoidance() {

@@ -39,6 +39,7 @@ UavAgentCore::UavAgentCore(int id, FormationOffset slot, const VehicleState& ini
              gustAirspeed_mps(params)),
       state_(initial.vector()),
       measured_(initial.vector()),
+      navigation_(params.vehicle),
       controller_(makeController(id, slot, params)),
       store_(std::max(8, delay.params().max_steps + 2)),
       own_plans_(std::max(8, params.max_plan_age_steps + 2)) {
@@ -47,6 +48,7 @@ UavAgentCore::UavAgentCore(int id, FormationOffset slot, const VehicleState& ini
   held << initial.speed_mps, initial.roll_rad;
   controller_->reset(held);
   views_.reserve(kMaxNeighbours);
+  air_obstacles_.reserve(kMaxActiveObstacles);
   out_of_range_.reserve(kMaxNeighbours);
   record_.avoiding_ids.reserve(kMaxAvoidedNeighbours);
   record_.plan_ages_steps.reserve(kMaxNeighbours);
@@ -153,9 +155,15 @@ const StepRecord& UavAgentCore::step(std::int64_t k, const std::vector<Reference
                                      const std::vector<Obstacle>& obstacles) {
   if (k == 0 && fleet_) takeStartManoeuvre(obstacles);
   measured_ = plant_.measure(state_, k);
+  if (params_.safe()) {
+    if (have_last_)
+      wind_.update(last_measured_, last_command_, measured_, navigation_, params_.dt_s,
+                   params_.solver.plant_substeps);
+    controller_->setWindEstimate(wind_.wind());
+  }
   gatherNeighbours(k);
   const ControlOutput& out = controller_->update(
-      k, measured_, window, obstacles, views_.data(), static_cast<int>(views_.size()),
+      k, measured_, window, obstaclesInAirMass(k, obstacles), views_.data(), static_cast<int>(views_.size()),
       out_of_range_.data(), static_cast<int>(out_of_range_.size()));
   if (out.fallback_used && !out.safety_fallback) ++counters_.solver_failures;
   if (out.safety_fallback) ++counters_.safety_fallbacks;
@@ -164,7 +172,27 @@ const StepRecord& UavAgentCore::step(std::int64_t k, const std::vector<Reference
 
   // The simulated vehicle flies the first input for one period (zero-order hold).
   state_ = plant_.step(state_, out.command, k);
+  have_last_ = true;
+  last_measured_ = measured_;
+  last_command_ = out.command;
   return record_;
+}
+
+const std::vector<Obstacle>& UavAgentCore::obstaclesInAirMass(std::int64_t k,
+                                                              const std::vector<Obstacle>& obstacles) {
+  // Safe mode predicts its motion through the air: there an obstacle fixed over the ground
+  // drifts against the wind, centre c(t) - w (t - t_k), so x_m + w t_k and v - w.
+  const Position& w = wind_.wind();
+  if (!params_.safe() || w.isZero()) return obstacles;
+  air_obstacles_ = obstacles;  // capacity kept from step to step
+  const double t_k = static_cast<double>(k) * params_.dt_s;
+  for (Obstacle& o : air_obstacles_) {
+    o.x_m += w.x() * t_k;
+    o.y_m += w.y() * t_k;
+    o.vx_mps -= w.x();
+    o.vy_mps -= w.y();
+  }
+  return air_obstacles_;
 }
 
 void UavAgentCore::gatherNeighbours(std::int64_t k) {

@@ -79,6 +79,10 @@ class FormationController {
                               const PriorityKey* out_of_range = nullptr,
                               int num_out_of_range = 0);
 
+  // The wind the UAV estimates from its own track (WindEstimate), for the next update: the
+  // paper's controller ignores it (its model has none); safe mode tracks in the air mass.
+  virtual void setWindEstimate(const Position& /*wind_mps*/) {}
+
   // Tests: make the next update fly the fallback as if the solver had failed.
   void injectSolverFailure() { inject_failure_ = true; }
 

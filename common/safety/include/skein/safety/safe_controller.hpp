@@ -31,6 +31,7 @@ class SafeFormationController : public FormationController {
   // Fly manoeuvre m of the escape family (start_manoeuvre.hpp) from step 0 up to step
   // `handover_step`, publishing it as the plan; v_target_mps: escapeSpeedTarget at the start.
   void setStartManoeuvre(const EscapeManoeuvre& m, double v_target_mps, std::int64_t handover_step);
+  void setWindEstimate(const Position& wind_mps) override { wind_ = wind_mps; }
 
  protected:
   void shapeDesired(const StepInputs& in) override;
@@ -89,6 +90,10 @@ class SafeFormationController : public FormationController {
   // chooseFlown's alternatives when the new plan violates the rows: the least violating.
   InputSequence leastViolating(const InputSequence& committed, double& violation);
 
+  // The desired states in the air mass (wind_ != 0): the model (2.1) predicts the UAV's motion
+  // through the air, which the wind carries on by wind * t over the ground.
+  void desiredInAirMass();
+  Position wind_ = Position::Zero();
   FormUpGuide guide_;
   ArrivalEnvelope arrival_;
   SafetyProblem safety_;

@@ -14,6 +14,7 @@
 #include "skein/model/vehicle.hpp"
 #include "skein/safety/start_manoeuvre.hpp"
 #include "skein/uav/disturbed_plant.hpp"
+#include "skein/uav/wind_estimate.hpp"
 
 namespace skein {
 
@@ -134,6 +135,16 @@ class UavAgentCore {
   DisturbedPlant plant_;
   StateVector state_;     // the truth (what log.csv and the metrics hold)
   StateVector measured_;  // what the UAV measures of itself at this step (its controller's)
+  // Safe mode's wind estimate, from the last step's measured state and command.
+  WindEstimate wind_;
+  VehicleModel navigation_;  // the controller's model, as the estimate predicts with it
+  bool have_last_ = false;
+  StateVector last_measured_ = StateVector::Zero();
+  InputVector last_command_ = InputVector::Zero();
+  // The obstacles as the controller sees them in the air mass (wind estimate != 0): moving
+  // with -wind relative to the UAV's model, which has no wind.
+  std::vector<Obstacle> air_obstacles_;
+  const std::vector<Obstacle>& obstaclesInAirMass(std::int64_t k, const std::vector<Obstacle>& obstacles);
   std::unique_ptr<FormationController> controller_;  // SafeFormationController in safe mode
   NeighbourPlanStore store_;
   NeighbourPlanStore own_plans_;  // safe mode: this UAV's own recent plans, by stamp
