@@ -208,3 +208,16 @@ TEST(StepAllocationTest, SafeModeStepDoesNotAllocateAgainstMovingObstaclesOrInAS
   expectNoAllocationPerStep(tight);
 }
 
+
+TEST(StepAllocationTest, SafeModeStepDoesNotAllocateInWindGustsAndNoise) {
+  // Issue 28: the disturbed plant, the wind estimate and the obstacles in the air mass (every
+  // static obstacle then moves against the wind: the moving escapes) cost no allocation.
+  Scenario sc = loadScenario(scenarioPath("paper_arrow"));
+  sc.disturbance = parseDisturbanceSection(
+      "{wind_mps: 15, wind_from_deg: 0, turbulence: moderate, position_noise_m: 2, "
+      "heading_noise_deg: 0.5, speed_noise_mps: 0.5, tau_v_s: 4}",
+      sc.seed, "test");
+  const StepAllocations a = flyCounting(sc, AvoidanceMode::kSafe, 240, 20);
+  EXPECT_GT(a.steps_with_moving_escape_rows, 10) << "the obstacles must move in the air mass";
+  expectNoAllocationPerStep(a);
+}

@@ -156,8 +156,9 @@ TEST_F(DdsSecurity, ExpiredAndRevokedCertificatesAreRefused) {
   Process revoked(agent(77, 2, {"--security", sec("uav2")}, false), log("revoked"));
   std::vector<std::unique_ptr<Process>> others;
   for (int id : {1, 3, 4, 5})
-    others.push_back(std::make_unique<Process>(agent(77, id, {"--security", sec("uav" + std::to_string(id))}),
-                                               log("agent" + std::to_string(id))));
+    others.push_back(std::make_unique<Process>(
+        agent(77, id, {"--qos", qos("paper_delay"), "--security", sec("uav" + std::to_string(id))}),
+        log("agent" + std::to_string(id))));
   ASSERT_EQ(run(secureGround(77, "dds", {"--timeout-s", "8"}), "ground"), 1);
   const auto status = readJsonFile(dir / "dds/run_status.json");
   EXPECT_EQ(status["completed"], false);
