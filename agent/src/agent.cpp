@@ -237,9 +237,8 @@ void Agent::startMission() {
 }
 
 void Agent::startController() {
-  // The --qos file's model, which handleMission checked is the mission's (the ground station's).
-  DelayModelParams delay = delayModelFromQosFile(opt_.qos_file);
-  if (mission_.run.delay_seed_override) delay.seed = mission_.run.delay.seed;
+  // The mission's model: handleMission refused it unless the --qos file models the same.
+  const DelayModelParams& delay = mission_.run.delay;
   core_ = std::make_unique<UavAgentCore>(me_->id, me_->offset, me_->initial, mission_.controller,
                                          DelayModel(delay));
   std::vector<std::pair<int, VehicleState>> starts;

@@ -1,4 +1,5 @@
 #include "skein/controller/neighbour.hpp"
+#include "skein/model/counter_hash.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,18 +8,12 @@
 namespace skein {
 
 namespace {
-// splitmix64 finaliser: a stateless, portable hash of (seed, receiver, sender, step).
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
+// A stateless, portable hash of (seed, receiver, sender, step) (counter_hash.hpp).
 std::uint64_t hash4(std::uint64_t seed, std::uint64_t tag, int a, int b, std::int64_t c) {
-  std::uint64_t h = mix(seed ^ tag);
-  h = mix(h ^ static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)));
-  h = mix(h ^ static_cast<std::uint64_t>(static_cast<std::uint32_t>(b)));
-  return mix(h ^ static_cast<std::uint64_t>(c));
+  std::uint64_t h = splitmix64(seed ^ tag);
+  h = hashIn(h, static_cast<std::uint32_t>(a));
+  h = hashIn(h, static_cast<std::uint32_t>(b));
+  return hashIn(h, static_cast<std::uint64_t>(c));
 }
 constexpr double kPositionLimitM = 1e8;  // anything farther is garbage, not a UAV
 }  // namespace

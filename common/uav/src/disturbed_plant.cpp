@@ -2,15 +2,11 @@
 
 #include <cmath>
 
+#include "skein/model/counter_hash.hpp"
+
 namespace skein {
 
 namespace {
-std::uint64_t mix(std::uint64_t x) {  // splitmix64 finaliser
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 double unitOpen(std::uint64_t h) { return (static_cast<double>(h >> 11) + 0.5) * 0x1.0p-53; }
 // Tags of the draws, one per use.
 constexpr std::uint64_t kTagGustU = 0x6775737475ULL, kTagGustV = 0x6775737476ULL;
@@ -19,10 +15,10 @@ constexpr int kGustSubsteps = 10;  // the filters' steps per control period
 }  // namespace
 
 double normalDraw(std::uint64_t seed, std::uint64_t tag, int id, std::int64_t k) {
-  std::uint64_t h = mix(seed ^ tag);
-  h = mix(h ^ static_cast<std::uint64_t>(static_cast<std::uint32_t>(id)));
-  h = mix(h ^ static_cast<std::uint64_t>(k));
-  const double u1 = unitOpen(h), u2 = unitOpen(mix(h));
+  std::uint64_t h = splitmix64(seed ^ tag);
+  h = hashIn(h, static_cast<std::uint32_t>(id));
+  h = hashIn(h, static_cast<std::uint64_t>(k));
+  const double u1 = unitOpen(h), u2 = unitOpen(splitmix64(h));
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
 }
 

@@ -22,7 +22,6 @@ class DrydenGusts {
   // The gust held over control period k (m/s: along, across the heading); steps forward from the
   // last one asked for, or from 0 when k is earlier.
   std::array<double, 2> at(std::int64_t k);
-  double timeConstant_s() const { return T_s_; }
 
  private:
   void advance();  // from step_ to step_ + 1
@@ -45,11 +44,10 @@ class DisturbedPlant {
   StateVector step(const StateVector& truth, const InputVector& u, std::int64_t k);
   // What the UAV measures of itself at step k: the truth plus noise (the roll is not noisy).
   StateVector measure(const StateVector& truth, std::int64_t k) const;
-  // The wind over the ground during period k at heading psi (mean plus gusts), m/s.
-  Position windAt(std::int64_t k, double heading_rad);
-  const DisturbanceParams& params() const { return d_; }
 
  private:
+  // The wind over the ground during period k at heading psi (mean plus gusts), m/s.
+  Position windAt(std::int64_t k, double heading_rad);
   DisturbanceParams d_;
   VehicleModel plant_;
   int id_;

@@ -104,7 +104,6 @@ class UavAgentCore {
   // What the simulated vehicle meets that the model does not (default: nothing, the paper's
   // perfect plant). Set before the first step.
   void setDisturbance(const DisturbanceParams& d);
-  const DisturbedPlant& plant() const { return plant_; }
 
   // The fleet whose start manoeuvres this UAV takes at step 0, with the map of that step.
   void setFleetStart(std::shared_ptr<FleetStart> fleet) { fleet_ = std::move(fleet); }

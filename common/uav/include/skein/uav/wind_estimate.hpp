@@ -19,10 +19,6 @@ class WindEstimate {
   void update(const StateVector& previous, const InputVector& command, const StateVector& measured,
               const VehicleModel& model, double dt_s, int substeps);
   const Position& wind() const { return wind_; }
-  void reset() {
-    wind_ = Position::Zero();
-    samples_ = 0;
-  }
 
  private:
   Position wind_ = Position::Zero();
