@@ -11,6 +11,7 @@ add_executable(skein_unit_tests
   model/test_reference.cpp
   controller/test_penalties.cpp
   controller/test_neighbour.cpp
+  controller/test_delay_model.cpp
   controller/test_nmpc.cpp
   controller/test_moving_obstacle.cpp
   scenario/test_scenario.cpp

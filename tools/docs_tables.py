@@ -31,7 +31,7 @@ DATA = {  # KIND -> the file in docs/figures/ that holds the latest result
     "campaign": "safety_campaign.md", "families": "families.json",
     "bench_families": "bench_families.json",
     "fleets_n30": "fleet_campaign_n30.md", "fleets_large": "fleet_campaign_large.md",
-    "wind": "wind.json",
+    "wind": "wind.json", "links": "links.json",
 }
 
 
@@ -227,6 +227,26 @@ def wind(data):
             "time: separation below 2 d_M = 40 m is a collision, clearance below 0 an incursion.")
 
 
+def links(data):
+    def num(v, digits=1):
+        return "-" if v is None else fmt(v, digits)
+    rows = [[r["series"], r["model"], r["mode"], r["runs"], r["collision_runs"], r["incursion_runs"],
+             f"{num(r['worst_separation_m'])} (seed {r['worst_separation_seed']})",
+             f"{r['formed_by_150_runs']} / {r['runs']}",
+             f"{num(r['steady_error_p50_m'])} / {num(r['steady_error_max_m'])}",
+             f"{num(r['prediction_error_p50_m'])} / {num(r['prediction_error_p99_max_m'])}",
+             num(r["plans_lost_per_run"], 0)] for r in data["rows"]]
+    seeds_run = data["rows"][0]["seeds"] if data["rows"] else ""
+    return (table(["series", "model", "mode", "runs", "collision runs", "incursion runs",
+                   "worst separation m", "every UAV formed by 150 s",
+                   "steady formation error RMS, median / worst run, m",
+                   "prediction error: median run's p50 / worst run's p99, m", "plans lost per run"], rows) +
+            f"\n\npaper_arrow `--random-init` seeds {seeds_run} (deploy/link_campaign.sh); series links: "
+            f"{data['disturbance']}; series wind: degraded.xml, moderate turbulence. Continuous time: "
+            "separation below 2 d_M = 40 m is a collision, clearance below 0 an incursion. Steady error: "
+            "RMS distance error over the last quarter (150-200 s, which holds the end of the turn).")
+
+
 TABLES = [  # (name, page, data kind, render)
     ("paper-solve", "docs/performance.md", "bench", paper_solve),
     ("safe-solve", "docs/performance.md", "bench", safe_solve),
@@ -240,6 +260,7 @@ TABLES = [  # (name, page, data kind, render)
     ("fleets-n30", "docs/campaigns.md", "fleets_n30", campaign),
     ("fleets-large", "docs/campaigns.md", "fleets_large", campaign),
     ("wind", "docs/campaigns.md", "wind", wind),
+    ("links", "docs/campaigns.md", "links", links),
 ]
 
 

@@ -240,7 +240,7 @@ void Agent::startController() {
   // The mission's model: handleMission refused it unless the --qos file models the same.
   const DelayModelParams& delay = mission_.run.delay;
   core_ = std::make_unique<UavAgentCore>(me_->id, me_->offset, me_->initial, mission_.controller,
-                                         DelayModel(delay));
+                                         DelayModel(delay, mission_.controller.dt_s));
   std::vector<std::pair<int, VehicleState>> starts;
   for (const auto& u : mission_.uavs) starts.emplace_back(u.id, u.initial);
   core_->setFleetStart(std::make_shared<FleetStart>(std::move(starts), mission_.controller));

@@ -74,15 +74,15 @@ std::string Agent::delayRefusal(const dds::MissionInfo& info) const {
   // One communication model per run: the ground station's, carried in the mission. An agent
   // whose --qos file models another refuses to fly (the results would be labelled with the
   // ground station's profile while the plans aged by this one's).
+  if (opt_.qos_file.empty()) return {};  // no --qos: the mission's model
   DelayModelParams mine = delayModelFromQosFile(opt_.qos_file);
   const DelayModelParams& g = info.run.delay;
   if (info.run.delay_seed_override) mine.seed = g.seed;
-  if (mine.min_steps == g.min_steps && mine.max_steps == g.max_steps &&
-      mine.drop_probability == g.drop_probability && mine.seed == g.seed)
-    return {};
-  return fmt::format("--qos {} (d {}..{}, drop {}, seed {}) is not the mission's {} (d {}..{}, drop {}, seed {})",
-                     profileName(opt_.qos_file), mine.min_steps, mine.max_steps, mine.drop_probability,
-                     mine.seed, info.run.qos_profile, g.min_steps, g.max_steps, g.drop_probability, g.seed);
+  if (mine == g) return {};
+  return fmt::format("--qos {} ({}) is not the mission's {} ({})", profileName(opt_.qos_file),
+                     describeDelayModel(mine),
+                     info.run.qos_profile.empty() ? "scenario delay" : info.run.qos_profile,
+                     describeDelayModel(g));
 }
 
 void Agent::handleMission(const msg::Mission& m, const SenderKey& from, Now now) {

@@ -24,7 +24,8 @@ void addOptions(CLI::App& app, Options& opt, std::string& ground) {
   app.add_option("--id", opt.id, "This UAV's id (as in the scenario's uavs)")->required()->check(CLI::NonNegativeNumber);
   app.add_option("--domain", opt.domain, "DDS domain id (default 0)")->check(CLI::Range(0, 231));
   app.add_option("--dds", opt.dds_file, "Fast DDS participant profile file (default deploy/dds/loopback.xml)");
-  app.add_option("--qos", opt.qos_file, "QoS profile file: the communication model (default deploy/qos/ideal.xml)");
+  app.add_option("--qos", opt.qos_file, "QoS profile file: the communication model; the mission is refused unless it flies the same "
+                 "(default: the mission's, whatever it is)");
   app.add_option("--security", opt.security_dir,
                  "DIR: DDS Security (authentication, access control, encryption) with this UAV's files "
                  "from deploy/security/make_keys.sh (OUTDIR/uav<id>). Default: unsecured")
@@ -53,11 +54,14 @@ bool loadProfiles(Options& opt) {
   using namespace skein::dds;
   try {
     if (opt.dds_file.empty()) opt.dds_file = findDeployFile("dds/loopback.xml");
-    if (opt.qos_file.empty()) opt.qos_file = findDeployFile("qos/ideal.xml");
     loadProfileFile(opt.dds_file, "--dds");
-    loadQosFiles(opt.qos_file);
-    checkQosProfiles(opt.qos_file);
-    delayModelFromQosFile(opt.qos_file);  // the profile's delay model is valid
+    if (opt.qos_file.empty()) {  // the mission's model, whatever it is
+      loadEndpointsOnly();
+    } else {
+      loadQosFiles(opt.qos_file);
+      checkQosProfiles(opt.qos_file);
+      delayModelFromQosFile(opt.qos_file);  // the profile's delay model is valid
+    }
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return false;

@@ -3,7 +3,7 @@
 find_package(NLopt REQUIRED)
 skein_core_library(skein_controller
   src/params_validate.cpp src/params_table.cpp src/cost.cpp src/obstacle_penalty.cpp
-  src/inter_uav_penalty.cpp src/priority.cpp src/neighbour.cpp src/nmpc.cpp
+  src/inter_uav_penalty.cpp src/priority.cpp src/neighbour.cpp src/delay_model.cpp src/nmpc.cpp
   src/slsqp.cpp src/slsqp_lsq.cpp
   src/controller.cpp)
 target_link_libraries(skein_controller PUBLIC skein::model PRIVATE NLopt::nlopt skein_slsqp_core)

@@ -5,7 +5,8 @@
   skein-ground, skein-agent and skein-sim load this file (the endpoints.xml beside the run's
   qos FILE, else deploy/qos/endpoints.xml of the build tree) and then the qos FILE, which holds
   only the emulated communication model: a data_reader profile "delay_model" carrying the
-  skein.delay.* properties (deploy/qos/{ideal,paper_delay,fixed2,lossy}.xml). Swapping that
+  skein.delay.* properties (deploy/qos/{ideal,paper_delay,fixed2,lossy,wifi,radio_far,degraded}.xml;
+  docs/communication.md says what each key does). Swapping that
   file changes the model; a change of endpoint QoS is made here, once, for every model. A qos
   FILE must not redefine a profile of this file: Fast DDS keeps the first definition of a name
   (this file's) and logs an error for the other.
@@ -14,7 +15,11 @@
   by the receiving agent from the plan's step stamp: at step k it uses the
   newest plan stamped <= k - 1 - d, d in [min_steps, max_steps] drawn per
   (receiver, sender, step) from `seed` (skein::DelayModel); a plan is lost with
-  drop_probability per (receiver, sender, stamp). The delay-seed option of
+  drop_probability per (receiver, sender, stamp). Beyond whole steps, latency_ms
+  and jitter_ms make a plan usable from the first step at or after its arrival,
+  burst_loss and burst_s run a Gilbert-Elliott channel per link, outage_every_s
+  and outage_s take each link down, and range_half_loss_m and range_width_m lose
+  plans more the farther apart the two UAVs are. The delay-seed option of
   skein-ground and skein-sim replaces the seed. Checked when loaded: integers
   0 <= min_steps <= max_steps <= 20, drop_probability in [0, 1] (the scenario's
   delay ranges), each skein.* property given once, every KEEP_LAST depth below

@@ -17,6 +17,7 @@ add_library(skein_results STATIC
   src/plot_solves.cpp
   src/plot_figures.cpp
   src/report.cpp
+  src/report_communication.cpp
   src/report_verdicts.cpp
   src/report_turn.cpp
   src/plot_artifacts.cpp

@@ -98,7 +98,7 @@ void addOptions(CLI::App& app, Cli& cli, std::string& plan_exchange) {
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   app.add_option("--time-scale", opt.time_scale, "realtime: simulated seconds per wall second (default 1)")
       ->check(CLI::Range(1e-3, 1e4));
-  app.add_option("--qos", opt.qos_file, "QoS profile file: the communication model (default deploy/qos/ideal.xml)");
+  app.add_option("--qos", opt.qos_file, "QoS profile file: the communication model (default: the scenario's delay: section, as skein-sim)");
   app.add_option("--dds", opt.dds_file, "Fast DDS participant profile file (default deploy/dds/loopback.xml)");
   app.add_option("--domain", opt.domain, "DDS domain id (default 0)")->check(CLI::Range(0, 231));
   app.add_option("--security", opt.security_dir,
@@ -169,15 +169,20 @@ bool loadInputs(Cli& cli, skein::Scenario& scenario) {
     std::stable_sort(opt.obstacle_updates.begin(), opt.obstacle_updates.end(),
                      [](const auto& a, const auto& b) { return a.step < b.step; });
     if (opt.dds_file.empty()) opt.dds_file = skein::dds::findDeployFile("dds/loopback.xml");
-    if (opt.qos_file.empty()) opt.qos_file = skein::dds::findDeployFile("qos/ideal.xml");
     // Children get absolute paths: they may not share our working directory's meaning.
     opt.dds_file = std::filesystem::absolute(opt.dds_file).string();
-    opt.qos_file = std::filesystem::absolute(opt.qos_file).string();
     skein::dds::loadProfileFile(opt.dds_file, "--dds");
     skein::dds::participantQosFromProfile(opt.dds_file);  // before any agent is spawned
-    skein::dds::loadQosFiles(opt.qos_file);
-    skein::dds::checkQosProfiles(opt.qos_file);
-    skein::dds::delayModelFromQosFile(opt.qos_file);
+    if (opt.qos_file.empty()) {  // the scenario's delay: section, as skein-sim takes it
+      skein::dds::loadEndpointsOnly();
+    } else {
+      opt.qos_file = std::filesystem::absolute(opt.qos_file).string();
+      skein::dds::loadQosFiles(opt.qos_file);
+      skein::dds::checkQosProfiles(opt.qos_file);
+      const std::string bad = skein::delayModelProblem(skein::dds::delayModelFromQosFile(opt.qos_file),
+                                                       scenario.controller.dt_s);
+      if (!bad.empty()) throw std::invalid_argument("--qos " + opt.qos_file + ": " + bad);
+    }
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return false;
@@ -216,9 +221,11 @@ void writeOutputs(const Cli& cli, const skein::Scenario& scenario, skein::ground
   skein::RunInfo info;
   info.mode = "dds";
   info.clock = cli.clock;
-  info.qos_profile = skein::dds::profileName(opt.qos_file);
+  if (!opt.qos_file.empty()) info.qos_profile = skein::dds::profileName(opt.qos_file);  // else the scenario's
   info.wall_s = result.steps_s;
   info.obstacle_updates = opt.obstacle_updates;
+  for (const auto& [id, c] : result.agents.items())  // the agents' counters, as last reported
+    if (c.contains("dropped_plans")) info.plans_lost[std::stoi(id)] = c["dropped_plans"].get<std::int64_t>();
   if (!result.records.empty() || result.completed) {
     nlohmann::json dds = timings(result);
     dds["plan_exchange"] = result.plan_exchange;

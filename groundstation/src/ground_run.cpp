@@ -262,9 +262,10 @@ void GroundStation::Impl::spawnAgents() {
     // --run-id: they join this run only, whatever else flies on the domain; --ground: they take
     // its control plane from this participant only.
     std::vector<std::string> args = {"--id",  std::to_string(u.id), "--domain", std::to_string(opt_.domain),
-                                     "--dds", opt_.dds_file,         "--qos",    opt_.qos_file,
+                                     "--dds", opt_.dds_file,
                                      "--run-id", std::to_string(run_.run_id),
                                      "--ground", result_.ground_participant};
+    if (!opt_.qos_file.empty()) args.insert(args.end(), {"--qos", opt_.qos_file});  // else the mission's
     if (opt_.quiet) args.push_back("--quiet");
     if (!opt_.security_dir.empty())  // each agent its own files, beside the ground station's
       args.insert(args.end(), {"--security", uavSecurityDir(opt_.security_dir, u.id)});

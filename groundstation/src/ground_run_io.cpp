@@ -97,12 +97,13 @@ RunSettings GroundStation::Impl::runSettings() const {
   r.plan_timeout_s = opt_.plan_timeout_s;
   r.heartbeat_timeout_s = opt_.heartbeat_timeout_s;
   r.obstacle_revision = obstacle_revision_;
-  r.delay = delayModelFromQosFile(opt_.qos_file);
+  // One source per run, as skein-sim: the --qos file's model, else the scenario's delay: section.
+  r.delay = opt_.qos_file.empty() ? sc_.delay : delayModelFromQosFile(opt_.qos_file);
   if (opt_.delay_seed) {
     r.delay.seed = *opt_.delay_seed;
     r.delay_seed_override = true;
   }
-  r.qos_profile = profileName(opt_.qos_file);
+  r.qos_profile = opt_.qos_file.empty() ? std::string() : profileName(opt_.qos_file);
   r.plan_exchange = opt_.plan_exchange;
   return r;
 }

@@ -108,33 +108,6 @@ TEST_F(NeighbourPlanTest, StoreHoldsWhatAStampOrderedKeepLastHistoryHolds) {
   }
 }
 
-TEST_F(NeighbourPlanTest, DelayModelIsSeededAndWithinRange) {
-  DelayModel a({0, 2, 0, 42}), b({0, 2, 0, 42}), c({0, 2, 0, 43});
-  int counts[3] = {0, 0, 0};
-  int differ = 0;
-  for (int k = 0; k < 3000; ++k) {
-    const int d = a.extraDelaySteps(1, 2, k);
-    ASSERT_GE(d, 0);
-    ASSERT_LE(d, 2);
-    ++counts[d];
-    EXPECT_EQ(d, b.extraDelaySteps(1, 2, k));
-    differ += d != c.extraDelaySteps(1, 2, k);
-  }
-  for (int n : counts) EXPECT_NEAR(n, 1000, 150);  // uniform
-  EXPECT_GT(differ, 1000);                          // another seed, another sequence
-  DelayModel fixed({2, 2, 0, 1});
-  for (int k = 0; k < 50; ++k) EXPECT_EQ(fixed.extraDelaySteps(3, 4, k), 2);
-}
-
-TEST_F(NeighbourPlanTest, DropModelLosesTheConfiguredShare) {
-  DelayModel lossy({0, 2, 0.2, 7});
-  int dropped = 0;
-  for (int k = 0; k < 5000; ++k) dropped += lossy.dropped(1, 2, k);
-  EXPECT_NEAR(dropped / 5000.0, 0.2, 0.02);
-  DelayModel ideal({0, 0, 0, 7});
-  for (int k = 0; k < 100; ++k) EXPECT_FALSE(ideal.dropped(1, 2, k));
-}
-
 TEST_F(NeighbourPlanTest, CheckPlanRejectsNonFiniteAndOutOfRange) {
   EXPECT_EQ(checkPlan(plan(3), kN), "");
   auto bad = plan(3);

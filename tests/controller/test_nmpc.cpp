@@ -281,7 +281,7 @@ TEST_F(FormationControllerTest, LowerPriorityUavAvoidsAndHigherIgnores) {
 
 TEST(UavAgentCoreTest, InvalidPlansAreDroppedAndCounted) {
   ControllerParams params;
-  UavAgentCore uav(1, {0, 0}, {0, 0, 0, 150, 0}, params, DelayModel({0, 0, 0, 1}));
+  UavAgentCore uav(1, {0, 0}, {0, 0, 0, 150, 0}, params, DelayModel({0, 0, 0, 1}, params.dt_s));
   NeighbourPlan p;
   p.id = 2;
   p.step = 0;

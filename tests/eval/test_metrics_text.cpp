@@ -37,7 +37,7 @@ TEST_F(MetricsText, CsvHeaderIsExact) {
             "step,t_s,id,x_m,y_m,heading_rad,speed_mps,roll_rad,cmd_speed_mps,cmd_roll_rad,"
             "x_des_m,y_des_m,heading_des_rad,distance_error_m,priority_rank,obstacle_active,"
             "avoiding_ids,plan_age_steps,solve_us,iterations,solver_status,cost,fallback,"
-            "safety_rows,safety_violation_m,safety_fallback\n");
+            "safety_rows,safety_violation_m,safety_fallback,neighbour_predictions\n");
 }
 
 TEST_F(MetricsText, CsvRowMatchesHeader) {
@@ -58,6 +58,7 @@ TEST_F(MetricsText, CsvRowMatchesHeader) {
   r.safety_rows = 17;
   r.safety_violation_m = 2.5;
   r.safety_fallback = true;
+  r.predictions = {{3, Position(0.1, -2.5)}, {4, Position(1e5 / 3, 7)}};
   const std::string line = logCsvRow(r);
   ASSERT_FALSE(line.empty());
   EXPECT_EQ(line.back(), '\n');
@@ -86,6 +87,7 @@ TEST_F(MetricsText, CsvRowMatchesHeader) {
   EXPECT_EQ(field(LogColumn::kSafetyRows), "17");
   EXPECT_EQ(field(LogColumn::kSafetyViolation), "2.500");
   EXPECT_EQ(field(LogColumn::kSafetyFallback), "1");
+  EXPECT_EQ(field(LogColumn::kPredictions), "3:0.1:-2.5;4:33333.333333333336:7");
 
   // Empty lists leave empty fields; the count stays the same.
   StepRecord q = row(0, 1);

@@ -22,7 +22,8 @@ add_executable(skein_forger forger/forger_main.cpp forger/forger.cpp)
 target_link_libraries(skein_forger PRIVATE skein_dds CLI11::CLI11)
 
 add_executable(skein_integration_tests test_dds_lockstep.cpp test_dds_lifecycle.cpp test_dds_inputs.cpp
-  test_dds_obstacle_maps.cpp test_dds_outputs.cpp test_dds_identity.cpp test_dds_validation.cpp test_dds_rejoin.cpp)
+  test_dds_obstacle_maps.cpp test_dds_outputs.cpp test_dds_identity.cpp test_dds_validation.cpp test_dds_rejoin.cpp
+  test_dds_links.cpp)
 # skein::common for the names of the log.csv columns (log_columns.hpp); skein_results for
 # readJsonFile: the tests drive the programs from outside.
 target_link_libraries(skein_integration_tests PRIVATE skein_results skein::common skein::process GTest::gtest_main nlohmann_json::nlohmann_json)

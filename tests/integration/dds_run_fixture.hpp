@@ -247,12 +247,13 @@ class DdsRun : public ::testing::Test {
   // says why) fails the test with the stacks of the process and its children when gdb is there.
   // skein-sim and a spawned lockstep DDS run of `scenario` on `domain` (paper_delay, delay seed
   // 5), into dir/sim and dir/dds: whether both exited 0.
-  ::testing::AssertionResult simAndGroundOf(const std::string& scenario, int domain) {
-    const int sim = run({bin("skein-sim"), "--scenario", scenario, "--qos", qos("paper_delay"), "--delay-seed",
+  ::testing::AssertionResult simAndGroundOf(const std::string& scenario, int domain,
+                                            const char* model = "paper_delay") {
+    const int sim = run({bin("skein-sim"), "--scenario", scenario, "--qos", qos(model), "--delay-seed",
                          "5", "--out", (dir / "sim").string(), "--quiet", "--no-plots"},
                         "sim");
     if (sim != 0) return ::testing::AssertionFailure() << "skein-sim exited " << sim;
-    const int g = run(ground(domain, "dds", {"--spawn", "--quiet", "--qos", qos("paper_delay"), "--delay-seed", "5"},
+    const int g = run(ground(domain, "dds", {"--spawn", "--quiet", "--qos", qos(model), "--delay-seed", "5"},
                              scenario),
                       "ground");
     if (g != 0) return ::testing::AssertionFailure() << "skein-ground exited " << g;

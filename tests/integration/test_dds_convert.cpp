@@ -124,8 +124,8 @@ TEST(DdsConvert, AgentFromMissionFliesBitwiseLikeTheSimulator) {
   MissionInfo info;
   ASSERT_EQ(fromMission(wire<msg::MissionPubSubType>(toMission(sc, settings())), info), "");
   const ReferenceTrajectory ref_sim(sc.reference), ref_agent(info.reference);
-  UavAgentCore a(sc.uavs[3].id, sc.uavs[3].offset, sc.uavs[3].initial, sc.controller, DelayModel{});
-  UavAgentCore b(info.uavs[3].id, info.uavs[3].offset, info.uavs[3].initial, info.controller, DelayModel{});
+  UavAgentCore a(sc.uavs[3].id, sc.uavs[3].offset, sc.uavs[3].initial, sc.controller, DelayModel({}, sc.controller.dt_s));
+  UavAgentCore b(info.uavs[3].id, info.uavs[3].offset, info.uavs[3].initial, info.controller, DelayModel({}, info.controller.dt_s));
   std::vector<ReferencePoint> wa, wb;
   for (int k = 0; k < 30; ++k) {
     ref_sim.window(k, sc.controller.horizon, sc.dt_s, wa);

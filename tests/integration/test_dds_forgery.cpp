@@ -12,7 +12,7 @@ class DdsForgery : public DdsRun {
  protected:
   void SetUp() override {
     DdsRun::SetUp();
-    ASSERT_EQ(run({bin("skein-sim"), "--scenario", kArrow, "--qos", qos("ideal"), "--out", (dir / "sim").string(),
+    ASSERT_EQ(run({bin("skein-sim"), "--scenario", kArrow, "--out", (dir / "sim").string(),
                    "--quiet", "--no-plots"},
                   "sim"),
               0);

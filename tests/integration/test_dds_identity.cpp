@@ -37,7 +37,7 @@ const nlohmann::json* refusedClaimOf(const nlohmann::json& status, int id) {
 // Two `skein-ground --spawn` on one domain at once (one plans relayed, one direct): each flies
 // its own five agents, bit for bit skein-sim's run.
 TEST_F(DdsRun, TwoSpawnedRunsOnOneDomainBothFlyTheirOwnAgents) {
-  ASSERT_EQ(run({bin("skein-sim"), "--scenario", kArrow, "--qos", qos("ideal"), "--out", (dir / "sim").string(), "--quiet", "--no-plots"},
+  ASSERT_EQ(run({bin("skein-sim"), "--scenario", kArrow, "--out", (dir / "sim").string(), "--quiet", "--no-plots"},
                 "sim"),
             0);
   Process a(ground(45, "a", {"--spawn", "--quiet"}), log("ground_a"));
@@ -62,7 +62,7 @@ TEST_F(DdsRun, TwoSpawnedRunsOnOneDomainBothFlyTheirOwnAgents) {
 // it reaches the run, which is still skein-sim's bit for bit.
 TEST_F(DdsRun, ASecondAgentClaimingAFlyingIdIsRefusedAndNamed) {
   const auto scenario = longArrow("1000");
-  ASSERT_EQ(run({bin("skein-sim"), "--scenario", scenario, "--qos", qos("ideal"), "--out", (dir / "sim").string(), "--quiet",
+  ASSERT_EQ(run({bin("skein-sim"), "--scenario", scenario, "--out", (dir / "sim").string(), "--quiet",
                  "--no-plots"},
                 "sim"),
             0);

@@ -42,10 +42,38 @@ std::string readText(const fs::path& p) {
 
 // The models of docs/distributed.md's table "| `deploy/qos/NAME.xml` | d | loss | use |", parsed from
 // its words: d "0", "2 always" or "uniform 0..2[, seeded]"; loss "none" or "20 % of plans".
+// The link column: "latency L ± J ms; bursts P % of B s; outages O s every E s; half lost at R m
+// (width W m)", any of the parts.
+void readLink(const std::string& link, const std::string& name, DelayModelParams& d) {
+  const std::regex latency(R"(latency ([\d.]+) ± ([\d.]+) ms)"), bursts(R"(bursts ([\d.]+) % of ([\d.]+) s)");
+  const std::regex outages(R"(outages ([\d.]+) s every ([\d.]+) s)");
+  const std::regex range(R"(half lost at ([\d.]+) m \(width ([\d.]+) m\))");
+  std::istringstream parts(link);
+  std::smatch v;
+  for (std::string part; std::getline(parts, part, ';');) {
+    part = part.substr(part.find_first_not_of(' '));
+    if (std::regex_match(part, v, latency)) {
+      d.latency_ms = std::stod(v[1]);
+      d.jitter_ms = std::stod(v[2]);
+    } else if (std::regex_match(part, v, bursts)) {
+      d.burst_loss = std::stod(v[1]) / 100.0;
+      d.burst_s = std::stod(v[2]);
+    } else if (std::regex_match(part, v, outages)) {
+      d.outage_s = std::stod(v[1]);
+      d.outage_every_s = std::stod(v[2]);
+    } else if (std::regex_match(part, v, range)) {
+      d.range_half_loss_m = std::stod(v[1]);
+      d.range_width_m = std::stod(v[2]);
+    } else {
+      ADD_FAILURE() << "docs/distributed.md: cannot read the link part '" << part << "' of " << name;
+    }
+  }
+}
+
 std::map<std::string, DelayModelParams> documentedModels() {
   std::map<std::string, DelayModelParams> out;
   std::istringstream readme(readText(fs::path(SKEIN_SOURCE_DIR) / "docs" / "distributed.md"));
-  const std::regex row(R"(^\| `deploy/qos/(\w+)\.xml` \| ([^|]+) \| ([^|]+) \|)");
+  const std::regex row(R"(^\| `deploy/qos/(\w+)\.xml` \| ([^|]+) \| ([^|]+) \| ([^|]+) \|)");
   const std::regex uniform(R"(uniform (\d+)\.\.(\d+).*)"), fixed(R"((\d+)( always)?)");
   const std::regex loss(R"((\d+) % of plans)");
   std::smatch m, v;
@@ -66,6 +94,8 @@ std::map<std::string, DelayModelParams> documentedModels() {
       d.drop_probability = std::stoi(v[1]) / 100.0;
     else if (drop != "none")
       ADD_FAILURE() << "docs/distributed.md: cannot read the loss '" << drop << "' of " << m[1];
+    const std::string link = m[4].str().substr(0, m[4].str().find_last_not_of(' ') + 1);
+    if (link != "none") readLink(link, m[1], d);
     out[m[1]] = d;
   }
   return out;
@@ -158,7 +188,7 @@ TEST_F(QosFiles, EveryModelIsTheReadmesOnTheSharedEndpointQos) {
   std::set<std::string> names;
   for (const auto& [name, model] : documented) names.insert(name);
   EXPECT_EQ(files, names) << "every model file of deploy/qos/ is a row of docs/distributed.md's table";
-  ASSERT_EQ(documented.size(), 4u);
+  ASSERT_EQ(documented.size(), 7u);
   for (const auto& [name, expected] : documented) {
     const std::string path = (kQosDir / (name + ".xml")).string();
     SCOPED_TRACE(path);
@@ -167,12 +197,11 @@ TEST_F(QosFiles, EveryModelIsTheReadmesOnTheSharedEndpointQos) {
         {
           const DelayModelParams d = delayModelFromQosFile(path);
           std::string bad = endpointQosDifferences();
-          if (d.min_steps != expected.min_steps || d.max_steps != expected.max_steps ||
-              d.drop_probability != expected.drop_probability)
-            bad += "delay model d " + std::to_string(d.min_steps) + ".." + std::to_string(d.max_steps) +
-                   " drop " + std::to_string(d.drop_probability) + ", docs/distributed.md says d " +
-                   std::to_string(expected.min_steps) + ".." + std::to_string(expected.max_steps) +
-                   " drop " + std::to_string(expected.drop_probability);
+          DelayModelParams same_seed = expected;
+          same_seed.seed = d.seed;
+          if (!(d == same_seed))
+            bad += "delay model " + describeDelayModel(d) + ", docs/distributed.md says " +
+                   describeDelayModel(same_seed);
           std::cerr << bad << std::endl;
           std::exit(bad.empty() ? 0 : 1);
         },

@@ -48,7 +48,7 @@ TEST_F(GroundResumeSpawn, LockstepTheAgentsAreStartedAgainAndRejoinWhereTheirVeh
   const long from = status["ground_outages"][0]["from_step"].get<long>();
   EXPECT_GE(from, 100);
 
-  ASSERT_EQ(run({bin("skein-sim"), "--scenario", scenario, "--qos", qos("ideal"), "--out", (dir / "sim").string(),
+  ASSERT_EQ(run({bin("skein-sim"), "--scenario", scenario, "--out", (dir / "sim").string(),
                  "--quiet", "--no-plots"},
                 "sim"),
             0);  // skein-ground's QoS

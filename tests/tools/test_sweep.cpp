@@ -258,3 +258,37 @@ TEST_F(SweepCliTest, FailedAndUnsafeRunsAreRowsAndKeepTheirFolders) {
   EXPECT_EQ(runCommand(base + Args{"--seeds", "3", "--require-safe", "--out", (dir / "c").string()}).exit_code, 3);
   EXPECT_EQ(runCommand(base + Args{"--seeds", "1", "--require-safe", "--out", (dir / "d").string()}).exit_code, 0);
 }
+
+// Several --qos files: one sweep per model in DIR/<model>/, and the study comparing them, whose
+// rows are those sweeps' totals; the degraded link loses plans and ages them, the ideal one not.
+TEST_F(SweepCliTest, SeveralQosFilesMakeAStudyOfOneSweepPerModel) {
+  const fs::path out = dir / "study";
+  const std::string qos = std::string(SKEIN_SOURCE_DIR) + "/deploy/qos/";
+  const auto r = runCommand(sweep() + Args{"--scenario", kArrow, "--seeds", "1..2", "--jobs", "2", "--out",
+                                             out.string(), "--disturbance", "{wind_mps: 10, turbulence: light}",
+                                             "--qos", qos + "ideal.xml", qos + "degraded.xml"});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const json study = skein::readJsonFile(out / "study.json");
+  ASSERT_EQ(study["models"].size(), 2u);
+  for (const json& m : study["models"]) {
+    const std::string model = m["model"];
+    SCOPED_TRACE(model);
+    const json t = skein::readJsonFile(out / model / "sweep.json");
+    EXPECT_EQ(m["runs"], t["runs"]);
+    EXPECT_EQ(m["runs_with_collisions"], t["runs_with_collisions"]);
+    EXPECT_EQ(m["steady_error_p50_m"], t["steady_formation_error_rms_m"]["p50"]);
+    EXPECT_EQ(t["qos"], qos + model + ".xml");
+    const auto rows = readCsv(out / model / "sweep.csv");
+    ASSERT_EQ(rows.size(), 2u);
+    for (const auto& row : rows) EXPECT_FALSE(row.at("formation_error_rms_m").empty());
+  }
+  EXPECT_EQ(study["models"][0]["plans_lost_per_run"], 0.0);
+  EXPECT_GT(study["models"][1]["plans_lost_per_run"].get<double>(), 0.0);
+  EXPECT_GT(study["models"][1]["prediction_error_p50_m"].get<double>(),
+            study["models"][0]["prediction_error_p50_m"].get<double>());
+  std::ifstream in(out / "report.md");
+  const std::string report((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(report.find("[degraded](degraded/report.md)"), std::string::npos) << report;
+  EXPECT_TRUE(fs::exists(out / "study.csv"));
+  EXPECT_TRUE(fs::exists(out / "plots" / "degradation.png")) << r.output;
+}

@@ -92,6 +92,7 @@ int flyAndWrite(const std::string& out_dir, const skein::Scenario& scenario, con
     }
     progress.finish();
     info.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (const auto& uav : sim.uavs()) info.plans_lost[uav->id()] = uav->counters().dropped_plans;
     const auto summary = skein::writeSummary(out_dir, scenario, sim.records(), info);
     status.finish({{"exit_code", skein::kExitOk}, {"reason", "mission complete"}}, true, steps_logged);
     if (!quiet) std::printf("%s", skein::formatResultTable(summary).c_str());
@@ -113,6 +114,19 @@ int flyAndWrite(const std::string& out_dir, const skein::Scenario& scenario, con
   spdlog::info("results in {}/ (log.csv, summary.json, run_status.json{})", out_dir,
                no_plots ? "" : ", report.md, plots/");
   return skein::kExitOk;
+}
+
+// The run's communication model: the --qos file's, else the scenario's (in `delay`), with
+// --delay-seed's seed; checked at the scenario's period. False: logged.
+bool communicationModel(const std::string& qos_file, const std::optional<std::uint64_t>& delay_seed,
+                        double dt_s, skein::DelayModelParams& delay, std::optional<std::string>& qos_profile) {
+  if (!qos_file.empty() && !delayFromQos(qos_file, delay, qos_profile)) return false;
+  if (delay_seed) delay.seed = *delay_seed;
+  if (const std::string bad = skein::delayModelProblem(delay, dt_s); !bad.empty()) {
+    spdlog::error("{}{}", qos_file.empty() ? "" : "--qos " + qos_file + ": ", bad);
+    return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -160,9 +174,8 @@ int main(int argc, char** argv) {
     return skein::kExitBadInput;
   }
   skein::DelayModelParams delay = scenario.delay;
-  std::optional<std::string> qos_profile;
-  if (!qos_file.empty() && !delayFromQos(qos_file, delay, qos_profile)) return skein::kExitBadInput;
-  if (delay_seed) delay.seed = *delay_seed;
+  if (!communicationModel(qos_file, delay_seed, scenario.controller.dt_s, delay, info.qos_profile))
+    return skein::kExitBadInput;
 
   try {
     skein::checkOutputFolder(out_dir);  // before anything flies
@@ -170,9 +183,8 @@ int main(int argc, char** argv) {
     spdlog::error("--out: {}", e.what());
     return skein::kExitBadInput;
   }
-  spdlog::info("scenario '{}' ({}): {} UAVs, {} steps of {} s, avoidance {}, delay d in [{}, {}] seed {}",
+  spdlog::info("scenario '{}' ({}): {} UAVs, {} steps of {} s, avoidance {}, communication {}",
                scenario.name, scenario_path, scenario.uavs.size(), scenario.steps(),
-               scenario.dt_s, skein::toString(scenario.controller.avoidance), delay.min_steps, delay.max_steps, delay.seed);
-  info.qos_profile = qos_profile;
+               scenario.dt_s, skein::toString(scenario.controller.avoidance), skein::describeDelayModel(delay));
   return flyAndWrite(out_dir, scenario, delay, info, quiet, no_plots);
 }

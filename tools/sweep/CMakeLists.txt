@@ -6,6 +6,7 @@ add_executable(skein-sweep
   sweep_results.cpp
   sweep_report.cpp
   sweep_figures.cpp
+  sweep_study.cpp
 )
 # The campaign's figures and totals reuse the run report's internals (plot_internal.hpp).
 target_include_directories(skein-sweep PRIVATE ${PROJECT_SOURCE_DIR}/groundstation/results/src)

@@ -31,6 +31,10 @@ struct RunRow {
   std::optional<double> formation_time_s;  // the last UAV's; unset when some UAV never formed
   int uavs_formed = 0, uavs = 0;
   std::optional<double> solve_p99_us;      // the largest over the UAVs
+  // The world's effect: steady formation error (RMS over the last quarter), the prediction error
+  // of the plans in use (p50, p99) and the plans the communication model lost.
+  std::optional<double> formation_error_rms_m, prediction_error_p50_m, prediction_error_p99_m;
+  std::int64_t plans_lost = 0;
   double wall_s = 0;                        // spawn to exit, measured by skein-sweep
   bool kept = false;                        // runs/SEED/ left on disk
 
@@ -70,7 +74,7 @@ struct SweepSettings {
   int generate_uavs = 0;
   std::uint64_t seed_from = 0, seed_to = 0;
   int jobs = 1;
-  std::string sim_path, qos_path;
+  std::string sim_path, qos_path;  // qos_path: this sweep's (one of --qos's files)
   std::string avoidance;  // passed to skein-sim --avoidance (empty: the scenario's)
   std::string disturbance;  // passed to skein-sim --disturbance (empty: the scenario's)
   std::optional<std::uint64_t> delay_seed;

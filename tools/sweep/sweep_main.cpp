@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,7 @@
 #include "skein/scenario/scenario_generator.hpp"
 #include "sweep.hpp"
 #include "sweep_run.hpp"
+#include "sweep_study.hpp"
 
 namespace fs = std::filesystem;
 using skein::sweep::Options;
@@ -106,7 +108,9 @@ const char* kDescription =
     "by the start-feasibility test: each summary.json carries its verdict (`feasibility`). "
     "Outputs: DIR/sweep.csv (a row per run, written as runs end, sorted by "
     "seed at the end; collisions, incursions, min_separation_m, min_clearance_m are continuous time, "
-    "the *_sampled columns the same at the samples only, feasible 1/0 the test's verdict), "
+    "the *_sampled columns the same at the samples only, feasible 1/0 the test's verdict, "
+    "formation_error_rms_m the RMS distance error over the run's last quarter, prediction_error_p50_m and "
+    "_p99_m where the plans in use put a neighbour against where it was, plans_lost by the communication model), "
     "DIR/sweep.json (totals, with the share of runs the test rejected and the collisions and "
     "incursions over the runs it passed and over all), DIR/report.md, DIR/plots/{min_separation_cdf,"
     "formation_time_cdf}.png. A run's folder is deleted once its summary is read, unless --keep-runs, "
@@ -131,7 +135,9 @@ void addOptions(CLI::App& app, Options& opt, SeedOptions& seeds) {
   app.add_option("--family", opt.s.family,
                  "Draw each seed's world from --scenario: large_obstacles, obstacle_field, popup, moving, "
                  "tight_start or head_on (see above)");
-  app.add_option("--qos", opt.s.qos_path, "Passed to skein-sim: QoS profile file of the delay model");
+  app.add_option("--qos", opt.qos_paths,
+                 "Passed to skein-sim: QoS profile file of the communication model; several files: a study, one "
+                 "sweep per model in DIR/<model>/ and DIR/study.{json,csv}, DIR/report.md, DIR/plots/degradation.png");
   app.add_option("--delay-seed", opt.s.delay_seed, "Passed to skein-sim: seed of the delay model");
   app.add_option("--avoidance", opt.s.avoidance, "Passed to skein-sim: safe or paper (default: the scenario's)")
       ->check(CLI::IsMember({"safe", "paper"}));
@@ -201,8 +207,13 @@ std::string checkScenario(Options& opt, const CLI::App& app) {
   std::string base_yaml;
   if (!fs::is_regular_file(opt.s.scenario_path))
     throw BadInput("--scenario " + opt.s.scenario_path + ": no such file");
-  if (!opt.s.qos_path.empty() && !fs::is_regular_file(opt.s.qos_path))
-    throw BadInput("--qos " + opt.s.qos_path + ": no such file");
+  std::set<std::string> models;
+  for (const std::string& q : opt.qos_paths) {
+    if (!fs::is_regular_file(q)) throw BadInput("--qos " + q + ": no such file");
+    if (!models.insert(fs::path(q).stem().string()).second)
+      throw BadInput("--qos " + q + ": another file of the study has the name " + fs::path(q).stem().string());
+  }
+  if (opt.qos_paths.size() == 1) opt.s.qos_path = opt.qos_paths.front();
   const skein::Scenario scenario = skein::loadScenario(opt.s.scenario_path);
   if (opt.s.generate.empty() && opt.s.generate_uavs != 0)
     throw BadInput("--uavs " + std::to_string(opt.s.generate_uavs) + ": goes with --generate v|grid");
@@ -306,6 +317,56 @@ int runSweep(const Options& opt, const std::string& base_yaml) {
   }
 }
 
+// Several --qos files: one sweep per model into DIR/<model>/, then the study beside them. The exit
+// code is the worst: interrupted, then a failed run, then the first model's requirement missed.
+int runStudy(const Options& opt, const std::string& base_yaml) {
+  std::vector<skein::sweep::StudyEntry> entries;
+  int code = kExitOk;
+  for (const std::string& q : opt.qos_paths) {
+    Options one = opt;
+    one.s.qos_path = q;
+    one.out_dir = (fs::path(opt.out_dir) / fs::path(q).stem()).string();
+    std::error_code ec;
+    fs::create_directories(fs::path(one.out_dir) / "runs", ec);
+    if (ec) {
+      std::fprintf(stderr, "skein-sweep: error: --out %s: %s\n", one.out_dir.c_str(), ec.message().c_str());
+      return kExitRunFailed;
+    }
+    skein::sweep::StudyEntry e{fs::path(q).stem().string(), q, nlohmann::json::object(), runSweep(one, base_yaml)};
+    try {
+      e.totals = nlohmann::json::parse(skein::sweep::slurp(fs::path(one.out_dir) / "sweep.json"));
+    } catch (const std::exception& ex) {
+      std::fprintf(stderr, "skein-sweep: %s/sweep.json: %s\n", one.out_dir.c_str(), ex.what());
+    }
+    if (e.exit_code == kExitInterrupted || (e.exit_code == kExitRunFailed && code != kExitInterrupted) ||
+        code == kExitOk)
+      code = e.exit_code;
+    entries.push_back(std::move(e));
+    if (code == kExitInterrupted) break;
+  }
+  const fs::path out = opt.out_dir;
+  try {
+    skein::sweep::writeAtomically(out / "study.json", skein::sweep::studyJson(opt.s, entries).dump(2) + "\n");
+    skein::sweep::writeAtomically(out / "study.csv", skein::sweep::studyCsv(entries));
+    std::vector<std::string> figures, notes;
+    if (!opt.no_plots) {
+      try {
+        figures = skein::sweep::drawStudyFigure(out, opt.s, entries, opt.gnuplot, notes);
+      } catch (const std::exception& e) {
+        notes.push_back(e.what());
+      }
+    }
+    skein::sweep::writeAtomically(out / "report.md", skein::sweep::studyMarkdown(opt.s, entries, figures, notes));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "skein-sweep: error: %s\n", e.what());
+    return kExitRunFailed;
+  }
+  std::error_code ec;
+  fs::remove(out / "runs", ec);  // made by checkScenario; the runs are in the models' folders
+  if (!opt.quiet) std::printf("study of %zu models: %s/report.md\n", entries.size(), opt.out_dir.c_str());
+  return code;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -325,5 +386,6 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
   skein::sweep::installStopHandlers();
-  return runSweep(opt, base_yaml);
+  if (opt.qos_paths.size() <= 1) return runSweep(opt, base_yaml);
+  return runStudy(opt, base_yaml);
 }

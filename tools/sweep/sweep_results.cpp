@@ -119,6 +119,26 @@ void putCounts(json& out, const SweepSettings& s, const std::vector<RunRow>& row
   out["runs_with_time_bound_hits"] = runs_time_bound;
 }
 
+// The steady formation error over the runs (p50, worst), the prediction errors and plans lost.
+void putWorld(json& out, const std::vector<RunRow>& rows) {
+  std::vector<double> steady, pred50, pred99;
+  std::int64_t lost = 0;
+  for (const RunRow& r : rows) {
+    if (!r.completed) continue;
+    if (r.formation_error_rms_m) steady.push_back(*r.formation_error_rms_m);
+    if (r.prediction_error_p50_m) pred50.push_back(*r.prediction_error_p50_m);
+    if (r.prediction_error_p99_m) pred99.push_back(*r.prediction_error_p99_m);
+    lost += r.plans_lost;
+  }
+  const auto worst = ascending(rows, [](const RunRow& r) { return r.formation_error_rms_m; });
+  out["steady_formation_error_rms_m"] = {
+      {"runs", steady.size()}, {"p50", nearestRank(steady, 50)}, {"max", nearestRank(steady, 100)},
+      {"max_seed", worst.empty() ? json(nullptr) : json(worst.back()->seed)}};
+  out["prediction_error_m"] = {{"p50_of_runs_p50", nearestRank(pred50, 50)},
+                               {"max_of_runs_p99", nearestRank(pred99, 100)}};
+  out["plans_lost"] = lost;
+}
+
 // The extreme runs: the worst separation and clearance, the largest solve time, the formation
 // times and the five worst seeds by separation and by formation time.
 void putExtremes(json& out, const std::vector<RunRow>& rows) {
@@ -159,6 +179,7 @@ void putExtremes(json& out, const std::vector<RunRow>& rows) {
                             {"uavs_formed", slow[i]->uavs_formed},
                             {"uavs", slow[i]->uavs}});
   out["worst_by_formation_time"] = worst_formed;
+  putWorld(out, rows);
 }
 
 // Collisions and incursions over `rows` passing `pred`: runs with each, their seeds and the worst
@@ -205,6 +226,23 @@ void putFeasibility(json& out, const std::vector<RunRow>& rows) {
       {"rejected_seeds", seedsWhere(rows, [](const RunRow& r) { return r.completed && r.feasible && !*r.feasible; })},
       {"passed", safetyOver(rows, [](const RunRow& r) { return r.passedTest(); })},
       {"all", safetyOver(rows, [](const RunRow& r) { return r.completed; })}};
+}
+
+// The steady formation error and the communication figures (summaries before issue 28 have
+// neither: left unset).
+void readWorld(const json& summary, RunRow& row) {
+  row.formation_error_rms_m.reset();
+  row.prediction_error_p50_m.reset();
+  row.prediction_error_p99_m.reset();
+  row.plans_lost = 0;
+  if (summary.contains("steady_formation_error_m"))
+    row.formation_error_rms_m = optionalNumber(summary["steady_formation_error_m"], "rms", "steady_formation_error_m.");
+  if (!summary.contains("communication")) return;
+  const json& c = summary["communication"];
+  const json& e = field(c, "prediction_error_m", "communication.");
+  row.prediction_error_p50_m = optionalNumber(e, "p50", "communication.prediction_error_m.");
+  row.prediction_error_p99_m = optionalNumber(e, "p99", "communication.prediction_error_m.");
+  if (field(c, "plans_lost", "communication.").is_number_integer()) row.plans_lost = count(c, "plans_lost", "communication.");
 }
 
 }  // namespace
@@ -261,6 +299,7 @@ void readSummary(const json& summary, RunRow& row) {
   }
   row.formation_time_s.reset();
   if (row.uavs > 0 && row.uavs_formed == row.uavs) row.formation_time_s = last_formed;
+  readWorld(summary, row);
   row.completed = true;
   row.error.clear();
 }
@@ -269,7 +308,7 @@ std::string csvHeader() {
   return "seed,exit_code,collisions,incursions,min_separation_m,min_clearance_m,formation_time_s,"
          "uavs_formed,uavs,solver_failures,solve_p99_us,bound_violations,wall_s,status,feasible,"
          "collisions_sampled,incursions_sampled,min_separation_sampled_m,min_clearance_sampled_m,"
-         "time_bound_hits\n";
+         "time_bound_hits,formation_error_rms_m,prediction_error_p50_m,prediction_error_p99_m,plans_lost\n";
 }
 
 std::string csvRow(const RunRow& r) {
@@ -286,9 +325,11 @@ std::string csvRow(const RunRow& r) {
   if (r.completed)  // new columns at the end: scripts reading the old ones by position still work
     os << (r.feasible ? (*r.feasible ? "1" : "0") : "") << ',' << r.collisions_sampled << ','
        << r.incursions_sampled << ',' << optionalText(r.min_separation_sampled_m) << ','
-       << optionalText(r.min_clearance_sampled_m) << ',' << r.time_bound_hits;
+       << optionalText(r.min_clearance_sampled_m) << ',' << r.time_bound_hits << ','
+       << optionalText(r.formation_error_rms_m) << ',' << optionalText(r.prediction_error_p50_m) << ','
+       << optionalText(r.prediction_error_p99_m) << ',' << r.plans_lost;
   else
-    os << ",,,,,";
+    os << ",,,,,,,,,";
   os << '\n';
   return os.str();
 }

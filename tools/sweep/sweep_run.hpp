@@ -25,6 +25,7 @@ struct Options {
   bool keep_runs = false, no_plots = false, require_safe = false, quiet = false;
   bool require_safe_feasible = false;  // exit 8: a run the feasibility test passed was unsafe
   std::optional<double> require_formed_pct;  // exit 4 below this share of runs all formed by formed_by
+  std::vector<std::string> qos_paths;  // --qos: one model (s.qos_path), or a study of several
 };
 
 std::string slurp(const std::filesystem::path& p);

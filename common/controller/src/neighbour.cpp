@@ -1,5 +1,4 @@
 #include "skein/controller/neighbour.hpp"
-#include "skein/model/counter_hash.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,13 +7,6 @@
 namespace skein {
 
 namespace {
-// A stateless, portable hash of (seed, receiver, sender, step) (counter_hash.hpp).
-std::uint64_t hash4(std::uint64_t seed, std::uint64_t tag, int a, int b, std::int64_t c) {
-  std::uint64_t h = splitmix64(seed ^ tag);
-  h = hashIn(h, static_cast<std::uint32_t>(a));
-  h = hashIn(h, static_cast<std::uint32_t>(b));
-  return hashIn(h, static_cast<std::uint64_t>(c));
-}
 constexpr double kPositionLimitM = 1e8;  // anything farther is garbage, not a UAV
 }  // namespace
 
@@ -39,20 +31,6 @@ std::string checkPlan(const NeighbourPlan& plan, int expected_plan_length) {
     }
   }
   return {};
-}
-
-int DelayModel::extraDelaySteps(int receiver, int sender, std::int64_t step) const {
-  const int span = p_.max_steps - p_.min_steps;
-  if (span <= 0) return p_.min_steps;
-  const std::uint64_t h = hash4(p_.seed, 0x64656c6179ULL, receiver, sender, step);
-  return p_.min_steps + static_cast<int>(h % static_cast<std::uint64_t>(span + 1));
-}
-
-bool DelayModel::dropped(int receiver, int sender, std::int64_t plan_step) const {
-  if (p_.drop_probability <= 0) return false;
-  const std::uint64_t h = hash4(p_.seed, 0x64726f70ULL, receiver, sender, plan_step);
-  const double u = static_cast<double>(h >> 11) * 0x1.0p-53;  // [0, 1)
-  return u < p_.drop_probability;
 }
 
 double maxPlanStep(const NeighbourPlan& plan) {

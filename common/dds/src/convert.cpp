@@ -198,6 +198,13 @@ msg::UavTelemetry toTelemetry(std::uint64_t run_id, const StepRecord& r, const A
     m.avoiding_ids().push_back(r.avoiding_ids[i]);
   for (std::size_t i = 0; i < r.plan_ages_steps.size() && i < static_cast<std::size_t>(msg::MAX_UAVS); ++i)
     m.plan_ages_steps().push_back(r.plan_ages_steps[i]);
+  for (std::size_t i = 0; i < r.predictions.size() && i < static_cast<std::size_t>(msg::MAX_UAVS); ++i) {
+    msg::NeighbourPrediction p;
+    p.id(r.predictions[i].id);
+    p.x_m(r.predictions[i].position.x());
+    p.y_m(r.predictions[i].position.y());
+    m.predictions().push_back(p);
+  }
   m.solve_us(r.solve_us);
   m.iterations(r.iterations);
   m.solver_status(static_cast<std::int32_t>(r.solver_status));
@@ -241,6 +248,12 @@ std::string checkTelemetry(const msg::UavTelemetry& m, std::int64_t steps) {
   for (std::size_t i = 0; c.ok() && i < m.plan_ages_steps().size(); ++i)
     c.that(m.plan_ages_steps()[i] >= 1 && m.plan_ages_steps()[i] <= 1000,
            "plan_ages_steps[" + std::to_string(i) + "]", m.plan_ages_steps()[i], "in [1, 1000]");
+  c.size("predictions", m.predictions().size(), msg::MAX_UAVS);
+  for (std::size_t i = 0; c.ok() && i < m.predictions().size(); ++i) {
+    const std::string key = "predictions[" + std::to_string(i) + "]";
+    c.coordinate((key + ".x_m").c_str(), m.predictions()[i].x_m());
+    c.coordinate((key + ".y_m").c_str(), m.predictions()[i].y_m());
+  }
   c.that(std::isfinite(m.solve_us()) && m.solve_us() >= 0, "solve_us", m.solve_us(), "finite, >= 0");
   c.that(m.iterations() >= 0, "iterations", m.iterations(), ">= 0");
   c.that(m.solver_status() >= 0 && m.solver_status() <= static_cast<int>(SolverStatus::kForcedFallback),
@@ -267,6 +280,8 @@ StepRecord recordOf(const msg::UavTelemetry& m) {
   r.obstacle_active = m.obstacle_active();
   r.avoiding_ids.assign(m.avoiding_ids().begin(), m.avoiding_ids().end());
   r.plan_ages_steps.assign(m.plan_ages_steps().begin(), m.plan_ages_steps().end());
+  for (const auto& p : m.predictions()) r.predictions.push_back({p.id(), Position(p.x_m(), p.y_m())});
+  r.neighbours_considered = static_cast<int>(r.predictions.size());
   r.solve_us = m.solve_us();
   r.iterations = m.iterations();
   r.solver_status = static_cast<SolverStatus>(m.solver_status());

@@ -1,5 +1,6 @@
-// skein::DisturbanceParams <-> msg::DisturbanceModel (the Mission's `disturbance`), each value
-// checked against the scenario loader's range on receipt.
+// The Mission's world: skein::DisturbanceParams <-> msg::DisturbanceModel (`disturbance`) and
+// skein::DelayModelParams <-> msg::DelayModel (`delay`), each value checked against the scenario
+// loader's range on receipt.
 #include <cmath>
 
 #include "skein/dds/convert.hpp"
@@ -50,6 +51,52 @@ std::string fromDisturbance(const msg::DisturbanceModel& m, DisturbanceParams& o
   d.tau_v_s = m.tau_v_s();
   d.tau_gamma_s = m.tau_gamma_s();
   d.seed = m.seed();
+  out = d;
+  return {};
+}
+
+msg::DelayModel toDelayModel(const DelayModelParams& d) {
+  msg::DelayModel m;
+  m.min_steps(d.min_steps);
+  m.max_steps(d.max_steps);
+  m.drop_probability(d.drop_probability);
+  m.seed(d.seed);
+  msg::LinkModel& l = m.link();
+  l.latency_ms(d.latency_ms);
+  l.jitter_ms(d.jitter_ms);
+  l.burst_loss(d.burst_loss);
+  l.burst_s(d.burst_s);
+  l.outage_every_s(d.outage_every_s);
+  l.outage_s(d.outage_s);
+  l.range_half_loss_m(d.range_half_loss_m);
+  l.range_width_m(d.range_width_m);
+  return m;
+}
+
+std::string fromDelayModel(const msg::DelayModel& m, double dt_s, DelayModelParams& out) {
+  Check c("mission.delay.");
+  c.that(m.min_steps() >= 0 && m.min_steps() <= kMaxDelaySteps, "min_steps", m.min_steps(),
+         ("in [0, " + std::to_string(kMaxDelaySteps) + "]").c_str());
+  c.that(m.max_steps() >= m.min_steps() && m.max_steps() <= kMaxDelaySteps, "max_steps",
+         m.max_steps(), ("in [min_steps, " + std::to_string(kMaxDelaySteps) + "]").c_str());
+  c.that(std::isfinite(m.drop_probability()) && m.drop_probability() >= 0 && m.drop_probability() <= 1,
+         "drop_probability", m.drop_probability(), "in [0, 1]");
+  if (!c.ok()) return c.error();
+  DelayModelParams d;
+  d.min_steps = m.min_steps();
+  d.max_steps = m.max_steps();
+  d.drop_probability = m.drop_probability();
+  d.seed = m.seed();
+  const msg::LinkModel& l = m.link();
+  d.latency_ms = l.latency_ms();
+  d.jitter_ms = l.jitter_ms();
+  d.burst_loss = l.burst_loss();
+  d.burst_s = l.burst_s();
+  d.outage_every_s = l.outage_every_s();
+  d.outage_s = l.outage_s();
+  d.range_half_loss_m = l.range_half_loss_m();
+  d.range_width_m = l.range_width_m();
+  if (const std::string bad = delayModelProblem(d, dt_s); !bad.empty()) return "mission." + bad;
   out = d;
   return {};
 }

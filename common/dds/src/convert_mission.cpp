@@ -125,10 +125,7 @@ msg::Mission toMission(const Scenario& sc, const RunSettings& run) {
     m.uavs().push_back(s);
   }
   m.obstacle_revision(run.obstacle_revision);
-  m.delay().min_steps(run.delay.min_steps);
-  m.delay().max_steps(run.delay.max_steps);
-  m.delay().drop_probability(run.delay.drop_probability);
-  m.delay().seed(run.delay.seed);
+  m.delay(toDelayModel(run.delay));
   m.delay_seed_override(run.delay_seed_override);
   m.disturbance(toDisturbance(sc.disturbance));
   setString(m.qos_profile(), run.qos_profile);
@@ -209,17 +206,6 @@ void checkUavs(Check& c, const msg::Mission& m) {
   }
 }
 
-void checkDelay(Check& c, const msg::Mission& m) {
-  const auto& d = m.delay();
-  c.that(d.min_steps() >= 0 && d.min_steps() <= kMaxDelaySteps, "delay.min_steps", d.min_steps(),
-         ("in [0, " + std::to_string(kMaxDelaySteps) + "]").c_str());
-  c.that(d.max_steps() >= d.min_steps() && d.max_steps() <= kMaxDelaySteps, "delay.max_steps",
-         d.max_steps(), ("in [min_steps, " + std::to_string(kMaxDelaySteps) + "]").c_str());
-  c.that(std::isfinite(d.drop_probability()) && d.drop_probability() >= 0 &&
-             d.drop_probability() <= 1,
-         "delay.drop_probability", d.drop_probability(), "in [0, 1]");
-}
-
 RunSettings runOf(const msg::Mission& m) {
   RunSettings r;
   r.run_id = m.run_id();
@@ -230,10 +216,6 @@ RunSettings runOf(const msg::Mission& m) {
   r.plan_timeout_s = m.plan_timeout_s();
   r.heartbeat_timeout_s = m.heartbeat_timeout_s();
   r.obstacle_revision = m.obstacle_revision();
-  r.delay.min_steps = m.delay().min_steps();
-  r.delay.max_steps = m.delay().max_steps();
-  r.delay.drop_probability = m.delay().drop_probability();
-  r.delay.seed = m.delay().seed();
   r.delay_seed_override = m.delay_seed_override();
   r.qos_profile = m.qos_profile().to_string();
   r.plan_exchange = m.plan_exchange() == msg::PLANS_RELAYED ? PlanExchange::kRelayed : PlanExchange::kDirect;
@@ -280,14 +262,16 @@ std::string fromMission(const msg::Mission& m, MissionInfo& out) {
   for (std::size_t g = 0; c.ok() && g < m.group_references().size(); ++g)
     checkReference(c, m.group_references()[g], "group_references[" + std::to_string(g) + "]");
   checkUavs(c, m);
-  checkDelay(c, m);
   if (!c.ok()) return c.error();
+  DelayModelParams delay;
+  if (std::string bad = fromDelayModel(m.delay(), params.dt_s, delay); !bad.empty()) return bad;
   DisturbanceParams disturbance;
   const std::string bad_disturbance = fromDisturbance(m.disturbance(), disturbance);
   if (!bad_disturbance.empty()) return bad_disturbance;
 
   MissionInfo info;
   info.run = runOf(m);
+  info.run.delay = delay;
   info.scenario = m.scenario().to_string();
   info.steps = m.steps();
   info.formation_tolerance_m = m.formation_tolerance_m();

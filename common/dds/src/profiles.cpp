@@ -92,9 +92,13 @@ void loadQosFiles(const std::string& qos_file) {
   }
 }
 
-void checkQosProfiles(const std::string& qos_file) {
-  loadQosFiles(qos_file);
-  const std::string endpoints = endpointsFileFor(qos_file);
+void loadEndpointsOnly() {
+  const std::string endpoints = findDeployFile(std::string("qos/") + kEndpointsFile);
+  loadProfileFile(endpoints, "endpoint QoS");
+  checkEndpointProfiles(endpoints);
+}
+
+void checkEndpointProfiles(const std::string& endpoints) {
   for (const char* p : kSkeinProfiles) {
     eprosima::fastrtps::PublisherAttributes pub;
     eprosima::fastrtps::SubscriberAttributes sub;
@@ -106,6 +110,11 @@ void checkQosProfiles(const std::string& qos_file) {
     checkHistory(endpoints, w, pub.topic.historyQos);
     checkHistory(endpoints, r, sub.topic.historyQos);
   }
+}
+
+void checkQosProfiles(const std::string& qos_file) {
+  loadQosFiles(qos_file);
+  checkEndpointProfiles(endpointsFileFor(qos_file));
   eprosima::fastrtps::SubscriberAttributes model;
   if (xml::XMLProfileManager::fillSubscriberAttributes(kDelayModelProfile, model, false) !=
       xml::XMLP_ret::XML_OK)
@@ -191,6 +200,17 @@ DelayModelParams delayModelFromProperties(const eprosima::fastrtps::rtps::Proper
       throw DdsError(where(kDropProperty) + ": value '" + *drop + "': " +
                      drop_range.describe("a number"));
   }
+  for (const LinkKey& k : kLinkKeys) {
+    const std::string name = std::string("skein.delay.") + k.key;
+    const std::string* v = text(name.c_str(), false);
+    if (!v) continue;
+    double& field = d.*k.field;
+    Range r = scenarioRange((std::string("delay.") + k.key).c_str());
+    if (!parseNumber(*v, field) || !std::isfinite(field) || !r.contains(field))
+      throw DdsError(where(name.c_str()) + ": value '" + *v + "': " + r.describe("a number"));
+  }
+  if (const std::string bad = delayModelProblem(d, 0); !bad.empty())
+    throw DdsError(source + ": " + kDelayModelProfile + ": " + bad);
   if (const std::string* seed = text(kSeedProperty, false)) {
     if (!parseNumber(*seed, d.seed))
       throw DdsError(where(kSeedProperty) + ": value '" + *seed +

@@ -45,6 +45,18 @@ void appendJoined(std::string& out, const std::vector<int>& values) {
   }
 }
 
+// "id:x:y;id:x:y", each coordinate round-trip exact (a resumed run's summary reads them back).
+void appendPredictions(std::string& out, const std::vector<NeighbourPrediction>& values) {
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i > 0) out += ';';
+    out += std::to_string(values[i].id);
+    out += ':';
+    appendRoundTrip(out, values[i].position.x());
+    out += ':';
+    appendRoundTrip(out, values[i].position.y());
+  }
+}
+
 nlohmann::json optionalNumber(bool has, double v) {
   return has ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
@@ -96,6 +108,7 @@ void appendCell(std::string& s, const StepRecord& r, LogColumn c) {
     case LogColumn::kSafetyRows: s += std::to_string(r.safety_rows); return;
     case LogColumn::kSafetyViolation: appendFormat(s, "%.3f", r.safety_violation_m); return;
     case LogColumn::kSafetyFallback: s += r.safety_fallback ? '1' : '0'; return;
+    case LogColumn::kPredictions: appendPredictions(s, r.predictions); return;
   }
 }
 
@@ -277,18 +290,6 @@ std::string logCsvRow(const StepRecord& r) {
   return s;
 }
 
-nlohmann::json disturbanceJson(const DisturbanceParams& d) {
-  return {{"wind_mps", d.wind_mps},
-          {"wind_from_deg", d.wind_from_deg},
-          {"turbulence", turbulenceName(d.turbulence)},
-          {"position_noise_m", d.position_noise_m},
-          {"heading_noise_deg", d.heading_noise_deg},
-          {"speed_noise_mps", d.speed_noise_mps},
-          {"tau_v_s", d.tau_v_s},
-          {"tau_gamma_s", d.tau_gamma_s},
-          {"seed", d.seed}};
-}
-
 nlohmann::json buildSummary(const Scenario& scenario, const std::vector<StepRecord>& records,
                             const RunInfo& info) {
   using nlohmann::json;
@@ -321,6 +322,8 @@ nlohmann::json buildSummary(const Scenario& scenario, const std::vector<StepReco
   metrics::addClearances(out, ObstacleSchedule(scenario.obstacles, info.obstacle_updates), by_step,
                          segments, scenario.steps());
   out["bound_violations"] = boundViolations(scenario, by_uav);
+  out["communication"] = metrics::communicationSummary(by_step, info);
+  out["steady_formation_error_m"] = metrics::steadyFormationError(by_step, scenario.duration_s);
   // Whether the test passed the start and each map change: judged beside the outcome.
   out["feasibility"] = feasibilityVerdict(scenario, records, info.obstacle_updates);
   // Whether every slot can be held through the reference turns (slot_flyability.hpp): where not,

@@ -10,6 +10,10 @@
 #include "skein/scenario/scenario.hpp"
 #include "skein/uav/uav.hpp"
 
+namespace skein {
+struct RunInfo;  // metrics.hpp
+}  // namespace skein
+
 namespace skein::metrics {
 
 using RowsByStep = std::map<std::int64_t, std::map<int, const StepRecord*>>;
@@ -50,5 +54,13 @@ void addSeparations(nlohmann::json& out, const Scenario& scenario, const RowsByS
 // force and the same figures over those steps.
 void addClearances(nlohmann::json& out, const ObstacleSchedule& maps, const RowsByStep& by_step,
                    const SegmentsByStep& segments, std::int64_t steps);
+
+// summary.json's `communication` (metrics_world.cpp): the plans' ages over all UAVs,
+// the plans lost (info.plans_lost; null when not known) and the prediction error of the plans
+// in use (samples, p50, p99, max), overall and per UAV.
+nlohmann::json communicationSummary(const RowsByStep& by_step, const RunInfo& info);
+// summary.json's `steady_formation_error_m`: the RMS of every UAV's distance error over the
+// run's last quarter (from_t_s, rows, rms; rms null without rows).
+nlohmann::json steadyFormationError(const RowsByStep& by_step, double duration_s);
 
 }  // namespace skein::metrics

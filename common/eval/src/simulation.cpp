@@ -13,7 +13,7 @@ std::vector<std::unique_ptr<UavAgentCore>> makeUavs(const Scenario& scenario,
   const auto fleet = std::make_shared<FleetStart>(std::move(starts), scenario.controller);
   for (const UavSpec& u : scenario.uavs) {
     uavs.push_back(std::make_unique<UavAgentCore>(u.id, u.offset, u.initial, scenario.controller,
-                                                  DelayModel(delay)));
+                                                  DelayModel(delay, scenario.controller.dt_s)));
     uavs.back()->setFleetStart(fleet);
     uavs.back()->setDisturbance(scenario.disturbance);
   }
@@ -46,11 +46,13 @@ void InProcessSimulation::step() {
   // Every UAV solves step k from plans stamped k-1 or older, as they would in parallel...
   for (std::size_t i = 0; i < uavs_.size(); ++i)
     records_.push_back(uavs_[i]->step(k_, references_.window(scenario_.uavs[i].group), obstacles_.at(k_)));
-  // ...then the plans of step k reach everybody (each receiver's delay model decides the rest).
+  // ...then the plans of step k reach everybody (each receiver's delay model decides the rest);
+  // after the last step nobody is left to use them, as in a distributed run.
+  ++k_;
+  if (done()) return;
   for (auto& sender : uavs_)
     for (auto& receiver : uavs_)
       if (receiver != sender) receiver->receivePlan(sender->plan());
-  ++k_;
 }
 
 }  // namespace skein

@@ -176,8 +176,10 @@ void yaml_fields::parseObstacles(const MapView& top, std::vector<Obstacle>& out)
 namespace {
 
 void parseDelay(const MapView& top, std::uint64_t default_seed, DelayModelParams& d) {
-  const MapView m =
-      top.optionalMap("delay", {"min_steps", "max_steps", "drop_probability", "seed"});
+  const MapView m = top.optionalMap(
+      "delay", {"min_steps", "max_steps", "drop_probability", "seed", "latency_ms", "jitter_ms", "burst_loss",
+                "burst_s", "outage_every_s", "outage_s", "range_half_loss_m", "range_width_m"});
+  static_assert(std::size(kLinkKeys) == 8, "every link key is an allowed key of delay:");
   d = DelayModelParams{};
   d.seed = default_seed;
   m.integer("max_steps", d.max_steps, scenarioRange("delay.max_steps"));
@@ -187,6 +189,15 @@ void parseDelay(const MapView& top, std::uint64_t default_seed, DelayModelParams
   m.integer("min_steps", d.min_steps, min_range);
   m.number("drop_probability", d.drop_probability, scenarioRange("delay.drop_probability"));
   m.uint64("seed", d.seed);
+  for (const LinkKey& k : kLinkKeys) {  // in the list's order: a bound's key is read before it
+    Range r = scenarioRange((std::string("delay.") + k.key).c_str());
+    if (k.at_most) {
+      for (const LinkKey& o : kLinkKeys)
+        if (std::string(o.key) == k.at_most) r.hi = d.*o.field;
+      r.hi_name = k.at_most;
+    }
+    m.number(k.key, d.*k.field, r);
+  }
 }
 
 void parseDisturbance(const MapView& top, std::uint64_t default_seed, DisturbanceParams& d) {
@@ -290,6 +301,8 @@ Scenario parseDocument(const Ctx& ctx, const YAML::Node& root) {
                 " UAVs");
   }
   parseDelay(top, sc.seed, sc.delay);
+  if (const std::string bad = delayModelProblem(sc.delay, sc.controller.dt_s); !bad.empty())
+    ctx.fail(bad);
   parseDisturbance(top, sc.seed, sc.disturbance);
   top.number("formation_tolerance_m", sc.formation_tolerance_m,
              scenarioRange("formation_tolerance_m"));

@@ -41,7 +41,7 @@ UavAgentCore::UavAgentCore(int id, FormationOffset slot, const VehicleState& ini
       measured_(initial.vector()),
       navigation_(params.vehicle),
       controller_(makeController(id, slot, params)),
-      store_(std::max(8, delay.params().max_steps + 2)),
+      store_(std::max(8, maxDueAgeSteps(delay.params(), params.dt_s) + 1)),
       own_plans_(std::max(8, params.max_plan_age_steps + 2)) {
   // Before the run the autopilot holds the vehicle's own speed and roll.
   InputVector held;
@@ -52,6 +52,7 @@ UavAgentCore::UavAgentCore(int id, FormationOffset slot, const VehicleState& ini
   out_of_range_.reserve(kMaxNeighbours);
   record_.avoiding_ids.reserve(kMaxAvoidedNeighbours);
   record_.plan_ages_steps.reserve(kMaxNeighbours);
+  record_.predictions.reserve(kMaxNeighbours);
   plan_.id = id;
   plan_.plan_length = params.planLength();
   // Interaction range: paper mode, the penalty's 2 d_D; safe mode also every pair whose
@@ -79,6 +80,18 @@ void UavAgentCore::resume(const StepRecord& last, const NeighbourPlan& last_plan
   controller_->reset(held);
 }
 
+double UavAgentCore::rangeAtStamp(const NeighbourPlan& plan) const {
+  if (!(delay_.params().range_half_loss_m > 0)) return std::nan("");
+  // This UAV's measured position at the plan's stamp (lockstep: always held, as a plan of step
+  // k' arrives after this UAV began step k'), else its newest.
+  const OwnFix* newest = nullptr;
+  for (const OwnFix& f : own_fixes_) {
+    if (f.step == plan.step) return (f.position - plan.positions[0]).norm();
+    if (f.step >= 0 && (!newest || f.step > newest->step)) newest = &f;
+  }
+  return newest ? (newest->position - plan.positions[0]).norm() : std::nan("");
+}
+
 PlanReceipt UavAgentCore::receivePlan(const NeighbourPlan& plan, std::string* why) {
   if (plan.id == id_) return PlanReceipt::kOwn;
   const std::string problem = checkPlan(plan, params_.planLength());
@@ -87,7 +100,7 @@ PlanReceipt UavAgentCore::receivePlan(const NeighbourPlan& plan, std::string* wh
     if (why) *why = problem;
     return PlanReceipt::kInvalid;
   }
-  if (delay_.dropped(id_, plan.id, plan.step)) {
+  if (delay_.lost(id_, plan.id, plan.step, rangeAtStamp(plan))) {
     ++counters_.dropped_plans;
     return PlanReceipt::kDropped;
   }
@@ -155,6 +168,7 @@ const StepRecord& UavAgentCore::step(std::int64_t k, const std::vector<Reference
                                      const std::vector<Obstacle>& obstacles) {
   if (k == 0 && fleet_) takeStartManoeuvre(obstacles);
   measured_ = plant_.measure(state_, k);
+  own_fixes_[static_cast<std::size_t>(k) % own_fixes_.size()] = {k, Position(measured_[kX], measured_[kY])};
   if (params_.safe()) {
     if (have_last_)
       wind_.update(last_measured_, last_command_, measured_, navigation_, params_.dt_s,
@@ -195,30 +209,66 @@ const std::vector<Obstacle>& UavAgentCore::obstaclesInAirMass(std::int64_t k,
   return air_obstacles_;
 }
 
+const StoredPlan* UavAgentCore::usablePlan(int sender, std::int64_t k) const {
+  // The freshest usable plan is stamped k-1; the delay model adds d steps, and with latency a plan
+  // is used from the step at or after its arrival (delay_model.hpp).
+  const int d = delay_.extraDelaySteps(id_, sender, k);
+  if (delay_.params().latency_ms <= 0) return store_.newestStoredAtOrBefore(sender, k - 1 - d);
+  return store_.newestStoredWhere(sender, k - 1 - d, [&](const NeighbourPlan& p) {
+    return k - p.step >= delay_.dueAgeSteps(id_, sender, p.step);
+  });
+}
+
+void UavAgentCore::alignView(NeighbourView& v, const NeighbourPlan& plan, std::int64_t k,
+                             const Position& drift_per_step) {
+  const int L = params_.planLength();
+  v.aligned = alignPlan(plan, k, L);
+  const bool drift = !drift_per_step.isZero();  // no wind: not even a + 0.0 (it would turn -0.0)
+  if (drift)
+    for (auto& p : v.aligned) p += drift_per_step * v.age_steps;
+  record_.predictions.push_back({v.id, v.aligned[0]});
+  v.has_own = false;
+  v.own_obstacle_active = false;
+  if (!params_.safe()) return;
+  // This UAV's own plan of the neighbour's stamp (the pair's common data, see NeighbourView).
+  if (const NeighbourPlan* mine = own_plans_.newestAtOrBefore(id_, plan.step)) {
+    v.own_aligned = alignPlan(*mine, k, L);
+    if (drift)
+      for (auto& p : v.own_aligned) p += drift_per_step * static_cast<double>(k - mine->step);
+    v.own_obstacle_active = mine->obstacle_active;
+    v.has_own = true;
+  }
+}
+
 void UavAgentCore::gatherNeighbours(std::int64_t k) {
   const int L = params_.planLength();
-  // Neighbour plans: the freshest usable one is stamped k-1; the delay model adds d steps.
   views_.clear();
   out_of_range_.clear();
   record_.plan_ages_steps.clear();
+  record_.predictions.clear();
   // Interaction range: the pair must be able to come within 2 d_D over the horizon. This UAV
   // moves at most N dt max(v, v_max) (the speed lags towards commands within the bounds); the
   // factor covers the RK4 stages' rounding.
   const Position own(measured_[kX], measured_[kY]);
   const double own_reach = L * params_.dt_s *
                            std::max(measured_[kSpeed], params_.bounds.speed_max_mps) * (1 + 1e-6);
-  const double range = interaction_range_m_;
+  // Safe mode in wind: a plan is a prediction in the air mass from its stamp, so a neighbour's
+  // plan of age a has drifted w a dt since; this UAV plans in the air mass from step k, where the
+  // neighbour is its plan shifted by that drift (the obstacles likewise, obstaclesInAirMass).
+  // Without wind (and in paper mode) the shift is exactly zero.
+  const Position drift_per_step =
+      params_.safe() ? Position(wind_.wind() * params_.dt_s) : Position(Position::Zero());
   store_.forEachSender([&](int sender) {  // ascending id: a fixed order of summation
     if (static_cast<int>(views_.size() + out_of_range_.size()) >= kMaxNeighbours) return;
-    const int d = delay_.extraDelaySteps(id_, sender, k);
-    const StoredPlan* held = store_.newestStoredAtOrBefore(sender, k - 1 - d);
+    const StoredPlan* held = usablePlan(sender, k);
     if (!held) return;
-    const NeighbourPlan* plan = &held->plan;
-    const int age = static_cast<int>(k - plan->step);
+    const NeighbourPlan& plan = held->plan;
+    const int age = static_cast<int>(k - plan.step);
     if (age > params_.max_plan_age_steps) return;  // expired (the topic's lifespan)
     record_.plan_ages_steps.push_back(age);
-    const PriorityKey priority{plan->obstacle_active, plan->distance_error_m, sender};
-    if (filter_ && !mayInteract(own, own_reach, *plan, held->max_step_m, k, L, range)) {
+    const PriorityKey priority{plan.obstacle_active, plan.distance_error_m, sender};
+    const double reach = own_reach + drift_per_step.norm() * age;
+    if (filter_ && !mayInteract(own, reach, plan, held->max_step_m, k, L, interaction_range_m_)) {
       out_of_range_.push_back(priority);
       return;
     }
@@ -226,18 +276,8 @@ void UavAgentCore::gatherNeighbours(std::int64_t k) {
     NeighbourView& v = views_.back();
     v.id = sender;
     v.age_steps = age;
-    v.aligned = alignPlan(*plan, k, L);
-    v.has_own = false;
-    v.own_obstacle_active = false;
-    if (params_.safe()) {
-      // This UAV's own plan of the neighbour's stamp (the pair's common data, see NeighbourView).
-      if (const NeighbourPlan* mine = own_plans_.newestAtOrBefore(id_, plan->step)) {
-        v.own_aligned = alignPlan(*mine, k, L);
-        v.own_obstacle_active = mine->obstacle_active;
-        v.has_own = true;
-      }
-    }
     v.priority = priority;
+    alignView(v, plan, k, drift_per_step);
   });
   record_.neighbours_known = static_cast<int>(record_.plan_ages_steps.size());
   record_.neighbours_considered = static_cast<int>(views_.size());

@@ -281,6 +281,7 @@ std::string reportMarkdown(const RunData& d, const PlotOptions& o, const FigureR
 
   perUavTable(os, s);
   safety(os, d, s);
+  communicationSection(os, s);
   outagesSection(os, s);
   heldSlotsSection(os, s);
   figuresSection(os, d, figures);

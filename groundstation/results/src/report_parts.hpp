@@ -32,4 +32,7 @@ void verdicts(std::ostringstream& os, const RunData& d, const PlotOptions& o);
 // note on the turn when the run is not a sharp-turn run; nothing without a turn.
 void turnVerdicts(std::ostringstream& os, const RunData& d, const PlotOptions& o);
 
+// "## Communication" (report_communication.cpp): plan ages, plans lost, prediction errors.
+void communicationSection(std::ostringstream& os, const json& summary);
+
 }  // namespace skein::plots::report

@@ -74,6 +74,25 @@ struct Cells {
     }
     return out;
   }
+  std::vector<NeighbourPrediction> predictions() const {
+    std::vector<NeighbourPrediction> out;
+    std::stringstream ss(text(LogColumn::kPredictions));
+    std::string item;
+    while (std::getline(ss, item, ';')) {
+      NeighbourPrediction p;
+      char* end = nullptr;
+      p.id = static_cast<int>(std::strtol(item.c_str(), &end, 10));
+      bool ok = end != item.c_str() && *end == ':';
+      const double x = ok ? std::strtod(end + 1, &end) : 0;
+      ok = ok && *end == ':';
+      const double y = ok ? std::strtod(end + 1, &end) : 0;
+      if (!ok || *end != '\0' || !std::isfinite(x) || !std::isfinite(y))
+        throw error(LogColumn::kPredictions, "not a list of id:x:y: '" + text(LogColumn::kPredictions) + "'");
+      p.position = Position(x, y);
+      out.push_back(p);
+    }
+    return out;
+  }
   SolverStatus status() const {
     for (int s = 0; s <= static_cast<int>(SolverStatus::kForcedFallback); ++s)
       if (text(LogColumn::kSolverStatus) == toString(static_cast<SolverStatus>(s))) return static_cast<SolverStatus>(s);
@@ -121,6 +140,8 @@ StepRecord record(const Cells& c) {
   r.safety_rows = c.integer(C::kSafetyRows);
   r.safety_violation_m = c.number(C::kSafetyViolation);
   r.safety_fallback = c.flag(C::kSafetyFallback);
+  r.predictions = c.predictions();
+  r.neighbours_considered = static_cast<int>(r.predictions.size());
   return r;
 }
 

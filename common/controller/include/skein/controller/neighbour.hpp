@@ -1,6 +1,6 @@
 #pragma once
-// Neighbours' predicted trajectories: storage by sender and step, the seeded delay model
-// (age 1 + d, d in min..max steps), and alignment with linear extrapolation (3.8).
+// Neighbours' predicted trajectories: storage by sender and step, and alignment with linear
+// extrapolation (3.8). The communication model that ages and loses them is delay_model.hpp.
 #include <algorithm>
 #include <cstdint>
 #include <map>
@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "skein/controller/delay_model.hpp"
 #include "skein/model/types.hpp"
 
 namespace skein {
@@ -25,31 +26,6 @@ struct NeighbourPlan {
 
 // Empty when the plan is usable, otherwise what is wrong with it (non-finite or out of range).
 std::string checkPlan(const NeighbourPlan& plan, int expected_plan_length);
-
-// Longest plan delay d_max, for the scenario file, the QoS profiles' plan_reader properties and
-// the received Mission alike, so a delay skein-sim runs is one the DDS agents run too; small, as
-// every plan_reader history (depth >= max_steps + 2) and plan store keeps that many per sender.
-constexpr int kMaxDelaySteps = 20;
-
-struct DelayModelParams {
-  int min_steps = 0;   // d >= min_steps
-  int max_steps = 0;   // d <= max_steps (d_max)
-  double drop_probability = 0;  // share of plans lost (per receiver, sender, stamp)
-  std::uint64_t seed = 1;
-};
-
-// Deterministic and stateless: the same (receiver, sender, step) gives the same d in the
-// in-process simulator and in every agent process.
-class DelayModel {
- public:
-  explicit DelayModel(DelayModelParams p = {}) : p_(p) {}
-  int extraDelaySteps(int receiver, int sender, std::int64_t step) const;
-  bool dropped(int receiver, int sender, std::int64_t plan_step) const;
-  const DelayModelParams& params() const { return p_; }
-
- private:
-  DelayModelParams p_;
-};
 
 // Longest step between consecutive points of a plan, max_s |p(s+1) - p(s)|. It bounds how far
 // the plan's points, and the linear extrapolation (3.8) of its last segment, move per step.
@@ -71,6 +47,18 @@ class NeighbourPlanStore {
   // Newest plan of `sender` stamped at or before `latest_step`, or nullptr.
   const NeighbourPlan* newestAtOrBefore(int sender, std::int64_t latest_step) const;
   const StoredPlan* newestStoredAtOrBefore(int sender, std::int64_t latest_step) const;
+  // Newest plan of `sender` stamped at or before `latest_step` for which usable(plan) holds.
+  template <class Usable>
+  const StoredPlan* newestStoredWhere(int sender, std::int64_t latest_step, Usable&& usable) const {
+    const auto found = plans_.find(sender);
+    if (found == plans_.end()) return nullptr;
+    const Ring& ring = found->second;
+    for (int i = ring.size - 1; i >= 0; --i) {
+      const StoredPlan& held = ring.at(i);
+      if (held.plan.step <= latest_step && usable(held.plan)) return &held;
+    }
+    return nullptr;
+  }
   std::vector<int> senders() const;
   // Calls f(sender) for every sender held, in ascending id, without allocating.
   template <class F>

@@ -75,6 +75,10 @@ msg::Mission toMission(const Scenario& scenario, const RunSettings& run);
 std::string fromMission(const msg::Mission& m, MissionInfo& out);
 // The Mission's disturbance; fromDisturbance checks every value (an error names it, "" if good).
 msg::DisturbanceModel toDisturbance(const DisturbanceParams& d);
+// The Mission's communication model; fromDelayModel checks it against the loader's ranges and
+// delayModelProblem at the mission's dt_s.
+msg::DelayModel toDelayModel(const DelayModelParams& d);
+std::string fromDelayModel(const msg::DelayModel& m, double dt_s, DelayModelParams& out);
 std::string fromDisturbance(const msg::DisturbanceModel& m, DisturbanceParams& out);
 
 msg::ReferenceWindow toReferenceWindow(std::uint64_t run_id, std::int64_t step,

@@ -26,6 +26,10 @@ std::string endpointsFileFor(const std::string& qos_file);
 void loadQosFiles(const std::string& qos_file);
 // Checks that the loaded files define every writer/reader profile Skein uses and the model.
 void checkQosProfiles(const std::string& qos_file);
+// Checks the loaded endpoint profiles of `endpoints` (checkQosProfiles' first part).
+void checkEndpointProfiles(const std::string& endpoints);
+// No --qos: the model is the scenario's (the Mission's); loads and checks deploy's endpoints.xml.
+void loadEndpointsOnly();
 
 // The emulated communication model from the skein.delay.* properties (topics.hpp). `source`
 // names the file in errors. min_steps and max_steps are required, drop_probability (0) and seed

@@ -60,5 +60,6 @@ inline constexpr const char* kDelayMinProperty = "skein.delay.min_steps";
 inline constexpr const char* kDelayMaxProperty = "skein.delay.max_steps";
 inline constexpr const char* kDropProperty = "skein.delay.drop_probability";
 inline constexpr const char* kSeedProperty = "skein.delay.seed";
+// The link beyond whole steps: skein.delay.<key> for each of delay_model.hpp's kLinkKeys.
 
 }  // namespace skein::dds

@@ -15,7 +15,7 @@
   X(kPlanAgeSteps, "plan_age_steps") X(kSolveUs, "solve_us") X(kIterations, "iterations")       \
   X(kSolverStatus, "solver_status") X(kCost, "cost") X(kFallback, "fallback")                   \
   X(kSafetyRows, "safety_rows") X(kSafetyViolation, "safety_violation_m")                       \
-  X(kSafetyFallback, "safety_fallback")
+  X(kSafetyFallback, "safety_fallback") X(kPredictions, "neighbour_predictions")
 
 namespace skein {
 

@@ -3,6 +3,8 @@
 // Produces text; the caller writes the files.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,6 +27,8 @@ struct RunInfo {
   // The maps that replaced the scenario's obstacles from their step on (--obstacles-at): the
   // clearance of each row is judged against the map in force at its step.
   std::vector<ObstacleUpdate> obstacle_updates;
+  // Plans each UAV's communication model lost (UavCounters::dropped_plans); empty: not known.
+  std::map<int, std::int64_t> plans_lost;
 };
 
 // percentile() (percentile.hpp) as summary.json writes it: null when there are no values.

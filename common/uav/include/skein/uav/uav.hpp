@@ -18,6 +18,13 @@
 
 namespace skein {
 
+// Where a neighbour's plan in use put it at this step (its aligned point s = 0, (3.8)): the
+// communication metrics compare it with where the neighbour really was.
+struct NeighbourPrediction {
+  int id = 0;
+  Position position = Position::Zero();
+};
+
 // One row of log.csv: what UAV `id` saw and did at step k (state at t_k, command over [t_k, t_k+1)).
 struct StepRecord {
   std::int64_t step = 0;
@@ -36,6 +43,7 @@ struct StepRecord {
   std::vector<int> plan_ages_steps;
   int neighbours_known = 0;       // usable neighbour plans at this step (= plan_ages_steps.size())
   int neighbours_considered = 0;  // of those, in interaction range: aligned and handed to the NMPC
+  std::vector<NeighbourPrediction> predictions;  // of each of those, ascending id
   double solve_us = 0;
   int iterations = 0;
   SolverStatus solver_status = SolverStatus::kConverged;
@@ -125,6 +133,9 @@ class UavAgentCore {
   // step's parts: the neighbours' plans usable at k (views_, out_of_range_), the step's record,
   // and the plan this UAV publishes for k.
   void gatherNeighbours(std::int64_t k);
+  const StoredPlan* usablePlan(int sender, std::int64_t k) const;  // by the communication model
+  // v.aligned (and safe mode's own_aligned) of `plan` at step k, shifted by the wind's drift.
+  void alignView(NeighbourView& v, const NeighbourPlan& plan, std::int64_t k, const Position& drift_per_step);
   void record(std::int64_t k, const ControlOutput& out);
   void publish(std::int64_t k, const ControlOutput& out);
 
@@ -146,6 +157,13 @@ class UavAgentCore {
   const std::vector<Obstacle>& obstaclesInAirMass(std::int64_t k, const std::vector<Obstacle>& obstacles);
   std::unique_ptr<FormationController> controller_;  // SafeFormationController in safe mode
   NeighbourPlanStore store_;
+  // This UAV's measured positions at its last steps, for the range a plan crossed (range loss).
+  struct OwnFix {
+    std::int64_t step = -1;
+    Position position = Position::Zero();
+  };
+  std::array<OwnFix, kMaxDelaySteps + 4> own_fixes_{};
+  double rangeAtStamp(const NeighbourPlan& plan) const;
   NeighbourPlanStore own_plans_;  // safe mode: this UAV's own recent plans, by stamp
   double interaction_range_m_ = 0;
   std::vector<NeighbourView> views_;
