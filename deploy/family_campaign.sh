@@ -12,20 +12,10 @@
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="$here/${BUILD_DIR:-build}/bin"
-out=results/family_campaign jobs=2 seeds=1..200 modes="safe paper"
+name=family_campaign.sh help_to=11 out=results/family_campaign seeds=1..200
 families="large_obstacles obstacle_field popup moving tight_start head_on"
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --out) out="$2"; shift 2 ;;
-    --jobs) jobs="$2"; shift 2 ;;
-    --seeds) seeds="$2"; shift 2 ;;
-    --modes) modes="$2"; shift 2 ;;
-    --families) families="$2"; shift 2 ;;
-    -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
-    *) echo "family_campaign.sh: unknown option $1" >&2; exit 2 ;;
-  esac
-done
-[ -x "$bin/skein-sweep" ] || { echo "family_campaign.sh: $bin/skein-sweep missing (run deploy/setup.sh)" >&2; exit 2; }
+campaign_extra() { [ "$1" = --families ] && families="$2"; }
+. "$here/deploy/campaign_args.sh" "$@"
 mkdir -p "$out"
 for mode in $modes; do
   for f in $families; do

@@ -4,29 +4,30 @@
 # a moderate disturbance (wind 10 m/s, moderate turbulence, 2 m position noise): the shipped
 # models (ideal, wifi, radio_far, degraded), latency 0.5-3 s (jitter 30 %, no loss) and bursty
 # loss 20-50 % (2 s bursts, no latency). (2) Wind: 0-20 m/s with moderate turbulence under
-# degraded.xml. DIR/links.json is the table's data (per mode, series and model: runs, collision
-# and incursion runs, worst separation, runs formed by 150 s, steady formation error, prediction
-# error, plans lost); tools/docs_tables.py --import links DIR/links.json puts it into
-# docs/campaigns.md.
+# degraded.xml. (3) The target, safe mode only: 15 m/s, moderate turbulence, degraded.xml over
+# --target-seeds of both paper scenarios and the V and grid of 20 UAVs over --fleet-seeds.
+# DIR/links.json is the table's data (per mode, series and model: runs, collision and incursion
+# runs, worst separation, runs formed by 150 s, steady formation error, prediction error, plans
+# lost); tools/docs_tables.py --import links DIR/links.json puts it into docs/campaigns.md.
 # Usage: deploy/link_campaign.sh [--out DIR] [--jobs J] [--seeds A..B] [--modes "safe paper"]
+#        [--target-seeds A..B] [--fleet-seeds A..B] [--parts "links wind target"]
 #        [--no-run] (only the table, from the studies already in DIR)
-# Environment: BUILD_DIR (default build). Takes ~25 min on 2 cores (both modes, 50 seeds).
+# Environment: BUILD_DIR (default build). Takes ~35 min on 2 cores (defaults).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="$here/${BUILD_DIR:-build}/bin"
-out=results/link_campaign jobs=2 seeds=1..50 modes="safe paper" fly=1
-while [ $# -gt 0 ]; do
+name=link_campaign.sh help_to=15 out=results/link_campaign seeds=1..50 no_run_ok=1
+target_seeds=1..200 fleet_seeds=1..20 parts="links wind target"
+campaign_extra() {
   case "$1" in
-    --out) out="$2"; shift 2 ;;
-    --jobs) jobs="$2"; shift 2 ;;
-    --seeds) seeds="$2"; shift 2 ;;
-    --modes) modes="$2"; shift 2 ;;
-    --no-run) fly=0; shift ;;
-    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
-    *) echo "link_campaign.sh: unknown option $1" >&2; exit 2 ;;
+    --target-seeds) target_seeds="$2" ;;
+    --fleet-seeds) fleet_seeds="$2" ;;
+    --parts) parts="$2" ;;
+    *) return 1 ;;
   esac
-done
-[ -x "$bin/skein-sweep" ] || { echo "link_campaign.sh: $bin/skein-sweep missing (run deploy/setup.sh)" >&2; exit 2; }
+}
+. "$here/deploy/campaign_args.sh" "$@"
+has() { case " $parts " in *" $1 "*) return 0 ;; esac; return 1; }
 moderate="{wind_mps: 10, wind_from_deg: 225, turbulence: moderate, position_noise_m: 2}"
 models="$out/models"
 mkdir -p "$models"
@@ -52,14 +53,18 @@ link_models=("$here/deploy/qos/ideal.xml" "$here/deploy/qos/wifi.xml" "$here/dep
              "$models"/bursts_{20,35,50}pct.xml)
 winds="0 5 10 15 20"
 ok() { [ "$1" -eq 0 ] || [ "$1" -eq 3 ] || [ "$1" -eq 4 ] || [ "$1" -eq 8 ]; }
+target="{wind_mps: 15, wind_from_deg: 225, turbulence: moderate}"
 for mode in $modes; do
   [ "$fly" -eq 1 ] || break
-  echo "== links ($mode): ${#link_models[@]} models in $moderate"
-  rc=0
-  "$bin/skein-sweep" --scenario "$here/deploy/scenarios/paper_arrow.yaml" --avoidance "$mode" \
-    --disturbance "$moderate" --seeds "$seeds" --jobs "$jobs" --formed-by 150 --quiet \
-    --out "$out/${mode}_links" --qos "${link_models[@]}" || rc=$?
-  ok "$rc" || { echo "link_campaign.sh: links ($mode) exited $rc" >&2; exit 1; }
+  if has links; then
+    echo "== links ($mode): ${#link_models[@]} models in $moderate"
+    rc=0
+    "$bin/skein-sweep" --scenario "$here/deploy/scenarios/paper_arrow.yaml" --avoidance "$mode" \
+      --disturbance "$moderate" --seeds "$seeds" --jobs "$jobs" --formed-by 150 --quiet \
+      --out "$out/${mode}_links" --qos "${link_models[@]}" || rc=$?
+    ok "$rc" || { echo "link_campaign.sh: links ($mode) exited $rc" >&2; exit 1; }
+  fi
+  has wind || continue
   for w in $winds; do
     echo "== wind $w m/s under degraded ($mode)"
     rc=0
@@ -70,10 +75,26 @@ for mode in $modes; do
     ok "$rc" || { echo "link_campaign.sh: wind $w ($mode) exited $rc" >&2; exit 1; }
   done
 done
-python3 - "$out" "$seeds" "$winds" $modes <<'PY'
-import json, sys
-out, seeds, winds, modes = sys.argv[1], sys.argv[2], sys.argv[3].split(), sys.argv[4:]
-def entry(mode, series, model, t):
+# The target (safe mode): both paper scenarios, and generated V and grid formations of 20.
+targets=("paper_arrow|--seeds $target_seeds" "paper_sharp_turn|--seeds $target_seeds"
+         "v_n20|--generate v --uavs 20 --seeds $fleet_seeds" "grid_n20|--generate grid --uavs 20 --seeds $fleet_seeds")
+if [ "$fly" -eq 1 ] && has target; then
+  for t in "${targets[@]}"; do
+    tname="${t%%|*}" args="${t#*|}" sc=paper_arrow
+    [ "$tname" = paper_sharp_turn ] && sc=paper_sharp_turn
+    echo "== target $tname (safe): degraded, $target"
+    rc=0
+    # shellcheck disable=SC2086
+    "$bin/skein-sweep" --scenario "$here/deploy/scenarios/$sc.yaml" --avoidance safe $args \
+      --disturbance "$target" --qos "$here/deploy/qos/degraded.xml" --jobs "$jobs" --formed-by 150 \
+      --quiet --no-plots --out "$out/target_$tname" || rc=$?
+    ok "$rc" || { echo "link_campaign.sh: target $tname exited $rc" >&2; exit 1; }
+  done
+fi
+python3 - "$out" "$seeds" "$winds" "$target_seeds" "$fleet_seeds" $modes <<'PY'
+import json, os, sys
+out, seeds, winds, target_seeds, fleet_seeds, modes = sys.argv[1], sys.argv[2], sys.argv[3].split(), sys.argv[4], sys.argv[5], sys.argv[6:]
+def entry(mode, series, model, t, seeds=seeds):
     def g(*keys):
         d = t
         for k in keys:
@@ -92,11 +113,15 @@ def entry(mode, series, model, t):
             "plans_lost_per_run": t["plans_lost"] / runs if runs else None}
 rows = []
 for mode in modes:
-    study = json.load(open(f"{out}/{mode}_links/study.json"))
-    for m in study["models"]:
-        rows.append(entry(mode, "links", m["model"], json.load(open(f"{out}/{mode}_links/{m['model']}/sweep.json"))))
+    if os.path.exists(f"{out}/{mode}_links/study.json"):
+        for m in json.load(open(f"{out}/{mode}_links/study.json"))["models"]:
+            rows.append(entry(mode, "links", m["model"], json.load(open(f"{out}/{mode}_links/{m['model']}/sweep.json"))))
     for w in winds:
-        rows.append(entry(mode, "wind", f"degraded, wind {w} m/s", json.load(open(f"{out}/{mode}_wind_{w}/sweep.json"))))
+        if os.path.exists(f"{out}/{mode}_wind_{w}/sweep.json"):
+            rows.append(entry(mode, "wind", f"degraded, wind {w} m/s", json.load(open(f"{out}/{mode}_wind_{w}/sweep.json"))))
+for t, s in [("paper_arrow", target_seeds), ("paper_sharp_turn", target_seeds), ("v_n20", fleet_seeds), ("grid_n20", fleet_seeds)]:
+    if os.path.exists(f"{out}/target_{t}/sweep.json"):
+        rows.append(entry("safe", "target", f"{t}, degraded, wind 15 m/s", json.load(open(f"{out}/target_{t}/sweep.json")), s))
 json.dump({"disturbance": "wind 10 m/s from 225 deg, moderate turbulence, 2 m position noise", "rows": rows},
           open(f"{out}/links.json", "w"), indent=1)
 print(f"{out}/links.json")

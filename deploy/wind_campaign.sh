@@ -12,19 +12,8 @@
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="$here/${BUILD_DIR:-build}/bin"
-out=results/wind_campaign jobs=2 seeds=1..50 modes="safe paper" fly=1
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --out) out="$2"; shift 2 ;;
-    --jobs) jobs="$2"; shift 2 ;;
-    --seeds) seeds="$2"; shift 2 ;;
-    --modes) modes="$2"; shift 2 ;;
-    --no-run) fly=0; shift ;;
-    -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
-    *) echo "wind_campaign.sh: unknown option $1" >&2; exit 2 ;;
-  esac
-done
-[ -x "$bin/skein-sweep" ] || { echo "wind_campaign.sh: $bin/skein-sweep missing (run deploy/setup.sh)" >&2; exit 2; }
+name=wind_campaign.sh help_to=11 out=results/wind_campaign seeds=1..50 no_run_ok=1
+. "$here/deploy/campaign_args.sh" "$@"
 # name|disturbance section (a YAML flow map)
 worlds=(
   "none|{}"

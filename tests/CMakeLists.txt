@@ -28,6 +28,7 @@ add_executable(skein_unit_tests
   safety/test_arrival_envelope.cpp
   safety/test_escape_side.cpp
   eval/test_metrics.cpp
+  eval/test_plan_latency.cpp
   eval/test_metrics_text.cpp
   eval/test_metrics_continuous.cpp
   scenario/test_obstacle_schedule.cpp
@@ -148,6 +149,15 @@ add_test(NAME SafetySweep.v_n20_seeds_1_6
                  --generate v --uavs 20 --seeds 1..6 --jobs 2 --require-safe --require-formed 100
                  --no-plots --quiet --out ${SKEIN_SWEEP_OUT}/v_n20)
 set_tests_properties(SafetySweep.v_n20_seeds_1_6 PROPERTIES TIMEOUT 900 PROCESSORS 2)
+# Wind and real links (issue 28): 15 m/s with moderate turbulence under degraded.xml (1 s +- 0.3 s
+# latency, 20 % lost in 2 s bursts): safe, and every UAV formed by 150 s in >= 95 % of the runs.
+add_test(NAME SafetySweep.paper_arrow_degraded_wind15_seeds_1_30
+         COMMAND skein-sweep --scenario ${PROJECT_SOURCE_DIR}/deploy/scenarios/paper_arrow.yaml
+                 --qos ${PROJECT_SOURCE_DIR}/deploy/qos/degraded.xml
+                 --disturbance "{wind_mps: 15, wind_from_deg: 225, turbulence: moderate}"
+                 --seeds 1..30 --jobs 2 --formed-by 150 --require-safe --require-formed 95
+                 --no-plots --quiet --out ${SKEIN_SWEEP_OUT}/paper_arrow_degraded_wind15)
+set_tests_properties(SafetySweep.paper_arrow_degraded_wind15_seeds_1_30 PROPERTIES TIMEOUT 900 PROCESSORS 2)
 # The hard-world families (issue 27) where safe mode holds: every run whose start and map-change
 # states pass the start-feasibility test is free of collisions and incursions
 # (--require-safe-feasible, exit 8 otherwise). obstacle_field and moving do not hold yet

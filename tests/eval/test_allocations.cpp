@@ -220,4 +220,10 @@ TEST(StepAllocationTest, SafeModeStepDoesNotAllocateInWindGustsAndNoise) {
   const StepAllocations a = flyCounting(sc, AvoidanceMode::kSafe, 240, 20);
   EXPECT_GT(a.steps_with_moving_escape_rows, 10) << "the obstacles must move in the air mass";
   expectNoAllocationPerStep(a);
+  // And over a degraded link: the latency's plan choice and the wind's drift on neighbour plans.
+  sc.delay.latency_ms = 1000;
+  sc.delay.jitter_ms = 300;
+  sc.delay.burst_loss = 0.2;
+  sc.delay.burst_s = 2;
+  expectNoAllocationPerStep(flyCounting(sc, AvoidanceMode::kSafe, 240, 20));
 }

@@ -85,6 +85,19 @@ void writeHeld(const std::filesystem::path& dir, const SampleContext& c, std::ui
   write<msg::UavTelemetryPubSubType>(dir, SampleType::kTelemetry, dds::toTelemetry(run_id, turning, {}, arc), 2);
 }
 
+// A run over a link beyond whole steps: latency, bursts, outages, loss with range.
+dds::RunSettings linkedRun(dds::RunSettings run) {
+  run.delay.latency_ms = 1000;
+  run.delay.jitter_ms = 300;
+  run.delay.burst_loss = 0.2;
+  run.delay.burst_s = 2;
+  run.delay.outage_every_s = 60;
+  run.delay.outage_s = 5;
+  run.delay.range_half_loss_m = 4000;
+  run.delay.range_width_m = 400;
+  return run;
+}
+
 void writeCorpus(const std::filesystem::path& dir) {
   const SampleContext c = paperContext();
   const Scenario& sc = c.scenario;
@@ -103,6 +116,7 @@ void writeCorpus(const std::filesystem::path& dir) {
   Scenario disturbed = sc;  // a disturbance the fuzzer starts from (issue 28)
   disturbed.disturbance = {15, 270, Turbulence::kModerate, 2, 0.5, 0.5, 4, 0.8, 9};
   write<msg::MissionPubSubType>(dir, SampleType::kMission, dds::toMission(disturbed, run), 2);
+  write<msg::MissionPubSubType>(dir, SampleType::kMission, dds::toMission(sc, linkedRun(run)), 3);
   const auto window = ReferenceTrajectory(sc.reference).window(3, c.horizon, sc.dt_s);
   write<msg::ReferenceWindowPubSubType>(dir, SampleType::kReference, dds::toReferenceWindow(run.run_id, 3, window));
   write<msg::ObstacleMapPubSubType>(dir, SampleType::kObstacles, dds::toObstacleMap(run.run_id, 1, sc.obstacles));

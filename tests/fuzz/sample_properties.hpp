@@ -74,6 +74,8 @@ inline void requireMission(const dds::MissionInfo& m) {
                      "mission disturbance range");
   SKEIN_FUZZ_REQUIRE(d.turbulence >= Turbulence::kNone && d.turbulence <= Turbulence::kSevere,
                      "mission disturbance turbulence");
+  // The communication model: one the agents can fly at the mission's period.
+  SKEIN_FUZZ_REQUIRE(delayModelProblem(m.run.delay, m.controller.dt_s).empty(), "mission delay model");
 }
 
 inline void requireWindow(const std::vector<ReferencePoint>& w, int horizon) {

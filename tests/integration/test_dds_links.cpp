@@ -1,6 +1,7 @@
-// Communication models beyond whole steps over real DDS (domains 39 and 50): latency with
-// jitter and bursty loss (deploy/qos/degraded.xml) age and lose the same plans in the agents as
-// in skein-sim, and in realtime the plans are used at the ages the model gives them.
+// Communication models beyond whole steps over real DDS (domains 39, 50, 51, 52): latency with
+// jitter, bursty loss, outages and loss with range (deploy/qos/{degraded,wifi,radio_far}.xml) age
+// and lose the same plans in the agents as in skein-sim, and in realtime the plans are used at the
+// ages the model gives them.
 #include "dds_run_fixture.hpp"
 
 namespace skein::test {
@@ -27,13 +28,17 @@ std::map<int, double> ageShares(const nlohmann::json& summary) {
 }
 }  // namespace
 
-// Lockstep under degraded.xml (1 s ± 0.3 s latency, 20 % lost in 2 s bursts) in wind: the agents
-// are skein-sim's bit for bit, plan ages and predictions included, and so is the communication
-// section of the summary.
-TEST_F(DdsRun, LockstepUnderDegradedLinksMatchesSkeinSim) {
-  const auto scenario = write("degraded_wind.yaml", disturbedArrow()).string();
-  ASSERT_TRUE(simAndGroundOf(scenario, 39, "degraded"));
-  const Log sim = readLog(dir / "sim/log.csv"), dds = readLog(dir / "dds/log.csv");
+// Lockstep under `model` in wind: the agents are skein-sim's bit for bit, plan ages and
+// predictions included, and so is the communication section of the summary.
+class DdsLinks : public DdsRun {
+ protected:
+  void expectLockstepIsSkeinSims(const std::string& scenario, const char* model, int domain);
+};
+
+void DdsLinks::expectLockstepIsSkeinSims(const std::string& scenario, const char* model, int domain) {
+  DdsLinks& t = *this;
+  ASSERT_TRUE(t.simAndGroundOf(scenario, domain, model));
+  const Log sim = readLog(t.dir / "sim/log.csv"), dds = readLog(t.dir / "dds/log.csv");
   ASSERT_EQ(sim.size(), 2000u);
   EXPECT_EQ(bitwiseDifferences(sim, dds), 0);
   int compared = 0;
@@ -43,19 +48,33 @@ TEST_F(DdsRun, LockstepUnderDegradedLinksMatchesSkeinSim) {
     compared += !cell(row, LogColumn::kPredictions).empty();
   }
   EXPECT_GT(compared, 1000);  // the plans in use were compared, not only empty cells
-  const auto s = readJsonFile(dir / "sim/summary.json"), d = readJsonFile(dir / "dds/summary.json");
-  EXPECT_EQ(s["qos_profile"], "degraded");
-  EXPECT_EQ(d["qos_profile"], "degraded");
+  const auto s = readJsonFile(t.dir / "sim/summary.json"), d = readJsonFile(t.dir / "dds/summary.json");
+  EXPECT_EQ(s["qos_profile"], model);
+  EXPECT_EQ(d["qos_profile"], model);
   EXPECT_EQ(s["communication"]["prediction_error_m"], d["communication"]["prediction_error_m"]);
   EXPECT_EQ(s["communication"]["plans_lost"], d["communication"]["plans_lost"]);
   EXPECT_GT(s["communication"]["plans_lost"].get<int>(), 0);
-  const auto shares = ageShares(s);
-  EXPECT_EQ(shares.count(1), 0u) << "a plan 1 s late is never used at the next step";
+}
+
+// degraded.xml: 1 s +- 0.3 s latency, 20 % lost in 2 s bursts; no plan is used at age 1.
+TEST_F(DdsLinks, LockstepUnderDegradedLinksMatchesSkeinSim) {
+  expectLockstepIsSkeinSims(write("degraded_wind.yaml", disturbedArrow()).string(), "degraded", 39);
+  EXPECT_EQ(ageShares(readJsonFile(dir / "sim/summary.json")).count(1), 0u)
+      << "a plan 1 s late is never used at the next step";
+}
+
+// wifi.xml (latency, independent loss, fades, range) and radio_far.xml (outages too).
+TEST_F(DdsLinks, LockstepUnderWifiAndFarRadioLinksMatchesSkeinSim) {
+  const auto scenario = write("links_wind.yaml", disturbedArrow()).string();
+  expectLockstepIsSkeinSims(scenario, "wifi", 51);
+  fs::remove_all(dir / "sim");
+  fs::remove_all(dir / "dds");
+  expectLockstepIsSkeinSims(scenario, "radio_far", 52);
 }
 
 // Realtime (x8) under degraded.xml: the run completes and the plans are used at the model's
 // ages (no plan before it is due; the ages of the lockstep run within a few percent).
-TEST_F(DdsRun, RealtimeUnderDegradedLinksUsesPlansAtTheModelsAges) {
+TEST_F(DdsLinks, RealtimeUnderDegradedLinksUsesPlansAtTheModelsAges) {
   const auto scenario = write("degraded_wind.yaml", disturbedArrow()).string();
   ASSERT_EQ(run({bin("skein-sim"), "--scenario", scenario, "--qos", qos("degraded"), "--out",
                  (dir / "sim").string(), "--quiet", "--no-plots"},

@@ -71,6 +71,10 @@ Recording recordAll(const std::vector<Source>& sources, AvoidanceMode mode, int 
 std::vector<Source> loadSources(const std::string& dir, const std::vector<std::uint64_t>& seeds,
                                 int generated_uavs, std::uint64_t generated_seed, bool tiny);
 // The worlds of one sweep family (scenario_families.hpp) drawn from paper_arrow for `seeds`.
+// paper_arrow's random starts `seeds` in wind (kBenchWind) over degraded.xml's link (issue 28).
+inline constexpr const char* kBenchWind =
+    "{wind_mps: 15, wind_from_deg: 225, turbulence: moderate, position_noise_m: 2}";
+std::vector<Source> windSources(const std::string& dir, const std::vector<std::uint64_t>& seeds, bool tiny);
 std::vector<Source> familySources(const std::string& dir, Family family,
                                   const std::vector<std::uint64_t>& seeds, bool tiny);
 // Safe mode on the families' worlds: per family the default solver over a uniform sample of

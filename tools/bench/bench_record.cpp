@@ -220,4 +220,23 @@ std::vector<Source> familySources(const std::string& dir, Family family,
   return out;
 }
 
+std::vector<Source> windSources(const std::string& dir, const std::vector<std::uint64_t>& seeds, bool tiny) {
+  Scenario arrow = loadScenario(dir + "/paper_arrow.yaml");
+  arrow.disturbance = parseDisturbanceSection(kBenchWind, arrow.seed, "skein-bench wind");
+  arrow.delay = DelayModelParams{};  // degraded.xml's link
+  arrow.delay.latency_ms = 1000;
+  arrow.delay.jitter_ms = 300;
+  arrow.delay.burst_loss = 0.2;
+  arrow.delay.burst_s = 2;
+  std::vector<Source> out;
+  for (const std::uint64_t seed : seeds) {
+    Source s{"wind_degraded_r" + std::to_string(seed), arrow, false, {}};
+    const auto states = drawInitialStates(s.scenario, seed);
+    for (std::size_t i = 0; i < states.size(); ++i) s.scenario.uavs[i].initial = states[i];
+    if (tiny) s.scenario.duration_s = 60;
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
 }  // namespace skein::bench

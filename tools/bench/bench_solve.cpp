@@ -189,11 +189,14 @@ namespace skein::bench {
 
 void describeFamilies(const std::string& dir, const std::vector<std::uint64_t>& seeds, int per_kind,
                       int repeats, bool tiny, nlohmann::json& out) {
-  for (const Family f : allFamilies()) {
-    const std::vector<Source> sources = familySources(dir, f, seeds, tiny);
+  std::vector<std::pair<std::string, std::vector<Source>>> worlds;
+  for (const Family f : allFamilies()) worlds.emplace_back(toString(f), familySources(dir, f, seeds, tiny));
+  // Wind, gusts and noise over a degraded link (issue 28), beside the hard worlds.
+  worlds.emplace_back("wind_degraded", windSources(dir, seeds, tiny));
+  for (const auto& [name, sources] : worlds) {
     const Recording rec = recordAll(sources, AvoidanceMode::kSafe, per_kind);
     const std::vector<Timed> results = solveAll(rec.every_step, {variant("default")}, repeats)[0];
-    nlohmann::json& j = out[toString(f)];
+    nlohmann::json& j = out[name];
     j["solve_every_step"] = summarise(rec.every_step, results, nullptr);
     std::map<std::string, int> kinds;
     for (const Instance& in : rec.every_step) ++kinds[in.kind];

@@ -214,8 +214,9 @@ const StoredPlan* UavAgentCore::usablePlan(int sender, std::int64_t k) const {
   // is used from the step at or after its arrival (delay_model.hpp).
   const int d = delay_.extraDelaySteps(id_, sender, k);
   if (delay_.params().latency_ms <= 0) return store_.newestStoredAtOrBefore(sender, k - 1 - d);
+  // The start manoeuvres (stamp -1) are every UAV's own computation, not sent: no latency.
   return store_.newestStoredWhere(sender, k - 1 - d, [&](const NeighbourPlan& p) {
-    return k - p.step >= delay_.dueAgeSteps(id_, sender, p.step);
+    return p.step < 0 || k - p.step >= delay_.dueAgeSteps(id_, sender, p.step);
   });
 }
 
