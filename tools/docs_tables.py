@@ -237,12 +237,15 @@ def links(data):
              f"{num(r['prediction_error_p50_m'])} / {num(r['prediction_error_p99_max_m'])}",
              num(r["plans_lost_per_run"], 0)] for r in data["rows"]]
     seeds_run = data["rows"][0]["seeds"] if data["rows"] else ""
+    targets = [r for r in data["rows"] if r["series"] == "target"]
+    target_note = ("; series target: safe mode, seeds " +
+                   ", ".join(f"{r['model'].split(',')[0]} {r['seeds']}" for r in targets)) if targets else ""
     return (table(["series", "model", "mode", "runs", "collision runs", "incursion runs",
                    "worst separation m", "every UAV formed by 150 s",
                    "steady formation error RMS, median / worst run, m",
                    "prediction error: median run's p50 / worst run's p99, m", "plans lost per run"], rows) +
             f"\n\npaper_arrow `--random-init` seeds {seeds_run} (deploy/link_campaign.sh); series links: "
-            f"{data['disturbance']}; series wind: degraded.xml, moderate turbulence. Continuous time: "
+            f"{data['disturbance']}; series wind: degraded.xml, moderate turbulence{target_note}. Continuous time: "
             "separation below 2 d_M = 40 m is a collision, clearance below 0 an incursion. Steady error: "
             "RMS distance error over the last quarter (150-200 s, which holds the end of the turn).")
 

@@ -20,7 +20,7 @@ if(BUILD_TESTING)
   # Every sweep family's worlds are solved in safe mode, with no heap allocation in a control step.
   add_test(NAME skein_bench_tiny_solves_every_family
            COMMAND python3 -c "import json,sys; f=json.load(open(sys.argv[1]))['safe']['families']; \
-want={'large_obstacles','obstacle_field','popup','moving','tight_start','head_on'}; \
+want={'large_obstacles','obstacle_field','popup','moving','tight_start','head_on','wind_degraded'}; \
 assert set(f)==want, sorted(f); \
 assert all(v['solve_every_step']['instances']>0 and v['allocations_per_step']['steps']>0 and \
 v['allocations_per_step']['allocations']==0 for v in f.values()), f"
