@@ -29,5 +29,5 @@ add_executable(skein-agent
   src/agent.cpp
   src/agent_io.cpp
 )
-target_link_libraries(skein-agent PRIVATE skein_agent_session skein_dds spdlog::spdlog CLI11::CLI11)
+target_link_libraries(skein-agent PRIVATE skein_agent_session skein_dds spdlog::spdlog CLI11::CLI11 skein::process)
 target_compile_options(skein-agent PRIVATE -Wall -Wextra -Wpedantic)

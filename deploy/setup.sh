@@ -14,6 +14,7 @@ packages=(build-essential cmake ninja-build pkg-config
           gnuplot-nox procps coinor-libipopt-dev libpng-dev openssl
           iproute2 tcpdump  # the test bed of hosts (deploy/hosts.sh) and its packet captures
           python3 universal-ctags git  # tools/check_layers.py, docs_tables.py (HouseRules.*, DocsTables.*)
+          libxml2-utils  # xmllint: every shipped XML profile is well formed (HouseRules.ShippedXmlIsWellFormed)
           clang libclang-rt-14-dev)  # libFuzzer and the sanitizers of Debian 12's clang 14
 missing=()
 for p in "${packages[@]}"; do

@@ -51,6 +51,7 @@ add_executable(skein_unit_tests
   uav/test_disturbed_plant.cpp
   uav/test_wind_estimate.cpp
   groundstation/test_process.cpp
+  groundstation/test_command_line.cpp
   groundstation/test_run_files.cpp
 )
 # skein_results: the run's files (run_files.hpp), streamed and replaced atomically.
@@ -180,8 +181,12 @@ add_test(NAME HouseRules.FileSizes COMMAND ${check_layers} sizes)
 add_test(NAME HouseRules.FunctionSizes COMMAND ${check_layers} functions)
 add_test(NAME HouseRules.CheckerFindsBreaches
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_check_layers.py)
+# Every shipped XML file is well formed: Fast DDS reads some that are not (a "--" inside a
+# comment), xmllint, Python and the user's editor do not.
+file(GLOB_RECURSE skein_shipped_xml CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/deploy/*.xml)
+add_test(NAME HouseRules.ShippedXmlIsWellFormed COMMAND xmllint --noout ${skein_shipped_xml})
 set_tests_properties(HouseRules.Layers HouseRules.FileSizes HouseRules.FunctionSizes
-                     HouseRules.CheckerFindsBreaches PROPERTIES TIMEOUT 60)
+                     HouseRules.CheckerFindsBreaches HouseRules.ShippedXmlIsWellFormed PROPERTIES TIMEOUT 60)
 
 # The measurement tables of docs/ are the result files in docs/figures/, not numbers typed by hand.
 add_test(NAME DocsTables.AreTheirResultFiles

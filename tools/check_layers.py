@@ -34,7 +34,7 @@ COMPONENTS = [
 USES = {
     "model": [], "protocol": [], "controller": ["model"], "safety": ["controller"],
     "uav": ["controller", "safety"], "scenario": ["safety"], "eval": ["scenario", "uav"],
-    "dds": ["eval", "protocol"], "process": ["protocol"], "agent": ["dds"],
+    "dds": ["eval", "protocol"], "process": ["protocol"], "agent": ["dds", "process"],
     "monitor": ["eval", "protocol"], "results": ["eval", "process"],
     "ground": ["monitor", "results", "dds"], "tools": ["ground", "agent"],
     "tests": ["tools"],

@@ -8,6 +8,7 @@
 
 #include <limits>
 
+#include "skein/process/cli.hpp"
 #include "skein/dds/allocator.hpp"
 #include "agent.hpp"
 #include "skein/dds/paths.hpp"
@@ -80,7 +81,7 @@ int main(int argc, char** argv) {
   Options opt;
   std::string ground;
   addOptions(app, opt, ground);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = skein::parseCommandLine(app, argc, argv)) return *rc;
   if (!ground.empty()) {
     opt.ground = skein::SenderKey::parse(ground);
     if (!opt.ground) {

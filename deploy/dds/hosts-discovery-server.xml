@@ -20,7 +20,7 @@
   share /dev/shm). The address is that of deploy/hosts.sh's test bed with its default `net 77`,
   host h5: put your server's address there (and in the server's -l).
 
-  Use: skein-ground/skein-agent --dds deploy/dds/hosts-discovery-server.xml (on every host).
+  Use: skein-ground and skein-agent with this file as their dds option (on every host).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>

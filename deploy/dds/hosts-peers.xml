@@ -21,7 +21,7 @@
   are up: announcements to an address nobody answers (no ARP reply) slow discovery down (measured
   on the test bed: 4 such addresses beside the 4 live ones took start-up from 2.6 s to 9.6 s).
 
-  Use: skein-ground/skein-agent --dds deploy/dds/hosts-peers.xml (on every host).
+  Use: skein-ground and skein-agent with this file as their dds option (on every host).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>

@@ -58,7 +58,7 @@
                  AUTOMATIC liveliness, lease 2 s: a neighbour's lost agent
                  frees its UAV id for the restarted one.
     telemetry_*  UavTelemetry: RELIABLE, KEEP_LAST 32 per UAV, TRANSIENT_LOCAL: a
-                 ground station restarted with skein-ground --resume gets the
+                 ground station restarted with skein-ground's resume option gets the
                  steps the agents flew while it was gone (lockstep: at most two;
                  realtime: the last 32 or, if more, one heartbeat
                  timeout of steps and 8: skein::dds::telemetryHistoryDepth, set
@@ -73,7 +73,7 @@
     reference_*  ReferenceWindow: RELIABLE, KEEP_LAST 8, VOLATILE.
     tick_*       StepTick: RELIABLE, KEEP_LAST 8, VOLATILE, AUTOMATIC
                  liveliness, lease 2 s: agents notice a lost ground station.
-  Relayed plans (skein-ground --plan-exchange relayed, the lockstep default): each plan rides in
+  Relayed plans (skein-ground's plan-exchange relayed, the lockstep default): each plan rides in
   its UAV's telemetry to the ground station and, with every other plan of that step, in the next
   tick to every agent; agents then create no plan_* endpoints, and only the skein.delay.*
   properties of the qos FILE apply (the delay model is the same either way).
@@ -168,7 +168,7 @@
           <kind>OFF</kind>
         </data_sharing>
       </qos>
-      <!-- No delay model here: it is the one profile of the run's --qos file
+      <!-- No delay model here: it is the one profile of the run's qos file
            ("delay_model"), so that the models share every endpoint QoS. -->
       <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>

@@ -12,6 +12,7 @@
 #include <limits>
 #include <optional>
 
+#include "skein/process/cli.hpp"
 #include "skein/dds/allocator.hpp"
 #include "ground_resume.hpp"
 #include "ground_spawn.hpp"
@@ -318,7 +319,7 @@ int main(int argc, char** argv) {
   std::string plan_exchange;
   addOptions(app, cli, plan_exchange);
   addResumeOption(app, cli);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = skein::parseCommandLine(app, argc, argv)) return *rc;
   spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] ground: %v");
   nlohmann::json resumed_status;
   if (const std::optional<int> code = takeResumeSettings(cli, plan_exchange, resumed_status)) return *code;

@@ -259,5 +259,22 @@ TEST_F(ScenarioValidation, UavCountIsLimited) {
   EXPECT_CONTAINS(errorOf(text), "expected a list of 1 to 128 UAVs");
 }
 
+// Issue 32: what a scenario file is. One YAML document, no tags outside YAML's core schema, and
+// at most 16 MB: /dev/zero is refused at once, not read into memory whole.
+TEST_F(ScenarioValidation, OneDocumentNoUnknownTagsAndABoundedSize) {
+  EXPECT_CONTAINS(errorOf(yaml_ + "---\nname: second\n"), "test.yaml: 2 YAML documents (separated by ---): expected one");
+  EXPECT_CONTAINS(errorOf(with("delay: {max_steps: 2}", "delay: !include delay.yaml")),
+                  "test.yaml: unknown YAML tag '!include'");
+  EXPECT_CONTAINS(errorOf(with("delay: {max_steps: 2}", "delay: {max_steps: !!python/int 2}")),
+                  "unknown YAML tag 'tag:yaml.org,2002:python/int'");
+  EXPECT_NO_THROW(parseScenario(with("delay: {max_steps: 2}", "delay: {max_steps: !!int 2}"), "test.yaml"));
+  try {
+    loadScenario("/dev/zero");
+    ADD_FAILURE() << "/dev/zero loaded";
+  } catch (const ScenarioError& e) {
+    EXPECT_CONTAINS(e.what(), "/dev/zero: more than 16 MB: not a scenario file");
+  }
+}
+
 }  // namespace
 }  // namespace skein::test

@@ -36,6 +36,7 @@
 #include "bench_e2e.hpp"
 #include "bench_fleet.hpp"
 #include "bench_udp_floor.hpp"
+#include "skein/process/cli.hpp"
 #include "skein/protocol/exit_codes.hpp"
 #include "skein/results/run_output.hpp"
 
@@ -331,7 +332,7 @@ int main(int argc, char** argv) {
   CLI::App app{"skein-bench: solver comparison, allocation count and end-to-end timings"};
   Options o;
   addOptions(app, o);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = skein::parseCommandLine(app, argc, argv)) return *rc;
   if (o.udp_echo_port > 0) return runUdpEcho(o.udp_echo_port, o.udp_spin_us);
 #ifdef SKEIN_BENCH_DDS_FLOOR
   if (o.dds_echo_id > 0) return skein::bench::runDdsEcho(o.dds_echo, o.dds_echo_id, o.udp_spin_us);

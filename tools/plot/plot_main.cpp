@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "skein/process/cli.hpp"
 #include "skein/protocol/exit_codes.hpp"
 #include "skein/results/plots.hpp"
 
@@ -37,7 +38,7 @@ int main(int argc, char** argv) {
                "Check the sharp-turn claims (roll saturates, errors grow then recover) even when "
                "the scenario name has no 'sharp'");
   app.add_flag("--quiet,-q", options.quiet, "Only print errors");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = skein::parseCommandLine(app, argc, argv)) return *rc;
   options.uav_id = uav;
   if (!scenario.empty()) options.scenario_file = scenario;
 

@@ -1,6 +1,6 @@
 # The in-process simulator (no DDS): the reference every distributed run is compared with.
 add_executable(skein-sim sim_main.cpp)
-target_link_libraries(skein-sim PRIVATE skein_results)
+target_link_libraries(skein-sim PRIVATE skein_results skein::process)
 target_compile_options(skein-sim PRIVATE -Wall -Wextra -Wpedantic)
 
 if(SKEIN_WITH_DDS)

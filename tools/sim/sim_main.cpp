@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <optional>
 
+#include "skein/process/cli.hpp"
 #include "skein/protocol/exit_codes.hpp"
 #include "skein/scenario/obstacle_schedule.hpp"
 #include "skein/results/plots.hpp"
@@ -159,7 +160,7 @@ int main(int argc, char** argv) {
                  "skein-ground publishes it");
   app.add_flag("--quiet,-q", quiet, "Only print errors");
   app.add_flag("--no-plots", no_plots, "Skip the figures and report.md (default: make them)");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto rc = skein::parseCommandLine(app, argc, argv)) return *rc;
   if (quiet) spdlog::set_level(spdlog::level::warn);
   std::signal(SIGXFSZ, SIG_IGN);  // a file size limit reads as a write error naming the file
 

@@ -165,20 +165,55 @@ std::string readDocumentFile(const std::string& path, const std::string& what) {
     throw ScenarioError(path + ": cannot open " + what +
                         (err != 0 ? std::string(": ") + std::strerror(err) : std::string()));
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad() || text.fail()) {
-    // A directory opens on Linux but cannot be read; an empty file reads as "" (caught later).
-    if (in.peek() != std::ifstream::traits_type::eof() || in.bad()) {
-      throw ScenarioError(path + ": cannot read " + what);
-    }
-  }
-  return text.str();
+  // At most kMaxDocumentBytes + 1 are read: /dev/zero or a mistaken log file is refused at once,
+  // not read into memory whole.
+  std::string text;
+  char buf[65536];
+  while (text.size() <= kMaxDocumentBytes && in.read(buf, sizeof buf).gcount() > 0)
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxDocumentBytes)
+    throw ScenarioError(path + ": more than " + std::to_string(kMaxDocumentBytes >> 20) + " MB: not a " + what +
+                        " (those are a few kB)");
+  if (in.bad()) throw ScenarioError(path + ": cannot read " + what);  // a directory opens on Linux
+  return text;
 }
+
+namespace {
+// Tags a document may carry: none, or YAML's core schema's own. An unknown tag ("!python/...",
+// "!include") would be read as if it were not there.
+bool knownTag(const std::string& tag) {
+  static const char* const kCore[] = {"", "?", "!", "tag:yaml.org,2002:str", "tag:yaml.org,2002:int",
+                                      "tag:yaml.org,2002:float", "tag:yaml.org,2002:bool", "tag:yaml.org,2002:null",
+                                      "tag:yaml.org,2002:seq", "tag:yaml.org,2002:map"};
+  for (const char* t : kCore)
+    if (tag == t) return true;
+  return false;
+}
+
+void refuseUnknownTags(const YAML::Node& node, const std::string& source, int depth) {
+  if (!knownTag(node.Tag()))
+    throw ScenarioError(source + ": unknown YAML tag '" + node.Tag() + "'" + lineSuffix(node.Mark()) +
+                        ": expected plain values (no tags)");
+  if (depth > 64) throw ScenarioError(source + ": nested more than 64 levels deep" + lineSuffix(node.Mark()));
+  if (node.IsSequence())
+    for (const YAML::Node& item : node) refuseUnknownTags(item, source, depth + 1);
+  if (node.IsMap())
+    for (const auto& kv : node) {
+      refuseUnknownTags(kv.first, source, depth + 1);
+      refuseUnknownTags(kv.second, source, depth + 1);
+    }
+}
+}  // namespace
 
 YAML::Node loadDocument(const std::string& yaml_text, const std::string& source) {
   try {
-    return YAML::Load(yaml_text);
+    const std::vector<YAML::Node> docs = YAML::LoadAll(yaml_text);
+    if (docs.size() > 1)
+      throw ScenarioError(source + ": " + std::to_string(docs.size()) +
+                          " YAML documents (separated by ---): expected one" + lineSuffix(docs[1].Mark()));
+    const YAML::Node root = docs.empty() ? YAML::Node() : docs.front();
+    refuseUnknownTags(root, source, 0);
+    return root;
   } catch (const YAML::ParserException& e) {
     throw ScenarioError(source + ": YAML syntax error: " + e.msg + lineSuffix(e.mark));
   } catch (const YAML::Exception& e) {

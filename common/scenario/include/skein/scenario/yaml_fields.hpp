@@ -163,8 +163,10 @@ class MapView {
   std::map<std::string, Field> entries_;
 };
 
-// The whole text of a file (`what` names it in the error: "scenario file"), and a YAML document
-// from text. Both throw ScenarioError naming `source`.
+// The whole text of a file (`what` names it in the error: "scenario file"), at most
+// kMaxDocumentBytes, and the one YAML document of a text (a second document, or a tag outside
+// YAML's core schema, is refused). Both throw ScenarioError naming `source`.
+inline constexpr std::size_t kMaxDocumentBytes = std::size_t{16} << 20;
 std::string readDocumentFile(const std::string& path, const std::string& what);
 YAML::Node loadDocument(const std::string& yaml_text, const std::string& source);
 
