@@ -31,13 +31,21 @@ constexpr std::uint64_t kTagLatency = 0x6c6174ULL;      // "lat"
 constexpr std::uint64_t kTagBurst = 0x6275727374ULL;    // "burst"
 constexpr std::uint64_t kTagOutage = 0x6f7574ULL;       // "out"
 constexpr std::uint64_t kTagRange = 0x72616e6765ULL;    // "range"
-constexpr double kMaxLatencyMs = 1e4;
 
 // The mean bad spell in steps (at least one) and the chain's per-step probabilities.
 double burstSteps(const DelayModelParams& p, double dt_s) { return std::max(1.0, p.burst_s / dt_s); }
 
 std::pair<int, int> linkOf(int a, int b) { return {std::min(a, b), std::max(a, b)}; }
 }  // namespace
+
+Range linkKeyRangeIn(const LinkKey& k, const DelayModelParams& p) {
+  Range r = k.range;
+  if (!k.at_most) return r;
+  for (const LinkKey& o : kLinkKeys)
+    if (std::string_view(o.key) == k.at_most) r.hi = p.*o.field;
+  r.hi_name = k.at_most;
+  return r;
+}
 
 int maxDueAgeSteps(const DelayModelParams& p, double dt_s) {
   const int paper = 1 + p.max_steps;
@@ -50,16 +58,12 @@ std::string delayModelProblem(const DelayModelParams& p, double dt_s) {
   auto bad = [](const char* key, double v, const std::string& want) {
     return say("delay ", key, " ", v, ": expected ", want);
   };
-  const auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; };
-  if (!in(p.latency_ms, 0, kMaxLatencyMs)) return bad("latency_ms", p.latency_ms, "in [0, 10000]");
-  if (!in(p.jitter_ms, 0, p.latency_ms)) return bad("jitter_ms", p.jitter_ms, "in [0, latency_ms]");
-  if (!in(p.burst_loss, 0, 0.9)) return bad("burst_loss", p.burst_loss, "in [0, 0.9]");
-  if (!in(p.burst_s, 0, 600)) return bad("burst_s", p.burst_s, "in [0, 600]");
+  for (const LinkKey& k : kLinkKeys) {
+    const Range r = linkKeyRangeIn(k, p);
+    const double v = p.*k.field;
+    if (!std::isfinite(v) || !r.contains(v)) return bad(k.key, v, r.describe("a number"));
+  }
   if (p.burst_loss > 0 && !(p.burst_s > 0)) return bad("burst_s", p.burst_s, "> 0 with burst_loss > 0");
-  if (!in(p.outage_every_s, 0, 1e6)) return bad("outage_every_s", p.outage_every_s, "in [0, 1000000]");
-  if (!in(p.outage_s, 0, p.outage_every_s)) return bad("outage_s", p.outage_s, "in [0, outage_every_s]");
-  if (!in(p.range_half_loss_m, 0, 1e7)) return bad("range_half_loss_m", p.range_half_loss_m, "in [0, 1e7]");
-  if (!in(p.range_width_m, 0, 1e6)) return bad("range_width_m", p.range_width_m, "in [0, 1e6]");
   if (p.range_half_loss_m > 0 && !(p.range_width_m > 0))
     return bad("range_width_m", p.range_width_m, "> 0 with range_half_loss_m > 0");
   if (!(dt_s > 0)) return {};

@@ -189,15 +189,7 @@ void parseDelay(const MapView& top, std::uint64_t default_seed, DelayModelParams
   m.integer("min_steps", d.min_steps, min_range);
   m.number("drop_probability", d.drop_probability, scenarioRange("delay.drop_probability"));
   m.uint64("seed", d.seed);
-  for (const LinkKey& k : kLinkKeys) {  // in the list's order: a bound's key is read before it
-    Range r = scenarioRange((std::string("delay.") + k.key).c_str());
-    if (k.at_most) {
-      for (const LinkKey& o : kLinkKeys)
-        if (std::string(o.key) == k.at_most) r.hi = d.*o.field;
-      r.hi_name = k.at_most;
-    }
-    m.number(k.key, d.*k.field, r);
-  }
+  for (const LinkKey& k : kLinkKeys) m.number(k.key, d.*k.field, linkKeyRangeIn(k, d));
 }
 
 void parseDisturbance(const MapView& top, std::uint64_t default_seed, DisturbanceParams& d) {

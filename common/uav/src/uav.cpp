@@ -84,12 +84,12 @@ double UavAgentCore::rangeAtStamp(const NeighbourPlan& plan) const {
   if (!(delay_.params().range_half_loss_m > 0)) return std::nan("");
   // This UAV's measured position at the plan's stamp (lockstep: always held, as a plan of step
   // k' arrives after this UAV began step k'), else its newest.
-  const OwnFix* newest = nullptr;
-  for (const OwnFix& f : own_fixes_) {
-    if (f.step == plan.step) return (f.position - plan.positions[0]).norm();
-    if (f.step >= 0 && (!newest || f.step > newest->step)) newest = &f;
-  }
-  return newest ? (newest->position - plan.positions[0]).norm() : std::nan("");
+  if (newest_fix_ < 0 || plan.step < 0) return std::nan("");
+  const auto at = [&](std::int64_t k) -> const OwnFix& {
+    return own_fixes_[static_cast<std::size_t>(k) % own_fixes_.size()];
+  };
+  const OwnFix& f = at(plan.step).step == plan.step ? at(plan.step) : at(newest_fix_);
+  return (f.position - plan.positions[0]).norm();
 }
 
 PlanReceipt UavAgentCore::receivePlan(const NeighbourPlan& plan, std::string* why) {
@@ -169,6 +169,7 @@ const StepRecord& UavAgentCore::step(std::int64_t k, const std::vector<Reference
   if (k == 0 && fleet_) takeStartManoeuvre(obstacles);
   measured_ = plant_.measure(state_, k);
   own_fixes_[static_cast<std::size_t>(k) % own_fixes_.size()] = {k, Position(measured_[kX], measured_[kY])};
+  newest_fix_ = k;
   if (params_.safe()) {
     if (have_last_)
       wind_.update(last_measured_, last_command_, measured_, navigation_, params_.dt_s,

@@ -7,7 +7,10 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <string_view>
 #include <utility>
+
+#include "skein/model/range.hpp"
 
 namespace skein {
 
@@ -52,23 +55,34 @@ struct DelayModelParams {
   }
 };
 
-// The link's keys (a scenario's delay.<key>, a --qos file's skein.delay.<key>), each with the key
-// its value may not exceed (or null): one list for the loader and the --qos reader.
+// The link's keys (a scenario's delay.<key>, a --qos file's skein.delay.<key>), each with its
+// range and the key its value may not exceed (or null): one list for delayModelProblem, the
+// loader, the --qos reader and the scenario ranges table (scenario_ranges.hpp).
 struct LinkKey {
   const char* key;
   double DelayModelParams::*field;
+  Range range;
   const char* at_most;  // another key of this list
 };
 inline constexpr LinkKey kLinkKeys[] = {
-    {"latency_ms", &DelayModelParams::latency_ms, nullptr},
-    {"jitter_ms", &DelayModelParams::jitter_ms, "latency_ms"},
-    {"burst_loss", &DelayModelParams::burst_loss, nullptr},
-    {"burst_s", &DelayModelParams::burst_s, nullptr},
-    {"outage_every_s", &DelayModelParams::outage_every_s, nullptr},
-    {"outage_s", &DelayModelParams::outage_s, "outage_every_s"},
-    {"range_half_loss_m", &DelayModelParams::range_half_loss_m, nullptr},
-    {"range_width_m", &DelayModelParams::range_width_m, nullptr},
+    {"latency_ms", &DelayModelParams::latency_ms, Range::closed(0, 1e4), nullptr},
+    {"jitter_ms", &DelayModelParams::jitter_ms, Range::closed(0, 1e4), "latency_ms"},
+    {"burst_loss", &DelayModelParams::burst_loss, Range::closed(0, 0.9), nullptr},
+    {"burst_s", &DelayModelParams::burst_s, Range::closed(0, 600), nullptr},
+    {"outage_every_s", &DelayModelParams::outage_every_s, Range::closed(0, 1e6), nullptr},
+    {"outage_s", &DelayModelParams::outage_s, Range::closed(0, 1e6), "outage_every_s"},
+    {"range_half_loss_m", &DelayModelParams::range_half_loss_m, Range::closed(0, 1e7), nullptr},
+    {"range_width_m", &DelayModelParams::range_width_m, Range::closed(0, 1e6), nullptr},
 };
+// The range of link key `key` (one of kLinkKeys), for the scenario ranges table.
+constexpr Range linkKeyRange(std::string_view key) {
+  for (const LinkKey& k : kLinkKeys)
+    if (key == k.key) return k.range;
+  return Range::any();
+}
+
+// Key k's range in model p: its own, capped by the value of its at_most key.
+Range linkKeyRangeIn(const LinkKey& k, const DelayModelParams& p);
 
 // Empty when the model can be flown with period dt_s, else what is wrong (naming the key).
 std::string delayModelProblem(const DelayModelParams& p, double dt_s);

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <string>
 
+#include "skein/controller/delay_model.hpp"
 #include "skein/model/range.hpp"
 
 namespace skein {
@@ -94,20 +95,20 @@ inline constexpr ScenarioKeyRange kScenarioRanges[] = {
     {"delay.min_steps", "steps", Range::closed(0, 20), "[0, max_steps]", scenario_ranges_detail::kWhyDelay},
     {"delay.drop_probability", "", Range::closed(0, 1), nullptr, "a probability"},
     {"delay.seed", "", Range::any(), "[0, 18446744073709551615]", "any 64-bit seed"},
-    {"delay.latency_ms", "ms", Range::closed(0, 10000), nullptr,
+    {"delay.latency_ms", "ms", linkKeyRange("latency_ms"), nullptr,
      "one-way latency of a plan; its age at most 21 steps (the plan stores' depth)"},
-    {"delay.jitter_ms", "ms", Range::closed(0, 10000), "[0, latency_ms]",
+    {"delay.jitter_ms", "ms", linkKeyRange("jitter_ms"), "[0, latency_ms]",
      "latency uniform in latency_ms ± jitter_ms, never negative"},
-    {"delay.burst_loss", "", Range::closed(0, 0.9), "[0, 0.9], ≤ b / (b + 1) with b = burst_s / dt_s",
+    {"delay.burst_loss", "", linkKeyRange("burst_loss"), "[0, 0.9], ≤ b / (b + 1) with b = burst_s / dt_s",
      "share of steps a link spends in its bad state (Gilbert–Elliott); good spells last a step at least"},
-    {"delay.burst_s", "s", Range::closed(0, 600), "> 0 with burst_loss > 0",
+    {"delay.burst_s", "s", linkKeyRange("burst_s"), "> 0 with burst_loss > 0",
      "mean length of a bad spell, in which every plan is lost"},
-    {"delay.outage_every_s", "s", Range::closed(0, 1e6), nullptr,
+    {"delay.outage_every_s", "s", linkKeyRange("outage_every_s"), nullptr,
      "each link is down once in every window this long (0: never)"},
-    {"delay.outage_s", "s", Range::closed(0, 1e6), "[0, outage_every_s]", "length of each outage"},
-    {"delay.range_half_loss_m", "m", Range::closed(0, 1e7), nullptr,
+    {"delay.outage_s", "s", linkKeyRange("outage_s"), "[0, outage_every_s]", "length of each outage"},
+    {"delay.range_half_loss_m", "m", linkKeyRange("range_half_loss_m"), nullptr,
      "range at which half of the plans are lost (0: no loss with range)"},
-    {"delay.range_width_m", "m", Range::closed(0, 1e6), "> 0 with range_half_loss_m > 0",
+    {"delay.range_width_m", "m", linkKeyRange("range_width_m"), "> 0 with range_half_loss_m > 0",
      "width of the logistic rise of the loss with range"},
     {"disturbance.wind_mps", "m/s", Range::closed(0, 50), nullptr,
      "the mean wind over the ground; winds aloft rarely blow harder"},

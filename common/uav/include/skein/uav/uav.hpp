@@ -162,7 +162,8 @@ class UavAgentCore {
     std::int64_t step = -1;
     Position position = Position::Zero();
   };
-  std::array<OwnFix, kMaxDelaySteps + 4> own_fixes_{};
+  std::array<OwnFix, kMaxDelaySteps + 4> own_fixes_{};  // by step modulo its size
+  std::int64_t newest_fix_ = -1;
   double rangeAtStamp(const NeighbourPlan& plan) const;
   NeighbourPlanStore own_plans_;  // safe mode: this UAV's own recent plans, by stamp
   double interaction_range_m_ = 0;
